@@ -1,0 +1,85 @@
+// The component base class. A component type is a plugin class with
+//   static void describe(smx::ManifestBuilder&);   // description, ports, properties
+// and the lifecycle hooks below; SMX_REGISTER_COMPONENT exports it (see plugin.h).
+#pragma once
+
+#include <smx/executor.h>
+#include <smx/manifest.h>
+#include <smx/plugin.h>
+#include <smx/ports.h>
+#include <smx/property.h>
+
+#include <spdlog/logger.h>
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+
+namespace smx {
+
+// created → initialized → connected ⇄ disconnected → exited, plus failed.
+enum class State { Created, Initialized, Connected, Disconnected, Exited, Failed };
+const char* toString(State s);
+
+// What a component can ask of its host. Implemented by the host's runner.
+class ComponentContext
+{
+  public:
+    virtual ~ComponentContext() = default;
+    virtual const std::string& componentName() const = 0;
+    virtual PortImpl& port(const std::string& name, const msg::MessageType& type, bool input) = 0;
+    virtual const PropertyValue& propertyValue(const std::string& name) const = 0;
+    virtual TimerId every(std::chrono::nanoseconds period, std::function<void()> task) = 0;
+    virtual void cancel(TimerId id) = 0;
+    virtual spdlog::logger& logger() = 0;
+    virtual void setMetric(const std::string& key, const std::string& value) = 0;
+};
+
+class Component
+{
+  public:
+    virtual ~Component() = default;
+
+    // Read properties, get ports, set callbacks and timers. Inputs deliver only once connected.
+    virtual void onInit() {}
+    // Every required input has a matched writer.
+    virtual void onConnect() {}
+    // A required input lost its last writer.
+    virtual void onDisconnect() {}
+    // Shutdown.
+    virtual void onExit() {}
+
+    const std::string& name() const { return ctx().componentName(); }
+    void attach(ComponentContext* ctx) { ctx_ = ctx; }
+
+  protected:
+    template <class T>
+    Input<T> input(const std::string& port) { return Input<T>(ctx().port(port, msg::typeOf<T>(), true)); }
+    template <class T>
+    Output<T> output(const std::string& port) { return Output<T>(ctx().port(port, msg::typeOf<T>(), false)); }
+
+    template <class T>
+    T property(const std::string& name) const { return propertyAs<T>(ctx().propertyValue(name)); }
+
+    // Runs `task` on the component's thread every `period_s` seconds while connected.
+    TimerId every(double period_s, std::function<void()> task)
+    {
+        return ctx().every(std::chrono::nanoseconds(static_cast<int64_t>(period_s * 1e9)), std::move(task));
+    }
+    void cancel(TimerId id) { ctx().cancel(id); }
+
+    spdlog::logger& log() const { return ctx().logger(); }
+    // A component-defined counter shown in ComponentStatus.metrics.
+    void setMetric(const std::string& key, const std::string& value) { ctx().setMetric(key, value); }
+
+  private:
+    ComponentContext& ctx() const
+    {
+        if (!ctx_) throw std::logic_error("component used before it was attached to a host");
+        return *ctx_;
+    }
+    ComponentContext* ctx_ = nullptr;
+};
+
+}  // namespace smx

@@ -1,0 +1,80 @@
+// Thin ownership helpers over Fast DDS. QoS comes from XML profiles (config/dds/), not code.
+#pragma once
+
+#include <smx/msg/registry.h>
+
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+
+namespace smx::dds {
+
+namespace fdds = eprosima::fastdds::dds;
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+
+// Profile names in config/dds/smx_qos.xml.
+inline constexpr const char* kParticipantProfile = "smx_participant";
+inline constexpr const char* kWriterProfile = "smx_writer";
+inline constexpr const char* kReaderProfile = "smx_reader";
+inline constexpr const char* kStatusWriterProfile = "smx_status_writer";
+inline constexpr const char* kStatusReaderProfile = "smx_status_reader";
+
+// Reserved topics.
+inline constexpr const char* kStatusTopic = "smx/monitor/status";
+inline constexpr const char* kLogTopic = "smx/monitor/log";
+inline constexpr const char* kControlTopic = "smx/control";
+
+// The QoS file: $SMX_QOS_FILE, else config/dds/smx_qos.xml of the source tree. Loaded once per
+// process; throws std::runtime_error naming the file when it cannot be loaded.
+const std::string& qosFile();
+void loadQosProfiles();
+
+// --domain, else $SMX_DOMAIN, else the scenario's `domain:`, else 0.
+int resolveDomain(std::optional<int> cli, std::optional<int> scenario);
+
+// A participant with one publisher and one subscriber, owning every entity it creates.
+class Participant
+{
+  public:
+    // `profile` empty: Fast DDS's built-in defaults (for benchmarks against raw Fast DDS).
+    explicit Participant(int domain, const std::string& profile = kParticipantProfile,
+                         fdds::DomainParticipantListener* listener = nullptr,
+                         fdds::StatusMask mask = fdds::StatusMask::none());
+    ~Participant();
+    Participant(const Participant&) = delete;
+    Participant& operator=(const Participant&) = delete;
+
+    // `profile` empty: default QoS.
+    fdds::DataWriter* createWriter(const std::string& topic, const msg::MessageType& type,
+                                   const std::string& profile = kWriterProfile,
+                                   fdds::DataWriterListener* listener = nullptr);
+    fdds::DataReader* createReader(const std::string& topic, const msg::MessageType& type,
+                                   const std::string& profile = kReaderProfile,
+                                   fdds::DataReaderListener* listener = nullptr);
+    void deleteWriter(fdds::DataWriter* w);
+    void deleteReader(fdds::DataReader* r);
+
+    fdds::DomainParticipant* get() const { return participant_; }
+    int domain() const { return domain_; }
+
+  private:
+    fdds::Topic* topic(const std::string& name, const msg::MessageType& type);
+    void release(const fdds::TopicDescription* t);
+
+    int domain_;
+    fdds::DomainParticipant* participant_ = nullptr;
+    fdds::Publisher* publisher_ = nullptr;
+    fdds::Subscriber* subscriber_ = nullptr;
+    std::mutex mutex_;
+    std::map<std::string, std::pair<fdds::Topic*, int>> topics_;
+};
+
+}  // namespace smx::dds

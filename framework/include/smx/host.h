@@ -1,0 +1,45 @@
+// A host process: runs the components of one process group of a scenario and owns their DDS
+// readers and writers. `smx host` is a thin command around it; tests and benchmarks embed it.
+#pragma once
+
+#include <smx/component.h>
+#include <smx/scenario.h>
+
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace smx {
+
+class Host
+{
+  public:
+    // Components of `process` must have their types in the Registry (plugins loaded).
+    Host(const Scenario& scenario, std::string process, int domain);
+    ~Host();
+    Host(const Host&) = delete;
+    Host& operator=(const Host&) = delete;
+
+    // Creates the ports, instantiates the components and runs onInit. A component that fails
+    // goes to `failed`; the others go on. Throws only when DDS itself cannot be set up.
+    void start();
+    // onExit in reverse order, then deletes the DDS entities. Idempotent.
+    void stop();
+
+    State state(const std::string& component) const;
+    // The instance, for embedding (tests, benchmarks); nullptr when unknown.
+    Component* instance(const std::string& component) const;
+
+  private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+// Blocks SIGINT and SIGTERM in the calling thread (and the threads it starts later), so that
+// `waitForStopSignal` can take them. Call first thing in main().
+void blockStopSignals();
+// Waits for SIGINT or SIGTERM; returns the signal number.
+int waitForStopSignal();
+
+}  // namespace smx

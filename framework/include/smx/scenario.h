@@ -1,0 +1,80 @@
+// Scenario files: which components run, in which processes, with which properties and topics.
+// The whole file (with its includes and command-line overrides) is validated before anything starts.
+#pragma once
+
+#include <smx/manifest.h>
+#include <smx/property.h>
+
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace smx {
+
+struct SourceLocation
+{
+    std::string file;  // as given, or "command line"
+    int line = 0;      // 1-based; 0 when unknown
+    int column = 0;    // 1-based; 0 when unknown
+};
+
+// A bad scenario: "<file>:<line>:<column>: <key>: <message>" in one line. Exit status 2.
+class ConfigError : public std::runtime_error
+{
+  public:
+    ConfigError(SourceLocation loc, std::string key, std::string message);
+    const SourceLocation& location() const { return loc_; }
+    const std::string& key() const { return key_; }
+    const std::string& message() const { return message_; }
+
+  private:
+    SourceLocation loc_;
+    std::string key_;
+    std::string message_;
+};
+
+enum class RestartPolicy { Never, OnFailure, Always };
+std::string toString(RestartPolicy p);
+
+struct ComponentConfig
+{
+    std::string name;
+    std::string type;
+    std::string process;                              // default: the component's name
+    std::map<std::string, PropertyValue> properties;  // every declared property, defaults filled in
+    std::map<std::string, std::string> inputs;        // port -> topic, every declared input
+    std::map<std::string, std::string> outputs;       // port -> topic, every declared output
+    RestartPolicy restart = RestartPolicy::Never;
+    SourceLocation location;                          // of the component's entry
+};
+
+struct Scenario
+{
+    std::string name;
+    std::string file;             // the top-level file
+    std::optional<int> domain;    // `domain:` key
+    std::vector<ComponentConfig> components;  // in file order (includes first, where they stand)
+
+    // Process groups in order of first appearance.
+    std::vector<std::string> processes() const;
+    std::vector<const ComponentConfig*> componentsIn(const std::string& process) const;
+    const ComponentConfig* find(const std::string& component) const;
+};
+
+// Where component types come from (the plugin registry, or a fixed list in tests).
+class TypeCatalog
+{
+  public:
+    virtual ~TypeCatalog() = default;
+    virtual const Manifest* find(const std::string& type) const = 0;
+    virtual std::vector<std::string> types() const = 0;
+};
+
+// Loads and validates `path`. `overrides` are "<component>.<property>=<value>" from --set.
+// Throws ConfigError on the first problem.
+Scenario loadScenario(const std::string& path, const TypeCatalog& catalog,
+                      const std::vector<std::string>& overrides = {});
+
+}  // namespace smx

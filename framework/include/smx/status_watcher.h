@@ -1,0 +1,43 @@
+// Follows smx/monitor/status: the latest ComponentStatus of every component on the domain.
+// Used by `smx run`, the tests and the benchmarks; any DDS participant can do the same.
+#pragma once
+
+#include <smx/dds.h>
+
+#include <smx/msg/types.h>
+
+#include <chrono>
+#include <condition_variable>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <string>
+
+namespace smx {
+
+class StatusWatcher : public dds::fdds::DataReaderListener
+{
+  public:
+    using Statuses = std::map<std::string, msg::ComponentStatus>;
+
+    explicit StatusWatcher(dds::Participant& participant);
+    ~StatusWatcher() override;
+
+    // Called on a DDS thread for every status received.
+    void onStatus(std::function<void(const msg::ComponentStatus&)> cb);
+    Statuses latest() const;
+    // Waits until `pred(latest())` holds; false on timeout.
+    bool waitFor(const std::function<bool(const Statuses&)>& pred, std::chrono::milliseconds timeout) const;
+
+    void on_data_available(dds::fdds::DataReader* reader) override;
+
+  private:
+    dds::Participant& participant_;
+    dds::fdds::DataReader* reader_ = nullptr;
+    mutable std::mutex mutex_;
+    mutable std::condition_variable cv_;
+    Statuses latest_;
+    std::function<void(const msg::ComponentStatus&)> callback_;
+};
+
+}  // namespace smx

@@ -1,0 +1,162 @@
+#include <smx/dds.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <stdexcept>
+
+namespace smx::dds {
+
+
+const std::string& qosFile()
+{
+    static const std::string file = [] {
+        const char* env = std::getenv("SMX_QOS_FILE");
+        return std::string(env && *env ? env : SMX_SOURCE_DIR "/config/dds/smx_qos.xml");
+    }();
+    return file;
+}
+
+void loadQosProfiles()
+{
+    static std::once_flag once;
+    std::call_once(once, [] {
+        const std::string& file = qosFile();
+        if (!std::ifstream(file).good()) throw std::runtime_error(file + ": QoS profile file not found");
+        if (fdds::DomainParticipantFactory::get_instance()->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+            throw std::runtime_error(file + ": cannot load the DDS QoS profiles (see Fast DDS's message above)");
+        }
+        msg::registerTypeObjects();
+    });
+}
+
+int resolveDomain(std::optional<int> cli, std::optional<int> scenario)
+{
+    if (cli) return *cli;
+    if (const char* env = std::getenv("SMX_DOMAIN"); env && *env) {
+        char* end = nullptr;
+        long d = std::strtol(env, &end, 10);
+        if (*end != '\0' || d < 0 || d > 232) throw std::runtime_error(std::string("SMX_DOMAIN='") + env + "' is not a domain id 0..232");
+        return static_cast<int>(d);
+    }
+    return scenario.value_or(0);
+}
+
+Participant::Participant(int domain, const std::string& profile, fdds::DomainParticipantListener* listener,
+                         fdds::StatusMask mask)
+    : domain_(domain)
+{
+    auto* factory = fdds::DomainParticipantFactory::get_instance();
+    if (profile.empty()) {
+        msg::registerTypeObjects();
+        participant_ = factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT, listener, mask);
+    } else {
+        loadQosProfiles();
+        participant_ = factory->create_participant_with_profile(domain, profile, listener, mask);
+    }
+    if (!participant_) {
+        throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
+                                 " with profile '" + profile + "' of " + qosFile());
+    }
+    publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+    subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create a DDS publisher or subscriber");
+}
+
+Participant::~Participant()
+{
+    if (!participant_) return;
+    participant_->delete_contained_entities();
+    fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+fdds::Topic* Participant::topic(const std::string& name, const msg::MessageType& type)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = topics_.find(name);
+    if (it != topics_.end()) {
+        if (it->second.first->get_type_name() != type.name) {
+            throw std::runtime_error("topic '" + name + "' is already used with type " +
+                                     it->second.first->get_type_name() + ", not " + type.name);
+        }
+        ++it->second.second;
+        return it->second.first;
+    }
+    if (!participant_->find_type(type.name).get()) {
+        fdds::TypeSupport support(type.makeTopicType());
+        if (support.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+            throw std::runtime_error("cannot register type " + type.name);
+        }
+    }
+    fdds::Topic* t = participant_->create_topic(name, type.name, fdds::TOPIC_QOS_DEFAULT);
+    if (!t) throw std::runtime_error("cannot create topic '" + name + "' of type " + type.name);
+    topics_[name] = {t, 1};
+    return t;
+}
+
+void Participant::release(const fdds::TopicDescription* t)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    auto it = topics_.find(t->get_name());
+    if (it == topics_.end()) return;
+    if (--it->second.second == 0) {
+        participant_->delete_topic(it->second.first);
+        topics_.erase(it);
+    }
+}
+
+fdds::DataWriter* Participant::createWriter(const std::string& topicName, const msg::MessageType& type,
+                                            const std::string& profile, fdds::DataWriterListener* listener)
+{
+    fdds::Topic* t = topic(topicName, type);
+    auto mask = listener ? fdds::StatusMask::publication_matched() : fdds::StatusMask::none();
+    fdds::DataWriter* w = profile.empty()
+                              ? publisher_->create_datawriter(t, fdds::DATAWRITER_QOS_DEFAULT, listener, mask)
+                              : publisher_->create_datawriter_with_profile(t, profile, listener, mask);
+    if (!w) {
+        release(t);
+        throw std::runtime_error("cannot create a DDS writer on '" + topicName + "' with profile '" + profile + "'");
+    }
+    return w;
+}
+
+fdds::DataReader* Participant::createReader(const std::string& topicName, const msg::MessageType& type,
+                                            const std::string& profile, fdds::DataReaderListener* listener)
+{
+    fdds::Topic* t = topic(topicName, type);
+    auto mask = listener ? fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
+                         : fdds::StatusMask::none();
+    fdds::DataReader* r = profile.empty()
+                              ? subscriber_->create_datareader(t, fdds::DATAREADER_QOS_DEFAULT, listener, mask)
+                              : subscriber_->create_datareader_with_profile(t, profile, listener, mask);
+    if (!r) {
+        release(t);
+        throw std::runtime_error("cannot create a DDS reader on '" + topicName + "' with profile '" + profile + "'");
+    }
+    return r;
+}
+
+void Participant::deleteWriter(fdds::DataWriter* w)
+{
+    if (!w) return;
+    fdds::Topic* t = w->get_topic();
+    publisher_->delete_datawriter(w);
+    release(t);
+}
+
+void Participant::deleteReader(fdds::DataReader* r)
+{
+    if (!r) return;
+    const fdds::TopicDescription* t = r->get_topicdescription();
+    subscriber_->delete_datareader(r);
+    release(t);
+}
+
+}  // namespace smx::dds

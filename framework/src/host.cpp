@@ -1,0 +1,256 @@
+#include <smx/host.h>
+
+#include "runner.h"
+
+#include <smx/process_stats.h>
+
+#include <smx/msg/types.h>
+
+#include <spdlog/sinks/base_sink.h>
+#include <spdlog/sinks/stdout_color_sinks.h>
+
+#include <atomic>
+#include <condition_variable>
+#include <csignal>
+#include <thread>
+#include <unistd.h>
+
+namespace smx {
+
+const char* toString(State s)
+{
+    switch (s) {
+    case State::Created: return "created";
+    case State::Initialized: return "initialized";
+    case State::Connected: return "connected";
+    case State::Disconnected: return "disconnected";
+    case State::Exited: return "exited";
+    case State::Failed: return "failed";
+    }
+    return "?";
+}
+
+namespace {
+
+std::string hostName()
+{
+    char buf[256] = {};
+    gethostname(buf, sizeof(buf) - 1);
+    return buf;
+}
+
+// Every log line of a host also goes out as a LogRecord on smx/monitor/log.
+class DdsLogSink : public spdlog::sinks::base_sink<std::mutex>
+{
+  public:
+    DdsLogSink(dds::fdds::DataWriter* writer, std::string process) : writer_(writer), process_(std::move(process)) {}
+    void detach()
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        writer_ = nullptr;
+    }
+
+  protected:
+    void sink_it_(const spdlog::details::log_msg& m) override
+    {
+        if (!writer_) return;
+        msg::LogRecord r;
+        r.header().source(std::string(m.logger_name.data(), m.logger_name.size()));
+        r.header().seq(++seq_);
+        r.header().stamp_ns(msg::nowNs());
+        r.component_name(r.header().source());
+        r.process(process_);
+        r.level(static_cast<int32_t>(m.level));
+        r.message(std::string(m.payload.data(), m.payload.size()));
+        writer_->write(&r);
+    }
+    void flush_() override {}
+
+  private:
+    dds::fdds::DataWriter* writer_;
+    std::string process_;
+    uint64_t seq_ = 0;
+};
+
+}  // namespace
+
+struct Host::Impl
+{
+    Impl(const Scenario& s, std::string p, int domain)
+        : scenario(s), process(std::move(p)), participant(domain)
+    {
+    }
+
+    void publishStatus(detail::ComponentRunner& r, bool periodic);
+    void statusLoop();
+
+    const Scenario& scenario;
+    std::string process;
+    dds::Participant participant;
+    dds::fdds::DataWriter* statusWriter = nullptr;
+    dds::fdds::DataWriter* logWriter = nullptr;
+    std::shared_ptr<DdsLogSink> logSink;
+    std::vector<std::unique_ptr<detail::ComponentRunner>> runners;
+    std::mutex statusMutex;
+    uint64_t statusSeq = 0;
+    ProcessSample lastSample = sampleProcess();
+    double cpu = 0;
+    std::thread statusThread;
+    std::mutex stopMutex;
+    std::condition_variable stopCv;
+    bool stopping = false;
+    bool stopped = false;
+};
+
+Host::Host(const Scenario& scenario, std::string process, int domain)
+    : impl_(std::make_unique<Impl>(scenario, std::move(process), domain))
+{
+}
+
+Host::~Host() { stop(); }
+
+void Host::start()
+{
+    Impl& d = *impl_;
+    d.statusWriter = d.participant.createWriter(dds::kStatusTopic, msg::typeOf<msg::ComponentStatus>(),
+                                                dds::kStatusWriterProfile);
+    d.logWriter = d.participant.createWriter(dds::kLogTopic, msg::typeOf<msg::LogRecord>(), dds::kWriterProfile);
+    d.logSink = std::make_shared<DdsLogSink>(d.logWriter, d.process);
+    auto console = std::make_shared<spdlog::sinks::stdout_color_sink_mt>();
+    for (const ComponentConfig* c : d.scenario.componentsIn(d.process)) {
+        const ComponentType* type = Registry::instance().findType(c->type);
+        if (!type) throw std::runtime_error("component type '" + c->type + "' is not loaded");
+        auto logger = std::make_shared<spdlog::logger>(c->name, spdlog::sinks_init_list{console, d.logSink});
+        logger->set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
+        logger->set_level(spdlog::level::info);
+        d.runners.push_back(std::make_unique<detail::ComponentRunner>(*c, *type, d.participant, logger));
+    }
+    // Status callbacks are set once every runner exists, so that none publishes half-built.
+    for (auto& r : d.runners) {
+        detail::ComponentRunner* raw = r.get();
+        raw->setChangedHook([this, raw] { impl_->publishStatus(*raw, false); });
+    }
+    for (auto& r : d.runners) r->start();
+    d.statusThread = std::thread([this] { impl_->statusLoop(); });
+}
+
+void Host::stop()
+{
+    Impl& d = *impl_;
+    {
+        std::lock_guard<std::mutex> lock(d.stopMutex);
+        if (d.stopped) return;
+        d.stopped = true;
+        d.stopping = true;
+    }
+    d.stopCv.notify_all();
+    if (d.statusThread.joinable()) d.statusThread.join();
+    for (auto it = d.runners.rbegin(); it != d.runners.rend(); ++it) (*it)->stop();
+    if (d.logSink) d.logSink->detach();
+    d.runners.clear();
+    d.participant.deleteWriter(d.logWriter);
+    d.participant.deleteWriter(d.statusWriter);
+    d.logWriter = d.statusWriter = nullptr;
+}
+
+State Host::state(const std::string& component) const
+{
+    for (const auto& r : impl_->runners) {
+        if (r->componentName() == component) return r->state();
+    }
+    throw std::out_of_range("no component '" + component + "' in this host");
+}
+
+Component* Host::instance(const std::string& component) const
+{
+    for (const auto& r : impl_->runners) {
+        if (r->componentName() == component) return r->instance();
+    }
+    return nullptr;
+}
+
+void Host::Impl::statusLoop()
+{
+    std::unique_lock<std::mutex> lock(stopMutex);
+    while (!stopping) {
+        stopCv.wait_for(lock, std::chrono::seconds(1));
+        if (stopping) break;
+        lock.unlock();
+        ProcessSample now = sampleProcess();
+        cpu = cpuPercent(lastSample, now);
+        lastSample = now;
+        for (auto& r : runners) publishStatus(*r, true);
+        lock.lock();
+    }
+}
+
+void Host::Impl::publishStatus(detail::ComponentRunner& r, bool periodic)
+{
+    std::lock_guard<std::mutex> lock(statusMutex);
+    if (!statusWriter) return;
+    msg::ComponentStatus s;
+    s.header().source(r.componentName());
+    s.header().seq(++statusSeq);
+    s.header().stamp_ns(msg::nowNs());
+    s.component_name(r.componentName());
+    s.component_type(r.type().manifest.type);
+    s.scenario(scenario.name);
+    s.process(process);
+    s.hostname(hostName());
+    s.pid(static_cast<int32_t>(getpid()));
+    s.state(toString(r.state()));
+    s.last_error(r.lastError());
+    s.build_id(r.type().manifest.library);
+    for (const auto& [key, value] : r.config().properties) {
+        msg::KeyValue kv;
+        kv.key(key);
+        kv.value(formatValue(value));
+        s.properties().push_back(kv);
+    }
+    for (const auto& [key, value] : r.metrics()) {
+        msg::KeyValue kv;
+        kv.key(key);
+        kv.value(value);
+        s.metrics().push_back(kv);
+    }
+    for (detail::PortBase* p : r.ports()) {
+        auto snap = p->stats().snapshot(periodic);
+        msg::PortStatus ps;
+        ps.name(p->name());
+        ps.topic(p->topic());
+        ps.type_name(p->type().name);
+        ps.is_input(p->isInput());
+        ps.required(p->required());
+        ps.matched(p->matched());
+        ps.count(snap.count);
+        ps.rate_hz(snap.rateHz);
+        ps.latency_ms(snap.latencyMs);
+        ps.drops(snap.drops);
+        s.ports().push_back(ps);
+    }
+    s.cpu_percent(cpu);
+    s.rss_bytes(lastSample.rssBytes);
+    statusWriter->write(&s);
+}
+
+void blockStopSignals()
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    pthread_sigmask(SIG_BLOCK, &set, nullptr);
+}
+
+int waitForStopSignal()
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    int sig = 0;
+    sigwait(&set, &sig);
+    return sig;
+}
+
+}  // namespace smx

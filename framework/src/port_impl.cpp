@@ -1,0 +1,124 @@
+#include "port_impl.h"
+
+#include <Common.h>
+
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+
+namespace smx::detail {
+
+using dds::ReturnCode_t;
+
+void PortStats::record(const msg::Header& h, bool checkSequence)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++count_;
+    ++windowCount_;
+    if (h.stamp_ns() > 0) windowLatencyMs_ += (msg::nowNs() - h.stamp_ns()) * 1e-6;
+    if (!checkSequence) return;
+    auto [it, inserted] = lastSeq_.try_emplace(h.source(), h.seq());
+    if (!inserted) {
+        if (h.seq() > it->second + 1) drops_ += h.seq() - it->second - 1;
+        it->second = h.seq();
+    }
+}
+
+PortStats::Snapshot PortStats::snapshot(bool advance)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (advance) {
+        auto now = std::chrono::steady_clock::now();
+        double dt = std::chrono::duration<double>(now - windowStart_).count();
+        lastRateHz_ = dt > 0 ? windowCount_ / dt : 0;
+        lastLatencyMs_ = windowCount_ ? windowLatencyMs_ / windowCount_ : 0;
+        windowStart_ = now;
+        windowCount_ = 0;
+        windowLatencyMs_ = 0;
+    }
+    return Snapshot{count_, drops_, lastRateHz_, lastLatencyMs_};
+}
+
+InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
+                     bool required, Hooks hooks)
+    : PortBase(std::move(name), std::move(topic), type, required), participant_(p), hooks_(std::move(hooks))
+{
+    sample_ = type_.create();
+    reader_ = participant_.createReader(topic_, type_, dds::kReaderProfile, this);
+}
+
+InputPort::~InputPort()
+{
+    close();
+    type_.destroy(sample_);
+}
+
+void InputPort::close()
+{
+    if (reader_) {
+        reader_->set_listener(nullptr);
+        participant_.deleteReader(reader_);
+        reader_ = nullptr;
+    }
+}
+
+void InputPort::on_data_available(dds::fdds::DataReader*)
+{
+    // Coalesced: one drain queued at a time, the drain takes everything there is.
+    if (!pending_.exchange(true)) hooks_.post([this] { drain(); });
+}
+
+void InputPort::on_subscription_matched(dds::fdds::DataReader*, const dds::fdds::SubscriptionMatchedStatus& info)
+{
+    matched_ = info.current_count;
+    hooks_.post(hooks_.onMatched);
+}
+
+void InputPort::drain()
+{
+    pending_ = false;
+    if (!reader_) return;
+    dds::fdds::SampleInfo info;
+    while (reader_->take_next_sample(sample_, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        stats_.record(type_.header(sample_), true);
+        if (callback_ && hooks_.accepting()) hooks_.deliver([this] { callback_(sample_); });
+    }
+}
+
+OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
+                       std::string source)
+    : PortBase(std::move(name), std::move(topic), type, false), participant_(p), source_(std::move(source))
+{
+    writer_ = participant_.createWriter(topic_, type_, dds::kWriterProfile, this);
+}
+
+OutputPort::~OutputPort() { close(); }
+
+void OutputPort::close()
+{
+    std::lock_guard<std::mutex> lock(writeMutex_);
+    if (writer_) {
+        writer_->set_listener(nullptr);
+        participant_.deleteWriter(writer_);
+        writer_ = nullptr;
+    }
+}
+
+bool OutputPort::publish(void* sample)
+{
+    msg::Header& h = type_.mutableHeader(sample);
+    h.source(source_);
+    h.seq(++seq_);
+    if (h.stamp_ns() == 0) h.stamp_ns(msg::nowNs());
+    std::lock_guard<std::mutex> lock(writeMutex_);
+    if (!writer_ || writer_->write(sample) != ReturnCode_t::RETCODE_OK) return false;
+    stats_.record(h, false);
+    return true;
+}
+
+void OutputPort::on_publication_matched(dds::fdds::DataWriter*, const dds::fdds::PublicationMatchedStatus& info)
+{
+    matched_ = info.current_count;
+}
+
+}  // namespace smx::detail

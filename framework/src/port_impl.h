@@ -1,0 +1,128 @@
+// Host-side ports over Fast DDS (private to the framework).
+#pragma once
+
+#include <smx/dds.h>
+#include <smx/ports.h>
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <atomic>
+#include <functional>
+#include <map>
+#include <mutex>
+
+namespace smx::detail {
+
+// Counts, rate, latency from header stamps and drops from header sequence numbers.
+class PortStats
+{
+  public:
+    void record(const msg::Header& h, bool checkSequence);
+    struct Snapshot
+    {
+        uint64_t count = 0;
+        uint64_t drops = 0;
+        double rateHz = 0;
+        double latencyMs = 0;
+    };
+    // With `advance`, rate and latency over the time since the previous advancing snapshot, and a
+    // new window starts; without, the figures of the last completed window.
+    Snapshot snapshot(bool advance);
+
+  private:
+    std::mutex mutex_;
+    uint64_t count_ = 0;
+    uint64_t drops_ = 0;
+    uint64_t windowCount_ = 0;
+    double windowLatencyMs_ = 0;
+    std::chrono::steady_clock::time_point windowStart_ = std::chrono::steady_clock::now();
+    double lastRateHz_ = 0;
+    double lastLatencyMs_ = 0;
+    std::map<std::string, uint64_t> lastSeq_;  // per source
+};
+
+class PortBase : public PortImpl
+{
+  public:
+    PortBase(std::string name, std::string topic, const msg::MessageType& type, bool required)
+        : name_(std::move(name)), topic_(std::move(topic)), type_(type), required_(required) {}
+    const std::string& name() const override { return name_; }
+    const std::string& topic() const override { return topic_; }
+    const msg::MessageType& type() const override { return type_; }
+    int matched() const override { return matched_.load(); }
+    bool required() const { return required_; }
+    PortStats& stats() { return stats_; }
+
+  protected:
+    std::string name_;
+    std::string topic_;
+    const msg::MessageType& type_;
+    bool required_;
+    std::atomic<int> matched_{0};
+    PortStats stats_;
+};
+
+// An input: DDS listener events are handed to the component's executor; samples are taken there.
+class InputPort : public PortBase, public dds::fdds::DataReaderListener
+{
+  public:
+    // `post` queues work on the component's thread; `onMatched` runs there after a match change;
+    // `deliver` runs the callback under the component's error guard.
+    struct Hooks
+    {
+        std::function<void(std::function<void()>)> post;
+        std::function<void()> onMatched;
+        std::function<bool()> accepting;
+        std::function<void(const std::function<void()>&)> deliver;
+    };
+    InputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
+              bool required, Hooks hooks);
+    ~InputPort() override;
+
+    bool isInput() const override { return true; }
+    bool publish(void*) override { throw std::logic_error("publish() on input port '" + name_ + "'"); }
+    void setCallback(std::function<void(const void*)> cb) override { callback_ = std::move(cb); }
+    void close();
+
+    void on_data_available(dds::fdds::DataReader* reader) override;
+    void on_subscription_matched(dds::fdds::DataReader* reader,
+                                 const dds::fdds::SubscriptionMatchedStatus& info) override;
+
+  private:
+    void drain();
+
+    dds::Participant& participant_;
+    Hooks hooks_;
+    dds::fdds::DataReader* reader_ = nullptr;
+    void* sample_ = nullptr;
+    std::atomic<bool> pending_{false};
+    std::function<void(const void*)> callback_;
+};
+
+class OutputPort : public PortBase, public dds::fdds::DataWriterListener
+{
+  public:
+    OutputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
+               std::string source);
+    ~OutputPort() override;
+
+    bool isInput() const override { return false; }
+    bool publish(void* sample) override;
+    void setCallback(std::function<void(const void*)>) override
+    {
+        throw std::logic_error("onMessage() on output port '" + name_ + "'");
+    }
+    void close();
+
+    void on_publication_matched(dds::fdds::DataWriter* writer,
+                                const dds::fdds::PublicationMatchedStatus& info) override;
+
+  private:
+    dds::Participant& participant_;
+    dds::fdds::DataWriter* writer_ = nullptr;
+    std::string source_;
+    std::atomic<uint64_t> seq_{0};
+    std::mutex writeMutex_;
+};
+
+}  // namespace smx::detail

@@ -1,0 +1,68 @@
+// Runs one component instance: its thread, ports, lifecycle and error guard (private).
+#pragma once
+
+#include "port_impl.h"
+
+#include <smx/component.h>
+#include <smx/plugin.h>
+
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace smx::detail {
+
+class ComponentRunner : public ComponentContext
+{
+  public:
+    ComponentRunner(const ComponentConfig& config, const ComponentType& type, dds::Participant& participant,
+                    std::shared_ptr<spdlog::logger> logger);
+    // Called (on the component's thread) whenever the state or a match count changes. Set before start().
+    void setChangedHook(std::function<void()> hook) { changed_ = std::move(hook); }
+    ~ComponentRunner() override;
+
+    void start();  // ports, instance, onInit, then connection check
+    void stop();   // onExit, ports closed, thread joined
+
+    State state() const { return state_.load(); }
+    std::string lastError() const;
+    const ComponentConfig& config() const { return config_; }
+    const ComponentType& type() const { return type_; }
+    Component* instance() const { return instance_.get(); }
+    std::vector<PortBase*> ports() const;
+    std::map<std::string, std::string> metrics() const;
+
+    // ComponentContext
+    const std::string& componentName() const override { return config_.name; }
+    PortImpl& port(const std::string& name, const msg::MessageType& type, bool input) override;
+    const PropertyValue& propertyValue(const std::string& name) const override;
+    TimerId every(std::chrono::nanoseconds period, std::function<void()> task) override;
+    void cancel(TimerId id) override { executor_.cancel(id); }
+    spdlog::logger& logger() override { return *logger_; }
+    void setMetric(const std::string& key, const std::string& value) override;
+
+  private:
+    void createPorts();
+    void updateConnection();
+    bool allRequiredMatched() const;
+    // Runs a hook or callback; an exception puts the component in `failed`.
+    bool guard(const char* what, const std::function<void()>& fn);
+    void setState(State s);
+    void fail(const std::string& message);
+
+    const ComponentConfig& config_;
+    const ComponentType& type_;
+    dds::Participant& participant_;
+    std::shared_ptr<spdlog::logger> logger_;
+    std::function<void()> changed_;
+    std::atomic<State> state_{State::Created};
+    mutable std::mutex mutex_;
+    std::string lastError_;
+    std::map<std::string, std::string> metrics_;
+    std::map<std::string, std::unique_ptr<InputPort>> inputs_;
+    std::map<std::string, std::unique_ptr<OutputPort>> outputs_;
+    std::unique_ptr<Component> instance_;
+    Executor executor_;
+};
+
+}  // namespace smx::detail

@@ -1,0 +1,26 @@
+// Readable one-line summaries (and, with full = true, YAML-like dumps) of every smx message.
+#pragma once
+
+#include <string>
+
+#include <smx/msg/types.h>
+
+namespace smx::msg {
+
+std::string summarize(const Header& h);
+std::string summarize(const Payload& m, bool full);
+std::string summarize(const PointCloud& m, bool full);
+std::string summarize(const LabeledPointCloud& m, bool full);
+std::string summarize(const ObjectHypotheses& m, bool full);
+std::string summarize(const VerifiedObject& m, bool full);
+std::string summarize(const PushCommand& m, bool full);
+std::string summarize(const PushResult& m, bool full);
+std::string summarize(const HandPose& m, bool full);
+std::string summarize(const GraspCommand& m, bool full);
+std::string summarize(const Image& m, bool full);
+std::string summarize(const SecMatrix& m, bool full);
+std::string summarize(const ComponentStatus& m, bool full);
+std::string summarize(const LogRecord& m, bool full);
+std::string summarize(const Control& m, bool full);
+
+}  // namespace smx::msg

@@ -1,0 +1,2 @@
+scenario: include_cycle
+include: [bad_include_cycle_b.yaml]

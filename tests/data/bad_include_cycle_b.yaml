@@ -1,0 +1,3 @@
+# b includes a, which includes b.
+include:
+  - bad_include_cycle_a.yaml

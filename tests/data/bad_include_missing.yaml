@@ -1,0 +1,3 @@
+scenario: include_missing
+include: no_such_file.yaml
+components: []

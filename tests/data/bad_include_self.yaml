@@ -1,0 +1,2 @@
+scenario: include_self
+include: bad_include_self.yaml

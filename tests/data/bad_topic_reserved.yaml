@@ -1,0 +1,5 @@
+scenario: topic_reserved
+components:
+  - name: sink
+    type: Sink
+    inputs: {in: /smx/monitor}

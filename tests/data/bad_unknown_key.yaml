@@ -1,0 +1,5 @@
+scenario: unknown_key
+components:
+  - name: ticker
+    type: Ticker
+    propertes: {rate_hz: 5}

@@ -1,0 +1,3 @@
+scenario: unknown_top_key
+domian: 3
+components: []

@@ -1,0 +1,6 @@
+scenario: unknown_type
+components:
+  - name: ticker
+    type: Ticker
+  - name: mystery
+    type: Teleporter

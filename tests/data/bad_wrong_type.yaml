@@ -1,0 +1,6 @@
+scenario: wrong_type
+components:
+  - name: ticker
+    type: Ticker
+    properties:
+      rate_hz: fast

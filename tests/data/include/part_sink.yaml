@@ -1,0 +1,4 @@
+components:
+  - name: relayed_sink
+    type: Sink
+    inputs: {in: /part/relayed}

@@ -1,0 +1,10 @@
+file(GLOB SMX_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/smx/*.cpp)
+if(SMX_TOOL_SOURCES)
+  add_executable(smx ${SMX_TOOL_SOURCES})
+  target_link_libraries(smx PRIVATE smx_framework CLI11::CLI11 yaml-cpp)
+  smx_warnings(smx)
+endif()
+
+if(SMX_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
+  add_subdirectory(bench)
+endif()

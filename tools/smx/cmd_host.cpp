@@ -1,0 +1,46 @@
+// smx host: runs one process group of a scenario until SIGINT or SIGTERM.
+#include "common.h"
+
+#include <smx/dds.h>
+#include <smx/host.h>
+
+#include <iostream>
+
+namespace smx::cli {
+
+void addHost(CLI::App& app, int& status)
+{
+    auto* cmd = app.add_subcommand("host", "Run the components of one process group (started by `smx run`)");
+    static std::string file, process;
+    static std::vector<std::string> overrides, plugins;
+    static std::optional<int> domain;
+    cmd->add_option("--scenario", file, "scenario YAML file")->required();
+    cmd->add_option("--process", process, "process group to run")->required();
+    cmd->add_option("--set", overrides, "override a property: <component>.<property>=<value>");
+    cmd->add_option("--plugin", plugins, "plugin library to load (default: every plugin on the path)");
+    cmd->add_option("--domain", domain, "DDS domain id (default: $SMX_DOMAIN, then the scenario's)");
+    cmd->callback([&status] {
+        loadPluginsOrWarn(plugins);
+        auto s = loadScenarioOrReport(file, overrides);
+        if (!s) {
+            status = kBadInput;
+            return;
+        }
+        if (s->componentsIn(process).empty()) {
+            std::cerr << "smx host: " << file << ": no process group '" << process << "'\n";
+            status = kBadInput;
+            return;
+        }
+        try {
+            Host host(*s, process, dds::resolveDomain(domain, s->domain));
+            host.start();
+            waitForStopSignal();
+            host.stop();
+        } catch (const std::exception& e) {
+            std::cerr << "smx host " << process << ": error: " << e.what() << "\n";
+            status = kFailure;
+        }
+    });
+}
+
+}  // namespace smx::cli

@@ -1,0 +1,294 @@
+// smx topic list | echo | hz: any participant on the domain, no scenario file needed.
+#include "common.h"
+
+#include <smx/dds.h>
+
+#include <smx/msg/types.h>
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastrtps/rtps/reader/ReaderDiscoveryInfo.h>
+#include <fastrtps/rtps/writer/WriterDiscoveryInfo.h>
+
+#include <fmt/format.h>
+
+#include <condition_variable>
+#include <csignal>
+#include <sstream>
+#include <iostream>
+#include <map>
+#include <mutex>
+#include <set>
+
+namespace smx::cli {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+namespace rtps = eprosima::fastrtps::rtps;
+
+struct TopicInfo
+{
+    std::set<std::string> types;
+    std::set<std::string> writers;  // GUIDs
+    std::set<std::string> readers;
+};
+
+// Learns topics, their types and endpoints from DDS discovery.
+class Discovery : public dds::fdds::DomainParticipantListener
+{
+  public:
+    void on_publisher_discovery(dds::fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override
+    {
+        update(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
+               info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER, true);
+    }
+    void on_subscriber_discovery(dds::fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override
+    {
+        update(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
+               info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER, false);
+    }
+    std::map<std::string, TopicInfo> topics() const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return topics_;
+    }
+    // The type of a topic that has a writer, waiting up to `timeout`.
+    std::optional<std::string> writerType(const std::string& topic, std::chrono::milliseconds timeout)
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        std::optional<std::string> type;
+        cv_.wait_for(lock, timeout, [&] {
+            auto it = topics_.find(topic);
+            if (it == topics_.end() || it->second.writers.empty() || it->second.types.empty()) return false;
+            type = *it->second.types.begin();
+            return true;
+        });
+        return type;
+    }
+
+  private:
+    static std::string guid(const rtps::GUID_t& g)
+    {
+        std::ostringstream s;
+        s << g;
+        return s.str();
+    }
+    void update(const std::string& topic, const std::string& type, const std::string& id, bool added, bool writer)
+    {
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            TopicInfo& t = topics_[topic];
+            t.types.insert(type);
+            auto& set = writer ? t.writers : t.readers;
+            if (added) {
+                set.insert(id);
+            } else {
+                set.erase(id);
+            }
+        }
+        cv_.notify_all();
+    }
+    mutable std::mutex mutex_;
+    std::condition_variable cv_;
+    std::map<std::string, TopicInfo> topics_;
+};
+
+struct TopicOptions
+{
+    std::string topic;
+    std::optional<int> domain;
+    double wait = 5.0;
+    double window = 1.0;
+    int count = 0;
+    bool full = false;
+};
+
+// A reader of any smx type on a topic, calling `fn` on a DDS thread for every sample.
+class AnyReader : public dds::fdds::DataReaderListener
+{
+  public:
+    AnyReader(dds::Participant& p, const std::string& topic, const msg::MessageType& type,
+              std::function<void(const void*)> fn)
+        : participant_(p), type_(type), sample_(type.create()), fn_(std::move(fn))
+    {
+        reader_ = participant_.createReader(topic, type, dds::kReaderProfile, this);
+    }
+    ~AnyReader() override
+    {
+        reader_->set_listener(nullptr);
+        participant_.deleteReader(reader_);
+        type_.destroy(sample_);
+    }
+    void on_data_available(dds::fdds::DataReader* r) override
+    {
+        dds::fdds::SampleInfo info;
+        while (r->take_next_sample(sample_, &info) == dds::ReturnCode_t::RETCODE_OK) {
+            if (info.valid_data) fn_(sample_);
+        }
+    }
+
+  private:
+    dds::Participant& participant_;
+    const msg::MessageType& type_;
+    void* sample_;
+    std::function<void(const void*)> fn_;
+    dds::fdds::DataReader* reader_ = nullptr;
+};
+
+bool stopRequested(std::chrono::milliseconds wait)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count();
+    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+    int sig = sigtimedwait(&set, nullptr, &ts);
+    return sig == SIGINT || sig == SIGTERM;
+}
+
+// Finds the topic's smx type from a discovered writer; prints the reason and returns null if none.
+const msg::MessageType* resolveType(Discovery& d, const TopicOptions& o, int domain)
+{
+    auto typeName = d.writerType(o.topic, std::chrono::milliseconds(int(o.wait * 1000)));
+    if (!typeName) {
+        std::cerr << fmt::format("smx topic: no publisher of '{}' on domain {} within {:.1f} s\n", o.topic, domain,
+                                 o.wait);
+        return nullptr;
+    }
+    const msg::MessageType* type = msg::findType(*typeName);
+    if (!type) std::cerr << fmt::format("smx topic: '{}' carries {}, which is not an smx type\n", o.topic, *typeName);
+    return type;
+}
+
+int list(const TopicOptions& o)
+{
+    Discovery discovery;
+    int domain = dds::resolveDomain(o.domain, std::nullopt);
+    dds::Participant p(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
+    stopRequested(std::chrono::milliseconds(int(o.wait * 1000)));
+    for (const auto& [name, t] : discovery.topics()) {
+        if (t.writers.empty() && t.readers.empty()) continue;
+        std::string types;
+        for (const std::string& ty : t.types) types += (types.empty() ? "" : " | ") + ty;
+        std::cout << fmt::format("{:<36} {:<32} {} writers, {} readers\n", name, types, t.writers.size(),
+                                 t.readers.size());
+    }
+    return kOk;
+}
+
+int echo(const TopicOptions& o)
+{
+    Discovery discovery;
+    int domain = dds::resolveDomain(o.domain, std::nullopt);
+    dds::Participant p(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
+    const msg::MessageType* type = resolveType(discovery, o, domain);
+    if (!type) return kFailure;
+    std::mutex m;
+    std::condition_variable cv;
+    int received = 0;
+    AnyReader reader(p, o.topic, *type, [&](const void* sample) {
+        std::lock_guard<std::mutex> lock(m);
+        if (o.count > 0 && received >= o.count) return;
+        std::cout << type->summary(sample, o.full) << std::endl;
+        if (o.full) std::cout << "---" << std::endl;
+        ++received;
+        cv.notify_all();
+    });
+    while (!stopRequested(std::chrono::milliseconds(50))) {
+        std::lock_guard<std::mutex> lock(m);
+        if (o.count > 0 && received >= o.count) break;
+    }
+    return kOk;
+}
+
+// Per window: what arrived, and what the publishers sent (from header sequence numbers).
+struct HzWindow
+{
+    uint64_t received = 0;
+    uint64_t drops = 0;
+    uint64_t sent = 0;
+    double latencyMs = 0;
+};
+
+int hz(const TopicOptions& o)
+{
+    Discovery discovery;
+    int domain = dds::resolveDomain(o.domain, std::nullopt);
+    dds::Participant p(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
+    const msg::MessageType* type = resolveType(discovery, o, domain);
+    if (!type) return kFailure;
+    std::mutex m;
+    HzWindow w;
+    uint64_t totalDrops = 0;
+    std::map<std::string, uint64_t> lastSeq;
+    AnyReader reader(p, o.topic, *type, [&](const void* sample) {
+        const msg::Header& h = type->header(sample);
+        std::lock_guard<std::mutex> lock(m);
+        ++w.received;
+        w.latencyMs += (msg::nowNs() - h.stamp_ns()) * 1e-6;
+        auto [it, first] = lastSeq.try_emplace(h.source(), h.seq());
+        if (first) {
+            w.sent += 1;
+        } else if (h.seq() > it->second) {
+            w.sent += h.seq() - it->second;
+            w.drops += h.seq() - it->second - 1;
+            it->second = h.seq();
+        }
+    });
+    std::cout << fmt::format("smx topic hz {} ({}), window {:.1f} s, Ctrl-C to stop", o.topic, type->name, o.window)
+              << std::endl;
+    int reports = 0;
+    auto windowStart = Clock::now();
+    while (!stopRequested(std::chrono::milliseconds(int(o.window * 1000)))) {
+        HzWindow cur;
+        {
+            std::lock_guard<std::mutex> lock(m);
+            cur = w;
+            w = HzWindow{};
+        }
+        auto now = Clock::now();
+        double dt = std::chrono::duration<double>(now - windowStart).count();
+        windowStart = now;
+        totalDrops += cur.drops;
+        std::cout << fmt::format("{}: rate {:.1f} Hz, sent {:.1f} Hz, {} received, {} dropped ({} total), latency {:.2f} ms",
+                                 o.topic, cur.received / dt, cur.sent / dt, cur.received, cur.drops, totalDrops,
+                                 cur.received ? cur.latencyMs / cur.received : 0.0)
+                  << std::endl;
+        if (o.count > 0 && ++reports >= o.count) break;
+    }
+    return kOk;
+}
+
+}  // namespace
+
+void addTopic(CLI::App& app, int& status)
+{
+    auto* cmd = app.add_subcommand("topic", "Topics on the DDS domain");
+    cmd->require_subcommand(1);
+    static TopicOptions o;
+    auto addDomain = [](CLI::App* c) {
+        c->add_option("--domain", o.domain, "DDS domain id (default: $SMX_DOMAIN, then 0)");
+    };
+    auto* l = cmd->add_subcommand("list", "Topics with their types, writers and readers");
+    addDomain(l);
+    l->add_option("--wait", o.wait, "seconds of discovery before listing")->default_val(2.0);
+    l->callback([&status] { status = list(o); });
+
+    auto* e = cmd->add_subcommand("echo", "Print a one-line summary of every message");
+    e->add_option("topic", o.topic, "topic name")->required();
+    addDomain(e);
+    e->add_flag("--full", o.full, "print every field (YAML-like)");
+    e->add_option("--count", o.count, "stop after this many messages (0: never)");
+    e->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
+    e->callback([&status] { status = echo(o); });
+
+    auto* h = cmd->add_subcommand("hz", "Rate received and sent, drops from header sequence numbers");
+    h->add_option("topic", o.topic, "topic name")->required();
+    addDomain(h);
+    h->add_option("--window", o.window, "seconds per report")->default_val(1.0)->check(CLI::Range(0.05, 3600.0));
+    h->add_option("--count", o.count, "stop after this many reports (0: never)");
+    h->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
+    h->callback([&status] { status = hz(o); });
+}
+
+}  // namespace smx::cli

@@ -1,0 +1,35 @@
+// Shared pieces of the `smx` command's subcommands.
+#pragma once
+
+#include <smx/plugin.h>
+#include <smx/scenario.h>
+
+#include <CLI/CLI.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace smx::cli {
+
+// Exit statuses.
+inline constexpr int kOk = 0;
+inline constexpr int kFailure = 1;
+inline constexpr int kBadInput = 2;  // bad scenario, bad arguments
+
+// Loads the plugins (`only` empty: every plugin on the path), printing load failures to stderr.
+void loadPluginsOrWarn(const std::vector<std::string>& only = {});
+
+// Loads and validates a scenario; prints the one-line error and returns nullopt on failure.
+std::optional<Scenario> loadScenarioOrReport(const std::string& file, const std::vector<std::string>& overrides);
+
+// The plugin libraries that provide the scenario's component types.
+std::vector<std::string> librariesOf(const Scenario& s);
+
+void addRun(CLI::App& app, int& status);
+void addHost(CLI::App& app, int& status);
+void addValidate(CLI::App& app, int& status);
+void addComponent(CLI::App& app, int& status);
+void addTopic(CLI::App& app, int& status);
+
+}  // namespace smx::cli
