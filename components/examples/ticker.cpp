@@ -15,12 +15,14 @@ class Ticker : public Component
         m.property("rate_hz", 10.0).unit("Hz").range(0.001, 100000).description("publishing rate");
         m.property("payload_bytes", 0).unit("bytes").range(0, 100000000).description("size of the payload");
         m.property("count", 0).range(0, 1e12).description("messages to publish, then stop (0: unlimited)");
+        m.property("wait_for_subscribers", 0).range(0, 1000).description("publish only once `out` has this many readers");
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::Payload>("out"));
         count_ = property<int64_t>("count");
+        waitFor_ = property<int64_t>("wait_for_subscribers");
         tick_.data().resize(static_cast<size_t>(property<int64_t>("payload_bytes")));
         every(1.0 / property<double>("rate_hz"), [this] { tick(); });
     }
@@ -29,6 +31,7 @@ class Ticker : public Component
     void tick()
     {
         if (count_ > 0 && sent_ >= count_) return;
+        if (out_->subscribers() < waitFor_) return;
         tick_.header().stamp_ns(0);  // stamped at publish
         if (out_->publish(tick_)) ++sent_;
         setMetric("sent", std::to_string(sent_));
@@ -37,6 +40,7 @@ class Ticker : public Component
     std::optional<Output<msg::Payload>> out_;
     msg::Payload tick_;
     int64_t count_ = 0;
+    int64_t waitFor_ = 0;
     int64_t sent_ = 0;
 };
 

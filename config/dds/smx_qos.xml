@@ -36,7 +36,7 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>8</depth>
+          <depth>32</depth>
         </historyQos>
       </topic>
       <qos>
@@ -50,6 +50,14 @@
           <kind>AUTOMATIC</kind>
         </data_sharing>
       </qos>
+      <times>
+        <!-- Fast DDS's 3 s default lets a KEEP_LAST history overwrite a lost sample before it is
+             repaired; with 100 ms the writer asks for acknowledgements well within its history. -->
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 
@@ -57,7 +65,7 @@
       <topic>
         <historyQos>
           <kind>KEEP_LAST</kind>
-          <depth>8</depth>
+          <depth>32</depth>
         </historyQos>
       </topic>
       <qos>
@@ -90,6 +98,14 @@
           <kind>TRANSIENT_LOCAL</kind>
         </durability>
       </qos>
+      <times>
+        <!-- Fast DDS's 3 s default lets a KEEP_LAST history overwrite a lost sample before it is
+             repaired; with 100 ms the writer asks for acknowledgements well within its history. -->
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_writer>
 

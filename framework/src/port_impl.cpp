@@ -111,7 +111,8 @@ bool OutputPort::publish(void* sample)
     h.seq(++seq_);
     if (h.stamp_ns() == 0) h.stamp_ns(msg::nowNs());
     std::lock_guard<std::mutex> lock(writeMutex_);
-    if (!writer_ || writer_->write(sample) != ReturnCode_t::RETCODE_OK) return false;
+    // DataWriter::write(void*) returns bool in Fast DDS 2.x.
+    if (!writer_ || !writer_->write(sample)) return false;
     stats_.record(h, false);
     return true;
 }

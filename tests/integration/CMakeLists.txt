@@ -1,0 +1,11 @@
+# Integration tests: real `smx run` / `smx host` processes over real Fast DDS.
+add_executable(smx_integration_tests main.cpp process.cpp test_run.cpp test_cli.cpp)
+target_link_libraries(smx_integration_tests PRIVATE smx_framework Catch2::Catch2)
+target_compile_definitions(smx_integration_tests PRIVATE
+  SMX_BIN="$<TARGET_FILE:smx>"
+  SMX_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
+  SMX_TEST_PLUGIN_DIR="${SMX_TEST_PLUGIN_DIR}"
+  SMX_SOURCE_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(smx_integration_tests smx smx_examples smx_test_components)
+smx_warnings(smx_integration_tests)
+catch_discover_tests(smx_integration_tests TEST_PREFIX "integration: " PROPERTIES RUN_SERIAL TRUE)

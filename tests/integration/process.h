@@ -1,0 +1,42 @@
+// Child processes for the integration tests.
+#pragma once
+
+#include <chrono>
+#include <optional>
+#include <string>
+#include <sys/types.h>
+#include <vector>
+
+namespace smx::testing {
+
+// A child process with stdout and stderr going to a log file; SIGKILLed on destruction if alive.
+class Child
+{
+  public:
+    Child(const std::vector<std::string>& args, const std::string& logFile);
+    ~Child();
+    pid_t pid() const { return pid_; }
+    void signal(int sig) const;
+    // The raw wait status, or nullopt on timeout.
+    std::optional<int> wait(std::chrono::milliseconds timeout);
+    std::string log() const;
+
+  private:
+    pid_t pid_ = -1;
+    std::string logFile_;
+    bool reaped_ = false;
+};
+
+struct Result
+{
+    int exitCode = -1;
+    std::string out;  // stdout and stderr together
+};
+// Runs to completion (killed after `timeout`).
+Result runCommand(const std::vector<std::string>& args, std::chrono::milliseconds timeout = std::chrono::seconds(30));
+
+// A domain id for one test, distinct per test name so tests do not hear each other.
+int testDomain(const std::string& name);
+bool alive(pid_t pid);
+
+}  // namespace smx::testing

@@ -1,0 +1,143 @@
+// `smx run` with real host processes over real Fast DDS, observed through smx/monitor/status.
+#include "process.h"
+
+#include <smx/dds.h>
+#include <smx/status_watcher.h>
+
+#include <smx/msg/summary.h>
+
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <cstdlib>
+#include <set>
+#include <sys/wait.h>
+
+using namespace std::chrono_literals;
+using smx::StatusWatcher;
+using smx::testing::Child;
+
+namespace {
+
+const std::string kData = SMX_TEST_DATA "/integration/";
+
+std::string metric(const smx::msg::ComponentStatus& s, const std::string& key)
+{
+    for (const auto& kv : s.metrics()) {
+        if (kv.key() == key) return kv.value();
+    }
+    return "";
+}
+
+long metricInt(const StatusWatcher::Statuses& all, const std::string& component, const std::string& key)
+{
+    auto it = all.find(component);
+    if (it == all.end()) return -1;
+    std::string v = metric(it->second, key);
+    return v.empty() ? -1 : std::stol(v);
+}
+
+bool inState(const StatusWatcher::Statuses& all, const std::string& component, const std::string& state)
+{
+    auto it = all.find(component);
+    return it != all.end() && it->second.state() == state;
+}
+
+// `smx run <scenario>` on its own domain, with the test plugins on the path.
+struct Run
+{
+    Run(const std::string& scenario, const std::string& name)
+        : domain(smx::testing::testDomain(name)), participant(domain), watcher(participant),
+          child({SMX_BIN, "run", kData + scenario, "--domain", std::to_string(domain)},
+                "/tmp/smx_it_" + name + ".log")
+    {
+    }
+    // Stops it like Ctrl-C does; returns the exit code (-1 if it did not exit).
+    int interrupt()
+    {
+        child.signal(SIGINT);
+        auto s = child.wait(10s);
+        if (!s) return -1;
+        return WIFEXITED(*s) ? WEXITSTATUS(*s) : 128 + WTERMSIG(*s);
+    }
+
+    int domain;
+    smx::dds::Participant participant;
+    StatusWatcher watcher;
+    Child child;
+};
+
+struct PluginPath
+{
+    PluginPath() { setenv("SMX_PLUGIN_PATH", SMX_TEST_PLUGIN_DIR, 1); }
+};
+const PluginPath pluginPath;
+
+}  // namespace
+
+TEST_CASE("ticker -> relay -> sink across three processes delivers 1000 messages at 100 Hz, none lost, in order")
+{
+    Run run("chain_1000.yaml", "chain_1000");
+    bool done = run.watcher.waitFor(
+        [](const auto& all) {
+            return metricInt(all, "sink", "received") >= 1000 && metricInt(all, "ticker", "sent") >= 1000;
+        },
+        60s);
+    auto all = run.watcher.latest();
+    INFO(run.child.log());
+    std::string statuses;
+    for (const auto& [name, st] : all) statuses += smx::msg::summarize(st, true) + "\n";
+    INFO(statuses << "sink received " << metricInt(all, "sink", "received") << ", lost " << metricInt(all, "sink", "lost"));
+    REQUIRE(done);
+    CHECK(metricInt(all, "sink", "received") == 1000);
+    CHECK(metricInt(all, "sink", "lost") == 0);
+    CHECK(metricInt(all, "sink", "out_of_order") == 0);
+    CHECK(metricInt(all, "sink", "last_seq") == 1000);
+    CHECK(metricInt(all, "ticker", "sent") == 1000);
+    std::set<int32_t> pids;
+    for (const auto& [name, s] : all) pids.insert(s.pid());
+    CHECK(pids.size() == 3);
+    CHECK(run.interrupt() == 0);
+    CHECK(run.child.log().find("stopped in") != std::string::npos);
+}
+
+TEST_CASE("kill -9 of the relay's host is seen, the host restarted, and the flow resumes")
+{
+    Run run("restart.yaml", "restart");
+    REQUIRE(run.watcher.waitFor([](const auto& all) { return metricInt(all, "sink", "received") > 50; }, 30s));
+    const int32_t oldPid = run.watcher.latest().at("relay").pid();
+    REQUIRE(oldPid > 0);
+    kill(oldPid, SIGKILL);
+    bool restarted = run.watcher.waitFor(
+        [oldPid](const auto& all) {
+            auto it = all.find("relay");
+            return it != all.end() && it->second.pid() != oldPid && it->second.state() == "connected";
+        },
+        30s);
+    INFO(run.child.log());
+    REQUIRE(restarted);
+    const long before = metricInt(run.watcher.latest(), "sink", "received");
+    CHECK(run.watcher.waitFor([before](const auto& all) { return metricInt(all, "sink", "received") > before + 100; },
+                              30s));
+    const std::string log = run.child.log();
+    CHECK(log.find("host 'relay' (pid " + std::to_string(oldPid) + ") killed by signal 9") != std::string::npos);
+    CHECK(log.find("restarting in 0.5 s (restart 1)") != std::string::npos);
+    CHECK(run.interrupt() == 0);
+}
+
+TEST_CASE("a component that throws in onConnect goes to failed while the others keep running")
+{
+    Run run("thrower.yaml", "thrower");
+    REQUIRE(run.watcher.waitFor([](const auto& all) { return inState(all, "thrower", "failed"); }, 30s));
+    auto all = run.watcher.latest();
+    CHECK(all.at("thrower").last_error() == "onConnect: thrown in onConnect");
+    const long before = metricInt(all, "sink", "received");
+    // The sink shares the thrower's process and goes on receiving.
+    CHECK(run.watcher.waitFor([before](const auto& a) { return metricInt(a, "sink", "received") > before + 100; }, 30s));
+    all = run.watcher.latest();
+    CHECK(inState(all, "sink", "connected"));
+    CHECK(inState(all, "ticker", "connected"));
+    CHECK(all.at("sink").pid() == all.at("thrower").pid());
+    CHECK(smx::testing::alive(all.at("thrower").pid()));
+    CHECK(run.interrupt() == 0);
+}

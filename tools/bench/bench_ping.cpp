@@ -1,0 +1,176 @@
+// BenchPing: publishes a LabeledPointCloud, waits for its echo, records the round trip, sends the
+// next one; then (optionally) a pipelined burst for throughput. Results go to the PingResults of
+// this plugin, which the benchmark reads (bench_common.h).
+#include "bench_common.h"
+
+#include <smx/component.h>
+
+#include <chrono>
+#include <optional>
+#include <set>
+
+extern "C" __attribute__((visibility("default"))) smx::bench::PingResults* smx_bench_ping_results()
+{
+    static smx::bench::PingResults results;
+    return &results;
+}
+
+namespace smx::bench {
+
+class BenchPing : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Benchmark: sends a LabeledPointCloud, waits for the echo, records the round trip, repeats");
+        m.input<msg::LabeledPointCloud>("in").description("the echoed clouds");
+        m.output<msg::LabeledPointCloud>("out").description("the clouds to echo");
+        m.property("samples", 100).range(1, 1e6).description("round trips to measure");
+        m.property("warmup", 10).range(0, 1e6).description("round trips before measuring");
+        m.property("width", 640).range(1, 8192).description("cloud width");
+        m.property("height", 480).range(1, 8192).description("cloud height");
+        m.property("burst", 0).range(0, 1e6).description("clouds in the pipelined burst after the round trips (0: none)");
+        m.property("window", 4).range(1, 64).description("clouds in flight during the burst");
+        m.property("timeout_s", 2.0).unit("s").range(0.01, 600).description("a sample without echo after this is lost");
+    }
+
+    void onInit() override
+    {
+        results_ = smx_bench_ping_results();
+        samples_ = property<int64_t>("samples");
+        warmup_ = property<int64_t>("warmup");
+        burst_ = property<int64_t>("burst");
+        window_ = static_cast<size_t>(property<int64_t>("window"));
+        timeout_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("timeout_s")));
+        fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")), static_cast<uint32_t>(property<int64_t>("height")));
+        out_.emplace(output<msg::LabeledPointCloud>("out"));
+        input<msg::LabeledPointCloud>("in").onMessage([this](const msg::LabeledPointCloud& m) { onEcho(m); });
+        // Starts the round trips once the echo's reader is matched, and detects lost samples.
+        every(0.002, [this] { tick(); });
+    }
+
+  private:
+    using Clock = std::chrono::steady_clock;
+    enum class Phase { WaitMatch, RoundTrips, Burst, Done };
+
+    void tick()
+    {
+        const auto now = Clock::now();
+        switch (phase_) {
+        case Phase::WaitMatch:
+            if (out_->subscribers() > 0) {
+                phase_ = Phase::RoundTrips;
+                send();
+            }
+            break;
+        case Phase::RoundTrips:
+            if (now - sentAt_ <= timeout_) break;
+            {
+                std::lock_guard<std::mutex> lock(results_->mutex);
+                (completed_ < warmup_ ? results_->warmupLost : results_->lost)++;
+                if (results_->warmupLost + results_->lost > std::max<int64_t>(10, samples_ / 2)) {
+                    results_->error = "too many round trips timed out";
+                    finishLocked();
+                    return;
+                }
+            }
+            send();  // the same cloud again, with a new stamp
+            break;
+        case Phase::Burst:
+            if (now - lastProgress_ > timeout_) finish();  // the rest is lost
+            break;
+        case Phase::Done: break;
+        }
+    }
+
+    bool publish()
+    {
+        cloud_.header().stamp_ns(0);  // stamped by publish(); the echo keeps it, so it identifies the reply
+        if (!out_->publish(cloud_)) {
+            std::lock_guard<std::mutex> lock(results_->mutex);
+            results_->error = "publish failed";
+            finishLocked();
+            return false;
+        }
+        return true;
+    }
+
+    void send()
+    {
+        sentAt_ = Clock::now();
+        if (publish()) awaited_ = cloud_.header().stamp_ns();
+    }
+
+    void onEcho(const msg::LabeledPointCloud& m)
+    {
+        const auto now = Clock::now();
+        const int64_t stamp = m.header().stamp_ns();
+        if (phase_ == Phase::RoundTrips) {
+            if (stamp != awaited_) return;  // a late echo of a sample given up on
+            if (completed_++ >= warmup_) {
+                std::lock_guard<std::mutex> lock(results_->mutex);
+                results_->rttMs.push_back(std::chrono::duration<double, std::milli>(now - sentAt_).count());
+            }
+            if (completed_ < warmup_ + samples_) {
+                send();
+            } else if (burst_ > 0) {
+                phase_ = Phase::Burst;
+                burstStart_ = lastProgress_ = Clock::now();
+                fillWindow();
+            } else {
+                finish();
+            }
+        } else if (phase_ == Phase::Burst) {
+            if (inFlight_.erase(stamp) == 0) return;
+            ++burstReceived_;
+            lastProgress_ = lastEcho_ = now;
+            if (burstReceived_ == burst_) {
+                finish();
+            } else {
+                fillWindow();
+            }
+        }
+    }
+
+    void fillWindow()
+    {
+        while (burstSent_ < burst_ && inFlight_.size() < window_ && phase_ == Phase::Burst) {
+            if (!publish()) return;
+            ++burstSent_;
+            inFlight_.insert(cloud_.header().stamp_ns());
+        }
+    }
+
+    void finish()
+    {
+        std::lock_guard<std::mutex> lock(results_->mutex);
+        finishLocked();
+    }
+
+    void finishLocked()
+    {
+        phase_ = Phase::Done;
+        results_->burstSent = static_cast<int>(burstSent_);
+        results_->burstReceived = static_cast<int>(burstReceived_);
+        results_->burstSeconds = burstReceived_ ? std::chrono::duration<double>(lastEcho_ - burstStart_).count() : 0;
+        results_->done = true;
+        results_->cv.notify_all();
+    }
+
+    PingResults* results_ = nullptr;
+    std::optional<Output<msg::LabeledPointCloud>> out_;
+    msg::LabeledPointCloud cloud_;
+    int64_t samples_ = 0, warmup_ = 0, burst_ = 0;
+    size_t window_ = 1;
+    Clock::duration timeout_{};
+    Phase phase_ = Phase::WaitMatch;
+    Clock::time_point sentAt_, burstStart_, lastProgress_, lastEcho_;
+    int64_t awaited_ = -1;
+    int64_t completed_ = 0;
+    int64_t burstSent_ = 0, burstReceived_ = 0;
+    std::set<int64_t> inFlight_;
+};
+
+}  // namespace smx::bench
+
+SMX_REGISTER_COMPONENT(smx::bench::BenchPing, "BenchPing")

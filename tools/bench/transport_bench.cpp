@@ -1,0 +1,974 @@
+// smx_bench_transport: what smx costs over raw Fast DDS, and how a scenario starts, idles and stops.
+//
+//  1. Round trip of a 640x480 LabeledPointCloud between two processes, one sample at a time:
+//     raw Fast DDS with default QoS, raw Fast DDS with the smx QoS profile, and smx ports
+//     (BenchPing in a Host embedded here, BenchEcho in a `smx host` process). Optionally a
+//     pipelined burst for throughput.
+//  2. `smx run` of a five-process scenario: time until every component is connected, idle CPU and
+//     RSS of each host, and how `smx run` stops on SIGINT.
+//  3. One PASS/MISS line per target. Exit status 0 unless the benchmark itself could not run.
+//
+// The echo side of the raw modes is this binary again: `--role echo --mode default|tuned --domain D`.
+#include "bench_common.h"
+
+#include <smx/dds.h>
+#include <smx/host.h>
+#include <smx/plugin.h>
+#include <smx/process_stats.h>
+#include <smx/scenario.h>
+#include <smx/status_watcher.h>
+
+#include <smx/msg/types.h>
+
+#include <CLI/CLI.hpp>
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <climits>
+#include <csignal>
+#include <cstdlib>
+#include <cstring>
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <sstream>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace smx::bench {
+namespace {
+
+namespace fs = std::filesystem;
+namespace fdds = dds::fdds;
+using Clock = std::chrono::steady_clock;
+using dds::ReturnCode_t;
+
+constexpr uint32_t kWidth = 640;
+constexpr uint32_t kHeight = 480;
+constexpr const char* kRawPingTopic = "bench/raw/ping";
+constexpr const char* kRawPongTopic = "bench/raw/pong";
+constexpr double kMB = 1e6;  // MB here are 10^6 bytes
+
+struct Options
+{
+    int samples = 100;
+    int warmup = 10;
+    bool quick = false;
+    int domainBase = 150;
+    int burst = 30;
+    int window = 4;
+    double timeoutS = 2.0;
+    bool keepTemp = false;
+    bool skipStartup = false;
+    // --role echo
+    std::string role;
+    std::string mode;
+    int domain = 0;
+};
+
+double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+// ---------------------------------------------------------------------------------------------
+// Child processes: own log file, PR_SET_PDEATHSIG, killed when the handle goes away.
+
+class Child
+{
+  public:
+    Child(std::string name, pid_t pid, std::string log) : name_(std::move(name)), pid_(pid), log_(std::move(log)) {}
+    ~Child()
+    {
+        if (alive()) {
+            kill(pid_, SIGKILL);
+            waitpid(pid_, &status_, 0);
+        }
+    }
+    Child(const Child&) = delete;
+    Child& operator=(const Child&) = delete;
+
+    pid_t pid() const { return pid_; }
+    const std::string& log() const { return log_; }
+    int status() const { return status_; }
+
+    bool alive()
+    {
+        if (reaped_) return false;
+        int st = 0;
+        pid_t r = waitpid(pid_, &st, WNOHANG);
+        if (r == pid_ || (r < 0 && errno == ECHILD)) {
+            reaped_ = true;
+            status_ = st;
+            return false;
+        }
+        return true;
+    }
+
+    // Sends `sig`, waits up to `timeout` for the exit; SIGKILL after that. True when it exited in time.
+    bool stop(int sig, std::chrono::milliseconds timeout, Clock::duration* took = nullptr)
+    {
+        if (!alive()) return true;
+        const auto t0 = Clock::now();
+        kill(pid_, sig);
+        while (Clock::now() - t0 < timeout) {
+            if (!alive()) {
+                if (took) *took = Clock::now() - t0;
+                return true;
+            }
+            std::this_thread::sleep_for(std::chrono::milliseconds(2));
+        }
+        if (took) *took = Clock::now() - t0;
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &status_, 0);
+        reaped_ = true;
+        return false;
+    }
+
+    std::string describeExit() const
+    {
+        if (!reaped_) return "running";
+        if (WIFSIGNALED(status_)) return fmt::format("killed by signal {}", WTERMSIG(status_));
+        return fmt::format("exit status {}", WEXITSTATUS(status_));
+    }
+
+    // The last lines of its log, for error messages.
+    std::string logTail(int lines = 15) const
+    {
+        std::ifstream in(log_);
+        std::vector<std::string> all;
+        for (std::string l; std::getline(in, l);) all.push_back(l);
+        std::string out;
+        for (size_t i = all.size() > size_t(lines) ? all.size() - lines : 0; i < all.size(); ++i) out += "    | " + all[i] + "\n";
+        return out;
+    }
+
+  private:
+    std::string name_;
+    pid_t pid_;
+    std::string log_;
+    int status_ = 0;
+    bool reaped_ = false;
+};
+
+std::unique_ptr<Child> spawn(const std::string& name, std::vector<std::string> args, const std::string& log,
+                             int deathSignal)
+{
+    std::vector<char*> argv;
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const pid_t parent = getpid();
+    std::cout.flush();
+    fflush(stdout);
+    pid_t pid = fork();
+    if (pid < 0) throw std::runtime_error(std::string("fork: ") + strerror(errno));
+    if (pid == 0) {
+        // Only async-signal-safe calls until exec: the parent has DDS threads.
+        prctl(PR_SET_PDEATHSIG, deathSignal);
+        if (getppid() != parent) _exit(126);
+        sigset_t none;
+        sigemptyset(&none);
+        sigprocmask(SIG_SETMASK, &none, nullptr);
+        int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+        if (fd >= 0) {
+            dup2(fd, 1);
+            dup2(fd, 2);
+            close(fd);
+        }
+        int in = open("/dev/null", O_RDONLY);
+        if (in >= 0) {
+            dup2(in, 0);
+            close(in);
+        }
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    return std::make_unique<Child>(name, pid, log);
+}
+
+std::string selfExe()
+{
+    char buf[PATH_MAX] = {};
+    ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
+    if (n <= 0) throw std::runtime_error("cannot read /proc/self/exe");
+    return std::string(buf, static_cast<size_t>(n));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Statistics.
+
+double percentile(std::vector<double> v, double p)
+{
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    size_t rank = static_cast<size_t>(std::ceil(p / 100.0 * v.size()));  // nearest rank
+    return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
+}
+double median(const std::vector<double>& v)
+{
+    if (v.empty()) return 0;
+    std::vector<double> s = v;
+    std::sort(s.begin(), s.end());
+    return s.size() % 2 ? s[s.size() / 2] : (s[s.size() / 2 - 1] + s[s.size() / 2]) / 2;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Raw Fast DDS.
+
+// Default: Fast DDS's defaults throughout. DefaultReliable: the same, but the reader RELIABLE (Fast
+// DDS's default reader is BEST_EFFORT, which loses a 6 MB cloud whenever one fragment is dropped).
+// Tuned: the smx QoS profiles.
+enum class RawMode { Default, DefaultReliable, Tuned };
+const char* modeName(RawMode m)
+{
+    return m == RawMode::Default ? "default" : m == RawMode::DefaultReliable ? "default-reliable" : "tuned";
+}
+RawMode modeFromName(const std::string& s)
+{
+    return s == "default" ? RawMode::Default : s == "default-reliable" ? RawMode::DefaultReliable : RawMode::Tuned;
+}
+std::string participantProfile(RawMode m) { return m == RawMode::Tuned ? dds::kParticipantProfile : ""; }
+std::string writerProfile(RawMode m) { return m == RawMode::Tuned ? dds::kWriterProfile : ""; }
+std::string readerProfile(RawMode m) { return m == RawMode::Tuned ? dds::kReaderProfile : ""; }
+
+// The raw modes' reader. For DefaultReliable it is made here from the subscriber's default QoS with
+// reliability RELIABLE (smx::dds::Participant takes XML profile names only, and loading an XML file
+// would change the default participant QoS of this process).
+fdds::DataReader* createRawReader(dds::Participant& p, RawMode mode, const std::string& topic, fdds::DataReaderListener* l)
+{
+    const auto& type = msg::typeOf<msg::LabeledPointCloud>();
+    if (mode != RawMode::DefaultReliable) return p.createReader(topic, type, readerProfile(mode), l);
+    fdds::DomainParticipant* dp = p.get();
+    if (!dp->find_type(type.name).get()) {
+        fdds::TypeSupport support(type.makeTopicType());
+        if (support.register_type(dp) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot register " + type.name);
+    }
+    fdds::Topic* t = dp->create_topic(topic, type.name, fdds::TOPIC_QOS_DEFAULT);
+    fdds::Subscriber* sub = dp->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+    if (!t || !sub) throw std::runtime_error("cannot create topic or subscriber for " + topic);
+    fdds::DataReaderQos qos = sub->get_default_datareader_qos();
+    qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    fdds::DataReader* r =
+        sub->create_datareader(t, qos, l, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
+    if (!r) throw std::runtime_error("cannot create a reliable reader on " + topic);
+    return r;  // deleted with the participant (delete_contained_entities)
+}
+
+// Which transports and QoS a participant, writer and reader actually have.
+std::string describeQos(fdds::DomainParticipant* p, fdds::DataWriter* w, fdds::DataReader* r)
+{
+    namespace rtps = eprosima::fastdds::rtps;
+    const auto& t = p->get_qos().transport();
+    std::string transports;
+    if (t.use_builtin_transports) transports = "builtin transports";
+    for (const auto& d : t.user_transports) {
+        if (!transports.empty()) transports += " + ";
+        if (auto* shm = dynamic_cast<rtps::SharedMemTransportDescriptor*>(d.get())) {
+            transports += fmt::format("SHM ({} MB segments)", shm->segment_size() / (1 << 20));
+        } else if (dynamic_cast<rtps::UDPv4TransportDescriptor*>(d.get())) {
+            transports += "UDPv4";
+        } else {
+            transports += "other";
+        }
+    }
+    auto rel = [](fdds::ReliabilityQosPolicyKind k) { return k == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort"; };
+    auto hist = [](const fdds::HistoryQosPolicy& h) {
+        return h.kind == fdds::KEEP_ALL_HISTORY_QOS ? std::string("keep all") : fmt::format("keep last {}", h.depth);
+    };
+    const auto wq = w->get_qos();
+    const auto rq = r->get_qos();
+    return fmt::format("{}; writer {}, {}; reader {}, {}", transports, rel(wq.reliability().kind), hist(wq.history()),
+                       rel(rq.reliability().kind), hist(rq.history()));
+}
+
+// --role echo: takes every cloud on bench/raw/ping and writes it back on bench/raw/pong.
+class RawEchoListener : public fdds::DataReaderListener
+{
+  public:
+    fdds::DataWriter* writer = nullptr;
+    void on_data_available(fdds::DataReader* reader) override
+    {
+        fdds::SampleInfo info;
+        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+            if (info.valid_data && writer) writer->write(&sample_);
+        }
+    }
+
+  private:
+    msg::LabeledPointCloud sample_;
+};
+
+int runEchoRole(const Options& o)
+{
+    blockStopSignals();
+    RawMode mode = modeFromName(o.mode);
+    RawEchoListener listener;
+    dds::Participant p(o.domain, participantProfile(mode));
+    const auto& type = msg::typeOf<msg::LabeledPointCloud>();
+    listener.writer = p.createWriter(kRawPongTopic, type, writerProfile(mode));
+    fdds::DataReader* reader = createRawReader(p, mode, kRawPingTopic, &listener);
+    waitForStopSignal();
+    reader->set_listener(nullptr);
+    return 0;
+}
+
+// The ping side's reader: records when the echo of each tag (header.seq) arrives.
+class RawPongListener : public fdds::DataReaderListener
+{
+  public:
+    void on_data_available(fdds::DataReader* reader) override
+    {
+        fdds::SampleInfo info;
+        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
+            if (!info.valid_data) continue;
+            const auto now = Clock::now();
+            {
+                std::lock_guard<std::mutex> lock(mutex_);
+                const uint64_t tag = sample_.header().seq();
+                if (tag > latest_) {
+                    latest_ = tag;
+                    latestAt_ = now;
+                }
+                if (tag >= countFrom_) ++counted_;
+            }
+            cv_.notify_all();
+        }
+    }
+
+    // Waits for the echo of `tag`; `at` is when it was taken.
+    bool waitEcho(uint64_t tag, Clock::duration timeout, Clock::time_point& at)
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        if (!cv_.wait_for(lock, timeout, [&] { return latest_ >= tag; })) return false;
+        at = latestAt_;
+        return true;
+    }
+
+    // Burst: counts the echoes of tags >= `from`.
+    void countFrom(uint64_t from)
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        countFrom_ = from;
+        counted_ = 0;
+    }
+    // Waits until more than `seen` were counted, or `timeout`; returns the count and the latest arrival.
+    int waitCount(int seen, Clock::duration timeout, Clock::time_point& at)
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        cv_.wait_for(lock, timeout, [&] { return counted_ > seen; });
+        at = latestAt_;
+        return counted_;
+    }
+
+  private:
+    std::mutex mutex_;
+    std::condition_variable cv_;
+    msg::LabeledPointCloud sample_;
+    uint64_t latest_ = 0;
+    Clock::time_point latestAt_;
+    uint64_t countFrom_ = UINT64_MAX;
+    int counted_ = 0;
+};
+
+struct ModeResult
+{
+    std::string label;
+    bool ok = false;
+    bool unusable = false;  // ran, but the transport did not deliver (a finding, not a benchmark error)
+    std::string error;
+    std::string qos;
+    std::vector<double> rttMs;
+    int lost = 0;
+    int warmupLost = 0;
+    int burstSent = 0;
+    int burstReceived = 0;
+    double burstSeconds = 0;
+    std::string extra;  // e.g. the echo's own figures
+};
+
+// Waits until `ready()` or the child dies or `timeout`; throws with the child's log on failure.
+void waitUntil(const std::function<bool()>& ready, Child& child, std::chrono::milliseconds timeout, const std::string& what)
+{
+    const auto deadline = Clock::now() + timeout;
+    while (!ready()) {
+        if (!child.alive()) {
+            throw std::runtime_error(fmt::format("the child process ended ({}) while waiting for {}; its log {}:\n{}",
+                                                 child.describeExit(), what, child.log(), child.logTail()));
+        }
+        if (Clock::now() > deadline) {
+            throw std::runtime_error(fmt::format("timed out after {} s waiting for {}", timeout.count() / 1000.0, what));
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+}
+
+// `giveUpAfter`: fail when that many clouds in a row never came back before the first did.
+ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string& tmp, int giveUpAfter = INT_MAX)
+{
+    ModeResult res;
+    res.label = mode == RawMode::Default           ? "raw, default QoS"
+                : mode == RawMode::DefaultReliable ? "raw, default QoS + rel. reader"
+                                                   : "raw, smx QoS profile";
+    try {
+        auto echo = spawn("echo", {selfExe(), "--role", "echo", "--mode", modeName(mode), "--domain", std::to_string(domain)},
+                          fmt::format("{}/echo_{}.log", tmp, modeName(mode)), SIGKILL);
+        RawPongListener listener;  // outlives the participant's reader
+        dds::Participant p(domain, participantProfile(mode));
+        if (mode != RawMode::Tuned && !p.get()->get_qos().transport().use_builtin_transports) {
+            throw std::runtime_error("the default participant QoS is not Fast DDS's own (is FASTRTPS_DEFAULT_PROFILES_FILE "
+                                     "set, or a DEFAULT_FASTRTPS_PROFILES.xml in the working directory?)");
+        }
+        const auto& type = msg::typeOf<msg::LabeledPointCloud>();
+        fdds::DataWriter* writer = p.createWriter(kRawPingTopic, type, writerProfile(mode));
+        fdds::DataReader* reader = createRawReader(p, mode, kRawPongTopic, &listener);
+        res.qos = describeQos(p.get(), writer, reader);
+        waitUntil(
+            [&] {
+                fdds::PublicationMatchedStatus ws;
+                fdds::SubscriptionMatchedStatus rs;
+                writer->get_publication_matched_status(ws);
+                reader->get_subscription_matched_status(rs);
+                return ws.current_count > 0 && rs.current_count > 0;
+            },
+            *echo, std::chrono::seconds(15), "discovery of the echo process");
+
+        msg::LabeledPointCloud cloud;
+        fillCloud(cloud, kWidth, kHeight);
+        const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeoutS));
+        uint64_t tag = 0;
+        int completed = 0;
+        while (completed < o.warmup + o.samples) {
+            cloud.header().seq(++tag);
+            const auto t0 = Clock::now();
+            if (!writer->write(&cloud)) throw std::runtime_error("DataWriter::write failed");
+            Clock::time_point at;
+            if (!listener.waitEcho(tag, timeout, at)) {
+                (completed < o.warmup ? res.warmupLost : res.lost)++;
+                if (completed == 0 && res.warmupLost >= giveUpAfter) {
+                    res.unusable = true;
+                    throw std::runtime_error(fmt::format("none of {} clouds came back within {} s each", giveUpAfter, o.timeoutS));
+                }
+                if (res.lost + res.warmupLost > std::max(10, o.samples / 2)) throw std::runtime_error("too many round trips timed out");
+                if (!echo->alive()) throw std::runtime_error("the echo process " + echo->describeExit() + ":\n" + echo->logTail());
+                continue;  // again, with a new tag
+            }
+            if (completed++ >= o.warmup) res.rttMs.push_back(std::chrono::duration<double, std::milli>(at - t0).count());
+        }
+
+        if (o.burst > 0) {
+            const uint64_t first = tag + 1;
+            listener.countFrom(first);
+            const auto start = Clock::now();
+            Clock::time_point lastAt = start, lastProgress = start;
+            int received = 0;
+            while (received < o.burst) {
+                while (res.burstSent < o.burst && res.burstSent - received < o.window) {
+                    cloud.header().seq(++tag);
+                    if (!writer->write(&cloud)) throw std::runtime_error("DataWriter::write failed");
+                    ++res.burstSent;
+                }
+                int now = listener.waitCount(received, std::chrono::milliseconds(50), lastAt);
+                if (now > received) {
+                    received = now;
+                    lastProgress = Clock::now();
+                } else if (Clock::now() - lastProgress > timeout) {
+                    break;  // the rest is lost
+                }
+            }
+            res.burstReceived = received;
+            res.burstSeconds = received ? seconds(lastAt - start) : 0;
+        }
+        reader->set_listener(nullptr);
+        echo->stop(SIGTERM, std::chrono::seconds(3));
+        res.ok = true;
+    } catch (const std::exception& e) {
+        res.error = e.what();
+    }
+    return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+// smx ports: BenchPing in a Host embedded here, BenchEcho in a `smx host` process.
+
+PingResults* pingResults()
+{
+    const std::string lib = std::string(SMX_BENCH_PLUGIN_DIR) + "/libsmx_bench_components.so";
+    void* handle = dlopen(lib.c_str(), RTLD_NOW | RTLD_NOLOAD);
+    if (!handle) throw std::runtime_error(lib + " is not loaded: " + dlerror());
+    auto fn = reinterpret_cast<PingResultsFn>(dlsym(handle, kResultsSymbol));
+    dlclose(handle);  // still loaded by loadPlugins
+    if (!fn) throw std::runtime_error(lib + ": no symbol " + kResultsSymbol);
+    return fn();
+}
+
+std::string metricOf(const msg::ComponentStatus& s, const std::string& key)
+{
+    for (const auto& kv : s.metrics()) {
+        if (kv.key() == key) return kv.value();
+    }
+    return "";
+}
+
+ModeResult runSmx(int domain, const Options& o, const std::string& tmp)
+{
+    ModeResult res;
+    res.label = "smx ports (Host + smx host)";
+    try {
+        for (const std::string& e : loadPlugins({SMX_BENCH_PLUGIN_DIR})) throw std::runtime_error("cannot load plugin " + e);
+        const std::string name = fmt::format("bench_transport_{}", getpid());
+        const std::string file = tmp + "/transport.yaml";
+        {
+            std::ofstream f(file);
+            f << "# Generated by smx_bench_transport: BenchPing here, BenchEcho in its own `smx host`.\n"
+              << "scenario: " << name << "\n"
+              << "domain: " << domain << "\n"
+              << "components:\n"
+              << "  - name: ping\n"
+              << "    type: BenchPing\n"
+              << "    process: bench\n"
+              << "    properties: {samples: " << o.samples << ", warmup: " << o.warmup << ", width: " << kWidth
+              << ", height: " << kHeight << ", burst: " << o.burst << ", window: " << o.window
+              << ", timeout_s: " << o.timeoutS << "}\n"
+              << "    inputs: {in: /bench/pong}\n"
+              << "    outputs: {out: /bench/ping}\n"
+              << "  - name: echo\n"
+              << "    type: BenchEcho\n"
+              << "    process: echo\n"
+              << "    inputs: {in: /bench/ping}\n"
+              << "    outputs: {out: /bench/pong}\n";
+        }
+        Scenario scenario = loadScenario(file, Registry::instance());
+        PingResults* results = pingResults();
+        results->reset();
+
+        auto echo = spawn("echo host",
+                          {SMX_BENCH_SMX_BINARY, "host", "--scenario", file, "--process", "echo", "--domain",
+                           std::to_string(domain)},
+                          tmp + "/echo_host.log", SIGKILL);
+        // Watches the echo's status (its copy and publish times are metrics).
+        dds::Participant watcherParticipant(domain);
+        StatusWatcher watcher(watcherParticipant);
+
+        Host host(scenario, "bench", domain);
+        host.start();
+        if (host.state("ping") == State::Failed) throw std::runtime_error("BenchPing failed in onInit (see above)");
+        const auto budget = std::chrono::seconds(30) +
+                            std::chrono::duration_cast<std::chrono::seconds>(
+                                std::chrono::duration<double>(o.timeoutS * (o.warmup + o.samples + o.burst)));
+        waitUntil(
+            [&] {
+                std::lock_guard<std::mutex> lock(results->mutex);
+                return results->done;
+            },
+            *echo, std::chrono::duration_cast<std::chrono::milliseconds>(budget), "BenchPing to finish");
+        host.stop();
+        {
+            std::lock_guard<std::mutex> lock(results->mutex);
+            if (!results->error.empty()) throw std::runtime_error("BenchPing: " + results->error);
+            res.rttMs = results->rttMs;
+            res.lost = results->lost;
+            res.warmupLost = results->warmupLost;
+            res.burstSent = results->burstSent;
+            res.burstReceived = results->burstReceived;
+            res.burstSeconds = results->burstSeconds;
+        }
+        // The echo publishes its metrics with its status, once a second.
+        watcher.waitFor(
+            [&](const StatusWatcher::Statuses& s) {
+                auto it = s.find("echo");
+                return it != s.end() && it->second.scenario() == name && !metricOf(it->second, "copy_ms_mean").empty();
+            },
+            std::chrono::milliseconds(2500));
+        auto all = watcher.latest();
+        if (auto it = all.find("echo"); it != all.end() && it->second.scenario() == name) {
+            res.extra = fmt::format("BenchEcho: copy {} ms, publish {} ms per cloud (mean)", metricOf(it->second, "copy_ms_mean"),
+                                    metricOf(it->second, "publish_ms_mean"));
+        }
+        res.qos = "smx QoS profile (smx_participant, smx_writer, smx_reader)";
+        echo->stop(SIGTERM, std::chrono::seconds(3));
+        res.ok = true;
+    } catch (const std::exception& e) {
+        res.error = e.what();
+    }
+    return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Startup, idle and shutdown of `smx run` with five processes.
+
+struct HostFigures
+{
+    std::string process;
+    pid_t pid = 0;
+    double cpu = 0;
+    double rssMB = 0;  // VmRSS, what smx::sampleProcess reports
+    double anonMB = 0, fileMB = 0, shmemMB = 0;  // its parts, from /proc/<pid>/status
+};
+
+// RssAnon, RssFile and RssShmem of /proc/<pid>/status, in MB.
+void rssParts(HostFigures& h)
+{
+    std::ifstream in("/proc/" + std::to_string(h.pid) + "/status");
+    for (std::string line; std::getline(in, line);) {
+        std::istringstream ss(line);
+        std::string key;
+        double kb = 0;
+        ss >> key >> kb;
+        if (key == "RssAnon:") h.anonMB = kb * 1024 / kMB;
+        if (key == "RssFile:") h.fileMB = kb * 1024 / kMB;
+        if (key == "RssShmem:") h.shmemMB = kb * 1024 / kMB;
+    }
+}
+
+struct StartupResult
+{
+    bool ok = false;
+    std::string error;
+    double connectedS = -1;  // spawn of smx run until all five connected, as seen by a StatusWatcher
+    std::map<std::string, double> componentConnectedS;
+    std::string supervisorSays;  // smx run's own "all 5 components connected in ..." line
+    std::vector<HostFigures> hosts;
+    HostFigures supervisor;
+    double maxCpu = 0;
+    double maxRssMB = 0;
+    double maxAnonMB = 0;
+    std::string sinkReceived;
+    bool exited = false;
+    int exitCode = -1;
+    std::string exitText;
+    double stopS = 0;
+    int hostsLeft = 0;
+};
+
+bool processGone(pid_t pid)
+{
+    if (kill(pid, 0) != 0) return errno == ESRCH;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string line;
+    std::getline(stat, line);
+    auto close = line.rfind(')');
+    return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';  // zombie
+}
+
+std::string grepLine(const std::string& file, const std::string& needle)
+{
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);) {
+        if (line.find(needle) != std::string::npos) return line;
+    }
+    return "";
+}
+
+StartupResult runStartup(int domain, const Options&, const std::string& tmp)
+{
+    StartupResult res;
+    try {
+        const std::string name = fmt::format("bench_startup_{}", getpid());
+        const std::string file = tmp + "/startup.yaml";
+        const std::vector<std::string> components = {"ticker", "relay1", "relay2", "relay3", "sink"};
+        {
+            std::ofstream f(file);
+            f << "# Generated by smx_bench_transport: Ticker -> Relay -> Relay -> Relay -> Sink, one process each.\n"
+              << "scenario: " << name << "\n"
+              << "components:\n"
+              << "  - {name: ticker, type: Ticker, properties: {rate_hz: 1, payload_bytes: 64}, outputs: {out: /bench/s0}}\n"
+              << "  - {name: relay1, type: Relay, inputs: {in: /bench/s0}, outputs: {out: /bench/s1}}\n"
+              << "  - {name: relay2, type: Relay, inputs: {in: /bench/s1}, outputs: {out: /bench/s2}}\n"
+              << "  - {name: relay3, type: Relay, inputs: {in: /bench/s2}, outputs: {out: /bench/s3}}\n"
+              << "  - {name: sink, type: Sink, inputs: {in: /bench/s3}}\n";
+        }
+        dds::Participant participant(domain);
+        StatusWatcher watcher(participant);
+        // The first "connected" of each component, timed when the watcher receives it.
+        std::mutex mutex;
+        std::condition_variable cv;
+        Clock::time_point t0 = Clock::now();
+        const bool debug = std::getenv("SMX_BENCH_DEBUG") != nullptr;
+        watcher.onStatus([&](const msg::ComponentStatus& s) {
+            if (s.scenario() != name) return;
+            std::lock_guard<std::mutex> lock(mutex);
+            const double t = seconds(Clock::now() - t0);
+            if (debug) std::cerr << fmt::format("[{:.3f} s] {} {} (pid {})\n", t, s.component_name(), s.state(), s.pid());
+            if (s.state() == "connected" && res.componentConnectedS.try_emplace(s.component_name(), t).second) cv.notify_all();
+        });
+
+        std::unique_ptr<Child> run;
+        {
+            std::lock_guard<std::mutex> lock(mutex);
+            t0 = Clock::now();
+        }
+        run = spawn("smx run", {SMX_BENCH_SMX_BINARY, "run", file, "--domain", std::to_string(domain)},
+                    tmp + "/smx_run.log", SIGTERM);
+        {
+            std::unique_lock<std::mutex> lock(mutex);
+            const auto deadline = Clock::now() + std::chrono::seconds(20);
+            while (res.componentConnectedS.size() < components.size()) {
+                cv.wait_for(lock, std::chrono::milliseconds(50));
+                if (!run->alive()) throw std::runtime_error("smx run " + run->describeExit() + "; its log:\n" + run->logTail());
+                if (Clock::now() > deadline) {
+                    std::string states;
+                    for (const auto& [c, s] : watcher.latest()) {
+                        if (s.scenario() == name) states += fmt::format(" {}={}", c, s.state());
+                    }
+                    throw std::runtime_error("not all five components connected within 20 s:" + states + "\n" + run->logTail());
+                }
+            }
+            res.connectedS = 0;
+            for (const auto& [c, t] : res.componentConnectedS) res.connectedS = std::max(res.connectedS, t);
+        }
+
+        // Idle: 2 s to settle, then CPU over 5 s and RSS of every host.
+        std::this_thread::sleep_for(std::chrono::seconds(2));
+        std::map<pid_t, std::string> pids;
+        for (const auto& [c, s] : watcher.latest()) {
+            if (s.scenario() == name) pids[s.pid()] = s.process();
+        }
+        std::map<pid_t, ProcessSample> before;
+        for (const auto& [pid, process] : pids) before[pid] = sampleProcess(pid);
+        ProcessSample supBefore = sampleProcess(run->pid());
+        std::this_thread::sleep_for(std::chrono::seconds(5));
+        for (const auto& [pid, process] : pids) {
+            ProcessSample after = sampleProcess(pid);
+            if (!after.valid) throw std::runtime_error(fmt::format("host '{}' (pid {}) is gone", process, pid));
+            HostFigures h{process, pid, cpuPercent(before[pid], after), after.rssBytes / kMB};
+            rssParts(h);
+            res.maxCpu = std::max(res.maxCpu, h.cpu);
+            res.maxRssMB = std::max(res.maxRssMB, h.rssMB);
+            res.maxAnonMB = std::max(res.maxAnonMB, h.anonMB);
+            res.hosts.push_back(h);
+        }
+        ProcessSample supAfter = sampleProcess(run->pid());
+        res.supervisor = {"(smx run)", run->pid(), cpuPercent(supBefore, supAfter), supAfter.rssBytes / kMB};
+        rssParts(res.supervisor);
+        if (auto all = watcher.latest(); all.count("sink")) res.sinkReceived = metricOf(all.at("sink"), "received");
+
+        // Shutdown.
+        Clock::duration took{};
+        res.exited = run->stop(SIGINT, std::chrono::seconds(10), &took);
+        res.stopS = seconds(took);
+        res.exitText = run->describeExit();
+        if (res.exited && WIFEXITED(run->status())) res.exitCode = WEXITSTATUS(run->status());
+        for (const auto& [pid, process] : pids) res.hostsLeft += !processGone(pid);
+        res.supervisorSays = grepLine(run->log(), "components connected in");
+        res.ok = true;
+    } catch (const std::exception& e) {
+        res.error = e.what();
+    }
+    return res;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Report.
+
+std::string passMiss(bool ok) { return ok ? "PASS" : "MISS"; }
+
+int runBenchmark(const Options& o)
+{
+    char tmpl[] = "/tmp/smx_bench.XXXXXX";
+    if (!mkdtemp(tmpl)) throw std::runtime_error(std::string("mkdtemp: ") + strerror(errno));
+    const std::string tmp = tmpl;
+
+    msg::LabeledPointCloud probe;
+    fillCloud(probe, kWidth, kHeight);
+    size_t nans = 0;
+    for (float f : probe.xyz()) nans += std::isnan(f);
+    const double payloadMB = payloadBytes(probe) / kMB;
+
+    std::cout << fmt::format("smx_bench_transport: {}x{} LabeledPointCloud, {:.2f} MB of points ({:.1f} % NaN), "
+                             "{} samples after {} warm-up, one at a time; domains {}..{}\n",
+                             kWidth, kHeight, payloadMB, 100.0 * nans / probe.xyz().size(), o.samples, o.warmup,
+                             o.domainBase, o.domainBase + 4)
+              << std::flush;
+
+    // The default-QoS modes first: loading the smx QoS file makes its participant profile the
+    // default one in this process.
+    std::vector<ModeResult> modes;
+    std::cout << "running: raw Fast DDS, default QoS ...\n" << std::flush;
+    modes.push_back(runRaw(RawMode::Default, o.domainBase, o, tmp, 5));
+    std::cout << "running: raw Fast DDS, default QoS with a reliable reader ...\n" << std::flush;
+    modes.push_back(runRaw(RawMode::DefaultReliable, o.domainBase + 1, o, tmp));
+    std::cout << "running: raw Fast DDS, smx QoS profile ...\n" << std::flush;
+    modes.push_back(runRaw(RawMode::Tuned, o.domainBase + 2, o, tmp));
+    std::cout << "running: smx ports ...\n" << std::flush;
+    modes.push_back(runSmx(o.domainBase + 3, o, tmp));
+    StartupResult st;
+    if (!o.skipStartup) {
+        std::cout << "running: smx run, five processes ...\n" << std::flush;
+        st = runStartup(o.domainBase + 4, o, tmp);
+    }
+
+    bool failed = false;
+    const ModeResult& pureDefault = modes[0];
+    const ModeResult& defaultReliable = modes[1];
+    const ModeResult& tuned = modes[2];
+    const ModeResult& smxMode = modes[3];
+    const double smxMedian = smxMode.ok ? median(smxMode.rttMs) : 0;
+
+    std::cout << fmt::format("\nRound trip between two processes, {}x{} LabeledPointCloud ({:.2f} MB); {} samples; "
+                             "one-way = RTT/2\n",
+                             kWidth, kHeight, payloadMB, o.samples);
+    std::cout << fmt::format("  {:<31} {:>10} {:>10} {:>10} {:>10} {:>5} {:>8} {:>16}\n", "mode", "RTT median", "RTT p90",
+                             "one-way", "RTT min", "lost", "vs smx", "burst throughput");
+    for (const ModeResult& m : modes) {
+        if (!m.ok) {
+            failed = failed || !m.unusable;
+            std::cout << fmt::format("  {:<31} {}: {}\n", m.label, m.unusable ? "no delivery" : "could not run", m.error);
+            continue;
+        }
+        const double med = median(m.rttMs);
+        std::string burst = "-";
+        if (m.burstSent > 0 && m.burstSeconds > 0) {
+            const double cps = m.burstReceived / m.burstSeconds;
+            burst = fmt::format("{:.0f}/s {:.0f} MB/s", cps, cps * payloadMB);
+        }
+        std::cout << fmt::format("  {:<31} {:>7.2f} ms {:>7.2f} ms {:>7.2f} ms {:>7.2f} ms {:>5} {:>7.2f}x {:>16}\n",
+                                 m.label, med, percentile(m.rttMs, 90), med / 2,
+                                 *std::min_element(m.rttMs.begin(), m.rttMs.end()), m.lost,
+                                 smxMedian > 0 ? med / smxMedian : 0.0, burst);
+    }
+    std::cout << "  QoS as created:\n";
+    for (const ModeResult& m : modes) {
+        if (!m.qos.empty()) std::cout << fmt::format("    {}: {}\n", m.label, m.qos);
+    }
+    for (const ModeResult& m : modes) {
+        if (!m.ok) continue;
+        if (m.warmupLost) std::cout << fmt::format("  {}: {} warm-up clouds timed out\n", m.label, m.warmupLost);
+        if (m.burstSent) {
+            std::cout << fmt::format("  {}: burst of {}, {} echoed in {:.3f} s\n", m.label, m.burstSent, m.burstReceived,
+                                     m.burstSeconds);
+        }
+        if (!m.extra.empty()) std::cout << "  " << m.extra << "\n";
+    }
+    if (o.burst > 0) {
+        std::cout << "  (burst throughput: " << o.burst << " clouds back to back, " << o.window
+                  << " in flight, each echoed; clouds/s and MB/s of one direction)\n";
+    }
+
+    if (!o.skipStartup) {
+        std::cout << "\nsmx run, five components in five processes (Ticker at 1 Hz -> Relay x3 -> Sink)\n";
+        if (!st.ok) {
+            failed = true;
+            std::cout << "  could not run: " << st.error << "\n";
+        } else {
+            std::vector<std::pair<double, std::string>> byTime;
+            for (const auto& [c, t] : st.componentConnectedS) byTime.push_back({t, c});
+            std::sort(byTime.begin(), byTime.end());
+            std::string order;
+            for (const auto& [t, c] : byTime) order += fmt::format("{}{} {:.2f} s", order.empty() ? "" : ", ", c, t);
+            std::cout << fmt::format("  all connected {:.2f} s after spawning smx run, as seen by a StatusWatcher ({})\n",
+                                     st.connectedS, order);
+            if (!st.supervisorSays.empty()) std::cout << "  smx run's own log: \"" << st.supervisorSays << "\"\n";
+            std::cout << fmt::format("  idle (CPU over 5 s after 2 s settling; RSS = VmRSS = anon + file + shmem):\n");
+            std::cout << fmt::format("    {:<12} {:>7} {:>8} {:>9} {:>9} {:>9} {:>9}\n", "host", "pid", "CPU", "RSS", "anon",
+                                     "file", "shmem");
+            auto row = [](const HostFigures& h, const std::string& note) {
+                std::cout << fmt::format("    {:<12} {:>7} {:>6.2f} % {:>6.1f} MB {:>6.1f} MB {:>6.1f} MB {:>6.1f} MB{}\n",
+                                         h.process, h.pid, h.cpu, h.rssMB, h.anonMB, h.fileMB, h.shmemMB, note);
+            };
+            for (const HostFigures& h : st.hosts) row(h, "");
+            std::cout << fmt::format("    {:<12} {:>7} {:>6.2f} % {:>6.1f} MB {:>6.1f} MB\n", "max (hosts)", "", st.maxCpu,
+                                     st.maxRssMB, st.maxAnonMB);
+            row(st.supervisor, "  (supervisor, not a host)");
+            if (!st.sinkReceived.empty()) std::cout << "  sink received " << st.sinkReceived << " ticks meanwhile\n";
+            std::cout << fmt::format("  SIGINT to smx run: {} after {:.2f} s; hosts still running afterwards: {}\n",
+                                     st.exitText, st.stopS, st.hostsLeft);
+        }
+    }
+
+    std::cout << "\nTargets\n";
+    if (smxMode.ok && tuned.ok) {
+        double r = smxMedian / median(tuned.rttMs);
+        std::cout << fmt::format("smx vs raw tuned: {:.2f}x (target <= 1.2x) {}\n", r, passMiss(r <= 1.2));
+    } else {
+        std::cout << "smx vs raw tuned: not measured ERROR\n";
+    }
+    // Pure defaults when they deliver at all, else defaults with a reliable reader.
+    const ModeResult& def = pureDefault.ok ? pureDefault : defaultReliable;
+    if (smxMode.ok && def.ok) {
+        double r = median(def.rttMs) / smxMedian;
+        std::cout << fmt::format("raw default vs smx: {:.2f}x{} (target >= 5x) {}\n", r,
+                                 pureDefault.ok ? "" : " (default QoS + reliable reader; pure defaults delivered nothing)",
+                                 passMiss(r >= 5));
+    } else {
+        std::cout << "raw default vs smx: not measured ERROR\n";
+    }
+    if (!o.skipStartup) {
+        if (st.ok) {
+            std::cout << fmt::format("startup to all 5 connected: {:.2f} s (target <= 2 s) {}\n", st.connectedS,
+                                     passMiss(st.connectedS <= 2.0));
+            std::cout << fmt::format("idle CPU, max per host: {:.2f} % (target < 1 %) {}\n", st.maxCpu, passMiss(st.maxCpu < 1.0));
+            std::cout << fmt::format("idle RSS, max per host: {:.1f} MB (target < 40 MB) {}\n", st.maxRssMB,
+                                     passMiss(st.maxRssMB < 40.0));
+            const bool stopOk = st.exited && st.exitCode == 0 && st.stopS <= 2.0 && st.hostsLeft == 0;
+            std::cout << fmt::format("shutdown on SIGINT: {} in {:.2f} s, {} hosts left (target exit 0 within 2 s) {}\n",
+                                     st.exitText, st.stopS, st.hostsLeft, passMiss(stopOk));
+        } else {
+            std::cout << "startup, idle, shutdown: not measured ERROR\n";
+        }
+    }
+
+    if (failed || o.keepTemp) {
+        std::cout << "\nlogs and generated scenarios kept in " << tmp << "\n";
+    } else {
+        std::error_code ec;
+        fs::remove_all(tmp, ec);
+    }
+    return failed ? 1 : 0;
+}
+
+}  // namespace
+}  // namespace smx::bench
+
+int main(int argc, char** argv)
+{
+    using namespace smx::bench;
+    Options o;
+    CLI::App app{"smx_bench_transport: smx ports against raw Fast DDS; startup, idle and shutdown of `smx run`"};
+    app.add_option("--samples", o.samples, "measured round trips per mode")->check(CLI::Range(1, 100000));
+    app.add_option("--warmup", o.warmup, "round trips before measuring")->check(CLI::Range(0, 100000));
+    app.add_flag("--quick", o.quick, "20 samples");
+    app.add_option("--domain-base", o.domainBase, "first of the five DDS domains used")->check(CLI::Range(0, 228));
+    app.add_option("--burst", o.burst, "clouds in the throughput burst per mode (0: no burst)")->check(CLI::Range(0, 100000));
+    app.add_option("--window", o.window, "clouds in flight during the burst")->check(CLI::Range(1, 8));
+    app.add_option("--timeout", o.timeoutS, "seconds after which a sample without echo counts as lost");
+    app.add_flag("--keep-temp", o.keepTemp, "keep the generated scenarios and the child processes' logs");
+    app.add_flag("--skip-startup", o.skipStartup, "only the round trips");
+    app.add_option("--role", o.role, "internal: 'echo' runs the echo side of a raw mode")->group("");
+    app.add_option("--mode", o.mode, "internal: default|default-reliable|tuned")->group("")->check(CLI::IsMember({"default", "default-reliable", "tuned"}));
+    app.add_option("--domain", o.domain, "internal: domain of the echo")->group("");
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        return app.exit(e);
+    }
+    try {
+        if (o.role == "echo") return runEchoRole(o);
+        if (!o.role.empty()) throw std::runtime_error("unknown --role " + o.role);
+        if (o.quick && app.count("--samples") == 0) o.samples = 20;
+        // For the processes started from here (smx host, smx run): the bench plugin's directory.
+        std::string path = SMX_BENCH_PLUGIN_DIR;
+        if (const char* old = std::getenv("SMX_PLUGIN_PATH"); old && *old) path += std::string(":") + old;
+        setenv("SMX_PLUGIN_PATH", path.c_str(), 1);
+        return runBenchmark(o);
+    } catch (const std::exception& e) {
+        std::cerr << "smx_bench_transport: error: " << e.what() << "\n";
+        return 1;
+    }
+}
