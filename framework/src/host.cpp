@@ -147,7 +147,6 @@ void Host::stop()
     if (d.statusThread.joinable()) d.statusThread.join();
     for (auto it = d.runners.rbegin(); it != d.runners.rend(); ++it) (*it)->stop();
     if (d.logSink) d.logSink->detach();
-    d.runners.clear();
     d.participant.deleteWriter(d.logWriter);
     d.participant.deleteWriter(d.statusWriter);
     d.logWriter = d.statusWriter = nullptr;

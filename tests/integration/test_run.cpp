@@ -104,7 +104,9 @@ TEST_CASE("ticker -> relay -> sink across three processes delivers 1000 messages
 TEST_CASE("kill -9 of the relay's host is seen, the host restarted, and the flow resumes")
 {
     Run run("restart.yaml", "restart");
-    REQUIRE(run.watcher.waitFor([](const auto& all) { return metricInt(all, "sink", "received") > 50; }, 30s));
+    REQUIRE(run.watcher.waitFor(
+        [](const auto& all) { return metricInt(all, "sink", "received") > 50 && inState(all, "relay", "connected"); },
+        30s));
     const int32_t oldPid = run.watcher.latest().at("relay").pid();
     REQUIRE(oldPid > 0);
     kill(oldPid, SIGKILL);

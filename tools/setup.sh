@@ -1,0 +1,28 @@
+#!/usr/bin/env bash
+# Installs the Debian packages smx needs (only those missing), then configures and builds it
+# in ./build (Release, Ninja, ccache). Safe to run again: it only does what is left to do.
+#   tools/setup.sh [extra cmake args...]
+set -euo pipefail
+cd "$(dirname "$0")/.."
+
+packages=(
+  cmake g++ ninja-build ccache pkg-config
+  fastddsgen libfastrtps-dev libfastcdr-dev
+  libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev catch2
+  libeigen3-dev libpcl-dev libopencv-dev
+)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "setup: installing ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -q
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q "${missing[@]}"
+fi
+
+cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" > build.log 2>&1 || { cat build.log; exit 1; }
+cmake --build build -j2 >> build.log 2>&1 || { tail -50 build.log; exit 1; }
+echo "setup: built smx in build/ (log: build.log)"
