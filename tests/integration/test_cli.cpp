@@ -73,3 +73,17 @@ TEST_CASE("smx with bad arguments exits 2")
     CHECK(runCommand({SMX_BIN, "run"}).exitCode == 2);
     CHECK(runCommand({SMX_BIN, "frobnicate"}).exitCode == 2);
 }
+
+TEST_CASE("--set overrides are validated like the file's values")
+{
+    const std::string file = SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml";
+    auto ok = runCommand({SMX_BIN, "validate", file, "--set", "ticker.rate_hz=50"});
+    CHECK(ok.exitCode == 0);
+    auto bad = runCommand({SMX_BIN, "validate", file, "--set", "ticker.rate_hz=-1"});
+    INFO(bad.out);
+    CHECK(bad.exitCode == 2);
+    CHECK(bad.out.find("command line") == 0);
+    CHECK(bad.out.find("--set ticker.rate_hz=-1") != std::string::npos);
+    auto unknown = runCommand({SMX_BIN, "validate", file, "--set", "tikcer.rate_hz=5"});
+    CHECK(unknown.exitCode == 2);
+}

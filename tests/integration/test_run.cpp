@@ -143,3 +143,24 @@ TEST_CASE("a component that throws in onConnect goes to failed while the others 
     CHECK(smx::testing::alive(all.at("thrower").pid()));
     CHECK(run.interrupt() == 0);
 }
+
+TEST_CASE("the example scenario: smx topic hz from another process shows the configured rate and no drops")
+{
+    const int domain = smx::testing::testDomain("example");
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
+              "/tmp/smx_it_example.log");
+    auto hz = smx::testing::runCommand(
+        {SMX_BIN, "topic", "hz", "/examples/relayed", "--domain", std::to_string(domain), "--count", "4"}, 60s);
+    INFO(hz.out << "\n" << run.log());
+    REQUIRE(hz.exitCode == 0);
+    // The last report: a full window at the ticker's 100 Hz.
+    std::string last = hz.out.substr(hz.out.rfind("/examples/relayed: rate"));
+    double rate = std::stod(last.substr(last.find("rate ") + 5));
+    CHECK(rate == Approx(100.0).margin(10.0));
+    CHECK(last.find(" 0 dropped (0 total)") != std::string::npos);
+    run.signal(SIGINT);
+    auto status = run.wait(10s);
+    REQUIRE(status);
+    CHECK(WIFEXITED(*status));
+    CHECK(WEXITSTATUS(*status) == 0);
+}
