@@ -160,13 +160,24 @@ const msg::MessageType* resolveType(Discovery& d, const TopicOptions& o, int dom
     return type;
 }
 
+// A participant on the chosen domain that follows discovery.
+struct Session
+{
+    explicit Session(const TopicOptions& o)
+        : domain(dds::resolveDomain(o.domain, std::nullopt)),
+          participant(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none())
+    {
+    }
+    Discovery discovery;
+    int domain;
+    dds::Participant participant;
+};
+
 int list(const TopicOptions& o)
 {
-    Discovery discovery;
-    int domain = dds::resolveDomain(o.domain, std::nullopt);
-    dds::Participant p(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
+    Session session(o);
     stopRequested(std::chrono::milliseconds(int(o.wait * 1000)));
-    for (const auto& [name, t] : discovery.topics()) {
+    for (const auto& [name, t] : session.discovery.topics()) {
         if (t.writers.empty() && t.readers.empty()) continue;
         std::string types;
         for (const std::string& ty : t.types) types += (types.empty() ? "" : " | ") + ty;
@@ -178,21 +189,17 @@ int list(const TopicOptions& o)
 
 int echo(const TopicOptions& o)
 {
-    Discovery discovery;
-    int domain = dds::resolveDomain(o.domain, std::nullopt);
-    dds::Participant p(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
-    const msg::MessageType* type = resolveType(discovery, o, domain);
+    Session session(o);
+    const msg::MessageType* type = resolveType(session.discovery, o, session.domain);
     if (!type) return kFailure;
     std::mutex m;
-    std::condition_variable cv;
     int received = 0;
-    AnyReader reader(p, o.topic, *type, [&](const void* sample) {
+    AnyReader reader(session.participant, o.topic, *type, [&](const void* sample) {
         std::lock_guard<std::mutex> lock(m);
         if (o.count > 0 && received >= o.count) return;
         std::cout << type->summary(sample, o.full) << std::endl;
         if (o.full) std::cout << "---" << std::endl;
         ++received;
-        cv.notify_all();
     });
     while (!stopRequested(std::chrono::milliseconds(50))) {
         std::lock_guard<std::mutex> lock(m);
@@ -212,16 +219,14 @@ struct HzWindow
 
 int hz(const TopicOptions& o)
 {
-    Discovery discovery;
-    int domain = dds::resolveDomain(o.domain, std::nullopt);
-    dds::Participant p(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
-    const msg::MessageType* type = resolveType(discovery, o, domain);
+    Session session(o);
+    const msg::MessageType* type = resolveType(session.discovery, o, session.domain);
     if (!type) return kFailure;
     std::mutex m;
     HzWindow w;
     uint64_t totalDrops = 0;
     std::map<std::string, uint64_t> lastSeq;
-    AnyReader reader(p, o.topic, *type, [&](const void* sample) {
+    AnyReader reader(session.participant, o.topic, *type, [&](const void* sample) {
         const msg::Header& h = type->header(sample);
         std::lock_guard<std::mutex> lock(m);
         ++w.received;
