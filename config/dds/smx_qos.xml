@@ -1,8 +1,11 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!--
   smx's DDS QoS profiles, loaded by every smx process ($SMX_QOS_FILE overrides this file).
-  Transport: shared memory with 64 MB segments, so that a VGA labeled cloud (~5.8 MB) goes
-  between processes on one machine in one piece, plus UDPv4 for other machines.
+  Transport: shared memory with 14 MB segments, so that two VGA labeled clouds (~5.8 MB each)
+  can be in flight between processes on one machine, each in one piece, plus UDPv4 for other
+  machines. Fast DDS zero-fills a participant's whole segment when it creates it, so the segment
+  counts fully in every host's resident memory and start-up time: 64 MB segments cost 68 MB of
+  RSS and ~270 ms per host for no gain in latency (tools/bench/README.md).
   Data sharing is AUTOMATIC: used wherever a type allows it (bounded, plain types).
 -->
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
@@ -11,8 +14,8 @@
       <transport_descriptor>
         <transport_id>smx_shm</transport_id>
         <type>SHM</type>
-        <segment_size>67108864</segment_size>
-        <maxMessageSize>67108864</maxMessageSize>
+        <segment_size>14680064</segment_size>
+        <maxMessageSize>14680064</maxMessageSize>
       </transport_descriptor>
       <transport_descriptor>
         <transport_id>smx_udp</transport_id>
@@ -28,6 +31,19 @@
           <transport_id>smx_udp</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>
+        <builtin>
+          <discovery_config>
+            <!-- Hosts start together on a busy machine: announce for 2 s, not 0.5 s, so that no
+                 pair waits for the next periodic announcement (3 s) to find each other. -->
+            <initialAnnouncements>
+              <count>20</count>
+              <period>
+                <sec>0</sec>
+                <nanosec>100000000</nanosec>
+              </period>
+            </initialAnnouncements>
+          </discovery_config>
+        </builtin>
       </rtps>
     </participant>
 

@@ -74,7 +74,7 @@ TEST_CASE("smx with bad arguments exits 2")
     CHECK(runCommand({SMX_BIN, "frobnicate"}).exitCode == 2);
 }
 
-TEST_CASE("--set overrides are validated like the file's values")
+TEST_CASE("overrides given with --set are validated like the file values")
 {
     const std::string file = SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml";
     auto ok = runCommand({SMX_BIN, "validate", file, "--set", "ticker.rate_hz=50"});

@@ -91,6 +91,8 @@ struct PingResults
     std::vector<double> rttMs;  // measured round trips, after the warm-up
     int lost = 0;               // measured samples that timed out (resent)
     int warmupLost = 0;         // warm-up samples that timed out
+    double publishMsSum = 0;    // time spent in Output::publish, every cloud
+    int publishCount = 0;
     int burstSent = 0;
     int burstReceived = 0;
     double burstSeconds = 0;    // first send of the burst to last echo
@@ -102,7 +104,8 @@ struct PingResults
         std::lock_guard<std::mutex> lock(mutex);
         rttMs.clear();
         lost = warmupLost = burstSent = burstReceived = 0;
-        burstSeconds = 0;
+        burstSeconds = publishMsSum = 0;
+        publishCount = 0;
         done = false;
         error.clear();
     }

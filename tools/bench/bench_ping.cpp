@@ -86,8 +86,13 @@ class BenchPing : public Component
     bool publish()
     {
         cloud_.header().stamp_ns(0);  // stamped by publish(); the echo keeps it, so it identifies the reply
-        if (!out_->publish(cloud_)) {
-            std::lock_guard<std::mutex> lock(results_->mutex);
+        const auto t0 = Clock::now();
+        const bool ok = out_->publish(cloud_);
+        const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+        std::lock_guard<std::mutex> lock(results_->mutex);
+        results_->publishMsSum += ms;
+        ++results_->publishCount;
+        if (!ok) {
             results_->error = "publish failed";
             finishLocked();
             return false;
@@ -147,6 +152,7 @@ class BenchPing : public Component
         finishLocked();
     }
 
+    // Called with results_->mutex held.
     void finishLocked()
     {
         phase_ = Phase::Done;

@@ -48,7 +48,6 @@
 #include <iostream>
 #include <map>
 #include <memory>
-#include <set>
 #include <sstream>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -63,8 +62,6 @@ namespace fdds = dds::fdds;
 using Clock = std::chrono::steady_clock;
 using dds::ReturnCode_t;
 
-constexpr uint32_t kWidth = 640;
-constexpr uint32_t kHeight = 480;
 constexpr const char* kRawPingTopic = "bench/raw/ping";
 constexpr const char* kRawPongTopic = "bench/raw/pong";
 constexpr double kMB = 1e6;  // MB here are 10^6 bytes
@@ -72,6 +69,8 @@ constexpr double kMB = 1e6;  // MB here are 10^6 bytes
 struct Options
 {
     int samples = 100;
+    uint32_t width = 640;
+    uint32_t height = 480;
     int warmup = 10;
     bool quick = false;
     int domainBase = 150;
@@ -80,6 +79,7 @@ struct Options
     double timeoutS = 2.0;
     bool keepTemp = false;
     bool skipStartup = false;
+    bool skipRoundTrips = false;
     // --role echo
     std::string role;
     std::string mode;
@@ -95,13 +95,8 @@ class Child
 {
   public:
     Child(std::string name, pid_t pid, std::string log) : name_(std::move(name)), pid_(pid), log_(std::move(log)) {}
-    ~Child()
-    {
-        if (alive()) {
-            kill(pid_, SIGKILL);
-            waitpid(pid_, &status_, 0);
-        }
-    }
+    // SIGTERM first, so that its participant removes its shared-memory segment; SIGKILL after 2 s.
+    ~Child() { stop(SIGTERM, std::chrono::seconds(2)); }
     Child(const Child&) = delete;
     Child& operator=(const Child&) = delete;
 
@@ -211,6 +206,15 @@ std::string selfExe()
     return std::string(buf, static_cast<size_t>(n));
 }
 
+std::string grepLine(const std::string& file, const std::string& needle)
+{
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);) {
+        if (line.find(needle) != std::string::npos) return line;
+    }
+    return "";
+}
+
 // ---------------------------------------------------------------------------------------------
 // Statistics.
 
@@ -306,13 +310,32 @@ class RawEchoListener : public fdds::DataReaderListener
     void on_data_available(fdds::DataReader* reader) override
     {
         fdds::SampleInfo info;
-        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-            if (info.valid_data && writer) writer->write(&sample_);
+        while (true) {
+            const auto t0 = Clock::now();
+            if (reader->take_next_sample(&sample_, &info) != ReturnCode_t::RETCODE_OK) break;
+            const auto t1 = Clock::now();
+            if (!info.valid_data || !writer) continue;
+            writer->write(&sample_);
+            std::lock_guard<std::mutex> lock(mutex_);
+            takeMs_ += std::chrono::duration<double, std::milli>(t1 - t0).count();
+            writeMs_ += std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+            ++count_;
         }
     }
+    // One line for the parent, which reads it from the log.
+    std::string summary()
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return fmt::format("{} take {:.3f} ms, write {:.3f} ms per cloud (mean of {})", kEchoStatsTag,
+                           count_ ? takeMs_ / count_ : 0.0, count_ ? writeMs_ / count_ : 0.0, count_);
+    }
+    static constexpr const char* kEchoStatsTag = "raw echo:";
 
   private:
+    std::mutex mutex_;
     msg::LabeledPointCloud sample_;
+    double takeMs_ = 0, writeMs_ = 0;
+    uint64_t count_ = 0;
 };
 
 int runEchoRole(const Options& o)
@@ -326,6 +349,7 @@ int runEchoRole(const Options& o)
     fdds::DataReader* reader = createRawReader(p, mode, kRawPingTopic, &listener);
     waitForStopSignal();
     reader->set_listener(nullptr);
+    std::cout << listener.summary() << std::endl;
     return 0;
 }
 
@@ -428,7 +452,7 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
                                                    : "raw, smx QoS profile";
     try {
         auto echo = spawn("echo", {selfExe(), "--role", "echo", "--mode", modeName(mode), "--domain", std::to_string(domain)},
-                          fmt::format("{}/echo_{}.log", tmp, modeName(mode)), SIGKILL);
+                          fmt::format("{}/echo_{}.log", tmp, modeName(mode)), SIGTERM);
         RawPongListener listener;  // outlives the participant's reader
         dds::Participant p(domain, participantProfile(mode));
         if (mode != RawMode::Tuned && !p.get()->get_qos().transport().use_builtin_transports) {
@@ -450,14 +474,18 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
             *echo, std::chrono::seconds(15), "discovery of the echo process");
 
         msg::LabeledPointCloud cloud;
-        fillCloud(cloud, kWidth, kHeight);
+        fillCloud(cloud, o.width, o.height);
         const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeoutS));
         uint64_t tag = 0;
         int completed = 0;
+        double writeMsSum = 0;
+        int writes = 0;
         while (completed < o.warmup + o.samples) {
             cloud.header().seq(++tag);
             const auto t0 = Clock::now();
             if (!writer->write(&cloud)) throw std::runtime_error("DataWriter::write failed");
+            writeMsSum += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+            ++writes;
             Clock::time_point at;
             if (!listener.waitEcho(tag, timeout, at)) {
                 (completed < o.warmup ? res.warmupLost : res.lost)++;
@@ -497,6 +525,8 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
         }
         reader->set_listener(nullptr);
         echo->stop(SIGTERM, std::chrono::seconds(3));
+        res.extra = fmt::format("ping write {:.3f} ms per cloud (mean); {}", writes ? writeMsSum / writes : 0.0,
+                                grepLine(echo->log(), RawEchoListener::kEchoStatsTag));
         res.ok = true;
     } catch (const std::exception& e) {
         res.error = e.what();
@@ -543,8 +573,8 @@ ModeResult runSmx(int domain, const Options& o, const std::string& tmp)
               << "  - name: ping\n"
               << "    type: BenchPing\n"
               << "    process: bench\n"
-              << "    properties: {samples: " << o.samples << ", warmup: " << o.warmup << ", width: " << kWidth
-              << ", height: " << kHeight << ", burst: " << o.burst << ", window: " << o.window
+              << "    properties: {samples: " << o.samples << ", warmup: " << o.warmup << ", width: " << o.width
+              << ", height: " << o.height << ", burst: " << o.burst << ", window: " << o.window
               << ", timeout_s: " << o.timeoutS << "}\n"
               << "    inputs: {in: /bench/pong}\n"
               << "    outputs: {out: /bench/ping}\n"
@@ -561,11 +591,12 @@ ModeResult runSmx(int domain, const Options& o, const std::string& tmp)
         auto echo = spawn("echo host",
                           {SMX_BENCH_SMX_BINARY, "host", "--scenario", file, "--process", "echo", "--domain",
                            std::to_string(domain)},
-                          tmp + "/echo_host.log", SIGKILL);
+                          tmp + "/echo_host.log", SIGTERM);
         // Watches the echo's status (its copy and publish times are metrics).
         dds::Participant watcherParticipant(domain);
         StatusWatcher watcher(watcherParticipant);
 
+        double pingPublishMs = 0;
         Host host(scenario, "bench", domain);
         host.start();
         if (host.state("ping") == State::Failed) throw std::runtime_error("BenchPing failed in onInit (see above)");
@@ -588,6 +619,7 @@ ModeResult runSmx(int domain, const Options& o, const std::string& tmp)
             res.burstSent = results->burstSent;
             res.burstReceived = results->burstReceived;
             res.burstSeconds = results->burstSeconds;
+            pingPublishMs = results->publishCount ? results->publishMsSum / results->publishCount : 0;
         }
         // The echo publishes its metrics with its status, once a second.
         watcher.waitFor(
@@ -598,8 +630,8 @@ ModeResult runSmx(int domain, const Options& o, const std::string& tmp)
             std::chrono::milliseconds(2500));
         auto all = watcher.latest();
         if (auto it = all.find("echo"); it != all.end() && it->second.scenario() == name) {
-            res.extra = fmt::format("BenchEcho: copy {} ms, publish {} ms per cloud (mean)", metricOf(it->second, "copy_ms_mean"),
-                                    metricOf(it->second, "publish_ms_mean"));
+            res.extra = fmt::format("ping publish {:.3f} ms per cloud (mean); BenchEcho: copy {} ms, publish {} ms per cloud (mean)",
+                                    pingPublishMs, metricOf(it->second, "copy_ms_mean"), metricOf(it->second, "publish_ms_mean"));
         }
         res.qos = "smx QoS profile (smx_participant, smx_writer, smx_reader)";
         echo->stop(SIGTERM, std::chrono::seconds(3));
@@ -665,15 +697,6 @@ bool processGone(pid_t pid)
     std::getline(stat, line);
     auto close = line.rfind(')');
     return close != std::string::npos && close + 2 < line.size() && line[close + 2] == 'Z';  // zombie
-}
-
-std::string grepLine(const std::string& file, const std::string& needle)
-{
-    std::ifstream in(file);
-    for (std::string line; std::getline(in, line);) {
-        if (line.find(needle) != std::string::npos) return line;
-    }
-    return "";
 }
 
 StartupResult runStartup(int domain, const Options&, const std::string& tmp)
@@ -786,28 +809,30 @@ int runBenchmark(const Options& o)
     const std::string tmp = tmpl;
 
     msg::LabeledPointCloud probe;
-    fillCloud(probe, kWidth, kHeight);
+    fillCloud(probe, o.width, o.height);
     size_t nans = 0;
     for (float f : probe.xyz()) nans += std::isnan(f);
     const double payloadMB = payloadBytes(probe) / kMB;
 
     std::cout << fmt::format("smx_bench_transport: {}x{} LabeledPointCloud, {:.2f} MB of points ({:.1f} % NaN), "
                              "{} samples after {} warm-up, one at a time; domains {}..{}\n",
-                             kWidth, kHeight, payloadMB, 100.0 * nans / probe.xyz().size(), o.samples, o.warmup,
+                             o.width, o.height, payloadMB, 100.0 * nans / probe.xyz().size(), o.samples, o.warmup,
                              o.domainBase, o.domainBase + 4)
               << std::flush;
 
     // The default-QoS modes first: loading the smx QoS file makes its participant profile the
     // default one in this process.
     std::vector<ModeResult> modes;
-    std::cout << "running: raw Fast DDS, default QoS ...\n" << std::flush;
-    modes.push_back(runRaw(RawMode::Default, o.domainBase, o, tmp, 5));
-    std::cout << "running: raw Fast DDS, default QoS with a reliable reader ...\n" << std::flush;
-    modes.push_back(runRaw(RawMode::DefaultReliable, o.domainBase + 1, o, tmp));
-    std::cout << "running: raw Fast DDS, smx QoS profile ...\n" << std::flush;
-    modes.push_back(runRaw(RawMode::Tuned, o.domainBase + 2, o, tmp));
-    std::cout << "running: smx ports ...\n" << std::flush;
-    modes.push_back(runSmx(o.domainBase + 3, o, tmp));
+    if (!o.skipRoundTrips) {
+        std::cout << "running: raw Fast DDS, default QoS ...\n" << std::flush;
+        modes.push_back(runRaw(RawMode::Default, o.domainBase, o, tmp, 5));
+        std::cout << "running: raw Fast DDS, default QoS with a reliable reader ...\n" << std::flush;
+        modes.push_back(runRaw(RawMode::DefaultReliable, o.domainBase + 1, o, tmp));
+        std::cout << "running: raw Fast DDS, smx QoS profile ...\n" << std::flush;
+        modes.push_back(runRaw(RawMode::Tuned, o.domainBase + 2, o, tmp));
+        std::cout << "running: smx ports ...\n" << std::flush;
+        modes.push_back(runSmx(o.domainBase + 3, o, tmp));
+    }
     StartupResult st;
     if (!o.skipStartup) {
         std::cout << "running: smx run, five processes ...\n" << std::flush;
@@ -815,50 +840,50 @@ int runBenchmark(const Options& o)
     }
 
     bool failed = false;
-    const ModeResult& pureDefault = modes[0];
-    const ModeResult& defaultReliable = modes[1];
-    const ModeResult& tuned = modes[2];
-    const ModeResult& smxMode = modes[3];
-    const double smxMedian = smxMode.ok ? median(smxMode.rttMs) : 0;
+    if (!o.skipRoundTrips) {
+        const ModeResult& smxMode = modes[3];
+        const double smxMedian = smxMode.ok ? median(smxMode.rttMs) : 0;
 
-    std::cout << fmt::format("\nRound trip between two processes, {}x{} LabeledPointCloud ({:.2f} MB); {} samples; "
-                             "one-way = RTT/2\n",
-                             kWidth, kHeight, payloadMB, o.samples);
-    std::cout << fmt::format("  {:<31} {:>10} {:>10} {:>10} {:>10} {:>5} {:>8} {:>16}\n", "mode", "RTT median", "RTT p90",
-                             "one-way", "RTT min", "lost", "vs smx", "burst throughput");
-    for (const ModeResult& m : modes) {
-        if (!m.ok) {
-            failed = failed || !m.unusable;
-            std::cout << fmt::format("  {:<31} {}: {}\n", m.label, m.unusable ? "no delivery" : "could not run", m.error);
-            continue;
+        std::cout << fmt::format("\nRound trip between two processes, {}x{} LabeledPointCloud ({:.2f} MB); {} samples; "
+                                 "one-way = RTT/2\n",
+                                 o.width, o.height, payloadMB, o.samples);
+        std::cout << fmt::format("  {:<31} {:>10} {:>10} {:>10} {:>10} {:>5} {:>8} {:>16}\n", "mode", "RTT median", "RTT p90",
+                                 "one-way", "RTT min", "lost", "vs smx", "burst throughput");
+        for (const ModeResult& m : modes) {
+            if (!m.ok) {
+                failed = failed || !m.unusable;
+                std::cout << fmt::format("  {:<31} {}: {}\n", m.label, m.unusable ? "no delivery" : "could not run", m.error);
+                continue;
+            }
+            const double med = median(m.rttMs);
+            std::string burst = "-";
+            if (m.burstSent > 0 && m.burstSeconds > 0) {
+                const double cps = m.burstReceived / m.burstSeconds;
+                burst = fmt::format("{:.0f}/s {:.0f} MB/s", cps, cps * payloadMB);
+            }
+            const std::string vsSmx = smxMedian > 0 ? fmt::format("{:.2f}x", med / smxMedian) : "-";
+            std::cout << fmt::format("  {:<31} {:>7.2f} ms {:>7.2f} ms {:>7.2f} ms {:>7.2f} ms {:>5} {:>8} {:>16}\n",
+                                     m.label, med, percentile(m.rttMs, 90), med / 2,
+                                     *std::min_element(m.rttMs.begin(), m.rttMs.end()), m.lost, vsSmx, burst);
         }
-        const double med = median(m.rttMs);
-        std::string burst = "-";
-        if (m.burstSent > 0 && m.burstSeconds > 0) {
-            const double cps = m.burstReceived / m.burstSeconds;
-            burst = fmt::format("{:.0f}/s {:.0f} MB/s", cps, cps * payloadMB);
+        std::cout << "  QoS as created:\n";
+        for (const ModeResult& m : modes) {
+            if (!m.qos.empty()) std::cout << fmt::format("    {}: {}\n", m.label, m.qos);
         }
-        std::cout << fmt::format("  {:<31} {:>7.2f} ms {:>7.2f} ms {:>7.2f} ms {:>7.2f} ms {:>5} {:>7.2f}x {:>16}\n",
-                                 m.label, med, percentile(m.rttMs, 90), med / 2,
-                                 *std::min_element(m.rttMs.begin(), m.rttMs.end()), m.lost,
-                                 smxMedian > 0 ? med / smxMedian : 0.0, burst);
-    }
-    std::cout << "  QoS as created:\n";
-    for (const ModeResult& m : modes) {
-        if (!m.qos.empty()) std::cout << fmt::format("    {}: {}\n", m.label, m.qos);
-    }
-    for (const ModeResult& m : modes) {
-        if (!m.ok) continue;
-        if (m.warmupLost) std::cout << fmt::format("  {}: {} warm-up clouds timed out\n", m.label, m.warmupLost);
-        if (m.burstSent) {
-            std::cout << fmt::format("  {}: burst of {}, {} echoed in {:.3f} s\n", m.label, m.burstSent, m.burstReceived,
-                                     m.burstSeconds);
+        for (const ModeResult& m : modes) {
+            if (!m.ok) continue;
+            if (m.warmupLost) std::cout << fmt::format("  {}: {} warm-up clouds timed out\n", m.label, m.warmupLost);
+            if (m.burstSent) {
+                std::cout << fmt::format("  {}: burst of {}, {} echoed in {:.3f} s\n", m.label, m.burstSent, m.burstReceived,
+                                         m.burstSeconds);
+            }
+            if (!m.extra.empty()) std::cout << fmt::format("  {}: {}\n", m.label, m.extra);
         }
-        if (!m.extra.empty()) std::cout << "  " << m.extra << "\n";
-    }
-    if (o.burst > 0) {
-        std::cout << "  (burst throughput: " << o.burst << " clouds back to back, " << o.window
-                  << " in flight, each echoed; clouds/s and MB/s of one direction)\n";
+        if (o.burst > 0) {
+            std::cout << "  (burst throughput: " << o.burst << " clouds back to back, " << o.window
+                      << " in flight, each echoed; clouds/s and MB/s of one direction)\n";
+        }
+
     }
 
     if (!o.skipStartup) {
@@ -893,21 +918,28 @@ int runBenchmark(const Options& o)
     }
 
     std::cout << "\nTargets\n";
-    if (smxMode.ok && tuned.ok) {
-        double r = smxMedian / median(tuned.rttMs);
-        std::cout << fmt::format("smx vs raw tuned: {:.2f}x (target <= 1.2x) {}\n", r, passMiss(r <= 1.2));
-    } else {
-        std::cout << "smx vs raw tuned: not measured ERROR\n";
-    }
-    // Pure defaults when they deliver at all, else defaults with a reliable reader.
-    const ModeResult& def = pureDefault.ok ? pureDefault : defaultReliable;
-    if (smxMode.ok && def.ok) {
-        double r = median(def.rttMs) / smxMedian;
-        std::cout << fmt::format("raw default vs smx: {:.2f}x{} (target >= 5x) {}\n", r,
-                                 pureDefault.ok ? "" : " (default QoS + reliable reader; pure defaults delivered nothing)",
-                                 passMiss(r >= 5));
-    } else {
-        std::cout << "raw default vs smx: not measured ERROR\n";
+    if (!o.skipRoundTrips) {
+        const ModeResult& pureDefault = modes[0];
+        const ModeResult& defaultReliable = modes[1];
+        const ModeResult& tuned = modes[2];
+        const ModeResult& smxMode = modes[3];
+        const double smxMedian = smxMode.ok ? median(smxMode.rttMs) : 0;
+        if (smxMode.ok && tuned.ok) {
+            double r = smxMedian / median(tuned.rttMs);
+            std::cout << fmt::format("smx vs raw tuned: {:.2f}x (target <= 1.2x) {}\n", r, passMiss(r <= 1.2));
+        } else {
+            std::cout << "smx vs raw tuned: not measured ERROR\n";
+        }
+        // Pure defaults when they deliver at all, else defaults with a reliable reader.
+        const ModeResult& def = pureDefault.ok ? pureDefault : defaultReliable;
+        if (smxMode.ok && def.ok) {
+            double r = median(def.rttMs) / smxMedian;
+            std::cout << fmt::format("raw default vs smx: {:.2f}x{} (target >= 5x) {}\n", r,
+                                     pureDefault.ok ? "" : " (default QoS + reliable reader; pure defaults delivered nothing)",
+                                     passMiss(r >= 5));
+        } else {
+            std::cout << "raw default vs smx: not measured ERROR\n";
+        }
     }
     if (!o.skipStartup) {
         if (st.ok) {
@@ -944,12 +976,15 @@ int main(int argc, char** argv)
     app.add_option("--samples", o.samples, "measured round trips per mode")->check(CLI::Range(1, 100000));
     app.add_option("--warmup", o.warmup, "round trips before measuring")->check(CLI::Range(0, 100000));
     app.add_flag("--quick", o.quick, "20 samples");
+    app.add_option("--width", o.width, "cloud width (default 640)")->check(CLI::Range(1, 8192));
+    app.add_option("--height", o.height, "cloud height (default 480)")->check(CLI::Range(1, 8192));
     app.add_option("--domain-base", o.domainBase, "first of the five DDS domains used")->check(CLI::Range(0, 228));
     app.add_option("--burst", o.burst, "clouds in the throughput burst per mode (0: no burst)")->check(CLI::Range(0, 100000));
     app.add_option("--window", o.window, "clouds in flight during the burst")->check(CLI::Range(1, 8));
     app.add_option("--timeout", o.timeoutS, "seconds after which a sample without echo counts as lost");
     app.add_flag("--keep-temp", o.keepTemp, "keep the generated scenarios and the child processes' logs");
     app.add_flag("--skip-startup", o.skipStartup, "only the round trips");
+    app.add_flag("--skip-round-trips", o.skipRoundTrips, "only startup, idle and shutdown");
     app.add_option("--role", o.role, "internal: 'echo' runs the echo side of a raw mode")->group("");
     app.add_option("--mode", o.mode, "internal: default|default-reliable|tuned")->group("")->check(CLI::IsMember({"default", "default-reliable", "tuned"}));
     app.add_option("--domain", o.domain, "internal: domain of the echo")->group("");
