@@ -1,9 +1,9 @@
 // Conversions between smx point cloud messages and PCL point clouds.
 #pragma once
 
-// PCL (and so Eigen) must come before the message headers: the fastddsgen TypeObject headers in types.h
-// do `using namespace eprosima::fastrtps::types;`, whose operator==(T, const ReturnCode_t&) breaks Eigen's
-// SFINAE (MapBase::checkSanity) for Eigen headers parsed after it.
+// The fastddsgen TypeObject headers say `using namespace eprosima::fastrtps::types;`, whose
+// operator==(T, const ReturnCode_t&) breaks Eigen (MapBase::checkSanity); smx/msg/types.h therefore
+// leaves them out (only the generated registry includes them), so the order here does not matter.
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
