@@ -75,20 +75,27 @@ std::vector<std::string> pluginFiles(const std::string& dir)
 
 }  // namespace
 
-std::vector<std::string> loadPlugins(const std::vector<std::string>& path)
+std::vector<std::string> loadPluginFiles(const std::vector<std::string>& files)
 {
     static std::set<std::string> loaded;
     std::vector<std::string> errors;
     Registry& registry = Registry::instance();
-    for (const std::string& dir : path) {
-        for (const std::string& file : pluginFiles(dir)) {
-            if (!loaded.insert(file).second) continue;
-            registry.setLoadingLibrary(file);
-            if (!dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL)) errors.push_back(file + ": " + dlerror());
-            registry.setLoadingLibrary("");
-        }
+    for (const std::string& file : files) {
+        if (!loaded.insert(file).second) continue;
+        registry.setLoadingLibrary(file);
+        if (!dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL)) errors.push_back(file + ": " + dlerror());
+        registry.setLoadingLibrary("");
     }
     return errors;
+}
+
+std::vector<std::string> loadPlugins(const std::vector<std::string>& path)
+{
+    std::vector<std::string> files;
+    for (const std::string& dir : path) {
+        for (std::string& f : pluginFiles(dir)) files.push_back(std::move(f));
+    }
+    return loadPluginFiles(files);
 }
 
 }  // namespace smx

@@ -7,18 +7,9 @@ namespace smx::cli {
 
 void loadPluginsOrWarn(const std::vector<std::string>& only)
 {
-    std::vector<std::string> errors;
-    if (only.empty()) {
-        errors = loadPlugins();
-    } else {
-        // Each library's own directory, so that only the named files are opened.
-        for (const std::string& lib : only) {
-            auto slash = lib.rfind('/');
-            std::string dir = slash == std::string::npos ? "." : lib.substr(0, slash);
-            for (const std::string& e : loadPlugins({dir})) errors.push_back(e);
-        }
+    for (const std::string& e : only.empty() ? loadPlugins() : loadPluginFiles(only)) {
+        std::cerr << "smx: warning: cannot load plugin " << e << "\n";
     }
-    for (const std::string& e : errors) std::cerr << "smx: warning: cannot load plugin " << e << "\n";
 }
 
 std::optional<Scenario> loadScenarioOrReport(const std::string& file, const std::vector<std::string>& overrides)

@@ -44,6 +44,8 @@ std::vector<std::string> pluginPath();
 
 // dlopen's every lib*.so on the path once. Returns one message per plugin that failed to load.
 std::vector<std::string> loadPlugins(const std::vector<std::string>& path = pluginPath());
+// dlopen's the given plugin files (once each); a host loads only the libraries its scenario uses.
+std::vector<std::string> loadPluginFiles(const std::vector<std::string>& files);
 
 template <class T>
 bool registerComponent(const char* typeName)
