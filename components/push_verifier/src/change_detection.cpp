@@ -1,0 +1,170 @@
+#include <smx/push/change_detection.h>
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+#include <string>
+#include <unordered_map>
+
+namespace smx::push {
+namespace {
+
+void checkCloud(const RgbdCloud& c, const char* which)
+{
+    const size_t n = size_t(c.width) * c.height;
+    if (c.xyz.size() != 3 * n || c.rgb.size() != 3 * n) {
+        throw std::invalid_argument(std::string("change detection: cloud ") + which + " is " + std::to_string(c.width) +
+                                    "x" + std::to_string(c.height) + " but has " + std::to_string(c.xyz.size()) +
+                                    " xyz values and " + std::to_string(c.rgb.size()) + " rgb values (expected " +
+                                    std::to_string(3 * n) + " each)");
+    }
+}
+
+// Whether point i of `a` and point j of `b` differ in depth or colour.
+bool differs(const RgbdCloud& a, size_t i, const RgbdCloud& b, size_t j, const ChangeParams& p)
+{
+    const bool va = a.valid(i), vb = b.valid(j);
+    if (!va && !vb) return false;
+    if (va != vb) return true;
+    const float za = a.xyz[3 * i + 2], zb = b.xyz[3 * j + 2];
+    if (std::abs(za - zb) > std::max(p.depthThreshold, 3.0f * kinectSigma(std::max(za, zb)))) return true;
+    const float ba = float(a.rgb[3 * i]) + a.rgb[3 * i + 1] + a.rgb[3 * i + 2];
+    const float bb = float(b.rgb[3 * j]) + b.rgb[3 * j + 1] + b.rgb[3 * j + 2];
+    if (ba < p.minBrightness || bb < p.minBrightness) return false;
+    return (a.normalizedRgb(i) - b.normalizedRgb(j)).norm() > p.colorThreshold;
+}
+
+// Differences of pixel (x, y) of `before` against (x + dx, y + dy) of `after`, over a sparse grid.
+size_t shiftCost(const RgbdCloud& before, const RgbdCloud& after, int dx, int dy, const ChangeParams& p, int step)
+{
+    size_t cost = 0;
+    const int w = int(before.width), h = int(before.height);
+    for (int y = std::max(0, -dy); y < std::min(h, h - dy); y += step) {
+        for (int x = std::max(0, -dx); x < std::min(w, w - dx); x += step) {
+            cost += differs(before, size_t(y) * w + x, after, size_t(y + dy) * w + (x + dx), p);
+        }
+    }
+    return cost;
+}
+
+ChangeResult organizedChange(const RgbdCloud& before, const RgbdCloud& after, const ChangeParams& p)
+{
+    ChangeResult r;
+    size_t best = std::numeric_limits<size_t>::max();
+    for (int dy = -p.maxShiftPx; dy <= p.maxShiftPx; ++dy) {
+        for (int dx = -p.maxShiftPx; dx <= p.maxShiftPx; ++dx) {
+            const size_t c = shiftCost(before, after, dx, dy, p, 4);
+            // Ties keep the smaller shift: (0, 0) is tried before any shift of the same cost.
+            if (c < best || (c == best && std::abs(dx) + std::abs(dy) < std::abs(r.shiftX) + std::abs(r.shiftY))) {
+                best = c;
+                r.shiftX = dx;
+                r.shiftY = dy;
+            }
+        }
+    }
+    const int w = int(before.width), h = int(before.height);
+    r.changedBefore.assign(before.size(), 0);
+    r.changedAfter.assign(after.size(), 0);
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            const int xs = x + r.shiftX, ys = y + r.shiftY;
+            if (xs < 0 || ys < 0 || xs >= w || ys >= h) continue;  // outside the overlap: unknown, unchanged
+            const size_t i = size_t(y) * w + x, j = size_t(ys) * w + xs;
+            if (differs(before, i, after, j, p)) {
+                r.changedBefore[i] = before.valid(i);
+                r.changedAfter[j] = after.valid(j);
+            }
+        }
+    }
+    return r;
+}
+
+// A uniform grid over the valid points of a cloud, for radius queries.
+class Grid
+{
+  public:
+    Grid(const RgbdCloud& c, float cell) : cloud_(c), cell_(cell)
+    {
+        for (size_t i = 0; i < c.size(); ++i) {
+            if (c.valid(i)) cells_[key(c.point(i))].push_back(uint32_t(i));
+        }
+    }
+    // The nearest valid point within `radius`, or -1.
+    long nearest(const Eigen::Vector3f& q, float radius) const
+    {
+        long best = -1;
+        float bestD = radius * radius;
+        const Eigen::Vector3i k = cellOf(q);
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
+                    if (it == cells_.end()) continue;
+                    for (uint32_t i : it->second) {
+                        const float d = (cloud_.point(i) - q).squaredNorm();
+                        if (d <= bestD) {
+                            bestD = d;
+                            best = long(i);
+                        }
+                    }
+                }
+        return best;
+    }
+
+  private:
+    Eigen::Vector3i cellOf(const Eigen::Vector3f& p) const { return (p / cell_).array().floor().cast<int>(); }
+    static int64_t hash(const Eigen::Vector3i& k)
+    {
+        return (int64_t(k.x()) * 73856093) ^ (int64_t(k.y()) * 19349663) ^ (int64_t(k.z()) * 83492791);
+    }
+    int64_t key(const Eigen::Vector3f& p) const { return hash(cellOf(p)); }
+    const RgbdCloud& cloud_;
+    float cell_;
+    std::unordered_map<int64_t, std::vector<uint32_t>> cells_;
+};
+
+// Section III-C, the alternative for unorganized clouds: far from the nearest neighbour or another colour.
+std::vector<uint8_t> unorganizedChange(const RgbdCloud& from, const RgbdCloud& to, const ChangeParams& p)
+{
+    Grid grid(to, p.neighbourRadius);
+    std::vector<uint8_t> changed(from.size(), 0);
+    for (size_t i = 0; i < from.size(); ++i) {
+        if (!from.valid(i)) continue;
+        const long j = grid.nearest(from.point(i), p.neighbourRadius);
+        changed[i] = j < 0 || differs(from, i, to, size_t(j), p);
+    }
+    return changed;
+}
+
+}  // namespace
+
+ChangeResult detectChange(const RgbdCloud& before, const RgbdCloud& after, const ChangeParams& params)
+{
+    checkCloud(before, "before");
+    checkCloud(after, "after");
+    ChangeResult r;
+    if (before.organized() && after.organized()) {
+        if (before.width != after.width || before.height != after.height) {
+            throw std::invalid_argument("change detection: organized clouds of different sizes (" +
+                                        std::to_string(before.width) + "x" + std::to_string(before.height) + " and " +
+                                        std::to_string(after.width) + "x" + std::to_string(after.height) + ")");
+        }
+        r = organizedChange(before, after, params);
+    } else {
+        r.changedBefore = unorganizedChange(before, after, params);
+        r.changedAfter = unorganizedChange(after, before, params);
+    }
+    r.changedPointsBefore = size_t(std::count(r.changedBefore.begin(), r.changedBefore.end(), 1));
+    r.changedPointsAfter = size_t(std::count(r.changedAfter.begin(), r.changedAfter.end(), 1));
+    return r;
+}
+
+double changedFraction(const Hypothesis& h, const std::vector<uint8_t>& changed)
+{
+    if (h.points.empty()) return 0;
+    size_t n = 0;
+    for (uint32_t i : h.points) n += i < changed.size() && changed[i];
+    return double(n) / double(h.points.size());
+}
+
+}  // namespace smx::push

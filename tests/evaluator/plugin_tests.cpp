@@ -1,0 +1,164 @@
+// The SegmentationEvaluator plugin in an in-process host, fed over DDS from another participant.
+#include <smx/dds.h>
+#include <smx/host.h>
+#include <smx/plugin.h>
+
+#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+
+#include <smx/msg/types.h>
+
+#include <nlohmann/json.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+#include <unistd.h>
+
+using namespace std::chrono_literals;
+namespace fs = std::filesystem;
+
+namespace {
+
+template <class Pred> bool eventually(Pred p, std::chrono::milliseconds timeout = 10s)
+{
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < deadline) {
+        if (p()) return true;
+        std::this_thread::sleep_for(10ms);
+    }
+    return p();
+}
+
+std::string writeScenario(const fs::path& outDir, const std::string& tag)
+{
+    const std::string path = "/tmp/smx_evaluator_" + tag + "_" + std::to_string(getpid()) + ".yaml";
+    std::ofstream(path) << "scenario: evaluator_test\n"
+                           "components:\n"
+                           "  - name: eval\n"
+                           "    type: SegmentationEvaluator\n"
+                           "    process: p\n"
+                           "    properties: {output_dir: \""
+                        << outDir.string()
+                        << "\"}\n"
+                           "    inputs: {ground_truth: /evt/gt, labels: /evt/labels, verified: /evt/verified}\n";
+    return path;
+}
+
+nlohmann::json readReport(const fs::path& file)
+{
+    std::ifstream in(file);
+    nlohmann::json j = nlohmann::json::object();
+    if (!in) return j;
+    try {
+        j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception&) {
+    }
+    return j.is_object() ? j : nlohmann::json::object();
+}
+
+smx::msg::LabeledPointCloud cloud(std::vector<uint32_t> labels, uint64_t seq)
+{
+    smx::msg::LabeledPointCloud c;
+    c.header().seq(seq);
+    c.width(2);
+    c.height(2);
+    c.xyz(std::vector<float>(12, 1.0f));
+    c.rgb(std::vector<uint8_t>{255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255});
+    c.labels(std::move(labels));
+    return c;
+}
+
+bool matched(eprosima::fastdds::dds::DataWriter* w)
+{
+    eprosima::fastdds::dds::PublicationMatchedStatus st;
+    w->get_publication_matched_status(st);
+    return st.current_count >= 1;
+}
+
+} // namespace
+
+TEST_CASE("plugin: scores segments and the verified object, writes report.json and pictures")
+{
+    REQUIRE(smx::loadPluginFiles({SMX_EVALUATOR_PLUGIN}).empty());
+    const fs::path out = fs::temp_directory_path() / ("smx_evaluator_plugin_" + std::to_string(getpid()));
+    fs::remove_all(out);
+    const std::string file = writeScenario(out, "ok");
+    const smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
+    const int domain = 110 + static_cast<int>(getpid() % 9);
+    smx::Host host(s, "p", domain);
+    host.start();
+    REQUIRE(host.state("eval") == smx::State::Initialized);
+    CHECK(fs::is_directory(out));
+
+    smx::dds::Participant side(domain);
+    auto* gtW = side.createWriter("/evt/gt", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
+    auto* labelsW = side.createWriter("/evt/labels", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
+    auto* verifiedW = side.createWriter("/evt/verified", smx::msg::typeOf<smx::msg::VerifiedObject>());
+    REQUIRE(eventually([&] { return matched(gtW) && matched(labelsW) && matched(verifiedW); }));
+    REQUIRE(eventually([&] { return host.state("eval") == smx::State::Connected; }));
+
+    // Ground truth: background, object 1 (2 points), object 2; segments match it exactly.
+    auto gt = cloud({0, 1, 1, 2}, 1);
+    auto labels = cloud({5, 3, 3, 4}, 1);
+    REQUIRE(gtW->write(&gt));
+    REQUIRE(labelsW->write(&labels));
+    const fs::path report = out / "report.json";
+    REQUIRE(eventually([&] { return readReport(report).value("segmentation", nlohmann::json()).is_object(); }));
+    const nlohmann::json seg = readReport(report)["segmentation"];
+    CHECK(seg["wov"].get<double>() == Approx(1.0));
+    CHECK(seg["f_us"].get<double>() == Approx(0.0));
+    CHECK(seg["gt_region_count"] == 2);
+    CHECK(fs::exists(out / "input.png"));
+    CHECK(fs::exists(out / "segments.png"));
+    CHECK(fs::exists(out / "ground_truth.png"));
+
+    // Verified object {1, 2, 3} after 1 push: object 1 fully covered, 1 of 3 points false.
+    smx::msg::VerifiedObject v;
+    v.object_id(7);
+    v.pushes(1);
+    v.verified(true);
+    v.point_indices(std::vector<uint32_t>{1, 2, 3});
+    REQUIRE(verifiedW->write(&v));
+    REQUIRE(eventually([&] { return readReport(report).value("pushes", nlohmann::json::array()).size() == 1; }));
+    const nlohmann::json push = readReport(report)["pushes"][0];
+    CHECK(push["object_id"] == 7);
+    CHECK(push["pushes"] == 1);
+    CHECK(push["matched_gt_label"] == 1);
+    CHECK(push["coverage"].get<double>() == Approx(1.0));
+    CHECK(push["false_positive_ratio"].get<double>() == Approx(1.0 / 3.0));
+    CHECK(fs::exists(out / "verified_7_push1.png"));
+    CHECK(readReport(report)["push_curve"][0]["mean_coverage"].get<double>() == Approx(1.0));
+
+    // An out-of-range index is logged and skipped, not a crash.
+    v.pushes(2);
+    v.point_indices(std::vector<uint32_t>{1, 99});
+    REQUIRE(verifiedW->write(&v));
+    std::this_thread::sleep_for(200ms);
+    CHECK(host.state("eval") == smx::State::Connected);
+    CHECK(readReport(report)["pushes"].size() == 1);
+
+    host.stop();
+    side.deleteWriter(gtW);
+    side.deleteWriter(labelsW);
+    side.deleteWriter(verifiedW);
+    fs::remove_all(out);
+    unlink(file.c_str());
+}
+
+TEST_CASE("plugin: an output_dir that cannot be created puts the component in failed")
+{
+    REQUIRE(smx::loadPluginFiles({SMX_EVALUATOR_PLUGIN}).empty());
+    const fs::path blocker = fs::temp_directory_path() / ("smx_evaluator_blocker_" + std::to_string(getpid()));
+    fs::remove_all(blocker);
+    std::ofstream(blocker) << "a file, not a folder";
+    const std::string file = writeScenario(blocker / "out", "bad");
+    const smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
+    smx::Host host(s, "p", 110 + static_cast<int>(getpid() % 9));
+    host.start();
+    CHECK(host.state("eval") == smx::State::Failed);
+    host.stop();
+    fs::remove(blocker);
+    unlink(file.c_str());
+}
