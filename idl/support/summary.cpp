@@ -104,6 +104,24 @@ std::string summarize(const VerifiedObject& m, bool full)
                                       m.confidence()));
 }
 
+std::string summarize(const SegmentGraph& m, bool full)
+{
+    std::string details = "segments:";
+    for (const auto& s : m.segments()) {
+        details += fmt::format("\n  - label: {}\n    points: {}\n    supervoxels: {}\n    centroid: {}\n    bbox: {} .. {}",
+                               s.label(), s.points(), s.supervoxels(), vec(s.centroid()), vec(s.bbox_min()),
+                               vec(s.bbox_max()));
+    }
+    details += "\nedges:";
+    for (size_t i = 0; i < m.edge_a().size() && i < m.edge_b().size(); ++i)
+        details += fmt::format(" {}-{}", m.edge_a()[i], m.edge_b()[i]);
+    std::string line = summarize(m.header()) + fmt::format(" {} segments, {} edges of cloud #{}, {} ground points",
+                                                           m.segments().size(), m.edge_a().size(), m.cloud_seq(),
+                                                           m.ground_points());
+    if (!m.warning().empty()) line += " warning: " + m.warning();
+    return withFull(line, full, details);
+}
+
 std::string summarize(const PushCommand& m, bool full)
 {
     return withFull(summarize(m.header()) + fmt::format(" push target {} at {} dir {} {:.3f} m at {:.3f} m/s",

@@ -13,6 +13,7 @@ std::string summarize(const PointCloud& m, bool full);
 std::string summarize(const LabeledPointCloud& m, bool full);
 std::string summarize(const ObjectHypotheses& m, bool full);
 std::string summarize(const VerifiedObject& m, bool full);
+std::string summarize(const SegmentGraph& m, bool full);
 std::string summarize(const PushCommand& m, bool full);
 std::string summarize(const PushResult& m, bool full);
 std::string summarize(const HandPose& m, bool full);

@@ -1,0 +1,93 @@
+// LCCP segmentation (Stein et al., "Object Partitioning using Local Convexity", in the deliverable's
+// section 2.1 and its appendix A): supervoxels, a convexity graph, region growing and noise filtering,
+// with an optional RANSAC ground-plane removal first (section III.C, robotic application).
+// Plain data in, plain data out: no DDS. The PCL algorithm headers stay in the .cpp.
+#pragma once
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace smx::lccp {
+
+// Appendix, Tab. II: the paper's two parameter sets for part segmentation.
+enum class Preset { P1, P2 };
+
+struct LccpParams
+{
+    // Appendix, Tab. II, P1: voxel size v = 0.5 cm, seed (supervoxel) size s = 2 cm, n_filter = 3.
+    float voxel_resolution = 0.005f; // m
+    float seed_resolution = 0.02f;   // m
+    unsigned n_filter = 3;           // segments of <= n_filter supervoxels are merged (appendix A.4)
+    // Appendix A.1: only geometric features, spatial weight w_s = 1, normal weight w_n = 4, colour 0.
+    float color_importance = 0.0f;
+    float spatial_importance = 1.0f;
+    float normal_importance = 4.0f;
+    // PCL defaults otherwise on for organized clouds and changing the result a lot: set explicitly.
+    // Off as in the authors' PCL example (example_lccp_segmentation.cpp).
+    bool use_single_camera_transform = false;
+    // Section III: beta_Thresh = 10 deg for all results (eq. 1).
+    float concavity_tolerance_deg = 10.0f;
+    // Appendix A.2, eq. 2-4: sanity criterion on.
+    bool use_sanity_criterion = true;
+    // PCL extensions by the same authors (not in this paper): smoothness check (threshold 0.1 as in
+    // PCL's LCCP example) and k-convexity; k = 0 is the paper's plain convexity criterion (eq. 1).
+    bool use_smoothness_check = true;
+    float smoothness_threshold = 0.1f;
+    unsigned k_factor = 0;
+    // Section III.C: ground plane removed first with RANSAC; points within ground_distance of the plane
+    // and behind it (seen from the camera at the origin) get label 0.
+    bool remove_ground_plane = false;
+    float ground_distance = 0.01f; // m
+    int ground_ransac_iterations = 1000;
+    // Clouds with fewer finite points than this give an empty segmentation and a warning.
+    unsigned min_points = 100;
+
+    static LccpParams preset(Preset p);
+};
+
+struct Segment
+{
+    uint32_t label = 0;       // 1..N
+    uint32_t points = 0;      // input points with this label
+    uint32_t supervoxels = 0; // supervoxels merged into the segment
+    std::array<float, 3> centroid{};
+    std::array<float, 3> bbox_min{};
+    std::array<float, 3> bbox_max{};
+};
+
+struct LccpResult
+{
+    std::vector<uint32_t> labels;  // one per input point, row-major like the input; 0 = unlabeled
+    std::vector<Segment> segments; // sorted by label, labels 1..N
+    std::vector<std::pair<uint32_t, uint32_t>> adjacency; // (a, b) with a < b
+    std::size_t supervoxels = 0;
+    std::size_t ground_points = 0;       // points removed as ground (0 when not asked or no plane found)
+    std::array<float, 4> ground_plane{}; // n.x, n.y, n.z, d with n towards the camera (if found)
+    bool ground_found = false;
+    std::string warning; // non-empty when the segmentation was skipped or degraded
+    double seconds_ground = 0, seconds_supervoxels = 0, seconds_lccp = 0;
+};
+
+class LccpSegmenter
+{
+  public:
+    LccpSegmenter() = default;
+    explicit LccpSegmenter(const LccpParams& p) : params_(p) {}
+
+    void setParams(const LccpParams& p) { params_ = p; }
+    const LccpParams& params() const { return params_; }
+
+    // Never throws for degenerate input (empty, all NaN, tiny): returns an empty result with a warning.
+    LccpResult segment(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud) const;
+
+  private:
+    LccpParams params_;
+};
+
+} // namespace smx::lccp

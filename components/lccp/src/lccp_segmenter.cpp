@@ -1,0 +1,225 @@
+// LCCP segmentation over PCL's SupervoxelClustering + LCCPSegmentation (see lccp_segmenter.h).
+#include <smx/lccp/lccp_segmenter.h>
+
+#include <pcl/ModelCoefficients.h>
+#include <pcl/PointIndices.h>
+#include <pcl/common/point_tests.h>
+#include <pcl/sample_consensus/method_types.h>
+#include <pcl/sample_consensus/model_types.h>
+#include <pcl/segmentation/lccp_segmentation.h>
+#include <pcl/segmentation/sac_segmentation.h>
+#include <pcl/segmentation/supervoxel_clustering.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+namespace smx::lccp {
+
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0)
+{
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+void invalidate(pcl::PointXYZRGBA& p)
+{
+    p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+}
+
+std::size_t countFinite(const Cloud& c)
+{
+    return static_cast<std::size_t>(
+        std::count_if(c.begin(), c.end(), [](const pcl::PointXYZRGBA& p) { return pcl::isFinite(p); }));
+}
+
+// Section III.C: ground plane subtraction (RANSAC plane fit); removed points become NaN in `work`.
+void removeGroundPlane(Cloud& work, const LccpParams& params, LccpResult& r)
+{
+    pcl::PointIndices::Ptr finite(new pcl::PointIndices);
+    for (std::size_t i = 0; i < work.size(); ++i)
+        if (pcl::isFinite(work[i])) finite->indices.push_back(static_cast<int>(i));
+    if (finite->indices.size() < 3) return;
+
+    pcl::SACSegmentation<pcl::PointXYZRGBA> sac;
+    sac.setOptimizeCoefficients(true);
+    sac.setModelType(pcl::SACMODEL_PLANE);
+    sac.setMethodType(pcl::SAC_RANSAC);
+    sac.setDistanceThreshold(params.ground_distance);
+    sac.setMaxIterations(params.ground_ransac_iterations);
+    Cloud::ConstPtr in(&work, [](const Cloud*) {}); // non-owning: `work` outlives `sac`
+    sac.setInputCloud(in);
+    sac.setIndices(finite);
+    pcl::PointIndices inliers;
+    pcl::ModelCoefficients coeff;
+    sac.segment(inliers, coeff);
+    if (inliers.indices.empty() || coeff.values.size() != 4) {
+        r.warning = "no ground plane found; segmenting the whole cloud";
+        return;
+    }
+    float a = coeff.values[0], b = coeff.values[1], c = coeff.values[2], d = coeff.values[3];
+    if (d < 0) { // orient the normal towards the camera at the origin
+        a = -a, b = -b, c = -c, d = -d;
+    }
+    r.ground_plane = {a, b, c, d};
+    r.ground_found = true;
+    // Keep only points on the camera side, farther than ground_distance from the plane.
+    for (int i : finite->indices) {
+        pcl::PointXYZRGBA& p = work[static_cast<std::size_t>(i)];
+        if (a * p.x + b * p.y + c * p.z + d < params.ground_distance) {
+            invalidate(p);
+            ++r.ground_points;
+        }
+    }
+}
+
+// Per-segment point counts, centroids and boxes from the per-point labels; relabels to 1..N.
+void collectSegments(const Cloud& cloud, std::vector<uint32_t>& labels,
+                     const std::map<uint32_t, std::set<uint32_t>>& segToSv,
+                     const std::map<uint32_t, std::set<uint32_t>>& adjacency, LccpResult& r)
+{
+    struct Acc
+    {
+        uint32_t n = 0;
+        double sx = 0, sy = 0, sz = 0;
+        std::array<float, 3> lo{}, hi{};
+    };
+    std::map<uint32_t, Acc> acc;
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+        if (labels[i] == 0) continue;
+        const auto& p = cloud[i];
+        Acc& a = acc[labels[i]];
+        if (a.n == 0) a.lo = a.hi = {p.x, p.y, p.z};
+        ++a.n;
+        a.sx += p.x, a.sy += p.y, a.sz += p.z;
+        const std::array<float, 3> v{p.x, p.y, p.z};
+        for (int k = 0; k < 3; ++k)
+            a.lo[k] = std::min(a.lo[k], v[k]), a.hi[k] = std::max(a.hi[k], v[k]);
+    }
+    std::map<uint32_t, uint32_t> newLabel;
+    for (const auto& [raw, a] : acc) {
+        Segment s;
+        s.label = static_cast<uint32_t>(r.segments.size() + 1);
+        s.points = a.n;
+        auto sv = segToSv.find(raw);
+        s.supervoxels = sv == segToSv.end() ? 0 : static_cast<uint32_t>(sv->second.size());
+        s.centroid = {float(a.sx / a.n), float(a.sy / a.n), float(a.sz / a.n)};
+        s.bbox_min = a.lo;
+        s.bbox_max = a.hi;
+        newLabel[raw] = s.label;
+        r.segments.push_back(s);
+    }
+    for (uint32_t& l : labels)
+        if (l != 0) l = newLabel[l];
+    std::set<std::pair<uint32_t, uint32_t>> edges;
+    for (const auto& [a, ns] : adjacency) {
+        auto ia = newLabel.find(a);
+        if (ia == newLabel.end()) continue;
+        for (uint32_t b : ns) {
+            auto ib = newLabel.find(b);
+            if (ib == newLabel.end() || ib->second == ia->second) continue;
+            edges.insert(std::minmax(ia->second, ib->second));
+        }
+    }
+    r.adjacency.assign(edges.begin(), edges.end());
+}
+
+} // namespace
+
+LccpParams LccpParams::preset(Preset p)
+{
+    LccpParams params;
+    if (p == Preset::P2) { // Appendix, Tab. II, P2: v = 0.75 cm, s = 6 cm, n_filter = 1
+        params.voxel_resolution = 0.0075f;
+        params.seed_resolution = 0.06f;
+        params.n_filter = 1;
+    }
+    return params;
+}
+
+LccpResult LccpSegmenter::segment(const Cloud& cloud) const
+{
+    LccpResult r;
+    r.labels.assign(cloud.size(), 0);
+    const LccpParams& p = params_;
+    if (cloud.empty()) {
+        r.warning = "empty cloud: nothing to segment";
+        return r;
+    }
+    if (!(p.voxel_resolution > 0) || !(p.seed_resolution > 0)) {
+        r.warning = "voxel and seed resolution must be positive: nothing segmented";
+        return r;
+    }
+    Cloud::Ptr work(new Cloud(cloud));
+    work->is_dense = false;
+    if (p.use_single_camera_transform) {
+        // The camera transform takes log(z): points at or behind the camera have no voxel.
+        for (auto& pt : *work)
+            if (!(pt.z > 0)) invalidate(pt);
+    }
+    std::size_t finite = countFinite(*work);
+    if (finite < p.min_points) {
+        r.warning = "cloud has " + std::to_string(finite) + " finite points (fewer than " +
+                    std::to_string(p.min_points) + "): nothing segmented";
+        return r;
+    }
+    if (p.remove_ground_plane) {
+        auto t0 = Clock::now();
+        removeGroundPlane(*work, p, r);
+        r.seconds_ground = since(t0);
+        finite -= r.ground_points;
+        if (finite < p.min_points) {
+            r.warning = "only " + std::to_string(finite) + " points off the ground plane: nothing segmented";
+            return r;
+        }
+    }
+
+    // Appendix A.1: linear patch graph from supervoxels [15].
+    auto t0 = Clock::now();
+    pcl::SupervoxelClustering<pcl::PointXYZRGBA> super(p.voxel_resolution, p.seed_resolution);
+    super.setUseSingleCameraTransform(p.use_single_camera_transform);
+    super.setInputCloud(work);
+    super.setColorImportance(p.color_importance);
+    super.setSpatialImportance(p.spatial_importance);
+    super.setNormalImportance(p.normal_importance);
+    std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> clusters;
+    super.extract(clusters);
+    r.seconds_supervoxels = since(t0);
+    r.supervoxels = clusters.size();
+    if (clusters.empty()) {
+        r.warning = "no supervoxels: nothing segmented";
+        return r;
+    }
+    std::multimap<uint32_t, uint32_t> svAdjacency;
+    super.getSupervoxelAdjacency(svAdjacency);
+
+    // Appendix A.2-A.4: convexity graph (eq. 1-5), region growing, noise filter n_filter.
+    t0 = Clock::now();
+    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
+    lccp.setConcavityToleranceThreshold(p.concavity_tolerance_deg);
+    lccp.setSanityCheck(p.use_sanity_criterion);
+    lccp.setSmoothnessCheck(p.use_smoothness_check, p.voxel_resolution, p.seed_resolution, p.smoothness_threshold);
+    lccp.setKFactor(p.k_factor);
+    lccp.setMinSegmentSize(p.n_filter);
+    lccp.setInputSupervoxels(clusters, svAdjacency);
+    lccp.segment();
+    pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = super.getLabeledCloud(); // safe: input not empty
+    lccp.relabelCloud(*labeled);
+    std::map<uint32_t, std::set<uint32_t>> segToSv, segAdjacency;
+    lccp.getSegmentToSupervoxelMap(segToSv);
+    lccp.getSegmentAdjacencyMap(segAdjacency);
+    for (std::size_t i = 0; i < labeled->size() && i < r.labels.size(); ++i)
+        r.labels[i] = (*labeled)[i].label;
+    collectSegments(*work, r.labels, segToSv, segAdjacency, r);
+    r.seconds_lccp = since(t0);
+    return r;
+}
+
+} // namespace smx::lccp

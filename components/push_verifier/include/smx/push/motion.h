@@ -1,0 +1,59 @@
+// Estimating a hypothesis's motion and verifying, correcting and extending it after a push
+// (Schiebener et al., sections IV-A and IV-B).
+#pragma once
+
+#include <smx/push/change_detection.h>
+#include <smx/push/rgbd_cloud.h>
+
+#include <Eigen/Geometry>
+
+namespace smx::push {
+
+struct MotionParams
+{
+    float maxColorDistanceM = 0.10f;   // section IV-A: the maximal colour distance is worth 10 cm
+    float correspondenceRadius = 0.05f;  // m; neighbours searched this far (exact when the best is closer)
+    int maxIterations = 40;
+    double minImprovement = 1e-4;      // relative reduction of the mean distance that continues ICP
+    float refineFactor = 2.0f;         // section IV-A refinement: drop points farther than this x mean
+    float minMotion = 0.03f;           // m; footnote 3: "a threshold of 3 cm turned out to be definitely safe"
+    float maxMeanDistance = 0.02f;     // m (cartesian + colour); "the match must be good"
+    double minChangedFraction = 0.5;   // "the relocalized hypothesis must lie mostly in image regions that have changed"
+    float pointDistance = 0.015f;      // m; a verified point matches its neighbour at most this well
+    float extensionRadius = 0.01f;     // m; candidates this close to verified points are added
+};
+
+struct MotionEstimate
+{
+    Eigen::Isometry3f transform = Eigen::Isometry3f::Identity();  // before -> after
+    double meanDistance = 0;  // mean combined distance of the matched points
+    size_t matched = 0;       // source points with a neighbour within the radius
+    double score = 0;         // mean distance with unmatched points counted at the radius: lower is better
+    float motion = 0;         // largest displacement of a hypothesis point, m
+};
+
+// ICP on the combined cartesian + normalized-RGB distance, from one initial pose.
+MotionEstimate icp(const RgbdCloud& before, const std::vector<uint32_t>& points, const RgbdCloud& after,
+                   const Eigen::Isometry3f& initial, const MotionParams& p);
+
+// Section IV-A: ICP from several initial poses (the original one and `initialGuesses`), the best
+// refined on its inliers.
+MotionEstimate estimateMotion(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after,
+                              const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p);
+
+struct Verification
+{
+    bool accepted = false;
+    const char* reason = "";            // why not, when not accepted
+    MotionEstimate motion;
+    std::vector<uint32_t> verified;     // points of `after` confirmed as the object's
+    std::vector<uint32_t> candidates;   // points of `after` added near verified ones, to be confirmed
+    Hypothesis next;                    // verified + candidates: the hypothesis in the new cloud
+};
+
+// Section IV-B: accept the motion (large enough, good match, mostly in changed regions), verify
+// each point, drop the false ones, extend with candidates inside the changed regions.
+Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after, const ChangeResult& change,
+                    const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p);
+
+}  // namespace smx::push

@@ -1,0 +1,92 @@
+// The physics world of the TabletopSimulator on Bullet: the table static, each object one
+// dynamic rigid body (a compound for several shapes), a fixed time step, deterministic.
+#pragma once
+
+#include <smx/simulator/scene.h>
+
+#include <map>
+#include <memory>
+#include <set>
+
+namespace smx::simulator {
+
+// One primitive placed in the world, with the label it renders as (0: table, background).
+struct WorldShape
+{
+    Shape shape; // shape.pose is its pose in the world here
+    uint32_t label = 0;
+};
+
+struct WorldOptions
+{
+    double timeStep = 1.0 / 240.0; // s, fixed
+    double gravity = 9.81;         // m/s²
+    double floorBelowTable = 0.75; // a floor this far below the table top catches what falls off (m)
+    // Settled: every object slower than these for `settleHold` seconds (or asleep in Bullet).
+    double settleLinear = 0.005; // m/s
+    double settleAngular = 0.05; // rad/s
+    double settleHold = 0.2;     // s
+};
+
+struct SettleResult
+{
+    bool settled = false;
+    double time = 0; // simulated seconds stepped
+};
+
+struct PushParams
+{
+    Eigen::Vector3d contact = Eigen::Vector3d::Zero();    // world frame, m: where the pusher's front touches
+    Eigen::Vector3d direction = Eigen::Vector3d::UnitX(); // world frame (normalized here)
+    double distance = 0.1;                                // m
+    double speed = 0.05;                                  // m/s
+    double pusherRadius = 0.01;                           // m, a sphere (a fingertip)
+    double handPoseEvery = 0.05;                          // s between recorded hand poses
+    double settleLimit = 5.0;                             // s of settling after the push
+};
+
+struct PushOutcome
+{
+    double distanceMoved = 0;    // m, by the pusher
+    std::vector<Pose> handPoses; // pusher centre, x axis along the push, along the way
+    std::set<uint32_t> touched;  // ids of objects the pusher touched
+    SettleResult settle;
+};
+
+class World
+{
+  public:
+    explicit World(const Scene& scene, const WorldOptions& options = {});
+    ~World();
+    World(const World&) = delete;
+    World& operator=(const World&) = delete;
+
+    const Scene& scene() const { return scene_; }
+    const WorldOptions& options() const { return options_; }
+
+    void step(int steps = 1);
+    double time() const { return time_; }
+    // Steps until every object is at rest, or `timeLimit` simulated seconds have passed.
+    SettleResult settle(double timeLimit = 5.0);
+    bool atRest() const;
+
+    // Ground-truth pose of each object's frame (as in the scene file) by id.
+    std::map<uint32_t, Pose> poses() const;
+    Pose pose(uint32_t id) const;
+
+    // Every primitive in world coordinates, table first, for the renderer.
+    std::vector<WorldShape> shapes() const;
+
+    // Moves a kinematic sphere from `contact − direction·radius` along `direction` for `distance`
+    // at `speed` with physics stepping, removes it, then settles.
+    PushOutcome push(const PushParams& params);
+
+  private:
+    struct Impl;
+    Scene scene_;
+    WorldOptions options_;
+    std::unique_ptr<Impl> impl_;
+    double time_ = 0;
+};
+
+} // namespace smx::simulator

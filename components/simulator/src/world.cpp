@@ -1,0 +1,270 @@
+#include <smx/simulator/world.h>
+
+#include <btBulletDynamicsCommon.h>
+
+#include <cmath>
+
+namespace smx::simulator {
+
+namespace {
+
+btVector3 bt(const Eigen::Vector3d& v)
+{
+    return btVector3(btScalar(v.x()), btScalar(v.y()), btScalar(v.z()));
+}
+Eigen::Vector3d eig(const btVector3& v)
+{
+    return {v.x(), v.y(), v.z()};
+}
+
+btTransform bt(const Eigen::Isometry3d& T)
+{
+    const Eigen::Quaterniond q(T.rotation());
+    return btTransform(btQuaternion(btScalar(q.x()), btScalar(q.y()), btScalar(q.z()), btScalar(q.w())),
+                       bt(Eigen::Vector3d(T.translation())));
+}
+
+Eigen::Isometry3d eig(const btTransform& t)
+{
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    const btQuaternion q = t.getRotation();
+    T.linear() = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).normalized().toRotationMatrix();
+    T.translation() = eig(t.getOrigin());
+    return T;
+}
+
+std::unique_ptr<btCollisionShape> makeShape(const Shape& s)
+{
+    switch (s.type) {
+    case ShapeType::Box:
+        return std::make_unique<btBoxShape>(bt(Eigen::Vector3d(0.5 * s.size)));
+    case ShapeType::Cylinder:
+        return std::make_unique<btCylinderShapeZ>(
+            btVector3(btScalar(s.radius), btScalar(s.radius), btScalar(0.5 * s.height)));
+    case ShapeType::Sphere:
+        return std::make_unique<btSphereShape>(btScalar(s.radius));
+    }
+    return nullptr;
+}
+
+} // namespace
+
+struct World::Impl
+{
+    btDefaultCollisionConfiguration config;
+    btCollisionDispatcher dispatcher{&config};
+    btDbvtBroadphase broadphase;
+    btSequentialImpulseConstraintSolver solver;
+    btDiscreteDynamicsWorld world{&dispatcher, &broadphase, &solver, &config};
+
+    std::vector<std::unique_ptr<btCollisionShape>> shapes; // owned, children included
+    std::vector<std::unique_ptr<btMotionState>> motions;
+    std::vector<std::unique_ptr<btRigidBody>> statics;
+    struct Body
+    {
+        uint32_t id;
+        std::unique_ptr<btRigidBody> body;
+        Eigen::Isometry3d comInObject; // the body frame (centre of mass) in the object frame
+    };
+    std::vector<Body> bodies;
+    double restFor = 0;
+
+    ~Impl()
+    {
+        for (auto& b : bodies)
+            world.removeRigidBody(b.body.get());
+        for (auto& s : statics)
+            world.removeRigidBody(s.get());
+    }
+
+    btRigidBody* addStatic(std::unique_ptr<btCollisionShape> shape, const Eigen::Isometry3d& T, double friction)
+    {
+        motions.push_back(std::make_unique<btDefaultMotionState>(bt(T)));
+        btRigidBody::btRigidBodyConstructionInfo info(0, motions.back().get(), shape.get());
+        info.m_friction = btScalar(friction);
+        statics.push_back(std::make_unique<btRigidBody>(info));
+        shapes.push_back(std::move(shape));
+        world.addRigidBody(statics.back().get());
+        return statics.back().get();
+    }
+};
+
+World::World(const Scene& scene, const WorldOptions& options)
+    : scene_(scene), options_(options), impl_(std::make_unique<Impl>())
+{
+    Impl& w = *impl_;
+    w.world.setGravity(btVector3(0, 0, btScalar(-options.gravity)));
+
+    w.addStatic(makeShape(Shape{ShapeType::Box, scene.table.size, 0, 0, {}, {}}), scene.table.pose.isometry(),
+                scene.table.friction);
+    Eigen::Isometry3d floor = Eigen::Isometry3d::Identity();
+    floor.translation() = Eigen::Vector3d(0, 0, scene.table.topZ() - options.floorBelowTable - 0.05);
+    w.addStatic(std::make_unique<btBoxShape>(btVector3(10, 10, 0.05)), floor, 0.6);
+
+    for (const Object& o : scene.objects) {
+        // Centre of mass: volume-weighted centroid of the shapes (uniform density).
+        double volume = 0;
+        Eigen::Vector3d com = Eigen::Vector3d::Zero();
+        for (const Shape& s : o.shapes) {
+            volume += s.volume();
+            com += s.volume() * s.pose.position;
+        }
+        com /= volume;
+        Eigen::Isometry3d comInObject = Eigen::Isometry3d::Identity();
+        comInObject.translation() = com;
+
+        auto compound = std::make_unique<btCompoundShape>();
+        for (const Shape& s : o.shapes) {
+            auto child = makeShape(s);
+            compound->addChildShape(bt(Eigen::Isometry3d(comInObject.inverse() * s.pose.isometry())), child.get());
+            w.shapes.push_back(std::move(child));
+        }
+        btVector3 inertia(0, 0, 0);
+        compound->calculateLocalInertia(btScalar(o.mass), inertia);
+        w.motions.push_back(
+            std::make_unique<btDefaultMotionState>(bt(Eigen::Isometry3d(o.pose.isometry() * comInObject))));
+        btRigidBody::btRigidBodyConstructionInfo info(btScalar(o.mass), w.motions.back().get(), compound.get(),
+                                                      inertia);
+        info.m_friction = btScalar(o.friction);
+        info.m_rollingFriction = btScalar(0.001);
+        info.m_spinningFriction = btScalar(0.001);
+        info.m_linearDamping = btScalar(0.05);
+        info.m_angularDamping = btScalar(0.1);
+        auto body = std::make_unique<btRigidBody>(info);
+        body->setSleepingThresholds(btScalar(options.settleLinear * 2), btScalar(options.settleAngular * 2));
+        w.world.addRigidBody(body.get());
+        w.shapes.push_back(std::move(compound));
+        w.bodies.push_back({o.id, std::move(body), comInObject});
+    }
+}
+
+World::~World() = default;
+
+void World::step(int steps)
+{
+    const btScalar dt = btScalar(options_.timeStep);
+    for (int i = 0; i < steps; ++i) {
+        impl_->world.stepSimulation(dt, 1, dt);
+        time_ += options_.timeStep;
+        impl_->restFor = atRest() ? impl_->restFor + options_.timeStep : 0;
+    }
+}
+
+bool World::atRest() const
+{
+    for (const auto& b : impl_->bodies) {
+        if (!b.body->isActive()) continue;
+        if (b.body->getLinearVelocity().length() > options_.settleLinear) return false;
+        if (b.body->getAngularVelocity().length() > options_.settleAngular) return false;
+    }
+    return true;
+}
+
+SettleResult World::settle(double timeLimit)
+{
+    SettleResult r;
+    impl_->restFor = 0;
+    while (r.time < timeLimit) {
+        step();
+        r.time += options_.timeStep;
+        if (impl_->restFor >= options_.settleHold - 1e-9) {
+            r.settled = true;
+            break;
+        }
+    }
+    return r;
+}
+
+std::map<uint32_t, Pose> World::poses() const
+{
+    std::map<uint32_t, Pose> out;
+    for (const auto& b : impl_->bodies)
+        out[b.id] = Pose::fromIsometry(eig(b.body->getWorldTransform()) * b.comInObject.inverse());
+    return out;
+}
+
+Pose World::pose(uint32_t id) const
+{
+    for (const auto& b : impl_->bodies)
+        if (b.id == id) return Pose::fromIsometry(eig(b.body->getWorldTransform()) * b.comInObject.inverse());
+    throw std::out_of_range("no object with id " + std::to_string(id));
+}
+
+std::vector<WorldShape> World::shapes() const
+{
+    std::vector<WorldShape> out;
+    Shape table{ShapeType::Box, scene_.table.size, 0, 0, scene_.table.pose, scene_.table.color};
+    out.push_back({table, 0});
+    const auto now = poses();
+    for (const Object& o : scene_.objects) {
+        const Eigen::Isometry3d T = now.at(o.id).isometry();
+        for (const Shape& s : o.shapes) {
+            WorldShape ws{s, o.id};
+            ws.shape.pose = Pose::fromIsometry(T * s.pose.isometry());
+            out.push_back(ws);
+        }
+    }
+    return out;
+}
+
+PushOutcome World::push(const PushParams& p)
+{
+    PushOutcome out;
+    Impl& w = *impl_;
+    const Eigen::Vector3d dir = p.direction.normalized();
+    if (!(p.distance > 0) || !(p.speed > 0) || !dir.allFinite()) {
+        out.settle = settle(p.settleLimit);
+        return out;
+    }
+    // Hand orientation: x along the push, z as close to world up as possible.
+    Eigen::Vector3d z = Eigen::Vector3d::UnitZ() - Eigen::Vector3d::UnitZ().dot(dir) * dir;
+    if (z.norm() < 1e-6) z = Eigen::Vector3d::UnitY();
+    z.normalize();
+    Eigen::Matrix3d R;
+    R << dir, z.cross(dir), z;
+    const Eigen::Quaterniond q(R);
+
+    const Eigen::Vector3d start = p.contact - dir * p.pusherRadius;
+    Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+    T.linear() = R;
+    T.translation() = start;
+
+    btSphereShape sphere(btScalar(p.pusherRadius));
+    btDefaultMotionState motion(bt(T));
+    btRigidBody::btRigidBodyConstructionInfo info(0, &motion, &sphere);
+    info.m_friction = 0.3f;
+    btRigidBody pusher(info);
+    pusher.setCollisionFlags(pusher.getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+    pusher.setActivationState(DISABLE_DEACTIVATION);
+    w.world.addRigidBody(&pusher);
+    for (auto& b : w.bodies)
+        b.body->activate(true);
+
+    const int steps = std::max(1, static_cast<int>(std::ceil(p.distance / p.speed / options_.timeStep)));
+    const int poseEvery = std::max(1, static_cast<int>(std::lround(p.handPoseEvery / options_.timeStep)));
+    out.handPoses.push_back(Pose{start, q});
+    for (int i = 1; i <= steps; ++i) {
+        const double s = p.distance * i / steps;
+        T.translation() = start + dir * s;
+        motion.setWorldTransform(bt(T));
+        step();
+        out.distanceMoved = s;
+        if (i % poseEvery == 0 || i == steps) out.handPoses.push_back(Pose{Eigen::Vector3d(T.translation()), q});
+        const int manifolds = w.dispatcher.getNumManifolds();
+        for (int m = 0; m < manifolds; ++m) {
+            const btPersistentManifold* pm = w.dispatcher.getManifoldByIndexInternal(m);
+            if (pm->getNumContacts() == 0) continue;
+            const btCollisionObject* other = nullptr;
+            if (pm->getBody0() == &pusher) other = pm->getBody1();
+            if (pm->getBody1() == &pusher) other = pm->getBody0();
+            if (!other) continue;
+            for (const auto& b : w.bodies)
+                if (b.body.get() == other) out.touched.insert(b.id);
+        }
+    }
+    w.world.removeRigidBody(&pusher);
+    out.settle = settle(p.settleLimit);
+    return out;
+}
+
+} // namespace smx::simulator

@@ -1,0 +1,316 @@
+// smx_lccp on plain data: two boxes on a table rendered in code, degenerate clouds, a real Kinect cloud.
+#include <smx/lccp/lccp_segmenter.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/io/pcd_io.h>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <random>
+
+using smx::lccp::LccpParams;
+using smx::lccp::LccpResult;
+using smx::lccp::LccpSegmenter;
+using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+using V3 = std::array<double, 3>;
+
+namespace {
+
+struct Box
+{
+    V3 lo, hi;
+};
+
+V3 cross(const V3& a, const V3& b)
+{
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+}
+V3 normalized(const V3& a)
+{
+    const double n = std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
+    return {a[0] / n, a[1] / n, a[2] / n};
+}
+
+// Ray/box slab test: the entry distance, or infinity.
+double hitBox(const V3& o, const V3& d, const Box& b)
+{
+    double t0 = 0, t1 = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+        if (std::abs(d[k]) < 1e-12) {
+            if (o[k] < b.lo[k] || o[k] > b.hi[k]) return std::numeric_limits<double>::infinity();
+            continue;
+        }
+        double a = (b.lo[k] - o[k]) / d[k], c = (b.hi[k] - o[k]) / d[k];
+        if (a > c) std::swap(a, c);
+        t0 = std::max(t0, a), t1 = std::min(t1, c);
+        if (t0 > t1) return std::numeric_limits<double>::infinity();
+    }
+    return t0;
+}
+
+const Box kBoxA{{-0.20, -0.05, 0.0}, {-0.05, 0.10, 0.15}};
+const Box kBoxB{{0.05, -0.10, 0.0}, {0.20, 0.05, 0.10}};
+
+// A table (z = 0, 1 m x 1 m) with two boxes, seen by a pinhole camera from (0, -0.7, 0.7) looking at
+// the table centre; points in the camera frame (x right, y down, z forward), NaN where nothing is hit.
+Cloud renderScene(unsigned width, unsigned height)
+{
+    const double f = 525.0 * width / 640.0, cx = (width - 1) / 2.0, cy = (height - 1) / 2.0;
+    const V3 c{0, -0.7, 0.7};
+    const V3 z = normalized({0 - c[0], 0 - c[1], 0.05 - c[2]});
+    const V3 x = normalized(cross(z, {0, 0, 1}));
+    const V3 y = cross(z, x);
+    std::mt19937 rng(7);
+    std::normal_distribution<double> noise(0.0, 0.0005);
+    Cloud cloud(width, height);
+    for (unsigned v = 0; v < height; ++v) {
+        for (unsigned u = 0; u < width; ++u) {
+            const V3 dc{(u - cx) / f, (v - cy) / f, 1.0};
+            const V3 dw{x[0] * dc[0] + y[0] * dc[1] + z[0] * dc[2], x[1] * dc[0] + y[1] * dc[1] + z[1] * dc[2],
+                        x[2] * dc[0] + y[2] * dc[1] + z[2] * dc[2]};
+            double t = std::numeric_limits<double>::infinity();
+            int what = 0;
+            if (dw[2] < 0) {
+                const double tt = -c[2] / dw[2];
+                const double px = c[0] + tt * dw[0], py = c[1] + tt * dw[1];
+                if (std::abs(px) < 0.5 && std::abs(py) < 0.5) t = tt, what = 1;
+            }
+            if (double ta = hitBox(c, dw, kBoxA); ta < t) t = ta, what = 2;
+            if (double tb = hitBox(c, dw, kBoxB); tb < t) t = tb, what = 3;
+            pcl::PointXYZRGBA& p = cloud.at(u, v);
+            if (what == 0) {
+                p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
+                continue;
+            }
+            const double s = t * (1.0 + noise(rng));
+            p.x = float(s * dc[0]), p.y = float(s * dc[1]), p.z = float(s * dc[2]);
+            p.r = what == 2 ? 200 : 80, p.g = what == 3 ? 200 : 80, p.b = 80, p.a = 255;
+        }
+    }
+    cloud.is_dense = false;
+    return cloud;
+}
+
+// Box centre in the camera frame of renderScene.
+std::array<float, 3> toCamera(const V3& w)
+{
+    const V3 c{0, -0.7, 0.7};
+    const V3 z = normalized({0 - c[0], 0 - c[1], 0.05 - c[2]});
+    const V3 x = normalized(cross(z, {0, 0, 1}));
+    const V3 y = cross(z, x);
+    const V3 d{w[0] - c[0], w[1] - c[1], w[2] - c[2]};
+    auto dot = [](const V3& a, const V3& b) { return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]; };
+    return {float(dot(d, x)), float(dot(d, y)), float(dot(d, z))};
+}
+
+std::size_t bigSegments(const LccpResult& r, uint32_t minPoints)
+{
+    return static_cast<std::size_t>(std::count_if(r.segments.begin(), r.segments.end(),
+                                                  [&](const smx::lccp::Segment& s) { return s.points >= minPoints; }));
+}
+
+void checkConsistent(const Cloud& in, const LccpResult& r)
+{
+    REQUIRE(r.labels.size() == in.size());
+    std::vector<uint32_t> counts(r.segments.size() + 1, 0);
+    for (std::size_t i = 0; i < in.size(); ++i) {
+        REQUIRE(r.labels[i] <= r.segments.size());
+        if (!pcl::isFinite(in[i])) CHECK(r.labels[i] == 0);
+        ++counts[r.labels[i]];
+    }
+    for (std::size_t k = 0; k < r.segments.size(); ++k) {
+        CHECK(r.segments[k].label == k + 1);
+        CHECK(r.segments[k].points == counts[k + 1]);
+    }
+    for (const auto& [a, b] : r.adjacency) {
+        CHECK(a < b);
+        CHECK(a >= 1);
+        CHECK(b <= r.segments.size());
+    }
+}
+
+double secondsOf(const std::function<void()>& f)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    f();
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+} // namespace
+
+TEST_CASE("presets are the paper's table II values")
+{
+    const LccpParams p1 = LccpParams::preset(smx::lccp::Preset::P1);
+    CHECK(p1.voxel_resolution == Approx(0.005));
+    CHECK(p1.seed_resolution == Approx(0.02));
+    CHECK(p1.n_filter == 3);
+    CHECK(p1.concavity_tolerance_deg == Approx(10));
+    CHECK(p1.use_sanity_criterion);
+    const LccpParams p2 = LccpParams::preset(smx::lccp::Preset::P2);
+    CHECK(p2.voxel_resolution == Approx(0.0075));
+    CHECK(p2.seed_resolution == Approx(0.06));
+    CHECK(p2.n_filter == 1);
+    const LccpParams def;
+    CHECK(def.voxel_resolution == p1.voxel_resolution);
+}
+
+TEST_CASE("two boxes on a table with the ground plane removed give two segments at the boxes")
+{
+    const Cloud cloud = renderScene(320, 240);
+    LccpParams p;
+    p.remove_ground_plane = true;
+    const LccpResult r = LccpSegmenter(p).segment(cloud);
+    INFO("warning: " << r.warning);
+    checkConsistent(cloud, r);
+    CHECK(r.ground_found);
+    CHECK(r.ground_points > 10000);
+    REQUIRE(bigSegments(r, 300) == 2);
+    for (const Box& b : {kBoxA, kBoxB}) {
+        const auto c = toCamera({(b.lo[0] + b.hi[0]) / 2, (b.lo[1] + b.hi[1]) / 2, (b.lo[2] + b.hi[2]) / 2});
+        bool found = false;
+        for (const auto& s : r.segments) {
+            if (s.points < 300) continue;
+            const double d = std::hypot(s.centroid[0] - c[0], s.centroid[1] - c[1], s.centroid[2] - c[2]);
+            found = found || d < 0.08;
+            for (int k = 0; k < 3; ++k)
+                CHECK(s.bbox_min[k] <= s.centroid[k]);
+            for (int k = 0; k < 3; ++k)
+                CHECK(s.bbox_max[k] >= s.centroid[k]);
+        }
+        CHECK(found);
+    }
+}
+
+TEST_CASE("two boxes on a table without ground removal give the table as a segment adjacent to the boxes")
+{
+    const Cloud cloud = renderScene(320, 240);
+    const LccpResult r = LccpSegmenter().segment(cloud);
+    INFO("warning: " << r.warning);
+    checkConsistent(cloud, r);
+    CHECK(r.warning.empty());
+    CHECK(bigSegments(r, 300) >= 3);
+    CHECK(!r.adjacency.empty());
+}
+
+TEST_CASE("an unorganized cloud is segmented like the organized one with labels in its order")
+{
+    Cloud organized = renderScene(320, 240);
+    Cloud cloud;
+    for (const auto& p : organized)
+        if (pcl::isFinite(p)) cloud.push_back(p);
+    std::shuffle(cloud.begin(), cloud.end(), std::mt19937(3));
+    cloud.width = static_cast<uint32_t>(cloud.size());
+    cloud.height = 1;
+    LccpParams p;
+    p.remove_ground_plane = true;
+    const LccpResult r = LccpSegmenter(p).segment(cloud);
+    checkConsistent(cloud, r);
+    CHECK(bigSegments(r, 300) == 2);
+}
+
+TEST_CASE("degenerate clouds give an empty segmentation and a warning")
+{
+    LccpParams withGround;
+    withGround.remove_ground_plane = true;
+    for (const LccpParams& p : {LccpParams(), withGround}) {
+        for (bool camera : {false, true}) {
+            LccpParams q = p;
+            q.use_single_camera_transform = camera;
+            SECTION("empty")
+            {
+                const LccpResult r = LccpSegmenter(q).segment(Cloud());
+                CHECK(r.labels.empty());
+                CHECK(r.segments.empty());
+                CHECK(!r.warning.empty());
+            }
+            SECTION("all NaN, organized")
+            {
+                Cloud c(64, 48);
+                for (auto& pt : c)
+                    pt.x = pt.y = pt.z = std::numeric_limits<float>::quiet_NaN();
+                c.is_dense = false;
+                const LccpResult r = LccpSegmenter(q).segment(c);
+                CHECK(r.labels.size() == c.size());
+                CHECK(std::all_of(r.labels.begin(), r.labels.end(), [](uint32_t l) { return l == 0; }));
+                CHECK(r.segments.empty());
+                CHECK(!r.warning.empty());
+            }
+            SECTION("tiny")
+            {
+                Cloud c;
+                for (int i = 0; i < 5; ++i) {
+                    pcl::PointXYZRGBA pt;
+                    pt.x = 0.01f * i, pt.y = 0, pt.z = 1;
+                    c.push_back(pt);
+                }
+                const LccpResult r = LccpSegmenter(q).segment(c);
+                CHECK(r.labels.size() == 5);
+                CHECK(r.segments.empty());
+                CHECK(!r.warning.empty());
+            }
+            SECTION("only a plane: ground removal leaves nothing")
+            {
+                Cloud c(100, 100);
+                for (unsigned v = 0; v < 100; ++v)
+                    for (unsigned u = 0; u < 100; ++u)
+                        c.at(u, v).x = u * 0.01f, c.at(u, v).y = v * 0.01f, c.at(u, v).z = 1;
+                const LccpResult r = LccpSegmenter(q).segment(c);
+                CHECK(r.labels.size() == c.size());
+                if (q.remove_ground_plane) CHECK(r.segments.empty());
+                if (q.remove_ground_plane) CHECK(!r.warning.empty());
+            }
+        }
+    }
+}
+
+TEST_CASE("time per VGA frame of two synthetic boxes with P1 and P2 (printed not asserted)")
+{
+    const Cloud cloud = renderScene(640, 480);
+    for (auto preset : {smx::lccp::Preset::P1, smx::lccp::Preset::P2}) {
+        LccpParams p = LccpParams::preset(preset);
+        p.remove_ground_plane = true;
+        LccpResult r;
+        const double s = secondsOf([&] { r = LccpSegmenter(p).segment(cloud); });
+        WARN("synthetic VGA " << (preset == smx::lccp::Preset::P1 ? "P1" : "P2") << ": " << s * 1000 << " ms (ground "
+                              << r.seconds_ground * 1000 << ", supervoxels " << r.seconds_supervoxels * 1000
+                              << ", lccp " << r.seconds_lccp * 1000 << "), " << r.segments.size() << " segments");
+        checkConsistent(cloud, r);
+        CHECK(bigSegments(r, 1000) == 2);
+    }
+}
+
+TEST_CASE("milk_cartoon_all_small_clorox.pcd with ground removal has at least 3 segments of 2000 points or more")
+{
+    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    if (!std::filesystem::exists(path)) {
+        WARN("skipped: " << path << " not found");
+        return;
+    }
+    Cloud cloud;
+    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
+    REQUIRE(cloud.width == 640);
+    REQUIRE(cloud.height == 480);
+    for (bool camera : {false, true}) {
+        LccpParams p;
+        p.remove_ground_plane = true;
+        p.use_single_camera_transform = camera;
+        LccpResult r;
+        const double s = secondsOf([&] { r = LccpSegmenter(p).segment(cloud); });
+        checkConsistent(cloud, r);
+        const std::size_t big = bigSegments(r, 2000);
+        std::string sizes;
+        for (const auto& seg : r.segments)
+            if (seg.points >= 2000) sizes += " " + std::to_string(seg.points);
+        WARN("milk_cartoon P1 single_camera_transform=" << camera << ": " << big << " segments >= 2000 points ("
+                                                        << sizes << " ) of " << r.segments.size() << ", ground "
+                                                        << r.ground_points << " points, " << s * 1000 << " ms");
+        if (!camera) CHECK(big >= 3);
+    }
+}

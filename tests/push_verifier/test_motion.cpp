@@ -1,0 +1,86 @@
+// Motion estimation by ICP on the combined distance, and verification (sections IV-A, IV-B).
+#include "scene.h"
+
+#include <smx/push/motion.h>
+
+#include <catch2/catch.hpp>
+
+using namespace smx::push;
+using namespace smx::push::testing;
+
+namespace {
+
+// A textured box (two colours) so that colour helps the match, as in the paper.
+std::vector<Box> box(int x, int y)
+{
+    return {{x, y, x + 6, y + 12, 0.06f, 200, 40, 40}, {x + 6, y, x + 12, y + 12, 0.06f, 40, 40, 200}};
+}
+
+}  // namespace
+
+TEST_CASE("ICP from the push direction finds a box moved beyond the correspondence radius")
+{
+    const RgbdCloud before = tableScene(100, 60, box(20, 20));
+    const RgbdCloud after = tableScene(100, 60, box(35, 20));  // 15 px = 0.141 m at z = 0.94 m
+    const Hypothesis h = pixels(before, 1, 20, 20, 32, 32);
+    MotionParams p;
+    const float dx = 15 * 0.94f / 100.0f;
+    // From the original pose alone ICP cannot reach it (5 cm radius); from the push direction it does.
+    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
+    guess.translate(Eigen::Vector3f(0.12f, 0, 0));
+    const MotionEstimate m = estimateMotion(before, h, after, {guess}, p);
+    // Within one pixel (9.4 mm): point-to-point ICP on a regular pixel grid may stop a pixel short.
+    CHECK(m.transform.translation().x() == Approx(dx).margin(0.0095));
+    CHECK(std::abs(m.transform.translation().y()) < 0.005);
+    CHECK(m.meanDistance < 0.005);
+    CHECK(m.motion == Approx(dx).margin(0.0095));
+}
+
+TEST_CASE("a moved hypothesis is accepted, verified in the new cloud and extended to the whole object")
+{
+    const RgbdCloud before = tableScene(100, 60, box(20, 20));
+    const RgbdCloud after = tableScene(100, 60, box(35, 20));
+    const ChangeResult change = detectChange(before, after);
+    // The initial hypothesis covers two thirds of the box plus a strip of table.
+    Hypothesis h = pixels(before, 1, 20, 20, 28, 32);
+    const Hypothesis table = pixels(before, 2, 20, 33, 28, 36);
+    h.points.insert(h.points.end(), table.points.begin(), table.points.end());
+    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
+    guess.translate(Eigen::Vector3f(0.12f, 0, 0));
+    const Verification v = verify(before, h, after, change, {guess}, MotionParams{});
+    INFO(v.reason);
+    REQUIRE(v.accepted);
+    // The table strip is not verified: it did not change.
+    for (uint32_t j : v.verified) CHECK(after.xyz[3 * j + 2] < 0.95f);
+    // Most of the 96 box pixels of the hypothesis (a pixel-grid ICP may stop one column short).
+    CHECK(v.verified.size() >= 64);
+    // Extension: a band of changed box pixels next to the verified ones, nothing of the table.
+    REQUIRE_FALSE(v.candidates.empty());
+    for (uint32_t j : v.candidates) CHECK(after.xyz[3 * j + 2] < 0.95f);
+    CHECK(v.next.points.size() == v.verified.size() + v.candidates.size());
+    CHECK(v.next.points.size() <= 144);  // the whole box in the new cloud
+}
+
+TEST_CASE("a push that moved nothing is not accepted, and says so")
+{
+    const RgbdCloud scene = tableScene(100, 60, box(20, 20));
+    const Hypothesis h = pixels(scene, 1, 20, 20, 32, 32);
+    const Verification v = verify(scene, h, scene, detectChange(scene, scene), {}, MotionParams{});
+    CHECK_FALSE(v.accepted);
+    CHECK(v.reason == std::string("did not move"));
+    CHECK(v.verified.empty());
+}
+
+TEST_CASE("a good match outside the changed regions is rejected")
+{
+    // The table moved under nothing: a hypothesis on plain table matches itself anywhere.
+    const RgbdCloud before = tableScene(100, 60, box(20, 20));
+    const RgbdCloud after = tableScene(100, 60, box(35, 20));
+    const Hypothesis tablePatch = pixels(before, 3, 60, 40, 80, 55);
+    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
+    guess.translate(Eigen::Vector3f(0.05f, 0, 0));
+    MotionParams p;
+    p.minMotion = 0.01f;
+    const Verification v = verify(before, tablePatch, after, detectChange(before, after), {guess}, p);
+    CHECK_FALSE(v.accepted);
+}

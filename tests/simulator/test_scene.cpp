@@ -1,0 +1,146 @@
+#include <smx/simulator/scene.h>
+#include <smx/simulator/world.h>
+
+#include <catch2/catch.hpp>
+
+#include <filesystem>
+
+using namespace smx::simulator;
+
+namespace {
+std::string scenePath(const std::string& name)
+{
+    return std::string(SMX_SCENES_DIR) + "/" + name + ".yaml";
+}
+
+std::string errorOf(const std::string& yaml)
+{
+    try {
+        parseScene(yaml, "bad.yaml");
+    } catch (const SceneError& e) {
+        return e.what();
+    }
+    return "";
+}
+} // namespace
+
+TEST_CASE("every scene in config/scenes loads", "[scene]")
+{
+    int count = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(SMX_SCENES_DIR)) {
+        if (entry.path().extension() != ".yaml") continue;
+        INFO(entry.path());
+        const Scene s = loadScene(entry.path().string());
+        CHECK(!s.objects.empty());
+        CHECK(!s.name.empty());
+        ++count;
+    }
+    CHECK(count >= 8);
+}
+
+TEST_CASE("a compound scene keeps shapes, local poses, colours, mass and friction", "[scene]")
+{
+    const Scene s = loadScene(scenePath("step"));
+    REQUIRE(s.objects.size() == 1);
+    const Object& o = s.objects[0];
+    CHECK(o.id == 1);
+    CHECK(o.mass == Approx(0.4));
+    CHECK(o.friction == Approx(0.6));
+    REQUIRE(o.shapes.size() == 2);
+    CHECK(o.shapes[1].type == ShapeType::Box);
+    CHECK(o.shapes[1].pose.position.y() == Approx(0.03));
+    CHECK(o.shapes[1].pose.position.z() == Approx(0.075));
+    CHECK(o.shapes[0].color == Color{190, 150, 100}); // the object's colour is the shapes' default
+    CHECK(s.table.topZ() == Approx(0.0));
+
+    const Scene mug = loadScene(scenePath("mug"));
+    CHECK(mug.objects[0].shapes[0].type == ShapeType::Cylinder);
+    CHECK(mug.objects[0].shapes[0].radius == Approx(0.04));
+    const size_t clutter = loadScene(scenePath("clutter")).objects.size();
+    CHECK(clutter >= 6);
+    CHECK(clutter <= 8);
+}
+
+TEST_CASE("bad scene files name file, line and key", "[scene]")
+{
+    SECTION("a missing file")
+    {
+        CHECK_THROWS_WITH(loadScene("/nonexistent/scene.yaml"), Catch::Contains("/nonexistent/scene.yaml"));
+    }
+    SECTION("a YAML syntax error")
+    {
+        const std::string e = errorOf("objects:\n  - id: 1\n    shapes: [ {type: box\n");
+        CHECK_THAT(e, Catch::StartsWith("bad.yaml:") && Catch::Contains("syntax"));
+    }
+    SECTION("an unknown shape type")
+    {
+        const std::string e = errorOf("objects:\n  - id: 1\n    shapes:\n      - {type: cone, radius: 0.1}\n");
+        CHECK_THAT(e, Catch::StartsWith("bad.yaml:4:") && Catch::Contains("objects[0].shapes[0].type") &&
+                          Catch::Contains("cone"));
+    }
+    SECTION("a size of the wrong length")
+    {
+        const std::string e = errorOf("objects:\n  - shapes:\n      - type: box\n        size: [0.1, 0.1]\n");
+        CHECK_THAT(e, Catch::StartsWith("bad.yaml:4:") && Catch::Contains("objects[0].shapes[0].size") &&
+                          Catch::Contains("3 numbers"));
+    }
+    SECTION("a negative mass")
+    {
+        const std::string e = errorOf("objects:\n  - mass: -1\n    shapes: [{type: sphere, radius: 0.1}]\n");
+        CHECK_THAT(e,
+                   Catch::StartsWith("bad.yaml:2:") && Catch::Contains("objects[0].mass") && Catch::Contains("range"));
+    }
+    SECTION("a misspelt key")
+    {
+        const std::string e = errorOf("objects:\n  - frction: 0.5\n    shapes: [{type: sphere, radius: 0.1}]\n");
+        CHECK_THAT(e, Catch::StartsWith("bad.yaml:2:") && Catch::Contains("objects[0].frction") &&
+                          Catch::Contains("unknown key"));
+    }
+    SECTION("a number that is not one")
+    {
+        const std::string e = errorOf("table: {friction: lots}\nobjects: []\n");
+        CHECK_THAT(e, Catch::StartsWith("bad.yaml:1:") && Catch::Contains("table.friction") && Catch::Contains("lots"));
+    }
+    SECTION("missing shapes and duplicate ids")
+    {
+        CHECK_THAT(errorOf("objects:\n  - id: 3\n"),
+                   Catch::Contains("objects[0].shapes") && Catch::Contains("missing"));
+        CHECK_THAT(errorOf("objects:\n  - {id: 2, shapes: [{type: sphere, radius: 0.1}]}\n"
+                           "  - {id: 2, shapes: [{type: sphere, radius: 0.1}]}\n"),
+                   Catch::StartsWith("bad.yaml:3:") && Catch::Contains("objects[1].id") &&
+                       Catch::Contains("duplicate"));
+    }
+    SECTION("no objects key")
+    {
+        CHECK_THAT(errorOf("name: x\n"), Catch::Contains("key 'objects'"));
+    }
+}
+
+TEST_CASE("the random scene generator is deterministic per seed", "[scene]")
+{
+    const Scene a = randomScene(7), b = randomScene(7), c = randomScene(8);
+    REQUIRE(a.objects.size() == b.objects.size());
+    CHECK(a.objects.size() >= 3);
+    for (size_t i = 0; i < a.objects.size(); ++i) {
+        CHECK(a.objects[i].pose.position == b.objects[i].pose.position);
+        CHECK(a.objects[i].shapes.size() == b.objects[i].shapes.size());
+    }
+    bool differs = a.objects.size() != c.objects.size();
+    for (size_t i = 0; !differs && i < a.objects.size(); ++i)
+        differs = a.objects[i].pose.position != c.objects[i].pose.position;
+    CHECK(differs);
+    RandomSceneOptions o;
+    o.minObjects = o.maxObjects = 6;
+    CHECK(randomScene(3, o).objects.size() == 6);
+}
+
+TEST_CASE("random scenes settle without objects falling over or off", "[scene][world]")
+{
+    for (uint64_t seed = 1; seed <= 5; ++seed) {
+        INFO("seed " << seed);
+        World w(randomScene(seed));
+        CHECK(w.settle(5.0).settled);
+        for (const Object& o : w.scene().objects)
+            CHECK((w.pose(o.id).position - o.pose.position).norm() < 0.03);
+    }
+}
