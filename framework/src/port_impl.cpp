@@ -76,12 +76,13 @@ void InputPort::on_subscription_matched(dds::fdds::DataReader*, const dds::fdds:
 void InputPort::drain()
 {
     pending_ = false;
-    if (!reader_) return;
+    if (!reader_ || !hooks_.accepting()) return;
     dds::fdds::SampleInfo info;
     while (reader_->take_next_sample(sample_, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         stats_.record(type_.header(sample_), true);
-        if (callback_ && hooks_.accepting()) hooks_.deliver([this] { callback_(sample_); });
+        if (callback_) hooks_.deliver([this] { callback_(sample_); });
+        if (!hooks_.accepting()) break;  // failed or disconnected in the callback: the rest waits
     }
 }
 

@@ -83,14 +83,15 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     bool publish(void*) override { throw std::logic_error("publish() on input port '" + name_ + "'"); }
     void setCallback(std::function<void(const void*)> cb) override { callback_ = std::move(cb); }
     void close();
+    // Takes and delivers what the reader holds (on the component's thread). Samples that arrive
+    // before the component is connected wait in the reader's history until then.
+    void drain();
 
     void on_data_available(dds::fdds::DataReader* reader) override;
     void on_subscription_matched(dds::fdds::DataReader* reader,
                                  const dds::fdds::SubscriptionMatchedStatus& info) override;
 
   private:
-    void drain();
-
     dds::Participant& participant_;
     Hooks hooks_;
     dds::fdds::DataReader* reader_ = nullptr;

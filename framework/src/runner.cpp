@@ -67,7 +67,8 @@ void ComponentRunner::updateConnection()
     bool ready = allRequiredMatched();
     if ((s == State::Initialized || s == State::Disconnected) && ready) {
         setState(State::Connected);
-        guard("onConnect", [this] { instance_->onConnect(); });
+        if (!guard("onConnect", [this] { instance_->onConnect(); })) return;
+        for (auto& [name, port] : inputs_) port->drain();  // what arrived before onConnect
     } else if (s == State::Connected && !ready) {
         setState(State::Disconnected);
         guard("onDisconnect", [this] { instance_->onDisconnect(); });

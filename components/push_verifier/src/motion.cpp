@@ -28,22 +28,44 @@ class ColourGrid
         dist = std::numeric_limits<float>::infinity();
         const Eigen::Vector3i k = cellOf(q);
         const int reach = int(std::ceil(radius / cell_));
+        // Shells of cells around q, nearest first: a point in shell r + 1 is at least r cells away,
+        // and the combined distance is never below the cartesian one, so the search stops there.
+        for (int r = 0; r <= reach && !(best >= 0 && dist <= float(r) * cell_); ++r) {
+            for (int dz = -r; dz <= r; ++dz)
+                for (int dy = -r; dy <= r; ++dy)
+                    for (int dx = -r; dx <= r; ++dx) {
+                        if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != r) continue;
+                        auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
+                        if (it == cells_.end()) continue;
+                        for (uint32_t i : it->second) {
+                            const float cart = (cloud_.point(i) - q).norm();
+                            if (cart > radius || cart >= dist) continue;
+                            const float d = cart + w * (cloud_.normalizedRgb(i) - rgb).norm();
+                            if (d < dist) {
+                                dist = d;
+                                best = long(i);
+                            }
+                        }
+                    }
+        }
+        return best;
+    }
+
+    // Whether any point with flag[i] set lies within `radius` of q.
+    bool anyWithin(const Eigen::Vector3f& q, float radius, const std::vector<uint8_t>& flag) const
+    {
+        const Eigen::Vector3i k = cellOf(q);
+        const int reach = int(std::ceil(radius / cell_));
         for (int dz = -reach; dz <= reach; ++dz)
             for (int dy = -reach; dy <= reach; ++dy)
                 for (int dx = -reach; dx <= reach; ++dx) {
                     auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
                     if (it == cells_.end()) continue;
                     for (uint32_t i : it->second) {
-                        const float cart = (cloud_.point(i) - q).norm();
-                        if (cart > radius) continue;
-                        const float d = cart + w * (cloud_.normalizedRgb(i) - rgb).norm();
-                        if (d < dist) {
-                            dist = d;
-                            best = long(i);
-                        }
+                        if (flag[i] && (cloud_.point(i) - q).norm() <= radius) return true;
                     }
                 }
-        return best;
+        return false;
     }
 
   private:
@@ -63,6 +85,16 @@ std::vector<uint32_t> validOnly(const RgbdCloud& c, const std::vector<uint32_t>&
     for (uint32_t i : pts) {
         if (i < c.size() && c.valid(i)) out.push_back(i);
     }
+    return out;
+}
+
+// At most n of the points, evenly spread over the list.
+std::vector<uint32_t> sample(std::vector<uint32_t> pts, size_t n)
+{
+    if (pts.size() <= n || n == 0) return pts;
+    std::vector<uint32_t> out;
+    out.reserve(n);
+    for (size_t k = 0; k < n; ++k) out.push_back(pts[k * pts.size() / n]);
     return out;
 }
 
@@ -106,15 +138,15 @@ MotionEstimate icpOnGrid(const RgbdCloud& before, const std::vector<uint32_t>& p
 MotionEstimate icp(const RgbdCloud& before, const std::vector<uint32_t>& points, const RgbdCloud& after,
                    const Eigen::Isometry3f& initial, const MotionParams& p)
 {
-    ColourGrid grid(after, p.correspondenceRadius);
+    ColourGrid grid(after, p.gridCell);
     return icpOnGrid(before, validOnly(before, points), after, grid, initial, p);
 }
 
 MotionEstimate estimateMotion(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after,
                               const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p)
 {
-    ColourGrid grid(after, p.correspondenceRadius);
-    const std::vector<uint32_t> pts = validOnly(before, h.points);
+    ColourGrid grid(after, p.gridCell);
+    const std::vector<uint32_t> pts = sample(validOnly(before, h.points), p.maxIcpPoints);
     // Section IV-A: first from the original pose, then from the other initial estimates; the best kept.
     MotionEstimate best = icpOnGrid(before, pts, after, grid, Eigen::Isometry3f::Identity(), p);
     for (const Eigen::Isometry3f& guess : initialGuesses) {
@@ -155,7 +187,7 @@ Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdClou
         v.reason = "no good match after the push";
         return v;
     }
-    ColourGrid grid(after, p.correspondenceRadius);
+    ColourGrid grid(after, p.gridCell);
     size_t inChanged = 0, relocalized = 0;
     std::vector<uint8_t> taken(after.size(), 0);
     for (uint32_t i : validOnly(before, h.points)) {
@@ -182,12 +214,7 @@ Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdClou
     // Extension: changed points of the new cloud close to verified ones become candidates.
     for (size_t j = 0; j < after.size(); ++j) {
         if (taken[j] || !after.valid(j) || (!change.changedAfter.empty() && !change.changedAfter[j])) continue;
-        for (uint32_t k : v.verified) {
-            if ((after.point(j) - after.point(k)).norm() <= p.extensionRadius) {
-                v.candidates.push_back(uint32_t(j));
-                break;
-            }
-        }
+        if (grid.anyWithin(after.point(j), p.extensionRadius, taken)) v.candidates.push_back(uint32_t(j));
     }
     v.next.points = v.verified;
     v.next.points.insert(v.next.points.end(), v.candidates.begin(), v.candidates.end());

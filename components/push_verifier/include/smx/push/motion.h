@@ -13,6 +13,8 @@ struct MotionParams
 {
     float maxColorDistanceM = 0.10f;   // section IV-A: the maximal colour distance is worth 10 cm
     float correspondenceRadius = 0.05f;  // m; neighbours searched this far (exact when the best is closer)
+    float gridCell = 0.01f;            // m; cell of the neighbour search grid
+    size_t maxIcpPoints = 800;         // hypothesis points used for the motion estimate (evenly sampled)
     int maxIterations = 40;
     double minImprovement = 1e-4;      // relative reduction of the mean distance that continues ICP
     float refineFactor = 2.0f;         // section IV-A refinement: drop points farther than this x mean

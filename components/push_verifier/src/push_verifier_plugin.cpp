@@ -1,0 +1,203 @@
+// PushVerifier: LCCP segments become object hypotheses; the robot pushes one, and what moved
+// verifies, corrects and extends it (Schiebener, Ude, Asfour; the deliverable's section 2.2).
+#include <smx/component.h>
+#include <smx/push/session.h>
+
+#include <smx/msg/types.h>
+
+#include <deque>
+
+namespace smx::push {
+namespace {
+
+RgbdCloud toRgbd(const msg::PointCloud& m)
+{
+    RgbdCloud c;
+    c.width = m.width();
+    c.height = m.height();
+    c.xyz = m.xyz();
+    c.rgb = m.rgb();
+    return c;
+}
+
+msg::Vector3 vec(const Eigen::Vector3f& v)
+{
+    msg::Vector3 o;
+    o.x(v.x());
+    o.y(v.y());
+    o.z(v.z());
+    return o;
+}
+
+}  // namespace
+
+class PushVerifier : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Verifies LCCP segments by pushing them: change detection, ICP, verification, extension");
+        m.input<msg::PointCloud>("cloud").description("the scene before and after each push");
+        m.input<msg::LabeledPointCloud>("labels").description("segments of the first cloud (LccpSegmenter)");
+        m.input<msg::PushResult>("push_result").optional().description("the end of a push");
+        m.output<msg::PushCommand>("push").description("the push to execute");
+        m.output<msg::ObjectHypotheses>("hypotheses").description("the hypotheses after every step");
+        m.output<msg::VerifiedObject>("verified").description("the followed object after every push");
+        m.property("max_pushes", 3).range(1, 20).description("pushes of a verified object (section IV-B)");
+        m.property("max_attempts", 5).range(1, 50).description("pushes that moved nothing before giving up");
+        m.property("push_distance", 0.15).unit("m").range(0.1, 0.2).description("section III-B: 10-20 cm");
+        m.property("push_speed", 0.05).unit("m/s").range(0.001, 1).description("pusher speed");
+        m.property("min_hypothesis_points", 300).range(10, 1000000).description("smaller segments are not pushed");
+        m.property("max_color_distance_m", 0.10).unit("m").range(0.0, 1.0).description(
+            "section IV-A: the maximal colour distance is worth this cartesian distance");
+        m.property("min_motion", 0.03).unit("m").range(0.0, 1.0).description("footnote 3: accepted motions");
+    }
+
+    void onInit() override
+    {
+        params_.maxPushes = int(property<int64_t>("max_pushes"));
+        params_.maxAttempts = int(property<int64_t>("max_attempts"));
+        params_.push.distance = float(property<double>("push_distance"));
+        params_.push.speed = float(property<double>("push_speed"));
+        params_.minSegmentPoints = size_t(property<int64_t>("min_hypothesis_points"));
+        params_.motion.maxColorDistanceM = float(property<double>("max_color_distance_m"));
+        params_.motion.minMotion = float(property<double>("min_motion"));
+        push_.emplace(output<msg::PushCommand>("push"));
+        hypotheses_.emplace(output<msg::ObjectHypotheses>("hypotheses"));
+        verified_.emplace(output<msg::VerifiedObject>("verified"));
+        input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { onCloud(m); });
+        input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) { onLabels(m); });
+        input<msg::PushResult>("push_result").onMessage([this](const msg::PushResult& m) { onPushResult(m); });
+    }
+
+  private:
+    void onCloud(const msg::PointCloud& m)
+    {
+        clouds_.push_back(m);
+        if (clouds_.size() > 4) clouds_.pop_front();
+    }
+
+    // The first segmentation starts a session.
+    void onLabels(const msg::LabeledPointCloud& m)
+    {
+        if (session_) return;
+        const msg::PointCloud* cloud = cloudStamped(m.header().stamp_ns());
+        if (!cloud) return;
+        session_.emplace(params_);
+        auto plan = session_->start(toRgbd(*cloud), m.labels());
+        log().info("{} hypotheses from {} segments; table normal ({:.2f}, {:.2f}, {:.2f})",
+                   session_->hypotheses().size(), countLabels(m.labels()), session_->table().up.x(),
+                   session_->table().up.y(), session_->table().up.z());
+        publishHypotheses(m.header().seq());
+        sendPush(plan);
+    }
+
+    void onPushResult(const msg::PushResult& r)
+    {
+        if (!session_ || !waiting_) return;
+        waiting_ = false;
+        if (clouds_.empty()) return;
+        std::optional<PushPlan> next;
+        const StepReport s = session_->afterPush(toRgbd(clouds_.back()), next);
+        if (!r.success()) log().warn("push #{} reported failure: {}", r.command_seq(), r.message());
+        if (s.verified) {
+            log().info("push {}: {} points changed; object {} verified: {} points confirmed, {} candidates", s.push,
+                       s.changedPoints, s.hypothesis, s.verifiedPoints, s.candidatePoints);
+        } else {
+            log().info("push {}: {} points changed; {}", s.push, s.changedPoints, s.reason);
+        }
+        setMetric("pushes", std::to_string(s.push));
+        setMetric("verified_points", std::to_string(s.verifiedPoints));
+        publishVerified(s);
+        publishHypotheses(clouds_.back().header().seq());
+        sendPush(next);
+    }
+
+    void sendPush(const std::optional<PushPlan>& plan)
+    {
+        if (!plan) {
+            log().info("done after {} pushes ({} of a verified object)", session_->pushes(), session_->verifiedPushes());
+            setMetric("done", "true");
+            return;
+        }
+        msg::PushCommand c;
+        c.header().frame_id("camera");
+        c.target_id(0);
+        c.contact_point(vec(plan->contact));
+        c.direction(vec(plan->direction));
+        c.distance(plan->distance);
+        c.speed(plan->speed);
+        waiting_ = push_->publish(c);
+        if (!waiting_) log().error("could not publish the push command");
+    }
+
+    void publishHypotheses(uint64_t cloudSeq)
+    {
+        msg::ObjectHypotheses out;
+        out.cloud_seq(cloudSeq);
+        auto add = [&](const Hypothesis& h, float confidence) {
+            msg::ObjectHypothesis o;
+            o.id(h.id);
+            o.point_indices(h.points);
+            o.confidence(confidence);
+            out.hypotheses().push_back(o);
+        };
+        if (const Hypothesis* t = session_->tracked()) {
+            add(*t, 1.0f);
+        } else {
+            for (const Hypothesis& h : session_->hypotheses()) add(h, 0.5f);
+        }
+        hypotheses_->publish(out);
+    }
+
+    void publishVerified(const StepReport& s)
+    {
+        const Hypothesis* t = session_->tracked();
+        msg::VerifiedObject v;
+        v.object_id(s.hypothesis);
+        v.hypothesis_id(s.hypothesis);
+        v.verified(s.verified);
+        v.pushes(uint32_t(s.push));
+        if (t) v.point_indices(t->points);
+        const Eigen::Quaternionf q(s.motion.rotation());
+        msg::Pose pose;
+        pose.position(vec(s.motion.translation()));
+        msg::Quaternion mq;
+        mq.x(q.x());
+        mq.y(q.y());
+        mq.z(q.z());
+        mq.w(q.w());
+        pose.orientation(mq);
+        v.motion(pose);
+        v.confidence(t && !t->points.empty() ? float(s.verifiedPoints) / float(t->points.size()) : 0.0f);
+        v.header().stamp_ns(clouds_.back().header().stamp_ns());
+        verified_->publish(v);
+    }
+
+    const msg::PointCloud* cloudStamped(int64_t stamp) const
+    {
+        for (const auto& c : clouds_) {
+            if (c.header().stamp_ns() == stamp) return &c;
+        }
+        return nullptr;
+    }
+
+    static size_t countLabels(const std::vector<uint32_t>& labels)
+    {
+        uint32_t maxLabel = 0;
+        for (uint32_t l : labels) maxLabel = std::max(maxLabel, l);
+        return maxLabel;
+    }
+
+    SessionParams params_;
+    std::optional<VerificationSession> session_;
+    std::deque<msg::PointCloud> clouds_;
+    bool waiting_ = false;
+    std::optional<Output<msg::PushCommand>> push_;
+    std::optional<Output<msg::ObjectHypotheses>> hypotheses_;
+    std::optional<Output<msg::VerifiedObject>> verified_;
+};
+
+}  // namespace smx::push
+
+SMX_REGISTER_COMPONENT(smx::push::PushVerifier, "PushVerifier")

@@ -1,0 +1,44 @@
+# The deliverable's main data flow (its Fig. 1.1, dashed arrow): a simulated table top is
+# segmented by LCCP; the verifier pushes a segment, and what moved verifies, corrects and
+# extends it; the evaluator scores both against the simulator's ground truth.
+#   smx run scenarios/lccp_push_verification.yaml
+scenario: lccp_push_verification
+components:
+  - name: simulator
+    type: TabletopSimulator
+    properties:
+      scene: config/scenes/two_boxes.yaml
+      seed: 1
+    inputs: {push: /robot/push}
+    outputs:
+      cloud: /camera/points
+      ground_truth: /camera/ground_truth
+      hand: /robot/hand
+      push_result: /robot/push_result
+  - name: segmenter
+    type: LccpSegmenter
+    properties:
+      preset: P1
+      remove_ground_plane: true
+    inputs: {cloud: /camera/points}
+    outputs:
+      labels: /perception/lccp/labels
+      segments: /perception/lccp/segments
+  - name: verifier
+    type: PushVerifier
+    inputs:
+      cloud: /camera/points
+      labels: /perception/lccp/labels
+      push_result: /robot/push_result
+    outputs:
+      push: /robot/push
+      hypotheses: /perception/push/hypotheses
+      verified: /perception/push/verified
+  - name: evaluator
+    type: SegmentationEvaluator
+    properties:
+      output_dir: eval_out
+    inputs:
+      ground_truth: /camera/ground_truth
+      labels: /perception/lccp/labels
+      verified: /perception/push/verified
