@@ -154,3 +154,65 @@ TEST_CASE("lifecycle: initialized, connected on a matched writer, disconnected w
     writerSide.reset();
     unlink(file.c_str());
 }
+
+namespace {
+
+// Two required inputs; counts what arrives on `a`.
+class TwoInputs : public smx::Component
+{
+  public:
+    static void describe(smx::ManifestBuilder& m)
+    {
+        m.description("two required inputs (unit test)");
+        m.input<smx::msg::Payload>("a");
+        m.input<smx::msg::Payload>("b");
+    }
+    void onInit() override
+    {
+        input<smx::msg::Payload>("a").onMessage([this](const smx::msg::Payload&) {
+            if (!connected) record("a delivered before onConnect");
+            ++received;
+        });
+        input<smx::msg::Payload>("b").onMessage([](const smx::msg::Payload&) {});
+    }
+    void onConnect() override { connected = true; }
+    std::atomic<bool> connected{false};
+    std::atomic<int> received{0};
+};
+
+const bool twoRegistered = smx::registerComponent<TwoInputs>("UnitTwoInputs");
+
+}  // namespace
+
+TEST_CASE("samples that arrive before every required input is matched are delivered after onConnect")
+{
+    REQUIRE(twoRegistered);
+    events.clear();
+    const std::string file = "/tmp/smx_unit_two_inputs_" + std::to_string(getpid()) + ".yaml";
+    std::ofstream(file) << "scenario: two\ncomponents:\n  - name: two\n    type: UnitTwoInputs\n"
+                           "    inputs: {a: /unit/two/a, b: /unit/two/b}\n";
+    smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
+    const int domain = 80 + static_cast<int>(getpid() % 9);
+    smx::Host host(s, "two", domain);
+    host.start();
+    smx::dds::Participant other(domain);
+    auto* a = other.createWriter("/unit/two/a", smx::msg::typeOf<smx::msg::Payload>());
+    REQUIRE(eventually([&] {
+        eprosima::fastdds::dds::PublicationMatchedStatus st;
+        a->get_publication_matched_status(st);
+        return st.current_count >= 1;
+    }));
+    smx::msg::Payload m;
+    for (int i = 0; i < 3; ++i) REQUIRE(a->write(&m));
+    std::this_thread::sleep_for(200ms);
+    CHECK(host.state("two") == smx::State::Initialized);  // b has no writer yet
+    other.createWriter("/unit/two/b", smx::msg::typeOf<smx::msg::Payload>());
+    REQUIRE(eventually([&] { return host.state("two") == smx::State::Connected; }));
+    auto* two = dynamic_cast<TwoInputs*>(host.instance("two"));
+    REQUIRE(two);
+    CHECK(eventually([&] { return two->received == 3; }));
+    auto ev = recorded();
+    CHECK(std::find(ev.begin(), ev.end(), "a delivered before onConnect") == ev.end());
+    host.stop();
+    unlink(file.c_str());
+}
