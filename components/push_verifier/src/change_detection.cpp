@@ -1,10 +1,11 @@
 #include <smx/push/change_detection.h>
 
+#include "point_grid.h"
+
 #include <algorithm>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <unordered_map>
 
 namespace smx::push {
 namespace {
@@ -79,58 +80,15 @@ ChangeResult organizedChange(const RgbdCloud& before, const RgbdCloud& after, co
     return r;
 }
 
-// A uniform grid over the valid points of a cloud, for radius queries.
-class Grid
-{
-  public:
-    Grid(const RgbdCloud& c, float cell) : cloud_(c), cell_(cell)
-    {
-        for (size_t i = 0; i < c.size(); ++i) {
-            if (c.valid(i)) cells_[key(c.point(i))].push_back(uint32_t(i));
-        }
-    }
-    // The nearest valid point within `radius`, or -1.
-    long nearest(const Eigen::Vector3f& q, float radius) const
-    {
-        long best = -1;
-        float bestD = radius * radius;
-        const Eigen::Vector3i k = cellOf(q);
-        for (int dz = -1; dz <= 1; ++dz)
-            for (int dy = -1; dy <= 1; ++dy)
-                for (int dx = -1; dx <= 1; ++dx) {
-                    auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
-                    if (it == cells_.end()) continue;
-                    for (uint32_t i : it->second) {
-                        const float d = (cloud_.point(i) - q).squaredNorm();
-                        if (d <= bestD) {
-                            bestD = d;
-                            best = long(i);
-                        }
-                    }
-                }
-        return best;
-    }
-
-  private:
-    Eigen::Vector3i cellOf(const Eigen::Vector3f& p) const { return (p / cell_).array().floor().cast<int>(); }
-    static int64_t hash(const Eigen::Vector3i& k)
-    {
-        return (int64_t(k.x()) * 73856093) ^ (int64_t(k.y()) * 19349663) ^ (int64_t(k.z()) * 83492791);
-    }
-    int64_t key(const Eigen::Vector3f& p) const { return hash(cellOf(p)); }
-    const RgbdCloud& cloud_;
-    float cell_;
-    std::unordered_map<int64_t, std::vector<uint32_t>> cells_;
-};
-
 // Section III-C, the alternative for unorganized clouds: far from the nearest neighbour or another colour.
 std::vector<uint8_t> unorganizedChange(const RgbdCloud& from, const RgbdCloud& to, const ChangeParams& p)
 {
-    Grid grid(to, p.neighbourRadius);
+    PointGrid grid(to, p.neighbourRadius);
     std::vector<uint8_t> changed(from.size(), 0);
     for (size_t i = 0; i < from.size(); ++i) {
         if (!from.valid(i)) continue;
-        const long j = grid.nearest(from.point(i), p.neighbourRadius);
+        float d = 0;
+        const long j = grid.nearest(from.point(i), Eigen::Vector3f::Zero(), p.neighbourRadius, 0.0f, d);
         changed[i] = j < 0 || differs(from, i, to, size_t(j), p);
     }
     return changed;

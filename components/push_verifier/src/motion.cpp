@@ -1,83 +1,12 @@
 #include <smx/push/motion.h>
+#include "point_grid.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <unordered_map>
 
 namespace smx::push {
 namespace {
-
-// Valid points of a cloud in a uniform grid, for nearest neighbours under the combined distance.
-class ColourGrid
-{
-  public:
-    ColourGrid(const RgbdCloud& c, float cell) : cloud_(c), cell_(cell)
-    {
-        for (size_t i = 0; i < c.size(); ++i) {
-            if (c.valid(i)) cells_[hash(cellOf(c.point(i)))].push_back(uint32_t(i));
-        }
-    }
-    // Section IV-A: distance = cartesian + w * normalized-RGB distance, w scaled so that the largest
-    // possible colour distance (sqrt 2) is worth maxColour metres. Returns the index or -1.
-    long nearest(const Eigen::Vector3f& q, const Eigen::Vector3f& rgb, float radius, float maxColour,
-                 float& dist) const
-    {
-        const float w = maxColour / std::sqrt(2.0f);
-        long best = -1;
-        dist = std::numeric_limits<float>::infinity();
-        const Eigen::Vector3i k = cellOf(q);
-        const int reach = int(std::ceil(radius / cell_));
-        // Shells of cells around q, nearest first: a point in shell r + 1 is at least r cells away,
-        // and the combined distance is never below the cartesian one, so the search stops there.
-        for (int r = 0; r <= reach && !(best >= 0 && dist <= float(r) * cell_); ++r) {
-            for (int dz = -r; dz <= r; ++dz)
-                for (int dy = -r; dy <= r; ++dy)
-                    for (int dx = -r; dx <= r; ++dx) {
-                        if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != r) continue;
-                        auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
-                        if (it == cells_.end()) continue;
-                        for (uint32_t i : it->second) {
-                            const float cart = (cloud_.point(i) - q).norm();
-                            if (cart > radius || cart >= dist) continue;
-                            const float d = cart + w * (cloud_.normalizedRgb(i) - rgb).norm();
-                            if (d < dist) {
-                                dist = d;
-                                best = long(i);
-                            }
-                        }
-                    }
-        }
-        return best;
-    }
-
-    // Whether any point with flag[i] set lies within `radius` of q.
-    bool anyWithin(const Eigen::Vector3f& q, float radius, const std::vector<uint8_t>& flag) const
-    {
-        const Eigen::Vector3i k = cellOf(q);
-        const int reach = int(std::ceil(radius / cell_));
-        for (int dz = -reach; dz <= reach; ++dz)
-            for (int dy = -reach; dy <= reach; ++dy)
-                for (int dx = -reach; dx <= reach; ++dx) {
-                    auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
-                    if (it == cells_.end()) continue;
-                    for (uint32_t i : it->second) {
-                        if (flag[i] && (cloud_.point(i) - q).norm() <= radius) return true;
-                    }
-                }
-        return false;
-    }
-
-  private:
-    Eigen::Vector3i cellOf(const Eigen::Vector3f& p) const { return (p / cell_).array().floor().cast<int>(); }
-    static int64_t hash(const Eigen::Vector3i& k)
-    {
-        return (int64_t(k.x()) * 73856093) ^ (int64_t(k.y()) * 19349663) ^ (int64_t(k.z()) * 83492791);
-    }
-    const RgbdCloud& cloud_;
-    float cell_;
-    std::unordered_map<int64_t, std::vector<uint32_t>> cells_;
-};
 
 std::vector<uint32_t> validOnly(const RgbdCloud& c, const std::vector<uint32_t>& pts)
 {
@@ -99,7 +28,7 @@ std::vector<uint32_t> sample(std::vector<uint32_t> pts, size_t n)
 }
 
 MotionEstimate icpOnGrid(const RgbdCloud& before, const std::vector<uint32_t>& pts, const RgbdCloud& after,
-                         const ColourGrid& grid, const Eigen::Isometry3f& initial, const MotionParams& p)
+                         const PointGrid& grid, const Eigen::Isometry3f& initial, const MotionParams& p)
 {
     MotionEstimate e;
     e.transform = initial;
@@ -138,14 +67,14 @@ MotionEstimate icpOnGrid(const RgbdCloud& before, const std::vector<uint32_t>& p
 MotionEstimate icp(const RgbdCloud& before, const std::vector<uint32_t>& points, const RgbdCloud& after,
                    const Eigen::Isometry3f& initial, const MotionParams& p)
 {
-    ColourGrid grid(after, p.gridCell);
+    PointGrid grid(after, p.gridCell);
     return icpOnGrid(before, validOnly(before, points), after, grid, initial, p);
 }
 
 MotionEstimate estimateMotion(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after,
                               const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p)
 {
-    ColourGrid grid(after, p.gridCell);
+    PointGrid grid(after, p.gridCell);
     const std::vector<uint32_t> pts = sample(validOnly(before, h.points), p.maxIcpPoints);
     // Section IV-A: first from the original pose, then from the other initial estimates; the best kept.
     MotionEstimate best = icpOnGrid(before, pts, after, grid, Eigen::Isometry3f::Identity(), p);
@@ -187,7 +116,7 @@ Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdClou
         v.reason = "no good match after the push";
         return v;
     }
-    ColourGrid grid(after, p.gridCell);
+    PointGrid grid(after, p.gridCell);
     size_t inChanged = 0, relocalized = 0;
     std::vector<uint8_t> taken(after.size(), 0);
     for (uint32_t i : validOnly(before, h.points)) {
