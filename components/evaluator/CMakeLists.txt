@@ -8,4 +8,4 @@ target_include_directories(smx_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inc
 target_link_libraries(smx_evaluation PUBLIC nlohmann_json::nlohmann_json opencv_core PRIVATE opencv_imgcodecs)
 smx_warnings(smx_evaluation)
 
-smx_plugin(smx_evaluator SOURCES src/segmentation_evaluator.cpp LIBS smx_evaluation)
+smx_plugin(smx_evaluator SOURCES src/segmentation_evaluator.cpp src/segmentation_pictures.cpp LIBS smx_evaluation)

@@ -1,0 +1,59 @@
+// SegmentationPictures: writes the input colours and the segment labels of every labeled cloud as
+// PNG pictures (for recorded clouds, which have no ground truth to score against).
+#include <smx/component.h>
+#include <smx/evaluation/report.h>
+
+#include <smx/msg/types.h>
+
+#include <fmt/format.h>
+
+#include <map>
+
+namespace smx::evaluation {
+
+class SegmentationPictures : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Writes <n>_input.png and <n>_segments.png for every labeled cloud (no ground truth needed)");
+        m.input<msg::LabeledPointCloud>("labels").description("segment label per point, 0 = none");
+        m.property("output_dir", "eval_out/pictures").description("folder for the pictures (created)");
+        m.property("min_segment_points", 2000).range(0, 1e9).description("segments this large are counted in the log");
+    }
+
+    void onInit() override
+    {
+        writer_.emplace(property<std::string>("output_dir"));  // throws naming the folder if it cannot be made
+        minPoints_ = size_t(property<int64_t>("min_segment_points"));
+        input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) { write(m); });
+    }
+
+  private:
+    void write(const msg::LabeledPointCloud& m)
+    {
+        const uint32_t w = m.width(), h = m.height();
+        ++count_;
+        const auto input = writer_->writeImage(fmt::format("{:04}_input.png", count_), colourImage(w, h, m.rgb()));
+        const auto segments =
+            writer_->writeImage(fmt::format("{:04}_segments.png", count_), labelImage(w, h, m.labels()));
+        std::map<uint32_t, size_t> sizes;
+        for (uint32_t l : m.labels()) {
+            if (l != 0) ++sizes[l];
+        }
+        size_t large = 0;
+        for (const auto& [label, n] : sizes) large += n >= minPoints_;
+        log().info("cloud #{}: {} segments, {} of them with at least {} points; pictures {} and {}", m.header().seq(),
+                   sizes.size(), large, minPoints_, input.string(), segments.string());
+        setMetric("segments", std::to_string(sizes.size()));
+        setMetric("large_segments", std::to_string(large));
+    }
+
+    std::optional<ReportWriter> writer_;
+    size_t minPoints_ = 2000;
+    int count_ = 0;
+};
+
+}  // namespace smx::evaluation
+
+SMX_REGISTER_COMPONENT(smx::evaluation::SegmentationPictures, "SegmentationPictures")

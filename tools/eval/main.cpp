@@ -1,0 +1,38 @@
+// smx_eval: offline evaluations of smx's algorithm libraries (also reached as `smx eval ...`).
+#include "push_verification.h"
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+int main(int argc, char** argv)
+{
+    CLI::App app{"smx eval: offline evaluations of the perception loop"};
+    app.name("smx eval");
+    app.require_subcommand(1);
+    int status = smx::eval::kOk;
+
+    smx::eval::PushVerificationOptions pv;
+    CLI::App* cmd = app.add_subcommand(
+        "push-verification",
+        "LCCP (P1, ground plane removed) and verification by pushing on every scene x seed; "
+        "WOv, fp, fn, F_os, F_us, coverage and false positives after each push");
+    cmd->add_option("--seeds", pv.seeds, "seeds per scene (noise of the rendered clouds)")->check(CLI::Range(1, 1000));
+    cmd->add_option("--scenes", pv.scenes, "glob of scene files")->capture_default_str();
+    cmd->add_option("--out", pv.out, "output folder for report.json")->capture_default_str();
+    cmd->add_option("--pushes", pv.pushes, "verified pushes per run")->check(CLI::Range(1, 20))->capture_default_str();
+    cmd->callback([&] { status = smx::eval::runPushVerification(pv); });
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return smx::eval::kBadInput;
+    } catch (const std::exception& e) {
+        std::cerr << "smx eval: error: " << e.what() << "\n";
+        return smx::eval::kFailure;
+    }
+    return status;
+}
