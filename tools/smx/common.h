@@ -31,5 +31,6 @@ void addHost(CLI::App& app, int& status);
 void addValidate(CLI::App& app, int& status);
 void addComponent(CLI::App& app, int& status);
 void addTopic(CLI::App& app, int& status);
+void addEval(CLI::App& app, int& status);
 
 }  // namespace smx::cli

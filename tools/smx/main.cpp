@@ -17,6 +17,7 @@ int main(int argc, char** argv)
     smx::cli::addValidate(app, status);
     smx::cli::addComponent(app, status);
     smx::cli::addTopic(app, status);
+    smx::cli::addEval(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -71,10 +71,12 @@ MotionEstimate icp(const RgbdCloud& before, const std::vector<uint32_t>& points,
     return icpOnGrid(before, validOnly(before, points), after, grid, initial, p);
 }
 
-MotionEstimate estimateMotion(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after,
-                              const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p)
+namespace {
+
+MotionEstimate estimateOnGrid(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after,
+                              const PointGrid& grid, const std::vector<Eigen::Isometry3f>& initialGuesses,
+                              const MotionParams& p)
 {
-    PointGrid grid(after, p.gridCell);
     const std::vector<uint32_t> pts = sample(validOnly(before, h.points), p.maxIcpPoints);
     // Section IV-A: first from the original pose, then from the other initial estimates; the best kept.
     MotionEstimate best = icpOnGrid(before, pts, after, grid, Eigen::Isometry3f::Identity(), p);
@@ -101,12 +103,13 @@ MotionEstimate estimateMotion(const RgbdCloud& before, const Hypothesis& h, cons
     return best;
 }
 
-Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after, const ChangeResult& change,
-                    const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p)
+Verification verifyOnGrid(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after,
+                          const PointGrid& grid, const ChangeResult& change,
+                          const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p)
 {
     Verification v;
     v.next.id = h.id;
-    v.motion = estimateMotion(before, h, after, initialGuesses, p);
+    v.motion = estimateOnGrid(before, h, after, grid, initialGuesses, p);
     // Section IV-B, the three criteria.
     if (v.motion.motion < p.minMotion) {
         v.reason = "did not move";
@@ -116,7 +119,6 @@ Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdClou
         v.reason = "no good match after the push";
         return v;
     }
-    PointGrid grid(after, p.gridCell);
     size_t inChanged = 0, relocalized = 0;
     std::vector<uint8_t> taken(after.size(), 0);
     for (uint32_t i : validOnly(before, h.points)) {
@@ -148,6 +150,39 @@ Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdClou
     v.next.points = v.verified;
     v.next.points.insert(v.next.points.end(), v.candidates.begin(), v.candidates.end());
     return v;
+}
+
+}  // namespace
+
+MotionEstimate estimateMotion(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after,
+                              const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p)
+{
+    return MotionEstimator(after, p).estimate(before, h, initialGuesses);
+}
+
+Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after, const ChangeResult& change,
+                    const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p)
+{
+    return MotionEstimator(after, p).verify(before, h, change, initialGuesses);
+}
+
+MotionEstimator::MotionEstimator(const RgbdCloud& after, const MotionParams& p)
+    : after_(after), params_(p), grid_(std::make_unique<PointGrid>(after, p.gridCell))
+{
+}
+
+MotionEstimator::~MotionEstimator() = default;
+
+MotionEstimate MotionEstimator::estimate(const RgbdCloud& before, const Hypothesis& h,
+                                         const std::vector<Eigen::Isometry3f>& initialGuesses) const
+{
+    return estimateOnGrid(before, h, after_, *grid_, initialGuesses, params_);
+}
+
+Verification MotionEstimator::verify(const RgbdCloud& before, const Hypothesis& h, const ChangeResult& change,
+                                     const std::vector<Eigen::Isometry3f>& initialGuesses) const
+{
+    return verifyOnGrid(before, h, after_, *grid_, change, initialGuesses, params_);
 }
 
 }  // namespace smx::push

@@ -5,6 +5,9 @@
 
 #include <smx/msg/types.h>
 
+#include <fmt/format.h>
+
+#include <chrono>
 #include <deque>
 
 namespace smx::push {
@@ -98,13 +101,16 @@ class PushVerifier : public Component
         waiting_ = false;
         if (clouds_.empty()) return;
         std::optional<PushPlan> next;
+        const auto t0 = std::chrono::steady_clock::now();
         const StepReport s = session_->afterPush(toRgbd(clouds_.back()), next);
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        setMetric("analysis_ms", fmt::format("{:.0f}", ms));
         if (!r.success()) log().warn("push #{} reported failure: {}", r.command_seq(), r.message());
         if (s.verified) {
-            log().info("push {}: {} points changed; object {} verified: {} points confirmed, {} candidates", s.push,
-                       s.changedPoints, s.hypothesis, s.verifiedPoints, s.candidatePoints);
+            log().info("push {}: {} points changed; object {} verified: {} points confirmed, {} candidates ({:.0f} ms)",
+                       s.push, s.changedPoints, s.hypothesis, s.verifiedPoints, s.candidatePoints, ms);
         } else {
-            log().info("push {}: {} points changed; {}", s.push, s.changedPoints, s.reason);
+            log().info("push {}: {} points changed; {} ({:.0f} ms)", s.push, s.changedPoints, s.reason, ms);
         }
         setMetric("pushes", std::to_string(s.push));
         setMetric("verified_points", std::to_string(s.verifiedPoints));

@@ -144,8 +144,9 @@ StepReport VerificationSession::afterPush(RgbdCloud cloud, std::optional<PushPla
     std::optional<Verification> best;
     if (r.moved) {
         r.reason = "no hypothesis could be verified";
+        const MotionEstimator estimator(cloud, p_.motion);
         for (const Hypothesis& h : candidates(change)) {
-            Verification v = verify(cloud_, h, cloud, change, initialGuesses(), p_.motion);
+            Verification v = estimator.verify(cloud_, h, change, initialGuesses());
             if (v.accepted && (!best || v.verified.size() > best->verified.size())) best = std::move(v);
             if (!v.accepted && pushed_ && h.id == pushed_->id) r.reason = v.reason;
         }

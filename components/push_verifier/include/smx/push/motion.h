@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include <memory>
+
 namespace smx::push {
 
 struct MotionParams
@@ -57,5 +59,24 @@ struct Verification
 // each point, drop the false ones, extend with candidates inside the changed regions.
 Verification verify(const RgbdCloud& before, const Hypothesis& h, const RgbdCloud& after, const ChangeResult& change,
                     const std::vector<Eigen::Isometry3f>& initialGuesses, const MotionParams& p);
+
+class PointGrid;
+
+// The same, for several hypotheses against one cloud after the push: its neighbour grid is built once.
+class MotionEstimator
+{
+  public:
+    MotionEstimator(const RgbdCloud& after, const MotionParams& p);
+    ~MotionEstimator();
+    MotionEstimate estimate(const RgbdCloud& before, const Hypothesis& h,
+                            const std::vector<Eigen::Isometry3f>& initialGuesses) const;
+    Verification verify(const RgbdCloud& before, const Hypothesis& h, const ChangeResult& change,
+                        const std::vector<Eigen::Isometry3f>& initialGuesses) const;
+
+  private:
+    const RgbdCloud& after_;
+    MotionParams params_;
+    std::unique_ptr<PointGrid> grid_;
+};
 
 }  // namespace smx::push
