@@ -1,0 +1,12 @@
+# smx_eval push-verification end to end on one scene and one seed, and its bad-argument exits.
+if(TARGET smx_eval)
+  add_test(NAME "eval: one scene one seed"
+    COMMAND smx_eval push-verification --seeds 1 --scenes ${PROJECT_SOURCE_DIR}/config/scenes/two_boxes.yaml
+            --out ${CMAKE_BINARY_DIR}/eval_test)
+  set_tests_properties("eval: one scene one seed" PROPERTIES PASS_REGULAR_EXPRESSION "mean WOv" TIMEOUT 60)
+
+  add_test(NAME "eval: bad arguments exit 2"
+    COMMAND ${CMAKE_COMMAND} -DSMX_EVAL=$<TARGET_FILE:smx_eval> -DWORK_DIR=${CMAKE_BINARY_DIR}/eval_test_bad
+            -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_arguments.cmake)
+  set_tests_properties("eval: bad arguments exit 2" PROPERTIES TIMEOUT 30)
+endif()

@@ -1,0 +1,21 @@
+# cmake -DSMX_EVAL=<smx_eval> -DWORK_DIR=<dir> -P bad_arguments.cmake
+# A glob that matches nothing and a malformed scene file: each a one-line error naming it, exit 2.
+file(MAKE_DIRECTORY ${WORK_DIR})
+
+function(expect_exit2 what needle)
+  execute_process(COMMAND ${SMX_EVAL} push-verification --seeds 1 ${ARGN} --out ${WORK_DIR}/out
+    RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 20)
+  if(NOT rc EQUAL 2)
+    message(FATAL_ERROR "${what}: exit ${rc}, expected 2\nstdout: ${out}\nstderr: ${err}")
+  endif()
+  string(FIND "${err}" "${needle}" at)
+  if(at EQUAL -1)
+    message(FATAL_ERROR "${what}: the error does not name '${needle}': ${err}")
+  endif()
+  message(STATUS "${what}: exit 2: ${err}")
+endfunction()
+
+expect_exit2("glob matching nothing" "${WORK_DIR}/none_*.yaml" --scenes "${WORK_DIR}/none_*.yaml")
+
+file(WRITE ${WORK_DIR}/bad_scene.yaml "name: bad\nobjects:\n  - id: 1\n    shapes:\n      - {type: pyramid}\n")
+expect_exit2("malformed scene file" "${WORK_DIR}/bad_scene.yaml" --scenes "${WORK_DIR}/bad_scene.yaml")
