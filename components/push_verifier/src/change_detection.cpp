@@ -66,6 +66,7 @@ ChangeResult organizedChange(const RgbdCloud& before, const RgbdCloud& after, co
     const int w = int(before.width), h = int(before.height);
     r.changedBefore.assign(before.size(), 0);
     r.changedAfter.assign(after.size(), 0);
+    r.appearedAfter.assign(after.size(), 0);
     for (int y = 0; y < h; ++y) {
         for (int x = 0; x < w; ++x) {
             const int xs = x + r.shiftX, ys = y + r.shiftY;
@@ -74,6 +75,7 @@ ChangeResult organizedChange(const RgbdCloud& before, const RgbdCloud& after, co
             if (differs(before, i, after, j, p)) {
                 r.changedBefore[i] = before.valid(i);
                 r.changedAfter[j] = after.valid(j);
+                r.appearedAfter[j] = after.valid(j) && (!before.valid(i) || after.xyz[3 * j + 2] <= before.xyz[3 * i + 2]);
             }
         }
     }

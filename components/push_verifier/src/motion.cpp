@@ -143,9 +143,21 @@ Verification verifyOnGrid(const RgbdCloud& before, const Hypothesis& h, const Rg
     }
     v.accepted = true;
     // Extension: changed points of the new cloud close to verified ones become candidates.
-    for (size_t j = 0; j < after.size(); ++j) {
-        if (taken[j] || !after.valid(j) || (!change.changedAfter.empty() && !change.changedAfter[j])) continue;
-        if (grid.anyWithin(after.point(j), p.extensionRadius, taken)) v.candidates.push_back(uint32_t(j));
+    // Region growing from the verified points through the changed region, extensionRadius per step,
+    // at most extensionSteps steps away: the candidates the next push verifies or discards.
+    const std::vector<uint8_t>& grow = change.appearedAfter.empty() ? change.changedAfter : change.appearedAfter;
+    std::vector<uint32_t> frontier = v.verified;
+    for (int step = 0; step < p.extensionSteps && !frontier.empty(); ++step) {
+        std::vector<uint32_t> next;
+        for (uint32_t k : frontier) {
+            grid.forEachWithin(after.point(k), p.extensionRadius, [&](uint32_t j) {
+                if (taken[j] || (!grow.empty() && !grow[j])) return;
+                taken[j] = 1;
+                next.push_back(j);
+            });
+        }
+        v.candidates.insert(v.candidates.end(), next.begin(), next.end());
+        frontier = std::move(next);
     }
     v.next.points = v.verified;
     v.next.points.insert(v.next.points.end(), v.candidates.begin(), v.candidates.end());

@@ -54,6 +54,23 @@ class PointGrid
         return best;
     }
 
+    // Calls fn(i) for every point within `radius` of q.
+    template <class F>
+    void forEachWithin(const Eigen::Vector3f& q, float radius, F fn) const
+    {
+        const Eigen::Vector3i k = cellOf(q);
+        const int reach = int(std::ceil(radius / cell_));
+        for (int dz = -reach; dz <= reach; ++dz)
+            for (int dy = -reach; dy <= reach; ++dy)
+                for (int dx = -reach; dx <= reach; ++dx) {
+                    auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
+                    if (it == cells_.end()) continue;
+                    for (uint32_t i : it->second) {
+                        if ((cloud_.point(i) - q).norm() <= radius) fn(i);
+                    }
+                }
+    }
+
     // Whether any point with flag[i] set lies within `radius` of q.
     bool anyWithin(const Eigen::Vector3f& q, float radius, const std::vector<uint8_t>& flag) const
     {

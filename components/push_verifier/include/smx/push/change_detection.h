@@ -18,6 +18,10 @@ struct ChangeResult
 {
     std::vector<uint8_t> changedBefore;  // per point of the cloud before the push
     std::vector<uint8_t> changedAfter;   // per point of the cloud after the push
+    // Changed points of the cloud after the push where something appeared (nearer than before, or a
+    // new colour at the same depth), not where an object left and uncovered what lay behind it.
+    // Organized clouds only; empty otherwise.
+    std::vector<uint8_t> appearedAfter;
     int shiftX = 0;                      // organized: best shift of the new image, pixels
     int shiftY = 0;
     size_t changedPointsBefore = 0;

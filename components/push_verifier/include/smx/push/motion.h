@@ -24,7 +24,8 @@ struct MotionParams
     float maxMeanDistance = 0.02f;     // m (cartesian + colour); "the match must be good"
     double minChangedFraction = 0.5;   // "the relocalized hypothesis must lie mostly in image regions that have changed"
     float pointDistance = 0.015f;      // m; a verified point matches its neighbour at most this well
-    float extensionRadius = 0.01f;     // m; candidates this close to verified points are added
+    float extensionRadius = 0.01f;     // m; candidates this close to verified points are added ...
+    int extensionSteps = 10;            // ... and, through the changed region, this many steps on
 };
 
 struct MotionEstimate
