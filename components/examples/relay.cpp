@@ -13,8 +13,8 @@ class Relay : public Component
     static void describe(ManifestBuilder& m)
     {
         m.description("Republishes every Payload it receives (stamp kept, so latency is end to end)");
-        m.input<msg::Payload>("in").description("messages to relay");
-        m.output<msg::Payload>("out").description("the same messages, with the relay's sequence numbers");
+        m.input<msg::Payload>("in").qos("smx_reader_deep").description("messages to relay");
+        m.output<msg::Payload>("out").qos("smx_writer_deep").description("the same messages, with the relay's sequence numbers");
         m.property("wait_for_subscribers", 0)
             .range(0, 1000)
             .description("hold messages until `out` has this many readers");

@@ -13,7 +13,7 @@ class Sink : public Component
     static void describe(ManifestBuilder& m)
     {
         m.description("Counts Payload messages, checks their order, reports latency (metrics in its status)");
-        m.input<msg::Payload>("in").description("messages to count");
+        m.input<msg::Payload>("in").qos("smx_reader_deep").description("messages to count");
         m.property("expect_count", 0).range(0, 1e12).description("log a summary once this many arrived (0: never)");
     }
 

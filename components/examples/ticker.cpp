@@ -11,7 +11,7 @@ class Ticker : public Component
     static void describe(ManifestBuilder& m)
     {
         m.description("Publishes Payload messages at a set rate, with a payload of a set size");
-        m.output<msg::Payload>("out").description("the ticks");
+        m.output<msg::Payload>("out").qos("smx_writer_deep").description("the ticks");
         m.property("rate_hz", 10.0).unit("Hz").range(0.001, 100000).description("publishing rate");
         m.property("payload_bytes", 0).unit("bytes").range(0, 100000000).description("size of the payload");
         m.property("count", 0).range(0, 1e12).description("messages to publish, then stop (0: unlimited)");

@@ -98,6 +98,52 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- Outputs of small messages whose readers must not lose any (.qos("smx_writer_deep")): a
+         reliable writer keeps 1000 samples for repair, so a reader that acknowledges late still gets all. -->
+    <data_writer profile_name="smx_writer_deep">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1000</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <!-- Inputs of small messages that must not lose any while their component is busy or still
+         connecting (ports declared with .qos("smx_reader_deep")): 1000 samples of history. -->
+    <data_reader profile_name="smx_reader_deep">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>1000</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- smx/monitor/status: keyed by component, the latest status of each kept for late joiners. -->
     <data_writer profile_name="smx_status_writer">
       <topic>

@@ -39,11 +39,11 @@ PortStats::Snapshot PortStats::snapshot(bool advance)
 }
 
 InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
-                     bool required, Hooks hooks)
+                     bool required, Hooks hooks, const std::string& qosProfile)
     : PortBase(std::move(name), std::move(topic), type, required), participant_(p), hooks_(std::move(hooks))
 {
     sample_ = type_.create();
-    reader_ = participant_.createReader(topic_, type_, dds::kReaderProfile, this);
+    reader_ = participant_.createReader(topic_, type_, qosProfile, this);
 }
 
 InputPort::~InputPort()
@@ -87,10 +87,10 @@ void InputPort::drain()
 }
 
 OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
-                       std::string source)
+                       std::string source, const std::string& qosProfile)
     : PortBase(std::move(name), std::move(topic), type, false), participant_(p), source_(std::move(source))
 {
-    writer_ = participant_.createWriter(topic_, type_, dds::kWriterProfile, this);
+    writer_ = participant_.createWriter(topic_, type_, qosProfile, this);
 }
 
 OutputPort::~OutputPort() { close(); }

@@ -76,7 +76,7 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
         std::function<void(const std::function<void()>&)> deliver;
     };
     InputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
-              bool required, Hooks hooks);
+              bool required, Hooks hooks, const std::string& qosProfile = dds::kReaderProfile);
     ~InputPort() override;
 
     bool isInput() const override { return true; }
@@ -104,7 +104,7 @@ class OutputPort : public PortBase, public dds::fdds::DataWriterListener
 {
   public:
     OutputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
-               std::string source);
+               std::string source, const std::string& qosProfile = dds::kWriterProfile);
     ~OutputPort() override;
 
     bool isInput() const override { return false; }

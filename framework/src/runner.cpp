@@ -19,12 +19,14 @@ void ComponentRunner::createPorts()
         hooks.onMatched = [this] { updateConnection(); };
         hooks.accepting = [this] { return state_ == State::Connected; };
         hooks.deliver = [this](const std::function<void()>& fn) { guard("input callback", fn); };
-        inputs_[spec.name] = std::make_unique<InputPort>(participant_, spec.name, config_.inputs.at(spec.name),
-                                                         *spec.type, spec.required, std::move(hooks));
+        inputs_[spec.name] = std::make_unique<InputPort>(
+            participant_, spec.name, config_.inputs.at(spec.name), *spec.type, spec.required, std::move(hooks),
+            spec.qosProfile.empty() ? dds::kReaderProfile : spec.qosProfile);
     }
     for (const PortSpec& spec : type_.manifest.outputs) {
-        outputs_[spec.name] = std::make_unique<OutputPort>(participant_, spec.name, config_.outputs.at(spec.name),
-                                                           *spec.type, config_.name);
+        outputs_[spec.name] = std::make_unique<OutputPort>(
+            participant_, spec.name, config_.outputs.at(spec.name), *spec.type, config_.name,
+            spec.qosProfile.empty() ? dds::kWriterProfile : spec.qosProfile);
     }
 }
 

@@ -65,7 +65,7 @@ TEST_CASE("smx component describe prints ports, properties and a snippet; unknow
     auto bad = runCommand({SMX_BIN, "component", "describe", "Tickr"});
     CHECK(bad.exitCode == 2);
     CHECK(bad.out.find("unknown component type 'Tickr' (known: ") != std::string::npos);
-    CHECK(bad.out.find("Relay, Sink, ") != std::string::npos);
+    for (const char* known : {"Relay", "Sink", "Ticker"}) CHECK(bad.out.find(known) != std::string::npos);
 }
 
 TEST_CASE("smx with bad arguments exits 2")

@@ -20,6 +20,7 @@ struct PortSpec
     bool required = true;  // inputs only: onConnect waits for a matched writer
     std::string description;
     std::string defaultTopic;  // empty: "/<component>/<port>"
+    std::string qosProfile;    // a reader/writer profile of config/dds/smx_qos.xml; empty: smx_reader / smx_writer
 };
 
 struct Manifest
@@ -59,6 +60,8 @@ class PortBuilder
     PortBuilder& description(std::string d) { spec_.description = std::move(d); return *this; }
     PortBuilder& optional() { spec_.required = false; return *this; }
     PortBuilder& topic(std::string t) { spec_.defaultTopic = std::move(t); return *this; }
+    // The XML QoS profile of this port's reader or writer (e.g. "smx_reader_deep").
+    PortBuilder& qos(std::string profile) { spec_.qosProfile = std::move(profile); return *this; }
 
   private:
     PortSpec& spec_;
