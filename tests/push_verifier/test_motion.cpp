@@ -84,3 +84,28 @@ TEST_CASE("a good match outside the changed regions is rejected")
     const Verification v = verify(before, tablePatch, after, detectChange(before, after), {guess}, p);
     CHECK_FALSE(v.accepted);
 }
+
+TEST_CASE("points confirmed by an earlier push stay verified where the old and new place overlap")
+{
+    // A plain box moved by two thirds of its width: the overlapping third looks the same before and after.
+    // A second box stays put, so the camera-shift search has something to hold on to.
+    const Box still{70, 40, 80, 50, 0.05f, 40, 200, 40};
+    const std::vector<Box> at20 = {{20, 20, 32, 32, 0.06f, 200, 40, 40}, still};
+    const std::vector<Box> at26 = {{28, 20, 40, 32, 0.06f, 200, 40, 40}, still};
+    const RgbdCloud before = tableScene(100, 60, at20);
+    const RgbdCloud after = tableScene(100, 60, at26);
+    const ChangeResult change = detectChange(before, after);
+    Hypothesis h = pixels(before, 1, 20, 20, 32, 32);
+    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
+    guess.translate(Eigen::Vector3f(8 * 0.94f / 100.0f, 0, 0));
+    MotionParams p;
+    p.minMotion = 0.03f;
+    const Verification fresh = verify(before, h, after, change, {guess}, p);
+    h.confirmed = h.points.size();
+    const Verification known = verify(before, h, after, change, {guess}, p);
+    INFO(fresh.reason << " / " << known.reason << " t=" << fresh.motion.transform.translation().transpose() << " mean " << fresh.motion.meanDistance);
+    REQUIRE(fresh.accepted);
+    REQUIRE(known.accepted);
+    CHECK(known.verified.size() > fresh.verified.size());
+    CHECK(known.next.confirmed == known.verified.size());
+}

@@ -121,7 +121,9 @@ Verification verifyOnGrid(const RgbdCloud& before, const Hypothesis& h, const Rg
     }
     size_t inChanged = 0, relocalized = 0;
     std::vector<uint8_t> taken(after.size(), 0);
-    for (uint32_t i : validOnly(before, h.points)) {
+    for (size_t k = 0; k < h.points.size(); ++k) {
+        const uint32_t i = h.points[k];
+        if (i >= before.size() || !before.valid(i)) continue;
         float d = 0;
         const long j = grid.nearest(v.motion.transform * before.point(i), before.normalizedRgb(i),
                                     p.correspondenceRadius, p.maxColorDistanceM, d);
@@ -129,9 +131,10 @@ Verification verifyOnGrid(const RgbdCloud& before, const Hypothesis& h, const Rg
         ++relocalized;
         const bool changedAfter = change.changedAfter.empty() || change.changedAfter[size_t(j)];
         inChanged += changedAfter;
-        // A point is verified when it matches well after the motion and lies in a changed region.
-        const bool changedBefore = change.changedBefore.empty() || change.changedBefore[i];
-        if (d <= p.pointDistance && changedBefore && changedAfter && !taken[size_t(j)]) {
+        // A point is verified when it matches well after the motion and lies in a changed region;
+        // a point an earlier push confirmed need only match (it may sit where old and new place overlap).
+        const bool changed = (change.changedBefore.empty() || change.changedBefore[i]) && changedAfter;
+        if (d <= p.pointDistance && (changed || k < h.confirmed) && !taken[size_t(j)]) {
             taken[size_t(j)] = 1;
             v.verified.push_back(uint32_t(j));
         }
@@ -160,6 +163,7 @@ Verification verifyOnGrid(const RgbdCloud& before, const Hypothesis& h, const Rg
         frontier = std::move(next);
     }
     v.next.points = v.verified;
+    v.next.confirmed = v.verified.size();
     v.next.points.insert(v.next.points.end(), v.candidates.begin(), v.candidates.end());
     return v;
 }

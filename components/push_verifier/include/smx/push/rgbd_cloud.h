@@ -39,6 +39,7 @@ struct Hypothesis
 {
     uint32_t id = 0;
     std::vector<uint32_t> points;
+    size_t confirmed = 0;  // the first `confirmed` points were verified by an earlier push
 };
 
 }  // namespace smx::push
