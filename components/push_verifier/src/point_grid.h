@@ -58,21 +58,22 @@ class PointGrid
     template <class F>
     void forEachWithin(const Eigen::Vector3f& q, float radius, F fn) const
     {
-        const Eigen::Vector3i k = cellOf(q);
-        const int reach = int(std::ceil(radius / cell_));
-        for (int dz = -reach; dz <= reach; ++dz)
-            for (int dy = -reach; dy <= reach; ++dy)
-                for (int dx = -reach; dx <= reach; ++dx) {
-                    auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
-                    if (it == cells_.end()) continue;
-                    for (uint32_t i : it->second) {
-                        if ((cloud_.point(i) - q).norm() <= radius) fn(i);
-                    }
-                }
+        visitWithin(q, radius, [&](uint32_t i) {
+            fn(i);
+            return false;
+        });
     }
 
     // Whether any point with flag[i] set lies within `radius` of q.
     bool anyWithin(const Eigen::Vector3f& q, float radius, const std::vector<uint8_t>& flag) const
+    {
+        return visitWithin(q, radius, [&](uint32_t i) { return flag[i] != 0; });
+    }
+
+  private:
+    // Calls stop(i) for the points within `radius` of q until it returns true; returns whether it did.
+    template <class F>
+    bool visitWithin(const Eigen::Vector3f& q, float radius, F stop) const
     {
         const Eigen::Vector3i k = cellOf(q);
         const int reach = int(std::ceil(radius / cell_));
@@ -82,13 +83,12 @@ class PointGrid
                     auto it = cells_.find(hash(k + Eigen::Vector3i(dx, dy, dz)));
                     if (it == cells_.end()) continue;
                     for (uint32_t i : it->second) {
-                        if (flag[i] && (cloud_.point(i) - q).norm() <= radius) return true;
+                        if ((cloud_.point(i) - q).norm() <= radius && stop(i)) return true;
                     }
                 }
         return false;
     }
 
-  private:
     Eigen::Vector3i cellOf(const Eigen::Vector3f& p) const { return (p / cell_).array().floor().cast<int>(); }
     static int64_t hash(const Eigen::Vector3i& k)
     {
