@@ -127,25 +127,31 @@ class TabletopSimulatorComponent : public Component
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         setMetric("render_ms", fmt::format("{:.1f}", ms));
         setMetric("valid_points", std::to_string(frame_.valid()));
+        fillMessages();
         publishFrame();
     }
 
-    void publishFrame()
+    // The messages are filled once per rendered frame; republishing only stamps and sends them.
+    void fillMessages()
     {
-        if (frame_.xyz.empty()) return;
-        cloud_.header().stamp_ns(0);
         cloud_.header().frame_id("camera");
         cloud_.width(frame_.width);
         cloud_.height(frame_.height);
         cloud_.xyz() = frame_.xyz;
         cloud_.rgb() = frame_.rgb;
-        truth_.header().stamp_ns(0);
         truth_.header().frame_id("camera");
         truth_.width(frame_.width);
         truth_.height(frame_.height);
         truth_.xyz() = frame_.xyz;
         truth_.rgb() = frame_.rgb;
         truth_.labels() = frame_.labels;
+    }
+
+    void publishFrame()
+    {
+        if (frame_.xyz.empty()) return;
+        cloud_.header().stamp_ns(0);
+        truth_.header().stamp_ns(0);
         cloudOut_->publish(cloud_);
         truthOut_->publish(truth_);
         readers_ = cloudOut_->subscribers() + truthOut_->subscribers();
@@ -156,11 +162,9 @@ class TabletopSimulatorComponent : public Component
     {
         const bool world = c.header().frame_id() == "world" || c.header().frame_id() == "table";
         const Eigen::Isometry3d T = world ? Eigen::Isometry3d::Identity() : renderer_->camera().pose;
-        PushParams p;
         const auto& cp = c.contact_point();
         const auto& d = c.direction();
-        p.contact = T * Eigen::Vector3d(cp.x(), cp.y(), cp.z());
-        p.direction = T.linear() * Eigen::Vector3d(d.x(), d.y(), d.z());
+        PushParams p = pushInWorld(T, Eigen::Vector3d(cp.x(), cp.y(), cp.z()), Eigen::Vector3d(d.x(), d.y(), d.z()));
         p.distance = c.distance();
         p.speed = c.speed();
         p.pusherRadius = pusherRadius_;

@@ -93,7 +93,6 @@ void Executor::loop()
         if (due == timers_.end()) {
             cv_.wait(lock);
         } else if (due->second.next <= now) {
-            TimerId id = due->first;
             auto task = due->second.task;
             // Fixed rate; after a long stall, skip the missed ticks rather than bursting.
             due->second.next += due->second.period;
@@ -101,7 +100,6 @@ void Executor::loop()
             lock.unlock();
             task();
             lock.lock();
-            (void)id;
         } else {
             cv_.wait_until(lock, due->second.next);
         }

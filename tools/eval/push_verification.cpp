@@ -182,10 +182,8 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
 
     while (plan) {
         // TabletopSimulator::onPush: contact and direction in the camera frame -> world.
-        const Eigen::Isometry3d& T = renderer.camera().pose;
-        sim::PushParams pp;
-        pp.contact = T * plan->contact.cast<double>();
-        pp.direction = T.linear() * plan->direction.cast<double>();
+        sim::PushParams pp =
+            sim::pushInWorld(renderer.camera().pose, plan->contact.cast<double>(), plan->direction.cast<double>());
         pp.distance = plan->distance;
         pp.speed = plan->speed;
         pp.pusherRadius = 0.01;

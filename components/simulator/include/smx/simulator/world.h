@@ -45,6 +45,17 @@ struct PushParams
     double settleLimit = 5.0;                             // s of settling after the push
 };
 
+// Contact and direction given in another frame (`frame`: that frame's pose in the world, e.g. the
+// camera's), as a push in the world frame with the other parameters at their defaults.
+inline PushParams pushInWorld(const Eigen::Isometry3d& frame, const Eigen::Vector3d& contact,
+                              const Eigen::Vector3d& direction)
+{
+    PushParams p;
+    p.contact = frame * contact;
+    p.direction = frame.linear() * direction;
+    return p;
+}
+
 struct PushOutcome
 {
     double distanceMoved = 0;    // m, by the pusher
