@@ -19,8 +19,10 @@ int main(int argc, char** argv)
         "WOv, fp, fn, F_os, F_us, coverage and false positives after each push");
     cmd->add_option("--seeds", pv.seeds, "seeds per scene (noise of the rendered clouds)")->check(CLI::Range(1, 1000));
     cmd->add_option("--scenes", pv.scenes, "glob of scene files")->capture_default_str();
-    cmd->add_option("--out", pv.out, "output folder for report.json")->capture_default_str();
+    cmd->add_option("--out", pv.out, "output folder for report.json (and the pictures)")->capture_default_str();
     cmd->add_option("--pushes", pv.pushes, "verified pushes per run")->check(CLI::Range(1, 20))->capture_default_str();
+    cmd->add_flag("--pictures", pv.pictures,
+                  "also write <scene>_s<seed>_{input,truth,lccp,push<k>}.png per run into the output folder");
     cmd->callback([&] { status = smx::eval::runPushVerification(pv); });
 
     try {

@@ -130,7 +130,8 @@ struct Run
     double totalMs = 0;
 };
 
-Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int maxPushes)
+Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int maxPushes,
+           const ev::ReportWriter* pictures)
 {
     const auto tRun = Clock::now();
     Run run;
@@ -165,6 +166,12 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
     run.seg = ev::evaluateSegmentation(gt, lr.labels);
     run.segments = run.seg.segment_count;
     if (scene.name == "l_shape" || scene.name == "step") run.segmentsOnObject1 = segmentsOnObject(gt, lr.labels, 1);
+    const std::string picturePrefix = scene.name + "_s" + std::to_string(seed) + "_";
+    if (pictures) {
+        pictures->writeImage(picturePrefix + "input.png", ev::colourImage(frame.width, frame.height, frame.rgb));
+        pictures->writeImage(picturePrefix + "truth.png", ev::labelImage(frame.width, frame.height, gt));
+        pictures->writeImage(picturePrefix + "lccp.png", ev::labelImage(frame.width, frame.height, lr.labels));
+    }
 
     // PushVerifier: the plugin's defaults.
     push::SessionParams sp;
@@ -208,7 +215,14 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
             PushScore ps;
             ps.k = session.verifiedPushes();
             ps.hypothesis = s.hypothesis;
-            if (const push::Hypothesis* t = session.tracked()) ps.scores = ev::evaluateVerifiedObject(gtNow, t->points);
+            if (const push::Hypothesis* t = session.tracked()) {
+                ps.scores = ev::evaluateVerifiedObject(gtNow, t->points);
+                if (pictures) {
+                    pictures->writeImage(picturePrefix + "push" + std::to_string(ps.k) + ".png",
+                                         ev::verifiedOverlay(frame.width, frame.height, frame.rgb, gtNow, t->points,
+                                                             ps.scores.matched_gt_label));
+                }
+            }
             run.afterPush.push_back(ps);
             line << "hypothesis " << s.hypothesis << " verified (" << s.verifiedPoints << " confirmed), coverage "
                  << ps.scores.coverage << ", fp " << ps.scores.false_positive_ratio;
@@ -334,6 +348,13 @@ int runPushVerification(const PushVerificationOptions& o)
         }
     }
 
+    std::optional<ev::ReportWriter> pictures;
+    try {
+        if (o.pictures) pictures.emplace(o.out);
+    } catch (const std::exception& e) {
+        std::cerr << "smx eval: error: " << e.what() << "\n";
+        return kFailure;
+    }
     const bool tty = ::isatty(2) != 0;
     const size_t total = scenes.size() * size_t(o.seeds);
     std::vector<Run> runs;
@@ -343,7 +364,7 @@ int runPushVerification(const PushVerificationOptions& o)
         for (int seed = 1; seed <= o.seeds; ++seed) {
             progress(tty, done, total, scenes[s].name + " seed " + std::to_string(seed));
             try {
-                runs.push_back(runOne(scenes[s], files[s], uint64_t(seed), o.pushes));
+                runs.push_back(runOne(scenes[s], files[s], uint64_t(seed), o.pushes, pictures ? &*pictures : nullptr));
             } catch (const std::exception& e) {
                 if (tty) std::fprintf(stderr, "\n");
                 std::cerr << "smx eval: error: scene " << files[s] << " seed " << seed << ": " << e.what() << "\n";

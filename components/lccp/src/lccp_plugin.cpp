@@ -41,6 +41,9 @@ class LccpSegmenterComponent : public Component
             .unit("m")
             .range(0.0001, 1)
             .description("points closer to the plane are ground");
+        m.property("supervoxel_refinement", 2)
+            .range(0, 10)
+            .description("VCCS refinement iterations after supervoxel extraction (0: off)");
         m.property("use_single_camera_transform", false)
             .description("PCL supervoxels' camera-depth transform (organized clouds)");
     }
@@ -56,8 +59,10 @@ class LccpSegmenterComponent : public Component
         base_.remove_ground_plane = property<bool>("remove_ground_plane");
         base_.ground_distance = float(property<double>("ground_distance"));
         base_.use_single_camera_transform = property<bool>("use_single_camera_transform");
-        log().info("LCCP v={} m s={} m n_filter={} ground={} single_camera_transform={}", base_.voxel_resolution,
-                   base_.seed_resolution, base_.n_filter, base_.remove_ground_plane, base_.use_single_camera_transform);
+        base_.supervoxel_refinement = int(property<int64_t>("supervoxel_refinement"));
+        log().info("LCCP v={} m s={} m n_filter={} ground={} single_camera_transform={} refinement={}",
+                   base_.voxel_resolution, base_.seed_resolution, base_.n_filter, base_.remove_ground_plane,
+                   base_.use_single_camera_transform, base_.supervoxel_refinement);
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { process(m); });
     }
 

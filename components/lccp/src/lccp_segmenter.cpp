@@ -191,6 +191,7 @@ LccpResult LccpSegmenter::segment(const Cloud& cloud) const
     super.setNormalImportance(p.normal_importance);
     std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> clusters;
     super.extract(clusters);
+    if (p.supervoxel_refinement > 0 && !clusters.empty()) super.refineSupervoxels(p.supervoxel_refinement, clusters);
     r.seconds_supervoxels = since(t0);
     r.supervoxels = clusters.size();
     if (clusters.empty()) {

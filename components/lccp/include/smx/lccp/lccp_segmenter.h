@@ -31,6 +31,10 @@ struct LccpParams
     // PCL defaults otherwise on for organized clouds and changing the result a lot: set explicitly.
     // Off as in the authors' PCL example (example_lccp_segmentation.cpp).
     bool use_single_camera_transform = false;
+    // VCCS (the paper's [15]) refinement: supervoxel centres re-seeded and voxels re-assigned, here twice,
+    // as the authors' PCL example does with -refine. Without it a row of thin supervoxels along a concave
+    // crease (voxel normals blended across the crease) can become its own segment. 0 = off.
+    int supervoxel_refinement = 2;
     // Section III: beta_Thresh = 10 deg for all results (eq. 1).
     float concavity_tolerance_deg = 10.0f;
     // Appendix A.2, eq. 2-4: sanity criterion on.
