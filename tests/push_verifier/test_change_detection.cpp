@@ -82,3 +82,33 @@ TEST_CASE("malformed and mismatched clouds are rejected with their sizes")
     const RgbdCloud empty;
     CHECK_FALSE(detectChange(empty, empty).anything());
 }
+
+TEST_CASE("the inside of a unicoloured box that moved less than its size belongs to the changed region")
+{
+    // Moved 4 px diagonally: the 16x16 overlap looks the same before and after, but changed pixels
+    // enclose it (section III-C: changed image regions). No camera-shift search here: with one
+    // unicoloured box it would take part of the motion for a shift of the whole image.
+    const RgbdCloud before = tableScene(80, 60, {{10, 10, 30, 30, 0.05f, 200, 30, 30}});
+    const RgbdCloud after = tableScene(80, 60, {{14, 14, 34, 34, 0.05f, 200, 30, 30}});
+    const size_t inside = 20 * 80 + 20, table = 50 * 80 + 40;
+    ChangeParams p;
+    p.maxShiftPx = 0;
+    const ChangeResult filled = detectChange(before, after, p);
+    CHECK(filled.changedBefore[inside] == 1);
+    CHECK(filled.changedAfter[inside] == 1);
+    CHECK(filled.appearedAfter[inside] == 1);
+    CHECK(filled.changedAfter[table] == 0);
+    CHECK(filled.changedPointsAfter == 20 * 20 + 2 * 4 * 20 - 4 * 4);  // both places, in the new cloud
+
+    ChangeParams off = p;
+    off.maxHolePixels = 0;
+    const ChangeResult plain = detectChange(before, after, off);
+    CHECK(plain.changedBefore[inside] == 0);
+    CHECK(plain.changedAfter[inside] == 0);
+    CHECK(plain.changedPointsAfter == filled.changedPointsAfter - 16 * 16);
+
+    // Holes larger than maxHolePixels stay unchanged.
+    ChangeParams small = p;
+    small.maxHolePixels = 100;
+    CHECK(detectChange(before, after, small).changedAfter[inside] == 0);
+}

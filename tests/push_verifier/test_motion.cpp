@@ -109,3 +109,39 @@ TEST_CASE("points confirmed by an earlier push stay verified where the old and n
     CHECK(known.verified.size() > fresh.verified.size());
     CHECK(known.next.confirmed == known.verified.size());
 }
+
+TEST_CASE("the extension covers a unicoloured box by colour, but neither the table nor a touching box of another colour")
+{
+    // A red box pushed 12 px right, by less than its width of 20, against a blue one; a large green box
+    // stays put. Where the red box covers itself nothing changed, and that region is open at its top
+    // and bottom edges, so only the colour reaches it.
+    const Box blue{52, 20, 62, 32, 0.06f, 40, 40, 200}, still{64, 40, 95, 58, 0.05f, 40, 200, 40};
+    const RgbdCloud before = tableScene(100, 60, {blue, still, {20, 20, 40, 32, 0.06f, 200, 40, 40}});
+    const RgbdCloud after = tableScene(100, 60, {blue, still, {32, 20, 52, 32, 0.06f, 200, 40, 40}});
+    ChangeParams cp;
+    cp.maxShiftPx = 0;
+    const ChangeResult change = detectChange(before, after, cp);
+    const Hypothesis h = pixels(before, 1, 20, 20, 40, 32);
+    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
+    guess.translate(Eigen::Vector3f(12 * 0.94f / 100.0f, 0, 0));
+    MotionParams p;
+    p.tableUp = Eigen::Vector3f(0, 0, -1);  // the table at z = 1 m, seen from above
+    p.tablePoint = Eigen::Vector3f(0, 0, 1);
+    const Verification v = verify(before, h, after, change, {guess}, p);
+    INFO(v.reason);
+    REQUIRE(v.accepted);
+    size_t onRed = 0;
+    for (uint32_t j : v.next.points) {
+        const int x = int(j % after.width), y = int(j / after.width);
+        const bool red = x >= 32 && x < 52 && y >= 20 && y < 32;
+        CHECK(red);  // not the table, not the blue box
+        onRed += red;
+    }
+    CHECK(onRed >= 220);  // of the red box's 240 pixels in the new cloud
+
+    MotionParams noColour = p;
+    noColour.extensionColorDistance = 0;
+    const Verification byChangeOnly = verify(before, h, after, change, {guess}, noColour);
+    REQUIRE(byChangeOnly.accepted);
+    CHECK(byChangeOnly.next.points.size() <= 13 * 12);  // the 12 new columns, a column more at most
+}

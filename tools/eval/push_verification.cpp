@@ -105,6 +105,17 @@ int segmentsOnObject(const ev::Labels& gt, const std::vector<uint32_t>& seg, uin
     return n;
 }
 
+std::string fixedMm(double m)
+{
+    return std::to_string(int(std::lround(m * 1000.0)));
+}
+std::string fixedDeg(double rad)
+{
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.1f", rad * 180.0 / M_PI);
+    return buf;
+}
+
 struct PushScore
 {
     int k = 0; // verified pushes so far
@@ -195,6 +206,7 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
         pp.speed = plan->speed;
         pp.pusherRadius = 0.01;
         pp.settleLimit = 5.0;
+        const std::map<uint32_t, sim::Pose> posesBefore = world.poses();
         t0 = Clock::now();
         const sim::PushOutcome o = world.push(pp);
         run.simulateMs.push_back(msSince(t0));
@@ -207,6 +219,19 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
         const push::StepReport s = session.afterPush(toRgbd(frame), next);
         run.analysisMs.push_back(msSince(t0));
 
+        if (pictures) {
+            // The change between the clouds, on the cloud after the push: changed where something
+            // appeared (green), changed where something left (red), unchanged (dark input colours).
+            const push::ChangeResult& c = session.lastChange();
+            cv::Mat img = ev::colourImage(frame.width, frame.height, frame.rgb) * 0.3;
+            for (size_t i = 0; i < c.changedAfter.size(); ++i) {
+                if (!c.changedAfter[i]) continue;
+                const bool appeared = i < c.appearedAfter.size() && c.appearedAfter[i];
+                img.at<cv::Vec3b>(int(i / frame.width), int(i % frame.width)) =
+                    appeared ? cv::Vec3b(0, 200, 0) : cv::Vec3b(0, 0, 200);
+            }
+            pictures->writeImage(picturePrefix + "push" + std::to_string(s.push) + "_change.png", img);
+        }
         std::ostringstream line;
         line << "push " << s.push << ": touched " << o.touched.size() << " object(s), " << s.changedPoints
              << " points changed; ";
@@ -224,8 +249,22 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
                 }
             }
             run.afterPush.push_back(ps);
-            line << "hypothesis " << s.hypothesis << " verified (" << s.verifiedPoints << " confirmed), coverage "
+            line << "hypothesis " << s.hypothesis << " verified (" << s.verifiedPoints << " confirmed, " << s.candidatePoints << " candidates), coverage "
                  << ps.scores.coverage << ", fp " << ps.scores.false_positive_ratio;
+            // The estimated motion against the matched object's true one, both in the camera frame.
+            const uint32_t id = ps.scores.matched_gt_label;
+            if (id != 0 && posesBefore.count(id)) {
+                const Eigen::Isometry3d camInv = renderer.camera().pose.inverse();
+                const Eigen::Isometry3d truth =
+                    camInv * world.pose(id).isometry() * posesBefore.at(id).isometry().inverse() * renderer.camera().pose;
+                const Eigen::Isometry3d est = s.motion.cast<double>();
+                const Eigen::Vector3d origin = camInv * posesBefore.at(id).position; // the object's frame, camera frame
+                const Eigen::Isometry3d err = truth.inverse() * est;
+                line << "; motion error " << fixedMm((est * origin - truth * origin).norm())
+                     << " mm at the object's frame origin, " << fixedDeg(Eigen::AngleAxisd(err.rotation()).angle())
+                     << " deg (true rotation "
+                     << fixedDeg(Eigen::AngleAxisd(truth.rotation()).angle()) << " deg)";
+            }
         } else {
             line << s.reason;
         }

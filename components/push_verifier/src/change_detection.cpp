@@ -48,6 +48,42 @@ size_t shiftCost(const RgbdCloud& before, const RgbdCloud& after, int dx, int dy
     return cost;
 }
 
+// Unchanged areas (4-connected, valid or not) that do not reach the image border and have at most
+// maxPixels pixels: holes in the changed region. Returns a mask of them.
+std::vector<uint8_t> enclosedHoles(const std::vector<uint8_t>& changed, int w, int h, size_t maxPixels)
+{
+    std::vector<uint8_t> hole(changed.size(), 0);
+    if (maxPixels == 0) return hole;
+    std::vector<uint8_t> seen(changed.size(), 0);
+    std::vector<size_t> component, stack;
+    for (size_t start = 0; start < changed.size(); ++start) {
+        if (changed[start] || seen[start]) continue;
+        component.clear();
+        stack.assign(1, start);
+        seen[start] = 1;
+        bool border = false;
+        while (!stack.empty()) {
+            const size_t i = stack.back();
+            stack.pop_back();
+            component.push_back(i);
+            const int x = int(i % size_t(w)), y = int(i / size_t(w));
+            border = border || x == 0 || y == 0 || x == w - 1 || y == h - 1;
+            const int nx[4] = {x - 1, x + 1, x, x}, ny[4] = {y, y, y - 1, y + 1};
+            for (int k = 0; k < 4; ++k) {
+                if (nx[k] < 0 || ny[k] < 0 || nx[k] >= w || ny[k] >= h) continue;
+                const size_t j = size_t(ny[k]) * size_t(w) + size_t(nx[k]);
+                if (changed[j] || seen[j]) continue;
+                seen[j] = 1;
+                stack.push_back(j);
+            }
+        }
+        if (!border && component.size() <= maxPixels) {
+            for (size_t i : component) hole[i] = 1;
+        }
+    }
+    return hole;
+}
+
 ChangeResult organizedChange(const RgbdCloud& before, const RgbdCloud& after, const ChangeParams& p)
 {
     ChangeResult r;
@@ -78,6 +114,13 @@ ChangeResult organizedChange(const RgbdCloud& before, const RgbdCloud& after, co
                 r.appearedAfter[j] = after.valid(j) && (!before.valid(i) || after.xyz[3 * j + 2] <= before.xyz[3 * i + 2]);
             }
         }
+    }
+    // Section III-C: changed regions, their enclosed unchanged pixels included.
+    const std::vector<uint8_t> holesBefore = enclosedHoles(r.changedBefore, w, h, p.maxHolePixels);
+    const std::vector<uint8_t> holesAfter = enclosedHoles(r.changedAfter, w, h, p.maxHolePixels);
+    for (size_t i = 0; i < before.size(); ++i) {
+        if (holesBefore[i] && before.valid(i)) r.changedBefore[i] = 1;
+        if (holesAfter[i] && after.valid(i)) r.changedAfter[i] = r.appearedAfter[i] = 1;
     }
     return r;
 }

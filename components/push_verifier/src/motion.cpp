@@ -149,17 +149,44 @@ Verification verifyOnGrid(const RgbdCloud& before, const Hypothesis& h, const Rg
     // Region growing from the verified points through the changed region, extensionRadius per step,
     // at most extensionSteps steps away: the candidates the next push verifies or discards.
     const std::vector<uint8_t>& grow = change.appearedAfter.empty() ? change.changedAfter : change.appearedAfter;
-    std::vector<uint32_t> frontier = v.verified;
+    const bool tableKnown = p.tableUp.squaredNorm() > 0;
+    auto bright = [&](uint32_t i) {
+        return float(after.rgb[3 * i]) + after.rgb[3 * i + 1] + after.rgb[3 * i + 2] >= p.minBrightness;
+    };
+    auto sameColourOffTable = [&](uint32_t from, uint32_t j) {
+        if (p.extensionColorDistance <= 0 || !bright(from) || !bright(j)) return false;
+        if (tableKnown && (after.point(j) - p.tablePoint).dot(p.tableUp) < p.tableDistance) return false;
+        return (after.normalizedRgb(j) - after.normalizedRgb(from)).norm() <= p.extensionColorDistance;
+    };
+    // Two floods from the verified points, each going on its own way only: through the changed region,
+    // and by colour. Mixed, a flood could cross a unicoloured object and leave it through the changed
+    // region of a neighbour that moved too, or enter a neighbour through a face of it that the push
+    // uncovered and then spread over all of it by colour.
+    enum class Way : uint8_t { Both, Change, Colour };
+    struct Front
+    {
+        uint32_t point;
+        Way way;
+    };
+    std::vector<Front> frontier;
+    for (uint32_t k : v.verified) frontier.push_back({k, Way::Both});
     for (int step = 0; step < p.extensionSteps && !frontier.empty(); ++step) {
-        std::vector<uint32_t> next;
-        for (uint32_t k : frontier) {
-            grid.forEachWithin(after.point(k), p.extensionRadius, [&](uint32_t j) {
-                if (taken[j] || (!grow.empty() && !grow[j])) return;
+        std::vector<Front> next;
+        for (const Front& f : frontier) {
+            grid.forEachWithin(after.point(f.point), p.extensionRadius, [&](uint32_t j) {
+                if (taken[j]) return;
+                Way way;
+                if (f.way != Way::Colour && (grow.empty() || grow[j]))
+                    way = Way::Change;
+                else if (f.way != Way::Change && sameColourOffTable(f.point, j))
+                    way = Way::Colour;
+                else
+                    return;
                 taken[j] = 1;
-                next.push_back(j);
+                next.push_back({j, way});
+                v.candidates.push_back(j);
             });
         }
-        v.candidates.insert(v.candidates.end(), next.begin(), next.end());
         frontier = std::move(next);
     }
     v.next.points = v.verified;

@@ -65,6 +65,10 @@ std::optional<PushPlan> VerificationSession::start(RgbdCloud cloud, const std::v
         if (auto t = estimateTablePlane(cloud_)) table_ = *t;
         p_.selection.up = p_.push.up = table_.up;
         p_.selection.preferredPoint = p_.push.pushTarget = table_.centre;
+        if (table_.inliers > 0) {
+            p_.motion.tableUp = table_.up;
+            p_.motion.tablePoint = table_.centre;
+        }
     }
     p_.selection.minPoints = p_.minSegmentPoints;
     hypotheses_ = hypothesesFromLabels(cloud_, labels, p_.minSegmentPoints);
@@ -137,7 +141,8 @@ StepReport VerificationSession::afterPush(RgbdCloud cloud, std::optional<PushPla
     next.reset();
     ++pushes_;
     r.push = pushes_;
-    const ChangeResult change = detectChange(cloud_, cloud, p_.change);
+    change_ = detectChange(cloud_, cloud, p_.change);
+    const ChangeResult& change = change_;
     r.changedPoints = change.changedPointsBefore + change.changedPointsAfter;
     r.moved = change.anything();
     r.reason = "nothing changed";

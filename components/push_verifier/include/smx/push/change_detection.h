@@ -12,6 +12,11 @@ struct ChangeParams
     float colorThreshold = 0.08f;    // normalized-RGB distance counting as a colour change
     float minBrightness = 30.0f;     // r+g+b below this: colour too dark to compare, depth only
     float neighbourRadius = 0.01f;   // m; unorganized clouds: no point within this radius = change
+    // Section III-C speaks of changed image *regions*: unchanged pixels enclosed by changed ones (the
+    // inside of a unicoloured face that moved less than its own extent, so that it still covers itself)
+    // belong to the region. Organized clouds: enclosed unchanged areas up to this many pixels are
+    // filled; 0 turns it off.
+    size_t maxHolePixels = 20000;
 };
 
 struct ChangeResult
@@ -20,6 +25,7 @@ struct ChangeResult
     std::vector<uint8_t> changedAfter;   // per point of the cloud after the push
     // Changed points of the cloud after the push where something appeared (nearer than before, or a
     // new colour at the same depth), not where an object left and uncovered what lay behind it.
+    // Filled holes (see ChangeParams::maxHolePixels) count as appeared: they lie inside a moved object.
     // Organized clouds only; empty otherwise.
     std::vector<uint8_t> appearedAfter;
     int shiftX = 0;                      // organized: best shift of the new image, pixels

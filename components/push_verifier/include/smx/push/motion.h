@@ -5,6 +5,7 @@
 #include <smx/push/change_detection.h>
 #include <smx/push/rgbd_cloud.h>
 
+#include <Eigen/Core>
 #include <Eigen/Geometry>
 
 #include <memory>
@@ -26,6 +27,17 @@ struct MotionParams
     float pointDistance = 0.015f;      // m; a verified point matches its neighbour at most this well
     float extensionRadius = 0.01f;     // m; candidates this close to verified points are added ...
     int extensionSteps = 10;            // ... and, through the changed region, this many steps on
+    // Unicoloured objects change little inside when they move less than their own extent, so the
+    // changed region misses part of them. The extension also steps to a point of the same colour
+    // (normalized RGB within this distance of the point it is reached from) that is off the table:
+    // a candidate, which the next push verifies or discards (section IV-B). 0 turns it off.
+    float extensionColorDistance = 0.08f;
+    float minBrightness = 30.0f;        // r+g+b below this: too dark for a colour to count
+    // The table plane (unit normal `tableUp` towards the camera, a point on it); points closer to it
+    // than tableDistance are not candidates by colour. tableUp zero: no table known.
+    Eigen::Vector3f tableUp = Eigen::Vector3f::Zero();
+    Eigen::Vector3f tablePoint = Eigen::Vector3f::Zero();
+    float tableDistance = 0.01f;        // m
 };
 
 struct MotionEstimate

@@ -68,6 +68,7 @@ class VerificationSession
     const std::vector<Hypothesis>& hypotheses() const { return hypotheses_; }
     const RgbdCloud& cloud() const { return cloud_; }
     const TablePlane& table() const { return table_; }
+    const ChangeResult& lastChange() const { return change_; }  // of the last afterPush()
 
   private:
     std::optional<PushPlan> planNext();
@@ -81,6 +82,7 @@ class VerificationSession
     std::optional<Hypothesis> tracked_;
     std::optional<Hypothesis> pushed_;
     PushPlan lastPush_;
+    ChangeResult change_;
     std::vector<uint32_t> tried_;
     int pushes_ = 0;
     int verifiedPushes_ = 0;
