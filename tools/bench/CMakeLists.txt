@@ -19,3 +19,22 @@ target_compile_definitions(smx_bench_transport PRIVATE
 # Everything it starts: the smx tool, the bench plugin, and the examples plugin (startup scenario).
 add_dependencies(smx_bench_transport smx smx_bench_components smx_examples)
 smx_warnings(smx_bench_transport)
+
+# Perception benchmark (issue 3): the LccpSegmenter component in an `smx host` process against PCL
+# called directly, the push analysis time, the simulator's render time. Run
+# build/bin/smx_bench_perception (see README.md).
+find_package(PCL REQUIRED COMPONENTS common segmentation sample_consensus octree search kdtree features)
+add_executable(smx_bench_perception perception_bench.cpp lccp_direct.cpp lccp_component_client.cpp
+  lccp_conversions.cpp render_baselines.cpp)
+target_include_directories(smx_bench_perception PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# Bullet for the ray-test baseline; its paths are the simulator's (components/simulator).
+target_include_directories(smx_bench_perception SYSTEM PRIVATE ${SMX_BULLET_INCLUDE_DIR} ${PCL_INCLUDE_DIRS})
+target_link_libraries(smx_bench_perception PRIVATE smx_framework smx_convert smx_lccp smx_push_verification smx_simulator
+  pcl_segmentation pcl_sample_consensus pcl_octree pcl_search pcl_kdtree pcl_features
+  ${SMX_BULLET_COLLISION} ${SMX_BULLET_LINEARMATH} CLI11::CLI11)
+target_compile_definitions(smx_bench_perception PRIVATE
+  SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>")
+# What it starts: the smx tool and the LccpSegmenter plugin.
+add_dependencies(smx_bench_perception smx smx_lccp_plugin)
+smx_warnings(smx_bench_perception)

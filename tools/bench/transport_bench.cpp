@@ -10,6 +10,7 @@
 //
 // The echo side of the raw modes is this binary again: `--role echo --mode default|tuned --domain D`.
 #include "bench_common.h"
+#include "bench_process.h"
 
 #include <smx/dds.h>
 #include <smx/host.h>
@@ -59,7 +60,6 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace fdds = dds::fdds;
-using Clock = std::chrono::steady_clock;
 using dds::ReturnCode_t;
 
 constexpr const char* kRawPingTopic = "bench/raw/ping";
@@ -86,126 +86,6 @@ struct Options
     int domain = 0;
 };
 
-double seconds(Clock::duration d) { return std::chrono::duration<double>(d).count(); }
-
-// ---------------------------------------------------------------------------------------------
-// Child processes: own log file, PR_SET_PDEATHSIG, killed when the handle goes away.
-
-class Child
-{
-  public:
-    Child(std::string name, pid_t pid, std::string log) : name_(std::move(name)), pid_(pid), log_(std::move(log)) {}
-    // SIGTERM first, so that its participant removes its shared-memory segment; SIGKILL after 2 s.
-    ~Child() { stop(SIGTERM, std::chrono::seconds(2)); }
-    Child(const Child&) = delete;
-    Child& operator=(const Child&) = delete;
-
-    pid_t pid() const { return pid_; }
-    const std::string& log() const { return log_; }
-    int status() const { return status_; }
-
-    bool alive()
-    {
-        if (reaped_) return false;
-        int st = 0;
-        pid_t r = waitpid(pid_, &st, WNOHANG);
-        if (r == pid_ || (r < 0 && errno == ECHILD)) {
-            reaped_ = true;
-            status_ = st;
-            return false;
-        }
-        return true;
-    }
-
-    // Sends `sig`, waits up to `timeout` for the exit; SIGKILL after that. True when it exited in time.
-    bool stop(int sig, std::chrono::milliseconds timeout, Clock::duration* took = nullptr)
-    {
-        if (!alive()) return true;
-        const auto t0 = Clock::now();
-        kill(pid_, sig);
-        while (Clock::now() - t0 < timeout) {
-            if (!alive()) {
-                if (took) *took = Clock::now() - t0;
-                return true;
-            }
-            std::this_thread::sleep_for(std::chrono::milliseconds(2));
-        }
-        if (took) *took = Clock::now() - t0;
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &status_, 0);
-        reaped_ = true;
-        return false;
-    }
-
-    std::string describeExit() const
-    {
-        if (!reaped_) return "running";
-        if (WIFSIGNALED(status_)) return fmt::format("killed by signal {}", WTERMSIG(status_));
-        return fmt::format("exit status {}", WEXITSTATUS(status_));
-    }
-
-    // The last lines of its log, for error messages.
-    std::string logTail(int lines = 15) const
-    {
-        std::ifstream in(log_);
-        std::vector<std::string> all;
-        for (std::string l; std::getline(in, l);) all.push_back(l);
-        std::string out;
-        for (size_t i = all.size() > size_t(lines) ? all.size() - lines : 0; i < all.size(); ++i) out += "    | " + all[i] + "\n";
-        return out;
-    }
-
-  private:
-    std::string name_;
-    pid_t pid_;
-    std::string log_;
-    int status_ = 0;
-    bool reaped_ = false;
-};
-
-std::unique_ptr<Child> spawn(const std::string& name, std::vector<std::string> args, const std::string& log,
-                             int deathSignal)
-{
-    std::vector<char*> argv;
-    for (std::string& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const pid_t parent = getpid();
-    std::cout.flush();
-    fflush(stdout);
-    pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error(std::string("fork: ") + strerror(errno));
-    if (pid == 0) {
-        // Only async-signal-safe calls until exec: the parent has DDS threads.
-        prctl(PR_SET_PDEATHSIG, deathSignal);
-        if (getppid() != parent) _exit(126);
-        sigset_t none;
-        sigemptyset(&none);
-        sigprocmask(SIG_SETMASK, &none, nullptr);
-        int fd = open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-        if (fd >= 0) {
-            dup2(fd, 1);
-            dup2(fd, 2);
-            close(fd);
-        }
-        int in = open("/dev/null", O_RDONLY);
-        if (in >= 0) {
-            dup2(in, 0);
-            close(in);
-        }
-        execv(argv[0], argv.data());
-        _exit(127);
-    }
-    return std::make_unique<Child>(name, pid, log);
-}
-
-std::string selfExe()
-{
-    char buf[PATH_MAX] = {};
-    ssize_t n = readlink("/proc/self/exe", buf, sizeof(buf) - 1);
-    if (n <= 0) throw std::runtime_error("cannot read /proc/self/exe");
-    return std::string(buf, static_cast<size_t>(n));
-}
-
 std::string grepLine(const std::string& file, const std::string& needle)
 {
     std::ifstream in(file);
@@ -213,24 +93,6 @@ std::string grepLine(const std::string& file, const std::string& needle)
         if (line.find(needle) != std::string::npos) return line;
     }
     return "";
-}
-
-// ---------------------------------------------------------------------------------------------
-// Statistics.
-
-double percentile(std::vector<double> v, double p)
-{
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    size_t rank = static_cast<size_t>(std::ceil(p / 100.0 * v.size()));  // nearest rank
-    return v[std::clamp<size_t>(rank, 1, v.size()) - 1];
-}
-double median(const std::vector<double>& v)
-{
-    if (v.empty()) return 0;
-    std::vector<double> s = v;
-    std::sort(s.begin(), s.end());
-    return s.size() % 2 ? s[s.size() / 2] : (s[s.size() / 2 - 1] + s[s.size() / 2]) / 2;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -426,22 +288,6 @@ struct ModeResult
     double burstSeconds = 0;
     std::string extra;  // e.g. the echo's own figures
 };
-
-// Waits until `ready()` or the child dies or `timeout`; throws with the child's log on failure.
-void waitUntil(const std::function<bool()>& ready, Child& child, std::chrono::milliseconds timeout, const std::string& what)
-{
-    const auto deadline = Clock::now() + timeout;
-    while (!ready()) {
-        if (!child.alive()) {
-            throw std::runtime_error(fmt::format("the child process ended ({}) while waiting for {}; its log {}:\n{}",
-                                                 child.describeExit(), what, child.log(), child.logTail()));
-        }
-        if (Clock::now() > deadline) {
-            throw std::runtime_error(fmt::format("timed out after {} s waiting for {}", timeout.count() / 1000.0, what));
-        }
-        std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    }
-}
 
 // `giveUpAfter`: fail when that many clouds in a row never came back before the first did.
 ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string& tmp, int giveUpAfter = INT_MAX)
