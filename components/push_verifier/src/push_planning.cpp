@@ -1,6 +1,9 @@
 #include <smx/push/push_planning.h>
 
+#include <Eigen/Geometry>
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <stdexcept>
 
@@ -89,13 +92,22 @@ PushPlan planPush(const RgbdCloud& cloud, const Hypothesis& h, const PushParams&
     Eigen::Vector3f d = horizontal(p.pushTarget - c, up);
     if (d.norm() < 0.02f) d = horizontal(p.fallbackDirection, up);
     d.normalize();
-    float back = std::numeric_limits<float>::infinity();
+    const Eigen::Vector3f side = up.cross(d);
+    float back = std::numeric_limits<float>::infinity(), backAll = back;
+    float bottom = std::numeric_limits<float>::infinity(), top = -bottom;
     for (uint32_t i : h.points) {
-        if (i < cloud.size() && cloud.valid(i)) back = std::min(back, (cloud.point(i) - c).dot(d));
+        if (i >= cloud.size() || !cloud.valid(i)) continue;
+        const Eigen::Vector3f q = cloud.point(i) - c;
+        backAll = std::min(backAll, q.dot(d));
+        if (std::abs(q.dot(side)) <= p.lateralBand) back = std::min(back, q.dot(d));
+        bottom = std::min(bottom, q.dot(up));
+        top = std::max(top, q.dot(up));
     }
+    if (!std::isfinite(back)) back = backAll;
+    const float height = bottom + std::min(p.contactHeight, 0.5f * (top - bottom));  // relative to the centroid
     PushPlan plan;
     plan.direction = d;
-    plan.contact = c + (back - p.approach) * d;
+    plan.contact = c + (back - p.approach) * d + height * up;
     plan.distance = p.distance;
     plan.speed = p.speed;
     return plan;

@@ -40,6 +40,14 @@ struct PushParams
     Eigen::Vector3f up{0.0f, -1.0f, 0.0f};
     float distance = 0.15f;    // m; section III-B: "values in the range of 10-20 cm turned out to work reliably"
     float approach = 0.03f;    // m; the pusher starts this far behind the object's back
+    // The hand is "lowered besides the object" (III-B): the contact lies this high above the
+    // hypothesis's lowest point, at most half its height, so that it hits the object's lower part
+    // (a pusher at the centroid's height passes over the low step of a step-shaped object).
+    float contactHeight = 0.03f; // m
+    // The object's back is taken among the points within this lateral distance of the push line
+    // through the centroid (all points when none is): for L and T shapes the centroid's line may
+    // pass beside the object's parts that stick out backwards.
+    float lateralBand = 0.02f;   // m
     float speed = 0.05f;       // m/s
     Eigen::Vector3f fallbackDirection{1.0f, 0.0f, 0.0f};  // when the object already sits at the target
 };
@@ -52,7 +60,7 @@ struct PushPlan
     float speed = 0;
 };
 
-// Pushes the hypothesis toward the target over a fixed distance, from its back side at centroid height.
+// Pushes the hypothesis toward the target over a fixed distance, from its back side, low.
 PushPlan planPush(const RgbdCloud& cloud, const Hypothesis& h, const PushParams& p);
 
 }  // namespace smx::push
