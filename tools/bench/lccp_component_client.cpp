@@ -14,6 +14,7 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <condition_variable>
+#include <fstream>
 #include <cstdlib>
 #include <mutex>
 #include <optional>

@@ -42,7 +42,7 @@ namespace sim = smx::simulator;
 
 struct Options
 {
-    int samples = 20;
+    int samples = 30;
     int warmup = 10;
     bool quick = false;
     std::string scene = "config/scenes/clutter.yaml";
@@ -156,6 +156,85 @@ struct LccpFigures
     ConversionTimes conversions;
 };
 
+// One round's measurement of each row; `keep` false during the warm-up. `trace` collects the
+// round's figures for SMX_BENCH_DEBUG.
+struct LccpRound
+{
+    const pcl::PointCloud<pcl::PointXYZRGBA>& cloud;
+    const lccp::LccpParams& params;
+    Executor& worker; // the in-process rows run here, as the component's input callback runs on its executor
+    LccpFigures& f;
+    std::string trace;
+
+    void direct(bool keep)
+    {
+        DirectLccp d;
+        double copyMs = 0;
+        long faults = 0;
+        worker.runSync([&] {
+            const auto t0 = Clock::now();
+            auto work = std::make_shared<pcl::PointCloud<pcl::PointXYZRGBA>>(cloud); // not part of the row
+            copyMs = millis(Clock::now() - t0);
+            faults = threadMinorFaults();
+            d = segmentDirect(work, params);
+            faults = threadMinorFaults() - faults;
+        });
+        trace += fmt::format(" direct {:.1f} ({:.1f}+{:.1f}+{:.1f}+free {:.1f}; copy {:.1f}) faults {};", d.totalMs,
+                             d.groundMs, d.supervoxelsMs, d.lccpMs, d.teardownMs, copyMs, faults);
+        f.segDirect.insert(d.segments);
+        f.supervoxels = d.supervoxels;
+        f.groundPoints = d.groundPoints;
+        if (!keep) return;
+        f.direct.push_back(d.totalMs);
+        f.directFaults.push_back(double(faults));
+        f.directGround.push_back(d.groundMs);
+        f.directSupervoxels.push_back(d.supervoxelsMs);
+        f.directLccp.push_back(d.lccpMs);
+        f.directTeardown.push_back(d.teardownMs);
+    }
+
+    void library(bool keep)
+    {
+        lccp::LccpResult l;
+        double ms = 0;
+        long faults = 0;
+        worker.runSync([&] {
+            faults = threadMinorFaults();
+            const auto t0 = Clock::now();
+            l = lccp::LccpSegmenter(params).segment(cloud);
+            ms = millis(Clock::now() - t0);
+            faults = threadMinorFaults() - faults;
+        });
+        trace += fmt::format(" library {:.1f} ({:.1f}+{:.1f}+{:.1f}) faults {};", ms, 1e3 * l.seconds_ground,
+                             1e3 * l.seconds_supervoxels, 1e3 * l.seconds_lccp, faults);
+        f.segLibrary.insert(l.segments.size());
+        if (!keep) return;
+        f.library.push_back(ms);
+        f.libraryFaults.push_back(double(faults));
+        f.libraryGround.push_back(1e3 * l.seconds_ground);
+        f.librarySupervoxels.push_back(1e3 * l.seconds_supervoxels);
+        f.libraryLccp.push_back(1e3 * l.seconds_lccp);
+    }
+
+    void component(LccpComponentClient& client, bool keep)
+    {
+        const ComponentRun c = client.run();
+        trace += fmt::format(" component {:.1f} e2e {:.1f} faults {};", c.componentMs, c.endToEndMs, c.minorFaults);
+        f.segComponent.insert(c.segments);
+        if (!keep) return;
+        f.endToEnd.push_back(c.endToEndMs);
+        f.componentFaults.push_back(double(c.minorFaults));
+        f.labels.push_back(c.labelsMs);
+        f.segmentsOut.push_back(c.segmentsMs);
+        if (c.componentMs < 0) {
+            ++f.statusMissing;
+            return;
+        }
+        f.component.push_back(c.componentMs);
+        f.outsideComponent.push_back(c.endToEndMs - c.componentMs);
+    }
+};
+
 LccpFigures runLccp(const Options& o, const std::string& tmp)
 {
     LccpFigures f;
@@ -183,84 +262,17 @@ LccpFigures runLccp(const Options& o, const std::string& tmp)
         // Interleaved, the order rotating every round, so that a load change on the machine
         // reaches all three rows alike.
         const bool debug = std::getenv("SMX_BENCH_DEBUG") != nullptr;
-        // The in-process rows run on an smx::Executor thread, as the component's input callback does.
         Executor worker("bench_lccp");
         for (int round = 0; round < o.warmup + o.samples; ++round) {
             const bool keep = round >= o.warmup;
-            std::string trace = fmt::format("[lccp round {}]", round);
+            LccpRound one{cloud, params, worker, f, fmt::format("[lccp round {}]", round)};
             for (int k = 0; k < 3; ++k) {
-                switch ((round + k) % 3) {
-                case 0: {
-                    DirectLccp d;
-                    double copyMs = 0;
-                    long faults = 0;
-                    worker.runSync([&] {
-                        const auto tc = Clock::now();
-                        auto work = std::make_shared<pcl::PointCloud<pcl::PointXYZRGBA>>(cloud);
-                        copyMs = millis(Clock::now() - tc);
-                        faults = threadMinorFaults();
-                        d = segmentDirect(work, params);
-                        faults = threadMinorFaults() - faults;
-                    });
-                    trace += fmt::format(" [copy {:.1f}] faults {}", copyMs, faults);
-                    trace += fmt::format(" direct {:.1f} ({:.1f}+{:.1f}+{:.1f}+free {:.1f})", d.totalMs, d.groundMs,
-                                         d.supervoxelsMs, d.lccpMs, d.teardownMs);
-                    f.segDirect.insert(d.segments);
-                    f.supervoxels = d.supervoxels;
-                    f.groundPoints = d.groundPoints;
-                    if (!keep) break;
-                    f.direct.push_back(d.totalMs);
-                    f.directFaults.push_back(double(faults));
-                    f.directGround.push_back(d.groundMs);
-                    f.directSupervoxels.push_back(d.supervoxelsMs);
-                    f.directLccp.push_back(d.lccpMs);
-                    f.directTeardown.push_back(d.teardownMs);
-                    break;
-                }
-                case 1: {
-                    lccp::LccpResult l;
-                    double ms = 0;
-                    long faults = 0;
-                    worker.runSync([&] {
-                        faults = threadMinorFaults();
-                        const auto t0 = Clock::now();
-                        l = lccp::LccpSegmenter(params).segment(cloud);
-                        ms = millis(Clock::now() - t0);
-                        faults = threadMinorFaults() - faults;
-                    });
-                    trace += fmt::format(" faults {}", faults);
-                    f.segLibrary.insert(l.segments.size());
-                    trace += fmt::format(" library {:.1f} ({:.1f}+{:.1f}+{:.1f})", ms, 1e3 * l.seconds_ground,
-                                         1e3 * l.seconds_supervoxels, 1e3 * l.seconds_lccp);
-                    if (!keep) break;
-                    f.library.push_back(ms);
-                    f.libraryFaults.push_back(double(faults));
-                    f.libraryGround.push_back(1e3 * l.seconds_ground);
-                    f.librarySupervoxels.push_back(1e3 * l.seconds_supervoxels);
-                    f.libraryLccp.push_back(1e3 * l.seconds_lccp);
-                    break;
-                }
-                case 2: {
-                    const ComponentRun c = client.run();
-                    f.segComponent.insert(c.segments);
-                    trace += fmt::format(" component {:.1f} e2e {:.1f} faults {}", c.componentMs, c.endToEndMs,
-                                         c.minorFaults);
-                    if (!keep) break;
-                    f.endToEnd.push_back(c.endToEndMs);
-                    f.componentFaults.push_back(double(c.minorFaults));
-                    f.labels.push_back(c.labelsMs);
-                    f.segmentsOut.push_back(c.segmentsMs);
-                    if (c.componentMs >= 0) {
-                        f.component.push_back(c.componentMs);
-                        f.outsideComponent.push_back(c.endToEndMs - c.componentMs);
-                    } else {
-                        ++f.statusMissing;
-                    }
-                    break;
-                }
-                }
+                const int row = (round + k) % 3;
+                if (row == 0) one.direct(keep);
+                if (row == 1) one.library(keep);
+                if (row == 2) one.component(client, keep);
             }
-            if (debug) std::cerr << trace << "\n";
+            if (debug) std::cerr << one.trace << "\n";
         }
         const std::vector<uint32_t> labels = lccp::LccpSegmenter(params).segment(cloud).labels;
         worker.runSync([&] { f.conversions = timeConversions(frame, labels, o.samples); });
@@ -583,6 +595,52 @@ void printRender(const std::vector<RenderFigures>& rs, const Options& o)
     }
 }
 
+// One line per target: PASS or MISS, or ERROR when it could not be measured.
+void printTargets(const Options& o, const LccpFigures& lccpF, const PushFigures& pushF,
+                  const std::vector<RenderFigures>& renderF)
+{
+    std::cout << "\nTargets\n";
+    if (!o.skipLccp) {
+        if (lccpF.ok && !lccpF.direct.empty() && !lccpF.component.empty()) {
+            // Issue 3: "from cloud received to segments published", i.e. the component's last_ms; end
+            // to end (both DDS transfers added) is printed beside it.
+            const double base = median(lccpF.direct);
+            const double e2e = median(lccpF.endToEnd) / base, inside = median(lccpF.component) / base;
+            std::cout << fmt::format(
+                "LCCP component vs direct PCL, median: {:.3f}x received -> published ({:.3f}x end to "
+                "end) (target <= 1.15x) {}\n",
+                inside, e2e, passMiss(inside <= 1.15));
+        } else {
+            std::cout << "LCCP component vs direct PCL: not measured ERROR\n";
+        }
+    }
+    if (!o.skipPush) {
+        if (pushF.ok) {
+            const std::vector<double> all = pushF.ms();
+            const double p90 = percentile(all, 90) / 1000;
+            std::cout << fmt::format(
+                "push analysis per push: p90 {:.2f} s, median {:.2f} s, max {:.2f} s over {} pushes "
+                "(target <= 0.5 s, judged on p90; paper 2-5 s) {}\n",
+                p90, median(all) / 1000, *std::max_element(all.begin(), all.end()) / 1000, all.size(),
+                passMiss(p90 <= 0.5));
+        } else {
+            std::cout << "push analysis: not measured ERROR\n";
+        }
+    }
+    if (!o.skipRender) {
+        for (const RenderFigures& f : renderF) {
+            if (!f.ok) {
+                std::cout << "render: not measured ERROR\n";
+                continue;
+            }
+            const double p90 = percentile(f.render, 90);
+            std::cout << fmt::format(
+                "render VGA, {}: p90 {:.1f} ms, median {:.1f} ms (target <= 100 ms, judged on p90) {}\n", f.scene, p90,
+                median(f.render), passMiss(p90 <= 100));
+        }
+    }
+}
+
 int runBenchmark(const Options& o)
 {
     char tmpl[] = "/tmp/smx_bench_perception.XXXXXX";
@@ -626,46 +684,7 @@ int runBenchmark(const Options& o)
             failed = failed || !f.ok;
     }
 
-    std::cout << "\nTargets\n";
-    if (!o.skipLccp) {
-        if (lccpF.ok && !lccpF.direct.empty() && !lccpF.component.empty()) {
-            // Issue 3: "from cloud received to segments published", i.e. the component's last_ms; end
-            // to end (both DDS transfers added) is printed beside it.
-            const double base = median(lccpF.direct);
-            const double e2e = median(lccpF.endToEnd) / base, inside = median(lccpF.component) / base;
-            std::cout << fmt::format(
-                "LCCP component vs direct PCL, median: {:.3f}x received -> published ({:.3f}x end to "
-                "end) (target <= 1.15x) {}\n",
-                inside, e2e, passMiss(inside <= 1.15));
-        } else {
-            std::cout << "LCCP component vs direct PCL: not measured ERROR\n";
-        }
-    }
-    if (!o.skipPush) {
-        if (pushF.ok) {
-            const std::vector<double> all = pushF.ms();
-            const double p90 = percentile(all, 90) / 1000;
-            std::cout << fmt::format(
-                "push analysis per push: p90 {:.2f} s, median {:.2f} s, max {:.2f} s over {} pushes "
-                "(target <= 0.5 s, judged on p90; paper 2-5 s) {}\n",
-                p90, median(all) / 1000, *std::max_element(all.begin(), all.end()) / 1000, all.size(),
-                passMiss(p90 <= 0.5));
-        } else {
-            std::cout << "push analysis: not measured ERROR\n";
-        }
-    }
-    if (!o.skipRender) {
-        for (const RenderFigures& f : renderF) {
-            if (!f.ok) {
-                std::cout << "render: not measured ERROR\n";
-                continue;
-            }
-            const double p90 = percentile(f.render, 90);
-            std::cout << fmt::format(
-                "render VGA, {}: p90 {:.1f} ms, median {:.1f} ms (target <= 100 ms, judged on p90) {}\n", f.scene, p90,
-                median(f.render), passMiss(p90 <= 100));
-        }
-    }
+    printTargets(o, lccpF, pushF, renderF);
 
     if (failed || o.keepTemp) {
         std::cout << "\nlogs and the generated scenario kept in " << tmp << "\n";
@@ -684,7 +703,7 @@ int main(int argc, char** argv)
     using namespace smx::bench;
     Options o;
     CLI::App app{"smx_bench_perception: LCCP component vs direct PCL, push analysis time, simulator render time"};
-    app.add_option("--samples", o.samples, "LCCP rounds and renders measured (default 20)")
+    app.add_option("--samples", o.samples, "LCCP rounds and renders measured (default 30)")
         ->check(CLI::Range(1, 100000));
     app.add_option("--warmup", o.warmup, "LCCP rounds and renders before measuring (default 10)")
         ->check(CLI::Range(0, 1000));
