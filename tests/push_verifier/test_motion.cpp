@@ -1,6 +1,7 @@
 // Motion estimation by ICP on the combined distance, and verification (sections IV-A, IV-B).
 #include "scene.h"
 
+#include <smx/push/initial_poses.h>
 #include <smx/push/motion.h>
 
 #include <catch2/catch.hpp>
@@ -144,4 +145,38 @@ TEST_CASE("the extension covers a unicoloured box by colour, but neither the tab
     const Verification byChangeOnly = verify(before, h, after, change, {guess}, noColour);
     REQUIRE(byChangeOnly.accepted);
     CHECK(byChangeOnly.next.points.size() <= 13 * 12);  // the 12 new columns, a column more at most
+}
+
+TEST_CASE("regions of similar colour histogram give the initial pose where the object went (section IV-A)")
+{
+    // The two-coloured box went 60 px (56 cm) to the right; a green box stays put. From the original
+    // pose ICP does not find it; from the histogram region it does.
+    const Box still{40, 44, 60, 58, 0.05f, 40, 200, 40};
+    auto scene = [&](int x) {
+        auto boxes = box(x, 10);
+        boxes.push_back(still);
+        return tableScene(100, 60, boxes);
+    };
+    const RgbdCloud before = scene(10), after = scene(70);
+    const ChangeResult change = detectChange(before, after);
+    const Hypothesis h = pixels(before, 1, 10, 10, 22, 22);
+    const std::vector<Eigen::Isometry3f> guesses = colourHistogramGuesses(before, h, after, change);
+    REQUIRE_FALSE(guesses.empty());
+    const float dx = 60 * 0.94f / 100.0f;
+    CHECK(guesses.front().translation().x() == Approx(dx).margin(0.03f));  // the best region first
+    CHECK(std::abs(guesses.front().translation().y()) < 0.03f);
+    // The green box, the table and the old place (table now) are not similar to the red and blue box.
+    CHECK(guesses.size() <= HistogramGuessParams{}.maxGuesses);
+
+    const Verification fromOriginal = verify(before, h, after, change, {}, MotionParams{});
+    CHECK_FALSE(fromOriginal.accepted);
+    const Verification fromHistogram = verify(before, h, after, change, guesses, MotionParams{});
+    INFO(fromHistogram.reason);
+    REQUIRE(fromHistogram.accepted);
+    CHECK(fromHistogram.motion.transform.translation().x() == Approx(dx).margin(0.0095));
+    CHECK(fromHistogram.verified.size() >= 100);  // of 144
+
+    // Nothing of the hypothesis's colours in the changed region: no guess.
+    const RgbdCloud gone = tableScene(100, 60, {still});
+    CHECK(colourHistogramGuesses(before, h, gone, detectChange(before, gone)).empty());
 }

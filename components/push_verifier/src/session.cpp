@@ -91,14 +91,29 @@ std::optional<PushPlan> VerificationSession::planNext()
     return lastPush_;
 }
 
-std::vector<Eigen::Isometry3f> VerificationSession::initialGuesses() const
+std::vector<Eigen::Isometry3f> VerificationSession::pushGuesses() const
 {
-    // Section IV-A: the push direction gives initial poses, "not in a too restrictive manner".
+    // Section IV-A: "the necessary number of different initial positions can be reduced by taking
+    // into account the direction of the push, which must not be done in a too restrictive manner".
     std::vector<Eigen::Isometry3f> guesses;
     for (float f : {0.25f, 0.5f, 0.75f, 1.0f}) {
         Eigen::Isometry3f g = Eigen::Isometry3f::Identity();
         g.translate(lastPush_.direction * (lastPush_.distance * f));
         guesses.push_back(g);
+    }
+    return guesses;
+}
+
+std::vector<Eigen::Isometry3f> VerificationSession::histogramGuesses(const Hypothesis& h, const RgbdCloud& after,
+                                                                     const ChangeResult& change) const
+{
+    // Section IV-A: "image regions that resemble the hypothesis in terms of color histogram
+    // similarity". A region against the push direction, or farther than the push went, is not where
+    // the pushed object can be: an uncovered piece of table would match the table the object covers now.
+    std::vector<Eigen::Isometry3f> guesses;
+    for (const Eigen::Isometry3f& g : colourHistogramGuesses(cloud_, h, after, change, p_.histogram)) {
+        const Eigen::Vector3f t = g.translation();
+        if (t.dot(lastPush_.direction) >= -0.02f && t.norm() <= lastPush_.distance + 0.05f) guesses.push_back(g);
     }
     return guesses;
 }
@@ -150,10 +165,23 @@ StepReport VerificationSession::afterPush(RgbdCloud cloud, std::optional<PushPla
     if (r.moved) {
         r.reason = "no hypothesis could be verified";
         const MotionEstimator estimator(cloud, p_.motion);
-        for (const Hypothesis& h : candidates(change)) {
-            Verification v = estimator.verify(cloud_, h, change, initialGuesses());
-            if (v.accepted && (!best || v.verified.size() > best->verified.size())) best = std::move(v);
-            if (!v.accepted && pushed_ && h.id == pushed_->id) r.reason = v.reason;
+        // The original pose and the push direction first. Only when no hypothesis is accepted so,
+        // the regions of similar colour too: on unicoloured objects they also offer matches of the
+        // object shifted onto itself, which must not outvote a motion the push explains.
+        const std::vector<Eigen::Isometry3f> along = pushGuesses();
+        const std::vector<Hypothesis> hyps = candidates(change);
+        for (int round = 0; round < 2 && !best; ++round) {
+            for (const Hypothesis& h : hyps) {
+                std::vector<Eigen::Isometry3f> guesses = along;
+                if (round == 1) {
+                    guesses = histogramGuesses(h, cloud, change);
+                    if (guesses.empty()) continue;
+                    guesses.insert(guesses.end(), along.begin(), along.end());
+                }
+                Verification v = estimator.verify(cloud_, h, change, guesses);
+                if (v.accepted && (!best || v.verified.size() > best->verified.size())) best = std::move(v);
+                if (!v.accepted && pushed_ && h.id == pushed_->id && round == 0) r.reason = v.reason;
+            }
         }
     }
     cloud_ = std::move(cloud);

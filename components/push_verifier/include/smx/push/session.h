@@ -3,6 +3,7 @@
 #pragma once
 
 #include <smx/push/change_detection.h>
+#include <smx/push/initial_poses.h>
 #include <smx/push/motion.h>
 #include <smx/push/push_planning.h>
 #include <smx/push/xmeans.h>
@@ -21,6 +22,7 @@ struct SessionParams
     PushParams push;
     ChangeParams change;
     MotionParams motion;
+    HistogramGuessParams histogram;
     XMeansParams xmeans;
     bool estimateTable = true;    // take `up` and the push target from the table plane
 };
@@ -73,7 +75,9 @@ class VerificationSession
   private:
     std::optional<PushPlan> planNext();
     std::vector<Hypothesis> candidates(const ChangeResult& change) const;
-    std::vector<Eigen::Isometry3f> initialGuesses() const;
+    std::vector<Eigen::Isometry3f> pushGuesses() const;
+    std::vector<Eigen::Isometry3f> histogramGuesses(const Hypothesis& h, const RgbdCloud& after,
+                                                    const ChangeResult& change) const;
 
     SessionParams p_;
     RgbdCloud cloud_;
