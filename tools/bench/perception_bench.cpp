@@ -138,6 +138,10 @@ lccp::LccpParams lccpParams()
 // ---------------------------------------------------------------------------------------------
 // 1. LCCP: direct PCL, the library, the component.
 
+// More minor faults than this in one round (4 MB of fresh pages): the host's allocator gave memory
+// back to the kernel and took it again.
+constexpr long kFaultBurst = 1000;
+
 struct LccpFigures
 {
     bool ok = false;
@@ -148,7 +152,9 @@ struct LccpFigures
     std::vector<double> direct, directGround, directSupervoxels, directLccp, directTeardown;
     std::vector<double> library, libraryGround, librarySupervoxels, libraryLccp;
     std::vector<double> endToEnd, labels, segmentsOut, component;
-    std::vector<double> outsideComponent;                             // end to end minus last_ms, per round
+    std::vector<double> outsideComponent; // end to end minus last_ms, per round
+    std::vector<double> componentQuiet;   // last_ms of the rounds without a page-fault burst in the host
+    int faultBursts = 0;                  // rounds with more than kFaultBurst faults in the host
     std::vector<double> directFaults, libraryFaults, componentFaults; // minor page faults per call
     std::set<size_t> segDirect, segLibrary, segComponent;             // segments found, over all samples
     size_t supervoxels = 0, groundPoints = 0;
@@ -232,6 +238,10 @@ struct LccpRound
         }
         f.component.push_back(c.componentMs);
         f.outsideComponent.push_back(c.endToEndMs - c.componentMs);
+        if (c.minorFaults > kFaultBurst)
+            ++f.faultBursts;
+        else
+            f.componentQuiet.push_back(c.componentMs);
     }
 };
 
@@ -493,6 +503,10 @@ void printLccp(const LccpFigures& f, const Options& o)
     row("component, end to end (write -> both taken here)", f.endToEnd, joined(f.segComponent), f.componentFaults);
     std::cout << "  (page faults: minor faults per call, median and max; the component's are its host process's, "
                  "all threads, write() to both outputs taken)\n";
+    std::cout << fmt::format("  rounds with a page-fault burst in the host (> {} faults): {} of {}; without them, "
+                             "received -> published median {:.1f} ms ({:.3f}x)\n",
+                             kFaultBurst, f.faultBursts, f.component.size(), median(f.componentQuiet),
+                             base > 0 ? median(f.componentQuiet) / base : 0);
     std::cout << fmt::format(
         "  direct PCL, median: ground plane {:.1f} ms, supervoxels (2 refinements) {:.1f} ms, LCCP + "
         "relabel {:.1f} ms, freeing {:.1f} ms ({} supervoxels, {} ground points)\n",
