@@ -13,7 +13,8 @@ objects:
     position: [-0.095, 0.07, 0.001]
     rpy_deg: [0, 0, 10]
     shapes:
-      - {type: box, size: [0.06, 0.10, 0.06], position: [0, 0, 0.03], color: [30, 60, 200]}
+      - {type: box, size: [0.06, 0.10, 0.06], position: [0, 0, 0.03], color: [30, 60, 200],
+         texture: {type: stripes, color: [230, 210, 40], period: 0.015}}
   - id: 3
     name: can
     position: [0.02, 0.10, 0.001]
@@ -49,4 +50,5 @@ objects:
     position: [-0.17, -0.12, 0.001]
     rpy_deg: [0, 0, -15]
     shapes:
-      - {type: box, size: [0.16, 0.11, 0.02], position: [0, 0, 0.01], color: [140, 40, 160]}
+      - {type: box, size: [0.16, 0.11, 0.02], position: [0, 0, 0.01], color: [140, 40, 160],
+         texture: {type: checker, color: [235, 235, 235], period: 0.03}}

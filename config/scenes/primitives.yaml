@@ -11,7 +11,8 @@ objects:
     name: can
     position: [0.0, 0.05, 0.001]
     shapes:
-      - {type: cylinder, radius: 0.033, height: 0.12, position: [0, 0, 0.06], color: [30, 160, 40]}
+      - {type: cylinder, radius: 0.033, height: 0.12, position: [0, 0, 0.06], color: [30, 160, 40],
+         texture: {type: stripes, color: [240, 240, 240], period: 0.012}}
   - id: 3
     name: ball
     position: [0.12, -0.05, 0.001]

@@ -180,3 +180,34 @@ TEST_CASE("regions of similar colour histogram give the initial pose where the o
     const RgbdCloud gone = tableScene(100, 60, {still});
     CHECK(colourHistogramGuesses(before, h, gone, detectChange(before, gone)).empty());
 }
+
+TEST_CASE("candidates must have moved with the object: a touching neighbour that moved otherwise is mostly left out")
+{
+    // The red box went 8 px right; the blue box it touches afterwards went 8 px right and 6 px up.
+    // Taken back by the red box's motion, the blue box's upper rows land where the cloud before saw
+    // table: they cannot have moved with the red box.
+    const Box still{64, 42, 95, 58, 0.05f, 40, 200, 40};
+    const RgbdCloud before = tableScene(100, 60, {still, {20, 20, 32, 32, 0.06f, 200, 40, 40}, {32, 26, 44, 38, 0.06f, 40, 40, 200}});
+    const RgbdCloud after = tableScene(100, 60, {still, {28, 20, 40, 32, 0.06f, 200, 40, 40}, {40, 20, 52, 32, 0.06f, 40, 40, 200}});
+    ChangeParams cp;
+    cp.maxShiftPx = 0;
+    const ChangeResult change = detectChange(before, after, cp);
+    const Hypothesis h = pixels(before, 1, 20, 20, 32, 32);
+    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
+    guess.translate(Eigen::Vector3f(8 * 0.94f / 100.0f, 0, 0));
+    // Candidates on the blue box's upper rows (20..23; 24 and 25 are within a pixel of the window).
+    auto upperBlue = [&](bool backCheck) {
+        MotionParams p;
+        p.backCheck = backCheck;
+        const Verification v = verify(before, h, after, change, {guess}, p);
+        REQUIRE(v.accepted);
+        size_t n = 0;
+        for (uint32_t j : v.next.points) {
+            const int x = int(j % after.width), y = int(j / after.width);
+            n += x >= 40 && x < 52 && y >= 20 && y < 24;
+        }
+        return n;
+    };
+    CHECK(upperBlue(false) >= 20); // the change flood walks into the neighbour
+    CHECK(upperBlue(true) == 0);
+}

@@ -2,7 +2,7 @@
 
 #include <catch2/catch.hpp>
 
-#include <chrono>
+#include <array>
 #include <cmath>
 #include <cstring>
 #include <set>
@@ -190,20 +190,35 @@ TEST_CASE("the same seed gives the identical cloud, another seed another", "[ren
         CHECK(seen.count(o.id) == 1);
 }
 
-TEST_CASE("time per rendered VGA frame", "[renderer][timing]")
+TEST_CASE("a checker texture shows both colours and moves with the object", "[renderer]")
 {
-    World w(loadScene(scenePath("clutter")));
-    w.settle();
-    Renderer r;
-    const auto shapes = w.shapes();
-    r.render(shapes); // warm-up
-    const int frames = 10;
-    const auto t0 = std::chrono::steady_clock::now();
-    size_t valid = 0;
-    for (int i = 0; i < frames; ++i)
-        valid += r.render(shapes).valid();
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
-    WARN("render: " << ms << " ms per 640x480 frame (clutter, " << shapes.size() << " shapes, noise on, "
-                    << valid / frames << " valid points)");
-    CHECK(valid > 0);
+    NoiseOptions n;
+    n.enabled = false;
+    n.shading = false;
+    Renderer r(topDown(), n);
+    std::vector<WorldShape> shapes = cubeOnTable();
+    shapes[1].shape.texture.type = Texture::Type::Checker;
+    shapes[1].shape.texture.color = {250, 250, 0};
+    shapes[1].shape.texture.period = 0.02;
+    auto coloursOnCube = [&](const RenderedCloud& c) {
+        std::set<std::array<uint8_t, 3>> seen;
+        for (size_t i = 0; i < c.labels.size(); ++i)
+            if (c.labels[i] == 5) seen.insert({c.rgb[3 * i], c.rgb[3 * i + 1], c.rgb[3 * i + 2]});
+        return seen;
+    };
+    const RenderedCloud before = r.render(shapes);
+    CHECK(coloursOnCube(before) == std::set<std::array<uint8_t, 3>>{{10, 20, 30}, {250, 250, 0}});
+    // Moved by one square (2 cm) along x, the pattern moves along: the pixel 2 cm further on shows
+    // what the pixel under the old place showed. Top at 0.9 m: 2 cm is 525 * 0.02 / 0.9 = 11.7 px.
+    shapes[1].shape.pose.position.x() += 0.02;
+    const RenderedCloud after = r.render(shapes);
+    int same = 0, checked = 0;
+    for (int v = 230; v <= 250; v += 5)
+        for (int u = 300; u <= 320; u += 5) {
+            const double x = (u - 319.5) * 0.9 / 525.0 + 0.02; // the same point of the cube, moved
+            const int u2 = int(std::lround(x * 525.0 / 0.9 + 319.5));
+            ++checked;
+            same += std::memcmp(&before.rgb[3 * at(before, u, v)], &after.rgb[3 * at(after, u2, v)], 3) == 0;
+        }
+    CHECK(same >= checked - 2); // a pixel on a square's edge may fall either side
 }

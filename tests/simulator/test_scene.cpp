@@ -110,6 +110,18 @@ TEST_CASE("bad scene files name file, line and key", "[scene]")
                    Catch::StartsWith("bad.yaml:3:") && Catch::Contains("objects[1].id") &&
                        Catch::Contains("duplicate"));
     }
+    SECTION("a texture of an unknown type or without a map")
+    {
+        const std::string e = errorOf("objects:\n  - shapes:\n      - type: box\n        size: [0.1, 0.1, 0.1]\n"
+                                      "        texture: {type: plaid}\n");
+        CHECK_THAT(e, Catch::StartsWith("bad.yaml:5:") && Catch::Contains("objects[0].shapes[0].texture.type") &&
+                          Catch::Contains("plaid"));
+        CHECK_THAT(errorOf("objects:\n  - texture: checker\n    shapes: [{type: sphere, radius: 0.1}]\n"),
+                   Catch::StartsWith("bad.yaml:2:") && Catch::Contains("objects[0].texture") &&
+                       Catch::Contains("expected a map"));
+        CHECK_THAT(errorOf("objects:\n  - texture: {type: stripes, period: 0}\n    shapes: [{type: sphere, radius: 0.1}]\n"),
+                   Catch::Contains("objects[0].texture.period") && Catch::Contains("range"));
+    }
     SECTION("no objects key")
     {
         CHECK_THAT(errorOf("name: x\n"), Catch::Contains("key 'objects'"));
@@ -143,4 +155,33 @@ TEST_CASE("random scenes settle without objects falling over or off", "[scene][w
         for (const Object& o : w.scene().objects)
             CHECK((w.pose(o.id).position - o.pose.position).norm() < 0.03);
     }
+}
+
+TEST_CASE("textures: per object as the default of its shapes, per shape, and on the table", "[scene]")
+{
+    const Scene s = parseScene("table: {texture: {type: stripes, color: [10, 20, 30], period: 0.05}}\n"
+                               "objects:\n"
+                               "  - texture: {type: checker, color: [1, 2, 3]}\n"
+                               "    shapes:\n"
+                               "      - {type: box, size: [0.1, 0.1, 0.1]}\n"
+                               "      - {type: sphere, radius: 0.05, texture: {type: stripes, period: 0.01}}\n"
+                               "      - {type: sphere, radius: 0.05}\n");
+    CHECK(s.table.texture.type == Texture::Type::Stripes);
+    CHECK(s.table.texture.period == Approx(0.05));
+    CHECK(s.table.texture.color == Color{10, 20, 30});
+    const auto& shapes = s.objects.at(0).shapes;
+    CHECK(shapes[0].texture.type == Texture::Type::Checker);
+    CHECK(shapes[0].texture.color == Color{1, 2, 3});
+    CHECK(shapes[0].texture.period == Approx(0.02)); // the default
+    CHECK(shapes[1].texture.type == Texture::Type::Stripes);
+    CHECK(shapes[1].texture.color == Color{255, 255, 255});
+    CHECK(shapes[2].texture.type == Texture::Type::Checker);
+    // Checker squares alternate along every axis; stripes only along x.
+    const Texture& c = shapes[0].texture;
+    CHECK(c.second({0, 0, 0}) != c.second({0.02, 0, 0}));
+    CHECK(c.second({0, 0, 0}) != c.second({0, 0.02, 0}));
+    CHECK(c.second({0, 0, 0}) == c.second({0.02, 0.02, 0}));
+    const Texture& st = shapes[1].texture;
+    CHECK(st.second({0, 0, 0}) != st.second({0.01, 0, 0}));
+    CHECK(st.second({0, 0, 0}) == st.second({0, 0.37, 0.11}));
 }

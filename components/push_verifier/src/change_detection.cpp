@@ -162,6 +162,32 @@ ChangeResult detectChange(const RgbdCloud& before, const RgbdCloud& after, const
     return r;
 }
 
+Pinhole fitPinhole(const RgbdCloud& c)
+{
+    // u = fx (x / z) + cx and v = fy (y / z) + cy: two straight-line fits over a sample of pixels.
+    Pinhole cam;
+    if (!c.organized() || c.width < 2 || c.height < 2) return cam;
+    double su = 0, sa = 0, saa = 0, sau = 0, sv = 0, sb = 0, sbb = 0, sbv = 0;
+    size_t n = 0;
+    const size_t step = std::max<size_t>(1, c.size() / 4000);
+    for (size_t i = 0; i < c.size(); i += step) {
+        if (!c.valid(i) || !(c.xyz[3 * i + 2] > 0)) continue;
+        const double a = c.xyz[3 * i] / c.xyz[3 * i + 2], b = c.xyz[3 * i + 1] / c.xyz[3 * i + 2];
+        const double u = double(i % c.width), v = double(i / c.width);
+        su += u, sa += a, saa += a * a, sau += a * u;
+        sv += v, sb += b, sbb += b * b, sbv += b * v;
+        ++n;
+    }
+    const double da = double(n) * saa - sa * sa, db = double(n) * sbb - sb * sb;
+    if (n < 10 || da <= 1e-12 || db <= 1e-12) return cam;
+    cam.fx = (double(n) * sau - sa * su) / da;
+    cam.cx = (su - cam.fx * sa) / double(n);
+    cam.fy = (double(n) * sbv - sb * sv) / db;
+    cam.cy = (sv - cam.fy * sb) / double(n);
+    cam.ok = cam.fx > 0 && cam.fy > 0;
+    return cam;
+}
+
 double changedFraction(const Hypothesis& h, const std::vector<uint8_t>& changed)
 {
     if (h.points.empty()) return 0;

@@ -168,6 +168,35 @@ Verification verifyOnGrid(const RgbdCloud& before, const Hypothesis& h, const Rg
         uint32_t point;
         Way way;
     };
+    // The back-check: see MotionParams::backCheck.
+    const Pinhole cam = p.backCheck && before.organized() ? fitPinhole(before) : Pinhole{};
+    const Eigen::Isometry3f back = v.motion.transform.inverse();
+    auto movedWith = [&](uint32_t j, int r) {
+        uint32_t u = 0, w = 0;
+        const Eigen::Vector3f q = back * after.point(j);
+        if (!cam.project(q, before.width, before.height, u, w)) return true; // not seen before: unknown
+        const float tol = std::max(p.backCheckDepth, 3.0f * kinectSigma(q.z()));
+        const float b2 = float(after.rgb[3 * j]) + after.rgb[3 * j + 1] + after.rgb[3 * j + 2];
+        for (int dv = -r; dv <= r; ++dv) {
+            for (int du = -r; du <= r; ++du) {
+                const long x = long(u) + du, y = long(w) + dv;
+                if (x < 0 || y < 0 || x >= long(before.width) || y >= long(before.height)) return true;
+                const size_t i = size_t(y) * before.width + size_t(x);
+                if (!before.valid(i)) return true;
+                const float z = before.xyz[3 * i + 2];
+                if (z < q.z() - tol) {
+                    if (du == 0 && dv == 0) return true; // something nearer hid it
+                    continue;
+                }
+                if (z > q.z() + tol) continue;    // it would have been seen here, in front of what was
+                const float b1 = float(before.rgb[3 * i]) + before.rgb[3 * i + 1] + before.rgb[3 * i + 2];
+                if (b1 < p.minBrightness || b2 < p.minBrightness || p.extensionColorDistance <= 0) return true;
+                if ((before.normalizedRgb(i) - after.normalizedRgb(j)).norm() <= 2.0f * p.extensionColorDistance)
+                    return true;
+            }
+        }
+        return false;
+    };
     std::vector<Front> frontier;
     for (uint32_t k : v.verified) frontier.push_back({k, Way::Both});
     for (int step = 0; step < p.extensionSteps && !frontier.empty(); ++step) {
@@ -182,6 +211,8 @@ Verification verifyOnGrid(const RgbdCloud& before, const Hypothesis& h, const Rg
                     way = Way::Colour;
                 else
                     return;
+                const int r = int(std::ceil(cam.fx * p.backCheckRadius / after.point(j).z()));
+                if (cam.ok && !movedWith(j, r)) return;
                 taken[j] = 1;
                 next.push_back({j, way});
                 v.candidates.push_back(j);

@@ -44,6 +44,7 @@ struct Prepared
     Eigen::Vector3f q;    // camera origin in local coordinates
     Eigen::Matrix3f R;    // local → camera rotation (normals)
     Color color;
+    Texture texture;
     uint32_t label;
     int u0, u1, v0, v1; // pixel rectangle it may cover
 };
@@ -178,6 +179,7 @@ RenderedCloud Renderer::render(const std::vector<WorldShape>& shapes)
         p.A = p.R.transpose();
         p.q = (-(T.linear().transpose() * T.translation())).cast<float>();
         p.color = ws.shape.color;
+        p.texture = ws.shape.texture;
         p.label = ws.label;
         double u0 = 1e9, u1 = -1e9, v0 = 1e9, v1 = -1e9;
         bool behind = false;
@@ -209,6 +211,7 @@ RenderedCloud Renderer::render(const std::vector<WorldShape>& shapes)
     std::vector<int32_t> hit(N, -1);
     std::vector<float> cosIncidence(N, 1);
     std::vector<float> shade(N, 1);
+    std::vector<uint8_t> second(N, 0); // the texture's second colour
     const Eigen::Vector3f light = (c.pose.linear().transpose() * noise_.light.normalized()).cast<float>();
     const float ambient = static_cast<float>(noise_.ambient);
     const float ifx = static_cast<float>(1.0 / c.fx), ify = static_cast<float>(1.0 / c.fy);
@@ -227,6 +230,8 @@ RenderedCloud Renderer::render(const std::vector<WorldShape>& shapes)
                     const Eigen::Vector3f nc = p.R * n;
                     cosIncidence[i] = std::abs(nc.dot(d)) / d.norm();
                     if (noise_.shading) shade[i] = ambient + (1 - ambient) * std::max(0.f, nc.dot(light));
+                    if (p.texture.type != Texture::Type::None) // the hit in the shape's frame
+                        second[i] = p.texture.second((p.q + t * (p.A * d)).cast<double>());
                 }
             }
         }
@@ -255,8 +260,9 @@ RenderedCloud Renderer::render(const std::vector<WorldShape>& shapes)
         out.xyz[3 * i + 0] = (static_cast<float>(u) - static_cast<float>(c.cx)) * ifx * z;
         out.xyz[3 * i + 1] = (static_cast<float>(v) - static_cast<float>(c.cy)) * ify * z;
         out.xyz[3 * i + 2] = z;
+        const Color& colour = second[i] ? p.texture.color : p.color;
         for (int k = 0; k < 3; ++k)
-            out.rgb[3 * i + k] = static_cast<uint8_t>(std::lround(std::min(255.f, p.color[k] * shade[i])));
+            out.rgb[3 * i + k] = static_cast<uint8_t>(std::lround(std::min(255.f, colour[k] * shade[i])));
         out.labels[i] = p.label;
     }
     return out;

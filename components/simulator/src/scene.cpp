@@ -39,6 +39,19 @@ const char* toString(ShapeType t)
     return "?";
 }
 
+bool Texture::second(const Eigen::Vector3d& local) const
+{
+    // A quarter period off the shape's centre, so that the faces of a box whose size is a multiple of
+    // the period do not lie on a boundary.
+    auto cell = [&](double v) { return static_cast<long>(std::floor(v / period + 0.25)); };
+    switch (type) {
+    case Type::Checker: return ((cell(local.x()) + cell(local.y()) + cell(local.z())) & 1) != 0;
+    case Type::Stripes: return (cell(local.x()) & 1) != 0;
+    case Type::None: break;
+    }
+    return false;
+}
+
 double Shape::volume() const
 {
     switch (type) {
@@ -140,6 +153,25 @@ class Reader
         return {static_cast<uint8_t>(v[0]), static_cast<uint8_t>(v[1]), static_cast<uint8_t>(v[2])};
     }
 
+    // texture: {type: checker | stripes, color: [r, g, b], period: m}
+    Texture texture(const YAML::Node& n, const std::string& key) const
+    {
+        if (!n.IsMap()) fail(n, key, "expected a map {type: checker or stripes, color: [r, g, b], period: m}");
+        checkKeys(n, key, {"type", "color", "period"});
+        Texture t;
+        if (!n["type"]) fail(n, join(key, "type"), "missing (checker or stripes)");
+        const std::string type = n["type"].Scalar();
+        if (type == "checker")
+            t.type = Texture::Type::Checker;
+        else if (type == "stripes")
+            t.type = Texture::Type::Stripes;
+        else
+            fail(n["type"], join(key, "type"), "unknown texture type '" + type + "' (checker or stripes)");
+        if (n["color"]) t.color = color(n["color"], join(key, "color"));
+        if (n["period"]) t.period = number(n["period"], join(key, "period"), 1e-3, 10);
+        return t;
+    }
+
     // position: [x, y, z] and rpy_deg: [roll, pitch, yaw] (extrinsic x, y, z), both optional.
     Pose pose(const YAML::Node& map, const std::string& key, const Pose& def = {}) const
     {
@@ -154,11 +186,12 @@ class Reader
         return p;
     }
 
-    Shape shape(const YAML::Node& n, const std::string& key, const Color& defColor) const
+    Shape shape(const YAML::Node& n, const std::string& key, const Color& defColor, const Texture& defTexture) const
     {
-        checkKeys(n, key, {"type", "size", "radius", "height", "position", "rpy_deg", "color"});
+        checkKeys(n, key, {"type", "size", "radius", "height", "position", "rpy_deg", "color", "texture"});
         Shape s;
         s.color = defColor;
+        s.texture = defTexture;
         if (!n["type"]) fail(n, join(key, "type"), "missing (box, cylinder or sphere)");
         const std::string type = n["type"].Scalar();
         auto need = [&](const char* k) {
@@ -180,12 +213,13 @@ class Reader
         }
         s.pose = pose(n, key);
         if (n["color"]) s.color = color(n["color"], join(key, "color"));
+        if (n["texture"]) s.texture = texture(n["texture"], join(key, "texture"));
         return s;
     }
 
     Object object(const YAML::Node& n, const std::string& key, uint32_t defaultId) const
     {
-        checkKeys(n, key, {"id", "name", "position", "rpy_deg", "mass", "friction", "color", "shapes"});
+        checkKeys(n, key, {"id", "name", "position", "rpy_deg", "mass", "friction", "color", "texture", "shapes"});
         Object o;
         o.id = n["id"] ? static_cast<uint32_t>(number(n["id"], join(key, "id"), 1, 1e9)) : defaultId;
         o.name = n["name"] ? n["name"].Scalar() : "object" + std::to_string(o.id);
@@ -194,12 +228,14 @@ class Reader
         if (n["friction"]) o.friction = number(n["friction"], join(key, "friction"), 0, 10);
         Color c{200, 200, 200};
         if (n["color"]) c = color(n["color"], join(key, "color"));
+        Texture tex;
+        if (n["texture"]) tex = texture(n["texture"], join(key, "texture"));
         const YAML::Node shapes = n["shapes"];
         if (!shapes) fail(n, join(key, "shapes"), "missing (a list of at least one shape)");
         if (!shapes.IsSequence() || shapes.size() == 0)
             fail(shapes, join(key, "shapes"), "expected a list of at least one shape");
         for (size_t i = 0; i < shapes.size(); ++i)
-            o.shapes.push_back(shape(shapes[i], join(key, "shapes") + "[" + std::to_string(i) + "]", c));
+            o.shapes.push_back(shape(shapes[i], join(key, "shapes") + "[" + std::to_string(i) + "]", c, tex));
         return o;
     }
 
@@ -210,11 +246,12 @@ class Reader
         Scene s;
         s.name = root["name"] ? root["name"].Scalar() : "";
         if (const YAML::Node t = root["table"]) {
-            checkKeys(t, "table", {"size", "position", "rpy_deg", "color", "friction"});
+            checkKeys(t, "table", {"size", "position", "rpy_deg", "color", "texture", "friction"});
             if (t["size"]) s.table.size = vec3(t["size"], "table.size", 1e-2, 100);
             s.table.pose.position.z() = -0.5 * s.table.size.z();
             s.table.pose = pose(t, "table", s.table.pose);
             if (t["color"]) s.table.color = color(t["color"], "table.color");
+            if (t["texture"]) s.table.texture = texture(t["texture"], "table.texture");
             if (t["friction"]) s.table.friction = number(t["friction"], "table.friction", 0, 10);
         }
         const YAML::Node objs = root["objects"];

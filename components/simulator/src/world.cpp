@@ -95,7 +95,7 @@ World::World(const Scene& scene, const WorldOptions& options)
     Impl& w = *impl_;
     w.world.setGravity(btVector3(0, 0, btScalar(-options.gravity)));
 
-    w.addStatic(makeShape(Shape{ShapeType::Box, scene.table.size, 0, 0, {}, {}}), scene.table.pose.isometry(),
+    w.addStatic(makeShape(Shape{ShapeType::Box, scene.table.size, 0, 0, {}, {}, {}}), scene.table.pose.isometry(),
                 scene.table.friction);
     Eigen::Isometry3d floor = Eigen::Isometry3d::Identity();
     floor.translation() = Eigen::Vector3d(0, 0, scene.table.topZ() - options.floorBelowTable - 0.05);
@@ -193,7 +193,7 @@ Pose World::pose(uint32_t id) const
 std::vector<WorldShape> World::shapes() const
 {
     std::vector<WorldShape> out;
-    Shape table{ShapeType::Box, scene_.table.size, 0, 0, scene_.table.pose, scene_.table.color};
+    Shape table{ShapeType::Box, scene_.table.size, 0, 0, scene_.table.pose, scene_.table.color, scene_.table.texture};
     out.push_back({table, 0});
     const auto now = poses();
     for (const Object& o : scene_.objects) {

@@ -38,6 +38,13 @@ struct MotionParams
     Eigen::Vector3f tableUp = Eigen::Vector3f::Zero();
     Eigen::Vector3f tablePoint = Eigen::Vector3f::Zero();
     float tableDistance = 0.01f;        // m
+    // A candidate must have moved with the object: taken back by the inverse of the estimated
+    // motion, it lands where the cloud before the push saw the same surface (depth within this, colour
+    // within extensionColorDistance), or where that cloud could not see it (hidden behind something
+    // nearer, no measurement, outside the image). Organized clouds only.
+    float backCheckDepth = 0.015f;      // m; at least 3 sigma of the Kinect noise
+    float backCheckRadius = 0.004f;     // m; any pixel this close to where it lands will do (motion error)
+    bool backCheck = true;
 };
 
 struct MotionEstimate

@@ -27,6 +27,18 @@ struct Pose
 enum class ShapeType { Box, Cylinder, Sphere };
 const char* toString(ShapeType t);
 
+// A simple texture fixed to the shape (it moves with it): squares or stripes of the shape's colour
+// and a second one, `period` metres each, in the shape's local frame.
+struct Texture
+{
+    enum class Type { None, Checker, Stripes };
+    Type type = Type::None;
+    Color color{255, 255, 255}; // the second colour
+    double period = 0.02;        // m; checker squares or stripe width
+    // Which of the two colours a local point has: false = the shape's own colour.
+    bool second(const Eigen::Vector3d& local) const;
+};
+
 struct Shape
 {
     ShapeType type = ShapeType::Box;
@@ -35,6 +47,7 @@ struct Shape
     double height = 0.1;                                   // cylinder, along its local z (m)
     Pose pose;                                             // in the object's frame
     Color color{200, 200, 200};
+    Texture texture;
 
     double volume() const;
     Eigen::Vector3d halfExtents() const; // of the shape's local bounding box
@@ -55,6 +68,7 @@ struct Table
     Eigen::Vector3d size = Eigen::Vector3d(1.2, 0.8, 0.04); // m
     Pose pose;                                              // centre of the box; default puts the top at z = 0
     Color color{150, 110, 70};
+    Texture texture;
     double friction = 0.5;
     Table() { pose.position = Eigen::Vector3d(0, 0, -0.02); }
     double topZ() const { return pose.position.z() + 0.5 * size.z(); }
