@@ -79,11 +79,16 @@ MotionEstimate estimateOnGrid(const RgbdCloud& before, const Hypothesis& h, cons
 {
     const std::vector<uint32_t> pts = sample(validOnly(before, h.points), p.maxIcpPoints);
     // Section IV-A: first from the original pose, then from the other initial estimates; the best kept.
-    MotionEstimate best = icpOnGrid(before, pts, after, grid, Eigen::Isometry3f::Identity(), p);
+    // Each start runs on a coarse sample first; only the best goes on with all the ICP points.
+    MotionParams coarse = p;
+    coarse.maxIterations = p.coarseIterations;
+    const std::vector<uint32_t> few = sample(pts, p.coarseIcpPoints);
+    MotionEstimate best = icpOnGrid(before, few, after, grid, Eigen::Isometry3f::Identity(), coarse);
     for (const Eigen::Isometry3f& guess : initialGuesses) {
-        MotionEstimate e = icpOnGrid(before, pts, after, grid, guess, p);
+        MotionEstimate e = icpOnGrid(before, few, after, grid, guess, coarse);
         if (e.score < best.score) best = e;
     }
+    best = icpOnGrid(before, pts, after, grid, best.transform, p);
     // Refinement on a reduced point set without those still far from their nearest neighbour.
     std::vector<uint32_t> inliers;
     for (uint32_t i : pts) {

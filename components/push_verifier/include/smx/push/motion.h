@@ -18,6 +18,8 @@ struct MotionParams
     float correspondenceRadius = 0.05f;  // m; neighbours searched this far (exact when the best is closer)
     float gridCell = 0.01f;            // m; cell of the neighbour search grid
     size_t maxIcpPoints = 800;         // hypothesis points used for the motion estimate (evenly sampled)
+    size_t coarseIcpPoints = 300;      // ... of them, to compare the initial poses (coarseIterations each)
+    int coarseIterations = 15;
     int maxIterations = 40;
     double minImprovement = 1e-4;      // relative reduction of the mean distance that continues ICP
     float refineFactor = 2.0f;         // section IV-A refinement: drop points farther than this x mean
