@@ -1,10 +1,11 @@
 # Verification of segmentation by pushing (Schiebener, Ude, Asfour). The algorithm library, on
 # plain data; the PushVerifier plugin comes with the motion estimation (ICP) in a later step.
 find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
 add_library(smx_push_verification SHARED src/change_detection.cpp src/push_planning.cpp src/xmeans.cpp src/motion.cpp src/initial_poses.cpp
   src/session.cpp)
 target_include_directories(smx_push_verification PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(smx_push_verification PUBLIC Eigen3::Eigen)
+target_link_libraries(smx_push_verification PUBLIC Eigen3::Eigen PRIVATE Threads::Threads)
 smx_warnings(smx_push_verification)
 
 smx_plugin(smx_push_verifier_plugin SOURCES src/push_verifier_plugin.cpp LIBS smx_push_verification)

@@ -1,8 +1,10 @@
 #include <smx/push/session.h>
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <random>
+#include <thread>
 
 namespace smx::push {
 
@@ -171,16 +173,30 @@ StepReport VerificationSession::afterPush(RgbdCloud cloud, std::optional<PushPla
         const std::vector<Eigen::Isometry3f> along = pushGuesses();
         const std::vector<Hypothesis> hyps = candidates(change);
         for (int round = 0; round < 2 && !best; ++round) {
-            for (const Hypothesis& h : hyps) {
-                std::vector<Eigen::Isometry3f> guesses = along;
-                if (round == 1) {
-                    guesses = histogramGuesses(h, cloud, change);
-                    if (guesses.empty()) continue;
-                    guesses.insert(guesses.end(), along.begin(), along.end());
+            // The hypotheses are independent: verified on all cores, chosen in their order.
+            std::vector<std::optional<Verification>> results(hyps.size());
+            std::atomic<size_t> nextIndex{0};
+            auto work = [&] {
+                for (size_t k = nextIndex++; k < hyps.size(); k = nextIndex++) {
+                    std::vector<Eigen::Isometry3f> guesses = along;
+                    if (round == 1) {
+                        guesses = histogramGuesses(hyps[k], cloud, change);
+                        if (guesses.empty()) continue;
+                        guesses.insert(guesses.end(), along.begin(), along.end());
+                    }
+                    results[k] = estimator.verify(cloud_, hyps[k], change, guesses);
                 }
-                Verification v = estimator.verify(cloud_, h, change, guesses);
+            };
+            const size_t threads = std::min<size_t>(std::max(1u, std::thread::hardware_concurrency()), hyps.size());
+            std::vector<std::thread> pool;
+            for (size_t t = 1; t < threads; ++t) pool.emplace_back(work);
+            work();
+            for (std::thread& t : pool) t.join();
+            for (size_t k = 0; k < hyps.size(); ++k) {
+                if (!results[k]) continue;
+                Verification& v = *results[k];
+                if (!v.accepted && pushed_ && hyps[k].id == pushed_->id && round == 0) r.reason = v.reason;
                 if (v.accepted && (!best || v.verified.size() > best->verified.size())) best = std::move(v);
-                if (!v.accepted && pushed_ && h.id == pushed_->id && round == 0) r.reason = v.reason;
             }
         }
     }
