@@ -120,7 +120,8 @@ class TabletopSimulatorComponent : public Component
         return {v[0], v[1], v[2]};
     }
 
-    void renderAndPublish()
+    // Returns the render time, ms.
+    double renderAndPublish()
     {
         const auto t0 = std::chrono::steady_clock::now();
         frame_ = renderer_->render(*world_);
@@ -129,6 +130,7 @@ class TabletopSimulatorComponent : public Component
         setMetric("valid_points", std::to_string(frame_.valid()));
         fillMessages();
         publishFrame();
+        return ms;
     }
 
     // The messages are filled once per rendered frame; republishing only stamps and sends them.
@@ -185,7 +187,9 @@ class TabletopSimulatorComponent : public Component
             resultOut_->publish(r);
             return;
         }
+        const auto t0 = std::chrono::steady_clock::now();
         const PushOutcome o = world_->push(p);
+        const double simulatedMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         for (const Pose& pose : o.handPoses) {
             msg::HandPose h;
             h.header().frame_id("world");
@@ -206,8 +210,9 @@ class TabletopSimulatorComponent : public Component
         r.message(o.touched.empty() ? std::string("pushed, touched nothing")
                                     : fmt::format("pushed, touched object(s) {}; settled {} after {:.2f} s", touched,
                                                   o.settle.settled ? "yes" : "no", o.settle.time));
-        log().info("push of {:.3f} m: {}", o.distanceMoved, r.message());
-        renderAndPublish();
+        const double renderMs = renderAndPublish();
+        log().info("push of {:.3f} m: {} (physics {:.0f} ms, render {:.0f} ms)", o.distanceMoved, r.message(),
+                   simulatedMs, renderMs);
         resultOut_->publish(r);
         ++pushes_;
         setMetric("pushes", std::to_string(pushes_));

@@ -70,8 +70,9 @@ class SegmentationEvaluator : public Component
         segmentation_ = evaluateSegmentation(gtLabels_, labels_->labels());
         const SegmentationScores& s = *segmentation_;
         ++evaluations_;
-        log().info("segments {} vs {} objects: WOv {:.3f}, fp {:.3f}, fn {:.3f}, F_os {:.3f}, F_us {:.3f}",
-                   s.segment_count, s.gt_region_count, s.wov, s.fp, s.fn, s.f_os, s.f_us);
+        log().info("segments {} vs {} objects: WOv {:.3f}, fp {:.3f}, fn {:.3f}, F_os {:.3f}, F_us {:.3f}; {}",
+                   s.segment_count, s.gt_region_count, s.wov, s.fp, s.fn, s.f_os, s.f_us,
+                   (writer_->dir() / "segments.png").string());
         setMetric("evaluations", std::to_string(evaluations_));
         setMetric("wov", fmt::format("{:.4f}", s.wov));
         setMetric("tp", fmt::format("{:.4f}", s.tp));
@@ -107,9 +108,10 @@ class SegmentationEvaluator : public Component
             return;
         }
         pushes_[{rec.object_id, rec.pushes}] = rec;
-        log().info("object {} after {} pushes: coverage {:.3f}, false positives {:.3f} (ground-truth object {})",
+        const std::string picture = fmt::format("verified_{}_push{}.png", rec.object_id, rec.pushes);
+        log().info("object {} after {} pushes: coverage {:.3f}, false positives {:.3f} (ground-truth object {}); {}",
                    rec.object_id, rec.pushes, rec.scores.coverage, rec.scores.false_positive_ratio,
-                   rec.scores.matched_gt_label);
+                   rec.scores.matched_gt_label, (writer_->dir() / picture).string());
         setMetric("pushes", std::to_string(rec.pushes));
         setMetric("coverage", fmt::format("{:.4f}", rec.scores.coverage));
         setMetric("false_positive_ratio", fmt::format("{:.4f}", rec.scores.false_positive_ratio));
@@ -117,7 +119,7 @@ class SegmentationEvaluator : public Component
             const uint32_t w = groundTruth_->width(), h = groundTruth_->height();
             if (size_t(w) * h == 0) return;
             writer_->writeImage(
-                fmt::format("verified_{}_push{}.png", rec.object_id, rec.pushes),
+                picture,
                 verifiedOverlay(w, h, groundTruth_->rgb(), gtLabels_, m.point_indices(), rec.scores.matched_gt_label));
         });
         writeReport();

@@ -87,6 +87,10 @@ class LccpSegmenterComponent : public Component
         setMetric("segments", std::to_string(r.segments.size()));
         setMetric("supervoxels", std::to_string(r.supervoxels));
         setMetric("last_ms", fmt::format("{:.1f}", ms));
+        log().info("cloud #{}: {} segments from {} supervoxels in {:.0f} ms (ground plane {:.0f}, supervoxels {:.0f}, "
+                   "LCCP {:.0f})",
+                   m.header().seq(), r.segments.size(), r.supervoxels, ms, 1000 * r.seconds_ground,
+                   1000 * r.seconds_supervoxels, 1000 * r.seconds_lccp);
     }
 
     static msg::Vector3 vec(const std::array<float, 3>& a)
