@@ -1,7 +1,8 @@
 file(GLOB SMX_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/smx/*.cpp)
 if(SMX_TOOL_SOURCES)
+  find_package(nlohmann_json REQUIRED)
   add_executable(smx ${SMX_TOOL_SOURCES})
-  target_link_libraries(smx PRIVATE smx_framework CLI11::CLI11 yaml-cpp)
+  target_link_libraries(smx PRIVATE smx_framework CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json)
   smx_warnings(smx)
 endif()
 

@@ -199,7 +199,7 @@ void Host::Impl::publishStatus(detail::ComponentRunner& r, bool periodic)
     s.pid(static_cast<int32_t>(getpid()));
     s.state(toString(r.state()));
     s.last_error(r.lastError());
-    s.build_id(r.type().manifest.library);
+    s.build_id(r.type().manifest.buildId.empty() ? r.type().manifest.library : r.type().manifest.buildId);
     for (const auto& [key, value] : r.config().properties) {
         msg::KeyValue kv;
         kv.key(key);

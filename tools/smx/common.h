@@ -32,5 +32,6 @@ void addValidate(CLI::App& app, int& status);
 void addComponent(CLI::App& app, int& status);
 void addTopic(CLI::App& app, int& status);
 void addEval(CLI::App& app, int& status);
+void addMonitor(CLI::App& app, int& status);
 
 }  // namespace smx::cli

@@ -18,6 +18,7 @@ int main(int argc, char** argv)
     smx::cli::addComponent(app, status);
     smx::cli::addTopic(app, status);
     smx::cli::addEval(app, status);
+    smx::cli::addMonitor(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

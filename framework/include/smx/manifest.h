@@ -28,6 +28,7 @@ struct Manifest
     std::string type;
     std::string description;
     std::string library;  // plugin file it was loaded from
+    std::string buildId;  // "<file name>@<GNU build id, hex>" of that file (the file name alone when it has none)
     std::vector<PortSpec> inputs;
     std::vector<PortSpec> outputs;
     std::vector<PropertySpec> properties;

@@ -33,6 +33,8 @@ class Registry : public TypeCatalog
 
     // The plugin file being loaded; registrations made meanwhile are attributed to it.
     void setLoadingLibrary(std::string path) { loading_ = std::move(path); }
+    // Sets Manifest::buildId of the types that `library` registered.
+    void setBuildId(const std::string& library, const std::string& buildId);
 
   private:
     std::map<std::string, ComponentType> types_;

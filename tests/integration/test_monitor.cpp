@@ -1,0 +1,62 @@
+// `smx monitor` from another process, with nothing but the domain id.
+#include "process.h"
+
+#include <nlohmann/json.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <set>
+#include <sys/wait.h>
+
+using namespace std::chrono_literals;
+using smx::testing::Child;
+
+TEST_CASE("smx monitor --once --json lists every component of a running scenario with state, rates and build id")
+{
+    const int domain = smx::testing::testDomain("monitor");
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
+              "/tmp/smx_it_monitor.log");
+    // Wait until the sink reports input, then take one look (no scenario file, only the domain).
+    nlohmann::json j;
+    bool flowing = false;
+    for (int attempt = 0; attempt < 20 && !flowing; ++attempt) {
+        auto r = smx::testing::runCommand({SMX_BIN, "monitor", "--once", "--json", "--domain", std::to_string(domain)}, 30s);
+        INFO(r.out << "\n" << run.log());
+        if (r.exitCode != 0) continue; // nothing seen yet
+        j = nlohmann::json::parse(r.out);
+        flowing = j["components"].size() == 3;
+        for (const auto& c : j["components"]) {
+            for (const auto& p : c["ports"]) flowing = flowing && p["rate_hz"].get<double>() > 50;
+        }
+    }
+    INFO(j.dump(2) << "\n" << run.log());
+    REQUIRE(flowing);
+    CHECK(j["domain"] == domain);
+    std::set<std::string> names;
+    for (const auto& c : j["components"]) {
+        names.insert(c["name"].get<std::string>());
+        CHECK(c["state"] == "connected");
+        CHECK(c["scenario"] == "ticker_relay");
+        CHECK(c["stale"] == false);
+        // The plugin file and its GNU build id.
+        CHECK_THAT(c["build_id"].get<std::string>(), Catch::Matches("libsmx_examples\\.so@[0-9a-f]{16}"));
+        CHECK(c["rss_bytes"].get<uint64_t>() > 0);
+        for (const auto& p : c["ports"]) CHECK(p["rate_hz"].get<double>() == Approx(100.0).margin(20.0));
+    }
+    CHECK(names == std::set<std::string>{"ticker", "relay", "sink"});
+
+    // Piped without --json: one plain line per component.
+    auto plain = smx::testing::runCommand({SMX_BIN, "monitor", "--once", "--domain", std::to_string(domain)}, 30s);
+    CHECK(plain.exitCode == 0);
+    CHECK(std::count(plain.out.begin(), plain.out.end(), '\n') == 3);
+    CHECK(plain.out.find("ticker_relay/relay/relay Relay connected") != std::string::npos);
+
+    run.signal(SIGINT);
+    REQUIRE(run.wait(10s));
+    // Nothing on the domain any more: --once exits 1 (statuses are gone with their writers).
+    auto none = smx::testing::runCommand(
+        {SMX_BIN, "monitor", "--once", "--wait", "0.5", "--domain", std::to_string(domain)}, 30s);
+    INFO(none.out);
+    CHECK(none.exitCode == 1);
+}

@@ -1,0 +1,237 @@
+// smx monitor: scenario -> process -> component, live, from nothing but the DDS domain
+// (the ComponentStatus every host publishes on smx/monitor/status, TRANSIENT_LOCAL, at 1 Hz and
+// on every change).
+#include "common.h"
+
+#include <smx/dds.h>
+#include <smx/host.h>
+#include <smx/status_watcher.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <ctime>
+#include <iostream>
+#include <map>
+#include <tuple>
+
+namespace smx::cli {
+namespace {
+
+struct MonitorOptions
+{
+    std::optional<int> domain;
+    bool once = false;
+    bool json = false;
+    double wait = 2.0;   // --once: seconds to collect statuses
+    double period = 1.0; // seconds between refreshes
+    double stale = 3.5;  // a status older than this: the host stopped publishing
+};
+
+double ageSeconds(const msg::ComponentStatus& s)
+{
+    return double(msg::nowNs() - s.header().stamp_ns()) * 1e-9;
+}
+
+std::string stateOf(const msg::ComponentStatus& s, const MonitorOptions& o)
+{
+    return ageSeconds(s) > o.stale ? s.state() + " (stale " + fmt::format("{:.0f} s", ageSeconds(s)) + ")" : s.state();
+}
+
+std::string megabytes(uint64_t bytes)
+{
+    return fmt::format("{:.1f} MB", double(bytes) / 1e6);
+}
+
+// Scenario, process, host, pid, component: the order of the tree.
+using Key = std::tuple<std::string, std::string, std::string, int32_t, std::string>;
+
+std::map<Key, const msg::ComponentStatus*> ordered(const StatusWatcher::Statuses& all)
+{
+    std::map<Key, const msg::ComponentStatus*> out;
+    for (const auto& [name, s] : all) out[{s.scenario(), s.process(), s.hostname(), s.pid(), name}] = &s;
+    return out;
+}
+
+nlohmann::json toJson(const msg::ComponentStatus& s, const MonitorOptions& o)
+{
+    nlohmann::json j;
+    j["name"] = s.component_name();
+    j["type"] = s.component_type();
+    j["scenario"] = s.scenario();
+    j["process"] = s.process();
+    j["hostname"] = s.hostname();
+    j["pid"] = s.pid();
+    j["state"] = s.state();
+    j["stale"] = ageSeconds(s) > o.stale;
+    j["age_s"] = ageSeconds(s);
+    j["build_id"] = s.build_id();
+    j["last_error"] = s.last_error();
+    j["cpu_percent"] = s.cpu_percent();
+    j["rss_bytes"] = s.rss_bytes();
+    j["properties"] = nlohmann::json::object();
+    for (const auto& kv : s.properties()) j["properties"][kv.key()] = kv.value();
+    j["metrics"] = nlohmann::json::object();
+    for (const auto& kv : s.metrics()) j["metrics"][kv.key()] = kv.value();
+    j["ports"] = nlohmann::json::array();
+    for (const auto& p : s.ports()) {
+        j["ports"].push_back({{"name", p.name()},
+                              {"topic", p.topic()},
+                              {"type", p.type_name()},
+                              {"direction", p.is_input() ? "in" : "out"},
+                              {"required", p.required()},
+                              {"matched", p.matched()},
+                              {"count", p.count()},
+                              {"rate_hz", p.rate_hz()},
+                              {"latency_ms", p.latency_ms()},
+                              {"drops", p.drops()}});
+    }
+    return j;
+}
+
+std::string shortType(const std::string& t)
+{
+    const auto pos = t.rfind("::");
+    return pos == std::string::npos ? t : t.substr(pos + 2);
+}
+
+// The tree for a terminal.
+std::string tree(const StatusWatcher::Statuses& all, const MonitorOptions& o, int domain)
+{
+    std::string out;
+    const std::time_t now = std::time(nullptr);
+    char clock[16];
+    std::strftime(clock, sizeof clock, "%H:%M:%S", std::localtime(&now));
+    out += fmt::format("smx monitor: domain {}, {} component(s), {}{}\n", domain, all.size(), clock,
+                       o.once ? "" : " (Ctrl-C to stop)");
+    std::string scenario = "\x01", process = "\x01";
+    for (const auto& [key, sp] : ordered(all)) {
+        const msg::ComponentStatus& s = *sp;
+        if (s.scenario() != scenario) {
+            scenario = s.scenario();
+            process = "\x01";
+            out += fmt::format("scenario {}\n", scenario.empty() ? "(none)" : scenario);
+        }
+        if (s.process() != process) {
+            process = s.process();
+            out += fmt::format("  process {} on {} pid {}: cpu {:.1f} %, rss {}\n", process, s.hostname(), s.pid(),
+                               s.cpu_percent(), megabytes(s.rss_bytes()));
+        }
+        out += fmt::format("    {:<14} {:<22} {:<12} build {}\n", s.component_name(), s.component_type(),
+                           stateOf(s, o), s.build_id());
+        if (!s.last_error().empty()) out += fmt::format("      error: {}\n", s.last_error());
+        for (const auto& p : s.ports()) {
+            out += fmt::format("      {:<3} {:<14} {:<28} {:<18} {:>8} msgs {:>8.1f} Hz", p.is_input() ? "in" : "out",
+                               p.name(), p.topic(), shortType(p.type_name()), p.count(), p.rate_hz());
+            if (p.is_input()) out += fmt::format("  latency {:.2f} ms, {} dropped", p.latency_ms(), p.drops());
+            out += fmt::format("  ({} matched)\n", p.matched());
+        }
+    }
+    if (all.empty()) out += "  (no component has published a status yet)\n";
+    return out;
+}
+
+// One plain line per component, for pipes and logs.
+std::string lines(const StatusWatcher::Statuses& all, const MonitorOptions& o)
+{
+    std::string out;
+    const std::time_t now = std::time(nullptr);
+    char clock[16];
+    std::strftime(clock, sizeof clock, "%H:%M:%S", std::localtime(&now));
+    for (const auto& [key, sp] : ordered(all)) {
+        const msg::ComponentStatus& s = *sp;
+        std::string ports;
+        for (const auto& p : s.ports())
+            ports += fmt::format(" {}:{}={:.1f}Hz/{}", p.is_input() ? "in" : "out", p.name(), p.rate_hz(), p.count());
+        out += fmt::format("{} {}/{}/{} {} {} cpu={:.1f}% rss={} build={}{}{}\n", clock, s.scenario(), s.process(),
+                           s.component_name(), s.component_type(), stateOf(s, o), s.cpu_percent(),
+                           megabytes(s.rss_bytes()), s.build_id(), ports,
+                           s.last_error().empty() ? "" : " error=\"" + s.last_error() + "\"");
+    }
+    return out;
+}
+
+bool stopRequestedWithin(double seconds)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    const auto ns = static_cast<long long>(seconds * 1e9);
+    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+    const int sig = sigtimedwait(&set, nullptr, &ts);
+    return sig == SIGINT || sig == SIGTERM;
+}
+
+int monitor(const MonitorOptions& o)
+{
+    const int domain = dds::resolveDomain(o.domain, std::nullopt);
+    dds::Participant participant(domain);
+    StatusWatcher watcher(participant);
+    if (o.once) {
+        // Statuses are TRANSIENT_LOCAL: each host's latest arrives once its writer is matched, which
+        // discovery may take a while for. Collect for --wait seconds and on while components still
+        // turn up (none new for 1 s), at most three times as long.
+        const auto t0 = std::chrono::steady_clock::now();
+        auto lastNew = t0;
+        size_t seen = 0;
+        for (;;) {
+            if (stopRequestedWithin(0.1)) break;
+            const auto now = std::chrono::steady_clock::now();
+            const size_t n = watcher.latest().size();
+            if (n != seen) {
+                seen = n;
+                lastNew = now;
+            }
+            const double elapsed = std::chrono::duration<double>(now - t0).count();
+            if (elapsed >= 3 * o.wait) break;
+            if (elapsed >= o.wait && std::chrono::duration<double>(now - lastNew).count() >= 1.0) break;
+        }
+        const auto all = watcher.latest();
+        if (o.json) {
+            nlohmann::json j;
+            j["domain"] = domain;
+            j["components"] = nlohmann::json::array();
+            for (const auto& [key, s] : ordered(all)) j["components"].push_back(toJson(*s, o));
+            std::cout << j.dump(2) << std::endl;
+        } else {
+            std::cout << (::isatty(1) ? tree(all, o, domain) : lines(all, o)) << std::flush;
+        }
+        return all.empty() ? kFailure : kOk;
+    }
+    const bool tty = ::isatty(1) != 0;
+    do {
+        const auto all = watcher.latest();
+        if (o.json) {
+            nlohmann::json j = nlohmann::json::array();
+            for (const auto& [key, s] : ordered(all)) j.push_back(toJson(*s, o));
+            std::cout << j.dump() << std::endl;
+        } else if (tty) {
+            std::cout << "\033[H\033[2J" << tree(all, o, domain) << std::flush;
+        } else {
+            std::cout << lines(all, o) << std::flush;
+        }
+    } while (!stopRequestedWithin(o.period));
+    return kOk;
+}
+
+} // namespace
+
+void addMonitor(CLI::App& app, int& status)
+{
+    auto* cmd = app.add_subcommand(
+        "monitor", "Every component on the domain: scenario, process, state, ports, rates, CPU, memory, build");
+    static MonitorOptions o;
+    cmd->add_option("--domain", o.domain, "DDS domain id (default: $SMX_DOMAIN, then 0)");
+    cmd->add_flag("--once", o.once, "print once and exit (exit 1 when no component was seen)");
+    cmd->add_flag("--json", o.json, "JSON instead of text (with --once: one document; else one line per refresh)");
+    cmd->add_option("--wait", o.wait, "--once: seconds to collect statuses")->default_val(2.0)->check(CLI::Range(0.1, 600.0));
+    cmd->add_option("--period", o.period, "seconds between refreshes")->default_val(1.0)->check(CLI::Range(0.1, 3600.0));
+    cmd->callback([&status] { status = monitor(o); });
+}
+
+} // namespace smx::cli
