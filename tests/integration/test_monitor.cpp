@@ -60,3 +60,24 @@ TEST_CASE("smx monitor --once --json lists every component of a running scenario
     INFO(none.out);
     CHECK(none.exitCode == 1);
 }
+
+TEST_CASE("smx topic bw reports the serialized size received and what the publisher sent")
+{
+    const int domain = smx::testing::testDomain("bw");
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
+              "/tmp/smx_it_bw.log");
+    auto r = smx::testing::runCommand(
+        {SMX_BIN, "topic", "bw", "/examples/relayed", "--domain", std::to_string(domain), "--count", "4"}, 60s);
+    INFO(r.out << "\n" << run.log());
+    REQUIRE(r.exitCode == 0);
+    // The last report, a full window: "<topic>: received X kB/s (R msgs/s, S B each), sent Y (Z msgs/s), D dropped".
+    const std::string last = r.out.substr(r.out.rfind("/examples/relayed: received"));
+    const double received = std::stod(last.substr(last.find('(') + 1));
+    const double sent = std::stod(last.substr(last.find('(', last.find("sent")) + 1));
+    CHECK(received == Approx(100.0).margin(10.0));
+    CHECK(sent == Approx(received).margin(5.0));
+    CHECK(last.find(" B each") != std::string::npos);
+    CHECK(last.find(" 0 dropped (0 total)") != std::string::npos);
+    run.signal(SIGINT);
+    REQUIRE(run.wait(10s));
+}

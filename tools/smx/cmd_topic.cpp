@@ -16,6 +16,7 @@
 #include <sstream>
 #include <iostream>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 
@@ -264,6 +265,77 @@ int hz(const TopicOptions& o)
     return kOk;
 }
 
+std::string bytesPerSecond(double b)
+{
+    if (b >= 1e6) return fmt::format("{:.2f} MB/s", b / 1e6);
+    if (b >= 1e3) return fmt::format("{:.2f} kB/s", b / 1e3);
+    return fmt::format("{:.0f} B/s", b);
+}
+
+std::string bytes(double b)
+{
+    if (b >= 1e6) return fmt::format("{:.2f} MB", b / 1e6);
+    if (b >= 1e3) return fmt::format("{:.2f} kB", b / 1e3);
+    return fmt::format("{:.0f} B", b);
+}
+
+// Bandwidth: the serialized (CDR) size of what arrived, and what the publishers sent by header
+// sequence numbers at the mean size of what arrived.
+int bw(const TopicOptions& o)
+{
+    Session session(o);
+    const msg::MessageType* type = resolveType(session.discovery, o, session.domain);
+    if (!type) return kFailure;
+    std::unique_ptr<dds::fdds::TopicDataType> sizes(type->makeTopicType());
+    std::mutex m;
+    HzWindow w;
+    double windowBytes = 0;
+    uint64_t totalDrops = 0;
+    std::map<std::string, uint64_t> lastSeq;
+    AnyReader reader(session.participant, o.topic, *type, [&](const void* sample) {
+        const msg::Header& h = type->header(sample);
+        const double size = double(sizes->getSerializedSizeProvider(const_cast<void*>(sample))());
+        std::lock_guard<std::mutex> lock(m);
+        ++w.received;
+        windowBytes += size;
+        auto [it, first] = lastSeq.try_emplace(h.source(), h.seq());
+        if (first) {
+            w.sent += 1;
+        } else if (h.seq() > it->second) {
+            w.sent += h.seq() - it->second;
+            w.drops += h.seq() - it->second - 1;
+            it->second = h.seq();
+        }
+    });
+    std::cout << fmt::format("smx topic bw {} ({}), window {:.1f} s, Ctrl-C to stop", o.topic, type->name, o.window)
+              << std::endl;
+    int reports = 0;
+    auto windowStart = Clock::now();
+    while (!stopRequested(std::chrono::milliseconds(int(o.window * 1000)))) {
+        HzWindow cur;
+        double curBytes = 0;
+        {
+            std::lock_guard<std::mutex> lock(m);
+            cur = w;
+            curBytes = windowBytes;
+            w = HzWindow{};
+            windowBytes = 0;
+        }
+        const auto now = Clock::now();
+        const double dt = std::chrono::duration<double>(now - windowStart).count();
+        windowStart = now;
+        totalDrops += cur.drops;
+        const double mean = cur.received ? curBytes / double(cur.received) : 0.0;
+        std::cout << fmt::format("{}: received {} ({:.1f} msgs/s, {} each), sent {} ({:.1f} msgs/s), {} dropped ({} "
+                                 "total)",
+                                 o.topic, bytesPerSecond(curBytes / dt), cur.received / dt, bytes(mean),
+                                 bytesPerSecond(mean * double(cur.sent) / dt), cur.sent / dt, cur.drops, totalDrops)
+                  << std::endl;
+        if (o.count > 0 && ++reports >= o.count) break;
+    }
+    return kOk;
+}
+
 }  // namespace
 
 void addTopic(CLI::App& app, int& status)
@@ -294,6 +366,14 @@ void addTopic(CLI::App& app, int& status)
     h->add_option("--count", o.count, "stop after this many reports (0: never)");
     h->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
     h->callback([&status] { status = hz(o); });
+
+    auto* b = cmd->add_subcommand("bw", "Bandwidth received (serialized size) and sent (from header sequence numbers)");
+    b->add_option("topic", o.topic, "topic name")->required();
+    addDomain(b);
+    b->add_option("--window", o.window, "seconds per report")->default_val(1.0)->check(CLI::Range(0.05, 3600.0));
+    b->add_option("--count", o.count, "stop after this many reports (0: never)");
+    b->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
+    b->callback([&status] { status = bw(o); });
 }
 
 }  // namespace smx::cli
