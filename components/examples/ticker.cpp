@@ -13,7 +13,11 @@ class Ticker : public Component
         m.description("Publishes Payload messages at a set rate, with a payload of a set size");
         m.output<msg::Payload>("out").qos("smx_writer_deep").description("the ticks");
         m.property("rate_hz", 10.0).unit("Hz").range(0.001, 100000).description("publishing rate");
-        m.property("payload_bytes", 0).unit("bytes").range(0, 100000000).description("size of the payload");
+        m.property("payload_bytes", 0)
+            .unit("bytes")
+            .range(0, 100000000)
+            .dynamic()
+            .description("size of the payload (dynamic: smx component set)");
         m.property("count", 0).range(0, 1e12).description("messages to publish, then stop (0: unlimited)");
         m.property("wait_for_subscribers", 0).range(0, 1000).description("publish only once `out` has this many readers");
     }
@@ -32,6 +36,7 @@ class Ticker : public Component
     {
         if (count_ > 0 && sent_ >= count_) return;
         if (out_->subscribers() < waitFor_) return;
+        tick_.data().resize(static_cast<size_t>(property<int64_t>("payload_bytes"))); // dynamic
         tick_.header().stamp_ns(0);  // stamped at publish
         if (out_->publish(tick_)) ++sent_;
         setMetric("sent", std::to_string(sent_));

@@ -6,10 +6,12 @@
 
 #include <smx/msg/types.h>
 
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <atomic>
+#include <set>
 #include <condition_variable>
 #include <csignal>
 #include <thread>
@@ -74,6 +76,19 @@ class DdsLogSink : public spdlog::sinks::base_sink<std::mutex>
 
 }  // namespace
 
+// Requests on smx/control for the components of this host; answers on smx/control/reply.
+class ControlHandler : public dds::fdds::DataReaderListener
+{
+  public:
+    explicit ControlHandler(Host::Impl& host) : host_(host) {}
+    void on_data_available(dds::fdds::DataReader* reader) override;
+
+  private:
+    Host::Impl& host_;
+    std::mutex mutex_;
+    std::set<std::pair<std::string, uint64_t>> handled_; // (source, seq) of requests already answered
+};
+
 struct Host::Impl
 {
     Impl(const Scenario& s, std::string p, int domain)
@@ -83,12 +98,18 @@ struct Host::Impl
 
     void publishStatus(detail::ComponentRunner& r, bool periodic);
     void statusLoop();
+    // A Control request for one of this host's components; false when none of them is its target.
+    bool handle(const msg::Control& c, msg::ControlReply& reply);
 
     const Scenario& scenario;
     std::string process;
     dds::Participant participant;
     dds::fdds::DataWriter* statusWriter = nullptr;
     dds::fdds::DataWriter* logWriter = nullptr;
+    dds::fdds::DataWriter* replyWriter = nullptr;
+    dds::fdds::DataReader* controlReader = nullptr;
+    std::unique_ptr<ControlHandler> controlHandler;
+    uint64_t replySeq = 0;
     std::shared_ptr<DdsLogSink> logSink;
     std::vector<std::unique_ptr<detail::ComponentRunner>> runners;
     std::mutex statusMutex;
@@ -131,6 +152,11 @@ void Host::start()
         raw->setChangedHook([this, raw] { impl_->publishStatus(*raw, false); });
     }
     for (auto& r : d.runners) r->start();
+    d.replyWriter = d.participant.createWriter(dds::kControlReplyTopic, msg::typeOf<msg::ControlReply>(),
+                                               dds::kWriterProfile);
+    d.controlHandler = std::make_unique<ControlHandler>(d);
+    d.controlReader = d.participant.createReader(dds::kControlTopic, msg::typeOf<msg::Control>(), dds::kReaderProfile,
+                                                 d.controlHandler.get());
     d.statusThread = std::thread([this] { impl_->statusLoop(); });
 }
 
@@ -144,6 +170,13 @@ void Host::stop()
         d.stopping = true;
     }
     d.stopCv.notify_all();
+    if (d.controlReader) {
+        d.controlReader->set_listener(nullptr);
+        d.participant.deleteReader(d.controlReader);
+        d.controlReader = nullptr;
+    }
+    if (d.replyWriter) d.participant.deleteWriter(d.replyWriter);
+    d.replyWriter = nullptr;
     if (d.statusThread.joinable()) d.statusThread.join();
     for (auto it = d.runners.rbegin(); it != d.runners.rend(); ++it) (*it)->stop();
     if (d.logSink) d.logSink->detach();
@@ -166,6 +199,88 @@ Component* Host::instance(const std::string& component) const
         if (r->componentName() == component) return r->instance();
     }
     return nullptr;
+}
+
+void ControlHandler::on_data_available(dds::fdds::DataReader* reader)
+{
+    msg::Control c;
+    dds::fdds::SampleInfo info;
+    while (reader->take_next_sample(&c, &info) == dds::ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;
+        std::lock_guard<std::mutex> lock(mutex_);
+        // Clients repeat a request until answered; each is carried out once.
+        const bool repeat = !handled_.insert({c.header().source(), c.header().seq()}).second;
+        if (handled_.size() > 1000) handled_.clear();
+        msg::ControlReply reply;
+        if (repeat) {
+            reply.ok(true);
+            reply.message("already done");
+            reply.target(c.target());
+        } else if (!host_.handle(c, reply)) {
+            handled_.erase({c.header().source(), c.header().seq()});
+            continue; // another host's component
+        }
+        reply.request_source(c.header().source());
+        reply.request_seq(c.header().seq());
+        reply.header().source(host_.process);
+        reply.header().seq(++host_.replySeq);
+        reply.header().stamp_ns(msg::nowNs());
+        if (host_.replyWriter) host_.replyWriter->write(&reply);
+    }
+}
+
+bool Host::Impl::handle(const msg::Control& c, msg::ControlReply& reply)
+{
+    detail::ComponentRunner* runner = nullptr;
+    for (auto& r : runners) {
+        if (r->componentName() == c.target()) runner = r.get();
+    }
+    if (!runner) return false;
+    reply.target(c.target());
+    reply.ok(false);
+    const Manifest& m = runner->type().manifest;
+    if (c.command() != "set") {
+        reply.message("unknown command '" + c.command() + "' (this host knows: set)");
+        return true;
+    }
+    if (c.args().empty()) {
+        reply.message("nothing to set: give <property>=<value>");
+        return true;
+    }
+    // Every value is checked before any is applied: all or nothing.
+    std::vector<std::pair<std::string, PropertyValue>> values;
+    for (const msg::KeyValue& kv : c.args()) {
+        const PropertySpec* spec = m.findProperty(kv.key());
+        if (!spec) {
+            std::string known;
+            for (const PropertySpec& p : m.properties) known += (known.empty() ? "" : ", ") + p.name;
+            reply.message(c.target() + " (" + m.type + ") has no property '" + kv.key() + "' (it has: " + known + ")");
+            return true;
+        }
+        if (!spec->dynamic) {
+            std::string dynamic;
+            for (const PropertySpec& p : m.properties)
+                if (p.dynamic) dynamic += (dynamic.empty() ? "" : ", ") + p.name;
+            reply.message("property '" + kv.key() + "' of " + c.target() + " (" + m.type +
+                          ") is not dynamic: change it in the scenario and restart (dynamic: " +
+                          (dynamic.empty() ? "none" : dynamic) + ")");
+            return true;
+        }
+        try {
+            values.emplace_back(kv.key(), parseValue(*spec, kv.value()));
+        } catch (const PropertyError& e) {
+            reply.message(c.target() + "." + kv.key() + "=" + kv.value() + ": " + e.what());
+            return true;
+        }
+    }
+    std::string done;
+    for (auto& [name, value] : values) {
+        done += (done.empty() ? "" : ", ") + name + " = " + formatValue(value);
+        runner->setProperty(name, std::move(value));
+    }
+    reply.ok(true);
+    reply.message(done + " (applied between two messages)");
+    return true;
 }
 
 void Host::Impl::statusLoop()
@@ -200,7 +315,7 @@ void Host::Impl::publishStatus(detail::ComponentRunner& r, bool periodic)
     s.state(toString(r.state()));
     s.last_error(r.lastError());
     s.build_id(r.type().manifest.buildId.empty() ? r.type().manifest.library : r.type().manifest.buildId);
-    for (const auto& [key, value] : r.config().properties) {
+    for (const auto& [key, value] : r.properties()) {
         msg::KeyValue kv;
         kv.key(key);
         kv.value(formatValue(value));

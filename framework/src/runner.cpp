@@ -5,7 +5,8 @@ namespace smx::detail {
 
 ComponentRunner::ComponentRunner(const ComponentConfig& config, const ComponentType& type,
                                  dds::Participant& participant, std::shared_ptr<spdlog::logger> logger)
-    : config_(config), type_(type), participant_(participant), logger_(std::move(logger)), executor_(config.name)
+    : config_(config), type_(type), participant_(participant), logger_(std::move(logger)),
+      properties_(config.properties), executor_(config.name)
 {
 }
 
@@ -156,10 +157,33 @@ PortImpl& ComponentRunner::port(const std::string& name, const msg::MessageType&
     return *p;
 }
 
+std::map<std::string, PropertyValue> ComponentRunner::properties() const
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    return properties_;
+}
+
+void ComponentRunner::setProperty(const std::string& name, PropertyValue value)
+{
+    executor_.post([this, name, value = std::move(value)] {
+        std::string was;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            auto it = properties_.find(name);
+            if (it == properties_.end()) return; // checked by the host against the manifest
+            was = formatValue(it->second);
+            it->second = value;
+        }
+        logger_->info("property {} = {} (was {})", name, formatValue(value), was);
+        if (changed_) changed_();
+    });
+}
+
 const PropertyValue& ComponentRunner::propertyValue(const std::string& name) const
 {
-    auto it = config_.properties.find(name);
-    if (it == config_.properties.end()) {
+    // Read on the component's thread, where setProperty writes: no lock needed for the value.
+    auto it = properties_.find(name);
+    if (it == properties_.end()) {
         throw std::logic_error("property '" + name + "' is not declared by " + type_.manifest.type);
     }
     return it->second;

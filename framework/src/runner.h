@@ -31,6 +31,10 @@ class ComponentRunner : public ComponentContext
     Component* instance() const { return instance_.get(); }
     std::vector<PortBase*> ports() const;
     std::map<std::string, std::string> metrics() const;
+    // The properties as they are now (a dynamic one may have been set while running).
+    std::map<std::string, PropertyValue> properties() const;
+    // Applies a validated value on the component's thread, between two messages; then the changed hook.
+    void setProperty(const std::string& name, PropertyValue value);
 
     // ComponentContext
     const std::string& componentName() const override { return config_.name; }
@@ -59,6 +63,7 @@ class ComponentRunner : public ComponentContext
     mutable std::mutex mutex_;
     std::string lastError_;
     std::map<std::string, std::string> metrics_;
+    std::map<std::string, PropertyValue> properties_; // written on the component's thread only
     std::map<std::string, std::unique_ptr<InputPort>> inputs_;
     std::map<std::string, std::unique_ptr<OutputPort>> outputs_;
     std::unique_ptr<Component> instance_;

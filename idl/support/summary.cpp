@@ -193,6 +193,14 @@ std::string summarize(const LogRecord& m, bool full)
     return withFull(summarize(m.header()) + fmt::format(" [{}] {}: {}", m.level(), m.component_name(), m.message()), full, "");
 }
 
+std::string summarize(const ControlReply& m, bool full)
+{
+    return withFull(summarize(m.header()) + fmt::format(" reply to {}#{} from {}: {} {}", m.request_source(),
+                                                        m.request_seq(), m.target(), m.ok() ? "ok" : "error",
+                                                        m.message()),
+                    full, "");
+}
+
 std::string summarize(const Control& m, bool full)
 {
     return withFull(summarize(m.header()) + fmt::format(" control {} -> {} {}", m.command(), m.target(),

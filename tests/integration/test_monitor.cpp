@@ -81,3 +81,56 @@ TEST_CASE("smx topic bw reports the serialized size received and what the publis
     run.signal(SIGINT);
     REQUIRE(run.wait(10s));
 }
+
+TEST_CASE("smx component set changes a dynamic property from the next message on; bad requests change nothing")
+{
+    const int domain = smx::testing::testDomain("set");
+    const std::string d = std::to_string(domain);
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", d}, "/tmp/smx_it_set.log");
+    auto echo = [&](int n) {
+        return smx::testing::runCommand({SMX_BIN, "topic", "echo", "/examples/ticks", "--count", std::to_string(n),
+                                         "--domain", d}, 30s);
+    };
+    auto before = echo(3);
+    INFO(before.out << "\n" << run.log());
+    REQUIRE(before.exitCode == 0);
+    CHECK(before.out.find("payload 64 bytes") != std::string::npos);
+
+    // Bad requests: each named, exit 2 (1 for nobody answering), and the ticker goes on unchanged.
+    auto notDynamic = smx::testing::runCommand({SMX_BIN, "component", "set", "ticker", "rate_hz=5", "--domain", d}, 30s);
+    CHECK(notDynamic.exitCode == 2);
+    CHECK(notDynamic.out.find("property 'rate_hz' of ticker (Ticker) is not dynamic") != std::string::npos);
+    auto outOfRange =
+        smx::testing::runCommand({SMX_BIN, "component", "set", "ticker", "payload_bytes=-3", "--domain", d}, 30s);
+    CHECK(outOfRange.exitCode == 2);
+    CHECK(outOfRange.out.find("ticker.payload_bytes=-3: value -3 is out of range") != std::string::npos);
+    auto unknown = smx::testing::runCommand({SMX_BIN, "component", "set", "ticker", "colour=red", "--domain", d}, 30s);
+    CHECK(unknown.exitCode == 2);
+    CHECK(unknown.out.find("has no property 'colour'") != std::string::npos);
+    auto nobody = smx::testing::runCommand(
+        {SMX_BIN, "component", "set", "nobody", "x=1", "--timeout", "1", "--domain", d}, 30s);
+    CHECK(nobody.exitCode == 1);
+    CHECK(nobody.out.find("no host running 'nobody' answered") != std::string::npos);
+    CHECK(echo(2).out.find("payload 64 bytes") != std::string::npos);
+
+    // A good one: once the host has answered, every message has the new size.
+    auto ok = smx::testing::runCommand({SMX_BIN, "component", "set", "ticker", "payload_bytes=1000", "--domain", d}, 30s);
+    INFO(ok.out);
+    REQUIRE(ok.exitCode == 0);
+    CHECK(ok.out.find("ticker: payload_bytes = 1000") != std::string::npos);
+    auto after = echo(5);
+    CHECK(std::count(after.out.begin(), after.out.end(), '\n') == 5);
+    CHECK(after.out.find("payload 64 bytes") == std::string::npos);
+    size_t n = 0;
+    for (size_t p = after.out.find("payload 1000 bytes"); p != std::string::npos; p = after.out.find("payload 1000 bytes", p + 1))
+        ++n;
+    CHECK(n == 5);
+    // The monitor shows the property as it is now.
+    auto mon = smx::testing::runCommand({SMX_BIN, "monitor", "--once", "--json", "--domain", d}, 30s);
+    const auto j = nlohmann::json::parse(mon.out);
+    for (const auto& c : j["components"])
+        if (c["name"] == "ticker") CHECK(c["properties"]["payload_bytes"] == "1000");
+    run.signal(SIGINT);
+    REQUIRE(run.wait(10s));
+    CHECK(run.log().find("property payload_bytes = 1000 (was 64)") != std::string::npos);
+}

@@ -54,6 +54,7 @@ void addComponent(CLI::App& app, int& status)
         }
         std::cout << describeManifest(*m);
     });
+    addSet(cmd, status);
 }
 
 }  // namespace smx::cli

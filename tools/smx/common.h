@@ -33,5 +33,6 @@ void addComponent(CLI::App& app, int& status);
 void addTopic(CLI::App& app, int& status);
 void addEval(CLI::App& app, int& status);
 void addMonitor(CLI::App& app, int& status);
+void addSet(CLI::App* component, int& status); // smx component set
 
 }  // namespace smx::cli

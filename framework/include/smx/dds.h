@@ -31,6 +31,7 @@ inline constexpr const char* kStatusReaderProfile = "smx_status_reader";
 inline constexpr const char* kStatusTopic = "smx/monitor/status";
 inline constexpr const char* kLogTopic = "smx/monitor/log";
 inline constexpr const char* kControlTopic = "smx/control";
+inline constexpr const char* kControlReplyTopic = "smx/control/reply";
 
 // The QoS file: $SMX_QOS_FILE, else config/dds/smx_qos.xml of the source tree. Loaded once per
 // process; throws std::runtime_error naming the file when it cannot be loaded.

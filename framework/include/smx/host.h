@@ -31,8 +31,9 @@ class Host
     // The instance, for embedding (tests, benchmarks); nullptr when unknown.
     Component* instance(const std::string& component) const;
 
+    struct Impl; // private to host.cpp
+
   private:
-    struct Impl;
     std::unique_ptr<Impl> impl_;
 };
 

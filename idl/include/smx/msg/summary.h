@@ -23,5 +23,6 @@ std::string summarize(const SecMatrix& m, bool full);
 std::string summarize(const ComponentStatus& m, bool full);
 std::string summarize(const LogRecord& m, bool full);
 std::string summarize(const Control& m, bool full);
+std::string summarize(const ControlReply& m, bool full);
 
 }  // namespace smx::msg
