@@ -13,3 +13,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/eval/CMakeLists.txt)
   add_subdirectory(eval)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/view/CMakeLists.txt)
+  add_subdirectory(view)
+endif()

@@ -6,6 +6,8 @@
 #include <catch2/catch.hpp>
 
 #include <csignal>
+#include <cstdio>
+#include <cstring>
 #include <set>
 #include <sys/wait.h>
 
@@ -133,4 +135,45 @@ TEST_CASE("smx component set changes a dynamic property from the next message on
     run.signal(SIGINT);
     REQUIRE(run.wait(10s));
     CHECK(run.log().find("property payload_bytes = 1000 (was 64)") != std::string::npos);
+}
+
+namespace {
+// Width and height from a PNG file's IHDR chunk; (0, 0) when it is not a PNG.
+std::pair<uint32_t, uint32_t> pngSize(const std::string& file)
+{
+    std::FILE* f = std::fopen(file.c_str(), "rb");
+    if (!f) return {0, 0};
+    unsigned char h[24] = {};
+    const size_t n = std::fread(h, 1, sizeof h, f);
+    std::fclose(f);
+    if (n != sizeof h || std::memcmp(h, "\x89PNG\r\n\x1a\n", 8) != 0 || std::memcmp(h + 12, "IHDR", 4) != 0) return {0, 0};
+    auto be = [&](int i) { return uint32_t(h[i]) << 24 | uint32_t(h[i + 1]) << 16 | uint32_t(h[i + 2]) << 8 | h[i + 3]; };
+    return {be(16), be(20)};
+}
+} // namespace
+
+TEST_CASE("smx view writes a streaming cloud's colours, depth and ground-truth labels as PNG; other types are refused")
+{
+    const int domain = smx::testing::testDomain("view");
+    const std::string d = std::to_string(domain);
+    Child run({SMX_BIN, "run", SMX_TEST_DATA "/good_simulator_stream.yaml", "--domain", d}, "/tmp/smx_it_view.log");
+    for (const auto& [topic, what] : std::vector<std::pair<std::string, std::string>>{
+             {"/camera/points", "auto"}, {"/camera/points", "depth"}, {"/camera/ground_truth", "labels"}}) {
+        const std::string out = "/tmp/smx_it_view_" + what + ".png";
+        std::remove(out.c_str());
+        auto r = smx::testing::runCommand(
+            {SMX_BIN, "view", topic, "-o", out, "--what", what, "--wait", "20", "--domain", d}, 60s);
+        INFO(topic << " " << what << ": " << r.out << "\n" << run.log());
+        CHECK(r.exitCode == 0);
+        CHECK(r.out.find("640x480 picture of") != std::string::npos);
+        CHECK(pngSize(out) == std::pair<uint32_t, uint32_t>{640, 480});
+    }
+    auto wrong = smx::testing::runCommand({SMX_BIN, "view", "/robot/hand", "--wait", "20", "--domain", d}, 60s);
+    CHECK(wrong.exitCode == 2);
+    CHECK(wrong.out.find("carries smx::msg::HandPose") != std::string::npos);
+    auto none = smx::testing::runCommand({SMX_BIN, "view", "/nothing", "--wait", "1", "--domain", d}, 30s);
+    CHECK(none.exitCode == 1);
+    CHECK(none.out.find("no publisher of '/nothing'") != std::string::npos);
+    run.signal(SIGINT);
+    REQUIRE(run.wait(10s));
 }

@@ -1,5 +1,5 @@
-// smx eval ...: runs smx_eval (next to this binary) with the remaining arguments, so that PCL and
-// Bullet, which the evaluations need, stay out of `smx` itself (it is also the host process).
+// smx eval ... and smx view ...: run smx_eval and smx_view (next to this binary) with the remaining
+// arguments, so that PCL, Bullet and OpenCV stay out of `smx` itself (it is also the host process).
 #include "common.h"
 
 #include <csignal>
@@ -13,29 +13,41 @@
 
 namespace smx::cli {
 
+void execSibling(const std::string& name, const std::vector<std::string>& args, int& status)
+{
+    std::error_code ec;
+    const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+    const std::string exe = (ec ? std::filesystem::path(name) : self.parent_path() / name).string();
+    std::vector<std::string> all{exe};
+    all.insert(all.end(), args.begin(), args.end());
+    std::vector<char*> argv;
+    for (std::string& a : all) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    // main() blocked SIGINT and SIGTERM for sigwait; the signal mask survives exec.
+    sigset_t none;
+    sigemptyset(&none);
+    sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::execv(exe.c_str(), argv.data());
+    std::cerr << "smx: error: cannot run " << exe << ": " << std::strerror(errno) << "\n";
+    status = kFailure;
+}
+
 void addEval(CLI::App& app, int& status)
 {
     CLI::App* cmd = app.add_subcommand("eval", "offline evaluations (smx eval push-verification --help)");
     cmd->allow_extras();
     cmd->prefix_command();
     cmd->set_help_flag();  // `smx eval ... --help` is smx_eval's help
-    cmd->callback([cmd, &status] {
-        std::error_code ec;
-        const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-        const std::string exe = (ec ? std::filesystem::path("smx_eval") : self.parent_path() / "smx_eval").string();
-        std::vector<std::string> args{exe};
-        for (const std::string& a : cmd->remaining()) args.push_back(a);
-        std::vector<char*> argv;
-        for (std::string& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        // main() blocked SIGINT and SIGTERM for sigwait; the signal mask survives exec.
-        sigset_t none;
-        sigemptyset(&none);
-        sigprocmask(SIG_SETMASK, &none, nullptr);
-        ::execv(exe.c_str(), argv.data());
-        std::cerr << "smx: error: cannot run " << exe << ": " << std::strerror(errno) << "\n";
-        status = kFailure;
-    });
+    cmd->callback([cmd, &status] { execSibling("smx_eval", cmd->remaining(), status); });
+}
+
+void addView(CLI::App& app, int& status)
+{
+    CLI::App* cmd = app.add_subcommand("view", "a point cloud, labeled cloud or image topic to PNG (smx view --help)");
+    cmd->allow_extras();
+    cmd->prefix_command();
+    cmd->set_help_flag();  // `smx view --help` is smx_view's help
+    cmd->callback([cmd, &status] { execSibling("smx_view", cmd->remaining(), status); });
 }
 
 }  // namespace smx::cli

@@ -1,5 +1,6 @@
 // smx topic list | echo | hz: any participant on the domain, no scenario file needed.
 #include "common.h"
+#include "topic_reader.h"
 
 #include <smx/dds.h>
 
@@ -24,74 +25,6 @@ namespace smx::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-namespace rtps = eprosima::fastrtps::rtps;
-
-struct TopicInfo
-{
-    std::set<std::string> types;
-    std::set<std::string> writers;  // GUIDs
-    std::set<std::string> readers;
-};
-
-// Learns topics, their types and endpoints from DDS discovery.
-class Discovery : public dds::fdds::DomainParticipantListener
-{
-  public:
-    void on_publisher_discovery(dds::fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override
-    {
-        update(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
-               info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER, true);
-    }
-    void on_subscriber_discovery(dds::fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override
-    {
-        update(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
-               info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER, false);
-    }
-    std::map<std::string, TopicInfo> topics() const
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        return topics_;
-    }
-    // The type of a topic that has a writer, waiting up to `timeout`.
-    std::optional<std::string> writerType(const std::string& topic, std::chrono::milliseconds timeout)
-    {
-        std::unique_lock<std::mutex> lock(mutex_);
-        std::optional<std::string> type;
-        cv_.wait_for(lock, timeout, [&] {
-            auto it = topics_.find(topic);
-            if (it == topics_.end() || it->second.writers.empty() || it->second.types.empty()) return false;
-            type = *it->second.types.begin();
-            return true;
-        });
-        return type;
-    }
-
-  private:
-    static std::string guid(const rtps::GUID_t& g)
-    {
-        std::ostringstream s;
-        s << g;
-        return s.str();
-    }
-    void update(const std::string& topic, const std::string& type, const std::string& id, bool added, bool writer)
-    {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            TopicInfo& t = topics_[topic];
-            t.types.insert(type);
-            auto& set = writer ? t.writers : t.readers;
-            if (added) {
-                set.insert(id);
-            } else {
-                set.erase(id);
-            }
-        }
-        cv_.notify_all();
-    }
-    mutable std::mutex mutex_;
-    std::condition_variable cv_;
-    std::map<std::string, TopicInfo> topics_;
-};
 
 struct TopicOptions
 {
@@ -101,38 +34,6 @@ struct TopicOptions
     double window = 1.0;
     int count = 0;
     bool full = false;
-};
-
-// A reader of any smx type on a topic, calling `fn` on a DDS thread for every sample.
-class AnyReader : public dds::fdds::DataReaderListener
-{
-  public:
-    AnyReader(dds::Participant& p, const std::string& topic, const msg::MessageType& type,
-              std::function<void(const void*)> fn)
-        : participant_(p), type_(type), sample_(type.create()), fn_(std::move(fn))
-    {
-        reader_ = participant_.createReader(topic, type, dds::kReaderProfile, this);
-    }
-    ~AnyReader() override
-    {
-        reader_->set_listener(nullptr);
-        participant_.deleteReader(reader_);
-        type_.destroy(sample_);
-    }
-    void on_data_available(dds::fdds::DataReader* r) override
-    {
-        dds::fdds::SampleInfo info;
-        while (r->take_next_sample(sample_, &info) == dds::ReturnCode_t::RETCODE_OK) {
-            if (info.valid_data) fn_(sample_);
-        }
-    }
-
-  private:
-    dds::Participant& participant_;
-    const msg::MessageType& type_;
-    void* sample_;
-    std::function<void(const void*)> fn_;
-    dds::fdds::DataReader* reader_ = nullptr;
 };
 
 bool stopRequested(std::chrono::milliseconds wait)

@@ -19,6 +19,7 @@ int main(int argc, char** argv)
     smx::cli::addTopic(app, status);
     smx::cli::addEval(app, status);
     smx::cli::addMonitor(app, status);
+    smx::cli::addView(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
