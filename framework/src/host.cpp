@@ -14,6 +14,7 @@
 #include <set>
 #include <condition_variable>
 #include <csignal>
+#include <cstdlib>
 #include <thread>
 #include <unistd.h>
 
@@ -133,9 +134,14 @@ Host::~Host() { stop(); }
 void Host::start()
 {
     Impl& d = *impl_;
-    d.statusWriter = d.participant.createWriter(dds::kStatusTopic, msg::typeOf<msg::ComponentStatus>(),
-                                                dds::kStatusWriterProfile);
-    d.logWriter = d.participant.createWriter(dds::kLogTopic, msg::typeOf<msg::LogRecord>(), dds::kWriterProfile);
+    // SMX_MONITORING=off: no status and no log records (smx_bench_monitor's baseline; `smx run` and
+    // `smx monitor` then see nothing of this host).
+    const char* monitoring = std::getenv("SMX_MONITORING");
+    if (!(monitoring && std::string(monitoring) == "off")) {
+        d.statusWriter = d.participant.createWriter(dds::kStatusTopic, msg::typeOf<msg::ComponentStatus>(),
+                                                    dds::kStatusWriterProfile);
+        d.logWriter = d.participant.createWriter(dds::kLogTopic, msg::typeOf<msg::LogRecord>(), dds::kWriterProfile);
+    }
     d.logSink = std::make_shared<DdsLogSink>(d.logWriter, d.process);
     auto console = std::make_shared<spdlog::sinks::stdout_color_sink_mt>();
     for (const ComponentConfig* c : d.scenario.componentsIn(d.process)) {
