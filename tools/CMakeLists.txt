@@ -1,3 +1,7 @@
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mcap/CMakeLists.txt)
+  add_subdirectory(mcap)
+endif()
+
 file(GLOB SMX_TOOL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/smx/*.cpp)
 if(SMX_TOOL_SOURCES)
   find_package(nlohmann_json REQUIRED)

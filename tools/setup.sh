@@ -9,7 +9,7 @@ packages=(
   cmake g++ ninja-build ccache pkg-config
   fastddsgen libfastrtps-dev libfastcdr-dev
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev catch2
-  libeigen3-dev libpcl-dev libopencv-dev libbullet-dev nlohmann-json3-dev
+  libeigen3-dev libpcl-dev libopencv-dev libbullet-dev nlohmann-json3-dev zlib1g-dev
 )
 missing=()
 for p in "${packages[@]}"; do
