@@ -34,6 +34,7 @@ void addTopic(CLI::App& app, int& status);
 void addEval(CLI::App& app, int& status);
 void addMonitor(CLI::App& app, int& status);
 void addView(CLI::App& app, int& status);
+void addRecord(CLI::App& app, int& status);
 // Replaces this process by the program `name` next to it (or on PATH), with `args`; sets status on failure.
 void execSibling(const std::string& name, const std::vector<std::string>& args, int& status);
 void addSet(CLI::App* component, int& status); // smx component set

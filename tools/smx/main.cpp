@@ -20,6 +20,7 @@ int main(int argc, char** argv)
     smx::cli::addEval(app, status);
     smx::cli::addMonitor(app, status);
     smx::cli::addView(app, status);
+    smx::cli::addRecord(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -1,0 +1,58 @@
+// `smx record` from another process: an MCAP file of what flowed, nothing lost.
+#include "process.h"
+
+#include <smx/mcap.h>
+
+#include <catch2/catch.hpp>
+
+#include <csignal>
+#include <map>
+#include <unistd.h>
+
+using namespace std::chrono_literals;
+using smx::testing::Child;
+
+TEST_CASE("smx record writes every message of the named topics, in sequence, into a valid MCAP file")
+{
+    const int domain = smx::testing::testDomain("record");
+    const std::string d = std::to_string(domain);
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", d}, "/tmp/smx_it_record.log");
+    const std::string file = "/tmp/smx_it_record_" + std::to_string(::getpid()) + ".mcap";
+    auto r = smx::testing::runCommand(
+        {SMX_BIN, "record", "/examples/ticks", "/examples/relayed", "-o", file, "--duration", "4", "--domain", d}, 60s);
+    INFO(r.out << "\n" << run.log());
+    REQUIRE(r.exitCode == 0);
+    CHECK(r.out.find("recording /examples/ticks (smx::msg::Payload)") != std::string::npos);
+
+    std::map<std::string, std::vector<uint32_t>> seqs;
+    std::map<std::string, size_t> sizes;
+    const smx::mcap::FileSummary s = smx::mcap::read(file, [&](const smx::mcap::Channel& c, const smx::mcap::Message& m) {
+        seqs[c.topic].push_back(m.sequence);
+        sizes[c.topic] = m.data.size();
+        CHECK(c.messageEncoding == "cdr");
+        CHECK(m.publishTime <= m.logTime); // stamped when published, logged when it arrived
+    });
+    REQUIRE(seqs.size() == 2);
+    for (const auto& [topic, v] : seqs) {
+        INFO(topic);
+        CHECK(v.size() > 200); // 100 Hz for most of 4 s
+        for (size_t i = 1; i < v.size(); ++i) CHECK(v[i] == v[i - 1] + 1); // none lost, none twice
+        // The CDR of a Payload: 4-byte encapsulation, header (source, seq, stamp, frame), 64 data bytes.
+        CHECK(sizes[topic] > 64);
+    }
+    REQUIRE(s.hasStatistics);
+    CHECK(s.statistics.messageCount == seqs["/examples/ticks"].size() + seqs["/examples/relayed"].size());
+    REQUIRE(s.schemas.size() == 1);
+    CHECK(s.schemas.begin()->second.name == "smx::msg::Payload");
+    CHECK(s.schemas.begin()->second.encoding == "omgidl");
+    CHECK(s.schemas.begin()->second.data.find("struct Payload") != std::string::npos);
+    run.signal(SIGINT);
+    REQUIRE(run.wait(10s));
+    std::remove(file.c_str());
+
+    // Nothing to record: exit 2; a file that cannot be written: exit 1, named.
+    CHECK(smx::testing::runCommand({SMX_BIN, "record", "-o", file, "--domain", d}, 30s).exitCode == 2);
+    auto bad = smx::testing::runCommand({SMX_BIN, "record", "--all", "-o", "/nonexistent/x.mcap", "--domain", d}, 30s);
+    CHECK(bad.exitCode == 1);
+    CHECK(bad.out.find("/nonexistent/x.mcap: cannot create") != std::string::npos);
+}

@@ -1,0 +1,162 @@
+// smx record: topics of the domain into an MCAP file (smx_mcap), each message as its CDR bytes
+// (encoding "cdr", with the 4-byte encapsulation header as on the wire) under a schema carrying the
+// IDL of all smx messages (encoding "omgidl"), so that MCAP tools can list and decode it.
+#include "common.h"
+#include "topic_reader.h"
+
+#include <smx/mcap.h>
+
+#include <fastdds/rtps/common/SerializedPayload.h>
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <csignal>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <set>
+
+namespace smx::cli {
+
+extern const char* const kIdlText; // generated: every idl/*.idl of this build
+
+namespace {
+
+struct RecordOptions
+{
+    std::string out = "run.mcap";
+    std::vector<std::string> topics;
+    bool all = false;
+    std::optional<int> domain;
+    double duration = 0; // s; 0: until Ctrl-C
+};
+
+bool stopWithin(double seconds)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    const auto ns = static_cast<long long>(seconds * 1e9);
+    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+    const int sig = sigtimedwait(&set, nullptr, &ts);
+    return sig == SIGINT || sig == SIGTERM;
+}
+
+struct Recorder
+{
+    std::mutex mutex;
+    mcap::Writer writer;
+    std::map<std::string, uint16_t> schemas; // type -> schema id
+    uint64_t bytes = 0;
+    std::map<std::string, uint64_t> counts;  // topic -> messages
+    explicit Recorder(const std::string& path) : writer(path) {}
+};
+
+struct TopicRecording
+{
+    std::unique_ptr<dds::fdds::TopicDataType> serializer;
+    std::unique_ptr<AnyReader> reader;
+};
+
+int record(const RecordOptions& o)
+{
+    if (o.topics.empty() && !o.all) {
+        std::cerr << "smx record: name the topics to record, or --all\n";
+        return kBadInput;
+    }
+    const int domain = dds::resolveDomain(o.domain, std::nullopt);
+    std::unique_ptr<Recorder> rec;
+    try {
+        rec = std::make_unique<Recorder>(o.out);
+    } catch (const mcap::McapError& e) {
+        std::cerr << "smx record: " << e.what() << "\n";
+        return kFailure;
+    }
+    Discovery discovery;
+    dds::Participant participant(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
+    std::map<std::string, TopicRecording> recording;
+    const std::set<std::string> wanted(o.topics.begin(), o.topics.end());
+    std::set<std::string> warned;
+    std::cout << fmt::format("smx record: {} on domain {} into {}{}\n", o.all ? "every smx topic" : fmt::format("{} topic(s)", wanted.size()),
+                             domain, o.out, o.duration > 0 ? fmt::format(" for {:.1f} s", o.duration) : ", Ctrl-C to stop")
+              << std::flush;
+    const auto t0 = std::chrono::steady_clock::now();
+    for (;;) {
+        // Topics are taken up as their publishers appear.
+        for (const auto& [topic, info] : discovery.topics()) {
+            if (recording.count(topic) || info.writers.empty() || info.types.empty()) continue;
+            const bool reserved = topic.rfind("smx/", 0) == 0;
+            if (!(wanted.count(topic) || (o.all && !reserved))) continue;
+            const msg::MessageType* type = msg::findType(*info.types.begin());
+            if (!type) {
+                if (warned.insert(topic).second)
+                    std::cerr << fmt::format("smx record: '{}' carries {}, not an smx type: not recorded\n", topic,
+                                             *info.types.begin());
+                continue;
+            }
+            uint16_t channel = 0;
+            {
+                std::lock_guard<std::mutex> lock(rec->mutex);
+                auto s = rec->schemas.find(type->name);
+                if (s == rec->schemas.end()) s = rec->schemas.emplace(type->name, rec->writer.addSchema(type->name, "omgidl", kIdlText)).first;
+                channel = rec->writer.addChannel(s->second, topic, "cdr", {{"smx_type", type->name}});
+            }
+            TopicRecording& tr = recording[topic];
+            tr.serializer.reset(type->makeTopicType());
+            dds::fdds::TopicDataType* ser = tr.serializer.get();
+            Recorder* r = rec.get();
+            const std::string name = topic;
+            tr.reader = std::make_unique<AnyReader>(participant, topic, *type, [r, ser, type, channel, name](const void* sample) {
+                void* data = const_cast<void*>(sample);
+                eprosima::fastrtps::rtps::SerializedPayload_t payload(ser->getSerializedSizeProvider(data)());
+                if (!ser->serialize(data, &payload)) return;
+                const msg::Header& h = type->header(sample);
+                std::lock_guard<std::mutex> lock(r->mutex);
+                r->writer.write(channel, uint32_t(h.seq()), uint64_t(msg::nowNs()), uint64_t(h.stamp_ns()), payload.data,
+                                payload.length);
+                r->bytes += payload.length;
+                ++r->counts[name];
+            });
+            std::cout << fmt::format("smx record: recording {} ({})\n", topic, type->name) << std::flush;
+        }
+        double left = 0.2;
+        if (o.duration > 0) {
+            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            if (elapsed >= o.duration) break;
+            left = std::min(left, o.duration - elapsed);
+        }
+        if (stopWithin(left)) break;
+    }
+    recording.clear(); // readers gone: no more writes
+    try {
+        std::lock_guard<std::mutex> lock(rec->mutex);
+        rec->writer.close();
+    } catch (const mcap::McapError& e) {
+        std::cerr << "smx record: " << e.what() << "\n";
+        return kFailure;
+    }
+    uint64_t total = 0;
+    for (const auto& [topic, n] : rec->counts) total += n;
+    std::cout << fmt::format("smx record: {} messages on {} topic(s), {:.1f} MB, in {}\n", total, rec->counts.size(),
+                             double(rec->bytes) / 1e6, o.out);
+    for (const auto& [topic, n] : rec->counts) std::cout << fmt::format("  {:<32} {}\n", topic, n);
+    return kOk;
+}
+
+} // namespace
+
+void addRecord(CLI::App& app, int& status)
+{
+    auto* cmd = app.add_subcommand("record", "Record topics of the domain into an MCAP file");
+    static RecordOptions o;
+    cmd->add_option("topics", o.topics, "topics to record");
+    cmd->add_option("-o,--out", o.out, "MCAP file to write")->capture_default_str();
+    cmd->add_flag("--all", o.all, "every topic with an smx type (not the reserved smx/ topics)");
+    cmd->add_option("--domain", o.domain, "DDS domain id (default: $SMX_DOMAIN, then 0)");
+    cmd->add_option("--duration", o.duration, "seconds to record (0: until Ctrl-C)")->check(CLI::Range(0.0, 1e9));
+    cmd->callback([&status] { status = record(o); });
+}
+
+} // namespace smx::cli
