@@ -155,17 +155,6 @@ std::string lines(const StatusWatcher::Statuses& all, const MonitorOptions& o)
     return out;
 }
 
-bool stopRequestedWithin(double seconds)
-{
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    const auto ns = static_cast<long long>(seconds * 1e9);
-    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
-    const int sig = sigtimedwait(&set, nullptr, &ts);
-    return sig == SIGINT || sig == SIGTERM;
-}
 
 int monitor(const MonitorOptions& o)
 {
@@ -180,7 +169,7 @@ int monitor(const MonitorOptions& o)
         auto lastNew = t0;
         size_t seen = 0;
         for (;;) {
-            if (stopRequestedWithin(0.1)) break;
+            if (stopSignalWithin(0.1)) break;
             const auto now = std::chrono::steady_clock::now();
             const size_t n = watcher.latest().size();
             if (n != seen) {
@@ -215,7 +204,7 @@ int monitor(const MonitorOptions& o)
         } else {
             std::cout << lines(all, o) << std::flush;
         }
-    } while (!stopRequestedWithin(o.period));
+    } while (!stopSignalWithin(o.period));
     return kOk;
 }
 

@@ -32,17 +32,6 @@ struct RecordOptions
     double duration = 0; // s; 0: until Ctrl-C
 };
 
-bool stopWithin(double seconds)
-{
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    const auto ns = static_cast<long long>(seconds * 1e9);
-    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
-    const int sig = sigtimedwait(&set, nullptr, &ts);
-    return sig == SIGINT || sig == SIGTERM;
-}
 
 struct Recorder
 {
@@ -127,7 +116,7 @@ int record(const RecordOptions& o)
             if (elapsed >= o.duration) break;
             left = std::min(left, o.duration - elapsed);
         }
-        if (stopWithin(left)) break;
+        if (stopSignalWithin(left)) break;
     }
     recording.clear(); // readers gone: no more writes
     try {

@@ -36,17 +36,6 @@ struct TopicOptions
     bool full = false;
 };
 
-bool stopRequested(std::chrono::milliseconds wait)
-{
-    sigset_t set;
-    sigemptyset(&set);
-    sigaddset(&set, SIGINT);
-    sigaddset(&set, SIGTERM);
-    auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(wait).count();
-    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
-    int sig = sigtimedwait(&set, nullptr, &ts);
-    return sig == SIGINT || sig == SIGTERM;
-}
 
 // Finds the topic's smx type from a discovered writer; prints the reason and returns null if none.
 const msg::MessageType* resolveType(Discovery& d, const TopicOptions& o, int domain)
@@ -78,7 +67,7 @@ struct Session
 int list(const TopicOptions& o)
 {
     Session session(o);
-    stopRequested(std::chrono::milliseconds(int(o.wait * 1000)));
+    stopSignalWithin(o.wait);
     for (const auto& [name, t] : session.discovery.topics()) {
         if (t.writers.empty() && t.readers.empty()) continue;
         std::string types;
@@ -103,7 +92,7 @@ int echo(const TopicOptions& o)
         if (o.full) std::cout << "---" << std::endl;
         ++received;
     });
-    while (!stopRequested(std::chrono::milliseconds(50))) {
+    while (!stopSignalWithin(0.05)) {
         std::lock_guard<std::mutex> lock(m);
         if (o.count > 0 && received >= o.count) break;
     }
@@ -146,7 +135,7 @@ int hz(const TopicOptions& o)
               << std::endl;
     int reports = 0;
     auto windowStart = Clock::now();
-    while (!stopRequested(std::chrono::milliseconds(int(o.window * 1000)))) {
+    while (!stopSignalWithin(o.window)) {
         HzWindow cur;
         {
             std::lock_guard<std::mutex> lock(m);
@@ -212,7 +201,7 @@ int bw(const TopicOptions& o)
               << std::endl;
     int reports = 0;
     auto windowStart = Clock::now();
-    while (!stopRequested(std::chrono::milliseconds(int(o.window * 1000)))) {
+    while (!stopSignalWithin(o.window)) {
         HzWindow cur;
         double curBytes = 0;
         {

@@ -1,9 +1,24 @@
 #include "common.h"
 
+#include <csignal>
+
 #include <iostream>
 #include <set>
 
 namespace smx::cli {
+
+bool stopSignalWithin(double seconds)
+{
+    sigset_t set;
+    sigemptyset(&set);
+    sigaddset(&set, SIGINT);
+    sigaddset(&set, SIGTERM);
+    const auto ns = static_cast<long long>(seconds * 1e9);
+    timespec ts{static_cast<time_t>(ns / 1000000000), static_cast<long>(ns % 1000000000)};
+    const int sig = sigtimedwait(&set, nullptr, &ts);
+    return sig == SIGINT || sig == SIGTERM;
+}
+
 
 void loadPluginsOrWarn(const std::vector<std::string>& only)
 {

@@ -32,6 +32,8 @@ void addValidate(CLI::App& app, int& status);
 void addComponent(CLI::App& app, int& status);
 void addTopic(CLI::App& app, int& status);
 void addEval(CLI::App& app, int& status);
+// Waits up to `seconds` for SIGINT or SIGTERM (blocked by main() for sigwait); true when one came.
+bool stopSignalWithin(double seconds);
 void addMonitor(CLI::App& app, int& status);
 void addView(CLI::App& app, int& status);
 void addRecord(CLI::App& app, int& status);
