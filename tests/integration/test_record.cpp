@@ -4,6 +4,7 @@
 #include <smx/mcap.h>
 
 #include <catch2/catch.hpp>
+#include <fmt/format.h>
 
 #include <csignal>
 #include <map>
@@ -55,4 +56,44 @@ TEST_CASE("smx record writes every message of the named topics, in sequence, int
     auto bad = smx::testing::runCommand({SMX_BIN, "record", "--all", "-o", "/nonexistent/x.mcap", "--domain", d}, 30s);
     CHECK(bad.exitCode == 1);
     CHECK(bad.out.find("/nonexistent/x.mcap: cannot create") != std::string::npos);
+}
+
+TEST_CASE("smx replay publishes a recording again with its timing and its headers")
+{
+    const int recDomain = smx::testing::testDomain("replay_rec"), playDomain = smx::testing::testDomain("replay_play");
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(recDomain)},
+              "/tmp/smx_it_replay_run.log");
+    const std::string file = "/tmp/smx_it_replay_" + std::to_string(::getpid()) + ".mcap";
+    auto r = smx::testing::runCommand(
+        {SMX_BIN, "record", "/examples/ticks", "-o", file, "--duration", "4", "--domain", std::to_string(recDomain)}, 60s);
+    INFO(r.out << "\n" << run.log());
+    REQUIRE(r.exitCode == 0);
+    run.signal(SIGINT);
+    REQUIRE(run.wait(10s));
+    uint64_t recorded = 0;
+    uint32_t firstSeq = 0;
+    smx::mcap::read(file, [&](const smx::mcap::Channel&, const smx::mcap::Message& m) {
+        if (recorded++ == 0) firstSeq = m.sequence;
+    });
+    REQUIRE(recorded > 200);
+
+    // Replayed on another domain: a reader there sees the recorded rate, no gap, the ticker's headers.
+    Child play({SMX_BIN, "replay", file, "--domain", std::to_string(playDomain), "--wait-subscribers", "1"},
+               "/tmp/smx_it_replay_play.log");
+    auto echo = smx::testing::runCommand(
+        {SMX_BIN, "topic", "echo", "/examples/ticks", "--count", "150", "--domain", std::to_string(playDomain)}, 60s);
+    INFO(echo.out << "\n" << play.log());
+    REQUIRE(echo.exitCode == 0);
+    CHECK(std::count(echo.out.begin(), echo.out.end(), '\n') == 150);
+    // Headers as recorded: the ticker's source and consecutive sequence numbers.
+    const std::string firstLine = echo.out.substr(0, echo.out.find('\n'));
+    CHECK(firstLine.rfind("[ticker #", 0) == 0);
+    const uint64_t a = std::stoull(firstLine.substr(9));
+    const std::string lastLine = echo.out.substr(echo.out.rfind('\n', echo.out.size() - 2) + 1);
+    const uint64_t b = std::stoull(lastLine.substr(9));
+    CHECK(b - a == 149);
+    CHECK(a >= firstSeq);
+    REQUIRE(play.wait(30s));
+    CHECK(play.log().find(fmt::format("published {} messages in 1 pass(es)", recorded)) != std::string::npos);
+    std::remove(file.c_str());
 }

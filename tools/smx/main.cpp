@@ -21,6 +21,7 @@ int main(int argc, char** argv)
     smx::cli::addMonitor(app, status);
     smx::cli::addView(app, status);
     smx::cli::addRecord(app, status);
+    smx::cli::addReplay(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
