@@ -11,6 +11,8 @@ packages=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev catch2
   libeigen3-dev libpcl-dev libopencv-dev libbullet-dev nlohmann-json3-dev zlib1g-dev
 )
+# Node.js and npm, for the test that reads an `smx record` file with the MCAP project's own reader.
+command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -21,6 +23,13 @@ if [ ${#missing[@]} -gt 0 ]; then
   [ "$(id -u)" -eq 0 ] || sudo="sudo"
   $sudo apt-get update -q
   DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -q "${missing[@]}"
+fi
+
+# @mcap/core (the MCAP project's TypeScript reader) from the npm registry, into build/node.
+if [ ! -d build/node/node_modules/@mcap/core ]; then
+  mkdir -p build/node
+  npm install --prefix build/node --no-audit --no-fund --loglevel=error @mcap/core@2.2.2 >> build/node/npm.log 2>&1 \
+    || { cat build/node/npm.log; echo "setup: npm install @mcap/core failed"; exit 1; }
 fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" > build.log 2>&1 || { cat build.log; exit 1; }

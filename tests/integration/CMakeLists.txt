@@ -6,7 +6,9 @@ target_compile_definitions(smx_integration_tests PRIVATE
   SMX_BIN="$<TARGET_FILE:smx>"
   SMX_TEST_DATA="${PROJECT_SOURCE_DIR}/tests/data"
   SMX_TEST_PLUGIN_DIR="${SMX_TEST_PLUGIN_DIR}"
-  SMX_SOURCE_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios")
+  SMX_SOURCE_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios"
+  SMX_NODE_MODULES="${CMAKE_BINARY_DIR}/node/node_modules"
+  SMX_MCAP_CHECK_JS="${PROJECT_SOURCE_DIR}/tests/mcap/check_with_mcap_core.js")
 add_dependencies(smx_integration_tests smx smx_view smx_examples smx_simulator_plugin smx_test_components)
 smx_warnings(smx_integration_tests)
 catch_discover_tests(smx_integration_tests TEST_PREFIX "integration: " PROPERTIES RUN_SERIAL TRUE)

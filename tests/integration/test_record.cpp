@@ -3,6 +3,8 @@
 
 #include <smx/mcap.h>
 
+#include <nlohmann/json.hpp>
+
 #include <catch2/catch.hpp>
 #include <fmt/format.h>
 
@@ -47,6 +49,17 @@ TEST_CASE("smx record writes every message of the named topics, in sequence, int
     CHECK(s.schemas.begin()->second.name == "smx::msg::Payload");
     CHECK(s.schemas.begin()->second.encoding == "omgidl");
     CHECK(s.schemas.begin()->second.data.find("struct Payload") != std::string::npos);
+    // The MCAP project's own reader (@mcap/core, installed by tools/setup.sh) agrees, CRCs checked.
+    auto js = smx::testing::runCommand({"/usr/bin/env", "NODE_PATH=" SMX_NODE_MODULES, "node", SMX_MCAP_CHECK_JS, file}, 60s);
+    INFO(js.out);
+    REQUIRE(js.exitCode == 0);
+    const auto j = nlohmann::json::parse(js.out.substr(js.out.find('{')));
+    for (const auto& [topic, v] : seqs) {
+        CHECK(j["stream_messages"][topic] == v.size());
+        CHECK(j["indexed_messages"][topic] == v.size());
+    }
+    CHECK(j["statistics"] == s.statistics.messageCount);
+    CHECK(j["records"]["Footer"] == 1);
     run.signal(SIGINT);
     REQUIRE(run.wait(10s));
     std::remove(file.c_str());
