@@ -48,3 +48,13 @@ target_compile_definitions(smx_bench_monitor PRIVATE
   SMX_BENCH_EXAMPLES_DIR="$<TARGET_FILE_DIR:smx_examples>")
 add_dependencies(smx_bench_monitor smx smx_examples)
 smx_warnings(smx_bench_monitor)
+
+# Recording benchmark: a TabletopSimulator host publishing VGA clouds, `smx record` of them.
+add_executable(smx_bench_record record_bench.cpp)
+target_include_directories(smx_bench_record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smx_bench_record PRIVATE smx_mcap CLI11::CLI11 fmt::fmt)
+target_compile_definitions(smx_bench_record PRIVATE
+  SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"
+  SMX_BENCH_PLUGINS_DIR="$<TARGET_FILE_DIR:smx_simulator_plugin>")
+add_dependencies(smx_bench_record smx smx_simulator_plugin)
+smx_warnings(smx_bench_record)
