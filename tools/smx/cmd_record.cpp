@@ -107,7 +107,7 @@ int record(const RecordOptions& o)
                                 payload.length);
                 r->bytes += payload.length;
                 ++r->counts[name];
-            });
+            }, "smx_reader_deep"); // 1000 samples of history: a recorder that falls behind catches up, loses nothing
             std::cout << fmt::format("smx record: recording {} ({})\n", topic, type->name) << std::flush;
         }
         double left = 0.2;

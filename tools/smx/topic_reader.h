@@ -96,10 +96,10 @@ class AnyReader : public dds::fdds::DataReaderListener
 {
   public:
     AnyReader(dds::Participant& p, const std::string& topic, const msg::MessageType& type,
-              std::function<void(const void*)> fn)
+              std::function<void(const void*)> fn, const std::string& profile = dds::kReaderProfile)
         : participant_(p), type_(type), sample_(type.create()), fn_(std::move(fn))
     {
-        reader_ = participant_.createReader(topic, type, dds::kReaderProfile, this);
+        reader_ = participant_.createReader(topic, type, profile, this);
     }
     ~AnyReader() override
     {
