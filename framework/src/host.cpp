@@ -83,10 +83,17 @@ class ControlHandler : public dds::fdds::DataReaderListener
   public:
     explicit ControlHandler(Host::Impl& host) : host_(host) {}
     void on_data_available(dds::fdds::DataReader* reader) override;
+    // After this no request is handled and nothing is written: the host is stopping.
+    void detach()
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        detached_ = true;
+    }
 
   private:
     Host::Impl& host_;
     std::mutex mutex_;
+    bool detached_ = false;
     std::set<std::pair<std::string, uint64_t>> handled_; // (source, seq) of requests already answered
 };
 
@@ -176,6 +183,7 @@ void Host::stop()
         d.stopping = true;
     }
     d.stopCv.notify_all();
+    if (d.controlHandler) d.controlHandler->detach(); // waits for a request being handled
     if (d.controlReader) {
         d.controlReader->set_listener(nullptr);
         d.participant.deleteReader(d.controlReader);
@@ -214,6 +222,7 @@ void ControlHandler::on_data_available(dds::fdds::DataReader* reader)
     while (reader->take_next_sample(&c, &info) == dds::ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
         std::lock_guard<std::mutex> lock(mutex_);
+        if (detached_) return;
         // Clients repeat a request until answered; each is carried out once.
         const bool repeat = !handled_.insert({c.header().source(), c.header().seq()}).second;
         if (handled_.size() > 1000) handled_.clear();

@@ -103,12 +103,19 @@ class AnyReader : public dds::fdds::DataReaderListener
     }
     ~AnyReader() override
     {
+        {
+            // A callback under way finishes first; none starts after this.
+            std::lock_guard<std::mutex> lock(mutex_);
+            detached_ = true;
+        }
         reader_->set_listener(nullptr);
         participant_.deleteReader(reader_);
         type_.destroy(sample_);
     }
     void on_data_available(dds::fdds::DataReader* r) override
     {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (detached_) return;
         dds::fdds::SampleInfo info;
         while (r->take_next_sample(sample_, &info) == dds::ReturnCode_t::RETCODE_OK) {
             if (info.valid_data) fn_(sample_);
@@ -116,6 +123,8 @@ class AnyReader : public dds::fdds::DataReaderListener
     }
 
   private:
+    std::mutex mutex_;
+    bool detached_ = false;
     dds::Participant& participant_;
     const msg::MessageType& type_;
     void* sample_;
