@@ -2,6 +2,7 @@
 // stay one segment, assembled as a step they split into two. Rendered by the TabletopSimulator with
 // its Kinect-like noise, segmented with P1 and ground-plane removal as in the main scenario.
 #include <smx/lccp/lccp_segmenter.h>
+#include <smx/simulator/pcl_cloud.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
 #include <smx/simulator/world.h>
@@ -16,25 +17,6 @@ using smx::lccp::LccpParams;
 
 namespace {
 
-pcl::PointCloud<pcl::PointXYZRGBA> toPcl(const sim::RenderedCloud& c)
-{
-    pcl::PointCloud<pcl::PointXYZRGBA> out;
-    out.points.resize(size_t(c.width) * c.height);
-    out.width = c.width;
-    out.height = c.height;
-    out.is_dense = false;
-    for (size_t i = 0; i < out.points.size(); ++i) {
-        auto& p = out.points[i];
-        p.x = c.xyz[3 * i];
-        p.y = c.xyz[3 * i + 1];
-        p.z = c.xyz[3 * i + 2];
-        p.r = c.rgb[3 * i];
-        p.g = c.rgb[3 * i + 1];
-        p.b = c.rgb[3 * i + 2];
-        p.a = 255;
-    }
-    return out;
-}
 
 // Segments of which more than half the points lie on ground-truth object 1.
 int segmentsOnObject(const std::string& sceneFile, uint64_t seed, int refinement)
@@ -52,7 +34,7 @@ int segmentsOnObject(const std::string& sceneFile, uint64_t seed, int refinement
     LccpParams p = LccpParams::preset(smx::lccp::Preset::P1);
     p.remove_ground_plane = true;
     p.supervoxel_refinement = refinement;
-    const auto r = smx::lccp::LccpSegmenter(p).segment(toPcl(frame));
+    const auto r = smx::lccp::LccpSegmenter(p).segment(sim::toPcl(frame));
     std::map<uint32_t, std::pair<size_t, size_t>> count; // label -> (on object 1, total)
     for (size_t i = 0; i < r.labels.size(); ++i) {
         if (r.labels[i] == 0) continue;

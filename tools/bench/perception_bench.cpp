@@ -19,6 +19,7 @@
 #include <smx/executor.h>
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/push/session.h>
+#include <smx/simulator/pcl_cloud.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
 #include <smx/simulator/world.h>
@@ -102,20 +103,6 @@ sim::Renderer renderer(uint64_t seed)
     return sim::Renderer(sim::Camera{}, noise);
 }
 
-pcl::PointCloud<pcl::PointXYZRGBA> toPcl(const sim::RenderedCloud& c)
-{
-    pcl::PointCloud<pcl::PointXYZRGBA> out;
-    out.resize(size_t(c.width) * c.height);
-    out.width = c.width;
-    out.height = c.height;
-    out.is_dense = false;
-    for (size_t i = 0; i < out.size(); ++i) {
-        auto& p = out[i];
-        p.x = c.xyz[3 * i], p.y = c.xyz[3 * i + 1], p.z = c.xyz[3 * i + 2];
-        p.r = c.rgb[3 * i], p.g = c.rgb[3 * i + 1], p.b = c.rgb[3 * i + 2], p.a = 255;
-    }
-    return out;
-}
 
 push::RgbdCloud toRgbd(const sim::RenderedCloud& c)
 {
@@ -256,7 +243,7 @@ LccpFigures runLccp(const Options& o, const std::string& tmp)
         sim::Renderer r = renderer(o.seed);
         const sim::RenderedCloud frame = r.render(world);
         f.validPoints = frame.valid();
-        const pcl::PointCloud<pcl::PointXYZRGBA> cloud = toPcl(frame);
+        const pcl::PointCloud<pcl::PointXYZRGBA> cloud = sim::toPcl(frame);
         const lccp::LccpParams params = lccpParams();
 
         LccpComponentClient::Config cc;
@@ -330,7 +317,7 @@ void pushRun(const sim::Scene& sc, uint64_t seed, PushFigures& f)
     world.settle(5.0);
     sim::Renderer r = renderer(seed);
     sim::RenderedCloud frame = r.render(world);
-    const lccp::LccpResult segmentation = lccp::LccpSegmenter(lccpParams()).segment(toPcl(frame));
+    const lccp::LccpResult segmentation = lccp::LccpSegmenter(lccpParams()).segment(sim::toPcl(frame));
 
     // The PushVerifier plugin's property defaults.
     push::SessionParams sp;

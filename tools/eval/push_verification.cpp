@@ -8,6 +8,7 @@
 #include <smx/evaluation/report.h>
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/push/session.h>
+#include <smx/simulator/pcl_cloud.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
 #include <smx/simulator/world.h>
@@ -54,29 +55,6 @@ std::vector<std::string> globFiles(const std::string& pattern)
     return out;
 }
 
-pcl::PointCloud<pcl::PointXYZRGBA> toPcl(const sim::RenderedCloud& c)
-{
-    pcl::PointCloud<pcl::PointXYZRGBA> out;
-    const size_t n = size_t(c.width) * c.height;
-    out.points.resize(n);
-    out.width = c.width;
-    out.height = c.height;
-    bool dense = true;
-    for (size_t i = 0; i < n; ++i) {
-        auto& p = out.points[i];
-        p.x = c.xyz[3 * i];
-        p.y = c.xyz[3 * i + 1];
-        p.z = c.xyz[3 * i + 2];
-        p.r = c.rgb[3 * i];
-        p.g = c.rgb[3 * i + 1];
-        p.b = c.rgb[3 * i + 2];
-        p.a = 255;
-        dense = dense && std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z);
-    }
-    out.is_dense = dense;
-    out.header.frame_id = "camera";
-    return out;
-}
 
 push::RgbdCloud toRgbd(const sim::RenderedCloud& c)
 {
@@ -169,7 +147,7 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
     lccp::LccpParams lp = lccp::LccpParams::preset(lccp::Preset::P1);
     lp.remove_ground_plane = true;
     t0 = Clock::now();
-    const lccp::LccpResult lr = lccp::LccpSegmenter(lp).segment(toPcl(frame));
+    const lccp::LccpResult lr = lccp::LccpSegmenter(lp).segment(sim::toPcl(frame));
     run.lccpMs = msSince(t0);
 
     // SegmentationEvaluator: missing-depth pixels are background.

@@ -100,67 +100,14 @@ int echo(const TopicOptions& o)
 }
 
 // Per window: what arrived, and what the publishers sent (from header sequence numbers).
-struct HzWindow
+struct Window
 {
     uint64_t received = 0;
     uint64_t drops = 0;
     uint64_t sent = 0;
     double latencyMs = 0;
+    double bytes = 0; // serialized (CDR) size of what arrived
 };
-
-int hz(const TopicOptions& o)
-{
-    Session session(o);
-    const msg::MessageType* type = resolveType(session.discovery, o, session.domain);
-    if (!type) return kFailure;
-    std::mutex m;
-    HzWindow w;
-    uint64_t totalDrops = 0;
-    std::map<std::string, uint64_t> lastSeq;
-    AnyReader reader(session.participant, o.topic, *type, [&](const void* sample) {
-        const msg::Header& h = type->header(sample);
-        std::lock_guard<std::mutex> lock(m);
-        ++w.received;
-        w.latencyMs += (msg::nowNs() - h.stamp_ns()) * 1e-6;
-        auto [it, first] = lastSeq.try_emplace(h.source(), h.seq());
-        if (first) {
-            w.sent += 1;
-        } else if (h.seq() > it->second) {
-            w.sent += h.seq() - it->second;
-            w.drops += h.seq() - it->second - 1;
-            it->second = h.seq();
-        }
-    });
-    std::cout << fmt::format("smx topic hz {} ({}), window {:.1f} s, Ctrl-C to stop", o.topic, type->name, o.window)
-              << std::endl;
-    int reports = 0;
-    auto windowStart = Clock::now();
-    while (!stopSignalWithin(o.window)) {
-        HzWindow cur;
-        {
-            std::lock_guard<std::mutex> lock(m);
-            cur = w;
-            w = HzWindow{};
-        }
-        auto now = Clock::now();
-        double dt = std::chrono::duration<double>(now - windowStart).count();
-        windowStart = now;
-        totalDrops += cur.drops;
-        std::cout << fmt::format("{}: rate {:.1f} Hz, sent {:.1f} Hz, {} received, {} dropped ({} total), latency {:.2f} ms",
-                                 o.topic, cur.received / dt, cur.sent / dt, cur.received, cur.drops, totalDrops,
-                                 cur.received ? cur.latencyMs / cur.received : 0.0)
-                  << std::endl;
-        if (o.count > 0 && ++reports >= o.count) break;
-    }
-    return kOk;
-}
-
-std::string bytesPerSecond(double b)
-{
-    if (b >= 1e6) return fmt::format("{:.2f} MB/s", b / 1e6);
-    if (b >= 1e3) return fmt::format("{:.2f} kB/s", b / 1e3);
-    return fmt::format("{:.0f} B/s", b);
-}
 
 std::string bytes(double b)
 {
@@ -169,25 +116,25 @@ std::string bytes(double b)
     return fmt::format("{:.0f} B", b);
 }
 
-// Bandwidth: the serialized (CDR) size of what arrived, and what the publishers sent by header
-// sequence numbers at the mean size of what arrived.
-int bw(const TopicOptions& o)
+// Reports every window until stopped (or --count reports): `hz` the rates and latency, `bw` the
+// bytes per second received and sent (sent: the publishers' messages at the mean size received).
+int rates(const TopicOptions& o, bool bandwidth)
 {
     Session session(o);
     const msg::MessageType* type = resolveType(session.discovery, o, session.domain);
     if (!type) return kFailure;
     std::unique_ptr<dds::fdds::TopicDataType> sizes(type->makeTopicType());
     std::mutex m;
-    HzWindow w;
-    double windowBytes = 0;
+    Window w;
     uint64_t totalDrops = 0;
     std::map<std::string, uint64_t> lastSeq;
     AnyReader reader(session.participant, o.topic, *type, [&](const void* sample) {
         const msg::Header& h = type->header(sample);
-        const double size = double(sizes->getSerializedSizeProvider(const_cast<void*>(sample))());
+        const double size = bandwidth ? double(sizes->getSerializedSizeProvider(const_cast<void*>(sample))()) : 0.0;
         std::lock_guard<std::mutex> lock(m);
         ++w.received;
-        windowBytes += size;
+        w.latencyMs += (msg::nowNs() - h.stamp_ns()) * 1e-6;
+        w.bytes += size;
         auto [it, first] = lastSeq.try_emplace(h.source(), h.seq());
         if (first) {
             w.sent += 1;
@@ -197,30 +144,35 @@ int bw(const TopicOptions& o)
             it->second = h.seq();
         }
     });
-    std::cout << fmt::format("smx topic bw {} ({}), window {:.1f} s, Ctrl-C to stop", o.topic, type->name, o.window)
+    std::cout << fmt::format("smx topic {} {} ({}), window {:.1f} s, Ctrl-C to stop", bandwidth ? "bw" : "hz", o.topic,
+                             type->name, o.window)
               << std::endl;
     int reports = 0;
     auto windowStart = Clock::now();
     while (!stopSignalWithin(o.window)) {
-        HzWindow cur;
-        double curBytes = 0;
+        Window cur;
         {
             std::lock_guard<std::mutex> lock(m);
             cur = w;
-            curBytes = windowBytes;
-            w = HzWindow{};
-            windowBytes = 0;
+            w = Window{};
         }
         const auto now = Clock::now();
         const double dt = std::chrono::duration<double>(now - windowStart).count();
         windowStart = now;
         totalDrops += cur.drops;
-        const double mean = cur.received ? curBytes / double(cur.received) : 0.0;
-        std::cout << fmt::format("{}: received {} ({:.1f} msgs/s, {} each), sent {} ({:.1f} msgs/s), {} dropped ({} "
-                                 "total)",
-                                 o.topic, bytesPerSecond(curBytes / dt), cur.received / dt, bytes(mean),
-                                 bytesPerSecond(mean * double(cur.sent) / dt), cur.sent / dt, cur.drops, totalDrops)
-                  << std::endl;
+        if (bandwidth) {
+            const double mean = cur.received ? cur.bytes / double(cur.received) : 0.0;
+            std::cout << fmt::format("{}: received {}/s ({:.1f} msgs/s, {} each), sent {}/s ({:.1f} msgs/s), {} dropped "
+                                     "({} total)",
+                                     o.topic, bytes(cur.bytes / dt), cur.received / dt, bytes(mean),
+                                     bytes(mean * double(cur.sent) / dt), cur.sent / dt, cur.drops, totalDrops);
+        } else {
+            std::cout << fmt::format("{}: rate {:.1f} Hz, sent {:.1f} Hz, {} received, {} dropped ({} total), latency "
+                                     "{:.2f} ms",
+                                     o.topic, cur.received / dt, cur.sent / dt, cur.received, cur.drops, totalDrops,
+                                     cur.received ? cur.latencyMs / cur.received : 0.0);
+        }
+        std::cout << std::endl;
         if (o.count > 0 && ++reports >= o.count) break;
     }
     return kOk;
@@ -255,7 +207,7 @@ void addTopic(CLI::App& app, int& status)
     h->add_option("--window", o.window, "seconds per report")->default_val(1.0)->check(CLI::Range(0.05, 3600.0));
     h->add_option("--count", o.count, "stop after this many reports (0: never)");
     h->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
-    h->callback([&status] { status = hz(o); });
+    h->callback([&status] { status = rates(o, false); });
 
     auto* b = cmd->add_subcommand("bw", "Bandwidth received (serialized size) and sent (from header sequence numbers)");
     b->add_option("topic", o.topic, "topic name")->required();
@@ -263,7 +215,7 @@ void addTopic(CLI::App& app, int& status)
     b->add_option("--window", o.window, "seconds per report")->default_val(1.0)->check(CLI::Range(0.05, 3600.0));
     b->add_option("--count", o.count, "stop after this many reports (0: never)");
     b->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
-    b->callback([&status] { status = bw(o); });
+    b->callback([&status] { status = rates(o, true); });
 }
 
 }  // namespace smx::cli
