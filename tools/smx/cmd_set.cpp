@@ -1,56 +1,19 @@
 // smx component set <component> <property>=<value>...: a Control request on smx/control, answered
 // by the host that runs the component on smx/control/reply. Any participant on the domain can ask.
 #include "common.h"
+#include "control_client.h"
 
 #include <smx/dds.h>
 
 #include <smx/msg/types.h>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include <fmt/format.h>
 
-#include <unistd.h>
-
-#include <chrono>
-#include <condition_variable>
 #include <iostream>
-#include <mutex>
 #include <optional>
-#include <random>
 
 namespace smx::cli {
 namespace {
-
-class ReplyReader : public dds::fdds::DataReaderListener
-{
-  public:
-    ReplyReader(std::string source, uint64_t seq) : source_(std::move(source)), seq_(seq) {}
-    void on_data_available(dds::fdds::DataReader* r) override
-    {
-        msg::ControlReply reply;
-        dds::fdds::SampleInfo info;
-        while (r->take_next_sample(&reply, &info) == dds::ReturnCode_t::RETCODE_OK) {
-            if (!info.valid_data || reply.request_source() != source_ || reply.request_seq() != seq_) continue;
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (!reply_) reply_ = reply;
-            cv_.notify_all();
-        }
-    }
-    std::optional<msg::ControlReply> waitFor(std::chrono::milliseconds timeout)
-    {
-        std::unique_lock<std::mutex> lock(mutex_);
-        cv_.wait_for(lock, timeout, [&] { return reply_.has_value(); });
-        return reply_;
-    }
-
-  private:
-    std::string source_;
-    uint64_t seq_;
-    std::mutex mutex_;
-    std::condition_variable cv_;
-    std::optional<msg::ControlReply> reply_;
-};
 
 struct SetOptions
 {
@@ -78,25 +41,7 @@ int set(const SetOptions& o)
     }
     const int domain = dds::resolveDomain(o.domain, std::nullopt);
     dds::Participant participant(domain);
-    const std::string source = fmt::format("smx-cli-{}", ::getpid());
-    const uint64_t seq = std::random_device{}() | 1u;
-    ReplyReader replies(source, seq);
-    auto* reader = participant.createReader(dds::kControlReplyTopic, msg::typeOf<msg::ControlReply>(),
-                                            dds::kReaderProfile, &replies);
-    auto* writer = participant.createWriter(dds::kControlTopic, msg::typeOf<msg::Control>(), dds::kWriterProfile);
-    c.header().source(source);
-    c.header().seq(seq);
-    // Sent again every 0.3 s until answered: hosts matched later get it too, and carry it out once.
-    const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(int(o.timeout * 1000));
-    std::optional<msg::ControlReply> reply;
-    while (!reply && std::chrono::steady_clock::now() < deadline) {
-        c.header().stamp_ns(msg::nowNs());
-        writer->write(&c);
-        reply = replies.waitFor(std::chrono::milliseconds(300));
-    }
-    reader->set_listener(nullptr);
-    participant.deleteReader(reader);
-    participant.deleteWriter(writer);
+    const std::optional<msg::ControlReply> reply = controlRequest(participant, c, o.timeout);
     if (!reply) {
         std::cerr << fmt::format("smx component set: no host running '{}' answered within {:.1f} s on domain {} "
                                  "(`smx monitor --domain {}` lists what runs)\n",
