@@ -4,6 +4,7 @@
 #include "common.h"
 #include "topic_reader.h"
 
+#include <smx/idl_text.h>
 #include <smx/mcap.h>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -18,8 +19,6 @@
 #include <set>
 
 namespace smx::cli {
-
-extern const char* const kIdlText; // generated: every idl/*.idl of this build
 
 namespace {
 
@@ -89,7 +88,7 @@ int record(const RecordOptions& o)
             {
                 std::lock_guard<std::mutex> lock(rec->mutex);
                 auto s = rec->schemas.find(type->name);
-                if (s == rec->schemas.end()) s = rec->schemas.emplace(type->name, rec->writer.addSchema(type->name, "omgidl", kIdlText)).first;
+                if (s == rec->schemas.end()) s = rec->schemas.emplace(type->name, rec->writer.addSchema(type->name, "omgidl", msg::kIdlText)).first;
                 channel = rec->writer.addChannel(s->second, topic, "cdr", {{"smx_type", type->name}});
             }
             TopicRecording& tr = recording[topic];
