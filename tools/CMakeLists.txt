@@ -41,3 +41,7 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/view/CMakeLists.txt)
   add_subdirectory(view)
 endif()
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/test/CMakeLists.txt)
+  add_subdirectory(test)
+endif()

@@ -7,10 +7,12 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <csignal>
 #include <cstring>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <thread>
@@ -37,6 +39,7 @@ struct RunOptions
     std::string file;
     std::vector<std::string> overrides;
     std::optional<int> domain;
+    std::vector<std::string> processes;  // --processes: only these groups (empty: all)
 };
 
 // The strictest policy among the group's components.
@@ -59,7 +62,14 @@ std::string describeExit(int status)
 class Supervisor
 {
   public:
-    Supervisor(const Scenario& s, const RunOptions& o, int domain) : scenario_(s), options_(o), domain_(domain) {}
+    Supervisor(const Scenario& s, const RunOptions& o, int domain) : scenario_(s), options_(o), domain_(domain)
+    {
+        for (const std::string& g : s.processes()) {
+            if (!o.processes.empty() && std::find(o.processes.begin(), o.processes.end(), g) == o.processes.end()) continue;
+            groups_.push_back(g);
+            for (const ComponentConfig* c : s.componentsIn(g)) components_.insert(c->name);
+        }
+    }
 
     int run();
 
@@ -79,6 +89,8 @@ class Supervisor
     const Scenario& scenario_;
     const RunOptions& options_;
     int domain_;
+    std::vector<std::string> groups_;   // the process groups run (--processes, else all)
+    std::set<std::string> components_;  // their components
     std::vector<HostProcess> hosts_;
     std::mutex printMutex_;
     std::map<std::string, std::pair<std::string, int32_t>> shown_;  // component -> (state, pid)
@@ -183,7 +195,7 @@ void Supervisor::stopAll()
 
 void Supervisor::printStatus(const msg::ComponentStatus& st)
 {
-    if (st.scenario() != scenario_.name || !scenario_.find(st.component_name())) return;
+    if (st.scenario() != scenario_.name || !components_.count(st.component_name())) return;
     std::lock_guard<std::mutex> lock(printMutex_);
     auto& shown = shown_[st.component_name()];
     if (shown.first == st.state() && shown.second == st.pid()) return;
@@ -193,7 +205,7 @@ void Supervisor::printStatus(const msg::ComponentStatus& st)
               << std::endl;
     size_t connected = 0;
     for (const auto& [name, s] : shown_) connected += s.first == "connected";
-    if (!allConnectedSaid_ && connected == scenario_.components.size()) {
+    if (!allConnectedSaid_ && connected == components_.size()) {
         allConnectedSaid_ = true;
         std::cout << fmt::format("smx: all {} components connected in {:.2f} s", connected,
                                  std::chrono::duration<double>(Clock::now() - start_).count())
@@ -207,8 +219,8 @@ int Supervisor::run()
     StatusWatcher watcher(participant);
     watcher.onStatus([this](const msg::ComponentStatus& st) { printStatus(st); });
     say(fmt::format("scenario '{}' ({}): {} components in {} processes, domain {}", scenario_.name, options_.file,
-                    scenario_.components.size(), scenario_.processes().size(), domain_));
-    for (const std::string& g : scenario_.processes()) {
+                    components_.size(), groups_.size(), domain_));
+    for (const std::string& g : groups_) {
         HostProcess h;
         h.group = g;
         h.restart = groupPolicy(scenario_, g);
@@ -246,10 +258,21 @@ void addRun(CLI::App& app, int& status)
     cmd->add_option("scenario", options.file, "scenario YAML file")->required();
     cmd->add_option("--set", options.overrides, "override a property: <component>.<property>=<value>");
     cmd->add_option("--domain", options.domain, "DDS domain id (default: $SMX_DOMAIN, then the scenario's, then 0)");
+    cmd->add_option("--processes", options.processes, "run only these process groups (comma-separated)")
+        ->delimiter(',');
     cmd->callback([&status] {
         loadPluginsOrWarn();
         auto s = loadScenarioOrReport(options.file, options.overrides);
         if (!s) {
+            status = kBadInput;
+            return;
+        }
+        const std::vector<std::string> groups = s->processes();
+        for (const std::string& p : options.processes) {
+            if (std::find(groups.begin(), groups.end(), p) != groups.end()) continue;
+            std::string all;
+            for (const std::string& g : groups) all += (all.empty() ? "" : ", ") + g;
+            std::cerr << fmt::format("{}: --processes: unknown process group '{}' (groups: {})\n", options.file, p, all);
             status = kBadInput;
             return;
         }

@@ -38,6 +38,7 @@ void addMonitor(CLI::App& app, int& status);
 void addView(CLI::App& app, int& status);
 void addRecord(CLI::App& app, int& status);
 void addReplay(CLI::App& app, int& status);
+void addTest(CLI::App& app, int& status);  // execs smx_test
 // Replaces this process by the program `name` next to it (or on PATH), with `args`; sets status on failure.
 void execSibling(const std::string& name, const std::vector<std::string>& args, int& status);
 void addSet(CLI::App* component, int& status); // smx component set

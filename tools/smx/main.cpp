@@ -22,6 +22,7 @@ int main(int argc, char** argv)
     smx::cli::addView(app, status);
     smx::cli::addRecord(app, status);
     smx::cli::addReplay(app, status);
+    smx::cli::addTest(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
