@@ -58,6 +58,11 @@ class Schema
     // for a path that the type does not have (naming the fields it does have).
     YAML::Node select(const std::string& type, const uint8_t* cdr, size_t size, const std::string& path) const;
 
+    // A message of `type` with a value other than the default in every field (numbers counting up
+    // from 1, booleans true, strings naming their field, sequences of two elements): a template for
+    // an inline message, and what the tests send through Fast DDS for every type.
+    YAML::Node example(const std::string& type) const;
+
     struct Impl;
     Schema(const Schema&);
     Schema& operator=(const Schema&);
