@@ -56,9 +56,12 @@ YAML::Node at(YAML::Node n, const std::string& path)
         size_t j = path.find_first_of(".[", i);
         if (j == std::string::npos) j = path.size();
         const std::string name = path.substr(i, j - i);
-        if (name == "size" && n.IsSequence()) n.reset(YAML::Node(std::to_string(n.size())));
-        else if (name == "size" && n.IsScalar()) n.reset(YAML::Node(std::to_string(n.Scalar().size())));
-        else if (j > i) n.reset(n[name]);
+        if (name == "size" && n.IsSequence())
+            n.reset(YAML::Node(std::to_string(n.size())));
+        else if (name == "size" && n.IsScalar())
+            n.reset(YAML::Node(std::to_string(n.Scalar().size())));
+        else if (j > i)
+            n.reset(n[name]);
         while (j < path.size() && path[j] == '[') {
             const size_t close = path.find(']', j);
             n.reset(n[std::stoul(path.substr(j + 1, close - j - 1))]);
@@ -74,10 +77,12 @@ void requireNoDefaults(const YAML::Node& n, const std::string& path)
 {
     INFO(path);
     if (n.IsMap()) {
-        for (const auto& kv : n) requireNoDefaults(kv.second, path + "." + kv.first.Scalar());
+        for (const auto& kv : n)
+            requireNoDefaults(kv.second, path + "." + kv.first.Scalar());
     } else if (n.IsSequence()) {
         REQUIRE(n.size() > 0);
-        for (size_t i = 0; i < n.size(); ++i) requireNoDefaults(n[i], path + "[" + std::to_string(i) + "]");
+        for (size_t i = 0; i < n.size(); ++i)
+            requireNoDefaults(n[i], path + "[" + std::to_string(i) + "]");
     } else {
         REQUIRE(n.IsScalar());
         const std::string& s = n.Scalar();
@@ -143,8 +148,10 @@ template <class T> YAML::Node checkViaFastDds(const T& sample, const Expected& e
     return y;
 }
 
-const Expected kHeader = {{"header.source", "simulator"}, {"header.seq", "7"},
-                          {"header.stamp_ns", "-1700000000123456789"}, {"header.frame_id", "camera"}};
+const Expected kHeader = {{"header.source", "simulator"},
+                          {"header.seq", "7"},
+                          {"header.stamp_ns", "-1700000000123456789"},
+                          {"header.frame_id", "camera"}};
 
 Expected withHeader(Expected e)
 {
@@ -180,13 +187,20 @@ const std::map<std::string, std::function<void()>>& handWritten()
              out.name("segments"), out.is_input(false), out.required(false), out.matched(1), out.rate_hz(0.125);
              s.ports({in, out});
              s.cpu_percent(87.5), s.rss_bytes(18446744073709551615ULL);
-             checkViaFastDds(s, withHeader({{"component_name", "segmenter"}, {"pid", "4242"},
-                                            {"properties[1].key", "seed_resolution"}, {"metrics[0].value", "12"},
-                                            {"ports.size", "2"}, {"ports[0].is_input", "true"},
-                                            {"ports[0].matched", "-2"}, {"ports[0].count", "123456789012"},
-                                            {"ports[0].rate_hz", "29.97"}, {"ports[1].name", "segments"},
-                                            {"ports[1].is_input", "false"}, {"ports[1].rate_hz", "0.125"},
-                                            {"cpu_percent", "87.5"}, {"rss_bytes", "18446744073709551615"}}));
+             checkViaFastDds(s, withHeader({{"component_name", "segmenter"},
+                                            {"pid", "4242"},
+                                            {"properties[1].key", "seed_resolution"},
+                                            {"metrics[0].value", "12"},
+                                            {"ports.size", "2"},
+                                            {"ports[0].is_input", "true"},
+                                            {"ports[0].matched", "-2"},
+                                            {"ports[0].count", "123456789012"},
+                                            {"ports[0].rate_hz", "29.97"},
+                                            {"ports[1].name", "segments"},
+                                            {"ports[1].is_input", "false"},
+                                            {"ports[1].rate_hz", "0.125"},
+                                            {"cpu_percent", "87.5"},
+                                            {"rss_bytes", "18446744073709551615"}}));
          }},
         {"smx::msg::LogRecord",
          [] {
@@ -214,19 +228,26 @@ const std::map<std::string, std::function<void()>>& handWritten()
              msg::PointCloud c;
              c.header(header(7));
              c.width(2), c.height(1);
-             c.xyz({0.5f, -1.25f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
-                    0.1f, -3.0e38f});
+             c.xyz({0.5f, -1.25f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 0.1f,
+                    -3.0e38f});
              c.rgb({1, 2, 3, 250, 251, 252});
-             checkViaFastDds(c, withHeader({{"width", "2"}, {"height", "1"}, {"xyz[1]", "-1.25"}, {"xyz[2]", ".nan"},
-                                            {"xyz[3]", ".inf"}, {"xyz[4]", "0.1"}, {"xyz[5]", "-3e+38"},
-                                            {"rgb[5]", "252"}, {"xyz.size", "6"}}));
+             checkViaFastDds(c, withHeader({{"width", "2"},
+                                            {"height", "1"},
+                                            {"xyz[1]", "-1.25"},
+                                            {"xyz[2]", ".nan"},
+                                            {"xyz[3]", ".inf"},
+                                            {"xyz[4]", "0.1"},
+                                            {"xyz[5]", "-3e+38"},
+                                            {"rgb[5]", "252"},
+                                            {"xyz.size", "6"}}));
          }},
         {"smx::msg::LabeledPointCloud",
          [] {
              msg::LabeledPointCloud c;
              c.header(header(7));
              c.width(1), c.height(2), c.xyz({1, 2, 3, 4, 5, 6}), c.rgb({9, 8, 7, 6, 5, 4}), c.labels({0, 4000000000u});
-             checkViaFastDds(c, withHeader({{"height", "2"}, {"xyz[5]", "6"}, {"rgb[0]", "9"}, {"labels[1]", "4000000000"}}));
+             checkViaFastDds(
+                 c, withHeader({{"height", "2"}, {"xyz[5]", "6"}, {"rgb[0]", "9"}, {"labels[1]", "4000000000"}}));
          }},
         {"smx::msg::PushCommand",
          [] {
@@ -234,8 +255,11 @@ const std::map<std::string, std::function<void()>>& handWritten()
              p.header(header(7));
              p.target_id(3), p.contact_point(vec(0.1, -0.2, 0.9)), p.direction(vec(0, 1, 0));
              p.distance(0.15), p.speed(0.05);
-             checkViaFastDds(p, withHeader({{"target_id", "3"}, {"contact_point.y", "-0.2"}, {"direction.y", "1"},
-                                            {"distance", "0.15"}, {"speed", "0.05"}}));
+             checkViaFastDds(p, withHeader({{"target_id", "3"},
+                                            {"contact_point.y", "-0.2"},
+                                            {"direction.y", "1"},
+                                            {"distance", "0.15"},
+                                            {"speed", "0.05"}}));
          }},
         {"smx::msg::PushResult",
          [] {
@@ -249,9 +273,12 @@ const std::map<std::string, std::function<void()>>& handWritten()
              msg::HandPose h;
              h.header(header(7));
              h.palm(pose(1));
-             for (int i = 0; i < 5; ++i) h.fingertips().push_back(vec(i, i * 0.5, -i));
-             checkViaFastDds(h, withHeader({{"palm.position.z", "3"}, {"palm.orientation.w", "0.625"},
-                                            {"fingertips.size", "5"}, {"fingertips[3].y", "1.5"},
+             for (int i = 0; i < 5; ++i)
+                 h.fingertips().push_back(vec(i, i * 0.5, -i));
+             checkViaFastDds(h, withHeader({{"palm.position.z", "3"},
+                                            {"palm.orientation.w", "0.625"},
+                                            {"fingertips.size", "5"},
+                                            {"fingertips[3].y", "1.5"},
                                             {"fingertips[4].z", "-4"}}));
          }},
         {"smx::msg::GraspCommand",
@@ -259,8 +286,10 @@ const std::map<std::string, std::function<void()>>& handWritten()
              msg::GraspCommand g;
              g.header(header(7));
              g.pregrasp(pose(10)), g.grasp(pose(20)), g.speed(0.3);
-             checkViaFastDds(g, withHeader({{"pregrasp.position.x", "10"}, {"grasp.position.y", "21"},
-                                            {"grasp.orientation.z", "0.25"}, {"speed", "0.3"}}));
+             checkViaFastDds(g, withHeader({{"pregrasp.position.x", "10"},
+                                            {"grasp.position.y", "21"},
+                                            {"grasp.orientation.z", "0.25"},
+                                            {"speed", "0.3"}}));
          }},
         {"smx::msg::SecMatrix",
          [] {
@@ -268,8 +297,11 @@ const std::map<std::string, std::function<void()>>& handWritten()
              m.header(header(7));
              m.rows(2), m.cols(3), m.segment_a({1, 2}), m.segment_b({3, 4}), m.key_frames({0, 10, 20});
              m.relations({'N', 'N', 'T', 'T', 'A', 'N'}), m.denoised(true);
-             checkViaFastDds(m, withHeader({{"cols", "3"}, {"segment_b[1]", "4"}, {"key_frames[2]", "20"},
-                                            {"relations[2]", "84"}, {"denoised", "true"}}));
+             checkViaFastDds(m, withHeader({{"cols", "3"},
+                                            {"segment_b[1]", "4"},
+                                            {"key_frames[2]", "20"},
+                                            {"relations[2]", "84"},
+                                            {"denoised", "true"}}));
          }},
         {"smx::msg::ObjectHypotheses",
          [] {
@@ -282,10 +314,12 @@ const std::map<std::string, std::function<void()>>& handWritten()
                  h.centroid(vec(i, 0.25, 1)), h.extent(vec(0.1, 0.2, 0.3)), h.confidence(0.75f);
                  o.hypotheses().push_back(h);
              }
-             checkViaFastDds(o, withHeader({{"cloud_seq", "77"}, {"hypotheses[1].id", "2"},
+             checkViaFastDds(o, withHeader({{"cloud_seq", "77"},
+                                            {"hypotheses[1].id", "2"},
                                             {"hypotheses[1].segment_labels[1]", "12"},
                                             {"hypotheses[1].point_indices[2]", "202"},
-                                            {"hypotheses[0].centroid.y", "0.25"}, {"hypotheses[1].extent.z", "0.3"},
+                                            {"hypotheses[0].centroid.y", "0.25"},
+                                            {"hypotheses[1].extent.z", "0.3"},
                                             {"hypotheses[1].confidence", "0.75"}}));
          }},
         {"smx::msg::VerifiedObject",
@@ -294,8 +328,11 @@ const std::map<std::string, std::function<void()>>& handWritten()
              v.header(header(7));
              v.object_id(5), v.hypothesis_id(2), v.verified(true), v.pushes(3), v.point_indices({4, 5, 6});
              v.centroid(vec(0.5, 0.5, 1.25)), v.motion(pose(-1)), v.confidence(0.5f);
-             checkViaFastDds(v, withHeader({{"object_id", "5"}, {"verified", "true"}, {"point_indices[2]", "6"},
-                                            {"centroid.z", "1.25"}, {"motion.position.x", "-1"},
+             checkViaFastDds(v, withHeader({{"object_id", "5"},
+                                            {"verified", "true"},
+                                            {"point_indices[2]", "6"},
+                                            {"centroid.z", "1.25"},
+                                            {"motion.position.x", "-1"},
                                             {"confidence", "0.5"}}));
          }},
         {"smx::msg::SegmentGraph",
@@ -310,18 +347,25 @@ const std::map<std::string, std::function<void()>>& handWritten()
                  g.segments().push_back(s);
              }
              g.edge_a({1, 1}), g.edge_b({2, 3}), g.ground_points(5000), g.warning("few points");
-             checkViaFastDds(g, withHeader({{"cloud_seq", "11"}, {"segments.size", "3"}, {"segments[2].label", "3"},
-                                            {"segments[1].points", "2000"}, {"segments[0].supervoxels", "5"},
-                                            {"segments[1].centroid.y", "24691"}, {"segments[2].bbox_max.z", "9"},
-                                            {"edge_b[1]", "3"}, {"ground_points", "5000"},
-                                            {"warning", "few points"}, {"warning.size", "10"}}));
+             checkViaFastDds(g, withHeader({{"cloud_seq", "11"},
+                                            {"segments.size", "3"},
+                                            {"segments[2].label", "3"},
+                                            {"segments[1].points", "2000"},
+                                            {"segments[0].supervoxels", "5"},
+                                            {"segments[1].centroid.y", "24691"},
+                                            {"segments[2].bbox_max.z", "9"},
+                                            {"edge_b[1]", "3"},
+                                            {"ground_points", "5000"},
+                                            {"warning", "few points"},
+                                            {"warning.size", "10"}}));
          }},
         {"smx::msg::Image",
          [] {
              msg::Image im;
              im.header(header(7));
              im.width(2), im.height(2), im.encoding("rgb8"), im.step(6);
-             for (uint8_t i = 0; i < 12; ++i) im.data().push_back(uint8_t(i * 20));
+             for (uint8_t i = 0; i < 12; ++i)
+                 im.data().push_back(uint8_t(i * 20));
              checkViaFastDds(im, withHeader({{"encoding", "rgb8"}, {"step", "6"}, {"data[11]", "220"}}));
          }},
     };
@@ -354,14 +398,16 @@ const msg::LabeledPointCloud& vgaCloud()
         c.xyz().resize(3 * n);
         c.rgb().resize(3 * n);
         c.labels().resize(n);
-        for (size_t i = 0; i < 3 * n; ++i) c.xyz()[i] = float(i) * 0.5f, c.rgb()[i] = uint8_t(i % 251);
-        for (size_t i = 0; i < n; ++i) c.labels()[i] = uint32_t(i);
+        for (size_t i = 0; i < 3 * n; ++i)
+            c.xyz()[i] = float(i) * 0.5f, c.rgb()[i] = uint8_t(i % 251);
+        for (size_t i = 0; i < n; ++i)
+            c.labels()[i] = uint32_t(i);
         return c;
     }();
     return c;
 }
 
-}  // namespace
+} // namespace
 
 // ---- Real types against Fast DDS -----------------------------------------------------------------
 
@@ -389,7 +435,8 @@ TEST_CASE("every type: a hand-written sample serialized by Fast DDS decodes to i
     for (const msg::MessageType* t : msg::allTypes()) {
         DYNAMIC_SECTION(t->name)
         {
-            if (!handWritten().count(t->name)) FAIL("no hand-written sample of " << t->name << ": add one to handWritten()");
+            if (!handWritten().count(t->name))
+                FAIL("no hand-written sample of " << t->name << ": add one to handWritten()");
             handWritten().at(t->name)();
         }
     }
@@ -553,7 +600,8 @@ TEST_CASE("select on a VGA cloud skips the sequences of primitives without readi
 
     // 200 selects behind both big sequences: arithmetic, not element by element (each would be ~2 M reads).
     const auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < 200; ++i) REQUIRE(sel("labels.size").Scalar() == "307200");
+    for (int i = 0; i < 200; ++i)
+        REQUIRE(sel("labels.size").Scalar() == "307200");
     const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     INFO(ms << " ms for 200 selects");
     REQUIRE(ms < 200.0);
@@ -586,13 +634,15 @@ TEST_CASE("select errors: an unknown field lists the fields there; an index out 
     REQUIRE(err("segment.size") ==
             "select 'segment.size' on smx::msg::SegmentGraph: no field 'segment' in smx::msg::SegmentGraph "
             "(fields: header, cloud_seq, segments, edge_a, edge_b, ground_points, warning)");
-    REQUIRE(err("segments[1].colour").find("no field 'colour' in smx::msg::Segment (segments[1]) (fields: label, "
-                                            "points, supervoxels, centroid, bbox_min, bbox_max)") != std::string::npos);
+    REQUIRE(err("segments[1].colour")
+                .find("no field 'colour' in smx::msg::Segment (segments[1]) (fields: label, "
+                      "points, supervoxels, centroid, bbox_min, bbox_max)") != std::string::npos);
     REQUIRE(err("segments[3].label") == "select 'segments[3].label' on smx::msg::SegmentGraph: segments[3]: index 3 "
                                         "out of range: segments has 3 elements");
     REQUIRE(err("edge_a[2]").find("index 2 out of range: edge_a has 2 elements") != std::string::npos);
-    REQUIRE(err("segments.label").find("segments is a sequence<smx::msg::Segment>: no field 'label' (use "
-                                       "segments[i].label or segments.size)") != std::string::npos);
+    REQUIRE(err("segments.label")
+                .find("segments is a sequence<smx::msg::Segment>: no field 'label' (use "
+                      "segments[i].label or segments.size)") != std::string::npos);
     REQUIRE(err("cloud_seq[0]").find("cloud_seq is unsigned long long, not a sequence") != std::string::npos);
     REQUIRE(err("cloud_seq.x").find("cloud_seq is unsigned long long: no field 'x'") != std::string::npos);
     REQUIRE(err("warning.length").find("warning is a string: no field 'length' (a string has only .size)") !=
@@ -631,8 +681,10 @@ TEST_CASE("encode errors name the YAML line and the field path")
         const std::string e = err("ComponentStatus", "nonsense: 1\n");
         const YAML::Node example = schema().example("ComponentStatus");
         std::string fields;
-        for (const auto& kv : example) fields += (fields.empty() ? "" : ", ") + kv.first.Scalar();
-        REQUIRE(e == "line 1: nonsense: unknown field 'nonsense' of smx::msg::ComponentStatus (fields: " + fields + ")");
+        for (const auto& kv : example)
+            fields += (fields.empty() ? "" : ", ") + kv.first.Scalar();
+        REQUIRE(e ==
+                "line 1: nonsense: unknown field 'nonsense' of smx::msg::ComponentStatus (fields: " + fields + ")");
     }
     SECTION("wrong kinds")
     {
@@ -650,7 +702,8 @@ TEST_CASE("encode errors name the YAML line and the field path")
     }
     SECTION("numbers out of the range of the field's type")
     {
-        REQUIRE(err("PointCloud", "width: -1\n") == "line 1: width: -1 is out of range of unsigned long (0..4294967295)");
+        REQUIRE(err("PointCloud", "width: -1\n") ==
+                "line 1: width: -1 is out of range of unsigned long (0..4294967295)");
         REQUIRE(err("Payload", "data: [1,\n  300]\n") == "line 2: data[1]: 300 is out of range of octet (0..255)");
         REQUIRE(err("Payload", "data: [-1]\n") == "line 1: data[0]: -1 is out of range of octet (0..255)");
         REQUIRE(err("PointCloud", "header: {seq: 18446744073709551616}\n") ==
@@ -691,8 +744,9 @@ TEST_CASE("decode errors: truncated data names the field where the data ended")
             fmt::format("smx::msg::SegmentGraph: segments[1].centroid.y: the data ends at byte {} of {} (8 bytes "
                         "needed for the double)",
                         cut - 4, cut));
-    REQUIRE(errorOf([&] { schema().select("SegmentGraph", cdr.data(), cut, "ground_points"); })
-                .find("segments[1].centroid.y: the data ends") != std::string::npos);
+    REQUIRE(errorOf([&] {
+                schema().select("SegmentGraph", cdr.data(), cut, "ground_points");
+            }).find("segments[1].centroid.y: the data ends") != std::string::npos);
     REQUIRE(errorOf([&] { schema().decode("SegmentGraph", cdr.data(), cdr.size() - 1); }) ==
             fmt::format("smx::msg::SegmentGraph: warning: the data ends at byte {} of {} (11 bytes needed for the "
                         "characters)",
@@ -702,12 +756,14 @@ TEST_CASE("decode errors: truncated data names the field where the data ended")
     msg::PointCloud c;
     c.width(1000), c.height(1), c.xyz().resize(3000), c.rgb().resize(3000);
     const auto pc = msgyaml::serialize(msg::typeOf<msg::PointCloud>(), &c);
-    REQUIRE(errorOf([&] { schema().decode("PointCloud", pc.data(), 100); })
-                .find("smx::msg::PointCloud: xyz: the data ends at byte") != std::string::npos);
-    REQUIRE(errorOf([&] { schema().decode("PointCloud", pc.data(), 100); }).find("(12000 bytes needed for the elements)") !=
+    REQUIRE(errorOf([&] {
+                schema().decode("PointCloud", pc.data(), 100);
+            }).find("smx::msg::PointCloud: xyz: the data ends at byte") != std::string::npos);
+    REQUIRE(errorOf([&] {
+                schema().decode("PointCloud", pc.data(), 100);
+            }).find("(12000 bytes needed for the elements)") != std::string::npos);
+    REQUIRE(errorOf([&] { schema().select("PointCloud", pc.data(), 100, "rgb.size"); }).find("xyz: the data ends") !=
             std::string::npos);
-    REQUIRE(errorOf([&] { schema().select("PointCloud", pc.data(), 100, "rgb.size"); })
-                .find("xyz: the data ends") != std::string::npos);
 }
 
 TEST_CASE("decode errors: encapsulation and booleans")
@@ -725,10 +781,12 @@ TEST_CASE("decode errors: encapsulation and booleans")
     // The boolean follows the empty target string: find it by encoding ok: true.
     const auto withTrue = schema().encode("ControlReply", YAML::Load("ok: true"));
     size_t i = 0;
-    while (withTrue[i] == cdr[i]) ++i;
+    while (withTrue[i] == cdr[i])
+        ++i;
     cdr[i] = 2;
-    REQUIRE(errorOf([&] { schema().decode("ControlReply", cdr.data(), cdr.size()); })
-                .find("ControlReply: ok: boolean byte 2") != std::string::npos);
+    REQUIRE(errorOf([&] {
+                schema().decode("ControlReply", cdr.data(), cdr.size());
+            }).find("ControlReply: ok: boolean byte 2") != std::string::npos);
 }
 
 // ---- the IDL parser --------------------------------------------------------------------------------

@@ -53,7 +53,10 @@ class Reader
     // Appends ".name" / "[i]" to the path of errors for the life of the object.
     struct Scope
     {
-        Scope(std::string& p, const std::string& add) : p_(p), n_(p.size()) { p_ += (p_.empty() || add[0] == '[') ? add : "." + add; }
+        Scope(std::string& p, const std::string& add) : p_(p), n_(p.size())
+        {
+            p_ += (p_.empty() || add[0] == '[') ? add : "." + add;
+        }
         ~Scope() { p_.resize(n_); }
         std::string& p_;
         size_t n_;
@@ -127,20 +130,30 @@ YAML::Node Reader::primitive(Kind k)
                                          s_.structs[size_t(root_)].name, path, b, pos_ + 3));
         return YAML::Node(b ? "true" : "false");
     }
-    case Kind::Octet: return YAML::Node(std::to_string(get<uint8_t>("the octet")));
+    case Kind::Octet:
+        return YAML::Node(std::to_string(get<uint8_t>("the octet")));
     case Kind::Char: {
         const char c = char(get<uint8_t>("the char"));
         return YAML::Node(c ? std::string(1, c) : std::string());
     }
-    case Kind::Short: return YAML::Node(std::to_string(get<int16_t>("the short")));
-    case Kind::UShort: return YAML::Node(std::to_string(get<uint16_t>("the unsigned short")));
-    case Kind::Long: return YAML::Node(std::to_string(get<int32_t>("the long")));
-    case Kind::ULong: return YAML::Node(std::to_string(get<uint32_t>("the unsigned long")));
-    case Kind::LongLong: return YAML::Node(std::to_string(get<int64_t>("the long long")));
-    case Kind::ULongLong: return YAML::Node(std::to_string(get<uint64_t>("the unsigned long long")));
-    case Kind::Float: return YAML::Node(detail::formatReal(get<float>("the float")));
-    case Kind::Double: return YAML::Node(detail::formatReal(get<double>("the double")));
-    default: return YAML::Node();
+    case Kind::Short:
+        return YAML::Node(std::to_string(get<int16_t>("the short")));
+    case Kind::UShort:
+        return YAML::Node(std::to_string(get<uint16_t>("the unsigned short")));
+    case Kind::Long:
+        return YAML::Node(std::to_string(get<int32_t>("the long")));
+    case Kind::ULong:
+        return YAML::Node(std::to_string(get<uint32_t>("the unsigned long")));
+    case Kind::LongLong:
+        return YAML::Node(std::to_string(get<int64_t>("the long long")));
+    case Kind::ULongLong:
+        return YAML::Node(std::to_string(get<uint64_t>("the unsigned long long")));
+    case Kind::Float:
+        return YAML::Node(detail::formatReal(get<float>("the float")));
+    case Kind::Double:
+        return YAML::Node(detail::formatReal(get<double>("the double")));
+    default:
+        return YAML::Node();
     }
 }
 
@@ -158,7 +171,8 @@ YAML::Node Reader::sequence(const Type& t, const DecodeOptions& o)
         }
         const size_t shown = std::min<size_t>(n, o.maxElements);
         const size_t start = pos_;
-        for (size_t i = 0; i < shown; ++i) seq.push_back(primitive(e.kind));
+        for (size_t i = 0; i < shown; ++i)
+            seq.push_back(primitive(e.kind));
         if (shown < n) {
             pos_ = start;
             skipPrimitives(e.kind, n);
@@ -179,8 +193,10 @@ YAML::Node Reader::value(int type, const DecodeOptions& o)
 {
     const Type& t = s_.types[size_t(type)];
     switch (t.kind) {
-    case Kind::String: return YAML::Node(string());
-    case Kind::Sequence: return sequence(t, o);
+    case Kind::String:
+        return YAML::Node(string());
+    case Kind::Sequence:
+        return sequence(t, o);
     case Kind::Struct: {
         YAML::Node m(YAML::NodeType::Map);
         for (const Field& f : s_.structs[size_t(t.ref)].fields) {
@@ -189,7 +205,8 @@ YAML::Node Reader::value(int type, const DecodeOptions& o)
         }
         return m;
     }
-    default: return primitive(t.kind);
+    default:
+        return primitive(t.kind);
     }
 }
 
@@ -220,7 +237,8 @@ void Reader::skip(int type)
             skip(f.type);
         }
         return;
-    default: skipPrimitives(t.kind, 1);
+    default:
+        skipPrimitives(t.kind, 1);
     }
 }
 
@@ -271,7 +289,8 @@ std::vector<Step> parsePath(const Schema::Impl& s, int root, const std::string& 
     std::string upTo;
     while (i < path.size()) {
         size_t j = i;
-        while (j < path.size() && path[j] != '.' && path[j] != '[') ++j;
+        while (j < path.size() && path[j] != '.' && path[j] != '[')
+            ++j;
         if (j == i) throw CodecError(fmt::format("{}: empty field name at character {}", where, i + 1));
         Step f;
         f.name = path.substr(i, j - i);
@@ -308,8 +327,8 @@ std::vector<Step> parsePath(const Schema::Impl& s, int root, const std::string& 
         const std::string typeName = type < 0 ? s.structs[size_t(root)].name : s.typeName(type);
         if (st.what == Step::IndexStep) {
             if (kind != Kind::Sequence)
-                throw CodecError(fmt::format("{}: {} is {}, not a sequence: no index [{}]", where, at, typeName,
-                                             st.index));
+                throw CodecError(
+                    fmt::format("{}: {} is {}, not a sequence: no index [{}]", where, at, typeName, st.index));
             type = t->ref;
         } else if (sct) {
             const Field* f = sct->field(st.name);
@@ -320,8 +339,8 @@ std::vector<Step> parsePath(const Schema::Impl& s, int root, const std::string& 
         } else if (st.name == "size" && (kind == Kind::Sequence || kind == Kind::String)) {
             st.what = Step::SizeStep;
         } else if (kind == Kind::Sequence) {
-            throw CodecError(fmt::format("{}: {} is a {}: no field '{}' (use {}[i].{} or {}.size)", where, at,
-                                         typeName, st.name, at, st.name, at));
+            throw CodecError(fmt::format("{}: {} is a {}: no field '{}' (use {}[i].{} or {}.size)", where, at, typeName,
+                                         st.name, at, st.name, at));
         } else {
             throw CodecError(fmt::format("{}: {} is {}: no field '{}'{}", where, at,
                                          kind == Kind::String ? "a string" : typeName, st.name,
@@ -334,7 +353,7 @@ std::vector<Step> parsePath(const Schema::Impl& s, int root, const std::string& 
     return steps;
 }
 
-}  // namespace
+} // namespace
 
 YAML::Node Schema::decode(const std::string& type, const uint8_t* cdr, size_t size, const DecodeOptions& o) const
 {
@@ -352,4 +371,4 @@ YAML::Node Schema::select(const std::string& type, const uint8_t* cdr, size_t si
     return r.select(impl_->structType[size_t(s)], steps, 0);
 }
 
-}  // namespace smx::msgyaml
+} // namespace smx::msgyaml

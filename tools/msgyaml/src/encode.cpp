@@ -22,10 +22,14 @@ namespace {
 const char* kindOf(const YAML::Node& n)
 {
     switch (n.Type()) {
-    case YAML::NodeType::Scalar: return "a scalar";
-    case YAML::NodeType::Sequence: return "a sequence";
-    case YAML::NodeType::Map: return "a map";
-    default: return "nothing";
+    case YAML::NodeType::Scalar:
+        return "a scalar";
+    case YAML::NodeType::Sequence:
+        return "a sequence";
+    case YAML::NodeType::Map:
+        return "a map";
+    default:
+        return "nothing";
     }
 }
 
@@ -60,7 +64,8 @@ class Writer
 
     void align(size_t a)
     {
-        while ((out.size() - 4) % a) out.push_back(0);
+        while ((out.size() - 4) % a)
+            out.push_back(0);
     }
     template <class T> void put(T v)
     {
@@ -81,16 +86,23 @@ class Writer
     std::string path_;
 };
 
-bool absent(const YAML::Node& n) { return !n.IsDefined() || n.IsNull(); }
+bool absent(const YAML::Node& n)
+{
+    return !n.IsDefined() || n.IsNull();
+}
 
 void Writer::value(int type, const YAML::Node& n)
 {
     const Type& t = s_.types[size_t(type)];
     switch (t.kind) {
-    case Kind::String: return string(t, n);
-    case Kind::Sequence: return sequence(t, n);
-    case Kind::Struct: return structure(s_.structs[size_t(t.ref)], n);
-    default: return primitive(t.kind, n);
+    case Kind::String:
+        return string(t, n);
+    case Kind::Sequence:
+        return sequence(t, n);
+    case Kind::Struct:
+        return structure(s_.structs[size_t(t.ref)], n);
+    default:
+        return primitive(t.kind, n);
     }
 }
 
@@ -113,8 +125,7 @@ void Writer::sequence(const Type& t, const YAML::Node& n)
 {
     if (absent(n)) return put<uint32_t>(0);
     if (!n.IsSequence()) fail(n, fmt::format("expected a sequence of {}, got {}", s_.typeName(t.ref), kindOf(n)));
-    if (t.bound && n.size() > t.bound)
-        fail(n, fmt::format("{} elements, more than the bound {}", n.size(), t.bound));
+    if (t.bound && n.size() > t.bound) fail(n, fmt::format("{} elements, more than the bound {}", n.size(), t.bound));
     put<uint32_t>(uint32_t(n.size()));
     size_t i = 0;
     for (const YAML::Node& e : n) {
@@ -147,8 +158,8 @@ template <class T> void Writer::integer(Kind k, const YAML::Node& n)
     bool negative = false;
     uint64_t magnitude = 0;
     const auto outOfRange = [&] {
-        fail(n, fmt::format("{} is out of range of {} ({}..{})", s, detail::kindName(k),
-                            +std::numeric_limits<T>::min(), +std::numeric_limits<T>::max()));
+        fail(n, fmt::format("{} is out of range of {} ({}..{})", s, detail::kindName(k), +std::numeric_limits<T>::min(),
+                            +std::numeric_limits<T>::max()));
     };
     if (!detail::parseInteger(s, negative, magnitude)) {
         // 3.0 and 1e3 are integers too; 3.5 is not.
@@ -178,8 +189,10 @@ template <class T> void Writer::real(const YAML::Node& n)
         fail(n, fmt::format("{} is out of range of {}", s, sizeof(T) == 4 ? "float" : "double"));
     // Parsed again at the field's own precision: the shortest text of a float reads back exactly.
     T x;
-    if constexpr (sizeof(T) == 4) x = std::isfinite(v) ? std::strtof(s.c_str(), nullptr) : float(v);
-    else x = std::isfinite(v) ? std::strtod(s.c_str(), nullptr) : double(v);
+    if constexpr (sizeof(T) == 4)
+        x = std::isfinite(v) ? std::strtof(s.c_str(), nullptr) : float(v);
+    else
+        x = std::isfinite(v) ? std::strtod(s.c_str(), nullptr) : double(v);
     put<T>(x);
 }
 
@@ -205,20 +218,30 @@ void Writer::primitive(Kind k, const YAML::Node& n)
         if (s.size() > 1) fail(n, fmt::format("'{}' is not one character", s));
         return put<uint8_t>(uint8_t(s.empty() ? 0 : s[0]));
     }
-    case Kind::Octet: return integer<uint8_t>(k, n);
-    case Kind::Short: return integer<int16_t>(k, n);
-    case Kind::UShort: return integer<uint16_t>(k, n);
-    case Kind::Long: return integer<int32_t>(k, n);
-    case Kind::ULong: return integer<uint32_t>(k, n);
-    case Kind::LongLong: return integer<int64_t>(k, n);
-    case Kind::ULongLong: return integer<uint64_t>(k, n);
-    case Kind::Float: return real<float>(n);
-    case Kind::Double: return real<double>(n);
-    default: return;
+    case Kind::Octet:
+        return integer<uint8_t>(k, n);
+    case Kind::Short:
+        return integer<int16_t>(k, n);
+    case Kind::UShort:
+        return integer<uint16_t>(k, n);
+    case Kind::Long:
+        return integer<int32_t>(k, n);
+    case Kind::ULong:
+        return integer<uint32_t>(k, n);
+    case Kind::LongLong:
+        return integer<int64_t>(k, n);
+    case Kind::ULongLong:
+        return integer<uint64_t>(k, n);
+    case Kind::Float:
+        return real<float>(n);
+    case Kind::Double:
+        return real<double>(n);
+    default:
+        return;
     }
 }
 
-}  // namespace
+} // namespace
 
 std::vector<uint8_t> Schema::encode(const std::string& type, const YAML::Node& node) const
 {
@@ -228,4 +251,4 @@ std::vector<uint8_t> Schema::encode(const std::string& type, const YAML::Node& n
     return std::move(w.out);
 }
 
-}  // namespace smx::msgyaml
+} // namespace smx::msgyaml

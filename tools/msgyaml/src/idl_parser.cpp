@@ -45,21 +45,25 @@ std::vector<Token> tokenize(const std::string& s)
             continue;
         }
         if (c == '#' && lineStart) { // #include, #pragma: the text comes without them, the files with
-            while (i < s.size() && s[i] != '\n') ++i;
+            while (i < s.size() && s[i] != '\n')
+                ++i;
             continue;
         }
         lineStart = false;
         if (s.compare(i, 2, "//") == 0) {
-            while (i < s.size() && s[i] != '\n') ++i;
+            while (i < s.size() && s[i] != '\n')
+                ++i;
         } else if (s.compare(i, 2, "/*") == 0) {
             const int start = line;
             size_t end = s.find("*/", i + 2);
             if (end == std::string::npos) fail(start, "comment '/*' is not closed");
-            for (size_t j = i; j < end; ++j) line += s[j] == '\n';
+            for (size_t j = i; j < end; ++j)
+                line += s[j] == '\n';
             i = end + 2;
         } else if (std::isalnum(static_cast<unsigned char>(c)) || c == '_') {
             size_t j = i;
-            while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_')) ++j;
+            while (j < s.size() && (std::isalnum(static_cast<unsigned char>(s[j])) || s[j] == '_'))
+                ++j;
             out.push_back({s.substr(i, j - i), line});
             i = j;
         } else if (s.compare(i, 2, "::") == 0) {
@@ -94,7 +98,8 @@ class Parser
         definitions(false);
         resolve();
         checkNoCycles();
-        for (size_t i = 0; i < out_.structs.size(); ++i) out_.structType.push_back(add({Kind::Struct, int(i)}));
+        for (size_t i = 0; i < out_.structs.size(); ++i)
+            out_.structType.push_back(add({Kind::Struct, int(i)}));
     }
 
   private:
@@ -144,7 +149,8 @@ class Parser
     std::string scoped(const std::string& name) const
     {
         std::string s;
-        for (const auto& m : scope_) s += m + "::";
+        for (const auto& m : scope_)
+            s += m + "::";
         return s + name;
     }
 
@@ -217,7 +223,8 @@ class Parser
     {
         const Token tk = next();
         static const std::map<std::string, Kind> simple = {{"boolean", Kind::Bool}, {"octet", Kind::Octet},
-            {"char", Kind::Char}, {"short", Kind::Short}, {"float", Kind::Float}, {"double", Kind::Double}};
+                                                           {"char", Kind::Char},    {"short", Kind::Short},
+                                                           {"float", Kind::Float},  {"double", Kind::Double}};
         if (auto s = simple.find(tk.text); s != simple.end()) return add({s->second});
         if (tk.text == "long") {
             if (peek().text == "double") fail(tk.line, "long double is not supported");
@@ -241,15 +248,18 @@ class Parser
             expect(">", "at the end of the sequence type");
             return add(t);
         }
-        static const std::set<std::string> unsupported = {"wchar", "wstring", "any", "fixed", "map", "int8", "uint8",
-            "int16", "uint16", "int32", "uint32", "int64", "uint64", "Object", "ValueBase"};
+        static const std::set<std::string> unsupported = {"wchar",  "wstring", "any",    "fixed",  "map",
+                                                          "int8",   "uint8",   "int16",  "uint16", "int32",
+                                                          "uint32", "int64",   "uint64", "Object", "ValueBase"};
         if (unsupported.count(tk.text)) fail(tk.line, fmt::format("type '{}' is not supported", tk.text));
         // A struct by (scoped) name; resolved when everything is read.
         std::string name = tk.text;
-        if (name == "::") name += identifier("a type name");
+        if (name == "::")
+            name += identifier("a type name");
         else if (name.empty() || !(std::isalpha(static_cast<unsigned char>(name[0])) || name[0] == '_'))
             fail(tk.line, fmt::format("expected a type, got {}", shown(tk)));
-        while (accept("::")) name += "::" + identifier("a type name");
+        while (accept("::"))
+            name += "::" + identifier("a type name");
         const int t = add({Kind::Struct});
         pending_.push_back({t, name, scope_, tk.line});
         return t;
@@ -266,7 +276,8 @@ class Parser
             } else {
                 for (size_t n = p.scope.size() + 1; n-- > 0 && found < 0;) {
                     std::string full;
-                    for (size_t k = 0; k < n; ++k) full += p.scope[k] + "::";
+                    for (size_t k = 0; k < n; ++k)
+                        full += p.scope[k] + "::";
                     auto it = out_.byName.find(full + p.name);
                     if (it != out_.byName.end()) found = it->second;
                 }
@@ -284,12 +295,13 @@ class Parser
             state[size_t(s)] = 1;
             for (const Field& f : out_.structs[size_t(s)].fields) {
                 int t = f.type;
-                while (out_.types[size_t(t)].kind == Kind::Sequence) t = out_.types[size_t(t)].ref;
+                while (out_.types[size_t(t)].kind == Kind::Sequence)
+                    t = out_.types[size_t(t)].ref;
                 if (out_.types[size_t(t)].kind != Kind::Struct) continue;
                 const int r = out_.types[size_t(t)].ref;
                 if (state[size_t(r)] == 1)
-                    fail(f.line, fmt::format("struct {} contains itself (member '{}')", out_.structs[size_t(r)].name,
-                                             f.name));
+                    fail(f.line,
+                         fmt::format("struct {} contains itself (member '{}')", out_.structs[size_t(r)].name, f.name));
                 if (state[size_t(r)] == 0) visit(r);
             }
             state[size_t(s)] = 2;
@@ -305,7 +317,7 @@ class Parser
     std::vector<PendingRef> pending_;
 };
 
-}  // namespace
+} // namespace
 
 namespace detail {
 
@@ -314,36 +326,55 @@ size_t primitiveSize(Kind k)
     switch (k) {
     case Kind::Bool:
     case Kind::Octet:
-    case Kind::Char: return 1;
+    case Kind::Char:
+        return 1;
     case Kind::Short:
-    case Kind::UShort: return 2;
+    case Kind::UShort:
+        return 2;
     case Kind::Long:
     case Kind::ULong:
-    case Kind::Float: return 4;
+    case Kind::Float:
+        return 4;
     case Kind::LongLong:
     case Kind::ULongLong:
-    case Kind::Double: return 8;
-    default: return 0;
+    case Kind::Double:
+        return 8;
+    default:
+        return 0;
     }
 }
 
 const char* kindName(Kind k)
 {
     switch (k) {
-    case Kind::Bool: return "boolean";
-    case Kind::Octet: return "octet";
-    case Kind::Char: return "char";
-    case Kind::Short: return "short";
-    case Kind::UShort: return "unsigned short";
-    case Kind::Long: return "long";
-    case Kind::ULong: return "unsigned long";
-    case Kind::LongLong: return "long long";
-    case Kind::ULongLong: return "unsigned long long";
-    case Kind::Float: return "float";
-    case Kind::Double: return "double";
-    case Kind::String: return "string";
-    case Kind::Struct: return "struct";
-    case Kind::Sequence: return "sequence";
+    case Kind::Bool:
+        return "boolean";
+    case Kind::Octet:
+        return "octet";
+    case Kind::Char:
+        return "char";
+    case Kind::Short:
+        return "short";
+    case Kind::UShort:
+        return "unsigned short";
+    case Kind::Long:
+        return "long";
+    case Kind::ULong:
+        return "unsigned long";
+    case Kind::LongLong:
+        return "long long";
+    case Kind::ULongLong:
+        return "unsigned long long";
+    case Kind::Float:
+        return "float";
+    case Kind::Double:
+        return "double";
+    case Kind::String:
+        return "string";
+    case Kind::Struct:
+        return "struct";
+    case Kind::Sequence:
+        return "sequence";
     }
     return "?";
 }
@@ -358,11 +389,12 @@ const Field* Struct::field(const std::string& n) const
 std::string Struct::fieldList() const
 {
     std::string s;
-    for (const Field& f : fields) s += (s.empty() ? "" : ", ") + f.name;
+    for (const Field& f : fields)
+        s += (s.empty() ? "" : ", ") + f.name;
     return s;
 }
 
-}  // namespace detail
+} // namespace detail
 
 int Schema::Impl::find(const std::string& name) const
 {
@@ -399,10 +431,14 @@ std::string Schema::Impl::typeName(int type) const
 {
     const Type& t = types[size_t(type)];
     switch (t.kind) {
-    case Kind::String: return t.bound ? fmt::format("string<{}>", t.bound) : "string";
-    case Kind::Struct: return structs[size_t(t.ref)].name;
-    case Kind::Sequence: return fmt::format("sequence<{}{}>", typeName(t.ref), t.bound ? fmt::format(", {}", t.bound) : "");
-    default: return detail::kindName(t.kind);
+    case Kind::String:
+        return t.bound ? fmt::format("string<{}>", t.bound) : "string";
+    case Kind::Struct:
+        return structs[size_t(t.ref)].name;
+    case Kind::Sequence:
+        return fmt::format("sequence<{}{}>", typeName(t.ref), t.bound ? fmt::format(", {}", t.bound) : "");
+    default:
+        return detail::kindName(t.kind);
     }
 }
 
@@ -424,11 +460,14 @@ Schema Schema::parse(const std::string& idlText)
     return s;
 }
 
-bool Schema::has(const std::string& type) const { return impl_->find(type) >= 0; }
+bool Schema::has(const std::string& type) const
+{
+    return impl_->find(type) >= 0;
+}
 
 std::string Schema::fullName(const std::string& type) const
 {
     return impl_->structs[size_t(impl_->structIndex(type))].name;
 }
 
-}  // namespace smx::msgyaml
+} // namespace smx::msgyaml

@@ -39,7 +39,10 @@ bool scalarEqual(const std::string& a, const std::string& b)
     return a == b;
 }
 
-bool isNothing(const YAML::Node& n) { return !n.IsDefined() || n.IsNull(); }
+bool isNothing(const YAML::Node& n)
+{
+    return !n.IsDefined() || n.IsNull();
+}
 
 bool equal(const YAML::Node& a, const YAML::Node& b)
 {
@@ -108,7 +111,8 @@ void check(const std::string& op, const YAML::Node& key, const YAML::Node& arg, 
             try {
                 std::regex re(arg.Scalar(), std::regex::ECMAScript);
             } catch (const std::regex_error& e) {
-                throw CodecError(fmt::format("{}'matches': bad regular expression '{}': {}", at, arg.Scalar(), e.what()));
+                throw CodecError(
+                    fmt::format("{}'matches': bad regular expression '{}': {}", at, arg.Scalar(), e.what()));
             }
         }
         return;
@@ -131,7 +135,7 @@ bool holds(const std::string& op, const YAML::Node& value, const YAML::Node& arg
     return ordered(value, arg, op);
 }
 
-}  // namespace
+} // namespace
 
 bool matches(const YAML::Node& value, const YAML::Node& condition, const std::string& path, std::string* why)
 {
@@ -153,4 +157,4 @@ bool matches(const YAML::Node& value, const YAML::Node& condition, const std::st
     return true;
 }
 
-}  // namespace smx::msgyaml
+} // namespace smx::msgyaml

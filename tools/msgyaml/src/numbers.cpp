@@ -18,10 +18,16 @@ template <class T> std::string formatFloating(T v)
     return fmt::format("{}", v); // shortest text that reads back as the same value
 }
 
-}  // namespace
+} // namespace
 
-std::string formatReal(double v) { return formatFloating(v); }
-std::string formatReal(float v) { return formatFloating(v); }
+std::string formatReal(double v)
+{
+    return formatFloating(v);
+}
+std::string formatReal(float v)
+{
+    return formatFloating(v);
+}
 
 bool parseInteger(const std::string& s, bool& negative, uint64_t& magnitude)
 {
@@ -35,9 +41,12 @@ bool parseInteger(const std::string& s, bool& negative, uint64_t& magnitude)
     for (; i < s.size(); ++i) {
         const char c = char(std::tolower(static_cast<unsigned char>(s[i])));
         int d;
-        if (c >= '0' && c <= '9') d = c - '0';
-        else if (base == 16 && c >= 'a' && c <= 'f') d = c - 'a' + 10;
-        else return false;
+        if (c >= '0' && c <= '9')
+            d = c - '0';
+        else if (base == 16 && c >= 'a' && c <= 'f')
+            d = c - 'a' + 10;
+        else
+            return false;
         if (magnitude > (UINT64_MAX - uint64_t(d)) / uint64_t(base)) return false;
         magnitude = magnitude * uint64_t(base) + uint64_t(d);
     }
@@ -83,4 +92,4 @@ bool parseBool(const std::string& s, bool& v)
     return false;
 }
 
-}  // namespace smx::msgyaml::detail
+} // namespace smx::msgyaml::detail

@@ -16,4 +16,4 @@ bool parseReal(const std::string& s, long double& v);
 // Booleans as YAML 1.2 writes them: true/false, True/False, TRUE/FALSE.
 bool parseBool(const std::string& s, bool& v);
 
-}  // namespace smx::msgyaml::detail
+} // namespace smx::msgyaml::detail

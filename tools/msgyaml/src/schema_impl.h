@@ -27,7 +27,10 @@ enum class Kind {
     Sequence
 };
 
-inline bool isPrimitive(Kind k) { return k != Kind::String && k != Kind::Struct && k != Kind::Sequence; }
+inline bool isPrimitive(Kind k)
+{
+    return k != Kind::String && k != Kind::Struct && k != Kind::Sequence;
+}
 
 // Bytes (and CDR alignment) of a primitive.
 size_t primitiveSize(Kind k);
@@ -37,7 +40,7 @@ const char* kindName(Kind k);
 struct Type
 {
     Kind kind = Kind::Long;
-    int ref = -1;      // Struct: index in Schema::Impl::structs; Sequence: element index in types
+    int ref = -1;       // Struct: index in Schema::Impl::structs; Sequence: element index in types
     uint32_t bound = 0; // string<N>, sequence<T, N>; 0: unbounded
 };
 
@@ -59,7 +62,7 @@ struct Struct
     std::string fieldList() const; // "source, seq, stamp_ns, frame_id"
 };
 
-}  // namespace smx::msgyaml::detail
+} // namespace smx::msgyaml::detail
 
 namespace smx::msgyaml {
 
@@ -70,9 +73,9 @@ struct Schema::Impl
     std::map<std::string, int> byName; // full name -> index in structs
     std::vector<int> structType;       // index in structs -> the index in types of a Struct type of it
 
-    int find(const std::string& name) const; // full or unique short name; -1 when unknown or ambiguous
+    int find(const std::string& name) const;        // full or unique short name; -1 when unknown or ambiguous
     int structIndex(const std::string& name) const; // throws CodecError naming the known types
-    std::string typeName(int type) const;   // as in IDL: "unsigned long", "sequence<smx::msg::Segment>"
+    std::string typeName(int type) const;           // as in IDL: "unsigned long", "sequence<smx::msg::Segment>"
 };
 
-}  // namespace smx::msgyaml
+} // namespace smx::msgyaml

@@ -19,14 +19,15 @@ std::unique_ptr<eprosima::fastdds::dds::TopicDataType> topicType(const msg::Mess
     return std::unique_ptr<eprosima::fastdds::dds::TopicDataType>(type.makeTopicType());
 }
 
-}  // namespace
+} // namespace
 
 std::vector<uint8_t> serialize(const msg::MessageType& type, const void* sample)
 {
     auto t = topicType(type);
     void* data = const_cast<void*>(sample); // TopicDataType's interface; serialize only reads it
     eprosima::fastrtps::rtps::SerializedPayload_t payload(t->getSerializedSizeProvider(data)());
-    if (!t->serialize(data, &payload)) throw CodecError(fmt::format("{}: Fast DDS did not serialize the sample", type.name));
+    if (!t->serialize(data, &payload))
+        throw CodecError(fmt::format("{}: Fast DDS did not serialize the sample", type.name));
     return std::vector<uint8_t>(payload.data, payload.data + payload.length);
 }
 
@@ -49,4 +50,4 @@ void fromYaml(const Schema& schema, const msg::MessageType& type, const YAML::No
                                      type.name));
 }
 
-}  // namespace smx::msgyaml
+} // namespace smx::msgyaml
