@@ -1,6 +1,6 @@
 # Integration tests: real `smx run` / `smx host` processes over real Fast DDS.
 find_package(nlohmann_json REQUIRED)
-add_executable(smx_integration_tests main.cpp process.cpp test_run.cpp test_cli.cpp test_monitor.cpp test_record.cpp)
+add_executable(smx_integration_tests main.cpp process.cpp test_run.cpp test_cli.cpp test_monitor.cpp test_record.cpp test_script.cpp)
 target_link_libraries(smx_integration_tests PRIVATE smx_framework smx_mcap Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(smx_integration_tests PRIVATE
   SMX_BIN="$<TARGET_FILE:smx>"
@@ -12,3 +12,15 @@ target_compile_definitions(smx_integration_tests PRIVATE
 add_dependencies(smx_integration_tests smx smx_view smx_examples smx_simulator_plugin smx_test_components)
 smx_warnings(smx_integration_tests)
 catch_discover_tests(smx_integration_tests TEST_PREFIX "integration: " PROPERTIES RUN_SERIAL TRUE)
+if(TARGET smx_test)
+  add_dependencies(smx_integration_tests smx_test) # test_script.cpp runs `smx test`
+endif()
+
+# The smx test scripts (tests/integration/*.yaml), one ctest each; JUnit XML in test-results/.
+file(GLOB smx_test_scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.yaml)
+foreach(script ${smx_test_scripts})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME "script: ${name}"
+    COMMAND $<TARGET_FILE:smx> test ${script} --junit ${CMAKE_BINARY_DIR}/test-results/${name}.xml)
+  set_tests_properties("script: ${name}" PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)
+endforeach()

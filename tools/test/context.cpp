@@ -99,7 +99,7 @@ const Background* Context::deadLaunch()
         if (!b.exited && b.pid > 0 && waitpid(b.pid, &b.status, WNOHANG) == b.pid) b.exited = true;
     }
     for (const Background& b : background) {
-        if (b.exited && b.what == "launch") return &b;
+        if (b.exited && !b.stopped && b.what == "launch") return &b;
     }
     return nullptr;
 }
@@ -107,6 +107,7 @@ const Background* Context::deadLaunch()
 void Context::stop(Background& b, double graceS)
 {
     if (b.exited || b.pid <= 0) return;
+    b.stopped = true;
     ::kill(b.pid, SIGINT);
     const auto deadline = Clock::now() + std::chrono::milliseconds(int(graceS * 1000));
     while (Clock::now() < deadline) {
@@ -213,7 +214,7 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log, const 
         std::vector<std::string> copy = args;
         for (std::string& a : copy) argv.push_back(a.data());
         argv.push_back(nullptr);
-        execv(argv[0], argv.data());
+        execvp(argv[0], argv.data());
         _exit(127);
     }
     setpgid(pid, pid);

@@ -56,6 +56,7 @@ struct Background
     pid_t pid = -1;
     std::string log;
     bool exited = false;
+    bool stopped = false;  // by a stop step or at the end (not a death to report)
     int status = 0;        // wait status, when exited
     std::vector<std::string> components; // launch: the components it runs
 };

@@ -28,5 +28,6 @@ std::vector<std::string> stepKindNames();
 std::vector<StepKind> processSteps(); // launch, kill, record, stop, run
 std::vector<StepKind> flowSteps();    // wait, watch, expect
 std::vector<StepKind> controlSteps(); // publish, set, swap
+std::vector<StepKind> compareSteps(); // compare
 
 }  // namespace smx::test

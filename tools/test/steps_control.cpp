@@ -375,7 +375,7 @@ const StepKind* findStepKind(const std::string& name)
 {
     static const std::vector<StepKind> all = [] {
         std::vector<StepKind> v = processSteps();
-        for (auto* more : {&flowSteps, &controlSteps}) {
+        for (auto* more : {&flowSteps, &controlSteps, &compareSteps}) {
             auto k = more();
             v.insert(v.end(), k.begin(), k.end());
         }
@@ -389,7 +389,7 @@ const StepKind* findStepKind(const std::string& name)
 
 std::vector<std::string> stepKindNames()
 {
-    return {"launch", "wait", "watch", "expect", "publish", "set", "swap", "kill", "record", "stop", "run"};
+    return {"launch", "wait", "watch", "expect", "publish", "set", "swap", "kill", "record", "stop", "run", "compare"};
 }
 
 }  // namespace smx::test

@@ -16,6 +16,18 @@ std::string joined(const std::vector<std::string>& v)
     return s;
 }
 
+// A condition in a label: "3", "ge 3", "ge 3, lt 9".
+std::string conditionText(const YAML::Node& c)
+{
+    if (c.IsScalar()) return c.Scalar();
+    if (!c.IsMap()) return "...";
+    std::string s;
+    for (const auto& kv : c) {
+        s += (s.empty() ? "" : ", ") + kv.first.Scalar() + " " + (kv.second.IsScalar() ? kv.second.Scalar() : "...");
+    }
+    return s;
+}
+
 // A map of field path -> condition (checked for shape; operators are checked by the codec).
 void checkConditions(const Opts& o, const std::string& name)
 {
@@ -68,12 +80,13 @@ void checkWait(const Opts& o, Vars&)
 std::string labelWait(const Opts& o)
 {
     if (o.has("topic")) {
-        const bool n = o.has("count") && o.get("count").IsScalar();
-        return fmt::format("wait {} {}{}", o.str("topic"), n ? "count " + o.str("count") + " " : "",
+        return fmt::format("wait {} {}{}", o.str("topic"), o.has("count") ? "count " + conditionText(o.get("count")) + " " : "",
                            o.has("where") ? "matching" : "message");
     }
     const YAML::Node st = o.get("state");
-    return fmt::format("wait {} {}", joined(waitComponents(o)), st && st.IsScalar() ? st.Scalar() : "connected");
+    std::string who = joined(waitComponents(o));
+    if (who == "all") who = "all components";
+    return fmt::format("wait {} {}", who, st ? conditionText(st) : "connected");
 }
 
 Outcome waitTopic(Context& ctx, const Opts& o, Clock::time_point deadline)
@@ -95,6 +108,34 @@ Outcome waitTopic(Context& ctx, const Opts& o, Clock::time_point deadline)
     if (ok) return {true, detail, ""};
     if (why.empty()) why = countWhy + (s.firstMismatch.empty() ? "" : "; " + s.firstMismatch);
     return {false, detail, why};
+}
+
+// A ComponentStatus as YAML, with its key-value lists (properties, metrics) as maps, so that
+// `where: {metrics.pushes: 3, properties.concavity_tolerance_deg: 0}` reads naturally.
+YAML::Node statusYaml(Context& ctx, const msg::ComponentStatus& st)
+{
+    YAML::Node y = msgyaml::toYaml(ctx.schema, msg::typeOf<msg::ComponentStatus>(), &st);
+    for (const char* list : {"properties", "metrics"}) {
+        YAML::Node m(YAML::NodeType::Map);
+        for (const msg::KeyValue& kv : list == std::string("metrics") ? st.metrics() : st.properties()) m[kv.key()] = kv.value();
+        y[list] = m;
+    }
+    return y;
+}
+
+// The value at a dotted path ("metrics.pushes") in a YAML map; undefined when absent.
+YAML::Node at(const YAML::Node& root, const std::string& path)
+{
+    YAML::Node n = root;
+    size_t p = 0;
+    while (p <= path.size()) {
+        const size_t e = std::min(path.find('.', p), path.size());
+        const std::string part = path.substr(p, e - p);
+        if (!n.IsMap() || !n[part]) return YAML::Node(YAML::NodeType::Undefined);
+        n.reset(n[part]); // reset rebinds; `=` would overwrite the parent
+        p = e + 1;
+    }
+    return n;
 }
 
 Outcome runWait(Context& ctx, const Opts& o, Clock::time_point deadline)
@@ -123,10 +164,14 @@ Outcome runWait(Context& ctx, const Opts& o, Clock::time_point deadline)
                 continue;
             }
             if (where.IsMap()) {
-                const YAML::Node y = msgyaml::toYaml(ctx.schema, msg::typeOf<msg::ComponentStatus>(), &st);
+                const YAML::Node y = statusYaml(ctx, st);
                 for (const auto& c : where) {
                     const std::string path = c.first.Scalar();
-                    if (!msgyaml::matches(y[path], c.second, path, &why)) {
+                    const YAML::Node v = at(y, path);
+                    if (!v.IsDefined()) {
+                        now[n] += "; no " + path;
+                        ok = false;
+                    } else if (!msgyaml::matches(v, c.second, path, &why)) {
                         now[n] += "; " + why;
                         ok = false;
                     }
@@ -161,6 +206,7 @@ void checkWatch(const Opts& o, Vars& vars)
     vars.named[name] = "watch";
     o.str("type");
     o.str("sequence");
+    o.optNum("writers");
     checkConditions(o, "where");
     checkConditions(o, "every");
 }
@@ -178,10 +224,13 @@ Outcome runWatch(Context& ctx, const Opts& o, Clock::time_point deadline)
     spec.where = o.tree("where");
     spec.every = o.tree("every");
     const std::string name = o.str("as");
-    ctx.watches[name] = std::make_unique<Watch>(ctx, spec, *type);
-    ctx.vars.results.erase(name); // `as` names the watch, not results
-    const auto writers = ctx.graph.topic(spec.topic).writers.size();
-    return {true, fmt::format("{} ({}), {} writer(s)", spec.topic, type->name, writers), ""};
+    Watch& w = *(ctx.watches[name] = std::make_unique<Watch>(ctx, spec, *type));
+    // `writers: N`: matched with N writers before the next step, so that nothing they send is missed.
+    const int writers = int(o.num("writers", 0));
+    if (writers > 0 && !w.waitMatched(writers, deadline, &why)) {
+        return {false, fmt::format("{} of {} writers matched", w.matched(), writers), why};
+    }
+    return {true, fmt::format("{} ({}), {} writer(s) matched", spec.topic, type->name, w.matched()), ""};
 }
 
 // ---- expect --------------------------------------------------------------------------------------
@@ -225,7 +274,10 @@ void checkExpect(const Opts& o, Vars& vars)
 std::string labelExpect(const Opts& o)
 {
     std::string s = "expect " + (o.has("watch") ? o.str("watch") : o.str("topic"));
-    if (o.has("count")) s += " count " + (o.get("count").IsScalar() ? o.str("count") : "condition");
+    if (o.has("count")) s += " count " + conditionText(o.get("count"));
+    if (o.has("every") && o.get("every").IsMap()) {
+        for (const auto& kv : o.get("every")) s += ", every " + kv.first.Scalar() + " " + conditionText(kv.second);
+    }
     if (o.flag("no_loss", false)) s += ", no loss";
     if (o.flag("no_duplicates", false)) s += ", no duplicates";
     if (o.has("max_gap")) s += ", max gap";
@@ -245,7 +297,7 @@ double gapLimit(const Opts& o, std::string* text)
     const double le = sub.num("le", 0);
     double plus = 0;
     for (const std::string& p : sub.strings("plus_ms")) plus = std::max(plus, std::stod(p));
-    *text = fmt::format("{:.3f} s + {:.0f} ms", le, plus);
+    *text = fmt::format("{:.3f} s + {:.1f} ms", le, plus);
     return le + plus / 1000.0;
 }
 
@@ -292,7 +344,7 @@ Outcome runExpect(Context& ctx, const Opts& o, Clock::time_point deadline)
     const WatchStats s = w->stats();
     std::string detail = fmt::format("count {} (received {})", s.count, s.received);
     if (o.has("max_gap") || noLoss) {
-        detail += fmt::format(", largest gap {:.3f} s{}", s.maxGapS, s.gapWhere.empty() ? "" : " (" + s.gapWhere + ")");
+        detail += fmt::format(", largest gap {:.3f} s{}", s.maxGapS, s.gapWhere.empty() ? "" : " (largest: " + s.gapWhere + ")");
     }
     if (o.has("max_gap")) detail += ", limit " + limitText;
     if (noLoss || noDup) detail += fmt::format(", {} missing, {} duplicates", s.missing, s.duplicates);
@@ -314,7 +366,7 @@ std::vector<StepKind> flowSteps()
 {
     return {
         {"wait", {"component", "components", "state", "topic", "type", "where", "count"}, 30, checkWait, labelWait, runWait},
-        {"watch", {"topic", "type", "sequence", "where", "every"}, 10, checkWatch, labelWatch, runWatch},
+        {"watch", {"topic", "type", "sequence", "where", "every", "writers"}, 10, checkWatch, labelWatch, runWatch},
         {"expect",
          {"topic", "watch", "type", "sequence", "where", "every", "count", "within", "no_loss", "no_duplicates", "max_gap"},
          30,

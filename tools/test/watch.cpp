@@ -1,6 +1,6 @@
 #include "watch.h"
 
-#include "topic_reader.h"
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <fmt/format.h>
 
@@ -12,15 +12,52 @@ namespace smx::test {
 Watch::Watch(Context& ctx, WatchSpec spec, const msg::MessageType& type) : ctx_(ctx), spec_(std::move(spec)), type_(type)
 {
     needCdr_ = spec_.where.IsMap() || spec_.every.IsMap() || spec_.sequence.rfind("header.", 0) != 0;
-    reader_ = std::make_unique<cli::AnyReader>(ctx_.participant, spec_.topic, type_,
-                                               [this](const void* s) { onSample(s); });
+    sample_ = type_.create();
+    reader_ = ctx_.participant.createReader(spec_.topic, type_, dds::kReaderProfile, this);
     ++ctx_.ownReaders[spec_.topic];
 }
 
 Watch::~Watch()
 {
-    reader_.reset();
+    {
+        std::lock_guard<std::mutex> lock(callbackMutex_);
+        detached_ = true;
+    }
+    reader_->set_listener(nullptr);
+    ctx_.participant.deleteReader(reader_);
+    type_.destroy(sample_);
     --ctx_.ownReaders[spec_.topic];
+}
+
+void Watch::on_data_available(dds::fdds::DataReader* r)
+{
+    std::lock_guard<std::mutex> lock(callbackMutex_);
+    if (detached_) return;
+    dds::fdds::SampleInfo info;
+    while (r->take_next_sample(sample_, &info) == dds::ReturnCode_t::RETCODE_OK) {
+        if (info.valid_data) onSample(sample_);
+    }
+}
+
+void Watch::on_subscription_matched(dds::fdds::DataReader*, const dds::fdds::SubscriptionMatchedStatus& s)
+{
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        matched_ = s.current_count;
+    }
+    cv_.notify_all();
+}
+
+int Watch::matched() const
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    return matched_;
+}
+
+bool Watch::waitMatched(int n, Clock::time_point deadline, std::string* why)
+{
+    std::unique_lock<std::mutex> lock(mutex_);
+    return waitUntil(ctx_, lock, cv_, [&] { return matched_ >= n; }, deadline, why);
 }
 
 YAML::Node Watch::field(const std::vector<uint8_t>& cdr, const void* sample, const std::string& path) const
@@ -92,13 +129,16 @@ WatchStats Watch::statsLocked() const
     st.received = received_;
     st.count = arrivals_.size();
     st.firstMismatch = firstMismatch_;
-    for (size_t i = 1; i < arrivals_.size(); ++i) {
-        const double gap = arrivals_[i].t - arrivals_[i - 1].t;
-        if (gap <= st.maxGapS) continue;
-        st.maxGapS = gap;
-        auto seq = [](const Arrival& a) { return a.seq ? std::to_string(*a.seq) : std::string("?"); };
-        st.gapWhere = fmt::format("{} {} -> {} at {:.2f} s", spec_.sequence, seq(arrivals_[i - 1]), seq(arrivals_[i]),
-                                  arrivals_[i - 1].t);
+    // The three largest gaps, largest first.
+    std::vector<std::pair<double, size_t>> gaps;
+    for (size_t i = 1; i < arrivals_.size(); ++i) gaps.emplace_back(arrivals_[i].t - arrivals_[i - 1].t, i);
+    std::sort(gaps.begin(), gaps.end(), [](const auto& a, const auto& b) { return a.first > b.first; });
+    auto seq = [](const Arrival& a) { return a.seq ? std::to_string(*a.seq) : std::string("?"); };
+    for (size_t g = 0; g < gaps.size() && g < 3; ++g) {
+        const size_t i = gaps[g].second;
+        if (g == 0) st.maxGapS = gaps[g].first;
+        st.gapWhere += fmt::format("{}{:.3f} s {} {} -> {} at {:.2f} s", g ? "; " : "", gaps[g].first, spec_.sequence,
+                                   seq(arrivals_[i - 1]), seq(arrivals_[i]), arrivals_[i - 1].t);
     }
     std::map<std::string, std::vector<uint64_t>> bySource;
     for (const Arrival& a : arrivals_) {

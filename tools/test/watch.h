@@ -14,10 +14,6 @@
 #include <string>
 #include <vector>
 
-namespace smx::cli {
-class AnyReader;
-}
-
 namespace smx::test {
 
 struct WatchSpec
@@ -40,16 +36,22 @@ struct WatchStats
     std::string sequences;                  // "source seq a..b" per source
 };
 
-class Watch
+class Watch : public dds::fdds::DataReaderListener
 {
   public:
     Watch(Context& ctx, WatchSpec spec, const msg::MessageType& type);
-    ~Watch();
+    ~Watch() override;
     const WatchSpec& spec() const { return spec_; }
 
     WatchStats stats() const;
     // Waits until `done(stats())` or `deadline` (woken by every arrival).
     bool waitFor(const std::function<bool(const WatchStats&)>& done, Clock::time_point deadline, std::string* why);
+    // Waits until the reader has matched `n` writers.
+    bool waitMatched(int n, Clock::time_point deadline, std::string* why);
+    int matched() const;
+
+    void on_data_available(dds::fdds::DataReader* r) override;
+    void on_subscription_matched(dds::fdds::DataReader*, const dds::fdds::SubscriptionMatchedStatus& s) override;
 
   private:
     struct Arrival
@@ -72,7 +74,11 @@ class Watch
     std::vector<Arrival> arrivals_;
     size_t received_ = 0;
     std::string firstMismatch_;
-    std::unique_ptr<cli::AnyReader> reader_;
+    int matched_ = 0;
+    bool detached_ = false;
+    std::mutex callbackMutex_; // a callback under way finishes before the reader goes
+    void* sample_ = nullptr;
+    dds::fdds::DataReader* reader_ = nullptr;
 };
 
 }  // namespace smx::test
