@@ -483,7 +483,7 @@ TEST_CASE("big-endian CDR decodes to the same values as little-endian")
     REQUIRE(schema().encode(type, schema().decode(type, cdrBe.data(), cdrBe.size())) == cdrLe);
 }
 
-TEST_CASE("fromYaml: hand-written YAML documents fill typed samples; missing fields are zero")
+TEST_CASE("fromYaml: hand-written YAML documents fill typed samples: missing fields are zero")
 {
     SECTION("SegmentGraph with a sequence of structs")
     {
@@ -621,7 +621,7 @@ TEST_CASE("decode with maxElements shows the first elements and how many more")
     REQUIRE(y["header"]["frame_id"].Scalar() == "camera");
 }
 
-TEST_CASE("select errors: an unknown field lists the fields there; an index out of range says the length")
+TEST_CASE("select errors: an unknown field lists the fields there: an index out of range says the length")
 {
     const msg::SegmentGraph g = graphSample();
     const auto cdr = msgyaml::serialize(msg::typeOf<msg::SegmentGraph>(), &g);
@@ -883,7 +883,7 @@ TEST_CASE("type names: an ambiguous short name lists the candidates")
 
 // ---- matches -----------------------------------------------------------------------------------------
 
-TEST_CASE("matches: each operator true and false; numbers numerically")
+TEST_CASE("matches: each operator true and false: numbers numerically")
 {
     auto m = [](const std::string& value, const std::string& cond) {
         std::string why;
@@ -933,7 +933,7 @@ TEST_CASE("matches: each operator true and false; numbers numerically")
     REQUIRE_FALSE(m("11", "{ge: 4, le: 10}"));
 }
 
-TEST_CASE("matches: why says what was found and expected; bad conditions throw with the line")
+TEST_CASE("matches: why says what was found and expected: bad conditions throw with the line")
 {
     std::string why;
     REQUIRE_FALSE(msgyaml::matches(YAML::Node("3"), YAML::Load("{ge: 4}"), "segments.size", &why));
