@@ -31,6 +31,10 @@ class Ticker : public Component
         every(1.0 / property<double>("rate_hz"), [this] { tick(); });
     }
 
+    // Hot swap: the replacement goes on counting toward `count`.
+    std::string saveState() override { return std::to_string(sent_); }
+    void restoreState(const std::string& state) override { sent_ = std::stoll(state); }
+
   private:
     void tick()
     {

@@ -35,6 +35,13 @@
           <discovery_config>
             <!-- Hosts start together on a busy machine: announce for 2 s, not 0.5 s, so that no
                  pair waits for the next periodic announcement (3 s) to find each other. -->
+            <!-- Every 0.5 s, not Fast DDS's 3 s: a reply to a newcomer's announcement that got lost
+                 (seen with the SHM transport on a loaded machine) is made up for within 0.5 s, so
+                 that one-shot tools (smx monitor with once, smx swap) find every host quickly. -->
+            <leaseAnnouncement>
+              <sec>0</sec>
+              <nanosec>500000000</nanosec>
+            </leaseAnnouncement>
             <initialAnnouncements>
               <count>20</count>
               <period>

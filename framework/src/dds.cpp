@@ -50,7 +50,7 @@ int resolveDomain(std::optional<int> cli, std::optional<int> scenario)
 }
 
 Participant::Participant(int domain, const std::string& profile, fdds::DomainParticipantListener* listener,
-                         fdds::StatusMask mask)
+                         fdds::StatusMask mask, const std::string& name)
     : domain_(domain)
 {
     auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -59,7 +59,12 @@ Participant::Participant(int domain, const std::string& profile, fdds::DomainPar
         participant_ = factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT, listener, mask);
     } else {
         loadQosProfiles();
-        participant_ = factory->create_participant_with_profile(domain, profile, listener, mask);
+        fdds::DomainParticipantQos qos;
+        if (factory->get_participant_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK) {
+            throw std::runtime_error("no participant profile '" + profile + "' in " + qosFile());
+        }
+        if (!name.empty()) qos.name(name);
+        participant_ = factory->create_participant(domain, qos, listener, mask);
     }
     if (!participant_) {
         throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +

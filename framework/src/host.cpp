@@ -7,10 +7,12 @@
 #include <smx/msg/types.h>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fmt/format.h>
 #include <spdlog/sinks/base_sink.h>
 #include <spdlog/sinks/stdout_color_sinks.h>
 
 #include <atomic>
+#include <map>
 #include <set>
 #include <condition_variable>
 #include <csignal>
@@ -94,13 +96,15 @@ class ControlHandler : public dds::fdds::DataReaderListener
     Host::Impl& host_;
     std::mutex mutex_;
     bool detached_ = false;
-    std::set<std::pair<std::string, uint64_t>> handled_; // (source, seq) of requests already answered
+    std::map<std::pair<std::string, uint64_t>, msg::ControlReply> handled_; // answers by request (source, seq)
 };
 
 struct Host::Impl
 {
     Impl(const Scenario& s, std::string p, int domain)
-        : scenario(s), process(std::move(p)), participant(domain)
+        : scenario(s), process(std::move(p)),
+          participant(domain, dds::kParticipantProfile, nullptr, dds::fdds::StatusMask::none(),
+                      dds::kHostParticipantPrefix + process)
     {
     }
 
@@ -108,6 +112,8 @@ struct Host::Impl
     void statusLoop();
     // A Control request for one of this host's components; false when none of them is its target.
     bool handle(const msg::Control& c, msg::ControlReply& reply);
+    // "swap": args type and library (both optional); see smx swap.
+    void swap(detail::ComponentRunner& runner, const msg::Control& c, msg::ControlReply& reply);
 
     const Scenario& scenario;
     std::string process;
@@ -223,17 +229,16 @@ void ControlHandler::on_data_available(dds::fdds::DataReader* reader)
         if (!info.valid_data) continue;
         std::lock_guard<std::mutex> lock(mutex_);
         if (detached_) return;
-        // Clients repeat a request until answered; each is carried out once.
-        const bool repeat = !handled_.insert({c.header().source(), c.header().seq()}).second;
-        if (handled_.size() > 1000) handled_.clear();
+        // Clients repeat a request until answered; each is carried out once and answered alike.
+        const std::pair<std::string, uint64_t> id{c.header().source(), c.header().seq()};
         msg::ControlReply reply;
-        if (repeat) {
-            reply.ok(true);
-            reply.message("already done");
-            reply.target(c.target());
+        if (auto it = handled_.find(id); it != handled_.end()) {
+            reply = it->second;
         } else if (!host_.handle(c, reply)) {
-            handled_.erase({c.header().source(), c.header().seq()});
             continue; // another host's component
+        } else {
+            if (handled_.size() > 1000) handled_.clear();
+            handled_[id] = reply;
         }
         reply.request_source(c.header().source());
         reply.request_seq(c.header().seq());
@@ -253,11 +258,15 @@ bool Host::Impl::handle(const msg::Control& c, msg::ControlReply& reply)
     if (!runner) return false;
     reply.target(c.target());
     reply.ok(false);
-    const Manifest& m = runner->type().manifest;
-    if (c.command() != "set") {
-        reply.message("unknown command '" + c.command() + "' (this host knows: set)");
+    if (c.command() == "swap") {
+        swap(*runner, c, reply);
         return true;
     }
+    if (c.command() != "set") {
+        reply.message("unknown command '" + c.command() + "' (this host knows: set, swap)");
+        return true;
+    }
+    const Manifest& m = runner->type().manifest;
     if (c.args().empty()) {
         reply.message("nothing to set: give <property>=<value>");
         return true;
@@ -298,6 +307,70 @@ bool Host::Impl::handle(const msg::Control& c, msg::ControlReply& reply)
     return true;
 }
 
+namespace {
+
+void addValue(msg::ControlReply& reply, const std::string& key, const std::string& value)
+{
+    msg::KeyValue kv;
+    kv.key(key);
+    kv.value(value);
+    reply.values().push_back(kv);
+}
+
+}  // namespace
+
+void Host::Impl::swap(detail::ComponentRunner& runner, const msg::Control& c, msg::ControlReply& reply)
+{
+    std::string typeName, library;
+    for (const msg::KeyValue& kv : c.args()) {
+        if (kv.key() == "type") {
+            typeName = kv.value();
+        } else if (kv.key() == "library") {
+            library = kv.value();
+        } else {
+            reply.message("swap: unknown argument '" + kv.key() + "' (known: type, library)");
+            return;
+        }
+    }
+    const ComponentType& current = runner.type();
+    if (typeName.empty()) typeName = current.manifest.type;
+    // Without a library: a fresh copy of the file the type came from (rebuilt code is picked up),
+    // unless another type that this host already has is asked for.
+    if (library.empty() && typeName == current.manifest.type) library = current.manifest.library;
+    const ComponentType* type = nullptr;
+    if (!library.empty()) {
+        std::vector<const ComponentType*> loaded;
+        try {
+            loaded = loadPluginCopy(library);
+        } catch (const std::exception& e) {
+            reply.message(std::string("swap: ") + e.what());
+            return;
+        }
+        std::string names;
+        for (const ComponentType* t : loaded) {
+            if (t->manifest.type == typeName) type = t;
+            names += (names.empty() ? "" : ", ") + t->manifest.type;
+        }
+        if (!type) {
+            reply.message("swap: " + library + " registers no type '" + typeName + "' (it registers: " + names + ")");
+            return;
+        }
+    } else {
+        type = Registry::instance().findType(typeName);
+        if (!type) {
+            reply.message("swap: type '" + typeName + "' is not loaded in process " + process +
+                          "; give the plugin library that provides it (--library)");
+            return;
+        }
+    }
+    const detail::ComponentRunner::SwapResult r = runner.swap(*type);
+    reply.ok(r.ok);
+    reply.message(r.message);
+    addValue(reply, "start_ms", fmt::format("{:.3f}", r.startMs));
+    addValue(reply, "old_build_id", r.oldBuildId);
+    addValue(reply, "new_build_id", r.newBuildId);
+}
+
 void Host::Impl::statusLoop()
 {
     std::unique_lock<std::mutex> lock(stopMutex);
@@ -329,7 +402,10 @@ void Host::Impl::publishStatus(detail::ComponentRunner& r, bool periodic)
     s.pid(static_cast<int32_t>(getpid()));
     s.state(toString(r.state()));
     s.last_error(r.lastError());
-    s.build_id(r.type().manifest.buildId.empty() ? r.type().manifest.library : r.type().manifest.buildId);
+    const Manifest& manifest = r.type().manifest;
+    s.build_id(manifest.buildId.empty() ? manifest.library : manifest.buildId);
+    s.previous_build_id(r.previousBuildId());
+    s.swaps(r.swaps());
     for (const auto& [key, value] : r.properties()) {
         msg::KeyValue kv;
         kv.key(key);

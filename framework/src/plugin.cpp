@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdlib>
 #include <dirent.h>
+#include <filesystem>
+#include <unistd.h>
 #include <dlfcn.h>
 #include <elf.h>
 #include <link.h>
@@ -19,15 +21,32 @@ Registry& Registry::instance()
 
 void Registry::add(ComponentType type)
 {
+    std::lock_guard<std::mutex> lock(mutex_);
     type.manifest.library = loading_;
-    std::string name = type.manifest.type;
-    types_[name] = std::move(type);
+    all_.push_back(std::move(type));
+    const ComponentType* t = &all_.back();
+    types_[t->manifest.type] = t;
+    loadedNow_.push_back(t);
+}
+
+void Registry::setLoadingLibrary(std::string path)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    loading_ = std::move(path);
+    if (!loading_.empty()) loadedNow_.clear();
+}
+
+std::vector<const ComponentType*> Registry::loadedNow() const
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    return loadedNow_;
 }
 
 const ComponentType* Registry::findType(const std::string& type) const
 {
+    std::lock_guard<std::mutex> lock(mutex_);
     auto it = types_.find(type);
-    return it == types_.end() ? nullptr : &it->second;
+    return it == types_.end() ? nullptr : it->second;
 }
 
 const Manifest* Registry::find(const std::string& type) const
@@ -36,15 +55,19 @@ const Manifest* Registry::find(const std::string& type) const
     return t ? &t->manifest : nullptr;
 }
 
-void Registry::setBuildId(const std::string& library, const std::string& buildId)
+void Registry::setBuildId(const std::string& library, const std::string& buildId, const std::string& reportedLibrary)
 {
-    for (auto& [name, t] : types_) {
-        if (t.manifest.library == library) t.manifest.buildId = buildId;
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (ComponentType& t : all_) {
+        if (t.manifest.library != library) continue;
+        t.manifest.buildId = buildId;
+        if (!reportedLibrary.empty()) t.manifest.library = reportedLibrary;
     }
 }
 
 std::vector<std::string> Registry::types() const
 {
+    std::lock_guard<std::mutex> lock(mutex_);
     std::vector<std::string> out;
     for (const auto& [name, t] : types_) out.push_back(name);
     return out;
@@ -123,6 +146,17 @@ std::string gnuBuildId(const std::string& file)
 
 }  // namespace
 
+namespace {
+
+std::string buildIdOf(const std::string& loadedFile, const std::string& reportedFile)
+{
+    const std::string base = reportedFile.substr(reportedFile.find_last_of('/') + 1);
+    const std::string id = gnuBuildId(loadedFile);
+    return id.empty() ? base : base + "@" + id.substr(0, 16);
+}
+
+}  // namespace
+
 std::vector<std::string> loadPluginFiles(const std::vector<std::string>& files)
 {
     static std::set<std::string> loaded;
@@ -134,13 +168,42 @@ std::vector<std::string> loadPluginFiles(const std::vector<std::string>& files)
         if (!dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL)) {
             errors.push_back(file + ": " + dlerror());
         } else {
-            const std::string base = file.substr(file.find_last_of('/') + 1);
-            const std::string id = gnuBuildId(file);
-            registry.setBuildId(file, id.empty() ? base : base + "@" + id.substr(0, 16));
+            registry.setBuildId(file, buildIdOf(file, file));
         }
         registry.setLoadingLibrary("");
     }
     return errors;
+}
+
+std::vector<const ComponentType*> loadPluginCopy(const std::string& library)
+{
+    static std::mutex mutex;
+    static int counter = 0;
+    std::lock_guard<std::mutex> lock(mutex);
+    std::error_code ec;
+    if (!std::filesystem::is_regular_file(library, ec)) {
+        throw std::runtime_error("plugin library '" + library + "' does not exist or is not a file");
+    }
+    const char* tmp = std::getenv("TMPDIR");
+    const std::filesystem::path dir = std::filesystem::path(tmp && *tmp ? tmp : "/tmp") /
+                                      ("smx-swap-" + std::to_string(getpid()) + "-" + std::to_string(++counter));
+    std::filesystem::create_directories(dir, ec);
+    const std::filesystem::path copy = dir / std::filesystem::path(library).filename();
+    if (ec || !std::filesystem::copy_file(library, copy, std::filesystem::copy_options::overwrite_existing, ec)) {
+        throw std::runtime_error("cannot copy '" + library + "' to " + copy.string() + ": " + ec.message());
+    }
+    Registry& registry = Registry::instance();
+    registry.setLoadingLibrary(copy.string());
+    void* handle = dlopen(copy.c_str(), RTLD_NOW | RTLD_LOCAL);
+    const std::string error = handle ? "" : dlerror();
+    std::vector<const ComponentType*> types = handle ? registry.loadedNow() : std::vector<const ComponentType*>{};
+    if (handle) registry.setBuildId(copy.string(), buildIdOf(copy.string(), library), library);
+    registry.setLoadingLibrary("");
+    // The mapping stays; the copy's name is not needed any more.
+    std::filesystem::remove_all(dir, ec);
+    if (!handle) throw std::runtime_error("cannot load '" + library + "': " + error);
+    if (types.empty()) throw std::runtime_error("'" + library + "' registers no component type");
+    return types;
 }
 
 std::vector<std::string> loadPlugins(const std::vector<std::string>& path)

@@ -82,6 +82,7 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     bool isInput() const override { return true; }
     bool publish(void*) override { throw std::logic_error("publish() on input port '" + name_ + "'"); }
     void setCallback(std::function<void(const void*)> cb) override { callback_ = std::move(cb); }
+    const std::function<void(const void*)>& callback() const { return callback_; }
     void close();
     // Takes and delivers what the reader holds (on the component's thread). Samples that arrive
     // before the component is connected wait in the reader's history until then.

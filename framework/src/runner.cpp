@@ -1,11 +1,15 @@
 #include "runner.h"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+
 namespace smx::detail {
 
 
 ComponentRunner::ComponentRunner(const ComponentConfig& config, const ComponentType& type,
                                  dds::Participant& participant, std::shared_ptr<spdlog::logger> logger)
-    : config_(config), type_(type), participant_(participant), logger_(std::move(logger)),
+    : config_(config), type_(&type), participant_(participant), logger_(std::move(logger)),
       properties_(config.properties), executor_(config.name)
 {
 }
@@ -14,7 +18,7 @@ ComponentRunner::~ComponentRunner() { stop(); }
 
 void ComponentRunner::createPorts()
 {
-    for (const PortSpec& spec : type_.manifest.inputs) {
+    for (const PortSpec& spec : type().manifest.inputs) {
         InputPort::Hooks hooks;
         hooks.post = [this](std::function<void()> task) { executor_.post(std::move(task)); };
         hooks.onMatched = [this] { updateConnection(); };
@@ -24,7 +28,7 @@ void ComponentRunner::createPorts()
             participant_, spec.name, config_.inputs.at(spec.name), *spec.type, spec.required, std::move(hooks),
             spec.qosProfile.empty() ? dds::kReaderProfile : spec.qosProfile);
     }
-    for (const PortSpec& spec : type_.manifest.outputs) {
+    for (const PortSpec& spec : type().manifest.outputs) {
         outputs_[spec.name] = std::make_unique<OutputPort>(
             participant_, spec.name, config_.outputs.at(spec.name), *spec.type, config_.name,
             spec.qosProfile.empty() ? dds::kWriterProfile : spec.qosProfile);
@@ -35,7 +39,7 @@ void ComponentRunner::start()
 {
     executor_.runSync([this] {
         if (!guard("creating ports", [this] { createPorts(); })) return;
-        if (!guard("constructor", [this] { instance_ = type_.create(); })) return;
+        if (!guard("constructor", [this] { instance_ = type().create(); })) return;
         instance_->attach(this);
         if (!guard("onInit", [this] { instance_->onInit(); })) return;
         setState(State::Initialized);
@@ -149,7 +153,7 @@ PortImpl& ComponentRunner::port(const std::string& name, const msg::MessageType&
     }
     if (!p) {
         throw std::logic_error(std::string(input ? "input" : "output") + " port '" + name + "' is not declared by " +
-                               type_.manifest.type);
+                               this->type().manifest.type);
     }
     if (&p->type() != &type) {
         throw std::logic_error("port '" + name + "' carries " + p->type().name + ", not " + type.name);
@@ -184,16 +188,215 @@ const PropertyValue& ComponentRunner::propertyValue(const std::string& name) con
     // Read on the component's thread, where setProperty writes: no lock needed for the value.
     auto it = properties_.find(name);
     if (it == properties_.end()) {
-        throw std::logic_error("property '" + name + "' is not declared by " + type_.manifest.type);
+        throw std::logic_error("property '" + name + "' is not declared by " + type().manifest.type);
     }
     return it->second;
 }
 
 TimerId ComponentRunner::every(std::chrono::nanoseconds period, std::function<void()> task)
 {
-    return executor_.every(period, [this, task = std::move(task)] {
+    const TimerId id = executor_.every(period, [this, task = std::move(task)] {
         if (state_ == State::Connected) guard("timer", task);
     });
+    timers_.push_back(id);
+    return id;
+}
+
+void ComponentRunner::cancel(TimerId id)
+{
+    executor_.cancel(id);
+    timers_.erase(std::remove(timers_.begin(), timers_.end(), id), timers_.end());
+}
+
+std::string ComponentRunner::previousBuildId() const
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    return previousBuildId_;
+}
+
+namespace {
+
+std::string buildIdOf(const ComponentType& t) { return t.manifest.buildId.empty() ? t.manifest.library : t.manifest.buildId; }
+
+// Runs a hook of an instance that is not (yet) the running one: its exception is returned, and
+// does not fail the component.
+std::string attempt(const std::function<void()>& fn)
+{
+    try {
+        fn();
+        return {};
+    } catch (const std::exception& e) {
+        return e.what();
+    } catch (...) {
+        return "unknown exception";
+    }
+}
+
+}  // namespace
+
+std::string ComponentRunner::incompatibility(const ComponentType& t) const
+{
+    const Manifest& m = t.manifest;
+    for (const PortSpec& spec : m.inputs) {
+        auto it = inputs_.find(spec.name);
+        if (it == inputs_.end()) {
+            return fmt::format("{} declares input '{}', which the running {} has not (the scenario wires no topic to it)",
+                               m.type, spec.name, type().manifest.type);
+        }
+        if (&it->second->type() != spec.type) {
+            return fmt::format("{} input '{}' carries {}, the running port {}", m.type, spec.name, spec.type->name,
+                               it->second->type().name);
+        }
+    }
+    for (const PortSpec& spec : m.outputs) {
+        auto it = outputs_.find(spec.name);
+        if (it == outputs_.end()) {
+            return fmt::format("{} declares output '{}', which the running {} has not (the scenario wires no topic to it)",
+                               m.type, spec.name, type().manifest.type);
+        }
+        if (&it->second->type() != spec.type) {
+            return fmt::format("{} output '{}' carries {}, the running port {}", m.type, spec.name, spec.type->name,
+                               it->second->type().name);
+        }
+    }
+    return {};
+}
+
+std::map<std::string, PropertyValue> ComponentRunner::carriedProperties(const ComponentType& t, std::string& notes) const
+{
+    std::map<std::string, PropertyValue> out;
+    for (const PropertySpec& spec : t.manifest.properties) {
+        auto it = properties_.find(spec.name);
+        if (it != properties_.end()) {
+            try {
+                out[spec.name] = parseValue(spec, formatValue(it->second)); // validated against the new spec
+                continue;
+            } catch (const PropertyError& e) {
+                notes += fmt::format("; {} = {} does not fit the new type ({}), ", spec.name, formatValue(it->second), e.what());
+            }
+        }
+        if (!spec.defaultValue) {
+            throw PropertyError(fmt::format("the new {} requires property '{}', which the running one has not",
+                                            t.manifest.type, spec.name));
+        }
+        out[spec.name] = *spec.defaultValue;
+        if (it != properties_.end()) notes += "default " + formatValue(*spec.defaultValue) + " used";
+    }
+    return out;
+}
+
+ComponentRunner::SwapResult ComponentRunner::swap(const ComponentType& newType)
+{
+    SwapResult result;
+    executor_.runSync([&] {
+        const ComponentType& oldType = type();
+        result.oldBuildId = buildIdOf(oldType);
+        result.newBuildId = buildIdOf(newType);
+        const State was = state_;
+        if (!instance_ || was == State::Created || was == State::Exited) {
+            result.message = fmt::format("{} is {}: nothing to swap", config_.name, toString(was));
+            return;
+        }
+        if (std::string why = incompatibility(newType); !why.empty()) {
+            result.message = why;
+            return;
+        }
+        std::string notes;
+        std::map<std::string, PropertyValue> newProperties;
+        try {
+            newProperties = carriedProperties(newType, notes);
+        } catch (const PropertyError& e) {
+            result.message = e.what();
+            return;
+        }
+        std::string state;
+        if (was != State::Failed) {
+            if (std::string e = attempt([&] { state = instance_->saveState(); }); !e.empty()) {
+                result.message = "the running instance's saveState threw: " + e;
+                return;
+            }
+        }
+        // What the old instance set up, to restore if the new one fails.
+        std::map<std::string, std::function<void(const void*)>> oldCallbacks;
+        for (auto& [name, port] : inputs_) {
+            oldCallbacks[name] = port->callback();
+            port->setCallback(nullptr); // an input the new instance does not use delivers to nobody
+        }
+        std::vector<TimerId> oldTimers = std::move(timers_);
+        timers_.clear();
+        std::map<std::string, PropertyValue> oldProperties;
+        std::map<std::string, std::string> oldMetrics;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            oldMetrics = metrics_;
+            oldProperties = std::move(properties_);
+            properties_ = std::move(newProperties);
+        }
+        type_ = &newType;
+
+        const auto t0 = std::chrono::steady_clock::now();
+        std::unique_ptr<Component> fresh;
+        std::string stage = "constructor";
+        std::string error = attempt([&] { fresh = newType.create(); });
+        if (error.empty()) {
+            fresh->attach(this);
+            stage = "onInit";
+            error = attempt([&] { fresh->onInit(); });
+        }
+        if (error.empty() && !state.empty()) {
+            stage = "restoreState";
+            error = attempt([&] { fresh->restoreState(state); });
+        }
+        if (error.empty() && was == State::Connected) {
+            stage = "onConnect";
+            error = attempt([&] { fresh->onConnect(); });
+        }
+        result.startMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+
+        if (!error.empty()) {
+            // Break nothing: the old instance's callbacks, timers, properties and type come back.
+            for (TimerId id : timers_) executor_.cancel(id);
+            timers_ = std::move(oldTimers);
+            for (auto& [name, port] : inputs_) port->setCallback(oldCallbacks[name]);
+            {
+                std::lock_guard<std::mutex> lock(mutex_);
+                properties_ = std::move(oldProperties);
+                metrics_ = std::move(oldMetrics);
+            }
+            type_ = &oldType;
+            if (fresh) attempt([&] { fresh.reset(); });
+            result.message = fmt::format("the new {} ({}) failed in {}: {}; the running instance ({}) goes on",
+                                         newType.manifest.type, result.newBuildId, stage, error, result.oldBuildId);
+            logger_->error("swap refused: {}", result.message);
+            return;
+        }
+        // The new instance runs; the old one is told to exit and destroyed. Its library stays loaded.
+        for (TimerId id : oldTimers) executor_.cancel(id);
+        if (was != State::Failed) {
+            if (std::string e = attempt([&] { instance_->onExit(); }); !e.empty()) {
+                logger_->warn("the replaced instance's onExit threw: {}", e);
+            }
+        }
+        attempt([&] { instance_.reset(); });
+        instance_ = std::move(fresh);
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            previousBuildId_ = result.oldBuildId;
+            if (was == State::Failed) lastError_.clear();
+        }
+        ++swaps_;
+        result.ok = true;
+        result.message = fmt::format("{} -> {} ({}), new instance started in {:.1f} ms{}", result.oldBuildId,
+                                     result.newBuildId, newType.manifest.type, result.startMs, notes);
+        logger_->info("swapped: {}", result.message);
+        if (was == State::Failed) {
+            setState(State::Initialized);
+            updateConnection();
+        } else if (changed_) {
+            changed_();
+        }
+    });
+    return result;
 }
 
 }  // namespace smx::detail

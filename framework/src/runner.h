@@ -27,7 +27,8 @@ class ComponentRunner : public ComponentContext
     State state() const { return state_.load(); }
     std::string lastError() const;
     const ComponentConfig& config() const { return config_; }
-    const ComponentType& type() const { return type_; }
+    // The type of the running instance (after a hot swap, the new one).
+    const ComponentType& type() const { return *type_.load(); }
     Component* instance() const { return instance_.get(); }
     std::vector<PortBase*> ports() const;
     std::map<std::string, std::string> metrics() const;
@@ -36,12 +37,28 @@ class ComponentRunner : public ComponentContext
     // Applies a validated value on the component's thread, between two messages; then the changed hook.
     void setProperty(const std::string& name, PropertyValue value);
 
+    // Hot swap, make-before-break: between two messages, on the component's thread, an instance of
+    // `type` takes over the ports (their DDS readers and writers stay): the old instance's
+    // saveState, the new one's onInit, restoreState and (when connected) onConnect; only when all
+    // of them succeed the old instance gets onExit and is destroyed. Otherwise the new instance is
+    // discarded and the old one goes on as before; `message` says why.
+    struct SwapResult
+    {
+        bool ok = false;
+        std::string message;
+        double startMs = 0;  // the new instance's onInit + restoreState + onConnect
+        std::string oldBuildId, newBuildId;
+    };
+    SwapResult swap(const ComponentType& type);
+    std::string previousBuildId() const;
+    uint32_t swaps() const { return swaps_.load(); }
+
     // ComponentContext
     const std::string& componentName() const override { return config_.name; }
     PortImpl& port(const std::string& name, const msg::MessageType& type, bool input) override;
     const PropertyValue& propertyValue(const std::string& name) const override;
     TimerId every(std::chrono::nanoseconds period, std::function<void()> task) override;
-    void cancel(TimerId id) override { executor_.cancel(id); }
+    void cancel(TimerId id) override;
     spdlog::logger& logger() override { return *logger_; }
     void setMetric(const std::string& key, const std::string& value) override;
 
@@ -53,9 +70,13 @@ class ComponentRunner : public ComponentContext
     bool guard(const char* what, const std::function<void()>& fn);
     void setState(State s);
     void fail(const std::string& message);
+    // The checks of swap(): ports the new type declares must be the running ones.
+    std::string incompatibility(const ComponentType& type) const;
+    // The current values carried over to `type`'s properties (defaults for new ones).
+    std::map<std::string, PropertyValue> carriedProperties(const ComponentType& type, std::string& notes) const;
 
     const ComponentConfig& config_;
-    const ComponentType& type_;
+    std::atomic<const ComponentType*> type_;
     dds::Participant& participant_;
     std::shared_ptr<spdlog::logger> logger_;
     std::function<void()> changed_;
@@ -67,6 +88,9 @@ class ComponentRunner : public ComponentContext
     std::map<std::string, std::unique_ptr<InputPort>> inputs_;
     std::map<std::string, std::unique_ptr<OutputPort>> outputs_;
     std::unique_ptr<Component> instance_;
+    std::vector<TimerId> timers_;  // the instance's timers (component thread only)
+    std::string previousBuildId_;  // guarded by mutex_
+    std::atomic<uint32_t> swaps_{0};
     Executor executor_;
 };
 

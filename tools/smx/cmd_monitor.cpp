@@ -2,6 +2,7 @@
 // (the ComponentStatus every host publishes on smx/monitor/status, TRANSIENT_LOCAL, at 1 Hz and
 // on every change).
 #include "common.h"
+#include "topic_reader.h"
 
 #include <smx/dds.h>
 #include <smx/host.h>
@@ -16,6 +17,7 @@
 #include <csignal>
 #include <ctime>
 #include <iostream>
+#include <set>
 #include <map>
 #include <tuple>
 
@@ -70,6 +72,8 @@ nlohmann::json toJson(const msg::ComponentStatus& s, const MonitorOptions& o)
     j["stale"] = ageSeconds(s) > o.stale;
     j["age_s"] = ageSeconds(s);
     j["build_id"] = s.build_id();
+    j["previous_build_id"] = s.previous_build_id();
+    j["swaps"] = s.swaps();
     j["last_error"] = s.last_error();
     j["cpu_percent"] = s.cpu_percent();
     j["rss_bytes"] = s.rss_bytes();
@@ -99,6 +103,13 @@ std::string shortType(const std::string& t)
     return pos == std::string::npos ? t : t.substr(pos + 2);
 }
 
+// After a hot swap: the build that ran before, and how many swaps there were.
+std::string swapped(const msg::ComponentStatus& s)
+{
+    if (s.swaps() == 0) return {};
+    return fmt::format(" (swapped {}x, was {})", s.swaps(), s.previous_build_id());
+}
+
 // The tree for a terminal.
 std::string tree(const StatusWatcher::Statuses& all, const MonitorOptions& o, int domain)
 {
@@ -121,8 +132,8 @@ std::string tree(const StatusWatcher::Statuses& all, const MonitorOptions& o, in
             out += fmt::format("  process {} on {} pid {}: cpu {:.1f} %, rss {}\n", process, s.hostname(), s.pid(),
                                s.cpu_percent(), megabytes(s.rss_bytes()));
         }
-        out += fmt::format("    {:<14} {:<22} {:<12} build {}\n", s.component_name(), s.component_type(),
-                           stateOf(s, o), s.build_id());
+        out += fmt::format("    {:<14} {:<22} {:<12} build {}{}\n", s.component_name(), s.component_type(),
+                           stateOf(s, o), s.build_id(), swapped(s));
         if (!s.last_error().empty()) out += fmt::format("      error: {}\n", s.last_error());
         for (const auto& p : s.ports()) {
             out += fmt::format("      {:<3} {:<14} {:<28} {:<18} {:>8} msgs {:>8.1f} Hz", p.is_input() ? "in" : "out",
@@ -149,7 +160,7 @@ std::string lines(const StatusWatcher::Statuses& all, const MonitorOptions& o)
             ports += fmt::format(" {}:{}={:.1f}Hz/{}", p.is_input() ? "in" : "out", p.name(), p.rate_hz(), p.count());
         out += fmt::format("{} {}/{}/{} {} {} cpu={:.1f}% rss={} build={}{}{}\n", clock, s.scenario(), s.process(),
                            s.component_name(), s.component_type(), stateOf(s, o), s.cpu_percent(),
-                           megabytes(s.rss_bytes()), s.build_id(), ports,
+                           megabytes(s.rss_bytes()), s.build_id() + swapped(s), ports,
                            s.last_error().empty() ? "" : " error=\"" + s.last_error() + "\"");
     }
     return out;
@@ -159,26 +170,39 @@ std::string lines(const StatusWatcher::Statuses& all, const MonitorOptions& o)
 int monitor(const MonitorOptions& o)
 {
     const int domain = dds::resolveDomain(o.domain, std::nullopt);
-    dds::Participant participant(domain);
+    Discovery discovery; // the hosts' status writers, to know whose status is still to come
+    dds::Participant participant(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
     StatusWatcher watcher(participant);
     if (o.once) {
-        // Statuses are TRANSIENT_LOCAL: each host's latest arrives once its writer is matched, which
-        // discovery may take a while for. Collect for --wait seconds and on while components still
-        // turn up (none new for 1 s), at most three times as long.
+        // Statuses are TRANSIENT_LOCAL: each host's latest arrives once its writer is matched.
+        // Discovery takes from a few hundred ms to seconds on a busy machine, so collect until every
+        // host participant discovered (named "smx host <process>") has delivered, at most three
+        // times --wait; with no host at all, give up after --wait.
         const auto t0 = std::chrono::steady_clock::now();
         auto lastNew = t0;
-        size_t seen = 0;
+        size_t seen = 0, lastHosts = 0;
         for (;;) {
             if (stopSignalWithin(0.1)) break;
             const auto now = std::chrono::steady_clock::now();
-            const size_t n = watcher.latest().size();
-            if (n != seen) {
-                seen = n;
+            const auto latest = watcher.latest();
+            std::set<std::pair<std::string, int32_t>> hosts;
+            for (const auto& [key, s] : latest) hosts.insert({s.hostname(), s.pid()});
+            size_t hostParticipants = 0;
+            for (const auto& [id, name] : discovery.participants()) {
+                if (name.rfind(dds::kHostParticipantPrefix, 0) == 0) ++hostParticipants;
+            }
+            if (latest.size() != seen || hostParticipants != lastHosts) {
+                seen = latest.size();
+                lastHosts = hostParticipants;
                 lastNew = now;
             }
             const double elapsed = std::chrono::duration<double>(now - t0).count();
+            const double quiet = std::chrono::duration<double>(now - lastNew).count();
             if (elapsed >= 3 * o.wait) break;
-            if (elapsed >= o.wait && std::chrono::duration<double>(now - lastNew).count() >= 1.0) break;
+            // Every host discovered has delivered, and no new one for longer than the participants'
+            // announcement period (0.5 s, config/dds/smx_qos.xml), in which a missed host re-announces.
+            if (hostParticipants > 0 && hosts.size() >= hostParticipants && quiet >= 0.6) break;
+            if (elapsed >= o.wait && hostParticipants == 0 && quiet >= 1.0) break; // no host on the domain
         }
         const auto all = watcher.latest();
         if (o.json) {

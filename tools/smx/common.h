@@ -42,5 +42,6 @@ void addTest(CLI::App& app, int& status);  // execs smx_test
 // Replaces this process by the program `name` next to it (or on PATH), with `args`; sets status on failure.
 void execSibling(const std::string& name, const std::vector<std::string>& args, int& status);
 void addSet(CLI::App* component, int& status); // smx component set
+void addSwap(CLI::App& app, int& status);
 
 }  // namespace smx::cli

@@ -23,6 +23,7 @@ int main(int argc, char** argv)
     smx::cli::addRecord(app, status);
     smx::cli::addReplay(app, status);
     smx::cli::addTest(app, status);
+    smx::cli::addSwap(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -7,6 +7,7 @@
 #include <smx/msg/types.h>
 
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastrtps/rtps/participant/ParticipantDiscoveryInfo.h>
 #include <fastrtps/rtps/reader/ReaderDiscoveryInfo.h>
 #include <fastrtps/rtps/writer/WriterDiscoveryInfo.h>
 
@@ -44,6 +45,25 @@ class Discovery : public dds::fdds::DomainParticipantListener
     {
         update(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
                info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER, false);
+    }
+    void on_participant_discovery(dds::fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override
+    {
+        const std::string id = guid(info.info.m_guid);
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
+                participants_[id] = info.info.m_participantName.to_string();
+            } else if (info.status != rtps::ParticipantDiscoveryInfo::CHANGED_QOS_PARTICIPANT) {
+                participants_.erase(id);  // removed, dropped or ignored
+            }
+        }
+        cv_.notify_all();
+    }
+    // Remote participants by GUID: their names.
+    std::map<std::string, std::string> participants() const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return participants_;
     }
     std::map<std::string, TopicInfo> topics() const
     {
@@ -89,6 +109,7 @@ class Discovery : public dds::fdds::DomainParticipantListener
     mutable std::mutex mutex_;
     std::condition_variable cv_;
     std::map<std::string, TopicInfo> topics_;
+    std::map<std::string, std::string> participants_;
 };
 
 // A reader of any smx type on a topic, calling `fn` on a DDS thread for every sample.

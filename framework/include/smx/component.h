@@ -50,6 +50,12 @@ class Component
     // Shutdown.
     virtual void onExit() {}
 
+    // Hot swap (smx swap): the running instance's state, handed to its replacement's
+    // restoreState after the replacement's onInit and before its onConnect. A byte string, so that
+    // it crosses between builds of a library; empty (the default): nothing is carried over.
+    virtual std::string saveState() { return {}; }
+    virtual void restoreState(const std::string& /*state*/) {}
+
     const std::string& name() const { return ctx().componentName(); }
     void attach(ComponentContext* ctx) { ctx_ = ctx; }
 

@@ -41,14 +41,18 @@ void loadQosProfiles();
 // --domain, else $SMX_DOMAIN, else the scenario's `domain:`, else 0.
 int resolveDomain(std::optional<int> cli, std::optional<int> scenario);
 
+// The participant name prefix of every `smx host` (monitors count the hosts they discover by it).
+inline const std::string kHostParticipantPrefix = "smx host ";
+
 // A participant with one publisher and one subscriber, owning every entity it creates.
 class Participant
 {
   public:
     // `profile` empty: Fast DDS's built-in defaults (for benchmarks against raw Fast DDS).
+    // `name`, when given, replaces the profile's participant name (hosts: "smx host <process>").
     explicit Participant(int domain, const std::string& profile = kParticipantProfile,
                          fdds::DomainParticipantListener* listener = nullptr,
-                         fdds::StatusMask mask = fdds::StatusMask::none());
+                         fdds::StatusMask mask = fdds::StatusMask::none(), const std::string& name = {});
     ~Participant();
     Participant(const Participant&) = delete;
     Participant& operator=(const Participant&) = delete;
