@@ -62,10 +62,12 @@ struct Publisher
         writer->set_listener(nullptr);
         ctx.participant.deleteWriter(writer);
     }
-    // `subscribers` < 0: one more than this process's own readers of the topic.
+    // `subscribers` < 0: every reader of the topic discovered so far (this process's own included,
+    // as discovery reports them), at least one.
     bool waitSubscribers(int subscribers, Clock::time_point deadline, std::string* why)
     {
-        const int n = subscribers >= 0 ? subscribers : ctx.ownReaders[topic] + 1;
+        const int discovered = int(ctx.graph.topic(topic).readers.size());
+        const int n = subscribers >= 0 ? subscribers : std::max({1, ctx.ownReaders[topic], discovered});
         if (matched.waitFor(ctx, n, deadline, why)) return true;
         if (why->empty()) *why = fmt::format("{}: {} of {} subscribers matched by the timeout", topic, matched.count(), n);
         return false;
