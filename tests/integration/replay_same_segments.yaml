@@ -2,9 +2,9 @@
 # segments are recorded (smx record), then LCCP runs alone, the recorded clouds are published into
 # it with their headers, and its new segments are recorded and compared with the first ones,
 # cloud by cloud (cloud_seq is the cloud's header.seq, kept by the replay).
-# Compared: the segment graph (adjacency edges), the ground points and the warning. Not the
-# per-segment point counts: LCCP itself gives different point counts for one cloud segmented twice
-# in the same process (measured: segments[0].points 688 vs 491), so they cannot match a replay.
+# Compared: every segment (label, points, supervoxels, centroid, bounding box), the adjacency
+# edges, the ground points and the warning. (LCCP numbers segments by their first pixel; with
+# PCL's own numbering one cloud segmented twice got permuted labels.)
 name: replay_same_segments
 timeout: 90
 steps:
@@ -31,5 +31,5 @@ steps:
       b: "${tmp}/replayed.mcap"
       topic: /perception/lccp/segments
       key: cloud_seq
-      fields: [edge_a, edge_b, ground_points, warning]
+      fields: [segments, edge_a, edge_b, ground_points, warning]
       min_matched: 15

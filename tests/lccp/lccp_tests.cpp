@@ -314,3 +314,32 @@ TEST_CASE("milk_cartoon_all_small_clorox.pcd with ground removal has at least 3 
         if (!camera) CHECK(big >= 3);
     }
 }
+
+TEST_CASE("one cloud segmented again, after other allocations, gets the same labels (numbered by first pixel)")
+{
+    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    if (!std::filesystem::exists(path)) {
+        WARN("skipped: " << path << " not found");
+        return;
+    }
+    Cloud cloud;
+    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
+    const LccpSegmenter segmenter(LccpParams::preset(smx::lccp::Preset::P1));
+    const LccpResult first = segmenter.segment(cloud);
+    REQUIRE(first.segments.size() > 10);
+    // PCL orders supervoxel voxels by address: other allocations in between permuted its labels
+    // (measured before the renumbering: 237,490 of 307,200 labels differed on the second run).
+    std::vector<std::vector<char>> heap;
+    for (int i = 0; i < 3000; ++i) heap.emplace_back(64 + i % 300);
+    const LccpResult again = segmenter.segment(cloud);
+    CHECK(again.labels == first.labels);
+    REQUIRE(again.segments.size() == first.segments.size());
+    for (std::size_t i = 0; i < first.segments.size(); ++i) CHECK(again.segments[i].points == first.segments[i].points);
+    // Labels 1..N appear in order of their first pixel.
+    uint32_t next = 1;
+    for (uint32_t l : first.labels) {
+        if (l == 0 || l < next) continue;
+        CHECK(l == next);
+        ++next;
+    }
+}

@@ -88,6 +88,7 @@ void collectSegments(const Cloud& cloud, std::vector<uint32_t>& labels,
     struct Acc
     {
         uint32_t n = 0;
+        std::size_t first = 0; // its first point, row-major
         double sx = 0, sy = 0, sz = 0;
         std::array<float, 3> lo{}, hi{};
     };
@@ -96,15 +97,21 @@ void collectSegments(const Cloud& cloud, std::vector<uint32_t>& labels,
         if (labels[i] == 0) continue;
         const auto& p = cloud[i];
         Acc& a = acc[labels[i]];
-        if (a.n == 0) a.lo = a.hi = {p.x, p.y, p.z};
+        if (a.n == 0) a.lo = a.hi = {p.x, p.y, p.z}, a.first = i;
         ++a.n;
         a.sx += p.x, a.sy += p.y, a.sz += p.z;
         const std::array<float, 3> v{p.x, p.y, p.z};
         for (int k = 0; k < 3; ++k)
             a.lo[k] = std::min(a.lo[k], v[k]), a.hi[k] = std::max(a.hi[k], v[k]);
     }
+    // Numbered 1..N in the order of their first point: PCL's supervoxel (hence segment) labels
+    // follow the order of memory addresses, so one cloud segmented twice got permuted labels.
+    std::vector<std::pair<std::size_t, uint32_t>> order;
+    for (const auto& [raw, a] : acc) order.emplace_back(a.first, raw);
+    std::sort(order.begin(), order.end());
     std::map<uint32_t, uint32_t> newLabel;
-    for (const auto& [raw, a] : acc) {
+    for (const auto& [first, raw] : order) {
+        const Acc& a = acc.at(raw);
         Segment s;
         s.label = static_cast<uint32_t>(r.segments.size() + 1);
         s.points = a.n;
