@@ -210,4 +210,39 @@ std::string summarize(const Control& m, bool full)
                     full, "");
 }
 
+std::string summarize(const CollisionEvent& m, bool full)
+{
+    return withFull(summarize(m.header()) +
+                        fmt::format(" {} region {}x{}+{}+{}, {} clusters", m.collision() ? "COLLISION" : "no collision",
+                                    m.region_width(), m.region_height(), m.region_x(), m.region_y(), m.clusters()) +
+                        (m.cluster() >= 0 ? fmt::format(", cluster {}: {}/{} px in region, fingertip {}", m.cluster(),
+                                                        m.region_pixels(), m.cluster_pixels(), m.fingertip())
+                                          : std::string()) +
+                        fmt::format(" ({:.1f} ms)", m.step_ms()),
+                    full, "contact_point: " + vec(m.contact_point()));
+}
+
+std::string summarize(const GraspCorrection& m, bool full)
+{
+    return withFull(summarize(m.header()) + fmt::format(" correction {} of grasp #{} by {} (finger {}): t {} r {}",
+                                                        m.attempt(), m.command_seq(), m.strategy(), m.fingertip(),
+                                                        vec(m.translation()), vec(m.rotation())),
+                    full, "grasp: " + pose(m.grasp()));
+}
+
+std::string summarize(const GraspOutcome& m, bool full)
+{
+    return withFull(summarize(m.header()) + fmt::format(" grasp #{} {}: {} collisions, {} corrections{}", m.command_seq(),
+                                                        m.success() ? "succeeded" : "failed", m.collisions(),
+                                                        m.corrections(), m.message().empty() ? "" : " - " + m.message()),
+                    full, "");
+}
+
+std::string summarize(const ObjectMotionCommand& m, bool full)
+{
+    return withFull(summarize(m.header()) + fmt::format(" move object {} by {} in {:.2f} s", m.object_id(),
+                                                        vec(m.displacement()), m.duration()),
+                    full, "");
+}
+
 }  // namespace smx::msg

@@ -291,6 +291,46 @@ const std::map<std::string, std::function<void()>>& handWritten()
                                             {"grasp.orientation.z", "0.25"},
                                             {"speed", "0.3"}}));
          }},
+        {"smx::msg::CollisionEvent",
+         [] {
+             msg::CollisionEvent e;
+             e.header(header(7));
+             e.collision(true), e.region_x(300), e.region_y(-20), e.region_width(64), e.region_height(48);
+             e.clusters(3), e.cluster(2), e.cluster_pixels(900), e.region_pixels(612), e.fingertip(4);
+             e.contact_point(vec(0.1, -0.2, 0.75)), e.step_ms(21.5);
+             checkViaFastDds(e, withHeader({{"collision", "true"},
+                                            {"region_y", "-20"},
+                                            {"region_pixels", "612"},
+                                            {"cluster", "2"},
+                                            {"contact_point.z", "0.75"},
+                                            {"step_ms", "21.5"}}));
+         }},
+        {"smx::msg::GraspCorrection",
+         [] {
+             msg::GraspCorrection c;
+             c.header(header(7));
+             c.command_seq(12), c.attempt(2), c.strategy("rotation"), c.fingertip(-1);
+             c.translation(vec(0, 0.025, 0)), c.rotation(vec(0, 0, 0.436)), c.grasp(pose(5));
+             checkViaFastDds(c, withHeader({{"command_seq", "12"},
+                                            {"strategy", "rotation"},
+                                            {"fingertip", "-1"},
+                                            {"rotation.z", "0.436"},
+                                            {"grasp.position.x", "5"}}));
+         }},
+        {"smx::msg::GraspOutcome",
+         [] {
+             msg::GraspOutcome o;
+             o.header(header(7));
+             o.command_seq(12), o.success(false), o.collisions(3), o.corrections(2), o.message("gave up");
+             checkViaFastDds(o, withHeader({{"success", "false"}, {"collisions", "3"}, {"message", "gave up"}}));
+         }},
+        {"smx::msg::ObjectMotionCommand",
+         [] {
+             msg::ObjectMotionCommand m;
+             m.header(header(7));
+             m.object_id(3), m.displacement(vec(0.005, 0, 0)), m.duration(0.5);
+             checkViaFastDds(m, withHeader({{"object_id", "3"}, {"displacement.x", "0.005"}, {"duration", "0.5"}}));
+         }},
         {"smx::msg::SecMatrix",
          [] {
              msg::SecMatrix m;

@@ -24,5 +24,9 @@ std::string summarize(const ComponentStatus& m, bool full);
 std::string summarize(const LogRecord& m, bool full);
 std::string summarize(const Control& m, bool full);
 std::string summarize(const ControlReply& m, bool full);
+std::string summarize(const CollisionEvent& m, bool full);
+std::string summarize(const GraspCorrection& m, bool full);
+std::string summarize(const GraspOutcome& m, bool full);
+std::string summarize(const ObjectMotionCommand& m, bool full);
 
 }  // namespace smx::msg
