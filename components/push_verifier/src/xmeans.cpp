@@ -8,10 +8,10 @@ namespace smx::push {
 namespace {
 
 // k-means++ seeding, then Lloyd iterations.
-Clustering kmeans(const std::vector<Eigen::Vector3f>& pts, int k, const XMeansParams& p)
+template <int D> ClusteringOf<D> kmeans(const std::vector<PointOf<D>>& pts, int k, const XMeansParams& p)
 {
     std::mt19937 rng(p.seed + uint32_t(k));
-    Clustering c;
+    ClusteringOf<D> c;
     c.k = k;
     c.centres.push_back(pts[std::uniform_int_distribution<size_t>(0, pts.size() - 1)(rng)]);
     std::vector<double> d2(pts.size());
@@ -42,7 +42,7 @@ Clustering kmeans(const std::vector<Eigen::Vector3f>& pts, int k, const XMeansPa
             moved = moved || best != c.assignment[i];
             c.assignment[i] = best;
         }
-        std::vector<Eigen::Vector3f> sum(c.k, Eigen::Vector3f::Zero());
+        std::vector<PointOf<D>> sum(c.k, PointOf<D>::Zero());
         std::vector<size_t> n(c.k, 0);
         for (size_t i = 0; i < pts.size(); ++i) {
             sum[c.assignment[i]] += pts[i];
@@ -58,9 +58,9 @@ Clustering kmeans(const std::vector<Eigen::Vector3f>& pts, int k, const XMeansPa
 
 }  // namespace
 
-double bicScore(const std::vector<Eigen::Vector3f>& pts, const Clustering& c)
+template <int D> double bicScoreOf(const std::vector<PointOf<D>>& pts, const ClusteringOf<D>& c)
 {
-    const double R = double(pts.size()), K = c.k, M = 3;
+    const double R = double(pts.size()), K = c.k, M = D;
     if (R <= K) return -std::numeric_limits<double>::infinity();
     double sse = 0;
     std::vector<double> Rn(c.k, 0);
@@ -80,17 +80,22 @@ double bicScore(const std::vector<Eigen::Vector3f>& pts, const Clustering& c)
     return logL - params / 2 * std::log(R);
 }
 
-Clustering xmeans(const std::vector<Eigen::Vector3f>& points, const XMeansParams& p)
+template <int D> ClusteringOf<D> xmeansOf(const std::vector<PointOf<D>>& points, const XMeansParams& p)
 {
-    Clustering best;
+    ClusteringOf<D> best;
     if (int(points.size()) < p.minClusters) return best;
     best.bic = -std::numeric_limits<double>::infinity();
     for (int k = p.minClusters; k <= p.maxClusters && k <= int(points.size()); ++k) {
-        Clustering c = kmeans(points, k, p);
-        c.bic = bicScore(points, c);
+        ClusteringOf<D> c = kmeans<D>(points, k, p);
+        c.bic = bicScoreOf<D>(points, c);
         if (c.bic > best.bic) best = std::move(c);
     }
     return best;
 }
+
+template ClusteringOf<2> xmeansOf<2>(const std::vector<PointOf<2>>&, const XMeansParams&);
+template ClusteringOf<3> xmeansOf<3>(const std::vector<PointOf<3>>&, const XMeansParams&);
+template double bicScoreOf<2>(const std::vector<PointOf<2>>&, const ClusteringOf<2>&);
+template double bicScoreOf<3>(const std::vector<PointOf<3>>&, const ClusteringOf<3>&);
 
 }  // namespace smx::push
