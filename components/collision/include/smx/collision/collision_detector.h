@@ -1,0 +1,228 @@
+// Visual collision detection (Schiebener, Vahrenkamp, Asfour, "Visual Collision Detection for Corrective
+// Movements during Grasping on a Humanoid Robot", in the deliverable's section 2.3): dense optical flow
+// between consecutive images (III-B), x-means clustering of the flow vectors (III-C), the hand and arm
+// masked out, the region in front of the hand, a collision when a cluster has a_i / n_i > 0.5 there
+// (III-C), and the fingertip closest to the moving object (IV-A).
+// Plain data in, plain data out: no DDS. Every step is a free function so that it can be tested alone;
+// CollisionDetector keeps the previous image and hand pose and runs them in order.
+#pragma once
+
+#include <smx/push/xmeans.h>
+
+#include <Eigen/Core>
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace smx::collision {
+
+// Pinhole intrinsics in pixels of the image they are used with (defaults: a VGA Kinect).
+struct Intrinsics
+{
+    float fx = 525.0f, fy = 525.0f, cx = 319.5f, cy = 239.5f;
+
+    // The same camera for an image resized by s (OpenCV's pixel-centre convention).
+    Intrinsics scaled(float s) const { return {fx * s, fy * s, (cx + 0.5f) * s - 0.5f, (cy + 0.5f) * s - 0.5f}; }
+    // False for points at or behind z = 1 cm.
+    bool project(const Eigen::Vector3f& p, cv::Point2f& px) const;
+    Eigen::Vector3f backProject(const cv::Point2f& px, float z) const;
+};
+
+// The tracked hand in the camera frame (the paper's particle filter, III-A, gives position, orientation
+// and fingertips): palm position, the unit approach direction of the palm (the component takes it as
+// the palm frame's x axis), fingertip positions. Metres.
+struct HandState
+{
+    Eigen::Vector3f palm = Eigen::Vector3f::Zero();
+    Eigen::Vector3f approach = Eigen::Vector3f::UnitZ();
+    std::vector<Eigen::Vector3f> fingertips;
+};
+
+struct CollisionParams
+{
+    // The speed setting: flow, texture, clustering and counting run on the image resized by this factor
+    // (paper silent; it ran at 2-3 Hz, section V). 0.5 = 320x240 for VGA, the setting the benchmark's
+    // 25 Hz target is measured with (tools/bench, smx_bench_collision).
+    float scale = 0.5f;
+
+    // III-B: Farneback's method [19] as implemented in OpenCV; the paper gives no parameters, these are
+    // OpenCV's sample values (fback.cpp) at the processing scale.
+    double pyr_scale = 0.5;
+    int levels = 3;
+    int winsize = 15;
+    int iterations = 3;
+    int poly_n = 5;
+    double poly_sigma = 1.2;
+
+    // III-B: "in larger monotone image regions it does not return any values": pixels whose mean squared
+    // intensity gradient over a texture_window x texture_window box (processing px) is below
+    // min_texture^2 (grey levels per full-resolution pixel) are left out of the counts.
+    float min_texture = 2.0f;
+    int texture_window = 7;
+
+    // III-C: x-means [20] of the flow vectors (k-means for each k, best BIC). Paper silent on the range;
+    // k = 1 lets a scene that moves as a whole be one cluster. Run on a grid subsample (every grid_step
+    // processing px), then every pixel goes to its nearest centre.
+    push::XMeansParams xmeans{1, 6, 20, 1};
+    int grid_step = 4;
+
+    // III-C notes that the static scene's flow "is not equal throughout the image" under camera motion;
+    // paper silent on what to do. Choice: a homography (exact for a rotating head) is fitted by RANSAC to
+    // the flow outside the hand mask and outside the region, and subtracted before clustering.
+    bool compensate_ego_motion = true;
+    double ego_ransac_threshold = 1.0; // full-resolution px
+
+    // III-C: "adding a translation into the direction into which the hand is currently moving": paper
+    // silent on its length. 6 cm: about half an object's size plus the fingers ahead of the palm.
+    float region_offset = 0.06f; // m
+    // III-C: "a quadratic area ... which has roughly the size of the object" (footnote 3: from the model
+    // and the distance). 10 cm: the size of the paper's test objects.
+    float region_size = 0.10f; // m
+    // III-C: collision when a_i / n_i > 0.5.
+    float ratio_threshold = 0.5f;
+    // Paper silent: guards against tiny clusters and noise. A colliding cluster also needs a_i at least
+    // this fraction of the region's counted pixels, and a flow differing from that of the largest
+    // cluster (the scene) by at least min_flow_difference full-resolution px.
+    float min_region_fraction = 0.05f;
+    float min_flow_difference = 0.5f; // px
+
+    // III-C: "the image area covered by hand and arm ... is not taken into account". The paper has the
+    // tracked hand model; here: discs around the palm and each fingertip, and a band from the palm back
+    // against the approach direction (the forearm), in both images of the pair, dilated by mask_margin_px
+    // (full-resolution px; Farneback's window smears the hand's flow into its neighbours).
+    float palm_radius = 0.06f;      // m
+    float fingertip_radius = 0.02f; // m
+    float arm_radius = 0.05f;       // m
+    float arm_length = 0.40f;       // m
+    float mask_margin_px = 10.0f;   // px
+
+    // The hand's motion direction comes from its palm positions in consecutive frames; below this
+    // displacement the previous direction is kept (at the start: the approach direction).
+    float min_hand_motion = 0.001f; // m
+
+    Intrinsics intrinsics; // of the full-resolution image
+};
+
+// The region in front of the hand (III-C), in pixels of the image it was computed for.
+struct Region
+{
+    cv::Rect rect;                               // clipped to the image; empty when not in view
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero(); // camera frame, m
+    cv::Point2f centre_px;
+    bool in_view = false;
+};
+
+struct ClusterStats
+{
+    Eigen::Vector2f flow = Eigen::Vector2f::Zero(); // centre, full-resolution px per frame
+    uint32_t n = 0;                                  // n_i: counted pixels in the whole image
+    uint32_t a = 0;                                  // a_i: of them inside the region
+};
+
+struct FlowClustering
+{
+    cv::Mat labels; // CV_32S, one per pixel, -1 where not counted (no texture); 0..k-1 otherwise
+    int k = 0;
+    std::vector<Eigen::Vector2f> centres; // in the flow's units
+    int samples = 0;                      // grid points given to x-means
+};
+
+struct CollisionResult
+{
+    bool collision = false;
+    cv::Rect region; // full-resolution px
+    int clusters = 0;
+    int cluster = -1;                       // the colliding cluster
+    uint32_t cluster_pixels = 0;            // n_i (processing-scale pixels)
+    uint32_t region_pixels = 0;             // a_i
+    int fingertip = -1;                     // index into HandState::fingertips
+    Eigen::Vector3f contact_point = Eigen::Vector3f::Zero(); // camera frame, m
+    std::vector<ClusterStats> stats;        // per cluster
+    Eigen::Vector3f motion_direction = Eigen::Vector3f::Zero();
+    double step_ms = 0, flow_ms = 0, cluster_ms = 0, decision_ms = 0;
+    std::string warning; // non-empty when no decision could be made (first image, region not in view, ...)
+};
+
+// --- The steps (each on images of one resolution with its intrinsics) --------------------------------
+
+// 8-bit grey image resized by scale (INTER_AREA); input CV_8UC3 (any channel order) or CV_8UC1.
+cv::Mat toGrey(const cv::Mat& image, float scale);
+
+// III-B: Farneback flow prev -> next, CV_32FC2, in pixels of these images.
+cv::Mat denseFlow(const cv::Mat& prevGrey, const cv::Mat& nextGrey, const CollisionParams& p);
+
+// III-B: pixels with texture (CV_8U, 255 = counted). gradient_scale converts the image's gradients to
+// full-resolution grey levels per pixel (= the processing scale).
+cv::Mat textureMask(const cv::Mat& grey, const CollisionParams& p, float gradient_scale);
+
+// Hand and arm mask (CV_8U, 255 = hand or arm) of one hand pose, for an image of this size and intrinsics.
+// margin_px is added to every radius.
+void drawHandMask(cv::Mat& mask, const HandState& hand, const Intrinsics& K, const CollisionParams& p,
+                  float margin_px);
+
+// III-C: the hand position plus region_offset along the unit motion direction, projected; a square of
+// region_size at that depth, clipped to the image.
+Region regionInFront(const HandState& hand, const Eigen::Vector3f& motion_direction, const Intrinsics& K,
+                     cv::Size image, const CollisionParams& p);
+
+// Subtracts the homography fitted by RANSAC to the flow at the counted pixels outside exclude (the hand
+// mask and the region). Returns false (flow unchanged) when too few points or no fit.
+bool compensateEgoMotion(cv::Mat& flow, const cv::Mat& counted, const cv::Mat& exclude, double threshold_px,
+                         int grid_step);
+
+// III-C: x-means of the flow vectors at the counted pixels on a grid, every counted pixel labelled with its
+// nearest centre.
+FlowClustering clusterFlow(const cv::Mat& flow, const cv::Mat& counted, const CollisionParams& p);
+
+// III-C: a_i and n_i per cluster with the hand mask left out of both, and the decision a_i / n_i > 0.5
+// (with the guards of CollisionParams). flow_to_full converts the centres to full-resolution px.
+void decide(const FlowClustering& c, const cv::Mat& handMask, const cv::Rect& region, const CollisionParams& p,
+            float flow_to_full, CollisionResult& r);
+
+// IV-A: the fingertip closest (in the image) to the cluster's pixels inside the region; contact_point is
+// that nearest pixel back-projected at the fingertip's depth. labels/region/K at the processing scale.
+int closestFingertip(const HandState& hand, const cv::Mat& labels, int cluster, const cv::Rect& region,
+                     const Intrinsics& K, Eigen::Vector3f* contact_point = nullptr);
+
+// --- The whole step -----------------------------------------------------------------------------------
+
+class CollisionDetector
+{
+  public:
+    explicit CollisionDetector(const CollisionParams& p = {}) : p_(p) {}
+
+    const CollisionParams& params() const { return p_; }
+    void setParams(const CollisionParams& p) { p_ = p; }
+    void reset();
+
+    // Feeds the next image (CV_8UC3 or CV_8UC1, full resolution) with the hand pose at its time. The first
+    // image only primes the detector (warning "first image", no collision).
+    CollisionResult detect(const cv::Mat& image, const HandState& hand);
+
+    // Fig. 4 of the paper for the last detect(): the image, the flow as colour, the clusters in distinct
+    // colours with the hand/arm mask darkened and the region box (white; red on a collision).
+    // Empty before the second image.
+    cv::Mat debugPicture() const;
+    bool writeDebugPng(const std::string& file) const;
+
+    // Intermediate results of the last step, at the processing scale.
+    const cv::Mat& flow() const { return flow_; }
+    const FlowClustering& clustering() const { return clustering_; }
+    const cv::Mat& handMask() const { return mask_; }
+
+  private:
+    CollisionParams p_;
+    cv::Mat prevGrey_, image_, flow_, mask_;
+    FlowClustering clustering_;
+    HandState prevHand_;
+    bool havePrev_ = false;
+    Eigen::Vector3f direction_ = Eigen::Vector3f::Zero();
+    CollisionResult last_;
+};
+
+// Flow as colour (hue = direction, value = magnitude / max_px, saturated), CV_8UC3 BGR.
+cv::Mat flowToColour(const cv::Mat& flow, float max_px);
+
+} // namespace smx::collision
