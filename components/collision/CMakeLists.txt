@@ -2,7 +2,7 @@
 # smx_push_verification; smx_collision_plugin: the CollisionDetector component.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d imgcodecs)
 
-add_library(smx_collision SHARED src/collision_detector.cpp)
+add_library(smx_collision SHARED src/collision_detector.cpp src/synthetic_scene.cpp)
 target_include_directories(smx_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_collision PUBLIC smx_push_verification opencv_core PRIVATE opencv_imgproc opencv_video
   opencv_calib3d opencv_imgcodecs)

@@ -75,8 +75,10 @@ struct CollisionParams
     double ego_ransac_threshold = 1.0; // full-resolution px
 
     // III-C: "adding a translation into the direction into which the hand is currently moving": paper
-    // silent on its length. 6 cm: about half an object's size plus the fingers ahead of the palm.
-    float region_offset = 0.06f; // m
+    // silent on its length. 12 cm: the fingertips reach about 8 cm ahead of the palm centre, and an object
+    // touched by a fingertip has its centre about half its size further; the square's back edge then lies
+    // among the fingertips.
+    float region_offset = 0.12f; // m
     // III-C: "a quadratic area ... which has roughly the size of the object" (footnote 3: from the model
     // and the distance). 10 cm: the size of the paper's test objects.
     float region_size = 0.10f; // m
@@ -92,7 +94,7 @@ struct CollisionParams
     // tracked hand model; here: discs around the palm and each fingertip, and a band from the palm back
     // against the approach direction (the forearm), in both images of the pair, dilated by mask_margin_px
     // (full-resolution px; Farneback's window smears the hand's flow into its neighbours).
-    float palm_radius = 0.06f;      // m
+    float palm_radius = 0.05f;      // m
     float fingertip_radius = 0.02f; // m
     float arm_radius = 0.05f;       // m
     float arm_length = 0.40f;       // m

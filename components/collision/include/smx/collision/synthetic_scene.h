@@ -1,0 +1,50 @@
+// Synthetic image pairs for the collision detector's tests and benchmark: a textured background moved by
+// an ego-motion (a 2x3 affine warp between the two frames), textured patches (the object in front of the
+// hand, distractors) moved by their own image motions, and the hand drawn as a textured palm disc and
+// fingertip discs moved with its pose.
+#pragma once
+
+#include <smx/collision/collision_detector.h>
+
+#include <opencv2/core.hpp>
+
+#include <cstdint>
+#include <vector>
+
+namespace smx::collision {
+
+struct SyntheticPatch
+{
+    cv::Rect rect;          // in the first frame, px
+    cv::Point2f motion;     // its image motion to the second frame, px (absolute, ego-motion included)
+    uint32_t seed = 7;      // its texture
+};
+
+struct SyntheticSpec
+{
+    cv::Size size{640, 480};
+    cv::Matx23f ego = cv::Matx23f(1, 0, 3, 0, 1, -2); // background: frame-1 pixel = ego * frame-0 pixel
+    std::vector<SyntheticPatch> patches;
+    bool draw_hand = true;
+    HandState hand0, hand1; // the hand at each frame (camera frame)
+    Intrinsics intrinsics;
+    float palm_radius = 0.04f;      // m, drawn size
+    float fingertip_radius = 0.012f; // m
+    uint32_t seed = 1;
+};
+
+struct SyntheticPair
+{
+    cv::Mat first, second; // CV_8UC3 (BGR)
+};
+
+// A smooth random texture (coarse and fine noise), CV_8UC1 or CV_8UC3.
+cv::Mat syntheticTexture(cv::Size size, uint32_t seed, int channels = 3);
+
+SyntheticPair makeSyntheticPair(const SyntheticSpec& spec);
+
+// A hand at palm (camera frame) approaching along +x of the image with two fingertips 8 cm ahead
+// of the palm, 4 cm above and below it.
+HandState syntheticHand(const Eigen::Vector3f& palm, const Eigen::Vector3f& approach = Eigen::Vector3f::UnitX());
+
+} // namespace smx::collision
