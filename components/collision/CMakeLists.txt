@@ -7,3 +7,5 @@ target_include_directories(smx_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/incl
 target_link_libraries(smx_collision PUBLIC smx_push_verification opencv_core PRIVATE opencv_imgproc opencv_video
   opencv_calib3d opencv_imgcodecs)
 smx_warnings(smx_collision)
+
+smx_plugin(smx_collision_plugin SOURCES src/collision_plugin.cpp LIBS smx_collision smx_convert opencv_imgproc)

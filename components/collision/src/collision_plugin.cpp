@@ -1,0 +1,193 @@
+// CollisionDetector: the smx_collision algorithm behind ports and properties (no algorithm here).
+#include <smx/component.h>
+
+#include <smx/collision/collision_detector.h>
+#include <smx/convert/opencv.h>
+#include <smx/msg/types.h>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+
+namespace smx::collision {
+
+class CollisionDetectorComponent : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Visual collision detection during grasping (Schiebener, Vahrenkamp, Asfour; deliverable "
+                      "section 2.3): Farneback flow, x-means of the flow, a cluster mostly in the region in front "
+                      "of the hand (a_i/n_i > 0.5, III-C) is a collision");
+        m.input<msg::Image>("image").description("camera images, rgb8 or bgr8 (or mono8)");
+        m.input<msg::HandPose>("hand").description(
+            "the tracked hand in the camera frame (frame_id camera); the latest one is used for each image");
+        m.output<msg::CollisionEvent>("collision").description("one per image pair, collision true or false");
+        m.property("fx", 525.0).unit("px").range(1, 1e5).description("focal length x of the image");
+        m.property("fy", 525.0).unit("px").range(1, 1e5).description("focal length y");
+        m.property("cx", 319.5).unit("px").range(-1e5, 1e5).description("principal point x");
+        m.property("cy", 239.5).unit("px").range(-1e5, 1e5).description("principal point y");
+        m.property("scale", 0.5).range(0.05, 1).description(
+            "processing scale: flow and clustering on the image resized by this (the speed setting)");
+        m.property("region_size", 0.10).unit("m").range(0.005, 2).description(
+            "side of the square region in front of the hand, about the object's size (III-C)");
+        m.property("region_offset", 0.12).unit("m").range(0, 2).description(
+            "translation from the palm along its motion to the region's centre (III-C)");
+        m.property("ratio_threshold", 0.5).range(0, 1).description("collision when a_i / n_i > this (III-C)");
+        m.property("min_region_fraction", 0.05).range(0, 1).description(
+            "the colliding cluster's a_i is at least this fraction of the region's counted pixels");
+        m.property("min_flow_difference", 0.5).unit("px").range(0, 100).description(
+            "the colliding cluster's flow differs from the scene's by at least this (full-resolution px)");
+        m.property("compensate_ego_motion", true).description(
+            "subtract a homography fitted to the flow outside hand and region before clustering");
+        m.property("max_clusters", 6).range(1, 20).description("x-means: largest k tried (from 1)");
+        m.property("grid_step", 4).range(1, 64).unit("px").description(
+            "x-means runs on every grid_step-th processing pixel");
+        m.property("min_texture", 2.0).range(0, 255).unit("grey/px").description(
+            "RMS gradient below which a pixel has no flow (III-B) and is not counted");
+        m.property("palm_radius", 0.05).unit("m").range(0, 1).description("hand mask: disc around the palm");
+        m.property("fingertip_radius", 0.02).unit("m").range(0, 1).description("hand mask: disc per fingertip");
+        m.property("arm_radius", 0.05).unit("m").range(0, 1).description("hand mask: forearm band half width");
+        m.property("arm_length", 0.40).unit("m").range(0, 2).description(
+            "hand mask: forearm band length, from the palm against the approach direction");
+        m.property("mask_margin_px", 10.0).unit("px").range(0, 200).description(
+            "added to every mask radius (full-resolution px)");
+        m.enumeration("approach_axis", "x", {"x", "y", "z", "-x", "-y", "-z"})
+            .description("the palm frame's axis that points along the approach");
+        m.property("debug_dir", "").description("where to write Fig. 4 PNGs (empty: none)");
+        m.property("debug_every", 30).range(0, 1000000).description(
+            "with debug_dir: a PNG every Nth image pair besides every collision (0: collisions only)");
+    }
+
+    void onInit() override
+    {
+        out_.emplace(output<msg::CollisionEvent>("collision"));
+        CollisionParams p;
+        p.intrinsics = {float(property<double>("fx")), float(property<double>("fy")), float(property<double>("cx")),
+                        float(property<double>("cy"))};
+        p.scale = float(property<double>("scale"));
+        p.region_size = float(property<double>("region_size"));
+        p.region_offset = float(property<double>("region_offset"));
+        p.ratio_threshold = float(property<double>("ratio_threshold"));
+        p.min_region_fraction = float(property<double>("min_region_fraction"));
+        p.min_flow_difference = float(property<double>("min_flow_difference"));
+        p.compensate_ego_motion = property<bool>("compensate_ego_motion");
+        p.xmeans.maxClusters = int(property<int64_t>("max_clusters"));
+        p.grid_step = int(property<int64_t>("grid_step"));
+        p.min_texture = float(property<double>("min_texture"));
+        p.palm_radius = float(property<double>("palm_radius"));
+        p.fingertip_radius = float(property<double>("fingertip_radius"));
+        p.arm_radius = float(property<double>("arm_radius"));
+        p.arm_length = float(property<double>("arm_length"));
+        p.mask_margin_px = float(property<double>("mask_margin_px"));
+        detector_.setParams(p);
+        const std::string axis = property<std::string>("approach_axis");
+        axisSign_ = axis[0] == '-' ? -1.0f : 1.0f;
+        axisIndex_ = axis.back() - 'x';
+        debugDir_ = property<std::string>("debug_dir");
+        debugEvery_ = property<int64_t>("debug_every");
+        if (!debugDir_.empty()) std::filesystem::create_directories(debugDir_);
+        log().info("collision detection: scale {} region {} m at {} m ahead, a/n > {}, ego-motion compensation {}, "
+                   "K = ({}, {}, {}, {}){}",
+                   p.scale, p.region_size, p.region_offset, p.ratio_threshold, p.compensate_ego_motion,
+                   p.intrinsics.fx, p.intrinsics.fy, p.intrinsics.cx, p.intrinsics.cy,
+                   debugDir_.empty() ? "" : ", pictures in " + debugDir_);
+        input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) { onHand(h); });
+        input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
+    }
+
+  private:
+    static Eigen::Vector3f vec(const msg::Vector3& v) { return {float(v.x()), float(v.y()), float(v.z())}; }
+
+    void onHand(const msg::HandPose& h)
+    {
+        if (h.header().frame_id() != "camera" && !warnedFrame_) {
+            log().warn("hand poses in frame '{}', expected 'camera': used as camera-frame poses",
+                       h.header().frame_id());
+            warnedFrame_ = true;
+        }
+        HandState s;
+        s.palm = vec(h.palm().position());
+        const auto& q = h.palm().orientation();
+        Eigen::Quaternionf rot(float(q.w()), float(q.x()), float(q.y()), float(q.z()));
+        if (rot.norm() < 1e-6f) rot = Eigen::Quaternionf::Identity();
+        s.approach = axisSign_ * rot.normalized().toRotationMatrix().col(axisIndex_);
+        for (const msg::Vector3& f : h.fingertips()) s.fingertips.push_back(vec(f));
+        hand_ = std::move(s);
+    }
+
+    void onImage(const msg::Image& m)
+    {
+        if (!hand_) {
+            if (!warnedHand_) log().warn("image #{} before any hand pose: skipped", m.header().seq());
+            warnedHand_ = true;
+            return;
+        }
+        cv::Mat image = convert::toMat(m);
+        if (m.encoding() == "rgb8")
+            cv::cvtColor(image, image, cv::COLOR_RGB2BGR);
+        else if (m.encoding() != "bgr8" && m.encoding() != "mono8")
+            throw std::invalid_argument("image encoding '" + m.encoding() + "': rgb8, bgr8 or mono8 expected");
+        const CollisionResult r = detector_.detect(image, *hand_);
+        if (r.warning == "first image") return; // one event per image pair
+        ++pairs_;
+        publish(m, r);
+        setMetric("pairs", std::to_string(pairs_));
+        setMetric("collisions", std::to_string(collisions_));
+        setMetric("last_ms", fmt::format("{:.1f}", r.step_ms));
+        const std::string what =
+            r.collision ? fmt::format("COLLISION cluster {} (a/n = {}/{}), fingertip {}", r.cluster, r.region_pixels,
+                                      r.cluster_pixels, r.fingertip)
+                        : "no collision";
+        log().info("image #{}: {}, k = {}, region {}x{} at ({}, {}) in {:.1f} ms (flow {:.1f}, clustering {:.1f}, "
+                   "decision {:.1f}){}",
+                   m.header().seq(), what, r.clusters, r.region.width, r.region.height, r.region.x, r.region.y,
+                   r.step_ms, r.flow_ms, r.cluster_ms, r.decision_ms, r.warning.empty() ? "" : "; " + r.warning);
+        if (!debugDir_.empty() && (r.collision || (debugEvery_ > 0 && pairs_ % uint64_t(debugEvery_) == 0))) {
+            const std::string file = fmt::format("{}/collision_{:06d}{}.png", debugDir_, m.header().seq(),
+                                                 r.collision ? "_hit" : "");
+            if (!detector_.writeDebugPng(file)) log().warn("could not write {}", file);
+        }
+    }
+
+    void publish(const msg::Image& m, const CollisionResult& r)
+    {
+        ev_.header().stamp_ns(m.header().stamp_ns());
+        ev_.header().frame_id(m.header().frame_id());
+        ev_.collision(r.collision);
+        ev_.region_x(r.region.x);
+        ev_.region_y(r.region.y);
+        ev_.region_width(r.region.width);
+        ev_.region_height(r.region.height);
+        ev_.clusters(uint32_t(r.clusters));
+        ev_.cluster(r.cluster);
+        ev_.cluster_pixels(r.cluster_pixels);
+        ev_.region_pixels(r.region_pixels);
+        ev_.fingertip(r.fingertip);
+        msg::Vector3 c;
+        c.x(r.contact_point.x()), c.y(r.contact_point.y()), c.z(r.contact_point.z());
+        ev_.contact_point(c);
+        ev_.step_ms(r.step_ms);
+        collisions_ += r.collision;
+        out_->publish(ev_);
+    }
+
+    std::optional<Output<msg::CollisionEvent>> out_;
+    CollisionDetector detector_;
+    std::optional<HandState> hand_;
+    float axisSign_ = 1;
+    int axisIndex_ = 0;
+    std::string debugDir_;
+    int64_t debugEvery_ = 30;
+    uint64_t pairs_ = 0, collisions_ = 0;
+    bool warnedFrame_ = false, warnedHand_ = false;
+    msg::CollisionEvent ev_;
+};
+
+} // namespace smx::collision
+
+SMX_REGISTER_COMPONENT(smx::collision::CollisionDetectorComponent, "CollisionDetector")
