@@ -28,7 +28,10 @@ cv::Rect objectRect(const SyntheticSpec& s)
     return {cvRound(r.centre_px.x) - 40, cvRound(r.centre_px.y) - 40, 80, 80};
 }
 
-cv::Point2f egoShift(const SyntheticSpec& s) { return {s.ego(0, 2), s.ego(1, 2)}; }
+cv::Point2f egoShift(const SyntheticSpec& s)
+{
+    return {s.ego(0, 2), s.ego(1, 2)};
+}
 
 CollisionResult run(const SyntheticSpec& s, CollisionDetector* keep = nullptr, const CollisionParams& p = {})
 {
@@ -118,7 +121,8 @@ TEST_CASE("a distractor moving far from the hand region is no collision")
     CHECK_FALSE(r.collision);
     // The distractor is seen as its own cluster (the test would mean little otherwise).
     bool found = false;
-    for (const ClusterStats& c : r.stats) found = found || ((c.flow - Eigen::Vector2f(-3, 2)).norm() < 1.0f && c.a == 0);
+    for (const ClusterStats& c : r.stats)
+        found = found || ((c.flow - Eigen::Vector2f(-3, 2)).norm() < 1.0f && c.a == 0);
     CHECK(found);
 
     SECTION("with an object in front of the hand as well, the object is the collision")
@@ -270,7 +274,8 @@ TEST_CASE("decision counts: a_i / n_i > 0.5 with masked pixels in neither count"
 TEST_CASE("the two real Kinect frames (no hand in view): no collision, no error")
 {
     const std::string dir = std::string(SMX_SHARED_DATA) + "/pcl/";
-    const std::string a = dir + "frame_20121214T142255.814212_rgb.tiff", b = dir + "frame_20121214T142256.068683_rgb.tiff";
+    const std::string a = dir + "frame_20121214T142255.814212_rgb.tiff",
+                      b = dir + "frame_20121214T142256.068683_rgb.tiff";
     if (!std::filesystem::exists(a) || !std::filesystem::exists(b)) {
         WARN("skipped: the Kinect frames are not in " << dir);
         return;

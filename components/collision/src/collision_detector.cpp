@@ -81,17 +81,18 @@ cv::Mat textureMask(const cv::Mat& grey, const CollisionParams& p, float gradien
     return counted;
 }
 
-void drawHandMask(cv::Mat& mask, const HandState& hand, const Intrinsics& K, const CollisionParams& p,
-                  float margin_px)
+void drawHandMask(cv::Mat& mask, const HandState& hand, const Intrinsics& K, const CollisionParams& p, float margin_px)
 {
     disc(mask, hand.palm, p.palm_radius, K, margin_px);
-    for (const Eigen::Vector3f& f : hand.fingertips) disc(mask, f, p.fingertip_radius, K, margin_px);
+    for (const Eigen::Vector3f& f : hand.fingertips)
+        disc(mask, f, p.fingertip_radius, K, margin_px);
     // The forearm: discs every half radius from the palm back against the approach direction.
     const float n = hand.approach.norm();
     if (n <= 0 || p.arm_length <= 0) return;
     const Eigen::Vector3f back = -hand.approach / n;
     const float step = std::max(0.005f, p.arm_radius / 2);
-    for (float t = 0; t <= p.arm_length + 1e-6f; t += step) disc(mask, hand.palm + t * back, p.arm_radius, K, margin_px);
+    for (float t = 0; t <= p.arm_length + 1e-6f; t += step)
+        disc(mask, hand.palm + t * back, p.arm_radius, K, margin_px);
 }
 
 Region regionInFront(const HandState& hand, const Eigen::Vector3f& motion_direction, const Intrinsics& K,
@@ -186,7 +187,8 @@ void decide(const FlowClustering& c, const cv::Mat& handMask, const cv::Rect& re
 {
     r.clusters = c.k;
     r.stats.assign(c.k, {});
-    for (int j = 0; j < c.k; ++j) r.stats[j].flow = c.centres[j] * flow_to_full;
+    for (int j = 0; j < c.k; ++j)
+        r.stats[j].flow = c.centres[j] * flow_to_full;
     r.collision = false;
     r.cluster = -1;
     if (c.k == 0) return;
@@ -236,7 +238,8 @@ int closestFingertip(const HandState& hand, const cv::Mat& labels, int cluster, 
     const cv::Rect roi = region & cv::Rect(0, 0, labels.cols, labels.rows);
     std::vector<cv::Point2f> tips(hand.fingertips.size());
     std::vector<bool> ok(hand.fingertips.size());
-    for (size_t i = 0; i < tips.size(); ++i) ok[i] = K.project(hand.fingertips[i], tips[i]);
+    for (size_t i = 0; i < tips.size(); ++i)
+        ok[i] = K.project(hand.fingertips[i], tips[i]);
     int best = -1;
     float bestD = std::numeric_limits<float>::infinity();
     cv::Point2f nearest, sum(0, 0);
@@ -329,8 +332,9 @@ CollisionResult CollisionDetector::detect(const cv::Mat& image, const HandState&
         const cv::Rect full(cvRound(region.rect.x / s), cvRound(region.rect.y / s), cvRound(region.rect.width / s),
                             cvRound(region.rect.height / s));
         r.region = full & cv::Rect(0, 0, image.cols, image.rows);
-        if (r.collision) r.fingertip = closestFingertip(hand, clustering_.labels, r.cluster, region.rect, K,
-                                                        &r.contact_point); // IV-A
+        if (r.collision)
+            r.fingertip = closestFingertip(hand, clustering_.labels, r.cluster, region.rect, K,
+                                           &r.contact_point); // IV-A
     }
     r.decision_ms = msSince(t2);
 
@@ -378,8 +382,8 @@ cv::Mat CollisionDetector::debugPicture() const
     cv::Mat centre;
     cv::resize(flowToColour(flow_, float(maxMag)), centre, full, 0, 0, cv::INTER_LINEAR);
 
-    static const cv::Vec3b palette[] = {{230, 159, 0},  {86, 180, 233}, {0, 158, 115}, {240, 228, 66},
-                                        {0, 114, 178},  {213, 94, 0},   {204, 121, 167}, {120, 120, 255},
+    static const cv::Vec3b palette[] = {{230, 159, 0},   {86, 180, 233}, {0, 158, 115},   {240, 228, 66},
+                                        {0, 114, 178},   {213, 94, 0},   {204, 121, 167}, {120, 120, 255},
                                         {160, 255, 160}, {255, 160, 255}};
     cv::Mat clusters(flow_.size(), CV_8UC3, cv::Scalar(0, 0, 0));
     for (int y = 0; y < clusters.rows; ++y) {
@@ -399,8 +403,8 @@ cv::Mat CollisionDetector::debugPicture() const
     }
     cv::Mat out;
     cv::hconcat(std::vector<cv::Mat>{left, centre, right}, out);
-    std::string text = last_.collision ? "collision: cluster " + std::to_string(last_.cluster) + ", a/n = " +
-                                             std::to_string(last_.region_pixels) + "/" +
+    std::string text = last_.collision ? "collision: cluster " + std::to_string(last_.cluster) +
+                                             ", a/n = " + std::to_string(last_.region_pixels) + "/" +
                                              std::to_string(last_.cluster_pixels)
                                        : "no collision";
     text += ", k = " + std::to_string(last_.clusters);

@@ -31,36 +31,53 @@ class CollisionDetectorComponent : public Component
         m.property("fy", 525.0).unit("px").range(1, 1e5).description("focal length y");
         m.property("cx", 319.5).unit("px").range(-1e5, 1e5).description("principal point x");
         m.property("cy", 239.5).unit("px").range(-1e5, 1e5).description("principal point y");
-        m.property("scale", 0.5).range(0.05, 1).description(
-            "processing scale: flow and clustering on the image resized by this (the speed setting)");
-        m.property("region_size", 0.10).unit("m").range(0.005, 2).description(
-            "side of the square region in front of the hand, about the object's size (III-C)");
-        m.property("region_offset", 0.12).unit("m").range(0, 2).description(
-            "translation from the palm along its motion to the region's centre (III-C)");
+        m.property("scale", 0.5)
+            .range(0.05, 1)
+            .description("processing scale: flow and clustering on the image resized by this (the speed setting)");
+        m.property("region_size", 0.10)
+            .unit("m")
+            .range(0.005, 2)
+            .description("side of the square region in front of the hand, about the object's size (III-C)");
+        m.property("region_offset", 0.12)
+            .unit("m")
+            .range(0, 2)
+            .description("translation from the palm along its motion to the region's centre (III-C)");
         m.property("ratio_threshold", 0.5).range(0, 1).description("collision when a_i / n_i > this (III-C)");
-        m.property("min_region_fraction", 0.05).range(0, 1).description(
-            "the colliding cluster's a_i is at least this fraction of the region's counted pixels");
-        m.property("min_flow_difference", 0.5).unit("px").range(0, 100).description(
-            "the colliding cluster's flow differs from the scene's by at least this (full-resolution px)");
-        m.property("compensate_ego_motion", true).description(
-            "subtract a homography fitted to the flow outside hand and region before clustering");
+        m.property("min_region_fraction", 0.05)
+            .range(0, 1)
+            .description("the colliding cluster's a_i is at least this fraction of the region's counted pixels");
+        m.property("min_flow_difference", 0.5)
+            .unit("px")
+            .range(0, 100)
+            .description("the colliding cluster's flow differs from the scene's by at least this (full-resolution px)");
+        m.property("compensate_ego_motion", true)
+            .description("subtract a homography fitted to the flow outside hand and region before clustering");
         m.property("max_clusters", 6).range(1, 20).description("x-means: largest k tried (from 1)");
-        m.property("grid_step", 4).range(1, 64).unit("px").description(
-            "x-means runs on every grid_step-th processing pixel");
-        m.property("min_texture", 2.0).range(0, 255).unit("grey/px").description(
-            "RMS gradient below which a pixel has no flow (III-B) and is not counted");
+        m.property("grid_step", 4)
+            .range(1, 64)
+            .unit("px")
+            .description("x-means runs on every grid_step-th processing pixel");
+        m.property("min_texture", 2.0)
+            .range(0, 255)
+            .unit("grey/px")
+            .description("RMS gradient below which a pixel has no flow (III-B) and is not counted");
         m.property("palm_radius", 0.05).unit("m").range(0, 1).description("hand mask: disc around the palm");
         m.property("fingertip_radius", 0.02).unit("m").range(0, 1).description("hand mask: disc per fingertip");
         m.property("arm_radius", 0.05).unit("m").range(0, 1).description("hand mask: forearm band half width");
-        m.property("arm_length", 0.40).unit("m").range(0, 2).description(
-            "hand mask: forearm band length, from the palm against the approach direction");
-        m.property("mask_margin_px", 10.0).unit("px").range(0, 200).description(
-            "added to every mask radius (full-resolution px)");
+        m.property("arm_length", 0.40)
+            .unit("m")
+            .range(0, 2)
+            .description("hand mask: forearm band length, from the palm against the approach direction");
+        m.property("mask_margin_px", 10.0)
+            .unit("px")
+            .range(0, 200)
+            .description("added to every mask radius (full-resolution px)");
         m.enumeration("approach_axis", "x", {"x", "y", "z", "-x", "-y", "-z"})
             .description("the palm frame's axis that points along the approach");
         m.property("debug_dir", "").description("where to write Fig. 4 PNGs (empty: none)");
-        m.property("debug_every", 30).range(0, 1000000).description(
-            "with debug_dir: a PNG every Nth image pair besides every collision (0: collisions only)");
+        m.property("debug_every", 30)
+            .range(0, 1000000)
+            .description("with debug_dir: a PNG every Nth image pair besides every collision (0: collisions only)");
     }
 
     void onInit() override
@@ -93,8 +110,8 @@ class CollisionDetectorComponent : public Component
         if (!debugDir_.empty()) std::filesystem::create_directories(debugDir_);
         log().info("collision detection: scale {} region {} m at {} m ahead, a/n > {}, ego-motion compensation {}, "
                    "K = ({}, {}, {}, {}){}",
-                   p.scale, p.region_size, p.region_offset, p.ratio_threshold, p.compensate_ego_motion,
-                   p.intrinsics.fx, p.intrinsics.fy, p.intrinsics.cx, p.intrinsics.cy,
+                   p.scale, p.region_size, p.region_offset, p.ratio_threshold, p.compensate_ego_motion, p.intrinsics.fx,
+                   p.intrinsics.fy, p.intrinsics.cx, p.intrinsics.cy,
                    debugDir_.empty() ? "" : ", pictures in " + debugDir_);
         input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) { onHand(h); });
         input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
@@ -116,7 +133,8 @@ class CollisionDetectorComponent : public Component
         Eigen::Quaternionf rot(float(q.w()), float(q.x()), float(q.y()), float(q.z()));
         if (rot.norm() < 1e-6f) rot = Eigen::Quaternionf::Identity();
         s.approach = axisSign_ * rot.normalized().toRotationMatrix().col(axisIndex_);
-        for (const msg::Vector3& f : h.fingertips()) s.fingertips.push_back(vec(f));
+        for (const msg::Vector3& f : h.fingertips())
+            s.fingertips.push_back(vec(f));
         hand_ = std::move(s);
     }
 
@@ -139,17 +157,16 @@ class CollisionDetectorComponent : public Component
         setMetric("pairs", std::to_string(pairs_));
         setMetric("collisions", std::to_string(collisions_));
         setMetric("last_ms", fmt::format("{:.1f}", r.step_ms));
-        const std::string what =
-            r.collision ? fmt::format("COLLISION cluster {} (a/n = {}/{}), fingertip {}", r.cluster, r.region_pixels,
-                                      r.cluster_pixels, r.fingertip)
-                        : "no collision";
+        const std::string what = r.collision ? fmt::format("COLLISION cluster {} (a/n = {}/{}), fingertip {}",
+                                                           r.cluster, r.region_pixels, r.cluster_pixels, r.fingertip)
+                                             : "no collision";
         log().info("image #{}: {}, k = {}, region {}x{} at ({}, {}) in {:.1f} ms (flow {:.1f}, clustering {:.1f}, "
                    "decision {:.1f}){}",
                    m.header().seq(), what, r.clusters, r.region.width, r.region.height, r.region.x, r.region.y,
                    r.step_ms, r.flow_ms, r.cluster_ms, r.decision_ms, r.warning.empty() ? "" : "; " + r.warning);
         if (!debugDir_.empty() && (r.collision || (debugEvery_ > 0 && pairs_ % uint64_t(debugEvery_) == 0))) {
-            const std::string file = fmt::format("{}/collision_{:06d}{}.png", debugDir_, m.header().seq(),
-                                                 r.collision ? "_hit" : "");
+            const std::string file =
+                fmt::format("{}/collision_{:06d}{}.png", debugDir_, m.header().seq(), r.collision ? "_hit" : "");
             if (!detector_.writeDebugPng(file)) log().warn("could not write {}", file);
         }
     }

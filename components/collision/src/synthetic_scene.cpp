@@ -45,7 +45,8 @@ void drawHand(cv::Mat& frame, const cv::Mat& texture, const HandState& hand, con
         cv::circle(mask, cv::Point(cvRound(q.x), cvRound(q.y)), cvRound(s.intrinsics.fx * r / c.z()), 255, cv::FILLED);
     };
     disc(hand.palm, s.palm_radius);
-    for (const auto& f : hand.fingertips) disc(f, s.fingertip_radius);
+    for (const auto& f : hand.fingertips)
+        disc(f, s.fingertip_radius);
     moved.copyTo(frame, mask);
 }
 

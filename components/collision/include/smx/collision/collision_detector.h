@@ -110,7 +110,7 @@ struct CollisionParams
 // The region in front of the hand (III-C), in pixels of the image it was computed for.
 struct Region
 {
-    cv::Rect rect;                               // clipped to the image; empty when not in view
+    cv::Rect rect;                                    // clipped to the image; empty when not in view
     Eigen::Vector3f centre = Eigen::Vector3f::Zero(); // camera frame, m
     cv::Point2f centre_px;
     bool in_view = false;
@@ -119,8 +119,8 @@ struct Region
 struct ClusterStats
 {
     Eigen::Vector2f flow = Eigen::Vector2f::Zero(); // centre, full-resolution px per frame
-    uint32_t n = 0;                                  // n_i: counted pixels in the whole image
-    uint32_t a = 0;                                  // a_i: of them inside the region
+    uint32_t n = 0;                                 // n_i: counted pixels in the whole image
+    uint32_t a = 0;                                 // a_i: of them inside the region
 };
 
 struct FlowClustering
@@ -136,12 +136,12 @@ struct CollisionResult
     bool collision = false;
     cv::Rect region; // full-resolution px
     int clusters = 0;
-    int cluster = -1;                       // the colliding cluster
-    uint32_t cluster_pixels = 0;            // n_i (processing-scale pixels)
-    uint32_t region_pixels = 0;             // a_i
-    int fingertip = -1;                     // index into HandState::fingertips
+    int cluster = -1;                                        // the colliding cluster
+    uint32_t cluster_pixels = 0;                             // n_i (processing-scale pixels)
+    uint32_t region_pixels = 0;                              // a_i
+    int fingertip = -1;                                      // index into HandState::fingertips
     Eigen::Vector3f contact_point = Eigen::Vector3f::Zero(); // camera frame, m
-    std::vector<ClusterStats> stats;        // per cluster
+    std::vector<ClusterStats> stats;                         // per cluster
     Eigen::Vector3f motion_direction = Eigen::Vector3f::Zero();
     double step_ms = 0, flow_ms = 0, cluster_ms = 0, decision_ms = 0;
     std::string warning; // non-empty when no decision could be made (first image, region not in view, ...)
@@ -161,8 +161,7 @@ cv::Mat textureMask(const cv::Mat& grey, const CollisionParams& p, float gradien
 
 // Hand and arm mask (CV_8U, 255 = hand or arm) of one hand pose, for an image of this size and intrinsics.
 // margin_px is added to every radius.
-void drawHandMask(cv::Mat& mask, const HandState& hand, const Intrinsics& K, const CollisionParams& p,
-                  float margin_px);
+void drawHandMask(cv::Mat& mask, const HandState& hand, const Intrinsics& K, const CollisionParams& p, float margin_px);
 
 // III-C: the hand position plus region_offset along the unit motion direction, projected; a square of
 // region_size at that depth, clipped to the image.

@@ -15,9 +15,9 @@ namespace smx::collision {
 
 struct SyntheticPatch
 {
-    cv::Rect rect;          // in the first frame, px
-    cv::Point2f motion;     // its image motion to the second frame, px (absolute, ego-motion included)
-    uint32_t seed = 7;      // its texture
+    cv::Rect rect;      // in the first frame, px
+    cv::Point2f motion; // its image motion to the second frame, px (absolute, ego-motion included)
+    uint32_t seed = 7;  // its texture
 };
 
 struct SyntheticSpec
@@ -28,7 +28,7 @@ struct SyntheticSpec
     bool draw_hand = true;
     HandState hand0, hand1; // the hand at each frame (camera frame)
     Intrinsics intrinsics;
-    float palm_radius = 0.04f;      // m, drawn size
+    float palm_radius = 0.04f;       // m, drawn size
     float fingertip_radius = 0.012f; // m
     uint32_t seed = 1;
 };
