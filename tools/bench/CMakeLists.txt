@@ -58,3 +58,10 @@ target_compile_definitions(smx_bench_record PRIVATE
   SMX_BENCH_PLUGINS_DIR="$<TARGET_FILE_DIR:smx_simulator_plugin>")
 add_dependencies(smx_bench_record smx smx_simulator_plugin)
 smx_warnings(smx_bench_record)
+
+# Collision detection benchmark (issue 5): CollisionDetector's step on VGA against plain Farneback.
+add_executable(smx_bench_collision collision_bench.cpp)
+target_link_libraries(smx_bench_collision PRIVATE smx_collision opencv_imgproc opencv_imgcodecs opencv_video
+  CLI11::CLI11 fmt::fmt)
+target_compile_definitions(smx_bench_collision PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+smx_warnings(smx_bench_collision)
