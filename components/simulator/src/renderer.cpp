@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <thread>
 
 namespace smx::simulator {
 
@@ -20,6 +21,17 @@ Eigen::Isometry3d Camera::lookAt(const Eigen::Vector3d& eye, const Eigen::Vector
     T.linear().col(2) = z;
     T.translation() = eye;
     return T;
+}
+
+Eigen::Isometry3d EgoMotion::pose(const Eigen::Isometry3d& base, double t) const
+{
+    const double w = 2 * M_PI * frequencyHz, a = amplitudeDeg * M_PI / 180.0, m = amplitudeMm * 1e-3;
+    Eigen::Isometry3d D = Eigen::Isometry3d::Identity();
+    D.linear() = (Eigen::AngleAxisd(a * std::sin(w * t), Eigen::Vector3d::UnitY()) *
+                  Eigen::AngleAxisd(0.6 * a * std::sin(0.7 * w * t + 1.0), Eigen::Vector3d::UnitX()))
+                     .toRotationMatrix();
+    D.translation() = Eigen::Vector3d(m * std::sin(w * t + 0.5), 0.5 * m * std::sin(0.9 * w * t), 0);
+    return base * D;
 }
 
 size_t RenderedCloud::valid() const
@@ -160,15 +172,11 @@ class Gauss
     float spare_ = 0;
 };
 
-} // namespace
-
-RenderedCloud Renderer::render(const std::vector<WorldShape>& shapes)
+// Prepares the shapes and the pixel rectangle each can cover (its local box's corners projected).
+std::vector<Prepared> prepare(const Camera& c, const std::vector<WorldShape>& shapes)
 {
-    const Camera& c = camera_;
     const int W = c.width, H = c.height;
     const Eigen::Isometry3d worldToCam = c.pose.inverse();
-
-    // Prepare shapes and the pixel rectangle each can cover (its local box's corners projected).
     std::vector<Prepared> prepared;
     for (const WorldShape& ws : shapes) {
         const Eigen::Isometry3d T = worldToCam * ws.shape.pose.isometry(); // local → camera
@@ -204,38 +212,115 @@ RenderedCloud Renderer::render(const std::vector<WorldShape>& shapes)
         }
         if (p.u0 <= p.u1 && p.v0 <= p.v1) prepared.push_back(p);
     }
+    return prepared;
+}
 
-    // Z-buffer over shapes: each shape tests only its rectangle.
+// The z-buffer of one frame: per pixel the nearest hit's depth, shape, incidence, shading, texture colour.
+struct Hits
+{
+    std::vector<Prepared> prepared;
+    std::vector<float> depth;
+    std::vector<int32_t> hit; // index into prepared, -1: nothing
+    std::vector<float> cosIncidence;
+    std::vector<float> shade;
+    std::vector<uint8_t> second; // the texture's second colour
+};
+
+// Z-buffer over shapes, each tested only over its rectangle; rows are split over `threads` threads
+// (row v goes to thread v mod threads), which write disjoint pixels: the result is the same for any count.
+Hits castRays(const Camera& c, const NoiseOptions& noise, const std::vector<WorldShape>& shapes, int threads)
+{
+    Hits h;
+    h.prepared = prepare(c, shapes);
+    const int W = c.width, H = c.height;
     const size_t N = static_cast<size_t>(W) * H;
-    std::vector<float> depth(N, std::numeric_limits<float>::infinity());
-    std::vector<int32_t> hit(N, -1);
-    std::vector<float> cosIncidence(N, 1);
-    std::vector<float> shade(N, 1);
-    std::vector<uint8_t> second(N, 0); // the texture's second colour
-    const Eigen::Vector3f light = (c.pose.linear().transpose() * noise_.light.normalized()).cast<float>();
-    const float ambient = static_cast<float>(noise_.ambient);
+    h.depth.assign(N, std::numeric_limits<float>::infinity());
+    h.hit.assign(N, -1);
+    h.cosIncidence.assign(N, 1);
+    h.shade.assign(N, 1);
+    h.second.assign(N, 0);
+    const Eigen::Vector3f light = (c.pose.linear().transpose() * noise.light.normalized()).cast<float>();
+    const float ambient = static_cast<float>(noise.ambient);
     const float ifx = static_cast<float>(1.0 / c.fx), ify = static_cast<float>(1.0 / c.fy);
-    for (size_t si = 0; si < prepared.size(); ++si) {
-        const Prepared& p = prepared[si];
-        for (int v = p.v0; v <= p.v1; ++v) {
-            const float dy = (static_cast<float>(v) - static_cast<float>(c.cy)) * ify;
-            for (int u = p.u0; u <= p.u1; ++u) {
-                const Eigen::Vector3f d((static_cast<float>(u) - static_cast<float>(c.cx)) * ifx, dy, 1.f);
-                float t;
-                Eigen::Vector3f n;
-                const size_t i = static_cast<size_t>(v) * W + u;
-                if (intersect(p, d, t, n) && t < depth[i]) {
-                    depth[i] = t;
-                    hit[i] = static_cast<int32_t>(si);
-                    const Eigen::Vector3f nc = p.R * n;
-                    cosIncidence[i] = std::abs(nc.dot(d)) / d.norm();
-                    if (noise_.shading) shade[i] = ambient + (1 - ambient) * std::max(0.f, nc.dot(light));
-                    if (p.texture.type != Texture::Type::None) // the hit in the shape's frame
-                        second[i] = p.texture.second((p.q + t * (p.A * d)).cast<double>());
+    auto rows = [&](int first, int stride) {
+        for (size_t si = 0; si < h.prepared.size(); ++si) {
+            const Prepared& p = h.prepared[si];
+            int v0 = p.v0 + ((first - p.v0) % stride + stride) % stride;
+            for (int v = v0; v <= p.v1; v += stride) {
+                const float dy = (static_cast<float>(v) - static_cast<float>(c.cy)) * ify;
+                for (int u = p.u0; u <= p.u1; ++u) {
+                    const Eigen::Vector3f d((static_cast<float>(u) - static_cast<float>(c.cx)) * ifx, dy, 1.f);
+                    float t;
+                    Eigen::Vector3f n;
+                    const size_t i = static_cast<size_t>(v) * W + u;
+                    if (intersect(p, d, t, n) && t < h.depth[i]) {
+                        h.depth[i] = t;
+                        h.hit[i] = static_cast<int32_t>(si);
+                        const Eigen::Vector3f nc = p.R * n;
+                        h.cosIncidence[i] = std::abs(nc.dot(d)) / d.norm();
+                        h.shade[i] = noise.shading ? ambient + (1 - ambient) * std::max(0.f, nc.dot(light)) : 1.f;
+                        h.second[i] = p.texture.type != Texture::Type::None && // the hit in the shape's frame
+                                      p.texture.second((p.q + t * (p.A * d)).cast<double>());
+                    }
                 }
             }
         }
+    };
+    threads = std::max(1, std::min(threads, H));
+    std::vector<std::thread> pool;
+    for (int k = 1; k < threads; ++k)
+        pool.emplace_back(rows, k, threads);
+    rows(0, threads);
+    for (auto& t : pool)
+        t.join();
+    return h;
+}
+
+} // namespace
+
+void Renderer::setThreads(int threads)
+{
+    threads_ = threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+}
+
+RenderedImage Renderer::renderImage(const std::vector<WorldShape>& shapes, const Color& background) const
+{
+    const Camera& c = camera_;
+    const Hits h = castRays(c, noise_, shapes, threads_);
+    const size_t N = static_cast<size_t>(c.width) * c.height;
+    RenderedImage out;
+    out.width = static_cast<uint32_t>(c.width);
+    out.height = static_cast<uint32_t>(c.height);
+    out.rgb.resize(3 * N);
+    out.labels.assign(N, 0);
+    for (size_t i = 0; i < N; ++i) {
+        if (h.hit[i] < 0) {
+            for (int k = 0; k < 3; ++k)
+                out.rgb[3 * i + k] = background[k];
+            continue;
+        }
+        const Prepared& p = h.prepared[static_cast<size_t>(h.hit[i])];
+        const Color& colour = h.second[i] ? p.texture.color : p.color;
+        for (int k = 0; k < 3; ++k)
+            out.rgb[3 * i + k] = static_cast<uint8_t>(std::lround(std::min(255.f, colour[k] * h.shade[i])));
+        out.labels[i] = p.label;
     }
+    return out;
+}
+
+RenderedCloud Renderer::render(const std::vector<WorldShape>& shapes)
+{
+    const Camera& c = camera_;
+    const int W = c.width, H = c.height;
+    const size_t N = static_cast<size_t>(W) * H;
+    const Hits hits = castRays(c, noise_, shapes, threads_);
+    const std::vector<Prepared>& prepared = hits.prepared;
+    const std::vector<float>& depth = hits.depth;
+    const std::vector<int32_t>& hit = hits.hit;
+    const std::vector<float>& cosIncidence = hits.cosIncidence;
+    const std::vector<float>& shade = hits.shade;
+    const std::vector<uint8_t>& second = hits.second;
+    const float ifx = static_cast<float>(1.0 / c.fx), ify = static_cast<float>(1.0 / c.fy);
 
     RenderedCloud out;
     out.width = static_cast<uint32_t>(W);

@@ -45,9 +45,12 @@ bool Texture::second(const Eigen::Vector3d& local) const
     // the period do not lie on a boundary.
     auto cell = [&](double v) { return static_cast<long>(std::floor(v / period + 0.25)); };
     switch (type) {
-    case Type::Checker: return ((cell(local.x()) + cell(local.y()) + cell(local.z())) & 1) != 0;
-    case Type::Stripes: return (cell(local.x()) & 1) != 0;
-    case Type::None: break;
+    case Type::Checker:
+        return ((cell(local.x()) + cell(local.y()) + cell(local.z())) & 1) != 0;
+    case Type::Stripes:
+        return (cell(local.x()) & 1) != 0;
+    case Type::None:
+        break;
     }
     return false;
 }
@@ -78,7 +81,21 @@ Eigen::Vector3d Shape::halfExtents() const
     return Eigen::Vector3d::Zero();
 }
 
+GraspPoses graspPoses(const Scene& scene, const GraspSpec& g)
+{
+    for (const Object& o : scene.objects) {
+        if (o.id != g.object) continue;
+        const Eigen::Isometry3d grasp = o.pose.isometry() * g.grasp.isometry();
+        Eigen::Isometry3d pre = grasp;
+        pre.translation() -= g.pregraspDistance * grasp.linear().col(0);
+        return {Pose::fromIsometry(pre), Pose::fromIsometry(grasp)};
+    }
+    throw std::out_of_range("grasp " + g.name + ": no object with id " + std::to_string(g.object));
+}
+
 namespace {
+
+constexpr double kMaxObjectId = 65533; // 65534 and 65535 label the hand and the arm (hand.h)
 
 // Reads YAML nodes, naming source, line and key in every error.
 class Reader
@@ -221,7 +238,7 @@ class Reader
     {
         checkKeys(n, key, {"id", "name", "position", "rpy_deg", "mass", "friction", "color", "texture", "shapes"});
         Object o;
-        o.id = n["id"] ? static_cast<uint32_t>(number(n["id"], join(key, "id"), 1, 1e9)) : defaultId;
+        o.id = n["id"] ? static_cast<uint32_t>(number(n["id"], join(key, "id"), 1, kMaxObjectId)) : defaultId;
         o.name = n["name"] ? n["name"].Scalar() : "object" + std::to_string(o.id);
         o.pose = pose(n, key);
         if (n["mass"]) o.mass = number(n["mass"], join(key, "mass"), 1e-4, 1000);
@@ -242,7 +259,7 @@ class Reader
     Scene scene(const YAML::Node& root) const
     {
         if (!root.IsMap()) fail(root, "", "a scene file is a map with keys name, table, objects");
-        checkKeys(root, "", {"name", "table", "objects"});
+        checkKeys(root, "", {"name", "table", "objects", "backdrop", "grasps"});
         Scene s;
         s.name = root["name"] ? root["name"].Scalar() : "";
         if (const YAML::Node t = root["table"]) {
@@ -265,7 +282,41 @@ class Reader
                 fail(objs[i]["id"] ? objs[i]["id"] : objs[i], join(key, "id"), "duplicate id " + std::to_string(o.id));
             s.objects.push_back(std::move(o));
         }
+        if (const YAML::Node b = root["backdrop"]) {
+            if (!b.IsSequence()) fail(b, "backdrop", "expected a list of shapes");
+            for (size_t i = 0; i < b.size(); ++i)
+                s.backdrop.push_back(shape(b[i], "backdrop[" + std::to_string(i) + "]", {180, 180, 180}, {}));
+        }
+        if (const YAML::Node g = root["grasps"]) {
+            if (!g.IsSequence()) fail(g, "grasps", "expected a list of grasps");
+            for (size_t i = 0; i < g.size(); ++i)
+                s.grasps.push_back(grasp(g[i], "grasps[" + std::to_string(i) + "]", ids));
+        }
         return s;
+    }
+
+    // {name, object, position, rpy_deg (palm pose in the object's frame), pregrasp_distance, speed,
+    //  expect: success | collision}
+    GraspSpec grasp(const YAML::Node& n, const std::string& key, const std::set<uint32_t>& ids) const
+    {
+        checkKeys(n, key, {"name", "object", "position", "rpy_deg", "pregrasp_distance", "speed", "expect"});
+        GraspSpec g;
+        g.name = n["name"] ? n["name"].Scalar() : key;
+        if (!n["object"]) fail(n, join(key, "object"), "missing (the id of the object to grasp)");
+        g.object = static_cast<uint32_t>(number(n["object"], join(key, "object"), 1, kMaxObjectId));
+        if (!ids.count(g.object))
+            fail(n["object"], join(key, "object"), "no object with id " + std::to_string(g.object));
+        g.grasp = pose(n, key);
+        if (n["pregrasp_distance"])
+            g.pregraspDistance = number(n["pregrasp_distance"], join(key, "pregrasp_distance"), 0, 1);
+        if (n["speed"]) g.speed = number(n["speed"], join(key, "speed"), 1e-3, 1);
+        if (n["expect"]) {
+            const std::string e = n["expect"].Scalar();
+            if (e != "success" && e != "collision")
+                fail(n["expect"], join(key, "expect"), "expected success or collision, got '" + e + "'");
+            g.expectSuccess = e == "success";
+        }
+        return g;
     }
 
   private:

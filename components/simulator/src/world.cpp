@@ -65,12 +65,34 @@ struct World::Impl
         uint32_t id;
         std::unique_ptr<btRigidBody> body;
         Eigen::Isometry3d comInObject; // the body frame (centre of mass) in the object frame
+        double mass = 0;
+        btVector3 inertia{0, 0, 0};
+        bool kinematic = false;
     };
     std::vector<Body> bodies;
     double restFor = 0;
 
+    // The hand: a kinematic compound, in the world while `handIn`.
+    HandGeometry handGeometry;
+    Eigen::Vector3d shoulder = Eigen::Vector3d(0.45, -0.55, 0.35);
+    std::unique_ptr<btCompoundShape> handShape;
+    std::vector<std::unique_ptr<btCollisionShape>> handChildren;
+    std::unique_ptr<btDefaultMotionState> handMotion;
+    std::unique_ptr<btRigidBody> hand;
+    bool handIn = false;
+    Eigen::Isometry3d handPose = Eigen::Isometry3d::Identity();
+    std::vector<HandTouch> touches;
+
+    Body& body(uint32_t id)
+    {
+        for (auto& b : bodies)
+            if (b.id == id) return b;
+        throw std::out_of_range("no object with id " + std::to_string(id));
+    }
+
     ~Impl()
     {
+        if (handIn) world.removeRigidBody(hand.get());
         for (auto& b : bodies)
             world.removeRigidBody(b.body.get());
         for (auto& s : statics)
@@ -134,8 +156,10 @@ World::World(const Scene& scene, const WorldOptions& options)
         body->setSleepingThresholds(btScalar(options.settleLinear * 2), btScalar(options.settleAngular * 2));
         w.world.addRigidBody(body.get());
         w.shapes.push_back(std::move(compound));
-        w.bodies.push_back({o.id, std::move(body), comInObject});
+        w.bodies.push_back({o.id, std::move(body), comInObject, o.mass, inertia, false});
     }
+    for (const Shape& b : scene.backdrop)
+        w.addStatic(makeShape(b), b.pose.isometry(), 0.5);
 }
 
 World::~World() = default;
@@ -146,6 +170,7 @@ void World::step(int steps)
     for (int i = 0; i < steps; ++i) {
         impl_->world.stepSimulation(dt, 1, dt);
         time_ += options_.timeStep;
+        if (impl_->handIn) recordHandTouches();
         impl_->restFor = atRest() ? impl_->restFor + options_.timeStep : 0;
     }
 }
@@ -195,6 +220,8 @@ std::vector<WorldShape> World::shapes() const
     std::vector<WorldShape> out;
     Shape table{ShapeType::Box, scene_.table.size, 0, 0, scene_.table.pose, scene_.table.color, scene_.table.texture};
     out.push_back({table, 0});
+    for (const Shape& b : scene_.backdrop)
+        out.push_back({b, 0});
     const auto now = poses();
     for (const Object& o : scene_.objects) {
         const Eigen::Isometry3d T = now.at(o.id).isometry();
@@ -203,6 +230,15 @@ std::vector<WorldShape> World::shapes() const
             ws.shape.pose = Pose::fromIsometry(T * s.pose.isometry());
             out.push_back(ws);
         }
+    }
+    if (impl_->handIn) {
+        const Eigen::Isometry3d& H = impl_->handPose;
+        for (Shape s : impl_->handGeometry.handShapes()) {
+            s.pose = Pose::fromIsometry(H * s.pose.isometry());
+            out.push_back({s, kHandLabel});
+        }
+        for (const Shape& s : impl_->handGeometry.armShapes(H, impl_->shoulder))
+            out.push_back({s, kArmLabel});
     }
     return out;
 }
@@ -265,6 +301,148 @@ PushOutcome World::push(const PushParams& p)
     w.world.removeRigidBody(&pusher);
     out.settle = settle(p.settleLimit);
     return out;
+}
+
+Eigen::Vector3d World::centreOfMass(uint32_t id) const
+{
+    return eig(impl_->body(id).body->getWorldTransform().getOrigin());
+}
+
+void World::setHandGeometry(const HandGeometry& geometry, const Eigen::Vector3d& shoulder)
+{
+    Impl& w = *impl_;
+    const bool wasIn = w.handIn;
+    const Eigen::Isometry3d pose = w.handPose;
+    removeHand();
+    w.handGeometry = geometry;
+    w.shoulder = shoulder;
+    w.hand.reset();
+    w.handShape.reset();
+    w.handChildren.clear();
+    if (wasIn) placeHand(Pose::fromIsometry(pose));
+}
+
+const HandGeometry& World::handGeometry() const
+{
+    return impl_->handGeometry;
+}
+
+void World::placeHand(const Pose& palm)
+{
+    Impl& w = *impl_;
+    w.handPose = palm.isometry();
+    if (!w.hand) {
+        w.handShape = std::make_unique<btCompoundShape>();
+        for (const Shape& s : w.handGeometry.handShapes()) {
+            auto child = makeShape(s);
+            w.handShape->addChildShape(bt(s.pose.isometry()), child.get());
+            w.handChildren.push_back(std::move(child));
+        }
+        w.handMotion = std::make_unique<btDefaultMotionState>(bt(w.handPose));
+        btRigidBody::btRigidBodyConstructionInfo info(0, w.handMotion.get(), w.handShape.get());
+        info.m_friction = 0.5f;
+        w.hand = std::make_unique<btRigidBody>(info);
+        w.hand->setCollisionFlags(w.hand->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+        w.hand->setActivationState(DISABLE_DEACTIVATION);
+    }
+    w.handMotion->setWorldTransform(bt(w.handPose));
+    if (!w.handIn) { // appears where it is placed, with no velocity
+        w.hand->setWorldTransform(bt(w.handPose));
+        w.hand->setInterpolationWorldTransform(bt(w.handPose));
+        w.world.addRigidBody(w.hand.get());
+        w.handIn = true;
+    }
+    for (auto& b : w.bodies)
+        if (!b.kinematic) b.body->activate(true);
+}
+
+void World::removeHand()
+{
+    Impl& w = *impl_;
+    if (w.handIn) w.world.removeRigidBody(w.hand.get());
+    w.handIn = false;
+}
+
+bool World::hasHand() const
+{
+    return impl_->handIn;
+}
+
+Pose World::handPose() const
+{
+    return impl_->handIn ? Pose::fromIsometry(impl_->handPose) : Pose{};
+}
+
+std::vector<HandTouch> World::takeHandTouches()
+{
+    std::vector<HandTouch> out;
+    out.swap(impl_->touches);
+    return out;
+}
+
+void World::recordHandTouches()
+{
+    Impl& w = *impl_;
+    const int manifolds = w.dispatcher.getNumManifolds();
+    for (int m = 0; m < manifolds; ++m) {
+        const btPersistentManifold* pm = w.dispatcher.getManifoldByIndexInternal(m);
+        const bool handIs0 = pm->getBody0() == w.hand.get(), handIs1 = pm->getBody1() == w.hand.get();
+        if (!handIs0 && !handIs1) continue;
+        const btCollisionObject* other = handIs0 ? pm->getBody1() : pm->getBody0();
+        for (const auto& b : w.bodies) {
+            if (b.body.get() != other) continue;
+            for (int c = 0; c < pm->getNumContacts(); ++c) {
+                const btManifoldPoint& pt = pm->getContactPoint(c);
+                if (pt.getDistance() > 0.001f) continue;
+                HandTouch t;
+                t.object = b.id;
+                t.point = eig(handIs0 ? pt.getPositionWorldOnA() : pt.getPositionWorldOnB());
+                t.part = w.handGeometry.partAt(w.handPose, t.point);
+                t.time = time_;
+                w.touches.push_back(t);
+            }
+        }
+    }
+}
+
+void World::setKinematic(uint32_t id, bool kinematic)
+{
+    Impl& w = *impl_;
+    Impl::Body& b = w.body(id);
+    if (b.kinematic == kinematic) return;
+    btRigidBody* body = b.body.get();
+    w.world.removeRigidBody(body);
+    body->setLinearVelocity(btVector3(0, 0, 0));
+    body->setAngularVelocity(btVector3(0, 0, 0));
+    if (kinematic) {
+        body->setMassProps(0, btVector3(0, 0, 0));
+        body->setCollisionFlags(body->getCollisionFlags() | btCollisionObject::CF_KINEMATIC_OBJECT);
+        body->setActivationState(DISABLE_DEACTIVATION);
+        body->getMotionState()->setWorldTransform(body->getWorldTransform());
+    } else {
+        body->setMassProps(btScalar(b.mass), b.inertia);
+        body->setCollisionFlags(body->getCollisionFlags() & ~btCollisionObject::CF_KINEMATIC_OBJECT);
+        body->forceActivationState(ACTIVE_TAG);
+        body->setDeactivationTime(0);
+    }
+    body->updateInertiaTensor();
+    w.world.addRigidBody(body);
+    b.kinematic = kinematic;
+}
+
+void World::setObjectPose(uint32_t id, const Pose& pose)
+{
+    Impl::Body& b = impl_->body(id);
+    const btTransform T = bt(Eigen::Isometry3d(pose.isometry() * b.comInObject));
+    if (b.kinematic) {
+        b.body->getMotionState()->setWorldTransform(T);
+    } else {
+        b.body->setWorldTransform(T);
+        b.body->getMotionState()->setWorldTransform(T);
+        b.body->setLinearVelocity(btVector3(0, 0, 0));
+        b.body->setAngularVelocity(btVector3(0, 0, 0));
+        b.body->activate(true);
+    }
 }
 
 } // namespace smx::simulator

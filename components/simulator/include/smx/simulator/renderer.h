@@ -21,6 +21,20 @@ struct Camera
     static Eigen::Isometry3d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target);
 };
 
+// The head camera's ego-motion during arm motion ("a little", as a robot's head moves while the arm
+// does): a smooth rotation about the camera's y (pan) and x (tilt) axes and a translation in its
+// image plane, sinusoids of the simulated time t:
+//   pan  = A·sin(2π f t),   tilt = 0.6·A·sin(2π·0.7 f t + 1),
+//   x    = M·sin(2π f t + 0.5),  y = 0.5·M·sin(2π·0.9 f t),
+// applied in the camera frame: pose(t) = base · [R_y(pan)·R_x(tilt), (x, y, 0)].
+struct EgoMotion
+{
+    double amplitudeDeg = 1.0; // A
+    double amplitudeMm = 5.0;  // M
+    double frequencyHz = 0.5;  // f
+    Eigen::Isometry3d pose(const Eigen::Isometry3d& base, double t) const;
+};
+
 // The sensor model. Missing pixels (grazing angle, out of range) always; noise and quantization when enabled.
 struct NoiseOptions
 {
@@ -47,6 +61,15 @@ struct RenderedCloud
     size_t valid() const;
 };
 
+// A colour image (rgb8, row-major) with the label of what each pixel shows; no sensor model: every
+// surface the ray hits has its colour, the background colour where nothing is hit.
+struct RenderedImage
+{
+    uint32_t width = 0, height = 0;
+    std::vector<uint8_t> rgb;
+    std::vector<uint32_t> labels;
+};
+
 class Renderer
 {
   public:
@@ -54,10 +77,16 @@ class Renderer
     const Camera& camera() const { return camera_; }
     const NoiseOptions& noise() const { return noise_; }
     void setNoise(const NoiseOptions& n) { noise_ = n; }
+    void setPose(const Eigen::Isometry3d& pose) { camera_.pose = pose; }
+    // Threads of the ray casting (rows interleaved); ≤ 0: one per core. The result does not depend on it.
+    void setThreads(int threads);
+    int threads() const { return threads_; }
 
     // Renders `shapes`; with noise on, frame k of a renderer uses seed·k: identical per seed and frame.
     RenderedCloud render(const std::vector<WorldShape>& shapes);
     RenderedCloud render(const World& world) { return render(world.shapes()); }
+    // The colour image of the same ray casting (shading as in NoiseOptions; no noise, no missing pixels).
+    RenderedImage renderImage(const std::vector<WorldShape>& shapes, const Color& background = {0, 0, 0}) const;
 
     // Kinect depth noise σ(z) (m) at depth z (m): Nguyen, Izadi, Lovell, "Modeling Kinect Sensor
     // Noise for Improved 3D Reconstruction and Tracking", 3DIMPVT 2012, eq. for axial noise
@@ -68,6 +97,7 @@ class Renderer
     Camera camera_;
     NoiseOptions noise_;
     uint64_t frame_ = 0;
+    int threads_ = 2;
 };
 
 } // namespace smx::simulator

@@ -34,7 +34,7 @@ struct Texture
     enum class Type { None, Checker, Stripes };
     Type type = Type::None;
     Color color{255, 255, 255}; // the second colour
-    double period = 0.02;        // m; checker squares or stripe width
+    double period = 0.02;       // m; checker squares or stripe width
     // Which of the two colours a local point has: false = the shape's own colour.
     bool second(const Eigen::Vector3d& local) const;
 };
@@ -74,12 +74,36 @@ struct Table
     double topZ() const { return pose.position.z() + 0.5 * size.z(); }
 };
 
+// A grasp to try on an object (grasp scenes): the palm pose (hand frame H, hand.h) at the grasp, in
+// the object's frame as the scene places it; the pre-grasp pose is `pregraspDistance` back along −x
+// of H. `expectSuccess`: the scene's author's claim, checked by tests/simulator/test_grasp.cpp.
+struct GraspSpec
+{
+    std::string name;
+    uint32_t object = 1;
+    Pose grasp;                    // in the object's frame
+    double pregraspDistance = 0.1; // m
+    double speed = 0.05;           // m/s
+    bool expectSuccess = true;     // false: a finger touches the object before the grasp pose
+};
+
 struct Scene
 {
     std::string name;
     Table table;
     std::vector<Object> objects;
+    // Static boxes rendered as background (label 0), e.g. a textured wall behind the table; they also
+    // collide. World frame.
+    std::vector<Shape> backdrop;
+    std::vector<GraspSpec> grasps;
 };
+
+// The palm poses of a grasp in the world, for the object's pose in the scene file.
+struct GraspPoses
+{
+    Pose pregrasp, grasp;
+};
+GraspPoses graspPoses(const Scene& scene, const GraspSpec& g);
 
 // A bad scene file: the message names the file, the line and the key.
 class SceneError : public std::runtime_error

@@ -2,6 +2,7 @@
 // dynamic rigid body (a compound for several shapes), a fixed time step, deterministic.
 #pragma once
 
+#include <smx/simulator/hand.h>
 #include <smx/simulator/scene.h>
 
 #include <map>
@@ -64,6 +65,15 @@ struct PushOutcome
     SettleResult settle;
 };
 
+// A contact of the hand with an object during one step.
+struct HandTouch
+{
+    uint32_t object = 0;
+    int part = -1;                                   // HandGeometry::partAt: finger index (0 thumb), -1 palm
+    Eigen::Vector3d point = Eigen::Vector3d::Zero(); // world frame, on the hand
+    double time = 0;                                 // simulated s (World::time)
+};
+
 class World
 {
   public:
@@ -85,14 +95,36 @@ class World
     std::map<uint32_t, Pose> poses() const;
     Pose pose(uint32_t id) const;
 
-    // Every primitive in world coordinates, table first, for the renderer.
+    // Centre of mass of an object in the world (the body's origin).
+    Eigen::Vector3d centreOfMass(uint32_t id) const;
+
+    // Every primitive in world coordinates, for the renderer: table, backdrop (label 0), objects, then
+    // hand (kHandLabel) and arm (kArmLabel) when the hand is placed.
     std::vector<WorldShape> shapes() const;
+
+    // The hand (hand.h): one kinematic body of palm, fingers, fingertips and marker; the arm is rendered
+    // only. Not in the world until placed. placeHand sets where it is at the end of the next step (Bullet
+    // takes its velocity from the change, so what it sweeps through is pushed).
+    void setHandGeometry(const HandGeometry& geometry, const Eigen::Vector3d& shoulder);
+    const HandGeometry& handGeometry() const;
+    void placeHand(const Pose& palm);
+    void removeHand();
+    bool hasHand() const;
+    Pose handPose() const; // identity when there is no hand
+    // The hand's contacts with objects (penetration or ≤ 1 mm apart) in the steps since the last call.
+    std::vector<HandTouch> takeHandTouches();
+
+    // An object moved by hand, as in the sensitivity test: kinematic (no gravity, not pushed) until
+    // set dynamic again, then at rest where it is.
+    void setKinematic(uint32_t id, bool kinematic);
+    void setObjectPose(uint32_t id, const Pose& pose); // the object's frame, as in the scene file
 
     // Moves a kinematic sphere from `contact − direction·radius` along `direction` for `distance`
     // at `speed` with physics stepping, removes it, then settles.
     PushOutcome push(const PushParams& params);
 
   private:
+    void recordHandTouches();
     struct Impl;
     Scene scene_;
     WorldOptions options_;

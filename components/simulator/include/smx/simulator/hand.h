@@ -1,0 +1,75 @@
+// The simulated hand and arm of the TabletopSimulator, modelled on ARMAR-III's hand as the visual
+// collision detection paper shows it (Schiebener, Vahrenkamp, Asfour, section III-A): a palm, a thumb
+// opposing the other fingers, blue fingertips and a red spherical marker on the wrist.
+//
+// The hand frame H is the "palm" pose of smx::msg::HandPose:
+//   origin  the centre of the palm's inner face;
+//   +x      the approach direction, along which thumb and fingers point;
+//   +y      from the thumb towards the fingers;
+//   +z      x × y (the back of the hand's "up" in a side grasp from the right).
+// Every number below is in metres in H; a tracker predicts fingertips and marker from a palm pose with
+// fingertips(palm) and markerCentre(palm).
+#pragma once
+
+#include <smx/simulator/scene.h>
+
+#include <vector>
+
+namespace smx::simulator {
+
+// Ground-truth labels reserved for the hand (palm, fingers, fingertips, marker) and the arm. Scene
+// object ids must stay below them.
+constexpr uint32_t kHandLabel = 65534;
+constexpr uint32_t kArmLabel = 65535;
+
+struct HandGeometry
+{
+    Eigen::Vector3d palmSize{0.03, 0.11, 0.09};      // box behind the origin: x from −0.03 to 0
+    double fingerY = 0.05;                           // |y| of the thumb (−y) and finger (+y) axes
+    std::vector<double> fingerZ{0.025, 0.0, -0.025}; // z of the fingers' axes: three fingers
+    double thumbZ = 0.0;
+    double fingerLength = 0.075; // from the palm face to the fingertip sphere's centre, along +x
+    double thumbLength = 0.065;
+    double fingerRadius = 0.009;               // finger cylinders
+    double tipRadius = 0.011;                  // fingertip spheres (blue)
+    Eigen::Vector3d marker{-0.035, 0.0, 0.06}; // wrist marker centre (red sphere)
+    double markerRadius = 0.02;
+    // The arm (rendered only, no collision shape): a forearm from the wrist back along −x, an elbow
+    // sphere, an upper arm from the elbow to the shoulder (a point in the world, out of view).
+    Eigen::Vector3d wrist{-0.03, 0.0, 0.0};
+    double forearmLength = 0.25;
+    double forearmRadius = 0.035;
+    double upperArmRadius = 0.04;
+
+    Color palmColor{70, 70, 75};
+    Color fingerColor{105, 105, 110};
+    Color tipColor{30, 60, 220};
+    Color markerColor{220, 30, 30};
+    Color armColor{165, 165, 170};
+
+    size_t fingers() const { return fingerZ.size() + 1; } // the thumb included
+    // Fingertip sphere centres in H: index 0 the thumb, then the fingers in the order of fingerZ
+    // (the same order as HandPose.fingertips).
+    std::vector<Eigen::Vector3d> fingertips() const;
+    // The same for a palm pose in some frame (world, camera): the points in that frame.
+    std::vector<Eigen::Vector3d> fingertips(const Eigen::Isometry3d& palm) const;
+    Eigen::Vector3d markerCentre(const Eigen::Isometry3d& palm) const { return palm * marker; }
+
+    // The hand's primitives with poses in H: palm box, finger cylinders (axis along x), fingertip
+    // spheres, marker sphere. These are also its collision shapes.
+    std::vector<Shape> handShapes() const;
+    // The arm's primitives in the world for a palm pose in the world.
+    std::vector<Shape> armShapes(const Eigen::Isometry3d& palm, const Eigen::Vector3d& shoulder) const;
+
+    // The grasp success test: `point` (an object's centre of mass, same frame as `palm`) lies between
+    // thumb and fingers, within reach of both: in H, 0 ≤ x ≤ min(thumbLength, fingerLength),
+    // |y| ≤ fingerY − fingerRadius and |z| ≤ palmSize.z / 2. (An object pushed ahead by a fingertip
+    // ends with its centre at about the fingertips, x ≈ 0.08–0.10 m: not held.)
+    bool holds(const Eigen::Isometry3d& palm, const Eigen::Vector3d& point) const;
+
+    // Which part a point (same frame as `palm`) on the hand is nearest to: a finger index as in
+    // fingertips() (0 the thumb), or -1 for the palm and marker.
+    int partAt(const Eigen::Isometry3d& palm, const Eigen::Vector3d& point) const;
+};
+
+} // namespace smx::simulator
