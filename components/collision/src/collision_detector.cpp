@@ -84,8 +84,14 @@ cv::Mat textureMask(const cv::Mat& grey, const CollisionParams& p, float gradien
 void drawHandMask(cv::Mat& mask, const HandState& hand, const Intrinsics& K, const CollisionParams& p, float margin_px)
 {
     disc(mask, hand.palm, p.palm_radius, K, margin_px);
-    for (const Eigen::Vector3f& f : hand.fingertips)
+    // Each finger: discs from the palm to its tip, every half fingertip radius.
+    const float fingerStep = std::max(0.003f, p.fingertip_radius / 2);
+    for (const Eigen::Vector3f& f : hand.fingertips) {
+        const float len = (f - hand.palm).norm();
+        for (float t = 0; t < len; t += fingerStep)
+            disc(mask, hand.palm + (f - hand.palm) * (t / len), p.fingertip_radius, K, margin_px);
         disc(mask, f, p.fingertip_radius, K, margin_px);
+    }
     // The forearm: discs every half radius from the palm back against the approach direction.
     const float n = hand.approach.norm();
     if (n <= 0 || p.arm_length <= 0) return;
