@@ -4,3 +4,6 @@ add_library(smx_grasp SHARED src/correction.cpp src/executor.cpp)
 target_include_directories(smx_grasp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_grasp PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
 smx_warnings(smx_grasp)
+
+smx_plugin(smx_grasp_plugin SOURCES src/grasp_plugin.cpp LIBS smx_grasp)
+target_include_directories(smx_grasp_plugin PRIVATE ${PROJECT_SOURCE_DIR}/components/common/include)
