@@ -1,8 +1,10 @@
 // TabletopSimulator: a Bullet world of objects on a table, rendered as an organized RGB-D cloud
-// with ground-truth labels; pushes from PushCommand move a kinematic pusher through it.
+// with ground-truth labels; pushes from PushCommand move a kinematic pusher through it; grasps from
+// GraspCommand move the hand (hand.h) through it while a head camera with ego-motion films it.
 // The plugin only adapts smx_simulator (no DDS there) to ports and properties.
 #include <smx/component.h>
 #include <smx/msg/types.h>
+#include <smx/simulator/grasp.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/world.h>
 
@@ -10,6 +12,7 @@
 
 #include <chrono>
 #include <memory>
+#include <cmath>
 #include <optional>
 
 namespace smx::simulator {
@@ -28,6 +31,19 @@ class TabletopSimulatorComponent : public Component
             .description("the same cloud with object id per pixel (0: table, background)");
         m.output<msg::HandPose>("hand").description("pusher (palm) poses along a push, world frame");
         m.output<msg::PushResult>("push_result").description("outcome of each push, after the world settled");
+        m.input<msg::GraspCommand>("grasp").optional().description(
+            "grasps to execute: straight lines from the hand's pose to pregrasp, then to grasp, at speed (m/s); "
+            "speed 0 stops the hand; a new command replaces the running one");
+        m.input<msg::ObjectMotionCommand>("object_motion")
+            .optional()
+            .description("moves an object kinematically by a displacement (world frame) over a duration");
+        m.output<msg::Image>("image").description(
+            "head camera colour image (rgb8), per frame while a grasp or an object motion runs, and on connect");
+        m.output<msg::HandPose>("hand_camera")
+            .description("hand (palm pose, fingertips) in the current head camera frame, per image frame");
+        m.output<msg::GraspOutcome>("grasp_outcome")
+            .description("one per GraspCommand: success when the grasp pose is reached with an object between "
+                         "thumb and fingers");
         m.property("scene", "config/scenes/two_boxes.yaml")
             .description("scene file, or 'random' for a seeded random scene");
         m.property("seed", 0).range(0, 1e15).description("seed of the noise and of the random scene");
@@ -51,6 +67,24 @@ class TabletopSimulatorComponent : public Component
             .range(0, 100)
             .description("republish the current frame at this rate (0: only on connect and after pushes)");
         m.property("pusher_radius", 0.01).unit("m").range(0.001, 0.1).description("radius of the pusher sphere");
+        m.property("image_rate_hz", 15.0)
+            .unit("Hz")
+            .range(1, 120)
+            .description("images per simulated second while a grasp or an object motion runs");
+        m.property("real_time_factor", 1.0)
+            .range(0.01, 100)
+            .description("simulated seconds per wall-clock second while a grasp or object motion runs (at most: "
+                         "a frame takes as long as it takes to render)");
+        m.property("ego_motion_deg", 1.0)
+            .unit("deg")
+            .range(0, 10)
+            .description("head camera ego-motion: amplitude of pan (tilt 0.6 of it)");
+        m.property("ego_motion_mm", 5.0).unit("mm").range(0, 100).description("head camera ego-motion: translation");
+        m.property("ego_motion_hz", 0.5).unit("Hz").range(0, 10).description("head camera ego-motion: frequency");
+        m.property("arm_shoulder", std::vector<double>{0.45, -0.55, 0.35})
+            .unit("m")
+            .description("where the rendered upper arm ends, world frame (out of view)");
+        m.property("render_threads", 2).range(0, 64).description("ray casting threads (0: one per core)");
         m.property("settle_time_limit", 5.0)
             .unit("s")
             .range(0.01, 60)
@@ -63,6 +97,9 @@ class TabletopSimulatorComponent : public Component
         truthOut_.emplace(output<msg::LabeledPointCloud>("ground_truth"));
         handOut_.emplace(output<msg::HandPose>("hand"));
         resultOut_.emplace(output<msg::PushResult>("push_result"));
+        imageOut_.emplace(output<msg::Image>("image"));
+        handCameraOut_.emplace(output<msg::HandPose>("hand_camera"));
+        outcomeOut_.emplace(output<msg::GraspOutcome>("grasp_outcome"));
 
         const std::string scenePath = property<std::string>("scene");
         const auto seed = static_cast<uint64_t>(property<int64_t>("seed"));
@@ -90,6 +127,18 @@ class TabletopSimulatorComponent : public Component
         noise.seed = seed;
         noise.shading = property<bool>("shading");
         renderer_.emplace(cam, noise);
+        const auto threads = static_cast<int>(property<int64_t>("render_threads"));
+        renderer_->setThreads(threads);
+        head_.emplace(cam, noise);
+        head_->setThreads(threads);
+        headBase_ = cam.pose;
+        ego_.amplitudeDeg = property<double>("ego_motion_deg");
+        ego_.amplitudeMm = property<double>("ego_motion_mm");
+        ego_.frequencyHz = property<double>("ego_motion_hz");
+        head_->setPose(ego_.pose(headBase_, world_->time()));
+        world_->setHandGeometry(HandGeometry{}, vec3("arm_shoulder"));
+        runner_.emplace(*world_);
+        framePeriod_ = 1.0 / property<double>("image_rate_hz");
         pusherRadius_ = property<double>("pusher_radius");
         settleLimit_ = property<double>("settle_time_limit");
         log().info("scene '{}': {} objects, settled {} after {:.2f} s simulated", scene.name, scene.objects.size(),
@@ -97,11 +146,19 @@ class TabletopSimulatorComponent : public Component
         setMetric("scene", scene.name);
 
         input<msg::PushCommand>("push").onMessage([this](const msg::PushCommand& c) { onPush(c); });
+        input<msg::GraspCommand>("grasp").onMessage([this](const msg::GraspCommand& c) { onGrasp(c); });
+        input<msg::ObjectMotionCommand>("object_motion").onMessage([this](const msg::ObjectMotionCommand& c) {
+            onObjectMotion(c);
+        });
+        every(framePeriod_ / property<double>("real_time_factor"), [this] { onFrame(); });
         // Topics are volatile: a reader that matches later gets the current frame once it is seen.
         every(0.05, [this] {
             const int readers = cloudOut_->subscribers() + truthOut_->subscribers();
             if (readers > readers_) publishFrame();
             readers_ = readers;
+            const int imageReaders = imageOut_->subscribers();
+            if (imageReaders > imageReaders_ && !image_.data().empty()) imageOut_->publish(image_);
+            imageReaders_ = imageReaders;
         });
         const double rate = property<double>("rate_hz");
         if (rate > 0) every(1.0 / rate, [this] { publishFrame(); });
@@ -110,6 +167,7 @@ class TabletopSimulatorComponent : public Component
     void onConnect() override
     {
         if (frame_.xyz.empty()) renderAndPublish();
+        if (image_.data().empty()) renderImageAndPublish();
     }
 
   private:
@@ -189,7 +247,8 @@ class TabletopSimulatorComponent : public Component
         }
         const auto t0 = std::chrono::steady_clock::now();
         const PushOutcome o = world_->push(p);
-        const double simulatedMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const double simulatedMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         for (const Pose& pose : o.handPoses) {
             msg::HandPose h;
             h.header().frame_id("world");
@@ -218,10 +277,191 @@ class TabletopSimulatorComponent : public Component
         setMetric("pushes", std::to_string(pushes_));
     }
 
+    static Pose fromMsg(const msg::Pose& p)
+    {
+        Pose out;
+        out.position = Eigen::Vector3d(p.position().x(), p.position().y(), p.position().z());
+        out.orientation =
+            Eigen::Quaterniond(p.orientation().w(), p.orientation().x(), p.orientation().y(), p.orientation().z());
+        return out;
+    }
+
+    static void toMsg(const Eigen::Isometry3d& T, msg::Pose& out)
+    {
+        const Eigen::Quaterniond q(T.rotation());
+        out.position().x(T.translation().x());
+        out.position().y(T.translation().y());
+        out.position().z(T.translation().z());
+        out.orientation().x(q.x());
+        out.orientation().y(q.y());
+        out.orientation().z(q.z());
+        out.orientation().w(q.w());
+    }
+
+    // The hand in a frame whose pose in the world is `frame`: palm pose and fingertips.
+    msg::HandPose handIn(const Eigen::Isometry3d& frame, const std::string& frameId) const
+    {
+        msg::HandPose h;
+        h.header().frame_id(frameId);
+        const Eigen::Isometry3d palm = frame.inverse() * world_->handPose().isometry();
+        toMsg(palm, h.palm());
+        for (const Eigen::Vector3d& t : world_->handGeometry().fingertips(palm)) {
+            msg::Vector3 v;
+            v.x(t.x());
+            v.y(t.y());
+            v.z(t.z());
+            h.fingertips().push_back(v);
+        }
+        return h;
+    }
+
+    // Renders the head camera's image at the current ego-motion pose; returns the render time, ms.
+    double renderImageAndPublish()
+    {
+        const auto t0 = std::chrono::steady_clock::now();
+        head_->setPose(ego_.pose(headBase_, world_->time()));
+        const RenderedImage img = head_->renderImage(world_->shapes());
+        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        image_.header().frame_id("camera");
+        image_.header().stamp_ns(0);
+        image_.width(img.width);
+        image_.height(img.height);
+        image_.encoding("rgb8");
+        image_.step(3 * img.width);
+        image_.data() = img.rgb;
+        imageOut_->publish(image_);
+        imageReaders_ = imageOut_->subscribers();
+        if (world_->hasHand()) {
+            msg::HandPose world = handIn(Eigen::Isometry3d::Identity(), "world");
+            msg::HandPose camera = handIn(head_->camera().pose, "camera");
+            handOut_->publish(world);
+            handCameraOut_->publish(camera);
+        }
+        setMetric("image_ms", fmt::format("{:.1f}", ms));
+        return ms;
+    }
+
+    // One image frame while something moves: physics for a frame period, the image, the hand; once
+    // nothing is moving any more and the world is at rest, a new cloud.
+    void onFrame()
+    {
+        if (!busy_) return;
+        for (const GraspReport& r : runner_->advance(framePeriod_))
+            publishOutcome(r);
+        renderImageAndPublish();
+        ++frames_;
+        if (runner_->active()) {
+            restFrames_ = 0;
+            idleSince_ = world_->time();
+            return;
+        }
+        restFrames_ = world_->atRest() ? restFrames_ + 1 : 0;
+        const bool settled = restFrames_ * framePeriod_ >= world_->options().settleHold - 1e-9;
+        if (settled || world_->time() - idleSince_ > settleLimit_) {
+            busy_ = false;
+            const double ms = renderAndPublish();
+            log().info("motion done after {} frames: settled {} (cloud rendered in {:.0f} ms)", frames_,
+                       settled ? "yes" : "no", ms);
+            frames_ = 0;
+        }
+    }
+
+    void publishOutcome(const GraspReport& r)
+    {
+        msg::GraspOutcome o;
+        o.header().frame_id("world");
+        o.command_seq(r.seq);
+        o.success(r.success);
+        o.collisions(0); // the simulator does not judge collisions: the executor counts its own
+        o.corrections(0);
+        o.message(r.message);
+        outcomeOut_->publish(o);
+        log().info("grasp {}: {}", r.seq, r.message);
+        ++grasps_;
+        setMetric("grasps", std::to_string(grasps_));
+    }
+
+    // Poses in header.frame_id: "world", "table" or empty: world frame; "camera": the head camera's
+    // current frame (that of hand_camera and image).
+    void onGrasp(const msg::GraspCommand& c)
+    {
+        const std::string& frame = c.header().frame_id();
+        GraspRequest req;
+        req.seq = c.header().seq();
+        req.speed = c.speed();
+        req.pregrasp = fromMsg(c.pregrasp());
+        req.grasp = fromMsg(c.grasp());
+        std::string invalid;
+        if (frame == "camera") {
+            const Eigen::Isometry3d T = head_->camera().pose;
+            req.pregrasp = Pose::fromIsometry(T * req.pregrasp.isometry());
+            req.grasp = Pose::fromIsometry(T * req.grasp.isometry());
+        } else if (!frame.empty() && frame != "world" && frame != "table") {
+            invalid = "unknown frame '" + frame + "' (world, table or camera)";
+        }
+        auto finite = [](const Pose& p) {
+            return p.position.allFinite() && p.orientation.coeffs().allFinite() && p.orientation.norm() > 1e-6;
+        };
+        if (!finite(req.pregrasp) || !finite(req.grasp) || !std::isfinite(req.speed))
+            invalid = "poses and speed must be finite, orientations non-zero";
+        else if (req.speed > maxGraspSpeed_)
+            invalid = fmt::format("speed at most {} m/s", maxGraspSpeed_);
+        if (!invalid.empty()) {
+            GraspReport r;
+            r.seq = req.seq;
+            r.message = "invalid grasp: " + invalid;
+            log().warn("{}", r.message);
+            publishOutcome(r);
+            return;
+        }
+        for (const GraspReport& r : runner_->start(req))
+            publishOutcome(r);
+        busy_ = true;
+        idleSince_ = world_->time();
+    }
+
+    void onObjectMotion(const msg::ObjectMotionCommand& c)
+    {
+        ObjectMotion m;
+        m.object = c.object_id();
+        m.displacement = Eigen::Vector3d(c.displacement().x(), c.displacement().y(), c.displacement().z());
+        m.duration = c.duration();
+        if (!m.displacement.allFinite() || !std::isfinite(m.duration) || m.displacement.norm() > 1.0 ||
+            m.duration > maxPushDuration_) {
+            log().warn("invalid object motion of object {}: at most 1 m over at most {} s", m.object, maxPushDuration_);
+            return;
+        }
+        try {
+            runner_->moveObject(m);
+        } catch (const std::out_of_range&) {
+            log().warn("object motion: no object with id {}", m.object);
+            return;
+        }
+        log().info("moving object {} by ({:.4f}, {:.4f}, {:.4f}) m over {:.2f} s", m.object, m.displacement.x(),
+                   m.displacement.y(), m.displacement.z(), m.duration);
+        busy_ = true;
+        idleSince_ = world_->time();
+    }
+
     std::optional<Output<msg::PointCloud>> cloudOut_;
     std::optional<Output<msg::LabeledPointCloud>> truthOut_;
     std::optional<Output<msg::HandPose>> handOut_;
     std::optional<Output<msg::PushResult>> resultOut_;
+    std::optional<Output<msg::Image>> imageOut_;
+    std::optional<Output<msg::HandPose>> handCameraOut_;
+    std::optional<Output<msg::GraspOutcome>> outcomeOut_;
+    std::optional<Renderer> head_; // the head camera of the images (ego-motion)
+    Eigen::Isometry3d headBase_ = Eigen::Isometry3d::Identity();
+    EgoMotion ego_;
+    std::optional<GraspRunner> runner_;
+    msg::Image image_;
+    double framePeriod_ = 1.0 / 15; // simulated s per image
+    bool busy_ = false;             // a grasp or motion runs, or the world settles after one
+    int restFrames_ = 0;
+    double idleSince_ = 0; // simulated s when nothing was moved any more
+    int64_t frames_ = 0, grasps_ = 0;
+    int imageReaders_ = 0;
+    static constexpr double maxGraspSpeed_ = 1.0; // m/s
     std::unique_ptr<World> world_;
     std::optional<Renderer> renderer_;
     RenderedCloud frame_;

@@ -5,6 +5,7 @@
 #include <smx/scenario.h>
 
 #include <smx/msg/types.h>
+#include <smx/simulator/scene.h>
 
 #include <catch2/catch.hpp>
 
@@ -78,6 +79,97 @@ class PushDriver : public smx::Component
 
 const bool registered = smx::registerComponent<PushDriver>("SimulatorTestPushDriver");
 
+// Sends one grasp (world frame) on the first image, then an object motion once the grasp's outcome is
+// in; records images, hands in the camera frame and the outcome.
+class GraspDriver : public smx::Component
+{
+  public:
+    static void describe(smx::ManifestBuilder& m)
+    {
+        m.description("drives one grasp and one object motion into the simulator (unit test)");
+        m.input<smx::msg::Image>("image");
+        m.input<smx::msg::HandPose>("hand_camera");
+        m.input<smx::msg::GraspOutcome>("grasp_outcome");
+        m.input<smx::msg::LabeledPointCloud>("ground_truth").optional();
+        m.output<smx::msg::GraspCommand>("grasp");
+        m.output<smx::msg::ObjectMotionCommand>("object_motion");
+    }
+    void onInit() override
+    {
+        grasp_.emplace(output<smx::msg::GraspCommand>("grasp"));
+        motion_.emplace(output<smx::msg::ObjectMotionCommand>("object_motion"));
+        input<smx::msg::Image>("image").onMessage([this](const smx::msg::Image& i) {
+            std::lock_guard<std::mutex> lock(m);
+            width = i.width();
+            height = i.height();
+            encoding = i.encoding();
+            dataSize = i.data().size();
+            ++images;
+        });
+        input<smx::msg::HandPose>("hand_camera").onMessage([this](const smx::msg::HandPose& h) {
+            std::lock_guard<std::mutex> lock(m);
+            handFrame = h.header().frame_id();
+            fingertips = h.fingertips().size();
+            handZ = h.palm().position().z();
+            ++hands;
+        });
+        input<smx::msg::GraspOutcome>("grasp_outcome").onMessage([this](const smx::msg::GraspOutcome& o) {
+            std::lock_guard<std::mutex> lock(m);
+            success = o.success();
+            outcomeMessage = o.message();
+            imagesAtOutcome = images.load();
+            ++outcomes;
+        });
+        input<smx::msg::LabeledPointCloud>("ground_truth").onMessage([this](const smx::msg::LabeledPointCloud&) {
+            ++clouds;
+        });
+        every(0.05, [this] {
+            if (images > 0 && !sentGrasp_ && grasp_->subscribers() > 0) {
+                smx::msg::GraspCommand c;
+                c.header().frame_id("world");
+                auto set = [](const smx::simulator::Pose& p, smx::msg::Pose& out) {
+                    out.position().x(p.position.x());
+                    out.position().y(p.position.y());
+                    out.position().z(p.position.z());
+                    out.orientation().x(p.orientation.x());
+                    out.orientation().y(p.orientation.y());
+                    out.orientation().z(p.orientation.z());
+                    out.orientation().w(p.orientation.w());
+                };
+                set(pregrasp, c.pregrasp());
+                set(graspPose, c.grasp());
+                c.speed(0.1);
+                grasp_->publish(c);
+                sentGrasp_ = true;
+            }
+            if (outcomes > 0 && clouds >= 2 && !sentMotion_ && motion_->subscribers() > 0) {
+                imagesBeforeMotion = images.load();
+                smx::msg::ObjectMotionCommand c;
+                c.object_id(2);
+                c.displacement().x(0.03);
+                c.duration(0.5);
+                motion_->publish(c);
+                sentMotion_ = true;
+            }
+        });
+    }
+    static inline smx::simulator::Pose pregrasp, graspPose;
+    std::mutex m;
+    std::atomic<int> images{0}, hands{0}, outcomes{0}, clouds{0}, imagesAtOutcome{0}, imagesBeforeMotion{0};
+    uint32_t width = 0, height = 0;
+    size_t dataSize = 0, fingertips = 0;
+    std::string encoding, handFrame, outcomeMessage;
+    double handZ = 0;
+    bool success = false;
+
+  private:
+    std::optional<smx::Output<smx::msg::GraspCommand>> grasp_;
+    std::optional<smx::Output<smx::msg::ObjectMotionCommand>> motion_;
+    bool sentGrasp_ = false, sentMotion_ = false;
+};
+
+const bool graspRegistered = smx::registerComponent<GraspDriver>("SimulatorTestGraspDriver");
+
 template <class Pred> bool eventually(Pred p, std::chrono::milliseconds timeout = 20s)
 {
     const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -137,6 +229,54 @@ TEST_CASE("plugin: a frame on connect, a push, a PushResult and a new frame afte
     CHECK(driver->cloudsAtResult >= 2); // the new frame is published before the result
     CHECK(driver->width_ == 640);
     CHECK(driver->labelled_.front() > 1000); // the box is in view
+    host.stop();
+    std::remove(file.c_str());
+}
+
+TEST_CASE("plugin: a grasp over DDS: images, hands in the camera frame, a successful GraspOutcome; an object "
+          "motion gives images too",
+          "[plugin][grasp]")
+{
+    REQUIRE(graspRegistered);
+    loadSimulatorPlugin();
+    const smx::simulator::Scene scene = smx::simulator::loadScene(SMX_SCENES_DIR "/grasp_can.yaml");
+    const auto poses = smx::simulator::graspPoses(scene, scene.grasps.front()); // centred: succeeds
+    GraspDriver::pregrasp = poses.pregrasp;
+    GraspDriver::graspPose = poses.grasp;
+    const std::string file = "/tmp/smx_simulator_test_" + std::to_string(getpid()) + "_g.yaml";
+    std::ofstream(file) << "scenario: simulator_grasp_test\ncomponents:\n"
+                           "  - name: sim\n    type: TabletopSimulator\n    process: p\n"
+                           "    properties: {scene: " SMX_SCENES_DIR "/grasp_can.yaml, real_time_factor: 4}\n"
+                           "    inputs: {grasp: /simg/grasp, object_motion: /simg/motion}\n"
+                           "    outputs: {image: /simg/image, hand_camera: /simg/hand_camera, grasp_outcome: "
+                           "/simg/outcome, ground_truth: /simg/truth}\n"
+                           "  - name: driver\n    type: SimulatorTestGraspDriver\n    process: p\n"
+                           "    inputs: {image: /simg/image, hand_camera: /simg/hand_camera, grasp_outcome: "
+                           "/simg/outcome, ground_truth: /simg/truth}\n"
+                           "    outputs: {grasp: /simg/grasp, object_motion: /simg/motion}\n";
+    smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
+    smx::Host host(s, "p", 150 + static_cast<int>(getpid() % 50));
+    host.start();
+    auto* driver = dynamic_cast<GraspDriver*>(host.instance("driver"));
+    REQUIRE(driver);
+    REQUIRE(eventually([&] { return driver->outcomes > 0; }, 30s));
+    {
+        std::lock_guard<std::mutex> lock(driver->m);
+        INFO(driver->outcomeMessage);
+        CHECK(driver->success);
+        CHECK(driver->width == 640);
+        CHECK(driver->height == 480);
+        CHECK(driver->encoding == "rgb8");
+        CHECK(driver->dataSize == 640u * 480u * 3u);
+        CHECK(driver->handFrame == "camera");
+        CHECK(driver->fingertips == 4);
+        CHECK(driver->handZ > 0.3); // camera frame: the hand is ~0.9 m in front of the camera
+    }
+    CHECK(driver->imagesAtOutcome >= 12); // 0.1 m at 0.1 m/s at 15 Hz: 15 frames, plus the one on connect
+    CHECK(driver->hands >= 12);
+    // The world settles, a new cloud; then the object motion gives more images.
+    REQUIRE(eventually([&] { return driver->imagesBeforeMotion > 0; }, 20s));
+    REQUIRE(eventually([&] { return driver->images >= driver->imagesBeforeMotion + 7; }, 20s));
     host.stop();
     std::remove(file.c_str());
 }
