@@ -144,8 +144,8 @@ int main(int argc, char** argv)
     }
     const double med = quantile(everyStep, 0.5), p90 = quantile(everyStep, 0.9);
     std::cout << "\nTargets\n";
-    std::cout << fmt::format("detection step on VGA: median {:.1f} ms = {:.1f} Hz, p90 {:.1f} ms = {:.1f} Hz, slowest "
-                             "pair's median counted (target >= 25 Hz; the paper: 2-3 Hz) {}\n",
+    std::cout << fmt::format("detection step on VGA: median {:.1f} ms = {:.1f} Hz, p90 {:.1f} ms = {:.1f} Hz over all "
+                             "pairs (target: every pair's median >= 25 Hz; the paper: 2-3 Hz) {}\n",
                              med, 1000.0 / med, p90, 1000.0 / p90, allFast ? "PASS" : "MISS");
     std::cout << fmt::format("decisions as expected on every pair: {}\n", allRight ? "PASS" : "MISS");
     return 0;
