@@ -346,10 +346,15 @@ class TabletopSimulatorComponent : public Component
     void onFrame()
     {
         if (!busy_) return;
+        const auto t0 = std::chrono::steady_clock::now();
         for (const GraspReport& r : runner_->advance(framePeriod_))
             publishOutcome(r);
-        renderImageAndPublish();
+        const double physicsMs =
+            std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        const double imageMs = renderImageAndPublish();
         ++frames_;
+        physicsMs_ += physicsMs;
+        imageMs_ += imageMs;
         if (runner_->active()) {
             restFrames_ = 0;
             idleSince_ = world_->time();
@@ -360,9 +365,11 @@ class TabletopSimulatorComponent : public Component
         if (settled || world_->time() - idleSince_ > settleLimit_) {
             busy_ = false;
             const double ms = renderAndPublish();
-            log().info("motion done after {} frames: settled {} (cloud rendered in {:.0f} ms)", frames_,
-                       settled ? "yes" : "no", ms);
+            log().info("motion done after {} frames: settled {}; per frame physics {:.1f} ms, image {:.1f} ms "
+                       "(cloud rendered in {:.0f} ms)",
+                       frames_, settled ? "yes" : "no", physicsMs_ / frames_, imageMs_ / frames_, ms);
             frames_ = 0;
+            physicsMs_ = imageMs_ = 0;
         }
     }
 
@@ -460,6 +467,7 @@ class TabletopSimulatorComponent : public Component
     int restFrames_ = 0;
     double idleSince_ = 0; // simulated s when nothing was moved any more
     int64_t frames_ = 0, grasps_ = 0;
+    double physicsMs_ = 0, imageMs_ = 0; // summed over the frames of the current motion
     int imageReaders_ = 0;
     static constexpr double maxGraspSpeed_ = 1.0; // m/s
     std::unique_ptr<World> world_;
