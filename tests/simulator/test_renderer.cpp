@@ -222,3 +222,28 @@ TEST_CASE("a checker texture shows both colours and moves with the object", "[re
         }
     CHECK(same >= checked - 2); // a pixel on a square's edge may fall either side
 }
+
+// Bug (fixed with the colour image, issue 5): a pixel kept the "second colour" flag of a textured shape
+// hit before a nearer untextured one, so the untextured shape showed the texture's colour there.
+TEST_CASE("an untextured shape in front of a textured one shows its own colour", "[renderer]")
+{
+    NoiseOptions n;
+    n.enabled = false;
+    n.shading = false;
+    Renderer r(topDown(), n);
+    std::vector<WorldShape> shapes = cubeOnTable();
+    shapes[0].shape.texture.type = Texture::Type::Checker; // the table, cast first, textured
+    shapes[0].shape.texture.color = {250, 250, 0};
+    const RenderedCloud c = r.render(shapes);
+    const RenderedImage img = r.renderImage(shapes);
+    size_t onCube = 0, wrong = 0;
+    for (size_t i = 0; i < c.labels.size(); ++i) {
+        if (c.labels[i] != 5) continue;
+        ++onCube;
+        const bool own = c.rgb[3 * i] == 10 && c.rgb[3 * i + 1] == 20 && c.rgb[3 * i + 2] == 30;
+        const bool ownImage = img.rgb[3 * i] == 10 && img.rgb[3 * i + 1] == 20 && img.rgb[3 * i + 2] == 30;
+        wrong += own && ownImage ? 0 : 1;
+    }
+    CHECK(onCube > 1000);
+    CHECK(wrong == 0);
+}
