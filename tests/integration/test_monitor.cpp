@@ -29,7 +29,8 @@ TEST_CASE("smx monitor --once --json lists every component of a running scenario
         j = nlohmann::json::parse(r.out);
         flowing = j["components"].size() == 3;
         for (const auto& c : j["components"]) {
-            for (const auto& p : c["ports"]) flowing = flowing && p["rate_hz"].get<double>() > 50;
+            // Steady state: the first window of a host includes the time before it was connected.
+            for (const auto& p : c["ports"]) flowing = flowing && p["rate_hz"].get<double>() > 80;
         }
     }
     INFO(j.dump(2) << "\n" << run.log());

@@ -16,9 +16,10 @@ using namespace smx::simulator;
 
 namespace {
 
+// "grasp_can" -> config/scenes/grasping/can.yaml (outside the default glob of the push evaluation).
 std::string scenePath(const std::string& name)
 {
-    return std::string(SMX_SCENES_DIR) + "/" + name + ".yaml";
+    return std::string(SMX_SCENES_DIR) + "/grasping/" + name.substr(std::string("grasp_").size()) + ".yaml";
 }
 
 const std::vector<std::string> kGraspScenes{"grasp_can", "grasp_box", "grasp_tall_box", "grasp_cup", "grasp_juice"};

@@ -239,7 +239,7 @@ TEST_CASE("plugin: a grasp over DDS: images, hands in the camera frame, a succes
 {
     REQUIRE(graspRegistered);
     loadSimulatorPlugin();
-    const smx::simulator::Scene scene = smx::simulator::loadScene(SMX_SCENES_DIR "/grasp_can.yaml");
+    const smx::simulator::Scene scene = smx::simulator::loadScene(SMX_SCENES_DIR "/grasping/can.yaml");
     const auto poses = smx::simulator::graspPoses(scene, scene.grasps.front()); // centred: succeeds
     GraspDriver::pregrasp = poses.pregrasp;
     GraspDriver::graspPose = poses.grasp;
