@@ -18,7 +18,7 @@ class GraspExecutorComponent : public Component
         m.description("Executes grasps with visual collision checking and corrective reactions (Schiebener, "
                       "Vahrenkamp, Asfour, section IV): retreat 2 cm, 2 cm more with half of the offset, correct the "
                       "grasp pose by the strategy, approach again");
-        m.input<msg::GraspCommand>("request").description("grasps to execute (pre-grasp and grasp palm poses, world)");
+        m.input<msg::GraspCommand>("request").optional().description("grasps to execute (pre-grasp and grasp palm poses, world)");
         m.input<msg::CollisionEvent>("collision").description("the collision detector's verdict per image pair");
         m.input<msg::HandPose>("hand").description("the hand's palm pose and fingertips, world frame");
         m.input<msg::GraspOutcome>("motion_result").description("the end of each commanded motion (by command_seq)");

@@ -1,0 +1,39 @@
+# Visual collision detection during grasping with corrective reactions (the deliverable's section
+# 2.3; Schiebener, Vahrenkamp, Asfour): the simulated head camera watches the hand approach; the
+# detector looks for an object moving in front of the hand; the executor retreats, corrects the
+# grasp pose by its strategy and approaches again.
+#   smx run scenarios/visual_collision_grasping.yaml
+#   smx topic echo /grasp/outcome                      # from another terminal, then request a grasp:
+#   (tests/integration/visual_collision_grasp.yaml publishes one that collides)
+scenario: visual_collision_grasping
+components:
+  - name: simulator
+    type: TabletopSimulator
+    properties:
+      scene: config/scenes/grasping/can.yaml
+      seed: 1
+    inputs: {grasp: /robot/grasp, object_motion: /robot/object_motion}
+    outputs:
+      cloud: /camera/points
+      ground_truth: /camera/ground_truth
+      hand: /robot/hand
+      push_result: /robot/push_result
+      image: /head/image
+      hand_camera: /head/hand
+      grasp_outcome: /robot/grasp_outcome
+  - name: detector
+    type: CollisionDetector
+    inputs: {image: /head/image, hand: /head/hand}
+    outputs: {collision: /perception/collision}
+  - name: executor
+    type: GraspExecutor
+    properties: {strategy: rotation, max_corrections: 4}
+    inputs:
+      request: /grasp/request
+      collision: /perception/collision
+      hand: /robot/hand
+      motion_result: /robot/grasp_outcome
+    outputs:
+      motion: /robot/grasp
+      correction: /grasp/correction
+      outcome: /grasp/outcome
