@@ -3,7 +3,7 @@
 find_package(PCL REQUIRED COMPONENTS common)
 find_package(nlohmann_json REQUIRED)
 
-add_executable(smx_eval main.cpp push_verification.cpp)
+add_executable(smx_eval main.cpp common.cpp push_verification.cpp)
 target_link_libraries(smx_eval PRIVATE smx_simulator smx_lccp smx_push_verification smx_evaluation
   nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(smx_eval PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

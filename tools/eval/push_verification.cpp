@@ -4,6 +4,8 @@
 //   -> VerificationSession (push, re-render, analyse; up to N verified pushes) ; SegmentationEvaluator measures.
 #include "push_verification.h"
 
+#include "common.h"
+
 #include <smx/evaluation/measures.h>
 #include <smx/evaluation/report.h>
 #include <smx/lccp/lccp_segmenter.h>
@@ -15,7 +17,6 @@
 
 #include <nlohmann/json.hpp>
 
-#include <glob.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -40,21 +41,6 @@ double msSince(Clock::time_point t0)
 {
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
-
-std::vector<std::string> globFiles(const std::string& pattern)
-{
-    std::vector<std::string> out;
-    glob_t g{};
-    if (::glob(pattern.c_str(), 0, nullptr, &g) == 0) {
-        for (size_t i = 0; i < g.gl_pathc; ++i) {
-            if (std::filesystem::is_regular_file(g.gl_pathv[i])) out.emplace_back(g.gl_pathv[i]);
-        }
-    }
-    globfree(&g);
-    std::sort(out.begin(), out.end());
-    return out;
-}
-
 
 push::RgbdCloud toRgbd(const sim::RenderedCloud& c)
 {
@@ -300,21 +286,6 @@ std::string fixed(double v, int digits = 3)
     return buf;
 }
 
-void progress(bool tty, size_t done, size_t total, const std::string& what)
-{
-    if (tty) {
-        const size_t width = 20;
-        const size_t filled = total ? done * width / total : width;
-        std::string bar(filled, '#');
-        bar += std::string(width - filled, '.');
-        std::fprintf(stderr, "\r\033[K[%s] %zu/%zu %s", bar.c_str(), done, total, what.c_str());
-        if (done == total) std::fprintf(stderr, "\n");
-    } else if (done < total) {
-        std::fprintf(stderr, "%zu/%zu %s\n", done + 1, total, what.c_str());
-    }
-    std::fflush(stderr);
-}
-
 nlohmann::json meanJson(const Mean& m)
 {
     nlohmann::json j;
@@ -343,27 +314,10 @@ nlohmann::json meanJson(const Mean& m)
 
 int runPushVerification(const PushVerificationOptions& o)
 {
-    std::string pattern = o.scenes;
-    std::vector<std::string> files = globFiles(pattern);
-    // The default glob is relative to the project: also found when run from elsewhere.
-    if (files.empty() && o.scenes == PushVerificationOptions{}.scenes) {
-        pattern = std::string(SMX_SOURCE_DIR) + "/" + o.scenes;
-        files = globFiles(pattern);
-    }
-    if (files.empty()) {
-        std::cerr << "smx eval: error: no scene file matches '" << o.scenes << "'\n";
-        return kBadInput;
-    }
-    std::vector<sim::Scene> scenes;
-    for (const std::string& f : files) {
-        try {
-            scenes.push_back(sim::loadScene(f));
-            if (scenes.back().name.empty()) scenes.back().name = std::filesystem::path(f).stem().string();
-        } catch (const std::exception& e) {
-            std::cerr << "smx eval: error: bad scene file " << f << ": " << e.what() << "\n";
-            return kBadInput;
-        }
-    }
+    const std::optional<LoadedScenes> loaded = loadScenes(o.scenes, PushVerificationOptions{}.scenes);
+    if (!loaded) return kBadInput;
+    const std::vector<sim::Scene>& scenes = loaded->scenes;
+    const std::vector<std::string>& files = loaded->files;
 
     std::optional<ev::ReportWriter> pictures;
     try {
@@ -451,7 +405,7 @@ int runPushVerification(const PushVerificationOptions& o)
     // The same as JSON.
     nlohmann::json j;
     j["seeds"] = o.seeds;
-    j["scenes_glob"] = pattern;
+    j["scenes_glob"] = o.scenes;
     j["max_verified_pushes"] = o.pushes;
     j["lccp"] = {{"preset", "P1"}, {"remove_ground_plane", true}};
     j["scenes"] = nlohmann::json::array();
