@@ -23,6 +23,9 @@ components:
       grasp_outcome: /robot/grasp_outcome
   - name: detector
     type: CollisionDetector
+    # The region in front of the hand has the object's size (III-C, footnote 3): the can is 12 cm
+    # tall; 1.25 of it, so that it still holds the can after it moved.
+    properties: {region_size: 0.15}
     inputs: {image: /head/image, hand: /head/hand}
     outputs: {collision: /perception/collision}
   - name: executor

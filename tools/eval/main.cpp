@@ -1,5 +1,6 @@
 // smx_eval: offline evaluations of smx's algorithm libraries (also reached as `smx eval ...`).
 #include "push_verification.h"
+#include "visual_collision.h"
 
 #include <CLI/CLI.hpp>
 
@@ -24,6 +25,20 @@ int main(int argc, char** argv)
     cmd->add_flag("--pictures", pv.pictures,
                   "also write <scene>_s<seed>_{input,truth,lccp,push<k>}.png per run into the output folder");
     cmd->callback([&] { status = smx::eval::runPushVerification(pv); });
+
+    smx::eval::VisualCollisionOptions vc;
+    CLI::App* vcmd = app.add_subcommand(
+        "visual-collision",
+        "visual collision detection in the simulator (Schiebener et al., section V): detection rate by displacement "
+        "(Table I) and by direction (Table II), false alarms with a moving head and a moving distractor");
+    vcmd->add_option("--trials", vc.trials, "trials per displacement and per direction")->check(CLI::Range(1, 100000))->capture_default_str();
+    vcmd->add_option("--scenes", vc.scenes, "glob of grasp scene files (each with a grasp `expect: success`)")->capture_default_str();
+    vcmd->add_option("--out", vc.out, "output folder for report.json (and the pictures)")->capture_default_str();
+    vcmd->add_option("--false-alarm-frames", vc.false_alarm_frames, "frames per scene in the false-alarm run")
+        ->check(CLI::Range(2, 100000))->capture_default_str();
+    vcmd->add_option("--seed", vc.seed, "seed of the trials' random choices")->capture_default_str();
+    vcmd->add_flag("--pictures", vc.pictures, "Fig. 4 PNGs of every missed detection and false alarm");
+    vcmd->callback([&] { status = smx::eval::runVisualCollision(vc); });
 
     try {
         app.parse(argc, argv);

@@ -301,7 +301,9 @@ CollisionResult CollisionDetector::detect(const cv::Mat& image, const HandState&
 
     // The hand's current motion direction (III-C), from the palm positions of the pair.
     const Eigen::Vector3f d = hand.palm - prevHand_.palm;
-    if (d.norm() >= p_.min_hand_motion)
+    if (!p_.direction_from_motion && hand.approach.norm() > 0)
+        direction_ = hand.approach.normalized();
+    else if (d.norm() >= p_.min_hand_motion)
         direction_ = d.normalized();
     else if (direction_.isZero() && hand.approach.norm() > 0)
         direction_ = hand.approach.normalized();

@@ -100,8 +100,12 @@ struct CollisionParams
     float arm_length = 0.40f;       // m
     float mask_margin_px = 10.0f;   // px
 
-    // The hand's motion direction comes from its palm positions in consecutive frames; below this
-    // displacement the previous direction is kept (at the start: the approach direction).
+    // III-C "the direction into which the hand is currently moving". Default: the approach direction
+    // (HandState::approach), which is the motion direction of a grasp approach; palm positions in the
+    // camera frame also move with the head, so their difference mixes ego-motion into the direction
+    // (measured in the simulator: the region landed behind the hand). With direction_from_motion the
+    // palm displacement between the pair is used; below min_hand_motion the previous direction is kept.
+    bool direction_from_motion = false;
     float min_hand_motion = 0.001f; // m
 
     Intrinsics intrinsics; // of the full-resolution image

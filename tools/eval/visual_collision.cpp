@@ -1,0 +1,303 @@
+// smx_eval visual-collision: see visual_collision.h.
+#include "visual_collision.h"
+
+#include "common.h"
+#include "push_verification.h" // exit statuses
+
+#include <smx/collision/collision_detector.h>
+#include <smx/simulator/hand.h>
+#include <smx/simulator/renderer.h>
+#include <smx/simulator/scene.h>
+#include <smx/simulator/world.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+
+namespace smx::eval {
+namespace {
+
+namespace sim = smx::simulator;
+namespace col = smx::collision;
+
+const Eigen::Vector3d kShoulder(0.45, -0.55, 0.35); // the simulator's default arm_shoulder
+// Table I/II: the palm this far (plus up to 2 cm) behind the scene's successful grasp pose, so that
+// the fingertips are just short of the object ("while the robot hand was close to it", section V).
+double kHandBack = 0.06;
+// The region: the object's size plus this much (it has to hold the object after it moved).
+constexpr double kRegionMargin = 1.25;
+
+// The size of an object for the region in front of the hand (III-C, footnote 3: "estimated from
+// its model and the distance to the camera"): the largest extent of its shapes' bounding box.
+double objectSize(const sim::Scene& scene, uint32_t id)
+{
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+    for (const sim::Object& o : scene.objects) {
+        if (o.id != id) continue;
+        for (const sim::Shape& sh : o.shapes) {
+            const Eigen::Vector3d c = sh.pose.position, h = sh.halfExtents();
+            lo = lo.cwiseMin(c - h);
+            hi = hi.cwiseMax(c + h);
+        }
+    }
+    return (hi - lo).maxCoeff();
+}
+
+// One trial's world: the scene settled, the hand near the graspable object, the head camera.
+struct Trial
+{
+    sim::Scene scene;
+    std::unique_ptr<sim::World> world;
+    sim::Renderer head;
+    Eigen::Isometry3d headBase = sim::Camera{}.pose;
+    sim::EgoMotion ego;
+    double phase = 0; // s, of the ego-motion
+    Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
+    uint32_t object = 1;
+
+    explicit Trial(const sim::Scene& s) : scene(s), world(std::make_unique<sim::World>(s))
+    {
+        world->settle(5.0);
+        world->setHandGeometry(sim::HandGeometry{}, kShoulder);
+        head.setThreads(2);
+    }
+
+    // The hand `back` metres behind the scene's successful grasp pose, along its approach: the
+    // fingertips beside the object, not touching it.
+    void placeHand(double back)
+    {
+        const sim::GraspSpec* g = nullptr;
+        for (const sim::GraspSpec& s : scene.grasps)
+            if (s.expectSuccess && !g) g = &s;
+        if (!g) throw std::runtime_error("scene " + scene.name + " has no successful grasp pose");
+        object = g->object;
+        Eigen::Isometry3d grasp = sim::graspPoses(scene, *g).grasp.isometry();
+        grasp.translation() -= back * grasp.linear().col(0);
+        palm = grasp;
+        world->placeHand(sim::Pose::fromIsometry(palm));
+        world->step(2);
+    }
+
+    Eigen::Isometry3d cameraAt() const { return ego.pose(headBase, world->time() + phase); }
+
+    // The head camera's image now, and the hand in its frame (what a perfect tracker gives).
+    std::pair<cv::Mat, col::HandState> frame()
+    {
+        head.setPose(cameraAt());
+        const sim::RenderedImage img = head.renderImage(world->shapes());
+        cv::Mat rgb(int(img.height), int(img.width), CV_8UC3, const_cast<uint8_t*>(img.rgb.data()));
+        cv::Mat bgr; // as the component gets it from smx_convert
+        cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+        col::HandState h;
+        const Eigen::Isometry3d inCam = head.camera().pose.inverse() * palm;
+        h.palm = inCam.translation().cast<float>();
+        h.approach = inCam.linear().col(0).cast<float>();
+        for (const Eigen::Vector3d& t : world->handGeometry().fingertips(inCam)) h.fingertips.push_back(t.cast<float>());
+        return {bgr, h};
+    }
+
+    // Moves an object by `d` (world) over `seconds` of simulated time, kinematically.
+    void moveObject(uint32_t id, const Eigen::Vector3d& d, double seconds)
+    {
+        world->setKinematic(id, true);
+        const sim::Pose start = world->pose(id);
+        const int steps = std::max(1, int(std::round(seconds * 240)));
+        for (int k = 1; k <= steps; ++k) {
+            sim::Pose p = start;
+            p.position += d * (double(k) / steps);
+            world->setObjectPose(id, p);
+            world->step(1);
+        }
+    }
+    void wait(double seconds) { world->step(std::max(1, int(std::round(seconds * 240)))); }
+};
+
+struct Rate
+{
+    int detected = 0, trials = 0;
+    double percent() const { return trials ? 100.0 * detected / trials : 0; }
+};
+
+// Table I / II trial: prime the detector, one pair without motion, then the pair over which the
+// object moves by `distance` at `angleDeg` between the image plane and the motion. The paper's
+// detector ran at 2-3 Hz, so a manual displacement fell between two of its frames: here the whole
+// displacement happens within one frame interval.
+bool displacementTrial(const sim::Scene& scene, double distance, double angleDeg, std::mt19937& rng,
+                       const VisualCollisionOptions& o, int& falseAlarms, const std::string& picture)
+{
+    std::uniform_real_distribution<double> u(0, 1);
+    Trial t(scene);
+    t.phase = 2.0 * u(rng) / std::max(1e-9, t.ego.frequencyHz);
+    t.placeHand(kHandBack + 0.02 * u(rng));
+    col::CollisionParams cp;
+    cp.region_size = float(kRegionMargin * objectSize(t.scene, t.object));
+    col::CollisionDetector det(cp);
+    const double dt = 1.0 / o.image_rate_hz;
+    auto [i0, h0] = t.frame();
+    det.detect(i0, h0);
+    t.wait(dt);
+    auto [i1, h1] = t.frame();
+    if (det.detect(i1, h1).collision) ++falseAlarms; // nothing moved but the head
+    // The motion: cos(angle) along the image plane (the camera's x axis, either way), sin(angle)
+    // along the optical axis, away from the camera.
+    const Eigen::Matrix3d R = t.cameraAt().linear();
+    const double a = angleDeg * M_PI / 180.0;
+    const Eigen::Vector3d dir = std::cos(a) * (u(rng) < 0.5 ? -1.0 : 1.0) * R.col(0) + std::sin(a) * R.col(2);
+    t.moveObject(t.object, distance * dir.normalized(), dt);
+    auto [i2, h2] = t.frame();
+    const col::CollisionResult rr = det.detect(i2, h2);
+    const bool hit = rr.collision;
+    if (!hit && !picture.empty()) det.writeDebugPng(picture);
+    return hit;
+}
+
+// False alarms: the hand approaches to 4 cm short of the object and waits, the head moves, the
+// distractor is moved back and forth elsewhere; every frame pair is one decision.
+std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, const VisualCollisionOptions& o,
+                                  const std::string& pictureStem)
+{
+    std::uniform_real_distribution<double> u(0, 1);
+    Trial t(scene);
+    t.phase = 2.0 * u(rng) / std::max(1e-9, t.ego.frequencyHz);
+    uint32_t distractor = 0;
+    for (const sim::Object& obj : scene.objects)
+        if (obj.name == "distractor") distractor = obj.id;
+    double back = 0.12;
+    t.placeHand(back);
+    col::CollisionParams cp;
+    cp.region_size = float(kRegionMargin * objectSize(t.scene, t.object));
+    col::CollisionDetector det(cp);
+    const double dt = 1.0 / o.image_rate_hz;
+    int alarms = 0, decisions = 0;
+    Eigen::Vector3d sway(u(rng) - 0.5, u(rng) - 0.5, 0);
+    sway = 0.004 * sway.normalized(); // 4 mm per frame: 6 cm/s at 15 Hz
+    for (int f = 0; f < o.false_alarm_frames; ++f) {
+        if (back > 0.04) {
+            back = std::max(0.04, back - 0.05 * dt); // the approach at 5 cm/s
+            t.placeHand(back);
+        }
+        if (distractor) {
+            if (f % 20 == 0) sway = -sway;
+            t.moveObject(distractor, sway, dt);
+        } else {
+            t.wait(dt);
+        }
+        auto [img, hand] = t.frame();
+        const col::CollisionResult r = det.detect(img, hand);
+        if (f == 0) continue; // priming
+        ++decisions;
+        if (r.collision) {
+            ++alarms;
+            if (!pictureStem.empty()) det.writeDebugPng(pictureStem + "_frame" + std::to_string(f) + ".png");
+        }
+    }
+    return {alarms, decisions};
+}
+
+std::string pct(const Rate& r) { return fmt::format("{:5.1f} % ({}/{})", r.percent(), r.detected, r.trials); }
+
+}  // namespace
+
+int runVisualCollision(const VisualCollisionOptions& o)
+{
+    const std::optional<LoadedScenes> loaded = loadScenes(o.scenes, VisualCollisionOptions{}.scenes);
+    if (!loaded) return kBadInput;
+    const std::vector<sim::Scene>& scenes = loaded->scenes;
+    for (const sim::Scene& s : scenes) {
+        bool ok = false;
+        for (const sim::GraspSpec& g : s.grasps) ok = ok || g.expectSuccess;
+        if (!ok) {
+            std::cerr << "smx eval: error: scene " << s.name << " has no grasp with expect: success (the hand's place)\n";
+            return kBadInput;
+        }
+    }
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) {
+        std::cerr << "smx eval: error: cannot create " << o.out << ": " << ec.message() << "\n";
+        return kFailure;
+    }
+    const bool tty = ::isatty(2) != 0;
+    std::mt19937 rng(o.seed);
+    const std::vector<double> distances{0.002, 0.005, 0.010};   // Table I
+    const std::vector<double> angles{0, 45, 70, 90};             // Table II (5 mm)
+    const size_t total = size_t(o.trials) * (distances.size() + angles.size()) + scenes.size();
+    size_t done = 0;
+    int pairFalseAlarms = 0, pairs = 0;
+    auto picture = [&](const std::string& what, int k) {
+        return o.pictures ? fmt::format("{}/missed_{}_{}.png", o.out, what, k) : std::string();
+    };
+    std::vector<Rate> byDistance(distances.size()), byAngle(angles.size());
+    for (size_t d = 0; d < distances.size(); ++d) {
+        for (int k = 0; k < o.trials; ++k, ++done) {
+            progress(tty, done, total, fmt::format("Table I, {:.0f} mm, trial {}", distances[d] * 1000, k + 1));
+            const bool hit = displacementTrial(scenes[size_t(k) % scenes.size()], distances[d], 0, rng, o,
+                                               pairFalseAlarms, picture(fmt::format("{}mm", int(distances[d] * 1000)), k));
+            ++pairs;
+            byDistance[d].detected += hit;
+            ++byDistance[d].trials;
+        }
+    }
+    for (size_t a = 0; a < angles.size(); ++a) {
+        for (int k = 0; k < o.trials; ++k, ++done) {
+            progress(tty, done, total, fmt::format("Table II, {:.0f} deg, trial {}", angles[a], k + 1));
+            const bool hit = displacementTrial(scenes[size_t(k) % scenes.size()], 0.005, angles[a], rng, o,
+                                               pairFalseAlarms, picture(fmt::format("{}deg", int(angles[a])), k));
+            ++pairs;
+            byAngle[a].detected += hit;
+            ++byAngle[a].trials;
+        }
+    }
+    int alarms = 0, decisions = 0;
+    for (const sim::Scene& s : scenes) {
+        progress(tty, done++, total, "false alarms, " + s.name);
+        const auto [a, n] = falseAlarmRun(s, rng, o, o.pictures ? o.out + "/false_alarm_" + s.name : std::string());
+        alarms += a;
+        decisions += n;
+    }
+    progress(tty, total, total, "done");
+
+    const double paperDistance[] = {76, 92, 96}, paperAngle[] = {92, 96, 84, 72};
+    std::cout << fmt::format("Visual collision detection ({} trials each, {} scenes, head ego-motion on, {:.0f} Hz)\n\n",
+                             o.trials, scenes.size(), o.image_rate_hz);
+    std::cout << "Table I: detection rate by displacement (0 deg)\n  displacement   ours                paper\n";
+    for (size_t d = 0; d < distances.size(); ++d)
+        std::cout << fmt::format("  {:4.0f} mm       {:<18}  {:.0f} %\n", distances[d] * 1000, pct(byDistance[d]), paperDistance[d]);
+    std::cout << "\nTable II: detection rate by angle to the image plane (5 mm)\n  angle          ours                paper\n";
+    for (size_t a = 0; a < angles.size(); ++a)
+        std::cout << fmt::format("  {:4.0f} deg      {:<18}  {:.0f} %\n", angles[a], pct(byAngle[a]), paperAngle[a]);
+    const double faRate = decisions ? 100.0 * alarms / decisions : 0;
+    std::cout << fmt::format("\nFalse alarms (hand approaching without contact, head moving, distractor moving):\n"
+                             "  {:.1f} % of {} frame pairs ({} alarms; target at most 2 %)\n"
+                             "  and {} of {} still pairs before a displacement\n",
+                             faRate, decisions, alarms, pairFalseAlarms, pairs);
+
+    nlohmann::json j;
+    j["trials"] = o.trials;
+    j["scenes"] = nlohmann::json::array();
+    for (const sim::Scene& s : scenes) j["scenes"].push_back(s.name);
+    j["image_rate_hz"] = o.image_rate_hz;
+    for (size_t d = 0; d < distances.size(); ++d)
+        j["table1"].push_back({{"displacement_m", distances[d]}, {"detected", byDistance[d].detected},
+                               {"trials", byDistance[d].trials}, {"rate", byDistance[d].percent() / 100}, {"paper", paperDistance[d] / 100}});
+    for (size_t a = 0; a < angles.size(); ++a)
+        j["table2"].push_back({{"angle_deg", angles[a]}, {"detected", byAngle[a].detected},
+                               {"trials", byAngle[a].trials}, {"rate", byAngle[a].percent() / 100}, {"paper", paperAngle[a] / 100}});
+    j["false_alarms"] = {{"alarms", alarms}, {"frame_pairs", decisions}, {"rate", faRate / 100},
+                         {"still_pair_alarms", pairFalseAlarms}, {"still_pairs", pairs}};
+    std::ofstream(o.out + "/report.json") << j.dump(2) << "\n";
+    std::cout << "report: " << o.out << "/report.json\n";
+    return kOk;
+}
+
+}  // namespace smx::eval

@@ -1,0 +1,24 @@
+// smx_eval visual-collision: the experiments of Schiebener, Vahrenkamp, Asfour, section V, in the
+// simulator, in-process: detection rate by displacement (Table I) and by direction (Table II), and
+// false alarms with a moving head and a moving distractor.
+#pragma once
+
+#include <string>
+
+namespace smx::eval {
+
+struct VisualCollisionOptions
+{
+    int trials = 50;                                 // per displacement and per direction
+    std::string scenes = "config/scenes/grasping/*.yaml";
+    std::string out = "eval_out/visual_collision";
+    int false_alarm_frames = 120;                    // per scene
+    double image_rate_hz = 15;                       // the head camera's frame rate
+    unsigned seed = 1;
+    bool pictures = false;                           // Fig. 4 PNGs of missed detections and false alarms
+};
+
+// Prints the tables to stdout, progress to stderr, writes <out>/report.json. Returns an exit status.
+int runVisualCollision(const VisualCollisionOptions& o);
+
+}  // namespace smx::eval
