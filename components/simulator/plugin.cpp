@@ -379,6 +379,7 @@ class TabletopSimulatorComponent : public Component
         o.header().frame_id("world");
         o.command_seq(r.seq);
         o.success(r.success);
+        o.reached(r.reached);
         o.collisions(0); // the simulator does not judge collisions: the executor counts its own
         o.corrections(0);
         o.message(r.message);

@@ -233,7 +233,7 @@ std::string summarize(const GraspCorrection& m, bool full)
 std::string summarize(const GraspOutcome& m, bool full)
 {
     return withFull(summarize(m.header()) + fmt::format(" grasp #{} {}: {} collisions, {} corrections{}", m.command_seq(),
-                                                        m.success() ? "succeeded" : "failed", m.collisions(),
+                                                        m.success() ? "succeeded" : (m.reached() ? "failed (end pose reached)" : "failed"), m.collisions(),
                                                         m.corrections(), m.message().empty() ? "" : " - " + m.message()),
                     full, "");
 }

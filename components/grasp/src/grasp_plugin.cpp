@@ -88,10 +88,8 @@ class GraspExecutorComponent : public Component
     {
         if (!executor_ || o.command_seq() != motionSeq_) return; // a motion replaced by a newer one
         const Eigen::Isometry3d here = hand_ ? convert::toEigen(hand_->palm()) : Eigen::Isometry3d::Identity();
-        // GraspOutcome has no `reached`: an approach counts as reached when it succeeded (the
-        // simulator's message says why otherwise); after a retreat only its end matters.
         if (!o.success()) lastMotionMessage_ = o.message();
-        if (auto next = executor_->onMotionEnded(o.success(), o.success(), here)) {
+        if (auto next = executor_->onMotionEnded(o.reached(), o.success(), here)) {
             send(*next);
         } else if (executor_->phase() == Executor::Phase::Done) {
             finish();
@@ -115,6 +113,7 @@ class GraspExecutorComponent : public Component
         msg::GraspOutcome out;
         out.command_seq(requestSeq_);
         out.success(executor_->succeeded());
+        out.reached(executor_->succeeded());
         out.collisions(uint32_t(executor_->collisions()));
         out.corrections(uint32_t(executor_->corrections()));
         out.message(executor_->succeeded() || lastMotionMessage_.empty()
