@@ -7,6 +7,16 @@ if(TARGET smx_eval)
 
   add_test(NAME "eval: bad arguments exit 2"
     COMMAND ${CMAKE_COMMAND} -DSMX_EVAL=$<TARGET_FILE:smx_eval> -DWORK_DIR=${CMAKE_BINARY_DIR}/eval_test_bad
+            -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_arguments.cmake)
   set_tests_properties("eval: bad arguments exit 2" PROPERTIES TIMEOUT 30)
+endif()
+
+# smx_eval visual-collision, small: one trial per row, a short false-alarm run, one colliding grasp.
+if(TARGET smx_eval)
+  add_test(NAME "eval: visual collision, one trial each"
+    COMMAND smx_eval visual-collision --trials 1 --false-alarm-frames 4 --correction-grasps 1
+            --scenes ${PROJECT_SOURCE_DIR}/config/scenes/grasping/can.yaml --out ${CMAKE_BINARY_DIR}/eval_test_vc)
+  set_tests_properties("eval: visual collision, one trial each" PROPERTIES
+    PASS_REGULAR_EXPRESSION "Table II.*False alarms.*Fig. 5.*combined" TIMEOUT 120)
 endif()

@@ -38,7 +38,16 @@ int main(int argc, char** argv)
         ->check(CLI::Range(2, 100000))->capture_default_str();
     vcmd->add_option("--seed", vc.seed, "seed of the trials' random choices")->capture_default_str();
     vcmd->add_flag("--pictures", vc.pictures, "Fig. 4 PNGs of every missed detection and false alarm");
-    vcmd->callback([&] { status = smx::eval::runVisualCollision(vc); });
+    bool onlyDetection = false, onlyCorrections = false;
+    vcmd->add_flag("--detection-only", onlyDetection, "only Tables I, II and the false alarms");
+    vcmd->add_flag("--corrections-only", onlyCorrections, "only Fig. 5 (the corrective reactions)");
+    vcmd->add_option("--correction-grasps", vc.correction_grasps, "at most this many colliding grasps in Fig. 5 (0: all)")
+        ->check(CLI::Range(0, 10000))->capture_default_str();
+    vcmd->callback([&] {
+        vc.detection = !onlyCorrections;
+        vc.corrections = !onlyDetection;
+        status = smx::eval::runVisualCollision(vc);
+    });
 
     try {
         app.parse(argc, argv);

@@ -5,6 +5,8 @@
 #include "push_verification.h" // exit statuses
 
 #include <smx/collision/collision_detector.h>
+#include <smx/grasp/executor.h>
+#include <smx/simulator/grasp.h>
 #include <smx/simulator/hand.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
@@ -102,7 +104,8 @@ struct Trial
         const Eigen::Isometry3d inCam = head.camera().pose.inverse() * palm;
         h.palm = inCam.translation().cast<float>();
         h.approach = inCam.linear().col(0).cast<float>();
-        for (const Eigen::Vector3d& t : world->handGeometry().fingertips(inCam)) h.fingertips.push_back(t.cast<float>());
+        for (const Eigen::Vector3d& t : world->handGeometry().fingertips(inCam))
+            h.fingertips.push_back(t.cast<float>());
         return {bgr, h};
     }
 
@@ -204,9 +207,63 @@ std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, co
     return {alarms, decisions};
 }
 
-std::string pct(const Rate& r) { return fmt::format("{:5.1f} % ({}/{})", r.percent(), r.detected, r.trials); }
+// Fig. 5: one grasp whose finger or thumb hits the object, with the detector watching and the
+// Executor reacting by `strategy`, until success, giving up after max_corrections, or 60 s.
+struct CorrectionRun
+{
+    bool success = false;
+    int corrections = 0;
+    int collisions = 0;
+};
 
-}  // namespace
+CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, grasp::Strategy strategy, uint32_t seed,
+                              const VisualCollisionOptions& o)
+{
+    Trial t(scene);
+    t.phase = 0.37 * seed;
+    sim::GraspRunner runner(*t.world);
+    grasp::ExecutorParams ep;
+    ep.strategy = strategy;
+    ep.seed = seed;
+    grasp::Executor ex(ep);
+    col::CollisionParams cp;
+    cp.region_size = float(kRegionMargin * objectSize(scene, g.object));
+    col::CollisionDetector det(cp);
+    const sim::GraspPoses poses = sim::graspPoses(scene, g);
+    uint64_t seq = 1;
+    auto command = [&](const grasp::Motion& m) {
+        sim::GraspRequest r;
+        r.pregrasp = sim::Pose::fromIsometry(m.via);
+        r.grasp = sim::Pose::fromIsometry(m.to);
+        r.speed = g.speed;
+        r.seq = ++seq;
+        runner.start(r); // the replaced motion's report is not needed
+    };
+    command(ex.start(poses.pregrasp.isometry(), poses.grasp.isometry()));
+    const double dt = 1.0 / o.image_rate_hz;
+    while (ex.phase() != grasp::Executor::Phase::Done && t.world->time() < 60.0) {
+        const std::vector<sim::GraspReport> ended = runner.advance(dt);
+        t.palm = t.world->handPose().isometry();
+        auto [img, hand] = t.frame();
+        const col::CollisionResult r = det.detect(img, hand);
+        for (const sim::GraspReport& e : ended) {
+            if (e.seq != seq) continue;
+            if (auto next = ex.onMotionEnded(e.reached, e.success, t.palm)) command(*next);
+        }
+        if (r.collision && ex.phase() == grasp::Executor::Phase::Approaching) {
+            const std::vector<Eigen::Vector3d> tips = t.world->handGeometry().fingertips(t.palm);
+            if (auto reaction = ex.onCollision(t.palm, tips, r.fingertip)) command(reaction->retreat);
+        }
+    }
+    return {ex.succeeded(), ex.corrections(), ex.collisions()};
+}
+
+std::string pct(const Rate& r)
+{
+    return fmt::format("{:5.1f} % ({}/{})", r.percent(), r.detected, r.trials);
+}
+
+} // namespace
 
 int runVisualCollision(const VisualCollisionOptions& o)
 {
@@ -215,9 +272,11 @@ int runVisualCollision(const VisualCollisionOptions& o)
     const std::vector<sim::Scene>& scenes = loaded->scenes;
     for (const sim::Scene& s : scenes) {
         bool ok = false;
-        for (const sim::GraspSpec& g : s.grasps) ok = ok || g.expectSuccess;
+        for (const sim::GraspSpec& g : s.grasps)
+            ok = ok || g.expectSuccess;
         if (!ok) {
-            std::cerr << "smx eval: error: scene " << s.name << " has no grasp with expect: success (the hand's place)\n";
+            std::cerr << "smx eval: error: scene " << s.name
+                      << " has no grasp with expect: success (the hand's place)\n";
             return kBadInput;
         }
     }
@@ -229,26 +288,35 @@ int runVisualCollision(const VisualCollisionOptions& o)
     }
     const bool tty = ::isatty(2) != 0;
     std::mt19937 rng(o.seed);
-    const std::vector<double> distances{0.002, 0.005, 0.010};   // Table I
-    const std::vector<double> angles{0, 45, 70, 90};             // Table II (5 mm)
-    const size_t total = size_t(o.trials) * (distances.size() + angles.size()) + scenes.size();
+    const std::vector<double> distances{0.002, 0.005, 0.010}; // Table I
+    const std::vector<double> angles{0, 45, 70, 90};          // Table II (5 mm)
+    std::vector<std::pair<const sim::Scene*, const sim::GraspSpec*>> colliding;
+    for (const sim::Scene& sc : scenes)
+        for (const sim::GraspSpec& g : sc.grasps)
+            if (!g.expectSuccess && (o.correction_grasps <= 0 || int(colliding.size()) < o.correction_grasps))
+                colliding.push_back({&sc, &g});
+    const std::vector<grasp::Strategy> strategies{grasp::Strategy::RandomRotation, grasp::Strategy::Translation,
+                                                  grasp::Strategy::Rotation, grasp::Strategy::Combined};
+    const size_t total = (o.detection ? size_t(o.trials) * (distances.size() + angles.size()) + scenes.size() : 0) +
+                         (o.corrections ? colliding.size() * strategies.size() : 0);
     size_t done = 0;
     int pairFalseAlarms = 0, pairs = 0;
     auto picture = [&](const std::string& what, int k) {
         return o.pictures ? fmt::format("{}/missed_{}_{}.png", o.out, what, k) : std::string();
     };
     std::vector<Rate> byDistance(distances.size()), byAngle(angles.size());
-    for (size_t d = 0; d < distances.size(); ++d) {
+    for (size_t d = 0; o.detection && d < distances.size(); ++d) {
         for (int k = 0; k < o.trials; ++k, ++done) {
             progress(tty, done, total, fmt::format("Table I, {:.0f} mm, trial {}", distances[d] * 1000, k + 1));
-            const bool hit = displacementTrial(scenes[size_t(k) % scenes.size()], distances[d], 0, rng, o,
-                                               pairFalseAlarms, picture(fmt::format("{}mm", int(distances[d] * 1000)), k));
+            const bool hit =
+                displacementTrial(scenes[size_t(k) % scenes.size()], distances[d], 0, rng, o, pairFalseAlarms,
+                                  picture(fmt::format("{}mm", int(distances[d] * 1000)), k));
             ++pairs;
             byDistance[d].detected += hit;
             ++byDistance[d].trials;
         }
     }
-    for (size_t a = 0; a < angles.size(); ++a) {
+    for (size_t a = 0; o.detection && a < angles.size(); ++a) {
         for (int k = 0; k < o.trials; ++k, ++done) {
             progress(tty, done, total, fmt::format("Table II, {:.0f} deg, trial {}", angles[a], k + 1));
             const bool hit = displacementTrial(scenes[size_t(k) % scenes.size()], 0.005, angles[a], rng, o,
@@ -259,45 +327,104 @@ int runVisualCollision(const VisualCollisionOptions& o)
         }
     }
     int alarms = 0, decisions = 0;
-    for (const sim::Scene& s : scenes) {
+    for (size_t si = 0; o.detection && si < scenes.size(); ++si) {
+        const sim::Scene& s = scenes[si];
         progress(tty, done++, total, "false alarms, " + s.name);
         const auto [a, n] = falseAlarmRun(s, rng, o, o.pictures ? o.out + "/false_alarm_" + s.name : std::string());
         alarms += a;
         decisions += n;
     }
+    // Fig. 5: cumulative success after at most 1..4 corrections, per strategy.
+    std::vector<std::vector<CorrectionRun>> runs(strategies.size());
+    for (size_t k = 0; o.corrections && k < strategies.size(); ++k) {
+        for (size_t i = 0; i < colliding.size(); ++i) {
+            progress(tty, done++, total,
+                     fmt::format("Fig. 5, {}, {} {}", grasp::toString(strategies[k]), colliding[i].first->name,
+                                 colliding[i].second->name));
+            runs[k].push_back(
+                correctionTrial(*colliding[i].first, *colliding[i].second, strategies[k], o.seed + uint32_t(i), o));
+        }
+    }
     progress(tty, total, total, "done");
+    nlohmann::json report;
 
-    const double paperDistance[] = {76, 92, 96}, paperAngle[] = {92, 96, 84, 72};
-    std::cout << fmt::format("Visual collision detection ({} trials each, {} scenes, head ego-motion on, {:.0f} Hz)\n\n",
-                             o.trials, scenes.size(), o.image_rate_hz);
-    std::cout << "Table I: detection rate by displacement (0 deg)\n  displacement   ours                paper\n";
-    for (size_t d = 0; d < distances.size(); ++d)
-        std::cout << fmt::format("  {:4.0f} mm       {:<18}  {:.0f} %\n", distances[d] * 1000, pct(byDistance[d]), paperDistance[d]);
-    std::cout << "\nTable II: detection rate by angle to the image plane (5 mm)\n  angle          ours                paper\n";
-    for (size_t a = 0; a < angles.size(); ++a)
-        std::cout << fmt::format("  {:4.0f} deg      {:<18}  {:.0f} %\n", angles[a], pct(byAngle[a]), paperAngle[a]);
-    const double faRate = decisions ? 100.0 * alarms / decisions : 0;
-    std::cout << fmt::format("\nFalse alarms (hand approaching without contact, head moving, distractor moving):\n"
-                             "  {:.1f} % of {} frame pairs ({} alarms; target at most 2 %)\n"
-                             "  and {} of {} still pairs before a displacement\n",
-                             faRate, decisions, alarms, pairFalseAlarms, pairs);
+    if (o.detection) {
+        const double paperDistance[] = {76, 92, 96}, paperAngle[] = {92, 96, 84, 72};
+        std::cout << fmt::format(
+            "Visual collision detection ({} trials each, {} scenes, head ego-motion on, {:.0f} Hz)\n\n", o.trials,
+            scenes.size(), o.image_rate_hz);
+        std::cout << "Table I: detection rate by displacement (0 deg)\n  displacement   ours                paper\n";
+        for (size_t d = 0; d < distances.size(); ++d)
+            std::cout << fmt::format("  {:4.0f} mm       {:<18}  {:.0f} %\n", distances[d] * 1000, pct(byDistance[d]),
+                                     paperDistance[d]);
+        std::cout << "\nTable II: detection rate by angle to the image plane (5 mm)\n  angle          ours             "
+                     "   paper\n";
+        for (size_t a = 0; a < angles.size(); ++a)
+            std::cout << fmt::format("  {:4.0f} deg      {:<18}  {:.0f} %\n", angles[a], pct(byAngle[a]),
+                                     paperAngle[a]);
+        const double faRate = decisions ? 100.0 * alarms / decisions : 0;
+        std::cout << fmt::format("\nFalse alarms (hand approaching without contact, head moving, distractor moving):\n"
+                                 "  {:.1f} % of {} frame pairs ({} alarms; target at most 2 %)\n"
+                                 "  and {} of {} still pairs before a displacement\n",
+                                 faRate, decisions, alarms, pairFalseAlarms, pairs);
 
-    nlohmann::json j;
-    j["trials"] = o.trials;
-    j["scenes"] = nlohmann::json::array();
-    for (const sim::Scene& s : scenes) j["scenes"].push_back(s.name);
-    j["image_rate_hz"] = o.image_rate_hz;
-    for (size_t d = 0; d < distances.size(); ++d)
-        j["table1"].push_back({{"displacement_m", distances[d]}, {"detected", byDistance[d].detected},
-                               {"trials", byDistance[d].trials}, {"rate", byDistance[d].percent() / 100}, {"paper", paperDistance[d] / 100}});
-    for (size_t a = 0; a < angles.size(); ++a)
-        j["table2"].push_back({{"angle_deg", angles[a]}, {"detected", byAngle[a].detected},
-                               {"trials", byAngle[a].trials}, {"rate", byAngle[a].percent() / 100}, {"paper", paperAngle[a] / 100}});
-    j["false_alarms"] = {{"alarms", alarms}, {"frame_pairs", decisions}, {"rate", faRate / 100},
-                         {"still_pair_alarms", pairFalseAlarms}, {"still_pairs", pairs}};
-    std::ofstream(o.out + "/report.json") << j.dump(2) << "\n";
+        nlohmann::json j;
+        j["trials"] = o.trials;
+        j["scenes"] = nlohmann::json::array();
+        for (const sim::Scene& s : scenes)
+            j["scenes"].push_back(s.name);
+        j["image_rate_hz"] = o.image_rate_hz;
+        for (size_t d = 0; d < distances.size(); ++d)
+            j["table1"].push_back({{"displacement_m", distances[d]},
+                                   {"detected", byDistance[d].detected},
+                                   {"trials", byDistance[d].trials},
+                                   {"rate", byDistance[d].percent() / 100},
+                                   {"paper", paperDistance[d] / 100}});
+        for (size_t a = 0; a < angles.size(); ++a)
+            j["table2"].push_back({{"angle_deg", angles[a]},
+                                   {"detected", byAngle[a].detected},
+                                   {"trials", byAngle[a].trials},
+                                   {"rate", byAngle[a].percent() / 100},
+                                   {"paper", paperAngle[a] / 100}});
+        j["false_alarms"] = {{"alarms", alarms},
+                             {"frame_pairs", decisions},
+                             {"rate", faRate / 100},
+                             {"still_pair_alarms", pairFalseAlarms},
+                             {"still_pairs", pairs}};
+        report["detection"] = j;
+    }
+    if (o.corrections) {
+        // The paper (Fig. 5 and section V): random far behind; translation 16/40/72/88 %; the two
+        // rotation strategies about 60 % after one and 100 % within three.
+        std::cout << fmt::format("\nFig. 5: grasps that collide ({} of them), success after at most n corrections\n",
+                                 colliding.size());
+        std::cout << "  strategy           n<=1    n<=2    n<=3    n<=4    undetected\n";
+        nlohmann::json fig;
+        for (size_t k = 0; k < strategies.size(); ++k) {
+            std::string line = fmt::format("  {:<17}", grasp::toString(strategies[k]));
+            nlohmann::json row;
+            row["strategy"] = grasp::toString(strategies[k]);
+            int undetected = 0;
+            for (const CorrectionRun& r : runs[k])
+                undetected += r.collisions == 0;
+            for (int n = 1; n <= 4; ++n) {
+                int ok = 0;
+                for (const CorrectionRun& r : runs[k])
+                    ok += r.success && r.corrections <= n;
+                const double rate = runs[k].empty() ? 0 : 100.0 * ok / double(runs[k].size());
+                line += fmt::format("  {:5.1f}%", rate);
+                row["success_within"].push_back(rate / 100);
+            }
+            row["undetected"] = undetected;
+            row["grasps"] = runs[k].size();
+            std::cout << line << fmt::format("  {:>4}\n", undetected);
+            fig.push_back(row);
+        }
+        report["corrections"] = fig;
+    }
+    std::ofstream(o.out + "/report.json") << report.dump(2) << "\n";
     std::cout << "report: " << o.out << "/report.json\n";
     return kOk;
 }
 
-}  // namespace smx::eval
+} // namespace smx::eval

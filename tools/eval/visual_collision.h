@@ -1,6 +1,6 @@
 // smx_eval visual-collision: the experiments of Schiebener, Vahrenkamp, Asfour, section V, in the
 // simulator, in-process: detection rate by displacement (Table I) and by direction (Table II), and
-// false alarms with a moving head and a moving distractor.
+// false alarms with a moving head and a moving distractor, and the corrective reactions (Fig. 5).
 #pragma once
 
 #include <string>
@@ -16,6 +16,9 @@ struct VisualCollisionOptions
     double image_rate_hz = 15;                       // the head camera's frame rate
     unsigned seed = 1;
     bool pictures = false;                           // Fig. 4 PNGs of missed detections and false alarms
+    bool detection = true;                           // Tables I and II, false alarms
+    bool corrections = true;                         // Fig. 5: the grasps that collide, per strategy
+    int correction_grasps = 0;                       // at most this many colliding grasps (0: all)
 };
 
 // Prints the tables to stdout, progress to stderr, writes <out>/report.json. Returns an exit status.
