@@ -61,6 +61,7 @@ TEST_CASE("executor: approach, collision, retreat with half the offset, approach
     CHECK_FALSE(e.onMotionEnded(true, true, again->to));
     CHECK(e.phase() == Executor::Phase::Done);
     CHECK(e.succeeded());
+    CHECK(e.reached());
     CHECK(e.corrections() == 1);
     CHECK(e.message() == "grasped after 1 correction(s)");
 }
@@ -105,5 +106,6 @@ TEST_CASE("executor: an unknown fingertip is taken as the one farthest ahead; an
     REQUIRE(e.onMotionEnded(true, false, r->retreat.to));
     CHECK_FALSE(e.onMotionEnded(false, false, hand));
     CHECK_FALSE(e.succeeded());
+    CHECK_FALSE(e.reached());
     CHECK(e.message() == "the approach ended before the grasp pose");
 }

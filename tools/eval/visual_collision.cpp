@@ -55,6 +55,14 @@ double objectSize(const sim::Scene& scene, uint32_t id)
     return (hi - lo).maxCoeff();
 }
 
+// The detector's defaults (the speed setting of the benchmark), the region sized to the object.
+col::CollisionParams detectorParams(const sim::Scene& scene, uint32_t object)
+{
+    col::CollisionParams p;
+    p.region_size = float(kRegionMargin * objectSize(scene, object));
+    return p;
+}
+
 // One trial's world: the scene settled, the hand near the graspable object, the head camera.
 struct Trial
 {
@@ -142,9 +150,7 @@ bool displacementTrial(const sim::Scene& scene, double distance, double angleDeg
     Trial t(scene);
     t.phase = 2.0 * u(rng) / std::max(1e-9, t.ego.frequencyHz);
     t.placeHand(kHandBack + 0.02 * u(rng));
-    col::CollisionParams cp;
-    cp.region_size = float(kRegionMargin * objectSize(t.scene, t.object));
-    col::CollisionDetector det(cp);
+    col::CollisionDetector det(detectorParams(scene, t.object));
     const double dt = 1.0 / o.image_rate_hz;
     auto [i0, h0] = t.frame();
     det.detect(i0, h0);
@@ -177,9 +183,7 @@ std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, co
         if (obj.name == "distractor") distractor = obj.id;
     double back = 0.12;
     t.placeHand(back);
-    col::CollisionParams cp;
-    cp.region_size = float(kRegionMargin * objectSize(t.scene, t.object));
-    col::CollisionDetector det(cp);
+    col::CollisionDetector det(detectorParams(scene, t.object));
     const double dt = 1.0 / o.image_rate_hz;
     int alarms = 0, decisions = 0;
     Eigen::Vector3d sway(u(rng) - 0.5, u(rng) - 0.5, 0);
@@ -226,9 +230,7 @@ CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, 
     ep.strategy = strategy;
     ep.seed = seed;
     grasp::Executor ex(ep);
-    col::CollisionParams cp;
-    cp.region_size = float(kRegionMargin * objectSize(scene, g.object));
-    col::CollisionDetector det(cp);
+    col::CollisionDetector det(detectorParams(scene, g.object));
     const sim::GraspPoses poses = sim::graspPoses(scene, g);
     uint64_t seq = 1;
     auto command = [&](const grasp::Motion& m) {

@@ -170,7 +170,7 @@ std::string lines(const StatusWatcher::Statuses& all, const MonitorOptions& o)
 int monitor(const MonitorOptions& o)
 {
     const int domain = dds::resolveDomain(o.domain, std::nullopt);
-    Discovery discovery; // the hosts' status writers, to know whose status is still to come
+    Discovery discovery; // the host participants, to know whose status is still to come
     dds::Participant participant(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
     StatusWatcher watcher(participant);
     if (o.once) {

@@ -39,21 +39,7 @@ int set(const SetOptions& o)
         kv.value(a.substr(eq + 1));
         c.args().push_back(kv);
     }
-    const int domain = dds::resolveDomain(o.domain, std::nullopt);
-    dds::Participant participant(domain);
-    const std::optional<msg::ControlReply> reply = controlRequest(participant, c, o.timeout);
-    if (!reply) {
-        std::cerr << fmt::format("smx component set: no host running '{}' answered within {:.1f} s on domain {} "
-                                 "(`smx monitor --domain {}` lists what runs)\n",
-                                 o.component, o.timeout, domain, domain);
-        return kFailure;
-    }
-    if (!reply->ok()) {
-        std::cerr << fmt::format("smx component set: {}: {}\n", o.component, reply->message());
-        return kBadInput;
-    }
-    std::cout << fmt::format("{}: {}\n", o.component, reply->message());
-    return kOk;
+    return runControlCommand("component set", std::move(c), o.domain, o.timeout, "", kBadInput);
 }
 
 }  // namespace

@@ -41,21 +41,7 @@ int swap(const SwapOptions& o)
         }
         arg("library", std::filesystem::absolute(o.library).lexically_normal().string()); // the host's cwd may differ
     }
-    const int domain = dds::resolveDomain(o.domain, std::nullopt);
-    dds::Participant participant(domain);
-    const std::optional<msg::ControlReply> reply = controlRequest(participant, c, o.timeout);
-    if (!reply) {
-        std::cerr << fmt::format("smx swap: no host running '{}' answered within {:.1f} s on domain {} "
-                                 "(`smx monitor --domain {}` lists what runs)\n",
-                                 o.component, o.timeout, domain, domain);
-        return kFailure;
-    }
-    if (!reply->ok()) {
-        std::cerr << fmt::format("smx swap: {}: {}\n", o.component, reply->message());
-        return kFailure;
-    }
-    std::cout << fmt::format("{}: swapped {}\n", o.component, reply->message());
-    return kOk;
+    return runControlCommand("swap", std::move(c), o.domain, o.timeout, "swapped ", kFailure);
 }
 
 }  // namespace

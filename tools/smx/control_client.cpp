@@ -1,6 +1,8 @@
 // Control requests over DDS: see control_client.h.
 #include "control_client.h"
 
+#include "common.h"
+
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <fmt/format.h>
@@ -8,6 +10,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <iostream>
 #include <condition_variable>
 #include <mutex>
 #include <random>
@@ -70,6 +73,27 @@ std::optional<msg::ControlReply> controlRequest(dds::Participant& participant, m
     participant.deleteReader(reader);
     participant.deleteWriter(writer);
     return reply;
+}
+
+int runControlCommand(const std::string& command, msg::Control request, std::optional<int> domain, double timeoutS,
+                      const std::string& okPrefix, int refusedExit)
+{
+    const int d = dds::resolveDomain(domain, std::nullopt);
+    dds::Participant participant(d);
+    const std::string target = request.target();
+    const std::optional<msg::ControlReply> reply = controlRequest(participant, std::move(request), timeoutS);
+    if (!reply) {
+        std::cerr << fmt::format("smx {}: no host running '{}' answered within {:.1f} s on domain {} "
+                                 "(`smx monitor --domain {}` lists what runs)\n",
+                                 command, target, timeoutS, d, d);
+        return kFailure;
+    }
+    if (!reply->ok()) {
+        std::cerr << fmt::format("smx {}: {}: {}\n", command, target, reply->message());
+        return refusedExit;
+    }
+    std::cout << fmt::format("{}: {}{}\n", target, okPrefix, reply->message());
+    return kOk;
 }
 
 }  // namespace smx::cli

@@ -15,4 +15,10 @@ namespace smx::cli {
 // answers or `timeoutS` passes; hosts carry out a request once, however often it arrives.
 std::optional<msg::ControlReply> controlRequest(dds::Participant& participant, msg::Control request, double timeoutS);
 
+// A `smx <command>` run: the request on the resolved domain, then on stdout
+// "<target>: <okPrefix><the host's message>" (exit 0), or on stderr the host's refusal (exit
+// `refusedExit`) or that no host answered (exit 1).
+int runControlCommand(const std::string& command, msg::Control request, std::optional<int> domain, double timeoutS,
+                      const std::string& okPrefix, int refusedExit);
+
 }  // namespace smx::cli

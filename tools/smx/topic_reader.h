@@ -70,18 +70,28 @@ class Discovery : public dds::fdds::DomainParticipantListener
         std::lock_guard<std::mutex> lock(mutex_);
         return topics_;
     }
+    // What discovery knows of one topic (empty when nothing yet).
+    TopicInfo topic(const std::string& name) const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        auto it = topics_.find(name);
+        return it == topics_.end() ? TopicInfo{} : it->second;
+    }
+    // Waits until `pred` holds on what discovery knows of the topic; false on timeout.
+    bool waitFor(const std::string& name, const std::function<bool(const TopicInfo&)>& pred,
+                 std::chrono::steady_clock::time_point deadline)
+    {
+        std::unique_lock<std::mutex> lock(mutex_);
+        return cv_.wait_until(lock, deadline, [&] { return pred(topics_[name]); });
+    }
     // The type of a topic that has a writer, waiting up to `timeout`.
     std::optional<std::string> writerType(const std::string& topic, std::chrono::milliseconds timeout)
     {
-        std::unique_lock<std::mutex> lock(mutex_);
-        std::optional<std::string> type;
-        cv_.wait_for(lock, timeout, [&] {
-            auto it = topics_.find(topic);
-            if (it == topics_.end() || it->second.writers.empty() || it->second.types.empty()) return false;
-            type = *it->second.types.begin();
-            return true;
-        });
-        return type;
+        const bool found = waitFor(
+            topic, [](const TopicInfo& t) { return !t.writers.empty() && !t.types.empty(); },
+            std::chrono::steady_clock::now() + timeout);
+        if (!found) return std::nullopt;
+        return *this->topic(topic).types.begin();
     }
 
   private:

@@ -19,60 +19,6 @@
 
 namespace smx::test {
 
-namespace rtps = eprosima::fastrtps::rtps;
-
-namespace {
-
-std::string guidText(const rtps::GUID_t& g)
-{
-    std::ostringstream s;
-    s << g;
-    return s.str();
-}
-
-}  // namespace
-
-void Graph::on_publisher_discovery(dds::fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& i)
-{
-    update(i.info.topicName().to_string(), i.info.typeName().to_string(), guidText(i.info.guid()),
-           i.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER, true);
-}
-
-void Graph::on_subscriber_discovery(dds::fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& i)
-{
-    update(i.info.topicName().to_string(), i.info.typeName().to_string(), guidText(i.info.guid()),
-           i.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER, false);
-}
-
-void Graph::update(const std::string& topic, const std::string& type, const std::string& guid, bool added, bool writer)
-{
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        Topic& t = topics_[topic];
-        t.types.insert(type);
-        auto& set = writer ? t.writers : t.readers;
-        if (added) {
-            set.insert(guid);
-        } else {
-            set.erase(guid);
-        }
-    }
-    cv_.notify_all();
-}
-
-Graph::Topic Graph::topic(const std::string& name) const
-{
-    std::lock_guard<std::mutex> lock(mutex_);
-    auto it = topics_.find(name);
-    return it == topics_.end() ? Topic{} : it->second;
-}
-
-bool Graph::waitFor(const std::string& name, const std::function<bool(const Topic&)>& pred, Clock::time_point deadline)
-{
-    std::unique_lock<std::mutex> lock(mutex_);
-    return cv_.wait_until(lock, deadline, [&] { return pred(topics_[name]); });
-}
-
 Context::Context(const Script& s, Vars& v, int d)
     : script(s), vars(v), domain(d), participant(d, dds::kParticipantProfile, &graph, dds::fdds::StatusMask::none()),
       status(participant), schema(msgyaml::Schema::parse(msg::kIdlText))
@@ -143,8 +89,8 @@ const msg::MessageType* Context::topicType(const std::string& topic, const std::
 {
     std::string name = type;
     if (name.empty()) {
-        Graph::Topic t;
-        graph.waitFor(topic, [&](const Graph::Topic& g) { return !g.writers.empty() && !g.types.empty(); }, deadline);
+        cli::TopicInfo t;
+        graph.waitFor(topic, [&](const cli::TopicInfo& g) { return !g.writers.empty() && !g.types.empty(); }, deadline);
         t = graph.topic(topic);
         if (t.writers.empty() || t.types.empty()) {
             *why = fmt::format("no publisher of '{}' on domain {} (give `type:` to wait for one later)", topic, domain);

@@ -3,13 +3,12 @@
 #pragma once
 
 #include "script.h"
+#include "topic_reader.h"
 
 #include <smx/dds.h>
 #include <smx/msg_yaml.h>
 #include <smx/status_watcher.h>
 
-#include <fastrtps/rtps/reader/ReaderDiscoveryInfo.h>
-#include <fastrtps/rtps/writer/WriterDiscoveryInfo.h>
 
 #include <chrono>
 #include <condition_variable>
@@ -27,27 +26,6 @@ namespace smx::test {
 using Clock = std::chrono::steady_clock;
 
 // Writers and readers per topic, from DDS discovery (every participant on the domain, this one too).
-class Graph : public dds::fdds::DomainParticipantListener
-{
-  public:
-    struct Topic
-    {
-        std::set<std::string> types;
-        std::set<std::string> writers, readers; // GUIDs
-    };
-    void on_publisher_discovery(dds::fdds::DomainParticipant*, eprosima::fastrtps::rtps::WriterDiscoveryInfo&& i) override;
-    void on_subscriber_discovery(dds::fdds::DomainParticipant*, eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& i) override;
-    Topic topic(const std::string& name) const;
-    // Waits until `pred` holds on the topic; false on timeout.
-    bool waitFor(const std::string& name, const std::function<bool(const Topic&)>& pred, Clock::time_point deadline);
-
-  private:
-    void update(const std::string& topic, const std::string& type, const std::string& guid, bool added, bool writer);
-    mutable std::mutex mutex_;
-    std::condition_variable cv_;
-    std::map<std::string, Topic> topics_;
-};
-
 // A background process (`smx run`, `smx record`) in its own process group, output to a log file.
 struct Background
 {
@@ -71,7 +49,7 @@ struct Context
     const Script& script;
     Vars& vars;
     int domain;
-    Graph graph;
+    cli::Discovery graph; // topics, types and endpoints from DDS discovery
     dds::Participant participant;
     StatusWatcher status;
     msgyaml::Schema schema;

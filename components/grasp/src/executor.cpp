@@ -15,6 +15,7 @@ Motion Executor::start(const Eigen::Isometry3d& pregrasp, const Eigen::Isometry3
     corrections_.clear();
     collisions_ = 0;
     success_ = false;
+    reached_ = false;
     message_.clear();
     phase_ = Phase::Approaching;
     return {pregrasp_, grasp_, true};
@@ -73,6 +74,7 @@ std::optional<Motion> Executor::onMotionEnded(bool reached, bool success, const 
     }
     if (phase_ == Phase::Approaching) {
         phase_ = Phase::Done;
+        reached_ = reached;
         success_ = reached && success;
         message_ = success_ ? fmt::format("grasped after {} correction(s)", corrections_.size())
                             : (reached ? "grasp pose reached without the object between thumb and fingers"

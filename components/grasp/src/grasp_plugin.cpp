@@ -113,7 +113,7 @@ class GraspExecutorComponent : public Component
         msg::GraspOutcome out;
         out.command_seq(requestSeq_);
         out.success(executor_->succeeded());
-        out.reached(executor_->succeeded());
+        out.reached(executor_->reached());
         out.collisions(uint32_t(executor_->collisions()));
         out.corrections(uint32_t(executor_->corrections()));
         out.message(executor_->succeeded() || lastMotionMessage_.empty()

@@ -63,6 +63,7 @@ class Executor
     enum class Phase { Idle, Approaching, Retreating, Done };
     Phase phase() const { return phase_; }
     bool succeeded() const { return success_; }
+    bool reached() const { return reached_; } // the last approach arrived at the grasp pose
     int collisions() const { return collisions_; }
     int corrections() const { return static_cast<int>(corrections_.size()); }
     const std::string& message() const { return message_; }
@@ -77,6 +78,7 @@ class Executor
     std::vector<Correction> corrections_;
     int collisions_ = 0;
     bool success_ = false;
+    bool reached_ = false;
     std::string message_;
 };
 
