@@ -1,0 +1,194 @@
+// HandTracker: the smx_hand_tracker particle filter behind ports and properties (no algorithm here).
+#include <smx/component.h>
+
+#include <smx/convert/opencv.h>
+#include <smx/hand_tracker/hand_tracker.h>
+#include <smx/msg/types.h>
+
+#include <Eigen/Geometry>
+#include <fmt/format.h>
+#include <opencv2/imgproc.hpp>
+
+#include <optional>
+#include <stdexcept>
+
+namespace smx::hand_tracker {
+
+class HandTrackerComponent : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Hand tracking with a particle filter (Schiebener, Vahrenkamp, Asfour, III-A; deliverable "
+                      "section 2.3): palm pose and 2 finger DoF, initialised from the red wrist marker and forward "
+                      "kinematics, five cues (marker distance, fingertip colour count and fraction, edges, edge "
+                      "directions) in the one head-camera image, two annealing iterations per image");
+        m.input<msg::Image>("image").description("camera images, rgb8 or bgr8");
+        m.input<msg::HandPose>("hand_fk").description(
+            "the robot's forward kinematics of the hand in the camera frame (palm pose; fingertips unused, the "
+            "finger configuration is taken as 0); the latest one is used for each image");
+        m.output<msg::HandPose>("hand").description(
+            "the tracked hand in the camera frame (frame_id camera): palm pose and fingertips (thumb first), "
+            "stamped with the image's stamp");
+        const HandTrackerParams d;
+        m.property("particles", int64_t(d.particles)).range(1, 100000).description("particles (III-A: not given)");
+        m.property("annealing_iterations", int64_t(d.annealing_iterations))
+            .range(1, 20)
+            .description("simulated annealing iterations per image (III-A: two)");
+        m.property("annealing_beta", d.annealing_beta)
+            .range(0.01, 1)
+            .description("iteration m of M rates with exp(β^(M-1-m)·Σω_j q_j)");
+        m.property("annealing_noise", d.annealing_noise)
+            .range(0.01, 1)
+            .description("iteration m adds noise scaled by this^m");
+        m.property("sigma_position", d.sigma_position).unit("m").range(0, 1).description("noise per axis per image");
+        m.property("sigma_rotation_deg", d.sigma_rotation_deg).unit("deg").range(0, 90).description("rotation noise");
+        m.property("sigma_finger_deg", d.sigma_finger_deg).unit("deg").range(0, 90).description("finger angle noise");
+        m.property("interval_position", d.interval_position)
+            .unit("m")
+            .range(0, 2)
+            .description("particles within ± this of FK per camera axis (III-A)");
+        m.property("interval_rotation_deg", d.interval_rotation_deg)
+            .unit("deg")
+            .range(0, 180)
+            .description("particles' rotation at most this far from FK's (III-A)");
+        m.property("interval_finger_deg", d.interval_finger_deg)
+            .unit("deg")
+            .range(0, 180)
+            .description("finger angles within ± this of the measured ones (III-A)");
+        const char* cue[5] = {"marker distance q1 = 1/d", "fingertip-coloured pixel count q2",
+                              "fingertip-coloured fraction q3", "edges on the fingertip contours q4",
+                              "edge directions along the contours q5"};
+        for (int j = 0; j < 5; ++j)
+            m.property(fmt::format("weight_{}", j + 1), d.weights[size_t(j)])
+                .range(0, 1000)
+                .description(fmt::format("ω_{}: weight of the {} (III-A)", j + 1, cue[j]));
+        m.property("marker_radius_weight", d.marker_radius_weight)
+            .range(0, 100)
+            .description("q1's d also counts this times the marker's radius difference (px): the mono depth cue");
+        m.property("tip_chromaticity", d.tip_chromaticity)
+            .range(0, 1)
+            .description("fingertip colour: blue / (R+G+B) at least this");
+        m.property("marker_chromaticity", d.marker_chromaticity)
+            .range(0, 1)
+            .description("marker colour: red / (R+G+B) at least this");
+        m.property("fx", d.intrinsics.fx).unit("px").range(1, 1e5).description("focal length x of the image");
+        m.property("fy", d.intrinsics.fy).unit("px").range(1, 1e5).description("focal length y");
+        m.property("cx", d.intrinsics.cx).unit("px").range(-1e5, 1e5).description("principal point x");
+        m.property("cy", d.intrinsics.cy).unit("px").range(-1e5, 1e5).description("principal point y");
+        m.property("seed", int64_t(d.seed)).range(0, 1e15).description("seed of the particle noise");
+    }
+
+    void onInit() override
+    {
+        out_.emplace(output<msg::HandPose>("hand"));
+        HandTrackerParams p;
+        p.particles = int(property<int64_t>("particles"));
+        p.annealing_iterations = int(property<int64_t>("annealing_iterations"));
+        p.annealing_beta = property<double>("annealing_beta");
+        p.annealing_noise = property<double>("annealing_noise");
+        p.sigma_position = property<double>("sigma_position");
+        p.sigma_rotation_deg = property<double>("sigma_rotation_deg");
+        p.sigma_finger_deg = property<double>("sigma_finger_deg");
+        p.interval_position = property<double>("interval_position");
+        p.interval_rotation_deg = property<double>("interval_rotation_deg");
+        p.interval_finger_deg = property<double>("interval_finger_deg");
+        for (int j = 0; j < 5; ++j)
+            p.weights[size_t(j)] = property<double>(fmt::format("weight_{}", j + 1));
+        p.marker_radius_weight = property<double>("marker_radius_weight");
+        p.tip_chromaticity = property<double>("tip_chromaticity");
+        p.marker_chromaticity = property<double>("marker_chromaticity");
+        p.intrinsics = {property<double>("fx"), property<double>("fy"), property<double>("cx"), property<double>("cy")};
+        p.seed = uint64_t(property<int64_t>("seed"));
+        tracker_.setParams(p);
+        log().info("hand tracking: {} particles, {} annealing iterations, interval ±{} m / {}° / {}°, weights ({}, {}, "
+                   "{}, {}, {}), K = ({}, {}, {}, {})",
+                   p.particles, p.annealing_iterations, p.interval_position, p.interval_rotation_deg,
+                   p.interval_finger_deg, p.weights[0], p.weights[1], p.weights[2], p.weights[3], p.weights[4],
+                   p.intrinsics.fx, p.intrinsics.fy, p.intrinsics.cx, p.intrinsics.cy);
+        input<msg::HandPose>("hand_fk").onMessage([this](const msg::HandPose& h) { onFk(h); });
+        input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
+    }
+
+  private:
+    void onFk(const msg::HandPose& h)
+    {
+        if (h.header().frame_id() != "camera" && !warnedFrame_) {
+            log().warn("hand_fk in frame '{}', expected 'camera': used as camera-frame poses", h.header().frame_id());
+            warnedFrame_ = true;
+        }
+        const auto& q = h.palm().orientation();
+        Eigen::Quaterniond rot(q.w(), q.x(), q.y(), q.z());
+        if (rot.norm() < 1e-9) rot = Eigen::Quaterniond::Identity();
+        Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+        T.linear() = rot.normalized().toRotationMatrix();
+        const auto& t = h.palm().position();
+        T.translation() = Eigen::Vector3d(t.x(), t.y(), t.z());
+        fk_ = T;
+    }
+
+    void onImage(const msg::Image& m)
+    {
+        if (!fk_) {
+            if (!warnedFk_) log().warn("image #{} before any hand_fk: skipped (until the first one)", m.header().seq());
+            warnedFk_ = true;
+            return;
+        }
+        cv::Mat image = convert::toMat(m);
+        if (m.encoding() == "rgb8")
+            cv::cvtColor(image, image, cv::COLOR_RGB2BGR);
+        else if (m.encoding() != "bgr8")
+            throw std::invalid_argument("image encoding '" + m.encoding() + "': rgb8 or bgr8 expected");
+        const TrackedHand r = tracker_.track(image, *fk_);
+        ++images_;
+        publish(m, r);
+        if (r.tracked != lastTracked_ || r.marker.found != lastMarker_)
+            log().info("image #{}: {}{}", m.header().seq(), r.tracked ? "tracking" : "hand not in view (FK published)",
+                       r.tracked && !r.marker.found ? ", marker not found" : "");
+        lastTracked_ = r.tracked, lastMarker_ = r.marker.found;
+        markers_ += r.marker.found;
+        setMetric("images", std::to_string(images_));
+        setMetric("last_ms", fmt::format("{:.1f}", r.ms));
+        setMetric("marker_found", r.marker.found ? "true" : "false");
+        setMetric("marker_rate", fmt::format("{:.2f}", double(markers_) / double(images_)));
+        setMetric("tracked", r.tracked ? "true" : "false");
+        setMetric("effective_particles", fmt::format("{:.0f}", r.effective_particles));
+        const Eigen::Vector3d d = r.palm.translation() - fk_->translation();
+        setMetric("offset_from_fk_mm", fmt::format("{:.1f}", 1000 * d.norm()));
+    }
+
+    static msg::Vector3 vec(const Eigen::Vector3d& v)
+    {
+        msg::Vector3 o;
+        o.x(v.x()), o.y(v.y()), o.z(v.z());
+        return o;
+    }
+
+    void publish(const msg::Image& m, const TrackedHand& r)
+    {
+        message_.header().stamp_ns(m.header().stamp_ns());
+        message_.header().frame_id("camera");
+        msg::Pose pose;
+        pose.position(vec(r.palm.translation()));
+        const Eigen::Quaterniond q(r.palm.linear());
+        msg::Quaternion mq;
+        mq.x(q.x()), mq.y(q.y()), mq.z(q.z()), mq.w(q.w());
+        pose.orientation(mq);
+        message_.palm(pose);
+        message_.fingertips().clear();
+        for (const Eigen::Vector3d& t : r.fingertips)
+            message_.fingertips().push_back(vec(t));
+        out_->publish(message_);
+    }
+
+    std::optional<Output<msg::HandPose>> out_;
+    HandTracker tracker_;
+    std::optional<Eigen::Isometry3d> fk_;
+    uint64_t images_ = 0, markers_ = 0;
+    bool warnedFrame_ = false, warnedFk_ = false, lastTracked_ = false, lastMarker_ = false;
+    msg::HandPose message_;
+};
+
+} // namespace smx::hand_tracker
+
+SMX_REGISTER_COMPONENT(smx::hand_tracker::HandTrackerComponent, "HandTracker")
