@@ -65,3 +65,9 @@ target_link_libraries(smx_bench_collision PRIVATE smx_collision opencv_imgproc o
   CLI11::CLI11 fmt::fmt)
 target_compile_definitions(smx_bench_collision PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 smx_warnings(smx_bench_collision)
+
+# Hand tracking benchmark (issue 5, item 2): HandTracker against a biased FK on rendered grasp approaches.
+add_executable(smx_bench_hand_tracker hand_tracker_bench.cpp)
+target_link_libraries(smx_bench_hand_tracker PRIVATE smx_hand_tracker smx_simulator opencv_imgproc CLI11::CLI11 fmt::fmt)
+target_compile_definitions(smx_bench_hand_tracker PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+smx_warnings(smx_bench_hand_tracker)

@@ -218,7 +218,7 @@ CueValues HandTracker::cues(const Frame& f, const HandParticle& s) const
             const double r = K.sphereRadiusPx(m, hand_.markerRadius);
             const double dr = params_.marker_radius_weight * (r - f.marker.radius_px);
             const double d = std::sqrt((c - f.marker.centroid).squaredNorm() + dr * dr);
-            v.q[0] = 1.0 / std::max(d, params_.marker_min_distance_px);
+            v.q[0] = params_.marker_min_distance_px / std::max(d, params_.marker_min_distance_px);
         }
     }
 

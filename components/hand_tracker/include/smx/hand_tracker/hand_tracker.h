@@ -42,9 +42,10 @@ struct Intrinsics
 
 struct HandTrackerParams
 {
-    // III-A gives no particle count; 200 keeps a step well under the 20 ms budget (README: speed) while
-    // the accuracy no longer improves noticeably above it (README: accuracy).
-    int particles = 200;
+    // III-A gives no particle count. The fingertip error keeps falling with more (README: 5.2 / 4.6 / 3.8 /
+    // 3.1 mm median for 100 / 200 / 400 / 800) and the time grows linearly (1.6 / 2.4 / 4.0 / 7.2 ms per VGA
+    // image on one core): 400 leaves most of the 20 ms budget to the collision detection beside it.
+    int particles = 400;
     // III-A: "two iterations of simulated annealing are performed" on each image.
     int annealing_iterations = 2;
     // Annealing schedule (paper silent): iteration m of M rates with exp(β_m Σ ω_j q_j), β_m =
@@ -76,11 +77,12 @@ struct HandTrackerParams
     // scaled to [0, 1] here (README: cues), so the weights say how many e-folds of probability a cue can add.
     std::array<double, 5> weights{8.0, 6.0, 6.0, 4.0, 4.0};
 
-    // q1 = 1/d (III-A) with d in pixels, d ≥ marker_min_distance_px so that q1 ≤ 1. Mono: d also counts the
-    // difference of the projected model marker's radius and the blob's apparent radius, times
-    // marker_radius_weight (the depth information a second camera would give; 0: the 2D distance only).
+    // q1 = 1/d (III-A) with d in pixels, in units of marker_min_distance_px and d ≥ it, so that q1 ≤ 1. Mono:
+    // d also counts the difference of the projected model marker's equivalent radius and the blob's, times
+    // marker_radius_weight (the depth a second camera would give: 1 cm of depth at 1 m is 0.11 px of radius,
+    // ×10 about 1 px; 0: the 2D distance only). 10 halves the palm error of 3 (README: choices).
     double marker_min_distance_px = 1.0;
-    double marker_radius_weight = 3.0;
+    double marker_radius_weight = 10.0;
 
     // Colours by chromaticity c/(R+G+B), which shading does not change (the simulator's tipColor
     // {30, 60, 220}: blue 0.71; markerColor {220, 30, 30}: red 0.79). The grasp scenes' red can {200, 40, 40}
