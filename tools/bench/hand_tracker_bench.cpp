@@ -92,7 +92,7 @@ std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, 
 
 struct Errors
 {
-    std::vector<double> tips, lateral, depth, palm, ms, markerFound;
+    std::vector<double> tips, lateral, depth, palm, ms, prepareMs;
     void add(const std::vector<Eigen::Vector3d>& est, const std::vector<Eigen::Vector3d>& truth,
              const Eigen::Vector3d& palmEst, const Eigen::Vector3d& palmTruth)
     {
@@ -179,12 +179,14 @@ int main(int argc, char** argv)
                 const TrackedHand r = tracker.track(f.bgr, f.fk);
                 e.add(r.fingertips, hand.fingertips(f.truth), r.palm.translation(), f.truth.translation());
                 e.ms.push_back(r.ms);
+                e.prepareMs.push_back(r.preprocess_ms);
                 found += r.marker.found, ++total;
             }
         }
-        std::cout << fmt::format("tracker, {:4d} part.  {}  {}  {}  {}  {:5.2f} / {:5.2f}   marker found {}/{}\n", n,
-                                 mm(e.tips), mm(e.lateral), mm(e.depth), mm(e.palm), quantile(e.ms, 0.5),
-                                 quantile(e.ms, 0.9), found, total);
+        std::cout << fmt::format(
+            "tracker, {:4d} part.  {}  {}  {}  {}  {:5.2f} / {:5.2f} (prepare {:4.2f})  marker found {}/{}\n", n,
+            mm(e.tips), mm(e.lateral), mm(e.depth), mm(e.palm), quantile(e.ms, 0.5), quantile(e.ms, 0.9),
+            quantile(e.prepareMs, 0.5), found, total);
     }
     return 0;
 }
