@@ -177,9 +177,12 @@ TEST_CASE("from a biased forward kinematics the tracked fingertips are much clos
 
 TEST_CASE("particles never leave the interval around forward kinematics", "[hand_tracker]")
 {
-    // FK 8 cm and 15° off: the image pulls the particles beyond the interval (±5 cm, 10°, ±20°).
+    // FK 8 cm and 15° off: the image pulls the particles beyond the interval (here ±5 cm, 10°, ±20°).
     Sim s("can");
     HandTrackerParams p;
+    p.interval_position = 0.05;
+    p.interval_rotation_deg = 10;
+    p.interval_finger_deg = 20;
     HandTracker tracker(p);
     BiasedFk fk;
     fk.offset = Eigen::Vector3d(0.08, 0.0, 0.0);

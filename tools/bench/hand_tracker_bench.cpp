@@ -2,7 +2,8 @@
 // Asfour, III-A) on approaches rendered by the simulator's library. Per grasp scene and trial: the palm moves
 // along the scene's successful grasp approach at 5 cm/s, one VGA frame every 0.1 s, the head camera with its
 // ego-motion; the forward kinematics is off by a systematic error (--offset in a random camera-frame
-// direction, --angle about a random axis; per trial) plus a little noise per frame. Reports, per particle
+// direction, --angle about a random axis; per trial) plus a little noise per frame, or (--fk simulator) drawn
+// as the TabletopSimulator's hand_fk draws it. Reports, per particle
 // count: the median and 90th percentile of the mean fingertip error of the tracked hand and of FK's, its
 // lateral (image-plane) and depth parts, the palm's, and HandTracker::track's time per image (the rendering
 // excluded). Reports; does not assert.
@@ -47,7 +48,12 @@ struct Frame
 };
 
 // One approach: the frames with the truth and the biased FK.
-std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, double angleDeg, std::mt19937& rng)
+// FK models: "palm" (the default): `offset` in a random direction and `angleDeg` about a random axis through the
+// palm origin plus 1 mm / 0.3° noise per frame; "simulator": as the TabletopSimulator's hand_fk, palm_fk = E ·
+// palm in the camera frame, E drawn per approach with N(0, offset) per axis and a rotation vector N(0, angleDeg)
+// per axis (about the camera origin, so that the palm moves by about angle × distance too), no noise per frame.
+std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, double angleDeg,
+                            const std::string& model, std::mt19937& rng)
 {
     sim::World world(scene);
     world.settle(5.0);
@@ -66,6 +72,10 @@ std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, 
     const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
     const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
     const double phase = std::uniform_real_distribution<double>(0.0, 2.0)(rng);
+    Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
+    E.translation() = offset * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    const Eigen::Vector3d wE = angleDeg * kDeg * Eigen::Vector3d(n(rng), n(rng), n(rng));
+    E.linear() = Eigen::AngleAxisd(wE.norm(), wE.normalized()).toRotationMatrix();
     std::vector<Frame> out;
     for (int k = 0; k < frames; ++k) {
         Eigen::Isometry3d palm = grasp;
@@ -79,6 +89,11 @@ std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, 
         cv::Mat rgb(int(img.height), int(img.width), CV_8UC3, const_cast<uint8_t*>(img.rgb.data()));
         cv::cvtColor(rgb, f.bgr, cv::COLOR_RGB2BGR);
         f.truth = cam.inverse() * palm;
+        if (model == "simulator") {
+            f.fk = E * f.truth;
+            out.push_back(std::move(f));
+            continue;
+        }
         f.fk = f.truth;
         f.fk.translation() += offset * dir + 0.001 * Eigen::Vector3d(n(rng), n(rng), n(rng));
         const Eigen::Vector3d w = 0.3 * kDeg * Eigen::Vector3d(n(rng), n(rng), n(rng));
@@ -129,6 +144,11 @@ int main(int argc, char** argv)
     app.add_option("--frames", frames, "frames per approach (0.1 s, 5 mm each)");
     app.add_option("--offset", offset, "FK position error, m");
     app.add_option("--angle", angle, "FK rotation error, degrees");
+    std::string model = "palm";
+    app.add_option("--fk", model,
+                   "FK error model: palm (fixed size, about the palm) or simulator (hand_fk's: "
+                   "Gaussian with σ --offset and --angle per axis, about the camera origin)")
+        ->check(CLI::IsMember({"palm", "simulator"}));
     app.add_option("--particles", particles, "particle counts to compare");
     app.add_option("--weights", weights, "ω_1..ω_5")->expected(5);
     app.add_option("--marker-radius-weight", base.marker_radius_weight, "q1: weight of the radius difference");
@@ -150,14 +170,20 @@ int main(int argc, char** argv)
     } else {
         files.push_back(scenes);
     }
-    std::cout << fmt::format("{} scenes x {} approaches x {} frames; FK off by {} cm and {} deg (random directions)\n",
-                             files.size(), trials, frames, offset * 100, angle);
+    if (model == "palm")
+        std::cout << fmt::format(
+            "{} scenes x {} approaches x {} frames; FK off by {} cm and {} deg (random directions)\n", files.size(),
+            trials, frames, offset * 100, angle);
+    else
+        std::cout << fmt::format("{} scenes x {} approaches x {} frames; FK as the simulator's hand_fk: σ {} cm and {} "
+                                 "deg per axis, about the camera origin\n",
+                                 files.size(), trials, frames, offset * 100, angle);
     std::vector<std::vector<Frame>> runs;
     std::mt19937 rng(11);
     for (const std::string& f : files) {
         const sim::Scene scene = sim::loadScene(f);
         for (int t = 0; t < trials; ++t)
-            runs.push_back(approach(scene, frames, offset, angle, rng));
+            runs.push_back(approach(scene, frames, offset, angle, model, rng));
     }
     const sim::HandGeometry hand;
     Errors fkErr;

@@ -67,10 +67,11 @@ struct HandTrackerParams
 
     // III-A: "only allowing particle configurations that are within an empirically determined interval
     // around the configuration obtained from forward kinematics and joint value sensor readings"
-    // (interval not given). Chosen for the simulator's FK error (a few cm, a few degrees): ±5 cm per
-    // camera axis, 10° rotation away from FK's, ±20° per finger DoF.
-    double interval_position = 0.05;     // m, per camera-frame axis
-    double interval_rotation_deg = 10.0; // angle of R_fk⁻¹·R
+    // (interval not given). Chosen to hold the TabletopSimulator's hand_fk error: σ 2 cm per axis and 3° per
+    // axis, the rotation about the camera origin, so that at 1 m the palm is σ ≈ 5.6 cm off per image axis
+    // (3σ ≈ 17 cm; README: choices): ±15 cm per camera axis, 15° rotation away from FK's, ±20° per finger DoF.
+    double interval_position = 0.15;     // m, per camera-frame axis
+    double interval_rotation_deg = 15.0; // angle of R·R_fk⁻¹
     double interval_finger_deg = 20.0;
 
     // III-A: p(z|s_i) = θ exp(Σ_j ω_j q_j(s_i)): the weights ω_1..ω_5 (not given in the paper). Every cue is
