@@ -21,12 +21,17 @@ components:
       image: /head/image
       hand_camera: /head/hand
       grasp_outcome: /robot/grasp_outcome
+      hand_fk: /head/hand_fk
+      # The object localization of the paper's visual servoing (Fig. 3), from the ground truth.
+      object: /robot/object
+      object_camera: /head/object
   - name: detector
     type: CollisionDetector
     # The region in front of the hand has the object's size (III-C, footnote 3): the can is 12 cm
     # tall; 1.25 of it, so that it still holds the can after it moved.
     properties: {region_size: 0.15}
-    inputs: {image: /head/image, hand: /head/hand}
+    # The fingertip of a collision: the one nearest the localized object (IV-A).
+    inputs: {image: /head/image, hand: /head/hand, object: /head/object}
     outputs: {collision: /perception/collision}
   - name: executor
     type: GraspExecutor
@@ -35,6 +40,7 @@ components:
       request: /grasp/request
       collision: /perception/collision
       hand: /robot/hand
+      object: /robot/object
       motion_result: /robot/grasp_outcome
     outputs:
       motion: /robot/grasp

@@ -14,6 +14,7 @@
 #include <memory>
 #include <cmath>
 #include <optional>
+#include <random>
 
 namespace smx::simulator {
 
@@ -41,6 +42,13 @@ class TabletopSimulatorComponent : public Component
             "head camera colour image (rgb8), per frame while a grasp or an object motion runs, and on connect");
         m.output<msg::HandPose>("hand_camera")
             .description("hand (palm pose, fingertips) in the current head camera frame, per image frame");
+        m.output<msg::HandPose>("hand_fk").description(
+            "the hand as the robot's forward kinematics gives it, in the head camera frame: the true pose with a "
+            "systematic error drawn per grasp command (the HandTracker's initial guess, III-A)");
+        m.output<msg::ObjectPose>("object").description(
+            "the localized object (world frame), per image frame: the visual servoing's object localization "
+            "(Fig. 3), from the ground truth");
+        m.output<msg::ObjectPose>("object_camera").description("the same object in the head camera frame");
         m.output<msg::GraspOutcome>("grasp_outcome")
             .description("one per GraspCommand: success when the grasp pose is reached with an object between "
                          "thumb and fingers");
@@ -84,6 +92,17 @@ class TabletopSimulatorComponent : public Component
         m.property("arm_shoulder", std::vector<double>{0.45, -0.55, 0.35})
             .unit("m")
             .description("where the rendered upper arm ends, world frame (out of view)");
+        m.property("localized_object", 1)
+            .range(0, 65533)
+            .description("the object whose pose object and object_camera report (0: none)");
+        m.property("fk_error_position", 0.02)
+            .unit("m")
+            .range(0, 0.5)
+            .description("hand_fk: standard deviation of the forward kinematics' position error, per axis");
+        m.property("fk_error_rotation_deg", 3.0)
+            .unit("deg")
+            .range(0, 90)
+            .description("hand_fk: standard deviation of its rotation error, per axis");
         m.property("render_threads", 2).range(0, 64).description("ray casting threads (0: one per core)");
         m.property("settle_time_limit", 5.0)
             .unit("s")
@@ -100,6 +119,9 @@ class TabletopSimulatorComponent : public Component
         imageOut_.emplace(output<msg::Image>("image"));
         handCameraOut_.emplace(output<msg::HandPose>("hand_camera"));
         outcomeOut_.emplace(output<msg::GraspOutcome>("grasp_outcome"));
+        handFkOut_.emplace(output<msg::HandPose>("hand_fk"));
+        objectOut_.emplace(output<msg::ObjectPose>("object"));
+        objectCameraOut_.emplace(output<msg::ObjectPose>("object_camera"));
 
         const std::string scenePath = property<std::string>("scene");
         const auto seed = static_cast<uint64_t>(property<int64_t>("seed"));
@@ -112,6 +134,19 @@ class TabletopSimulatorComponent : public Component
             scene = loadScene(scenePath); // SceneError names file, line and key: the component fails with it
         }
         world_ = std::make_unique<World>(scene);
+        localized_ = static_cast<uint32_t>(property<int64_t>("localized_object"));
+        if (localized_ != 0) {
+            try {
+                localizedBounds_ = objectBounds(scene, localized_);
+            } catch (const std::out_of_range&) {
+                throw std::invalid_argument(fmt::format("property localized_object: scene '{}' has no object {}",
+                                                        scene.name, localized_));
+            }
+        }
+        fkErrorPosition_ = property<double>("fk_error_position");
+        fkErrorRotation_ = property<double>("fk_error_rotation_deg") * M_PI / 180.0;
+        fkRng_.seed(seed + 1);
+        drawFkError();
         const SettleResult s = world_->settle(property<double>("settle_time_limit"));
 
         Camera cam;
@@ -315,6 +350,38 @@ class TabletopSimulatorComponent : public Component
         return h;
     }
 
+    // A new systematic forward kinematics error (per grasp command): Gaussian per axis.
+    void drawFkError()
+    {
+        std::normal_distribution<double> n(0.0, 1.0);
+        const Eigen::Vector3d t(n(fkRng_), n(fkRng_), n(fkRng_)), r(n(fkRng_), n(fkRng_), n(fkRng_));
+        fkError_ = Eigen::Isometry3d::Identity();
+        fkError_.translation() = fkErrorPosition_ * t;
+        const Eigen::Vector3d w = fkErrorRotation_ * r;
+        if (w.norm() > 0) fkError_.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    }
+
+    void publishObject()
+    {
+        if (localized_ == 0) return;
+        auto fill = [&](const Eigen::Isometry3d& frame, const std::string& id, msg::ObjectPose& o) {
+            o.header().frame_id(id);
+            o.object_id(localized_);
+            const Eigen::Isometry3d T = frame.inverse() * world_->pose(localized_).isometry();
+            toMsg(T, o.placement());
+            const Eigen::Vector3d c = T * localizedBounds_.centre;
+            o.centre().x(c.x()), o.centre().y(c.y()), o.centre().z(c.z());
+            o.extent().x(localizedBounds_.extent.x());
+            o.extent().y(localizedBounds_.extent.y());
+            o.extent().z(localizedBounds_.extent.z());
+        };
+        msg::ObjectPose world, camera;
+        fill(Eigen::Isometry3d::Identity(), "world", world);
+        fill(head_->camera().pose, "camera", camera);
+        objectOut_->publish(world);
+        objectCameraOut_->publish(camera);
+    }
+
     // Renders the head camera's image at the current ego-motion pose; returns the render time, ms.
     double renderImageAndPublish()
     {
@@ -336,7 +403,10 @@ class TabletopSimulatorComponent : public Component
             msg::HandPose camera = handIn(head_->camera().pose, "camera");
             handOut_->publish(world);
             handCameraOut_->publish(camera);
+            msg::HandPose fk = handIn(head_->camera().pose * fkError_.inverse(), "camera");
+            handFkOut_->publish(fk);
         }
+        publishObject();
         setMetric("image_ms", fmt::format("{:.1f}", ms));
         return ms;
     }
@@ -422,6 +492,7 @@ class TabletopSimulatorComponent : public Component
             publishOutcome(r);
             return;
         }
+        drawFkError();
         for (const GraspReport& r : runner_->start(req))
             publishOutcome(r);
         busy_ = true;
@@ -458,6 +529,13 @@ class TabletopSimulatorComponent : public Component
     std::optional<Output<msg::Image>> imageOut_;
     std::optional<Output<msg::HandPose>> handCameraOut_;
     std::optional<Output<msg::GraspOutcome>> outcomeOut_;
+    std::optional<Output<msg::HandPose>> handFkOut_;
+    std::optional<Output<msg::ObjectPose>> objectOut_, objectCameraOut_;
+    uint32_t localized_ = 1;
+    Bounds localizedBounds_;
+    double fkErrorPosition_ = 0.02, fkErrorRotation_ = 0.05;
+    std::mt19937_64 fkRng_;
+    Eigen::Isometry3d fkError_ = Eigen::Isometry3d::Identity(); // palm_fk = fkError · palm, camera frame
     std::optional<Renderer> head_; // the head camera of the images (ego-motion)
     Eigen::Isometry3d headBase_ = Eigen::Isometry3d::Identity();
     EgoMotion ego_;

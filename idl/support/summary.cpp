@@ -245,4 +245,11 @@ std::string summarize(const ObjectMotionCommand& m, bool full)
                     full, "");
 }
 
+std::string summarize(const ObjectPose& m, bool full)
+{
+    return withFull(summarize(m.header()) + fmt::format(" object {} centre {} extent {}", m.object_id(), vec(m.centre()),
+                                                        vec(m.extent())),
+                    full, "");
+}
+
 }  // namespace smx::msg

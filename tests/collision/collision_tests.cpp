@@ -241,6 +241,30 @@ TEST_CASE("closest fingertip to the moving cluster")
     CHECK(closestFingertip(h, labels, 2, region, K) == -1);
 }
 
+TEST_CASE("closest fingertip to the localized object: signed distance to its box, in 3D")
+{
+    // Thumb and a finger on one viewing ray (the case the image distance gets wrong): the finger is the
+    // one at the box.
+    HandState h;
+    h.fingertips = {{0.0f, 0.0f, 0.50f}, {0.0f, 0.0f, 0.62f}, {0.05f, 0.0f, 0.62f}};
+    ObjectBox box;
+    box.pose = Eigen::Translation3f(0.0f, 0.0f, 0.70f) * Eigen::AngleAxisf(0.3f, Eigen::Vector3f::UnitY());
+    box.centre = {0.0f, 0.0f, 0.0f};
+    box.extent = {0.06f, 0.06f, 0.10f};
+    Eigen::Vector3f contact;
+    CHECK(closestFingertip(h, box, &contact) == 1);
+    CHECK(box.signedDistance(contact) == Approx(0.0f).margin(1e-5));
+    CHECK((contact - h.fingertips[1]).norm() == Approx(box.signedDistance(h.fingertips[1])).margin(1e-5));
+    // A fingertip inside the box has a negative distance and wins.
+    h.fingertips[2] = {0.0f, 0.0f, 0.69f};
+    CHECK(box.signedDistance(h.fingertips[2]) < 0);
+    CHECK(closestFingertip(h, box) == 2);
+    // The box's centre off its frame's origin counts.
+    box.centre = {0.0f, 0.0f, -0.2f}; // now around z = 0.5 in the camera
+    CHECK(closestFingertip(h, box) == 0);
+    CHECK(closestFingertip(HandState{}, box) == -1);
+}
+
 TEST_CASE("decision counts: a_i / n_i > 0.5 with masked pixels in neither count")
 {
     FlowClustering c;

@@ -66,6 +66,33 @@ TEST_CASE("executor: approach, collision, retreat with half the offset, approach
     CHECK(e.message() == "grasped after 1 correction(s)");
 }
 
+TEST_CASE("executor: with the object's pose the corrected grasp follows the object the collision pushed")
+{
+    ExecutorParams p;
+    p.strategy = Strategy::Translation;
+    Executor e(p);
+    const Eigen::Isometry3d object = at(0.15, 0, 0.1);
+    e.start(at(0, 0, 0.1), at(0.1, 0, 0.1), object);
+    const Eigen::Isometry3d hand = at(0.06, 0, 0.1);
+    const auto r = e.onCollision(hand, tips(hand), 1); // the finger at (+3, +1) cm: 25 mm towards it
+    REQUIRE(r);
+    CHECK(r->correction.grasp.translation().isApprox(Eigen::Vector3d(0.1, 0.0, 0.1) +
+                                                      0.025 * Eigen::Vector3d(0, 3, 1).normalized()));
+    // The push moved the object 3 cm along the approach and turned it by 10 degrees.
+    const Eigen::Isometry3d pushed = at(0.18, 0, 0.1) * Eigen::AngleAxisd(10 * M_PI / 180, Eigen::Vector3d::UnitZ());
+    e.onObject(pushed);
+    const auto again = e.onMotionEnded(true, false, r->retreat.to);
+    REQUIRE(again);
+    const Eigen::Isometry3d expected = pushed * object.inverse() * r->correction.grasp;
+    CHECK(again->to.isApprox(expected));
+    CHECK(e.grasp().isApprox(expected));
+    // Without an object at the start, object poses change nothing.
+    Executor plain(p);
+    plain.start(at(0, 0, 0.1), at(0.1, 0, 0.1));
+    plain.onObject(pushed);
+    CHECK(plain.grasp().isApprox(at(0.1, 0, 0.1)));
+}
+
 TEST_CASE("executor: corrections add up, and after max_corrections the grasp is given up")
 {
     ExecutorParams p;

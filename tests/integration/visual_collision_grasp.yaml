@@ -9,6 +9,7 @@ steps:
   - launch: {scenario: ../../scenarios/visual_collision_grasping.yaml, cwd: "${source_dir}"}
   - wait: {components: all, state: connected, timeout: 30}
   - watch: {topic: /grasp/correction, as: corrections, writers: 1}
+  - watch: {topic: /grasp/correction, as: first_correction, where: {attempt: 1}, every: {fingertip: {ge: 1}}}
   - watch: {topic: /perception/collision, as: events, writers: 1}
   - publish:
       topic: /grasp/request
@@ -20,4 +21,7 @@ steps:
         speed: 0.05
   - expect: {topic: /grasp/outcome, count: {ge: 1}, every: {corrections: {ge: 1}, collisions: {ge: 1}}, within: 90}
   - expect: {watch: corrections, count: {ge: 1}, within: 1}
+  # The finger hit the can, not the thumb (index 0): the first correction names the fingertip nearest
+  # the localized can (IV-A).
+  - expect: {watch: first_correction, count: {eq: 1}, within: 1}
   - expect: {watch: events, count: {ge: 10}, within: 1}

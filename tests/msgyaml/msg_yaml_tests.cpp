@@ -331,6 +331,13 @@ const std::map<std::string, std::function<void()>>& handWritten()
              m.object_id(3), m.displacement(vec(0.005, 0, 0)), m.duration(0.5);
              checkViaFastDds(m, withHeader({{"object_id", "3"}, {"displacement.x", "0.005"}, {"duration", "0.5"}}));
          }},
+        {"smx::msg::ObjectPose",
+         [] {
+             msg::ObjectPose m;
+             m.header(header(7));
+             m.object_id(1), m.centre(vec(0.02, -0.01, 0.75)), m.extent(vec(0.06, 0.06, 0.1));
+             checkViaFastDds(m, withHeader({{"object_id", "1"}, {"centre.z", "0.75"}, {"extent.z", "0.1"}}));
+         }},
         {"smx::msg::SecMatrix",
          [] {
              msg::SecMatrix m;

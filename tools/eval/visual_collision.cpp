@@ -19,12 +19,16 @@
 
 #include <unistd.h>
 
+#include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 #include <random>
+#include <thread>
 
 namespace smx::eval {
 namespace {
@@ -41,19 +45,7 @@ constexpr double kRegionMargin = 1.25;
 
 // The size of an object for the region in front of the hand (III-C, footnote 3: "estimated from
 // its model and the distance to the camera"): the largest extent of its shapes' bounding box.
-double objectSize(const sim::Scene& scene, uint32_t id)
-{
-    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
-    for (const sim::Object& o : scene.objects) {
-        if (o.id != id) continue;
-        for (const sim::Shape& sh : o.shapes) {
-            const Eigen::Vector3d c = sh.pose.position, h = sh.halfExtents();
-            lo = lo.cwiseMin(c - h);
-            hi = hi.cwiseMax(c + h);
-        }
-    }
-    return (hi - lo).maxCoeff();
-}
+double objectSize(const sim::Scene& scene, uint32_t id) { return sim::objectBounds(scene, id).extent.maxCoeff(); }
 
 // The detector's defaults (the speed setting of the benchmark), the region sized to the object.
 col::CollisionParams detectorParams(const sim::Scene& scene, uint32_t object)
@@ -218,6 +210,11 @@ struct CorrectionRun
     bool success = false;
     int corrections = 0;
     int collisions = 0;
+    int fingertipsRight = 0, fingertipsKnown = 0; // IV-A: the chosen finger against the simulator's first touch
+    double pushed = 0;                            // m, the object's displacement at the end
+    std::string message;                          // the executor's
+    std::string lastApproach;                     // the simulator's report of the last approach
+    nlohmann::json reactions = nlohmann::json::array(); // per collision: finger chosen and touched, delay
 };
 
 CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, grasp::Strategy strategy, uint32_t seed,
@@ -232,32 +229,65 @@ CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, 
     grasp::Executor ex(ep);
     col::CollisionDetector det(detectorParams(scene, g.object));
     const sim::GraspPoses poses = sim::graspPoses(scene, g);
+    const sim::Bounds bounds = sim::objectBounds(scene, g.object);
+    const Eigen::Isometry3d objectStart = t.world->pose(g.object).isometry();
+    CorrectionRun run;
     uint64_t seq = 1;
+    // Returns the report of the motion it replaced (the approach a collision interrupted).
     auto command = [&](const grasp::Motion& m) {
         sim::GraspRequest r;
         r.pregrasp = sim::Pose::fromIsometry(m.via);
         r.grasp = sim::Pose::fromIsometry(m.to);
         r.speed = g.speed;
         r.seq = ++seq;
-        runner.start(r); // the replaced motion's report is not needed
+        const std::vector<sim::GraspReport> replaced = runner.start(r);
+        return replaced.empty() ? sim::GraspReport{} : replaced.front();
     };
-    command(ex.start(poses.pregrasp.isometry(), poses.grasp.isometry()));
+    // Fig. 3: the object localized in every image (here: the simulator's ground truth).
+    command(ex.start(poses.pregrasp.isometry(), poses.grasp.isometry(), objectStart));
     const double dt = 1.0 / o.image_rate_hz;
     while (ex.phase() != grasp::Executor::Phase::Done && t.world->time() < 60.0) {
         const std::vector<sim::GraspReport> ended = runner.advance(dt);
         t.palm = t.world->handPose().isometry();
+        const Eigen::Isometry3d objectNow = t.world->pose(g.object).isometry();
+        ex.onObject(objectNow);
         auto [img, hand] = t.frame();
-        const col::CollisionResult r = det.detect(img, hand);
+        col::ObjectBox box;
+        box.pose = (t.head.camera().pose.inverse() * objectNow).cast<float>();
+        box.centre = bounds.centre.cast<float>();
+        box.extent = bounds.extent.cast<float>();
+        const col::CollisionResult r = det.detect(img, hand, &box);
         for (const sim::GraspReport& e : ended) {
             if (e.seq != seq) continue;
+            const bool approaching = ex.phase() == grasp::Executor::Phase::Approaching;
             if (auto next = ex.onMotionEnded(e.reached, e.success, t.palm)) command(*next);
+            if (approaching && ex.phase() == grasp::Executor::Phase::Done) run.lastApproach = e.message;
         }
         if (r.collision && ex.phase() == grasp::Executor::Phase::Approaching) {
             const std::vector<Eigen::Vector3d> tips = t.world->handGeometry().fingertips(t.palm);
-            if (auto reaction = ex.onCollision(t.palm, tips, r.fingertip)) command(reaction->retreat);
+            if (auto reaction = ex.onCollision(t.palm, tips, r.fingertip)) {
+                const sim::GraspReport approach = command(reaction->retreat);
+                nlohmann::json j{{"fingertip", reaction->correction.fingertip}, {"time_s", t.world->time()}};
+                for (const sim::HandTouch& touch : approach.firstTouches) {
+                    if (touch.object != g.object) continue;
+                    j["touched_by"] = touch.part; // -1: the palm
+                    j["detected_after_s"] = t.world->time() - touch.time;
+                    if (touch.part < 0) break;
+                    ++run.fingertipsKnown; // the first finger that touched it
+                    run.fingertipsRight += touch.part == reaction->correction.fingertip;
+                    break;
+                }
+                j["object_moved_m"] = (t.world->pose(g.object).position - objectStart.translation()).norm();
+                run.reactions.push_back(j);
+            }
         }
     }
-    return {ex.succeeded(), ex.corrections(), ex.collisions()};
+    run.success = ex.succeeded();
+    run.corrections = ex.corrections();
+    run.collisions = ex.collisions();
+    run.pushed = (t.world->pose(g.object).position - objectStart.translation()).norm();
+    run.message = ex.message();
+    return run;
 }
 
 std::string pct(const Rate& r)
@@ -337,15 +367,30 @@ int runVisualCollision(const VisualCollisionOptions& o)
         decisions += n;
     }
     // Fig. 5: cumulative success after at most 1..4 corrections, per strategy.
-    std::vector<std::vector<CorrectionRun>> runs(strategies.size());
-    for (size_t k = 0; o.corrections && k < strategies.size(); ++k) {
-        for (size_t i = 0; i < colliding.size(); ++i) {
-            progress(tty, done++, total,
-                     fmt::format("Fig. 5, {}, {} {}", grasp::toString(strategies[k]), colliding[i].first->name,
-                                 colliding[i].second->name));
-            runs[k].push_back(
-                correctionTrial(*colliding[i].first, *colliding[i].second, strategies[k], o.seed + uint32_t(i), o));
-        }
+    // The trials are independent (each its own world and detector): one per core at a time.
+    std::vector<std::vector<CorrectionRun>> runs(strategies.size(), std::vector<CorrectionRun>(colliding.size()));
+    if (o.corrections) {
+        std::atomic<size_t> next{0};
+        std::mutex printing;
+        const size_t jobs = strategies.size() * colliding.size();
+        auto worker = [&] {
+            for (size_t j = next++; j < jobs; j = next++) {
+                const size_t k = j / colliding.size(), i = j % colliding.size();
+                {
+                    std::lock_guard<std::mutex> lock(printing);
+                    progress(tty, done++, total,
+                             fmt::format("Fig. 5, {}, {} {}", grasp::toString(strategies[k]),
+                                         colliding[i].first->name, colliding[i].second->name));
+                }
+                runs[k][i] =
+                    correctionTrial(*colliding[i].first, *colliding[i].second, strategies[k], o.seed + uint32_t(i), o);
+            }
+        };
+        std::vector<std::thread> pool;
+        for (unsigned w = 0; w < std::max(1u, std::min(o.threads, unsigned(jobs))); ++w)
+            pool.emplace_back(worker);
+        for (std::thread& th : pool)
+            th.join();
     }
     progress(tty, total, total, "done");
     nlohmann::json report;
@@ -400,15 +445,22 @@ int runVisualCollision(const VisualCollisionOptions& o)
         // rotation strategies about 60 % after one and 100 % within three.
         std::cout << fmt::format("\nFig. 5: grasps that collide ({} of them), success after at most n corrections\n",
                                  colliding.size());
-        std::cout << "  strategy           n<=1    n<=2    n<=3    n<=4    undetected\n";
+        std::cout << "  strategy           n<=1    n<=2    n<=3    n<=4    undetected  finger right  pushed (median)\n";
         nlohmann::json fig;
         for (size_t k = 0; k < strategies.size(); ++k) {
             std::string line = fmt::format("  {:<17}", grasp::toString(strategies[k]));
             nlohmann::json row;
             row["strategy"] = grasp::toString(strategies[k]);
-            int undetected = 0;
-            for (const CorrectionRun& r : runs[k])
+            int undetected = 0, right = 0, known = 0;
+            std::vector<double> pushed;
+            for (const CorrectionRun& r : runs[k]) {
                 undetected += r.collisions == 0;
+                right += r.fingertipsRight;
+                known += r.fingertipsKnown;
+                pushed.push_back(r.pushed);
+            }
+            std::sort(pushed.begin(), pushed.end());
+            const double pushedMedian = pushed.empty() ? 0 : pushed[pushed.size() / 2];
             for (int n = 1; n <= 4; ++n) {
                 int ok = 0;
                 for (const CorrectionRun& r : runs[k])
@@ -419,7 +471,23 @@ int runVisualCollision(const VisualCollisionOptions& o)
             }
             row["undetected"] = undetected;
             row["grasps"] = runs[k].size();
-            std::cout << line << fmt::format("  {:>4}\n", undetected);
+            row["fingertip_right"] = right;
+            row["fingertip_known"] = known;
+            row["pushed_median_m"] = pushedMedian;
+            for (size_t i = 0; i < runs[k].size(); ++i) {
+                const CorrectionRun& r = runs[k][i];
+                row["trials"].push_back({{"scene", colliding[i].first->name},
+                                         {"grasp", colliding[i].second->name},
+                                         {"success", r.success},
+                                         {"corrections", r.corrections},
+                                         {"collisions", r.collisions},
+                                         {"pushed_m", r.pushed},
+                                         {"message", r.message},
+                                         {"last_approach", r.lastApproach},
+                                         {"reactions", r.reactions}});
+            }
+            std::cout << line
+                      << fmt::format("  {:>10}  {:>5}/{:<5}  {:6.1f} mm\n", undetected, right, known, 1000 * pushedMedian);
             fig.push_back(row);
         }
         report["corrections"] = fig;

@@ -271,6 +271,37 @@ int closestFingertip(const HandState& hand, const cv::Mat& labels, int cluster, 
     return best;
 }
 
+float ObjectBox::signedDistance(const Eigen::Vector3f& p, Eigen::Vector3f* closest) const
+{
+    const Eigen::Vector3f q = pose.inverse() * p - centre, h = 0.5f * extent;
+    const Eigen::Vector3f d = q.cwiseAbs() - h;
+    Eigen::Vector3f c = q.cwiseMax(-h).cwiseMin(h); // the nearest point of the solid box
+    float dist = d.cwiseMax(0.0f).norm();
+    if (d.maxCoeff() <= 0) { // inside: the nearest face
+        int axis = 0;
+        d.maxCoeff(&axis);
+        c[axis] = q[axis] >= 0 ? h[axis] : -h[axis];
+        dist = d[axis];
+    }
+    if (closest) *closest = pose * (c + centre);
+    return dist;
+}
+
+int closestFingertip(const HandState& hand, const ObjectBox& object, Eigen::Vector3f* contact_point)
+{
+    int best = -1;
+    float bestD = std::numeric_limits<float>::infinity();
+    for (size_t i = 0; i < hand.fingertips.size(); ++i) {
+        Eigen::Vector3f c;
+        const float d = object.signedDistance(hand.fingertips[i], &c);
+        if (d < bestD) {
+            bestD = d, best = int(i);
+            if (contact_point) *contact_point = c;
+        }
+    }
+    return best;
+}
+
 void CollisionDetector::reset()
 {
     havePrev_ = false;
@@ -280,7 +311,7 @@ void CollisionDetector::reset()
     flow_.release();
 }
 
-CollisionResult CollisionDetector::detect(const cv::Mat& image, const HandState& hand)
+CollisionResult CollisionDetector::detect(const cv::Mat& image, const HandState& hand, const ObjectBox* object)
 {
     const auto t0 = Clock::now();
     CollisionResult r;
@@ -340,9 +371,9 @@ CollisionResult CollisionDetector::detect(const cv::Mat& image, const HandState&
         const cv::Rect full(cvRound(region.rect.x / s), cvRound(region.rect.y / s), cvRound(region.rect.width / s),
                             cvRound(region.rect.height / s));
         r.region = full & cv::Rect(0, 0, image.cols, image.rows);
-        if (r.collision)
-            r.fingertip = closestFingertip(hand, clustering_.labels, r.cluster, region.rect, K,
-                                           &r.contact_point); // IV-A
+        if (r.collision) // IV-A
+            r.fingertip = object ? closestFingertip(hand, *object, &r.contact_point)
+                                 : closestFingertip(hand, clustering_.labels, r.cluster, region.rect, K, &r.contact_point);
     }
     r.decision_ms = msSince(t2);
 

@@ -26,6 +26,9 @@ class CollisionDetectorComponent : public Component
         m.input<msg::Image>("image").description("camera images, rgb8 or bgr8 (or mono8)");
         m.input<msg::HandPose>("hand").description(
             "the tracked hand in the camera frame (frame_id camera); the latest one is used for each image");
+        m.input<msg::ObjectPose>("object").optional().description(
+            "the localized object in the camera frame: the fingertip of a collision is the one nearest its box "
+            "(IV-A); without it, the one nearest the moving pixels in the image");
         m.output<msg::CollisionEvent>("collision").description("one per image pair, collision true or false");
         m.property("fx", 525.0).unit("px").range(1, 1e5).description("focal length x of the image");
         m.property("fy", 525.0).unit("px").range(1, 1e5).description("focal length y");
@@ -114,6 +117,7 @@ class CollisionDetectorComponent : public Component
                    p.intrinsics.fy, p.intrinsics.cx, p.intrinsics.cy,
                    debugDir_.empty() ? "" : ", pictures in " + debugDir_);
         input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) { onHand(h); });
+        input<msg::ObjectPose>("object").onMessage([this](const msg::ObjectPose& o) { onObject(o); });
         input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
     }
 
@@ -138,6 +142,24 @@ class CollisionDetectorComponent : public Component
         hand_ = std::move(s);
     }
 
+    void onObject(const msg::ObjectPose& o)
+    {
+        if (o.header().frame_id() != "camera") {
+            if (!warnedObjectFrame_)
+                log().warn("object poses in frame '{}', expected 'camera': ignored", o.header().frame_id());
+            warnedObjectFrame_ = true;
+            return;
+        }
+        const auto& q = o.placement().orientation();
+        Eigen::Quaternionf rot(float(q.w()), float(q.x()), float(q.y()), float(q.z()));
+        if (rot.norm() < 1e-6f) return;
+        ObjectBox b;
+        b.pose = Eigen::Translation3f(vec(o.placement().position())) * rot.normalized();
+        b.centre = b.pose.inverse() * vec(o.centre());
+        b.extent = vec(o.extent());
+        object_ = b;
+    }
+
     void onImage(const msg::Image& m)
     {
         if (!hand_) {
@@ -150,7 +172,7 @@ class CollisionDetectorComponent : public Component
             cv::cvtColor(image, image, cv::COLOR_RGB2BGR);
         else if (m.encoding() != "bgr8" && m.encoding() != "mono8")
             throw std::invalid_argument("image encoding '" + m.encoding() + "': rgb8, bgr8 or mono8 expected");
-        const CollisionResult r = detector_.detect(image, *hand_);
+        const CollisionResult r = detector_.detect(image, *hand_, object_ ? &*object_ : nullptr);
         if (r.warning == "first image") return; // one event per image pair
         ++pairs_;
         publish(m, r);
@@ -196,12 +218,13 @@ class CollisionDetectorComponent : public Component
     std::optional<Output<msg::CollisionEvent>> out_;
     CollisionDetector detector_;
     std::optional<HandState> hand_;
+    std::optional<ObjectBox> object_;
     float axisSign_ = 1;
     int axisIndex_ = 0;
     std::string debugDir_;
     int64_t debugEvery_ = 30;
     uint64_t pairs_ = 0, collisions_ = 0;
-    bool warnedFrame_ = false, warnedHand_ = false;
+    bool warnedFrame_ = false, warnedHand_ = false, warnedObjectFrame_ = false;
     msg::CollisionEvent ev_;
 };
 

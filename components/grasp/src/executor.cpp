@@ -6,10 +6,13 @@ namespace smx::grasp {
 
 Executor::Executor(const ExecutorParams& p) : p_(p), rng_(p.seed) {}
 
-Motion Executor::start(const Eigen::Isometry3d& pregrasp, const Eigen::Isometry3d& grasp)
+Motion Executor::start(const Eigen::Isometry3d& pregrasp, const Eigen::Isometry3d& grasp,
+                       const std::optional<Eigen::Isometry3d>& object)
 {
-    pregrasp_ = pregrasp;
-    grasp_ = grasp;
+    object_ = object;
+    objectNow_ = object.value_or(Eigen::Isometry3d::Identity());
+    pregrasp_ = objectNow_.inverse() * pregrasp; // world when there is no object
+    grasp_ = objectNow_.inverse() * grasp;
     const Eigen::Vector3d d = grasp.translation() - pregrasp.translation();
     approach_ = d.norm() > 1e-9 ? d.normalized() : Eigen::Vector3d(grasp.linear().col(0));
     corrections_.clear();
@@ -18,8 +21,15 @@ Motion Executor::start(const Eigen::Isometry3d& pregrasp, const Eigen::Isometry3
     reached_ = false;
     message_.clear();
     phase_ = Phase::Approaching;
-    return {pregrasp_, grasp_, true};
+    return {pregrasp, grasp, true};
 }
+
+void Executor::onObject(const Eigen::Isometry3d& object)
+{
+    if (object_) objectNow_ = object;
+}
+
+Eigen::Isometry3d Executor::grasp() const { return objectNow_ * grasp_; }
 
 std::optional<Executor::Reaction> Executor::onCollision(const Eigen::Isometry3d& palm,
                                                         const std::vector<Eigen::Vector3d>& fingertips, int fingertip)
@@ -52,10 +62,12 @@ std::optional<Executor::Reaction> Executor::onCollision(const Eigen::Isometry3d&
     }
     // IV-B: the offset is applied to the grasp pose for good (offsets add up); the pre-grasp keeps
     // its place relative to the grasp pose.
+    // The offset is computed in the world; the grasp on the object where it is now.
     const Eigen::Isometry3d relative = grasp_.inverse() * pregrasp_;
-    grasp_ = applyOffset(grasp_, r.correction.offset);
+    const Eigen::Isometry3d corrected = applyOffset(grasp(), r.correction.offset);
+    grasp_ = objectNow_.inverse() * corrected;
     pregrasp_ = grasp_ * relative;
-    r.correction.grasp = grasp_;
+    r.correction.grasp = corrected;
     const std::vector<Eigen::Isometry3d> w = retreat(palm, approach_, r.correction.offset, p_.correction);
     r.retreat = {w[0], w[1], false};
     corrections_.push_back(r.correction);
@@ -67,10 +79,11 @@ std::optional<Motion> Executor::onMotionEnded(bool reached, bool success, const 
 {
     if (phase_ == Phase::Retreating) {
         // Approach again along the corrected grasp's own direction.
-        const Eigen::Vector3d d = grasp_.translation() - hand.translation();
+        const Eigen::Isometry3d target = grasp();
+        const Eigen::Vector3d d = target.translation() - hand.translation();
         if (d.norm() > 1e-9) approach_ = d.normalized();
         phase_ = Phase::Approaching;
-        return Motion{hand, grasp_, true};
+        return Motion{hand, target, true};
     }
     if (phase_ == Phase::Approaching) {
         phase_ = Phase::Done;

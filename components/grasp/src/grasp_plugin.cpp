@@ -21,6 +21,9 @@ class GraspExecutorComponent : public Component
         m.input<msg::GraspCommand>("request").optional().description("grasps to execute (pre-grasp and grasp palm poses, world)");
         m.input<msg::CollisionEvent>("collision").description("the collision detector's verdict per image pair");
         m.input<msg::HandPose>("hand").description("the hand's palm pose and fingertips, world frame");
+        m.input<msg::ObjectPose>("object").optional().description(
+            "the localized object (world): grasps are kept relative to it, each new approach goes to the "
+            "corrected grasp on the object where it is seen now (Fig. 3's visual servoing)");
         m.input<msg::GraspOutcome>("motion_result").description("the end of each commanded motion (by command_seq)");
         m.output<msg::GraspCommand>("motion").description("straight-line hand motions: to pre-grasp, then to grasp");
         m.output<msg::GraspCorrection>("correction").description("each corrective reaction");
@@ -39,6 +42,16 @@ class GraspExecutorComponent : public Component
         outcomeOut_.emplace(output<msg::GraspOutcome>("outcome"));
         input<msg::GraspCommand>("request").onMessage([this](const msg::GraspCommand& c) { onRequest(c); });
         input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) { hand_ = h; });
+        input<msg::ObjectPose>("object").onMessage([this](const msg::ObjectPose& o) {
+            if (o.header().frame_id() != "world" && !o.header().frame_id().empty()) {
+                if (!warnedObjectFrame_)
+                    log().warn("object poses in frame '{}', expected 'world': ignored", o.header().frame_id());
+                warnedObjectFrame_ = true;
+                return;
+            }
+            object_ = convert::toEigen(o.placement());
+            if (executor_) executor_->onObject(*object_);
+        });
         input<msg::CollisionEvent>("collision").onMessage([this](const msg::CollisionEvent& e) { onCollision(e); });
         input<msg::GraspOutcome>("motion_result").onMessage([this](const msg::GraspOutcome& o) { onMotionEnded(o); });
     }
@@ -54,8 +67,9 @@ class GraspExecutorComponent : public Component
         lastMotionMessage_.clear();
         requestSeq_ = c.header().seq();
         speed_ = c.speed();
-        send(executor_->start(convert::toEigen(c.pregrasp()), convert::toEigen(c.grasp())));
-        log().info("grasp #{} ({}): approaching", requestSeq_, property<std::string>("strategy"));
+        send(executor_->start(convert::toEigen(c.pregrasp()), convert::toEigen(c.grasp()), object_));
+        log().info("grasp #{} ({}): approaching{}", requestSeq_, property<std::string>("strategy"),
+                   object_ ? ", relative to the localized object" : "");
     }
 
     void onCollision(const msg::CollisionEvent& e)
@@ -129,6 +143,8 @@ class GraspExecutorComponent : public Component
     std::optional<Output<msg::GraspOutcome>> outcomeOut_;
     std::optional<Executor> executor_;
     std::optional<msg::HandPose> hand_;
+    std::optional<Eigen::Isometry3d> object_;
+    bool warnedObjectFrame_ = false;
     uint64_t requestSeq_ = 0, motionSeq_ = 0;
     int64_t motionStamp_ = 0;
     double speed_ = 0.05;

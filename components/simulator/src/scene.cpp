@@ -81,6 +81,25 @@ Eigen::Vector3d Shape::halfExtents() const
     return Eigen::Vector3d::Zero();
 }
 
+Bounds objectBounds(const Object& o)
+{
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(1e9), hi = -lo;
+    for (const Shape& sh : o.shapes) {
+        const Eigen::Vector3d c = sh.pose.position, h = sh.halfExtents();
+        lo = lo.cwiseMin(c - h);
+        hi = hi.cwiseMax(c + h);
+    }
+    if (o.shapes.empty()) return {};
+    return {0.5 * (lo + hi), hi - lo};
+}
+
+Bounds objectBounds(const Scene& scene, uint32_t id)
+{
+    for (const Object& o : scene.objects)
+        if (o.id == id) return objectBounds(o);
+    throw std::out_of_range("no object with id " + std::to_string(id));
+}
+
 GraspPoses graspPoses(const Scene& scene, const GraspSpec& g)
 {
     for (const Object& o : scene.objects) {

@@ -28,5 +28,6 @@ std::string summarize(const CollisionEvent& m, bool full);
 std::string summarize(const GraspCorrection& m, bool full);
 std::string summarize(const GraspOutcome& m, bool full);
 std::string summarize(const ObjectMotionCommand& m, bool full);
+std::string summarize(const ObjectPose& m, bool full);
 
 }  // namespace smx::msg

@@ -10,6 +10,7 @@
 #include <smx/push/xmeans.h>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
 #include <cstdint>
@@ -38,6 +39,17 @@ struct HandState
     Eigen::Vector3f palm = Eigen::Vector3f::Zero();
     Eigen::Vector3f approach = Eigen::Vector3f::UnitZ();
     std::vector<Eigen::Vector3f> fingertips;
+};
+
+// The localized object in the camera frame (the paper's grasping localizes object and hand in every
+// image, Fig. 3): its bounding box, `centre` and `extent` in the object's own frame `pose`. Metres.
+struct ObjectBox
+{
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+    Eigen::Vector3f extent = Eigen::Vector3f::Zero();
+    // Signed distance of p to the box: > 0 outside, < 0 inside; `closest` gets the nearest surface point.
+    float signedDistance(const Eigen::Vector3f& p, Eigen::Vector3f* closest = nullptr) const;
 };
 
 struct CollisionParams
@@ -186,8 +198,13 @@ FlowClustering clusterFlow(const cv::Mat& flow, const cv::Mat& counted, const Co
 void decide(const FlowClustering& c, const cv::Mat& handMask, const cv::Rect& region, const CollisionParams& p,
             float flow_to_full, CollisionResult& r);
 
-// IV-A: the fingertip closest (in the image) to the cluster's pixels inside the region; contact_point is
-// that nearest pixel back-projected at the fingertip's depth. labels/region/K at the processing scale.
+// IV-A, "check which fingertip is closest to the object", with the object localized: the fingertip with
+// the smallest signed distance to its box; contact_point the nearest point of the box. -1 without fingertips.
+int closestFingertip(const HandState& hand, const ObjectBox& object, Eigen::Vector3f* contact_point = nullptr);
+
+// IV-A without an object pose: the fingertip closest (in the image) to the cluster's pixels inside the
+// region; contact_point is that nearest pixel back-projected at the fingertip's depth. labels/region/K at
+// the processing scale. Thumb and fingers can lie along one viewing ray: prefer the object's pose.
 int closestFingertip(const HandState& hand, const cv::Mat& labels, int cluster, const cv::Rect& region,
                      const Intrinsics& K, Eigen::Vector3f* contact_point = nullptr);
 
@@ -203,8 +220,9 @@ class CollisionDetector
     void reset();
 
     // Feeds the next image (CV_8UC3 or CV_8UC1, full resolution) with the hand pose at its time. The first
-    // image only primes the detector (warning "first image", no collision).
-    CollisionResult detect(const cv::Mat& image, const HandState& hand);
+    // image only primes the detector (warning "first image", no collision). With the object's pose the
+    // fingertip of a collision is the one nearest the object in 3D, without it the nearest in the image.
+    CollisionResult detect(const cv::Mat& image, const HandState& hand, const ObjectBox* object = nullptr);
 
     // Fig. 4 of the paper for the last detect(): the image, the flow as colour, the clusters in distinct
     // colours with the hand/arm mask darkened and the region box (white; red on a collision).

@@ -41,8 +41,16 @@ class Executor
   public:
     explicit Executor(const ExecutorParams& p = {});
 
-    // A new grasp: returns the approach. Replaces a grasp under way.
-    Motion start(const Eigen::Isometry3d& pregrasp, const Eigen::Isometry3d& grasp);
+    // A new grasp: returns the approach. Replaces a grasp under way. With the object's pose (world) the
+    // grasp is kept relative to the object, as the paper's visual servoing approaches "the intended
+    // grasping pose relative to the object" (Fig. 3): each approach after a correction goes to the
+    // corrected grasp on the object where it is seen now (onObject), also after the collision pushed it.
+    Motion start(const Eigen::Isometry3d& pregrasp, const Eigen::Isometry3d& grasp,
+                 const std::optional<Eigen::Isometry3d>& object = std::nullopt);
+    // The object's latest pose (world); ignored for a grasp started without one. An approach under way
+    // keeps its target: re-aiming it while a finger pushes the object chases the object (tried in the
+    // simulator: objects pushed 10-20 cm); the next approach after a correction takes the new pose.
+    void onObject(const Eigen::Isometry3d& object);
 
     struct Reaction
     {
@@ -67,7 +75,8 @@ class Executor
     int collisions() const { return collisions_; }
     int corrections() const { return static_cast<int>(corrections_.size()); }
     const std::string& message() const { return message_; }
-    const Eigen::Isometry3d& grasp() const { return grasp_; }
+    // The grasp pose (world) as it stands: on the object where it is now, with the corrections so far.
+    Eigen::Isometry3d grasp() const;
 
   private:
     ExecutorParams p_;
@@ -75,6 +84,8 @@ class Executor
     Phase phase_ = Phase::Idle;
     Eigen::Isometry3d pregrasp_ = Eigen::Isometry3d::Identity(), grasp_ = Eigen::Isometry3d::Identity();
     Eigen::Vector3d approach_ = Eigen::Vector3d::UnitX();
+    std::optional<Eigen::Isometry3d> object_;                       // with one: grasp_ is in its frame
+    Eigen::Isometry3d objectNow_ = Eigen::Isometry3d::Identity(); // its latest pose
     std::vector<Correction> corrections_;
     int collisions_ = 0;
     bool success_ = false;

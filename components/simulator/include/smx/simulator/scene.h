@@ -105,6 +105,16 @@ struct GraspPoses
 };
 GraspPoses graspPoses(const Scene& scene, const GraspSpec& g);
 
+// An object's bounding box in its own frame: the union of its shapes' local bounding boxes.
+struct Bounds
+{
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    Eigen::Vector3d extent = Eigen::Vector3d::Zero(); // full sizes x, y, z
+};
+Bounds objectBounds(const Object& o);
+// The same for the scene's object with this id; throws std::out_of_range when there is none.
+Bounds objectBounds(const Scene& scene, uint32_t id);
+
 // A bad scene file: the message names the file, the line and the key.
 class SceneError : public std::runtime_error
 {
