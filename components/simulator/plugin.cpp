@@ -334,11 +334,13 @@ class TabletopSimulatorComponent : public Component
     }
 
     // The hand in a frame whose pose in the world is `frame`: palm pose and fingertips.
-    msg::HandPose handIn(const Eigen::Isometry3d& frame, const std::string& frameId) const
+    // `error` (hand frame) is applied to the palm pose first: forward kinematics with its error.
+    msg::HandPose handIn(const Eigen::Isometry3d& frame, const std::string& frameId,
+                         const Eigen::Isometry3d& error = Eigen::Isometry3d::Identity()) const
     {
         msg::HandPose h;
         h.header().frame_id(frameId);
-        const Eigen::Isometry3d palm = frame.inverse() * world_->handPose().isometry();
+        const Eigen::Isometry3d palm = frame.inverse() * world_->handPose().isometry() * error;
         toMsg(palm, h.palm());
         for (const Eigen::Vector3d& t : world_->handGeometry().fingertips(palm)) {
             msg::Vector3 v;
@@ -403,7 +405,7 @@ class TabletopSimulatorComponent : public Component
             msg::HandPose camera = handIn(head_->camera().pose, "camera");
             handOut_->publish(world);
             handCameraOut_->publish(camera);
-            msg::HandPose fk = handIn(head_->camera().pose * fkError_.inverse(), "camera");
+            msg::HandPose fk = handIn(head_->camera().pose, "camera", fkError_);
             handFkOut_->publish(fk);
         }
         publishObject();
@@ -535,7 +537,7 @@ class TabletopSimulatorComponent : public Component
     Bounds localizedBounds_;
     double fkErrorPosition_ = 0.02, fkErrorRotation_ = 0.05;
     std::mt19937_64 fkRng_;
-    Eigen::Isometry3d fkError_ = Eigen::Isometry3d::Identity(); // palm_fk = fkError · palm, camera frame
+    Eigen::Isometry3d fkError_ = Eigen::Isometry3d::Identity(); // palm_fk = palm · fkError: about the palm, hand frame
     std::optional<Renderer> head_; // the head camera of the images (ego-motion)
     Eigen::Isometry3d headBase_ = Eigen::Isometry3d::Identity();
     EgoMotion ego_;
