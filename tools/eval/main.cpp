@@ -43,6 +43,9 @@ int main(int argc, char** argv)
     vcmd->add_flag("--corrections-only", onlyCorrections, "only Fig. 5 (the corrective reactions)");
     vcmd->add_option("--correction-grasps", vc.correction_grasps, "at most this many colliding grasps in Fig. 5 (0: all)")
         ->check(CLI::Range(0, 10000))->capture_default_str();
+    vcmd->add_option("--region-offset", vc.region_offset,
+                     "m from the palm along the approach to the region's centre (default: the detector's)")
+        ->check(CLI::Range(0.0, 1.0));
     vcmd->add_option("--threads", vc.threads, "Fig. 5 trials run side by side")
         ->check(CLI::Range(1, 64))->capture_default_str();
     vcmd->callback([&] {

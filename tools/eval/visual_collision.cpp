@@ -48,10 +48,11 @@ constexpr double kRegionMargin = 1.25;
 double objectSize(const sim::Scene& scene, uint32_t id) { return sim::objectBounds(scene, id).extent.maxCoeff(); }
 
 // The detector's defaults (the speed setting of the benchmark), the region sized to the object.
-col::CollisionParams detectorParams(const sim::Scene& scene, uint32_t object)
+col::CollisionParams detectorParams(const sim::Scene& scene, uint32_t object, const VisualCollisionOptions& o)
 {
     col::CollisionParams p;
     p.region_size = float(kRegionMargin * objectSize(scene, object));
+    if (o.region_offset >= 0) p.region_offset = float(o.region_offset);
     return p;
 }
 
@@ -142,7 +143,7 @@ bool displacementTrial(const sim::Scene& scene, double distance, double angleDeg
     Trial t(scene);
     t.phase = 2.0 * u(rng) / std::max(1e-9, t.ego.frequencyHz);
     t.placeHand(kHandBack + 0.02 * u(rng));
-    col::CollisionDetector det(detectorParams(scene, t.object));
+    col::CollisionDetector det(detectorParams(scene, t.object, o));
     const double dt = 1.0 / o.image_rate_hz;
     auto [i0, h0] = t.frame();
     det.detect(i0, h0);
@@ -175,7 +176,7 @@ std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, co
         if (obj.name == "distractor") distractor = obj.id;
     double back = 0.12;
     t.placeHand(back);
-    col::CollisionDetector det(detectorParams(scene, t.object));
+    col::CollisionDetector det(detectorParams(scene, t.object, o));
     const double dt = 1.0 / o.image_rate_hz;
     int alarms = 0, decisions = 0;
     Eigen::Vector3d sway(u(rng) - 0.5, u(rng) - 0.5, 0);
@@ -227,7 +228,7 @@ CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, 
     ep.strategy = strategy;
     ep.seed = seed;
     grasp::Executor ex(ep);
-    col::CollisionDetector det(detectorParams(scene, g.object));
+    col::CollisionDetector det(detectorParams(scene, g.object, o));
     const sim::GraspPoses poses = sim::graspPoses(scene, g);
     const sim::Bounds bounds = sim::objectBounds(scene, g.object);
     const Eigen::Isometry3d objectStart = t.world->pose(g.object).isometry();
