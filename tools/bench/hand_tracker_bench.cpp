@@ -49,9 +49,9 @@ struct Frame
 
 // One approach: the frames with the truth and the biased FK.
 // FK models: "palm" (the default): `offset` in a random direction and `angleDeg` about a random axis through the
-// palm origin plus 1 mm / 0.3° noise per frame; "simulator": as the TabletopSimulator's hand_fk, palm_fk = E ·
-// palm in the camera frame, E drawn per approach with N(0, offset) per axis and a rotation vector N(0, angleDeg)
-// per axis (about the camera origin, so that the palm moves by about angle × distance too), no noise per frame.
+// palm origin plus 1 mm / 0.3° noise per frame; "simulator": as the TabletopSimulator's hand_fk draws it,
+// palm_fk = palm · E (E in the hand frame: about the palm), E drawn per approach with N(0, offset) per axis and
+// a rotation vector N(0, angleDeg) per axis, no noise per frame.
 std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, double angleDeg,
                             const std::string& model, std::mt19937& rng)
 {
@@ -90,7 +90,7 @@ std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, 
         cv::cvtColor(rgb, f.bgr, cv::COLOR_RGB2BGR);
         f.truth = cam.inverse() * palm;
         if (model == "simulator") {
-            f.fk = E * f.truth;
+            f.fk = f.truth * E;
             out.push_back(std::move(f));
             continue;
         }
@@ -147,7 +147,7 @@ int main(int argc, char** argv)
     std::string model = "palm";
     app.add_option("--fk", model,
                    "FK error model: palm (fixed size, about the palm) or simulator (hand_fk's: "
-                   "Gaussian with σ --offset and --angle per axis, about the camera origin)")
+                   "Gaussian with σ --offset and --angle per axis, about the palm)")
         ->check(CLI::IsMember({"palm", "simulator"}));
     app.add_option("--particles", particles, "particle counts to compare");
     app.add_option("--weights", weights, "ω_1..ω_5")->expected(5);
@@ -176,7 +176,7 @@ int main(int argc, char** argv)
             trials, frames, offset * 100, angle);
     else
         std::cout << fmt::format("{} scenes x {} approaches x {} frames; FK as the simulator's hand_fk: σ {} cm and {} "
-                                 "deg per axis, about the camera origin\n",
+                                 "deg per axis, about the palm\n",
                                  files.size(), trials, frames, offset * 100, angle);
     std::vector<std::vector<Frame>> runs;
     std::mt19937 rng(11);

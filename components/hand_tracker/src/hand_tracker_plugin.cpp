@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdlib>
+#include <deque>
 #include <optional>
 #include <stdexcept>
 
@@ -26,7 +28,7 @@ class HandTrackerComponent : public Component
         m.input<msg::Image>("image").description("camera images, rgb8 or bgr8");
         m.input<msg::HandPose>("hand_fk").description(
             "the robot's forward kinematics of the hand in the camera frame (palm pose; fingertips unused, the "
-            "finger configuration is taken as 0); the latest one is used for each image");
+            "finger configuration is taken as 0); the one nearest in stamp to each image (match_stamps)");
         m.output<msg::HandPose>("hand").description(
             "the tracked hand in the camera frame (frame_id camera): palm pose and fingertips (thumb first), "
             "stamped with the image's stamp");
@@ -76,6 +78,13 @@ class HandTrackerComponent : public Component
         m.property("fy", d.intrinsics.fy).unit("px").range(1, 1e5).description("focal length y");
         m.property("cx", d.intrinsics.cx).unit("px").range(-1e5, 1e5).description("principal point x");
         m.property("cy", d.intrinsics.cy).unit("px").range(-1e5, 1e5).description("principal point y");
+        m.property("match_stamps", true)
+            .description("pair each image with the hand_fk nearest in stamp, waiting for one stamped at or after the "
+                         "image (less fk_tolerance_ms) until the next image; false: the latest hand_fk");
+        m.property("fk_tolerance_ms", 5.0)
+            .unit("ms")
+            .range(0, 10000)
+            .description("a hand_fk stamped at most this much before an image is taken as the image's own");
         m.property("seed", int64_t(d.seed)).range(0, 1e15).description("seed of the particle noise");
     }
 
@@ -101,6 +110,8 @@ class HandTrackerComponent : public Component
         p.intrinsics = {property<double>("fx"), property<double>("fy"), property<double>("cx"), property<double>("cy")};
         p.seed = uint64_t(property<int64_t>("seed"));
         tracker_.setParams(p);
+        matchStamps_ = property<bool>("match_stamps");
+        toleranceNs_ = int64_t(property<double>("fk_tolerance_ms") * 1e6);
         log().info("hand tracking: {} particles, {} annealing iterations, interval ±{} m / {}° / {}°, weights ({}, {}, "
                    "{}, {}, {}), K = ({}, {}, {}, {})",
                    p.particles, p.annealing_iterations, p.interval_position, p.interval_rotation_deg,
@@ -124,22 +135,51 @@ class HandTrackerComponent : public Component
         T.linear() = rot.normalized().toRotationMatrix();
         const auto& t = h.palm().position();
         T.translation() = Eigen::Vector3d(t.x(), t.y(), t.z());
-        fk_ = T;
+        fks_.push_back({h.header().stamp_ns(), T});
+        if (fks_.size() > 64) fks_.pop_front();
+        // The pending image's own FK (the simulator publishes an image before the hand poses of its frame).
+        if (pending_ && h.header().stamp_ns() >= pending_->header().stamp_ns() - toleranceNs_) processPending();
+    }
+
+    // The hand_fk nearest in stamp to `stamp`.
+    const Eigen::Isometry3d& nearestFk(int64_t stamp) const
+    {
+        const StampedFk* best = &fks_.back();
+        for (const StampedFk& f : fks_)
+            if (std::llabs(f.stamp - stamp) < std::llabs(best->stamp - stamp)) best = &f;
+        return best->pose;
+    }
+
+    void processPending()
+    {
+        const msg::Image m = std::move(*pending_);
+        pending_.reset();
+        process(m, nearestFk(m.header().stamp_ns()));
     }
 
     void onImage(const msg::Image& m)
     {
-        if (!fk_) {
+        if (fks_.empty()) {
             if (!warnedFk_) log().warn("image #{} before any hand_fk: skipped (until the first one)", m.header().seq());
             warnedFk_ = true;
             return;
         }
+        if (!matchStamps_) return process(m, fks_.back().pose);
+        if (pending_) processPending(); // no FK of its own came before the next image: the nearest there is
+        if (fks_.back().stamp >= m.header().stamp_ns() - toleranceNs_)
+            process(m, nearestFk(m.header().stamp_ns()));
+        else
+            pending_ = m;
+    }
+
+    void process(const msg::Image& m, const Eigen::Isometry3d& fk)
+    {
         cv::Mat image = convert::toMat(m);
         if (m.encoding() == "rgb8")
             cv::cvtColor(image, image, cv::COLOR_RGB2BGR);
         else if (m.encoding() != "bgr8")
             throw std::invalid_argument("image encoding '" + m.encoding() + "': rgb8 or bgr8 expected");
-        const TrackedHand r = tracker_.track(image, *fk_);
+        const TrackedHand r = tracker_.track(image, fk);
         ++images_;
         publish(m, r);
         if (r.tracked != lastTracked_ || r.marker.found != lastMarker_)
@@ -153,7 +193,7 @@ class HandTrackerComponent : public Component
         setMetric("marker_rate", fmt::format("{:.2f}", double(markers_) / double(images_)));
         setMetric("tracked", r.tracked ? "true" : "false");
         setMetric("effective_particles", fmt::format("{:.0f}", r.effective_particles));
-        const Eigen::Vector3d d = r.palm.translation() - fk_->translation();
+        const Eigen::Vector3d d = r.palm.translation() - fk.translation();
         setMetric("offset_from_fk_mm", fmt::format("{:.1f}", 1000 * d.norm()));
     }
 
@@ -183,7 +223,15 @@ class HandTrackerComponent : public Component
 
     std::optional<Output<msg::HandPose>> out_;
     HandTracker tracker_;
-    std::optional<Eigen::Isometry3d> fk_;
+    struct StampedFk
+    {
+        int64_t stamp;
+        Eigen::Isometry3d pose;
+    };
+    std::deque<StampedFk> fks_; // the latest hand_fk poses
+    std::optional<msg::Image> pending_;
+    bool matchStamps_ = true;
+    int64_t toleranceNs_ = 5000000;
     uint64_t images_ = 0, markers_ = 0;
     bool warnedFrame_ = false, warnedFk_ = false, lastTracked_ = false, lastMarker_ = false;
     msg::HandPose message_;

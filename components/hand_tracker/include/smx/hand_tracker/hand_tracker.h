@@ -42,8 +42,8 @@ struct Intrinsics
 
 struct HandTrackerParams
 {
-    // III-A gives no particle count. The fingertip error keeps falling with more (README: 5.2 / 4.6 / 3.8 /
-    // 3.1 mm median for 100 / 200 / 400 / 800) and the time grows linearly (1.6 / 2.4 / 4.0 / 7.2 ms per VGA
+    // III-A gives no particle count. The fingertip error keeps falling with more (README: 5.0 / 3.7 / 3.2 /
+    // 2.8 mm median for 100 / 200 / 400 / 800) and the time grows linearly (1.8 / 2.6 / 4.3 / 7.6 ms per VGA
     // image on one core): 400 leaves most of the 20 ms budget to the collision detection beside it.
     int particles = 400;
     // III-A: "two iterations of simulated annealing are performed" on each image.
@@ -67,10 +67,10 @@ struct HandTrackerParams
 
     // III-A: "only allowing particle configurations that are within an empirically determined interval
     // around the configuration obtained from forward kinematics and joint value sensor readings"
-    // (interval not given). Chosen to hold the TabletopSimulator's hand_fk error: σ 2 cm per axis and 3° per
-    // axis, the rotation about the camera origin, so that at 1 m the palm is σ ≈ 5.6 cm off per image axis
-    // (3σ ≈ 17 cm; README: choices): ±15 cm per camera axis, 15° rotation away from FK's, ±20° per finger DoF.
-    double interval_position = 0.15;     // m, per camera-frame axis
+    // (interval not given). Chosen to hold the TabletopSimulator's hand_fk error (σ 2 cm per axis and a rotation
+    // vector with σ 3° per axis, about the palm; README: choices): ±8 cm (4σ) per camera axis, 15° rotation away
+    // from FK's (the rotation's angle is below 12° with 99.9 %), ±20° per finger DoF.
+    double interval_position = 0.08;     // m, per camera-frame axis
     double interval_rotation_deg = 15.0; // angle of R·R_fk⁻¹
     double interval_finger_deg = 20.0;
 
@@ -81,7 +81,7 @@ struct HandTrackerParams
     // q1 = 1/d (III-A) with d in pixels, in units of marker_min_distance_px and d ≥ it, so that q1 ≤ 1. Mono:
     // d also counts the difference of the projected model marker's equivalent radius and the blob's, times
     // marker_radius_weight (the depth a second camera would give: 1 cm of depth at 1 m is 0.11 px of radius,
-    // ×10 about 1 px; 0: the 2D distance only). 10 halves the palm error of 3 (README: choices).
+    // ×10 about 1 px; 0: the 2D distance only). Palm error 7.5 / 4.0 / 2.3 mm for 0 / 3 / 10 (README).
     double marker_min_distance_px = 1.0;
     double marker_radius_weight = 10.0;
 
