@@ -353,15 +353,7 @@ class TabletopSimulatorComponent : public Component
     }
 
     // A new systematic forward kinematics error (per grasp command): Gaussian per axis.
-    void drawFkError()
-    {
-        std::normal_distribution<double> n(0.0, 1.0);
-        const Eigen::Vector3d t(n(fkRng_), n(fkRng_), n(fkRng_)), r(n(fkRng_), n(fkRng_), n(fkRng_));
-        fkError_ = Eigen::Isometry3d::Identity();
-        fkError_.translation() = fkErrorPosition_ * t;
-        const Eigen::Vector3d w = fkErrorRotation_ * r;
-        if (w.norm() > 0) fkError_.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
-    }
+    void drawFkError() { fkError_ = forwardKinematicsError(fkRng_, fkErrorPosition_, fkErrorRotation_); }
 
     void publishObject()
     {

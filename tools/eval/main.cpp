@@ -46,6 +46,11 @@ int main(int argc, char** argv)
     vcmd->add_option("--region-offset", vc.region_offset,
                      "m from the palm along the approach to the region's centre (default: the detector's)")
         ->check(CLI::Range(0.0, 1.0));
+    vcmd->add_option("--hand", vc.hand,
+                     "the hand pose the detector gets: tracked (the HandTracker from noisy forward kinematics, III-A) "
+                     "or perfect (the simulator's)")
+        ->check(CLI::IsMember({"tracked", "perfect"}))
+        ->capture_default_str();
     vcmd->add_option("--threads", vc.threads, "Fig. 5 trials run side by side")
         ->check(CLI::Range(1, 64))->capture_default_str();
     vcmd->callback([&] {

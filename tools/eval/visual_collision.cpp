@@ -6,6 +6,7 @@
 
 #include <smx/collision/collision_detector.h>
 #include <smx/grasp/executor.h>
+#include <smx/hand_tracker/hand_tracker.h>
 #include <smx/simulator/grasp.h>
 #include <smx/simulator/hand.h>
 #include <smx/simulator/renderer.h>
@@ -68,11 +69,24 @@ struct Trial
     Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
     uint32_t object = 1;
 
-    explicit Trial(const sim::Scene& s) : scene(s), world(std::make_unique<sim::World>(s))
+    // With o.hand "tracked" the detector gets the HandTracker's estimate (III-A) from forward kinematics
+    // with a systematic error drawn from `seed` as the simulator's hand_fk draws it (σ 2 cm, 3°).
+    std::optional<hand_tracker::HandTracker> tracker;
+    Eigen::Isometry3d fkError = Eigen::Isometry3d::Identity();
+
+    Trial(const sim::Scene& s, const VisualCollisionOptions& o, uint64_t seed)
+        : scene(s), world(std::make_unique<sim::World>(s))
     {
         world->settle(5.0);
         world->setHandGeometry(sim::HandGeometry{}, kShoulder);
         head.setThreads(2);
+        if (o.hand == "tracked") {
+            std::mt19937_64 rng(seed);
+            fkError = sim::forwardKinematicsError(rng, 0.02, 3.0 * M_PI / 180.0);
+            hand_tracker::HandTrackerParams p;
+            p.seed = seed;
+            tracker.emplace(p, world->handGeometry());
+        }
     }
 
     // The hand `back` metres behind the scene's successful grasp pose, along its approach: the
@@ -93,7 +107,7 @@ struct Trial
 
     Eigen::Isometry3d cameraAt() const { return ego.pose(headBase, world->time() + phase); }
 
-    // The head camera's image now, and the hand in its frame (what a perfect tracker gives).
+    // The head camera's image now, and the hand in its frame: tracked, or the true pose (a perfect tracker).
     std::pair<cv::Mat, col::HandState> frame()
     {
         head.setPose(cameraAt());
@@ -102,10 +116,19 @@ struct Trial
         cv::Mat bgr; // as the component gets it from smx_convert
         cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
         col::HandState h;
-        const Eigen::Isometry3d inCam = head.camera().pose.inverse() * palm;
+        Eigen::Isometry3d inCam = head.camera().pose.inverse() * palm;
+        std::vector<Eigen::Vector3d> tips;
+        if (tracker) {
+            const Eigen::Isometry3d fk = inCam * fkError;
+            const hand_tracker::TrackedHand r = tracker->track(bgr, fk);
+            inCam = r.tracked ? r.palm : fk;
+            tips = r.tracked ? r.fingertips : world->handGeometry().fingertips(fk);
+        } else {
+            tips = world->handGeometry().fingertips(inCam);
+        }
         h.palm = inCam.translation().cast<float>();
         h.approach = inCam.linear().col(0).cast<float>();
-        for (const Eigen::Vector3d& t : world->handGeometry().fingertips(inCam))
+        for (const Eigen::Vector3d& t : tips)
             h.fingertips.push_back(t.cast<float>());
         return {bgr, h};
     }
@@ -140,7 +163,7 @@ bool displacementTrial(const sim::Scene& scene, double distance, double angleDeg
                        const VisualCollisionOptions& o, int& falseAlarms, const std::string& picture)
 {
     std::uniform_real_distribution<double> u(0, 1);
-    Trial t(scene);
+    Trial t(scene, o, rng());
     t.phase = 2.0 * u(rng) / std::max(1e-9, t.ego.frequencyHz);
     t.placeHand(kHandBack + 0.02 * u(rng));
     col::CollisionDetector det(detectorParams(scene, t.object, o));
@@ -169,7 +192,7 @@ std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, co
                                   const std::string& pictureStem)
 {
     std::uniform_real_distribution<double> u(0, 1);
-    Trial t(scene);
+    Trial t(scene, o, rng());
     t.phase = 2.0 * u(rng) / std::max(1e-9, t.ego.frequencyHz);
     uint32_t distractor = 0;
     for (const sim::Object& obj : scene.objects)
@@ -221,7 +244,7 @@ struct CorrectionRun
 CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, grasp::Strategy strategy, uint32_t seed,
                               const VisualCollisionOptions& o)
 {
-    Trial t(scene);
+    Trial t(scene, o, seed);
     t.phase = 0.37 * seed;
     sim::GraspRunner runner(*t.world);
     grasp::ExecutorParams ep;

@@ -20,6 +20,7 @@ struct VisualCollisionOptions
     bool corrections = true;                         // Fig. 5: the grasps that collide, per strategy
     int correction_grasps = 0;                       // at most this many colliding grasps (0: all)
     double region_offset = -1;                       // m, the detector's region_offset (< 0: its default)
+    std::string hand = "tracked";                    // the detector's hand: tracked (HandTracker, III-A) or perfect
     unsigned threads = 2;                            // Fig. 5 trials run side by side
 };
 

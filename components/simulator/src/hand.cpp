@@ -99,4 +99,15 @@ int HandGeometry::partAt(const Eigen::Isometry3d& palm, const Eigen::Vector3d& p
     return bestDistance <= fingerRadius + tipRadius + 0.005 ? best : -1;
 }
 
+Eigen::Isometry3d forwardKinematicsError(std::mt19937_64& rng, double sigmaPosition, double sigmaRotation)
+{
+    std::normal_distribution<double> n(0.0, 1.0);
+    const Eigen::Vector3d t(n(rng), n(rng), n(rng)), r(n(rng), n(rng), n(rng));
+    Eigen::Isometry3d e = Eigen::Isometry3d::Identity();
+    e.translation() = sigmaPosition * t;
+    const Eigen::Vector3d w = sigmaRotation * r;
+    if (w.norm() > 0) e.linear() = Eigen::AngleAxisd(w.norm(), w.normalized()).toRotationMatrix();
+    return e;
+}
+
 } // namespace smx::simulator

@@ -13,6 +13,7 @@
 
 #include <smx/simulator/scene.h>
 
+#include <random>
 #include <vector>
 
 namespace smx::simulator {
@@ -71,5 +72,10 @@ struct HandGeometry
     // fingertips() (0 the thumb), or -1 for the palm and marker.
     int partAt(const Eigen::Isometry3d& palm, const Eigen::Vector3d& point) const;
 };
+
+// A systematic forward kinematics error E of the palm pose (palm_fk = palm · E, in the hand frame, so its
+// rotation turns the hand about the palm): translation N(0, sigmaPosition) and a rotation vector
+// N(0, sigmaRotation) rad per axis. Drawn once per grasp by the simulator's hand_fk.
+Eigen::Isometry3d forwardKinematicsError(std::mt19937_64& rng, double sigmaPosition, double sigmaRotation);
 
 } // namespace smx::simulator
