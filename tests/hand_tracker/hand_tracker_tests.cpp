@@ -35,12 +35,12 @@ struct Sim
     Eigen::Isometry3d grasp = Eigen::Isometry3d::Identity();
     Eigen::Isometry3d palm = Eigen::Isometry3d::Identity(); // world
 
-    explicit Sim(const std::string& name)
+    explicit Sim(const std::string& name, const sim::HandGeometry& hand = {})
         : scene(sim::loadScene(std::string(SMX_SOURCE_DIR) + "/config/scenes/grasping/" + name + ".yaml")),
           world(std::make_unique<sim::World>(scene))
     {
         world->settle(5.0);
-        world->setHandGeometry(sim::HandGeometry{}, kShoulder);
+        world->setHandGeometry(hand, kShoulder);
         head.setThreads(1);
         for (const sim::GraspSpec& g : scene.grasps)
             if (g.expectSuccess) {
@@ -173,6 +173,49 @@ TEST_CASE("from a biased forward kinematics the tracked fingertips are much clos
         CHECK(mt < 0.25 * mk);
         CHECK(mt < 0.008);
     }
+}
+
+TEST_CASE("without the marker in the image the fingertip cues still correct FK across the view", "[hand_tracker]")
+{
+    // The marker rendered in the palm's grey: never found; the particles start at FK's position. One image has
+    // no depth without the marker (the fingertips are small): only the error across the viewing rays is
+    // corrected, the depth drifts (README: limits).
+    sim::HandGeometry hidden;
+    hidden.markerColor = hidden.palmColor;
+    Sim s("can", hidden);
+    BiasedFk fk;
+    fk.offset = 0.02 * Eigen::Vector3d(1.0, -1.0, 0.0).normalized(); // across the view
+    fk.angleDeg = 3;
+    HandTracker tracker;
+    std::vector<double> tracked, kinematics, trackedLateral, kinematicsLateral;
+    auto lateral = [](const std::vector<Eigen::Vector3d>& a, const std::vector<Eigen::Vector3d>& b) {
+        double sum = 0;
+        for (size_t i = 0; i < b.size(); ++i) {
+            const Eigen::Vector3d e = a[i] - b[i], ray = b[i].normalized();
+            sum += (e - e.dot(ray) * ray).norm();
+        }
+        return sum / double(b.size());
+    };
+    for (int k = 0; k < 20; ++k) {
+        s.placeHand(0.12 - 0.005 * k);
+        s.world->step(23);
+        const Eigen::Isometry3d truth = s.palmInCamera();
+        const Eigen::Isometry3d f = fk(truth);
+        const TrackedHand r = tracker.track(s.image(), f);
+        REQUIRE(r.tracked);
+        REQUIRE_FALSE(r.marker.found);
+        const std::vector<Eigen::Vector3d> tips = tracker.hand().fingertips(truth),
+                                           fkTips = tracker.fingertips(f, {0, 0});
+        tracked.push_back(meanTipError(r.fingertips, tips));
+        kinematics.push_back(meanTipError(fkTips, tips));
+        trackedLateral.push_back(lateral(r.fingertips, tips));
+        kinematicsLateral.push_back(lateral(fkTips, tips));
+    }
+    WARN("no marker: median fingertip error tracked "
+         << median(tracked) * 1000 << " mm (last frame " << tracked.back() * 1000 << " mm), forward kinematics "
+         << median(kinematics) * 1000 << " mm; across the view " << median(trackedLateral) * 1000 << " mm vs "
+         << median(kinematicsLateral) * 1000 << " mm");
+    CHECK(median(trackedLateral) < 0.5 * median(kinematicsLateral));
 }
 
 TEST_CASE("particles never leave the interval around forward kinematics", "[hand_tracker]")

@@ -53,11 +53,13 @@ struct Frame
 // palm_fk = palm · E (E in the hand frame: about the palm), E drawn per approach with N(0, offset) per axis and
 // a rotation vector N(0, angleDeg) per axis, no noise per frame.
 std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, double angleDeg,
-                            const std::string& model, std::mt19937& rng)
+                            const std::string& model, bool hideMarker, std::mt19937& rng)
 {
     sim::World world(scene);
     world.settle(5.0);
-    world.setHandGeometry(sim::HandGeometry{}, kShoulder);
+    sim::HandGeometry hand;
+    if (hideMarker) hand.markerColor = hand.palmColor;
+    world.setHandGeometry(hand, kShoulder);
     sim::Renderer head;
     head.setThreads(1);
     const Eigen::Isometry3d base = sim::Camera{}.pose;
@@ -156,6 +158,10 @@ int main(int argc, char** argv)
     app.add_option("--sigma-position", base.sigma_position, "m");
     app.add_option("--sigma-rotation", base.sigma_rotation_deg, "deg");
     app.add_option("--annealing", base.annealing_iterations, "annealing iterations per image");
+    bool hideMarker = false;
+    app.add_flag("--hide-marker", hideMarker, "render the wrist marker in the palm's colour (never found)");
+    app.add_option("--depth-noise-without-marker", base.depth_noise_without_marker,
+                   "position noise along the viewing ray without the marker, relative");
     int threads = 1;
     app.add_option("--threads", threads, "OpenCV threads (cv::setNumThreads; the tracker itself uses one)");
     CLI11_PARSE(app, argc, argv);
@@ -183,7 +189,7 @@ int main(int argc, char** argv)
     for (const std::string& f : files) {
         const sim::Scene scene = sim::loadScene(f);
         for (int t = 0; t < trials; ++t)
-            runs.push_back(approach(scene, frames, offset, angle, model, rng));
+            runs.push_back(approach(scene, frames, offset, angle, model, hideMarker, rng));
     }
     const sim::HandGeometry hand;
     Errors fkErr;

@@ -261,11 +261,17 @@ CueValues HandTracker::cues(const Frame& f, const HandParticle& s) const
     return v;
 }
 
-void HandTracker::perturb(HandParticle& s, double sp, double sr, double sf)
+void HandTracker::perturb(HandParticle& s, double sp, double sr, double sf, double depthScale)
 {
-    // III-A: "the particles are perturbed by adding random Gaussian noise".
+    // III-A: "the particles are perturbed by adding random Gaussian noise" (its part along the viewing ray
+    // scaled by depthScale).
     std::normal_distribution<double> n(0.0, 1.0);
-    s.position += sp * Eigen::Vector3d(n(rng_), n(rng_), n(rng_));
+    Eigen::Vector3d dp = sp * Eigen::Vector3d(n(rng_), n(rng_), n(rng_));
+    if (depthScale != 1.0 && s.position.norm() > 1e-6) {
+        const Eigen::Vector3d ray = s.position.normalized();
+        dp += (depthScale - 1.0) * dp.dot(ray) * ray;
+    }
+    s.position += dp;
     s.orientation = (expRotation(sr * Eigen::Vector3d(n(rng_), n(rng_), n(rng_))) * s.orientation).normalized();
     s.fingers[0] += sf * n(rng_);
     s.fingers[1] += sf * n(rng_);
@@ -384,7 +390,9 @@ TrackedHand HandTracker::track(const cv::Mat& bgr, const Eigen::Isometry3d& fkPa
     }
     lastFk_ = fkPalmInCamera;
 
-    // III-A: "two iterations of simulated annealing" per image: resample, perturb, rate.
+    // III-A: "two iterations of simulated annealing" per image: resample, perturb, rate. Mono: without the
+    // marker nothing in the image fixes the depth; its noise is scaled down so that it does not random-walk.
+    const double depthScale = f.marker.found ? 1.0 : params_.depth_noise_without_marker;
     const int M = params_.annealing_iterations;
     std::vector<double> exponents(n);
     for (int m = 0; m < M; ++m) {
@@ -392,7 +400,7 @@ TrackedHand HandTracker::track(const cv::Mat& bgr, const Eigen::Isometry3d& fkPa
         const double scale = std::pow(params_.annealing_noise, m);
         if (!(out.initialized && m == 0))
             for (HandParticle& s : particles_) {
-                perturb(s, scale * sp, scale * sr, scale * sf);
+                perturb(s, scale * sp, scale * sr, scale * sf, depthScale);
                 clampToInterval(s);
             }
         double best = -1e300;

@@ -59,6 +59,9 @@ struct HandTrackerParams
     double sigma_position = 0.004;   // m, per axis
     double sigma_rotation_deg = 1.5; // about a random axis through the palm origin (per-axis σ of the rotation vector)
     double sigma_finger_deg = 2.0;
+    // Mono: on an image without the marker nothing fixes the palm's depth (the fingertips are a few px), so the
+    // position noise along the viewing ray is scaled by this (1: isotropic as with the marker; README: limits).
+    double depth_noise_without_marker = 0.25;
     // The first image (or after a loss): particles spread around the marker position / FK orientation with
     // these σ (larger: the marker's depth from its apparent size is the least certain).
     double init_sigma_position = 0.008; // m
@@ -182,7 +185,7 @@ class HandTracker
     void prepare(const cv::Mat& bgr, const Eigen::Isometry3d& fk, Frame& f) const;
     MarkerBlob findMarker(const Frame& f, const Eigen::Isometry3d& fk) const;
     CueValues cues(const Frame& f, const HandParticle& s) const;
-    void perturb(HandParticle& s, double sp, double sr, double sf);
+    void perturb(HandParticle& s, double sp, double sr, double sf, double depthScale = 1.0);
     void clampToInterval(HandParticle& s) const;
     void resample();
     HandParticle weightedMean() const;
