@@ -233,7 +233,7 @@ TEST_CASE("particles never leave the interval around forward kinematics", "[hand
     for (int k = 0; k < 5; ++k) {
         s.placeHand(0.10 - 0.005 * k);
         const Eigen::Isometry3d f = fk(s.palmInCamera());
-        const std::array<double, 2> fingers{0.1, -0.2};
+        const std::array<double, 2> fingers{0.1 + 0.05 * k, -0.2}; // the thumb closing
         tracker.track(s.image(), f, fingers);
         REQUIRE(tracker.particles().size() == size_t(p.particles));
         const Eigen::Quaterniond qf(f.linear());

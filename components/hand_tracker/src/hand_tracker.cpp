@@ -380,15 +380,19 @@ TrackedHand HandTracker::track(const cv::Mat& bgr, const Eigen::Isometry3d& fkPa
         out.initialized = true;
         haveParticles_ = true;
     } else {
-        // III-A: "the relative hand motion since the last iteration is applied to them" (from FK, camera frame).
+        // III-A: "the relative hand motion since the last iteration is applied to them" (from FK, camera frame,
+        // and the change of the measured finger angles).
         const Eigen::Isometry3d delta = fkPalmInCamera * lastFk_.inverse();
         const Eigen::Quaterniond dq(delta.linear());
         for (HandParticle& s : particles_) {
             s.position = delta * s.position;
             s.orientation = (dq * s.orientation).normalized();
+            for (size_t j = 0; j < 2; ++j)
+                s.fingers[j] += measuredFingers[j] - lastFingers_[j];
         }
     }
     lastFk_ = fkPalmInCamera;
+    lastFingers_ = measuredFingers;
 
     // III-A: "two iterations of simulated annealing" per image: resample, perturb, rate. Mono: without the
     // marker nothing in the image fixes the depth; its noise is scaled down so that it does not random-walk.

@@ -54,13 +54,13 @@ struct HandTrackerParams
     double annealing_beta = 0.5;
     double annealing_noise = 0.5;
 
-    // III-A: "random Gaussian noise" (paper silent on σ): per image, in the camera frame. About the
-    // tracking error a few frames of the approach accumulate (5 mm: 0.1 s at 5 cm/s).
+    // III-A: "random Gaussian noise" (paper silent on σ): per image, in the camera frame. About the hand's
+    // displacement between two frames of the approach with the FK jitter (5 mm: 0.1 s at 5 cm/s).
     double sigma_position = 0.004;   // m, per axis
     double sigma_rotation_deg = 1.5; // about a random axis through the palm origin (per-axis σ of the rotation vector)
     double sigma_finger_deg = 2.0;
     // Mono: on an image without the marker nothing fixes the palm's depth (the fingertips are a few px), so the
-    // position noise along the viewing ray is scaled by this (1: isotropic as with the marker; README: limits).
+    // position noise along the viewing ray is scaled by this (1: isotropic as with the marker; README: measured).
     double depth_noise_without_marker = 0.25;
     // The first image (or after a loss): particles spread around the marker position / FK orientation with
     // these σ (larger: the marker's depth from its apparent size is the least certain).
@@ -197,6 +197,7 @@ class HandTracker
     std::vector<double> weights_;
     HandParticle fk_; // this image's FK configuration (the interval's centre)
     Eigen::Isometry3d lastFk_ = Eigen::Isometry3d::Identity();
+    std::array<double, 2> lastFingers_{0.0, 0.0};
     bool haveParticles_ = false;
     std::vector<Eigen::Vector2d> discPattern_; // unit-disc sample offsets
 };
