@@ -8,3 +8,11 @@ target_link_libraries(smx_hand_tracker_tests PRIVATE smx_hand_tracker smx_simula
 target_compile_definitions(smx_hand_tracker_tests PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_hand_tracker_tests)
 catch_discover_tests(smx_hand_tracker_tests TEST_PREFIX "hand_tracker: ")
+
+# The component over DDS (real `smx run` / `smx host` processes): the smx test script hand_tracker_dds.yaml.
+add_dependencies(smx_hand_tracker_tests smx_hand_tracker_plugin smx_simulator_plugin)
+add_test(NAME "hand_tracker: over DDS, simulator image and hand_fk in, a camera-frame hand per image out"
+  COMMAND $<TARGET_FILE:smx> test ${CMAKE_CURRENT_SOURCE_DIR}/hand_tracker_dds.yaml
+    --junit ${CMAKE_BINARY_DIR}/test-results/hand_tracker_dds.xml)
+set_tests_properties("hand_tracker: over DDS, simulator image and hand_fk in, a camera-frame hand per image out"
+  PROPERTIES RUN_SERIAL TRUE TIMEOUT 180)
