@@ -232,6 +232,7 @@ std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, co
 struct CorrectionRun
 {
     bool success = false;
+    bool withinReach = false; // reached with the object's centre within the fingers' reach (x ≤ fingerLength)
     int corrections = 0;
     int collisions = 0;
     int fingertipsRight = 0, fingertipsKnown = 0; // IV-A: the chosen finger against the simulator's first touch
@@ -307,6 +308,9 @@ CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, 
         }
     }
     run.success = ex.succeeded();
+    const sim::HandGeometry& hg = t.world->handGeometry();
+    run.withinReach = ex.reached() && hg.holds(t.world->handPose().isometry(), t.world->centreOfMass(g.object),
+                                               std::max(hg.thumbLength, hg.fingerLength));
     run.corrections = ex.corrections();
     run.collisions = ex.collisions();
     run.pushed = (t.world->pose(g.object).position - objectStart.translation()).norm();
@@ -513,6 +517,25 @@ int runVisualCollision(const VisualCollisionOptions& o)
             std::cout << line
                       << fmt::format("  {:>10}  {:>5}/{:<5}  {:6.1f} mm\n", undetected, right, known, 1000 * pushedMedian);
             fig.push_back(row);
+        }
+        // The success test asks for the object's centre within the thumb's reach (hand.h, holds); the
+        // rotation strategies turn the hand about the palm, which carries the object 1-2 cm further out
+        // along the approach. The same runs with the centre anywhere up to the fingertips:
+        const sim::HandGeometry hg;
+        std::cout << fmt::format("  with the object's centre up to the fingertips (x <= {:.1f} cm instead of {:.1f}):\n",
+                                 100 * std::max(hg.thumbLength, hg.fingerLength),
+                                 100 * std::min(hg.thumbLength, hg.fingerLength));
+        for (size_t k = 0; k < strategies.size(); ++k) {
+            std::string line = fmt::format("  {:<17}", grasp::toString(strategies[k]));
+            for (int n = 1; n <= 4; ++n) {
+                int ok = 0;
+                for (const CorrectionRun& r : runs[k])
+                    ok += r.withinReach && r.corrections <= n;
+                const double rate = runs[k].empty() ? 0 : 100.0 * ok / double(runs[k].size());
+                line += fmt::format("  {:5.1f}%", rate);
+                fig[k]["within_reach_within"].push_back(rate / 100);
+            }
+            std::cout << line << "\n";
         }
         report["corrections"] = fig;
     }

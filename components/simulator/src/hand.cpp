@@ -78,10 +78,10 @@ std::vector<Shape> HandGeometry::armShapes(const Eigen::Isometry3d& palm, const 
     return out;
 }
 
-bool HandGeometry::holds(const Eigen::Isometry3d& palm, const Eigen::Vector3d& point) const
+bool HandGeometry::holds(const Eigen::Isometry3d& palm, const Eigen::Vector3d& point, double reach) const
 {
     const Eigen::Vector3d p = palm.inverse() * point;
-    return p.x() >= 0 && p.x() <= std::min(thumbLength, fingerLength) && std::abs(p.y()) <= fingerY - fingerRadius &&
+    return p.x() >= 0 && p.x() <= (reach > 0 ? reach : std::min(thumbLength, fingerLength)) && std::abs(p.y()) <= fingerY - fingerRadius &&
            std::abs(p.z()) <= 0.5 * palmSize.z();
 }
 

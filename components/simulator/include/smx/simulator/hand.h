@@ -66,7 +66,9 @@ struct HandGeometry
     // thumb and fingers, within reach of both: in H, 0 ≤ x ≤ min(thumbLength, fingerLength),
     // |y| ≤ fingerY − fingerRadius and |z| ≤ palmSize.z / 2. (An object pushed ahead by a fingertip
     // ends with its centre at about the fingertips, x ≈ 0.08–0.10 m: not held.)
-    bool holds(const Eigen::Isometry3d& palm, const Eigen::Vector3d& point) const;
+    // `reach` > 0 replaces min(thumbLength, fingerLength) as the bound on x (smx eval's looser test:
+    // the fingers' reach).
+    bool holds(const Eigen::Isometry3d& palm, const Eigen::Vector3d& point, double reach = -1) const;
 
     // Which part a point (same frame as `palm`) on the hand is nearest to: a finger index as in
     // fingertips() (0 the thumb), or -1 for the palm and marker.
