@@ -74,10 +74,8 @@ std::vector<Frame> approach(const sim::Scene& scene, int frames, double offset, 
     const Eigen::Vector3d dir = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
     const Eigen::Vector3d axis = Eigen::Vector3d(n(rng), n(rng), n(rng)).normalized();
     const double phase = std::uniform_real_distribution<double>(0.0, 2.0)(rng);
-    Eigen::Isometry3d E = Eigen::Isometry3d::Identity();
-    E.translation() = offset * Eigen::Vector3d(n(rng), n(rng), n(rng));
-    const Eigen::Vector3d wE = angleDeg * kDeg * Eigen::Vector3d(n(rng), n(rng), n(rng));
-    E.linear() = Eigen::AngleAxisd(wE.norm(), wE.normalized()).toRotationMatrix();
+    std::mt19937_64 fkRng(rng());
+    const Eigen::Isometry3d E = sim::forwardKinematicsError(fkRng, offset, angleDeg * kDeg); // as hand_fk
     std::vector<Frame> out;
     for (int k = 0; k < frames; ++k) {
         Eigen::Isometry3d palm = grasp;
