@@ -25,3 +25,7 @@ expect_exit2("visual collision, scene without a successful grasp" "has no grasp 
   visual-collision --trials 1 --scenes "${SOURCE_DIR}/config/scenes/two_boxes.yaml")
 expect_exit2("visual collision, glob matching nothing" "${WORK_DIR}/none_*.yaml"
   visual-collision --trials 1 --scenes "${WORK_DIR}/none_*.yaml")
+expect_exit2("visual collision, unknown detector parameter" "--detector region=0.1: expected name=number"
+  visual-collision --trials 1 --detector region=0.1)
+expect_exit2("visual collision, detector value not a number" "--detector min_flow_difference=x"
+  visual-collision --trials 1 --detector min_flow_difference=x)

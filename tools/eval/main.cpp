@@ -3,6 +3,10 @@
 #include "visual_collision.h"
 
 #include <CLI/CLI.hpp>
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 #include <iostream>
 
@@ -43,9 +47,11 @@ int main(int argc, char** argv)
     vcmd->add_flag("--corrections-only", onlyCorrections, "only Fig. 5 (the corrective reactions)");
     vcmd->add_option("--correction-grasps", vc.correction_grasps, "at most this many colliding grasps in Fig. 5 (0: all)")
         ->check(CLI::Range(0, 10000))->capture_default_str();
-    vcmd->add_option("--region-offset", vc.region_offset,
-                     "m from the palm along the approach to the region's centre (default: the detector's)")
-        ->check(CLI::Range(0.0, 1.0));
+    std::vector<std::string> overrides;
+    vcmd->add_option("--detector", overrides,
+                     "override a CollisionDetector parameter, name=value (region_offset, ratio_threshold, "
+                     "min_region_fraction, min_flow_difference, min_texture, scale, mask_margin_px); the tables "
+                     "of the README are measured with none");
     vcmd->add_option("--hand", vc.hand,
                      "the hand pose the detector gets: tracked (the HandTracker from noisy forward kinematics, III-A) "
                      "or perfect (the simulator's)")
@@ -54,6 +60,26 @@ int main(int argc, char** argv)
     vcmd->add_option("--threads", vc.threads, "Fig. 5 trials run side by side")
         ->check(CLI::Range(1, 64))->capture_default_str();
     vcmd->callback([&] {
+        for (const std::string& kv : overrides) {
+            const size_t eq = kv.find('=');
+            const auto names = smx::eval::detectorOverrides();
+            const std::string name = kv.substr(0, eq);
+            double value = 0;
+            bool ok = eq != std::string::npos && std::find(names.begin(), names.end(), name) != names.end();
+            try {
+                size_t used = 0;
+                if (ok) value = std::stod(kv.substr(eq + 1), &used), ok = used == kv.size() - eq - 1;
+            } catch (const std::exception&) {
+                ok = false;
+            }
+            if (!ok) {
+                std::cerr << "smx eval: error: --detector " << kv << ": expected name=number with name one of "
+                          << fmt::format("{}", fmt::join(names, ", ")) << "\n";
+                status = 2;
+                return;
+            }
+            vc.detector.emplace_back(name, value);
+        }
         vc.detection = !onlyCorrections;
         vc.corrections = !onlyDetection;
         status = smx::eval::runVisualCollision(vc);

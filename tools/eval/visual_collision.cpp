@@ -49,11 +49,27 @@ constexpr double kRegionMargin = 1.25;
 double objectSize(const sim::Scene& scene, uint32_t id) { return sim::objectBounds(scene, id).extent.maxCoeff(); }
 
 // The detector's defaults (the speed setting of the benchmark), the region sized to the object.
+// The CollisionParams fields --detector can set; nullptr for another name.
+float* detectorField(col::CollisionParams& p, const std::string& name)
+{
+    const std::pair<const char*, float*> fields[] = {{"region_offset", &p.region_offset},
+                                                     {"ratio_threshold", &p.ratio_threshold},
+                                                     {"min_region_fraction", &p.min_region_fraction},
+                                                     {"min_flow_difference", &p.min_flow_difference},
+                                                     {"min_texture", &p.min_texture},
+                                                     {"scale", &p.scale},
+                                                     {"mask_margin_px", &p.mask_margin_px}};
+    for (const auto& [n, f] : fields)
+        if (name == n) return f;
+    return nullptr;
+}
+
 col::CollisionParams detectorParams(const sim::Scene& scene, uint32_t object, const VisualCollisionOptions& o)
 {
     col::CollisionParams p;
     p.region_size = float(kRegionMargin * objectSize(scene, object));
-    if (o.region_offset >= 0) p.region_offset = float(o.region_offset);
+    for (const auto& [name, value] : o.detector)
+        *detectorField(p, name) = float(value);
     return p;
 }
 
@@ -324,6 +340,12 @@ std::string pct(const Rate& r)
 }
 
 } // namespace
+
+std::vector<std::string> detectorOverrides()
+{
+    return {"region_offset", "ratio_threshold", "min_region_fraction", "min_flow_difference", "min_texture", "scale",
+            "mask_margin_px"};
+}
 
 int runVisualCollision(const VisualCollisionOptions& o)
 {

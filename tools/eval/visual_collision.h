@@ -4,6 +4,8 @@
 #pragma once
 
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace smx::eval {
 
@@ -19,12 +21,16 @@ struct VisualCollisionOptions
     bool detection = true;                           // Tables I and II, false alarms
     bool corrections = true;                         // Fig. 5: the grasps that collide, per strategy
     int correction_grasps = 0;                       // at most this many colliding grasps (0: all)
-    double region_offset = -1;                       // m, the detector's region_offset (< 0: its default)
+    // Detector parameters to override, name -> value (detectorOverrides() lists the names).
+    std::vector<std::pair<std::string, double>> detector;
     std::string hand = "tracked";                    // the detector's hand: tracked (HandTracker, III-A) or perfect
     unsigned threads = 2;                            // Fig. 5 trials run side by side
 };
 
 // Prints the tables to stdout, progress to stderr, writes <out>/report.json. Returns an exit status.
 int runVisualCollision(const VisualCollisionOptions& o);
+
+// The detector parameters --detector name=value can set.
+std::vector<std::string> detectorOverrides();
 
 }  // namespace smx::eval
