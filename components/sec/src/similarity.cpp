@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 
 namespace smx::sec {
@@ -50,7 +51,9 @@ struct Workspace
     std::vector<uint64_t> lcs_v;
     std::vector<uint32_t> representative; // first row of the other chain with the same original row
     std::vector<int> assign, best_assign, match_of_other;
-    std::vector<char> used, visited;
+    std::vector<char> used, visited, decided;
+    std::vector<int> bounds;                      // per depth and candidate: an upper bound of its LCS
+    std::vector<std::pair<int, uint32_t>> branch; // per depth: (LCS, candidate) of the row branched on
 };
 
 void compressInto(const Sec& s, std::vector<uint8_t>& codes, std::vector<uint32_t>& offsets)
@@ -67,14 +70,16 @@ void compressInto(const Sec& s, std::vector<uint8_t>& codes, std::vector<uint32_
 
 // The search over the maximum-cardinality assignments of the tied correspondences (eq. B.4), the
 // rows of the chain with fewer rows ("X") to rows of the other ("Y"), for the longest LCS of fully
-// equal columns (eq. B.5-B.6). Branch and bound: the LCS of the partial column-match matrix bounds
-// every completion, since each further row only removes column matches.
+// equal columns (eq. B.5-B.6). Branch and bound: each further row only removes column matches, so the
+// LCS after the best choice for any one undecided row bounds every completion; the search branches on
+// the row whose bound is lowest (fail first) and tries its candidates best first.
 class AssignmentSearch
 {
   public:
-    AssignmentSearch(const Sec& a, const Sec& b, bool x_is_a, size_t k, size_t max_nodes, Workspace& ws)
-        : a_(a), b_(b), x_is_a_(x_is_a), nx_(x_is_a ? a.rowCount() : b.rowCount()), u_(a.columnCount()),
-          v_(b.columnCount()), w_((v_ + 63) / 64), k_(k), max_nodes_(max_nodes), target_(int(std::min(u_, v_))), ws_(ws)
+    AssignmentSearch(const Sec& a, bool x_is_a, size_t nx, size_t ny, size_t v, size_t k, size_t max_nodes,
+                     Workspace& ws)
+        : a_(a), x_is_a_(x_is_a), nx_(nx), ny_(ny), u_(a.columnCount()), v_(v), w_((v + 63) / 64), k_(k),
+          max_nodes_(max_nodes), target_(int(std::min(u_, v_))), ws_(ws)
     {
         ws_.levels.assign((nx_ + 1) * u_ * w_, 0);
         for (size_t ci = 0; ci < u_; ++ci)
@@ -82,6 +87,12 @@ class AssignmentSearch
                 ws_.levels[ci * w_ + w] = w + 1 < w_ || v_ % 64 == 0 ? ~uint64_t(0) : (uint64_t(1) << (v_ % 64)) - 1;
         ws_.assign.assign(nx_, -1);
         ws_.best_assign.assign(nx_, -1);
+        ws_.decided.assign(nx_, 0);
+        ws_.branch.resize((nx_ + 1) * (ny_ + 1));
+        const size_t candidates = ws_.candidates.size();
+        ws_.bounds.assign((nx_ + 1) * candidates, std::numeric_limits<int>::max());
+        for (size_t y = 0; y < ny_ && !duplicates_; ++y)
+            duplicates_ = ws_.representative[y] != y;
         ws_.lcs_v.assign(w_, 0);
     }
 
@@ -90,20 +101,23 @@ class AssignmentSearch
     size_t nodes() const { return nodes_; }
     bool complete() const { return complete_; }
 
-    // Hyyro's bit-parallel LCS over an arbitrary match matrix: E has u rows of w words (bits = columns
-    // of b); V' = (V + (V & M)) | (V & ~M), the LCS is the number of zero bits of V.
-    int lcs(const uint64_t* e) const
+  private:
+    // Hyyro's bit-parallel LCS over an arbitrary match matrix: rows ci of E (w words, bits = columns of
+    // b), optionally restricted by the pair (ia, jb); V' = (V + (V & M)) | (V & ~M), the LCS is the
+    // number of zero bits of V.
+    int lcs(const uint64_t* e, const std::vector<Relation>* row_a = nullptr, size_t jb = 0) const
     {
         uint64_t* vv = ws_.lcs_v.data();
         std::fill(vv, vv + w_, ~uint64_t(0));
         for (size_t ci = 0; ci < u_; ++ci) {
             const uint64_t* m = e + ci * w_;
+            const uint64_t* r = row_a ? mask(jb, (*row_a)[ci]) : nullptr;
             uint64_t carry = 0;
             for (size_t w = 0; w < w_; ++w) {
-                const uint64_t x = vv[w], uu = x & m[w];
-                const uint64_t s1 = x + uu, s2 = s1 + carry;
+                const uint64_t mw = r ? m[w] & r[w] : m[w];
+                const uint64_t x = vv[w], s1 = x + (x & mw), s2 = s1 + carry;
                 carry = uint64_t(s1 < x) | uint64_t(s2 < s1);
-                vv[w] = s2 | (x & ~m[w]);
+                vv[w] = s2 | (x & ~mw);
             }
         }
         int zeros = 0;
@@ -115,68 +129,110 @@ class AssignmentSearch
         return zeros;
     }
 
-  private:
-    void search(size_t d, size_t matched, const uint64_t* e)
+    const uint64_t* mask(size_t jb, Relation r) const
+    {
+        return ws_.masks.data() + (jb * 3 + size_t(relationIndex(r))) * w_;
+    }
+    const std::vector<Relation>& rowOfA(size_t x, size_t y) const { return a_.rows[x_is_a_ ? x : y]; }
+    size_t rowOfB(size_t x, size_t y) const { return x_is_a_ ? y : x; }
+
+    void search(size_t depth, size_t matched, const uint64_t* e)
     {
         if (best_ == target_ || !complete_) return;
         if (++nodes_ > max_nodes_) {
             complete_ = false;
             return;
         }
-        if (matched + (nx_ - d) < k_) return; // only maximum-cardinality assignments (README, Choices)
-        if (d == nx_) {
-            const int l = lcs(e);
-            if (l > best_) {
-                best_ = l;
-                ws_.best_assign = ws_.assign;
-            }
+        const size_t remaining = nx_ - depth;
+        if (matched + remaining < k_) return; // only maximum-cardinality assignments (README, Choices)
+        const int base = lcs(e);
+        if (base <= best_) return;
+        if (remaining == 0) {
+            best_ = base;
+            ws_.best_assign = ws_.assign;
             return;
         }
-        if (best_ >= 0 && lcs(e) <= best_) return;
-        uint64_t* next = ws_.levels.data() + (d + 1) * u_ * w_;
-        const uint32_t begin = ws_.candidate_offsets[d], end = ws_.candidate_offsets[d + 1];
+        const bool may_skip = matched + remaining - 1 >= k_;
+        // The bound of each undecided row: its best candidate's LCS (base when it may stay unmatched).
+        // A candidate's LCS only falls with depth, so one at most best_ above is not computed again.
+        const size_t nc = ws_.candidates.size();
+        const int* above = ws_.bounds.data() + depth * nc;
+        int* here = ws_.bounds.data() + (depth + 1) * nc;
+        size_t pick = nx_;
+        int bound = base + 1;
+        for (size_t x = 0; x < nx_; ++x) {
+            if (ws_.decided[x]) continue;
+            int bx = may_skip ? base : -1;
+            const uint32_t begin = ws_.candidate_offsets[x], end = ws_.candidate_offsets[x + 1];
+            for (uint32_t c = begin; c < end; ++c) {
+                here[c] = above[c];
+                if (bx >= base || above[c] <= best_) continue;
+                const uint32_t y = ws_.candidates[c];
+                if (ws_.used[y] || interchangeable(c, begin)) continue;
+                here[c] = lcs(e, &rowOfA(x, y), rowOfB(x, y));
+                bx = std::max(bx, here[c]);
+            }
+            if (bx <= best_) return; // no completion beats the best
+            if (bx < bound) {
+                bound = bx;
+                pick = x;
+            }
+        }
+        // Branch on `pick`: its candidates best first, then (if allowed) leaving it unmatched.
+        std::pair<int, uint32_t>* br = ws_.branch.data() + depth * (ny_ + 1);
+        size_t n = 0;
+        const uint32_t begin = ws_.candidate_offsets[pick], end = ws_.candidate_offsets[pick + 1];
         for (uint32_t c = begin; c < end; ++c) {
             const uint32_t y = ws_.candidates[c];
-            if (ws_.used[y] || interchangeableWithEarlier(c, begin)) continue;
-            ws_.used[y] = 1;
-            ws_.assign[d] = int(y);
-            restrict(e, next, x_is_a_ ? d : y, x_is_a_ ? y : d);
-            search(d + 1, matched + 1, next);
-            ws_.used[y] = 0;
-            ws_.assign[d] = -1;
+            if (ws_.used[y] || here[c] <= best_ || interchangeable(c, begin)) continue;
+            br[n++] = {here[c] < std::numeric_limits<int>::max() ? here[c] : lcs(e, &rowOfA(pick, y), rowOfB(pick, y)),
+                       y};
         }
-        search(d + 1, matched, e); // row d left without a correspondence
+        std::sort(br, br + n, [](const auto& l, const auto& r) { return l.first > r.first; });
+        uint64_t* next = ws_.levels.data() + (depth + 1) * u_ * w_;
+        ws_.decided[pick] = 1;
+        for (size_t t = 0; t < n && br[t].first > best_; ++t) {
+            const uint32_t y = br[t].second;
+            ws_.used[y] = 1;
+            ws_.assign[pick] = int(y);
+            restrict(e, next, rowOfA(pick, y), rowOfB(pick, y));
+            search(depth + 1, matched + 1, next);
+            ws_.used[y] = 0;
+            ws_.assign[pick] = -1;
+        }
+        if (may_skip) search(depth + 1, matched, e); // `pick` left without a correspondence
+        ws_.decided[pick] = 0;
     }
 
     // A free earlier candidate with the same original row gives the same subtree.
-    bool interchangeableWithEarlier(uint32_t c, uint32_t begin) const
+    bool interchangeable(uint32_t c, uint32_t begin) const
     {
+        if (!duplicates_) return false;
         const uint32_t rep = ws_.representative[ws_.candidates[c]];
         for (uint32_t e = begin; e < c; ++e)
             if (!ws_.used[ws_.candidates[e]] && ws_.representative[ws_.candidates[e]] == rep) return true;
         return false;
     }
 
-    // Columns ci of a and cj of b stay matched only if row ia of a and row jb of b agree there.
-    void restrict(const uint64_t* src, uint64_t* dst, size_t ia, size_t jb) const
+    // Columns ci of a and cj of b stay matched only if the row of a and row jb of b agree there.
+    void restrict(const uint64_t* src, uint64_t* dst, const std::vector<Relation>& row_a, size_t jb) const
     {
-        const auto& row = a_.rows[ia];
         for (size_t ci = 0; ci < u_; ++ci) {
-            const uint64_t* m = ws_.masks.data() + (jb * 3 + size_t(relationIndex(row[ci]))) * w_;
+            const uint64_t* m = mask(jb, row_a[ci]);
             for (size_t w = 0; w < w_; ++w)
                 dst[ci * w_ + w] = src[ci * w_ + w] & m[w];
         }
     }
 
     const Sec& a_;
-    const Sec& b_;
     bool x_is_a_;
-    size_t nx_, u_, v_, w_, k_, max_nodes_;
+    size_t nx_, ny_, u_, v_, w_, k_, max_nodes_;
     int target_;
     Workspace& ws_;
     int best_ = -1;
     size_t nodes_ = 0;
     bool complete_ = true;
+    bool duplicates_ = false;
 };
 
 bool augment(Workspace& ws, size_t x)
@@ -267,7 +323,7 @@ void compute(const Sec& a, const Sec& b, const SimilarityParams& p, Outcome& out
             ws.masks[(j * 3 + size_t(relationIndex(b.rows[j][cj]))) * w + cj / 64] |= uint64_t(1) << (cj % 64);
     ws.used.assign(ny, 0);
 
-    AssignmentSearch search(a, b, x_is_a, k, p.max_search_nodes, ws);
+    AssignmentSearch search(a, x_is_a, nx, ny, v, k, p.max_search_nodes, ws);
     search.run();
     out.nodes = search.nodes();
     out.complete = search.complete();
