@@ -1,0 +1,496 @@
+#include <smx/sec/learner.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace smx::sec {
+
+std::string collapsedRow(const std::vector<Relation>& row)
+{
+    std::string out;
+    for (Relation r : row)
+        if (out.empty() || out.back() != toChar(r)) out += toChar(r);
+    return out;
+}
+
+namespace {
+
+size_t findOrAppend(std::vector<std::vector<Relation>>& states, std::vector<Relation> state)
+{
+    const auto it = std::find(states.begin(), states.end(), state);
+    if (it != states.end()) return static_cast<size_t>(it - states.begin());
+    states.push_back(std::move(state));
+    return states.size() - 1;
+}
+
+} // namespace
+
+SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample_id)
+{
+    sample.check();
+    if (sample.rowCount() == 0 || sample.columnCount() == 0)
+        throw std::invalid_argument("SEC sample " + std::to_string(sample_id) + " is empty");
+    SecModel m;
+    m.label_ = label;
+    m.samples_ = {sample_id};
+    for (size_t i = 0; i < sample.rowCount(); ++i)
+        m.rows_.push_back({collapsedRow(sample.rows[i]), sample.pairs[i], 1}); // eq. C.1: w_i = 1
+    size_t previous = 0;
+    for (size_t j = 0; j < sample.columnCount(); ++j) {
+        std::vector<Relation> column;
+        for (const auto& row : sample.rows)
+            column.push_back(row[j]);
+        const size_t s = findOrAppend(m.states_, std::move(column)); // eq. C.2
+        if (j > 0 && s != previous) ++m.transitions_[{previous, s}];
+        previous = s;
+    }
+    m.refine();
+    return m;
+}
+
+SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
+                             std::vector<std::vector<Relation>> states, TransitionCounts transitions)
+{
+    if (samples.empty()) throw std::invalid_argument("model " + std::to_string(label) + " has no samples");
+    if (rows.empty() || states.empty())
+        throw std::invalid_argument("model " + std::to_string(label) + " has no rows or no states");
+    for (size_t i = 0; i < rows.size(); ++i)
+        if (rows[i].weight < 1 || rows[i].weight > samples.size())
+            throw std::invalid_argument("model " + std::to_string(label) + " row " + std::to_string(i) + ": weight " +
+                                        std::to_string(rows[i].weight) + " is not in 1.." +
+                                        std::to_string(samples.size()));
+    for (size_t s = 0; s < states.size(); ++s)
+        if (states[s].size() != rows.size())
+            throw std::invalid_argument("model " + std::to_string(label) + " state " + std::to_string(s) + " has " +
+                                        std::to_string(states[s].size()) + " relations for " +
+                                        std::to_string(rows.size()) + " rows");
+    for (const auto& [from_to, count] : transitions)
+        if (from_to.first >= states.size() || from_to.second >= states.size() || count == 0)
+            throw std::invalid_argument("model " + std::to_string(label) + " transition " +
+                                        std::to_string(from_to.first) + " -> " + std::to_string(from_to.second) +
+                                        " names no state or counts 0");
+    SecModel m;
+    m.label_ = label;
+    m.samples_ = std::move(samples);
+    m.rows_ = std::move(rows);
+    m.states_ = std::move(states);
+    m.transitions_ = std::move(transitions);
+    m.refine();
+    return m;
+}
+
+void SecModel::absorb(const SecModel& other)
+{
+    // Appendix C: each row of xi_n against each row of xi_m for identical matches (collapsed relations),
+    // one to one, the first unmatched model row in order; matched weights incremented by the other's
+    // weight (1 for a sample), novel rows appended with theirs.
+    const size_t old_rows = rows_.size();
+    std::vector<bool> taken(old_rows, false);
+    std::vector<size_t> row_map(other.rows_.size());
+    for (size_t r = 0; r < other.rows_.size(); ++r) {
+        size_t found = old_rows;
+        for (size_t i = 0; i < old_rows && found == old_rows; ++i)
+            if (!taken[i] && rows_[i].relations == other.rows_[r].relations) found = i;
+        if (found < old_rows) {
+            taken[found] = true;
+            rows_[found].weight += other.rows_[r].weight;
+            row_map[r] = found;
+        } else {
+            rows_.push_back(other.rows_[r]);
+            row_map[r] = rows_.size() - 1;
+        }
+    }
+    for (auto& s : states_)
+        s.resize(rows_.size(), Relation::Absent); // earlier samples did not have the appended rows
+    // The other's states re-sorted into this model's row order, compared, novel ones appended (C.2).
+    std::vector<size_t> state_map(other.states_.size());
+    for (size_t s = 0; s < other.states_.size(); ++s) {
+        std::vector<Relation> v(rows_.size(), Relation::Absent);
+        for (size_t r = 0; r < other.rows_.size(); ++r)
+            v[row_map[r]] = other.states_[s][r];
+        state_map[s] = findOrAppend(states_, std::move(v));
+    }
+    for (const auto& [from_to, count] : other.transitions_) {
+        const size_t a = state_map[from_to.first], b = state_map[from_to.second];
+        if (a != b) transitions_[{a, b}] += count; // P_ij incremented for consecutive states
+    }
+    samples_.insert(samples_.end(), other.samples_.begin(), other.samples_.end());
+    refine();
+}
+
+std::vector<size_t> SecModel::commonRows() const
+{
+    std::vector<size_t> common;
+    for (size_t i = 0; i < rows_.size(); ++i)
+        if (2 * rows_[i].weight > samples_.size()) common.push_back(i); // Appendix C: w_i > |W| / 2
+    if (!common.empty()) return common;
+    // None above half (e.g. two models with disjoint rows merged): the rows of the largest weight.
+    uint64_t best = 0;
+    for (const auto& r : rows_)
+        best = std::max(best, r.weight);
+    for (size_t i = 0; i < rows_.size(); ++i)
+        if (rows_[i].weight == best) common.push_back(i);
+    return common;
+}
+
+void SecModel::refine()
+{
+    // States are compared on the common rows only: states equal there form one group, and the
+    // transitions between groups are the sums of their states' transitions (self-transitions dropped).
+    const std::vector<size_t> common = commonRows();
+    std::vector<std::vector<Relation>> groups;
+    std::vector<size_t> group_of(states_.size());
+    for (size_t s = 0; s < states_.size(); ++s) {
+        std::vector<Relation> projected;
+        for (size_t r : common)
+            projected.push_back(states_[s][r]);
+        group_of[s] = findOrAppend(groups, std::move(projected));
+    }
+    std::map<std::pair<size_t, size_t>, uint64_t> p;
+    for (const auto& [from_to, count] : transitions_) {
+        const size_t a = group_of[from_to.first], b = group_of[from_to.second];
+        if (a != b) p[{a, b}] += count;
+    }
+    // Eq. C.3-C.4: from the initial state (alpha_0 = s_1) follow argmax_j P_{alpha_t, j} until P = 0.
+    // Each transition may be taken ceil(P_ij / number of samples) times (how often a sample takes it, at
+    // least once) so that cycles end; ties go to the state seen first.
+    const uint64_t n = samples_.size();
+    std::map<std::pair<size_t, size_t>, uint64_t> used;
+    std::vector<size_t> sequence{group_of.empty() ? 0 : group_of[0]};
+    for (;;) {
+        const size_t at = sequence.back();
+        size_t next = groups.size();
+        uint64_t best = 0;
+        for (auto it = p.lower_bound({at, 0}); it != p.end() && it->first.first == at; ++it) {
+            const uint64_t limit = (it->second + n - 1) / n;
+            if (used[it->first] < limit && it->second > best) {
+                best = it->second;
+                next = it->first.second;
+            }
+        }
+        if (next == groups.size()) break; // termination: no transition left from alpha_t
+        ++used[{at, next}];
+        sequence.push_back(next);
+    }
+    sec_ = Sec{};
+    for (size_t i = 0; i < common.size(); ++i) {
+        sec_.pairs.push_back(rows_[common[i]].pair);
+        std::vector<Relation> row;
+        for (size_t g : sequence)
+            row.push_back(groups[g][i]);
+        sec_.rows.push_back(std::move(row));
+    }
+    for (size_t j = 0; j < sequence.size(); ++j)
+        sec_.key_frames.push_back(j);
+}
+
+// ---------------------------------------------------------------------------------------------------------
+
+SecLearner::SecLearner(SimilarityFunction similarity, LearnerParams params)
+    : similarity_(std::move(similarity)), params_(params), tau_(params.threshold.initial_tau)
+{
+    if (!similarity_) throw std::invalid_argument("SecLearner needs a similarity function");
+}
+
+double SecLearner::similarity(const Sec& a, const Sec& b) const
+{
+    const double s = similarity_(a, b);
+    if (!(s >= 0 && s <= 100)) throw std::runtime_error("similarity " + std::to_string(s) + " is outside [0, 100]");
+    return s;
+}
+
+void SecLearner::recomputeRow(size_t i)
+{
+    // zeta is symmetric (section 3.4.1): phi_ij computed once as similarity(older model, newer model).
+    for (size_t j = 0; j < models_.size(); ++j) {
+        const double s =
+            j < i ? similarity(models_[j].sec(), models_[i].sec()) : similarity(models_[i].sec(), models_[j].sec());
+        zeta_[i][j] = zeta_[j][i] = s;
+    }
+}
+
+void SecLearner::mergeAbove(double tau, std::vector<uint64_t>& merged)
+{
+    // Section 3.4: "we merge already learned SEC models which have higher semantic similarities than
+    // tau" -- the most similar pair first, again until no pair is above tau.
+    for (;;) {
+        size_t bi = 0, bj = 0;
+        double best = -1;
+        for (size_t i = 0; i < models_.size(); ++i)
+            for (size_t j = i + 1; j < models_.size(); ++j)
+                if (zeta_[i][j] > tau && zeta_[i][j] > best) {
+                    best = zeta_[i][j];
+                    bi = i;
+                    bj = j;
+                }
+        if (best < 0) return;
+        // Appendix C: "one of the models will be assumed as xi_n": the one with fewer samples (the newer
+        // one when equal) is absorbed and its label disappears.
+        if (models_[bj].sampleCount() > models_[bi].sampleCount()) std::swap(bi, bj);
+        merged.push_back(models_[bj].label());
+        models_[bi].absorb(models_[bj]);
+        models_.erase(models_.begin() + static_cast<std::ptrdiff_t>(bj));
+        zeta_.erase(zeta_.begin() + static_cast<std::ptrdiff_t>(bj));
+        for (auto& row : zeta_)
+            row.erase(row.begin() + static_cast<std::ptrdiff_t>(bj));
+        recomputeRow(bi < bj ? bi : bi - 1);
+    }
+}
+
+SampleReport SecLearner::learn(const Sec& sample)
+{
+    SampleReport report;
+    report.sample = next_sample_;
+    SecModel candidate = SecModel::fromSample(sample, next_label_, next_sample_);
+    ++next_sample_;
+
+    // Section 3.4: the similarity matrix of "the known models and the new sample", its histogram and tau.
+    const size_t n = models_.size();
+    SimilarityMatrix z = zeta_;
+    z.push_back(std::vector<double>(n + 1, 0.0));
+    for (size_t i = 0; i < n; ++i) {
+        z[i].push_back(similarity(models_[i].sec(), sample));
+        z[n][i] = z[i][n];
+    }
+    z[n][n] = similarity(sample, sample);
+    const Threshold t = computeThreshold(z, params_.threshold);
+    tau_ = report.tau = t.tau;
+    report.k_star = t.k_star;
+
+    const size_t before = models_.size();
+    mergeAbove(tau_, report.merged_labels);
+    std::vector<double> s(models_.size());
+    for (size_t i = 0; i < models_.size(); ++i)
+        s[i] = models_.size() == before ? z[i][n] : similarity(models_[i].sec(), sample);
+
+    // The best fitting model is refined with the sample when more similar than tau, else a new model.
+    const auto best = std::max_element(s.begin(), s.end());
+    if (best != s.end() && *best > tau_) {
+        const size_t b = static_cast<size_t>(best - s.begin());
+        report.best_similarity = *best;
+        models_[b].absorb(candidate);
+        report.label = models_[b].label();
+        recomputeRow(b);
+    } else {
+        report.best_similarity = best == s.end() ? 0 : *best;
+        report.new_model = true;
+        report.label = next_label_++;
+        models_.push_back(std::move(candidate));
+        for (auto& row : zeta_)
+            row.push_back(0);
+        zeta_.push_back(std::vector<double>(models_.size(), 0.0));
+        recomputeRow(models_.size() - 1);
+    }
+    report.model_count = models_.size();
+    return report;
+}
+
+uint64_t SecLearner::labelOfSample(uint64_t sample) const
+{
+    for (const auto& m : models_)
+        if (std::find(m.samples().begin(), m.samples().end(), sample) != m.samples().end()) return m.label();
+    throw std::out_of_range("sample " + std::to_string(sample) + " is in no model");
+}
+
+// ---------------------------------------------------------------------------------------------------------
+// The model file (LEARNING.md, "Model file"): one keyword a line, '#' comments and blank lines ignored.
+
+namespace {
+
+constexpr const char* kMagic = "smx-sec-models";
+constexpr int kVersion = 1;
+
+std::string relationsString(const std::vector<Relation>& v)
+{
+    std::string out;
+    for (Relation r : v)
+        out += toChar(r);
+    return out;
+}
+
+class ModelFileReader
+{
+  public:
+    explicit ModelFileReader(const std::string& path) : path_(path), in_(path)
+    {
+        if (!in_) throw std::runtime_error(path + ": cannot be opened");
+    }
+
+    // The next non-blank, non-comment line split into words; false at the end of the file.
+    bool next(std::vector<std::string>& words)
+    {
+        std::string line;
+        while (std::getline(in_, line)) {
+            ++line_;
+            const size_t hash = line.find('#');
+            if (hash != std::string::npos) line.erase(hash);
+            std::istringstream ss(line);
+            words.clear();
+            for (std::string w; ss >> w;)
+                words.push_back(w);
+            if (!words.empty()) return true;
+        }
+        return false;
+    }
+
+    [[noreturn]] void fail(const std::string& what) const
+    {
+        throw std::runtime_error(path_ + ":" + std::to_string(line_) + ": " + what);
+    }
+
+    uint64_t count(const std::string& word) const
+    {
+        if (word.empty() || word.find_first_not_of("0123456789") != std::string::npos)
+            fail("'" + word + "' is not a non-negative integer");
+        try {
+            return std::stoull(word);
+        } catch (const std::exception&) {
+            fail("'" + word + "' is out of range");
+        }
+    }
+
+    double number(const std::string& word) const
+    {
+        size_t used = 0;
+        double x = 0;
+        try {
+            x = std::stod(word, &used);
+        } catch (const std::exception&) {
+            fail("'" + word + "' is not a number");
+        }
+        if (used != word.size()) fail("'" + word + "' is not a number");
+        return x;
+    }
+
+    void expectWords(const std::vector<std::string>& words, size_t n) const
+    {
+        if (words.size() != n)
+            fail("'" + words[0] + "' takes " + std::to_string(n - 1) + " values, got " +
+                 std::to_string(words.size() - 1));
+    }
+
+    std::vector<Relation> relations(const std::string& word) const
+    {
+        std::vector<Relation> out;
+        for (char c : word) {
+            try {
+                out.push_back(relationFromChar(c));
+            } catch (const std::invalid_argument& e) {
+                fail(e.what());
+            }
+        }
+        return out;
+    }
+
+  private:
+    std::string path_;
+    std::ifstream in_;
+    size_t line_ = 0;
+};
+
+// After "model <label>": samples, rows, states, transitions up to "end".
+SecModel readModel(ModelFileReader& reader, uint64_t label)
+{
+    std::vector<uint64_t> samples;
+    std::vector<ModelRow> rows;
+    std::vector<std::vector<Relation>> states;
+    TransitionCounts transitions;
+    std::vector<std::string> w;
+    while (reader.next(w)) {
+        if (w[0] == "samples") {
+            for (size_t i = 1; i < w.size(); ++i)
+                samples.push_back(reader.count(w[i]));
+        } else if (w[0] == "row") {
+            reader.expectWords(w, 5);
+            ModelRow r;
+            r.weight = reader.count(w[1]);
+            r.pair = {static_cast<uint32_t>(reader.count(w[2])), static_cast<uint32_t>(reader.count(w[3]))};
+            r.relations = relationsString(reader.relations(w[4]));
+            rows.push_back(r);
+        } else if (w[0] == "state") {
+            reader.expectWords(w, 2);
+            states.push_back(reader.relations(w[1]));
+        } else if (w[0] == "transition") {
+            reader.expectWords(w, 4);
+            transitions[{reader.count(w[1]), reader.count(w[2])}] += reader.count(w[3]);
+        } else if (w[0] == "end") {
+            try {
+                return SecModel::fromParts(label, samples, rows, states, transitions);
+            } catch (const std::invalid_argument& e) {
+                reader.fail(e.what());
+            }
+        } else {
+            reader.fail("unknown keyword '" + w[0] + "' in model " + std::to_string(label));
+        }
+    }
+    reader.fail("model " + std::to_string(label) + " has no 'end'");
+}
+
+} // namespace
+
+void SecLearner::save(const std::string& path) const
+{
+    std::ofstream out(path);
+    if (!out) throw std::runtime_error(path + ": cannot be written");
+    out.precision(17);
+    out << kMagic << " " << kVersion << "\n";
+    out << "# model SECs of smx::sec::SecLearner (components/sec/LEARNING.md, \"Model file\")\n";
+    out << "next_label " << next_label_ << "\nnext_sample " << next_sample_ << "\ntau " << tau_ << "\n";
+    for (const auto& m : models_) {
+        out << "model " << m.label() << "\nsamples";
+        for (uint64_t s : m.samples())
+            out << " " << s;
+        out << "\n";
+        for (const auto& r : m.rows())
+            out << "row " << r.weight << " " << r.pair.first << " " << r.pair.second << " " << r.relations << "\n";
+        for (const auto& s : m.states())
+            out << "state " << relationsString(s) << "\n";
+        for (const auto& [from_to, count] : m.transitions())
+            out << "transition " << from_to.first << " " << from_to.second << " " << count << "\n";
+        out << "end\n";
+    }
+    if (!out) throw std::runtime_error(path + ": writing failed");
+}
+
+void SecLearner::load(const std::string& path)
+{
+    ModelFileReader reader(path);
+    std::vector<std::string> w;
+    if (!reader.next(w) || w.size() != 2 || w[0] != kMagic || w[1] != std::to_string(kVersion))
+        reader.fail(std::string("expected '") + kMagic + " " + std::to_string(kVersion) + "'");
+    std::vector<SecModel> models;
+    uint64_t next_label = 1, next_sample = 0;
+    double tau = params_.threshold.initial_tau;
+    while (reader.next(w)) {
+        if (w[0] == "next_label" || w[0] == "next_sample" || w[0] == "tau" || w[0] == "model") reader.expectWords(w, 2);
+        if (w[0] == "next_label") {
+            next_label = reader.count(w[1]);
+        } else if (w[0] == "next_sample") {
+            next_sample = reader.count(w[1]);
+        } else if (w[0] == "tau") {
+            tau = reader.number(w[1]);
+        } else if (w[0] == "model") {
+            const uint64_t label = reader.count(w[1]);
+            for (const auto& m : models)
+                if (m.label() == label) reader.fail("model " + w[1] + " appears twice");
+            if (label >= next_label) reader.fail("model " + w[1] + " is not below next_label");
+            models.push_back(readModel(reader, label));
+            for (uint64_t s : models.back().samples())
+                if (s >= next_sample) reader.fail("sample " + std::to_string(s) + " is not below next_sample");
+        } else {
+            reader.fail("unknown keyword '" + w[0] + "'");
+        }
+    }
+    models_ = std::move(models);
+    next_label_ = next_label;
+    next_sample_ = next_sample;
+    tau_ = tau;
+    zeta_.assign(models_.size(), std::vector<double>(models_.size(), 0.0));
+    for (size_t i = 0; i < models_.size(); ++i)
+        recomputeRow(i);
+}
+
+} // namespace smx::sec

@@ -1,0 +1,344 @@
+// Section 3.4 and Appendix C: the learner with hand-made similarities (a lookup keyed by the collapsed
+// first row of a chain), model updating on hand-worked chains, the model file, and the classifier of
+// section 4.3. Every expected value is worked out in the comments.
+#include <smx/sec/classifier.h>
+#include <smx/sec/learner.h>
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include <unistd.h>
+
+using namespace smx::sec;
+using Catch::Detail::Approx;
+
+namespace {
+
+// Similarity by the collapsed first row: 100 for equal keys, the table otherwise (symmetric), 10 for
+// pairs not in the table.
+double lookupSimilarity(const Sec& a, const Sec& b)
+{
+    static const std::map<std::pair<std::string, std::string>, double> table = {
+        {{"NTN", "ATA"}, 80}, {{"NTN", "ANA"}, 30},  {{"ATA", "ANA"}, 30},
+        {{"NTN", "TNT"}, 20}, {{"NTNA", "NTN"}, 95}, {{"NTNA", "TNT"}, 85},
+    };
+    const std::string ka = collapsedRow(a.rows.at(0)), kb = collapsedRow(b.rows.at(0));
+    if (ka == kb) return 100;
+    for (const auto& key : {std::make_pair(ka, kb), std::make_pair(kb, ka)}) {
+        const auto it = table.find(key);
+        if (it != table.end()) return it->second;
+    }
+    return 10;
+}
+
+Sec chain(const std::vector<std::string>& rows)
+{
+    return Sec::fromStrings(rows);
+}
+
+std::vector<std::string> stateStrings(const SecModel& m)
+{
+    std::vector<std::string> out;
+    for (const auto& s : m.states()) {
+        std::string x;
+        for (Relation r : s)
+            x += toChar(r);
+        out.push_back(x);
+    }
+    return out;
+}
+
+std::string tempPath(const std::string& name)
+{
+    return (std::filesystem::temp_directory_path() / ("smx_sec_" + name + "_" + std::to_string(::getpid()))).string();
+}
+
+void writeFile(const std::string& path, const std::string& text)
+{
+    std::ofstream(path) << text;
+}
+
+} // namespace
+
+TEST_CASE("learner: rows compared by their collapsed relations (Appendix B's compression)")
+{
+    CHECK(collapsedRow(chain({"AANNTTNA"}).rows[0]) == "ANTNA");
+    CHECK(collapsedRow(chain({"NNNN"}).rows[0]) == "N");
+    CHECK(collapsedRow(chain({"ANTN"}).rows[0]) != collapsedRow(chain({"ANTA"}).rows[0]));
+}
+
+TEST_CASE("appendix C: a new model is its sample -- weights 1, distinct columns as states")
+{
+    // Sample A, rows hand-knife "ANTN" and knife-cucumber "NNTN"; columns (A,N) (N,N) (T,T) (N,N): the
+    // fourth equals the second, so three states s0 = AN, s1 = NN, s2 = TT and the transitions
+    // s0 -> s1, s1 -> s2, s2 -> s1, once each.
+    const SecModel m = SecModel::fromSample(Sec::fromStrings({"ANTN", "NNTN"}, {{1, 2}, {2, 3}}), 7, 0);
+    CHECK(m.label() == 7);
+    CHECK(m.samples() == std::vector<uint64_t>{0});
+    REQUIRE(m.rows().size() == 2);
+    CHECK(m.rows()[0].relations == "ANTN");
+    CHECK(m.rows()[1].relations == "NTN");
+    CHECK(m.rows()[0].weight == 1);
+    CHECK(m.rows()[1].pair == std::make_pair(2u, 3u));
+    CHECK(stateStrings(m) == std::vector<std::string>{"AN", "NN", "TT"});
+    CHECK(m.transitions() == TransitionCounts{{{0, 1}, 1}, {{1, 2}, 1}, {{2, 1}, 1}});
+    // C.3-C.4 with one sample gives the sample back: s0 s1 s2 s1.
+    CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTN", "NNTN"});
+    CHECK(m.sec().pairs == std::vector<std::pair<uint32_t, uint32_t>>{{1, 2}, {2, 3}});
+    CHECK_THROWS_WITH(SecModel::fromSample(Sec{}, 1, 3), Catch::Contains("sample 3 is empty"));
+}
+
+TEST_CASE("appendix C: weights, re-sorted rows, states and the refined model, worked by hand")
+{
+    SecModel m = SecModel::fromSample(Sec::fromStrings({"ANTN", "NNTN"}, {{1, 2}, {2, 3}}), 1, 0);
+    // Sample B has the rows shuffled and a noise row: "NNTTN" (collapsed NTN), "ANTTN" (ANTN), "AAANN" (AN).
+    // Rows: B0 matches model row 1 (weight 2), B1 model row 0 (weight 2), B2 is novel: row 2, weight 1.
+    // The model's states get A for row 2: AN -> ANA, NN -> NNA, TT -> TTA.
+    // B's columns re-sorted into the model's rows (ANTN, NTN, AN): ANA (= s0), NNA (= s1), TTA (= s2),
+    // TTN (new s3), NNN (new s4). Transitions: s0->s1 2, s1->s2 2, s2->s1 1, s2->s3 1, s3->s4 1.
+    m.absorb(SecModel::fromSample(Sec::fromStrings({"NNTTN", "ANTTN", "AAANN"}, {{5, 6}, {4, 5}, {4, 8}}), 9, 1));
+    REQUIRE(m.rows().size() == 3);
+    CHECK(m.rows()[0].weight == 2);
+    CHECK(m.rows()[1].weight == 2);
+    CHECK(m.rows()[2].weight == 1);
+    CHECK(m.rows()[2].relations == "AN");
+    CHECK(m.rows()[0].pair == std::make_pair(1u, 2u)); // the first sample's pair stays
+    CHECK(m.samples() == std::vector<uint64_t>{0, 1});
+    CHECK(stateStrings(m) == std::vector<std::string>{"ANA", "NNA", "TTA", "TTN", "NNN"});
+    CHECK(m.transitions() == TransitionCounts{{{0, 1}, 2}, {{1, 2}, 2}, {{2, 1}, 1}, {{2, 3}, 1}, {{3, 4}, 1}});
+    // Common rows: weight > |W|/2 = 2/2 = 1: rows 0 and 1; the noise row 2 is not.
+    CHECK(m.commonRows() == std::vector<size_t>{0, 1});
+    // On the common rows s3 = TT = s2 and s4 = NN = s1: groups AN, NN, TT with AN->NN 2, NN->TT 2,
+    // TT->NN 1 + 1 = 2 (the TT->TT of s2->s3 is dropped); each may be taken ceil(2/2) = 1 time.
+    // From AN: NN, TT, NN, then NN->TT is used up: AN NN TT NN.
+    CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTN", "NNTN"});
+}
+
+TEST_CASE("appendix C: common rows are those in more than half of the samples")
+{
+    // Three samples; row "ANTA" in all, "NTN" in two, "TNT" in one: 3 > 1.5, 2 > 1.5, 1 < 1.5.
+    SecModel m = SecModel::fromSample(chain({"ANTA", "NTNN"}), 1, 0);
+    m.absorb(SecModel::fromSample(chain({"ANTA", "NTNN"}), 2, 1));
+    m.absorb(SecModel::fromSample(chain({"ANTA", "TNTT"}), 3, 2));
+    CHECK(m.rows().size() == 3);
+    CHECK(m.commonRows() == std::vector<size_t>{0, 1});
+    CHECK(m.sec().rowCount() == 2);
+    // Two samples with disjoint rows: no weight above 2/2 = 1, the rows of the largest weight (all) count.
+    SecModel d = SecModel::fromSample(chain({"NTN"}), 1, 0);
+    d.absorb(SecModel::fromSample(chain({"ATA"}), 2, 1));
+    CHECK(d.commonRows() == std::vector<size_t>{0, 1});
+}
+
+TEST_CASE("appendix C: the most probable state sequence follows the most frequent transitions (C.3-C.4)")
+{
+    // Rows hand "A T .. N" and tool-object "A N T .. N"; P withdraws the hand last, Q first:
+    //   P: r0 ATTTN, r1 ANTNN -> columns a=AA b=TN c=TT b=TN d=NN
+    //   Q: r0 ATTNN, r1 ANTTN -> columns a=AA b=TN c=TT e=NT d=NN
+    // (rows collapse to ATN and ANTN in both). States in order of appearance: a b c d (P), then e (Q).
+    const Sec p = chain({"ATTTN", "ANTNN"});
+    const Sec q = chain({"ATTNN", "ANTTN"});
+    SECTION("P Q Q: c->e counts 2, c->b 1, so the walk goes a b c e d, Q's columns")
+    {
+        SecModel m = SecModel::fromSample(p, 1, 0);
+        m.absorb(SecModel::fromSample(q, 1, 1));
+        m.absorb(SecModel::fromSample(q, 1, 2));
+        CHECK(stateStrings(m) == std::vector<std::string>{"AA", "TN", "TT", "NN", "NT"});
+        // a->b 3, b->c 3, c->b 1, b->d 1, c->e 2, e->d 2
+        CHECK(m.transitions() ==
+              TransitionCounts{{{0, 1}, 3}, {{1, 2}, 3}, {{2, 1}, 1}, {{1, 3}, 1}, {{2, 4}, 2}, {{4, 3}, 2}});
+        CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTNN", "ANTTN"});
+    }
+    SECTION("Q P P: c->b counts 2, the walk goes a b c b d, P's columns")
+    {
+        SecModel m = SecModel::fromSample(q, 1, 0);
+        m.absorb(SecModel::fromSample(p, 1, 1));
+        m.absorb(SecModel::fromSample(p, 1, 2));
+        CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTTN", "ANTNN"});
+    }
+    SECTION("P Q: c->b and c->e count 1 each; the tie goes to the state seen first, b")
+    {
+        SecModel m = SecModel::fromSample(p, 1, 0);
+        m.absorb(SecModel::fromSample(q, 1, 1));
+        CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTTN", "ANTNN"});
+    }
+}
+
+TEST_CASE("appendix C: merging a model into another adds its weights, transitions and samples")
+{
+    SecModel a = SecModel::fromSample(chain({"ATTTN", "ANTNN"}), 1, 0);
+    SecModel b = SecModel::fromSample(chain({"ANTTN", "ATTNN"}), 2, 1); // rows shuffled w.r.t. a
+    b.absorb(SecModel::fromSample(chain({"ANTTN", "ATTNN"}), 2, 2));
+    a.absorb(b);
+    CHECK(a.samples() == std::vector<uint64_t>{0, 1, 2});
+    REQUIRE(a.rows().size() == 2);
+    CHECK(a.rows()[0].weight == 3); // ATN: 1 + 2
+    CHECK(a.rows()[1].weight == 3); // ANTN: 1 + 2
+    // b's columns in a's row order: AA TN TT NT NN; its transitions count 2 each. a's c->b 1 < c->e 2.
+    CHECK(a.transitions().at({2, 4}) == 2);
+    CHECK(a.sec().toStrings() == std::vector<std::string>{"ATTNN", "ANTTN"});
+}
+
+TEST_CASE("learner: Fig. 3 -- new models, tau, a merge when tau drops, a sample joining its model")
+{
+    SecLearner learner(lookupSimilarity);
+    CHECK(learner.tau() == 100);
+    // 1: no model; zeta = [100]: tau = 100, new model 1.
+    SampleReport r = learner.learn(chain({"NTN"}));
+    CHECK(r.sample == 0);
+    CHECK(r.new_model);
+    CHECK(r.label == 1);
+    CHECK(r.tau == 100);
+    CHECK(r.model_count == 1);
+    // 2: 80 % to model 1; zeta over model and sample: 100, 80, 100 -> tau = 280/3 = 93.3 > 80: new model 2.
+    r = learner.learn(chain({"ATA"}));
+    CHECK(r.new_model);
+    CHECK(r.label == 2);
+    CHECK(r.best_similarity == 80);
+    CHECK(r.tau == Approx(280.0 / 3));
+    CHECK(r.model_count == 2);
+    // 3: 30 % to both; zeta = {{100, 80, 30}, {80, 100, 30}, {30, 30, 100}}: tau = 440/6 = 73.3 (the
+    // threshold test): models 1 and 2 (80 > 73.3) merge, 2 into 1 (equal sample counts, the newer goes);
+    // the sample is 30 % to the merged model: new model 3.
+    r = learner.learn(chain({"ANA"}));
+    CHECK(r.tau == Approx(440.0 / 6));
+    CHECK(r.k_star == 4);
+    CHECK(r.merged_labels == std::vector<uint64_t>{2});
+    CHECK(r.new_model);
+    CHECK(r.label == 3);
+    CHECK(r.model_count == 2);
+    CHECK(learner.labelOfSample(1) == 1); // sample 1 switched from cluster 2 to 1 (Fig. 6)
+    REQUIRE(learner.models().size() == 2);
+    CHECK(learner.models()[0].samples() == std::vector<uint64_t>{0, 1});
+    // Disjoint rows, none above 2/2: both kept, the walk from NTN's first column: N T N / A A A.
+    CHECK(learner.models()[0].sec().toStrings() == std::vector<std::string>{"NTN", "AAA"});
+    // 4: 100 % to model 1, 30 % to model 3; zeta values 100 (x4), 30 (x2): h4 = 1/3, h10 = 2/3, k* = 4,
+    // tau = (400 + 60) / 6 = 76.7; 100 > 76.7: joins label 1. Now NTN has weight 2 > 3/2 and ATA 1 < 1.5.
+    r = learner.learn(chain({"NTN"}));
+    CHECK(r.tau == Approx(460.0 / 6));
+    CHECK_FALSE(r.new_model);
+    CHECK(r.label == 1);
+    CHECK(r.best_similarity == 100);
+    CHECK(r.merged_labels.empty());
+    CHECK(r.model_count == 2);
+    CHECK(learner.models()[0].sec().toStrings() == std::vector<std::string>{"NTN"});
+    CHECK(learner.modelSimilarities() == SimilarityMatrix{{100, 30}, {30, 100}});
+    CHECK_THROWS_AS(learner.labelOfSample(9), std::out_of_range);
+}
+
+TEST_CASE("learner: a sample above tau for two models joins the most similar one")
+{
+    SecLearner learner(lookupSimilarity);
+    learner.learn(chain({"NTN"}));
+    // TNT 20 % to NTN: 100, 20, 100 -> h3 = 1/3, h10 = 2/3, tau = 220/3 = 73.3: new model 2.
+    CHECK(learner.learn(chain({"TNT"})).label == 2);
+    // NTNA: 95 % to NTN, 85 % to TNT. Values 100, 20, 95, 100, 85, 100: h3 = 1/6, h9 = 1/6, h10 = 4/6,
+    // mu_T = 52/6; k = 3..8: (52/36 - 3/6)^2 / (5/36) = 6.42; k = 9: (52/18 - 2)^2 / (2/9) = 3.56 -> k* = 3,
+    // tau = 500/6 = 83.3. Both 95 and 85 are above; the sample joins model 1.
+    const SampleReport r = learner.learn(chain({"NTNA"}));
+    CHECK(r.tau == Approx(500.0 / 6));
+    CHECK(r.label == 1);
+    CHECK(r.best_similarity == 95);
+    CHECK(learner.models()[0].sampleCount() == 2);
+    CHECK(learner.models()[1].sampleCount() == 1);
+}
+
+TEST_CASE("learner: models saved and loaded, learning continues as without the round trip")
+{
+    SecLearner a(lookupSimilarity);
+    for (const char* key : {"NTN", "ATA", "ANA", "NTN"})
+        a.learn(Sec::fromStrings({key}, {{3, 4}}));
+    const std::string path = tempPath("models");
+    a.save(path);
+    SecLearner b(lookupSimilarity);
+    b.load(path);
+    REQUIRE(b.models().size() == a.models().size());
+    for (size_t i = 0; i < a.models().size(); ++i) {
+        const SecModel &x = a.models()[i], &y = b.models()[i];
+        CHECK(x.label() == y.label());
+        CHECK(x.samples() == y.samples());
+        REQUIRE(x.rows().size() == y.rows().size());
+        for (size_t r = 0; r < x.rows().size(); ++r) {
+            CHECK(x.rows()[r].relations == y.rows()[r].relations);
+            CHECK(x.rows()[r].weight == y.rows()[r].weight);
+            CHECK(x.rows()[r].pair == y.rows()[r].pair);
+        }
+        CHECK(x.states() == y.states());
+        CHECK(x.transitions() == y.transitions());
+        CHECK(x.sec().str() == y.sec().str());
+    }
+    CHECK(a.modelSimilarities() == b.modelSimilarities());
+    CHECK(a.tau() == b.tau());
+    const SampleReport ra = a.learn(chain({"TNT"})), rb = b.learn(chain({"TNT"}));
+    CHECK(rb.sample == 4);
+    CHECK(rb.label == ra.label);
+    // TNT is 20 % to model 1, 10 % to model 3; values 100, 30, 20, 100, 10, 100: k* = 4 (sigma^2 = 12.25
+    // against 8.0 at k = 3), tau = (30 + 300) / 4 = 82.5: a new model, label 4 -- labels continue after 3.
+    CHECK(rb.tau == Approx(82.5));
+    CHECK(rb.label == 4);
+    CHECK(rb.tau == ra.tau);
+    CHECK(rb.model_count == ra.model_count);
+    std::remove(path.c_str());
+}
+
+TEST_CASE("learner: a bad model file is refused naming the file and the line")
+{
+    const std::string path = tempPath("bad");
+    SecLearner learner(lookupSimilarity);
+    const std::string head = "smx-sec-models 1\nnext_label 3\nnext_sample 2\n";
+    writeFile(path, head + "model 1\nsamples 0 1\nrow 2 1 2 NTN\nstate X\nend\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":7: relation 'X'"));
+    writeFile(path, head + "model 1\nsamples 0 1\nrow 3 1 2 NTN\nstate N\nend\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":8: model 1 row 0: weight 3 is not in 1..2"));
+    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate NT\nend\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":8: model 1 state 0 has 2 relations for 1 rows"));
+    writeFile(path, head + "# comment\n\nmodel 1\nsamples 0\nrow 1 1 two NTN\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":8: 'two' is not a non-negative integer"));
+    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate N\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":7: model 1 has no 'end'"));
+    writeFile(path, head + "models 1\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":4: unknown keyword 'models'"));
+    writeFile(path, "smx-sec-models 2\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":1: expected 'smx-sec-models 1'"));
+    writeFile(path, head + "model 1\nsamples 5\nrow 1 1 2 NTN\nstate N\nend\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":8: sample 5 is not below next_sample"));
+    std::remove(path.c_str());
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ": cannot be opened"));
+    CHECK(learner.models().empty()); // nothing half-loaded
+}
+
+TEST_CASE("classifier: the most similar model above the static threshold 72, else Unknown")
+{
+    SecLearner learner(lookupSimilarity);
+    for (const char* key : {"NTN", "ANA", "NTN"})
+        learner.learn(chain({key}));
+    REQUIRE(learner.models().size() == 2); // NTN with 2 samples, ANA with 1
+    const SecClassifier all = SecClassifier::fromModels(learner.models(), lookupSimilarity);
+    CHECK(all.classes().size() == 2);
+    CHECK(ClassifierParams{}.static_threshold == 72);
+    Classification c = all.classify(chain({"NTNA"})); // 95 % to NTN
+    CHECK_FALSE(c.unknown);
+    CHECK(c.label == 1);
+    CHECK(c.similarity == 95);
+    c = all.classify(chain({"ANA"}));
+    CHECK(c.label == 2);
+    c = all.classify(chain({"TNT"})); // 20 % to NTN, 10 % to ANA
+    CHECK(c.unknown);
+    CHECK(c.similarity == 20);
+    // Exactly at the threshold is not "higher than" it: Unknown.
+    const auto at72 = [](const Sec&, const Sec&) { return 72.0; };
+    CHECK(SecClassifier::fromModels(learner.models(), at72).classify(chain({"NTN"})).unknown);
+    const auto at73 = [](const Sec&, const Sec&) { return 73.0; };
+    CHECK_FALSE(SecClassifier::fromModels(learner.models(), at73).classify(chain({"NTN"})).unknown);
+    // Only models with at least min_samples samples are classes: ANA is then Unknown.
+    ClassifierParams params;
+    params.min_samples = 2;
+    const SecClassifier big = SecClassifier::fromModels(learner.models(), lookupSimilarity, params);
+    CHECK(big.classes().size() == 1);
+    CHECK(big.classify(chain({"ANA"})).unknown);
+    // No classes at all: everything Unknown.
+    CHECK(SecClassifier({}, lookupSimilarity).classify(chain({"NTN"})).unknown);
+}
