@@ -90,6 +90,19 @@ int countFlickers(const std::vector<SceneGraph>& clean, const std::vector<SceneG
     return n;
 }
 
+// Key frames (the first frame and every frame whose graph differs from the one before) at which a and b
+// touch: the T entries of their row in the raw SEC.
+int touchingKeyFrames(const std::vector<SceneGraph>& frames, uint32_t a, uint32_t b)
+{
+    int n = 0;
+    for (size_t f = 0; f < frames.size(); ++f) {
+        const bool key =
+            f == 0 || frames[f].segments != frames[f - 1].segments || frames[f].touching != frames[f - 1].touching;
+        n += key && frames[f].touches(a, b);
+    }
+    return n;
+}
+
 int frameIndexOfLast(const std::vector<SceneGraph>& frames, uint32_t id)
 {
     for (size_t f = frames.size(); f-- > 0;)
@@ -245,6 +258,11 @@ TEST_CASE("demonstrations: without noise each manipulation follows its documente
             CHECK(row(f, s[1], s[0]) == "ANTA");      // stream - target
             CHECK(row(f, d.primary, s[0]) == "N");
             break;
+        }
+        // Appendix A picks the manipulator by touching frequency: the supporter's row holds fewer T.
+        if (d.supporter != 0) {
+            const uint32_t held = d.kind == Manipulation::Stirring ? s[1] : s[0]; // the cup, the food
+            CHECK(touchingKeyFrames(f, d.manipulator, d.primary) > touchingKeyFrames(f, d.supporter, held));
         }
         // Only the manipulator, the primary object, the supporter, the secondary objects touch.
         for (const SceneGraph& g : f)

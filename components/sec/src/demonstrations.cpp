@@ -225,7 +225,9 @@ struct Context
         }
     }
 
-    // The supporter hand appears, before or after the manipulator (structure), and holds `held`.
+    // The supporter hand appears, before or after the manipulator (structure); the manipulator grasps
+    // the primary object first, then the supporter holds `held` (the supporter's row thus never holds
+    // more T columns than the manipulator's, appendix A's touching frequency).
     void supporterEnters(uint32_t held)
     {
         supporter = ids.next();
@@ -246,12 +248,13 @@ struct Context
             s.appear(supporter);
         }
         s.wait(d(0.5, 1.0));
-        s.touch(supporter, held);
-        s.wait(d(0.2, 0.5));
         grasp = s.t;
         s.touch(hand, primary);
+        s.wait(d(0.2, 0.5));
+        s.touch(supporter, held);
     }
-    // Section 4.1: the hands leave in different orders.
+    // Section 4.1: the hands leave in different orders. The supporter lets go of its object first (or
+    // with the manipulator, Simultaneous); the order is that of leaving the scene.
     void withdrawBoth(uint32_t held)
     {
         const auto release_manipulator = [&] {
@@ -260,12 +263,12 @@ struct Context
         };
         switch (withdraw) {
         case WithdrawOrder::ManipulatorFirst:
+            s.release(supporter, held);
+            s.wait(d(0.2, 0.5));
             release_manipulator();
             s.wait(d(0.5, 1.0));
             if (leave) s.vanish(hand);
             s.wait(d(0.2, 0.5));
-            s.release(supporter, held);
-            s.wait(d(0.5, 1.0));
             s.vanish(supporter);
             break;
         case WithdrawOrder::SupporterFirst:
