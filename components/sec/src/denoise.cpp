@@ -64,9 +64,17 @@ std::optional<size_t> manipulatorRow(const Sec& s)
     return best;
 }
 
-std::vector<bool> presence(const Sec& s, uint32_t segment)
+std::vector<bool> presence(const Sec& s, uint32_t segment, const KeyFrameSegments* segments)
 {
     std::vector<bool> seen(s.columnCount(), false);
+    if (segments) {
+        if (segments->size() != s.columnCount())
+            throw std::invalid_argument("presence: " + std::to_string(segments->size()) +
+                                        " key frames of segments for " + std::to_string(s.columnCount()) + " columns");
+        for (size_t j = 0; j < seen.size(); ++j)
+            seen[j] = std::binary_search((*segments)[j].begin(), (*segments)[j].end(), segment);
+        return seen;
+    }
     for (size_t i = 0; i < s.rows.size(); ++i)
         if (involves(s.pairs[i], segment))
             for (size_t j = 0; j < s.columnCount(); ++j)
@@ -74,13 +82,13 @@ std::vector<bool> presence(const Sec& s, uint32_t segment)
     return seen;
 }
 
-Roles rolesOfRow(const Sec& s, size_t row)
+Roles rolesOfRow(const Sec& s, size_t row, const KeyFrameSegments* segments)
 {
     s.check();
     if (row >= s.rowCount())
         throw std::out_of_range("rolesOfRow: row " + std::to_string(row) + " of " + std::to_string(s.rowCount()));
     const auto [p, q] = s.pairs[row];
-    const std::vector<bool> sp = presence(s, p), sq = presence(s, q);
+    const std::vector<bool> sp = presence(s, p, segments), sq = presence(s, q, segments);
     const auto first = [](const std::vector<bool>& v) { return std::find(v.begin(), v.end(), true) - v.begin(); };
     const auto last = [](const std::vector<bool>& v) { return std::find(v.rbegin(), v.rend(), true) - v.rbegin(); };
     const auto absent = [](const std::vector<bool>& v) { return std::count(v.begin(), v.end(), false); };
@@ -154,16 +162,19 @@ Sec dropRepeatedColumns(const Sec& s)
     return out;
 }
 
-DenoiseResult denoise(const Sec& raw)
+DenoiseResult denoise(const Sec& raw, const KeyFrameSegments* segments)
 {
     DenoiseResult result;
+    if (segments && segments->size() != raw.columnCount())
+        throw std::invalid_argument("denoise: " + std::to_string(segments->size()) + " key frames of segments for " +
+                                    std::to_string(raw.columnCount()) + " columns");
     const Sec s = removeStaticRows(raw);
     const std::optional<size_t> row = manipulatorRow(s);
     if (!row) {
         result.sec = dropRepeatedColumns(s);
         return result;
     }
-    const Roles roles = rolesOfRow(s, *row);
+    const Roles roles = rolesOfRow(s, *row, segments);
     result.roles = roles;
     const Sec without_touches = removeManipulatorTouchingOthers(s, roles);
     const Sec interacting = removeNonInteractingSegments(without_touches, roles, &result.secondary_objects);

@@ -63,6 +63,15 @@ Sec fullEventChain(const std::vector<SceneGraph>& graphs)
     return s;
 }
 
+KeyFrameSegments keyFrameSegments(const std::vector<SceneGraph>& graphs)
+{
+    const std::vector<SceneGraph> g = normalized(graphs);
+    KeyFrameSegments out;
+    for (size_t k : mainGraphsOfNormalized(g))
+        out.push_back(g[k].segments);
+    return out;
+}
+
 bool hasTouchingChange(const std::vector<Relation>& row)
 {
     // Choice (README): the change must be between consecutive key frames; N A T is not a change from N

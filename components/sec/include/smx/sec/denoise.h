@@ -6,6 +6,7 @@
 // paper is ambiguous: components/sec/README.md ("Choices").
 #pragma once
 
+#include <smx/sec/extract.h>
 #include <smx/sec/sec.h>
 
 #include <cstddef>
@@ -25,8 +26,9 @@ size_t touchingCount(const std::vector<Relation>& row);
 // the chain has no rows.
 std::optional<size_t> manipulatorRow(const Sec& s);
 
-// Columns at which a segment is seen: some row with the segment is not A there.
-std::vector<bool> presence(const Sec& s, uint32_t segment);
+// Columns at which a segment is seen: from `segments` (keyFrameSegments of the graphs the chain was
+// extracted from) when given, else wherever some row with the segment is not A (README, Choices).
+std::vector<bool> presence(const Sec& s, uint32_t segment, const KeyFrameSegments* segments = nullptr);
 
 struct Roles
 {
@@ -36,7 +38,7 @@ struct Roles
 // Of the pair of row `row`, the manipulator is the segment that appears later ("rule 5 constrains the
 // manipulator to appear in the scene later"); ties: the one that leaves earlier, then the one absent
 // in more columns, then the pair's first segment.
-Roles rolesOfRow(const Sec& s, size_t row);
+Roles rolesOfRow(const Sec& s, size_t row, const KeyFrameSegments* segments = nullptr);
 
 // Rule 2: rows pairing the manipulator with a segment other than the primary object that hold a T.
 Sec removeManipulatorTouchingOthers(const Sec& s, const Roles& roles);
@@ -54,6 +56,7 @@ struct DenoiseResult
 };
 // removeStaticRows (section 3.3), manipulatorRow + rolesOfRow, removeManipulatorTouchingOthers,
 // removeNonInteractingSegments, dropRepeatedColumns.
-DenoiseResult denoise(const Sec& raw);
+// `segments`: as for presence(); its size must equal raw.columnCount() (std::invalid_argument).
+DenoiseResult denoise(const Sec& raw, const KeyFrameSegments* segments = nullptr);
 
 } // namespace smx::sec

@@ -27,6 +27,11 @@ Sec fullEventChain(const std::vector<SceneGraph>& graphs);
 bool hasTouchingChange(const std::vector<Relation>& row);
 Sec removeStaticRows(const Sec& s);
 
+// The segments present (sorted) in each main graph, aligned with the chain's columns: what the rows
+// left after removeStaticRows cannot always tell (appendix A, rule 5 needs who appears later).
+using KeyFrameSegments = std::vector<std::vector<uint32_t>>;
+KeyFrameSegments keyFrameSegments(const std::vector<SceneGraph>& graphs);
+
 // fullEventChain followed by removeStaticRows: the raw SEC of section 3.3.
 Sec extractSec(const std::vector<SceneGraph>& graphs);
 
