@@ -162,6 +162,11 @@ TEST_CASE("similarity: a permutation of rows gives 100, through tied corresponde
     CHECK(temporalSimilarity(temporalSimilarityMatrix(a, b, {{0, 0}, {1, 1}})) == Approx(500.0 / 6));
     CHECK(d.row_pairs == std::vector<std::pair<size_t, size_t>>{{0, 1}, {1, 0}});
     CHECK(similarity(a, b) == 100);
+    CHECK(d.search_complete);
+    // The cap on the search (not in the paper) is reported: one node is only the root.
+    SimilarityParams capped;
+    capped.max_search_nodes = 1;
+    CHECK_FALSE(similarityDetail(a, b, capped).search_complete);
     // Five rows in reverse order, three of them tied.
     const Sec c = Sec::fromStrings({"ANTTNA", "ANNTNA", "ANTNNA", "NNTTTN", "TTTNNN"});
     Sec r = c;
