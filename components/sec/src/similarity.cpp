@@ -258,19 +258,13 @@ struct Outcome
     std::vector<std::pair<size_t, size_t>> row_pairs; // filled only when asked
 };
 
-void compute(const Sec& a, const Sec& b, const SimilarityParams& p, Outcome& out, bool want_pairs)
+// xi_c of both chains and zeta_spatial (eq. B.1-B.2 for every pair of rows) with its row and column
+// maxima (eq. B.4).
+void spatialStep(const Sec& a, const Sec& b, Workspace& ws)
 {
-    a.check();
-    b.check();
-    const size_t ra = a.rowCount(), rb = b.rowCount(), u = a.columnCount(), v = b.columnCount();
-    if (ra == 0 || rb == 0) { // nothing to correspond (README, Choices)
-        out.psi_temporal = out.psi_final = ra == rb ? 100 : 0;
-        return;
-    }
-    static thread_local Workspace ws;
+    const size_t ra = a.rowCount(), rb = b.rowCount();
     compressInto(a, ws.codes_a, ws.offsets_a);
     compressInto(b, ws.codes_b, ws.offsets_b);
-    // zeta_spatial (eq. B.1-B.2 for every pair of rows) with its row and column maxima (eq. B.4).
     ws.zeta.resize(ra * rb);
     ws.row_max.assign(ra, -1);
     ws.column_max.assign(rb, -1);
@@ -284,9 +278,12 @@ void compute(const Sec& a, const Sec& b, const SimilarityParams& p, Outcome& out
             ws.row_max[i] = std::max(ws.row_max[i], mij);
             ws.column_max[j] = std::max(ws.column_max[j], mij);
         }
-    // Eq. B.4: the mutual best correspondences, from the rows of the chain with fewer rows.
-    const bool x_is_a = ra <= rb;
-    const size_t nx = x_is_a ? ra : rb, ny = x_is_a ? rb : ra;
+}
+
+// Eq. B.4: the candidates of every row of X (the chain with fewer rows); returns the size of a maximum
+// assignment (Kuhn's augmenting paths).
+size_t correspondenceStep(Workspace& ws, bool x_is_a, size_t nx, size_t ny, size_t rb)
+{
     ws.candidates.clear();
     ws.candidate_offsets.assign(1, 0);
     for (size_t x = 0; x < nx; ++x) {
@@ -297,13 +294,19 @@ void compute(const Sec& a, const Sec& b, const SimilarityParams& p, Outcome& out
         }
         ws.candidate_offsets.push_back(uint32_t(ws.candidates.size()));
     }
-    // The size of a maximum assignment (Kuhn's augmenting paths).
     ws.match_of_other.assign(ny, -1);
     size_t k = 0;
     for (size_t x = 0; x < nx; ++x) {
         ws.visited.assign(ny, 0);
         k += augment(ws, x);
     }
+    return k;
+}
+
+// The interchangeable rows of Y and the column masks of b's rows the search restricts with.
+void prepareSearch(const Sec& a, const Sec& b, bool x_is_a, Workspace& ws)
+{
+    const size_t ny = x_is_a ? b.rowCount() : a.rowCount(), rb = b.rowCount(), v = b.columnCount();
     // Rows of the other chain with the same original row are interchangeable.
     const Sec& other = x_is_a ? b : a;
     ws.representative.resize(ny);
@@ -322,6 +325,24 @@ void compute(const Sec& a, const Sec& b, const SimilarityParams& p, Outcome& out
         for (size_t cj = 0; cj < v; ++cj)
             ws.masks[(j * 3 + size_t(relationIndex(b.rows[j][cj]))) * w + cj / 64] |= uint64_t(1) << (cj % 64);
     ws.used.assign(ny, 0);
+}
+
+void compute(const Sec& a, const Sec& b, const SimilarityParams& p, Outcome& out, bool want_pairs)
+{
+    a.check();
+    b.check();
+    const size_t ra = a.rowCount(), rb = b.rowCount(), u = a.columnCount(), v = b.columnCount();
+    if (ra == 0 || rb == 0) { // nothing to correspond (README, Choices)
+        out.psi_temporal = out.psi_final = ra == rb ? 100 : 0;
+        return;
+    }
+    static thread_local Workspace ws;
+    spatialStep(a, b, ws);
+    // Eq. B.4: the mutual best correspondences, from the rows of the chain with fewer rows.
+    const bool x_is_a = ra <= rb;
+    const size_t nx = x_is_a ? ra : rb, ny = x_is_a ? rb : ra;
+    const size_t k = correspondenceStep(ws, x_is_a, nx, ny, rb);
+    prepareSearch(a, b, x_is_a, ws);
 
     AssignmentSearch search(a, x_is_a, nx, ny, v, k, p.max_search_nodes, ws);
     search.run();
