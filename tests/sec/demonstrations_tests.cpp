@@ -455,6 +455,27 @@ TEST_CASE("demonstrations: chained sequences split by the main manipulator into 
         }
         CHECK(matching == int(chains.size()));
     }
+    // The hand leaving the view between parts: every part then starts and ends without it, and the
+    // decomposition is unchanged; by default it stays in view between parts.
+    for (double leave : {0.0, 1.0}) {
+        GeneratorParams p;
+        p.chain_hand_leaves_probability = leave;
+        int starts_absent = 0, ends_absent = 0, parts = 0;
+        for (const auto& c : chainedSet(81, p)) {
+            std::vector<std::pair<uint64_t, uint64_t>> truth;
+            for (const auto& part : c.parts) {
+                truth.push_back(part.second);
+                const auto frames = sliceFrames(c.frames, part.second);
+                starts_absent += !frames.front().has(c.manipulator);
+                ends_absent += !frames.back().has(c.manipulator);
+                ++parts;
+            }
+            CHECK(decomposeByManipulator(c.frames, c.manipulator) == truth);
+        }
+        INFO("leave probability " << leave);
+        CHECK(starts_absent == (leave == 1 ? parts : 20)); // by default only the first part
+        CHECK(ends_absent == (leave == 1 ? parts : 20));   // and the last
+    }
     // Without bridging, a one-frame flicker of the manipulator's touch splits a manipulation.
     std::vector<SceneGraph> frames(30);
     for (size_t f = 0; f < frames.size(); ++f) {

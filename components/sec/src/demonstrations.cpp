@@ -795,8 +795,12 @@ std::vector<ChainedSequence> chainedSet(uint64_t seed, const GeneratorParams& pa
             addBystanders(by, params);
         }
         const auto& kinds = templates[i].parts;
+        // leaves[k]: the hand leaves the view after part k (always after the last).
+        std::vector<bool> leaves(kinds.size(), true);
+        for (size_t k = 0; k + 1 < kinds.size(); ++k)
+            leaves[k] = chance(st, params.chain_hand_leaves_probability);
         for (size_t k = 0; k < kinds.size(); ++k) {
-            Context c{s, ids, st, tm, ch.segments, ch.manipulator, k == 0, k + 1 == kinds.size()};
+            Context c{s, ids, st, tm, ch.segments, ch.manipulator, k == 0 || leaves[k - 1], leaves[k]};
             script(c, kinds[k]);
             touched.push_back({c.grasp, c.release});
         }

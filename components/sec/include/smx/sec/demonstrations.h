@@ -77,6 +77,9 @@ struct GeneratorParams
     int occlusion_frames_min = 3;
     int occlusion_frames_max = 8;
     int bystanders_max = 3; // 0..bystanders_max static objects per recording
+    // Chained sequences: the probability that the main manipulator leaves the view between two parts
+    // (then every such part's manipulator row is eq. A.1's A N T N A, not N T N). Not in the paper.
+    double chain_hand_leaves_probability = 0;
 };
 
 // The order in which the two hands leave at the end (section 4.1: "they leave the scene in
@@ -116,7 +119,8 @@ std::vector<Demonstration> trainingSet(uint64_t seed, const GeneratorParams& par
 std::vector<Demonstration> pouringSet(uint64_t seed, const GeneratorParams& params);
 
 // A long chained sequence (section 4.3) with one main manipulator hand doing every part in turn; the
-// hand stays in the scene between parts. parts[i] = (manipulation, [begin, end) frame range).
+// hand stays in the scene between parts unless params.chain_hand_leaves_probability says otherwise. parts[i] =
+// (manipulation, [begin, end) frame range).
 struct ChainedSequence
 {
     std::string name; // "making a sandwich 1", ...
