@@ -190,6 +190,23 @@ TEST_CASE("similarity: chains of different sizes get the penalty of eq. B.7")
     CHECK(similarity(a, longer) == Approx(1200.0 / 14));
 }
 
+TEST_CASE("similarity: rows without a correspondence still count in the columns (putting vs taking)")
+{
+    // Putting and taking: the hand row ANTTNA in both; the object-support row NNNTTT (compressed NT)
+    // against TTTNNN (TN). M(NT, TN) = 0 and M(NT, AN NT TN NA) = 25 < 100: the second rows have no
+    // mutual best. Paired anyway (the only rows left), the columns of a are (A,N) (N,N) (T,N) (T,T)
+    // (N,T) (A,T) and b's the same in reverse order: column i of a equals column 5 - i of b only, so
+    // the LCS is 1 and psi = 100/6. Leaving the second rows out compared the hand rows alone: 100.
+    const Sec putting = Sec::fromStrings({"ANTTNA", "NNNTTT"});
+    const Sec taking = Sec::fromStrings({"ANTTNA", "TTTNNN"});
+    const SimilarityDetail d = similarityDetail(putting, taking);
+    CHECK(d.correspondences == std::vector<std::vector<size_t>>{{0}, {}});
+    CHECK(d.row_pairs == std::vector<std::pair<size_t, size_t>>{{0, 0}, {1, 1}});
+    CHECK(similarity(putting, taking) == Approx(100.0 / 6));
+    CHECK(similarity(taking, putting) == Approx(100.0 / 6));
+    CHECK(temporalSimilarity(temporalSimilarityMatrix(putting, taking, {{0, 0}})) == 100);
+}
+
 TEST_CASE("similarity: empty chains")
 {
     const Sec empty;
@@ -221,9 +238,43 @@ void assignments(const std::vector<std::vector<size_t>>& corr, size_t i, std::ve
     assignments(corr, i + 1, used, cur, all);
 }
 
-double bruteForce(const Sec& a, const Sec& b)
+// Rows of the chain with fewer rows (a here) that have no correspondence, each paired with the row of b
+// of highest M that is nobody's correspondence (ties: the first), in row order.
+std::vector<std::pair<size_t, size_t>> leftovers(const Matrix& zeta, const std::vector<std::vector<size_t>>& corr)
 {
-    const auto corr = rowCorrespondences(spatialSimilarityMatrix(compress(a), compress(b)));
+    const size_t rb = zeta.empty() ? 0 : zeta[0].size();
+    std::vector<char> taken(rb, 0);
+    for (const auto& c : corr)
+        for (size_t j : c)
+            taken[j] = 1;
+    std::vector<std::pair<size_t, size_t>> out;
+    for (size_t i = 0; i < corr.size(); ++i) {
+        if (!corr[i].empty()) continue;
+        int best = -1;
+        for (size_t j = 0; j < rb; ++j)
+            if (!taken[j] && (best < 0 || zeta[i][j] > zeta[i][size_t(best)])) best = int(j);
+        if (best < 0) break;
+        taken[size_t(best)] = 1;
+        out.emplace_back(i, size_t(best));
+    }
+    return out;
+}
+
+double bruteForceFrom(const Sec& a, const Sec& b);
+
+// The rows of the chain with fewer rows are assigned; with as many in both, either way, the better.
+double bruteForce(const Sec& a0, const Sec& b0)
+{
+    if (a0.rowCount() < b0.rowCount()) return bruteForceFrom(a0, b0);
+    if (a0.rowCount() > b0.rowCount()) return bruteForceFrom(b0, a0);
+    return std::max(bruteForceFrom(a0, b0), bruteForceFrom(b0, a0));
+}
+
+double bruteForceFrom(const Sec& a, const Sec& b)
+{
+    const Matrix zeta = spatialSimilarityMatrix(compress(a), compress(b));
+    const auto corr = rowCorrespondences(zeta);
+    const auto fixed = leftovers(zeta, corr);
     std::vector<std::vector<std::pair<size_t, size_t>>> all;
     std::vector<char> used(b.rowCount(), 0);
     std::vector<std::pair<size_t, size_t>> cur;
@@ -232,8 +283,11 @@ double bruteForce(const Sec& a, const Sec& b)
     for (const auto& x : all)
         most = std::max(most, x.size());
     double best = 0;
-    for (const auto& x : all)
-        if (x.size() == most) best = std::max(best, temporalSimilarity(temporalSimilarityMatrix(a, b, x)));
+    for (auto x : all) {
+        if (x.size() != most) continue;
+        x.insert(x.end(), fixed.begin(), fixed.end());
+        best = std::max(best, temporalSimilarity(temporalSimilarityMatrix(a, b, x)));
+    }
     return sizePenalized(best, a.rowCount(), a.columnCount(), b.rowCount(), b.columnCount(), 1);
 }
 
@@ -271,51 +325,4 @@ TEST_CASE("similarity: the branch and bound equals the brute force over all tied
     }
 }
 
-namespace {
-
-// A 10 x 20 chain of manipulation-like rows: each A..N..T..N..A with random change times (most rows
-// compress alike, so the correspondences tie a lot), and its copy with rows shuffled and two relations
-// flipped.
-std::pair<Sec, Sec> benchmarkPair(std::mt19937& rng)
-{
-    std::vector<std::string> rows;
-    for (int i = 0; i < 10; ++i) {
-        std::vector<int> cut = {1 + int(rng() % 4), 5 + int(rng() % 4), 10 + int(rng() % 4), 15 + int(rng() % 4)};
-        std::string r;
-        for (int c = 0; c < 20; ++c)
-            r += c < cut[0] ? 'A' : c < cut[1] ? 'N' : c < cut[2] ? 'T' : c < cut[3] ? 'N' : 'A';
-        rows.push_back(r);
-    }
-    std::vector<std::string> other = rows;
-    std::shuffle(other.begin(), other.end(), rng);
-    other[2][9] = other[2][9] == 'T' ? 'N' : 'T';
-    other[7][12] = other[7][12] == 'T' ? 'N' : 'T';
-    return {Sec::fromStrings(rows), Sec::fromStrings(other)};
-}
-
-} // namespace
-
-TEST_CASE("similarity of two 10 x 20 chains under 50 us", "[.][benchmark]")
-{
-    std::mt19937 rng(1);
-    std::vector<std::pair<Sec, Sec>> pairs;
-    for (int i = 0; i < 100; ++i)
-        pairs.push_back(benchmarkPair(rng));
-    double sink = 0;
-    const int repeat = 100;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int k = 0; k < repeat; ++k)
-        for (const auto& [a, b] : pairs)
-            sink += similarity(a, b);
-    const double us =
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count() / (repeat * 100.0);
-    size_t nodes = 0, most = 0;
-    for (const auto& [a, b] : pairs) {
-        const size_t n = similarityDetail(a, b).search_nodes;
-        nodes += n;
-        most = std::max(most, n);
-    }
-    std::printf("similarity 10x20: %.2f us per pair (mean %.1f; search nodes mean %.1f, max %zu)\n", us,
-                sink / (repeat * 100.0), double(nodes) / 100.0, most);
-    CHECK(us < 50);
-}
+// The 10 x 20 speed target is checked by tools/bench/sec_bench.cpp (smx_bench_sec), not here.

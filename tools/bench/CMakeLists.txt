@@ -71,3 +71,8 @@ add_executable(smx_bench_hand_tracker hand_tracker_bench.cpp)
 target_link_libraries(smx_bench_hand_tracker PRIVATE smx_hand_tracker smx_simulator opencv_imgproc CLI11::CLI11 fmt::fmt)
 target_compile_definitions(smx_bench_hand_tracker PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_bench_hand_tracker)
+
+# SEC similarity benchmark (issue 6): appendix B's measure, branch and bound vs exhaustive, 10 x 20 target.
+add_executable(smx_bench_sec sec_bench.cpp)
+target_link_libraries(smx_bench_sec PRIVATE smx_sec CLI11::CLI11 fmt::fmt)
+smx_warnings(smx_bench_sec)

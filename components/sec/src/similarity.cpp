@@ -96,6 +96,15 @@ class AssignmentSearch
         ws_.lcs_v.assign(w_, 0);
     }
 
+    // A row of X paired with row y outside the search (a row without any mutual best, README Choices):
+    // the column matches start restricted by it, and the search leaves it alone.
+    void fix(size_t x, size_t y)
+    {
+        restrict(ws_.levels.data(), ws_.levels.data(), rowOfA(x, y), rowOfB(x, y));
+        ws_.decided[x] = 1;
+        ++fixed_;
+    }
+
     void run() { search(0, 0, ws_.levels.data()); }
     int best() const { return best_; }
     size_t nodes() const { return nodes_; }
@@ -143,7 +152,7 @@ class AssignmentSearch
             complete_ = false;
             return;
         }
-        const size_t remaining = nx_ - depth;
+        const size_t remaining = nx_ - fixed_ - depth;
         if (matched + remaining < k_) return; // only maximum-cardinality assignments (README, Choices)
         const int base = lcs(e);
         if (base <= best_) return;
@@ -227,6 +236,7 @@ class AssignmentSearch
     const Sec& a_;
     bool x_is_a_;
     size_t nx_, ny_, u_, v_, w_, k_, max_nodes_;
+    size_t fixed_ = 0;
     int target_;
     Workspace& ws_;
     int best_ = -1;
@@ -303,6 +313,30 @@ size_t correspondenceStep(Workspace& ws, bool x_is_a, size_t nx, size_t ny, size
     return k;
 }
 
+// The rows of X with no mutual best candidate, each with the free row of Y (nobody's candidate) of
+// highest M (ties: the first), in row order, as long as free rows last.
+std::vector<std::pair<size_t, size_t>> leftoverPairs(const Workspace& ws, bool x_is_a, size_t nx, size_t ny, size_t rb)
+{
+    std::vector<char> taken(ny, 0);
+    for (uint32_t y : ws.candidates)
+        taken[y] = 1;
+    std::vector<std::pair<size_t, size_t>> pairs;
+    for (size_t x = 0; x < nx; ++x) {
+        if (ws.candidate_offsets[x + 1] > ws.candidate_offsets[x]) continue;
+        int best = -1;
+        double bestM = -1;
+        for (size_t y = 0; y < ny; ++y) {
+            if (taken[y]) continue;
+            const double m = ws.zeta[(x_is_a ? x : y) * rb + (x_is_a ? y : x)];
+            if (m > bestM) bestM = m, best = int(y);
+        }
+        if (best < 0) break;
+        taken[size_t(best)] = 1;
+        pairs.emplace_back(x, size_t(best));
+    }
+    return pairs;
+}
+
 // The interchangeable rows of Y and the column masks of b's rows the search restricts with.
 void prepareSearch(const Sec& a, const Sec& b, bool x_is_a, Workspace& ws)
 {
@@ -338,28 +372,48 @@ void compute(const Sec& a, const Sec& b, const SimilarityParams& p, Outcome& out
     }
     static thread_local Workspace ws;
     spatialStep(a, b, ws);
-    // Eq. B.4: the mutual best correspondences, from the rows of the chain with fewer rows.
-    const bool x_is_a = ra <= rb;
-    const size_t nx = x_is_a ? ra : rb, ny = x_is_a ? rb : ra;
-    const size_t k = correspondenceStep(ws, x_is_a, nx, ny, rb);
-    prepareSearch(a, b, x_is_a, ws);
-
-    AssignmentSearch search(a, x_is_a, nx, ny, v, k, p.max_search_nodes, ws);
-    search.run();
-    out.nodes = search.nodes();
-    out.complete = search.complete();
     const size_t shorter = std::min(u, v);
-    // Eq. B.5-B.6: psi_temporal = (1/u) sum L_i, L_i = 100 for each LCS match of fully equal columns.
-    out.psi_temporal = shorter == 0 ? (u == v ? 100 : 0) : 100.0 * double(std::max(search.best(), 0)) / double(shorter);
-    out.psi_final = sizePenalized(out.psi_temporal, ra, u, rb, v, p.penalty_rho); // eq. B.7
-    if (want_pairs) {
-        out.row_pairs.clear();
-        for (size_t x = 0; x < nx; ++x)
-            if (ws.best_assign[x] >= 0)
-                out.row_pairs.emplace_back(x_is_a ? x : size_t(ws.best_assign[x]),
-                                           x_is_a ? size_t(ws.best_assign[x]) : x);
-        std::sort(out.row_pairs.begin(), out.row_pairs.end());
+    // Eq. B.4: the mutual best correspondences, from the rows of the chain with fewer rows. With as many
+    // rows in both, the pairing of rows without correspondence below depends on which chain's rows are
+    // assigned: both are tried when it matters, the better kept, so that the measure stays symmetric.
+    bool first = true, tryOther = false;
+    for (const bool x_is_a : {ra <= rb, !(ra <= rb)}) {
+        if (!first && !tryOther) break;
+        const size_t nx = x_is_a ? ra : rb, ny = x_is_a ? rb : ra;
+        const size_t k = correspondenceStep(ws, x_is_a, nx, ny, rb);
+        prepareSearch(a, b, x_is_a, ws);
+        AssignmentSearch search(a, x_is_a, nx, ny, v, k, p.max_search_nodes, ws);
+        // Rows of X without any mutual best correspondence still take part in the column comparison:
+        // the paper omits only the "extra rows" of a size difference (appendix B, after eq. B.4). Each
+        // is paired, in row order, with the row of Y of highest M_{i,j} that is nobody's mutual best
+        // (ties: the first); without that pairing two chains whose only differing rows have no
+        // correspondence (putting: NT, taking: TN) compared as equal.
+        const std::vector<std::pair<size_t, size_t>> fixedPairs = leftoverPairs(ws, x_is_a, nx, ny, rb);
+        for (const auto& [x, y] : fixedPairs)
+            search.fix(x, y);
+        search.run();
+        // Eq. B.5-B.6: psi_temporal = (1/u) sum L_i, L_i = 100 for each LCS match of fully equal columns.
+        const double psi =
+            shorter == 0 ? (u == v ? 100 : 0) : 100.0 * double(std::max(search.best(), 0)) / double(shorter);
+        out.nodes += search.nodes();
+        out.complete = out.complete && search.complete();
+        if (first || psi > out.psi_temporal) {
+            out.psi_temporal = psi;
+            if (want_pairs) {
+                out.row_pairs.clear();
+                for (size_t x = 0; x < nx; ++x)
+                    if (ws.best_assign[x] >= 0)
+                        out.row_pairs.emplace_back(x_is_a ? x : size_t(ws.best_assign[x]),
+                                                   x_is_a ? size_t(ws.best_assign[x]) : x);
+                for (const auto& [x, y] : fixedPairs)
+                    out.row_pairs.emplace_back(x_is_a ? x : y, x_is_a ? y : x);
+                std::sort(out.row_pairs.begin(), out.row_pairs.end());
+            }
+        }
+        tryOther = first && ra == rb && !fixedPairs.empty();
+        first = false;
     }
+    out.psi_final = sizePenalized(out.psi_temporal, ra, u, rb, v, p.penalty_rho); // eq. B.7
 }
 
 } // namespace
