@@ -20,3 +20,12 @@ if(TARGET smx_eval)
   set_tests_properties("eval: visual collision, one trial each" PROPERTIES
     PASS_REGULAR_EXPRESSION "Table II.*False alarms.*Fig. 5.*combined" TIMEOUT 120)
 endif()
+
+# smx_eval sec-learning, small: the whole chain (generator, extraction, de-noising, similarity,
+# learner, classifier) over the 120 samples with 4 orders and doubled noise; it reports every section.
+if(TARGET smx_eval)
+  add_test(NAME "eval: sec learning, 4 orders, doubled noise"
+    COMMAND smx_eval sec-learning --orders 4 --noise 2 --out ${CMAKE_BINARY_DIR}/eval_test_sec)
+  set_tests_properties("eval: sec learning, 4 orders, doubled noise" PROPERTIES
+    PASS_REGULAR_EXPRESSION "One pass.*4 independent orders.*validation.*testing.*pouring" TIMEOUT 60)
+endif()

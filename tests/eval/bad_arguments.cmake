@@ -29,3 +29,5 @@ expect_exit2("visual collision, unknown detector parameter" "--detector region=0
   visual-collision --trials 1 --detector region=0.1)
 expect_exit2("visual collision, detector value not a number" "--detector min_flow_difference=x"
   visual-collision --trials 1 --detector min_flow_difference=x)
+expect_exit2("sec learning, noise out of range" "--noise"
+  sec-learning --noise 20)

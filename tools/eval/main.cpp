@@ -1,5 +1,6 @@
 // smx_eval: offline evaluations of smx's algorithm libraries (also reached as `smx eval ...`).
 #include "push_verification.h"
+#include "sec_learning.h"
 #include "visual_collision.h"
 
 #include <CLI/CLI.hpp>
@@ -84,6 +85,23 @@ int main(int argc, char** argv)
         vc.corrections = !onlyDetection;
         status = smx::eval::runVisualCollision(vc);
     });
+
+    smx::eval::SecLearningOptions sl;
+    CLI::App* scmd = app.add_subcommand(
+        "sec-learning",
+        "Semantic Event Chains on generated demonstrations (section 4): one pass of learning, independent orders, "
+        "validation, testing on chained sequences, pouring as the novel manipulation");
+    scmd->add_option("--seed", sl.seed, "seed of the recordings and of the orders")->capture_default_str();
+    scmd->add_option("--orders", sl.orders, "independent random orders")->check(CLI::Range(0, 100000))->capture_default_str();
+    scmd->add_option("--noise", sl.noise, "the generator's noise level (1 default, 2 doubled)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    scmd->add_option("--threshold", sl.threshold, "the classifier's static threshold (section 4.3)")
+        ->check(CLI::Range(0.0, 100.0))
+        ->capture_default_str();
+    scmd->add_option("--threads", sl.threads, "orders run side by side")->check(CLI::Range(1, 64))->capture_default_str();
+    scmd->add_option("--out", sl.out, "output folder (report.json, PNG plots)")->capture_default_str();
+    scmd->callback([&] { status = smx::eval::runSecLearning(sl); });
 
     try {
         app.parse(argc, argv);
