@@ -269,6 +269,12 @@ int runSecLearning(const SecLearningOptions& o)
         }
     }
 
+    if (o.chains) {
+        for (size_t i = 0; i < training.size(); ++i)
+            std::cout << fmt::format("sample {} ({}):\n{}", i, sec::manipulationName(training[i].kind),
+                                     training[i].chain.str());
+        std::cout << "\n";
+    }
     // One pass in random order (section 4.1).
     progress(tty, 1, 4, "one pass");
     std::mt19937 rng(o.seed);
