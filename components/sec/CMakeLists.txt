@@ -6,3 +6,6 @@ add_library(smx_sec SHARED ${SMX_SEC_SOURCES})
 target_include_directories(smx_sec PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_sec PRIVATE fmt::fmt)
 smx_warnings(smx_sec)
+
+# The components: DemonstrationPlayer, SecExtractor, SecLearner, SecClassifier.
+smx_plugin(smx_sec_plugin SOURCES plugin/player.cpp plugin/extractor.cpp plugin/learner.cpp LIBS smx_sec fmt::fmt)

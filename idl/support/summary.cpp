@@ -252,4 +252,27 @@ std::string summarize(const ObjectPose& m, bool full)
                     full, "");
 }
 
+std::string summarize(const SceneGraph& m, bool full)
+{
+    std::string details;
+    for (size_t i = 0; i < m.touch_a().size() && i < m.touch_b().size(); ++i)
+        details += fmt::format("{}{}-{}", details.empty() ? "touching " : ", ", m.touch_a()[i], m.touch_b()[i]);
+    return withFull(summarize(m.header()) + fmt::format(" recording {} frame {}: {} segments, {} touching{}",
+                                                        m.recording(), m.frame(), m.segments().size(),
+                                                        m.touch_a().size(), m.last() ? " (last)" : ""),
+                    full, details);
+}
+
+std::string summarize(const SecLabel& m, bool full)
+{
+    return withFull(summarize(m.header()) +
+                        fmt::format(" recording {}: {} (similarity {:.1f}){}", m.recording(),
+                                    m.unknown() ? std::string("unknown") : "label " + std::to_string(m.label()),
+                                    m.similarity(),
+                                    m.models() ? fmt::format(", tau {:.1f}, {} models{}", m.tau(), m.models(),
+                                                             m.new_model() ? ", new" : "")
+                                               : std::string()),
+                    full, "");
+}
+
 }  // namespace smx::msg

@@ -350,6 +350,20 @@ const std::map<std::string, std::function<void()>>& handWritten()
                                             {"relations[2]", "84"},
                                             {"denoised", "true"}}));
          }},
+        {"smx::msg::SceneGraph",
+         [] {
+             msg::SceneGraph g;
+             g.header(header(7));
+             g.recording(3), g.frame(41), g.segments({2, 5, 9}), g.touch_a({2}), g.touch_b({9}), g.last(true);
+             checkViaFastDds(g, withHeader({{"frame", "41"}, {"segments[2]", "9"}, {"touch_b[0]", "9"}, {"last", "true"}}));
+         }},
+        {"smx::msg::SecLabel",
+         [] {
+             msg::SecLabel l;
+             l.header(header(7));
+             l.recording(3), l.label(2), l.new_model(false), l.unknown(false), l.similarity(87.5), l.tau(72.1), l.models(5);
+             checkViaFastDds(l, withHeader({{"label", "2"}, {"similarity", "87.5"}, {"tau", "72.1"}, {"models", "5"}}));
+         }},
         {"smx::msg::ObjectHypotheses",
          [] {
              msg::ObjectHypotheses o;

@@ -29,5 +29,7 @@ std::string summarize(const GraspCorrection& m, bool full);
 std::string summarize(const GraspOutcome& m, bool full);
 std::string summarize(const ObjectMotionCommand& m, bool full);
 std::string summarize(const ObjectPose& m, bool full);
+std::string summarize(const SceneGraph& m, bool full);
+std::string summarize(const SecLabel& m, bool full);
 
 }  // namespace smx::msg

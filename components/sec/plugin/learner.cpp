@@ -1,0 +1,161 @@
+// SecLearner and SecClassifier: sections 3.4 and 4.3 behind ports (smx_sec's learner.h, classifier.h).
+#include "convert.h"
+
+#include <smx/component.h>
+#include <smx/sec/classifier.h>
+#include <smx/sec/learner.h>
+#include <smx/sec/similarity.h>
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <map>
+#include <optional>
+
+namespace smx::sec {
+
+namespace {
+
+const SimilarityFunction kSimilarity = [](const Sec& a, const Sec& b) { return similarity(a, b); };
+
+} // namespace
+
+class SecLearnerComponent : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Unsupervised incremental learning of manipulation models from event chains (Aksoy, "
+                      "Tamosiunaite, Woergoetter, section 3.4): tau by Otsu over the model similarities, join, start or "
+                      "merge, models updated by appendix C");
+        m.input<msg::SecMatrix>("chains").qos("smx_reader_deep").description("de-noised event chains, one per sample");
+        m.output<msg::SecLabel>("labels").description("per sample: its model, tau, the number of models");
+        m.output<msg::SecMatrix>("models").description(
+            "after each sample, every model's chain (label and samples set)");
+        m.property("model_file", "").description(
+            "models loaded at start when the file exists and saved after every sample (empty: none)");
+    }
+
+    void onInit() override
+    {
+        labels_.emplace(output<msg::SecLabel>("labels"));
+        models_.emplace(output<msg::SecMatrix>("models"));
+        file_ = property<std::string>("model_file");
+        if (!file_.empty() && std::filesystem::exists(file_)) {
+            learner_.load(file_); // a bad file: "<path>:<line>: ..." and the component fails
+            log().info("{} models loaded from {}, tau {:.1f}", learner_.models().size(), file_, learner_.tau());
+        }
+        input<msg::SecMatrix>("chains").onMessage([this](const msg::SecMatrix& c) { onChain(c); });
+    }
+
+  private:
+    void onChain(const msg::SecMatrix& c)
+    {
+        Sec chain;
+        try {
+            chain = fromMsg(c);
+        } catch (const std::invalid_argument& e) {
+            log().warn("chain of recording {}: {}: dropped", c.recording(), e.what());
+            return;
+        }
+        const SampleReport r = learner_.learn(chain);
+        msg::SecLabel l;
+        l.recording(c.recording());
+        l.label(r.label);
+        l.new_model(r.new_model);
+        l.unknown(false);
+        l.similarity(r.best_similarity);
+        l.tau(r.tau);
+        l.models(uint32_t(r.model_count));
+        labels_->publish(l);
+        for (const SecModel& m : learner_.models()) {
+            msg::SecMatrix out = toMsg(m.sec(), 0, true);
+            out.label(m.label());
+            out.samples(uint32_t(m.sampleCount()));
+            models_->publish(out);
+        }
+        if (!file_.empty()) learner_.save(file_);
+        setMetric("samples", std::to_string(r.sample + 1));
+        setMetric("models", std::to_string(r.model_count));
+        setMetric("tau", fmt::format("{:.1f}", r.tau));
+        log().info("recording {}: {} model {} (similarity {:.1f}, tau {:.1f}), {} models{}", c.recording(),
+                   r.new_model ? "new" : "joined", r.label, r.best_similarity, r.tau, r.model_count,
+                   r.merged_labels.empty() ? "" : fmt::format(", merged {}", fmt::join(r.merged_labels, ", ")));
+    }
+
+    std::optional<Output<msg::SecLabel>> labels_;
+    std::optional<Output<msg::SecMatrix>> models_;
+    SecLearner learner_{kSimilarity};
+    std::string file_;
+};
+
+class SecClassifierComponent : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Classifies event chains by the learned models (section 4.3): the most similar model above a "
+                      "static threshold, else Unknown");
+        m.input<msg::SecMatrix>("chains").qos("smx_reader_deep").description("de-noised event chains to classify");
+        m.input<msg::SecMatrix>("models").optional().description(
+            "learned models (label, samples): each replaces the class with its label");
+        m.output<msg::SecLabel>("labels").description("per chain: its class, or unknown");
+        m.property("threshold", 72.0).range(0, 100).description("static threshold (section 4.3: 72)");
+        m.property("min_samples", 1).range(1, 1e6).description("models with fewer samples are not classes");
+    }
+
+    void onInit() override
+    {
+        out_.emplace(output<msg::SecLabel>("labels"));
+        params_.static_threshold = property<double>("threshold");
+        params_.min_samples = size_t(property<int64_t>("min_samples"));
+        input<msg::SecMatrix>("models").onMessage([this](const msg::SecMatrix& m) { onModel(m); });
+        input<msg::SecMatrix>("chains").onMessage([this](const msg::SecMatrix& c) { onChain(c); });
+    }
+
+  private:
+    void onModel(const msg::SecMatrix& m)
+    {
+        try {
+            if (m.samples() >= params_.min_samples)
+                classes_[m.label()] = fromMsg(m);
+            else
+                classes_.erase(m.label());
+        } catch (const std::invalid_argument& e) {
+            log().warn("model {}: {}: ignored", m.label(), e.what());
+        }
+    }
+
+    void onChain(const msg::SecMatrix& c)
+    {
+        Sec chain;
+        try {
+            chain = fromMsg(c);
+        } catch (const std::invalid_argument& e) {
+            log().warn("chain of recording {}: {}: dropped", c.recording(), e.what());
+            return;
+        }
+        std::vector<SecClass> classes;
+        for (const auto& [label, model] : classes_)
+            classes.push_back({label, model});
+        const SecClassifier classifier(classes, kSimilarity, params_);
+        const Classification k = classifier.classify(chain);
+        msg::SecLabel l;
+        l.recording(c.recording());
+        l.label(k.unknown ? 0 : k.label);
+        l.unknown(k.unknown);
+        l.similarity(k.similarity);
+        out_->publish(l);
+        log().info("recording {}: {} (similarity {:.1f}, {} classes)", c.recording(),
+                   k.unknown ? std::string("unknown") : "class " + std::to_string(k.label), k.similarity, classes.size());
+    }
+
+    std::optional<Output<msg::SecLabel>> out_;
+    ClassifierParams params_;
+    std::map<uint64_t, Sec> classes_;
+};
+
+} // namespace smx::sec
+
+SMX_REGISTER_COMPONENT(smx::sec::SecLearnerComponent, "SecLearner")
+SMX_REGISTER_COMPONENT(smx::sec::SecClassifierComponent, "SecClassifier")
