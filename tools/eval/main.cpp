@@ -100,6 +100,10 @@ int main(int argc, char** argv)
         ->check(CLI::Range(0.0, 100.0))
         ->capture_default_str();
     scmd->add_option("--threads", sl.threads, "orders run side by side")->check(CLI::Range(1, 64))->capture_default_str();
+    scmd->add_option("--chain-hand-leaves", sl.chain_hand_leaves,
+                     "probability that the hand leaves the view between the parts of a chained sequence")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
     scmd->add_flag("--chains", sl.chains, "print every training sample's de-noised chain first");
     scmd->add_option("--out", sl.out, "output folder (report.json, PNG plots)")->capture_default_str();
     scmd->callback([&] { status = smx::eval::runSecLearning(sl); });

@@ -241,6 +241,7 @@ int runSecLearning(const SecLearningOptions& o)
     sec::GeneratorParams gp;
     gp.seed = o.seed;
     gp.noise_level = o.noise;
+    gp.chain_hand_leaves_probability = o.chain_hand_leaves;
     // The recordings and their de-noised chains (section 3.3, appendix A).
     progress(tty, 0, 4, "generating recordings");
     std::vector<Sample> training, pouring;

@@ -15,6 +15,7 @@ struct SecLearningOptions
     double noise = 1.0;           // the generator's noise level (2: doubled)
     double threshold = 72;        // the classifier's static threshold (section 4.3)
     unsigned threads = 2;         // the orders run side by side
+    double chain_hand_leaves = 0; // generator: probability that the hand leaves the view between chained parts
     bool chains = false;          // also print every training sample's de-noised chain
     std::string out = "eval_out/sec_learning";
 };
