@@ -256,7 +256,8 @@ int runSecLearning(const SecLearningOptions& o)
     };
     std::vector<Part> chainedParts;
     int parts = 0;
-    for (const sec::ChainedSequence& c : sec::chainedSet(o.seed, gp)) {
+    const std::vector<sec::ChainedSequence> sequences = sec::chainedSet(o.seed, gp);
+    for (const sec::ChainedSequence& c : sequences) {
         parts += int(c.parts.size());
         // The chain split by its main manipulator; each piece named by the part it overlaps most.
         for (const auto& range : sec::decomposeByManipulator(c.frames, c.manipulator)) {
@@ -325,7 +326,7 @@ int runSecLearning(const SecLearningOptions& o)
     // --- Report --------------------------------------------------------------------------------------
     std::cout << fmt::format("SEC learning (seed {}, noise level {}): {} training samples, {} pourings, {} chained "
                              "sequences with {} parts ({} pieces after decomposition)\n\n",
-                             o.seed, o.noise, training.size(), pouring.size(), sec::chainedSet(o.seed, gp).size(),
+                             o.seed, o.noise, training.size(), pouring.size(), sequences.size(),
                              parts, chainedParts.size());
     std::cout << fmt::format("One pass in random order ({:.1f} ms): {} models, tau at the end {:.1f}\n", passMs,
                              first.models.size(), first.tau.empty() ? 0.0 : first.tau.back());

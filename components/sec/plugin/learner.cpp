@@ -18,6 +18,17 @@ namespace {
 
 const SimilarityFunction kSimilarity = [](const Sec& a, const Sec& b) { return similarity(a, b); };
 
+// The chain of a SecMatrix, or nothing (with a warning naming the recording and what does not fit).
+std::optional<Sec> chainOf(const msg::SecMatrix& c, spdlog::logger& log)
+{
+    try {
+        return fromMsg(c);
+    } catch (const std::invalid_argument& e) {
+        log.warn("chain of recording {}: {}: dropped", c.recording(), e.what());
+        return std::nullopt;
+    }
+}
+
 } // namespace
 
 class SecLearnerComponent : public Component
@@ -51,14 +62,9 @@ class SecLearnerComponent : public Component
   private:
     void onChain(const msg::SecMatrix& c)
     {
-        Sec chain;
-        try {
-            chain = fromMsg(c);
-        } catch (const std::invalid_argument& e) {
-            log().warn("chain of recording {}: {}: dropped", c.recording(), e.what());
-            return;
-        }
-        const SampleReport r = learner_.learn(chain);
+        const std::optional<Sec> chain = chainOf(c, log());
+        if (!chain) return;
+        const SampleReport r = learner_.learn(*chain);
         msg::SecLabel l;
         l.recording(c.recording());
         l.label(r.label);
@@ -121,6 +127,7 @@ class SecClassifierComponent : public Component
                 classes_[m.label()] = fromMsg(m);
             else
                 classes_.erase(m.label());
+            classifier_.reset(); // rebuilt for the next chain
         } catch (const std::invalid_argument& e) {
             log().warn("model {}: {}: ignored", m.label(), e.what());
         }
@@ -128,18 +135,15 @@ class SecClassifierComponent : public Component
 
     void onChain(const msg::SecMatrix& c)
     {
-        Sec chain;
-        try {
-            chain = fromMsg(c);
-        } catch (const std::invalid_argument& e) {
-            log().warn("chain of recording {}: {}: dropped", c.recording(), e.what());
-            return;
+        const std::optional<Sec> chain = chainOf(c, log());
+        if (!chain) return;
+        if (!classifier_) {
+            std::vector<SecClass> classes;
+            for (const auto& [label, model] : classes_)
+                classes.push_back({label, model});
+            classifier_.emplace(std::move(classes), kSimilarity, params_);
         }
-        std::vector<SecClass> classes;
-        for (const auto& [label, model] : classes_)
-            classes.push_back({label, model});
-        const SecClassifier classifier(classes, kSimilarity, params_);
-        const Classification k = classifier.classify(chain);
+        const Classification k = classifier_->classify(*chain);
         msg::SecLabel l;
         l.recording(c.recording());
         l.label(k.unknown ? 0 : k.label);
@@ -147,12 +151,13 @@ class SecClassifierComponent : public Component
         l.similarity(k.similarity);
         out_->publish(l);
         log().info("recording {}: {} (similarity {:.1f}, {} classes)", c.recording(),
-                   k.unknown ? std::string("unknown") : "class " + std::to_string(k.label), k.similarity, classes.size());
+                   k.unknown ? std::string("unknown") : "class " + std::to_string(k.label), k.similarity, classifier_->classes().size());
     }
 
     std::optional<Output<msg::SecLabel>> out_;
     ClassifierParams params_;
     std::map<uint64_t, Sec> classes_;
+    std::optional<SecClassifier> classifier_; // of classes_, built when a chain needs it
 };
 
 } // namespace smx::sec
