@@ -309,6 +309,8 @@ TEST_CASE("demonstrations: noise level 2 gives about twice the flickers of level
 {
     GeneratorParams p0 = noiseFree(), p1, p2;
     p2.noise_level = 2;
+    // Three times the default rate, so that the ratio is measured on enough flickers.
+    p1.flicker_probability = p2.flicker_probability = 0.0015;
     const auto clean = trainingSet(31, p0), one = trainingSet(31, p1), two = trainingSet(31, p2);
     int n1 = 0, n2 = 0, logged1 = 0;
     for (size_t i = 0; i < clean.size(); ++i) {
@@ -332,6 +334,7 @@ TEST_CASE("demonstrations: spurious segments and occlusions scale with the noise
     for (int level = 0; level <= 2; ++level) {
         GeneratorParams p;
         p.noise_level = level;
+        p.occlusions_per_s = 0.05; // above the default 0.03, for enough occlusions to compare
         for (const auto& d : trainingSet(41, p)) {
             spurious[level] += d.noise.spurious_segments;
             occluded[level] += d.noise.occlusions;
@@ -455,12 +458,14 @@ TEST_CASE("demonstrations: chained sequences split by the main manipulator into 
         }
         CHECK(matching == int(chains.size()));
     }
-    // The hand leaving the view between parts: every part then starts and ends without it, and the
-    // decomposition is unchanged; by default it stays in view between parts.
+    // The hand leaving the view between parts: nearly every part then starts and ends without it (the
+    // boundary, the middle of the free gap, falls while it is out of view unless the timings say
+    // otherwise), and the decomposition is unchanged; by default it stays in view between parts.
+    // framedPart gives every part eq. A.1's absent hand at both ends either way.
     for (double leave : {0.0, 1.0}) {
         GeneratorParams p;
         p.chain_hand_leaves_probability = leave;
-        int starts_absent = 0, ends_absent = 0, parts = 0;
+        int starts_absent = 0, ends_absent = 0, framed_absent = 0, parts = 0;
         for (const auto& c : chainedSet(81, p)) {
             std::vector<std::pair<uint64_t, uint64_t>> truth;
             for (const auto& part : c.parts) {
@@ -468,13 +473,25 @@ TEST_CASE("demonstrations: chained sequences split by the main manipulator into 
                 const auto frames = sliceFrames(c.frames, part.second);
                 starts_absent += !frames.front().has(c.manipulator);
                 ends_absent += !frames.back().has(c.manipulator);
+                const auto framed = framedPart(c.frames, part.second, c.manipulator);
+                REQUIRE(framed.size() == frames.size());
+                framed_absent += !framed.front().has(c.manipulator) && !framed.back().has(c.manipulator);
+                // Only free frames change: the touching pairs are those of the slice.
+                for (size_t f = 0; f < frames.size(); ++f)
+                    CHECK(framed[f].touching == frames[f].touching);
                 ++parts;
             }
             CHECK(decomposeByManipulator(c.frames, c.manipulator) == truth);
         }
         INFO("leave probability " << leave);
-        CHECK(starts_absent == (leave == 1 ? parts : 20)); // by default only the first part
-        CHECK(ends_absent == (leave == 1 ? parts : 20));   // and the last
+        CHECK(framed_absent == parts);
+        if (leave == 1) {
+            CHECK(starts_absent >= parts * 95 / 100);
+            CHECK(ends_absent >= parts * 95 / 100);
+        } else {
+            CHECK(starts_absent == 20); // only the first part
+            CHECK(ends_absent == 20);   // and the last
+        }
     }
     // Without bridging, a one-frame flicker of the manipulator's touch splits a manipulation.
     std::vector<SceneGraph> frames(30);

@@ -146,20 +146,27 @@ TEST_CASE("appendix A, rule 3: segments not interacting with manipulator or prim
     CHECK(out.pairs == Pairs{{1, 4}, {1, 3}});
     CHECK(secondary == std::vector<uint32_t>{3});
     // Choice: interaction is judged after rule 2. Add 3-6 (the spoon touching the box): 6 touches the
-    // hand only by accident (4-6, removed by rule 2), so 6 is no secondary object and 3-6 goes too.
+    // hand only by accident (4-6, removed by rule 2), so 6 is no secondary object; it touches the box, a
+    // secondary object, so it is a supporter (section 4.2, the hand holding the cucumber) and 3-6 stays;
+    // 7 touches only 6, two steps away: 6-7 goes.
     Sec s = putting();
     s.pairs.push_back({3, 6});
     s.rows.push_back(Sec::fromStrings({"NNNNNTTN"}).rows[0]);
-    std::vector<uint32_t> after_secondary;
-    const Sec after = removeNonInteractingSegments(removeManipulatorTouchingOthers(s, r), r, &after_secondary);
-    CHECK(after.pairs == Pairs{{1, 4}, {1, 3}});
+    std::vector<uint32_t> after_secondary, after_supporters;
+    const Sec after =
+        removeNonInteractingSegments(removeManipulatorTouchingOthers(s, r), r, &after_secondary, &after_supporters);
+    CHECK(after.pairs == Pairs{{1, 4}, {1, 3}, {3, 6}});
     CHECK(after_secondary == std::vector<uint32_t>{3});
-    // Judged on the raw chain, 6 would be secondary (via 4-6) and 3-6 kept; 6-7 goes either way.
-    std::vector<uint32_t> raw_secondary;
-    const Sec raw = removeNonInteractingSegments(s, r, &raw_secondary);
+    CHECK(after_supporters == std::vector<uint32_t>{6});
+    // Judged on the raw chain, 6 would be secondary (via 4-6), 7 a supporter (via 6-7): every row stays.
+    std::vector<uint32_t> raw_secondary, raw_supporters;
+    const Sec raw = removeNonInteractingSegments(s, r, &raw_secondary, &raw_supporters);
     CHECK(raw_secondary == std::vector<uint32_t>{3, 6});
-    CHECK(raw.pairs == Pairs{{3, 4}, {1, 4}, {1, 3}, {4, 6}, {3, 6}});
-    CHECK(denoise(s).sec.pairs == Pairs{{1, 4}, {1, 3}});
+    CHECK(raw_supporters == std::vector<uint32_t>{7});
+    CHECK(raw.pairs == Pairs{{3, 4}, {1, 4}, {1, 3}, {6, 7}, {4, 6}, {3, 6}});
+    const DenoiseResult d = denoise(s);
+    CHECK(d.sec.pairs == Pairs{{1, 4}, {1, 3}, {3, 6}});
+    CHECK(d.supporters == std::vector<uint32_t>{6});
     // A row between two secondary objects stays: 3 and 5 both touch the cup.
     const Sec two = Sec::fromStrings({"ANTNA", "NTTNN", "NNTNN", "TNNTT"}, {{1, 4}, {1, 3}, {1, 5}, {3, 5}});
     CHECK(removeNonInteractingSegments(two, r).rowCount() == 4);

@@ -127,10 +127,56 @@ TEST_CASE("appendix C: common rows are those in more than half of the samples")
     CHECK(m.rows().size() == 3);
     CHECK(m.commonRows() == std::vector<size_t>{0, 1});
     CHECK(m.sec().rowCount() == 2);
-    // Two samples with disjoint rows: no weight above 2/2 = 1, the rows of the largest weight (all) count.
+    // Two samples with disjoint rows: both weights are exactly 2/2 = 1, so each row keeps its status: the
+    // model's own NTN stays common, the newcomer ATA (not common before) does not.
     SecModel d = SecModel::fromSample(chain({"NTN"}), 1, 0);
     d.absorb(SecModel::fromSample(chain({"ATA"}), 2, 1));
-    CHECK(d.commonRows() == std::vector<size_t>{0, 1});
+    CHECK(d.commonRows() == std::vector<size_t>{0});
+    CHECK(d.rows()[1].common == false);
+    CHECK(d.sec().toStrings() == std::vector<std::string>{"NTN"});
+}
+
+TEST_CASE("appendix C: a row at exactly half of the samples keeps its status")
+{
+    // Rows ANTNA (all), NTA (the first two samples), NANTA (the last two): the model of a hiding whose
+    // covered object was occluded twice. Weights after each sample and |W|/2:
+    //   1: ANTNA 1, NTA 1           > 0.5: both common
+    //   2: ANTNA 2, NTA 2           > 1
+    //   3: NANTA 1 (novel)          1 < 1.5: not common
+    //   4: NTA 2, NANTA 2 = 4/2     ties: NTA stays common, NANTA stays not common
+    SecModel m = SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 0);
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 1));
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 2));
+    CHECK(m.commonRows() == std::vector<size_t>{0, 1});
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 3));
+    REQUIRE(m.rows().size() == 3);
+    CHECK(m.rows()[1].weight == 2);
+    CHECK(m.rows()[2].weight == 2);
+    CHECK(m.commonRows() == std::vector<size_t>{0, 1});
+    // A fifth sample with NANTA: 3 > 2.5 makes it common, NTA's 2 < 2.5 not.
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 4));
+    CHECK(m.commonRows() == std::vector<size_t>{0, 2});
+    // With "higher than |W|/2" alone, sample 2 would have left only ANTNA, a pushing.
+}
+
+TEST_CASE("appendix C: the walk ends where more samples ended than go on")
+{
+    // Two hidings hand-cover ANTNA, cover-object NNTTA (collapsed NTA) and a third whose object was
+    // occluded before it was covered: NANTA, a novel row (weight 1 < 3/2, not common). On the common rows
+    // (ANTNA, NTA) the first two run AN NN TT NT AA; the third lacks NTA (A): AA NA TA NA AA -- it starts
+    // in the others' final state AA, so AA -> NA counts 1, and 3 samples ended in AA.
+    SecModel m = SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 0);
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 1));
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 2));
+    CHECK(m.commonRows() == std::vector<size_t>{0, 1});
+    CHECK(m.ends() == EndCounts{{4, 3}}); // states AN NN TT NT AA ...: AA is state 4
+    // At AA, 3 ended against 1 going on: the walk ends there.
+    CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"});
+    // Without the end counts (a model file without "stop" lines) the walk follows the third sample on.
+    const SecModel without = SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions());
+    CHECK(without.sec().toStrings() == std::vector<std::string>{"ANTNANTNA", "NNTTAAAAA"});
+    const SecModel loaded = SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions(), m.ends());
+    CHECK(loaded.sec().str() == m.sec().str());
 }
 
 TEST_CASE("appendix C: the most probable state sequence follows the most frequent transitions (C.3-C.4)")
@@ -159,11 +205,16 @@ TEST_CASE("appendix C: the most probable state sequence follows the most frequen
         m.absorb(SecModel::fromSample(p, 1, 2));
         CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTTN", "ANTNN"});
     }
-    SECTION("P Q: c->b and c->e count 1 each; the tie goes to the state seen first, b")
+    SECTION("P Q: c->b and c->e count 1 each; the tie goes to the state not yet in the sequence, e")
     {
         SecModel m = SecModel::fromSample(p, 1, 0);
         m.absorb(SecModel::fromSample(q, 1, 1));
-        CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTTN", "ANTNN"});
+        CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTNN", "ANTTN"});
+    }
+    SECTION("one row A N T N A: from the second N both T and A count 1; T, not yet visited, is taken")
+    {
+        const SecModel m = SecModel::fromSample(chain({"ANTNA"}), 1, 0);
+        CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA"});
     }
 }
 
@@ -213,8 +264,8 @@ TEST_CASE("learner: Fig. 3 -- new models, tau, a merge when tau drops, a sample 
     CHECK(learner.labelOfSample(1) == 1); // sample 1 switched from cluster 2 to 1 (Fig. 6)
     REQUIRE(learner.models().size() == 2);
     CHECK(learner.models()[0].samples() == std::vector<uint64_t>{0, 1});
-    // Disjoint rows, none above 2/2: both kept, the walk from NTN's first column: N T N / A A A.
-    CHECK(learner.models()[0].sec().toStrings() == std::vector<std::string>{"NTN", "AAA"});
+    // Disjoint rows, both exactly 2/2: the kept model's NTN stays common, ATA (new to it) does not.
+    CHECK(learner.models()[0].sec().toStrings() == std::vector<std::string>{"NTN"});
     // 4: 100 % to model 1, 30 % to model 3; zeta values 100 (x4), 30 (x2): h4 = 1/3, h10 = 2/3, k* = 4,
     // tau = (400 + 60) / 6 = 76.7; 100 > 76.7: joins label 1. Now NTN has weight 2 > 3/2 and ATA 1 < 1.5.
     r = learner.learn(chain({"NTN"}));
@@ -265,9 +316,11 @@ TEST_CASE("learner: models saved and loaded, learning continues as without the r
             CHECK(x.rows()[r].relations == y.rows()[r].relations);
             CHECK(x.rows()[r].weight == y.rows()[r].weight);
             CHECK(x.rows()[r].pair == y.rows()[r].pair);
+            CHECK(x.rows()[r].common == y.rows()[r].common);
         }
         CHECK(x.states() == y.states());
         CHECK(x.transitions() == y.transitions());
+        CHECK(x.ends() == y.ends());
         CHECK(x.sec().str() == y.sec().str());
     }
     CHECK(a.modelSimilarities() == b.modelSimilarities());
@@ -303,6 +356,10 @@ TEST_CASE("learner: a bad model file is refused naming the file and the line")
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":4: unknown keyword 'models'"));
     writeFile(path, "smx-sec-models 2\n");
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":1: expected 'smx-sec-models 1'"));
+    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN often\nstate N\nend\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":6: row status 'often' is neither 'common' nor 'rare'"));
+    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN common\nstate N\nstop 3 1\nend\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":9: model 1 end in state 3 names no state or counts 0"));
     writeFile(path, head + "model 1\nsamples 5\nrow 1 1 2 NTN\nstate N\nend\n");
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":8: sample 5 is not below next_sample"));
     std::remove(path.c_str());

@@ -267,7 +267,7 @@ int runSecLearning(const SecLearningOptions& o)
                 const uint64_t lo = std::max(r.first, range.first), hi = std::min(r.second, range.second);
                 if (hi > lo && hi - lo > best) best = hi - lo, truth = className(kind);
             }
-            chainedParts.push_back({truth, chainOf(sec::sliceFrames(c.frames, range))});
+            chainedParts.push_back({truth, chainOf(sec::framedPart(c.frames, range, c.manipulator))});
         }
     }
 

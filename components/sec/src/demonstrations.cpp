@@ -347,7 +347,7 @@ void taking(Context& c)
 void hiding(Context& c)
 {
     c.primary = c.object(SegmentRole::Primary, pick(c.tm.rng, std::vector<std::string>{"bowl", "box", "cup", "bread"}));
-    const int hidden = chance(c.st, 0.4) ? 2 : 1;
+    const int hidden = 1; // DEMONSTRATIONS.md, "One covered object"
     std::vector<uint32_t> covered;
     for (int i = 0; i < hidden; ++i)
         covered.push_back(c.object(SegmentRole::Secondary,
@@ -368,7 +368,7 @@ void hiding(Context& c)
 void uncovering(Context& c)
 {
     c.primary = c.object(SegmentRole::Primary, pick(c.tm.rng, std::vector<std::string>{"bowl", "box", "cup", "lid"}));
-    const int hidden = chance(c.st, 0.4) ? 2 : 1;
+    const int hidden = 1; // DEMONSTRATIONS.md, "One covered object"
     std::vector<uint32_t> covered;
     for (int i = 0; i < hidden; ++i)
         covered.push_back(c.object(SegmentRole::Secondary,
@@ -393,13 +393,8 @@ void stirring(Context& c)
     const uint32_t cup =
         c.object(SegmentRole::Secondary, pick(c.tm.rng, std::vector<std::string>{"cup", "bucket", "bowl"}));
     c.s.initial_touching.push_back({liquid, cup});
-    const bool held = chance(c.st, 0.6);
-    if (held) {
-        c.withdraw = drawWithdraw(c.st, c.tm.actor);
-        c.supporterEnters(cup);
-    } else {
-        c.approach();
-    }
+    // Section 4.2: in stirring "the buckets are the supporters"; no second hand.
+    c.approach();
     c.s.wait(c.d(0.5, 1.0));
     c.s.touch(c.primary, liquid);
     for (int k = 0; k < 2; ++k) { // the spoon knocks the wall twice while stirring
@@ -411,10 +406,7 @@ void stirring(Context& c)
     c.s.wait(c.d(0.5, 1.0));
     c.s.release(c.primary, liquid);
     c.s.wait(c.d(0.4, 0.8));
-    if (held)
-        c.withdrawBoth(cup);
-    else
-        c.finish();
+    c.finish();
 }
 
 // Cutting and Chopping: one relation script; `chop` changes durations only (section 4.1).
@@ -848,6 +840,30 @@ std::vector<SceneGraph> sliceFrames(const std::vector<SceneGraph>& frames, std::
     const uint64_t b = std::min<uint64_t>(range.first, frames.size());
     const uint64_t e = std::min<uint64_t>(std::max(range.second, b), frames.size());
     return std::vector<SceneGraph>(frames.begin() + long(b), frames.begin() + long(e));
+}
+
+std::vector<SceneGraph> framedPart(const std::vector<SceneGraph>& frames, std::pair<uint64_t, uint64_t> range,
+                                   uint32_t manipulator)
+{
+    std::vector<SceneGraph> part = sliceFrames(frames, range);
+    const auto busy = [&](const SceneGraph& g) {
+        return std::any_of(g.touching.begin(), g.touching.end(),
+                           [&](const Pair& q) { return q.first == manipulator || q.second == manipulator; });
+    };
+    const auto first = std::find_if(part.begin(), part.end(), busy);
+    if (first == part.end()) return part; // the manipulator touches nothing: no manipulation to frame
+    const auto last = std::find_if(part.rbegin(), part.rend(), busy);
+    const size_t begin_busy = size_t(first - part.begin()), end_busy = part.size() - size_t(last - part.rbegin());
+    const auto remove = [&](SceneGraph& g) {
+        g.segments.erase(std::remove(g.segments.begin(), g.segments.end(), manipulator), g.segments.end());
+    };
+    // Rule 5 for a decomposed part: the hand enters at the middle of the free frames before it, leaves
+    // at the middle of those after it.
+    for (size_t f = 0; f < begin_busy / 2; ++f)
+        remove(part[f]);
+    for (size_t f = end_busy + (part.size() - end_busy + 1) / 2; f < part.size(); ++f)
+        remove(part[f]);
+    return part;
 }
 
 } // namespace smx::sec

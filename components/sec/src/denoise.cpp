@@ -115,23 +115,34 @@ Sec removeManipulatorTouchingOthers(const Sec& s, const Roles& r)
     return keepRows(s, keep);
 }
 
-Sec removeNonInteractingSegments(const Sec& s, const Roles& r, std::vector<uint32_t>* secondary)
+Sec removeNonInteractingSegments(const Sec& s, const Roles& r, std::vector<uint32_t>* secondary,
+                                 std::vector<uint32_t>* supporters)
 {
     s.check();
     // Choice (README): interaction is touching, judged on the chain after rule 2, so the accidental
     // touches of the manipulator removed there make no segment secondary.
+    const auto touchersOf = [&](const std::vector<uint32_t>& of, const std::vector<uint32_t>& known) {
+        std::vector<uint32_t> found;
+        for (size_t i = 0; i < s.rowCount(); ++i) {
+            if (touchingCount(s.rows[i]) == 0) continue;
+            const auto [p, q] = s.pairs[i];
+            for (const auto& [x, other] : {std::make_pair(p, q), std::make_pair(q, p)})
+                if (std::count(of.begin(), of.end(), other) > 0 && std::count(known.begin(), known.end(), x) == 0)
+                    found.push_back(x);
+        }
+        std::sort(found.begin(), found.end());
+        found.erase(std::unique(found.begin(), found.end()), found.end());
+        return found;
+    };
     std::vector<uint32_t> kept = {r.manipulator, r.primary_object};
-    std::vector<uint32_t> sec;
-    for (size_t i = 0; i < s.rowCount(); ++i) {
-        const auto [p, q] = s.pairs[i];
-        if (touchingCount(s.rows[i]) == 0) continue;
-        for (const auto& [x, other] : {std::make_pair(p, q), std::make_pair(q, p)})
-            if ((other == r.manipulator || other == r.primary_object) && x != r.manipulator && x != r.primary_object)
-                sec.push_back(x);
-    }
-    std::sort(sec.begin(), sec.end());
-    sec.erase(std::unique(sec.begin(), sec.end()), sec.end());
+    const std::vector<uint32_t> sec = touchersOf(kept, kept);
     kept.insert(kept.end(), sec.begin(), sec.end());
+    // Section 4.2: "the second hand is almost always used to help the manipulator, hence it is called the
+    // supporter ... segments representing the manipulator and supporter are also matched", so the models
+    // keep the supporter's rows. Choice (README): a segment touching a secondary object (the hand holding
+    // the cucumber) interacts with the manipulation too; one step only, not transitively further.
+    const std::vector<uint32_t> sup = touchersOf(sec, kept);
+    kept.insert(kept.end(), sup.begin(), sup.end());
     std::vector<bool> keep(s.rowCount());
     for (size_t i = 0; i < s.rowCount(); ++i)
         // Appendix A, rule 3: "we can ignore any segment which does not have any interaction with the
@@ -139,6 +150,7 @@ Sec removeNonInteractingSegments(const Sec& s, const Roles& r, std::vector<uint3
         keep[i] = std::count(kept.begin(), kept.end(), s.pairs[i].first) > 0 &&
                   std::count(kept.begin(), kept.end(), s.pairs[i].second) > 0;
     if (secondary) *secondary = sec;
+    if (supporters) *supporters = sup;
     return keepRows(s, keep);
 }
 
@@ -177,7 +189,7 @@ DenoiseResult denoise(const Sec& raw, const KeyFrameSegments* segments)
     const Roles roles = rolesOfRow(s, *row, segments);
     result.roles = roles;
     const Sec without_touches = removeManipulatorTouchingOthers(s, roles);
-    const Sec interacting = removeNonInteractingSegments(without_touches, roles, &result.secondary_objects);
+    const Sec interacting = removeNonInteractingSegments(without_touches, roles, &result.secondary_objects, &result.supporters);
     result.sec = dropRepeatedColumns(interacting);
     return result;
 }

@@ -47,12 +47,14 @@ SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample
         if (j > 0 && s != previous) ++m.transitions_[{previous, s}];
         previous = s;
     }
+    ++m.ends_[previous];
     m.refine();
     return m;
 }
 
 SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
-                             std::vector<std::vector<Relation>> states, TransitionCounts transitions)
+                             std::vector<std::vector<Relation>> states, TransitionCounts transitions,
+                             EndCounts ends)
 {
     if (samples.empty()) throw std::invalid_argument("model " + std::to_string(label) + " has no samples");
     if (rows.empty() || states.empty())
@@ -72,12 +74,22 @@ SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std:
             throw std::invalid_argument("model " + std::to_string(label) + " transition " +
                                         std::to_string(from_to.first) + " -> " + std::to_string(from_to.second) +
                                         " names no state or counts 0");
+    for (const auto& [state, count] : ends)
+        if (state >= states.size() || count == 0)
+            throw std::invalid_argument("model " + std::to_string(label) + " end in state " + std::to_string(state) +
+                                        " names no state or counts 0");
+    for (const auto& [state, count] : ends)
+        if (state >= states.size() || count == 0)
+            throw std::invalid_argument("model " + std::to_string(label) + " end in state " + std::to_string(state) +
+                                        " names no state or counts 0");
     SecModel m;
     m.label_ = label;
     m.samples_ = std::move(samples);
     m.rows_ = std::move(rows);
     m.states_ = std::move(states);
     m.transitions_ = std::move(transitions);
+    m.ends_ = std::move(ends);
+    m.updateCommon(); // a status contradicting the weight is corrected
     m.refine();
     return m;
 }
@@ -100,6 +112,7 @@ void SecModel::absorb(const SecModel& other)
             row_map[r] = found;
         } else {
             rows_.push_back(other.rows_[r]);
+            rows_.back().common = false; // novel to this model: common only once above half
             row_map[r] = rows_.size() - 1;
         }
     }
@@ -117,7 +130,10 @@ void SecModel::absorb(const SecModel& other)
         const size_t a = state_map[from_to.first], b = state_map[from_to.second];
         if (a != b) transitions_[{a, b}] += count; // P_ij incremented for consecutive states
     }
+    for (const auto& [state, count] : other.ends_)
+        ends_[state_map[state]] += count;
     samples_.insert(samples_.end(), other.samples_.begin(), other.samples_.end());
+    updateCommon();
     refine();
 }
 
@@ -125,15 +141,27 @@ std::vector<size_t> SecModel::commonRows() const
 {
     std::vector<size_t> common;
     for (size_t i = 0; i < rows_.size(); ++i)
-        if (2 * rows_[i].weight > samples_.size()) common.push_back(i); // Appendix C: w_i > |W| / 2
+        if (rows_[i].common) common.push_back(i);
     if (!common.empty()) return common;
-    // None above half (e.g. two models with disjoint rows merged): the rows of the largest weight.
+    // None common (e.g. two models with disjoint rows merged): the rows of the largest weight.
     uint64_t best = 0;
     for (const auto& r : rows_)
         best = std::max(best, r.weight);
     for (size_t i = 0; i < rows_.size(); ++i)
         if (rows_[i].weight == best) common.push_back(i);
     return common;
+}
+
+void SecModel::updateCommon()
+{
+    const uint64_t n = samples_.size();
+    for (auto& r : rows_) {
+        // Appendix C: "Common rows are then those with weights higher than |W|/2". Choice (LEARNING.md): a
+        // row at exactly half keeps its status, so a model of two samples differing in one row keeps its
+        // first sample's rows instead of shrinking to the rows both share.
+        if (2 * r.weight > n) r.common = true;
+        if (2 * r.weight < n) r.common = false;
+    }
 }
 
 void SecModel::refine()
@@ -154,9 +182,13 @@ void SecModel::refine()
         const size_t a = group_of[from_to.first], b = group_of[from_to.second];
         if (a != b) p[{a, b}] += count;
     }
+    std::vector<uint64_t> ends(groups.size(), 0);
+    for (const auto& [state, count] : ends_)
+        ends[group_of[state]] += count;
     // Eq. C.3-C.4: from the initial state (alpha_0 = s_1) follow argmax_j P_{alpha_t, j} until P = 0.
     // Each transition may be taken ceil(P_ij / number of samples) times (how often a sample takes it, at
-    // least once) so that cycles end; ties go to the state seen first.
+    // least once) so that cycles end; ties go to a state not yet in the sequence, then to the state seen
+    // first.
     const uint64_t n = samples_.size();
     std::map<std::pair<size_t, size_t>, uint64_t> used;
     std::vector<size_t> sequence{group_of.empty() ? 0 : group_of[0]};
@@ -164,14 +196,24 @@ void SecModel::refine()
         const size_t at = sequence.back();
         size_t next = groups.size();
         uint64_t best = 0;
+        const auto visited = [&](size_t g) { return std::count(sequence.begin(), sequence.end(), g) > 0; };
         for (auto it = p.lower_bound({at, 0}); it != p.end() && it->first.first == at; ++it) {
             const uint64_t limit = (it->second + n - 1) / n;
-            if (used[it->first] < limit && it->second > best) {
+            if (used[it->first] >= limit) continue;
+            // Ties: a state not yet in the sequence first (A N T N A returns to N: from there T, not A).
+            if (it->second > best ||
+                (it->second == best && next != groups.size() && visited(next) && !visited(it->first.second))) {
                 best = it->second;
                 next = it->first.second;
             }
         }
         if (next == groups.size()) break; // termination: no transition left from alpha_t
+        // Choice (LEARNING.md): the walk also ends where more samples ended than go on by the most
+        // probable transition (not at the start), so a transition one noisy sample took out of the final
+        // state does not extend the model.
+        // The flow left on that transition: its count less about n per earlier use.
+        const uint64_t spent = used[{at, next}] * n, left = best > spent ? best - spent : 0;
+        if (sequence.size() > 1 && ends[at] > left) break;
         ++used[{at, next}];
         sequence.push_back(next);
     }
@@ -398,17 +440,23 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
     std::vector<ModelRow> rows;
     std::vector<std::vector<Relation>> states;
     TransitionCounts transitions;
+    EndCounts ends;
     std::vector<std::string> w;
     while (reader.next(w)) {
         if (w[0] == "samples") {
             for (size_t i = 1; i < w.size(); ++i)
                 samples.push_back(reader.count(w[i]));
         } else if (w[0] == "row") {
-            reader.expectWords(w, 5);
+            if (w.size() != 6) reader.expectWords(w, 5); // the status word may be left out: common
             ModelRow r;
             r.weight = reader.count(w[1]);
             r.pair = {static_cast<uint32_t>(reader.count(w[2])), static_cast<uint32_t>(reader.count(w[3]))};
             r.relations = relationsString(reader.relations(w[4]));
+            if (w.size() == 6) {
+                if (w[5] != "common" && w[5] != "rare")
+                    reader.fail("row status '" + w[5] + "' is neither 'common' nor 'rare'");
+                r.common = w[5] == "common";
+            }
             rows.push_back(r);
         } else if (w[0] == "state") {
             reader.expectWords(w, 2);
@@ -416,9 +464,12 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
         } else if (w[0] == "transition") {
             reader.expectWords(w, 4);
             transitions[{reader.count(w[1]), reader.count(w[2])}] += reader.count(w[3]);
+        } else if (w[0] == "stop") {
+            reader.expectWords(w, 3);
+            ends[reader.count(w[1])] += reader.count(w[2]);
         } else if (w[0] == "end") {
             try {
-                return SecModel::fromParts(label, samples, rows, states, transitions);
+                return SecModel::fromParts(label, samples, rows, states, transitions, ends);
             } catch (const std::invalid_argument& e) {
                 reader.fail(e.what());
             }
@@ -445,11 +496,14 @@ void SecLearner::save(const std::string& path) const
             out << " " << s;
         out << "\n";
         for (const auto& r : m.rows())
-            out << "row " << r.weight << " " << r.pair.first << " " << r.pair.second << " " << r.relations << "\n";
+            out << "row " << r.weight << " " << r.pair.first << " " << r.pair.second << " " << r.relations << " "
+                << (r.common ? "common" : "rare") << "\n";
         for (const auto& s : m.states())
             out << "state " << relationsString(s) << "\n";
         for (const auto& [from_to, count] : m.transitions())
             out << "transition " << from_to.first << " " << from_to.second << " " << count << "\n";
+        for (const auto& [state, count] : m.ends())
+            out << "stop " << state << " " << count << "\n";
         out << "end\n";
     }
     if (!out) throw std::runtime_error(path + ": writing failed");

@@ -69,11 +69,11 @@ struct GeneratorParams
     uint64_t seed = 1;
     double frame_rate_hz = 30; // Kinect frame rate
     double noise_level = 1;
-    double flicker_probability = 0.0015;   // per touching pair and frame, at noise level 1
+    double flicker_probability = 0.0005;   // per touching pair and frame, at noise level 1
     double spurious_segments_per_s = 0.05; // at noise level 1
     int spurious_frames_min = 1;
     int spurious_frames_max = 4;
-    double occlusions_per_s = 0.05; // at noise level 1; secondary and bystander objects only
+    double occlusions_per_s = 0.03; // at noise level 1; secondary and bystander objects only
     int occlusion_frames_min = 3;
     int occlusion_frames_max = 8;
     int bystanders_max = 3; // 0..bystanders_max static objects per recording
@@ -143,5 +143,13 @@ std::vector<std::pair<uint64_t, uint64_t>> decomposeByManipulator(const std::vec
 
 // Frames [begin, end) of a chained sequence as a recording of their own (frames keep their indices).
 std::vector<SceneGraph> sliceFrames(const std::vector<SceneGraph>& frames, std::pair<uint64_t, uint64_t> range);
+
+// A decomposed part as a single manipulation (appendix A, rule 5: "before and after the manipulation
+// the hand is not in the scene"): sliceFrames, then the manipulator taken out of the graphs in the first
+// half of the free frames before its first touch and the last half of those after its last touch, so
+// that a part whose hand stayed in view between manipulations gives eq. A.1's A N T ... T N A row, not
+// N T ... T N. Frames where the manipulator touches something are never changed.
+std::vector<SceneGraph> framedPart(const std::vector<SceneGraph>& frames, std::pair<uint64_t, uint64_t> range,
+                                   uint32_t manipulator);
 
 } // namespace smx::sec

@@ -43,8 +43,10 @@ Roles rolesOfRow(const Sec& s, size_t row, const KeyFrameSegments* segments = nu
 // Rule 2: rows pairing the manipulator with a segment other than the primary object that hold a T.
 Sec removeManipulatorTouchingOthers(const Sec& s, const Roles& roles);
 // Rule 3: the secondary objects are the segments touching (a T in their row) the manipulator or the
-// primary object; rows with a segment that is none of manipulator, primary or secondary are removed.
-Sec removeNonInteractingSegments(const Sec& s, const Roles& roles, std::vector<uint32_t>* secondary = nullptr);
+// primary object; the supporters (section 4.2) those touching a secondary object; rows with a segment
+// that is none of manipulator, primary, secondary or supporter are removed.
+Sec removeNonInteractingSegments(const Sec& s, const Roles& roles, std::vector<uint32_t>* secondary = nullptr,
+                                 std::vector<uint32_t>* supporters = nullptr);
 // A column equal to the column before it is dropped (the first key frame of each run is kept).
 Sec dropRepeatedColumns(const Sec& s);
 
@@ -53,6 +55,7 @@ struct DenoiseResult
     Sec sec;
     std::optional<Roles> roles; // nullopt when the raw chain had no row
     std::vector<uint32_t> secondary_objects;
+    std::vector<uint32_t> supporters; // touching a secondary object (section 4.2)
 };
 // removeStaticRows (section 3.3), manipulatorRow + rolesOfRow, removeManipulatorTouchingOthers,
 // removeNonInteractingSegments, dropRepeatedColumns.

@@ -30,10 +30,16 @@ struct ModelRow
     std::string relations;
     std::pair<uint32_t, uint32_t> pair{0, 0};
     uint64_t weight = 1;
+    // Whether the row is one of the model's common rows: w_i > |W| / 2 makes it common, w_i < |W| / 2
+    // not; at exactly half it keeps what it was (LEARNING.md, "Common rows").
+    bool common = true;
 };
 
 // Transition counts P_ij between states (Appendix C), keyed by (from, to) state index.
 using TransitionCounts = std::map<std::pair<size_t, size_t>, uint64_t>;
+// How many samples ended in each state (by state index): the walk of eq. C.3-C.4 ends in a state where
+// more samples ended than went on by its most probable transition (LEARNING.md).
+using EndCounts = std::map<size_t, uint64_t>;
 
 // A model SEC with everything Appendix C keeps: rows with weights (C.1), the states S_m (C.2) as
 // columns over all of the model's rows (Absent where a sample lacked the row), the transition counts,
@@ -46,7 +52,8 @@ class SecModel
     static SecModel fromSample(const Sec& sample, uint64_t label, uint64_t sample_id);
     // From saved parts; throws std::invalid_argument naming what is inconsistent.
     static SecModel fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
-                              std::vector<std::vector<Relation>> states, TransitionCounts transitions);
+                              std::vector<std::vector<Relation>> states, TransitionCounts transitions,
+                              EndCounts ends = {});
 
     // Appendix C: update this model with `other` (a new sample's model, or a whole model being merged):
     // rows matched one to one by equal collapsed relations add their weights, the others are appended;
@@ -60,14 +67,17 @@ class SecModel
     const std::vector<ModelRow>& rows() const { return rows_; }
     const std::vector<std::vector<Relation>>& states() const { return states_; }
     const TransitionCounts& transitions() const { return transitions_; }
+    const EndCounts& ends() const { return ends_; }
 
     // Appendix C: "Common rows are then those with weights higher than |W|/2", |W| read as the number of
-    // samples (see LEARNING.md); when none is, the rows of the largest weight. Indices into rows().
+    // samples; a row at exactly half keeps its status (see LEARNING.md); when none is common, the rows of
+    // the largest weight. Indices into rows().
     std::vector<size_t> commonRows() const;
     // The refined model: the common rows, the columns the states of eq. C.3-C.4.
     const Sec& sec() const { return sec_; }
 
   private:
+    void updateCommon();
     void refine();
 
     uint64_t label_ = 0;
@@ -75,6 +85,7 @@ class SecModel
     std::vector<ModelRow> rows_;
     std::vector<std::vector<Relation>> states_;
     TransitionCounts transitions_;
+    EndCounts ends_;
     Sec sec_;
 };
 
