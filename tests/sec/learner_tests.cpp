@@ -179,6 +179,21 @@ TEST_CASE("appendix C: the walk ends where more samples ended than go on")
     CHECK(loaded.sec().str() == m.sec().str());
 }
 
+TEST_CASE("appendix C: the walk starts where most samples started")
+{
+    // The first sample's object was occluded before it was covered (NANTA, soon not common); the next two
+    // are clean (NTA). On the common rows (ANTNA, NTA) the first sample starts in AA, the others in AN.
+    SecModel m = SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 0);
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 1));
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 2));
+    CHECK(m.commonRows() == std::vector<size_t>{0, 2});
+    CHECK(m.starts().size() == 2);
+    CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"});
+    // From s_1, the first sample's first state, the walk would follow that sample: the object row all A.
+    const SecModel from_s1 = SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions(), m.ends());
+    CHECK(from_s1.sec().toStrings() == std::vector<std::string>{"ANTNA", "AAAAA"});
+}
+
 TEST_CASE("appendix C: the most probable state sequence follows the most frequent transitions (C.3-C.4)")
 {
     // Rows hand "A T .. N" and tool-object "A N T .. N"; P withdraws the hand last, Q first:
@@ -321,6 +336,7 @@ TEST_CASE("learner: models saved and loaded, learning continues as without the r
         CHECK(x.states() == y.states());
         CHECK(x.transitions() == y.transitions());
         CHECK(x.ends() == y.ends());
+        CHECK(x.starts() == y.starts());
         CHECK(x.sec().str() == y.sec().str());
     }
     CHECK(a.modelSimilarities() == b.modelSimilarities());

@@ -225,28 +225,20 @@ struct Context
         }
     }
 
-    // The supporter hand appears, before or after the manipulator (structure); the manipulator grasps
-    // the primary object first, then the supporter holds `held` (the supporter's row thus never holds
-    // more T columns than the manipulator's, appendix A's touching frequency).
+    // The supporter hand appears after the manipulator (DEMONSTRATIONS.md: only the order of leaving
+    // varies, section 4.1); the manipulator grasps the primary object first, then the supporter holds
+    // `held` (the supporter's row thus never holds more T columns than the manipulator's, appendix A's
+    // touching frequency).
     void supporterEnters(uint32_t held)
     {
         supporter = ids.next();
         segments.push_back({supporter, SegmentRole::Supporter, "supporting hand"});
-        const bool supporter_first = chance(st, 0.5);
         if (enter) {
             s.wait(d(0.3, 0.8));
-            if (supporter_first) {
-                s.appear(supporter);
-                s.wait(d(0.2, 0.5));
-                s.appear(hand);
-            } else {
-                s.appear(hand);
-                s.wait(d(0.2, 0.5));
-                s.appear(supporter);
-            }
-        } else {
-            s.appear(supporter);
+            s.appear(hand);
+            s.wait(d(0.2, 0.5));
         }
+        s.appear(supporter);
         s.wait(d(0.5, 1.0));
         grasp = s.t;
         s.touch(hand, primary);

@@ -39,6 +39,7 @@ SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample
     for (size_t i = 0; i < sample.rowCount(); ++i)
         m.rows_.push_back({collapsedRow(sample.rows[i]), sample.pairs[i], 1}); // eq. C.1: w_i = 1
     size_t previous = 0;
+    m.starts_[0] = 1;
     for (size_t j = 0; j < sample.columnCount(); ++j) {
         std::vector<Relation> column;
         for (const auto& row : sample.rows)
@@ -54,7 +55,7 @@ SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample
 
 SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
                              std::vector<std::vector<Relation>> states, TransitionCounts transitions,
-                             EndCounts ends)
+                             EndCounts ends, EndCounts starts)
 {
     if (samples.empty()) throw std::invalid_argument("model " + std::to_string(label) + " has no samples");
     if (rows.empty() || states.empty())
@@ -74,14 +75,16 @@ SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std:
             throw std::invalid_argument("model " + std::to_string(label) + " transition " +
                                         std::to_string(from_to.first) + " -> " + std::to_string(from_to.second) +
                                         " names no state or counts 0");
-    for (const auto& [state, count] : ends)
-        if (state >= states.size() || count == 0)
-            throw std::invalid_argument("model " + std::to_string(label) + " end in state " + std::to_string(state) +
-                                        " names no state or counts 0");
-    for (const auto& [state, count] : ends)
-        if (state >= states.size() || count == 0)
-            throw std::invalid_argument("model " + std::to_string(label) + " end in state " + std::to_string(state) +
-                                        " names no state or counts 0");
+    for (const auto& [which, counts] : {std::make_pair("end", &ends), std::make_pair("start", &starts)})
+        for (const auto& [state, count] : *counts)
+            if (state >= states.size() || count == 0)
+                throw std::invalid_argument("model " + std::to_string(label) + " " + which + " in state " +
+                                            std::to_string(state) + " names no state or counts 0");
+    for (const auto& [which, counts] : {std::make_pair("end", &ends), std::make_pair("start", &starts)})
+        for (const auto& [state, count] : *counts)
+            if (state >= states.size() || count == 0)
+                throw std::invalid_argument("model " + std::to_string(label) + " " + which + " in state " +
+                                            std::to_string(state) + " names no state or counts 0");
     SecModel m;
     m.label_ = label;
     m.samples_ = std::move(samples);
@@ -89,6 +92,7 @@ SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std:
     m.states_ = std::move(states);
     m.transitions_ = std::move(transitions);
     m.ends_ = std::move(ends);
+    m.starts_ = std::move(starts);
     m.updateCommon(); // a status contradicting the weight is corrected
     m.refine();
     return m;
@@ -132,6 +136,8 @@ void SecModel::absorb(const SecModel& other)
     }
     for (const auto& [state, count] : other.ends_)
         ends_[state_map[state]] += count;
+    for (const auto& [state, count] : other.starts_)
+        starts_[state_map[state]] += count;
     samples_.insert(samples_.end(), other.samples_.begin(), other.samples_.end());
     updateCommon();
     refine();
@@ -182,16 +188,23 @@ void SecModel::refine()
         const size_t a = group_of[from_to.first], b = group_of[from_to.second];
         if (a != b) p[{a, b}] += count;
     }
-    std::vector<uint64_t> ends(groups.size(), 0);
+    std::vector<uint64_t> ends(groups.size(), 0), starts(groups.size(), 0);
     for (const auto& [state, count] : ends_)
         ends[group_of[state]] += count;
-    // Eq. C.3-C.4: from the initial state (alpha_0 = s_1) follow argmax_j P_{alpha_t, j} until P = 0.
+    for (const auto& [state, count] : starts_)
+        starts[group_of[state]] += count;
+    // Eq. C.3-C.4: from the initial state follow argmax_j P_{alpha_t, j} until P = 0.
     // Each transition may be taken ceil(P_ij / number of samples) times (how often a sample takes it, at
     // least once) so that cycles end; ties go to a state not yet in the sequence, then to the state seen
     // first.
     const uint64_t n = samples_.size();
     std::map<std::pair<size_t, size_t>, uint64_t> used;
-    std::vector<size_t> sequence{group_of.empty() ? 0 : group_of[0]};
+    // Choice (LEARNING.md): alpha_0 is the state most samples started in (s_1's on ties), not always s_1,
+    // so a model whose first sample was noisy does not start where only that sample did.
+    size_t initial = group_of.empty() ? 0 : group_of[0];
+    for (size_t g = 0; g < groups.size(); ++g)
+        if (starts[g] > starts[initial]) initial = g;
+    std::vector<size_t> sequence{initial};
     for (;;) {
         const size_t at = sequence.back();
         size_t next = groups.size();
@@ -440,7 +453,7 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
     std::vector<ModelRow> rows;
     std::vector<std::vector<Relation>> states;
     TransitionCounts transitions;
-    EndCounts ends;
+    EndCounts ends, starts;
     std::vector<std::string> w;
     while (reader.next(w)) {
         if (w[0] == "samples") {
@@ -467,9 +480,12 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
         } else if (w[0] == "stop") {
             reader.expectWords(w, 3);
             ends[reader.count(w[1])] += reader.count(w[2]);
+        } else if (w[0] == "start") {
+            reader.expectWords(w, 3);
+            starts[reader.count(w[1])] += reader.count(w[2]);
         } else if (w[0] == "end") {
             try {
-                return SecModel::fromParts(label, samples, rows, states, transitions, ends);
+                return SecModel::fromParts(label, samples, rows, states, transitions, ends, starts);
             } catch (const std::invalid_argument& e) {
                 reader.fail(e.what());
             }
@@ -502,6 +518,8 @@ void SecLearner::save(const std::string& path) const
             out << "state " << relationsString(s) << "\n";
         for (const auto& [from_to, count] : m.transitions())
             out << "transition " << from_to.first << " " << from_to.second << " " << count << "\n";
+        for (const auto& [state, count] : m.starts())
+            out << "start " << state << " " << count << "\n";
         for (const auto& [state, count] : m.ends())
             out << "stop " << state << " " << count << "\n";
         out << "end\n";
