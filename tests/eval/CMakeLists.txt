@@ -22,10 +22,12 @@ if(TARGET smx_eval)
 endif()
 
 # smx_eval sec-learning, small: the whole chain (generator, extraction, de-noising, similarity,
-# learner, classifier) over the 120 samples with 4 orders and doubled noise; it reports every section.
+# learner, classifier) over the 120 samples with 4 orders, at noise level 1 and again at 2 (doubled); it reports
+# every section and the two levels side by side.
 if(TARGET smx_eval)
-  add_test(NAME "eval: sec learning, 4 orders, doubled noise"
-    COMMAND smx_eval sec-learning --orders 4 --noise 2 --out ${CMAKE_BINARY_DIR}/eval_test_sec)
-  set_tests_properties("eval: sec learning, 4 orders, doubled noise" PROPERTIES
-    PASS_REGULAR_EXPRESSION "One pass.*4 independent orders.*validation.*testing.*pouring" TIMEOUT 60)
+  add_test(NAME "eval: sec learning, 4 orders, and again with the noise doubled"
+    COMMAND smx_eval sec-learning --orders 4 --out ${CMAKE_BINARY_DIR}/eval_test_sec)
+  set_tests_properties("eval: sec learning, 4 orders, and again with the noise doubled" PROPERTIES
+    PASS_REGULAR_EXPRESSION "One pass.*4 independent orders.*validation.*testing.*pouring.*Noise doubled \\(level 2 against 1.*validation: precision / recall +[0-9.]+ / [0-9.]+ +[0-9.]+ / [0-9.]+"
+    TIMEOUT 60)
 endif()

@@ -105,6 +105,8 @@ int main(int argc, char** argv)
         ->check(CLI::Range(0.0, 1.0))
         ->capture_default_str();
     scmd->add_flag("--chains", sl.chains, "print every training sample's de-noised chain first");
+    scmd->add_flag("!--no-doubled-noise", sl.compare_doubled_noise,
+                   "skip the second run at twice the noise level (printed side by side by default)");
     scmd->add_option("--out", sl.out, "output folder (report.json, PNG plots)")->capture_default_str();
     scmd->callback([&] { status = smx::eval::runSecLearning(sl); });
 

@@ -27,6 +27,7 @@
 #include <map>
 #include <mutex>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <set>
 #include <thread>
@@ -229,36 +230,76 @@ nlohmann::json toJson(const Scores& s)
 
 } // namespace
 
-int runSecLearning(const SecLearningOptions& o)
+struct Part
 {
-    std::error_code ec;
-    std::filesystem::create_directories(o.out, ec);
-    if (ec) {
-        std::cerr << "smx eval: error: cannot create " << o.out << ": " << ec.message() << "\n";
-        return kFailure;
+    std::string truth;
+    sec::Sec chain;
+};
+
+// Everything one run at one noise level measures.
+struct Experiment
+{
+    double noise = 1;
+    std::vector<Sample> training, pouring;
+    std::vector<Part> chainedParts;
+    size_t sequences = 0;
+    int parts = 0;
+    OrderResult first;
+    double passMs = 0;
+    std::vector<OrderResult> results;
+    double ordersS = 0;
+    Classes classes;
+    Scores validation, testing, novel, novelInChains;
+};
+
+struct OrdersSummary
+{
+    int clean = 0;
+    double tauMean = 0, tauWorst = 0;
+    std::map<size_t, int> modelCounts; // models with > 10 samples -> orders
+};
+
+OrdersSummary summarize(const std::vector<OrderResult>& results)
+{
+    OrdersSummary s;
+    for (const OrderResult& r : results) {
+        s.clean += r.sevenClean;
+        s.tauMean += r.tau.empty() ? 0 : r.tau.back();
+        int big = 0;
+        for (const Model& m : r.models)
+            big += m.size > 10;
+        ++s.modelCounts[size_t(big)];
     }
+    s.tauMean /= double(std::max<size_t>(1, results.size()));
+    for (const OrderResult& r : results)
+        s.tauWorst = std::max(s.tauWorst, std::abs((r.tau.empty() ? 0 : r.tau.back()) - s.tauMean));
+    return s;
+}
+
+// Section 4 at one noise level; `stage` names it in the progress line.
+Experiment runExperiment(const SecLearningOptions& o, double noise, const std::string& stage)
+{
+    Experiment x;
+    x.noise = noise;
     const bool tty = ::isatty(2) != 0;
+    const auto step = [&](int k, const std::string& what) { progress(tty, k, 4, stage + what); };
     sec::GeneratorParams gp;
     gp.seed = o.seed;
-    gp.noise_level = o.noise;
+    gp.noise_level = noise;
     gp.chain_hand_leaves_probability = o.chain_hand_leaves;
     // The recordings and their de-noised chains (section 3.3, appendix A).
-    progress(tty, 0, 4, "generating recordings");
-    std::vector<Sample> training, pouring;
+    step(0, "generating recordings");
+    std::vector<Sample>& training = x.training;
+    std::vector<Sample>& pouring = x.pouring;
     for (const sec::Demonstration& d : sec::trainingSet(o.seed, gp))
         training.push_back({d.kind, chainOf(d.frames)});
     for (const sec::Demonstration& d : sec::pouringSet(o.seed, gp))
         pouring.push_back({d.kind, chainOf(d.frames)});
-    struct Part
-    {
-        std::string truth;
-        sec::Sec chain;
-    };
-    std::vector<Part> chainedParts;
-    int parts = 0;
+    std::vector<Part>& chainedParts = x.chainedParts;
     const std::vector<sec::ChainedSequence> sequences = sec::chainedSet(o.seed, gp);
+    x.sequences = sequences.size();
     for (const sec::ChainedSequence& c : sequences) {
-        parts += int(c.parts.size());
+        x.parts += int(c.parts.size());
         // The chain split by its main manipulator; each piece named by the part it overlaps most.
         for (const auto& range : sec::decomposeByManipulator(c.frames, c.manipulator)) {
             std::string truth = "?";
@@ -271,21 +312,21 @@ int runSecLearning(const SecLearningOptions& o)
         }
     }
 
-    if (o.chains) {
+    if (o.chains && noise == o.noise) {
         for (size_t i = 0; i < training.size(); ++i)
             std::cout << fmt::format("sample {} ({}):\n{}", i, sec::manipulationName(training[i].kind),
                                      training[i].chain.str());
         std::cout << "\n";
     }
     // One pass in random order (section 4.1).
-    progress(tty, 1, 4, "one pass");
+    step(1, "one pass");
     std::mt19937 rng(o.seed);
     std::vector<size_t> order(training.size());
     std::iota(order.begin(), order.end(), 0);
     std::shuffle(order.begin(), order.end(), rng);
     const auto t0 = std::chrono::steady_clock::now();
-    const OrderResult first = learnInOrder(training, order);
-    const double passMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    x.first = learnInOrder(training, order);
+    x.passMs = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
 
     // 100 independent orders, on both cores (section 4.2).
     std::vector<std::vector<size_t>> orders;
@@ -293,7 +334,8 @@ int runSecLearning(const SecLearningOptions& o)
         std::shuffle(order.begin(), order.end(), rng);
         orders.push_back(order);
     }
-    std::vector<OrderResult> results(orders.size());
+    std::vector<OrderResult>& results = x.results;
+    results.resize(orders.size());
     std::atomic<size_t> next{0}, done{0};
     std::mutex printing;
     const auto t1 = std::chrono::steady_clock::now();
@@ -301,7 +343,7 @@ int runSecLearning(const SecLearningOptions& o)
         for (size_t k = next++; k < orders.size(); k = next++) {
             results[k] = learnInOrder(training, orders[k]);
             std::lock_guard<std::mutex> lock(printing);
-            progress(tty, 2, 4, fmt::format("orders {}/{}", ++done, orders.size()));
+            step(2, fmt::format("orders {}/{}", ++done, orders.size()));
         }
     };
     std::vector<std::thread> pool;
@@ -309,25 +351,48 @@ int runSecLearning(const SecLearningOptions& o)
         pool.emplace_back(worker);
     for (std::thread& t : pool)
         t.join();
-    const double ordersS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+    x.ordersS = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
 
     // Validation and testing with the first pass's models as classes (section 4.3).
-    progress(tty, 3, 4, "classifying");
-    const Classes classes = classesOf(first, o.threshold);
-    Scores validation, testing, novel, novelInChains;
+    step(3, "classifying");
+    x.classes = classesOf(x.first, o.threshold);
     for (const Sample& s : training)
-        score(validation, className(s.kind), predict(classes, s.chain));
+        score(x.validation, className(s.kind), predict(x.classes, s.chain));
     for (const Sample& s : pouring)
-        score(novel, "pouring", predict(classes, s.chain));
+        score(x.novel, "pouring", predict(x.classes, s.chain));
     for (const Part& p : chainedParts)
-        score(p.truth == "pouring" ? novelInChains : testing, p.truth, predict(classes, p.chain));
-    progress(tty, 4, 4, "done");
+        score(p.truth == "pouring" ? x.novelInChains : x.testing, p.truth, predict(x.classes, p.chain));
+    step(4, "done");
+    return x;
+}
+
+
+
+int runSecLearning(const SecLearningOptions& o)
+{
+    std::error_code ec;
+    std::filesystem::create_directories(o.out, ec);
+    if (ec) {
+        std::cerr << "smx eval: error: cannot create " << o.out << ": " << ec.message() << "\n";
+        return kFailure;
+    }
+    const Experiment x = runExperiment(o, o.noise, "");
+    // Noise robustness (issue 6): the same experiment with the generator's noise doubled.
+    std::optional<Experiment> doubled;
+    if (o.compare_doubled_noise && o.noise > 0) doubled = runExperiment(o, 2 * o.noise, "doubled noise: ");
+    const std::vector<Sample>& training = x.training;
+    const std::vector<Sample>& pouring = x.pouring;
+    const OrderResult& first = x.first;
+    const std::vector<OrderResult>& results = x.results;
+    const Classes& classes = x.classes;
+    const Scores &validation = x.validation, &testing = x.testing, &novel = x.novel, &novelInChains = x.novelInChains;
+    const double passMs = x.passMs, ordersS = x.ordersS;
 
     // --- Report --------------------------------------------------------------------------------------
     std::cout << fmt::format("SEC learning (seed {}, noise level {}): {} training samples, {} pourings, {} chained "
                              "sequences with {} parts ({} pieces after decomposition)\n\n",
-                             o.seed, o.noise, training.size(), pouring.size(), sequences.size(),
-                             parts, chainedParts.size());
+                             o.seed, o.noise, training.size(), pouring.size(), x.sequences, x.parts,
+                             x.chainedParts.size());
     std::cout << fmt::format("One pass in random order ({:.1f} ms): {} models, tau at the end {:.1f}\n", passMs,
                              first.models.size(), first.tau.empty() ? 0.0 : first.tau.back());
     std::cout << "  model  samples  majority            false positives  members\n";
@@ -338,21 +403,10 @@ int runSecLearning(const SecLearningOptions& o)
         std::cout << fmt::format("  {:5}  {:7}  {:<18}  {:15}  {}\n", m.label, m.size, m.majority, m.falsePositives,
                                  members);
     }
-    int clean = 0;
-    double tauMean = 0;
-    std::map<size_t, int> modelCounts;
-    for (const OrderResult& r : results) {
-        clean += r.sevenClean;
-        tauMean += r.tau.empty() ? 0 : r.tau.back();
-        int big = 0;
-        for (const Model& m : r.models)
-            big += m.size > 10;
-        ++modelCounts[size_t(big)];
-    }
-    tauMean /= std::max<size_t>(1, results.size());
-    double tauWorst = 0;
-    for (const OrderResult& r : results)
-        tauWorst = std::max(tauWorst, std::abs((r.tau.empty() ? 0 : r.tau.back()) - tauMean));
+    const OrdersSummary sum = summarize(results);
+    const int clean = sum.clean;
+    const double tauMean = sum.tauMean, tauWorst = sum.tauWorst;
+    const std::map<size_t, int>& modelCounts = sum.modelCounts;
     std::cout << fmt::format("\n{} independent orders ({:.2f} s on {} threads):\n", results.size(), ordersS, o.threads);
     std::cout << fmt::format("  orders whose models with > 10 samples are exactly the 7 classes, each pure: {} of {} "
                              "(target: all)\n",
@@ -375,6 +429,35 @@ int runSecLearning(const SecLearningOptions& o)
     std::cout << fmt::format("  pouring (novel): {} of {} unknown; in the chains {} of {} unknown (target: all)\n",
                              novel.unknown, pouring.size(), novelInChains.unknown,
                              novelInChains.correct + novelInChains.wrong + novelInChains.unknown);
+
+    if (doubled) {
+        const OrdersSummary d = summarize(doubled->results);
+        const auto row = [](const std::string& what, const std::string& a, const std::string& b) {
+            std::cout << fmt::format("  {:<52} {:>14} {:>14}\n", what, a, b);
+        };
+        std::cout << fmt::format("\nNoise doubled (level {} against {}; the same seed, the same orders):\n", 2 * o.noise,
+                                 o.noise);
+        row("", fmt::format("level {}", o.noise), fmt::format("level {}", 2 * o.noise));
+        row("one pass: models", std::to_string(first.models.size()), std::to_string(doubled->first.models.size()));
+        row("one pass: tau at the end", fmt::format("{:.1f}", first.tau.empty() ? 0.0 : first.tau.back()),
+            fmt::format("{:.1f}", doubled->first.tau.empty() ? 0.0 : doubled->first.tau.back()));
+        row("orders with exactly the 7 classes, each pure", fmt::format("{} of {}", clean, results.size()),
+            fmt::format("{} of {}", d.clean, doubled->results.size()));
+        row("final tau: mean / farthest from it", fmt::format("{:.1f} / {:.1f}", tauMean, tauWorst),
+            fmt::format("{:.1f} / {:.1f}", d.tauMean, d.tauWorst));
+        row("validation: precision / recall",
+            fmt::format("{:.3f} / {:.3f}", validation.precision(), validation.recall()),
+            fmt::format("{:.3f} / {:.3f}", doubled->validation.precision(), doubled->validation.recall()));
+        row("testing (chained pieces): precision / recall",
+            fmt::format("{:.3f} / {:.3f}", testing.precision(), testing.recall()),
+            fmt::format("{:.3f} / {:.3f}", doubled->testing.precision(), doubled->testing.recall()));
+        row("pouring unknown (single / in chains)",
+            fmt::format("{}/{}, {}/{}", novel.unknown, pouring.size(), novelInChains.unknown,
+                        novelInChains.correct + novelInChains.wrong + novelInChains.unknown),
+            fmt::format("{}/{}, {}/{}", doubled->novel.unknown, doubled->pouring.size(), doubled->novelInChains.unknown,
+                        doubled->novelInChains.correct + doubled->novelInChains.wrong +
+                            doubled->novelInChains.unknown));
+    }
 
     nlohmann::json report;
     report["seed"] = o.seed;
@@ -400,6 +483,19 @@ int runSecLearning(const SecLearningOptions& o)
     report["testing"] = toJson(testing);
     report["pouring"] = toJson(novel);
     report["pouring_in_chains"] = toJson(novelInChains);
+    if (doubled) {
+        const OrdersSummary d = summarize(doubled->results);
+        report["noise_doubled"] = {{"noise_level", doubled->noise},
+                                   {"one_pass_models", doubled->first.models.size()},
+                                   {"one_pass_tau", doubled->first.tau.empty() ? 0.0 : doubled->first.tau.back()},
+                                   {"orders_seven_clean", d.clean},
+                                   {"tau_mean", d.tauMean},
+                                   {"tau_farthest", d.tauWorst},
+                                   {"validation", toJson(doubled->validation)},
+                                   {"testing", toJson(doubled->testing)},
+                                   {"pouring", toJson(doubled->novel)},
+                                   {"pouring_in_chains", toJson(doubled->novelInChains)}};
+    }
     std::ofstream(o.out + "/report.json") << report.dump(2) << "\n";
     std::vector<std::string> names;
     for (Manipulation m : sec::trainingManipulations())

@@ -17,6 +17,7 @@ struct SecLearningOptions
     unsigned threads = 2;         // the orders run side by side
     double chain_hand_leaves = 0; // generator: probability that the hand leaves the view between chained parts
     bool chains = false;          // also print every training sample's de-noised chain
+    bool compare_doubled_noise = true; // run it again at twice the noise level and print both side by side
     std::string out = "eval_out/sec_learning";
 };
 
