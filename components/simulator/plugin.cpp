@@ -10,6 +10,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <memory>
 #include <cmath>
@@ -32,6 +33,11 @@ class TabletopSimulatorComponent : public Component
             .description("the same cloud with object id per pixel (0: table, background)");
         m.output<msg::HandPose>("hand").description("pusher (palm) poses along a push, world frame");
         m.output<msg::PushResult>("push_result").description("outcome of each push, after the world settled");
+        m.output<msg::SceneGraph>("scene_graph")
+            .qos("smx_writer_deep")
+            .description("ground-truth scene graphs of each push (SEC section 3.3): the objects and the pusher, the "
+                         "pairs in contact (Bullet), at rest before, along the push, at rest after (last); one "
+                         "recording per push");
         m.input<msg::GraspCommand>("grasp").optional().description(
             "grasps to execute: straight lines from the hand's pose to pregrasp, then to grasp, at speed (m/s); "
             "speed 0 stops the hand; a new command replaces the running one");
@@ -116,6 +122,7 @@ class TabletopSimulatorComponent : public Component
         truthOut_.emplace(output<msg::LabeledPointCloud>("ground_truth"));
         handOut_.emplace(output<msg::HandPose>("hand"));
         resultOut_.emplace(output<msg::PushResult>("push_result"));
+        graphOut_.emplace(output<msg::SceneGraph>("scene_graph"));
         imageOut_.emplace(output<msg::Image>("image"));
         handCameraOut_.emplace(output<msg::HandPose>("hand_camera"));
         outcomeOut_.emplace(output<msg::GraspOutcome>("grasp_outcome"));
@@ -281,6 +288,7 @@ class TabletopSimulatorComponent : public Component
             return;
         }
         const auto t0 = std::chrono::steady_clock::now();
+        const ContactPairs before = world_->contacts();
         const PushOutcome o = world_->push(p);
         const double simulatedMs =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -304,12 +312,43 @@ class TabletopSimulatorComponent : public Component
         r.message(o.touched.empty() ? std::string("pushed, touched nothing")
                                     : fmt::format("pushed, touched object(s) {}; settled {} after {:.2f} s", touched,
                                                   o.settle.settled ? "yes" : "no", o.settle.time));
+        publishSceneGraphs(before, o);
         const double renderMs = renderAndPublish();
         log().info("push of {:.3f} m: {} (physics {:.0f} ms, render {:.0f} ms)", o.distanceMoved, r.message(),
                    simulatedMs, renderMs);
         resultOut_->publish(r);
         ++pushes_;
         setMetric("pushes", std::to_string(pushes_));
+    }
+
+    // The push as one SEC recording of ground-truth scene graphs: every object present throughout, the
+    // pusher while it moves; at rest before (frame 0), one graph per hand pose, at rest after (last).
+    void publishSceneGraphs(const ContactPairs& before, const PushOutcome& o)
+    {
+        std::vector<uint32_t> objects;
+        for (const auto& [id, pose] : world_->poses())
+            objects.push_back(id);
+        uint64_t frame = 0;
+        const auto send = [&](const ContactPairs& touching, bool pusher, bool last) {
+            msg::SceneGraph g;
+            g.header().frame_id("world");
+            g.recording(uint64_t(pushes_) + 1);
+            g.frame(frame++);
+            std::vector<uint32_t> segments = objects;
+            if (pusher) segments.push_back(kPusherLabel);
+            std::sort(segments.begin(), segments.end());
+            g.segments(segments);
+            for (const auto& [a, b] : touching) {
+                g.touch_a().push_back(a);
+                g.touch_b().push_back(b);
+            }
+            g.last(last);
+            graphOut_->publish(g);
+        };
+        send(before, false, false);
+        for (const ContactPairs& c : o.contacts)
+            send(c, true, false);
+        send(world_->contacts(), false, true);
     }
 
     static Pose fromMsg(const msg::Pose& p)
@@ -520,6 +559,7 @@ class TabletopSimulatorComponent : public Component
     std::optional<Output<msg::LabeledPointCloud>> truthOut_;
     std::optional<Output<msg::HandPose>> handOut_;
     std::optional<Output<msg::PushResult>> resultOut_;
+    std::optional<Output<msg::SceneGraph>> graphOut_;
     std::optional<Output<msg::Image>> imageOut_;
     std::optional<Output<msg::HandPose>> handCameraOut_;
     std::optional<Output<msg::GraspOutcome>> outcomeOut_;

@@ -2,6 +2,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
+
 using namespace smx::simulator;
 
 namespace {
@@ -152,4 +154,38 @@ TEST_CASE("a push into the side of a tall box tips it over", "[world][push]")
     w.push(p);
     const Eigen::Vector3d up = w.pose(1).orientation * Eigen::Vector3d::UnitZ();
     CHECK(up.z() < 0.5); // lies on its side now
+}
+
+TEST_CASE("ground-truth contacts along a push: the pusher touches the first box, the first box the second",
+          "[world][push][contacts]")
+{
+    // boxes_in_row: two 8 cm boxes 2 cm apart on x; the push starts 2 cm before the first.
+    World w(loadScene(scenePath("boxes_in_row")));
+    w.settle();
+    CHECK(w.contacts().empty()); // resting on the table, which is background, 2 cm apart
+    PushParams p;
+    p.contact = {-0.12, 0, 0.03};
+    p.direction = {1, 0, 0};
+    p.distance = 0.10;
+    const PushOutcome o = w.push(p);
+    REQUIRE(o.contacts.size() == o.handPoses.size());
+    const auto has = [](const ContactPairs& c, std::pair<uint32_t, uint32_t> q) {
+        return std::find(c.begin(), c.end(), q) != c.end();
+    };
+    // Not touching at the start (2 cm before the face), touching later; the boxes touch each other
+    // only after the first was pushed across the gap, and only while the pusher drives it.
+    CHECK_FALSE(has(o.contacts.front(), {1, kPusherLabel}));
+    size_t firstPusher = o.contacts.size(), firstBoxes = o.contacts.size();
+    for (size_t k = 0; k < o.contacts.size(); ++k) {
+        for (const auto& [a, b] : o.contacts[k]) {
+            CHECK(a < b);
+            CHECK((a == 1 || a == 2));
+        }
+        if (has(o.contacts[k], {1, kPusherLabel}) && firstPusher == o.contacts.size()) firstPusher = k;
+        if (has(o.contacts[k], {1, 2}) && firstBoxes == o.contacts.size()) firstBoxes = k;
+    }
+    CHECK(firstPusher < o.contacts.size());
+    CHECK(firstBoxes < o.contacts.size());
+    CHECK(firstPusher < firstBoxes);
+    CHECK_FALSE(has(o.contacts.front(), {1, 2}));
 }

@@ -2,6 +2,8 @@
 
 #include <btBulletDynamicsCommon.h>
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace smx::simulator {
@@ -279,13 +281,17 @@ PushOutcome World::push(const PushParams& p)
     const int steps = std::max(1, static_cast<int>(std::ceil(p.distance / p.speed / options_.timeStep)));
     const int poseEvery = std::max(1, static_cast<int>(std::lround(p.handPoseEvery / options_.timeStep)));
     out.handPoses.push_back(Pose{start, q});
+    out.contacts.push_back(contactsWith(&pusher, kPusherLabel, 0.001)); // before the first step: as at rest
     for (int i = 1; i <= steps; ++i) {
         const double s = p.distance * i / steps;
         T.translation() = start + dir * s;
         motion.setWorldTransform(bt(T));
         step();
         out.distanceMoved = s;
-        if (i % poseEvery == 0 || i == steps) out.handPoses.push_back(Pose{Eigen::Vector3d(T.translation()), q});
+        if (i % poseEvery == 0 || i == steps) {
+            out.handPoses.push_back(Pose{Eigen::Vector3d(T.translation()), q});
+            out.contacts.push_back(contactsWith(&pusher, kPusherLabel, 0.001));
+        }
         const int manifolds = w.dispatcher.getNumManifolds();
         for (int m = 0; m < manifolds; ++m) {
             const btPersistentManifold* pm = w.dispatcher.getManifoldByIndexInternal(m);
@@ -371,6 +377,38 @@ bool World::hasHand() const
 Pose World::handPose() const
 {
     return impl_->handIn ? Pose::fromIsometry(impl_->handPose) : Pose{};
+}
+
+ContactPairs World::contacts(double tolerance) const
+{
+    return contactsWith(nullptr, 0, tolerance);
+}
+
+ContactPairs World::contactsWith(const void* extra, uint32_t extraId, double tolerance) const
+{
+    Impl& w = *impl_;
+    const auto idOf = [&](const btCollisionObject* o) -> int64_t {
+        if (extra && o == extra) return extraId;
+        if (w.handIn && o == w.hand.get()) return kHandLabel;
+        for (const auto& b : w.bodies)
+            if (b.body.get() == o) return b.id;
+        return -1; // table, backdrop: background
+    };
+    ContactPairs out;
+    const int manifolds = w.dispatcher.getNumManifolds();
+    for (int m = 0; m < manifolds; ++m) {
+        const btPersistentManifold* pm = w.dispatcher.getManifoldByIndexInternal(m);
+        const int64_t a = idOf(pm->getBody0()), b = idOf(pm->getBody1());
+        if (a < 0 || b < 0 || a == b) continue;
+        for (int c = 0; c < pm->getNumContacts(); ++c)
+            if (pm->getContactPoint(c).getDistance() <= btScalar(tolerance)) {
+                out.emplace_back(uint32_t(std::min(a, b)), uint32_t(std::max(a, b)));
+                break;
+            }
+    }
+    std::sort(out.begin(), out.end());
+    out.erase(std::unique(out.begin(), out.end()), out.end());
+    return out;
 }
 
 std::vector<HandTouch> World::takeHandTouches()

@@ -57,10 +57,17 @@ inline PushParams pushInWorld(const Eigen::Isometry3d& frame, const Eigen::Vecto
     return p;
 }
 
+// Ground-truth contacts: the pairs (first < second) of bodies touching, objects by id, the hand as
+// kHandLabel, a pusher as kPusherLabel; the table and the backdrop are background and left out (as the
+// SEC scene graphs of section 3.3 exclude the supporting surface).
+using ContactPairs = std::vector<std::pair<uint32_t, uint32_t>>;
+constexpr uint32_t kPusherLabel = 65533;
+
 struct PushOutcome
 {
     double distanceMoved = 0;    // m, by the pusher
     std::vector<Pose> handPoses; // pusher centre, x axis along the push, along the way
+    std::vector<ContactPairs> contacts; // with each of handPoses: what touched what (pusher included)
     std::set<uint32_t> touched;  // ids of objects the pusher touched
     SettleResult settle;
 };
@@ -113,6 +120,8 @@ class World
     Pose handPose() const; // identity when there is no hand
     // The hand's contacts with objects (penetration or ≤ 1 mm apart) in the steps since the last call.
     std::vector<HandTouch> takeHandTouches();
+    // The bodies in contact now (Bullet's contact points at most `tolerance` m apart, as of the last step).
+    ContactPairs contacts(double tolerance = 0.001) const;
 
     // An object moved by hand, as in the sensitivity test: kinematic (no gravity, not pushed) until
     // set dynamic again, then at rest where it is.
@@ -125,6 +134,7 @@ class World
 
   private:
     void recordHandTouches();
+    ContactPairs contactsWith(const void* extra, uint32_t extraId, double tolerance) const;
     struct Impl;
     Scene scene_;
     WorldOptions options_;
