@@ -207,6 +207,27 @@ TEST_CASE("similarity: rows without a correspondence still count in the columns 
     CHECK(temporalSimilarity(temporalSimilarityMatrix(putting, taking, {{0, 0}})) == 100);
 }
 
+TEST_CASE("similarity: a row whose mutual best is taken by a tied row is paired with another row, not left out")
+{
+    // a: NNTN and NTTN both compress to NT TN; b: NNTN (NT TN) and AATN (AT TN). M = 100 for both rows of a
+    // against b0, 50 against b1; b1's best is 50 < 100, so it is nobody's mutual best: both rows of a
+    // have the one correspondence b0, a maximum assignment holds one of them, the other is paired with b1.
+    //   a0-b0, a1-b1: columns of a (N,N) (N,T) (T,T) (N,N), of b (N,A) (N,A) (T,T) (N,N):
+    //     a2 = b2, a0 = b3, a3 = b3, a1 matches nothing: LCS 2 ((2,2), (3,3)).
+    //   a1-b0, a0-b1: columns of a (N,N) (T,N) (T,T) (N,N) against the same b: LCS 2 as well.
+    // psi = 100 * 2 / 4 = 50, sizes equal. Leaving the second row of a out compared a0 with its copy b0:
+    // 100, two different chains as equal.
+    const Sec a = Sec::fromStrings({"NNTN", "NTTN"});
+    const Sec b = Sec::fromStrings({"NNTN", "AATN"});
+    const SimilarityDetail d = similarityDetail(a, b);
+    CHECK(d.correspondences == std::vector<std::vector<size_t>>{{0}, {0}});
+    CHECK(d.row_pairs.size() == 2);
+    CHECK(d.psi_temporal == Approx(50));
+    CHECK(similarity(a, b) == Approx(50));
+    CHECK(similarity(b, a) == Approx(50));
+    CHECK(temporalSimilarity(temporalSimilarityMatrix(a, b, {{0, 0}})) == 100);
+}
+
 TEST_CASE("similarity: empty chains")
 {
     const Sec empty;
@@ -218,76 +239,43 @@ TEST_CASE("similarity: empty chains")
 
 namespace {
 
-// The reference: every maximum-cardinality assignment of the eq. B.4 correspondences, each scored by
-// eq. B.5-B.6 through the public functions, the best one penalized by eq. B.7.
-void assignments(const std::vector<std::vector<size_t>>& corr, size_t i, std::vector<char>& used,
-                 std::vector<std::pair<size_t, size_t>>& cur, std::vector<std::vector<std::pair<size_t, size_t>>>& all)
-{
-    if (i == corr.size()) {
-        all.push_back(cur);
-        return;
-    }
-    for (size_t j : corr[i])
-        if (!used[j]) {
-            used[j] = 1;
-            cur.emplace_back(i, j);
-            assignments(corr, i + 1, used, cur, all);
-            cur.pop_back();
-            used[j] = 0;
-        }
-    assignments(corr, i + 1, used, cur, all);
-}
-
-// Rows of the chain with fewer rows (a here) that have no correspondence, each paired with the row of b
-// of highest M that is nobody's correspondence (ties: the first), in row order.
-std::vector<std::pair<size_t, size_t>> leftovers(const Matrix& zeta, const std::vector<std::vector<size_t>>& corr)
-{
-    const size_t rb = zeta.empty() ? 0 : zeta[0].size();
-    std::vector<char> taken(rb, 0);
-    for (const auto& c : corr)
-        for (size_t j : c)
-            taken[j] = 1;
-    std::vector<std::pair<size_t, size_t>> out;
-    for (size_t i = 0; i < corr.size(); ++i) {
-        if (!corr[i].empty()) continue;
-        int best = -1;
-        for (size_t j = 0; j < rb; ++j)
-            if (!taken[j] && (best < 0 || zeta[i][j] > zeta[i][size_t(best)])) best = int(j);
-        if (best < 0) break;
-        taken[size_t(best)] = 1;
-        out.emplace_back(i, size_t(best));
-    }
-    return out;
-}
-
+// The reference, through the public functions, penalized by eq. B.7.
 double bruteForceFrom(const Sec& a, const Sec& b);
 
-// The rows of the chain with fewer rows are assigned; with as many in both, either way, the better.
+// The rows of the chain with fewer rows are paired (a when both have as many).
 double bruteForce(const Sec& a0, const Sec& b0)
 {
-    if (a0.rowCount() < b0.rowCount()) return bruteForceFrom(a0, b0);
-    if (a0.rowCount() > b0.rowCount()) return bruteForceFrom(b0, a0);
-    return std::max(bruteForceFrom(a0, b0), bruteForceFrom(b0, a0));
+    return a0.rowCount() <= b0.rowCount() ? bruteForceFrom(a0, b0) : bruteForceFrom(b0, a0);
 }
 
+// Every injective pairing of a's rows with b's rows; among those with the most eq. B.4 correspondences
+// (mutual best pairs), the longest LCS (README, Choices: no row of the smaller chain is left out).
 double bruteForceFrom(const Sec& a, const Sec& b)
 {
     const Matrix zeta = spatialSimilarityMatrix(compress(a), compress(b));
     const auto corr = rowCorrespondences(zeta);
-    const auto fixed = leftovers(zeta, corr);
-    std::vector<std::vector<std::pair<size_t, size_t>>> all;
+    const auto mutual = [&](size_t i, size_t j) { return std::count(corr[i].begin(), corr[i].end(), j) > 0; };
     std::vector<char> used(b.rowCount(), 0);
     std::vector<std::pair<size_t, size_t>> cur;
-    assignments(corr, 0, used, cur, all);
     size_t most = 0;
-    for (const auto& x : all)
-        most = std::max(most, x.size());
     double best = 0;
-    for (auto x : all) {
-        if (x.size() != most) continue;
-        x.insert(x.end(), fixed.begin(), fixed.end());
-        best = std::max(best, temporalSimilarity(temporalSimilarityMatrix(a, b, x)));
-    }
+    std::function<void(size_t, size_t)> go = [&](size_t i, size_t m) {
+        if (i == a.rowCount()) {
+            const double t = temporalSimilarity(temporalSimilarityMatrix(a, b, cur));
+            if (m > most) most = m, best = t;
+            else if (m == most) best = std::max(best, t);
+            return;
+        }
+        for (size_t j = 0; j < b.rowCount(); ++j)
+            if (!used[j]) {
+                used[j] = 1;
+                cur.emplace_back(i, j);
+                go(i + 1, m + (mutual(i, j) ? 1 : 0));
+                cur.pop_back();
+                used[j] = 0;
+            }
+    };
+    go(0, 0);
     return sizePenalized(best, a.rowCount(), a.columnCount(), b.rowCount(), b.columnCount(), 1);
 }
 

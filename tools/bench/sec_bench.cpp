@@ -37,8 +37,8 @@ std::pair<Sec, Sec> chainPair(std::mt19937& rng, int rows)
     return {Sec::fromStrings(r), Sec::fromStrings(o)};
 }
 
-// The exhaustive search: every maximum-cardinality assignment of the eq. B.4 correspondences
-// (equal row counts, every row with a correspondence in these chains), scored by eq. B.5-B.6.
+// The exhaustive search: every pairing of the rows (equal row counts here), of those with the most eq. B.4
+// correspondences the longest LCS (eq. B.5-B.6), as components/sec/README.md ("Choices") defines it.
 double exhaustive(const Sec& a, const Sec& b)
 {
     const auto corr = rowCorrespondences(spatialSimilarityMatrix(compress(a), compress(b)));
@@ -46,23 +46,22 @@ double exhaustive(const Sec& a, const Sec& b)
     std::vector<std::pair<size_t, size_t>> cur;
     double best = 0;
     size_t most = 0;
-    std::function<void(size_t)> go = [&](size_t i) {
-        if (i == corr.size()) {
-            if (cur.size() < most) return;
+    std::function<void(size_t, size_t)> go = [&](size_t i, size_t mutual) {
+        if (i == a.rowCount()) {
             const double t = temporalSimilarity(temporalSimilarityMatrix(a, b, cur));
-            best = cur.size() > most ? t : std::max(best, t);
-            most = cur.size();
+            if (mutual > most) most = mutual, best = t;
+            else if (mutual == most) best = std::max(best, t);
             return;
         }
-        for (size_t j : corr[i])
+        for (size_t j = 0; j < b.rowCount(); ++j)
             if (!used[j]) {
+                const bool m = std::find(corr[i].begin(), corr[i].end(), j) != corr[i].end();
                 used[j] = 1, cur.emplace_back(i, j);
-                go(i + 1);
+                go(i + 1, mutual + (m ? 1 : 0));
                 used[j] = 0, cur.pop_back();
             }
-        go(i + 1);
     };
-    go(0);
+    go(0, 0);
     return sizePenalized(best, a.rowCount(), a.columnCount(), b.rowCount(), b.columnCount(), 1);
 }
 

@@ -54,6 +54,9 @@ struct Workspace
     std::vector<char> used, visited, decided;
     std::vector<int> bounds;                      // per depth and candidate: an upper bound of its LCS
     std::vector<std::pair<int, uint32_t>> branch; // per depth: (LCS, candidate) of the row branched on
+    std::vector<uint64_t> filtered;               // per depth: the column matches the relation counts allow
+    std::vector<int> count_a, count_b;            // per column and relation: rows still to pair
+    std::vector<uint64_t> by;                     // countFilter's masks per relation and count
 };
 
 void compressInto(const Sec& s, std::vector<uint8_t>& codes, std::vector<uint32_t>& offsets)
@@ -76,12 +79,21 @@ void compressInto(const Sec& s, std::vector<uint8_t>& codes, std::vector<uint32_
 class AssignmentSearch
 {
   public:
-    AssignmentSearch(const Sec& a, bool x_is_a, size_t nx, size_t ny, size_t v, size_t k, size_t max_nodes,
-                     Workspace& ws)
-        : a_(a), x_is_a_(x_is_a), nx_(nx), ny_(ny), u_(a.columnCount()), v_(v), w_((v + 63) / 64), k_(k),
+    AssignmentSearch(const Sec& a, const Sec& b, bool x_is_a, size_t nx, size_t ny, size_t v, size_t k,
+                     size_t max_nodes, Workspace& ws)
+        : a_(a), b_(b), x_is_a_(x_is_a), nx_(nx), ny_(ny), u_(a.columnCount()), v_(v), w_((v + 63) / 64), k_(k),
           max_nodes_(max_nodes), target_(int(std::min(u_, v_))), ws_(ws)
     {
         ws_.levels.assign((nx_ + 1) * u_ * w_, 0);
+        ws_.filtered.assign((nx_ + 1) * u_ * w_, 0);
+        ws_.count_a.assign(u_ * 3, 0);
+        ws_.count_b.assign(v_ * 3, 0);
+        for (const auto& row : a_.rows)
+            for (size_t ci = 0; ci < u_; ++ci)
+                ++ws_.count_a[ci * 3 + size_t(relationIndex(row[ci]))];
+        for (const auto& row : b_.rows)
+            for (size_t cj = 0; cj < v_; ++cj)
+                ++ws_.count_b[cj * 3 + size_t(relationIndex(row[cj]))];
         for (size_t ci = 0; ci < u_; ++ci)
             for (size_t w = 0; w < w_; ++w)
                 ws_.levels[ci * w_ + w] = w + 1 < w_ || v_ % 64 == 0 ? ~uint64_t(0) : (uint64_t(1) << (v_ % 64)) - 1;
@@ -94,15 +106,6 @@ class AssignmentSearch
         for (size_t y = 0; y < ny_ && !duplicates_; ++y)
             duplicates_ = ws_.representative[y] != y;
         ws_.lcs_v.assign(w_, 0);
-    }
-
-    // A row of X paired with row y outside the search (a row without any mutual best, README Choices):
-    // the column matches start restricted by it, and the search leaves it alone.
-    void fix(size_t x, size_t y)
-    {
-        restrict(ws_.levels.data(), ws_.levels.data(), rowOfA(x, y), rowOfB(x, y));
-        ws_.decided[x] = 1;
-        ++fixed_;
     }
 
     void run() { search(0, 0, ws_.levels.data()); }
@@ -147,13 +150,15 @@ class AssignmentSearch
 
     void search(size_t depth, size_t matched, const uint64_t* e)
     {
+        // (e is replaced by its count-filtered copy below; every use after that is of the filtered one.)
         if (best_ == target_ || !complete_) return;
         if (++nodes_ > max_nodes_) {
             complete_ = false;
             return;
         }
-        const size_t remaining = nx_ - fixed_ - depth;
+        const size_t remaining = nx_ - depth;
         if (matched + remaining < k_) return; // only maximum-cardinality assignments (README, Choices)
+        if (remaining > 0) e = countFilter(e, depth);
         const int base = lcs(e);
         if (base <= best_) return;
         if (remaining == 0) {
@@ -162,31 +167,25 @@ class AssignmentSearch
             return;
         }
         const bool may_skip = matched + remaining - 1 >= k_;
-        // The bound of each undecided row: its best candidate's LCS (base when it may stay unmatched).
-        // A candidate's LCS only falls with depth, so one at most best_ above is not computed again.
+        // Branch on the undecided row with the fewest free options (its free candidates, and the rows it may
+        // be paired with when it may go without one); the count filter keeps `base` tight, so no per-row
+        // bounds are computed.
         const size_t nc = ws_.candidates.size();
-        const int* above = ws_.bounds.data() + depth * nc;
         int* here = ws_.bounds.data() + (depth + 1) * nc;
-        size_t pick = nx_;
-        int bound = base + 1;
-        for (size_t x = 0; x < nx_; ++x) {
+        size_t pick = nx_, fewest = std::numeric_limits<size_t>::max();
+        for (size_t x = 0; x < nx_ && fewest > 1; ++x) {
             if (ws_.decided[x]) continue;
-            int bx = may_skip ? base : -1;
             const uint32_t begin = ws_.candidate_offsets[x], end = ws_.candidate_offsets[x + 1];
-            for (uint32_t c = begin; c < end; ++c) {
-                here[c] = above[c];
-                if (bx >= base || above[c] <= best_) continue;
-                const uint32_t y = ws_.candidates[c];
-                if (ws_.used[y] || interchangeable(c, begin)) continue;
-                here[c] = lcs(e, &rowOfA(x, y), rowOfB(x, y));
-                bx = std::max(bx, here[c]);
-            }
-            if (bx <= best_) return; // no completion beats the best
-            if (bx < bound) {
-                bound = bx;
-                pick = x;
-            }
+            size_t options = 0;
+            for (uint32_t c = begin; c < end; ++c)
+                options += !ws_.used[ws_.candidates[c]];
+            // Rows it may be paired with instead: counted as one option (cheap; the branching tries them all).
+            if (may_skip || begin == end) ++options;
+            if (options == 0) return; // this row cannot be paired any more
+            if (options < fewest) fewest = options, pick = x;
         }
+        for (uint32_t c = ws_.candidate_offsets[pick]; c < ws_.candidate_offsets[pick + 1]; ++c)
+            here[c] = std::numeric_limits<int>::max();
         // Branch on `pick`: its candidates best first, then (if allowed) leaving it unmatched.
         std::pair<int, uint32_t>* br = ws_.branch.data() + depth * (ny_ + 1);
         size_t n = 0;
@@ -204,13 +203,104 @@ class AssignmentSearch
             const uint32_t y = br[t].second;
             ws_.used[y] = 1;
             ws_.assign[pick] = int(y);
+            countPair(pick, y, 1);
             restrict(e, next, rowOfA(pick, y), rowOfB(pick, y));
             search(depth + 1, matched + 1, next);
+            countPair(pick, y, -1);
             ws_.used[y] = 0;
             ws_.assign[pick] = -1;
         }
-        if (may_skip) search(depth + 1, matched, e); // `pick` left without a correspondence
+        if (may_skip || begin == end) {
+            // `pick` without a correspondence (none, or none left free in a maximum assignment). Choice
+            // (README): it is not omitted -- only the "extra rows" of a size difference are -- but paired with
+            // another free row of Y; every such row is tried and the longest LCS kept.
+            n = 0;
+            for (size_t y = 0; y < ny_; ++y)
+                if (pairable(pick, y)) br[n++] = {lcs(e, &rowOfA(pick, y), rowOfB(pick, y)), uint32_t(y)};
+            std::sort(br, br + n, [](const auto& l, const auto& r) { return l.first > r.first; });
+            for (size_t t = 0; t < n && br[t].first > best_; ++t) {
+                const uint32_t y = br[t].second;
+                ws_.used[y] = 1;
+                ws_.assign[pick] = int(y);
+                countPair(pick, y, 1);
+                restrict(e, next, rowOfA(pick, y), rowOfB(pick, y));
+                search(depth + 1, matched, next);
+                countPair(pick, y, -1);
+                ws_.used[y] = 0;
+                ws_.assign[pick] = -1;
+            }
+        }
         ws_.decided[pick] = 0;
+    }
+
+    // Row x of X paired with row y of Y (or undone): both leave (or rejoin) the rows still to pair.
+    void countPair(size_t x, size_t y, int delta)
+    {
+        const size_t ia = x_is_a_ ? x : y, jb = x_is_a_ ? y : x;
+        for (size_t ci = 0; ci < u_; ++ci)
+            ws_.count_a[ci * 3 + size_t(relationIndex(a_.rows[ia][ci]))] -= delta;
+        for (size_t cj = 0; cj < v_; ++cj)
+            ws_.count_b[cj * 3 + size_t(relationIndex(b_.rows[jb][cj]))] -= delta;
+    }
+
+    // Every row of X still undecided will be paired with a free row of Y, so columns ci of a and cj of b can
+    // only stay matched if, for each relation, the undecided rows of X holding it there are no more than
+    // the free rows of Y holding it there (Hall's condition for rows agreeing at (ci, cj)). Exact: it keeps
+    // every column match of every completion, and it tightens all bounds below this node.
+    // The counts (count_a per column of a, count_b per column of b) are kept up to date by pair/unpair.
+    const uint64_t* countFilter(const uint64_t* e, size_t depth)
+    {
+        uint64_t* out = ws_.filtered.data() + depth * u_ * w_;
+        // by[r][t]: the columns of b whose count of relation r allows t rows of a's side: at least t when
+        // the rows to pair are a's (x_is_a), at most t when they are b's. Set at the count, then spread.
+        const size_t top = std::max(a_.rowCount(), b_.rowCount());
+        ws_.by.assign(3 * (top + 1) * w_, 0);
+        for (size_t cj = 0; cj < v_; ++cj)
+            for (size_t r = 0; r < 3; ++r)
+                ws_.by[(r * (top + 1) + size_t(ws_.count_b[cj * 3 + r])) * w_ + cj / 64] |= uint64_t(1) << (cj % 64);
+        for (size_t r = 0; r < 3; ++r) {
+            uint64_t* m = ws_.by.data() + r * (top + 1) * w_;
+            if (x_is_a_) {
+                for (size_t t = top; t-- > 0;)
+                    for (size_t w = 0; w < w_; ++w)
+                        m[t * w_ + w] |= m[(t + 1) * w_ + w];
+            } else {
+                for (size_t t = 1; t <= top; ++t)
+                    for (size_t w = 0; w < w_; ++w)
+                        m[t * w_ + w] |= m[(t - 1) * w_ + w];
+            }
+        }
+        for (size_t ci = 0; ci < u_; ++ci) {
+            const int* ca = ws_.count_a.data() + ci * 3;
+            const uint64_t* m0 = ws_.by.data() + (0 * (top + 1) + size_t(ca[0])) * w_;
+            const uint64_t* m1 = ws_.by.data() + (1 * (top + 1) + size_t(ca[1])) * w_;
+            const uint64_t* m2 = ws_.by.data() + (2 * (top + 1) + size_t(ca[2])) * w_;
+            for (size_t w = 0; w < w_; ++w)
+                out[ci * w_ + w] = e[ci * w_ + w] & m0[w] & m1[w] & m2[w];
+        }
+        return out;
+    }
+
+    // A row y of Y that row x may be paired with outside its correspondences: free, not one of x's
+    // candidates (those are branched on as correspondences), and the first free one of rows with the same
+    // original row (the others give the same subtree).
+    bool pairable(size_t x, size_t y) const
+    {
+        if (ws_.used[y]) return false;
+        for (uint32_t c = ws_.candidate_offsets[x]; c < ws_.candidate_offsets[x + 1]; ++c)
+            if (ws_.candidates[c] == y) return false;
+        if (duplicates_)
+            for (size_t z = 0; z < y; ++z)
+                if (!ws_.used[z] && ws_.representative[z] == ws_.representative[y]) return false;
+        return true;
+    }
+    // The best LCS with x paired outside its correspondences (-1 when no row is left to pair with).
+    int pairedBound(const uint64_t* e, size_t x, int base) const
+    {
+        int best = -1;
+        for (size_t y = 0; y < ny_ && best < base; ++y)
+            if (pairable(x, y)) best = std::max(best, lcs(e, &rowOfA(x, y), rowOfB(x, y)));
+        return best;
     }
 
     // A free earlier candidate with the same original row gives the same subtree.
@@ -234,9 +324,9 @@ class AssignmentSearch
     }
 
     const Sec& a_;
+    const Sec& b_;
     bool x_is_a_;
     size_t nx_, ny_, u_, v_, w_, k_, max_nodes_;
-    size_t fixed_ = 0;
     int target_;
     Workspace& ws_;
     int best_ = -1;
@@ -313,30 +403,6 @@ size_t correspondenceStep(Workspace& ws, bool x_is_a, size_t nx, size_t ny, size
     return k;
 }
 
-// The rows of X with no mutual best candidate, each with the free row of Y (nobody's candidate) of
-// highest M (ties: the first), in row order, as long as free rows last.
-std::vector<std::pair<size_t, size_t>> leftoverPairs(const Workspace& ws, bool x_is_a, size_t nx, size_t ny, size_t rb)
-{
-    std::vector<char> taken(ny, 0);
-    for (uint32_t y : ws.candidates)
-        taken[y] = 1;
-    std::vector<std::pair<size_t, size_t>> pairs;
-    for (size_t x = 0; x < nx; ++x) {
-        if (ws.candidate_offsets[x + 1] > ws.candidate_offsets[x]) continue;
-        int best = -1;
-        double bestM = -1;
-        for (size_t y = 0; y < ny; ++y) {
-            if (taken[y]) continue;
-            const double m = ws.zeta[(x_is_a ? x : y) * rb + (x_is_a ? y : x)];
-            if (m > bestM) bestM = m, best = int(y);
-        }
-        if (best < 0) break;
-        taken[size_t(best)] = 1;
-        pairs.emplace_back(x, size_t(best));
-    }
-    return pairs;
-}
-
 // The interchangeable rows of Y and the column masks of b's rows the search restricts with.
 void prepareSearch(const Sec& a, const Sec& b, bool x_is_a, Workspace& ws)
 {
@@ -373,45 +439,24 @@ void compute(const Sec& a, const Sec& b, const SimilarityParams& p, Outcome& out
     static thread_local Workspace ws;
     spatialStep(a, b, ws);
     const size_t shorter = std::min(u, v);
-    // Eq. B.4: the mutual best correspondences, from the rows of the chain with fewer rows. With as many
-    // rows in both, the pairing of rows without correspondence below depends on which chain's rows are
-    // assigned: both are tried when it matters, the better kept, so that the measure stays symmetric.
-    bool first = true, tryOther = false;
-    for (const bool x_is_a : {ra <= rb, !(ra <= rb)}) {
-        if (!first && !tryOther) break;
-        const size_t nx = x_is_a ? ra : rb, ny = x_is_a ? rb : ra;
-        const size_t k = correspondenceStep(ws, x_is_a, nx, ny, rb);
-        prepareSearch(a, b, x_is_a, ws);
-        AssignmentSearch search(a, x_is_a, nx, ny, v, k, p.max_search_nodes, ws);
-        // Rows of X without any mutual best correspondence still take part in the column comparison:
-        // the paper omits only the "extra rows" of a size difference (appendix B, after eq. B.4). Each
-        // is paired, in row order, with the row of Y of highest M_{i,j} that is nobody's mutual best
-        // (ties: the first); without that pairing two chains whose only differing rows have no
-        // correspondence (putting: NT, taking: TN) compared as equal.
-        const std::vector<std::pair<size_t, size_t>> fixedPairs = leftoverPairs(ws, x_is_a, nx, ny, rb);
-        for (const auto& [x, y] : fixedPairs)
-            search.fix(x, y);
-        search.run();
-        // Eq. B.5-B.6: psi_temporal = (1/u) sum L_i, L_i = 100 for each LCS match of fully equal columns.
-        const double psi =
-            shorter == 0 ? (u == v ? 100 : 0) : 100.0 * double(std::max(search.best(), 0)) / double(shorter);
-        out.nodes += search.nodes();
-        out.complete = out.complete && search.complete();
-        if (first || psi > out.psi_temporal) {
-            out.psi_temporal = psi;
-            if (want_pairs) {
-                out.row_pairs.clear();
-                for (size_t x = 0; x < nx; ++x)
-                    if (ws.best_assign[x] >= 0)
-                        out.row_pairs.emplace_back(x_is_a ? x : size_t(ws.best_assign[x]),
-                                                   x_is_a ? size_t(ws.best_assign[x]) : x);
-                for (const auto& [x, y] : fixedPairs)
-                    out.row_pairs.emplace_back(x_is_a ? x : y, x_is_a ? y : x);
-                std::sort(out.row_pairs.begin(), out.row_pairs.end());
-            }
-        }
-        tryOther = first && ra == rb && !fixedPairs.empty();
-        first = false;
+    // Eq. B.4: the mutual best correspondences, from the rows of the chain with fewer rows (with as many
+    // rows in both, every row of either is paired, so the direction does not matter).
+    const bool x_is_a = ra <= rb;
+    const size_t nx = x_is_a ? ra : rb, ny = x_is_a ? rb : ra;
+    const size_t k = correspondenceStep(ws, x_is_a, nx, ny, rb);
+    prepareSearch(a, b, x_is_a, ws);
+    AssignmentSearch search(a, b, x_is_a, nx, ny, v, k, p.max_search_nodes, ws);
+    search.run();
+    // Eq. B.5-B.6: psi_temporal = (1/u) sum L_i, L_i = 100 for each LCS match of fully equal columns.
+    out.psi_temporal = shorter == 0 ? (u == v ? 100 : 0) : 100.0 * double(std::max(search.best(), 0)) / double(shorter);
+    out.nodes += search.nodes();
+    out.complete = out.complete && search.complete();
+    if (want_pairs) {
+        out.row_pairs.clear();
+        for (size_t x = 0; x < nx; ++x)
+            if (ws.best_assign[x] >= 0)
+                out.row_pairs.emplace_back(x_is_a ? x : size_t(ws.best_assign[x]), x_is_a ? size_t(ws.best_assign[x]) : x);
+        std::sort(out.row_pairs.begin(), out.row_pairs.end());
     }
     out.psi_final = sizePenalized(out.psi_temporal, ra, u, rb, v, p.penalty_rho); // eq. B.7
 }
