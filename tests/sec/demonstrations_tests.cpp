@@ -334,7 +334,7 @@ TEST_CASE("demonstrations: spurious segments and occlusions scale with the noise
     for (int level = 0; level <= 2; ++level) {
         GeneratorParams p;
         p.noise_level = level;
-        p.occlusions_per_s = 0.05; // above the default 0.03, for enough occlusions to compare
+        p.occlusions_per_s = 0.08; // above the default 0.03, for enough occlusions to compare
         for (const auto& d : trainingSet(41, p)) {
             spurious[level] += d.noise.spurious_segments;
             occluded[level] += d.noise.occlusions;

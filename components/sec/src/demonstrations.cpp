@@ -540,8 +540,13 @@ NoiseCounts addNoise(std::vector<SceneGraph>& frames, const GeneratorParams& p, 
         const int len =
             uniformInt(occ, p.occlusion_frames_min, std::max(p.occlusion_frames_min, p.occlusion_frames_max));
         const uint32_t id = pick(occ, occludable);
-        if (!frames[start].has(id)) continue;
-        for (size_t f = start; f < std::min(frames.size(), start + size_t(len)); ++f)
+        // An occlusion is a gap: the object is seen in the frame before and in the frame after it (one
+        // running into the end, or from the start, would be a disappearance or an appearance).
+        const size_t end = start + size_t(len);
+        if (start == 0 || end >= frames.size() || !frames[start - 1].has(id) || !frames[start].has(id) ||
+            !frames[end].has(id))
+            continue;
+        for (size_t f = start; f < end; ++f)
             removeSegment(frames[f], id);
         ++n.occlusions;
     }
