@@ -196,20 +196,9 @@ class AssignmentSearch
             br[n++] = {here[c] < std::numeric_limits<int>::max() ? here[c] : lcs(e, &rowOfA(pick, y), rowOfB(pick, y)),
                        y};
         }
-        std::sort(br, br + n, [](const auto& l, const auto& r) { return l.first > r.first; });
         uint64_t* next = ws_.levels.data() + (depth + 1) * u_ * w_;
         ws_.decided[pick] = 1;
-        for (size_t t = 0; t < n && br[t].first > best_; ++t) {
-            const uint32_t y = br[t].second;
-            ws_.used[y] = 1;
-            ws_.assign[pick] = int(y);
-            countPair(pick, y, 1);
-            restrict(e, next, rowOfA(pick, y), rowOfB(pick, y));
-            search(depth + 1, matched + 1, next);
-            countPair(pick, y, -1);
-            ws_.used[y] = 0;
-            ws_.assign[pick] = -1;
-        }
+        branchOn(pick, br, n, depth, matched + 1, e, next);
         if (may_skip || begin == end) {
             // `pick` without a correspondence (none, or none left free in a maximum assignment). Choice
             // (README): it is not omitted -- only the "extra rows" of a size difference are -- but paired with
@@ -217,20 +206,28 @@ class AssignmentSearch
             n = 0;
             for (size_t y = 0; y < ny_; ++y)
                 if (pairable(pick, y)) br[n++] = {lcs(e, &rowOfA(pick, y), rowOfB(pick, y)), uint32_t(y)};
-            std::sort(br, br + n, [](const auto& l, const auto& r) { return l.first > r.first; });
-            for (size_t t = 0; t < n && br[t].first > best_; ++t) {
-                const uint32_t y = br[t].second;
-                ws_.used[y] = 1;
-                ws_.assign[pick] = int(y);
-                countPair(pick, y, 1);
-                restrict(e, next, rowOfA(pick, y), rowOfB(pick, y));
-                search(depth + 1, matched, next);
-                countPair(pick, y, -1);
-                ws_.used[y] = 0;
-                ws_.assign[pick] = -1;
-            }
+            branchOn(pick, br, n, depth, matched, e, next);
         }
         ws_.decided[pick] = 0;
+    }
+
+    // `pick` paired with each of the n rows in br, best LCS first, while that can still beat the best;
+    // `matched` counts the correspondences after the pair.
+    void branchOn(size_t pick, std::pair<int, uint32_t>* br, size_t n, size_t depth, size_t matched, const uint64_t* e,
+                  uint64_t* next)
+    {
+        std::sort(br, br + n, [](const auto& l, const auto& r) { return l.first > r.first; });
+        for (size_t t = 0; t < n && br[t].first > best_; ++t) {
+            const uint32_t y = br[t].second;
+            ws_.used[y] = 1;
+            ws_.assign[pick] = int(y);
+            countPair(pick, y, 1);
+            restrict(e, next, rowOfA(pick, y), rowOfB(pick, y));
+            search(depth + 1, matched, next);
+            countPair(pick, y, -1);
+            ws_.used[y] = 0;
+            ws_.assign[pick] = -1;
+        }
     }
 
     // Row x of X paired with row y of Y (or undone): both leave (or rejoin) the rows still to pair.
