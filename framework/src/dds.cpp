@@ -8,7 +8,9 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <cstdlib>
+#include <unistd.h>
 #include <fstream>
 #include <stdexcept>
 
@@ -49,6 +51,23 @@ int resolveDomain(std::optional<int> cli, std::optional<int> scenario)
     return scenario.value_or(0);
 }
 
+namespace {
+
+// The participant id, which fixes the participant's ports (and shared-memory ports): from the process
+// id, not Fast DDS's lowest free one. A host restarted after SIGKILL otherwise gets the id of the host it
+// replaces, whose shared-memory port was left in an inconsistent state by the kill; the others then
+// never discovered it (restart_after_kill failed 3 of 15 runs: a known Fast DDS 2.x problem with
+// crashed processes' shared-memory ports). Ports stay within the domain's range and below 65536
+// (RTPS: 7400 + 250 domain + 10 + 2 id); Fast DDS moves on to free ports when these are taken.
+int participantIdFor(int domain)
+{
+    const int room = (65535 - 7400 - 250 * domain - 11) / 2;
+    const int ids = std::max(1, std::min(120, room + 1));
+    return static_cast<int>(::getpid() % ids);
+}
+
+} // namespace
+
 Participant::Participant(int domain, const std::string& profile, fdds::DomainParticipantListener* listener,
                          fdds::StatusMask mask, const std::string& name)
     : domain_(domain)
@@ -64,6 +83,7 @@ Participant::Participant(int domain, const std::string& profile, fdds::DomainPar
             throw std::runtime_error("no participant profile '" + profile + "' in " + qosFile());
         }
         if (!name.empty()) qos.name(name);
+        qos.wire_protocol().participant_id = participantIdFor(domain);
         participant_ = factory->create_participant(domain, qos, listener, mask);
     }
     if (!participant_) {
