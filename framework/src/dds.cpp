@@ -9,6 +9,7 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdlib>
 #include <unistd.h>
 #include <fstream>
@@ -61,9 +62,12 @@ namespace {
 // (RTPS: 7400 + 250 domain + 10 + 2 id); Fast DDS moves on to free ports when these are taken.
 int participantIdFor(int domain)
 {
+    // Several participants of one process (tests, tools) get successive ids: an id is part of the GUID
+    // prefix, which must differ between them.
+    static std::atomic<int> created{0};
     const int room = (65535 - 7400 - 250 * domain - 11) / 2;
     const int ids = std::max(1, std::min(120, room + 1));
-    return static_cast<int>(::getpid() % ids);
+    return static_cast<int>((::getpid() + created++) % ids);
 }
 
 } // namespace
