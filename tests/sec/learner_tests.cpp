@@ -169,7 +169,7 @@ TEST_CASE("appendix C: the walk ends where more samples ended than go on")
     m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 1));
     m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 2));
     CHECK(m.commonRows() == std::vector<size_t>{0, 1});
-    CHECK(m.ends() == EndCounts{{4, 3}}); // states AN NN TT NT AA ...: AA is state 4
+    CHECK(m.ends() == StateCounts{{4, 3}}); // states AN NN TT NT AA ...: AA is state 4
     // At AA, 3 ended against 1 going on: the walk ends there.
     CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"});
     // Without the end counts (a model file without "stop" lines) the walk follows the third sample on.

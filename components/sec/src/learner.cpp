@@ -55,7 +55,7 @@ SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample
 
 SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
                              std::vector<std::vector<Relation>> states, TransitionCounts transitions,
-                             EndCounts ends, EndCounts starts)
+                             StateCounts ends, StateCounts starts)
 {
     if (samples.empty()) throw std::invalid_argument("model " + std::to_string(label) + " has no samples");
     if (rows.empty() || states.empty())
@@ -453,7 +453,7 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
     std::vector<ModelRow> rows;
     std::vector<std::vector<Relation>> states;
     TransitionCounts transitions;
-    EndCounts ends, starts;
+    StateCounts ends, starts;
     std::vector<std::string> w;
     while (reader.next(w)) {
         if (w[0] == "samples") {

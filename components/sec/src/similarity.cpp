@@ -52,7 +52,6 @@ struct Workspace
     std::vector<uint32_t> representative; // first row of the other chain with the same original row
     std::vector<int> assign, best_assign, match_of_other;
     std::vector<char> used, visited, decided;
-    std::vector<int> bounds;                      // per depth and candidate: an upper bound of its LCS
     std::vector<std::pair<int, uint32_t>> branch; // per depth: (LCS, candidate) of the row branched on
     std::vector<uint64_t> filtered;               // per depth: the column matches the relation counts allow
     std::vector<int> count_a, count_b;            // per column and relation: rows still to pair
@@ -71,11 +70,11 @@ void compressInto(const Sec& s, std::vector<uint8_t>& codes, std::vector<uint32_
     }
 }
 
-// The search over the maximum-cardinality assignments of the tied correspondences (eq. B.4), the
-// rows of the chain with fewer rows ("X") to rows of the other ("Y"), for the longest LCS of fully
-// equal columns (eq. B.5-B.6). Branch and bound: each further row only removes column matches, so the
-// LCS after the best choice for any one undecided row bounds every completion; the search branches on
-// the row whose bound is lowest (fail first) and tries its candidates best first.
+// The search over the pairings of the rows of the chain with fewer rows ("X") with rows of the other
+// ("Y") that hold the most eq. B.4 correspondences, for the longest LCS of fully equal columns (eq.
+// B.5-B.6). Branch and bound: each further pair only removes column matches, and the relation counts of
+// the rows still to pair remove more (countFilter), so the LCS at a node bounds every completion; the
+// search branches on the row with the fewest free options and tries them best first.
 class AssignmentSearch
 {
   public:
@@ -101,8 +100,6 @@ class AssignmentSearch
         ws_.best_assign.assign(nx_, -1);
         ws_.decided.assign(nx_, 0);
         ws_.branch.resize((nx_ + 1) * (ny_ + 1));
-        const size_t candidates = ws_.candidates.size();
-        ws_.bounds.assign((nx_ + 1) * candidates, std::numeric_limits<int>::max());
         for (size_t y = 0; y < ny_ && !duplicates_; ++y)
             duplicates_ = ws_.representative[y] != y;
         ws_.lcs_v.assign(w_, 0);
@@ -170,8 +167,6 @@ class AssignmentSearch
         // Branch on the undecided row with the fewest free options (its free candidates, and the rows it may
         // be paired with when it may go without one); the count filter keeps `base` tight, so no per-row
         // bounds are computed.
-        const size_t nc = ws_.candidates.size();
-        int* here = ws_.bounds.data() + (depth + 1) * nc;
         size_t pick = nx_, fewest = std::numeric_limits<size_t>::max();
         for (size_t x = 0; x < nx_ && fewest > 1; ++x) {
             if (ws_.decided[x]) continue;
@@ -184,17 +179,14 @@ class AssignmentSearch
             if (options == 0) return; // this row cannot be paired any more
             if (options < fewest) fewest = options, pick = x;
         }
-        for (uint32_t c = ws_.candidate_offsets[pick]; c < ws_.candidate_offsets[pick + 1]; ++c)
-            here[c] = std::numeric_limits<int>::max();
-        // Branch on `pick`: its candidates best first, then (if allowed) leaving it unmatched.
+        // Branch on `pick`: its free candidates, then (if allowed) the other free rows.
         std::pair<int, uint32_t>* br = ws_.branch.data() + depth * (ny_ + 1);
         size_t n = 0;
         const uint32_t begin = ws_.candidate_offsets[pick], end = ws_.candidate_offsets[pick + 1];
         for (uint32_t c = begin; c < end; ++c) {
             const uint32_t y = ws_.candidates[c];
-            if (ws_.used[y] || here[c] <= best_ || interchangeable(c, begin)) continue;
-            br[n++] = {here[c] < std::numeric_limits<int>::max() ? here[c] : lcs(e, &rowOfA(pick, y), rowOfB(pick, y)),
-                       y};
+            if (ws_.used[y] || interchangeable(c, begin)) continue;
+            br[n++] = {lcs(e, &rowOfA(pick, y), rowOfB(pick, y)), y};
         }
         uint64_t* next = ws_.levels.data() + (depth + 1) * u_ * w_;
         ws_.decided[pick] = 1;
@@ -243,7 +235,7 @@ class AssignmentSearch
     // Every row of X still undecided will be paired with a free row of Y, so columns ci of a and cj of b can
     // only stay matched if, for each relation, the undecided rows of X holding it there are no more than
     // the free rows of Y holding it there (Hall's condition for rows agreeing at (ci, cj)). Exact: it keeps
-    // every column match of every completion, and it tightens all bounds below this node.
+    // every column match of every completion, and it tightens the bound (the LCS) at this node and below.
     // The counts (count_a per column of a, count_b per column of b) are kept up to date by pair/unpair.
     const uint64_t* countFilter(const uint64_t* e, size_t depth)
     {
@@ -291,15 +283,6 @@ class AssignmentSearch
                 if (!ws_.used[z] && ws_.representative[z] == ws_.representative[y]) return false;
         return true;
     }
-    // The best LCS with x paired outside its correspondences (-1 when no row is left to pair with).
-    int pairedBound(const uint64_t* e, size_t x, int base) const
-    {
-        int best = -1;
-        for (size_t y = 0; y < ny_ && best < base; ++y)
-            if (pairable(x, y)) best = std::max(best, lcs(e, &rowOfA(x, y), rowOfB(x, y)));
-        return best;
-    }
-
     // A free earlier candidate with the same original row gives the same subtree.
     bool interchangeable(uint32_t c, uint32_t begin) const
     {

@@ -40,7 +40,7 @@ using TransitionCounts = std::map<std::pair<size_t, size_t>, uint64_t>;
 // How many samples started / ended in each state (by state index): the walk of eq. C.3-C.4 starts in
 // the state most samples started in and ends in a state where more samples ended than go on by its
 // most probable transition (LEARNING.md).
-using EndCounts = std::map<size_t, uint64_t>;
+using StateCounts = std::map<size_t, uint64_t>;
 
 // A model SEC with everything Appendix C keeps: rows with weights (C.1), the states S_m (C.2) as
 // columns over all of the model's rows (Absent where a sample lacked the row), the transition counts,
@@ -54,7 +54,7 @@ class SecModel
     // From saved parts; throws std::invalid_argument naming what is inconsistent.
     static SecModel fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
                               std::vector<std::vector<Relation>> states, TransitionCounts transitions,
-                              EndCounts ends = {}, EndCounts starts = {});
+                              StateCounts ends = {}, StateCounts starts = {});
 
     // Appendix C: update this model with `other` (a new sample's model, or a whole model being merged):
     // rows matched one to one by equal collapsed relations add their weights, the others are appended;
@@ -68,8 +68,8 @@ class SecModel
     const std::vector<ModelRow>& rows() const { return rows_; }
     const std::vector<std::vector<Relation>>& states() const { return states_; }
     const TransitionCounts& transitions() const { return transitions_; }
-    const EndCounts& ends() const { return ends_; }
-    const EndCounts& starts() const { return starts_; }
+    const StateCounts& ends() const { return ends_; }
+    const StateCounts& starts() const { return starts_; }
 
     // Appendix C: "Common rows are then those with weights higher than |W|/2", |W| read as the number of
     // samples; a row at exactly half keeps its status (see LEARNING.md); when none is common, the rows of
@@ -87,8 +87,8 @@ class SecModel
     std::vector<ModelRow> rows_;
     std::vector<std::vector<Relation>> states_;
     TransitionCounts transitions_;
-    EndCounts ends_;
-    EndCounts starts_;
+    StateCounts ends_;
+    StateCounts starts_;
     Sec sec_;
 };
 
