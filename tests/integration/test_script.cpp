@@ -77,3 +77,31 @@ TEST_CASE("smx test: a failing expectation exits 1, says why, and the JUnit XML 
     CHECK(xml.find("<skipped") != std::string::npos);
     fs::remove_all(dir);
 }
+
+TEST_CASE("smx test: a watch's every holds for the messages that meet its where, not for the others")
+{
+    const auto script = [](const std::string& second) {
+        return "name: where_every\n"
+               "steps:\n"
+               "  - watch: {topic: /it/labels, as: firsts, type: SecLabel, where: {label: 1}, every: {models: {ge: 1}}}\n"
+               "  - publish: {topic: /it/labels, type: SecLabel, data: {label: 2, models: 0}}\n"
+               "  - publish: {topic: /it/labels, type: SecLabel, data: {label: 1, models: " +
+               second +
+               "}}\n"
+               "  - expect: {watch: firsts, count: {eq: 1}, within: 5}\n";
+    };
+    // label 2 with models 0 is not one of the watched messages: it does not fail every.
+    const std::string ok = writeScript("where_every_ok", script("3"));
+    const auto r = runCommand({SMX_BIN, "test", ok + "/script.yaml"});
+    INFO(r.out);
+    CHECK(r.exitCode == 0);
+    CHECK(r.out.find("4 steps, 4 passed, 0 failed") != std::string::npos);
+    fs::remove_all(ok);
+    // A watched message against every fails the expectation and is named.
+    const std::string bad = writeScript("where_every_bad", script("0"));
+    const auto f = runCommand({SMX_BIN, "test", bad + "/script.yaml"});
+    INFO(f.out);
+    CHECK(f.exitCode == 1);
+    CHECK(f.out.find("models = 0, expected ge 1") != std::string::npos);
+    fs::remove_all(bad);
+}

@@ -83,7 +83,9 @@ void Watch::onSample(const void* sample)
             std::string why;
             if (!msgyaml::matches(field(cdr, sample, path), c.second, path, &why)) counted = false;
         }
+        // `every` holds for the messages that meet `where` (all of them without a `where`).
         for (const auto& c : spec_.every) {
+            if (!counted) break;
             const std::string path = c.first.as<std::string>();
             std::string why;
             if (!msgyaml::matches(field(cdr, sample, path), c.second, path, &why) && mismatch.empty()) {
