@@ -24,7 +24,9 @@ double lookupSimilarity(const Sec& a, const Sec& b)
 {
     static const std::map<std::pair<std::string, std::string>, double> table = {
         {{"NTN", "ATA"}, 80}, {{"NTN", "ANA"}, 30},  {{"ATA", "ANA"}, 30},
-        {{"NTN", "TNT"}, 20}, {{"NTNA", "NTN"}, 95}, {{"NTNA", "TNT"}, 85},
+        {{"NTN", "TNT"}, 20}, {{"NTNA", "NTN"}, 95}, {{"NTNA", "TNT"}, 85}, {{"ATN", "NTN"}, 60},
+        {{"ATN", "ATA"}, 60}, {{"ATN", "ANA"}, 60},  {{"TNA", "NTN"}, 60},  {{"TNA", "ATA"}, 60},
+        {{"TNA", "ANA"}, 60}, {{"TAT", "ATN"}, 85},  {{"TAT", "TNA"}, 90},
     };
     const std::string ka = collapsedRow(a.rows.at(0)), kb = collapsedRow(b.rows.at(0));
     if (ka == kb) return 100;
@@ -90,6 +92,27 @@ TEST_CASE("appendix C: a new model is its sample -- weights 1, distinct columns 
     CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTN", "NNTN"});
     CHECK(m.sec().pairs == std::vector<std::pair<uint32_t, uint32_t>>{{1, 2}, {2, 3}});
     CHECK_THROWS_WITH(SecModel::fromSample(Sec{}, 1, 3), Catch::Contains("sample 3 is empty"));
+}
+
+TEST_CASE("appendix C: a new model gives its sample back where the sample returns to a state")
+{
+    // Rows "ANTTTNTNA" and "ANNTNNNNA": states s0 = AA, s1 = NN, s2 = TN, s3 = TT, the sample's path
+    // s0 s1 s2 s3 s2 s1 s2 s1 s0. Counts: s1 -> s2 2, s2 -> s1 2, s2 -> s3 1, the others 1. The walk of
+    // C.3-C.4 goes from s2 to s1 (2 > 1) and never sees s3: s0 s1 s2 s1 s2 s1 s0. Appendix C: a new
+    // model's states are "directly equal to the states of xi_n".
+    const Sec sample = Sec::fromStrings({"ANTTTNTNA", "ANNTNNNNA"}, {{1, 2}, {1, 3}});
+    const SecModel m = SecModel::fromSample(sample, 1, 0);
+    CHECK(m.samplePath() == std::vector<size_t>{0, 1, 2, 3, 2, 1, 2, 1, 0});
+    CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTTTNTNA", "ANNTNNNNA"});
+    // The same parts without the path: the walk.
+    const SecModel walked =
+        SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions(), m.ends(), m.starts());
+    CHECK(walked.sec().toStrings() == std::vector<std::string>{"ANTNTNA", "ANNNNNA"});
+    // A second sample: the path is gone, the walk counts.
+    SecModel two = m;
+    two.absorb(SecModel::fromSample(sample, 2, 1));
+    CHECK(two.samplePath().empty());
+    CHECK(two.sec().toStrings() == walked.sec().toStrings());
 }
 
 TEST_CASE("appendix C: weights, re-sorted rows, states and the refined model, worked by hand")
@@ -248,7 +271,16 @@ TEST_CASE("appendix C: merging a model into another adds its weights, transition
     CHECK(a.sec().toStrings() == std::vector<std::string>{"ATTNN", "ANTTN"});
 }
 
-TEST_CASE("learner: Fig. 3 -- new models, tau, a merge when tau drops, a sample joining its model")
+// Fig. 3's first three samples and two more that bring tau below the 80 % of the first two.
+SecLearner figureThreeLearner()
+{
+    SecLearner learner(lookupSimilarity);
+    for (const char* key : {"NTN", "ATA", "ANA", "ATN", "TNA"})
+        learner.learn(chain({key}));
+    return learner;
+}
+
+TEST_CASE("learner: Fig. 3 -- new models, tau, a merge when tau drops")
 {
     SecLearner learner(lookupSimilarity);
     CHECK(learner.tau() == 100);
@@ -259,57 +291,70 @@ TEST_CASE("learner: Fig. 3 -- new models, tau, a merge when tau drops, a sample 
     CHECK(r.label == 1);
     CHECK(r.tau == 100);
     CHECK(r.model_count == 1);
-    // 2: 80 % to model 1; zeta over model and sample: 100, 80, 100 -> tau = 280/3 = 93.3 > 80: new model 2.
+    // 2: 80 % to model 1 (the gray box); zeta over model and sample: 100, 80, 100 -> k* = 9, tau = 100
+    // (the two 100 right of it; the paper: 90) > 80: new model 2.
     r = learner.learn(chain({"ATA"}));
     CHECK(r.new_model);
     CHECK(r.label == 2);
     CHECK(r.best_similarity == 80);
-    CHECK(r.tau == Approx(280.0 / 3));
+    CHECK(r.tau == 100);
     CHECK(r.model_count == 2);
-    // 3: 30 % to both; zeta = {{100, 80, 30}, {80, 100, 30}, {30, 30, 100}}: tau = 440/6 = 73.3 (the
-    // threshold test): models 1 and 2 (80 > 73.3) merge, 2 into 1 (equal sample counts, the newer goes);
-    // the sample is 30 % to the merged model: new model 3.
+    // 3: 30 % to both; zeta = {{100, 80, 30}, {80, 100, 30}, {30, 30, 100}}: k* = 4, tau = 95 (the
+    // threshold test): no merge yet, new model 3.
     r = learner.learn(chain({"ANA"}));
-    CHECK(r.tau == Approx(440.0 / 6));
+    CHECK(r.tau == Approx(95));
     CHECK(r.k_star == 4);
-    CHECK(r.merged_labels == std::vector<uint64_t>{2});
+    CHECK(r.merged_labels.empty());
     CHECK(r.new_model);
     CHECK(r.label == 3);
-    CHECK(r.model_count == 2);
+    // 4: ATN, 60 % to all three. Ten values: 100 (x4), 80, 30 (x2), 60 (x3): h4 = .2, h7 = .3, h9 = .1,
+    // h10 = .4, mu_T = 7.8. k = 4..6: (1.56 - .8)^2 / .16 = 3.61; k = 7, 8: (3.9 - 2.9)^2 / .25 = 4.0;
+    // k = 9: (4.68 - 3.8)^2 / .24 = 3.23 -> k* = 7, tau = (80 + 400) / 5 = 96: new model 4.
+    r = learner.learn(chain({"ATN"}));
+    CHECK(r.k_star == 7);
+    CHECK(r.tau == Approx(96));
+    CHECK(r.new_model);
+    CHECK(r.label == 4);
+    // 5: TNA, 60 % to the first three, 10 % to ATN. Fifteen values: 100 (x5), 80, 60 (x6), 30 (x2), 10:
+    // h2 = 1, h4 = 2, h7 = 6, h9 = 1, h10 = 5 (/15), mu_T = 111/15 = 7.4. k = 2, 3: 2.08; k = 4..6:
+    // omega = .2, mu = 10/15: (1.48 - .667)^2 / .16 = 4.13; k = 7, 8: omega = .6, mu = 52/15:
+    // (4.44 - 3.467)^2 / .24 = 3.95; k = 9: 3.38 -> k* = 4, tau = (6 * 60 + 80 + 5 * 100) / 12 = 78.3.
+    // Tau has dropped below 80 (the purple box): models 1 and 2 merge, 2 into 1 (equal sample counts, the
+    // newer goes); the sample is 60 % to the merged model: new model 5.
+    r = learner.learn(chain({"TNA"}));
+    CHECK(r.k_star == 4);
+    CHECK(r.tau == Approx(940.0 / 12));
+    CHECK(r.merged_labels == std::vector<uint64_t>{2});
+    CHECK(r.new_model);
+    CHECK(r.label == 5);
+    CHECK(r.model_count == 4);
     CHECK(learner.labelOfSample(1) == 1); // sample 1 switched from cluster 2 to 1 (Fig. 6)
-    REQUIRE(learner.models().size() == 2);
+    REQUIRE(learner.models().size() == 4);
     CHECK(learner.models()[0].samples() == std::vector<uint64_t>{0, 1});
     // Disjoint rows, both exactly 2/2: the kept model's NTN stays common, ATA (new to it) does not.
     CHECK(learner.models()[0].sec().toStrings() == std::vector<std::string>{"NTN"});
-    // 4: 100 % to model 1, 30 % to model 3; zeta values 100 (x4), 30 (x2): h4 = 1/3, h10 = 2/3, k* = 4,
-    // tau = (400 + 60) / 6 = 76.7; 100 > 76.7: joins label 1. Now NTN has weight 2 > 3/2 and ATA 1 < 1.5.
-    r = learner.learn(chain({"NTN"}));
-    CHECK(r.tau == Approx(460.0 / 6));
-    CHECK_FALSE(r.new_model);
-    CHECK(r.label == 1);
-    CHECK(r.best_similarity == 100);
-    CHECK(r.merged_labels.empty());
-    CHECK(r.model_count == 2);
-    CHECK(learner.models()[0].sec().toStrings() == std::vector<std::string>{"NTN"});
-    CHECK(learner.modelSimilarities() == SimilarityMatrix{{100, 30}, {30, 100}});
+    CHECK(learner.modelSimilarities() ==
+          SimilarityMatrix{{100, 30, 60, 60}, {30, 100, 60, 60}, {60, 60, 100, 10}, {60, 60, 10, 100}});
     CHECK_THROWS_AS(learner.labelOfSample(9), std::out_of_range);
 }
 
 TEST_CASE("learner: a sample above tau for two models joins the most similar one")
 {
-    SecLearner learner(lookupSimilarity);
-    learner.learn(chain({"NTN"}));
-    // TNT 20 % to NTN: 100, 20, 100 -> h3 = 1/3, h10 = 2/3, tau = 220/3 = 73.3: new model 2.
-    CHECK(learner.learn(chain({"TNT"})).label == 2);
-    // NTNA: 95 % to NTN, 85 % to TNT. Values 100, 20, 95, 100, 85, 100: h3 = 1/6, h9 = 1/6, h10 = 4/6,
-    // mu_T = 52/6; k = 3..8: (52/36 - 3/6)^2 / (5/36) = 6.42; k = 9: (52/18 - 2)^2 / (2/9) = 3.56 -> k* = 3,
-    // tau = 500/6 = 83.3. Both 95 and 85 are above; the sample joins model 1.
-    const SampleReport r = learner.learn(chain({"NTNA"}));
-    CHECK(r.tau == Approx(500.0 / 6));
-    CHECK(r.label == 1);
-    CHECK(r.best_similarity == 95);
-    CHECK(learner.models()[0].sampleCount() == 2);
-    CHECK(learner.models()[1].sampleCount() == 1);
+    SecLearner learner = figureThreeLearner();
+    // TAT: 85 % to ATN (model 4), 90 % to TNA (model 5), 10 % to models 1 and 3. Fifteen values: 100 (x5),
+    // 90, 85, 60 (x4), 30, 10 (x3): h2 = 3, h4 = 1, h7 = 4, h9 = 1, h10 = 6 (/15), mu_T = 107/15.
+    // k = 2, 3: omega = .2, mu = .4: (1.427 - .4)^2 / .16 = 6.59; k = 4..6: omega = 4/15, mu = 10/15:
+    // (1.902 - .667)^2 / .196 = 7.81; k = 7, 8: omega = 8/15, mu = 38/15: (3.804 - 2.533)^2 / .249 =
+    // 6.49; k = 9: 5.48 -> k* = 4, tau = (4 * 60 + 85 + 90 + 5 * 100) / 11 = 915 / 11 = 83.2. Both 90 and
+    // 85 are above: the sample joins model 5, the most similar.
+    const SampleReport r = learner.learn(chain({"TAT"}));
+    CHECK(r.k_star == 4);
+    CHECK(r.tau == Approx(915.0 / 11));
+    CHECK(r.label == 5);
+    CHECK(r.best_similarity == 90);
+    CHECK(r.merged_labels.empty());
+    CHECK(learner.models()[3].sampleCount() == 2);
+    CHECK(learner.models()[2].sampleCount() == 1);
 }
 
 TEST_CASE("learner: models saved and loaded, learning continues as without the round trip")
@@ -337,6 +382,7 @@ TEST_CASE("learner: models saved and loaded, learning continues as without the r
         CHECK(x.transitions() == y.transitions());
         CHECK(x.ends() == y.ends());
         CHECK(x.starts() == y.starts());
+        CHECK(x.samplePath() == y.samplePath());
         CHECK(x.sec().str() == y.sec().str());
     }
     CHECK(a.modelSimilarities() == b.modelSimilarities());
@@ -344,9 +390,10 @@ TEST_CASE("learner: models saved and loaded, learning continues as without the r
     const SampleReport ra = a.learn(chain({"TNT"})), rb = b.learn(chain({"TNT"}));
     CHECK(rb.sample == 4);
     CHECK(rb.label == ra.label);
-    // TNT is 20 % to model 1, 10 % to model 3; values 100, 30, 20, 100, 10, 100: k* = 4 (sigma^2 = 12.25
-    // against 8.0 at k = 3), tau = (30 + 300) / 4 = 82.5: a new model, label 4 -- labels continue after 3.
-    CHECK(rb.tau == Approx(82.5));
+    // Models NTN (2 samples), ATA, ANA. TNT is 20 % to NTN, 10 % to the others; values 100 (x4), 80,
+    // 30 (x2), 20, 10 (x2): k* = 4 (sigma^2 = 11.56 against 8.64 at k = 9 and 7.09 at k = 3), tau =
+    // (80 + 400) / 5 = 96: a new model, label 4 -- labels continue after 3.
+    CHECK(rb.tau == Approx(96));
     CHECK(rb.label == 4);
     CHECK(rb.tau == ra.tau);
     CHECK(rb.model_count == ra.model_count);
@@ -376,6 +423,10 @@ TEST_CASE("learner: a bad model file is refused naming the file and the line")
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":6: row status 'often' is neither 'common' nor 'rare'"));
     writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN common\nstate N\nstop 3 1\nend\n");
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":9: model 1 end in state 3 names no state or counts 0"));
+    writeFile(path, head + "model 1\nsamples 0 1\nrow 2 1 2 NTN\nstate N\nstate T\npath 0 1 0\nend\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":10: model 1 has a path but 2 samples"));
+    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate N\npath 0 4\nend\n");
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":9: model 1 path names state 4 of 1"));
     writeFile(path, head + "model 1\nsamples 5\nrow 1 1 2 NTN\nstate N\nend\n");
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":8: sample 5 is not below next_sample"));
     std::remove(path.c_str());
@@ -388,6 +439,8 @@ TEST_CASE("classifier: the most similar model above the static threshold 72, els
     SecLearner learner(lookupSimilarity);
     for (const char* key : {"NTN", "ANA", "NTN"})
         learner.learn(chain({key}));
+    // The second NTN: values 100, 30, 100, 100, 30, 100 -> k* = 4, tau = 100 (only 100s right of it). A
+    // similarity of 100 counts as above a tau of 100 (LEARNING.md): it joins instead of starting a twin.
     REQUIRE(learner.models().size() == 2); // NTN with 2 samples, ANA with 1
     const SecClassifier all = SecClassifier::fromModels(learner.models(), lookupSimilarity);
     CHECK(all.classes().size() == 2);

@@ -52,32 +52,34 @@ TEST_CASE("threshold: Otsu's k* and tau worked by hand (eq. 5-10)")
     CHECK(betweenClassVariance(h, 9) == Approx(169.0 / 36));
     CHECK(betweenClassVariance(h, 2) == 0);
     CHECK(otsuThreshold(h) == 4);
-    // Eq. 10 from bin k* = 4 on: every value, (3 * 100 + 80 + 2 * 30) / 6 = 440/6 = 73.33 -- below 80, so
-    // m1 and m2 merge as in Fig. 3's purple box ("tau drops below 80").
-    CHECK(tauRightOf(kThree, 4) == Approx(440.0 / 6));
+    // Eq. 10, the values right of bin k* = 4 (bins 5..10): (80 + 3 * 100) / 4 = 95. (Read from bin k* on,
+    // the two 30s would count too: 440 / 6 = 73.3 -- LEARNING.md, "Threshold".)
+    CHECK(tauRightOf(kThree, 4) == Approx(95));
+    CHECK(tauRightOf(kThree, 3) == Approx(440.0 / 6));
     const Threshold t = computeThreshold(kThree);
     CHECK(t.k_star == 4);
-    CHECK(t.tau == Approx(440.0 / 6));
+    CHECK(t.tau == Approx(95));
 }
 
-TEST_CASE("threshold: the values in bin k* count for tau, those left of it do not")
+TEST_CASE("threshold: only the values right of bin k* count for tau, not those in it")
 {
     // Four models, off-diagonal 90 (0,1), 60 (0,2), 20 (0,3), 95 (1,2), 62 (1,3), 64 (2,3).
     // Bins: 20 -> 3; 60, 62, 64 -> 7; 90, 95 and the four 100 -> 10. eta = 10: h3 = .1, h7 = .3, h10 = .6.
     // mu_T = .3 + 2.1 + 6 = 8.4.
     // k = 3..6: omega = .1, mu = .3: (.84 - .3)^2 / (.1 * .9) = .2916 / .09 = 3.24.
     // k = 7..9: omega = .4, mu = 2.4: (3.36 - 2.4)^2 / (.4 * .6) = .9216 / .24 = 3.84  -> k* = 7.
-    // tau = (60 + 62 + 64 + 90 + 95 + 4 * 100) / 9 = 771 / 9 = 85.667 (without bin 7 it would be 97.5,
-    // with the 20 it would be 79.1).
+    // tau = the values right of bin 7: (90 + 95 + 4 * 100) / 6 = 585 / 6 = 97.5 (with bin 7 it would be
+    // 771 / 9 = 85.7, with the 20 too 79.1).
     const SimilarityMatrix z = {{100, 90, 60, 20}, {90, 100, 95, 62}, {60, 95, 100, 64}, {20, 62, 64, 100}};
     const Threshold t = computeThreshold(z);
     CHECK(betweenClassVariance(t.histogram, 3) == Approx(3.24));
     CHECK(betweenClassVariance(t.histogram, 7) == Approx(3.84));
     CHECK(t.k_star == 7);
-    CHECK(t.tau == Approx(771.0 / 9));
+    CHECK(t.tau == Approx(97.5));
+    CHECK(t.tau != Approx(771.0 / 9));
 }
 
-TEST_CASE("threshold: degenerate matrices; one model is 100, two models 80 % alike give 93.3")
+TEST_CASE("threshold: degenerate matrices; one model is 100, two models 80 % alike give 100")
 {
     // Empty: the initial tau of Fig. 4 (c).
     CHECK(computeThreshold({}).tau == 100);
@@ -87,11 +89,14 @@ TEST_CASE("threshold: degenerate matrices; one model is 100, two models 80 % ali
     CHECK(one.k_star == 10);
     CHECK(one.tau == 100);
     // Fig. 3's gray box (paper: "80 % ... less than tau estimated as 90 %"): 100, 80, 100 -> h9 = 1/3,
-    // h10 = 2/3; only k = 9 is defined, k* = 9, tau = (80 + 200) / 3 = 93.33.
+    // h10 = 2/3; only k = 9 is defined, k* = 9, tau = the two 100 right of it = 100: the second sample
+    // starts a model, as in the paper.
     const Threshold two = computeThreshold({{100, 80}, {80, 100}});
     CHECK(two.k_star == 9);
-    CHECK(two.tau == Approx(280.0 / 3));
-    // Every value in bin 10 but not all 100: the mean of them all.
-    CHECK(computeThreshold({{100, 95}, {95, 100}}).tau == Approx(295.0 / 3));
+    CHECK(two.tau == 100);
+    // Every value in bin 10 but not all 100: k* = 10, nothing right of it: the mean of bin 10.
+    const Threshold close = computeThreshold({{100, 95}, {95, 100}});
+    CHECK(close.k_star == 10);
+    CHECK(close.tau == Approx(295.0 / 3));
     CHECK_THROWS(otsuThreshold(std::vector<double>(10, 0.0)));
 }

@@ -46,6 +46,7 @@ SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample
             column.push_back(row[j]);
         const size_t s = findOrAppend(m.states_, std::move(column)); // eq. C.2
         if (j > 0 && s != previous) ++m.transitions_[{previous, s}];
+        if (j == 0 || s != previous) m.sample_path_.push_back(s);
         previous = s;
     }
     ++m.ends_[previous];
@@ -55,7 +56,7 @@ SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample
 
 SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
                              std::vector<std::vector<Relation>> states, TransitionCounts transitions,
-                             StateCounts ends, StateCounts starts)
+                             StateCounts ends, StateCounts starts, std::vector<size_t> sample_path)
 {
     if (samples.empty()) throw std::invalid_argument("model " + std::to_string(label) + " has no samples");
     if (rows.empty() || states.empty())
@@ -80,11 +81,13 @@ SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std:
             if (state >= states.size() || count == 0)
                 throw std::invalid_argument("model " + std::to_string(label) + " " + which + " in state " +
                                             std::to_string(state) + " names no state or counts 0");
-    for (const auto& [which, counts] : {std::make_pair("end", &ends), std::make_pair("start", &starts)})
-        for (const auto& [state, count] : *counts)
-            if (state >= states.size() || count == 0)
-                throw std::invalid_argument("model " + std::to_string(label) + " " + which + " in state " +
-                                            std::to_string(state) + " names no state or counts 0");
+    if (!sample_path.empty() && samples.size() != 1)
+        throw std::invalid_argument("model " + std::to_string(label) + " has a path but " +
+                                    std::to_string(samples.size()) + " samples (a path is a one-sample model's)");
+    for (size_t s : sample_path)
+        if (s >= states.size())
+            throw std::invalid_argument("model " + std::to_string(label) + " path names state " + std::to_string(s) +
+                                        " of " + std::to_string(states.size()));
     SecModel m;
     m.label_ = label;
     m.samples_ = std::move(samples);
@@ -93,6 +96,7 @@ SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std:
     m.transitions_ = std::move(transitions);
     m.ends_ = std::move(ends);
     m.starts_ = std::move(starts);
+    m.sample_path_ = std::move(sample_path);
     m.updateCommon(); // a status contradicting the weight is corrected
     m.refine();
     return m;
@@ -139,6 +143,7 @@ void SecModel::absorb(const SecModel& other)
     for (const auto& [state, count] : other.starts_)
         starts_[state_map[state]] += count;
     samples_.insert(samples_.end(), other.samples_.begin(), other.samples_.end());
+    sample_path_.clear(); // no longer a one-sample model
     updateCommon();
     refine();
 }
@@ -205,7 +210,13 @@ void SecModel::refine()
     for (size_t g = 0; g < groups.size(); ++g)
         if (starts[g] > starts[initial]) initial = g;
     std::vector<size_t> sequence{initial};
-    for (;;) {
+    if (!sample_path_.empty()) {
+        // Appendix C: a new model's states are "directly equal to the states of xi_n".
+        sequence.clear();
+        for (size_t s : sample_path_)
+            if (sequence.empty() || sequence.back() != group_of[s]) sequence.push_back(group_of[s]);
+    }
+    while (sample_path_.empty()) {
         const size_t at = sequence.back();
         size_t next = groups.size();
         uint64_t best = 0;
@@ -267,6 +278,18 @@ void SecLearner::recomputeRow(size_t i)
     }
 }
 
+namespace {
+
+// Section 3.4: "higher than tau". Choice (LEARNING.md): at tau = 100 (the initial tau, and whenever only
+// 100s are right of k*) a similarity of 100 counts as higher: otherwise a sample identical to a model
+// would start a second, identical model.
+bool aboveTau(double similarity, double tau)
+{
+    return similarity > tau || (similarity >= 100 && tau >= 100);
+}
+
+} // namespace
+
 void SecLearner::mergeAbove(double tau, std::vector<uint64_t>& merged)
 {
     // Section 3.4: "we merge already learned SEC models which have higher semantic similarities than
@@ -276,7 +299,7 @@ void SecLearner::mergeAbove(double tau, std::vector<uint64_t>& merged)
         double best = -1;
         for (size_t i = 0; i < models_.size(); ++i)
             for (size_t j = i + 1; j < models_.size(); ++j)
-                if (zeta_[i][j] > tau && zeta_[i][j] > best) {
+                if (aboveTau(zeta_[i][j], tau) && zeta_[i][j] > best) {
                     best = zeta_[i][j];
                     bi = i;
                     bj = j;
@@ -323,7 +346,7 @@ SampleReport SecLearner::learn(const Sec& sample)
 
     // The best fitting model is refined with the sample when more similar than tau, else a new model.
     const auto best = std::max_element(s.begin(), s.end());
-    if (best != s.end() && *best > tau_) {
+    if (best != s.end() && aboveTau(*best, tau_)) {
         const size_t b = static_cast<size_t>(best - s.begin());
         report.best_similarity = *best;
         models_[b].absorb(candidate);
@@ -454,6 +477,7 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
     std::vector<std::vector<Relation>> states;
     TransitionCounts transitions;
     StateCounts ends, starts;
+    std::vector<size_t> path;
     std::vector<std::string> w;
     while (reader.next(w)) {
         if (w[0] == "samples") {
@@ -483,9 +507,13 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
         } else if (w[0] == "start") {
             reader.expectWords(w, 3);
             starts[reader.count(w[1])] += reader.count(w[2]);
+        } else if (w[0] == "path") {
+            if (w.size() < 2) reader.fail("'path' names no state");
+            for (size_t i = 1; i < w.size(); ++i)
+                path.push_back(reader.count(w[i]));
         } else if (w[0] == "end") {
             try {
-                return SecModel::fromParts(label, samples, rows, states, transitions, ends, starts);
+                return SecModel::fromParts(label, samples, rows, states, transitions, ends, starts, path);
             } catch (const std::invalid_argument& e) {
                 reader.fail(e.what());
             }
@@ -522,6 +550,12 @@ void SecLearner::save(const std::string& path) const
             out << "start " << state << " " << count << "\n";
         for (const auto& [state, count] : m.ends())
             out << "stop " << state << " " << count << "\n";
+        if (!m.samplePath().empty()) {
+            out << "path";
+            for (size_t s : m.samplePath())
+                out << " " << s;
+            out << "\n";
+        }
         out << "end\n";
     }
     if (!out) throw std::runtime_error(path + ": writing failed");

@@ -97,16 +97,22 @@ size_t otsuThreshold(const std::vector<double>& h)
 double tauRightOf(const SimilarityMatrix& zeta, size_t k_star, double bin_size_phi)
 {
     checkMatrix(zeta);
-    double sum = 0;
-    size_t eta_r = 0;
-    for (size_t i = 0; i < zeta.size(); ++i)
-        for (size_t j = i; j < zeta.size(); ++j)
-            if (binOf(zeta[i][j], bin_size_phi) >= k_star) {
-                sum += zeta[i][j];
-                ++eta_r;
-            }
-    if (eta_r == 0) throw std::invalid_argument("no similarity at or right of bin " + std::to_string(k_star));
-    return sum / eta_r; // eq. 10, read as the mean of the similarities in bins k* .. lambda
+    // Eq. 10 as the text reads it: "the average of the similarities falling into the right side of k*",
+    // eta_r "the total number of similarity values on the right side of k*" -- the bins above k*, since
+    // k* is the last bin of the low class (omega(k) of eq. 5 sums the bins up to k). When no value is
+    // right of k* (every value in one bin), the values in bin k*.
+    for (const size_t from : {k_star + 1, k_star}) {
+        double sum = 0;
+        size_t eta_r = 0;
+        for (size_t i = 0; i < zeta.size(); ++i)
+            for (size_t j = i; j < zeta.size(); ++j)
+                if (binOf(zeta[i][j], bin_size_phi) >= from) {
+                    sum += zeta[i][j];
+                    ++eta_r;
+                }
+        if (eta_r > 0) return sum / eta_r;
+    }
+    throw std::invalid_argument("no similarity at or right of bin " + std::to_string(k_star));
 }
 
 Threshold computeThreshold(const SimilarityMatrix& zeta, const ThresholdParams& params)

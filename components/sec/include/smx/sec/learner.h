@@ -54,7 +54,8 @@ class SecModel
     // From saved parts; throws std::invalid_argument naming what is inconsistent.
     static SecModel fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
                               std::vector<std::vector<Relation>> states, TransitionCounts transitions,
-                              StateCounts ends = {}, StateCounts starts = {});
+                              StateCounts ends = {}, StateCounts starts = {},
+                              std::vector<size_t> sample_path = {});
 
     // Appendix C: update this model with `other` (a new sample's model, or a whole model being merged):
     // rows matched one to one by equal collapsed relations add their weights, the others are appended;
@@ -70,6 +71,11 @@ class SecModel
     const TransitionCounts& transitions() const { return transitions_; }
     const StateCounts& ends() const { return ends_; }
     const StateCounts& starts() const { return starts_; }
+    // A one-sample model's states in the order its sample went through them (state indices); empty once
+    // a second sample came. Appendix C: "in the process of creating a new model, S_m will directly be
+    // equal to the states of xi_n" -- the walk of C.3-C.4 would not give them back where the sample
+    // returns to a state (ANTNTNA: from T the count to N is 2, so the walk skips what came between).
+    const std::vector<size_t>& samplePath() const { return sample_path_; }
 
     // Appendix C: "Common rows are then those with weights higher than |W|/2", |W| read as the number of
     // samples; a row at exactly half keeps its status (see LEARNING.md); when none is common, the rows of
@@ -89,6 +95,7 @@ class SecModel
     TransitionCounts transitions_;
     StateCounts ends_;
     StateCounts starts_;
+    std::vector<size_t> sample_path_;
     Sec sec_;
 };
 

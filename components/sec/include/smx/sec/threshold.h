@@ -1,8 +1,8 @@
 // Section 3.4.1, "Computing the Threshold": the similarity matrix of the learned models (zeta_semantic,
 // percent 0..100, symmetric) as a normalized histogram with bin size phi (eq. 2-4), Otsu's threshold k*
-// on it (eq. 5-9) and tau, the mean of the similarities right of k* (eq. 10). Each step is a function
-// of its own so tests can check them one by one. The choices where the text leaves room are in
-// components/sec/LEARNING.md, "Threshold".
+// on it (eq. 5-9) and tau, the mean of the similarities right of k* (eq. 10: the bins above k*). Each
+// step is a function of its own so tests can check them one by one. The choices where the text leaves
+// room are in components/sec/LEARNING.md, "Threshold".
 #pragma once
 
 #include <cstddef>
@@ -38,7 +38,8 @@ size_t otsuThreshold(const std::vector<double>& histogram);
 // Eq. 8 at the 1-based bin k (0 where omega(k) is 0 or 1), exposed for tests.
 double betweenClassVariance(const std::vector<double>& histogram, size_t k);
 
-// Eq. 10: the mean of the similarities phi_ij (j >= i) whose bin is k* or higher.
+// Eq. 10: the mean of the similarities phi_ij (j >= i) right of bin k*, i.e. in bins k* + 1 .. lambda
+// ("the right side of k*"; LEARNING.md); the mean of those in bin k* when no value is right of it.
 double tauRightOf(const SimilarityMatrix& zeta, size_t k_star, double bin_size_phi = 10);
 
 struct Threshold
