@@ -102,17 +102,17 @@ TEST_CASE("appendix C: a new model gives its sample back where the sample return
     // model's states are "directly equal to the states of xi_n".
     const Sec sample = Sec::fromStrings({"ANTTTNTNA", "ANNTNNNNA"}, {{1, 2}, {1, 3}});
     const SecModel m = SecModel::fromSample(sample, 1, 0);
-    CHECK(m.samplePath() == std::vector<size_t>{0, 1, 2, 3, 2, 1, 2, 1, 0});
+    CHECK(m.paths() == std::vector<StatePath>{{0, 1, 2, 3, 2, 1, 2, 1, 0}});
     CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTTTNTNA", "ANNTNNNNA"});
     // The same parts without the path: the walk.
     const SecModel walked =
         SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions(), m.ends(), m.starts());
     CHECK(walked.sec().toStrings() == std::vector<std::string>{"ANTNTNA", "ANNNNNA"});
-    // A second sample: the path is gone, the walk counts.
+    // A second, equal sample: both paths are kept and the model is still the sample.
     SecModel two = m;
     two.absorb(SecModel::fromSample(sample, 2, 1));
-    CHECK(two.samplePath().empty());
-    CHECK(two.sec().toStrings() == walked.sec().toStrings());
+    CHECK(two.paths().size() == 2);
+    CHECK(two.sec().toStrings() == std::vector<std::string>{"ANTTTNTNA", "ANNTNNNNA"});
 }
 
 TEST_CASE("appendix C: weights, re-sorted rows, states and the refined model, worked by hand")
@@ -193,8 +193,12 @@ TEST_CASE("appendix C: the walk ends where more samples ended than go on")
     m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 2));
     CHECK(m.commonRows() == std::vector<size_t>{0, 1});
     CHECK(m.ends() == StateCounts{{4, 3}}); // states AN NN TT NT AA ...: AA is state 4
-    // At AA, 3 ended against 1 going on: the walk ends there.
+    // The model takes the path two of the three samples took.
     CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"});
+    // Walked (a model file without paths): at AA, 3 ended against 1 going on: the walk ends there too.
+    const SecModel walked =
+        SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions(), m.ends(), m.starts());
+    CHECK(walked.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"});
     // Without the end counts (a model file without "stop" lines) the walk follows the third sample on.
     const SecModel without = SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions());
     CHECK(without.sec().toStrings() == std::vector<std::string>{"ANTNANTNA", "NNTTAAAAA"});
@@ -211,13 +215,16 @@ TEST_CASE("appendix C: the walk starts where most samples started")
     m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 2));
     CHECK(m.commonRows() == std::vector<size_t>{0, 2});
     CHECK(m.starts().size() == 2);
-    CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"});
+    CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"}); // the path of samples 1 and 2
+    const SecModel walked =
+        SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions(), m.ends(), m.starts());
+    CHECK(walked.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"}); // from AN, where 2 started
     // From s_1, the first sample's first state, the walk would follow that sample: the object row all A.
     const SecModel from_s1 = SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions(), m.ends());
     CHECK(from_s1.sec().toStrings() == std::vector<std::string>{"ANTNA", "AAAAA"});
 }
 
-TEST_CASE("appendix C: the most probable state sequence follows the most frequent transitions (C.3-C.4)")
+TEST_CASE("appendix C: the most probable state sequence -- the samples' most frequent path, else the walk of C.3-C.4")
 {
     // Rows hand "A T .. N" and tool-object "A N T .. N"; P withdraws the hand last, Q first:
     //   P: r0 ATTTN, r1 ANTNN -> columns a=AA b=TN c=TT b=TN d=NN
@@ -225,7 +232,13 @@ TEST_CASE("appendix C: the most probable state sequence follows the most frequen
     // (rows collapse to ATN and ANTN in both). States in order of appearance: a b c d (P), then e (Q).
     const Sec p = chain({"ATTTN", "ANTNN"});
     const Sec q = chain({"ATTNN", "ANTTN"});
-    SECTION("P Q Q: c->e counts 2, c->b 1, so the walk goes a b c e d, Q's columns")
+    // walk(m): the same model without paths, walked by eq. C.3-C.4.
+    const auto walk = [](const SecModel& m) {
+        return SecModel::fromParts(1, m.samples(), m.rows(), m.states(), m.transitions(), m.ends(), m.starts())
+            .sec()
+            .toStrings();
+    };
+    SECTION("P Q Q: Q's path twice; the walk: c->e counts 2, c->b 1, a b c e d, Q's columns too")
     {
         SecModel m = SecModel::fromSample(p, 1, 0);
         m.absorb(SecModel::fromSample(q, 1, 1));
@@ -235,24 +248,53 @@ TEST_CASE("appendix C: the most probable state sequence follows the most frequen
         CHECK(m.transitions() ==
               TransitionCounts{{{0, 1}, 3}, {{1, 2}, 3}, {{2, 1}, 1}, {{1, 3}, 1}, {{2, 4}, 2}, {{4, 3}, 2}});
         CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTNN", "ANTTN"});
+        CHECK(walk(m) == std::vector<std::string>{"ATTNN", "ANTTN"});
     }
-    SECTION("Q P P: c->b counts 2, the walk goes a b c b d, P's columns")
+    SECTION("Q P P: P's path twice; the walk: c->b counts 2, a b c b d, P's columns too")
     {
         SecModel m = SecModel::fromSample(q, 1, 0);
         m.absorb(SecModel::fromSample(p, 1, 1));
         m.absorb(SecModel::fromSample(p, 1, 2));
         CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTTN", "ANTNN"});
+        CHECK(walk(m) == std::vector<std::string>{"ATTTN", "ANTNN"});
     }
-    SECTION("P Q: c->b and c->e count 1 each; the tie goes to the state not yet in the sequence, e")
+    SECTION("P Q: one path each, and their transitions count 1.5 on average each: the first sample's, P")
     {
+        // P: a->b 2, b->c 2, c->b 1, b->d 1; Q: a->b 2, b->c 2, c->e 1, e->d 1.
         SecModel m = SecModel::fromSample(p, 1, 0);
         m.absorb(SecModel::fromSample(q, 1, 1));
+        CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTTN", "ANTNN"});
+        // The walk: c->b and c->e count 1 each; the tie goes to the state not yet in the sequence, e.
+        CHECK(walk(m) == std::vector<std::string>{"ATTNN", "ANTTN"});
+    }
+    SECTION("P Q Y: one path each; the path whose transitions are taken most often on average")
+    {
+        // Y: r0 ATNN, r1 ANTN (the same rows collapsed) -> a b e d. Counts: a->b 3, b->c 2, c->b 1, b->d 1,
+        // c->e 1, e->d 2, b->e 1. Means: P (a b c b d) 7/4 = 1.75, Q (a b c e d) 8/4 = 2.0, Y (a b e d)
+        // 6/3 = 2.0: Q, the earlier of the two -- not the first sample's P.
+        SecModel m = SecModel::fromSample(p, 1, 0);
+        m.absorb(SecModel::fromSample(q, 1, 1));
+        m.absorb(SecModel::fromSample(chain({"ATNN", "ANTN"}), 1, 2));
         CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTNN", "ANTTN"});
     }
-    SECTION("one row A N T N A: from the second N both T and A count 1; T, not yet visited, is taken")
+    SECTION("a sample that lacked a common row does not give the model its states")
+    {
+        // R = the hand row alone (ATTNN), then P, P, R: the tool row ANTN has weight 2 of 4 and stays
+        // common (exactly half, it became common with the second P). R's path twice, P's twice, equal
+        // mean counts (2); R's path leaves the tool row Absent throughout, so P's is taken, not the first
+        // sample's.
+        const Sec r = chain({"ATTNN"});
+        SecModel m = SecModel::fromSample(r, 1, 0);
+        for (const Sec* x : {&p, &p, &r})
+            m.absorb(SecModel::fromSample(*x, 1, 1));
+        REQUIRE(m.commonRows().size() == 2);
+        CHECK(m.sec().toStrings() == std::vector<std::string>{"ATTTN", "ANTNN"});
+    }
+    SECTION("one row A N T N A, walked: from the second N both T and A count 1; T, not yet visited")
     {
         const SecModel m = SecModel::fromSample(chain({"ANTNA"}), 1, 0);
         CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA"});
+        CHECK(walk(m) == std::vector<std::string>{"ANTNA"});
     }
 }
 
@@ -382,7 +424,7 @@ TEST_CASE("learner: models saved and loaded, learning continues as without the r
         CHECK(x.transitions() == y.transitions());
         CHECK(x.ends() == y.ends());
         CHECK(x.starts() == y.starts());
-        CHECK(x.samplePath() == y.samplePath());
+        CHECK(x.paths() == y.paths());
         CHECK(x.sec().str() == y.sec().str());
     }
     CHECK(a.modelSimilarities() == b.modelSimilarities());
@@ -424,7 +466,7 @@ TEST_CASE("learner: a bad model file is refused naming the file and the line")
     writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN common\nstate N\nstop 3 1\nend\n");
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":9: model 1 end in state 3 names no state or counts 0"));
     writeFile(path, head + "model 1\nsamples 0 1\nrow 2 1 2 NTN\nstate N\nstate T\npath 0 1 0\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":10: model 1 has a path but 2 samples"));
+    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":10: model 1 has 1 paths for 2 samples"));
     writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate N\npath 0 4\nend\n");
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":9: model 1 path names state 4 of 1"));
     writeFile(path, head + "model 1\nsamples 5\nrow 1 1 2 NTN\nstate N\nend\n");

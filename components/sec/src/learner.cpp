@@ -39,6 +39,7 @@ SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample
     for (size_t i = 0; i < sample.rowCount(); ++i)
         m.rows_.push_back({collapsedRow(sample.rows[i]), sample.pairs[i], 1}); // eq. C.1: w_i = 1
     size_t previous = 0;
+    StatePath path;
     m.starts_[0] = 1;
     for (size_t j = 0; j < sample.columnCount(); ++j) {
         std::vector<Relation> column;
@@ -46,17 +47,18 @@ SecModel SecModel::fromSample(const Sec& sample, uint64_t label, uint64_t sample
             column.push_back(row[j]);
         const size_t s = findOrAppend(m.states_, std::move(column)); // eq. C.2
         if (j > 0 && s != previous) ++m.transitions_[{previous, s}];
-        if (j == 0 || s != previous) m.sample_path_.push_back(s);
+        if (j == 0 || s != previous) path.push_back(s);
         previous = s;
     }
     ++m.ends_[previous];
+    m.paths_ = {std::move(path)};
     m.refine();
     return m;
 }
 
 SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
                              std::vector<std::vector<Relation>> states, TransitionCounts transitions,
-                             StateCounts ends, StateCounts starts, std::vector<size_t> sample_path)
+                             StateCounts ends, StateCounts starts, std::vector<StatePath> paths)
 {
     if (samples.empty()) throw std::invalid_argument("model " + std::to_string(label) + " has no samples");
     if (rows.empty() || states.empty())
@@ -81,13 +83,16 @@ SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std:
             if (state >= states.size() || count == 0)
                 throw std::invalid_argument("model " + std::to_string(label) + " " + which + " in state " +
                                             std::to_string(state) + " names no state or counts 0");
-    if (!sample_path.empty() && samples.size() != 1)
-        throw std::invalid_argument("model " + std::to_string(label) + " has a path but " +
-                                    std::to_string(samples.size()) + " samples (a path is a one-sample model's)");
-    for (size_t s : sample_path)
-        if (s >= states.size())
-            throw std::invalid_argument("model " + std::to_string(label) + " path names state " + std::to_string(s) +
-                                        " of " + std::to_string(states.size()));
+    if (!paths.empty() && paths.size() != samples.size())
+        throw std::invalid_argument("model " + std::to_string(label) + " has " + std::to_string(paths.size()) +
+                                    " paths for " + std::to_string(samples.size()) + " samples");
+    for (const StatePath& path : paths) {
+        if (path.empty()) throw std::invalid_argument("model " + std::to_string(label) + " has an empty path");
+        for (size_t s : path)
+            if (s >= states.size())
+                throw std::invalid_argument("model " + std::to_string(label) + " path names state " +
+                                            std::to_string(s) + " of " + std::to_string(states.size()));
+    }
     SecModel m;
     m.label_ = label;
     m.samples_ = std::move(samples);
@@ -96,7 +101,7 @@ SecModel SecModel::fromParts(uint64_t label, std::vector<uint64_t> samples, std:
     m.transitions_ = std::move(transitions);
     m.ends_ = std::move(ends);
     m.starts_ = std::move(starts);
-    m.sample_path_ = std::move(sample_path);
+    m.paths_ = std::move(paths);
     m.updateCommon(); // a status contradicting the weight is corrected
     m.refine();
     return m;
@@ -143,7 +148,16 @@ void SecModel::absorb(const SecModel& other)
     for (const auto& [state, count] : other.starts_)
         starts_[state_map[state]] += count;
     samples_.insert(samples_.end(), other.samples_.begin(), other.samples_.end());
-    sample_path_.clear(); // no longer a one-sample model
+    if (paths_.empty() || other.paths_.empty()) {
+        paths_.clear(); // a model loaded without paths: from now on walked
+    } else {
+        for (const StatePath& path : other.paths_) {
+            StatePath mapped;
+            for (size_t s : path)
+                if (mapped.empty() || mapped.back() != state_map[s]) mapped.push_back(state_map[s]);
+            paths_.push_back(std::move(mapped));
+        }
+    }
     updateCommon();
     refine();
 }
@@ -175,6 +189,55 @@ void SecModel::updateCommon()
     }
 }
 
+std::vector<size_t> SecModel::mostFrequentPath(const std::vector<std::vector<Relation>>& groups,
+                                                const std::vector<size_t>& group_of,
+                                                const std::map<std::pair<size_t, size_t>, uint64_t>& p) const
+{
+    // The samples' paths on the common rows (states equal there are one group; no group twice in a row).
+    std::vector<std::vector<size_t>> projected;
+    for (const StatePath& path : paths_) {
+        std::vector<size_t> g;
+        for (size_t s : path)
+            if (g.empty() || g.back() != group_of[s]) g.push_back(group_of[s]);
+        projected.push_back(std::move(g));
+    }
+    // Only a sample that had every common row can give the model its states: a row of the sample's
+    // changes along its path (rows without a change are gone, section 3.3), one it lacked stays Absent.
+    const auto hasEveryRow = [&](const std::vector<size_t>& g) {
+        for (size_t r = 0; r < groups[g[0]].size(); ++r) {
+            bool changes = false;
+            for (size_t t = 1; t < g.size() && !changes; ++t)
+                changes = groups[g[t]][r] != groups[g[0]][r];
+            if (!changes) return false;
+        }
+        return true;
+    };
+    std::vector<bool> candidate(projected.size());
+    for (size_t i = 0; i < projected.size(); ++i)
+        candidate[i] = hasEveryRow(projected[i]);
+    if (std::find(candidate.begin(), candidate.end(), true) == candidate.end()) candidate.assign(projected.size(), true);
+    // The path most samples took; of equal ones the path whose transitions were taken most often on
+    // average (eq. C.4's criterion), then the earlier sample's.
+    size_t best = 0, best_count = 0;
+    double best_mean = -1;
+    for (size_t i = 0; i < projected.size(); ++i) {
+        if (!candidate[i]) continue;
+        const size_t count = static_cast<size_t>(std::count(projected.begin(), projected.end(), projected[i]));
+        double mean = 0;
+        for (size_t t = 1; t < projected[i].size(); ++t) {
+            const auto it = p.find({projected[i][t - 1], projected[i][t]});
+            mean += it == p.end() ? 0.0 : static_cast<double>(it->second);
+        }
+        if (projected[i].size() > 1) mean /= static_cast<double>(projected[i].size() - 1);
+        if (count > best_count || (count == best_count && mean > best_mean)) {
+            best = i;
+            best_count = count;
+            best_mean = mean;
+        }
+    }
+    return projected[best];
+}
+
 void SecModel::refine()
 {
     // States are compared on the common rows only: states equal there form one group, and the
@@ -198,7 +261,8 @@ void SecModel::refine()
         ends[group_of[state]] += count;
     for (const auto& [state, count] : starts_)
         starts[group_of[state]] += count;
-    // Eq. C.3-C.4: from the initial state follow argmax_j P_{alpha_t, j} until P = 0.
+    // Eq. C.3-C.4: the path most samples took (mostFrequentPath). Without paths (a model file without
+    // them): from the initial state follow argmax_j P_{alpha_t, j} until P = 0.
     // Each transition may be taken ceil(P_ij / number of samples) times (how often a sample takes it, at
     // least once) so that cycles end; ties go to a state not yet in the sequence, then to the state seen
     // first.
@@ -210,13 +274,8 @@ void SecModel::refine()
     for (size_t g = 0; g < groups.size(); ++g)
         if (starts[g] > starts[initial]) initial = g;
     std::vector<size_t> sequence{initial};
-    if (!sample_path_.empty()) {
-        // Appendix C: a new model's states are "directly equal to the states of xi_n".
-        sequence.clear();
-        for (size_t s : sample_path_)
-            if (sequence.empty() || sequence.back() != group_of[s]) sequence.push_back(group_of[s]);
-    }
-    while (sample_path_.empty()) {
+    if (!paths_.empty()) sequence = mostFrequentPath(groups, group_of, p);
+    while (paths_.empty()) {
         const size_t at = sequence.back();
         size_t next = groups.size();
         uint64_t best = 0;
@@ -477,7 +536,7 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
     std::vector<std::vector<Relation>> states;
     TransitionCounts transitions;
     StateCounts ends, starts;
-    std::vector<size_t> path;
+    std::vector<StatePath> paths;
     std::vector<std::string> w;
     while (reader.next(w)) {
         if (w[0] == "samples") {
@@ -509,11 +568,12 @@ SecModel readModel(ModelFileReader& reader, uint64_t label)
             starts[reader.count(w[1])] += reader.count(w[2]);
         } else if (w[0] == "path") {
             if (w.size() < 2) reader.fail("'path' names no state");
+            paths.emplace_back();
             for (size_t i = 1; i < w.size(); ++i)
-                path.push_back(reader.count(w[i]));
+                paths.back().push_back(reader.count(w[i]));
         } else if (w[0] == "end") {
             try {
-                return SecModel::fromParts(label, samples, rows, states, transitions, ends, starts, path);
+                return SecModel::fromParts(label, samples, rows, states, transitions, ends, starts, paths);
             } catch (const std::invalid_argument& e) {
                 reader.fail(e.what());
             }
@@ -550,9 +610,9 @@ void SecLearner::save(const std::string& path) const
             out << "start " << state << " " << count << "\n";
         for (const auto& [state, count] : m.ends())
             out << "stop " << state << " " << count << "\n";
-        if (!m.samplePath().empty()) {
+        for (const StatePath& path : m.paths()) {
             out << "path";
-            for (size_t s : m.samplePath())
+            for (size_t s : path)
                 out << " " << s;
             out << "\n";
         }

@@ -37,14 +37,17 @@ struct ModelRow
 
 // Transition counts P_ij between states (Appendix C), keyed by (from, to) state index.
 using TransitionCounts = std::map<std::pair<size_t, size_t>, uint64_t>;
-// How many samples started / ended in each state (by state index): the walk of eq. C.3-C.4 starts in
-// the state most samples started in and ends in a state where more samples ended than go on by its
-// most probable transition (LEARNING.md).
+// How many samples started / ended in each state (by state index): the walk of eq. C.3-C.4 (for a model
+// without paths) starts in the state most samples started in and ends in a state where more samples
+// ended than go on by its most probable transition (LEARNING.md).
 using StateCounts = std::map<size_t, uint64_t>;
+// A sample's columns as the states it went through, in order (state indices, no state twice in a row).
+using StatePath = std::vector<size_t>;
 
 // A model SEC with everything Appendix C keeps: rows with weights (C.1), the states S_m (C.2) as
 // columns over all of the model's rows (Absent where a sample lacked the row), the transition counts,
-// the samples it was learned from, and the refined chain (C.3-C.4) that is compared with new samples.
+// the samples it was learned from with their paths through the states, and the refined chain (C.3-C.4)
+// that is compared with new samples: the common rows along the path most samples took (LEARNING.md).
 class SecModel
 {
   public:
@@ -55,12 +58,12 @@ class SecModel
     static SecModel fromParts(uint64_t label, std::vector<uint64_t> samples, std::vector<ModelRow> rows,
                               std::vector<std::vector<Relation>> states, TransitionCounts transitions,
                               StateCounts ends = {}, StateCounts starts = {},
-                              std::vector<size_t> sample_path = {});
+                              std::vector<StatePath> paths = {});
 
     // Appendix C: update this model with `other` (a new sample's model, or a whole model being merged):
     // rows matched one to one by equal collapsed relations add their weights, the others are appended;
     // other's states re-sorted into this model's rows, equal states merged, novel ones appended;
-    // transition counts added; then the refined chain recomputed.
+    // transition counts and paths added; then the refined chain recomputed.
     void absorb(const SecModel& other);
 
     uint64_t label() const { return label_; }
@@ -71,11 +74,9 @@ class SecModel
     const TransitionCounts& transitions() const { return transitions_; }
     const StateCounts& ends() const { return ends_; }
     const StateCounts& starts() const { return starts_; }
-    // A one-sample model's states in the order its sample went through them (state indices); empty once
-    // a second sample came. Appendix C: "in the process of creating a new model, S_m will directly be
-    // equal to the states of xi_n" -- the walk of C.3-C.4 would not give them back where the sample
-    // returns to a state (ANTNTNA: from T the count to N is 2, so the walk skips what came between).
-    const std::vector<size_t>& samplePath() const { return sample_path_; }
+    // Each sample's path through the states, in the order of samples() (LEARNING.md, "Most probable
+    // sequence"); empty for a model loaded without them, which is walked by eq. C.3-C.4 alone.
+    const std::vector<StatePath>& paths() const { return paths_; }
 
     // Appendix C: "Common rows are then those with weights higher than |W|/2", |W| read as the number of
     // samples; a row at exactly half keeps its status (see LEARNING.md); when none is common, the rows of
@@ -87,6 +88,9 @@ class SecModel
   private:
     void updateCommon();
     void refine();
+    std::vector<size_t> mostFrequentPath(const std::vector<std::vector<Relation>>& groups,
+                                         const std::vector<size_t>& group_of,
+                                         const std::map<std::pair<size_t, size_t>, uint64_t>& p) const;
 
     uint64_t label_ = 0;
     std::vector<uint64_t> samples_;
@@ -95,7 +99,7 @@ class SecModel
     TransitionCounts transitions_;
     StateCounts ends_;
     StateCounts starts_;
-    std::vector<size_t> sample_path_;
+    std::vector<StatePath> paths_;
     Sec sec_;
 };
 
