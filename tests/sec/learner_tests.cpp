@@ -159,6 +159,26 @@ TEST_CASE("appendix C: common rows are those in more than half of the samples")
     CHECK(d.sec().toStrings() == std::vector<std::string>{"NTN"});
 }
 
+TEST_CASE("appendix C: a model keeps as many rows as its samples have on average")
+{
+    // Three takings, the object row each time another variant: TN, TNTN (a flicker), TNAN (an occlusion).
+    // Weights: ANTNA 3, TN 1, TNTN 1, TNAN 1 -- only ANTNA is above 3/2 (TN lost its status at the third
+    // sample, 1 < 3/2). The samples have 6 / 3 = 2 rows on average: one more, the first of weight 1, TN.
+    // Common rows alone would leave the hand row, a pushing.
+    SecModel m = SecModel::fromSample(chain({"ANTNA", "TTTNN"}), 1, 0);
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "TNTNN"}), 1, 1));
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "TNANN"}), 1, 2));
+    REQUIRE(m.rows().size() == 4);
+    CHECK(m.rows()[0].common);
+    CHECK_FALSE(m.rows()[1].common);
+    CHECK(m.commonRows() == std::vector<size_t>{0, 1});
+    CHECK(m.sec().rowCount() == 2);
+    // A fourth taking with TN: TN's weight 2 of 4 -- exactly half, not common (it was not), still kept as
+    // the most frequent of the rest; 8 / 4 = 2 rows.
+    m.absorb(SecModel::fromSample(chain({"ANTNA", "TTNNN"}), 1, 3));
+    CHECK(m.commonRows() == std::vector<size_t>{0, 1});
+}
+
 TEST_CASE("appendix C: a row at exactly half of the samples keeps its status")
 {
     // Rows ANTNA (all), NTA (the first two samples), NANTA (the last two): the model of a hiding whose

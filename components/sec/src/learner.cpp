@@ -164,16 +164,23 @@ void SecModel::absorb(const SecModel& other)
 
 std::vector<size_t> SecModel::commonRows() const
 {
-    std::vector<size_t> common;
-    for (size_t i = 0; i < rows_.size(); ++i)
-        if (rows_[i].common) common.push_back(i);
-    if (!common.empty()) return common;
-    // None common (e.g. two models with disjoint rows merged): the rows of the largest weight.
-    uint64_t best = 0;
-    for (const auto& r : rows_)
-        best = std::max(best, r.weight);
-    for (size_t i = 0; i < rows_.size(); ++i)
-        if (rows_[i].weight == best) common.push_back(i);
+    std::vector<size_t> common, rest;
+    uint64_t total = 0;
+    for (size_t i = 0; i < rows_.size(); ++i) {
+        (rows_[i].common ? common : rest).push_back(i);
+        total += rows_[i].weight;
+    }
+    // Choice (LEARNING.md, "Rows a model keeps"): at least as many rows as its samples have on average
+    // (the weights sum to the samples' row counts), the missing ones by weight, then in model order. Where
+    // noise gave every sample another variant of a row, none is common, and without them three noisy
+    // cuttings kept ATN ANTNA -- an uncovering -- and three takings the hand row alone, a pushing.
+    const uint64_t n = samples_.size();
+    const size_t average = static_cast<size_t>(total / n); // rounded down
+    std::stable_sort(rest.begin(), rest.end(),
+                     [&](size_t a, size_t b) { return rows_[a].weight > rows_[b].weight; });
+    for (size_t i = 0; i < rest.size() && common.size() < average; ++i)
+        common.push_back(rest[i]);
+    std::sort(common.begin(), common.end());
     return common;
 }
 

@@ -78,9 +78,9 @@ class SecModel
     // sequence"); empty for a model loaded without them, which is walked by eq. C.3-C.4 alone.
     const std::vector<StatePath>& paths() const { return paths_; }
 
-    // Appendix C: "Common rows are then those with weights higher than |W|/2", |W| read as the number of
-    // samples; a row at exactly half keeps its status (see LEARNING.md); when none is common, the rows of
-    // the largest weight. Indices into rows().
+    // The rows the model keeps, indices into rows(): Appendix C's common rows ("weights higher than
+    // |W|/2", |W| read as the number of samples; a row at exactly half keeps its status), and, when they
+    // are fewer than the rows its samples have on average, the most frequent others (LEARNING.md).
     std::vector<size_t> commonRows() const;
     // The refined model: the common rows, the columns the states of eq. C.3-C.4.
     const Sec& sec() const { return sec_; }
