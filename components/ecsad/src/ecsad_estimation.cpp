@@ -1,0 +1,79 @@
+#include <smx/ecsad/ecsad_estimation.h>
+
+#include <pcl/filters/uniform_sampling.h>
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace smx::ecsad {
+
+std::vector<float> EcsadPoint::orientedValues() const
+{
+    if (!normal_flipped) return ecsad.values;
+    std::vector<float> v = ecsad.values;
+    for (float& s : v)
+        s = 2 * 3.14159265358979f - s;
+    return v;
+}
+
+EcsadEstimation::EcsadEstimation(EstimationParams params)
+{
+    setParams(params);
+}
+
+void EcsadEstimation::setParams(const EstimationParams& params)
+{
+    if (!(params.resolution >= 0))
+        throw std::invalid_argument("ECSAD resolution " + std::to_string(params.resolution) + " m is negative");
+    if (!(params.radius() > 0))
+        throw std::invalid_argument("ECSAD support radius " + std::to_string(params.radius()) +
+                                    " m is not positive (set resolution or support_radius)");
+    checkParams(params.descriptor);
+    params_ = params;
+}
+
+void EcsadEstimation::compute(EcsadCloud& out) const
+{
+    if (!input_) throw std::invalid_argument("ECSAD: no input cloud (setInputCloud)");
+    auto finite = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    for (const auto& p : input_->points)
+        if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) finite->push_back(p);
+    out.points.clear();
+    out.descriptors.clear();
+    if (finite->empty()) return;
+    // Section 3: "the input point cloud is down-sampled to a uniform resolution".
+    if (params_.resolution > 0) {
+        pcl::UniformSampling<pcl::PointXYZ> us;
+        us.setInputCloud(finite);
+        us.setRadiusSearch(params_.resolution);
+        us.filter(out.points);
+    } else {
+        out.points = *finite;
+    }
+    auto sampled = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(out.points);
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(sampled);
+    const float radius = params_.radius();
+    out.descriptors.resize(sampled->size());
+    std::vector<int> index;
+    std::vector<float> distance;
+    std::vector<Eigen::Vector3f> support;
+    for (size_t i = 0; i < sampled->size(); ++i) {
+        const Eigen::Vector3f c = (*sampled)[i].getVector3fMap();
+        tree.radiusSearch((*sampled)[i], radius, index, distance);
+        support.clear();
+        for (int j : index)
+            support.push_back((*sampled)[static_cast<size_t>(j)].getVector3fMap());
+        EcsadPoint& d = out.descriptors[i];
+        if (static_cast<int>(support.size()) - 1 < params_.min_support) continue;
+        d.ecsad = describe(c, support, radius, params_.descriptor);
+        // Section 3: scene normals rotated "towards a viewpoint".
+        d.normal_flipped = d.ecsad.frame.z.dot(params_.viewpoint - c) < 0;
+        d.normal = d.normal_flipped ? Eigen::Vector3f(-d.ecsad.frame.z) : d.ecsad.frame.z;
+        d.valid = true;
+    }
+}
+
+} // namespace smx::ecsad
