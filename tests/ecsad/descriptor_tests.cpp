@@ -170,6 +170,23 @@ TEST_CASE("ECSAD: the same edge point with x flipped gives the same descriptor")
     CHECK(std::abs(c[18] - a[18]) > 0.5f);
 }
 
+TEST_CASE("ECSAD: describe's values are the sums in its final frame")
+{
+    // describe counts the bins from each point's azimuth and angle once, mirrored by the flip and shifted
+    // by the refinement; the same as binning again in the final frame.
+    std::mt19937 rng(5);
+    std::normal_distribution<float> noise(0, 0.0007f);
+    for (const bool up : {false, true}) {
+        auto pts = edge(2 * kPi / 3, up);
+        for (auto& q : pts)
+            q += Eigen::Vector3f(noise(rng), noise(rng), noise(rng));
+        const Ecsad d = describe(kOrigin, pts, kRadius);
+        const std::vector<float> again = describeInFrame(kOrigin, pts, kRadius, d.frame);
+        for (size_t i = 0; i < again.size(); ++i)
+            CHECK(d.values[i] == Approx(again[i]).margin(2e-3));
+    }
+}
+
 TEST_CASE("ECSAD: concave and convex edges give the same values after the flip")
 {
     const Ecsad convex = describe(kOrigin, edge(kPi / 2, false), kRadius);

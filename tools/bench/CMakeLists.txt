@@ -76,3 +76,13 @@ smx_warnings(smx_bench_hand_tracker)
 add_executable(smx_bench_sec sec_bench.cpp)
 target_link_libraries(smx_bench_sec PRIVATE smx_sec CLI11::CLI11 fmt::fmt)
 smx_warnings(smx_bench_sec)
+
+# ECSAD benchmark (issue 7): ECSAD against PCL's FPFH and SHOT on the same points. Run
+# build/bin/smx_bench_ecsad (see README.md).
+find_package(PCL REQUIRED COMPONENTS common io features filters search kdtree)
+add_executable(smx_bench_ecsad ecsad_bench.cpp)
+target_include_directories(smx_bench_ecsad SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(smx_bench_ecsad PRIVATE smx_ecsad pcl_io pcl_features pcl_filters pcl_search pcl_kdtree
+  CLI11::CLI11 fmt::fmt)
+target_compile_definitions(smx_bench_ecsad PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+smx_warnings(smx_bench_ecsad)

@@ -51,6 +51,55 @@ float mean(const std::vector<float>& v)
     return v.empty() ? 0 : s / static_cast<float>(v.size());
 }
 
+// A support point in the frame's polar terms: its radial level, its azimuth from x toward y and its angle
+// to z. A flip of y and z mirrors the azimuth and turns the angle to pi - angle; a rotation about z
+// shifts the azimuth; so the trigonometry is done once per point and the bins are recounted per frame.
+struct Polar
+{
+    int level;
+    float phi;
+    float angle;
+};
+
+std::vector<Polar> polar(const Eigen::Vector3f& center, const std::vector<Eigen::Vector3f>& support, float radius,
+                         const LocalFrame& frame, const EcsadParams& p)
+{
+    std::vector<Polar> out;
+    out.reserve(support.size());
+    for (const auto& q : support) {
+        const Eigen::Vector3f v = q - center;
+        const float r = v.norm();
+        if (!(r > 0) || r >= radius) continue;
+        // Section 3: the radial component "given by the norm of this vector"; equal radial steps, so that
+        // each bin has about the same circumference (6 (l + 1) bins on a circle of radius ~ (l + 1)).
+        const int level = std::min(p.radial_levels - 1, static_cast<int>(r / radius * p.radial_levels));
+        // The azimuth: "the relative angle between this vector and the x-axis, measured in the tangent
+        // plane of the normal vector"; "the relative angle between the surface normal and the direction
+        // vector to each point".
+        const float c = std::max(-1.0f, std::min(1.0f, frame.z.dot(v) / r));
+        out.push_back({level, std::atan2(v.dot(frame.y), v.dot(frame.x)), std::acos(c)});
+    }
+    return out;
+}
+
+// The bins of polar points, with the azimuth mirrored (y negated) and/or shifted by -offset, the angle
+// turned to pi - angle when mirrored (z negated).
+BinAngles accumulate(const std::vector<Polar>& pts, bool mirrored, float offset, const EcsadParams& p)
+{
+    BinAngles b;
+    b.angle.assign(binCount(p), 0.0f);
+    b.count.assign(binCount(p), 0);
+    for (const Polar& q : pts) {
+        const float phi = (mirrored ? -q.phi : q.phi) - offset;
+        const size_t bin = levelOffset(p, q.level) + static_cast<size_t>(azimuthBinOf(phi, azimuthBins(p, q.level)));
+        b.angle[bin] += mirrored ? kPi - q.angle : q.angle;
+        ++b.count[bin];
+    }
+    for (size_t i = 0; i < b.angle.size(); ++i)
+        if (b.count[i] > 0) b.angle[i] /= static_cast<float>(b.count[i]); // averaged per bin
+    return b;
+}
+
 } // namespace
 
 void checkParams(const EcsadParams& p)
@@ -105,29 +154,7 @@ BinAngles binAngles(const Eigen::Vector3f& center, const std::vector<Eigen::Vect
                     const LocalFrame& frame, const EcsadParams& p)
 {
     checkParams(p);
-    BinAngles b;
-    b.angle.assign(binCount(p), 0.0f);
-    b.count.assign(binCount(p), 0);
-    std::vector<double> sum(binCount(p), 0.0);
-    for (const auto& q : support) {
-        const Eigen::Vector3f v = q - center;
-        const float r = v.norm();
-        if (!(r > 0) || r >= radius) continue;
-        // Section 3: the radial component "given by the norm of this vector"; equal radial steps, so that
-        // each bin has about the same circumference (6 (l + 1) bins on a circle of radius ~ (l + 1)).
-        const int level = std::min(p.radial_levels - 1, static_cast<int>(r / radius * p.radial_levels));
-        // The azimuth: "the relative angle between this vector and the x-axis, measured in the tangent
-        // plane of the normal vector".
-        const int n = azimuthBins(p, level);
-        const size_t bin = levelOffset(p, level) + static_cast<size_t>(azimuthBinOf(std::atan2(v.dot(frame.y), v.dot(frame.x)), n));
-        // "the relative angle between the surface normal and the direction vector to each point".
-        const float c = std::max(-1.0f, std::min(1.0f, frame.z.dot(v) / r));
-        sum[bin] += std::acos(c);
-        ++b.count[bin];
-    }
-    for (size_t i = 0; i < sum.size(); ++i)
-        if (b.count[i] > 0) b.angle[i] = static_cast<float>(sum[i] / b.count[i]); // averaged per bin
-    return b;
+    return accumulate(polar(center, support, radius, frame, p), false, 0, p);
 }
 
 void interpolateEmptyBins(BinAngles& b, const EcsadParams& p)
@@ -226,23 +253,30 @@ Ecsad describe(const Eigen::Vector3f& center, const std::vector<Eigen::Vector3f>
                const EcsadParams& p)
 {
     if (!(radius > 0)) throw std::invalid_argument("ECSAD support radius " + std::to_string(radius) + " is not positive");
+    checkParams(p);
     Ecsad d;
     d.frame = scatterFrame(support);
-    d.values = describeInFrame(center, support, radius, d.frame, p);
+    const std::vector<Polar> pts = polar(center, support, radius, d.frame, p);
+    const auto sums = [&](bool mirrored, float offset) {
+        BinAngles b = accumulate(pts, mirrored, offset, p);
+        interpolateEmptyBins(b, p);
+        return angleSums(b, p);
+    };
+    d.values = sums(false, 0);
     // Section 3: concave when "the average of the sum of angles defined above is larger than pi": "we
     // negate the y- and z-axis of the LRF".
     if (mean(d.values) > kPi) {
         d.concave_flipped = true;
         d.frame.y = -d.frame.y;
         d.frame.z = -d.frame.z;
-        d.values = describeInFrame(center, support, radius, d.frame, p);
+        d.values = sums(true, 0);
     }
     // "We rotate the LRF around the z-axis to coincide with the updated x-axis ... we now recompute all the
     // sum of angle measurements".
     const AngleMap map = angleMap(d.values, p);
     d.curvature = map.largest_eigenvalue;
     d.frame = rotatedAboutZ(d.frame, map.edge_direction);
-    d.values = describeInFrame(center, support, radius, d.frame, p);
+    d.values = sums(d.concave_flipped, std::atan2(map.edge_direction.y(), map.edge_direction.x()));
     return d;
 }
 

@@ -53,7 +53,7 @@ void EcsadEstimation::compute(EcsadCloud& out) const
         out.points = *finite;
     }
     auto sampled = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(out.points);
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree(false); // unsorted: the order of the support does not matter
     tree.setInputCloud(sampled);
     const float radius = params_.radius();
     out.descriptors.resize(sampled->size());
