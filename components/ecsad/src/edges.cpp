@@ -1,0 +1,244 @@
+#include <smx/ecsad/edges.h>
+
+#include <Eigen/Eigenvalues>
+#include <opencv2/core.hpp>
+#include <opencv2/ml.hpp>
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+namespace smx::ecsad {
+
+namespace {
+
+pcl::KdTreeFLANN<pcl::PointXYZ> treeOf(const pcl::PointCloud<pcl::PointXYZ>& points)
+{
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
+    tree.setInputCloud(pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(points));
+    return tree;
+}
+
+// The angle between two lines (directions without sign), 0..pi/2, as its cosine's magnitude.
+float lineCos(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
+{
+    const float n = a.norm() * b.norm();
+    return n > 0 ? std::abs(a.dot(b)) / n : 1.0f;
+}
+
+} // namespace
+
+std::vector<float> smoothConfidences(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& confidence,
+                                     int neighbours)
+{
+    if (confidence.size() != points.size())
+        throw std::invalid_argument("edge smoothing: " + std::to_string(confidence.size()) + " confidences for " +
+                                    std::to_string(points.size()) + " points");
+    if (neighbours < 1) throw std::invalid_argument("edge smoothing over " + std::to_string(neighbours) + " points");
+    std::vector<float> out(points.size(), 0.0f);
+    if (points.empty()) return out;
+    const auto tree = treeOf(points);
+    std::vector<int> idx;
+    std::vector<float> d2;
+    const int k = std::min<int>(neighbours, static_cast<int>(points.size()));
+    for (size_t i = 0; i < points.size(); ++i) {
+        tree.nearestKSearch(points[i], k, idx, d2); // section 4: "the ten closest points"
+        double s = 0;
+        for (int j : idx)
+            s += confidence[static_cast<size_t>(j)];
+        out[i] = idx.empty() ? confidence[i] : static_cast<float>(s / static_cast<double>(idx.size()));
+    }
+    return out;
+}
+
+std::vector<bool> suppressNonMaxima(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& confidence,
+                                    const std::vector<Eigen::Vector3f>& directions, const SuppressionParams& params)
+{
+    if (confidence.size() != points.size() || directions.size() != points.size())
+        throw std::invalid_argument("edge suppression: " + std::to_string(confidence.size()) + " confidences and " +
+                                    std::to_string(directions.size()) + " directions for " +
+                                    std::to_string(points.size()) + " points");
+    std::vector<bool> keep(points.size(), false);
+    // The potential edges and their own tree: "the 20 closest edge points".
+    pcl::PointCloud<pcl::PointXYZ> candidates;
+    std::vector<size_t> original;
+    for (size_t i = 0; i < points.size(); ++i)
+        if (confidence[i] > params.min_confidence) {
+            candidates.push_back(points[i]);
+            original.push_back(i);
+        }
+    if (candidates.empty()) return keep;
+    const auto tree = treeOf(candidates);
+    const float cos_collinear = std::cos(params.collinearity_angle); // eq. 2: angle > 3/8 pi <=> |cos| < this
+    const float cos_direction = std::cos(params.direction_angle);    // eq. 3: angle < pi/4 <=> |cos| > this
+    // Whether N suppresses C: eq. 1-3 with N as the centre of the test.
+    const auto suppresses = [&](size_t n, size_t c) {
+        const Eigen::Vector3f d = points[c].getVector3fMap() - points[n].getVector3fMap();
+        return confidence[n] > confidence[c] && lineCos(directions[n], d) < cos_collinear &&
+               lineCos(directions[n], directions[c]) > cos_direction;
+    };
+    std::vector<int> idx;
+    std::vector<float> d2;
+    const int k = std::min<int>(params.neighbours + 1, static_cast<int>(candidates.size()));
+    for (size_t ci = 0; ci < candidates.size(); ++ci) {
+        const size_t c = original[ci];
+        tree.nearestKSearch(candidates[ci], k, idx, d2);
+        bool suppressed = false;
+        for (size_t t = 0; t < idx.size() && !suppressed; ++t) {
+            const size_t n = original[static_cast<size_t>(idx[t])];
+            if (n != c) suppressed = suppresses(n, c); // "if a neighbor point suppresses the center point"
+        }
+        keep[c] = !suppressed;
+    }
+    return keep;
+}
+
+std::vector<float> surfaceVariation(const pcl::PointCloud<pcl::PointXYZ>& points, float radius)
+{
+    std::vector<float> out(points.size(), 0.0f);
+    if (points.empty()) return out;
+    const auto tree = treeOf(points);
+    std::vector<int> idx;
+    std::vector<float> d2;
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (tree.radiusSearch(points[i], radius, idx, d2) < 3) continue;
+        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+        for (int j : idx)
+            mean += points[static_cast<size_t>(j)].getVector3fMap().cast<double>();
+        mean /= static_cast<double>(idx.size());
+        Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+        for (int j : idx) {
+            const Eigen::Vector3d v = points[static_cast<size_t>(j)].getVector3fMap().cast<double>() - mean;
+            c += v * v.transpose();
+        }
+        const Eigen::Vector3d l = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c, Eigen::EigenvaluesOnly).eigenvalues();
+        const double sum = l.sum();
+        out[i] = sum > 0 ? static_cast<float>(l(0) / sum) : 0.0f; // section 6.1: lambda_0 / (lambda_0 + lambda_1 + lambda_2)
+    }
+    return out;
+}
+
+std::vector<float> multiScaleSurfaceVariation(const pcl::PointCloud<pcl::PointXYZ>& points, float radius)
+{
+    std::vector<float> out(points.size(), 0.0f);
+    const float scales[] = {1.0f, 1.5f, 2.0f, 2.5f};
+    for (float s : scales) {
+        const std::vector<float> v = surfaceVariation(points, s * radius);
+        for (size_t i = 0; i < out.size(); ++i)
+            out[i] += v[i] / 4;
+    }
+    return out;
+}
+
+// ---------------------------------------------------------------------------------------------------------
+
+struct EdgeForest::Impl
+{
+    cv::Ptr<cv::ml::RTrees> forest;
+    int features = 0;
+};
+
+EdgeForest::EdgeForest() : impl_(std::make_unique<Impl>()) {}
+EdgeForest::~EdgeForest() = default;
+EdgeForest::EdgeForest(EdgeForest&&) noexcept = default;
+EdgeForest& EdgeForest::operator=(EdgeForest&&) noexcept = default;
+
+namespace {
+
+cv::Mat featureMatrix(const std::vector<std::vector<float>>& rows, int expected)
+{
+    cv::Mat m(static_cast<int>(rows.size()), expected, CV_32F);
+    for (size_t i = 0; i < rows.size(); ++i) {
+        if (static_cast<int>(rows[i].size()) != expected)
+            throw std::invalid_argument("edge forest: row " + std::to_string(i) + " has " +
+                                        std::to_string(rows[i].size()) + " features, expected " +
+                                        std::to_string(expected));
+        std::copy(rows[i].begin(), rows[i].end(), m.ptr<float>(static_cast<int>(i)));
+    }
+    return m;
+}
+
+} // namespace
+
+void EdgeForest::train(const std::vector<std::vector<float>>& features, const std::vector<int>& labels,
+                       const ForestParams& params)
+{
+    if (features.empty()) throw std::invalid_argument("edge forest: no training rows");
+    if (labels.size() != features.size())
+        throw std::invalid_argument("edge forest: " + std::to_string(labels.size()) + " labels for " +
+                                    std::to_string(features.size()) + " rows");
+    cv::Mat y(static_cast<int>(labels.size()), 1, CV_32S);
+    for (size_t i = 0; i < labels.size(); ++i) {
+        if (labels[i] != 0 && labels[i] != 1)
+            throw std::invalid_argument("edge forest: label " + std::to_string(labels[i]) + " of row " +
+                                        std::to_string(i) + " is neither 0 nor 1");
+        y.at<int>(static_cast<int>(i)) = labels[i];
+    }
+    const int dims = static_cast<int>(features[0].size());
+    const cv::Mat x = featureMatrix(features, dims);
+    cv::theRNG().state = static_cast<uint64_t>(params.seed); // OpenCV's forest draws from its global RNG
+    auto f = cv::ml::RTrees::create();
+    f->setMaxDepth(params.max_depth);
+    f->setMinSampleCount(params.min_sample_count);
+    f->setActiveVarCount(params.active_variables);
+    f->setCalculateVarImportance(false);
+    f->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, params.trees, 0));
+    f->train(cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y));
+    impl_->forest = f;
+    impl_->features = dims;
+}
+
+bool EdgeForest::trained() const
+{
+    return impl_->forest && impl_->forest->isTrained();
+}
+
+int EdgeForest::featureCount() const
+{
+    return impl_->features;
+}
+
+int EdgeForest::treeCount() const
+{
+    return trained() ? static_cast<int>(impl_->forest->getRoots().size()) : 0;
+}
+
+std::vector<float> EdgeForest::edgeVotes(const std::vector<std::vector<float>>& features) const
+{
+    if (!trained()) throw std::invalid_argument("edge forest: not trained or loaded");
+    std::vector<float> out(features.size(), 0.0f);
+    if (features.empty()) return out;
+    const cv::Mat x = featureMatrix(features, impl_->features);
+    cv::Mat votes;
+    impl_->forest->getVotes(x, votes, 0); // row 0: the class labels; then one row of votes per sample
+    int edge_col = -1;
+    for (int c = 0; c < votes.cols; ++c)
+        if (votes.at<int>(0, c) == 1) edge_col = c;
+    if (edge_col < 0) return out; // trained without edges: no tree votes edge
+    for (size_t i = 0; i < features.size(); ++i)
+        out[i] = static_cast<float>(votes.at<int>(static_cast<int>(i) + 1, edge_col));
+    return out;
+}
+
+void EdgeForest::save(const std::string& path) const
+{
+    if (!trained()) throw std::runtime_error(path + ": no trained forest to save");
+    impl_->forest->save(path);
+}
+
+void EdgeForest::load(const std::string& path)
+{
+    cv::Ptr<cv::ml::RTrees> f;
+    try {
+        f = cv::ml::RTrees::load(path);
+    } catch (const cv::Exception& e) {
+        throw std::runtime_error(path + ": not an OpenCV random forest (" + e.msg + ")");
+    }
+    if (!f || !f->isTrained()) throw std::runtime_error(path + ": not an OpenCV random forest, or an empty one");
+    impl_->forest = f;
+    impl_->features = f->getVarCount();
+}
+
+} // namespace smx::ecsad

@@ -1,0 +1,153 @@
+// Sections 4-5: smoothing over the ten closest points, non-maximum suppression with eq. 1-3 both ways,
+// the curvature baselines, and the forest's votes.
+#include <smx/ecsad/edges.h>
+
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include <unistd.h>
+
+using namespace smx::ecsad;
+using Catch::Detail::Approx;
+
+namespace {
+
+pcl::PointCloud<pcl::PointXYZ> cloudOf(const std::vector<Eigen::Vector3f>& pts)
+{
+    pcl::PointCloud<pcl::PointXYZ> c;
+    for (const auto& p : pts)
+        c.push_back({p.x(), p.y(), p.z()});
+    return c;
+}
+
+} // namespace
+
+TEST_CASE("edges: confidences averaged over the ten closest points")
+{
+    // 41 points 1 mm apart on a line; only the middle one (index 20) has confidence 10. Its ten closest
+    // are itself and 4 or 5 on each side: every one of those ten has it among its own ten closest? Not
+    // all: the point itself averages 10 / 10 = 1; a point 15 mm away has no 10 within its ten: 0.
+    std::vector<Eigen::Vector3f> pts;
+    std::vector<float> c;
+    for (int i = 0; i <= 40; ++i) {
+        pts.emplace_back(0.001f * i, 0, 0);
+        c.push_back(i == 20 ? 10.0f : 0.0f);
+    }
+    const auto s = smoothConfidences(cloudOf(pts), c);
+    CHECK(s[20] == Approx(1.0));
+    CHECK(s[19] == Approx(1.0));
+    CHECK(s[35] == 0);
+    CHECK(s[0] == 0);
+    CHECK_THROWS_WITH(smoothConfidences(cloudOf(pts), std::vector<float>(3, 0)), Catch::Contains("3 confidences for 41"));
+}
+
+TEST_CASE("edges: non-maximum suppression thins parallel responses to the strongest line (eq. 1-3)")
+{
+    // Three parallel lines along x, 2 mm apart, confidence 5 / 9 / 5: the middle line suppresses the
+    // outer ones (higher, not collinear, same direction). Along the middle line the confidences rise and
+    // fall (8.5 .. 9): collinear points do not suppress each other (eq. 2), all stay.
+    std::vector<Eigen::Vector3f> pts, dirs;
+    std::vector<float> c;
+    for (int i = 0; i < 30; ++i)
+        for (int line = -1; line <= 1; ++line) {
+            pts.emplace_back(0.002f * i, 0.002f * line, 0);
+            dirs.emplace_back(1, 0, 0);
+            c.push_back(line == 0 ? 8.5f + 0.5f * std::abs(std::sin(0.3f * i)) : 5.0f);
+        }
+    const auto keep = suppressNonMaxima(cloudOf(pts), c, dirs);
+    int middle = 0, outer = 0;
+    for (size_t i = 0; i < pts.size(); ++i)
+        (pts[i].y() == 0 ? middle : outer) += keep[i] ? 1 : 0;
+    CHECK(middle == 30);
+    CHECK(outer == 0);
+}
+
+TEST_CASE("edges: orthogonal edges do not suppress each other (eq. 3), weak points are no candidates")
+{
+    // A cross: a strong line along x and a weaker one along y through the origin region, 2 mm steps.
+    std::vector<Eigen::Vector3f> pts, dirs;
+    std::vector<float> c;
+    for (int i = -10; i <= 10; ++i) {
+        if (i == 0) continue;
+        pts.emplace_back(0.002f * i, 0, 0);
+        dirs.emplace_back(1, 0, 0);
+        c.push_back(9);
+        pts.emplace_back(0, 0.002f * i, 0);
+        dirs.emplace_back(0, 1, 0);
+        c.push_back(6);
+    }
+    pts.emplace_back(0.05f, 0.05f, 0);
+    dirs.emplace_back(1, 0, 0);
+    c.push_back(0.5f);
+    SuppressionParams p;
+    p.min_confidence = 1;
+    const auto keep = suppressNonMaxima(cloudOf(pts), c, dirs, p);
+    size_t kept = 0;
+    for (size_t i = 0; i + 1 < pts.size(); ++i)
+        kept += keep[i] ? 1 : 0;
+    CHECK(kept == pts.size() - 1);
+    CHECK_FALSE(keep.back()); // below min_confidence
+    // With the directions of the y line turned to x, the x line suppresses them: point 1, (0, -20 mm), has
+    // (+-2 mm, 0) among its 20 closest candidates, stronger (9 > 6), the same direction, and the line to
+    // it 84 deg from x (> 67.5 deg, eq. 2).
+    for (size_t i = 1; i + 1 < dirs.size(); i += 2)
+        dirs[i] = Eigen::Vector3f(1, 0, 0);
+    const auto keep2 = suppressNonMaxima(cloudOf(pts), c, dirs, p);
+    CHECK_FALSE(keep2[1]);
+    CHECK(keep2[0]);
+}
+
+TEST_CASE("edges: surface variation is zero on a plane and high on an edge")
+{
+    std::vector<Eigen::Vector3f> plane, edge;
+    for (int i = -10; i <= 10; ++i)
+        for (int j = -10; j <= 10; ++j) {
+            plane.emplace_back(0.002f * i, 0.002f * j, 0);
+            edge.emplace_back(0.002f * i, 0.002f * j * 0.7071f, -0.002f * std::abs(j) * 0.7071f); // 90 deg
+        }
+    const auto p = surfaceVariation(cloudOf(plane), 0.01f);
+    const auto e = surfaceVariation(cloudOf(edge), 0.01f);
+    CHECK(p[220] == Approx(0).margin(1e-6)); // the centre point (i = j = 0)
+    CHECK(e[220] > 0.01f);
+    const auto m = multiScaleSurfaceVariation(cloudOf(edge), 0.005f);
+    CHECK(m[220] > 0.01f);
+}
+
+TEST_CASE("edges: the forest's confidence is the number of trees voting edge; saved and loaded")
+{
+    // Two features; edge when the first is above 0.5, the second is noise.
+    std::mt19937 rng(2);
+    std::uniform_real_distribution<float> u(0, 1);
+    std::vector<std::vector<float>> x;
+    std::vector<int> y;
+    for (int i = 0; i < 2000; ++i) {
+        const float a = u(rng), b = u(rng);
+        x.push_back({a, b});
+        y.push_back(a > 0.5f ? 1 : 0);
+    }
+    EdgeForest f;
+    CHECK_FALSE(f.trained());
+    CHECK_THROWS_WITH(f.edgeVotes(x), Catch::Contains("not trained"));
+    f.train(x, y);
+    CHECK(f.trained());
+    CHECK(f.treeCount() == 30);
+    const auto v = f.edgeVotes({{0.9f, 0.2f}, {0.1f, 0.7f}, {0.5f, 0.5f}});
+    CHECK(v[0] >= 28);
+    CHECK(v[1] <= 2);
+    const std::string path =
+        (std::filesystem::temp_directory_path() / ("smx_ecsad_forest_" + std::to_string(::getpid()) + ".yml")).string();
+    f.save(path);
+    EdgeForest g;
+    g.load(path);
+    CHECK(g.featureCount() == 2);
+    CHECK(g.edgeVotes({{0.9f, 0.2f}, {0.1f, 0.7f}, {0.5f, 0.5f}}) == v);
+    CHECK_THROWS_WITH(g.edgeVotes({{0.9f}}), Catch::Contains("row 0 has 1 features, expected 2"));
+    std::ofstream(path) << "not a forest\n";
+    CHECK_THROWS_WITH(g.load(path), Catch::Contains(path + ": not an OpenCV random forest"));
+    std::remove(path.c_str());
+    CHECK_THROWS_WITH(f.train(x, std::vector<int>(x.size(), 2)), Catch::Contains("label 2 of row 0"));
+}
