@@ -5,7 +5,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(PCL REQUIRED COMPONENTS common filters kdtree search)
 find_package(OpenCV REQUIRED COMPONENTS core ml)
 
-add_library(smx_ecsad SHARED src/descriptor.cpp src/ecsad_estimation.cpp src/edges.cpp)
+add_library(smx_ecsad SHARED src/descriptor.cpp src/ecsad_estimation.cpp src/edges.cpp src/shapes.cpp)
 target_include_directories(smx_ecsad PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(smx_ecsad SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_include_directories(smx_ecsad SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})

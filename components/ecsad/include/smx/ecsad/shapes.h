@@ -1,0 +1,89 @@
+// Training and test data for the edge detectors (section 4, Fig. 3): CAD-like shapes as triangle meshes
+// (boxes, L and T blocks, chamfered blocks, cylinders, cones, and table tops with objects on them),
+// point clouds sampled from them -- the whole surface ("an ideal CAD model, resampled to a point
+// cloud"), or one view with stereo-like or Kinect-like noise -- and labels from the geometry: points
+// near an edge whose faces bend by more than a sharp angle are edges, a transition zone beyond is
+// ignored ("transition regions between edges and non-edges are discarded during training"), the rest
+// are non-edges.
+#pragma once
+
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace smx::ecsad {
+
+struct Mesh
+{
+    std::vector<Eigen::Vector3f> vertices;
+    std::vector<Eigen::Vector3i> triangles; // counter-clockwise seen from outside
+    // Appends another mesh (its vertices moved by pose).
+    void append(const Mesh& other, const Eigen::Isometry3f& pose = Eigen::Isometry3f::Identity());
+};
+
+enum class ShapeKind { Box, LBlock, TBlock, ChamferedBlock, Cylinder, Cone };
+const char* shapeName(ShapeKind kind);
+std::vector<ShapeKind> allShapes();
+
+// A shape standing on z = 0, about `size` m across, proportions drawn from rng (within fixed ranges).
+// Cylinders and cones have 48 sides: neighbouring side faces bend by 7.5 deg, far below a sharp angle.
+Mesh makeShape(ShapeKind kind, float size, std::mt19937& rng);
+// A table top (a 60 x 40 cm slab, 3 cm thick) with 2-4 random shapes standing on it, not overlapping.
+Mesh makeTableScene(std::mt19937& rng);
+
+// Labels of section 4's training data.
+enum Label : int { NonEdge = 0, Edge = 1, Ignored = 2 };
+
+struct LabelParams
+{
+    float sharp_angle_deg = 30; // faces bending by more than this meet in an edge
+    float edge_width = 0.004f;  // m from the edge: Edge (the 4 mm resolution)
+    float ignore_width = 0.008f; // m from the edge: up to here Ignored, beyond NonEdge
+};
+
+// The mesh's sharp edges as segments (pairs of points).
+std::vector<std::pair<Eigen::Vector3f, Eigen::Vector3f>> sharpEdges(const Mesh& mesh, float sharp_angle_deg);
+
+struct LabeledCloud
+{
+    pcl::PointCloud<pcl::PointXYZ> points; // what the sensor gives (noisy for views)
+    std::vector<Eigen::Vector3f> truth;    // the surface point each came from
+    std::vector<int> labels;               // Label, from truth
+};
+
+// Labels from the true positions: distance to the nearest sharp edge.
+void labelEdges(const Mesh& mesh, LabeledCloud& cloud, const LabelParams& params = {});
+
+// "An ideal CAD model, resampled to a point cloud": uniform random points on the whole surface, about one
+// per spacing^2, no noise.
+LabeledCloud sampleSurface(const Mesh& mesh, float spacing, std::mt19937& rng, const LabelParams& labels = {});
+
+enum class Sensor { Stereo, Kinect };
+const char* sensorName(Sensor s);
+
+struct ViewParams
+{
+    // A 640 x 480 pinhole camera (fx = fy = 525 px) at `camera` looking at `target`, z up.
+    Eigen::Vector3f camera{0.0f, -0.55f, 0.45f};
+    Eigen::Vector3f target{0.0f, 0.0f, 0.04f};
+    int width = 640;
+    int height = 480;
+    float focal = 525;
+};
+
+// One view by ray casting, then the sensor's noise on depth:
+// - Kinect-like: axial noise sigma(z) = 1.2 mm + 1.9 mm (z - 0.4 m)^2 (Nguyen, Izadi, Lovell 2012) and
+//   the disparity quantization of a 7.5 cm baseline at 1/8 px (step z^2 / (f b) / 8);
+// - stereo-like: the block matching window's smoothing (the depth averaged over 5 x 5 px of the same
+//   surface, within 1 cm), 0.5 mm axial noise, and 30 % of the pixels at depth discontinuities lost.
+LabeledCloud viewOf(const Mesh& mesh, Sensor sensor, std::mt19937& rng, const ViewParams& view = {},
+                    const LabelParams& labels = {});
+
+} // namespace smx::ecsad
