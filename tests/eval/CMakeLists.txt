@@ -31,3 +31,14 @@ if(TARGET smx_eval)
     PASS_REGULAR_EXPRESSION "One pass.*4 independent orders.*validation.*testing.*pouring.*Noise doubled \\(level 2 against 1.*validation: precision / recall +[0-9.]+ / [0-9.]+ +[0-9.]+ / [0-9.]+"
     TIMEOUT 60)
 endif()
+
+# smx_eval ecsad-edges, small: two CAD-like shapes and one table top for training, one test cloud per
+# source, without the FPFH and SHOT forests; every source and method in the table, the timing block.
+if(TARGET smx_eval)
+  add_test(NAME "eval: ecsad edges, small, without the FPFH and SHOT baselines"
+    COMMAND smx_eval ecsad-edges --train-cad 2 --train-views 1 --test-clouds 1 --no-baselines
+            --out ${CMAKE_BINARY_DIR}/eval_test_ecsad)
+  set_tests_properties("eval: ecsad edges, small, without the FPFH and SHOT baselines" PROPERTIES
+    PASS_REGULAR_EXPRESSION "ECSAD forest: [0-9]+ edge.*cad-like +stereo-like +kinect-like.*ECSAD forest +[0-9.]+ \\(.*multi-scale curvature +[0-9.]+.*timing over [0-9]+ test points"
+    TIMEOUT 120)
+endif()

@@ -1,5 +1,6 @@
 // smx_eval: offline evaluations of smx's algorithm libraries (also reached as `smx eval ...`).
 #include "push_verification.h"
+#include "ecsad_edges.h"
 #include "sec_learning.h"
 #include "visual_collision.h"
 
@@ -109,6 +110,25 @@ int main(int argc, char** argv)
                    "skip the second run at twice the noise level (printed side by side by default)");
     scmd->add_option("--out", sl.out, "output folder (report.json, PNG plots)")->capture_default_str();
     scmd->callback([&] { status = smx::eval::runSecLearning(sl); });
+
+    smx::eval::EcsadEdgesOptions ee;
+    CLI::App* ecmd = app.add_subcommand(
+        "ecsad-edges",
+        "3D edges with ECSAD (Jorgensen, Buch, Kraft, section 6.1): forests on ECSAD, FPFH and SHOT against curvature "
+        "baselines on CAD-like, stereo-like and Kinect-like clouds; (1 - precision) vs recall plots, timing");
+    ecmd->add_option("--seed", ee.seed, "seed of shapes, scenes and views (testing: seed + 1000)")->capture_default_str();
+    ecmd->add_option("--train-cad", ee.train_cad, "CAD-like training clouds")->check(CLI::Range(0, 1000))->capture_default_str();
+    ecmd->add_option("--train-views", ee.train_views, "training table tops (a stereo-like and a Kinect-like view each)")
+        ->check(CLI::Range(0, 1000))
+        ->capture_default_str();
+    ecmd->add_option("--test-clouds", ee.test_clouds, "test clouds per data source")->check(CLI::Range(1, 1000))->capture_default_str();
+    ecmd->add_option("--resolution", ee.resolution, "down-sampling resolution in m (support 5x)")
+        ->check(CLI::Range(0.001, 0.05))
+        ->capture_default_str();
+    ecmd->add_flag("!--no-baselines", ee.baselines, "skip the FPFH and SHOT forests");
+    ecmd->add_option("--write-model", ee.write_model, "save the ECSAD forest here (OpenCV YAML; .yml.gz compresses)");
+    ecmd->add_option("--out", ee.out, "output folder (report.json, PNG plots)")->capture_default_str();
+    ecmd->callback([&] { status = smx::eval::runEcsadEdges(ee); });
 
     try {
         app.parse(argc, argv);
