@@ -12,3 +12,5 @@ target_include_directories(smx_ecsad SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(smx_ecsad PUBLIC Eigen3::Eigen pcl_common PRIVATE pcl_filters pcl_kdtree pcl_search opencv_core
   opencv_ml)
 smx_warnings(smx_ecsad)
+
+smx_plugin(smx_ecsad_plugin SOURCES plugin/edge_detector.cpp LIBS smx_ecsad smx_convert fmt::fmt)

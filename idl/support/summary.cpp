@@ -247,8 +247,18 @@ std::string summarize(const ObjectMotionCommand& m, bool full)
 
 std::string summarize(const ObjectPose& m, bool full)
 {
-    return withFull(summarize(m.header()) + fmt::format(" object {} centre {} extent {}", m.object_id(), vec(m.centre()),
-                                                        vec(m.extent())),
+    const std::string estimated =
+        m.seconds() > 0 ? fmt::format(", {:.1f} % inliers in {:.0f} ms", 100 * m.inlier_fraction(), 1000 * m.seconds()) : "";
+    return withFull(summarize(m.header()) + fmt::format(" object {} centre {} extent {}{}", m.object_id(), vec(m.centre()),
+                                                        vec(m.extent()), estimated),
+                    full, "");
+}
+
+std::string summarize(const EdgeCloud& m, bool full)
+{
+    return withFull(summarize(m.header()) + fmt::format(" cloud {}: {} edge points of {} ({}{}) in {:.0f} ms", m.cloud_seq(),
+                                                        m.confidences().size(), m.sampled_points(), m.confidence(),
+                                                        m.suppressed() ? ", thinned" : "", 1000 * m.seconds()),
                     full, "");
 }
 

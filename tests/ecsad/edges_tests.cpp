@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <random>
 
 #include <unistd.h>
@@ -150,4 +151,17 @@ TEST_CASE("edges: the forest's confidence is the number of trees voting edge; sa
     CHECK_THROWS_WITH(g.load(path), Catch::Contains(path + ": not an OpenCV random forest"));
     std::remove(path.c_str());
     CHECK_THROWS_WITH(f.train(x, std::vector<int>(x.size(), 2)), Catch::Contains("label 2 of row 0"));
+    // Training is reproducible: the same rows and seed write the same file (the shipped model relies on it).
+    const auto slurp = [](const std::string& file) {
+        std::ifstream in(file, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+    };
+    EdgeForest a, b;
+    a.train(x, y);
+    b.train(x, y);
+    a.save(path);
+    const std::string first = slurp(path);
+    b.save(path);
+    CHECK(slurp(path) == first);
+    std::remove(path.c_str());
 }

@@ -336,7 +336,24 @@ const std::map<std::string, std::function<void()>>& handWritten()
              msg::ObjectPose m;
              m.header(header(7));
              m.object_id(1), m.centre(vec(0.02, -0.01, 0.75)), m.extent(vec(0.06, 0.06, 0.1));
-             checkViaFastDds(m, withHeader({{"object_id", "1"}, {"centre.z", "0.75"}, {"extent.z", "0.1"}}));
+             m.inlier_fraction(0.25), m.seconds(0.125);
+             checkViaFastDds(m, withHeader({{"object_id", "1"},
+                                            {"centre.z", "0.75"},
+                                            {"extent.z", "0.1"},
+                                            {"inlier_fraction", "0.25"},
+                                            {"seconds", "0.125"}}));
+         }},
+        {"smx::msg::EdgeCloud",
+         [] {
+             msg::EdgeCloud m;
+             m.header(header(7));
+             m.cloud_seq(12), m.xyz({0.1f, 0.2f, 0.75f}), m.directions({1, 0, 0}), m.confidences({27});
+             m.sampled_points(900), m.confidence("forest"), m.suppressed(true), m.seconds(0.5);
+             checkViaFastDds(m, withHeader({{"cloud_seq", "12"},
+                                            {"xyz[2]", "0.75"},
+                                            {"confidences[0]", "27"},
+                                            {"confidence", "forest"},
+                                            {"suppressed", "true"}}));
          }},
         {"smx::msg::SecMatrix",
          [] {

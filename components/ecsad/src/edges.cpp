@@ -6,6 +6,7 @@
 #include <pcl/kdtree/kdtree_flann.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -239,6 +240,60 @@ void EdgeForest::load(const std::string& path)
     if (!f || !f->isTrained()) throw std::runtime_error(path + ": not an OpenCV random forest, or an empty one");
     impl_->forest = f;
     impl_->features = f->getVarCount();
+}
+
+DetectedEdges detectEdges(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const DetectorParams& params,
+                          const EdgeForest* forest)
+{
+    const auto t0 = std::chrono::steady_clock::now();
+    if (forest && forest->featureCount() != static_cast<int>(descriptorSize(params.estimation.descriptor)))
+        throw std::invalid_argument("edge forest expects " + std::to_string(forest->featureCount()) +
+                                    " features, ECSAD gives " + std::to_string(descriptorSize(params.estimation.descriptor)));
+    EcsadEstimation est(params.estimation);
+    est.setInputCloud(cloud);
+    EcsadCloud d;
+    est.compute(d);
+    DetectedEdges out;
+    out.sampled = d.points.size();
+    std::vector<float> conf(d.points.size(), 0.0f);
+    if (forest) {
+        std::vector<std::vector<float>> rows;
+        std::vector<size_t> which;
+        for (size_t i = 0; i < d.descriptors.size(); ++i)
+            if (d.descriptors[i].valid) {
+                rows.push_back(d.descriptors[i].ecsad.values);
+                which.push_back(i);
+            }
+        const std::vector<float> votes = forest->edgeVotes(rows); // section 4: trees voting edge
+        for (size_t k = 0; k < which.size(); ++k)
+            conf[which[k]] = votes[k];
+    } else {
+        for (size_t i = 0; i < d.descriptors.size(); ++i)
+            conf[i] = d.descriptors[i].valid ? d.descriptors[i].ecsad.curvature : 0.0f; // section 3's estimate
+    }
+    if (params.smoothing_neighbours > 1 && !d.points.empty()) conf = smoothConfidences(d.points, conf, params.smoothing_neighbours);
+    out.min_confidence = params.min_confidence >= 0 ? params.min_confidence
+                                                    : (forest ? 0.5f * static_cast<float>(forest->treeCount()) : 0.05f);
+    std::vector<Eigen::Vector3f> dirs;
+    for (const auto& e : d.descriptors)
+        dirs.push_back(e.ecsad.frame.x);
+    std::vector<bool> keep(conf.size());
+    if (params.suppress) {
+        SuppressionParams sp = params.suppression;
+        sp.min_confidence = out.min_confidence;
+        keep = suppressNonMaxima(d.points, conf, dirs, sp);
+    } else {
+        for (size_t i = 0; i < conf.size(); ++i)
+            keep[i] = conf[i] > out.min_confidence;
+    }
+    for (size_t i = 0; i < conf.size(); ++i)
+        if (keep[i]) {
+            out.points.push_back(d.points[i]);
+            out.directions.push_back(dirs[i]);
+            out.confidences.push_back(conf[i]);
+        }
+    out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
 }
 
 } // namespace smx::ecsad

@@ -31,5 +31,6 @@ std::string summarize(const ObjectMotionCommand& m, bool full);
 std::string summarize(const ObjectPose& m, bool full);
 std::string summarize(const SceneGraph& m, bool full);
 std::string summarize(const SecLabel& m, bool full);
+std::string summarize(const EdgeCloud& m, bool full);
 
 }  // namespace smx::msg

@@ -83,4 +83,31 @@ class EdgeForest
     std::unique_ptr<Impl> impl_;
 };
 
+// The EdgeDetector's pipeline on one cloud: ECSAD at every down-sampled point, the confidence from the
+// forest (when given) or the ECSAD curvature, smoothed over the ten closest points, the candidates above
+// min_confidence, thinned by non-maximum suppression.
+struct DetectorParams
+{
+    EstimationParams estimation; // 4 mm, 20 mm, viewpoint at the camera
+    int smoothing_neighbours = 10; // section 4; 0 or 1: no smoothing
+    bool suppress = true;          // section 5
+    SuppressionParams suppression;
+    // Candidates: confidence above this; negative: half the trees for the forest, 0.05 for the curvature.
+    float min_confidence = -1;
+};
+
+struct DetectedEdges
+{
+    pcl::PointCloud<pcl::PointXYZ> points;  // the edge points kept
+    std::vector<Eigen::Vector3f> directions; // ECSAD's x at each
+    std::vector<float> confidences;
+    size_t sampled = 0; // points after down-sampling
+    float min_confidence = 0;
+    double seconds = 0;
+};
+
+// Throws std::invalid_argument when the forest expects another feature count than ECSAD's.
+DetectedEdges detectEdges(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const DetectorParams& params,
+                          const EdgeForest* forest);
+
 } // namespace smx::ecsad
