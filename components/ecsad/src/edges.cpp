@@ -242,6 +242,22 @@ void EdgeForest::load(const std::string& path)
     impl_->features = f->getVarCount();
 }
 
+std::vector<float> forestConfidences(const EcsadCloud& cloud, const EdgeForest& forest)
+{
+    std::vector<std::vector<float>> rows;
+    std::vector<size_t> which;
+    for (size_t i = 0; i < cloud.descriptors.size(); ++i)
+        if (cloud.descriptors[i].valid) {
+            rows.push_back(cloud.descriptors[i].ecsad.values);
+            which.push_back(i);
+        }
+    std::vector<float> conf(cloud.descriptors.size(), 0.0f);
+    const std::vector<float> votes = forest.edgeVotes(rows); // section 4: the trees voting edge
+    for (size_t k = 0; k < which.size(); ++k)
+        conf[which[k]] = votes[k];
+    return conf;
+}
+
 DetectedEdges detectEdges(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, const DetectorParams& params,
                           const EdgeForest* forest)
 {
@@ -257,16 +273,7 @@ DetectedEdges detectEdges(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
     out.sampled = d.points.size();
     std::vector<float> conf(d.points.size(), 0.0f);
     if (forest) {
-        std::vector<std::vector<float>> rows;
-        std::vector<size_t> which;
-        for (size_t i = 0; i < d.descriptors.size(); ++i)
-            if (d.descriptors[i].valid) {
-                rows.push_back(d.descriptors[i].ecsad.values);
-                which.push_back(i);
-            }
-        const std::vector<float> votes = forest->edgeVotes(rows); // section 4: trees voting edge
-        for (size_t k = 0; k < which.size(); ++k)
-            conf[which[k]] = votes[k];
+        conf = forestConfidences(d, *forest);
     } else {
         for (size_t i = 0; i < d.descriptors.size(); ++i)
             conf[i] = d.descriptors[i].valid ? d.descriptors[i].ecsad.curvature : 0.0f; // section 3's estimate

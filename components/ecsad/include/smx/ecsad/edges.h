@@ -83,6 +83,10 @@ class EdgeForest
     std::unique_ptr<Impl> impl_;
 };
 
+// Section 4: per point of an ECSAD cloud, the trees voting edge for its canonical values (0 where it has
+// no descriptor).
+std::vector<float> forestConfidences(const EcsadCloud& cloud, const EdgeForest& forest);
+
 // The EdgeDetector's pipeline on one cloud: ECSAD at every down-sampled point, the confidence from the
 // forest (when given) or the ECSAD curvature, smoothed over the ten closest points, the candidates above
 // min_confidence, thinned by non-maximum suppression.

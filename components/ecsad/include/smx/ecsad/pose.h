@@ -1,0 +1,67 @@
+// Edge-based pose estimation (section 6.2 of Jørgensen, Buch, Kraft): object and scene down-sampled to
+// 3 mm voxels; ECSAD with a 15 mm support; features at the edges of the learned detector after
+// non-maximum suppression (or, the surface variant, at every point); descriptor matches within one unit
+// of descriptor space through a k-d tree; RANSAC over three object points with the pre-rejection of
+// edge lengths (Buch et al. 2013), inliers by 3 mm and normals within pi/3, stopping at 15 % inliers
+// or after 100,000 iterations with the best pose; ten ICP iterations. Plain data; the PoseEstimator
+// component wraps it.
+#pragma once
+
+#include <smx/ecsad/edges.h>
+
+#include <Eigen/Core>
+
+#include <cstdint>
+
+namespace smx::ecsad {
+
+struct PoseParams
+{
+    float voxel = 0.003f;          // initialization step 1: "a voxel size of 3 mm"
+    float support_radius = 0.015f; // step 2: "ECSAD descriptors computed with a support radius of 15 mm"
+    bool edges = true;             // features at the detected edges (false: every down-sampled point)
+    float match_radius = 1.0f;     // step 3: "within a radius of one unit in descriptor space"
+    int max_matches = 10;          // per object feature, the closest within the radius
+    int max_iterations = 100000;   // "a maximum of 100000 iterations"
+    float edge_tolerance = 0.1f;   // iteration step 2: distances may differ by 10 %
+    float inlier_distance = 0.003f; // step 4: "an Euclidean proximity threshold of 3 mm"
+    float normal_angle = 3.14159265f / 3; // "a relative angle less than pi/3"
+    float inlier_fraction = 0.15f; // "higher than 15% of the number of object points"
+    int icp_iterations = 10;       // "refined by ten iterations of the iterative closest point algorithm"
+    Eigen::Vector3f scene_viewpoint = Eigen::Vector3f::Zero(); // scene normals turned toward it
+    uint32_t seed = 1;
+    // Edge detection on both clouds: candidates above this many votes (negative: half the trees).
+    float min_confidence = -1;
+};
+
+struct PoseResult
+{
+    Eigen::Matrix4f pose = Eigen::Matrix4f::Identity(); // object frame -> scene frame
+    float inlier_fraction = 0;   // after ICP, of the down-sampled object points
+    bool converged = false;      // the 15 % were reached during RANSAC
+    int iterations = 0;          // RANSAC iterations run
+    int hypotheses = 0;          // that passed the pre-rejection
+    size_t object_points = 0, scene_points = 0;     // after down-sampling
+    size_t object_features = 0, scene_features = 0; // edges (or every point)
+    size_t correspondences = 0;
+    double seconds = 0;          // everything: descriptors, detection, matching, RANSAC, ICP
+    double seconds_features = 0; // ECSAD, detection and suppression of both clouds
+};
+
+// Throws std::invalid_argument for empty clouds, or edges without a forest.
+PoseResult estimatePose(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
+                        const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& scene, const PoseParams& params,
+                        const EdgeForest* forest);
+
+// The reference of the issue: PCL's SampleConsensusPrerejective with FPFH, as in PCL's "Robust pose
+// estimation of rigid objects" tutorial (5 mm voxels, FPFH at 2.5 cm, 50,000 iterations, 3 samples, 5
+// correspondences to draw from, similarity 0.9, inliers 2.5 x voxel, 25 % inlier fraction).
+PoseResult estimatePoseFpfh(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
+                            const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& scene, float voxel = 0.005f,
+                            uint32_t seed = 1);
+
+// The paper's acceptance: a pose within 12 deg and 5 mm of the truth.
+bool poseWithin(const Eigen::Matrix4f& estimate, const Eigen::Matrix4f& truth, float max_angle_deg = 12,
+                float max_distance = 0.005f);
+
+} // namespace smx::ecsad

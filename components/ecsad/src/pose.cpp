@@ -1,0 +1,303 @@
+#include <smx/ecsad/pose.h>
+
+#include <Eigen/Geometry>
+#include <opencv2/flann.hpp>
+#include <pcl/features/fpfh_omp.h>
+#include <pcl/features/normal_3d_omp.h>
+#include <pcl/common/transforms.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/registration/icp.h>
+#include <pcl/registration/sample_consensus_prerejective.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <random>
+#include <stdexcept>
+
+namespace smx::ecsad {
+
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0)
+{
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+Cloud::Ptr voxelized(const Cloud::ConstPtr& in, float voxel)
+{
+    auto finite = pcl::make_shared<Cloud>();
+    for (const auto& p : in->points)
+        if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) finite->push_back(p);
+    auto out = pcl::make_shared<Cloud>();
+    pcl::VoxelGrid<pcl::PointXYZ> vg; // initialization step 1: "down-sampled to a voxel size of 3 mm"
+    vg.setInputCloud(finite);
+    vg.setLeafSize(voxel, voxel, voxel);
+    vg.filter(*out);
+    return out;
+}
+
+// The features of one cloud: ECSAD at every point, normals oriented, feature indices (edges or all).
+struct Features
+{
+    Cloud::Ptr points;
+    std::vector<Eigen::Vector3f> normals;
+    std::vector<bool> valid;
+    std::vector<size_t> features;          // indices into points
+    std::vector<std::vector<float>> descriptors; // per feature, the oriented values
+};
+
+Features describeCloud(const Cloud::Ptr& points, const PoseParams& p, const EdgeForest* forest, bool outward)
+{
+    Features f;
+    f.points = points;
+    EstimationParams ep;
+    ep.resolution = 0; // already voxelized
+    ep.support_radius = p.support_radius;
+    ep.viewpoint = p.scene_viewpoint;
+    EcsadEstimation est(ep);
+    est.setInputCloud(points);
+    EcsadCloud d;
+    est.compute(d);
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (const auto& q : points->points)
+        centroid += q.getVector3fMap();
+    centroid /= std::max<float>(1, static_cast<float>(points->size()));
+    std::vector<float> conf;
+    for (size_t i = 0; i < d.descriptors.size(); ++i) {
+        EcsadPoint& e = d.descriptors[i];
+        if (e.valid && outward) {
+            // Section 3: model normals "based on a technique proposed by (Hoppe et al., 1992)"; here away
+            // from the centroid, which holds for the convex-ish objects of the tests.
+            e.normal_flipped = e.ecsad.frame.z.dot((*points)[i].getVector3fMap() - centroid) < 0;
+            e.normal = e.normal_flipped ? Eigen::Vector3f(-e.ecsad.frame.z) : e.ecsad.frame.z;
+        }
+        f.valid.push_back(e.valid);
+        f.normals.push_back(e.valid ? e.normal : Eigen::Vector3f::Zero());
+    }
+    if (p.edges) {
+        conf = smoothConfidences(*points, forestConfidences(d, *forest)); // step 2: "the learned RF detector"
+        std::vector<Eigen::Vector3f> dirs;
+        for (const auto& e : d.descriptors)
+            dirs.push_back(e.ecsad.frame.x);
+        SuppressionParams sp;
+        sp.min_confidence = p.min_confidence >= 0 ? p.min_confidence : 0.5f * static_cast<float>(forest->treeCount());
+        const std::vector<bool> keep = suppressNonMaxima(*points, conf, dirs, sp); // "Non-maximum suppression"
+        for (size_t i = 0; i < keep.size(); ++i)
+            if (keep[i] && f.valid[i]) f.features.push_back(i);
+    } else {
+        for (size_t i = 0; i < f.valid.size(); ++i)
+            if (f.valid[i]) f.features.push_back(i);
+    }
+    for (size_t i : f.features)
+        f.descriptors.push_back(d.descriptors[i].orientedValues());
+    return f;
+}
+
+cv::Mat matrixOf(const std::vector<std::vector<float>>& rows)
+{
+    cv::Mat m(static_cast<int>(rows.size()), rows.empty() ? 1 : static_cast<int>(rows[0].size()), CV_32F);
+    for (size_t i = 0; i < rows.size(); ++i)
+        std::copy(rows[i].begin(), rows[i].end(), m.ptr<float>(static_cast<int>(i)));
+    return m;
+}
+
+} // namespace
+
+bool poseWithin(const Eigen::Matrix4f& estimate, const Eigen::Matrix4f& truth, float max_angle_deg, float max_distance)
+{
+    const Eigen::Matrix3f r = estimate.topLeftCorner<3, 3>().transpose() * truth.topLeftCorner<3, 3>();
+    const float c = std::clamp((r.trace() - 1) / 2, -1.0f, 1.0f);
+    const float angle = std::acos(c) * 180 / 3.14159265f;
+    const float d = (estimate.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm();
+    return angle <= max_angle_deg && d <= max_distance; // section 6.2: "less than 12 deg and 5 mm"
+}
+
+PoseResult estimatePose(const Cloud::ConstPtr& object, const Cloud::ConstPtr& scene, const PoseParams& p,
+                        const EdgeForest* forest)
+{
+    if (!object || !scene || object->empty() || scene->empty())
+        throw std::invalid_argument("pose estimation needs a non-empty object and scene");
+    if (p.edges && (!forest || !forest->trained()))
+        throw std::invalid_argument("edge-based pose estimation needs a trained edge forest");
+    const auto t0 = Clock::now();
+    PoseResult r;
+    const Cloud::Ptr obj = voxelized(object, p.voxel), scn = voxelized(scene, p.voxel);
+    r.object_points = obj->size();
+    r.scene_points = scn->size();
+    const Features fo = describeCloud(obj, p, forest, true), fs = describeCloud(scn, p, forest, false);
+    r.object_features = fo.features.size();
+    r.scene_features = fs.features.size();
+    r.seconds_features = since(t0);
+    if (fo.features.size() < 3 || fs.features.size() < 3) {
+        r.seconds = since(t0);
+        return r;
+    }
+    // Step 3: "all matching feature descriptors in the scene within a radius of one unit".
+    const cv::Mat scene_desc = matrixOf(fs.descriptors);
+    cv::flann::Index index(scene_desc, cv::flann::KDTreeIndexParams(4));
+    std::vector<std::vector<int>> matches(fo.features.size());
+    for (size_t i = 0; i < fo.features.size(); ++i) {
+        std::vector<float> q = fo.descriptors[i];
+        std::vector<int> idx(static_cast<size_t>(p.max_matches), -1);
+        std::vector<float> d2(static_cast<size_t>(p.max_matches));
+        const int n = index.radiusSearch(q, idx, d2, p.match_radius * p.match_radius, p.max_matches,
+                                         cv::flann::SearchParams(64));
+        for (int k = 0; k < std::min(n, p.max_matches); ++k)
+            if (idx[static_cast<size_t>(k)] >= 0) matches[i].push_back(idx[static_cast<size_t>(k)]);
+        r.correspondences += matches[i].size();
+    }
+    std::vector<size_t> matched;
+    for (size_t i = 0; i < matches.size(); ++i)
+        if (!matches[i].empty()) matched.push_back(i);
+    pcl::KdTreeFLANN<pcl::PointXYZ> scene_tree(false);
+    scene_tree.setInputCloud(scn);
+    const float cos_normal = std::cos(p.normal_angle);
+    const size_t needed = static_cast<size_t>(std::ceil(p.inlier_fraction * static_cast<float>(obj->size())));
+    std::vector<int> nn(1);
+    std::vector<float> nd(1);
+    // Step 4: inliers within 3 mm whose normals agree within pi/3; counting stops once `best` is out of reach.
+    const auto inliers = [&](const Eigen::Matrix4f& T, size_t best) {
+        const Eigen::Matrix3f R = T.topLeftCorner<3, 3>();
+        size_t count = 0;
+        for (size_t i = 0; i < obj->size(); ++i) {
+            if (count + (obj->size() - i) <= best) return count;
+            if (!fo.valid[i]) continue;
+            const Eigen::Vector3f q = R * (*obj)[i].getVector3fMap() + T.topRightCorner<3, 1>();
+            pcl::PointXYZ qp(q.x(), q.y(), q.z());
+            if (scene_tree.nearestKSearch(qp, 1, nn, nd) < 1 || nd[0] > p.inlier_distance * p.inlier_distance) continue;
+            const size_t j = static_cast<size_t>(nn[0]);
+            if (fs.valid[j] && (R * fo.normals[i]).dot(fs.normals[j]) > cos_normal) ++count;
+        }
+        return count;
+    };
+    std::mt19937 rng(p.seed);
+    size_t best_count = 0;
+    Eigen::Matrix4f best = Eigen::Matrix4f::Identity();
+    if (matched.size() >= 3) {
+        std::uniform_int_distribution<size_t> pick(0, matched.size() - 1);
+        for (r.iterations = 0; r.iterations < p.max_iterations;) {
+            ++r.iterations;
+            // Iteration step 1: three random object features, a random scene correspondence each.
+            size_t a[3];
+            a[0] = matched[pick(rng)];
+            a[1] = matched[pick(rng)];
+            a[2] = matched[pick(rng)];
+            if (a[0] == a[1] || a[0] == a[2] || a[1] == a[2]) continue;
+            Eigen::Matrix3f src, dst;
+            for (int k = 0; k < 3; ++k) {
+                const auto& m = matches[a[k]];
+                const size_t s = static_cast<size_t>(m[std::uniform_int_distribution<size_t>(0, m.size() - 1)(rng)]);
+                src.col(k) = (*obj)[fo.features[a[k]]].getVector3fMap();
+                dst.col(k) = (*scn)[fs.features[s]].getVector3fMap();
+            }
+            // Step 2: the pre-rejection -- every pairwise distance within 10 % of its counterpart.
+            bool reject = false;
+            for (int u = 0; u < 3 && !reject; ++u)
+                for (int v = u + 1; v < 3 && !reject; ++v) {
+                    const float ds = (src.col(u) - src.col(v)).norm(), dd = (dst.col(u) - dst.col(v)).norm();
+                    reject = ds < 2 * p.voxel || std::abs(ds - dd) > p.edge_tolerance * ds;
+                }
+            if (reject) continue;
+            ++r.hypotheses;
+            const Eigen::Matrix4f T = Eigen::umeyama(src, dst, false); // step 3: the pose of the three matches
+            const size_t c = inliers(T, best_count);
+            if (c > best_count) {
+                best_count = c;
+                best = T;
+            }
+            if (best_count > needed) { // "we break out and consider the object as recognized"
+                r.converged = true;
+                break;
+            }
+        }
+    }
+    // "Refined by ten iterations of the iterative closest point algorithm."
+    Eigen::Matrix4f pose = best;
+    if (p.icp_iterations > 0 && best_count > 0) {
+        pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
+        auto moved = pcl::make_shared<Cloud>();
+        pcl::transformPointCloud(*obj, *moved, best);
+        icp.setInputSource(moved);
+        icp.setInputTarget(scn);
+        icp.setMaximumIterations(p.icp_iterations);
+        icp.setMaxCorrespondenceDistance(3 * p.inlier_distance);
+        Cloud aligned;
+        icp.align(aligned);
+        if (icp.hasConverged()) pose = icp.getFinalTransformation() * best;
+    }
+    const size_t final_count = inliers(pose, 0);
+    if (final_count >= best_count || best_count == 0) {
+        r.pose = pose;
+        r.inlier_fraction = static_cast<float>(final_count) / static_cast<float>(obj->size());
+    } else { // ICP made it worse: keep the RANSAC pose
+        r.pose = best;
+        r.inlier_fraction = static_cast<float>(best_count) / static_cast<float>(obj->size());
+    }
+    r.seconds = since(t0);
+    return r;
+}
+
+PoseResult estimatePoseFpfh(const Cloud::ConstPtr& object, const Cloud::ConstPtr& scene, float voxel, uint32_t seed)
+{
+    if (!object || !scene || object->empty() || scene->empty())
+        throw std::invalid_argument("pose estimation needs a non-empty object and scene");
+    const auto t0 = Clock::now();
+    PoseResult r;
+    const Cloud::Ptr obj = voxelized(object, voxel), scn = voxelized(scene, voxel);
+    r.object_points = obj->size();
+    r.scene_points = scn->size();
+    using PN = pcl::PointNormal;
+    const auto withNormals = [&](const Cloud::Ptr& c) {
+        pcl::NormalEstimationOMP<pcl::PointXYZ, PN> ne;
+        ne.setInputCloud(c);
+        ne.setRadiusSearch(0.01);
+        auto out = pcl::make_shared<pcl::PointCloud<PN>>();
+        ne.compute(*out);
+        for (size_t i = 0; i < c->size(); ++i) {
+            (*out)[i].x = (*c)[i].x;
+            (*out)[i].y = (*c)[i].y;
+            (*out)[i].z = (*c)[i].z;
+        }
+        return out;
+    };
+    const auto on = withNormals(obj), sn = withNormals(scn);
+    const auto fpfhOf = [&](const pcl::PointCloud<PN>::Ptr& c) {
+        pcl::FPFHEstimationOMP<PN, PN, pcl::FPFHSignature33> fe;
+        fe.setRadiusSearch(0.025);
+        fe.setInputCloud(c);
+        fe.setInputNormals(c);
+        auto out = pcl::make_shared<pcl::PointCloud<pcl::FPFHSignature33>>();
+        fe.compute(*out);
+        return out;
+    };
+    const auto of = fpfhOf(on), sf = fpfhOf(sn);
+    r.object_features = of->size();
+    r.scene_features = sf->size();
+    r.seconds_features = since(t0);
+    std::srand(seed); // SampleConsensusPrerejective draws with rand()
+    pcl::SampleConsensusPrerejective<PN, PN, pcl::FPFHSignature33> align;
+    align.setInputSource(on);
+    align.setSourceFeatures(of);
+    align.setInputTarget(sn);
+    align.setTargetFeatures(sf);
+    align.setMaximumIterations(50000);
+    align.setNumberOfSamples(3);
+    align.setCorrespondenceRandomness(5);
+    align.setSimilarityThreshold(0.9f);
+    align.setMaxCorrespondenceDistance(2.5f * voxel);
+    align.setInlierFraction(0.25f);
+    pcl::PointCloud<PN> aligned;
+    align.align(aligned);
+    r.converged = align.hasConverged();
+    r.pose = align.getFinalTransformation();
+    r.inlier_fraction = on->empty() ? 0 : static_cast<float>(align.getInliers().size()) / static_cast<float>(on->size());
+    r.seconds = since(t0);
+    return r;
+}
+
+} // namespace smx::ecsad
