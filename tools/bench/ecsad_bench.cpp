@@ -123,21 +123,20 @@ int main(int argc, char** argv)
     ne.setRadiusSearch(radius);
     const double t_normals = millis([&] { ne.compute(*normals); }, repeat);
 
+    // FPFH and SHOT on the same points, normals and support.
+    const auto describe = [&](auto& estimator, auto& out) {
+        estimator.setInputCloud(points);
+        estimator.setInputNormals(normals);
+        estimator.setSearchMethod(tree);
+        estimator.setRadiusSearch(radius);
+        return millis([&] { estimator.compute(out); }, repeat);
+    };
     pcl::FPFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh;
-    fpfh.setInputCloud(points);
-    fpfh.setInputNormals(normals);
-    fpfh.setSearchMethod(tree);
-    fpfh.setRadiusSearch(radius);
     pcl::PointCloud<pcl::FPFHSignature33> fpfh_out;
-    const double t_fpfh = millis([&] { fpfh.compute(fpfh_out); }, repeat);
-
+    const double t_fpfh = describe(fpfh, fpfh_out);
     pcl::SHOTEstimation<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> shot;
-    shot.setInputCloud(points);
-    shot.setInputNormals(normals);
-    shot.setSearchMethod(tree);
-    shot.setRadiusSearch(radius);
     pcl::PointCloud<pcl::SHOT352> shot_out;
-    const double t_shot = millis([&] { shot.compute(shot_out); }, repeat);
+    const double t_shot = describe(shot, shot_out);
 
     size_t valid = 0;
     for (const auto& d : ecsad_out.descriptors)

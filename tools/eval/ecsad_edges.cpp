@@ -116,24 +116,22 @@ Prepared prepare(const LabeledCloud& lc, const std::string& source, const Eigen:
         }
     }
     p.t_normals = msSince(t0);
+    // FPFH and SHOT on the same points, normals and support; milliseconds.
+    const auto describe = [&](auto& estimator, auto& out) {
+        estimator.setInputCloud(p.points);
+        estimator.setInputNormals(normals);
+        estimator.setSearchMethod(search);
+        estimator.setRadiusSearch(radius);
+        const auto start = Clock::now();
+        estimator.compute(out);
+        return msSince(start);
+    };
     pcl::FPFHEstimation<pcl::PointXYZ, pcl::Normal, pcl::FPFHSignature33> fpfh;
-    fpfh.setInputCloud(p.points);
-    fpfh.setInputNormals(normals);
-    fpfh.setSearchMethod(search);
-    fpfh.setRadiusSearch(radius);
     pcl::PointCloud<pcl::FPFHSignature33> f;
-    t0 = Clock::now();
-    fpfh.compute(f);
-    p.t_fpfh = msSince(t0);
+    p.t_fpfh = describe(fpfh, f);
     pcl::SHOTEstimation<pcl::PointXYZ, pcl::Normal, pcl::SHOT352> shot;
-    shot.setInputCloud(p.points);
-    shot.setInputNormals(normals);
-    shot.setSearchMethod(search);
-    shot.setRadiusSearch(radius);
     pcl::PointCloud<pcl::SHOT352> s;
-    t0 = Clock::now();
-    shot.compute(s);
-    p.t_shot = msSince(t0);
+    p.t_shot = describe(shot, s);
     const auto finiteRow = [](const float* v, int n) {
         std::vector<float> r(v, v + n);
         for (float& x : r)

@@ -96,40 +96,61 @@ std::vector<bool> suppressNonMaxima(const pcl::PointCloud<pcl::PointXYZ>& points
     return keep;
 }
 
-std::vector<float> surfaceVariation(const pcl::PointCloud<pcl::PointXYZ>& points, float radius)
+namespace {
+
+// The surface variation at each point for several radii from one neighbour search at the largest: the
+// neighbours by distance, their moments (about the query point) summed scale by scale.
+std::vector<std::vector<float>> variationAtRadii(const pcl::PointCloud<pcl::PointXYZ>& points, std::vector<float> radii)
 {
-    std::vector<float> out(points.size(), 0.0f);
-    if (points.empty()) return out;
+    std::sort(radii.begin(), radii.end());
+    std::vector<std::vector<float>> out(radii.size(), std::vector<float>(points.size(), 0.0f));
+    if (points.empty() || radii.empty()) return out;
     const auto tree = treeOf(points);
     std::vector<int> idx;
     std::vector<float> d2;
+    std::vector<size_t> order;
     for (size_t i = 0; i < points.size(); ++i) {
-        if (tree.radiusSearch(points[i], radius, idx, d2) < 3) continue;
-        Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-        for (int j : idx)
-            mean += points[static_cast<size_t>(j)].getVector3fMap().cast<double>();
-        mean /= static_cast<double>(idx.size());
-        Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
-        for (int j : idx) {
-            const Eigen::Vector3d v = points[static_cast<size_t>(j)].getVector3fMap().cast<double>() - mean;
-            c += v * v.transpose();
+        tree.radiusSearch(points[i], radii.back(), idx, d2);
+        order.resize(idx.size());
+        for (size_t k = 0; k < order.size(); ++k)
+            order[k] = k;
+        std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return d2[a] < d2[b]; });
+        const Eigen::Vector3d q = points[i].getVector3fMap().cast<double>();
+        Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+        Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+        size_t n = 0;
+        for (size_t s = 0; s < radii.size(); ++s) {
+            for (; n < order.size() && d2[order[n]] <= radii[s] * radii[s]; ++n) {
+                const Eigen::Vector3d v = points[static_cast<size_t>(idx[order[n]])].getVector3fMap().cast<double>() - q;
+                sum += v;
+                second += v * v.transpose();
+            }
+            if (n < 3) continue;
+            const Eigen::Vector3d mean = sum / static_cast<double>(n);
+            const Eigen::Matrix3d c = second - static_cast<double>(n) * mean * mean.transpose(); // the scatter matrix
+            const Eigen::Vector3d l = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c, Eigen::EigenvaluesOnly).eigenvalues();
+            const double total = l.sum();
+            // Section 6.1: lambda_0 / (lambda_0 + lambda_1 + lambda_2), lambda_0 the smallest.
+            out[s][i] = total > 0 ? static_cast<float>(std::max(0.0, l(0)) / total) : 0.0f;
         }
-        const Eigen::Vector3d l = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(c, Eigen::EigenvaluesOnly).eigenvalues();
-        const double sum = l.sum();
-        out[i] = sum > 0 ? static_cast<float>(l(0) / sum) : 0.0f; // section 6.1: lambda_0 / (lambda_0 + lambda_1 + lambda_2)
     }
     return out;
 }
 
+} // namespace
+
+std::vector<float> surfaceVariation(const pcl::PointCloud<pcl::PointXYZ>& points, float radius)
+{
+    return variationAtRadii(points, {radius})[0];
+}
+
 std::vector<float> multiScaleSurfaceVariation(const pcl::PointCloud<pcl::PointXYZ>& points, float radius)
 {
+    const std::vector<std::vector<float>> v = variationAtRadii(points, {radius, 1.5f * radius, 2.0f * radius, 2.5f * radius});
     std::vector<float> out(points.size(), 0.0f);
-    const float scales[] = {1.0f, 1.5f, 2.0f, 2.5f};
-    for (float s : scales) {
-        const std::vector<float> v = surfaceVariation(points, s * radius);
+    for (const auto& scale : v)
         for (size_t i = 0; i < out.size(); ++i)
-            out[i] += v[i] / 4;
-    }
+            out[i] += scale[i] / static_cast<float>(v.size());
     return out;
 }
 

@@ -140,14 +140,14 @@ PoseResult estimatePose(const Cloud::ConstPtr& object, const Cloud::ConstPtr& sc
     // Step 3: "all matching feature descriptors in the scene within a radius of one unit".
     const cv::Mat scene_desc = matrixOf(fs.descriptors);
     cv::flann::Index index(scene_desc, cv::flann::KDTreeIndexParams(4));
+    const int limit = p.max_matches > 0 ? p.max_matches : static_cast<int>(fs.features.size());
     std::vector<std::vector<int>> matches(fo.features.size());
     for (size_t i = 0; i < fo.features.size(); ++i) {
         std::vector<float> q = fo.descriptors[i];
-        std::vector<int> idx(static_cast<size_t>(p.max_matches), -1);
-        std::vector<float> d2(static_cast<size_t>(p.max_matches));
-        const int n = index.radiusSearch(q, idx, d2, p.match_radius * p.match_radius, p.max_matches,
-                                         cv::flann::SearchParams(64));
-        for (int k = 0; k < std::min(n, p.max_matches); ++k)
+        std::vector<int> idx(static_cast<size_t>(limit), -1);
+        std::vector<float> d2(static_cast<size_t>(limit));
+        const int n = index.radiusSearch(q, idx, d2, p.match_radius * p.match_radius, limit, cv::flann::SearchParams(64));
+        for (int k = 0; k < std::min(n, limit); ++k)
             if (idx[static_cast<size_t>(k)] >= 0) matches[i].push_back(idx[static_cast<size_t>(k)]);
         r.correspondences += matches[i].size();
     }
@@ -200,6 +200,7 @@ PoseResult estimatePose(const Cloud::ConstPtr& object, const Cloud::ConstPtr& sc
             for (int u = 0; u < 3 && !reject; ++u)
                 for (int v = u + 1; v < 3 && !reject; ++v) {
                     const float ds = (src.col(u) - src.col(v)).norm(), dd = (dst.col(u) - dst.col(v)).norm();
+                    // (Object points closer than two voxels give no stable pose: also rejected.)
                     reject = ds < 2 * p.voxel || std::abs(ds - dd) > p.edge_tolerance * ds;
                 }
             if (reject) continue;

@@ -197,8 +197,7 @@ void SecModel::updateCommon()
 }
 
 std::vector<size_t> SecModel::mostFrequentPath(const std::vector<std::vector<Relation>>& groups,
-                                                const std::vector<size_t>& group_of,
-                                                const std::map<std::pair<size_t, size_t>, uint64_t>& p) const
+                                                const std::vector<size_t>& group_of, const TransitionCounts& p) const
 {
     // The samples' paths on the common rows (states equal there are one group; no group twice in a row).
     std::vector<std::vector<size_t>> projected;
@@ -245,6 +244,53 @@ std::vector<size_t> SecModel::mostFrequentPath(const std::vector<std::vector<Rel
     return projected[best];
 }
 
+std::vector<size_t> SecModel::walk(size_t group_count, const std::vector<size_t>& group_of, const TransitionCounts& p) const
+{
+    std::vector<uint64_t> ends(group_count, 0), starts(group_count, 0);
+    for (const auto& [state, count] : ends_)
+        ends[group_of[state]] += count;
+    for (const auto& [state, count] : starts_)
+        starts[group_of[state]] += count;
+    // Eq. C.3-C.4: from the initial state follow argmax_j P_{alpha_t, j} until P = 0.
+    // Each transition may be taken ceil(P_ij / number of samples) times (how often a sample takes it, at
+    // least once) so that cycles end; ties go to a state not yet in the sequence, then to the state seen
+    // first.
+    const uint64_t n = samples_.size();
+    std::map<std::pair<size_t, size_t>, uint64_t> used;
+    // Choice (LEARNING.md): alpha_0 is the state most samples started in (s_1's on ties), not always s_1,
+    // so a model whose first sample was noisy does not start where only that sample did.
+    size_t initial = group_of.empty() ? 0 : group_of[0];
+    for (size_t g = 0; g < group_count; ++g)
+        if (starts[g] > starts[initial]) initial = g;
+    std::vector<size_t> sequence{initial};
+    for (;;) {
+        const size_t at = sequence.back();
+        size_t next = group_count;
+        uint64_t best = 0;
+        const auto visited = [&](size_t g) { return std::count(sequence.begin(), sequence.end(), g) > 0; };
+        for (auto it = p.lower_bound({at, 0}); it != p.end() && it->first.first == at; ++it) {
+            const uint64_t limit = (it->second + n - 1) / n;
+            if (used[it->first] >= limit) continue;
+            // Ties: a state not yet in the sequence first (A N T N A returns to N: from there T, not A).
+            if (it->second > best ||
+                (it->second == best && next != group_count && visited(next) && !visited(it->first.second))) {
+                best = it->second;
+                next = it->first.second;
+            }
+        }
+        if (next == group_count) break; // termination: no transition left from alpha_t
+        // Choice (LEARNING.md): the walk also ends where more samples ended than go on by the most
+        // probable transition (not at the start), so a transition one noisy sample took out of the final
+        // state does not extend the model.
+        // The flow left on that transition: its count less about n per earlier use.
+        const uint64_t spent = used[{at, next}] * n, left = best > spent ? best - spent : 0;
+        if (sequence.size() > 1 && ends[at] > left) break;
+        ++used[{at, next}];
+        sequence.push_back(next);
+    }
+    return sequence;
+}
+
 void SecModel::refine()
 {
     // States are compared on the common rows only: states equal there form one group, and the
@@ -258,55 +304,14 @@ void SecModel::refine()
             projected.push_back(states_[s][r]);
         group_of[s] = findOrAppend(groups, std::move(projected));
     }
-    std::map<std::pair<size_t, size_t>, uint64_t> p;
+    TransitionCounts p;
     for (const auto& [from_to, count] : transitions_) {
         const size_t a = group_of[from_to.first], b = group_of[from_to.second];
         if (a != b) p[{a, b}] += count;
     }
-    std::vector<uint64_t> ends(groups.size(), 0), starts(groups.size(), 0);
-    for (const auto& [state, count] : ends_)
-        ends[group_of[state]] += count;
-    for (const auto& [state, count] : starts_)
-        starts[group_of[state]] += count;
-    // Eq. C.3-C.4: the path most samples took (mostFrequentPath). Without paths (a model file without
-    // them): from the initial state follow argmax_j P_{alpha_t, j} until P = 0.
-    // Each transition may be taken ceil(P_ij / number of samples) times (how often a sample takes it, at
-    // least once) so that cycles end; ties go to a state not yet in the sequence, then to the state seen
-    // first.
-    const uint64_t n = samples_.size();
-    std::map<std::pair<size_t, size_t>, uint64_t> used;
-    // Choice (LEARNING.md): alpha_0 is the state most samples started in (s_1's on ties), not always s_1,
-    // so a model whose first sample was noisy does not start where only that sample did.
-    size_t initial = group_of.empty() ? 0 : group_of[0];
-    for (size_t g = 0; g < groups.size(); ++g)
-        if (starts[g] > starts[initial]) initial = g;
-    std::vector<size_t> sequence{initial};
-    if (!paths_.empty()) sequence = mostFrequentPath(groups, group_of, p);
-    while (paths_.empty()) {
-        const size_t at = sequence.back();
-        size_t next = groups.size();
-        uint64_t best = 0;
-        const auto visited = [&](size_t g) { return std::count(sequence.begin(), sequence.end(), g) > 0; };
-        for (auto it = p.lower_bound({at, 0}); it != p.end() && it->first.first == at; ++it) {
-            const uint64_t limit = (it->second + n - 1) / n;
-            if (used[it->first] >= limit) continue;
-            // Ties: a state not yet in the sequence first (A N T N A returns to N: from there T, not A).
-            if (it->second > best ||
-                (it->second == best && next != groups.size() && visited(next) && !visited(it->first.second))) {
-                best = it->second;
-                next = it->first.second;
-            }
-        }
-        if (next == groups.size()) break; // termination: no transition left from alpha_t
-        // Choice (LEARNING.md): the walk also ends where more samples ended than go on by the most
-        // probable transition (not at the start), so a transition one noisy sample took out of the final
-        // state does not extend the model.
-        // The flow left on that transition: its count less about n per earlier use.
-        const uint64_t spent = used[{at, next}] * n, left = best > spent ? best - spent : 0;
-        if (sequence.size() > 1 && ends[at] > left) break;
-        ++used[{at, next}];
-        sequence.push_back(next);
-    }
+    // Eq. C.3-C.4: the path most samples took; a model without paths (a model file without them) walked.
+    const std::vector<size_t> sequence =
+        paths_.empty() ? walk(groups.size(), group_of, p) : mostFrequentPath(groups, group_of, p);
     sec_ = Sec{};
     for (size_t i = 0; i < common.size(); ++i) {
         sec_.pairs.push_back(rows_[common[i]].pair);

@@ -21,7 +21,7 @@ struct PoseParams
     float support_radius = 0.015f; // step 2: "ECSAD descriptors computed with a support radius of 15 mm"
     bool edges = true;             // features at the detected edges (false: every down-sampled point)
     float match_radius = 1.0f;     // step 3: "within a radius of one unit in descriptor space"
-    int max_matches = 10;          // per object feature, the closest within the radius
+    int max_matches = 0;           // per object feature at most this many, the closest (0: all, as step 3)
     int max_iterations = 100000;   // "a maximum of 100000 iterations"
     float edge_tolerance = 0.1f;   // iteration step 2: distances may differ by 10 %
     float inlier_distance = 0.003f; // step 4: "an Euclidean proximity threshold of 3 mm"

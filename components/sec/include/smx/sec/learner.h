@@ -88,9 +88,11 @@ class SecModel
   private:
     void updateCommon();
     void refine();
+    // The sequence of state groups (states equal on the common rows; p their transition counts): the
+    // samples' most frequent path, or for a model without paths the walk of eq. C.3-C.4.
     std::vector<size_t> mostFrequentPath(const std::vector<std::vector<Relation>>& groups,
-                                         const std::vector<size_t>& group_of,
-                                         const std::map<std::pair<size_t, size_t>, uint64_t>& p) const;
+                                         const std::vector<size_t>& group_of, const TransitionCounts& p) const;
+    std::vector<size_t> walk(size_t group_count, const std::vector<size_t>& group_of, const TransitionCounts& p) const;
 
     uint64_t label_ = 0;
     std::vector<uint64_t> samples_;
