@@ -18,3 +18,5 @@ smx_warnings(smx_ecsad)
 set_source_files_properties(src/pose.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
 
 smx_plugin(smx_ecsad_plugin SOURCES plugin/edge_detector.cpp LIBS smx_ecsad smx_convert fmt::fmt)
+smx_plugin(smx_ecsad_pose_plugin SOURCES plugin/pose_estimator.cpp LIBS smx_ecsad smx_convert smx_pcd_files fmt::fmt
+  opencv_imgproc opencv_imgcodecs)

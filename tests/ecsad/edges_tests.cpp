@@ -4,6 +4,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -164,4 +165,37 @@ TEST_CASE("edges: the forest's confidence is the number of trees voting edge; sa
     b.save(path);
     CHECK(slurp(path) == first);
     std::remove(path.c_str());
+}
+
+TEST_CASE("edges: the forest's own tree walk votes as OpenCV's getVotes")
+{
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<float> u(0, 1);
+    std::vector<std::vector<float>> x;
+    std::vector<int> y;
+    for (int i = 0; i < 3000; ++i) {
+        const float a = u(rng), b = u(rng), c = u(rng);
+        x.push_back({a, b, c});
+        y.push_back(a + 0.5f * b > 0.8f ? 1 : 0); // a boundary across two features: splits on both
+    }
+    EdgeForest f;
+    f.train(x, y);
+    std::vector<std::vector<float>> probe(x.begin(), x.begin() + 500);
+    for (int i = 0; i < 200; ++i)
+        probe.push_back({u(rng) * 2 - 0.5f, u(rng) * 2 - 0.5f, u(rng)}); // outside the training range too
+    const auto ours = f.edgeVotes(probe), theirs = f.openCvVotes(probe);
+    CHECK(ours == theirs);
+    CHECK(std::count_if(ours.begin(), ours.end(), [](float v) { return v > 0 && v < 30; }) > 0); // not all unanimous
+    // The shipped forest on ECSAD-like rows (sums around pi).
+    EdgeForest shipped;
+    shipped.load(std::string(SMX_SOURCE_DIR) + "/config/models/ecsad_edges.yml.gz");
+    std::vector<std::vector<float>> rows;
+    std::normal_distribution<float> g(3.14159f, 0.4f);
+    for (int i = 0; i < 2000; ++i) {
+        std::vector<float> r(30);
+        for (float& v : r)
+            v = g(rng);
+        rows.push_back(r);
+    }
+    CHECK(shipped.edgeVotes(rows) == shipped.openCvVotes(rows));
 }

@@ -1,5 +1,5 @@
-// Section 6.2: the acceptance criterion, and the milk carton (../shared/data/pcl/milk.pcd, moved by a known
-// pose) found in the Kinect scene it was cut from, by the edge variant with the shipped forest.
+// Section 6.2: the acceptance criterion, and the milk carton (../shared/data/pcl/milk_color.pcd, moved by a
+// known pose) found in the Kinect scene it was cut from, by the edge variant with the shipped forest.
 #include <smx/ecsad/pose.h>
 
 #include <catch2/catch.hpp>
@@ -27,13 +27,13 @@ TEST_CASE("pose: the acceptance criterion of 12 deg and 5 mm")
 TEST_CASE("pose: the milk carton found in its Kinect scene by the edge variant")
 {
     const std::string data = std::string(SMX_SOURCE_DIR) + "/../shared/data/pcl/";
-    if (!std::filesystem::exists(data + "milk.pcd") || !std::filesystem::exists(data + "milk_cartoon_all_small_clorox.pcd")) {
-        WARN("skipped: " << data << "milk.pcd or milk_cartoon_all_small_clorox.pcd not found (../shared/data absent)");
+    if (!std::filesystem::exists(data + "milk_color.pcd") || !std::filesystem::exists(data + "milk_cartoon_all_small_clorox.pcd")) {
+        WARN("skipped: " << data << "milk_color.pcd or milk_cartoon_all_small_clorox.pcd not found (../shared/data absent)");
         return;
     }
     auto model = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     auto scene = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-    REQUIRE(pcl::io::loadPCDFile(data + "milk.pcd", *model) == 0);
+    REQUIRE(pcl::io::loadPCDFile(data + "milk_color.pcd", *model) == 0); // x y z rgba: the colour unused
     REQUIRE(pcl::io::loadPCDFile(data + "milk_cartoon_all_small_clorox.pcd", *scene) == 0);
     // The model was cut from the scene. Its frame at its centroid (the criterion's 5 mm are at the object):
     // c the centroid's translation; moved by m, the pose that puts it back is c m^-1.

@@ -42,3 +42,17 @@ if(TARGET smx_eval)
     PASS_REGULAR_EXPRESSION "ECSAD forest: [0-9]+ edge.*cad-like +stereo-like +kinect-like.*ECSAD forest +[0-9.]+ \\(.*multi-scale curvature +[0-9.]+.*timing over [0-9]+ test points"
     TIMEOUT 120)
 endif()
+
+# smx_eval ecsad-pose, small: four simulated scenes (one of each object kind, 0-3 occluders), the edge
+# variant only; the occlusion table, the totals and the timing line; and the test scene writer.
+if(TARGET smx_eval)
+  add_test(NAME "eval: ecsad pose, four simulated scenes, edges only"
+    COMMAND smx_eval ecsad-pose --scenes 4 --milk-scenes 0 --no-surface --out ${CMAKE_BINARY_DIR}/eval_test_ecsad_pose)
+  set_tests_properties("eval: ecsad pose, four simulated scenes, edges only" PROPERTIES
+    PASS_REGULAR_EXPRESSION "occlusion +scenes +edges \\(section 6.2\\).*[0-9]+-[0-9]+ % +[1-4] +[0-4]/[1-4] \\(.*all +4 +[0-4]/4 .*edges \\(section 6.2\\) +median +[0-9]+ ms, max +[0-9]+ ms"
+    TIMEOUT 120)
+  add_test(NAME "eval: ecsad pose writes the integration test's box scene"
+    COMMAND smx_eval ecsad-pose --write-test-scene ${CMAKE_BINARY_DIR}/eval_test_box_scene)
+  set_tests_properties("eval: ecsad pose writes the integration test's box scene" PROPERTIES
+    PASS_REGULAR_EXPRESSION "box_model.pcd: [0-9]+ points; .*box_scene.pcd: [0-9]+ points, the model's centroid at" TIMEOUT 30)
+endif()

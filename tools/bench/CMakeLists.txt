@@ -86,3 +86,12 @@ target_link_libraries(smx_bench_ecsad PRIVATE smx_ecsad pcl_io pcl_features pcl_
   CLI11::CLI11 fmt::fmt)
 target_compile_definitions(smx_bench_ecsad PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
 smx_warnings(smx_bench_ecsad)
+
+# Pose estimation benchmark (issue 7): section 6.2's edge variant against the surface variant on the same
+# scenes. Run build/bin/smx_bench_ecsad_pose (see README.md).
+add_executable(smx_bench_ecsad_pose ecsad_pose_bench.cpp)
+target_include_directories(smx_bench_ecsad_pose SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
+target_link_libraries(smx_bench_ecsad_pose PRIVATE smx_ecsad pcl_io pcl_common CLI11::CLI11 fmt::fmt)
+target_compile_definitions(smx_bench_ecsad_pose PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+smx_warnings(smx_bench_ecsad_pose)

@@ -1,6 +1,7 @@
 // smx_eval: offline evaluations of smx's algorithm libraries (also reached as `smx eval ...`).
 #include "push_verification.h"
 #include "ecsad_edges.h"
+#include "ecsad_pose.h"
 #include "sec_learning.h"
 #include "visual_collision.h"
 
@@ -129,6 +130,27 @@ int main(int argc, char** argv)
     ecmd->add_option("--write-model", ee.write_model, "save the ECSAD forest here (OpenCV YAML; .yml.gz compresses)");
     ecmd->add_option("--out", ee.out, "output folder (report.json, PNG plots)")->capture_default_str();
     ecmd->callback([&] { status = smx::eval::runEcsadEdges(ee); });
+
+    smx::eval::EcsadPoseOptions ep;
+    CLI::App* pcmd = app.add_subcommand(
+        "ecsad-pose",
+        "Edge-based pose estimation (Jorgensen, Buch, Kraft, section 6.2) on simulated scenes with known poses: "
+        "recognition rate against occlusion and time a pose, edge and surface variants");
+    pcmd->add_option("--seed", ep.seed, "scene i is drawn from seed * 1000 + i")->capture_default_str();
+    pcmd->add_option("--scenes", ep.scenes, "scenes (occluders 0-3 and object kinds in turn)")
+        ->check(CLI::Range(0, 10000))
+        ->capture_default_str();
+    pcmd->add_option("--milk-scenes", ep.milk_scenes,
+                     "the milk carton in its Kinect scene behind a virtual occluder (skipped without ../shared/data)")
+        ->check(CLI::Range(0, 10000))
+        ->capture_default_str();
+    pcmd->add_flag("!--no-surface", ep.surface, "skip the surface variant (ECSAD features at every point)");
+    pcmd->add_flag("--fpfh", ep.fpfh, "also PCL's SampleConsensusPrerejective with FPFH (the tutorial's settings; slow)");
+    pcmd->add_option("--forest", ep.forest, "the edge forest")->capture_default_str();
+    pcmd->add_option("--out", ep.out, "output folder (report.json, recognition.png)")->capture_default_str();
+    pcmd->add_option("--write-test-scene", ep.write_test_scene,
+                     "only write box_model.pcd and box_scene.pcd (the model's points on a table) into this folder");
+    pcmd->callback([&] { status = smx::eval::runEcsadPose(ep); });
 
     try {
         app.parse(argc, argv);

@@ -3,11 +3,22 @@
 #include <pcl/filters/uniform_sampling.h>
 #include <pcl/kdtree/kdtree_flann.h>
 
+#include <omp.h>
+
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace smx::ecsad {
+
+namespace {
+
+int threads(int wanted)
+{
+    return wanted > 0 ? wanted : omp_get_num_procs();
+}
+
+} // namespace
 
 std::vector<float> EcsadPoint::orientedValues() const
 {
@@ -25,6 +36,8 @@ EcsadEstimation::EcsadEstimation(EstimationParams params)
 
 void EcsadEstimation::setParams(const EstimationParams& params)
 {
+    if (params.threads < 0)
+        throw std::invalid_argument("ECSAD threads " + std::to_string(params.threads) + " is negative (0: one per core)");
     if (!(params.resolution >= 0))
         throw std::invalid_argument("ECSAD resolution " + std::to_string(params.resolution) + " m is negative");
     if (!(params.radius() > 0))
@@ -57,22 +70,28 @@ void EcsadEstimation::compute(EcsadCloud& out) const
     tree.setInputCloud(sampled);
     const float radius = params_.radius();
     out.descriptors.resize(sampled->size());
-    std::vector<int> index;
-    std::vector<float> distance;
-    std::vector<Eigen::Vector3f> support;
-    for (size_t i = 0; i < sampled->size(); ++i) {
-        const Eigen::Vector3f c = (*sampled)[i].getVector3fMap();
-        tree.radiusSearch((*sampled)[i], radius, index, distance);
-        support.clear();
-        for (int j : index)
-            support.push_back((*sampled)[static_cast<size_t>(j)].getVector3fMap());
-        EcsadPoint& d = out.descriptors[i];
-        if (static_cast<int>(support.size()) - 1 < params_.min_support) continue;
-        d.ecsad = describe(c, support, radius, params_.descriptor);
-        // Section 3: scene normals rotated "towards a viewpoint".
-        d.normal_flipped = d.ecsad.frame.z.dot(params_.viewpoint - c) < 0;
-        d.normal = d.normal_flipped ? Eigen::Vector3f(-d.ecsad.frame.z) : d.ecsad.frame.z;
-        d.valid = true;
+    const long n = static_cast<long>(sampled->size());
+#pragma omp parallel num_threads(threads(params_.threads))
+    {
+        std::vector<int> index;
+        std::vector<float> distance;
+        std::vector<Eigen::Vector3f> support;
+#pragma omp for schedule(dynamic, 256)
+        for (long k = 0; k < n; ++k) {
+            const size_t i = static_cast<size_t>(k);
+            const Eigen::Vector3f c = (*sampled)[i].getVector3fMap();
+            tree.radiusSearch((*sampled)[i], radius, index, distance);
+            support.clear();
+            for (int j : index)
+                support.push_back((*sampled)[static_cast<size_t>(j)].getVector3fMap());
+            EcsadPoint& d = out.descriptors[i];
+            if (static_cast<int>(support.size()) - 1 < params_.min_support) continue;
+            d.ecsad = describe(c, support, radius, params_.descriptor);
+            // Section 3: scene normals rotated "towards a viewpoint".
+            d.normal_flipped = d.ecsad.frame.z.dot(params_.viewpoint - c) < 0;
+            d.normal = d.normal_flipped ? Eigen::Vector3f(-d.ecsad.frame.z) : d.ecsad.frame.z;
+            d.valid = true;
+        }
     }
 }
 

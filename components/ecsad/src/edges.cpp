@@ -41,15 +41,21 @@ std::vector<float> smoothConfidences(const pcl::PointCloud<pcl::PointXYZ>& point
     std::vector<float> out(points.size(), 0.0f);
     if (points.empty()) return out;
     const auto tree = treeOf(points);
-    std::vector<int> idx;
-    std::vector<float> d2;
     const int k = std::min<int>(neighbours, static_cast<int>(points.size()));
-    for (size_t i = 0; i < points.size(); ++i) {
-        tree.nearestKSearch(points[i], k, idx, d2); // section 4: "the ten closest points"
-        double s = 0;
-        for (int j : idx)
-            s += confidence[static_cast<size_t>(j)];
-        out[i] = idx.empty() ? confidence[i] : static_cast<float>(s / static_cast<double>(idx.size()));
+    const long n = static_cast<long>(points.size());
+#pragma omp parallel
+    {
+        std::vector<int> idx;
+        std::vector<float> d2;
+#pragma omp for schedule(static)
+        for (long m = 0; m < n; ++m) {
+            const size_t i = static_cast<size_t>(m);
+            tree.nearestKSearch(points[i], k, idx, d2); // section 4: "the ten closest points"
+            double s = 0;
+            for (int j : idx)
+                s += confidence[static_cast<size_t>(j)];
+            out[i] = idx.empty() ? confidence[i] : static_cast<float>(s / static_cast<double>(idx.size()));
+        }
     }
     return out;
 }
@@ -160,6 +166,59 @@ struct EdgeForest::Impl
 {
     cv::Ptr<cv::ml::RTrees> forest;
     int features = 0;
+    // The trees flattened for voting (OpenCV's getVotes allocates per sample and tree: ten times slower).
+    struct Node
+    {
+        int var = -1; // -1: a leaf
+        float threshold = 0;
+        bool inversed = false;
+        int left = -1, right = -1;
+        bool edge = false; // a leaf's class is edge
+    };
+    std::vector<Node> nodes;
+    std::vector<int> roots;
+
+    void flatten()
+    {
+        nodes.clear();
+        roots = forest->getRoots();
+        // Which class index is "edge" (label 1): row 0 of getVotes lists the labels by class index.
+        cv::Mat votes;
+        forest->getVotes(cv::Mat::zeros(1, features, CV_32F), votes, 0);
+        int edge_class = -1;
+        for (int c = 0; c < votes.cols; ++c)
+            if (votes.at<int>(0, c) == 1) edge_class = c;
+        const auto& cv_nodes = forest->getNodes();
+        const auto& cv_splits = forest->getSplits();
+        for (const auto& n : cv_nodes) {
+            Node f;
+            f.left = n.left;
+            f.right = n.right;
+            f.edge = n.classIdx == edge_class;
+            if (n.split >= 0) {
+                const auto& sp = cv_splits[static_cast<size_t>(n.split)];
+                f.var = sp.varIdx;
+                f.threshold = sp.c;
+                f.inversed = sp.inversed;
+            }
+            nodes.push_back(f);
+        }
+    }
+
+    // Trees voting edge for one sample: an ordered split sends values <= c left (right if inversed).
+    int edgeVotes(const float* x) const
+    {
+        int votes = 0;
+        for (int root : roots) {
+            const Node* n = &nodes[static_cast<size_t>(root)];
+            while (n->var >= 0) {
+                const bool left = (x[n->var] <= n->threshold) != n->inversed;
+                n = &nodes[static_cast<size_t>(left ? n->left : n->right)];
+            }
+            votes += n->edge ? 1 : 0;
+        }
+        return votes;
+    }
 };
 
 EdgeForest::EdgeForest() : impl_(std::make_unique<Impl>()) {}
@@ -210,6 +269,7 @@ void EdgeForest::train(const std::vector<std::vector<float>>& features, const st
     f->train(cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y));
     impl_->forest = f;
     impl_->features = dims;
+    impl_->flatten();
 }
 
 bool EdgeForest::trained() const
@@ -233,14 +293,10 @@ std::vector<float> EdgeForest::edgeVotes(const std::vector<std::vector<float>>& 
     std::vector<float> out(features.size(), 0.0f);
     if (features.empty()) return out;
     const cv::Mat x = featureMatrix(features, impl_->features);
-    cv::Mat votes;
-    impl_->forest->getVotes(x, votes, 0); // row 0: the class labels; then one row of votes per sample
-    int edge_col = -1;
-    for (int c = 0; c < votes.cols; ++c)
-        if (votes.at<int>(0, c) == 1) edge_col = c;
-    if (edge_col < 0) return out; // trained without edges: no tree votes edge
-    for (size_t i = 0; i < features.size(); ++i)
-        out[i] = static_cast<float>(votes.at<int>(static_cast<int>(i) + 1, edge_col));
+    const long n = static_cast<long>(features.size());
+#pragma omp parallel for schedule(static)
+    for (long i = 0; i < n; ++i)
+        out[static_cast<size_t>(i)] = static_cast<float>(impl_->edgeVotes(x.ptr<float>(static_cast<int>(i))));
     return out;
 }
 
@@ -261,6 +317,21 @@ void EdgeForest::load(const std::string& path)
     if (!f || !f->isTrained()) throw std::runtime_error(path + ": not an OpenCV random forest, or an empty one");
     impl_->forest = f;
     impl_->features = f->getVarCount();
+    impl_->flatten();
+}
+
+std::vector<float> EdgeForest::openCvVotes(const std::vector<std::vector<float>>& features) const
+{
+    if (!trained()) throw std::invalid_argument("edge forest: not trained or loaded");
+    std::vector<float> out(features.size(), 0.0f);
+    if (features.empty()) return out;
+    cv::Mat votes;
+    impl_->forest->getVotes(featureMatrix(features, impl_->features), votes, 0);
+    for (int c = 0; c < votes.cols; ++c)
+        if (votes.at<int>(0, c) == 1)
+            for (size_t i = 0; i < features.size(); ++i)
+                out[i] = static_cast<float>(votes.at<int>(static_cast<int>(i) + 1, c));
+    return out;
 }
 
 std::vector<float> forestConfidences(const EcsadCloud& cloud, const EdgeForest& forest)

@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <random>
 #include <stdexcept>
 
@@ -41,63 +42,6 @@ Cloud::Ptr voxelized(const Cloud::ConstPtr& in, float voxel)
     return out;
 }
 
-// The features of one cloud: ECSAD at every point, normals oriented, feature indices (edges or all).
-struct Features
-{
-    Cloud::Ptr points;
-    std::vector<Eigen::Vector3f> normals;
-    std::vector<bool> valid;
-    std::vector<size_t> features;          // indices into points
-    std::vector<std::vector<float>> descriptors; // per feature, the oriented values
-};
-
-Features describeCloud(const Cloud::Ptr& points, const PoseParams& p, const EdgeForest* forest, bool outward)
-{
-    Features f;
-    f.points = points;
-    EstimationParams ep;
-    ep.resolution = 0; // already voxelized
-    ep.support_radius = p.support_radius;
-    ep.viewpoint = p.scene_viewpoint;
-    EcsadEstimation est(ep);
-    est.setInputCloud(points);
-    EcsadCloud d;
-    est.compute(d);
-    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
-    for (const auto& q : points->points)
-        centroid += q.getVector3fMap();
-    centroid /= std::max<float>(1, static_cast<float>(points->size()));
-    std::vector<float> conf;
-    for (size_t i = 0; i < d.descriptors.size(); ++i) {
-        EcsadPoint& e = d.descriptors[i];
-        if (e.valid && outward) {
-            // Section 3: model normals "based on a technique proposed by (Hoppe et al., 1992)"; here away
-            // from the centroid, which holds for the convex-ish objects of the tests.
-            e.normal_flipped = e.ecsad.frame.z.dot((*points)[i].getVector3fMap() - centroid) < 0;
-            e.normal = e.normal_flipped ? Eigen::Vector3f(-e.ecsad.frame.z) : e.ecsad.frame.z;
-        }
-        f.valid.push_back(e.valid);
-        f.normals.push_back(e.valid ? e.normal : Eigen::Vector3f::Zero());
-    }
-    if (p.edges) {
-        conf = smoothConfidences(*points, forestConfidences(d, *forest)); // step 2: "the learned RF detector"
-        std::vector<Eigen::Vector3f> dirs;
-        for (const auto& e : d.descriptors)
-            dirs.push_back(e.ecsad.frame.x);
-        SuppressionParams sp;
-        sp.min_confidence = p.min_confidence >= 0 ? p.min_confidence : 0.5f * static_cast<float>(forest->treeCount());
-        const std::vector<bool> keep = suppressNonMaxima(*points, conf, dirs, sp); // "Non-maximum suppression"
-        for (size_t i = 0; i < keep.size(); ++i)
-            if (keep[i] && f.valid[i]) f.features.push_back(i);
-    } else {
-        for (size_t i = 0; i < f.valid.size(); ++i)
-            if (f.valid[i]) f.features.push_back(i);
-    }
-    for (size_t i : f.features)
-        f.descriptors.push_back(d.descriptors[i].orientedValues());
-    return f;
-}
-
 cv::Mat matrixOf(const std::vector<std::vector<float>>& rows)
 {
     cv::Mat m(static_cast<int>(rows.size()), rows.empty() ? 1 : static_cast<int>(rows[0].size()), CV_32F);
@@ -107,6 +51,59 @@ cv::Mat matrixOf(const std::vector<std::vector<float>>& rows)
 }
 
 } // namespace
+
+PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const PoseParams& p, const EdgeForest* forest)
+{
+    if (!cloud || cloud->empty()) throw std::invalid_argument("pose estimation needs a non-empty object and scene");
+    if (p.edges && (!forest || !forest->trained()))
+        throw std::invalid_argument("edge-based pose estimation needs a trained edge forest");
+    const auto t0 = Clock::now();
+    PoseFeatures f;
+    f.points = voxelized(cloud, p.voxel);
+    EstimationParams ep;
+    ep.resolution = 0; // already voxelized
+    ep.support_radius = p.support_radius;
+    ep.viewpoint = p.scene_viewpoint;
+    ep.threads = p.threads;
+    EcsadEstimation est(ep);
+    est.setInputCloud(f.points);
+    EcsadCloud d;
+    est.compute(d);
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (const auto& q : f.points->points)
+        centroid += q.getVector3fMap();
+    centroid /= std::max<float>(1, static_cast<float>(f.points->size()));
+    for (size_t i = 0; i < d.descriptors.size(); ++i) {
+        EcsadPoint& e = d.descriptors[i];
+        if (e.valid && side == PoseSide::Object) {
+            // Section 3: model normals "based on a technique proposed by (Hoppe et al., 1992)"; here away
+            // from the centroid, which holds for the convex-ish objects of the tests.
+            e.normal_flipped = e.ecsad.frame.z.dot((*f.points)[i].getVector3fMap() - centroid) < 0;
+            e.normal = e.normal_flipped ? Eigen::Vector3f(-e.ecsad.frame.z) : e.ecsad.frame.z;
+        }
+        f.valid.push_back(e.valid);
+        f.normals.push_back(e.valid ? e.normal : Eigen::Vector3f::Zero());
+    }
+    if (p.edges) {
+        // Step 2: "the learned RF detector", smoothed, then "Non-maximum suppression".
+        const std::vector<float> conf = smoothConfidences(*f.points, forestConfidences(d, *forest));
+        std::vector<Eigen::Vector3f> dirs;
+        for (const auto& e : d.descriptors)
+            dirs.push_back(e.ecsad.frame.x);
+        SuppressionParams sp;
+        sp.min_confidence = p.min_confidence >= 0 ? p.min_confidence : 0.5f * static_cast<float>(forest->treeCount());
+        const std::vector<bool> keep = suppressNonMaxima(*f.points, conf, dirs, sp);
+        for (size_t i = 0; i < keep.size(); ++i)
+            if (keep[i] && f.valid[i]) f.features.push_back(i);
+    } else {
+        for (size_t i = 0; i < f.valid.size(); ++i)
+            if (f.valid[i]) f.features.push_back(i);
+    }
+    for (size_t i : f.features)
+        f.descriptors.push_back(d.descriptors[i].orientedValues());
+    f.seconds = since(t0);
+    return f;
+}
 
 bool poseWithin(const Eigen::Matrix4f& estimate, const Eigen::Matrix4f& truth, float max_angle_deg, float max_distance)
 {
@@ -122,23 +119,31 @@ PoseResult estimatePose(const Cloud::ConstPtr& object, const Cloud::ConstPtr& sc
 {
     if (!object || !scene || object->empty() || scene->empty())
         throw std::invalid_argument("pose estimation needs a non-empty object and scene");
-    if (p.edges && (!forest || !forest->trained()))
-        throw std::invalid_argument("edge-based pose estimation needs a trained edge forest");
+    const PoseFeatures fo = poseFeatures(object, PoseSide::Object, p, forest);
+    PoseResult r = estimatePose(fo, poseFeatures(scene, PoseSide::Scene, p, forest), p);
+    r.seconds += fo.seconds;
+    r.seconds_features += fo.seconds;
+    return r;
+}
+
+PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const PoseParams& p)
+{
+    if (!fo.points || !fs.points) throw std::invalid_argument("pose estimation needs the features of an object and a scene");
     const auto t0 = Clock::now();
     PoseResult r;
-    const Cloud::Ptr obj = voxelized(object, p.voxel), scn = voxelized(scene, p.voxel);
+    const Cloud::Ptr &obj = fo.points, &scn = fs.points;
     r.object_points = obj->size();
     r.scene_points = scn->size();
-    const Features fo = describeCloud(obj, p, forest, true), fs = describeCloud(scn, p, forest, false);
     r.object_features = fo.features.size();
     r.scene_features = fs.features.size();
-    r.seconds_features = since(t0);
+    r.seconds_features = fs.seconds;
     if (fo.features.size() < 3 || fs.features.size() < 3) {
-        r.seconds = since(t0);
+        r.seconds = fs.seconds + since(t0);
         return r;
     }
     // Step 3: "all matching feature descriptors in the scene within a radius of one unit".
     const cv::Mat scene_desc = matrixOf(fs.descriptors);
+    std::srand(p.seed); // FLANN's randomized trees draw with rand(): the same matches for the same clouds
     cv::flann::Index index(scene_desc, cv::flann::KDTreeIndexParams(4));
     const int limit = p.max_matches > 0 ? p.max_matches : static_cast<int>(fs.features.size());
     std::vector<std::vector<int>> matches(fo.features.size());
@@ -239,7 +244,7 @@ PoseResult estimatePose(const Cloud::ConstPtr& object, const Cloud::ConstPtr& sc
         r.pose = best;
         r.inlier_fraction = static_cast<float>(best_count) / static_cast<float>(obj->size());
     }
-    r.seconds = since(t0);
+    r.seconds = fs.seconds + since(t0);
     return r;
 }
 

@@ -1,5 +1,7 @@
 #include <smx/ecsad/shapes.h>
 
+#include <pcl/kdtree/kdtree_flann.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -196,11 +198,21 @@ Mesh makeShape(ShapeKind kind, float size, std::mt19937& rng)
     throw std::invalid_argument("unknown shape kind");
 }
 
+Mesh makeBox(float x, float y, float z)
+{
+    return extrude(rectangle(x, y), z);
+}
+
+Mesh makeTable(float width, float depth, float thickness)
+{
+    Mesh table;
+    table.append(extrude(rectangle(width, depth), thickness), Eigen::Isometry3f(Eigen::Translation3f(0, 0, -thickness)));
+    return table;
+}
+
 Mesh makeTableScene(std::mt19937& rng)
 {
-    Mesh scene;
-    Mesh table = extrude(rectangle(0.6f, 0.4f), 0.03f);
-    scene.append(table, Eigen::Isometry3f(Eigen::Translation3f(0, 0, -0.03f)));
+    Mesh scene = makeTable();
     std::vector<std::pair<Eigen::Vector2f, float>> placed; // centre, radius
     const int objects = std::uniform_int_distribution<int>(2, 4)(rng);
     const auto kinds = allShapes();
@@ -383,6 +395,89 @@ LabeledCloud viewOf(const Mesh& mesh, Sensor sensor, std::mt19937& rng, const Vi
         }
     labelEdges(mesh, out, labels);
     return out;
+}
+
+PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt19937& rng, const ViewParams& view)
+{
+    if (occluders < 0) throw std::invalid_argument("a pose scene needs 0 or more occluders, not " + std::to_string(occluders));
+    PoseScene ps;
+    ps.kind = kind;
+    ps.camera = view.camera;
+    const float size = uniform(rng, 0.07f, 0.11f);
+    const Mesh shape = makeShape(kind, size, rng);
+    LabeledCloud surface = sampleSurface(shape, 0.0015f, rng);
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (const auto& p : surface.points)
+        centroid += p.getVector3fMap();
+    centroid /= static_cast<float>(std::max<size_t>(1, surface.points.size()));
+    for (const auto& p : surface.points)
+        ps.model.push_back({p.x - centroid.x(), p.y - centroid.y(), p.z - centroid.z()});
+    // Symmetries: of the half turns about the model axes, those that put (nearly) every model point onto
+    // the model again.
+    ps.symmetries.push_back(Eigen::Matrix4f::Identity());
+    pcl::KdTreeFLANN<pcl::PointXYZ> model_tree;
+    model_tree.setInputCloud(ps.model.makeShared());
+    std::vector<int> nn(1);
+    std::vector<float> d2(1);
+    for (int axis = 0; axis < 3; ++axis) {
+        const Eigen::Matrix3f R = Eigen::AngleAxisf(kPi, Eigen::Vector3f::Unit(axis)).toRotationMatrix();
+        size_t off = 0;
+        for (const auto& p : ps.model.points) {
+            const Eigen::Vector3f q = R * p.getVector3fMap();
+            model_tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, nn, d2);
+            if (d2[0] > 0.003f * 0.003f) ++off;
+        }
+        if (off < ps.model.size() / 50) {
+            Eigen::Matrix4f S = Eigen::Matrix4f::Identity();
+            S.topLeftCorner<3, 3>() = R;
+            ps.symmetries.push_back(S);
+        }
+    }
+    // The object somewhere near the middle of the table, turned about z; occluders 8-16 cm closer to the
+    // camera (at y = -0.55), a shape beside it.
+    const Eigen::Vector2f at(uniform(rng, -0.08f, 0.08f), uniform(rng, 0.0f, 0.08f));
+    const Eigen::Isometry3f placement =
+        Eigen::Translation3f(at.x(), at.y(), 0) * Eigen::AngleAxisf(uniform(rng, 0, 2 * kPi), Eigen::Vector3f::UnitZ());
+    ps.truth = (placement * Eigen::Translation3f(centroid)).matrix();
+    Mesh scene = makeTable();
+    scene.append(shape, placement);
+    std::vector<std::pair<Eigen::Vector2f, float>> placed = {{at, size * 0.75f}};
+    const auto kinds = allShapes();
+    const auto place = [&](const Eigen::Vector2f& c, float s) {
+        for (const auto& [pc, pr] : placed)
+            if ((pc - c).norm() < pr + 0.75f * s + 0.01f) return false;
+        placed.emplace_back(c, 0.75f * s);
+        const Mesh m = makeShape(kinds[std::uniform_int_distribution<size_t>(0, kinds.size() - 1)(rng)], s, rng);
+        scene.append(m, Eigen::Isometry3f(Eigen::Translation3f(c.x(), c.y(), 0) *
+                                          Eigen::AngleAxisf(uniform(rng, 0, 2 * kPi), Eigen::Vector3f::UnitZ())));
+        return true;
+    };
+    for (int k = 0, tries = 0; k < occluders && tries < 100; ++tries) {
+        const float s = uniform(rng, 0.05f, 0.10f);
+        k += place({at.x() + uniform(rng, -0.08f, 0.08f), at.y() - uniform(rng, 0.08f, 0.16f)}, s) ? 1 : 0;
+    }
+    for (int tries = 0; tries < 20; ++tries) {
+        const float side = uniform(rng, 0, 1) < 0.5f ? -1.0f : 1.0f;
+        if (place({at.x() + side * uniform(rng, 0.14f, 0.2f), at.y() + uniform(rng, -0.05f, 0.05f)}, uniform(rng, 0.05f, 0.1f)))
+            break;
+    }
+    ps.view = viewOf(scene, sensor, rng, view);
+    // Occlusion: the model points (on the table, above its top) that a true view point lies next to are seen.
+    pcl::PointCloud<pcl::PointXYZ> truth;
+    for (const auto& t : ps.view.truth)
+        truth.push_back({t.x(), t.y(), t.z()});
+    pcl::KdTreeFLANN<pcl::PointXYZ> view_tree;
+    view_tree.setInputCloud(truth.makeShared());
+    size_t seen = 0;
+    const Eigen::Matrix3f R = ps.truth.topLeftCorner<3, 3>();
+    const Eigen::Vector3f t = ps.truth.topRightCorner<3, 1>();
+    for (const auto& p : ps.model.points) {
+        const Eigen::Vector3f q = R * p.getVector3fMap() + t;
+        if (q.z() < 0.001f) continue; // the bottom face, on the table
+        if (view_tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, nn, d2) > 0 && d2[0] < 0.0015f * 0.0015f) ++seen;
+    }
+    ps.occlusion = 1 - static_cast<float>(seen) / static_cast<float>(std::max<size_t>(1, ps.model.size()));
+    return ps;
 }
 
 } // namespace smx::ecsad

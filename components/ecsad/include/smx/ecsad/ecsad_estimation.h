@@ -22,6 +22,9 @@ struct EstimationParams
     Eigen::Vector3f viewpoint = Eigen::Vector3f::Zero();
     // Points with fewer support points than this (the centre excluded) get no descriptor (valid false).
     int min_support = 5;
+    // Points described in parallel by this many threads (OpenMP; 0: one per core). The result does not
+    // depend on it.
+    int threads = 1;
     EcsadParams descriptor;
 
     float radius() const { return support_radius > 0 ? support_radius : 5 * resolution; }

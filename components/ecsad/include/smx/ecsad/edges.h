@@ -74,6 +74,8 @@ class EdgeForest
     int treeCount() const;
     // The number of trees voting edge, per row. Throws std::invalid_argument for a wrong row length.
     std::vector<float> edgeVotes(const std::vector<std::vector<float>>& features) const;
+    // The same by OpenCV's RTrees::getVotes (edgeVotes walks the trees itself, ten times faster); for tests.
+    std::vector<float> openCvVotes(const std::vector<std::vector<float>>& features) const;
     // OpenCV's YAML/XML model file; load throws std::runtime_error "<path>: <what>".
     void save(const std::string& path) const;
     void load(const std::string& path);

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <vector>
 
 namespace smx::ecsad {
 
@@ -32,7 +33,27 @@ struct PoseParams
     uint32_t seed = 1;
     // Edge detection on both clouds: candidates above this many votes (negative: half the trees).
     float min_confidence = -1;
+    int threads = 0; // ECSAD in parallel on this many threads (0: one per core)
 };
+
+// One cloud's side of the estimation: the down-sampled points, their normals (the object's turned away
+// from its centroid, the scene's toward scene_viewpoint), the features and their oriented descriptors.
+// An object's side is computed once and reused for every scene.
+struct PoseFeatures
+{
+    pcl::PointCloud<pcl::PointXYZ>::Ptr points;
+    std::vector<Eigen::Vector3f> normals;
+    std::vector<bool> valid;                     // an ECSAD (and a normal) exists at the point
+    std::vector<size_t> features;                // indices into points: the edges, or every valid point
+    std::vector<std::vector<float>> descriptors; // per feature
+    double seconds = 0;                          // down-sampling, ECSAD, detection, suppression
+};
+
+enum class PoseSide { Object, Scene };
+
+// Throws std::invalid_argument for an empty cloud, or edges without a trained forest.
+PoseFeatures poseFeatures(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, PoseSide side,
+                          const PoseParams& params, const EdgeForest* forest);
 
 struct PoseResult
 {
@@ -44,11 +65,15 @@ struct PoseResult
     size_t object_points = 0, scene_points = 0;     // after down-sampling
     size_t object_features = 0, scene_features = 0; // edges (or every point)
     size_t correspondences = 0;
-    double seconds = 0;          // everything: descriptors, detection, matching, RANSAC, ICP
-    double seconds_features = 0; // ECSAD, detection and suppression of both clouds
+    double seconds = 0;          // the scene's features, matching, RANSAC, ICP (and the object's, if computed)
+    double seconds_features = 0; // of that, ECSAD, detection and suppression
 };
 
-// Throws std::invalid_argument for empty clouds, or edges without a forest.
+// Matching, RANSAC and ICP between prepared sides; seconds include the scene's features, not the object's.
+PoseResult estimatePose(const PoseFeatures& object, const PoseFeatures& scene, const PoseParams& params);
+
+// Both sides computed here (seconds include both). Throws std::invalid_argument for empty clouds, or
+// edges without a forest.
 PoseResult estimatePose(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
                         const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& scene, const PoseParams& params,
                         const EdgeForest* forest);

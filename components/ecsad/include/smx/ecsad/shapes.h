@@ -35,6 +35,10 @@ std::vector<ShapeKind> allShapes();
 // A shape standing on z = 0, about `size` m across, proportions drawn from rng (within fixed ranges).
 // Cylinders and cones have 48 sides: neighbouring side faces bend by 7.5 deg, far below a sharp angle.
 Mesh makeShape(ShapeKind kind, float size, std::mt19937& rng);
+// A box of x * y * z m standing on z = 0, centred on the z axis.
+Mesh makeBox(float x, float y, float z);
+// A table slab, its top at z = 0, centred on the origin.
+Mesh makeTable(float width = 0.6f, float depth = 0.4f, float thickness = 0.03f);
 // A table top (a 60 x 40 cm slab, 3 cm thick) with 2-4 random shapes standing on it, not overlapping.
 Mesh makeTableScene(std::mt19937& rng);
 
@@ -85,5 +89,26 @@ struct ViewParams
 //   surface, within 1 cm), 0.5 mm axial noise, and 30 % of the pixels at depth discontinuities lost.
 LabeledCloud viewOf(const Mesh& mesh, Sensor sensor, std::mt19937& rng, const ViewParams& view = {},
                     const LabelParams& labels = {});
+
+// Section 6.2's test, simulated: one object (a CAD-like shape, its whole surface sampled at 1.5 mm as the
+// model) standing on a table at a known pose, with occluders in front of it (toward the camera) and a
+// shape beside it, seen by one view.
+struct PoseScene
+{
+    ShapeKind kind = ShapeKind::Box;
+    pcl::PointCloud<pcl::PointXYZ> model; // the whole surface, in the model frame (at its centroid)
+    // Rotations of the model frame that map the model onto itself (the identity first): a pose off by one
+    // of them is as right as the truth.
+    std::vector<Eigen::Matrix4f> symmetries;
+    Eigen::Matrix4f truth = Eigen::Matrix4f::Identity(); // model frame -> scene (world) frame
+    LabeledCloud view;                                   // the scene as the sensor gives it (world frame)
+    Eigen::Vector3f camera = Eigen::Vector3f::Zero();    // the viewpoint
+    // The share of the model's surface that the view does not see (self-occlusion included: Mian et al.'s
+    // measure, 1 - visible area / total area).
+    float occlusion = 0;
+};
+
+// Throws std::invalid_argument for a negative number of occluders.
+PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt19937& rng, const ViewParams& view = {});
 
 } // namespace smx::ecsad

@@ -1,0 +1,389 @@
+#include "ecsad_pose.h"
+
+#include "common.h"
+#include "push_verification.h"
+
+#include <smx/ecsad/pose.h>
+#include <smx/ecsad/shapes.h>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <pcl/common/transforms.h>
+#include <pcl/io/pcd_io.h>
+#include <pcl/kdtree/kdtree_flann.h>
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <random>
+
+namespace smx::eval {
+
+namespace {
+
+using namespace smx::ecsad;
+using Cloud = pcl::PointCloud<pcl::PointXYZ>;
+
+struct Variant
+{
+    std::string name;
+    cv::Scalar colour;
+    std::vector<bool> correct;
+    std::vector<double> seconds, model_seconds, inliers;
+    std::vector<size_t> scene_features, object_features;
+};
+
+// Occlusion bins of 10 %, from the lowest seen (self-occlusion alone hides about half of a model).
+int binOf(float occlusion)
+{
+    return std::clamp(int(occlusion * 10), 0, 9);
+}
+
+double median(std::vector<double> v)
+{
+    if (v.empty()) return 0;
+    std::sort(v.begin(), v.end());
+    return v[v.size() / 2];
+}
+
+void plotRates(const std::vector<Variant>& variants, const std::vector<float>& occlusion, const std::string& file)
+{
+    const int w = 640, h = 400, left = 50, bottom = 40, top = 30, right = 20;
+    cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
+    const auto at = [&](double x, double y) { // x: occlusion 0.4-1.0
+        return cv::Point(int(left + (w - left - right) * (x - 0.4) / 0.6), int(h - bottom - (h - bottom - top) * y));
+    };
+    for (int k = 4; k <= 10; ++k) {
+        cv::line(img, at(k / 10.0, 0), at(k / 10.0, 1), cv::Scalar(230, 230, 230), 1);
+        cv::putText(img, fmt::format("{}%", 10 * k), at(k / 10.0, 0) + cv::Point(-12, 16), cv::FONT_HERSHEY_SIMPLEX, 0.35,
+                    cv::Scalar(0, 0, 0));
+    }
+    for (int k = 0; k <= 10; k += 2) {
+        cv::line(img, at(0.4, k / 10.0), at(1.0, k / 10.0), cv::Scalar(230, 230, 230), 1);
+        cv::putText(img, fmt::format("{:.1f}", k / 10.0), at(0.4, k / 10.0) + cv::Point(-32, 4), cv::FONT_HERSHEY_SIMPLEX,
+                    0.35, cv::Scalar(0, 0, 0));
+    }
+    cv::rectangle(img, at(0.4, 1), at(1.0, 0), cv::Scalar(0, 0, 0), 1);
+    cv::putText(img, "occlusion", {w / 2 - 30, h - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+    cv::putText(img, "recognition rate (12 deg, 5 mm)", {left, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
+    int row = 0;
+    for (const Variant& v : variants) {
+        std::vector<cv::Point> line;
+        for (int b = 0; b < 10; ++b) {
+            int n = 0, ok = 0;
+            for (size_t i = 0; i < v.correct.size(); ++i)
+                if (binOf(occlusion[i]) == b) ++n, ok += v.correct[i] ? 1 : 0;
+            if (n > 0) line.push_back(at((b + 0.5) / 10.0, double(ok) / n));
+        }
+        for (size_t i = 0; i < line.size(); ++i) {
+            cv::circle(img, line[i], 4, v.colour, cv::FILLED);
+            if (i > 0) cv::line(img, line[i - 1], line[i], v.colour, 2);
+        }
+        const cv::Point l = at(0.43, 0.2) + cv::Point(0, 18 * row++);
+        cv::line(img, l, l + cv::Point(24, 0), v.colour, 3);
+        cv::putText(img, v.name, l + cv::Point(30, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
+    }
+    cv::imwrite(file, img);
+}
+
+// The integration test's data: the box model and a scene holding its very points (moved), as the milk
+// carton was cut from its scene.
+int writeTestScene(const std::string& dir, unsigned seed)
+{
+    std::mt19937 rng(seed);
+    Cloud model, scene;
+    const auto add = [&](const Mesh& m, const Eigen::Isometry3f& pose, Cloud* copy) {
+        for (const auto& p : sampleSurface(m, 0.002f, rng).points) {
+            const Eigen::Vector3f q = pose * p.getVector3fMap();
+            scene.push_back({q.x(), q.y(), q.z()});
+            if (copy) copy->push_back(p);
+        }
+    };
+    const Eigen::Isometry3f box = Eigen::Translation3f(0.02f, 0.01f, 0) * Eigen::AngleAxisf(0.5f, Eigen::Vector3f::UnitZ());
+    add(makeBox(0.12f, 0.06f, 0.06f), box, &model);
+    add(makeBox(0.08f, 0.08f, 0.10f),
+        Eigen::Isometry3f(Eigen::Translation3f(-0.1f, 0.07f, 0) * Eigen::AngleAxisf(-0.3f, Eigen::Vector3f::UnitZ())), nullptr);
+    add(makeTable(0.32f, 0.3f, 0.02f), Eigen::Isometry3f::Identity(), nullptr);
+    // World (z up) to a camera 0.6 m away looking down at 45 deg (x right, y down, z forward).
+    const Eigen::Vector3f eye(0, -0.42f, 0.42f), f = -eye.normalized(), r = f.cross(Eigen::Vector3f::UnitZ()).normalized(),
+                          d = f.cross(r);
+    Eigen::Matrix3f R;
+    R.row(0) = r;
+    R.row(1) = d;
+    R.row(2) = f;
+    for (auto& p : scene.points)
+        p.getVector3fMap() = R * (p.getVector3fMap() - eye);
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (const auto& p : model.points)
+        centroid += p.getVector3fMap();
+    centroid /= float(model.size());
+    for (auto& p : model.points)
+        p.getVector3fMap() -= centroid;
+    const Eigen::Vector3f at = R * (box * centroid - eye);
+    std::filesystem::create_directories(dir);
+    if (pcl::io::savePCDFileBinaryCompressed(dir + "/box_model.pcd", model) != 0 ||
+        pcl::io::savePCDFileBinaryCompressed(dir + "/box_scene.pcd", scene) != 0) {
+        std::cerr << "smx eval ecsad-pose: could not write into " << dir << "\n";
+        return kFailure;
+    }
+    fmt::print("{}/box_model.pcd: {} points; {}/box_scene.pcd: {} points, the model's centroid at ({:.3f}, {:.3f}, {:.3f}) m\n",
+               dir, model.size(), dir, scene.size(), at.x(), at.y(), at.z());
+    return kOk;
+}
+
+// One series of scenes: every variant on each, the occlusion of each.
+struct Series
+{
+    std::string title;
+    std::vector<Variant> variants;
+    std::vector<float> occlusion;
+    nlohmann::json scenes = nlohmann::json::array();
+};
+
+Series makeSeries(const std::string& title, const EcsadPoseOptions& o)
+{
+    Series s;
+    s.title = title;
+    s.variants.push_back({"edges (section 6.2)", cv::Scalar(200, 60, 20), {}, {}, {}, {}, {}, {}});
+    if (o.surface) s.variants.push_back({"surface (ECSAD everywhere)", cv::Scalar(20, 140, 230), {}, {}, {}, {}, {}, {}});
+    if (o.fpfh) s.variants.push_back({"PCL FPFH + prerejective", cv::Scalar(60, 160, 60), {}, {}, {}, {}, {}, {}});
+    return s;
+}
+
+// Every variant on one scene; recognized when within 12 deg and 5 mm of one of `truths`.
+void runScene(Series& series, const Cloud::Ptr& model, const Cloud::Ptr& scene, const std::vector<Eigen::Matrix4f>& truths,
+              const Eigen::Vector3f& viewpoint, float occlusion, const EdgeForest& forest, nlohmann::json js)
+{
+    series.occlusion.push_back(occlusion);
+    js["occlusion"] = occlusion;
+    js["scene_points"] = scene->size();
+    for (size_t v = 0; v < series.variants.size(); ++v) {
+        Variant& var = series.variants[v];
+        PoseResult r;
+        double model_seconds = 0;
+        if (var.name.rfind("PCL", 0) != 0) {
+            PoseParams p;
+            p.edges = v == 0;
+            p.scene_viewpoint = viewpoint;
+            const PoseFeatures fo = poseFeatures(model, PoseSide::Object, p, &forest);
+            r = estimatePose(fo, poseFeatures(scene, PoseSide::Scene, p, &forest), p);
+            model_seconds = fo.seconds;
+        } else {
+            r = estimatePoseFpfh(model, scene);
+        }
+        bool ok = false;
+        for (const Eigen::Matrix4f& t : truths)
+            ok = ok || poseWithin(r.pose, t); // section 6.2: "less than 12 deg and 5 mm"
+        var.correct.push_back(ok);
+        var.seconds.push_back(r.seconds);
+        var.model_seconds.push_back(model_seconds);
+        var.inliers.push_back(r.inlier_fraction);
+        var.scene_features.push_back(r.scene_features);
+        var.object_features.push_back(r.object_features);
+        js[var.name] = {{"recognized", ok},          {"inlier_fraction", r.inlier_fraction}, {"seconds", r.seconds},
+                        {"model_seconds", model_seconds}, {"iterations", r.iterations},
+                        {"object_features", r.object_features}, {"scene_features", r.scene_features}};
+    }
+    series.scenes.push_back(js);
+}
+
+// The table (rate per 10 % of occlusion), the timing lines; the series as JSON.
+nlohmann::json report(const Series& s, const std::string& png)
+{
+    const int n_all = int(s.occlusion.size());
+    fmt::print("{}\n\n", s.title);
+    std::string head = fmt::format("{:<12}{:>8}", "occlusion", "scenes");
+    for (const Variant& v : s.variants)
+        head += fmt::format("  {:>28}", v.name);
+    fmt::print("{}\n", head);
+    nlohmann::json bins = nlohmann::json::array();
+    for (int b = 0; b < 10; ++b) {
+        int n = 0;
+        std::vector<int> ok(s.variants.size(), 0);
+        for (size_t i = 0; i < s.occlusion.size(); ++i)
+            if (binOf(s.occlusion[i]) == b) {
+                ++n;
+                for (size_t v = 0; v < s.variants.size(); ++v)
+                    ok[v] += s.variants[v].correct[i] ? 1 : 0;
+            }
+        if (n == 0) continue;
+        std::string line = fmt::format("{:<12}{:>8}", fmt::format("{}-{} %", 10 * b, 10 * b + 10), n);
+        nlohmann::json jb = {{"from", b / 10.0}, {"to", (b + 1) / 10.0}, {"scenes", n}};
+        for (size_t v = 0; v < s.variants.size(); ++v) {
+            line += fmt::format("  {:>28}", fmt::format("{}/{} ({:.2f})", ok[v], n, double(ok[v]) / n));
+            jb[s.variants[v].name] = double(ok[v]) / n;
+        }
+        fmt::print("{}\n", line);
+        bins.push_back(jb);
+    }
+    std::string all = fmt::format("{:<12}{:>8}", "all", n_all);
+    for (const Variant& v : s.variants) {
+        const long ok = std::count(v.correct.begin(), v.correct.end(), true);
+        all += fmt::format("  {:>28}", fmt::format("{}/{} ({:.2f})", ok, n_all, double(ok) / std::max(1, n_all)));
+    }
+    fmt::print("{}\n\n", all);
+    fmt::print("time a pose (the scene's features, matching, RANSAC, ICP; the model is described once):\n");
+    nlohmann::json summary = nlohmann::json::object();
+    for (const Variant& v : s.variants) {
+        const double worst = v.seconds.empty() ? 0 : *std::max_element(v.seconds.begin(), v.seconds.end());
+        const long ok = std::count(v.correct.begin(), v.correct.end(), true);
+        const std::vector<double> sf(v.scene_features.begin(), v.scene_features.end()),
+            of(v.object_features.begin(), v.object_features.end());
+        fmt::print("  {:<28} median {:>7.0f} ms, max {:>7.0f} ms; model once {:.0f} ms; features: model {:.0f}, scene {:.0f} "
+                   "(medians)\n",
+                   v.name, 1000 * median(v.seconds), 1000 * worst, 1000 * median(v.model_seconds), median(of), median(sf));
+        summary[v.name] = {{"recognized", ok},
+                           {"rate", double(ok) / std::max(1, n_all)},
+                           {"median_seconds", median(v.seconds)},
+                           {"max_seconds", worst},
+                           {"median_model_seconds", median(v.model_seconds)}};
+    }
+    if (s.variants.size() > 1 && median(s.variants[0].seconds) > 0)
+        fmt::print("  {} / edges: {:.2f}x the time\n", s.variants[1].name, median(s.variants[1].seconds) / median(s.variants[0].seconds));
+    plotRates(s.variants, s.occlusion, png);
+    fmt::print("\n");
+    return {{"title", s.title}, {"scenes", s.scenes}, {"bins", bins}, {"summary", summary}};
+}
+
+// The milk carton's series: the real Kinect scene with a virtual occluder (a plane between camera and
+// carton, 5-15 cm in front of it, covering the carton from one side by a random share), the model
+// (milk_color.pcd, cut from the scene, its frame at its centroid) moved by a random known pose.
+std::optional<Series> milkSeries(const EcsadPoseOptions& o, const EdgeForest& forest, bool tty)
+{
+    const std::string data = std::string(SMX_SOURCE_DIR) + "/../shared/data/pcl/";
+    Cloud model, scene;
+    if (!std::filesystem::exists(data + "milk_color.pcd") || !std::filesystem::exists(data + "milk_cartoon_all_small_clorox.pcd") ||
+        pcl::io::loadPCDFile(data + "milk_color.pcd", model) != 0 ||
+        pcl::io::loadPCDFile(data + "milk_cartoon_all_small_clorox.pcd", scene) != 0 || scene.height < 2) {
+        fmt::print("milk carton series: skipped ({}milk_color.pcd or milk_cartoon_all_small_clorox.pcd not found or not "
+                   "organized)\n\n",
+                   data);
+        return std::nullopt;
+    }
+    // The carton's pixels: the scene points the model was cut from.
+    Cloud finite;
+    std::vector<size_t> pixel_of;
+    for (size_t i = 0; i < scene.size(); ++i)
+        if (std::isfinite(scene[i].z)) finite.push_back(scene[i]), pixel_of.push_back(i);
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(finite.makeShared());
+    std::vector<int> nn(1);
+    std::vector<float> d2(1);
+    std::vector<size_t> carton;
+    int u0 = int(scene.width), u1 = 0, v0 = int(scene.height), v1 = 0;
+    float z_front = 1e9f;
+    Eigen::Vector3f c = Eigen::Vector3f::Zero();
+    for (const auto& p : model.points) {
+        c += p.getVector3fMap();
+        if (tree.nearestKSearch(p, 1, nn, d2) < 1 || d2[0] > 1e-8f) continue;
+        const size_t px = pixel_of[size_t(nn[0])];
+        carton.push_back(px);
+        const int u = int(px % scene.width), v = int(px / scene.width);
+        u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
+        z_front = std::min(z_front, p.z);
+    }
+    c /= float(model.size());
+    auto centred = pcl::make_shared<Cloud>();
+    for (const auto& p : model.points)
+        centred->push_back({p.x - c.x(), p.y - c.y(), p.z - c.z()});
+    Series s = makeSeries(fmt::format("The milk carton (milk_color.pcd, {} points, {} of them found in the scene) in its real Kinect "
+                                      "scene behind a virtual occluder, moved by a random known pose; {} scenes",
+                                      model.size(), carton.size(), o.milk_scenes),
+                          o);
+    for (int k = 0; k < o.milk_scenes; ++k) {
+        progress(tty, size_t(k), size_t(o.milk_scenes), "milk scenes");
+        std::mt19937 rng(o.seed * 1000u + 500u + unsigned(k));
+        std::uniform_real_distribution<float> u(0, 1);
+        const int side = k % 4; // the occluder comes in from the left, right, top or bottom
+        const float share = 0.9f * float(k) / float(std::max(1, o.milk_scenes - 1)); // 0 .. 90 % of the box
+        int a0 = u0 - 30, a1 = u1 + 30, b0 = v0 - 30, b1 = v1 + 30;
+        if (side == 0) a1 = u0 + int(share * float(u1 - u0));
+        if (side == 1) a0 = u1 - int(share * float(u1 - u0));
+        if (side == 2) b1 = v0 + int(share * float(v1 - v0));
+        if (side == 3) b0 = v1 - int(share * float(v1 - v0));
+        const float z_occluder = z_front - (0.05f + 0.1f * u(rng));
+        std::normal_distribution<float> noise(0, 0.0015f); // a Kinect's axial noise at that depth
+        auto occluded = pcl::make_shared<Cloud>();
+        std::vector<bool> hidden(scene.size(), false);
+        for (size_t i = 0; i < scene.size(); ++i) {
+            pcl::PointXYZ p = scene[i];
+            if (!std::isfinite(p.z)) continue;
+            const int pu = int(i % scene.width), pv = int(i / scene.width);
+            if (share > 0 && pu >= a0 && pu <= a1 && pv >= b0 && pv <= b1 && p.z > z_occluder) {
+                const float z = z_occluder + noise(rng); // the same ray, on the occluder
+                p.x *= z / p.z, p.y *= z / p.z, p.z = z;
+                hidden[i] = true;
+            }
+            occluded->push_back(p);
+        }
+        size_t gone = 0;
+        for (size_t px : carton)
+            gone += hidden[px] ? 1 : 0;
+        const float occlusion = float(gone) / float(std::max<size_t>(1, carton.size()));
+        // The model in a random frame m: the truth puts it back, c m^-1.
+        const Eigen::Vector3f axis = Eigen::Vector3f(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f).normalized();
+        const Eigen::Isometry3f m = Eigen::Translation3f(0.2f * (u(rng) - 0.5f), 0.2f * (u(rng) - 0.5f), 0.2f * (u(rng) - 0.5f)) *
+                                    Eigen::AngleAxisf(3.14159f * u(rng), axis);
+        auto moved = pcl::make_shared<Cloud>();
+        pcl::transformPointCloud(*centred, *moved, m.matrix());
+        const Eigen::Matrix4f truth = (Eigen::Translation3f(c) * m.inverse()).matrix();
+        runScene(s, moved, occluded, {truth}, Eigen::Vector3f::Zero(), occlusion, forest,
+                 {{"side", side}, {"share", share}, {"occluder_depth", z_occluder}});
+    }
+    progress(tty, size_t(o.milk_scenes), size_t(o.milk_scenes), "milk scenes");
+    return s;
+}
+
+} // namespace
+
+int runEcsadPose(const EcsadPoseOptions& o)
+{
+    if (!o.write_test_scene.empty()) return writeTestScene(o.write_test_scene, o.seed);
+    const bool tty = ::isatty(2) != 0;
+    std::string forest_file = o.forest;
+    if (!std::filesystem::exists(forest_file) && std::filesystem::path(forest_file).is_relative() &&
+        std::filesystem::exists(std::string(SMX_SOURCE_DIR) + "/" + forest_file))
+        forest_file = std::string(SMX_SOURCE_DIR) + "/" + forest_file; // the default from any directory
+    EdgeForest forest;
+    try {
+        forest.load(forest_file);
+    } catch (const std::exception& e) {
+        std::cerr << "smx eval ecsad-pose: --forest " << e.what() << "\n";
+        return kBadInput;
+    }
+    std::filesystem::create_directories(o.out);
+    nlohmann::json out = {{"seed", o.seed}};
+    if (o.milk_scenes > 0)
+        if (const auto milk = milkSeries(o, forest, tty)) out["milk"] = report(*milk, o.out + "/recognition_milk.png");
+    const std::vector<ShapeKind> kinds = {ShapeKind::LBlock, ShapeKind::TBlock, ShapeKind::ChamferedBlock, ShapeKind::Box};
+    Series synthetic = makeSeries(fmt::format("{} simulated Kinect-like scenes (seed {}): L, T, chamfered blocks and boxes (the "
+                                              "whole surface as the model) behind 0-3 occluders; recognized = within 12 deg "
+                                              "and 5 mm of the truth or of a symmetric pose",
+                                              o.scenes, o.seed),
+                                  o);
+    for (int i = 0; i < o.scenes; ++i) {
+        progress(tty, size_t(i), size_t(o.scenes), "scenes");
+        std::mt19937 rng(o.seed * 1000u + unsigned(i));
+        const ShapeKind kind = kinds[size_t(i) % kinds.size()];
+        const PoseScene ps = makePoseScene(kind, i % 4, Sensor::Kinect, rng);
+        std::vector<Eigen::Matrix4f> truths;
+        for (const Eigen::Matrix4f& sym : ps.symmetries)
+            truths.push_back(ps.truth * sym);
+        runScene(synthetic, pcl::make_shared<Cloud>(ps.model), pcl::make_shared<Cloud>(ps.view.points), truths, ps.camera,
+                 ps.occlusion, forest, {{"kind", shapeName(kind)}, {"occluders", i % 4}, {"symmetries", ps.symmetries.size()}});
+    }
+    progress(tty, size_t(o.scenes), size_t(o.scenes), "scenes");
+    if (o.scenes > 0) out["synthetic"] = report(synthetic, o.out + "/recognition.png");
+    std::ofstream(o.out + "/report.json") << out.dump(2) << "\n";
+    fmt::print("{}/report.json, {}/recognition{}.png\n", o.out, o.out, o.milk_scenes > 0 ? ", recognition_milk" : "");
+    return kOk;
+}
+
+} // namespace smx::eval
