@@ -199,3 +199,45 @@ TEST_CASE("edges: the forest's own tree walk votes as OpenCV's getVotes")
     }
     CHECK(shipped.edgeVotes(rows) == shipped.openCvVotes(rows));
 }
+
+TEST_CASE("edges: smoothing from the points ECSAD kept equals the search")
+{
+    // A noisy plane at 4 mm: every point has more than ten points within the 20 mm support.
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> u(-0.06f, 0.06f);
+    std::normal_distribution<float> g(0, 0.0005f);
+    auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+    for (int i = 0; i < 3000; ++i)
+        cloud->push_back({u(rng), u(rng), g(rng)});
+    EstimationParams p;
+    p.keep_nearest = 10;
+    p.threads = 2;
+    EcsadEstimation est(p);
+    est.setInputCloud(cloud);
+    EcsadCloud d;
+    est.compute(d);
+    REQUIRE(d.nearest_k == 10);
+    REQUIRE(d.nearest.size() == 10 * d.points.size());
+    std::vector<float> conf;
+    for (size_t i = 0; i < d.points.size(); ++i)
+        conf.push_back(static_cast<float>(i % 7));
+    const auto searched = smoothConfidences(d.points, conf, 10), kept = smoothConfidences(d, conf, 10);
+    REQUIRE(kept.size() == searched.size());
+    size_t differ = 0;
+    for (size_t i = 0; i < kept.size(); ++i)
+        differ += std::abs(kept[i] - searched[i]) > 1e-5f ? 1 : 0;
+    CHECK(differ == 0);
+    // Threads do not change the descriptors.
+    p.threads = 1;
+    EcsadEstimation one(p);
+    one.setInputCloud(cloud);
+    EcsadCloud d1;
+    one.compute(d1);
+    REQUIRE(d1.descriptors.size() == d.descriptors.size());
+    bool same = d1.nearest == d.nearest;
+    for (size_t i = 0; i < d.descriptors.size() && same; ++i)
+        same = d1.descriptors[i].ecsad.values == d.descriptors[i].ecsad.values;
+    CHECK(same);
+    p.keep_nearest = -1;
+    CHECK_THROWS_WITH(EcsadEstimation(p), Catch::Contains("keep_nearest -1 is negative"));
+}

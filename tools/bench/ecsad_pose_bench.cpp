@@ -82,7 +82,7 @@ int main(int argc, char** argv)
                "ICP\n\n",
                scenes, seed);
     fmt::print("  scene  object            occl.  points |   edges: ms  feat. ok |  surface: ms   feat. ok | surface/edges\n");
-    std::vector<double> te, ts;
+    std::vector<double> te, ts, se, ss; // whole pose; matching + RANSAC + ICP alone
     int ok_e = 0, ok_s = 0;
     for (int i = 0; i < scenes; ++i) {
         std::mt19937 rng(seed * 1000u + unsigned(i));
@@ -96,6 +96,8 @@ int main(int argc, char** argv)
         const Run s = run(model, scene, false, ps.camera, forest, truths);
         te.push_back(e.result.seconds);
         ts.push_back(s.result.seconds);
+        se.push_back(e.result.seconds - e.result.seconds_features);
+        ss.push_back(s.result.seconds - s.result.seconds_features);
         ok_e += e.correct;
         ok_s += s.correct;
         fmt::print("  {:>5}  {:<16} {:>5.0f}% {:>7} | {:>11.0f} {:>5} {:>3} | {:>12.0f} {:>6} {:>3} | {:>8.2f}x\n", i,
@@ -112,6 +114,8 @@ int main(int argc, char** argv)
     const double ratio = median(ts) / median(te);
     fmt::print("\n  median ms a pose: edges {:.0f}, surface {:.0f} (surface / edges {:.2f}x)\n", 1000 * median(te),
                1000 * median(ts), ratio);
+    fmt::print("  of that, matching + RANSAC + ICP (the features given): edges {:.0f}, surface {:.0f} ({:.2f}x)\n",
+               1000 * median(se), 1000 * median(ss), median(ss) / std::max(1e-9, median(se)));
     fmt::print("  recognition rate (12 deg, 5 mm): edges {}/{} ({:.2f}), surface {}/{} ({:.2f})\n", ok_e, scenes,
                double(ok_e) / scenes, ok_s, scenes, double(ok_s) / scenes);
 
@@ -128,10 +132,11 @@ int main(int argc, char** argv)
         const Run e = run(model, scene, true, Eigen::Vector3f::Zero(), forest, {truth});
         const Run s = run(model, scene, false, Eigen::Vector3f::Zero(), forest, {truth});
         fmt::print("\n  milk_color.pcd in milk_cartoon_all_small_clorox.pcd ({} voxels): edges {:.0f} ms, {:.1f} % inliers, "
-                   "{}; surface {:.0f} ms, {:.1f} % inliers, {} ({:.2f}x)\n",
+                   "{}; surface {:.0f} ms, {:.1f} % inliers, {} ({:.2f}x; matching + RANSAC + ICP {:.0f} / {:.0f} ms)\n",
                    e.result.scene_points, 1000 * e.result.seconds, 100 * e.result.inlier_fraction,
                    e.correct ? "recognized" : "NOT recognized", 1000 * s.result.seconds, 100 * s.result.inlier_fraction,
-                   s.correct ? "recognized" : "NOT recognized", s.result.seconds / e.result.seconds);
+                   s.correct ? "recognized" : "NOT recognized", s.result.seconds / e.result.seconds,
+                   1000 * (e.result.seconds - e.result.seconds_features), 1000 * (s.result.seconds - s.result.seconds_features));
     } else {
         fmt::print("\n  milk carton: skipped ({} not found)\n", data);
     }

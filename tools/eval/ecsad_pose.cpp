@@ -363,16 +363,17 @@ int runEcsadPose(const EcsadPoseOptions& o)
     if (o.milk_scenes > 0)
         if (const auto milk = milkSeries(o, forest, tty)) out["milk"] = report(*milk, o.out + "/recognition_milk.png");
     const std::vector<ShapeKind> kinds = {ShapeKind::LBlock, ShapeKind::TBlock, ShapeKind::ChamferedBlock, ShapeKind::Box};
-    Series synthetic = makeSeries(fmt::format("{} simulated Kinect-like scenes (seed {}): L, T, chamfered blocks and boxes (the "
+    const Sensor sensor = o.sensor == "laser" ? Sensor::Laser : o.sensor == "stereo" ? Sensor::Stereo : Sensor::Kinect;
+    Series synthetic = makeSeries(fmt::format("{} simulated {}-like scenes (seed {}): L, T, chamfered blocks and boxes (the "
                                               "whole surface as the model) behind 0-3 occluders; recognized = within 12 deg "
                                               "and 5 mm of the truth or of a symmetric pose",
-                                              o.scenes, o.seed),
+                                              o.scenes, o.sensor, o.seed),
                                   o);
     for (int i = 0; i < o.scenes; ++i) {
         progress(tty, size_t(i), size_t(o.scenes), "scenes");
         std::mt19937 rng(o.seed * 1000u + unsigned(i));
         const ShapeKind kind = kinds[size_t(i) % kinds.size()];
-        const PoseScene ps = makePoseScene(kind, i % 4, Sensor::Kinect, rng);
+        const PoseScene ps = makePoseScene(kind, i % 4, sensor, rng);
         std::vector<Eigen::Matrix4f> truths;
         for (const Eigen::Matrix4f& sym : ps.symmetries)
             truths.push_back(ps.truth * sym);

@@ -140,6 +140,9 @@ int main(int argc, char** argv)
     pcmd->add_option("--scenes", ep.scenes, "scenes (occluders 0-3 and object kinds in turn)")
         ->check(CLI::Range(0, 10000))
         ->capture_default_str();
+    pcmd->add_option("--sensor", ep.sensor, "noise of the simulated scenes")
+        ->check(CLI::IsMember({"kinect", "stereo", "laser"}))
+        ->capture_default_str();
     pcmd->add_option("--milk-scenes", ep.milk_scenes,
                      "the milk carton in its Kinect scene behind a virtual occluder (skipped without ../shared/data)")
         ->check(CLI::Range(0, 10000))

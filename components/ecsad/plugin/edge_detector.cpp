@@ -45,6 +45,7 @@ class EdgeDetectorComponent : public Component
         edgesOut_.emplace(output<msg::EdgeCloud>("edges"));
         params_.estimation.resolution = float(property<double>("resolution"));
         params_.estimation.support_radius = float(property<double>("support_radius"));
+        params_.estimation.threads = 0; // ECSAD on every core
         params_.suppress = property<bool>("suppress");
         params_.smoothing_neighbours = int(property<int64_t>("smoothing_neighbours"));
         useForest_ = property<std::string>("confidence") == "forest";

@@ -5,6 +5,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -36,6 +37,8 @@ EcsadEstimation::EcsadEstimation(EstimationParams params)
 
 void EcsadEstimation::setParams(const EstimationParams& params)
 {
+    if (params.keep_nearest < 0)
+        throw std::invalid_argument("ECSAD keep_nearest " + std::to_string(params.keep_nearest) + " is negative");
     if (params.threads < 0)
         throw std::invalid_argument("ECSAD threads " + std::to_string(params.threads) + " is negative (0: one per core)");
     if (!(params.resolution >= 0))
@@ -55,6 +58,8 @@ void EcsadEstimation::compute(EcsadCloud& out) const
         if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) finite->push_back(p);
     out.points.clear();
     out.descriptors.clear();
+    out.nearest.clear();
+    out.nearest_k = 0;
     if (finite->empty()) return;
     // Section 3: "the input point cloud is down-sampled to a uniform resolution".
     if (params_.resolution > 0) {
@@ -71,16 +76,29 @@ void EcsadEstimation::compute(EcsadCloud& out) const
     const float radius = params_.radius();
     out.descriptors.resize(sampled->size());
     const long n = static_cast<long>(sampled->size());
+    const size_t keep = static_cast<size_t>(std::max(0, params_.keep_nearest));
+    out.nearest_k = static_cast<int>(keep);
+    out.nearest.assign(keep * sampled->size(), -1);
 #pragma omp parallel num_threads(threads(params_.threads))
     {
         std::vector<int> index;
         std::vector<float> distance;
         std::vector<Eigen::Vector3f> support;
+        std::vector<std::pair<float, int>> closest;
 #pragma omp for schedule(dynamic, 256)
         for (long k = 0; k < n; ++k) {
             const size_t i = static_cast<size_t>(k);
             const Eigen::Vector3f c = (*sampled)[i].getVector3fMap();
             tree.radiusSearch((*sampled)[i], radius, index, distance);
+            if (keep > 0) {
+                closest.clear();
+                for (size_t j = 0; j < index.size(); ++j)
+                    closest.emplace_back(distance[j], index[j]);
+                const size_t m = std::min(keep, closest.size());
+                std::partial_sort(closest.begin(), closest.begin() + static_cast<std::ptrdiff_t>(m), closest.end());
+                for (size_t j = 0; j < m; ++j)
+                    out.nearest[i * keep + j] = closest[j].second;
+            }
             support.clear();
             for (int j : index)
                 support.push_back((*sampled)[static_cast<size_t>(j)].getVector3fMap());

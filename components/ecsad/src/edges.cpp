@@ -60,6 +60,31 @@ std::vector<float> smoothConfidences(const pcl::PointCloud<pcl::PointXYZ>& point
     return out;
 }
 
+std::vector<float> smoothConfidences(const EcsadCloud& cloud, const std::vector<float>& confidence, int neighbours)
+{
+    if (cloud.nearest_k < neighbours || neighbours < 1) return smoothConfidences(cloud.points, confidence, neighbours);
+    if (confidence.size() != cloud.points.size())
+        throw std::invalid_argument("edge smoothing: " + std::to_string(confidence.size()) + " confidences for " +
+                                    std::to_string(cloud.points.size()) + " points");
+    std::vector<float> out(confidence.size(), 0.0f);
+    const size_t k = static_cast<size_t>(cloud.nearest_k);
+    const long count = static_cast<long>(out.size());
+#pragma omp parallel for schedule(static)
+    for (long m = 0; m < count; ++m) {
+        const size_t i = static_cast<size_t>(m);
+        double s = 0;
+        int n = 0;
+        for (size_t j = 0; j < static_cast<size_t>(neighbours); ++j) { // section 4: "the ten closest points"
+            const int q = cloud.nearest[i * k + j];
+            if (q < 0) break;
+            s += confidence[static_cast<size_t>(q)];
+            ++n;
+        }
+        out[i] = n == 0 ? confidence[i] : static_cast<float>(s / n);
+    }
+    return out;
+}
+
 std::vector<bool> suppressNonMaxima(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& confidence,
                                     const std::vector<Eigen::Vector3f>& directions, const SuppressionParams& params)
 {
@@ -86,19 +111,27 @@ std::vector<bool> suppressNonMaxima(const pcl::PointCloud<pcl::PointXYZ>& points
         return confidence[n] > confidence[c] && lineCos(directions[n], d) < cos_collinear &&
                lineCos(directions[n], directions[c]) > cos_direction;
     };
-    std::vector<int> idx;
-    std::vector<float> d2;
     const int k = std::min<int>(params.neighbours + 1, static_cast<int>(candidates.size()));
-    for (size_t ci = 0; ci < candidates.size(); ++ci) {
-        const size_t c = original[ci];
-        tree.nearestKSearch(candidates[ci], k, idx, d2);
-        bool suppressed = false;
-        for (size_t t = 0; t < idx.size() && !suppressed; ++t) {
-            const size_t n = original[static_cast<size_t>(idx[t])];
-            if (n != c) suppressed = suppresses(n, c); // "if a neighbor point suppresses the center point"
+    std::vector<char> kept(candidates.size(), 0);
+    const long n_candidates = static_cast<long>(candidates.size());
+#pragma omp parallel
+    {
+        std::vector<int> idx;
+        std::vector<float> d2;
+#pragma omp for schedule(static)
+        for (long m = 0; m < n_candidates; ++m) {
+            const size_t ci = static_cast<size_t>(m), c = original[ci];
+            tree.nearestKSearch(candidates[ci], k, idx, d2);
+            bool suppressed = false;
+            for (size_t t = 0; t < idx.size() && !suppressed; ++t) {
+                const size_t n = original[static_cast<size_t>(idx[t])];
+                if (n != c) suppressed = suppresses(n, c); // "if a neighbor point suppresses the center point"
+            }
+            kept[ci] = suppressed ? 0 : 1;
         }
-        keep[c] = !suppressed;
     }
+    for (size_t ci = 0; ci < candidates.size(); ++ci)
+        keep[original[ci]] = kept[ci] != 0;
     return keep;
 }
 
@@ -166,14 +199,13 @@ struct EdgeForest::Impl
 {
     cv::Ptr<cv::ml::RTrees> forest;
     int features = 0;
-    // The trees flattened for voting (OpenCV's getVotes allocates per sample and tree: ten times slower).
+    // The trees flattened for voting (OpenCV's getVotes allocates per sample and tree: ten times slower):
+    // 16 bytes a node; an inversed split has its children swapped; a leaf has var -1 and its vote in left.
     struct Node
     {
-        int var = -1; // -1: a leaf
+        int var = -1;
         float threshold = 0;
-        bool inversed = false;
-        int left = -1, right = -1;
-        bool edge = false; // a leaf's class is edge
+        int left = 0, right = 0;
     };
     std::vector<Node> nodes;
     std::vector<int> roots;
@@ -192,32 +224,33 @@ struct EdgeForest::Impl
         const auto& cv_splits = forest->getSplits();
         for (const auto& n : cv_nodes) {
             Node f;
-            f.left = n.left;
-            f.right = n.right;
-            f.edge = n.classIdx == edge_class;
             if (n.split >= 0) {
                 const auto& sp = cv_splits[static_cast<size_t>(n.split)];
                 f.var = sp.varIdx;
                 f.threshold = sp.c;
-                f.inversed = sp.inversed;
+                // OpenCV: values <= c go left, the other way when the split is inversed.
+                f.left = sp.inversed ? n.right : n.left;
+                f.right = sp.inversed ? n.left : n.right;
+            } else {
+                f.left = n.classIdx == edge_class ? 1 : 0;
             }
             nodes.push_back(f);
         }
     }
 
-    // Trees voting edge for one sample: an ordered split sends values <= c left (right if inversed).
-    int edgeVotes(const float* x) const
+    // Trees voting edge for rows [r0, r1) of x, tree by tree (a tree's nodes stay in cache).
+    void edgeVotes(const cv::Mat& x, int r0, int r1, float* out) const
     {
-        int votes = 0;
-        for (int root : roots) {
-            const Node* n = &nodes[static_cast<size_t>(root)];
-            while (n->var >= 0) {
-                const bool left = (x[n->var] <= n->threshold) != n->inversed;
-                n = &nodes[static_cast<size_t>(left ? n->left : n->right)];
+        for (int r = r0; r < r1; ++r)
+            out[r - r0] = 0;
+        for (int root : roots)
+            for (int r = r0; r < r1; ++r) {
+                const float* v = x.ptr<float>(r);
+                const Node* n = &nodes[static_cast<size_t>(root)];
+                while (n->var >= 0)
+                    n = &nodes[static_cast<size_t>(v[n->var] <= n->threshold ? n->left : n->right)];
+                out[r - r0] += static_cast<float>(n->left);
             }
-            votes += n->edge ? 1 : 0;
-        }
-        return votes;
     }
 };
 
@@ -293,10 +326,10 @@ std::vector<float> EdgeForest::edgeVotes(const std::vector<std::vector<float>>& 
     std::vector<float> out(features.size(), 0.0f);
     if (features.empty()) return out;
     const cv::Mat x = featureMatrix(features, impl_->features);
-    const long n = static_cast<long>(features.size());
-#pragma omp parallel for schedule(static)
-    for (long i = 0; i < n; ++i)
-        out[static_cast<size_t>(i)] = static_cast<float>(impl_->edgeVotes(x.ptr<float>(static_cast<int>(i))));
+    const int rows = x.rows, block = 1024, blocks = (rows + block - 1) / block;
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int b = 0; b < blocks; ++b)
+        impl_->edgeVotes(x, b * block, std::min(rows, (b + 1) * block), out.data() + static_cast<size_t>(b) * block);
     return out;
 }
 
@@ -357,7 +390,9 @@ DetectedEdges detectEdges(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
     if (forest && forest->featureCount() != static_cast<int>(descriptorSize(params.estimation.descriptor)))
         throw std::invalid_argument("edge forest expects " + std::to_string(forest->featureCount()) +
                                     " features, ECSAD gives " + std::to_string(descriptorSize(params.estimation.descriptor)));
-    EcsadEstimation est(params.estimation);
+    EstimationParams ep = params.estimation;
+    ep.keep_nearest = std::max(ep.keep_nearest, params.smoothing_neighbours); // the smoothing without a second search
+    EcsadEstimation est(ep);
     est.setInputCloud(cloud);
     EcsadCloud d;
     est.compute(d);
@@ -370,7 +405,7 @@ DetectedEdges detectEdges(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
         for (size_t i = 0; i < d.descriptors.size(); ++i)
             conf[i] = d.descriptors[i].valid ? d.descriptors[i].ecsad.curvature : 0.0f; // section 3's estimate
     }
-    if (params.smoothing_neighbours > 1 && !d.points.empty()) conf = smoothConfidences(d.points, conf, params.smoothing_neighbours);
+    if (params.smoothing_neighbours > 1 && !d.points.empty()) conf = smoothConfidences(d, conf, params.smoothing_neighbours);
     out.min_confidence = params.min_confidence >= 0 ? params.min_confidence
                                                     : (forest ? 0.5f * static_cast<float>(forest->treeCount()) : 0.05f);
     std::vector<Eigen::Vector3f> dirs;

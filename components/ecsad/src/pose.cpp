@@ -7,13 +7,13 @@
 #include <pcl/common/transforms.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/registration/icp.h>
 #include <pcl/registration/sample_consensus_prerejective.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -65,6 +65,7 @@ PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const Pos
     ep.support_radius = p.support_radius;
     ep.viewpoint = p.scene_viewpoint;
     ep.threads = p.threads;
+    ep.keep_nearest = p.edges ? 10 : 0; // the smoothing's ten closest points
     EcsadEstimation est(ep);
     est.setInputCloud(f.points);
     EcsadCloud d;
@@ -86,7 +87,7 @@ PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const Pos
     }
     if (p.edges) {
         // Step 2: "the learned RF detector", smoothed, then "Non-maximum suppression".
-        const std::vector<float> conf = smoothConfidences(*f.points, forestConfidences(d, *forest));
+        const std::vector<float> conf = smoothConfidences(d, forestConfidences(d, *forest));
         std::vector<Eigen::Vector3f> dirs;
         for (const auto& e : d.descriptors)
             dirs.push_back(e.ecsad.frame.x);
@@ -223,18 +224,41 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
         }
     }
     // "Refined by ten iterations of the iterative closest point algorithm."
+    // Point to point (Besl and McKay): each model point's closest scene point within three inlier
+    // distances, the rigid motion of those pairs (Umeyama), ten times; the closest points searched in parallel.
     Eigen::Matrix4f pose = best;
-    if (p.icp_iterations > 0 && best_count > 0) {
-        pcl::IterativeClosestPoint<pcl::PointXYZ, pcl::PointXYZ> icp;
-        auto moved = pcl::make_shared<Cloud>();
-        pcl::transformPointCloud(*obj, *moved, best);
-        icp.setInputSource(moved);
-        icp.setInputTarget(scn);
-        icp.setMaximumIterations(p.icp_iterations);
-        icp.setMaxCorrespondenceDistance(3 * p.inlier_distance);
-        Cloud aligned;
-        icp.align(aligned);
-        if (icp.hasConverged()) pose = icp.getFinalTransformation() * best;
+    const long n_obj = static_cast<long>(obj->size());
+    std::vector<int> partner(obj->size());
+    for (int it = 0; it < p.icp_iterations && best_count > 0; ++it) {
+        const Eigen::Matrix3f R = pose.topLeftCorner<3, 3>();
+        const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
+        const float max_d2 = 9 * p.inlier_distance * p.inlier_distance;
+#pragma omp parallel
+        {
+            std::vector<int> k(1);
+            std::vector<float> k2(1);
+#pragma omp for schedule(static)
+            for (long m = 0; m < n_obj; ++m) {
+                const Eigen::Vector3f q = R * (*obj)[static_cast<size_t>(m)].getVector3fMap() + t;
+                const bool found = scene_tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, k, k2) > 0 && k2[0] <= max_d2;
+                partner[static_cast<size_t>(m)] = found ? k[0] : -1;
+            }
+        }
+        size_t pairs = 0;
+        for (int j : partner)
+            pairs += j >= 0 ? 1 : 0;
+        if (pairs < 3) break;
+        Eigen::Matrix3Xf src(3, static_cast<long>(pairs)), dst(3, static_cast<long>(pairs));
+        long c = 0;
+        for (size_t m = 0; m < partner.size(); ++m)
+            if (partner[m] >= 0) {
+                src.col(c) = (*obj)[m].getVector3fMap();
+                dst.col(c++) = (*scn)[static_cast<size_t>(partner[m])].getVector3fMap();
+            }
+        const Eigen::Matrix4f next = Eigen::umeyama(src, dst, false);
+        const bool still = (next - pose).cwiseAbs().maxCoeff() < 1e-6f;
+        pose = next;
+        if (still) break;
     }
     const size_t final_count = inliers(pose, 0);
     if (final_count >= best_count || best_count == 0) {

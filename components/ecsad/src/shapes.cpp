@@ -299,7 +299,7 @@ LabeledCloud sampleSurface(const Mesh& mesh, float spacing, std::mt19937& rng, c
 
 const char* sensorName(Sensor s)
 {
-    return s == Sensor::Stereo ? "stereo" : "kinect";
+    return s == Sensor::Stereo ? "stereo" : s == Sensor::Kinect ? "kinect" : "laser";
 }
 
 LabeledCloud viewOf(const Mesh& mesh, Sensor sensor, std::mt19937& rng, const ViewParams& view, const LabelParams& labels)
@@ -358,7 +358,9 @@ LabeledCloud viewOf(const Mesh& mesh, Sensor sensor, std::mt19937& rng, const Vi
             const size_t i = static_cast<size_t>(v) * static_cast<size_t>(view.width) + static_cast<size_t>(u);
             const float z = depth[i];
             if (!std::isfinite(z)) continue;
-            if (sensor == Sensor::Kinect) {
+            if (sensor == Sensor::Laser) {
+                measured[i] = z + 0.0002f * gauss(rng); // a laser scanner's 0.2 mm
+            } else if (sensor == Sensor::Kinect) {
                 const float sigma = 0.0012f + 0.0019f * (z - 0.4f) * (z - 0.4f); // Nguyen et al. 2012, axial
                 const float step = z * z / (view.focal * 0.075f) / 8;          // 1/8 px disparity, 7.5 cm baseline
                 measured[i] = std::round((z + sigma * gauss(rng)) / step) * step;

@@ -25,6 +25,9 @@ struct EstimationParams
     // Points described in parallel by this many threads (OpenMP; 0: one per core). The result does not
     // depend on it.
     int threads = 1;
+    // Keep each point's this many closest support points (itself first) from the descriptor's own
+    // neighbour search, for the smoothing of section 4 without a second search (0: none).
+    int keep_nearest = 0;
     EcsadParams descriptor;
 
     float radius() const { return support_radius > 0 ? support_radius : 5 * resolution; }
@@ -47,6 +50,10 @@ struct EcsadCloud
 {
     pcl::PointCloud<pcl::PointXYZ> points; // the down-sampled points, one descriptor each
     std::vector<EcsadPoint> descriptors;
+    // With keep_nearest k: point i's k closest points within the support radius, nearest first, at
+    // nearest[i * k ...], -1 where the support held fewer.
+    int nearest_k = 0;
+    std::vector<int> nearest;
 };
 
 class EcsadEstimation

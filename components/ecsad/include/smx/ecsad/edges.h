@@ -29,6 +29,10 @@ struct SuppressionParams
 // confidences" (the point itself among them). Throws std::invalid_argument when sizes differ.
 std::vector<float> smoothConfidences(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& confidence,
                                      int neighbours = 10);
+// The same from the closest points ECSAD kept (EstimationParams::keep_nearest >= neighbours): no second
+// search; a point with fewer points than that within the support radius averages over those. Falls back
+// to the search above when the cloud kept fewer.
+std::vector<float> smoothConfidences(const EcsadCloud& cloud, const std::vector<float>& confidence, int neighbours = 10);
 
 // Section 5: the points that survive non-maximum suppression. p_C suppresses p_N when c(p_C) > c(p_N)
 // (eq. 1), angle(d_C, p_N - p_C) > collinearity_angle (eq. 2) and angle(d_C, d_N) < direction_angle

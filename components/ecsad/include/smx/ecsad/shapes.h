@@ -69,7 +69,8 @@ void labelEdges(const Mesh& mesh, LabeledCloud& cloud, const LabelParams& params
 // per spacing^2, no noise.
 LabeledCloud sampleSurface(const Mesh& mesh, float spacing, std::mt19937& rng, const LabelParams& labels = {});
 
-enum class Sensor { Stereo, Kinect };
+// Laser: a laser scanner like the Minolta of Mian et al.'s dataset (the paper's section 6.2), 0.2 mm axial.
+enum class Sensor { Stereo, Kinect, Laser };
 const char* sensorName(Sensor s);
 
 struct ViewParams
@@ -82,7 +83,7 @@ struct ViewParams
     float focal = 525;
 };
 
-// One view by ray casting, then the sensor's noise on depth:
+// One view by ray casting, then the sensor's noise on depth (laser: 0.2 mm, nothing else):
 // - Kinect-like: axial noise sigma(z) = 1.2 mm + 1.9 mm (z - 0.4 m)^2 (Nguyen, Izadi, Lovell 2012) and
 //   the disparity quantization of a 7.5 cm baseline at 1/8 px (step z^2 / (f b) / 8);
 // - stereo-like: the block matching window's smoothing (the depth averaged over 5 x 5 px of the same
