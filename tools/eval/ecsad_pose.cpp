@@ -57,20 +57,25 @@ void plotRates(const std::vector<Variant>& variants, const std::vector<float>& o
 {
     const int w = 640, h = 400, left = 50, bottom = 40, top = 30, right = 20;
     cv::Mat img(h, w, CV_8UC3, cv::Scalar(255, 255, 255));
-    const auto at = [&](double x, double y) { // x: occlusion 0.4-1.0
-        return cv::Point(int(left + (w - left - right) * (x - 0.4) / 0.6), int(h - bottom - (h - bottom - top) * y));
+    // x: occlusion from the lowest bin seen to 100 %.
+    int first = 9;
+    for (float o : occlusion)
+        first = std::min(first, binOf(o));
+    const double lo = first / 10.0;
+    const auto at = [&](double x, double y) {
+        return cv::Point(int(left + (w - left - right) * (x - lo) / (1 - lo)), int(h - bottom - (h - bottom - top) * y));
     };
-    for (int k = 4; k <= 10; ++k) {
+    for (int k = first; k <= 10; ++k) {
         cv::line(img, at(k / 10.0, 0), at(k / 10.0, 1), cv::Scalar(230, 230, 230), 1);
         cv::putText(img, fmt::format("{}%", 10 * k), at(k / 10.0, 0) + cv::Point(-12, 16), cv::FONT_HERSHEY_SIMPLEX, 0.35,
                     cv::Scalar(0, 0, 0));
     }
     for (int k = 0; k <= 10; k += 2) {
-        cv::line(img, at(0.4, k / 10.0), at(1.0, k / 10.0), cv::Scalar(230, 230, 230), 1);
-        cv::putText(img, fmt::format("{:.1f}", k / 10.0), at(0.4, k / 10.0) + cv::Point(-32, 4), cv::FONT_HERSHEY_SIMPLEX,
+        cv::line(img, at(lo, k / 10.0), at(1.0, k / 10.0), cv::Scalar(230, 230, 230), 1);
+        cv::putText(img, fmt::format("{:.1f}", k / 10.0), at(lo, k / 10.0) + cv::Point(-32, 4), cv::FONT_HERSHEY_SIMPLEX,
                     0.35, cv::Scalar(0, 0, 0));
     }
-    cv::rectangle(img, at(0.4, 1), at(1.0, 0), cv::Scalar(0, 0, 0), 1);
+    cv::rectangle(img, at(lo, 1), at(1.0, 0), cv::Scalar(0, 0, 0), 1);
     cv::putText(img, "occlusion", {w / 2 - 30, h - 8}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
     cv::putText(img, "recognition rate (12 deg, 5 mm)", {left, top - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, cv::Scalar(0, 0, 0));
     int row = 0;
@@ -86,7 +91,7 @@ void plotRates(const std::vector<Variant>& variants, const std::vector<float>& o
             cv::circle(img, line[i], 4, v.colour, cv::FILLED);
             if (i > 0) cv::line(img, line[i - 1], line[i], v.colour, 2);
         }
-        const cv::Point l = at(0.43, 0.2) + cv::Point(0, 18 * row++);
+        const cv::Point l = at(lo + 0.05 * (1 - lo), 0.2) + cv::Point(0, 18 * row++);
         cv::line(img, l, l + cv::Point(24, 0), v.colour, 3);
         cv::putText(img, v.name, l + cv::Point(30, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, cv::Scalar(0, 0, 0));
     }
@@ -383,7 +388,10 @@ int runEcsadPose(const EcsadPoseOptions& o)
     progress(tty, size_t(o.scenes), size_t(o.scenes), "scenes");
     if (o.scenes > 0) out["synthetic"] = report(synthetic, o.out + "/recognition.png");
     std::ofstream(o.out + "/report.json") << out.dump(2) << "\n";
-    fmt::print("{}/report.json, {}/recognition{}.png\n", o.out, o.out, o.milk_scenes > 0 ? ", recognition_milk" : "");
+    std::string pictures;
+    if (out.contains("milk")) pictures += ", " + o.out + "/recognition_milk.png";
+    if (out.contains("synthetic")) pictures += ", " + o.out + "/recognition.png";
+    fmt::print("{}/report.json{}\n", o.out, pictures);
     return kOk;
 }
 
