@@ -24,7 +24,8 @@ size_t levelOffset(const EcsadParams& p, int level)
 // The azimuth bin of angle phi (radians, any range) at a level with n bins.
 int azimuthBinOf(float phi, int n)
 {
-    float a = std::fmod(phi, kTwoPi);
+    float a = phi;
+    if (!(a > -kTwoPi && a < kTwoPi)) a = std::fmod(a, kTwoPi); // fmod leaves |phi| < 2 pi as it is
     if (a < 0) a += kTwoPi;
     const int b = static_cast<int>(std::floor(a / (kTwoPi / static_cast<float>(n))));
     return std::min(std::max(b, 0), n - 1);
@@ -84,10 +85,9 @@ std::vector<Polar> polar(const Eigen::Vector3f& center, const std::vector<Eigen:
 
 // The bins of polar points, with the azimuth mirrored (y negated) and/or shifted by -offset, the angle
 // turned to pi - angle when mirrored (z negated).
-BinAngles accumulate(const std::vector<Polar>& pts, bool mirrored, float offset, const EcsadParams& p)
+void accumulate(const std::vector<Polar>& pts, bool mirrored, float offset, const EcsadParams& p, BinAngles& b)
 {
-    BinAngles b;
-    b.angle.assign(binCount(p), 0.0f);
+    b.angle.assign(binCount(p), 0.0f); // reused between calls: no allocation after the first
     b.count.assign(binCount(p), 0);
     for (const Polar& q : pts) {
         const float phi = (mirrored ? -q.phi : q.phi) - offset;
@@ -97,7 +97,6 @@ BinAngles accumulate(const std::vector<Polar>& pts, bool mirrored, float offset,
     }
     for (size_t i = 0; i < b.angle.size(); ++i)
         if (b.count[i] > 0) b.angle[i] /= static_cast<float>(b.count[i]); // averaged per bin
-    return b;
 }
 
 } // namespace
@@ -154,7 +153,9 @@ BinAngles binAngles(const Eigen::Vector3f& center, const std::vector<Eigen::Vect
                     const LocalFrame& frame, const EcsadParams& p)
 {
     checkParams(p);
-    return accumulate(polar(center, support, radius, frame, p), false, 0, p);
+    BinAngles b;
+    accumulate(polar(center, support, radius, frame, p), false, 0, p, b);
+    return b;
 }
 
 void interpolateEmptyBins(BinAngles& b, const EcsadParams& p)
@@ -163,11 +164,13 @@ void interpolateEmptyBins(BinAngles& b, const EcsadParams& p)
     if (b.angle.size() != binCount(p) || b.count.size() != binCount(p))
         throw std::invalid_argument("ECSAD bins: " + std::to_string(b.angle.size()) + " angles for " +
                                     std::to_string(binCount(p)) + " bins");
+    std::vector<float> filled;
+    filled.reserve(static_cast<size_t>(azimuthBins(p, p.radial_levels - 1)));
     for (int l = 0; l < p.radial_levels; ++l) { // "starts from the center and moves outwards"
         const int n = azimuthBins(p, l);
         const size_t off = levelOffset(p, l);
-        std::vector<float> filled(b.angle.begin() + static_cast<std::ptrdiff_t>(off),
-                                  b.angle.begin() + static_cast<std::ptrdiff_t>(off + static_cast<size_t>(n)));
+        filled.assign(b.angle.begin() + static_cast<std::ptrdiff_t>(off),
+                      b.angle.begin() + static_cast<std::ptrdiff_t>(off + static_cast<size_t>(n)));
         for (int i = 0; i < n; ++i) {
             if (b.count[off + static_cast<size_t>(i)] > 0) continue;
             const float theta = binCentre(i, n);
@@ -219,16 +222,34 @@ AngleMap angleMap(const std::vector<float>& sums, const EcsadParams& p)
                                     std::to_string(descriptorSize(p)));
     // Section 3: "treating the sum of angle entries as a local 2D map, where each entry equals the angle
     // measurement weighted by the radial component" -- the measurement as its departure from a plane's pi.
-    Eigen::Matrix2d c = Eigen::Matrix2d::Zero();
-    size_t k = 0;
-    for (int l = 0; l < p.radial_levels; ++l) {
-        const int n = azimuthBins(p, l);
-        const double rho = (l + 0.5) / p.radial_levels;
-        for (int i = 0; i < n / 2; ++i, ++k) {
-            const double theta = binCentre(i, n);
-            const Eigen::Vector2d m = (kPi - sums[k]) * rho * Eigen::Vector2d(std::cos(theta), std::sin(theta));
-            c += m * m.transpose();
+    // rho and (cos, sin) of each bin pair's first centre: the same for every point of given parameters.
+    struct Direction
+    {
+        double rho;
+        Eigen::Vector2d unit;
+    };
+    const auto directions = [](const EcsadParams& q) {
+        std::vector<Direction> d;
+        for (int l = 0; l < q.radial_levels; ++l) {
+            const int n = azimuthBins(q, l);
+            const double rho = (l + 0.5) / q.radial_levels;
+            for (int i = 0; i < n / 2; ++i) {
+                const double theta = binCentre(i, n);
+                d.push_back({rho, Eigen::Vector2d(std::cos(theta), std::sin(theta))});
+            }
         }
+        return d;
+    };
+    static const EcsadParams defaults;
+    static const std::vector<Direction> default_directions = directions(defaults);
+    const bool is_default = p.radial_levels == defaults.radial_levels &&
+                            p.first_level_azimuth_bins == defaults.first_level_azimuth_bins;
+    const std::vector<Direction> other = is_default ? std::vector<Direction>() : directions(p);
+    const std::vector<Direction>& dir = is_default ? default_directions : other;
+    Eigen::Matrix2d c = Eigen::Matrix2d::Zero();
+    for (size_t k = 0; k < sums.size(); ++k) {
+        const Eigen::Vector2d m = (kPi - sums[k]) * dir[k].rho * dir[k].unit;
+        c += m * m.transpose();
     }
     c /= static_cast<double>(sums.size());
     const Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(c);
@@ -257,8 +278,9 @@ Ecsad describe(const Eigen::Vector3f& center, const std::vector<Eigen::Vector3f>
     Ecsad d;
     d.frame = scatterFrame(support);
     const std::vector<Polar> pts = polar(center, support, radius, d.frame, p);
+    BinAngles b;
     const auto sums = [&](bool mirrored, float offset) {
-        BinAngles b = accumulate(pts, mirrored, offset, p);
+        accumulate(pts, mirrored, offset, p, b);
         interpolateEmptyBins(b, p);
         return angleSums(b, p);
     };
