@@ -12,6 +12,10 @@ target_include_directories(smx_ecsad SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_include_directories(smx_ecsad SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
 target_link_libraries(smx_ecsad PUBLIC Eigen3::Eigen pcl_common PRIVATE pcl_filters pcl_kdtree pcl_search pcl_features
   pcl_registration opencv_core opencv_ml opencv_flann OpenMP::OpenMP_CXX)
+# The pose's descriptor matching searches FLANN's exact k-d tree (the library PCL's k-d trees use).
+if(TARGET FLANN::FLANN)
+  target_link_libraries(smx_ecsad PRIVATE FLANN::FLANN)
+endif()
 smx_warnings(smx_ecsad)
 # GCC 12 reports Eigen's umeyama (used by PCL's registration and ours) as reading past a Vector3f through an
 # SSE load, a known false positive of -Warray-bounds with Eigen's vectorized 3-vectors; off for this file only.

@@ -1,17 +1,15 @@
 // Pose estimation benchmark (issue 7): section 6.2's edge variant against its surface variant (ECSAD
 // features at every down-sampled point) on the same simulated scenes (smx_ecsad's makePoseScene: a block
-// or box on a table behind 0-3 occluders, Kinect-like view, known pose), and on the milk carton of
-// ../shared/data/pcl when it is there. Per pose: the scene's features, matching, RANSAC and ICP (the model
+// or box on a table behind 0-3 occluders, Kinect-like view, known pose), and on views of the milk carton
+// of ../shared/data/pcl behind a virtual occluder (occludedView) when it is there. Per pose: the scene's features, matching, RANSAC and ICP (the model
 // is described once, as the PoseEstimator does); both variants on two threads (ECSAD in parallel).
 // Prints the figures and the recognition rate of both; exit status 0 unless the edge variant is less than
-// twice as fast (median over the scenes).
+// twice as fast (median over the carton's views, or over the simulated scenes without the data).
 #include <smx/ecsad/pose.h>
 #include <smx/ecsad/shapes.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <pcl/common/centroid.h>
-#include <pcl/common/transforms.h>
 #include <pcl/io/pcd_io.h>
 
 #include <algorithm>
@@ -55,6 +53,46 @@ Run run(const Cloud::Ptr& model, const Cloud::Ptr& scene, bool edges, const Eige
     return r;
 }
 
+// Both variants over one series of scenes: times (whole, and matching + RANSAC + ICP) and recognition.
+struct Tally
+{
+    std::vector<double> whole[2], stage[2]; // [0] edges, [1] surface
+    int ok[2] = {0, 0};
+
+    // Adds one scene; returns its table columns.
+    std::string add(const Run& e, const Run& s)
+    {
+        int v = 0;
+        for (const Run* r : {&e, &s}) {
+            whole[v].push_back(r->result.seconds);
+            stage[v].push_back(r->result.seconds - r->result.seconds_features);
+            ok[v++] += r->correct ? 1 : 0;
+            fmt::print(stderr, "         {}: features {:.0f} ms (model {:.0f} ms, {} features), {} correspondences, {} iterations "
+                       "({} hypotheses), {}, {:.1f} % inliers\n",
+                       r == &e ? "edges" : "surface", 1000 * r->result.seconds_features, 1000 * r->model_seconds,
+                       r->result.object_features, r->result.correspondences, r->result.iterations, r->result.hypotheses,
+                       r->result.converged ? "converged" : "not converged", 100 * r->result.inlier_fraction);
+        }
+        return fmt::format("{:>7} | {:>11.0f} {:>5} {:>3} | {:>12.0f} {:>6} {:>3} | {:>8.2f}x", e.result.scene_points,
+                           1000 * e.result.seconds, e.result.scene_features, e.correct ? "yes" : "no", 1000 * s.result.seconds,
+                           s.result.scene_features, s.correct ? "yes" : "no", s.result.seconds / e.result.seconds);
+    }
+
+    // Prints the medians and rates; returns surface / edges of the whole pose.
+    double summary() const
+    {
+        const size_t n = whole[0].size();
+        const double ratio = median(whole[1]) / std::max(1e-9, median(whole[0]));
+        fmt::print("\n  median ms a pose: edges {:.0f}, surface {:.0f} (surface / edges {:.2f}x)\n", 1000 * median(whole[0]),
+                   1000 * median(whole[1]), ratio);
+        fmt::print("  of that, matching + RANSAC + ICP (the features given): edges {:.0f}, surface {:.0f} ({:.2f}x)\n",
+                   1000 * median(stage[0]), 1000 * median(stage[1]), median(stage[1]) / std::max(1e-9, median(stage[0])));
+        fmt::print("  recognition rate (12 deg, 5 mm): edges {}/{} ({:.2f}), surface {}/{} ({:.2f})\n", ok[0], n,
+                   double(ok[0]) / double(n), ok[1], n, double(ok[1]) / double(n));
+        return ratio;
+    }
+};
+
 } // namespace
 
 int main(int argc, char** argv)
@@ -64,6 +102,8 @@ int main(int argc, char** argv)
     unsigned seed = 1;
     std::string forest_file = std::string(SMX_SOURCE_DIR) + "/config/models/ecsad_edges.yml.gz";
     app.add_option("--scenes", scenes, "simulated scenes")->check(CLI::Range(1, 1000));
+    int milk_scenes = 8;
+    app.add_option("--milk-scenes", milk_scenes, "views of the milk carton behind an occluder (0: none)")->check(CLI::Range(0, 1000));
     app.add_option("--seed", seed, "scene i is drawn from seed * 1000 + i (as smx eval ecsad-pose)");
     app.add_option("--forest", forest_file, "the edge forest");
     app.add_option("--match-radius", base.match_radius, "descriptor matches within this distance")->capture_default_str();
@@ -82,8 +122,7 @@ int main(int argc, char** argv)
                "ICP\n\n",
                scenes, seed);
     fmt::print("  scene  object            occl.  points |   edges: ms  feat. ok |  surface: ms   feat. ok | surface/edges\n");
-    std::vector<double> te, ts, se, ss; // whole pose; matching + RANSAC + ICP alone
-    int ok_e = 0, ok_s = 0;
+    Tally simulated;
     for (int i = 0; i < scenes; ++i) {
         std::mt19937 rng(seed * 1000u + unsigned(i));
         const ShapeKind kind = kinds[size_t(i) % kinds.size()];
@@ -94,54 +133,42 @@ int main(int argc, char** argv)
             truths.push_back(ps.truth * s);
         const Run e = run(model, scene, true, ps.camera, forest, truths);
         const Run s = run(model, scene, false, ps.camera, forest, truths);
-        te.push_back(e.result.seconds);
-        ts.push_back(s.result.seconds);
-        se.push_back(e.result.seconds - e.result.seconds_features);
-        ss.push_back(s.result.seconds - s.result.seconds_features);
-        ok_e += e.correct;
-        ok_s += s.correct;
-        fmt::print("  {:>5}  {:<16} {:>5.0f}% {:>7} | {:>11.0f} {:>5} {:>3} | {:>12.0f} {:>6} {:>3} | {:>8.2f}x\n", i,
-                   shapeName(kind), 100 * ps.occlusion, e.result.scene_points, 1000 * e.result.seconds,
-                   e.result.scene_features, e.correct ? "yes" : "no", 1000 * s.result.seconds, s.result.scene_features,
-                   s.correct ? "yes" : "no", s.result.seconds / e.result.seconds);
-        for (const Run* r : {&e, &s})
-            fmt::print(stderr, "         {}: features {:.0f} ms (model {:.0f} ms, {} features), {} correspondences, {} iterations "
-                       "({} hypotheses), {}, {:.1f} % inliers\n",
-                       r == &e ? "edges" : "surface", 1000 * r->result.seconds_features, 1000 * r->model_seconds,
-                       r->result.object_features, r->result.correspondences, r->result.iterations, r->result.hypotheses,
-                       r->result.converged ? "converged" : "not converged", 100 * r->result.inlier_fraction);
+        fmt::print("  {:>5}  {:<16} {:>5.0f}% {}\n", i, shapeName(kind), 100 * ps.occlusion, simulated.add(e, s));
     }
-    const double ratio = median(ts) / median(te);
-    fmt::print("\n  median ms a pose: edges {:.0f}, surface {:.0f} (surface / edges {:.2f}x)\n", 1000 * median(te),
-               1000 * median(ts), ratio);
-    fmt::print("  of that, matching + RANSAC + ICP (the features given): edges {:.0f}, surface {:.0f} ({:.2f}x)\n",
-               1000 * median(se), 1000 * median(ss), median(ss) / std::max(1e-9, median(se)));
-    fmt::print("  recognition rate (12 deg, 5 mm): edges {}/{} ({:.2f}), surface {}/{} ({:.2f})\n", ok_e, scenes,
-               double(ok_e) / scenes, ok_s, scenes, double(ok_s) / scenes);
+    const double ratio = simulated.summary();
 
+    // The milk carton behind a virtual occluder (smx_ecsad's occludedView, as smx eval ecsad-pose): the
+    // recorded data on which both variants recognize; the target is judged here when the data are there.
+    double judged = ratio;
+    std::string judged_on = "the simulated scenes";
     const std::string data = std::string(SMX_SHARED_DATA) + "/pcl/";
-    if (std::filesystem::exists(data + "milk_color.pcd") && std::filesystem::exists(data + "milk_cartoon_all_small_clorox.pcd")) {
-        auto model = pcl::make_shared<Cloud>(), scene = pcl::make_shared<Cloud>();
-        pcl::io::loadPCDFile(data + "milk_color.pcd", *model);
-        pcl::io::loadPCDFile(data + "milk_cartoon_all_small_clorox.pcd", *scene);
-        Eigen::Vector4f c;
-        pcl::compute3DCentroid(*model, c); // the model frame at its centroid; it was cut from the scene
-        Eigen::Matrix4f truth = Eigen::Matrix4f::Identity();
-        truth.topRightCorner<3, 1>() = c.head<3>();
-        pcl::transformPointCloud(*model, *model, Eigen::Matrix4f(truth.inverse()));
-        const Run e = run(model, scene, true, Eigen::Vector3f::Zero(), forest, {truth});
-        const Run s = run(model, scene, false, Eigen::Vector3f::Zero(), forest, {truth});
-        fmt::print("\n  milk_color.pcd in milk_cartoon_all_small_clorox.pcd ({} voxels): edges {:.0f} ms, {:.1f} % inliers, "
-                   "{}; surface {:.0f} ms, {:.1f} % inliers, {} ({:.2f}x; matching + RANSAC + ICP {:.0f} / {:.0f} ms)\n",
-                   e.result.scene_points, 1000 * e.result.seconds, 100 * e.result.inlier_fraction,
-                   e.correct ? "recognized" : "NOT recognized", 1000 * s.result.seconds, 100 * s.result.inlier_fraction,
-                   s.correct ? "recognized" : "NOT recognized", s.result.seconds / e.result.seconds,
-                   1000 * (e.result.seconds - e.result.seconds_features), 1000 * (s.result.seconds - s.result.seconds_features));
+    Cloud milk, kinect;
+    if (milk_scenes > 0 && std::filesystem::exists(data + "milk_color.pcd") &&
+        std::filesystem::exists(data + "milk_cartoon_all_small_clorox.pcd") && pcl::io::loadPCDFile(data + "milk_color.pcd", milk) == 0 &&
+        pcl::io::loadPCDFile(data + "milk_cartoon_all_small_clorox.pcd", kinect) == 0) {
+        const CutObject carton = cutObject(kinect, milk);
+        fmt::print("\n{} views of the milk carton (milk_color.pcd) in its Kinect scene behind a virtual occluder, the model "
+                   "moved by a random pose\n\n",
+                   milk_scenes);
+        fmt::print("  view  occl.  points |   edges: ms  feat. ok |  surface: ms   feat. ok | surface/edges\n");
+        Tally views;
+        for (int k = 0; k < milk_scenes; ++k) {
+            std::mt19937 rng(seed * 1000u + 500u + unsigned(k));
+            const OccludedView v = occludedView(carton, k, milk_scenes, rng);
+            const auto model = pcl::make_shared<Cloud>(v.model), scene = pcl::make_shared<Cloud>(v.scene);
+            const Run e = run(model, scene, true, Eigen::Vector3f::Zero(), forest, {v.truth});
+            const Run s = run(model, scene, false, Eigen::Vector3f::Zero(), forest, {v.truth});
+            fmt::print("  {:>4} {:>5.0f}% {}\n", k, 100 * v.occlusion, views.add(e, s));
+        }
+        judged = views.summary();
+        judged_on = "the milk carton";
     } else {
-        fmt::print("\n  milk carton: skipped ({} not found)\n", data);
+        fmt::print("\n  milk carton: skipped ({} not found, or --milk-scenes 0)\n", data);
     }
-    const bool pass = ratio >= 2;
-    fmt::print("\ntarget: the edge variant at least 2x faster than the surface variant: {:.2f}x {}\n", ratio,
-               pass ? "PASS" : "FAIL");
+    // On the simulated scenes neither variant recognizes (both run into the iteration cap): where the
+    // carton is there, the target is judged on it.
+    const bool pass = judged >= 2;
+    fmt::print("\ntarget: the edge variant at least 2x faster than the surface variant (on {}): {:.2f}x {}\n", judged_on,
+               judged, pass ? "PASS" : "FAIL");
     return pass ? 0 : 1;
 }

@@ -10,7 +10,6 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
-#include <pcl/common/transforms.h>
 #include <pcl/io/pcd_io.h>
 #include <pcl/kdtree/kdtree_flann.h>
 
@@ -272,75 +271,17 @@ std::optional<Series> milkSeries(const EcsadPoseOptions& o, const EdgeForest& fo
                    data);
         return std::nullopt;
     }
-    // The carton's pixels: the scene points the model was cut from.
-    Cloud finite;
-    std::vector<size_t> pixel_of;
-    for (size_t i = 0; i < scene.size(); ++i)
-        if (std::isfinite(scene[i].z)) finite.push_back(scene[i]), pixel_of.push_back(i);
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    tree.setInputCloud(finite.makeShared());
-    std::vector<int> nn(1);
-    std::vector<float> d2(1);
-    std::vector<size_t> carton;
-    int u0 = int(scene.width), u1 = 0, v0 = int(scene.height), v1 = 0;
-    float z_front = 1e9f;
-    Eigen::Vector3f c = Eigen::Vector3f::Zero();
-    for (const auto& p : model.points) {
-        c += p.getVector3fMap();
-        if (tree.nearestKSearch(p, 1, nn, d2) < 1 || d2[0] > 1e-8f) continue;
-        const size_t px = pixel_of[size_t(nn[0])];
-        carton.push_back(px);
-        const int u = int(px % scene.width), v = int(px / scene.width);
-        u0 = std::min(u0, u), u1 = std::max(u1, u), v0 = std::min(v0, v), v1 = std::max(v1, v);
-        z_front = std::min(z_front, p.z);
-    }
-    c /= float(model.size());
-    auto centred = pcl::make_shared<Cloud>();
-    for (const auto& p : model.points)
-        centred->push_back({p.x - c.x(), p.y - c.y(), p.z - c.z()});
+    const CutObject carton = cutObject(scene, model);
     Series s = makeSeries(fmt::format("The milk carton (milk_color.pcd, {} points, {} of them found in the scene) in its real Kinect "
                                       "scene behind a virtual occluder, moved by a random known pose; {} scenes",
-                                      model.size(), carton.size(), o.milk_scenes),
+                                      model.size(), carton.pixels.size(), o.milk_scenes),
                           o);
     for (int k = 0; k < o.milk_scenes; ++k) {
         progress(tty, size_t(k), size_t(o.milk_scenes), "milk scenes");
         std::mt19937 rng(o.seed * 1000u + 500u + unsigned(k));
-        std::uniform_real_distribution<float> u(0, 1);
-        const int side = k % 4; // the occluder comes in from the left, right, top or bottom
-        const float share = 0.9f * float(k) / float(std::max(1, o.milk_scenes - 1)); // 0 .. 90 % of the box
-        int a0 = u0 - 30, a1 = u1 + 30, b0 = v0 - 30, b1 = v1 + 30;
-        if (side == 0) a1 = u0 + int(share * float(u1 - u0));
-        if (side == 1) a0 = u1 - int(share * float(u1 - u0));
-        if (side == 2) b1 = v0 + int(share * float(v1 - v0));
-        if (side == 3) b0 = v1 - int(share * float(v1 - v0));
-        const float z_occluder = z_front - (0.05f + 0.1f * u(rng));
-        std::normal_distribution<float> noise(0, 0.0015f); // a Kinect's axial noise at that depth
-        auto occluded = pcl::make_shared<Cloud>();
-        std::vector<bool> hidden(scene.size(), false);
-        for (size_t i = 0; i < scene.size(); ++i) {
-            pcl::PointXYZ p = scene[i];
-            if (!std::isfinite(p.z)) continue;
-            const int pu = int(i % scene.width), pv = int(i / scene.width);
-            if (share > 0 && pu >= a0 && pu <= a1 && pv >= b0 && pv <= b1 && p.z > z_occluder) {
-                const float z = z_occluder + noise(rng); // the same ray, on the occluder
-                p.x *= z / p.z, p.y *= z / p.z, p.z = z;
-                hidden[i] = true;
-            }
-            occluded->push_back(p);
-        }
-        size_t gone = 0;
-        for (size_t px : carton)
-            gone += hidden[px] ? 1 : 0;
-        const float occlusion = float(gone) / float(std::max<size_t>(1, carton.size()));
-        // The model in a random frame m: the truth puts it back, c m^-1.
-        const Eigen::Vector3f axis = Eigen::Vector3f(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f).normalized();
-        const Eigen::Isometry3f m = Eigen::Translation3f(0.2f * (u(rng) - 0.5f), 0.2f * (u(rng) - 0.5f), 0.2f * (u(rng) - 0.5f)) *
-                                    Eigen::AngleAxisf(3.14159f * u(rng), axis);
-        auto moved = pcl::make_shared<Cloud>();
-        pcl::transformPointCloud(*centred, *moved, m.matrix());
-        const Eigen::Matrix4f truth = (Eigen::Translation3f(c) * m.inverse()).matrix();
-        runScene(s, moved, occluded, {truth}, Eigen::Vector3f::Zero(), occlusion, forest,
-                 {{"side", side}, {"share", share}, {"occluder_depth", z_occluder}});
+        const OccludedView v = occludedView(carton, k, o.milk_scenes, rng);
+        runScene(s, pcl::make_shared<Cloud>(v.model), pcl::make_shared<Cloud>(v.scene), {v.truth}, Eigen::Vector3f::Zero(),
+                 v.occlusion, forest, {{"side", v.side}, {"share", v.share}, {"occluder_depth", v.occluder_depth}});
     }
     progress(tty, size_t(o.milk_scenes), size_t(o.milk_scenes), "milk scenes");
     return s;

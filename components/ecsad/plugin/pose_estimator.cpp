@@ -86,6 +86,9 @@ class PoseEstimatorComponent : public Component
         m.property("voxel", 0.003).unit("m").range(0.0005, 0.05).description("down-sampling of model and scene (3 mm)");
         m.property("support_radius", 0.015).unit("m").range(0.001, 0.5).description("ECSAD support (15 mm)");
         m.property("match_radius", 1.0).range(0.01, 100).description("descriptor matches within this distance");
+        m.property("max_matches", 0)
+            .range(0, 1000000)
+            .description("per model feature the closest this many matches within the radius (0: all, section 6.2)");
         m.property("max_iterations", 100000).range(1, 100000000).description("RANSAC iterations at most");
         m.property("inlier_fraction", 0.15).range(0, 1).description("RANSAC stops above this share of model points");
         m.property("icp_iterations", 10).range(0, 1000).description("ICP refinement iterations");
@@ -102,6 +105,7 @@ class PoseEstimatorComponent : public Component
         params_.voxel = float(property<double>("voxel"));
         params_.support_radius = float(property<double>("support_radius"));
         params_.match_radius = float(property<double>("match_radius"));
+        params_.max_matches = int(property<int64_t>("max_matches"));
         params_.max_iterations = int(property<int64_t>("max_iterations"));
         params_.inlier_fraction = float(property<double>("inlier_fraction"));
         params_.icp_iterations = int(property<int64_t>("icp_iterations"));

@@ -1,7 +1,7 @@
 #include <smx/ecsad/pose.h>
 
 #include <Eigen/Geometry>
-#include <opencv2/flann.hpp>
+#include <flann/flann.hpp>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/common/transforms.h>
@@ -40,14 +40,6 @@ Cloud::Ptr voxelized(const Cloud::ConstPtr& in, float voxel)
     vg.setLeafSize(voxel, voxel, voxel);
     vg.filter(*out);
     return out;
-}
-
-cv::Mat matrixOf(const std::vector<std::vector<float>>& rows)
-{
-    cv::Mat m(static_cast<int>(rows.size()), rows.empty() ? 1 : static_cast<int>(rows[0].size()), CV_32F);
-    for (size_t i = 0; i < rows.size(); ++i)
-        std::copy(rows[i].begin(), rows[i].end(), m.ptr<float>(static_cast<int>(i)));
-    return m;
 }
 
 } // namespace
@@ -142,19 +134,28 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
         r.seconds = fs.seconds + since(t0);
         return r;
     }
-    // Step 3: "all matching feature descriptors in the scene within a radius of one unit".
-    const cv::Mat scene_desc = matrixOf(fs.descriptors);
-    std::srand(p.seed); // FLANN's randomized trees draw with rand(): the same matches for the same clouds
-    cv::flann::Index index(scene_desc, cv::flann::KDTreeIndexParams(4));
-    const int limit = p.max_matches > 0 ? p.max_matches : static_cast<int>(fs.features.size());
+    // Step 3: "all matching feature descriptors in the scene within a radius of one unit": an exact radius
+    // search (FLANN's single k-d tree), the object's features in parallel.
+    const size_t dims = fs.descriptors.front().size();
+    std::vector<float> scene_rows, object_rows;
+    for (const auto& d : fs.descriptors)
+        scene_rows.insert(scene_rows.end(), d.begin(), d.end());
+    for (const auto& d : fo.descriptors)
+        object_rows.insert(object_rows.end(), d.begin(), d.end());
+    flann::Index<flann::L2_Simple<float>> index(flann::Matrix<float>(scene_rows.data(), fs.descriptors.size(), dims),
+                                                flann::KDTreeSingleIndexParams(15));
+    index.buildIndex();
+    flann::SearchParams search(-1, 0, p.max_matches > 0); // exact; sorted only to keep the closest
+    search.max_neighbors = p.max_matches > 0 ? p.max_matches : -1;
+    search.cores = p.threads > 0 ? p.threads : 0;
+    std::vector<std::vector<size_t>> found;
+    std::vector<std::vector<float>> found_d2;
+    index.radiusSearch(flann::Matrix<float>(object_rows.data(), fo.descriptors.size(), dims), found, found_d2,
+                       p.match_radius * p.match_radius, search);
     std::vector<std::vector<int>> matches(fo.features.size());
     for (size_t i = 0; i < fo.features.size(); ++i) {
-        std::vector<float> q = fo.descriptors[i];
-        std::vector<int> idx(static_cast<size_t>(limit), -1);
-        std::vector<float> d2(static_cast<size_t>(limit));
-        const int n = index.radiusSearch(q, idx, d2, p.match_radius * p.match_radius, limit, cv::flann::SearchParams(64));
-        for (int k = 0; k < std::min(n, limit); ++k)
-            if (idx[static_cast<size_t>(k)] >= 0) matches[i].push_back(idx[static_cast<size_t>(k)]);
+        for (size_t j : found[i])
+            matches[i].push_back(static_cast<int>(j));
         r.correspondences += matches[i].size();
     }
     std::vector<size_t> matched;

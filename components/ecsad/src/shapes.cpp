@@ -482,4 +482,86 @@ PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt199
     return ps;
 }
 
+CutObject cutObject(const pcl::PointCloud<pcl::PointXYZ>& scene, const pcl::PointCloud<pcl::PointXYZ>& object)
+{
+    if (scene.height < 2 || scene.size() != static_cast<size_t>(scene.width) * scene.height)
+        throw std::invalid_argument("cutObject: the scene is not organized (" + std::to_string(scene.width) + " x " +
+                                    std::to_string(scene.height) + ")");
+    CutObject c;
+    c.scene = scene;
+    pcl::PointCloud<pcl::PointXYZ> finite;
+    std::vector<size_t> pixel_of;
+    for (size_t i = 0; i < scene.size(); ++i)
+        if (std::isfinite(scene[i].z)) finite.push_back(scene[i]), pixel_of.push_back(i);
+    if (finite.empty()) throw std::invalid_argument("cutObject: the scene has no finite point");
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(finite.makeShared());
+    std::vector<int> nn(1);
+    std::vector<float> d2(1);
+    c.u0 = static_cast<int>(scene.width), c.v0 = static_cast<int>(scene.height);
+    c.z_front = std::numeric_limits<float>::max();
+    for (const auto& p : object.points) {
+        if (!std::isfinite(p.z)) continue;
+        c.centroid += p.getVector3fMap();
+        if (tree.nearestKSearch(p, 1, nn, d2) < 1 || d2[0] > 1e-8f) continue; // the very scene point
+        const size_t px = pixel_of[static_cast<size_t>(nn[0])];
+        c.pixels.push_back(px);
+        const int u = static_cast<int>(px % scene.width), v = static_cast<int>(px / scene.width);
+        c.u0 = std::min(c.u0, u), c.u1 = std::max(c.u1, u), c.v0 = std::min(c.v0, v), c.v1 = std::max(c.v1, v);
+        c.z_front = std::min(c.z_front, p.z);
+        c.model.push_back(p);
+    }
+    if (c.pixels.size() < 3)
+        throw std::invalid_argument("cutObject: " + std::to_string(c.pixels.size()) + " of the object's points are in the scene");
+    c.centroid = Eigen::Vector3f::Zero();
+    for (const auto& p : c.model.points)
+        c.centroid += p.getVector3fMap();
+    c.centroid /= static_cast<float>(c.model.size());
+    for (auto& p : c.model.points)
+        p.getVector3fMap() -= c.centroid;
+    return c;
+}
+
+OccludedView occludedView(const CutObject& c, int k, int n, std::mt19937& rng)
+{
+    OccludedView o;
+    std::uniform_real_distribution<float> u(0, 1);
+    o.side = k % 4;
+    o.share = 0.9f * static_cast<float>(k) / static_cast<float>(std::max(1, n - 1));
+    int a0 = c.u0 - 30, a1 = c.u1 + 30, b0 = c.v0 - 30, b1 = c.v1 + 30;
+    if (o.side == 0) a1 = c.u0 + static_cast<int>(o.share * static_cast<float>(c.u1 - c.u0));
+    if (o.side == 1) a0 = c.u1 - static_cast<int>(o.share * static_cast<float>(c.u1 - c.u0));
+    if (o.side == 2) b1 = c.v0 + static_cast<int>(o.share * static_cast<float>(c.v1 - c.v0));
+    if (o.side == 3) b0 = c.v1 - static_cast<int>(o.share * static_cast<float>(c.v1 - c.v0));
+    o.occluder_depth = c.z_front - (0.05f + 0.1f * u(rng));
+    std::normal_distribution<float> noise(0, 0.0015f);
+    std::vector<bool> hidden(c.scene.size(), false);
+    const int width = static_cast<int>(c.scene.width);
+    for (size_t i = 0; i < c.scene.size(); ++i) {
+        pcl::PointXYZ p = c.scene[i];
+        if (!std::isfinite(p.z)) continue;
+        const int pu = static_cast<int>(i) % width, pv = static_cast<int>(i) / width;
+        if (o.share > 0 && pu >= a0 && pu <= a1 && pv >= b0 && pv <= b1 && p.z > o.occluder_depth) {
+            const float z = o.occluder_depth + noise(rng); // the same ray, ending on the occluder
+            p.x *= z / p.z, p.y *= z / p.z, p.z = z;
+            hidden[i] = true;
+        }
+        o.scene.push_back(p);
+    }
+    size_t gone = 0;
+    for (size_t px : c.pixels)
+        gone += hidden[px] ? 1 : 0;
+    o.occlusion = static_cast<float>(gone) / static_cast<float>(c.pixels.size());
+    // The model in a random frame m; the truth puts it back: centroid * m^-1.
+    const Eigen::Vector3f axis = Eigen::Vector3f(u(rng) - 0.5f, u(rng) - 0.5f, u(rng) - 0.5f).normalized();
+    const Eigen::Isometry3f m = Eigen::Translation3f(0.2f * (u(rng) - 0.5f), 0.2f * (u(rng) - 0.5f), 0.2f * (u(rng) - 0.5f)) *
+                                Eigen::AngleAxisf(kPi * u(rng), axis);
+    for (const auto& p : c.model.points) {
+        const Eigen::Vector3f q = m * p.getVector3fMap();
+        o.model.push_back({q.x(), q.y(), q.z()});
+    }
+    o.truth = (Eigen::Translation3f(c.centroid) * m.inverse()).matrix();
+    return o;
+}
+
 } // namespace smx::ecsad

@@ -10,7 +10,9 @@ components:
     outputs: {cloud: /posetest/points}
   - name: pose
     type: PoseEstimator
-    properties: {model_file: tests/data/pose/box_model.pcd, object_id: 2}
+    # The closest 10 matches a model feature: with all within the radius (section 6.2) the box's alike
+    # straight edges match each other, and 100,000 iterations end on a pose 1 cm off (19 % inliers).
+    properties: {model_file: tests/data/pose/box_model.pcd, object_id: 2, max_matches: 10}
     inputs: {cloud: /posetest/points}
     outputs: {pose: /posetest/box, overlay: /posetest/overlay, edges: /posetest/edges}
   - name: bad

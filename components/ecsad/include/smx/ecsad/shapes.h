@@ -112,4 +112,32 @@ struct PoseScene
 // Throws std::invalid_argument for a negative number of occluders.
 PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt19937& rng, const ViewParams& view = {});
 
+// Section 6.2's test on recorded data: an object cut from an organized scene (every object point is a
+// scene point, as milk_color.pcd is of its Kinect scene) hidden step by step by a virtual occluder.
+struct CutObject
+{
+    pcl::PointCloud<pcl::PointXYZ> scene;  // organized, the camera at the origin
+    pcl::PointCloud<pcl::PointXYZ> model;  // the object's points, the frame at their centroid
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero(); // in the scene
+    std::vector<size_t> pixels;            // the object's pixels in the scene
+    int u0 = 0, u1 = 0, v0 = 0, v1 = 0;    // their bounding box
+    float z_front = 0;                     // the object's nearest depth
+};
+// Throws std::invalid_argument when the scene is not organized or fewer than 3 object points are in it.
+CutObject cutObject(const pcl::PointCloud<pcl::PointXYZ>& scene, const pcl::PointCloud<pcl::PointXYZ>& object);
+
+struct OccludedView
+{
+    pcl::PointCloud<pcl::PointXYZ> scene; // the finite points, some moved onto the occluder
+    pcl::PointCloud<pcl::PointXYZ> model; // the model moved by a random pose
+    Eigen::Matrix4f truth = Eigen::Matrix4f::Identity(); // the model frame in the scene
+    float occlusion = 0;                  // the share of the object's pixels behind the occluder
+    int side = 0;                         // the occluder came from the left, right, top, bottom (0-3)
+    float share = 0, occluder_depth = 0;
+};
+// View k of n: a plane 5-15 cm in front of the object (Kinect-like 1.5 mm noise on it), coming from side
+// k % 4 over 0.9 k / (n - 1) of the object's box (the pixels' rays end on it), and the model in a random
+// frame (a turn up to pi about a random axis, up to 10 cm away).
+OccludedView occludedView(const CutObject& object, int k, int n, std::mt19937& rng);
+
 } // namespace smx::ecsad
