@@ -11,7 +11,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <pcl/io/pcd_io.h>
-#include <pcl/kdtree/kdtree_flann.h>
 
 #include <unistd.h>
 
@@ -19,7 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <map>
 #include <optional>
 #include <random>
 
@@ -35,7 +33,7 @@ struct Variant
     std::string name;
     cv::Scalar colour;
     std::vector<bool> correct;
-    std::vector<double> seconds, model_seconds, inliers;
+    std::vector<double> seconds, model_seconds;
     std::vector<size_t> scene_features, object_features;
 };
 
@@ -155,9 +153,9 @@ Series makeSeries(const std::string& title, const EcsadPoseOptions& o)
 {
     Series s;
     s.title = title;
-    s.variants.push_back({"edges (section 6.2)", cv::Scalar(200, 60, 20), {}, {}, {}, {}, {}, {}});
-    if (o.surface) s.variants.push_back({"surface (ECSAD everywhere)", cv::Scalar(20, 140, 230), {}, {}, {}, {}, {}, {}});
-    if (o.fpfh) s.variants.push_back({"PCL FPFH + prerejective", cv::Scalar(60, 160, 60), {}, {}, {}, {}, {}, {}});
+    s.variants.push_back({"edges (section 6.2)", cv::Scalar(200, 60, 20), {}, {}, {}, {}, {}});
+    if (o.surface) s.variants.push_back({"surface (ECSAD everywhere)", cv::Scalar(20, 140, 230), {}, {}, {}, {}, {}});
+    if (o.fpfh) s.variants.push_back({"PCL FPFH + prerejective", cv::Scalar(60, 160, 60), {}, {}, {}, {}, {}});
     return s;
 }
 
@@ -188,7 +186,6 @@ void runScene(Series& series, const Cloud::Ptr& model, const Cloud::Ptr& scene, 
         var.correct.push_back(ok);
         var.seconds.push_back(r.seconds);
         var.model_seconds.push_back(model_seconds);
-        var.inliers.push_back(r.inlier_fraction);
         var.scene_features.push_back(r.scene_features);
         var.object_features.push_back(r.object_features);
         js[var.name] = {{"recognized", ok},          {"inlier_fraction", r.inlier_fraction}, {"seconds", r.seconds},

@@ -24,9 +24,14 @@ namespace smx::ecsad {
 
 namespace {
 
-// The scene as seen by a Kinect-like pinhole camera at the cloud's origin (525 px at 640 x 480), grey
-// shaded by depth or in its colours, then the aligned model (green) and the scene's edge features (red)
-// drawn over it.
+// A scene point's colour as grey: the scene under the overlay of the picture and the overlay cloud.
+uint8_t greyOf(const pcl::PointXYZRGBA& p)
+{
+    return uint8_t((int(p.r) + p.g + p.b) / 3);
+}
+
+// The scene as seen by a Kinect-like pinhole camera at the cloud's origin (525 px at 640 x 480), its
+// colours in grey, then the aligned model (green) and the scene's edge features (red) drawn over it.
 cv::Mat posePicture(const pcl::PointCloud<pcl::PointXYZRGBA>& scene, const pcl::PointCloud<pcl::PointXYZ>& model,
                     const pcl::PointCloud<pcl::PointXYZ>& edges)
 {
@@ -44,8 +49,8 @@ cv::Mat posePicture(const pcl::PointCloud<pcl::PointXYZRGBA>& scene, const pcl::
         int u, v;
         if (!pixel(p.x, p.y, p.z, u, v) || depth.at<float>(v, u) <= p.z) continue;
         depth.at<float>(v, u) = p.z;
-        const uint8_t grey = uint8_t((int(p.r) + p.g + p.b) / 3);
-        img.at<cv::Vec3b>(v, u) = cv::Vec3b(grey, grey, grey); // the scene dimmed to grey under the overlay
+        const uint8_t grey = greyOf(p);
+        img.at<cv::Vec3b>(v, u) = cv::Vec3b(grey, grey, grey);
     }
     for (const auto& p : model.points) {
         int u, v;
@@ -222,8 +227,7 @@ class PoseEstimatorComponent : public Component
         for (const auto& p : rgba_.points) {
             if (!std::isfinite(p.z)) continue;
             pcl::PointXYZRGBA q = p;
-            const uint8_t grey = uint8_t((int(p.r) + p.g + p.b) / 3);
-            q.r = q.g = q.b = grey;
+            q.r = q.g = q.b = greyOf(p);
             o.push_back(q);
         }
         const auto add = [&](const pcl::PointCloud<pcl::PointXYZ>& c, uint8_t r, uint8_t g, uint8_t b) {

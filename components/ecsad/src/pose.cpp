@@ -4,7 +4,6 @@
 #include <flann/flann.hpp>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
-#include <pcl/common/transforms.h>
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/sample_consensus_prerejective.h>
@@ -13,7 +12,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <limits>
 #include <random>
 #include <stdexcept>
 
@@ -148,16 +146,12 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
     flann::SearchParams search(-1, 0, p.max_matches > 0); // exact; sorted only to keep the closest
     search.max_neighbors = p.max_matches > 0 ? p.max_matches : -1;
     search.cores = p.threads > 0 ? p.threads : 0;
-    std::vector<std::vector<size_t>> found;
-    std::vector<std::vector<float>> found_d2;
-    index.radiusSearch(flann::Matrix<float>(object_rows.data(), fo.descriptors.size(), dims), found, found_d2,
+    std::vector<std::vector<size_t>> matches; // per object feature, indices of scene features
+    std::vector<std::vector<float>> match_d2;
+    index.radiusSearch(flann::Matrix<float>(object_rows.data(), fo.descriptors.size(), dims), matches, match_d2,
                        p.match_radius * p.match_radius, search);
-    std::vector<std::vector<int>> matches(fo.features.size());
-    for (size_t i = 0; i < fo.features.size(); ++i) {
-        for (size_t j : found[i])
-            matches[i].push_back(static_cast<int>(j));
-        r.correspondences += matches[i].size();
-    }
+    for (const auto& m : matches)
+        r.correspondences += m.size();
     std::vector<size_t> matched;
     for (size_t i = 0; i < matches.size(); ++i)
         if (!matches[i].empty()) matched.push_back(i);
@@ -198,7 +192,7 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
             Eigen::Matrix3f src, dst;
             for (int k = 0; k < 3; ++k) {
                 const auto& m = matches[a[k]];
-                const size_t s = static_cast<size_t>(m[std::uniform_int_distribution<size_t>(0, m.size() - 1)(rng)]);
+                const size_t s = m[std::uniform_int_distribution<size_t>(0, m.size() - 1)(rng)];
                 src.col(k) = (*obj)[fo.features[a[k]]].getVector3fMap();
                 dst.col(k) = (*scn)[fs.features[s]].getVector3fMap();
             }
