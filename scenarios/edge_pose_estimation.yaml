@@ -3,7 +3,9 @@
 # from. The PoseEstimator runs section 6.2's edge detection itself (ECSAD at 15 mm on 3 mm voxels, the
 # shipped forest config/models/ecsad_edges.yml.gz, non-maximum suppression), matches the edges, RANSAC,
 # ICP; it publishes the pose, the scene's edge features and an overlay cloud, and writes
-# eval_out/edge_pose/pose_<seq>.png (scene grey, aligned model green, edges red).
+# eval_out/edge_pose/pose_<seq>.png (scene grey, aligned model green, edges red). The table plane is
+# removed first (remove_plane, within 5 mm; not in the paper, whose laser scans have no table): about half
+# the scene's voxels go, and with them half the time (smx eval ecsad-pose compares both).
 #   smx run scenarios/edge_pose_estimation.yaml
 #   smx topic echo /pose/milk                       # from another terminal: the ObjectPose messages
 #   smx view /pose/overlay --out overlay.png        # the overlay, from any machine of the domain
@@ -21,6 +23,7 @@ components:
     properties:
       model_file: ../shared/data/pcl/milk_color.pcd
       features: edges
+      remove_plane: 0.005
       picture_dir: eval_out/edge_pose
     inputs: {cloud: /pose/points}
     outputs: {pose: /pose/milk, overlay: /pose/overlay, edges: /pose/edges}

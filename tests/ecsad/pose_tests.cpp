@@ -1,6 +1,7 @@
 // Section 6.2: the acceptance criterion, and the milk carton (../shared/data/pcl/milk_color.pcd, moved by a
 // known pose) found in the Kinect scene it was cut from, by the edge variant with the shipped forest.
 #include <smx/ecsad/pose.h>
+#include <smx/ecsad/shapes.h>
 
 #include <catch2/catch.hpp>
 #include <pcl/common/centroid.h>
@@ -22,6 +23,60 @@ TEST_CASE("pose: the acceptance criterion of 12 deg and 5 mm")
     b(0, 3) = 0;
     b.topLeftCorner<3, 3>() = Eigen::AngleAxisf(13.0f * 3.14159265f / 180, Eigen::Vector3f::UnitX()).toRotationMatrix();
     CHECK_FALSE(poseWithin(b, a));
+    const PoseError e = poseError(b, a);
+    CHECK(e.degrees == Approx(13).margin(0.01));
+    b(1, 3) = 0.003f;
+    CHECK(poseError(b, a).distance == Approx(0.003f).margin(1e-6));
+}
+
+TEST_CASE("pose: the table plane removed from a scene before the descriptors")
+{
+    std::mt19937 rng(8);
+    Mesh scene = makeTable();
+    scene.append(makeShape(ShapeKind::Box, 0.08f, rng));
+    const LabeledCloud view = viewOf(scene, Sensor::Kinect, rng);
+    const auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(view.points);
+    PoseParams p;
+    p.edges = false;
+    p.scene_viewpoint = ViewParams().camera;
+    const PoseFeatures kept = poseFeatures(cloud, PoseSide::Scene, p, nullptr);
+    CHECK(kept.plane_points == 0);
+    p.remove_plane = 0.005f;
+    const PoseFeatures off = poseFeatures(cloud, PoseSide::Scene, p, nullptr);
+    INFO(kept.points->size() << " voxels, " << off.plane_points << " on the plane removed");
+    CHECK(off.plane_points + off.points->size() == kept.points->size());
+    CHECK(off.plane_points > kept.points->size() / 2); // the table is most of the view
+    // What is left is the box (the table top at z = 0, the box 4-8 cm high): no point near the table top
+    // or below it, and most of the box's voxels still there.
+    size_t box = 0;
+    for (const auto& q : kept.points->points)
+        box += q.z > 0.005f ? 1 : 0;
+    for (const auto& q : off.points->points)
+        CHECK(q.z > 0.002f);
+    CHECK(off.points->size() >= box * 9 / 10);
+    CHECK(off.points->size() <= box * 11 / 10);
+}
+
+TEST_CASE("pose: an assembly recognized in a simulated Kinect scene, the table removed, the best pose")
+{
+    // The evaluation's scene 0 (smx eval ecsad-pose): an assembly behind no occluder, 55 % of it unseen.
+    std::mt19937 rng(1000);
+    const auto [kind, occluders] = poseSeriesEntry(0);
+    REQUIRE(kind == ShapeKind::Assembly);
+    const PoseScene ps = makePoseScene(kind, occluders, Sensor::Kinect, rng);
+    EdgeForest forest;
+    forest.load(std::string(SMX_SOURCE_DIR) + "/config/models/ecsad_edges.yml.gz");
+    PoseParams p;
+    p.scene_viewpoint = ps.camera;
+    p.remove_plane = 0.005f;
+    p.inlier_fraction = 2; // no early stop: the best of the 100,000 iterations
+    const PoseResult r = estimatePose(ps.model.makeShared(), ps.view.points.makeShared(), p, &forest);
+    const PoseError e = poseError(r.pose, ps.truth);
+    INFO("error " << e.degrees << " deg, " << 1000 * e.distance << " mm; inliers " << r.inlier_fraction << ", features "
+                  << r.object_features << " / " << r.scene_features << ", " << r.seconds << " s");
+    CHECK(poseWithin(r.pose, ps.truth));
+    CHECK(r.inlier_fraction > 0.3f);
+    CHECK_FALSE(r.converged);
 }
 
 TEST_CASE("pose: the milk carton found in its Kinect scene by the edge variant")

@@ -76,3 +76,36 @@ TEST_CASE("shapes: a view sees the front of a table scene, with the sensor's noi
         CHECK(below == 0);
     }
 }
+
+TEST_CASE("shapes: an assembly, scanned from around, has no inner faces and no symmetry")
+{
+    std::mt19937 rng(5);
+    const Mesh m = makeShape(ShapeKind::Assembly, 0.1f, rng);
+    // The block is the first prism: vertices 0-3 its bottom rectangle, 4-7 its top.
+    Eigen::Vector3f lo = m.vertices[0], hi = m.vertices[0];
+    for (size_t i = 0; i < 8; ++i)
+        lo = lo.cwiseMin(m.vertices[i]), hi = hi.cwiseMax(m.vertices[i]);
+    const auto inside = [&](const pcl::PointCloud<pcl::PointXYZ>& c) {
+        size_t n = 0;
+        for (const auto& p : c.points)
+            n += ((p.getVector3fMap() - lo).minCoeff() > 0.002f && (hi - p.getVector3fMap()).minCoeff() > 0.002f) ? 1 : 0;
+        return n;
+    };
+    std::mt19937 r(6);
+    const size_t sampled_inside = inside(sampleSurface(m, 0.0015f, r).points); // the cone's part within the block
+    const LabeledCloud scan = scanAround(m, r);
+    INFO("surface samples inside the block " << sampled_inside << ", scanned " << scan.points.size());
+    CHECK(sampled_inside > 20);
+    CHECK(scan.points.size() > 3000);
+    CHECK(inside(scan.points) == 0);
+    // Seen from below too: points on the bottom face.
+    size_t bottom = 0;
+    for (const auto& p : scan.points)
+        bottom += std::abs(p.z) < 0.001f ? 1 : 0;
+    CHECK(bottom > 100);
+    std::mt19937 rs(7);
+    const PoseScene ps = makePoseScene(ShapeKind::Assembly, 1, Sensor::Kinect, rs);
+    CHECK(ps.symmetries.size() == 1);
+    CHECK(ps.occlusion > 0.3f);
+    CHECK(ps.occlusion < 0.9f);
+}

@@ -43,13 +43,14 @@ if(TARGET smx_eval)
     TIMEOUT 120)
 endif()
 
-# smx_eval ecsad-pose, small: four simulated scenes (one of each object kind, 0-3 occluders), the edge
-# variant only; the occlusion table, the totals and the timing line; and the test scene writer.
+# smx_eval ecsad-pose, small: four simulated scenes (two assemblies, an L and a T block), the edge
+# variants only (section 6.2, the table removed, no early stop); the occlusion table, the totals, the
+# timing lines and the per-kind table; and the test scene writer.
 if(TARGET smx_eval)
   add_test(NAME "eval: ecsad pose, four simulated scenes, edges only"
     COMMAND smx_eval ecsad-pose --scenes 4 --milk-scenes 0 --no-surface --out ${CMAKE_BINARY_DIR}/eval_test_ecsad_pose)
   set_tests_properties("eval: ecsad pose, four simulated scenes, edges only" PROPERTIES
-    PASS_REGULAR_EXPRESSION "occlusion +scenes +edges \\(section 6.2\\).*[0-9]+-[0-9]+ % +[1-4] +[0-4]/[1-4] \\(.*all +4 +[0-4]/4 .*edges \\(section 6.2\\) +median +[0-9]+ ms, max +[0-9]+ ms"
+    PASS_REGULAR_EXPRESSION "occlusion +scenes +edges \\(section 6.2\\) +edges, table removed +edges, table rem., no stop.*[0-9]+-[0-9]+ % +[1-4] +[0-4]/[1-4] \\(.*all +4 +[0-4]/4 .*edges \\(section 6.2\\) +median +[0-9]+ ms, max +[0-9]+ ms.*edges, table removed +median +[0-9]+ ms.*per object kind.*assembly +2 +[0-2]/2 +[0-2]/2 +[0-2]/2"
     TIMEOUT 120)
   add_test(NAME "eval: ecsad pose writes the integration test's box scene"
     COMMAND smx_eval ecsad-pose --write-test-scene ${CMAKE_BINARY_DIR}/eval_test_box_scene)

@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <random>
 
@@ -28,10 +29,15 @@ namespace {
 using namespace smx::ecsad;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
+enum class Method { Edges, Surface, Fpfh };
+
 struct Variant
 {
     std::string name;
     cv::Scalar colour;
+    Method method = Method::Edges;
+    float remove_plane = 0; // the scene's dominant plane removed first within this distance (m; 0: kept)
+    bool early_stop = true; // RANSAC stops above 15 % inliers (section 6.2); else the best of all iterations
     std::vector<bool> correct;
     std::vector<double> seconds, model_seconds;
     std::vector<size_t> scene_features, object_features;
@@ -153,9 +159,22 @@ Series makeSeries(const std::string& title, const EcsadPoseOptions& o)
 {
     Series s;
     s.title = title;
-    s.variants.push_back({"edges (section 6.2)", cv::Scalar(200, 60, 20), {}, {}, {}, {}, {}});
-    if (o.surface) s.variants.push_back({"surface (ECSAD everywhere)", cv::Scalar(20, 140, 230), {}, {}, {}, {}, {}});
-    if (o.fpfh) s.variants.push_back({"PCL FPFH + prerejective", cv::Scalar(60, 160, 60), {}, {}, {}, {}, {}});
+    const auto add = [&](std::string name, cv::Scalar colour, Method method, float remove_plane, bool early_stop) {
+        Variant v;
+        v.name = std::move(name);
+        v.colour = colour;
+        v.method = method;
+        v.remove_plane = remove_plane;
+        v.early_stop = early_stop;
+        s.variants.push_back(std::move(v));
+    };
+    add("edges (section 6.2)", cv::Scalar(200, 60, 20), Method::Edges, 0, true);
+    if (o.surface) add("surface (ECSAD everywhere)", cv::Scalar(20, 140, 230), Method::Surface, 0, true);
+    if (o.remove_plane > 0) {
+        add("edges, table removed", cv::Scalar(160, 40, 160), Method::Edges, o.remove_plane, true);
+        add("edges, table rem., no stop", cv::Scalar(40, 40, 40), Method::Edges, o.remove_plane, false);
+    }
+    if (o.fpfh) add("PCL FPFH + prerejective", cv::Scalar(60, 160, 60), Method::Fpfh, 0, true);
     return s;
 }
 
@@ -170,10 +189,12 @@ void runScene(Series& series, const Cloud::Ptr& model, const Cloud::Ptr& scene, 
         Variant& var = series.variants[v];
         PoseResult r;
         double model_seconds = 0;
-        if (var.name.rfind("PCL", 0) != 0) {
+        if (var.method != Method::Fpfh) {
             PoseParams p;
-            p.edges = v == 0;
+            p.edges = var.method == Method::Edges;
             p.scene_viewpoint = viewpoint;
+            p.remove_plane = var.remove_plane;
+            if (!var.early_stop) p.inlier_fraction = 2; // never reached: the best pose of all iterations
             const PoseFeatures fo = poseFeatures(model, PoseSide::Object, p, &forest);
             r = estimatePose(fo, poseFeatures(scene, PoseSide::Scene, p, &forest), p);
             model_seconds = fo.seconds;
@@ -181,8 +202,12 @@ void runScene(Series& series, const Cloud::Ptr& model, const Cloud::Ptr& scene, 
             r = estimatePoseFpfh(model, scene);
         }
         bool ok = false;
-        for (const Eigen::Matrix4f& t : truths)
+        PoseError error{180, 1e9f}; // to the nearest of the truths
+        for (const Eigen::Matrix4f& t : truths) {
             ok = ok || poseWithin(r.pose, t); // section 6.2: "less than 12 deg and 5 mm"
+            const PoseError e = poseError(r.pose, t);
+            if (e.degrees + 1000 * e.distance < error.degrees + 1000 * error.distance) error = e;
+        }
         var.correct.push_back(ok);
         var.seconds.push_back(r.seconds);
         var.model_seconds.push_back(model_seconds);
@@ -190,6 +215,7 @@ void runScene(Series& series, const Cloud::Ptr& model, const Cloud::Ptr& scene, 
         var.object_features.push_back(r.object_features);
         js[var.name] = {{"recognized", ok},          {"inlier_fraction", r.inlier_fraction}, {"seconds", r.seconds},
                         {"model_seconds", model_seconds}, {"iterations", r.iterations},
+                        {"error_degrees", error.degrees}, {"error_mm", 1000 * error.distance},
                         {"object_features", r.object_features}, {"scene_features", r.scene_features}};
     }
     series.scenes.push_back(js);
@@ -246,11 +272,30 @@ nlohmann::json report(const Series& s, const std::string& png)
                            {"max_seconds", worst},
                            {"median_model_seconds", median(v.model_seconds)}};
     }
-    if (s.variants.size() > 1 && median(s.variants[0].seconds) > 0)
-        fmt::print("  {} / edges: {:.2f}x the time\n", s.variants[1].name, median(s.variants[1].seconds) / median(s.variants[0].seconds));
+    for (const Variant& v : s.variants)
+        if (v.method == Method::Surface && median(s.variants[0].seconds) > 0)
+            fmt::print("  {} / edges: {:.2f}x the time\n", v.name, median(v.seconds) / median(s.variants[0].seconds));
+    // Per object kind (the simulated series), as the rates differ by kind.
+    std::map<std::string, std::vector<size_t>> by_kind;
+    for (size_t i = 0; i < s.scenes.size(); ++i)
+        if (s.scenes[i].contains("kind")) by_kind[s.scenes[i]["kind"].get<std::string>()].push_back(i);
+    nlohmann::json kinds = nlohmann::json::object();
+    if (!by_kind.empty()) fmt::print("\n{:<20}{}\n", "per object kind", head.substr(20));
+    for (const auto& [kind, scenes] : by_kind) {
+        std::string line = fmt::format("{:<16}{:>4}", kind, scenes.size());
+        for (const Variant& v : s.variants) {
+            size_t ok = 0;
+            for (size_t i : scenes)
+                ok += v.correct[i] ? 1 : 0;
+            line += fmt::format("  {:>28}", fmt::format("{}/{}", ok, scenes.size()));
+            kinds[kind][v.name] = ok;
+        }
+        kinds[kind]["scenes"] = scenes.size();
+        fmt::print("{}\n", line);
+    }
     plotRates(s.variants, s.occlusion, png);
     fmt::print("\n");
-    return {{"title", s.title}, {"scenes", s.scenes}, {"bins", bins}, {"summary", summary}};
+    return {{"title", s.title}, {"scenes", s.scenes}, {"bins", bins}, {"summary", summary}, {"kinds", kinds}};
 }
 
 // The milk carton's series: the real Kinect scene with a virtual occluder (a plane between camera and
@@ -305,23 +350,23 @@ int runEcsadPose(const EcsadPoseOptions& o)
     nlohmann::json out = {{"seed", o.seed}};
     if (o.milk_scenes > 0)
         if (const auto milk = milkSeries(o, forest, tty)) out["milk"] = report(*milk, o.out + "/recognition_milk.png");
-    const std::vector<ShapeKind> kinds = {ShapeKind::LBlock, ShapeKind::TBlock, ShapeKind::ChamferedBlock, ShapeKind::Box};
     const Sensor sensor = o.sensor == "laser" ? Sensor::Laser : o.sensor == "stereo" ? Sensor::Stereo : Sensor::Kinect;
-    Series synthetic = makeSeries(fmt::format("{} simulated {}-like scenes (seed {}): L, T, chamfered blocks and boxes (the "
-                                              "whole surface as the model) behind 0-3 occluders; recognized = within 12 deg "
-                                              "and 5 mm of the truth or of a symmetric pose",
+    Series synthetic = makeSeries(fmt::format("{} simulated {}-like scenes (seed {}): assemblies (a block, a cylinder, a cone; "
+                                              "modelled from twelve laser views) and L, T, chamfered blocks, boxes (the whole "
+                                              "surface as the model) on a table behind 0-3 occluders; recognized = within 12 "
+                                              "deg and 5 mm of the truth or of a symmetric pose",
                                               o.scenes, o.sensor, o.seed),
                                   o);
     for (int i = 0; i < o.scenes; ++i) {
         progress(tty, size_t(i), size_t(o.scenes), "scenes");
         std::mt19937 rng(o.seed * 1000u + unsigned(i));
-        const ShapeKind kind = kinds[size_t(i) % kinds.size()];
-        const PoseScene ps = makePoseScene(kind, i % 4, sensor, rng);
+        const auto [kind, occluders] = poseSeriesEntry(i);
+        const PoseScene ps = makePoseScene(kind, occluders, sensor, rng);
         std::vector<Eigen::Matrix4f> truths;
         for (const Eigen::Matrix4f& sym : ps.symmetries)
             truths.push_back(ps.truth * sym);
         runScene(synthetic, pcl::make_shared<Cloud>(ps.model), pcl::make_shared<Cloud>(ps.view.points), truths, ps.camera,
-                 ps.occlusion, forest, {{"kind", shapeName(kind)}, {"occluders", i % 4}, {"symmetries", ps.symmetries.size()}});
+                 ps.occlusion, forest, {{"kind", shapeName(kind)}, {"occluders", occluders}, {"symmetries", ps.symmetries.size()}});
     }
     progress(tty, size_t(o.scenes), size_t(o.scenes), "scenes");
     if (o.scenes > 0) out["synthetic"] = report(synthetic, o.out + "/recognition.png");

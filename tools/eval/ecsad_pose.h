@@ -17,6 +17,8 @@ struct EcsadPoseOptions
     int milk_scenes = 20;  // the milk carton behind a virtual occluder (0: none; skipped without ../shared/data)
     bool surface = true;   // also the surface variant (ECSAD at every point)
     bool fpfh = false;     // also PCL's SampleConsensusPrerejective with FPFH (slow)
+    // > 0: also the edge variant with the scene's table plane removed first, within this distance (m)
+    float remove_plane = 0.005f;
     std::string forest = "config/models/ecsad_edges.yml.gz";
     std::string out = "eval_out/ecsad_pose";
     // When set: only write the integration test's data there: box_model.pcd (a 12 x 6 x 6 cm box, its

@@ -148,6 +148,10 @@ int main(int argc, char** argv)
         ->check(CLI::Range(0, 10000))
         ->capture_default_str();
     pcmd->add_flag("!--no-surface", ep.surface, "skip the surface variant (ECSAD features at every point)");
+    pcmd->add_option("--remove-plane", ep.remove_plane,
+                     "also the edge variant with the scene's dominant plane (the table) removed first, within this distance (m; 0: not run)")
+        ->check(CLI::Range(0.0f, 0.1f))
+        ->capture_default_str();
     pcmd->add_flag("--fpfh", ep.fpfh, "also PCL's SampleConsensusPrerejective with FPFH (the tutorial's settings; slow)");
     pcmd->add_option("--forest", ep.forest, "the edge forest")->capture_default_str();
     pcmd->add_option("--out", ep.out, "output folder (report.json, recognition.png)")->capture_default_str();

@@ -90,6 +90,10 @@ class PoseEstimatorComponent : public Component
             .description("the edge forest (smx eval ecsad-edges --write-model), for features: edges");
         m.property("voxel", 0.003).unit("m").range(0.0005, 0.05).description("down-sampling of model and scene (3 mm)");
         m.property("support_radius", 0.015).unit("m").range(0.001, 0.5).description("ECSAD support (15 mm)");
+        m.property("remove_plane", 0.0)
+            .unit("m")
+            .range(0, 0.1)
+            .description("the scene's dominant plane (a table) removed within this distance first (0: kept, as section 6.2)");
         m.property("match_radius", 1.0).range(0.01, 100).description("descriptor matches within this distance");
         m.property("max_matches", 0)
             .range(0, 1000000)
@@ -109,6 +113,7 @@ class PoseEstimatorComponent : public Component
         params_.edges = property<std::string>("features") == "edges";
         params_.voxel = float(property<double>("voxel"));
         params_.support_radius = float(property<double>("support_radius"));
+        params_.remove_plane = float(property<double>("remove_plane"));
         params_.match_radius = float(property<double>("match_radius"));
         params_.max_matches = int(property<int64_t>("max_matches"));
         params_.max_iterations = int(property<int64_t>("max_iterations"));
@@ -214,9 +219,10 @@ class PoseEstimatorComponent : public Component
         setMetric("last_ms", fmt::format("{:.0f}", 1000 * r.seconds));
         const Eigen::Vector3d at = T.translation();
         log().info("cloud #{}: {} at ({:.3f}, {:.3f}, {:.3f}) m, {:.1f} % inliers after {} iterations; {} of {} "
-                   "scene voxels as features; {:.0f} ms (features {:.0f}){}",
+                   "scene voxels as features{}; {:.0f} ms (features {:.0f}){}",
                    m.header().seq(), r.converged ? "recognized" : "NOT recognized (best pose)", at.x(), at.y(), at.z(),
-                   100 * r.inlier_fraction, r.iterations, r.scene_features, r.scene_points, 1000 * r.seconds,
+                   100 * r.inlier_fraction, r.iterations, r.scene_features, r.scene_points,
+                   scene.plane_points > 0 ? fmt::format(" ({} on the plane removed)", scene.plane_points) : "", 1000 * r.seconds,
                    1000 * r.seconds_features, picture.empty() ? "" : "; " + picture);
     }
 

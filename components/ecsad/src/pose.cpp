@@ -7,6 +7,7 @@
 #include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/sample_consensus_prerejective.h>
+#include <pcl/segmentation/sac_segmentation.h>
 
 #include <algorithm>
 #include <chrono>
@@ -40,6 +41,31 @@ Cloud::Ptr voxelized(const Cloud::ConstPtr& in, float voxel)
     return out;
 }
 
+// The points off the dominant plane, on the viewpoint's side of it by more than `distance`; how many went.
+size_t dropPlane(Cloud& cloud, float distance, const Eigen::Vector3f& viewpoint)
+{
+    if (cloud.size() < 3) return 0;
+    pcl::SACSegmentation<pcl::PointXYZ> sac;
+    sac.setModelType(pcl::SACMODEL_PLANE);
+    sac.setMethodType(pcl::SAC_RANSAC);
+    sac.setDistanceThreshold(distance);
+    sac.setMaxIterations(200);
+    sac.setOptimizeCoefficients(true);
+    sac.setInputCloud(Cloud::ConstPtr(&cloud, [](const Cloud*) {})); // non-owning: cloud outlives sac
+    pcl::PointIndices on;
+    pcl::ModelCoefficients plane;
+    sac.segment(on, plane);
+    if (on.indices.empty() || plane.values.size() != 4) return 0;
+    Eigen::Vector4f h(plane.values[0], plane.values[1], plane.values[2], plane.values[3]);
+    if (h.head<3>().dot(viewpoint) + h[3] < 0) h = -h; // positive on the viewpoint's side
+    const size_t before = cloud.size();
+    Cloud kept;
+    for (const auto& q : cloud.points)
+        if (h.head<3>().dot(q.getVector3fMap()) + h[3] > distance) kept.push_back(q);
+    cloud.swap(kept);
+    return before - cloud.size();
+}
+
 } // namespace
 
 PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const PoseParams& p, const EdgeForest* forest)
@@ -50,6 +76,7 @@ PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const Pos
     const auto t0 = Clock::now();
     PoseFeatures f;
     f.points = voxelized(cloud, p.voxel);
+    if (side == PoseSide::Scene && p.remove_plane > 0) f.plane_points = dropPlane(*f.points, p.remove_plane, p.scene_viewpoint);
     EstimationParams ep;
     ep.resolution = 0; // already voxelized
     ep.support_radius = p.support_radius;
@@ -59,7 +86,9 @@ PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const Pos
     EcsadEstimation est(ep);
     est.setInputCloud(f.points);
     EcsadCloud d;
+    const auto t_descriptors = Clock::now();
     est.compute(d);
+    f.seconds_descriptors = since(t_descriptors);
     Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
     for (const auto& q : f.points->points)
         centroid += q.getVector3fMap();
@@ -96,13 +125,17 @@ PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const Pos
     return f;
 }
 
-bool poseWithin(const Eigen::Matrix4f& estimate, const Eigen::Matrix4f& truth, float max_angle_deg, float max_distance)
+PoseError poseError(const Eigen::Matrix4f& estimate, const Eigen::Matrix4f& truth)
 {
     const Eigen::Matrix3f r = estimate.topLeftCorner<3, 3>().transpose() * truth.topLeftCorner<3, 3>();
     const float c = std::clamp((r.trace() - 1) / 2, -1.0f, 1.0f);
-    const float angle = std::acos(c) * 180 / 3.14159265f;
-    const float d = (estimate.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm();
-    return angle <= max_angle_deg && d <= max_distance; // section 6.2: "less than 12 deg and 5 mm"
+    return {std::acos(c) * 180 / 3.14159265f, (estimate.topRightCorner<3, 1>() - truth.topRightCorner<3, 1>()).norm()};
+}
+
+bool poseWithin(const Eigen::Matrix4f& estimate, const Eigen::Matrix4f& truth, float max_angle_deg, float max_distance)
+{
+    const PoseError e = poseError(estimate, truth);
+    return e.degrees <= max_angle_deg && e.distance <= max_distance; // section 6.2: "less than 12 deg and 5 mm"
 }
 
 PoseResult estimatePose(const Cloud::ConstPtr& object, const Cloud::ConstPtr& scene, const PoseParams& p,
@@ -219,8 +252,9 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
         }
     }
     // "Refined by ten iterations of the iterative closest point algorithm."
-    // Point to point (Besl and McKay): each model point's closest scene point within three inlier
-    // distances, the rigid motion of those pairs (Umeyama), ten times; the closest points searched in parallel.
+    // Point to point (Besl and McKay): each model point's closest scene point within three inlier distances
+    // whose normal agrees as step 4's (the model's unseen side, facing away, pairs with nothing), the rigid
+    // motion of those pairs (Umeyama), ten times; the closest points searched in parallel.
     Eigen::Matrix4f pose = best;
     const long n_obj = static_cast<long>(obj->size());
     std::vector<int> partner(obj->size());
@@ -235,8 +269,11 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
 #pragma omp for schedule(static)
             for (long m = 0; m < n_obj; ++m) {
                 const Eigen::Vector3f q = R * (*obj)[static_cast<size_t>(m)].getVector3fMap() + t;
-                const bool found = scene_tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, k, k2) > 0 && k2[0] <= max_d2;
-                partner[static_cast<size_t>(m)] = found ? k[0] : -1;
+                const size_t i = static_cast<size_t>(m);
+                const bool found = fo.valid[i] && scene_tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, k, k2) > 0 &&
+                                   k2[0] <= max_d2 && fs.valid[static_cast<size_t>(k[0])] &&
+                                   (R * fo.normals[i]).dot(fs.normals[static_cast<size_t>(k[0])]) > cos_normal;
+                partner[i] = found ? k[0] : -1;
             }
         }
         size_t pairs = 0;
@@ -250,10 +287,7 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
                 src.col(c) = (*obj)[m].getVector3fMap();
                 dst.col(c++) = (*scn)[static_cast<size_t>(partner[m])].getVector3fMap();
             }
-        const Eigen::Matrix4f next = Eigen::umeyama(src, dst, false);
-        const bool still = (next - pose).cwiseAbs().maxCoeff() < 1e-6f;
-        pose = next;
-        if (still) break;
+        pose = Eigen::umeyama(src, dst, false);
     }
     const size_t final_count = inliers(pose, 0);
     if (final_count >= best_count || best_count == 0) {

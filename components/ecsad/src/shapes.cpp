@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <stdexcept>
+#include <tuple>
 
 namespace smx::ecsad {
 
@@ -111,6 +112,22 @@ Mesh layDown(Mesh m)
     return m;
 }
 
+// A cone of 48 sides on z = 0, its apex at height h.
+Mesh cone(float radius, float h)
+{
+    Mesh m;
+    for (const auto& p : regular(48, radius))
+        m.vertices.emplace_back(p.x(), p.y(), 0);
+    m.vertices.emplace_back(0, 0, h); // apex: 48
+    m.vertices.emplace_back(0, 0, 0); // base centre: 49
+    for (int i = 0; i < 48; ++i) {
+        const int j = (i + 1) % 48;
+        m.triangles.emplace_back(i, j, 48);
+        m.triangles.emplace_back(j, i, 49);
+    }
+    return m;
+}
+
 float uniform(std::mt19937& rng, float a, float b)
 {
     return std::uniform_real_distribution<float>(a, b)(rng);
@@ -144,6 +161,7 @@ const char* shapeName(ShapeKind k)
     case ShapeKind::ChamferedBlock: return "chamfered block";
     case ShapeKind::Cylinder: return "cylinder";
     case ShapeKind::Cone: return "cone";
+    case ShapeKind::Assembly: return "assembly";
     }
     return "?";
 }
@@ -180,18 +198,17 @@ Mesh makeShape(ShapeKind kind, float size, std::mt19937& rng)
         return layDown(extrude(ch, b));
     }
     case ShapeKind::Cylinder: return extrude(regular(48, a / 2), h);
-    case ShapeKind::Cone: {
-        Mesh m;
-        const Polygon base = regular(48, a / 2);
-        for (const auto& p : base)
-            m.vertices.emplace_back(p.x(), p.y(), 0);
-        m.vertices.emplace_back(0, 0, h);     // apex: 48
-        m.vertices.emplace_back(0, 0, 0);     // base centre: 49
-        for (int i = 0; i < 48; ++i) {
-            const int j = (i + 1) % 48;
-            m.triangles.emplace_back(i, j, 48);
-            m.triangles.emplace_back(j, i, 49);
-        }
+    case ShapeKind::Cone: return cone(a / 2, h);
+    case ShapeKind::Assembly: {
+        // A block (a x b, 0.6 h high), a cylinder standing off centre on its top, a cone against one side.
+        Mesh m = extrude(rectangle(a, b), 0.6f * h);
+        const float r = std::min(a, b) * uniform(rng, 0.15f, 0.22f);
+        const float cx = (a / 2 - r) * uniform(rng, 0.4f, 0.9f), cy = (b / 2 - r) * uniform(rng, -0.9f, 0.9f);
+        m.append(extrude(regular(48, r), size * uniform(rng, 0.3f, 0.5f)),
+                 Eigen::Isometry3f(Eigen::Translation3f(cx, cy, 0.6f * h)));
+        const float rc = b * uniform(rng, 0.2f, 0.3f);
+        m.append(cone(rc, h * uniform(rng, 0.5f, 0.8f)),
+                 Eigen::Isometry3f(Eigen::Translation3f(-a / 2 - 0.4f * rc, b * uniform(rng, -0.2f, 0.2f), 0)));
         return m;
     }
     }
@@ -399,6 +416,31 @@ LabeledCloud viewOf(const Mesh& mesh, Sensor sensor, std::mt19937& rng, const Vi
     return out;
 }
 
+LabeledCloud scanAround(const Mesh& shape, std::mt19937& rng)
+{
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
+    for (const auto& v : shape.vertices)
+        lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    ViewParams vp;
+    vp.target = (lo + hi) / 2;
+    std::map<std::tuple<int, int, int>, pcl::PointXYZ> voxels;
+    for (int k = 0; k < 12; ++k) {
+        const float azimuth = 2 * kPi * static_cast<float>(k % 8) / 8 + (k >= 8 ? kPi / 8 : 0);
+        const float elevation = (k < 8 ? 35.0f : -30.0f) * kPi / 180;
+        vp.camera = vp.target + 0.45f * Eigen::Vector3f(std::cos(elevation) * std::cos(azimuth),
+                                                        std::cos(elevation) * std::sin(azimuth), std::sin(elevation));
+        for (const auto& p : viewOf(shape, Sensor::Laser, rng, vp).points) {
+            const auto key = std::make_tuple(static_cast<int>(std::floor(p.x / 0.0015f)), static_cast<int>(std::floor(p.y / 0.0015f)),
+                                             static_cast<int>(std::floor(p.z / 0.0015f)));
+            voxels.emplace(key, p);
+        }
+    }
+    LabeledCloud out;
+    for (const auto& [key, p] : voxels)
+        out.points.push_back(p);
+    return out;
+}
+
 PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt19937& rng, const ViewParams& view)
 {
     if (occluders < 0) throw std::invalid_argument("a pose scene needs 0 or more occluders, not " + std::to_string(occluders));
@@ -407,7 +449,7 @@ PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt199
     ps.camera = view.camera;
     const float size = uniform(rng, 0.07f, 0.11f);
     const Mesh shape = makeShape(kind, size, rng);
-    LabeledCloud surface = sampleSurface(shape, 0.0015f, rng);
+    const LabeledCloud surface = kind == ShapeKind::Assembly ? scanAround(shape, rng) : sampleSurface(shape, 0.0015f, rng);
     Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
     for (const auto& p : surface.points)
         centroid += p.getVector3fMap();
@@ -480,6 +522,13 @@ PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt199
     }
     ps.occlusion = 1 - static_cast<float>(seen) / static_cast<float>(std::max<size_t>(1, ps.model.size()));
     return ps;
+}
+
+PoseSeriesEntry poseSeriesEntry(int i)
+{
+    static const ShapeKind blocks[] = {ShapeKind::LBlock, ShapeKind::TBlock, ShapeKind::ChamferedBlock, ShapeKind::Box};
+    const int n = std::max(0, i);
+    return {n % 2 == 0 ? ShapeKind::Assembly : blocks[(n / 2) % 4], (n / 2) % 4};
 }
 
 CutObject cutObject(const pcl::PointCloud<pcl::PointXYZ>& scene, const pcl::PointCloud<pcl::PointXYZ>& object)

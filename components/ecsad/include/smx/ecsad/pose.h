@@ -34,6 +34,9 @@ struct PoseParams
     // Edge detection on both clouds: candidates above this many votes (negative: half the trees).
     float min_confidence = -1;
     int threads = 0; // ECSAD in parallel on this many threads (0: one per core)
+    // The scene's dominant plane (a table top; RANSAC) removed with every point within this distance of it
+    // or beyond it, seen from scene_viewpoint, before the descriptors (0: kept, as on the paper's laser scans).
+    float remove_plane = 0;
 };
 
 // One cloud's side of the estimation: the down-sampled points, their normals (the object's turned away
@@ -46,7 +49,9 @@ struct PoseFeatures
     std::vector<bool> valid;                     // an ECSAD (and a normal) exists at the point
     std::vector<size_t> features;                // indices into points: the edges, or every valid point
     std::vector<std::vector<float>> descriptors; // per feature
-    double seconds = 0;                          // down-sampling, ECSAD, detection, suppression
+    size_t plane_points = 0;                     // removed with the dominant plane (remove_plane)
+    double seconds = 0;                          // down-sampling, plane, ECSAD, detection, suppression
+    double seconds_descriptors = 0;              // of that, ECSAD alone
 };
 
 enum class PoseSide { Object, Scene };
@@ -84,6 +89,14 @@ PoseResult estimatePose(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
 PoseResult estimatePoseFpfh(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
                             const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& scene, float voxel = 0.005f,
                             uint32_t seed = 1);
+
+// How far an estimate is from the truth: the angle of the rotation between them, the distance of the translations.
+struct PoseError
+{
+    float degrees = 0;
+    float distance = 0; // m
+};
+PoseError poseError(const Eigen::Matrix4f& estimate, const Eigen::Matrix4f& truth);
 
 // The paper's acceptance: a pose within 12 deg and 5 mm of the truth.
 bool poseWithin(const Eigen::Matrix4f& estimate, const Eigen::Matrix4f& truth, float max_angle_deg = 12,

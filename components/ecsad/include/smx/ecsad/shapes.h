@@ -28,7 +28,9 @@ struct Mesh
     void append(const Mesh& other, const Eigen::Isometry3f& pose = Eigen::Isometry3f::Identity());
 };
 
-enum class ShapeKind { Box, LBlock, TBlock, ChamferedBlock, Cylinder, Cone };
+// Assembly: a free-form-like object without symmetry (a block with a cylinder standing off centre on it
+// and a cone against one side), as Mian et al.'s objects; not among allShapes() (the edge training set).
+enum class ShapeKind { Box, LBlock, TBlock, ChamferedBlock, Cylinder, Cone, Assembly };
 const char* shapeName(ShapeKind kind);
 std::vector<ShapeKind> allShapes();
 
@@ -91,8 +93,12 @@ struct ViewParams
 LabeledCloud viewOf(const Mesh& mesh, Sensor sensor, std::mt19937& rng, const ViewParams& view = {},
                     const LabelParams& labels = {});
 
+// A model as Mian et al.'s: laser views from around the shape (eight from 35 deg above, four from 30 deg
+// below, 0.45 m away), merged and thinned to one point per 1.5 mm voxel; only the outer surface (points only).
+LabeledCloud scanAround(const Mesh& shape, std::mt19937& rng);
+
 // Section 6.2's test, simulated: one object (a CAD-like shape, its whole surface sampled at 1.5 mm as the
-// model) standing on a table at a known pose, with occluders in front of it (toward the camera) and a
+// model; an assembly's model merged from twelve laser views around it, as its parts' inner faces are no surface) standing on a table at a known pose, with occluders in front of it (toward the camera) and a
 // shape beside it, seen by one view.
 struct PoseScene
 {
@@ -111,6 +117,15 @@ struct PoseScene
 
 // Throws std::invalid_argument for a negative number of occluders.
 PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt19937& rng, const ViewParams& view = {});
+
+// The i-th scene of the evaluation's and the benchmark's series: every other one an assembly, the others
+// L, T, chamfered blocks and boxes in turn; 0-3 occluders in turn for each of the two.
+struct PoseSeriesEntry
+{
+    ShapeKind kind;
+    int occluders;
+};
+PoseSeriesEntry poseSeriesEntry(int i);
 
 // Section 6.2's test on recorded data: an object cut from an organized scene (every object point is a
 // scene point, as milk_color.pcd is of its Kinect scene) hidden step by step by a virtual occluder.
