@@ -1,10 +1,12 @@
 // Pose estimation benchmark (issue 7): section 6.2's edge variant against its surface variant (ECSAD
-// features at every down-sampled point) on the same simulated scenes (smx_ecsad's makePoseScene: a block
-// or box on a table behind 0-3 occluders, Kinect-like view, known pose), and on views of the milk carton
-// of ../shared/data/pcl behind a virtual occluder (occludedView) when it is there. Per pose: the scene's features, matching, RANSAC and ICP (the model
-// is described once, as the PoseEstimator does); both variants on two threads (ECSAD in parallel).
-// Prints the figures and the recognition rate of both; exit status 0 unless the edge variant is less than
-// twice as fast (median over the carton's views, or over the simulated scenes without the data).
+// features at every down-sampled point) on the same simulated scenes (smx_ecsad's makePoseScene: an
+// assembly or a block on a table behind 0-3 occluders, Kinect-like view, known pose), and on views of the
+// milk carton of ../shared/data/pcl behind a virtual occluder (occludedView) when it is there; beside them
+// the edge variant with the table plane removed first. Per pose: the scene's features, matching, RANSAC and
+// ICP (the model is described once, as the PoseEstimator does); on two threads (ECSAD in parallel).
+// Prints the figures and the recognition rates; exit status 0 unless the edge variant is less than twice
+// as fast as the surface variant (median over the carton's views, or over the simulated scenes without the
+// data) or takes more than 500 ms a pose on the simulated scenes (median).
 #include <smx/ecsad/pose.h>
 #include <smx/ecsad/shapes.h>
 
@@ -90,6 +92,7 @@ struct Tally
     }
 
     double medianMs(int v) const { return 1000 * median(whole[v]); }
+    double maxMs(int v) const { return whole[v].empty() ? 0 : 1000 * *std::max_element(whole[v].begin(), whole[v].end()); }
 
     // Prints the medians and rates; returns surface / edges of the whole pose.
     double summary() const
@@ -98,7 +101,7 @@ struct Tally
         const double ratio = median(whole[1]) / std::max(1e-9, median(whole[0]));
         fmt::print("\n  median ms a pose: edges {:.0f}, surface {:.0f} (surface / edges {:.2f}x); edges with the table removed "
                    "{:.0f} (max {:.0f})\n",
-                   medianMs(0), medianMs(1), ratio, medianMs(2), 1000 * *std::max_element(whole[2].begin(), whole[2].end()));
+                   medianMs(0), medianMs(1), ratio, medianMs(2), maxMs(2));
         fmt::print("  of that, matching + RANSAC + ICP (the features given): edges {:.0f}, surface {:.0f} ({:.2f}x)\n",
                    1000 * median(stage[0]), 1000 * median(stage[1]), median(stage[1]) / std::max(1e-9, median(stage[0])));
         fmt::print("  recognition rate (12 deg, 5 mm): edges {}/{} ({:.2f}), surface {}/{} ({:.2f}), edges with the table "
@@ -194,15 +197,15 @@ int main(int argc, char** argv)
         fmt::print("\n  milk carton: skipped ({} not found, or --milk-scenes 0)\n", data);
     }
     // The 2x of section 6.2's two variants is judged on the carton where it is there (on the simulated scenes
-    // the surface variant runs into the iteration cap); the 500 ms a pose on the simulated scenes, for the
-    // edges with the table removed (the paper's laser scenes have no table: see the README).
+    // the surface variant mostly runs into the iteration cap); the 500 ms a pose on the simulated scenes, for
+    // section 6.2 as written (the table kept), the table-removed variant beside it.
     const bool pass_ratio = judged >= 2;
-    const double ms = simulated.medianMs(2);
+    const double ms = simulated.medianMs(0);
     const bool pass_time = ms <= 500;
     fmt::print("\ntarget: the edge variant at least 2x faster than the surface variant (on {}): {:.2f}x {}\n", judged_on,
                judged, pass_ratio ? "PASS" : "FAIL");
-    fmt::print("target: a pose in at most 500 ms on the simulated scenes (edges, table removed; median): {:.0f} ms {} "
-               "(section 6.2 as written, the table kept: {:.0f} ms)\n",
-               ms, pass_time ? "PASS" : "FAIL", simulated.medianMs(0));
+    fmt::print("target: a pose in at most 500 ms on the simulated scenes (edges, section 6.2; median): {:.0f} ms {} (max {:.0f}; "
+               "the table removed first: {:.0f} ms)\n",
+               ms, pass_time ? "PASS" : "FAIL", simulated.maxMs(0), simulated.medianMs(2));
     return pass_ratio && pass_time ? 0 : 1;
 }

@@ -1,7 +1,8 @@
 #include <smx/ecsad/ecsad_estimation.h>
 
+#include "point_search.h"
+
 #include <pcl/filters/uniform_sampling.h>
-#include <pcl/kdtree/kdtree_flann.h>
 
 #include <omp.h>
 
@@ -71,8 +72,7 @@ void EcsadEstimation::compute(EcsadCloud& out) const
         out.points = *finite;
     }
     auto sampled = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(out.points);
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree(false); // unsorted: the order of the support does not matter
-    tree.setInputCloud(sampled);
+    const PointSearch tree(*sampled); // unsorted: the order of the support does not matter
     const float radius = params_.radius();
     out.descriptors.resize(sampled->size());
     const long n = static_cast<long>(sampled->size());
@@ -89,7 +89,7 @@ void EcsadEstimation::compute(EcsadCloud& out) const
         for (long k = 0; k < n; ++k) {
             const size_t i = static_cast<size_t>(k);
             const Eigen::Vector3f c = (*sampled)[i].getVector3fMap();
-            tree.radiusSearch((*sampled)[i], radius, index, distance);
+            tree.radius(c, radius, index, distance);
             if (keep > 0) {
                 closest.clear();
                 for (size_t j = 0; j < index.size(); ++j)

@@ -1,9 +1,10 @@
 #include <smx/ecsad/edges.h>
 
+#include "point_search.h"
+
 #include <Eigen/Eigenvalues>
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
-#include <pcl/kdtree/kdtree_flann.h>
 
 #include <algorithm>
 #include <chrono>
@@ -14,13 +15,6 @@
 namespace smx::ecsad {
 
 namespace {
-
-pcl::KdTreeFLANN<pcl::PointXYZ> treeOf(const pcl::PointCloud<pcl::PointXYZ>& points)
-{
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree(false);
-    tree.setInputCloud(pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>(points));
-    return tree;
-}
 
 // The angle between two lines (directions without sign), 0..pi/2, as its cosine's magnitude.
 float lineCos(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
@@ -40,7 +34,7 @@ std::vector<float> smoothConfidences(const pcl::PointCloud<pcl::PointXYZ>& point
     if (neighbours < 1) throw std::invalid_argument("edge smoothing over " + std::to_string(neighbours) + " points");
     std::vector<float> out(points.size(), 0.0f);
     if (points.empty()) return out;
-    const auto tree = treeOf(points);
+    const PointSearch tree(points);
     const int k = std::min<int>(neighbours, static_cast<int>(points.size()));
     const long n = static_cast<long>(points.size());
 #pragma omp parallel
@@ -50,7 +44,7 @@ std::vector<float> smoothConfidences(const pcl::PointCloud<pcl::PointXYZ>& point
 #pragma omp for schedule(static)
         for (long m = 0; m < n; ++m) {
             const size_t i = static_cast<size_t>(m);
-            tree.nearestKSearch(points[i], k, idx, d2); // section 4: "the ten closest points"
+            tree.nearest(points[i].getVector3fMap(), k, idx, d2); // section 4: "the ten closest points"
             double s = 0;
             for (int j : idx)
                 s += confidence[static_cast<size_t>(j)];
@@ -102,7 +96,7 @@ std::vector<bool> suppressNonMaxima(const pcl::PointCloud<pcl::PointXYZ>& points
             original.push_back(i);
         }
     if (candidates.empty()) return keep;
-    const auto tree = treeOf(candidates);
+    const PointSearch tree(candidates);
     const float cos_collinear = std::cos(params.collinearity_angle); // eq. 2: angle > 3/8 pi <=> |cos| < this
     const float cos_direction = std::cos(params.direction_angle);    // eq. 3: angle < pi/4 <=> |cos| > this
     // Whether N suppresses C: eq. 1-3 with N as the centre of the test.
@@ -121,7 +115,7 @@ std::vector<bool> suppressNonMaxima(const pcl::PointCloud<pcl::PointXYZ>& points
 #pragma omp for schedule(static)
         for (long m = 0; m < n_candidates; ++m) {
             const size_t ci = static_cast<size_t>(m), c = original[ci];
-            tree.nearestKSearch(candidates[ci], k, idx, d2);
+            tree.nearest(candidates[ci].getVector3fMap(), k, idx, d2);
             bool suppressed = false;
             for (size_t t = 0; t < idx.size() && !suppressed; ++t) {
                 const size_t n = original[static_cast<size_t>(idx[t])];
@@ -144,12 +138,12 @@ std::vector<std::vector<float>> variationAtRadii(const pcl::PointCloud<pcl::Poin
     std::sort(radii.begin(), radii.end());
     std::vector<std::vector<float>> out(radii.size(), std::vector<float>(points.size(), 0.0f));
     if (points.empty() || radii.empty()) return out;
-    const auto tree = treeOf(points);
+    const PointSearch tree(points);
     std::vector<int> idx;
     std::vector<float> d2;
     std::vector<size_t> order;
     for (size_t i = 0; i < points.size(); ++i) {
-        tree.radiusSearch(points[i], radii.back(), idx, d2);
+        tree.radius(points[i].getVector3fMap(), radii.back(), idx, d2);
         order.resize(idx.size());
         for (size_t k = 0; k < order.size(); ++k)
             order[k] = k;

@@ -1,11 +1,12 @@
 #include <smx/ecsad/pose.h>
 
+#include "point_search.h"
+
 #include <Eigen/Geometry>
 #include <flann/flann.hpp>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
 #include <pcl/filters/voxel_grid.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/registration/sample_consensus_prerejective.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
@@ -188,12 +189,9 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
     std::vector<size_t> matched;
     for (size_t i = 0; i < matches.size(); ++i)
         if (!matches[i].empty()) matched.push_back(i);
-    pcl::KdTreeFLANN<pcl::PointXYZ> scene_tree(false);
-    scene_tree.setInputCloud(scn);
+    const PointSearch scene_tree(*scn);
     const float cos_normal = std::cos(p.normal_angle);
     const size_t needed = static_cast<size_t>(std::ceil(p.inlier_fraction * static_cast<float>(obj->size())));
-    std::vector<int> nn(1);
-    std::vector<float> nd(1);
     // Step 4: inliers within 3 mm whose normals agree within pi/3; counting stops once `best` is out of reach.
     const auto inliers = [&](const Eigen::Matrix4f& T, size_t best) {
         const Eigen::Matrix3f R = T.topLeftCorner<3, 3>();
@@ -202,9 +200,10 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
             if (count + (obj->size() - i) <= best) return count;
             if (!fo.valid[i]) continue;
             const Eigen::Vector3f q = R * (*obj)[i].getVector3fMap() + T.topRightCorner<3, 1>();
-            pcl::PointXYZ qp(q.x(), q.y(), q.z());
-            if (scene_tree.nearestKSearch(qp, 1, nn, nd) < 1 || nd[0] > p.inlier_distance * p.inlier_distance) continue;
-            const size_t j = static_cast<size_t>(nn[0]);
+            // The closest scene point within the distance (a bounded search: quick for points far off).
+            const int near = scene_tree.closestWithin(q, p.inlier_distance);
+            if (near < 0) continue;
+            const size_t j = static_cast<size_t>(near);
             if (fs.valid[j] && (R * fo.normals[i]).dot(fs.normals[j]) > cos_normal) ++count;
         }
         return count;
@@ -261,20 +260,15 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
     for (int it = 0; it < p.icp_iterations && best_count > 0; ++it) {
         const Eigen::Matrix3f R = pose.topLeftCorner<3, 3>();
         const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
-        const float max_d2 = 9 * p.inlier_distance * p.inlier_distance;
-#pragma omp parallel
-        {
-            std::vector<int> k(1);
-            std::vector<float> k2(1);
-#pragma omp for schedule(static)
-            for (long m = 0; m < n_obj; ++m) {
-                const Eigen::Vector3f q = R * (*obj)[static_cast<size_t>(m)].getVector3fMap() + t;
-                const size_t i = static_cast<size_t>(m);
-                const bool found = fo.valid[i] && scene_tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, k, k2) > 0 &&
-                                   k2[0] <= max_d2 && fs.valid[static_cast<size_t>(k[0])] &&
-                                   (R * fo.normals[i]).dot(fs.normals[static_cast<size_t>(k[0])]) > cos_normal;
-                partner[i] = found ? k[0] : -1;
-            }
+        const float reach = 3 * p.inlier_distance;
+#pragma omp parallel for schedule(static)
+        for (long m = 0; m < n_obj; ++m) {
+            const Eigen::Vector3f q = R * (*obj)[static_cast<size_t>(m)].getVector3fMap() + t;
+            const size_t i = static_cast<size_t>(m);
+            const int near = fo.valid[i] ? scene_tree.closestWithin(q, reach) : -1;
+            const bool found = near >= 0 && fs.valid[static_cast<size_t>(near)] &&
+                               (R * fo.normals[i]).dot(fs.normals[static_cast<size_t>(near)]) > cos_normal;
+            partner[i] = found ? near : -1;
         }
         size_t pairs = 0;
         for (int j : partner)
