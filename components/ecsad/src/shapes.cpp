@@ -1,6 +1,7 @@
 #include <smx/ecsad/shapes.h>
 
-#include <pcl/kdtree/kdtree_flann.h>
+#include "point_search.h"
+
 
 #include <algorithm>
 #include <cmath>
@@ -456,27 +457,33 @@ PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt199
     centroid /= static_cast<float>(std::max<size_t>(1, surface.points.size()));
     for (const auto& p : surface.points)
         ps.model.push_back({p.x - centroid.x(), p.y - centroid.y(), p.z - centroid.z()});
-    // Symmetries: of the half turns about the model axes, those that put (nearly) every model point onto
-    // the model again.
+    // Symmetries: of the 24 rotations that map the model axes onto each other (half and quarter turns about
+    // them, half turns about the diagonals of their planes, thirds of turns about the space diagonals), those
+    // that put (nearly) every model point onto the model again -- a box with two equal sides has quarter
+    // turns, an L block with equal arms a diagonal half turn.
     ps.symmetries.push_back(Eigen::Matrix4f::Identity());
-    pcl::KdTreeFLANN<pcl::PointXYZ> model_tree;
-    model_tree.setInputCloud(ps.model.makeShared());
+    const PointSearch model_tree(ps.model);
     std::vector<int> nn(1);
     std::vector<float> d2(1);
-    for (int axis = 0; axis < 3; ++axis) {
-        const Eigen::Matrix3f R = Eigen::AngleAxisf(kPi, Eigen::Vector3f::Unit(axis)).toRotationMatrix();
-        size_t off = 0;
-        for (const auto& p : ps.model.points) {
-            const Eigen::Vector3f q = R * p.getVector3fMap();
-            model_tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, nn, d2);
-            if (d2[0] > 0.003f * 0.003f) ++off;
+    const int perms[6][3] = {{0, 1, 2}, {0, 2, 1}, {1, 0, 2}, {1, 2, 0}, {2, 0, 1}, {2, 1, 0}};
+    for (const auto& perm : perms)
+        for (int signs = 0; signs < 8; ++signs) {
+            Eigen::Matrix3f R = Eigen::Matrix3f::Zero();
+            for (int row = 0; row < 3; ++row)
+                R(row, perm[row]) = (signs >> row) & 1 ? -1.0f : 1.0f;
+            if (R.determinant() < 0 || R.isIdentity()) continue; // mirrors, and the identity already in
+            size_t off = 0;
+            for (const auto& p : ps.model.points) {
+                const Eigen::Vector3f q = R * p.getVector3fMap();
+                model_tree.nearest(q, 1, nn, d2);
+                if (d2.empty() || d2[0] > 0.003f * 0.003f) ++off;
+            }
+            if (off < ps.model.size() / 50) {
+                Eigen::Matrix4f S = Eigen::Matrix4f::Identity();
+                S.topLeftCorner<3, 3>() = R;
+                ps.symmetries.push_back(S);
+            }
         }
-        if (off < ps.model.size() / 50) {
-            Eigen::Matrix4f S = Eigen::Matrix4f::Identity();
-            S.topLeftCorner<3, 3>() = R;
-            ps.symmetries.push_back(S);
-        }
-    }
     // The object somewhere near the middle of the table, turned about z; occluders 8-16 cm closer to the
     // camera (at y = -0.55), a shape beside it.
     const Eigen::Vector2f at(uniform(rng, -0.08f, 0.08f), uniform(rng, 0.0f, 0.08f));
@@ -510,15 +517,15 @@ PoseScene makePoseScene(ShapeKind kind, int occluders, Sensor sensor, std::mt199
     pcl::PointCloud<pcl::PointXYZ> truth;
     for (const auto& t : ps.view.truth)
         truth.push_back({t.x(), t.y(), t.z()});
-    pcl::KdTreeFLANN<pcl::PointXYZ> view_tree;
-    view_tree.setInputCloud(truth.makeShared());
+    const PointSearch view_tree(truth);
     size_t seen = 0;
     const Eigen::Matrix3f R = ps.truth.topLeftCorner<3, 3>();
     const Eigen::Vector3f t = ps.truth.topRightCorner<3, 1>();
     for (const auto& p : ps.model.points) {
         const Eigen::Vector3f q = R * p.getVector3fMap() + t;
         if (q.z() < 0.001f) continue; // the bottom face, on the table
-        if (view_tree.nearestKSearch(pcl::PointXYZ(q.x(), q.y(), q.z()), 1, nn, d2) > 0 && d2[0] < 0.0015f * 0.0015f) ++seen;
+        view_tree.nearest(q, 1, nn, d2);
+        if (!d2.empty() && d2[0] < 0.0015f * 0.0015f) ++seen;
     }
     ps.occlusion = 1 - static_cast<float>(seen) / static_cast<float>(std::max<size_t>(1, ps.model.size()));
     return ps;
@@ -543,8 +550,7 @@ CutObject cutObject(const pcl::PointCloud<pcl::PointXYZ>& scene, const pcl::Poin
     for (size_t i = 0; i < scene.size(); ++i)
         if (std::isfinite(scene[i].z)) finite.push_back(scene[i]), pixel_of.push_back(i);
     if (finite.empty()) throw std::invalid_argument("cutObject: the scene has no finite point");
-    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-    tree.setInputCloud(finite.makeShared());
+    const PointSearch tree(finite);
     std::vector<int> nn(1);
     std::vector<float> d2(1);
     c.u0 = static_cast<int>(scene.width), c.v0 = static_cast<int>(scene.height);
@@ -552,7 +558,8 @@ CutObject cutObject(const pcl::PointCloud<pcl::PointXYZ>& scene, const pcl::Poin
     for (const auto& p : object.points) {
         if (!std::isfinite(p.z)) continue;
         c.centroid += p.getVector3fMap();
-        if (tree.nearestKSearch(p, 1, nn, d2) < 1 || d2[0] > 1e-8f) continue; // the very scene point
+        tree.nearest(p.getVector3fMap(), 1, nn, d2);
+        if (d2.empty() || d2[0] > 1e-8f) continue; // the very scene point
         const size_t px = pixel_of[static_cast<size_t>(nn[0])];
         c.pixels.push_back(px);
         const int u = static_cast<int>(px % scene.width), v = static_cast<int>(px / scene.width);

@@ -104,8 +104,8 @@ struct PoseScene
 {
     ShapeKind kind = ShapeKind::Box;
     pcl::PointCloud<pcl::PointXYZ> model; // the whole surface, in the model frame (at its centroid)
-    // Rotations of the model frame that map the model onto itself (the identity first): a pose off by one
-    // of them is as right as the truth.
+    // Rotations of the model frame that map the model onto itself within 3 mm (of the 24 that permute its
+    // axes; the identity first): a pose off by one of them is as right as the truth.
     std::vector<Eigen::Matrix4f> symmetries;
     Eigen::Matrix4f truth = Eigen::Matrix4f::Identity(); // model frame -> scene (world) frame
     LabeledCloud view;                                   // the scene as the sensor gives it (world frame)
