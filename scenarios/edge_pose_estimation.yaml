@@ -4,8 +4,8 @@
 # shipped forest config/models/ecsad_edges.yml.gz, non-maximum suppression), matches the edges, RANSAC,
 # ICP; it publishes the pose, the scene's edge features and an overlay cloud, and writes
 # eval_out/edge_pose/pose_<seq>.png (scene grey, aligned model green, edges red). The table plane is
-# removed first (remove_plane, within 5 mm; not in the paper, whose laser scans have no table): about half
-# the scene's voxels go, and with them half the time (smx eval ecsad-pose compares both).
+# removed first (remove_plane, within 5 mm; not in the paper, whose laser scans have no table): 90,000 of
+# the scene's 121,000 voxels go, and the time a cloud from ~1 s to ~0.3 s (smx eval ecsad-pose compares).
 #   smx run scenarios/edge_pose_estimation.yaml
 #   smx topic echo /pose/milk                       # from another terminal: the ObjectPose messages
 #   smx view /pose/overlay --out overlay.png        # the overlay, from any machine of the domain
