@@ -1,12 +1,21 @@
 # smx_multiview: multi-view object instance recognition (Mustafa, Pugeault, Buch, Krueger; the
 # deliverable's section 2.6) on plain data: colorimetric calibration (section III-C), 3D textlets
 # (III-D, a documented substitute), relations and their histograms (III-E to III-G), the random forest
-# (III-H). No DDS, no PCL in the headers.
+# (III-H), the per-object pipeline with PCL's table removal and clustering (III-A). No DDS, no PCL in
+# the headers.
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core ml)
+find_package(PCL REQUIRED COMPONENTS common search segmentation sample_consensus)
 
-add_library(smx_multiview SHARED src/color.cpp src/textlets.cpp src/relations.cpp src/forest.cpp)
+add_library(smx_multiview SHARED src/color.cpp src/textlets.cpp src/relations.cpp src/forest.cpp src/recognizer.cpp)
 target_include_directories(smx_multiview PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_include_directories(smx_multiview SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(smx_multiview PUBLIC Eigen3::Eigen PRIVATE opencv_core opencv_ml)
+target_include_directories(smx_multiview SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
+target_link_libraries(smx_multiview PUBLIC Eigen3::Eigen PRIVATE opencv_core opencv_ml pcl_common pcl_search pcl_segmentation
+  pcl_sample_consensus)
 smx_warnings(smx_multiview)
+
+# smx_multiview_sim: the simulated dataset (three cameras, lighting, checker, 40 objects) on the
+# simulator's renderer.
+add_library(smx_multiview_sim SHARED src/dataset.cpp)
+target_link_libraries(smx_multiview_sim PUBLIC smx_multiview smx_simulator)
+smx_warnings(smx_multiview_sim)

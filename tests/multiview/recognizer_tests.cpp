@@ -1,0 +1,96 @@
+// Section III-A on the simulated work cell: a sample's three views give one object's textlets; a missing
+// view, a view without the object and one without a checker are reported, not fatal; the same object in
+// two poses is closer to itself than to its look-alikes.
+#include <smx/multiview/dataset.h>
+#include <smx/multiview/recognizer.h>
+
+#include <catch2/catch.hpp>
+
+using namespace smx::multiview;
+
+namespace {
+
+std::vector<ViewInput> inputs(const Sample& s)
+{
+    std::vector<ViewInput> in;
+    for (const View& v : s.views) {
+        ViewInput i;
+        i.points = v.points;
+        i.camera_pose = v.camera_pose;
+        if (v.checker_seen) i.checker = v.checker;
+        in.push_back(i);
+    }
+    return in;
+}
+
+float l1(const std::vector<float>& a, const std::vector<float>& b)
+{
+    float s = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        s += std::abs(a[i] - b[i]);
+    return s;
+}
+
+} // namespace
+
+TEST_CASE("recognizer: three views of a box merge into one object, calibrated")
+{
+    const Rig rig = makeRig();
+    const Sample s = renderSample(catalogue()[0], Lighting::Dark, 2, rig);
+    const Description d = describeObject(inputs(s));
+    REQUIRE(d.ok);
+    REQUIRE(d.views.size() == 3);
+    for (const ViewReport& r : d.views) {
+        INFO(r.message);
+        CHECK(r.state == ViewState::Ok);
+        CHECK(r.object_points > 500);
+        CHECK(r.textlets > 20);
+        CHECK(r.calibration_residual >= 0);
+    }
+    // The merged object sits where the sample put it, on the table.
+    INFO("centroid " << d.centroid.transpose() << ", pose " << s.pose.translation().transpose());
+    CHECK((d.centroid.head<2>() - s.pose.translation().head<2>().cast<float>()).norm() < 0.02f);
+    for (const Textlet& t : d.textlets)
+        CHECK(t.position.z() > 0.003f);
+}
+
+TEST_CASE("recognizer: a missing view, an empty workspace and no checker are reported")
+{
+    const Rig rig = makeRig();
+    SampleOptions no_checker;
+    no_checker.checker = false;
+    std::vector<ViewInput> in = inputs(renderSample(catalogue()[3], Lighting::Standard, 0, rig, no_checker));
+    in[1].points.clear(); // camera 1 gone
+    // Camera 2 sees only the table: its points far from the table top dropped.
+    std::vector<ColoredPoint> table;
+    for (const ColoredPoint& q : in[2].points)
+        if ((in[2].camera_pose * q.position).z() < 0.004f) table.push_back(q);
+    in[2].points = table;
+    const Description d = describeObject(in);
+    REQUIRE(d.views.size() == 3);
+    CHECK(d.views[0].state == ViewState::NoChecker);
+    CHECK_THAT(d.views[0].message, Catch::Contains("colour checker not found"));
+    CHECK(d.views[1].state == ViewState::Missing);
+    CHECK(d.views[2].state == ViewState::NoObject);
+    CHECK_THAT(d.views[2].message, Catch::Contains("no object"));
+    CHECK(d.ok); // view 0 alone still describes it
+    in[0].points.clear();
+    const Description none = describeObject(in);
+    CHECK_FALSE(none.ok);
+    CHECK_THAT(none.error, Catch::Contains("0 textlets from 3 views") && Catch::Contains("camera missing"));
+}
+
+TEST_CASE("recognizer: an object in two poses is closer to itself than to its look-alikes")
+{
+    const Rig rig = makeRig();
+    const auto describe = [&](int object, int index) {
+        const Description d = describeObject(inputs(renderSample(catalogue()[static_cast<size_t>(object)], Lighting::Standard, index, rig)));
+        REQUIRE(d.ok);
+        return d.signature;
+    };
+    const Signature red = describe(0, 0), red_again = describe(0, 5), green = describe(1, 0), taller_red = describe(4, 0);
+    INFO("colour L1: itself " << l1(red.color, red_again.color) << ", green " << l1(red.color, green.color));
+    CHECK(l1(red.color, red_again.color) < 0.5f * l1(red.color, green.color));
+    INFO("shape L1: itself " << l1(red.shape, red_again.shape) << ", 1 cm taller " << l1(red.shape, taller_red.shape));
+    CHECK(l1(red.shape, red_again.shape) < l1(red.shape, taller_red.shape));
+}
