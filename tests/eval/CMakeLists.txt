@@ -57,3 +57,13 @@ if(TARGET smx_eval)
   set_tests_properties("eval: ecsad pose writes the integration test's box scene" PROPERTIES
     PASS_REGULAR_EXPRESSION "box_model.pcd: [0-9]+ points; .*box_scene.pcd: [0-9]+ points, the model's centroid at" TIMEOUT 30)
 endif()
+
+# smx_eval multiview, small: four objects, two poses a lighting, one seed; the cue table, top-4 and the
+# learning curve's rows for one to three views.
+if(TARGET smx_eval)
+  add_test(NAME "eval: multiview, four objects, small"
+    COMMAND smx_eval multiview --objects 4 --samples 2 --seeds 1 --out ${CMAKE_BINARY_DIR}/eval_test_multiview)
+  set_tests_properties("eval: multiview, four objects, small" PROPERTIES
+    PASS_REGULAR_EXPRESSION "cue +calibrated +not calibrated.*shape +[0-9.]+ \\+- [0-9.]+ +[0-9.]+.*colour +[0-9.]+.*combined +[0-9.]+.*top-4 accuracy [0-9.]+.*views +1 +2 +3 +4\n +1 +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+\n +2 .*\n +3 .*report.json"
+    TIMEOUT 120)
+endif()

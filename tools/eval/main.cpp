@@ -2,6 +2,7 @@
 #include "push_verification.h"
 #include "ecsad_edges.h"
 #include "ecsad_pose.h"
+#include "multiview.h"
 #include "sec_learning.h"
 #include "visual_collision.h"
 
@@ -158,6 +159,18 @@ int main(int argc, char** argv)
     pcmd->add_option("--write-test-scene", ep.write_test_scene,
                      "only write box_model.pcd and box_scene.pcd (the model's points on a table) into this folder");
     pcmd->callback([&] { status = smx::eval::runEcsadPose(ep); });
+
+    smx::eval::MultiviewOptions mv;
+    CLI::App* mcmd = app.add_subcommand(
+        "multiview",
+        "multi-view object instance recognition (Mustafa et al., section IV) on the simulated work cell: accuracy by "
+        "cue with and without colour calibration, learning curves for 1-3 views, top-4; train on two lightings, test "
+        "on the third");
+    mcmd->add_option("--objects", mv.objects, "the catalogue's first this many objects")->check(CLI::Range(2, 40))->capture_default_str();
+    mcmd->add_option("--samples", mv.samples, "poses per object and lighting")->check(CLI::Range(1, 100))->capture_default_str();
+    mcmd->add_option("--seeds", mv.seeds, "repetitions of every train / test split")->check(CLI::Range(1, 100))->capture_default_str();
+    mcmd->add_option("--out", mv.out, "output folder (report.json, accuracy.png, learning.png)")->capture_default_str();
+    mcmd->callback([&] { status = smx::eval::runMultiview(mv); });
 
     try {
         app.parse(argc, argv);
