@@ -64,6 +64,6 @@ if(TARGET smx_eval)
   add_test(NAME "eval: multiview, four objects, small"
     COMMAND smx_eval multiview --objects 4 --samples 2 --seeds 1 --out ${CMAKE_BINARY_DIR}/eval_test_multiview)
   set_tests_properties("eval: multiview, four objects, small" PROPERTIES
-    PASS_REGULAR_EXPRESSION "cue +calibrated +not calibrated.*shape +[0-9.]+ \\+- [0-9.]+ +[0-9.]+.*colour +[0-9.]+.*combined +[0-9.]+.*top-4 accuracy [0-9.]+.*views +1 +2 +3 +4\n +1 +[0-9.]+ +[0-9.]+ +[0-9.]+ +[0-9.]+\n +2 .*\n +3 .*report.json"
+    PASS_REGULAR_EXPRESSION "cue +calibrated +not calibrated.*shape +[0-9.]+ \\+- [0-9.]+ +[0-9.]+.*colour +[0-9.]+.*combined +[0-9.]+.*top-4 accuracy [0-9.]+.*views +1 +2 +3\n +1 +[0-9.]+ +[0-9.]+ +[0-9.]+\n +2 .*\n +3 .*report.json"
     TIMEOUT 120)
 endif()

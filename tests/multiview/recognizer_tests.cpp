@@ -10,19 +10,6 @@ using namespace smx::multiview;
 
 namespace {
 
-std::vector<ViewInput> inputs(const Sample& s)
-{
-    std::vector<ViewInput> in;
-    for (const View& v : s.views) {
-        ViewInput i;
-        i.points = v.points;
-        i.camera_pose = v.camera_pose;
-        if (v.checker_seen) i.checker = v.checker;
-        in.push_back(i);
-    }
-    return in;
-}
-
 float l1(const std::vector<float>& a, const std::vector<float>& b)
 {
     float s = 0;
@@ -37,7 +24,7 @@ TEST_CASE("recognizer: three views of a box merge into one object, calibrated")
 {
     const Rig rig = makeRig();
     const Sample s = renderSample(catalogue()[0], Lighting::Dark, 2, rig);
-    const Description d = describeObject(inputs(s));
+    const Description d = describeObject(viewInputs(s));
     REQUIRE(d.ok);
     REQUIRE(d.views.size() == 3);
     for (const ViewReport& r : d.views) {
@@ -59,7 +46,7 @@ TEST_CASE("recognizer: a missing view, an empty workspace and no checker are rep
     const Rig rig = makeRig();
     SampleOptions no_checker;
     no_checker.checker = false;
-    std::vector<ViewInput> in = inputs(renderSample(catalogue()[3], Lighting::Standard, 0, rig, no_checker));
+    std::vector<ViewInput> in = viewInputs(renderSample(catalogue()[3], Lighting::Standard, 0, rig, no_checker));
     in[1].points.clear(); // camera 1 gone
     // Camera 2 sees only the table: its points far from the table top dropped.
     std::vector<ColoredPoint> table;
@@ -84,7 +71,7 @@ TEST_CASE("recognizer: an object in two poses is closer to itself than to its lo
 {
     const Rig rig = makeRig();
     const auto describe = [&](int object, int index) {
-        const Description d = describeObject(inputs(renderSample(catalogue()[static_cast<size_t>(object)], Lighting::Standard, index, rig)));
+        const Description d = describeObject(viewInputs(renderSample(catalogue()[static_cast<size_t>(object)], Lighting::Standard, index, rig)));
         REQUIRE(d.ok);
         return d.signature;
     };

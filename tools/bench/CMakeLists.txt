@@ -95,3 +95,9 @@ target_link_libraries(smx_bench_ecsad_pose PRIVATE smx_ecsad pcl_io pcl_common C
 target_compile_definitions(smx_bench_ecsad_pose PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_bench_ecsad_pose)
+
+# Multi-view recognition benchmark (issue 8): the time from three views to an object id. Run
+# build/bin/smx_bench_multiview (see components/multiview/README.md).
+add_executable(smx_bench_multiview multiview_bench.cpp)
+target_link_libraries(smx_bench_multiview PRIVATE smx_multiview smx_multiview_sim CLI11::CLI11 fmt::fmt)
+smx_warnings(smx_bench_multiview)

@@ -196,11 +196,7 @@ int runMultiview(const MultiviewOptions& o)
                 for (int c = 0; c < 2; ++c) {
                     std::vector<ViewTextlets> parts;
                     for (size_t k = 0; k < 3; ++k) {
-                        ViewInput in;
-                        in.points = s.views[k].points;
-                        in.camera_pose = s.views[k].camera_pose;
-                        if (s.views[k].checker_seen) in.checker = s.views[k].checker;
-                        parts.push_back(describeView(in, k, c ? calibrated : raw));
+                        parts.push_back(describeView(viewInput(s.views[k]), k, c ? calibrated : raw));
                         if (c == 1 && parts.back().report.state != ViewState::Ok) ++failed_views;
                         const Description m = mergeViews(parts, c ? calibrated : raw);
                         d.ok[c][k] = m.ok;
@@ -226,9 +222,9 @@ int runMultiview(const MultiviewOptions& o)
             }
         return std::array<Stat, 4>{stat(acc), stat(top4), stat(rejected), stat(accepted)};
     };
-    fmt::print("{} objects x 3 lightings x {} poses; trained on two lightings, tested on the third, {} seeds each "
+    fmt::print("{} objects x 3 lightings x {} poses; trained on two lightings, tested on the third, {} seed{} each "
                "(mean +- sd of {} runs)\n\n",
-               objects, o.samples, o.seeds, 3 * o.seeds);
+               objects, o.samples, o.seeds, o.seeds == 1 ? "" : "s", 3 * o.seeds);
     fmt::print("accuracy by cue, 3 views, {} training samples per object (the paper: shape 0.81, colour 0.74, "
                "combined 0.94)\n",
                per_object);

@@ -292,4 +292,21 @@ Sample renderSample(const CatalogueObject& object, Lighting lighting, int index,
     return s;
 }
 
+ViewInput viewInput(const View& view)
+{
+    ViewInput in;
+    in.points = view.points;
+    in.camera_pose = view.camera_pose;
+    if (view.checker_seen) in.checker = view.checker;
+    return in;
+}
+
+std::vector<ViewInput> viewInputs(const Sample& sample)
+{
+    std::vector<ViewInput> in;
+    for (const View& v : sample.views)
+        in.push_back(viewInput(v));
+    return in;
+}
+
 } // namespace smx::multiview

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <smx/multiview/color.h>
+#include <smx/multiview/recognizer.h>
 #include <smx/multiview/textlets.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
@@ -74,5 +75,9 @@ struct SampleOptions
 // camera's response; the same for the same arguments.
 Sample renderSample(const CatalogueObject& object, Lighting lighting, int index, const Rig& rig,
                     const SampleOptions& options = {});
+
+// What the recognizer gets of a view (its points, its camera's pose, its checker when seen).
+ViewInput viewInput(const View& view);
+std::vector<ViewInput> viewInputs(const Sample& sample);
 
 } // namespace smx::multiview
