@@ -2,6 +2,7 @@
 // view, a view without the object and one without a checker are reported, not fatal; the same object in
 // two poses is closer to itself than to its look-alikes.
 #include <smx/multiview/dataset.h>
+#include <smx/multiview/instance_pose.h>
 #include <smx/multiview/recognizer.h>
 
 #include <catch2/catch.hpp>
@@ -80,4 +81,42 @@ TEST_CASE("recognizer: an object in two poses is closer to itself than to its lo
     CHECK(l1(red.color, red_again.color) < 0.5f * l1(red.color, green.color));
     INFO("shape L1: itself " << l1(red.shape, red_again.shape) << ", 1 cm taller " << l1(red.shape, taller_red.shape));
     CHECK(l1(red.shape, red_again.shape) < l1(red.shape, taller_red.shape));
+}
+
+TEST_CASE("recognizer: the pose from the nearest training instance")
+{
+    const Rig rig = makeRig();
+    // The L block (asymmetric): three training poses, one test pose under another light.
+    int l_block = -1;
+    for (const CatalogueObject& o : catalogue())
+        if (o.name == "L block green") l_block = o.id;
+    REQUIRE(l_block >= 0);
+    std::vector<Instance> instances;
+    std::vector<Sample> training;
+    for (int i = 0; i < 3; ++i) {
+        training.push_back(renderSample(catalogue()[static_cast<size_t>(l_block)], Lighting::Standard, i, rig));
+        const Description d = describeObject(viewInputs(training.back()));
+        REQUIRE(d.ok);
+        instances.push_back({l_block, d.textlets, d.signature});
+    }
+    const Sample test = renderSample(catalogue()[static_cast<size_t>(l_block)], Lighting::Bright, 4, rig);
+    const Description seen = describeObject(viewInputs(test));
+    REQUIRE(seen.ok);
+    const InstancePose r = estimateInstancePose(instances, l_block, seen);
+    INFO(r.error);
+    REQUIRE(r.ok);
+    // The truth: the instance's object frame to the test's, both known to the dataset.
+    const Eigen::Isometry3f truth = (test.pose * training[static_cast<size_t>(r.instance)].pose.inverse()).cast<float>();
+    const Eigen::Isometry3f err = truth.inverse() * r.pose;
+    const float angle = Eigen::AngleAxisf(err.linear()).angle() * 180 / 3.14159265f;
+    // The error at the object (its frame's origin is on the table under it).
+    const Eigen::Vector3f at = training[static_cast<size_t>(r.instance)].pose.translation().cast<float>();
+    const float offset = (r.pose * at - truth * at).norm();
+    INFO("instance " << r.instance << ", " << angle << " deg, " << 1000 * offset << " mm, inliers " << r.inlier_fraction << ", "
+                     << r.seconds << " s");
+    CHECK(angle < 10);
+    CHECK(offset < 0.01f);
+    CHECK(r.inlier_fraction > 0.5f);
+    CHECK_FALSE(estimateInstancePose(instances, 99, seen).ok);
+    CHECK_THAT(estimateInstancePose(instances, 99, seen).error, Catch::Contains("no training instance of object 99"));
 }

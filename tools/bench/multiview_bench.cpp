@@ -1,11 +1,13 @@
 // Multi-view recognition benchmark (issue 8): the time to recognize one object from the work cell's three
 // views -- per view the table's RANSAC plane, the Euclidean clusters, the colour calibration and the
 // textlets, the merge, the signature (section III) and the forest's vote -- on samples of the simulated
-// dataset, the forest trained on the other lightings' samples. Prints the median and maximum, the
-// stages, and the share recognized; exit status 0 when the median is at most 100 ms (the issue's target;
-// the paper: recognition and pose "under 500 ms").
+// dataset, the forest trained on the other lightings' samples; then the pose from the nearest training
+// instance (section V). Prints the median and maximum of the stages, the share recognized and posed;
+// exit status 0 when the recognition's median is at most 100 ms and recognition plus pose at most 500 ms
+// (the issue's targets; the paper: "under 500 ms").
 #include <smx/multiview/dataset.h>
 #include <smx/multiview/forest.h>
+#include <smx/multiview/instance_pose.h>
 #include <smx/multiview/recognizer.h>
 
 #include <CLI/CLI.hpp>
@@ -44,16 +46,21 @@ int main(int argc, char** argv)
     const Rig rig = makeRig();
     std::vector<std::vector<float>> x;
     std::vector<int> y;
+    std::vector<Instance> instances;
     for (int o = 0; o < objects; ++o)
         for (Lighting l : {Lighting::Standard, Lighting::Bright})
             for (int i = 0; i < train; ++i) {
                 const Description d = describeObject(viewInputs(renderSample(catalogue()[static_cast<size_t>(o)], l, i, rig)));
-                if (d.ok) x.push_back(d.signature.features(Cue::Combined)), y.push_back(o);
+                if (!d.ok) continue;
+                x.push_back(d.signature.features(Cue::Combined));
+                y.push_back(o);
+                instances.push_back({o, d.textlets, d.signature});
             }
     ObjectForest forest;
     forest.train(x, y);
-    std::vector<double> whole, views, signature, vote;
-    int right = 0;
+    std::vector<double> whole, views, signature, vote, pose, with_pose;
+    std::vector<double> inliers;
+    int right = 0, posed = 0;
     for (int o = 0; o < objects; ++o)
         for (int i = 0; i < test; ++i) {
             const std::vector<ViewInput> in = viewInputs(renderSample(catalogue()[static_cast<size_t>(o)], Lighting::Dark, i, rig));
@@ -66,6 +73,12 @@ int main(int argc, char** argv)
             const auto t2 = Clock::now();
             const Prediction p = d.ok ? forest.predict(d.signature.features(Cue::Combined)) : Prediction{};
             const auto t3 = Clock::now();
+            const InstancePose ip = p.label >= 0 ? estimateInstancePose(instances, p.label, d) : InstancePose{};
+            const auto t4 = Clock::now();
+            pose.push_back(ms(t3, t4));
+            with_pose.push_back(ms(t0, t4));
+            posed += ip.ok ? 1 : 0;
+            if (ip.ok) inliers.push_back(ip.inlier_fraction);
             whole.push_back(ms(t0, t3));
             views.push_back(ms(t0, t1));
             signature.push_back(ms(t1, t2));
@@ -85,8 +98,15 @@ int main(int argc, char** argv)
                *std::max_element(vote.begin(), vote.end()));
     fmt::print("  recognition                                          {:>7.1f}  {:>7.1f}\n", median(whole),
                *std::max_element(whole.begin(), whole.end()));
-    fmt::print("\n  recognized {}/{} ({:.2f})\n", right, n, double(right) / double(n));
-    const bool pass = median(whole) <= 100;
+    fmt::print("  pose: nearest instance, RANSAC, ICP                  {:>7.1f}  {:>7.1f}\n", median(pose),
+               *std::max_element(pose.begin(), pose.end()));
+    fmt::print("  recognition and pose                                 {:>7.1f}  {:>7.1f}\n", median(with_pose),
+               *std::max_element(with_pose.begin(), with_pose.end()));
+    fmt::print("\n  recognized {}/{} ({:.2f}); posed {}/{}, the instance's textlets fitting: median {:.2f}\n", right, n,
+               double(right) / double(n), posed, n, median(inliers));
+    const bool pass = median(whole) <= 100, pass_pose = median(with_pose) <= 500;
     fmt::print("\ntarget: a recognition in at most 100 ms (median): {:.1f} ms {}\n", median(whole), pass ? "PASS" : "FAIL");
-    return pass ? 0 : 1;
+    fmt::print("target: recognition and pose in at most 500 ms (median): {:.1f} ms {}\n", median(with_pose),
+               pass_pose ? "PASS" : "FAIL");
+    return pass && pass_pose ? 0 : 1;
 }
