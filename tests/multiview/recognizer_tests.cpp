@@ -9,18 +9,6 @@
 
 using namespace smx::multiview;
 
-namespace {
-
-float l1(const std::vector<float>& a, const std::vector<float>& b)
-{
-    float s = 0;
-    for (size_t i = 0; i < a.size(); ++i)
-        s += std::abs(a[i] - b[i]);
-    return s;
-}
-
-} // namespace
-
 TEST_CASE("recognizer: three views of a box merge into one object, calibrated")
 {
     const Rig rig = makeRig();
@@ -77,10 +65,10 @@ TEST_CASE("recognizer: an object in two poses is closer to itself than to its lo
         return d.signature;
     };
     const Signature red = describe(0, 0), red_again = describe(0, 5), green = describe(1, 0), taller_red = describe(4, 0);
-    INFO("colour L1: itself " << l1(red.color, red_again.color) << ", green " << l1(red.color, green.color));
-    CHECK(l1(red.color, red_again.color) < 0.5f * l1(red.color, green.color));
-    INFO("shape L1: itself " << l1(red.shape, red_again.shape) << ", 1 cm taller " << l1(red.shape, taller_red.shape));
-    CHECK(l1(red.shape, red_again.shape) < l1(red.shape, taller_red.shape));
+    INFO("colour L1: itself " << l1Distance(red.color, red_again.color) << ", green " << l1Distance(red.color, green.color));
+    CHECK(l1Distance(red.color, red_again.color) < 0.5f * l1Distance(red.color, green.color));
+    INFO("shape L1: itself " << l1Distance(red.shape, red_again.shape) << ", 1 cm taller " << l1Distance(red.shape, taller_red.shape));
+    CHECK(l1Distance(red.shape, red_again.shape) < l1Distance(red.shape, taller_red.shape));
 }
 
 TEST_CASE("recognizer: the pose from the nearest training instance")

@@ -52,14 +52,6 @@ std::vector<Textlet> boxTextlets(float sx, float sy, float sz, const Rgb& color,
     return all;
 }
 
-float l1(const std::vector<float>& a, const std::vector<float>& b)
-{
-    float s = 0;
-    for (size_t i = 0; i < a.size(); ++i)
-        s += std::abs(a[i] - b[i]);
-    return s;
-}
-
 } // namespace
 
 TEST_CASE("relations: textlets of a box face are flat, its edges are not, normals face the camera")
@@ -111,11 +103,11 @@ TEST_CASE("relations: the signature does not change with the pose, it does with 
         sum += v;
     CHECK(sum == Approx(1).margin(1e-4));
     // The cells do not follow the box (they are the camera frame's), so its textlets sample it differently.
-    INFO("shape L1: moved " << l1(ref.shape, same.shape) << ", 4 cm longer " << l1(ref.shape, bigger.shape));
-    CHECK(l1(ref.shape, same.shape) < 0.5f * l1(ref.shape, bigger.shape));
-    CHECK(l1(ref.shape, bigger.shape) > 0.2f);
-    CHECK(l1(ref.color, same.color) < 1e-3f);
-    CHECK(l1(ref.color, blue.color) > 1);
+    INFO("shape L1: moved " << l1Distance(ref.shape, same.shape) << ", 4 cm longer " << l1Distance(ref.shape, bigger.shape));
+    CHECK(l1Distance(ref.shape, same.shape) < 0.5f * l1Distance(ref.shape, bigger.shape));
+    CHECK(l1Distance(ref.shape, bigger.shape) > 0.2f);
+    CHECK(l1Distance(ref.color, same.color) < 1e-3f);
+    CHECK(l1Distance(ref.color, blue.color) > 1);
     CHECK(ref.features(Cue::Combined).size() == 174);
     CHECK_THROWS_WITH(signature({}), Catch::Contains("two textlets"));
 }

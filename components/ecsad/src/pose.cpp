@@ -257,10 +257,10 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
     Eigen::Matrix4f pose = best;
     const long n_obj = static_cast<long>(obj->size());
     std::vector<int> partner(obj->size());
+    const float reach = 3 * p.inlier_distance;
     for (int it = 0; it < p.icp_iterations && best_count > 0; ++it) {
         const Eigen::Matrix3f R = pose.topLeftCorner<3, 3>();
         const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
-        const float reach = 3 * p.inlier_distance;
 #pragma omp parallel for schedule(static)
         for (long m = 0; m < n_obj; ++m) {
             const Eigen::Vector3f q = R * (*obj)[static_cast<size_t>(m)].getVector3fMap() + t;

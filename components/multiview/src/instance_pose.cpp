@@ -42,14 +42,6 @@ Features::Ptr fpfhOf(const Cloud::Ptr& c, float radius)
     return out;
 }
 
-float l1(const std::vector<float>& a, const std::vector<float>& b)
-{
-    float s = 0;
-    for (size_t i = 0; i < a.size() && i < b.size(); ++i)
-        s += std::abs(a[i] - b[i]);
-    return s;
-}
-
 } // namespace
 
 InstancePose estimateInstancePose(const std::vector<Instance>& instances, int object, const Description& scene,
@@ -66,7 +58,7 @@ InstancePose estimateInstancePose(const std::vector<Instance>& instances, int ob
     const std::vector<float> seen = scene.signature.features(Cue::Combined);
     for (size_t i = 0; i < instances.size(); ++i)
         if (instances[i].object == object) {
-            const float d = l1(instances[i].signature.features(Cue::Combined), seen);
+            const float d = l1Distance(instances[i].signature.features(Cue::Combined), seen);
             if (d < best) best = d, r.instance = static_cast<int>(i);
         }
     if (r.instance < 0) {

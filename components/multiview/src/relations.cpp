@@ -44,6 +44,16 @@ float normalDistanceRelation(const Textlet& a, const Textlet& b)
     return std::min((b.position - a.position).dot(a.normal), (a.position - b.position).dot(b.normal));
 }
 
+float l1Distance(const std::vector<float>& a, const std::vector<float>& b)
+{
+    if (a.size() != b.size())
+        throw std::invalid_argument("L1 distance of " + std::to_string(a.size()) + " and " + std::to_string(b.size()) + " bins");
+    float s = 0;
+    for (size_t i = 0; i < a.size(); ++i)
+        s += std::abs(a[i] - b[i]);
+    return s;
+}
+
 const char* cueName(Cue cue)
 {
     return cue == Cue::Shape ? "shape" : cue == Cue::Color ? "colour" : "combined";

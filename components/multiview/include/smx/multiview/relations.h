@@ -39,6 +39,9 @@ struct Signature
     std::vector<float> features(Cue cue) const;
 };
 
+// The L1 distance of two histograms (feature vectors) of one length: how far two signatures are apart.
+float l1Distance(const std::vector<float>& a, const std::vector<float>& b);
+
 // Throws std::invalid_argument for fewer than two textlets (no pair) or bad parameters.
 Signature signature(const std::vector<Textlet>& textlets, const HistogramParams& params = {});
 
