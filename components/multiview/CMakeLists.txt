@@ -7,7 +7,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core ml)
 find_package(PCL REQUIRED COMPONENTS common search kdtree features registration segmentation sample_consensus)
 
-add_library(smx_multiview SHARED src/color.cpp src/textlets.cpp src/relations.cpp src/forest.cpp src/recognizer.cpp src/instance_pose.cpp)
+add_library(smx_multiview SHARED src/color.cpp src/checker.cpp src/model.cpp src/textlets.cpp src/relations.cpp src/forest.cpp src/recognizer.cpp src/instance_pose.cpp)
 target_include_directories(smx_multiview PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(smx_multiview SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
 target_link_libraries(smx_multiview PUBLIC Eigen3::Eigen PRIVATE opencv_core opencv_ml pcl_common pcl_search pcl_kdtree pcl_features
@@ -22,3 +22,7 @@ smx_warnings(smx_multiview)
 add_library(smx_multiview_sim SHARED src/dataset.cpp)
 target_link_libraries(smx_multiview_sim PUBLIC smx_multiview smx_simulator)
 smx_warnings(smx_multiview_sim)
+
+# The components: the simulated work cell, the per-camera colour calibration, the recognizer.
+smx_plugin(smx_multiview_sim_plugin SOURCES plugin/multiview_simulator.cpp LIBS smx_multiview_sim smx_convert fmt::fmt)
+smx_plugin(smx_multiview_plugin SOURCES plugin/color_calibrator.cpp plugin/object_recognizer.cpp LIBS smx_multiview smx_convert fmt::fmt)

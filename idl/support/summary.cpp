@@ -285,4 +285,35 @@ std::string summarize(const SecLabel& m, bool full)
                     full, "");
 }
 
+std::string summarize(const CameraView& m, bool full)
+{
+    return withFull(summarize(m.header()) + fmt::format(" camera {} shot {}: cloud {}, colours {}", m.camera(), m.shot(),
+                                                        cloud(m.width(), m.height(), m.xyz()), m.calibration()),
+                    full, "camera_pose: " + pose(m.camera_pose()) +
+                              (m.calibration_residual() >= 0 ? fmt::format("\ncalibration_residual: {:.1f}", m.calibration_residual()) : ""));
+}
+
+std::string summarize(const ObjectRecognition& m, bool full)
+{
+    std::string views;
+    for (size_t i = 0; i < m.view_states().size(); ++i)
+        views += (i ? ", " : "") + m.view_states()[i];
+    std::string ranked;
+    for (size_t i = 0; i < m.ranked_ids().size() && i < m.ranked_votes().size() && i < 4; ++i)
+        ranked += fmt::format("{}{} {:.2f}", i ? ", " : "", m.ranked_ids()[i], m.ranked_votes()[i]);
+    std::string line = summarize(m.header()) + fmt::format(" shot {}: {}", m.shot(), m.state());
+    if (m.object_id() >= 0) line += fmt::format(" {} '{}' ({:.2f})", m.object_id(), m.object_name(), m.confidence());
+    line += fmt::format(", views [{}], {} textlets, {:.0f} ms", views, m.textlets(), 1000 * m.recognition_seconds());
+    if (m.posed()) line += fmt::format("; pose {} ({:.0f} % fitting, {:.0f} ms)", vec(m.object_pose().position()), 100 * m.pose_inliers(), 1000 * m.pose_seconds());
+    if (!m.message().empty()) line += " - " + m.message();
+    if (m.truth_id() >= 0)
+        line += m.correct() ? (m.pose_error() >= 0 ? fmt::format(" [right; pose {:.1f} mm off]", 1000 * m.pose_error()) : std::string(" [right]"))
+                            : fmt::format(" [wrong: truth {}]", m.truth_id());
+    std::string details = "top-4: [" + ranked + "]";
+    for (size_t i = 0; i < m.view_messages().size(); ++i)
+        if (!m.view_messages()[i].empty()) details += fmt::format("\nview {}: {}", i, m.view_messages()[i]);
+    if (m.posed()) details += "\npose: " + pose(m.object_pose());
+    return withFull(line, full, details);
+}
+
 }  // namespace smx::msg

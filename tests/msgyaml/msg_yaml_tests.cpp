@@ -355,6 +355,44 @@ const std::map<std::string, std::function<void()>>& handWritten()
                                             {"confidence", "forest"},
                                             {"suppressed", "true"}}));
          }},
+        {"smx::msg::CameraView",
+         [] {
+             msg::CameraView m;
+             m.header(header(7));
+             m.camera("camera1"), m.shot(3), m.width(2), m.height(1), m.xyz({0.1f, 0.2f, 0.75f, 0, 0, 1}), m.rgb({1, 2, 3, 4, 5, 6});
+             m.camera_pose().position(vec(0.1, 0.6, 0.55)), m.calibration("calibrated"), m.calibration_residual(4.5f);
+             checkViaFastDds(m, withHeader({{"camera", "camera1"},
+                                            {"shot", "3"},
+                                            {"camera_pose.position.y", "0.6"},
+                                            {"xyz[2]", "0.75"},
+                                            {"rgb[5]", "6"},
+                                            {"calibration", "calibrated"},
+                                            {"calibration_residual", "4.5"}}));
+         }},
+        {"smx::msg::ObjectRecognition",
+         [] {
+             msg::ObjectRecognition m;
+             m.header(header(7));
+             m.shot(3), m.state("recognized"), m.object_id(12), m.object_name("can red"), m.confidence(0.5);
+             m.ranked_ids({12, 13}), m.ranked_votes({0.5, 0.25}), m.view_states({"ok", "missing", "no checker"});
+             m.view_messages({"", "no view from camera1 within 1 s", "no checker"}), m.textlets(140), m.posed(true);
+             m.object_pose().position(vec(0.01, -0.02, 0)), m.pose_inliers(0.75), m.recognition_seconds(0.05), m.pose_seconds(0.08);
+             m.truth_id(12), m.correct(true), m.pose_error(0.004);
+             checkViaFastDds(m, withHeader({{"state", "recognized"},
+                                            {"object_id", "12"},
+                                            {"object_name", "can red"},
+                                            {"ranked_ids[1]", "13"},
+                                            {"ranked_votes[1]", "0.25"},
+                                            {"view_states[1]", "missing"},
+                                            {"view_messages[1]", "no view from camera1 within 1 s"},
+                                            {"textlets", "140"},
+                                            {"posed", "true"},
+                                            {"object_pose.position.y", "-0.02"},
+                                            {"pose_seconds", "0.08"},
+                                            {"truth_id", "12"},
+                                            {"correct", "true"},
+                                            {"pose_error", "0.004"}}));
+         }},
         {"smx::msg::SecMatrix",
          [] {
              msg::SecMatrix m;

@@ -170,6 +170,12 @@ int main(int argc, char** argv)
     mcmd->add_option("--samples", mv.samples, "poses per object and lighting")->check(CLI::Range(1, 100))->capture_default_str();
     mcmd->add_option("--seeds", mv.seeds, "repetitions of every train / test split")->check(CLI::Range(1, 100))->capture_default_str();
     mcmd->add_option("--out", mv.out, "output folder (report.json, accuracy.png, learning.png)")->capture_default_str();
+    mcmd->add_option("--write-model", mv.write_model,
+                     "save the ObjectRecognizer's model here (forest on the standard and bright light, instances; .yml.gz compresses)");
+    mcmd->add_option("--model-instances", mv.model_instances, "training instances kept per object and lighting for the pose")
+        ->check(CLI::Range(1, 100))
+        ->capture_default_str();
+    mcmd->add_flag("--model-only", mv.model_only, "write the model (--write-model) and stop");
     mcmd->callback([&] { status = smx::eval::runMultiview(mv); });
 
     try {

@@ -5,6 +5,7 @@
 
 #include <smx/multiview/dataset.h>
 #include <smx/multiview/forest.h>
+#include <smx/multiview/model.h>
 #include <smx/multiview/recognizer.h>
 
 #include <fmt/format.h>
@@ -36,7 +37,38 @@ struct Described
     int lighting = 0;
     bool ok[2][3] = {{false, false, false}, {false, false, false}};
     Signature signature[2][3];
+    std::vector<Textlet> textlets; // calibrated, three views (for the model's instances)
+    Eigen::Isometry3f pose = Eigen::Isometry3f::Identity();
+    int index = 0;
 };
+
+// The recognizer's model from the described samples: the forest on the calibrated three-view combined
+// signatures of the standard and bright light (the dark light left for testing, as the scenario shows it).
+void writeModel(const std::vector<Described>& data, int objects, const MultiviewOptions& o)
+{
+    RecognitionModel m;
+    std::vector<std::vector<float>> x;
+    std::vector<int> y;
+    for (const Described& d : data) {
+        if (d.lighting == 1 || !d.ok[1][2]) continue;
+        x.push_back(d.signature[1][2].features(Cue::Combined));
+        y.push_back(d.object);
+        if (d.index < o.model_instances) m.instances.push_back({d.object, d.textlets, d.signature[1][2], d.pose});
+    }
+    ObjectForestParams fp;
+    fp.seed = 1;
+    m.forest.train(x, y, fp);
+    for (int i = 0; i < objects; ++i) {
+        m.objects.push_back(catalogue()[static_cast<size_t>(i)].name);
+        m.centres.push_back(objectCentre(catalogue()[static_cast<size_t>(i)]).cast<float>());
+    }
+    m.provenance = fmt::format("smx eval multiview --write-model: {} objects, standard and bright light, {} poses each; {} instances per "
+                               "object and lighting; forest seed 1",
+                               objects, o.samples, o.model_instances);
+    saveModel(o.write_model, m);
+    fmt::print("model: {} objects, forest of {} trees on {} samples, {} instances -> {} ({} bytes)\n", objects, m.forest.treeCount(), x.size(),
+               m.instances.size(), o.write_model, std::filesystem::file_size(o.write_model));
+}
 
 struct Split
 {
@@ -178,6 +210,10 @@ int runMultiview(const MultiviewOptions& o)
         std::cerr << "smx eval multiview: --objects must be 2 or more, --samples and --seeds 1 or more\n";
         return kBadInput;
     }
+    if (o.model_only && o.write_model.empty()) {
+        std::cerr << "smx eval multiview: --model-only needs --write-model FILE\n";
+        return kBadInput;
+    }
     const bool tty = ::isatty(2) != 0;
     const Rig rig = makeRig();
     std::vector<Described> data;
@@ -193,6 +229,8 @@ int runMultiview(const MultiviewOptions& o)
                 Described d;
                 d.object = obj;
                 d.lighting = l;
+                d.index = i;
+                d.pose = s.pose.cast<float>();
                 for (int c = 0; c < 2; ++c) {
                     std::vector<ViewTextlets> parts;
                     for (size_t k = 0; k < 3; ++k) {
@@ -201,11 +239,14 @@ int runMultiview(const MultiviewOptions& o)
                         const Description m = mergeViews(parts, c ? calibrated : raw);
                         d.ok[c][k] = m.ok;
                         if (m.ok) d.signature[c][k] = m.signature;
+                        if (m.ok && c == 1 && k == 2 && !o.write_model.empty()) d.textlets = m.textlets;
                     }
                 }
                 data.push_back(std::move(d));
             }
     progress(tty, total, total, "samples rendered and described");
+    if (!o.write_model.empty()) writeModel(data, objects, o);
+    if (o.model_only) return kOk;
     std::filesystem::create_directories(o.out);
     nlohmann::json report = {{"objects", objects}, {"samples_per_lighting", o.samples}, {"seeds", o.seeds},
                              {"views_not_ok", failed_views}};

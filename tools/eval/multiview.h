@@ -15,6 +15,11 @@ struct MultiviewOptions
     int samples = 10;   // poses per object and lighting (the paper: 10)
     int seeds = 5;      // repetitions of each train / test split (forest seed, training subset)
     std::string out = "eval_out/multiview";
+    // The ObjectRecognizer's model: the forest (combined cue, calibrated, three views) on every sample of
+    // the standard and bright light, and `model_instances` per object and lighting kept for the pose.
+    std::string write_model;
+    int model_instances = 3;
+    bool model_only = false; // write the model, skip the experiments
 };
 
 // Prints the tables to stdout, progress to stderr; writes <out>/report.json, accuracy.png, learning.png.

@@ -144,17 +144,18 @@ std::vector<CatalogueObject> makeCatalogue()
 }
 
 // The lowest point of the shapes turned by R (object frame): for putting them on the table.
-double lowestZ(const std::vector<Shape>& shapes, const Eigen::Matrix3d& R)
+// Points bounding each part (a box's corners, a cylinder's rims, a sphere's poles and equator), object frame.
+std::vector<Eigen::Vector3d> outline(const std::vector<Shape>& shapes)
 {
-    double z = 1e9;
+    std::vector<Eigen::Vector3d> out;
     for (const Shape& s : shapes) {
         const Eigen::Isometry3d T = s.pose.isometry();
-        if (s.type == ShapeType::Sphere) {
-            z = std::min(z, (R * T.translation()).z() - s.radius);
-            continue;
-        }
         std::vector<Eigen::Vector3d> corners;
-        if (s.type == ShapeType::Box) {
+        if (s.type == ShapeType::Sphere) {
+            for (int a = 0; a < 3; ++a)
+                for (double sign : {-1.0, 1.0})
+                    corners.push_back(sign * s.radius * Eigen::Vector3d::Unit(a));
+        } else if (s.type == ShapeType::Box) {
             for (int k = 0; k < 8; ++k)
                 corners.emplace_back((k & 1 ? 0.5 : -0.5) * s.size.x(), (k & 2 ? 0.5 : -0.5) * s.size.y(),
                                      (k & 4 ? 0.5 : -0.5) * s.size.z());
@@ -164,8 +165,16 @@ double lowestZ(const std::vector<Shape>& shapes, const Eigen::Matrix3d& R)
                     corners.emplace_back(s.radius * std::cos(2 * kPi * k / 32), s.radius * std::sin(2 * kPi * k / 32), h * s.height);
         }
         for (const auto& p : corners)
-            z = std::min(z, (R * (T * p)).z());
+            out.push_back(T * p);
     }
+    return out;
+}
+
+double lowestZ(const std::vector<Shape>& shapes, const Eigen::Matrix3d& R)
+{
+    double z = 1e9;
+    for (const Eigen::Vector3d& p : outline(shapes))
+        z = std::min(z, (R * p).z());
     return z;
 }
 
@@ -210,6 +219,24 @@ Rig makeRig()
     return r;
 }
 
+Eigen::Vector3d objectCentre(const CatalogueObject& object)
+{
+    Eigen::AlignedBox3d box;
+    for (const Eigen::Vector3d& p : outline(object.shapes))
+        box.extend(p);
+    return box.center();
+}
+
+CheckerPlacement checkerPlacement(const Rig& rig, int camera)
+{
+    const Eigen::Vector3d eye = rig.cameras.at(static_cast<size_t>(camera)).pose.translation();
+    const Eigen::Vector2d toward = eye.head<2>().normalized(), side(-toward.y(), toward.x());
+    CheckerPlacement c;
+    c.centre = (0.19 * toward + 0.12 * side).cast<float>();
+    c.yaw = static_cast<float>(std::atan2(toward.y(), toward.x()));
+    return c;
+}
+
 Sample renderSample(const CatalogueObject& object, Lighting lighting, int index, const Rig& rig, const SampleOptions& o)
 {
     Sample s;
@@ -232,23 +259,20 @@ Sample renderSample(const CatalogueObject& object, Lighting lighting, int index,
     simulator::Table table;
     world.push_back({Shape{ShapeType::Box, table.size, 0, 0, table.pose, table.color, table.texture}, 0});
     for (const Shape& part : object.shapes) {
+        if (!o.object) break;
         simulator::WorldShape w{part, kObjectLabel};
         w.shape.pose = simulator::Pose::fromIsometry(s.pose * part.pose.isometry());
         world.push_back(w);
     }
     // A checker in front of each camera, beside the workspace, facing it: 6 x 4 patches of 2.2 cm.
     for (int k = 0; k < 3 && o.checker; ++k) {
-        const Eigen::Vector3d eye = rig.cameras[static_cast<size_t>(k)].pose.translation();
-        const Eigen::Vector2d toward = eye.head<2>().normalized(), side(-toward.y(), toward.x());
-        const Eigen::Vector2d centre = 0.19 * toward + 0.12 * side;
-        const double yaw = std::atan2(toward.y(), toward.x());
-        for (int p = 0; p < 24; ++p) {
-            const double col = (p % 6) - 2.5, row = (p / 6) - 1.5;
-            const Eigen::Vector2d at = centre + 0.025 * col * side - 0.025 * row * toward;
-            const Rgb ref = checkerReference()[static_cast<size_t>(p)];
-            Shape patch = box(0.022, 0.022, 0.002, Color{static_cast<uint8_t>(ref.x()), static_cast<uint8_t>(ref.y()), static_cast<uint8_t>(ref.z())},
-                              Eigen::Vector3d(at.x(), at.y(), 0), yaw);
-            world.push_back({patch, kCheckerLabel + static_cast<uint32_t>(24 * k + p)});
+        const CheckerPlacement c = checkerPlacement(rig, k);
+        const std::array<Eigen::Vector3f, 24> at = checkerPatchCentres(c);
+        for (size_t p = 0; p < 24; ++p) {
+            const Rgb ref = checkerReference()[p];
+            Shape patch = box(c.patch, c.patch, c.thickness, Color{static_cast<uint8_t>(ref.x()), static_cast<uint8_t>(ref.y()), static_cast<uint8_t>(ref.z())},
+                              Eigen::Vector3d(at[p].x(), at[p].y(), 0), c.yaw);
+            world.push_back({patch, kCheckerLabel + static_cast<uint32_t>(24 * k) + static_cast<uint32_t>(p)});
         }
     }
     // The light: the condition's level and colour cast, varying a little from sample to sample.
@@ -270,11 +294,19 @@ Sample renderSample(const CatalogueObject& object, Lighting lighting, int index,
         std::array<Eigen::Vector3d, 24> sum;
         sum.fill(Eigen::Vector3d::Zero());
         std::array<int, 24> count{};
+        if (o.organized) {
+            v.width = cloud.width, v.height = cloud.height;
+            v.xyz = cloud.xyz;
+            v.rgb.assign(cloud.rgb.size(), 0);
+        }
         for (size_t i = 0; i < cloud.labels.size(); ++i) {
             const Eigen::Vector3f p(cloud.xyz[3 * i], cloud.xyz[3 * i + 1], cloud.xyz[3 * i + 2]);
             if (!p.allFinite()) continue;
             const Rgb seen = (light * Rgb(cloud.rgb[3 * i], cloud.rgb[3 * i + 1], cloud.rgb[3 * i + 2])).cwiseMin(255.0f).array().round();
             v.points.push_back({p, seen});
+            if (o.organized)
+                for (size_t c = 0; c < 3; ++c)
+                    v.rgb[3 * i + c] = static_cast<uint8_t>(seen[static_cast<Eigen::Index>(c)]);
             const uint32_t label = cloud.labels[i];
             if (label == kObjectLabel) ++v.object_pixels;
             if (label >= kCheckerLabel + 24u * static_cast<uint32_t>(k) && label < kCheckerLabel + 24u * static_cast<uint32_t>(k + 1)) {

@@ -116,4 +116,24 @@ void ObjectForest::load(const std::string& path)
     impl_->features = f->getVarCount();
 }
 
+void ObjectForest::write(cv::FileStorage& fs) const
+{
+    if (!trained()) throw std::logic_error("object forest: not trained, nothing to save");
+    impl_->forest->write(fs);
+}
+
+void ObjectForest::read(const cv::FileNode& node)
+{
+    cv::Ptr<cv::ml::RTrees> f = cv::ml::RTrees::create();
+    try {
+        if (node.empty()) throw std::runtime_error("no forest");
+        f->read(node);
+    } catch (const cv::Exception& e) {
+        throw std::runtime_error("not an OpenCV random forest (" + e.err + ")");
+    }
+    if (!f->isTrained() || f->getRoots().empty()) throw std::runtime_error("not an OpenCV random forest");
+    impl_->forest = f;
+    impl_->features = f->getVarCount();
+}
+
 } // namespace smx::multiview

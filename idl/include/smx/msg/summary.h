@@ -32,5 +32,7 @@ std::string summarize(const ObjectPose& m, bool full);
 std::string summarize(const SceneGraph& m, bool full);
 std::string summarize(const SecLabel& m, bool full);
 std::string summarize(const EdgeCloud& m, bool full);
+std::string summarize(const CameraView& m, bool full);
+std::string summarize(const ObjectRecognition& m, bool full);
 
 }  // namespace smx::msg

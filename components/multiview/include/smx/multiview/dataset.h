@@ -5,6 +5,7 @@
 // in slightly different shapes; boxes, cylinders, spheres, compounds and hollow objects.
 #pragma once
 
+#include <smx/multiview/checker.h>
 #include <smx/multiview/color.h>
 #include <smx/multiview/recognizer.h>
 #include <smx/multiview/textlets.h>
@@ -35,6 +36,9 @@ struct CatalogueObject
 // The 40 objects, the same every time.
 const std::vector<CatalogueObject>& catalogue();
 
+// The centre of the object's bounding box, object frame: where its symmetries (a box's, a cylinder's) keep it.
+Eigen::Vector3d objectCentre(const CatalogueObject& object);
+
 struct Rig
 {
     std::array<simulator::Camera, 3> cameras; // poses in the world (the table top at z = 0)
@@ -46,6 +50,10 @@ struct Rig
 // "close to equilateral"), looking at the centre; a 320 x 240 window of a 525 px Kinect image around it.
 Rig makeRig();
 
+// Where camera `camera`'s checker lies: 0.19 m from the workspace centre toward the camera, 0.12 m to
+// the side, facing it (its patches of 2.2 cm, 2.5 cm apart).
+CheckerPlacement checkerPlacement(const Rig& rig, int camera);
+
 struct View
 {
     std::vector<ColoredPoint> points; // the whole view (table, checker, object), camera frame, lit colours
@@ -53,6 +61,11 @@ struct View
     CheckerPatches checker{};         // the checker's patches as this camera sees them (mean colour)
     bool checker_seen = false;        // every patch with enough pixels
     size_t object_pixels = 0;         // ground truth, for the dataset's statistics
+    // With SampleOptions::organized: the camera's whole image as an organized cloud (row-major, NaN where
+    // nothing was seen), colours as lit -- what a camera component publishes.
+    uint32_t width = 0, height = 0;
+    std::vector<float> xyz;
+    std::vector<uint8_t> rgb;
 };
 
 struct Sample
@@ -68,6 +81,8 @@ struct SampleOptions
 {
     bool checker = true; // false: no checker in the scene (its absence is then reported)
     uint64_t seed = 1;
+    bool organized = false; // also fill View::width, height, xyz, rgb
+    bool object = true;     // false: the bare table (and checkers)
 };
 
 // Sample `index` of `object` under `lighting`: a random pose on the table (turned about z, boxes and

@@ -8,6 +8,11 @@
 #include <string>
 #include <vector>
 
+namespace cv {
+class FileStorage;
+class FileNode;
+} // namespace cv
+
 namespace smx::multiview {
 
 struct ObjectForestParams
@@ -46,6 +51,10 @@ class ObjectForest
     // OpenCV's model file; load throws std::runtime_error "<path>: <what>".
     void save(const std::string& path) const;
     void load(const std::string& path);
+    // The same inside another OpenCV file (a recognition model): write under the current node, read from one;
+    // read throws std::runtime_error "<what>" for no forest.
+    void write(cv::FileStorage& fs) const;
+    void read(const cv::FileNode& node);
 
   private:
     struct Impl;

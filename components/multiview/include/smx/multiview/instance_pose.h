@@ -16,6 +16,7 @@ struct Instance // a training sample kept for the pose
     int object = 0;
     std::vector<Textlet> textlets; // the training scene's frame
     Signature signature;
+    Eigen::Isometry3f object_pose = Eigen::Isometry3f::Identity(); // the object in that frame (training truth)
 };
 
 struct InstancePoseParams
