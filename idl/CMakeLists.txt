@@ -1,6 +1,6 @@
 smx_idl_library(smx_msg
   IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}
-  SUPPORT support/summary.cpp support/registry.cpp)
+  SUPPORT support/summary.cpp support/validate.cpp support/registry.cpp)
 target_include_directories(smx_msg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_msg PRIVATE fmt::fmt)
-set_source_files_properties(support/summary.cpp support/registry.cpp PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Werror")
+set_source_files_properties(support/summary.cpp support/validate.cpp support/registry.cpp PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Werror")

@@ -110,6 +110,10 @@ struct Host::Impl
 
     void publishStatus(detail::ComponentRunner& r, bool periodic);
     void statusLoop();
+    // The watchdog: a runner's callback past its deadline is `stalled`; reported when that begins
+    // and ends. Returns the reported state and, when stalled, why.
+    std::string stallOf(detail::ComponentRunner& r, std::string* why) const;
+    void checkStalls();
     // A Control request for one of this host's components; false when none of them is its target.
     bool handle(const msg::Control& c, msg::ControlReply& reply);
     // "swap": args type and library (both optional); see smx swap.
@@ -135,6 +139,8 @@ struct Host::Impl
     std::condition_variable stopCv;
     bool stopping = false;
     bool stopped = false;
+    std::map<detail::ComponentRunner*, double> stalled;  // runner -> seconds its callback had run when reported
+    std::vector<std::string> abandoned;
 };
 
 Host::Host(const Scenario& scenario, std::string process, int domain)
@@ -142,7 +148,16 @@ Host::Host(const Scenario& scenario, std::string process, int domain)
 {
 }
 
-Host::~Host() { stop(); }
+Host::~Host()
+{
+    stop();
+    // A stalled component's thread still runs its callback: it and what it uses are not destroyed.
+    for (auto& r : impl_->runners) {
+        if (r && r->busy().what) (void)r.release();
+    }
+}
+
+std::vector<std::string> Host::abandoned() const { return impl_->abandoned; }
 
 void Host::start()
 {
@@ -179,12 +194,12 @@ void Host::start()
     d.statusThread = std::thread([this] { impl_->statusLoop(); });
 }
 
-void Host::stop()
+bool Host::stop()
 {
     Impl& d = *impl_;
     {
         std::lock_guard<std::mutex> lock(d.stopMutex);
-        if (d.stopped) return;
+        if (d.stopped) return d.abandoned.empty();
         d.stopped = true;
         d.stopping = true;
     }
@@ -198,11 +213,24 @@ void Host::stop()
     if (d.replyWriter) d.participant.deleteWriter(d.replyWriter);
     d.replyWriter = nullptr;
     if (d.statusThread.joinable()) d.statusThread.join();
-    for (auto it = d.runners.rbegin(); it != d.runners.rend(); ++it) (*it)->stop();
+    for (auto it = d.runners.rbegin(); it != d.runners.rend(); ++it) {
+        detail::ComponentRunner& r = **it;
+        const detail::ComponentRunner::Busy busy = r.busy();
+        if (busy.what && !r.waitIdle(std::chrono::seconds(2))) {
+            const std::string what = fmt::format("{} ({} running for {:.1f} s)", r.componentName(), busy.what,
+                                                 r.busy().seconds);
+            r.logger().error("cannot stop: its {} has been running for {:.1f} s; left behind", busy.what, r.busy().seconds);
+            d.abandoned.push_back(what);
+            continue;
+        }
+        r.stop();
+    }
     if (d.logSink) d.logSink->detach();
+    if (!d.abandoned.empty()) return false;  // their ports still use the participant and the writers
     d.participant.deleteWriter(d.logWriter);
     d.participant.deleteWriter(d.statusWriter);
     d.logWriter = d.statusWriter = nullptr;
+    return true;
 }
 
 State Host::state(const std::string& component) const
@@ -373,16 +401,50 @@ void Host::Impl::swap(detail::ComponentRunner& runner, const msg::Control& c, ms
 
 void Host::Impl::statusLoop()
 {
+    // Statuses every second; the watchdog four times a second.
     std::unique_lock<std::mutex> lock(stopMutex);
+    auto nextStatus = std::chrono::steady_clock::now() + std::chrono::seconds(1);
     while (!stopping) {
-        stopCv.wait_for(lock, std::chrono::seconds(1));
+        stopCv.wait_for(lock, std::chrono::milliseconds(250));
         if (stopping) break;
         lock.unlock();
-        ProcessSample now = sampleProcess();
-        cpu = cpuPercent(lastSample, now);
-        lastSample = now;
-        for (auto& r : runners) publishStatus(*r, true);
+        checkStalls();
+        if (std::chrono::steady_clock::now() >= nextStatus) {
+            nextStatus += std::chrono::seconds(1);
+            ProcessSample now = sampleProcess();
+            cpu = cpuPercent(lastSample, now);
+            lastSample = now;
+            for (auto& r : runners) publishStatus(*r, true);
+        }
         lock.lock();
+    }
+}
+
+std::string Host::Impl::stallOf(detail::ComponentRunner& r, std::string* why) const
+{
+    const double deadline = r.config().deadline;
+    const detail::ComponentRunner::Busy busy = r.busy();
+    if (deadline <= 0 || !busy.what || busy.seconds <= deadline) return toString(r.state());
+    if (why) *why = fmt::format("stalled: its {} has been running for {:.1f} s, over its deadline of {:g} s", busy.what,
+                                busy.seconds, deadline);
+    return "stalled";
+}
+
+void Host::Impl::checkStalls()
+{
+    for (auto& r : runners) {
+        std::string why;
+        const bool now = stallOf(*r, &why) == "stalled";
+        auto it = stalled.find(r.get());
+        if (now && it == stalled.end()) {
+            stalled[r.get()] = r->busy().seconds;
+            r->logger().error("{}", why);
+            publishStatus(*r, false);
+        } else if (!now && it != stalled.end()) {
+            stalled.erase(it);
+            r->logger().warn("no longer stalled: the callback returned (state {})", toString(r->state()));
+            publishStatus(*r, false);
+        }
     }
 }
 
@@ -400,8 +462,9 @@ void Host::Impl::publishStatus(detail::ComponentRunner& r, bool periodic)
     s.process(process);
     s.hostname(hostName());
     s.pid(static_cast<int32_t>(getpid()));
-    s.state(toString(r.state()));
-    s.last_error(r.lastError());
+    std::string stallWhy;
+    s.state(stallOf(r, &stallWhy));
+    s.last_error(stallWhy.empty() ? r.lastError() : stallWhy);
     const Manifest& manifest = r.type().manifest;
     s.build_id(manifest.buildId.empty() ? manifest.library : manifest.buildId);
     s.previous_build_id(r.previousBuildId());
@@ -431,6 +494,13 @@ void Host::Impl::publishStatus(detail::ComponentRunner& r, bool periodic)
         ps.rate_hz(snap.rateHz);
         ps.latency_ms(snap.latencyMs);
         ps.drops(snap.drops);
+        ps.invalid(snap.invalid);
+        for (const auto& [kind, n] : snap.invalidKinds) {
+            msg::KeyValue kv;
+            kv.key(kind);
+            kv.value(std::to_string(n));
+            ps.invalid_kinds().push_back(kv);
+        }
         s.ports().push_back(ps);
     }
     s.cpu_percent(cpu);

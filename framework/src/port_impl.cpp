@@ -15,12 +15,28 @@ void PortStats::record(const msg::Header& h, bool checkSequence)
     ++count_;
     ++windowCount_;
     if (h.stamp_ns() > 0) windowLatencyMs_ += (msg::nowNs() - h.stamp_ns()) * 1e-6;
-    if (!checkSequence) return;
+    if (checkSequence) takeSequence(h);
+}
+
+void PortStats::takeSequence(const msg::Header& h)
+{
+    // Bounded: a stranger writing under ever new source names must not grow it.
+    if (lastSeq_.size() >= kMaxSources && !lastSeq_.count(h.source())) lastSeq_.clear();
     auto [it, inserted] = lastSeq_.try_emplace(h.source(), h.seq());
     if (!inserted) {
         if (h.seq() > it->second + 1) drops_ += h.seq() - it->second - 1;
         it->second = h.seq();
     }
+}
+
+bool PortStats::recordInvalid(const msg::Header& h, const std::string& kind)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++invalid_;
+    takeSequence(h);
+    // Kinds are the validators' fixed rule names, but for indexed fields; bounded all the same.
+    const std::string& key = invalidKinds_.size() < 64 || invalidKinds_.count(kind) ? kind : std::string("other");
+    return ++invalidKinds_[key] == 1;
 }
 
 PortStats::Snapshot PortStats::snapshot(bool advance)
@@ -35,7 +51,7 @@ PortStats::Snapshot PortStats::snapshot(bool advance)
         windowCount_ = 0;
         windowLatencyMs_ = 0;
     }
-    return Snapshot{count_, drops_, lastRateHz_, lastLatencyMs_};
+    return Snapshot{count_, drops_, lastRateHz_, lastLatencyMs_, invalid_, invalidKinds_};
 }
 
 InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
@@ -80,6 +96,12 @@ void InputPort::drain()
     dds::fdds::SampleInfo info;
     while (reader_->take_next_sample(sample_, &info) == ReturnCode_t::RETCODE_OK) {
         if (!info.valid_data) continue;
+        const msg::Problem problem = type_.validate(sample_);
+        if (!problem.ok()) {
+            if (stats_.recordInvalid(type_.header(sample_), problem.kind) && hooks_.firstInvalid)
+                hooks_.firstInvalid(*this, type_.header(sample_), problem);
+            continue;
+        }
         stats_.record(type_.header(sample_), true);
         if (callback_) hooks_.deliver([this] { callback_(sample_); });
         if (!hooks_.accepting()) break;  // failed or disconnected in the callback: the rest waits

@@ -18,27 +18,37 @@ class PortStats
 {
   public:
     void record(const msg::Header& h, bool checkSequence);
+    // A sample dropped by validation: counted by `kind`, its sequence number taken (so that it is no
+    // gap). True for the first sample of that kind.
+    bool recordInvalid(const msg::Header& h, const std::string& kind);
     struct Snapshot
     {
         uint64_t count = 0;
         uint64_t drops = 0;
         double rateHz = 0;
         double latencyMs = 0;
+        uint64_t invalid = 0;
+        std::map<std::string, uint64_t> invalidKinds;
     };
     // With `advance`, rate and latency over the time since the previous advancing snapshot, and a
     // new window starts; without, the figures of the last completed window.
     Snapshot snapshot(bool advance);
 
   private:
+    void takeSequence(const msg::Header& h);  // with mutex_ held
+
     std::mutex mutex_;
     uint64_t count_ = 0;
+    uint64_t invalid_ = 0;
+    std::map<std::string, uint64_t> invalidKinds_;
     uint64_t drops_ = 0;
     uint64_t windowCount_ = 0;
     double windowLatencyMs_ = 0;
     std::chrono::steady_clock::time_point windowStart_ = std::chrono::steady_clock::now();
     double lastRateHz_ = 0;
     double lastLatencyMs_ = 0;
-    std::map<std::string, uint64_t> lastSeq_;  // per source
+    std::map<std::string, uint64_t> lastSeq_;  // per source (at most kMaxSources, then it starts afresh)
+    static constexpr size_t kMaxSources = 1024;
 };
 
 class PortBase : public PortImpl
@@ -74,6 +84,8 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
         std::function<void()> onMatched;
         std::function<bool()> accepting;
         std::function<void(const std::function<void()>&)> deliver;
+        // A sample dropped by validation, the first of its kind on this port.
+        std::function<void(const InputPort&, const msg::Header&, const msg::Problem&)> firstInvalid;
     };
     InputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
               bool required, Hooks hooks, const std::string& qosProfile = dds::kReaderProfile);

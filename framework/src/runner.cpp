@@ -1,8 +1,11 @@
 #include "runner.h"
 
+#include <Common.h>
+
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <thread>
 
 namespace smx::detail {
 
@@ -23,7 +26,13 @@ void ComponentRunner::createPorts()
         hooks.post = [this](std::function<void()> task) { executor_.post(std::move(task)); };
         hooks.onMatched = [this] { updateConnection(); };
         hooks.accepting = [this] { return state_ == State::Connected; };
-        hooks.deliver = [this](const std::function<void()>& fn) { guard("input callback", fn); };
+        hooks.deliver = [this](const std::function<void()>& fn) { watched("input callback", fn); };
+        hooks.firstInvalid = [this](const InputPort& port, const msg::Header& h, const msg::Problem& p) {
+            logger_->warn("input '{}' ({}, {}): dropped an invalid sample from '{}' #{}: {}: {} (further samples "
+                          "with this problem are counted in the port's status, not logged)",
+                          port.name(), port.topic(), port.type().name, h.source().substr(0, 64), h.seq(), p.kind,
+                          p.detail);
+        };
         inputs_[spec.name] = std::make_unique<InputPort>(
             participant_, spec.name, config_.inputs.at(spec.name), *spec.type, spec.required, std::move(hooks),
             spec.qosProfile.empty() ? dds::kReaderProfile : spec.qosProfile);
@@ -95,6 +104,39 @@ bool ComponentRunner::guard(const char* what, const std::function<void()>& fn)
         fail(std::string(what) + ": unknown exception");
     }
     return false;
+}
+
+namespace {
+int64_t steadyNs()
+{
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+}  // namespace
+
+bool ComponentRunner::watched(const char* what, const std::function<void()>& fn)
+{
+    busyWhat_ = what;
+    busySinceNs_ = steadyNs();
+    const bool ok = guard(what, fn);
+    busySinceNs_ = 0;
+    return ok;
+}
+
+ComponentRunner::Busy ComponentRunner::busy() const
+{
+    const int64_t since = busySinceNs_.load();
+    if (since == 0) return {};
+    return Busy{busyWhat_.load(), (steadyNs() - since) * 1e-9};
+}
+
+bool ComponentRunner::waitIdle(std::chrono::milliseconds timeout) const
+{
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (busySinceNs_.load() != 0) {
+        if (std::chrono::steady_clock::now() >= end) return false;
+        std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+    return true;
 }
 
 void ComponentRunner::fail(const std::string& message)
@@ -196,7 +238,7 @@ const PropertyValue& ComponentRunner::propertyValue(const std::string& name) con
 TimerId ComponentRunner::every(std::chrono::nanoseconds period, std::function<void()> task)
 {
     const TimerId id = executor_.every(period, [this, task = std::move(task)] {
-        if (state_ == State::Connected) guard("timer", task);
+        if (state_ == State::Connected) watched("timer", task);
     });
     timers_.push_back(id);
     return id;

@@ -53,6 +53,17 @@ class ComponentRunner : public ComponentContext
     std::string previousBuildId() const;
     uint32_t swaps() const { return swaps_.load(); }
 
+    // For the watchdog: the input callback or timer running now and for how long; what is nullptr
+    // when none runs.
+    struct Busy
+    {
+        const char* what = nullptr;
+        double seconds = 0;
+    };
+    Busy busy() const;
+    // Waits up to `timeout` for the running callback to return; false if it is still running.
+    bool waitIdle(std::chrono::milliseconds timeout) const;
+
     // ComponentContext
     const std::string& componentName() const override { return config_.name; }
     PortImpl& port(const std::string& name, const msg::MessageType& type, bool input) override;
@@ -68,6 +79,8 @@ class ComponentRunner : public ComponentContext
     bool allRequiredMatched() const;
     // Runs a hook or callback; an exception puts the component in `failed`.
     bool guard(const char* what, const std::function<void()>& fn);
+    // guard() of an input callback or timer, timed for the watchdog.
+    bool watched(const char* what, const std::function<void()>& fn);
     void setState(State s);
     void fail(const std::string& message);
     // The checks of swap(): ports the new type declares must be the running ones.
@@ -91,6 +104,8 @@ class ComponentRunner : public ComponentContext
     std::vector<TimerId> timers_;  // the instance's timers (component thread only)
     std::string previousBuildId_;  // guarded by mutex_
     std::atomic<uint32_t> swaps_{0};
+    std::atomic<int64_t> busySinceNs_{0};  // steady clock; 0: no callback running
+    std::atomic<const char*> busyWhat_{nullptr};
     Executor executor_;
 };
 

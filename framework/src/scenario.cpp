@@ -17,7 +17,7 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kTopKeys = {"scenario", "domain", "include", "components"};
 const std::vector<std::string> kComponentKeys = {"name",   "type",    "process", "properties",
-                                                 "inputs", "outputs", "restart"};
+                                                 "inputs", "outputs", "restart", "deadline"};
 
 std::string join(const std::vector<std::string>& items, const std::string& sep = ", ")
 {
@@ -360,6 +360,19 @@ void Loader::setIdentity(ComponentConfig& c, const YAML::Node& node, const std::
         const Entry& restart = e.at("restart");
         c.restart = parseRestart(restart.value.IsScalar() ? restart.value.Scalar() : "", ok);
         if (!ok) fail(restart.at(), key + ".restart", "expected one of never, on-failure, always");
+    }
+    if (e.count("deadline")) {
+        const Entry& deadline = e.at("deadline");
+        PropertySpec spec;
+        spec.name = "deadline";
+        spec.type = PropertyType::Double;
+        spec.min = 0;
+        spec.max = 86400;
+        try {
+            c.deadline = std::get<double>(parseValue(spec, deadline.value));
+        } catch (const PropertyError& ex) {
+            fail(deadline.at(), key + ".deadline", std::string(ex.what()) + " (seconds a callback may run; 0: no watchdog)");
+        }
     }
 }
 

@@ -3,7 +3,9 @@
 
 #include <smx/msg/types.h>
 
+#include <chrono>
 #include <stdexcept>
+#include <thread>
 
 namespace smx::testing {
 
@@ -45,6 +47,43 @@ class Thrower : public Component
     msg::Payload copy_;
 };
 
+// Blocks in its input callback, as a component stuck in a driver call or a deadlock would.
+class Blocker : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Relays Payloads; its callback blocks for block_s on message block_on (for watchdog tests)");
+        m.input<msg::Payload>("in").description("messages");
+        m.output<msg::Payload>("out").description("each message, once the callback returns");
+        m.property("block_on", 10).range(1, 1e9).description("the message (counted from 1) whose callback blocks");
+        m.property("block_s", 3600.0).unit("s").range(0, 86400).description("how long it blocks");
+    }
+
+    void onInit() override
+    {
+        blockOn_ = property<int64_t>("block_on");
+        blockS_ = property<double>("block_s");
+        out_.emplace(output<msg::Payload>("out"));
+        input<msg::Payload>("in").onMessage([this](const msg::Payload& m) {
+            if (++received_ == blockOn_) {
+                log().info("blocking for {} s in the callback of message {}", blockS_, received_);
+                std::this_thread::sleep_for(std::chrono::duration<double>(blockS_));
+            }
+            setMetric("received", std::to_string(received_));
+            copy_ = m;
+            out_->publish(copy_);
+        });
+    }
+
+  private:
+    int64_t blockOn_ = 10, received_ = 0;
+    double blockS_ = 0;
+    std::optional<Output<msg::Payload>> out_;
+    msg::Payload copy_;
+};
+
 }  // namespace smx::testing
 
 SMX_REGISTER_COMPONENT(smx::testing::Thrower, "Thrower")
+SMX_REGISTER_COMPONENT(smx::testing::Blocker, "Blocker")

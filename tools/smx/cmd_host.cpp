@@ -4,6 +4,8 @@
 #include <smx/dds.h>
 #include <smx/host.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 namespace smx::cli {
@@ -35,7 +37,14 @@ void addHost(CLI::App& app, int& status)
             Host host(*s, process, dds::resolveDomain(domain, s->domain));
             host.start();
             waitForStopSignal();
-            host.stop();
+            if (!host.stop()) {
+                // A stalled callback cannot be interrupted: leave without waiting for it.
+                for (const std::string& a : host.abandoned())
+                    std::cerr << "smx host " << process << ": left behind at exit: " << a << "\n";
+                std::cerr.flush();
+                std::fflush(stdout);
+                std::_Exit(kFailure);
+            }
         } catch (const std::exception& e) {
             std::cerr << "smx host " << process << ": error: " << e.what() << "\n";
             status = kFailure;

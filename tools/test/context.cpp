@@ -136,7 +136,8 @@ std::string tail(const std::string& file, size_t lines)
     return out;
 }
 
-pid_t spawn(const std::vector<std::string>& args, const std::string& log, const std::string& cwd)
+pid_t spawn(const std::vector<std::string>& args, const std::string& log, const std::string& cwd,
+            const std::vector<std::pair<std::string, std::string>>& env)
 {
     std::cout.flush();
     const pid_t pid = fork();
@@ -153,6 +154,7 @@ pid_t spawn(const std::vector<std::string>& args, const std::string& log, const 
         const int null = ::open("/dev/null", O_RDONLY);
         if (null >= 0) dup2(null, 0);
         if (!cwd.empty() && chdir(cwd.c_str()) != 0) _exit(126);
+        for (const auto& [k, v] : env) setenv(k.c_str(), v.c_str(), 1);
         sigset_t none;
         sigemptyset(&none);
         sigprocmask(SIG_SETMASK, &none, nullptr);

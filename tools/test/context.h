@@ -92,7 +92,8 @@ namespace smx::test {
 
 // Starts `argv` in its own process group with stdout and stderr appended to `log`, in `cwd`
 // (empty: this one). Throws std::runtime_error when it cannot fork.
-pid_t spawn(const std::vector<std::string>& argv, const std::string& log, const std::string& cwd);
+pid_t spawn(const std::vector<std::string>& argv, const std::string& log, const std::string& cwd,
+            const std::vector<std::pair<std::string, std::string>>& env = {});
 // A readable exit: "exit 0", "killed by SIGKILL".
 std::string describeStatus(int status);
 

@@ -89,6 +89,12 @@ void checkLaunch(const Opts& o, Vars& vars)
         }
     }
     o.str("cwd");
+    if (o.has("env")) {
+        if (!o.get("env").IsMap()) o.fail("env", "expected a map of variable: value");
+        for (const auto& kv : o.get("env")) {
+            if (!kv.second.IsScalar()) o.failAt(kv.second, o.key("env." + kv.first.Scalar()), "expected a scalar value");
+        }
+    }
     const std::string name = launchName(o);
     if (vars.named.count(name)) o.fail("name", fmt::format("'{}' is already the name of a {} step", name, vars.named[name]));
     vars.named[name] = "launch";
@@ -119,7 +125,13 @@ Outcome runLaunch(Context& ctx, const Opts& o, Clock::time_point)
     for (const auto& [c, g] : comps) {
         if (procs.empty() || std::find(procs.begin(), procs.end(), g) != procs.end()) b.components.push_back(c);
     }
-    b.pid = spawn(args, b.log, o.str("cwd"));
+    std::vector<std::pair<std::string, std::string>> env;
+    if (o.has("env")) {
+        for (const auto& kv : o.get("env")) {
+            env.emplace_back(kv.first.Scalar(), o.expand(kv.second.Scalar(), kv.second, o.key("env." + kv.first.Scalar())));
+        }
+    }
+    b.pid = spawn(args, b.log, o.str("cwd"), env);
     ctx.background.push_back(b);
     return {true, fmt::format("smx run pid {}: {}; log {}", b.pid, joined(b.components), b.log), ""};
 }
@@ -316,7 +328,7 @@ Outcome runRun(Context& ctx, const Opts& o, Clock::time_point deadline)
 std::vector<StepKind> processSteps()
 {
     return {
-        {"launch", {"scenario", "set", "processes", "name", "cwd"}, 10, checkLaunch, labelLaunch, runLaunch},
+        {"launch", {"scenario", "set", "processes", "name", "cwd", "env"}, 10, checkLaunch, labelLaunch, runLaunch},
         {"kill", {"process", "component", "signal"}, 10, checkKill, labelKill, runKill},
         {"record", {"output", "topics", "all", "name"}, 10, checkRecord, labelRecord, runRecord},
         {"stop", {"name", "expect_exit"}, 10, checkStop, labelStop, runStop},

@@ -47,6 +47,10 @@ struct ComponentConfig
     std::map<std::string, std::string> inputs;        // port -> topic, every declared input
     std::map<std::string, std::string> outputs;       // port -> topic, every declared output
     RestartPolicy restart = RestartPolicy::Never;
+    // `deadline:` s an input callback or timer may run before the component is reported `stalled`
+    // (0: never).
+    double deadline = kDefaultDeadline;
+    static constexpr double kDefaultDeadline = 5.0;
     SourceLocation location;                          // of the component's entry
 };
 

@@ -15,6 +15,15 @@ class Header;
 }
 using Header = base::Header;
 
+// A sample that breaks its type's invariants (idl/include/smx/msg/validate.h): `kind` names the rule
+// broken (counted per kind, e.g. "xyz size"), `detail` the values that break it. Empty kind: valid.
+struct Problem
+{
+    std::string kind;
+    std::string detail;
+    bool ok() const { return kind.empty(); }
+};
+
 // What the framework and the tools need to handle a message type without knowing it statically.
 struct MessageType
 {
@@ -25,6 +34,7 @@ struct MessageType
     const Header& (*header)(const void*);
     Header& (*mutableHeader)(void*);
     std::string (*summary)(const void*, bool full);
+    Problem (*validate)(const void*);
 };
 
 // Declared here, defined for each message type in the generated smx/msg/types.h registry.

@@ -3,6 +3,7 @@
 
 #include <smx/msg/registry.h>
 #include <smx/msg/summary.h>
+#include <smx/msg/validate.h>
 
 namespace smx::msg {
 
@@ -22,6 +23,7 @@ MessageType makeMessageType(const char* name)
     t.header = [](const void* p) -> const Header& { return static_cast<const T*>(p)->header(); };
     t.mutableHeader = [](void* p) -> Header& { return static_cast<T*>(p)->header(); };
     t.summary = [](const void* p, bool full) { return summarize(*static_cast<const T*>(p), full); };
+    t.validate = [](const void* p) { return validate(*static_cast<const T*>(p)); };
     return t;
 }
 
