@@ -25,6 +25,15 @@ set(CMAKE_BUILD_RPATH ${CMAKE_BINARY_DIR}/lib)
 
 option(SMX_BUILD_TESTS "Build the tests" ON)
 option(SMX_BUILD_BENCH "Build the benchmarks" ON)
+# The fuzz build (tools/fuzz/run.sh): clang, sanitizers, only the messages, the framework and tests/fuzz.
+option(SMX_FUZZ "Build the libFuzzer targets only (clang)" OFF)
+if(SMX_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SMX_FUZZ needs clang: cmake -DCMAKE_C_COMPILER=clang -DCMAKE_CXX_COMPILER=clang++ -DSMX_FUZZ=ON")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
@@ -39,6 +48,10 @@ include(cmake/SmxTargets.cmake)
 
 add_subdirectory(idl)
 add_subdirectory(framework)
+if(SMX_FUZZ)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
 add_subdirectory(components)
 add_subdirectory(tools)
 

@@ -52,6 +52,41 @@ int resolveDomain(std::optional<int> cli, std::optional<int> scenario)
     return scenario.value_or(0);
 }
 
+Security securityFromEnvironment()
+{
+    Security s;
+    if (const char* dir = std::getenv("SMX_SECURITY"); dir && *dir) s.dir = dir;
+    const char* id = std::getenv("SMX_IDENTITY");
+    s.identity = id && *id ? id : "monitor";
+    return s;
+}
+
+std::vector<std::pair<std::string, std::string>> securityProperties(const Security& s)
+{
+    if (!s.on()) return {};
+    const std::string id = s.dir + "/identities/" + s.identity;
+    auto need = [&](const std::string& file) {
+        if (!std::ifstream(file).good()) {
+            throw std::runtime_error("SMX_SECURITY=" + s.dir + ", identity '" + s.identity + "': " + file +
+                                     " not found (make it with config/security/smx-security.sh <scenario> " + s.dir +
+                                     ")");
+        }
+        return "file:" + file;
+    };
+    const std::string ca = need(s.dir + "/ca.pem");
+    return {
+        {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+        {"dds.sec.auth.builtin.PKI-DH.identity_ca", ca},
+        {"dds.sec.auth.builtin.PKI-DH.identity_certificate", need(id + "/cert.pem")},
+        {"dds.sec.auth.builtin.PKI-DH.private_key", need(id + "/key.pem")},
+        {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+        {"dds.sec.access.builtin.Access-Permissions.permissions_ca", ca},
+        {"dds.sec.access.builtin.Access-Permissions.governance", need(s.dir + "/governance.p7s")},
+        {"dds.sec.access.builtin.Access-Permissions.permissions", need(id + "/permissions.p7s")},
+        {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+    };
+}
+
 namespace {
 
 // The participant id, which fixes the participant's ports (and shared-memory ports): from the process
@@ -88,11 +123,18 @@ Participant::Participant(int domain, const std::string& profile, fdds::DomainPar
         }
         if (!name.empty()) qos.name(name);
         qos.wire_protocol().participant_id = participantIdFor(domain);
+        for (const auto& [key, value] : securityProperties(securityFromEnvironment()))
+            qos.properties().properties().emplace_back(key, value);
         participant_ = factory->create_participant(domain, qos, listener, mask);
     }
     if (!participant_) {
+        const Security sec = securityFromEnvironment();
         throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
-                                 " with profile '" + profile + "' of " + qosFile());
+                                 " with profile '" + profile + "' of " + qosFile() +
+                                 (sec.on() ? " and security " + sec.dir + " as '" + sec.identity +
+                                                 "' (see Fast DDS's message above: a certificate, key or signed "
+                                                 "document that does not verify?)"
+                                           : std::string()));
     }
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);

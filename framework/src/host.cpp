@@ -216,7 +216,7 @@ bool Host::stop()
     for (auto it = d.runners.rbegin(); it != d.runners.rend(); ++it) {
         detail::ComponentRunner& r = **it;
         const detail::ComponentRunner::Busy busy = r.busy();
-        if (busy.what && !r.waitIdle(std::chrono::seconds(2))) {
+        if (busy.what && !r.waitIdle(std::chrono::milliseconds(500))) {
             const std::string what = fmt::format("{} ({} running for {:.1f} s)", r.componentName(), busy.what,
                                                  r.busy().seconds);
             r.logger().error("cannot stop: its {} has been running for {:.1f} s; left behind", busy.what, r.busy().seconds);

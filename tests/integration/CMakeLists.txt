@@ -1,6 +1,6 @@
 # Integration tests: real `smx run` / `smx host` processes over real Fast DDS.
 find_package(nlohmann_json REQUIRED)
-add_executable(smx_integration_tests main.cpp process.cpp test_run.cpp test_cli.cpp test_monitor.cpp test_record.cpp test_swap.cpp test_script.cpp)
+add_executable(smx_integration_tests main.cpp process.cpp test_run.cpp test_cli.cpp test_monitor.cpp test_record.cpp test_swap.cpp test_script.cpp test_security.cpp)
 target_link_libraries(smx_integration_tests PRIVATE smx_framework smx_mcap Catch2::Catch2 nlohmann_json::nlohmann_json)
 target_compile_definitions(smx_integration_tests PRIVATE
   SMX_BIN="$<TARGET_FILE:smx>"
@@ -8,6 +8,7 @@ target_compile_definitions(smx_integration_tests PRIVATE
   SMX_TEST_PLUGIN_DIR="${SMX_TEST_PLUGIN_DIR}"
   SMX_PLUGIN_BUILD_DIR="${SMX_PLUGIN_DIR}"
   SMX_SOURCE_SCENARIOS="${PROJECT_SOURCE_DIR}/scenarios"
+  SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SMX_NODE_MODULES="${CMAKE_BINARY_DIR}/node/node_modules"
   SMX_MCAP_CHECK_JS="${PROJECT_SOURCE_DIR}/tests/mcap/check_with_mcap_core.js")
 add_dependencies(smx_integration_tests smx smx_view smx_examples smx_simulator_plugin smx_test_components smx_swap_relay smx_swap_test_components)

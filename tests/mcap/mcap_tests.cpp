@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <csignal>
+#include <sys/resource.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 using namespace smx::mcap;
@@ -156,5 +159,54 @@ TEST_CASE("bad files are refused with the file and the offset of the problem")
     {
         CHECK_THROWS_WITH(Writer("/nonexistent/dir/x.mcap"), Catch::Contains("/nonexistent/dir/x.mcap: cannot create"));
     }
+    std::remove(path.c_str());
+}
+
+TEST_CASE("a write that fails (file size limit, as a full disk) leaves a file that reads up to its last whole chunk")
+{
+    const std::string path = tempFile("full");
+    // In a child: its file size limit is the full disk; write() then fails with EFBIG (SIGXFSZ ignored).
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+        std::signal(SIGXFSZ, SIG_IGN);
+        rlimit limit{60000, 60000};
+        setrlimit(RLIMIT_FSIZE, &limit);
+        int code = 1;
+        try {
+            WriterOptions o;
+            o.chunkSize = 4096;
+            Writer w(path, o);
+            const uint16_t s = w.addSchema("smx::msg::Payload", "omgidl", "struct Payload { sequence<octet> data; };");
+            const uint16_t c = w.addChannel(s, "/a", "cdr");
+            std::vector<uint8_t> data(500, 7);
+            try {
+                for (uint32_t i = 0; i < 100000; ++i) w.write(c, i + 1, 1000 + i, 1000 + i, data.data(), data.size());
+            } catch (const McapError& e) {
+                const std::string what = e.what();
+                if (what.find("write failed at offset") == std::string::npos || what.find("too large") == std::string::npos)
+                    _exit(3);
+                code = int(w.salvage() % 200);  // the messages kept, for the parent to compare
+                if (!w.failed()) _exit(4);
+            }
+        } catch (...) {
+            _exit(5);
+        }
+        _exit(code);
+    }
+    int status = 0;
+    REQUIRE(waitpid(pid, &status, 0) == pid);
+    REQUIRE(WIFEXITED(status));
+    const int kept = WEXITSTATUS(status);
+    REQUIRE(kept > 5);  // 3, 4, 5: the child's own failures
+    uint64_t n = 0;
+    const FileSummary s = read(path, [&](const Channel& ch, const Message& m) {
+        CHECK(ch.topic == "/a");
+        CHECK(m.sequence == ++n);  // every message up to the cut, in order
+    });
+    CHECK(int(n % 200) == kept);
+    CHECK(n > 50);
+    CHECK(contents(path).size() <= 60000);
+    CHECK_FALSE(s.hasStatistics);  // no summary section: it ends at the Data End and Footer
     std::remove(path.c_str());
 }

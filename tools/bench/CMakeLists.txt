@@ -6,7 +6,7 @@
 set(SMX_BENCH_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bench_plugins)
 
 smx_plugin(smx_bench_components
-  SOURCES bench_ping.cpp bench_echo.cpp
+  SOURCES bench_ping.cpp bench_echo.cpp bench_slow.cpp
   OUTPUT_DIR ${SMX_BENCH_PLUGIN_DIR})
 target_include_directories(smx_bench_components PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -101,3 +101,14 @@ smx_warnings(smx_bench_ecsad_pose)
 add_executable(smx_bench_multiview multiview_bench.cpp)
 target_link_libraries(smx_bench_multiview PRIVATE smx_multiview smx_multiview_sim CLI11::CLI11 fmt::fmt)
 smx_warnings(smx_bench_multiview)
+
+# Slow-consumer benchmark (issue 9): a 1 Hz BenchSlowConsumer behind a 30 Hz VGA TabletopSimulator,
+# its resident memory over two minutes.
+add_executable(smx_bench_slow_consumer slow_consumer_bench.cpp)
+target_include_directories(smx_bench_slow_consumer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smx_bench_slow_consumer PRIVATE CLI11::CLI11 fmt::fmt)
+target_compile_definitions(smx_bench_slow_consumer PRIVATE
+  SMX_BENCH_PLUGIN_DIR="${SMX_BENCH_PLUGIN_DIR}"
+  SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>")
+add_dependencies(smx_bench_slow_consumer smx smx_bench_components smx_simulator_plugin)
+smx_warnings(smx_bench_slow_consumer)

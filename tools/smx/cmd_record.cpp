@@ -39,6 +39,7 @@ struct Recorder
     std::map<std::string, uint16_t> schemas; // type -> schema id
     uint64_t bytes = 0;
     std::map<std::string, uint64_t> counts;  // topic -> messages
+    std::string failure;                     // the write that failed (disk full): recording stops
     explicit Recorder(const std::string& path) : writer(path) {}
 };
 
@@ -55,6 +56,8 @@ int record(const RecordOptions& o)
         return kBadInput;
     }
     const int domain = dds::resolveDomain(o.domain, std::nullopt);
+    // Over a file size limit, write() fails with EFBIG (handled as a full disk) instead of a signal.
+    std::signal(SIGXFSZ, SIG_IGN);
     std::unique_ptr<Recorder> rec;
     try {
         rec = std::make_unique<Recorder>(o.out);
@@ -87,9 +90,16 @@ int record(const RecordOptions& o)
             uint16_t channel = 0;
             {
                 std::lock_guard<std::mutex> lock(rec->mutex);
-                auto s = rec->schemas.find(type->name);
-                if (s == rec->schemas.end()) s = rec->schemas.emplace(type->name, rec->writer.addSchema(type->name, "omgidl", msg::kIdlText)).first;
-                channel = rec->writer.addChannel(s->second, topic, "cdr", {{"smx_type", type->name}});
+                if (!rec->failure.empty()) break;
+                try {
+                    auto s = rec->schemas.find(type->name);
+                    if (s == rec->schemas.end())
+                        s = rec->schemas.emplace(type->name, rec->writer.addSchema(type->name, "omgidl", msg::kIdlText)).first;
+                    channel = rec->writer.addChannel(s->second, topic, "cdr", {{"smx_type", type->name}});
+                } catch (const mcap::McapError& e) {
+                    rec->failure = e.what();
+                    break;
+                }
             }
             TopicRecording& tr = recording[topic];
             tr.serializer.reset(type->makeTopicType());
@@ -102,12 +112,22 @@ int record(const RecordOptions& o)
                 if (!ser->serialize(data, &payload)) return;
                 const msg::Header& h = type->header(sample);
                 std::lock_guard<std::mutex> lock(r->mutex);
-                r->writer.write(channel, uint32_t(h.seq()), uint64_t(msg::nowNs()), uint64_t(h.stamp_ns()), payload.data,
-                                payload.length);
+                if (!r->failure.empty()) return;
+                try {
+                    r->writer.write(channel, uint32_t(h.seq()), uint64_t(msg::nowNs()), uint64_t(h.stamp_ns()),
+                                    payload.data, payload.length);
+                } catch (const mcap::McapError& e) {
+                    r->failure = e.what();
+                    return;
+                }
                 r->bytes += payload.length;
                 ++r->counts[name];
             }, "smx_reader_deep"); // 1000 samples of history: a recorder that falls behind catches up, loses nothing
             std::cout << fmt::format("smx record: recording {} ({})\n", topic, type->name) << std::flush;
+        }
+        {
+            std::lock_guard<std::mutex> lock(rec->mutex);
+            if (!rec->failure.empty()) break;
         }
         double left = 0.2;
         if (o.duration > 0) {
@@ -118,6 +138,23 @@ int record(const RecordOptions& o)
         if (stopSignalWithin(left)) break;
     }
     recording.clear(); // readers gone: no more writes
+    if (!rec->failure.empty()) {
+        // Disk full or the file size limit: the file is ended where its last whole record is.
+        std::cerr << "smx record: stopped: " << rec->failure << "\n";
+        try {
+            const uint64_t kept = rec->writer.salvage();
+            std::cerr << fmt::format("smx record: {} ends after the last record that was written whole: {} messages "
+                                     "readable (of {} received)\n",
+                                     o.out, kept, [&] {
+                                         uint64_t n = 0;
+                                         for (const auto& [t, c] : rec->counts) n += c;
+                                         return n;
+                                     }());
+        } catch (const mcap::McapError& e) {
+            std::cerr << "smx record: " << e.what() << "\n";
+        }
+        return kFailure;
+    }
     try {
         std::lock_guard<std::mutex> lock(rec->mutex);
         rec->writer.close();

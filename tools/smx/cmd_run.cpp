@@ -8,6 +8,8 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <filesystem>
 #include <csignal>
 #include <cstring>
 #include <iostream>
@@ -40,6 +42,7 @@ struct RunOptions
     std::vector<std::string> overrides;
     std::optional<int> domain;
     std::vector<std::string> processes;  // --processes: only these groups (empty: all)
+    std::string secure;                  // --secure DIR: DDS Security with the files made for the scenario
 };
 
 // The strictest policy among the group's components.
@@ -114,6 +117,8 @@ void Supervisor::spawn(HostProcess& h)
         sigset_t none;
         sigemptyset(&none);
         sigprocmask(SIG_SETMASK, &none, nullptr);
+        // Each host proves the identity of its process group (config/security/smx-security.sh).
+        if (std::getenv("SMX_SECURITY")) setenv("SMX_IDENTITY", h.group.c_str(), 1);
         std::vector<char*> argv;
         for (std::string& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);
@@ -260,7 +265,24 @@ void addRun(CLI::App& app, int& status)
     cmd->add_option("--domain", options.domain, "DDS domain id (default: $SMX_DOMAIN, then the scenario's, then 0)");
     cmd->add_option("--processes", options.processes, "run only these process groups (comma-separated)")
         ->delimiter(',');
+    cmd->add_option("--secure", options.secure,
+                    "DDS Security: authentication, encryption and access control with the identities and signed "
+                    "documents in DIR (config/security/smx-security.sh <scenario> DIR); hosts prove their process "
+                    "group, smx run the identity 'monitor'");
     cmd->callback([&status] {
+        if (!options.secure.empty()) {
+            std::error_code ec;
+            const std::string dir = std::filesystem::absolute(options.secure, ec).string();
+            setenv("SMX_SECURITY", dir.c_str(), 1);
+            setenv("SMX_IDENTITY", "monitor", 0);
+            try {
+                (void)dds::securityProperties(dds::securityFromEnvironment());
+            } catch (const std::exception& e) {
+                std::cerr << "smx run: --secure: " << e.what() << "\n";
+                status = kBadInput;
+                return;
+            }
+        }
         loadPluginsOrWarn();
         auto s = loadScenarioOrReport(options.file, options.overrides);
         if (!s) {
@@ -275,6 +297,17 @@ void addRun(CLI::App& app, int& status)
             std::cerr << fmt::format("{}: --processes: unknown process group '{}' (groups: {})\n", options.file, p, all);
             status = kBadInput;
             return;
+        }
+        if (!options.secure.empty()) {
+            for (const std::string& g : groups) {
+                try {
+                    (void)dds::securityProperties(dds::Security{std::getenv("SMX_SECURITY"), g});
+                } catch (const std::exception& e) {
+                    std::cerr << "smx run: --secure: process group '" << g << "': " << e.what() << "\n";
+                    status = kBadInput;
+                    return;
+                }
+            }
         }
         Supervisor supervisor(*s, options, dds::resolveDomain(options.domain, s->domain));
         status = supervisor.run();

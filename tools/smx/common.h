@@ -43,5 +43,6 @@ void addTest(CLI::App& app, int& status);  // execs smx_test
 void execSibling(const std::string& name, const std::vector<std::string>& args, int& status);
 void addSet(CLI::App* component, int& status); // smx component set
 void addSwap(CLI::App& app, int& status);
+void addSecurity(CLI::App& app, int& status);
 
 }  // namespace smx::cli

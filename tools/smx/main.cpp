@@ -24,6 +24,7 @@ int main(int argc, char** argv)
     smx::cli::addReplay(app, status);
     smx::cli::addTest(app, status);
     smx::cli::addSwap(app, status);
+    smx::cli::addSecurity(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -110,8 +110,9 @@ Outcome waitTopic(Context& ctx, const Opts& o, Clock::time_point deadline)
     return {false, detail, why};
 }
 
-// A ComponentStatus as YAML, with its key-value lists (properties, metrics) as maps, so that
-// `where: {metrics.pushes: 3, properties.concavity_tolerance_deg: 0}` reads naturally.
+// A ComponentStatus as YAML, with its key-value lists (properties, metrics) as maps and its ports by
+// name (each with invalid_kinds as a map), so that `where: {metrics.pushes: 3,
+// properties.concavity_tolerance_deg: 0, ports.cloud.invalid: 6}` reads naturally.
 YAML::Node statusYaml(Context& ctx, const msg::ComponentStatus& st)
 {
     YAML::Node y = msgyaml::toYaml(ctx.schema, msg::typeOf<msg::ComponentStatus>(), &st);
@@ -120,6 +121,15 @@ YAML::Node statusYaml(Context& ctx, const msg::ComponentStatus& st)
         for (const msg::KeyValue& kv : list == std::string("metrics") ? st.metrics() : st.properties()) m[kv.key()] = kv.value();
         y[list] = m;
     }
+    YAML::Node ports(YAML::NodeType::Map);
+    for (size_t i = 0; i < st.ports().size(); ++i) {
+        YAML::Node p = y["ports"][i];
+        YAML::Node kinds(YAML::NodeType::Map);
+        for (const msg::KeyValue& kv : st.ports()[i].invalid_kinds()) kinds[kv.key()] = kv.value();
+        p["invalid_kinds"] = kinds;
+        ports[st.ports()[i].name()] = p;
+    }
+    y["ports"] = ports;
     return y;
 }
 

@@ -14,6 +14,8 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace smx::dds {
 
@@ -40,6 +42,20 @@ void loadQosProfiles();
 
 // --domain, else $SMX_DOMAIN, else the scenario's `domain:`, else 0.
 int resolveDomain(std::optional<int> cli, std::optional<int> scenario);
+
+// DDS Security (Fast DDS's built-in plugins: PKI-DH authentication, Access-Permissions, AES-GCM-GMAC):
+// on when $SMX_SECURITY names a directory made by config/security/smx-security.sh; the participant
+// then proves the identity $SMX_IDENTITY (default "monitor"), with <dir>/identities/<identity>/
+// {cert.pem, key.pem, permissions.p7s}, <dir>/ca.pem and <dir>/governance.p7s. Empty when off; throws
+// std::runtime_error naming a missing file.
+struct Security
+{
+    std::string dir, identity;
+    bool on() const { return !dir.empty(); }
+};
+Security securityFromEnvironment();
+// The participant properties that turn security on for `s` (checks that the files exist).
+std::vector<std::pair<std::string, std::string>> securityProperties(const Security& s);
 
 // The participant name prefix of every `smx host` (monitors count the hosts they discover by it).
 inline const std::string kHostParticipantPrefix = "smx host ";

@@ -25,7 +25,7 @@ class Host
     // goes to `failed`; the others go on. Throws only when DDS itself cannot be set up.
     void start();
     // onExit in reverse order, then deletes the DDS entities. Idempotent. A component whose callback
-    // still runs (stalled) after a grace of 2 s is left behind, with its thread and ports: then
+    // still runs (stalled) after a grace of 0.5 s is left behind, with its thread and ports: then
     // false, and the process should exit (std::_Exit) rather than wait for it.
     bool stop();
     // The components left behind by stop(), with what they were running.

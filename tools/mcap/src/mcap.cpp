@@ -2,7 +2,11 @@
 
 #include <zlib.h>
 
+#include <cerrno>
 #include <cstring>
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
 #include <fmt/format.h>
 
 namespace smx::mcap {
@@ -99,6 +103,7 @@ Writer::Writer(const std::string& path, WriterOptions options) : path_(path), op
     h.str(options_.profile);
     h.str(options_.library);
     put(record(kHeader, h.b));
+    clean_.assign(1, Clean{offset_, crc_, 0});  // the first place to cut: after the Header
 }
 
 Writer::~Writer()
@@ -111,11 +116,46 @@ Writer::~Writer()
 
 void Writer::put(const std::string& bytes)
 {
+    if (failed_) throw McapError(path_ + ": write after a failed write");
+    errno = 0;
     out_.write(bytes.data(), std::streamsize(bytes.size()));
-    if (!out_) throw McapError(path_ + ": write failed at offset " + std::to_string(offset_));
+    if (!out_) {
+        failed_ = true;
+        throw McapError(fmt::format("{}: write failed at offset {}: {}", path_, offset_,
+                                    errno ? std::strerror(errno) : "stream error"));
+    }
     crc_ = crc32Of(crc_, bytes.data(), bytes.size());
     if (inSummary_) summaryCrc_ = crc32Of(summaryCrc_, bytes.data(), bytes.size());
     offset_ += bytes.size();
+    if (!inSummary_) clean_.push_back(Clean{offset_, crc_, flushedMessages_});
+}
+
+uint64_t Writer::salvage()
+{
+    closed_ = true;
+    out_.close();  // what is left in its buffer may not reach the disk: the file's size says what did
+    struct stat st{};
+    if (::stat(path_.c_str(), &st) != 0) throw McapError(path_ + ": " + std::strerror(errno));
+    const uint64_t onDisk = uint64_t(st.st_size);
+    const int fd = ::open(path_.c_str(), O_WRONLY);
+    if (fd < 0) throw McapError(path_ + ": cannot reopen to end it: " + std::strerror(errno));
+    // The latest cut first; an earlier one frees more room when the tail does not fit.
+    for (auto it = clean_.rbegin(); it != clean_.rend(); ++it) {
+        if (it->offset > onDisk || ::ftruncate(fd, off_t(it->offset)) != 0) continue;
+        Out de;
+        de.le<uint32_t>(it->crc);
+        Out f;  // spec, "Footer": no summary section, no summary CRC
+        f.le<uint64_t>(0);
+        f.le<uint64_t>(0);
+        f.le<uint32_t>(0);
+        const std::string tail = record(kDataEnd, de.b) + record(kFooter, f.b) + kMagic;
+        if (::pwrite(fd, tail.data(), tail.size(), off_t(it->offset)) == ssize_t(tail.size()) && ::fsync(fd) == 0) {
+            ::close(fd);
+            return it->messages;
+        }
+    }
+    ::close(fd);
+    throw McapError(path_ + ": cannot end the file even after its header: " + std::strerror(errno));
 }
 
 uint16_t Writer::addSchema(const std::string& name, const std::string& encoding, const std::string& data)
@@ -161,6 +201,7 @@ void Writer::write(uint16_t channelId, uint32_t sequence, uint64_t logTime, uint
     if (stats_.messageCount == 0 || logTime > stats_.messageEndTime) stats_.messageEndTime = logTime;
     ++stats_.messageCount;
     ++stats_.channelMessageCounts[channelId];
+    ++chunkMessages_;
     if (chunk_.size() >= options_.chunkSize) flushChunk();
 }
 
@@ -182,6 +223,9 @@ void Writer::flushChunk()
     std::string head = record(kChunk, c.b + chunk_);
     ci.length = head.size();
     put(head);
+    flushedMessages_ += chunkMessages_;
+    chunkMessages_ = 0;
+    clean_.back().messages = flushedMessages_;
     const uint64_t indexStart = offset_;
     for (const auto& [channel, entries] : chunkIndex_) { // spec, "Message Index": one per channel, after the chunk
         ci.indexOffsets[channel] = offset_;
@@ -201,7 +245,7 @@ void Writer::flushChunk()
 
 void Writer::close()
 {
-    if (closed_) return;
+    if (closed_ || failed_) return;
     closed_ = true;
     flushChunk();
     Out de;

@@ -79,7 +79,14 @@ class Writer
     void write(uint16_t channelId, uint32_t sequence, uint64_t logTime, uint64_t publishTime, const uint8_t* data,
                size_t size);
     // The last chunk, the summary and the footer; the file is complete afterwards. Idempotent.
+    // Nothing after a failed write (see salvage()).
     void close();
+    // After a failed write (disk full, file size limit; the McapError says which): cuts the file
+    // back to the last record that reached the disk whole and ends it there (Data End, then a Footer
+    // without summary), so that it reads up to that point. Returns the messages it holds. Throws
+    // McapError when not even that can be written.
+    uint64_t salvage();
+    bool failed() const { return failed_; }
 
     const Statistics& statistics() const { return stats_; }
 
@@ -108,6 +115,16 @@ class Writer
     uint64_t chunkStart_ = 0, chunkEnd_ = 0;
     std::map<uint16_t, std::vector<std::pair<uint64_t, uint64_t>>> chunkIndex_; // channel -> (log time, offset)
     std::vector<ChunkIndex> chunks_;
+    // Ends of the records written so far (every one a place the file can be cut), with the CRC up to there.
+    struct Clean
+    {
+        uint64_t offset = 0;
+        uint32_t crc = 0;
+        uint64_t messages = 0;  // in the chunks before it
+    };
+    std::vector<Clean> clean_;
+    uint64_t flushedMessages_ = 0, chunkMessages_ = 0;
+    bool failed_ = false;
 };
 
 struct FileSummary

@@ -1,0 +1,5 @@
+scenario: anchors
+components:
+  - &c {name: s, type: Source}
+  - <<: *c
+    name: t

@@ -1,0 +1,221 @@
+// DDS Security (issue 9): two scenarios run with `smx run --secure`, with the identities and signed
+// documents config/security/smx-security.sh makes from them. A participant without a certificate sees
+// none of their topics; one with a certificate but no permission for a topic can neither read nor
+// write it; the permitted ones work, and the monitor works with its identity.
+#include "process.h"
+
+#include <smx/dds.h>
+#include <smx/msg/types.h>
+
+#include <nlohmann/json.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+
+#include <atomic>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <set>
+#include <thread>
+
+using namespace std::chrono_literals;
+using smx::testing::Child;
+
+namespace {
+
+const std::string kScript = SMX_SOURCE_DIR "/config/security/smx-security.sh";
+
+// The security directory of a scenario, made once per run of the tests.
+std::string securityFor(const std::string& scenario, const std::string& name)
+{
+    const std::string dir = "/tmp/smx_it_security_" + std::to_string(::getpid()) + "_" + name;
+    std::filesystem::remove_all(dir);
+    auto r = smx::testing::runCommand({"/usr/bin/env", "SMX=" SMX_BIN, kScript, scenario, dir, "--identity", "stranger"}, 60s);
+    INFO(r.out);
+    REQUIRE(r.exitCode == 0);
+    return dir;
+}
+
+// `smx monitor --once --json` as `identity` (empty: no security at all).
+nlohmann::json monitorAs(const std::string& dir, const std::string& identity, int domain, int* exitCode = nullptr)
+{
+    std::vector<std::string> args = {"/usr/bin/env"};
+    if (!identity.empty()) args.insert(args.end(), {"SMX_SECURITY=" + dir, "SMX_IDENTITY=" + identity});
+    args.insert(args.end(), {SMX_BIN, "monitor", "--once", "--json", "--domain", std::to_string(domain)});
+    auto r = smx::testing::runCommand(args, 30s);
+    if (exitCode) *exitCode = r.exitCode;
+    if (r.exitCode != 0) return nlohmann::json::object();
+    return nlohmann::json::parse(r.out, nullptr, false);
+}
+
+// Every topic and participant a plain (unsecured) participant discovers on the domain.
+class Spy : public eprosima::fastdds::dds::DomainParticipantListener
+{
+  public:
+    void on_publisher_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::WriterDiscoveryInfo&& info) override
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        topics_.insert(info.info.topicName().to_string());
+    }
+    void on_subscriber_discovery(eprosima::fastdds::dds::DomainParticipant*,
+                                 eprosima::fastrtps::rtps::ReaderDiscoveryInfo&& info) override
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        topics_.insert(info.info.topicName().to_string());
+    }
+    std::set<std::string> topics()
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        return topics_;
+    }
+
+  private:
+    std::mutex mutex_;
+    std::set<std::string> topics_;
+};
+
+// Sets the security environment of this process for one scope (participants made in it use it).
+struct AsIdentity
+{
+    AsIdentity(const std::string& dir, const std::string& identity)
+    {
+        setenv("SMX_SECURITY", dir.c_str(), 1);
+        setenv("SMX_IDENTITY", identity.c_str(), 1);
+    }
+    ~AsIdentity()
+    {
+        unsetenv("SMX_SECURITY");
+        unsetenv("SMX_IDENTITY");
+    }
+};
+
+// What a participant of this process discovers and gets in `seconds`, as a spy without security.
+std::set<std::string> spyTopics(int domain, std::chrono::seconds seconds)
+{
+    Spy spy;
+    smx::dds::Participant p(domain, smx::dds::kParticipantProfile, &spy,
+                            eprosima::fastdds::dds::StatusMask::none());
+    std::this_thread::sleep_for(seconds);
+    return spy.topics();
+}
+
+bool canCreateReader(int domain, const std::string& topic, const smx::msg::MessageType& type)
+{
+    smx::dds::Participant p(domain);
+    try {
+        p.createReader(topic, type);
+        return true;
+    } catch (const std::runtime_error&) {
+        return false;
+    }
+}
+
+bool canCreateWriter(int domain, const std::string& topic, const smx::msg::MessageType& type)
+{
+    smx::dds::Participant p(domain);
+    try {
+        p.createWriter(topic, type);
+        return true;
+    } catch (const std::runtime_error&) {
+        return false;
+    }
+}
+
+}  // namespace
+
+TEST_CASE("secure ticker_relay: strangers see and touch nothing; the flow and the monitor work")
+{
+    if (std::system("command -v openssl > /dev/null") != 0) {
+        WARN("skipped: openssl is not installed (tools/setup.sh installs it)");
+        return;
+    }
+    const std::string scenario = SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml";
+    const std::string dir = securityFor(scenario, "ticker_relay");
+    for (const char* id : {"ticker", "relay", "sink", "monitor", "stranger"})
+        CHECK(std::filesystem::exists(dir + "/identities/" + id + "/permissions.p7s"));
+    const int domain = smx::testing::testDomain("security_ticker_relay");
+    Child run({SMX_BIN, "run", scenario, "--secure", dir, "--domain", std::to_string(domain)}, "/tmp/smx_it_security_run.log");
+
+    // The monitor identity sees all three, connected, with messages flowing through the relay.
+    nlohmann::json j;
+    bool flowing = false;
+    for (int attempt = 0; attempt < 30 && !flowing; ++attempt) {
+        j = monitorAs(dir, "monitor", domain);
+        flowing = j.contains("components") && j["components"].size() == 3;
+        for (const auto& c : j.value("components", nlohmann::json::array())) {
+            flowing = flowing && c["state"] == "connected";
+            for (const auto& p : c["ports"]) flowing = flowing && p["rate_hz"].get<double>() > 50;
+        }
+        if (!flowing) std::this_thread::sleep_for(500ms);
+    }
+    INFO(j.dump(2) << "\n" << run.log());
+    REQUIRE(flowing);
+
+    // Without a certificate: no smx topic is discovered, and the monitor sees nothing.
+    const std::set<std::string> seen = spyTopics(domain, 4s);
+    for (const std::string& t : seen) CHECK(t.rfind("smx/", 0) != 0);
+    CHECK(seen.count("/examples/ticks") == 0);
+    CHECK(seen.count("/examples/relayed") == 0);
+    int plainExit = 0;
+    monitorAs("", "", domain, &plainExit);
+    CHECK(plainExit == 1);  // nothing on the domain for it
+
+    // A valid certificate without permissions: neither reads nor writes a topic of the scenario, nor
+    // the monitor's.
+    {
+        AsIdentity as(dir, "stranger");
+        CHECK_FALSE(canCreateReader(domain, "/examples/relayed", smx::msg::typeOf<smx::msg::Payload>()));
+        CHECK_FALSE(canCreateWriter(domain, "/examples/ticks", smx::msg::typeOf<smx::msg::Payload>()));
+        CHECK_FALSE(canCreateReader(domain, "smx/monitor/status", smx::msg::typeOf<smx::msg::ComponentStatus>()));
+        CHECK_FALSE(canCreateWriter(domain, "smx/control", smx::msg::typeOf<smx::msg::Control>()));
+    }
+    // The monitor may read the status but not the data, nor write it.
+    {
+        AsIdentity as(dir, "monitor");
+        CHECK(canCreateReader(domain, "smx/monitor/status", smx::msg::typeOf<smx::msg::ComponentStatus>()));
+        CHECK_FALSE(canCreateReader(domain, "/examples/relayed", smx::msg::typeOf<smx::msg::Payload>()));
+        CHECK_FALSE(canCreateWriter(domain, "/examples/ticks", smx::msg::typeOf<smx::msg::Payload>()));
+    }
+    run.signal(SIGINT);
+    REQUIRE(run.wait(15s));
+}
+
+TEST_CASE("secure main scenario: the deliverable's flow runs end to end with every host authenticated")
+{
+    if (std::system("command -v openssl > /dev/null") != 0) {
+        WARN("skipped: openssl is not installed (tools/setup.sh installs it)");
+        return;
+    }
+    const std::string scenario = SMX_SOURCE_SCENARIOS "/lccp_push_verification.yaml";
+    const std::string dir = securityFor(scenario, "main");
+    const int domain = smx::testing::testDomain("security_main");
+    const std::string out = dir + "/eval_out";
+    Child run({SMX_BIN, "run", scenario, "--secure", dir, "--domain", std::to_string(domain), "--set",
+               "evaluator.output_dir=" + out},
+              "/tmp/smx_it_security_main.log");
+    // The verifier pushes three times and is done; seen through the monitor identity.
+    bool done = false;
+    nlohmann::json j;
+    for (int attempt = 0; attempt < 90 && !done; ++attempt) {
+        j = monitorAs(dir, "monitor", domain);
+        for (const auto& c : j.value("components", nlohmann::json::array())) {
+            if (c["name"] != "verifier") continue;
+            done = c.contains("metrics") && c["metrics"].value("done", "") == "true";
+        }
+        if (!done) std::this_thread::sleep_for(500ms);
+    }
+    INFO(j.dump(2) << "\n" << run.log());
+    REQUIRE(done);
+    CHECK(std::filesystem::exists(out + "/report.json"));
+    // Nothing of it is visible without a certificate.
+    const std::set<std::string> seen = spyTopics(domain, 3s);
+    CHECK(seen.count("/camera/points") == 0);
+    CHECK(seen.count("/robot/push") == 0);
+    CHECK(seen.count("smx/monitor/status") == 0);
+    run.signal(SIGINT);
+    REQUIRE(run.wait(15s));
+}
