@@ -71,7 +71,7 @@ std::vector<std::pair<std::string, std::string>> securityProperties(const Securi
                                      " not found (make it with config/security/smx-security.sh <scenario> " + s.dir +
                                      ")");
         }
-        return "file:" + file;
+        return "file://" + file;
     };
     const std::string ca = need(s.dir + "/ca.pem");
     return {

@@ -137,6 +137,17 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing; the flow and th
     const std::string dir = securityFor(scenario, "ticker_relay");
     for (const char* id : {"ticker", "relay", "sink", "monitor", "stranger"})
         CHECK(std::filesystem::exists(dir + "/identities/" + id + "/permissions.p7s"));
+    // The spy itself works: without --secure it discovers the scenario's topics.
+    {
+        const int plain = smx::testing::testDomain("security_plain");
+        Child open({SMX_BIN, "run", scenario, "--domain", std::to_string(plain)}, "/tmp/smx_it_security_plain.log");
+        const std::set<std::string> seen = spyTopics(plain, 4s);
+        INFO(open.log());
+        CHECK(seen.count("/examples/ticks") == 1);
+        CHECK(seen.count("smx/monitor/status") == 1);
+        open.signal(SIGINT);
+        REQUIRE(open.wait(15s));
+    }
     const int domain = smx::testing::testDomain("security_ticker_relay");
     Child run({SMX_BIN, "run", scenario, "--secure", dir, "--domain", std::to_string(domain)}, "/tmp/smx_it_security_run.log");
 
