@@ -1,10 +1,12 @@
 # The deliverable's main data flow (its Fig. 1.1, dashed arrow): a simulated table top is
 # segmented by LCCP; the verifier pushes a segment, and what moved verifies, corrects and
-# extends it; the evaluator scores both against the simulator's ground truth.
+# extends it; the evaluator scores both against the simulator's ground truth. A host that crashes
+# is started again (restart: on-failure); the flow picks up where the restarted one rejoins.
 #   smx run scenarios/lccp_push_verification.yaml
 scenario: lccp_push_verification
 components:
   - name: simulator
+    restart: on-failure
     type: TabletopSimulator
     properties:
       scene: config/scenes/two_boxes.yaml
@@ -16,6 +18,7 @@ components:
       hand: /robot/hand
       push_result: /robot/push_result
   - name: segmenter
+    restart: on-failure
     type: LccpSegmenter
     properties:
       preset: P1
@@ -25,6 +28,7 @@ components:
       labels: /perception/lccp/labels
       segments: /perception/lccp/segments
   - name: verifier
+    restart: on-failure
     type: PushVerifier
     inputs:
       cloud: /camera/points
@@ -35,6 +39,7 @@ components:
       hypotheses: /perception/push/hypotheses
       verified: /perception/push/verified
   - name: evaluator
+    restart: on-failure
     type: SegmentationEvaluator
     properties:
       output_dir: eval_out

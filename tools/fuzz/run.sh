@@ -12,9 +12,12 @@ targets=("$@")
 [ ${#targets[@]} -gt 0 ] || targets=(scenario validate)
 command -v clang++ >/dev/null || { echo "fuzz: clang++ not found (apt-get install clang)"; exit 2; }
 
+# SMX_FUZZ_NO_BUILD=1: use the targets as built (two runs side by side, one per core).
+if [ -z "${SMX_FUZZ_NO_BUILD:-}" ]; then
 cmake -S . -B build-fuzz -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=clang \
   -DCMAKE_CXX_COMPILER=clang++ -DSMX_FUZZ=ON -DSMX_BUILD_TESTS=OFF > build-fuzz.log 2>&1 || { tail -30 build-fuzz.log; exit 1; }
 cmake --build build-fuzz -j2 --target "${targets[@]/#/smx_fuzz_}" >> build-fuzz.log 2>&1 || { tail -40 build-fuzz.log; exit 1; }
+fi
 
 status=0
 for t in "${targets[@]}"; do

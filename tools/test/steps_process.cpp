@@ -4,7 +4,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <csignal>
+#include <map>
+#include <random>
+#include <set>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -186,6 +190,80 @@ Outcome runKill(Context& ctx, const Opts& o, Clock::time_point deadline)
     return {true, fmt::format("host '{}' pid {}", host, pid), ""};
 }
 
+// ---- chaos --------------------------------------------------------------------------------------
+
+void checkChaos(const Opts& o, Vars&)
+{
+    if (o.strings("processes").empty()) o.fail("processes", "expected the process groups to kill from: [a, b, ...]");
+    const double every = o.num("every", 3), length = o.num("for", 60);
+    if (every <= 0) o.fail("every", "must be positive (s between kills)");
+    if (length <= 0) o.fail("for", "must be positive (s of chaos)");
+    if (o.num("timeout", 10) <= length) o.fail("timeout", fmt::format("must exceed `for` ({:g} s)", length));
+    if (!signalNumber(o.str("signal", "KILL"))) o.fail("signal", "unknown signal (KILL, TERM, INT, ...)");
+    o.num("seed", 1);
+}
+
+std::string labelChaos(const Opts& o)
+{
+    return fmt::format("chaos: SIG{} to one of {} every {:g} s for {:g} s", o.str("signal", "KILL"),
+                       joined(o.strings("processes")), o.num("every", 3), o.num("for", 60));
+}
+
+// Every `every` s (0.5 to 1.5 times, at random) a random one of the process groups gets the signal:
+// its host's pid from the latest ComponentStatus, once that is a pid not hit before (a restarted
+// host); a group still restarting is passed over for that tick.
+Outcome runChaos(Context& ctx, const Opts& o, Clock::time_point deadline)
+{
+    const std::vector<std::string> groups = o.strings("processes");
+    const double every = o.num("every", 3);
+    const int sig = signalNumber(o.str("signal", "KILL"));
+    std::mt19937 rng(uint32_t(o.num("seed", 1)));
+    std::uniform_real_distribution<double> jitter(0.5, 1.5);
+    std::uniform_int_distribution<size_t> pick(0, groups.size() - 1);
+    const auto end = std::min(deadline, Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                                           std::chrono::duration<double>(o.num("for", 60))));
+    std::set<int32_t> hit;
+    std::map<std::string, int> kills;
+    int skipped = 0;
+    std::string order;
+    auto next = Clock::now();
+    while (true) {
+        next += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(every * jitter(rng)));
+        if (next >= end) break;
+        std::this_thread::sleep_until(next);
+        const std::string group = groups[pick(rng)];
+        int32_t pid = 0;
+        ctx.status.waitFor(
+            [&](const StatusWatcher::Statuses& all) {
+                for (const auto& [name, st] : all) {
+                    if (st.process() == group && st.pid() > 0 && st.state() != "exited" && !hit.count(st.pid())) {
+                        pid = st.pid();
+                        return true;
+                    }
+                }
+                return false;
+            },
+            std::chrono::milliseconds(0));
+        if (pid == 0 || ::kill(pid, sig) != 0) {
+            ++skipped;  // not back yet from the last kill
+            continue;
+        }
+        hit.insert(pid);
+        ++kills[group];
+        order += (order.empty() ? "" : " ") + group;
+    }
+    std::this_thread::sleep_until(end);
+    int total = 0;
+    std::string per;
+    for (const auto& [g, n] : kills) {
+        total += n;
+        per += fmt::format("{}{} {}", per.empty() ? "" : ", ", g, n);
+    }
+    if (o.has("as")) ctx.vars.results[o.str("as")] = {{"kills", std::to_string(total)}, {"skipped", std::to_string(skipped)}};
+    if (total == 0) return {false, "", "no host was found to kill"};
+    return {true, fmt::format("{} kills ({}), {} ticks passed over (a host restarting); order: {}", total, per, skipped, order), ""};
+}
+
 // ---- record --------------------------------------------------------------------------------------
 
 void checkRecord(const Opts& o, Vars& vars)
@@ -330,6 +408,7 @@ std::vector<StepKind> processSteps()
     return {
         {"launch", {"scenario", "set", "processes", "name", "cwd", "env"}, 10, checkLaunch, labelLaunch, runLaunch},
         {"kill", {"process", "component", "signal"}, 10, checkKill, labelKill, runKill},
+        {"chaos", {"processes", "every", "for", "signal", "seed"}, 10, checkChaos, labelChaos, runChaos},
         {"record", {"output", "topics", "all", "name"}, 10, checkRecord, labelRecord, runRecord},
         {"stop", {"name", "expect_exit"}, 10, checkStop, labelStop, runStop},
         {"run", {"command", "expect_exit", "stdout", "cwd"}, 30, checkRun, labelRun, runRun},

@@ -5,7 +5,27 @@
 #include <smx/msg/summary.h>
 #include <smx/msg/validate.h>
 
+#include <fastcdr/exceptions/Exception.h>
+#include <fastdds/rtps/common/SerializedPayload.h>
+
 namespace smx::msg {
+
+// The generated deserialize() catches only Fast CDR's NotEnoughMemoryException; any other (a bool
+// byte that is not 0 or 1: BadParamException) would escape into the reader's take() and end the
+// process. A sample that does not deserialize is refused instead (found by tests/fuzz/fuzz_validate).
+template <class PubSub>
+class GuardedPubSub : public PubSub
+{
+  public:
+    bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override
+    {
+        try {
+            return PubSub::deserialize(payload, data);
+        } catch (const eprosima::fastcdr::exception::Exception&) {
+            return false;
+        }
+    }
+};
 
 template <class T, class PubSub>
 MessageType makeMessageType(const char* name)
@@ -13,7 +33,7 @@ MessageType makeMessageType(const char* name)
     MessageType t;
     t.name = name;
     t.makeTopicType = []() -> eprosima::fastdds::dds::TopicDataType* {
-        auto* type = new PubSub();
+        auto* type = new GuardedPubSub<PubSub>();
         type->auto_fill_type_object(true);
         type->auto_fill_type_information(true);
         return type;
