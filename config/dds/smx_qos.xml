@@ -105,6 +105,31 @@
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
 
+    <!-- Inputs of sensor streams that a consumer may take slower than they come (scenario
+         `qos: {cloud: smx_reader_sensor}`, like ROS 2's sensor-data QoS): only the 4 newest samples
+         wait, older ones are dropped (and counted from header sequence numbers), so memory stays
+         at 4 samples: 18 MB of VGA clouds instead of the 147 MB of smx_reader's 32. -->
+    <data_reader profile_name="smx_reader_sensor">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>4</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+        <data_sharing>
+          <kind>AUTOMATIC</kind>
+        </data_sharing>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
     <!-- Outputs of small messages whose readers must not lose any (.qos("smx_writer_deep")): a
          reliable writer keeps 1000 samples for repair, so a reader that acknowledges late still gets all. -->
     <data_writer profile_name="smx_writer_deep">

@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <algorithm>
 #include <atomic>
@@ -38,6 +39,18 @@ void loadQosProfiles()
         }
         msg::registerTypeObjects();
     });
+}
+
+bool hasProfile(const std::string& name, bool reader)
+{
+    loadQosProfiles();
+    namespace xml = eprosima::fastrtps::xmlparser;
+    if (reader) {
+        eprosima::fastrtps::SubscriberAttributes a;
+        return xml::XMLProfileManager::fillSubscriberAttributes(name, a, false) == xml::XMLP_ret::XML_OK;
+    }
+    eprosima::fastrtps::PublisherAttributes a;
+    return xml::XMLProfileManager::fillPublisherAttributes(name, a, false) == xml::XMLP_ret::XML_OK;
 }
 
 int resolveDomain(std::optional<int> cli, std::optional<int> scenario)

@@ -19,6 +19,13 @@ ComponentRunner::ComponentRunner(const ComponentConfig& config, const ComponentT
 
 ComponentRunner::~ComponentRunner() { stop(); }
 
+std::string ComponentRunner::profileOf(const PortSpec& spec, const char* fallback) const
+{
+    // The scenario's `qos:` first, then the port's declared profile, then smx's default.
+    if (auto it = config_.qos.find(spec.name); it != config_.qos.end()) return it->second;
+    return spec.qosProfile.empty() ? fallback : spec.qosProfile;
+}
+
 void ComponentRunner::createPorts()
 {
     for (const PortSpec& spec : type().manifest.inputs) {
@@ -35,12 +42,12 @@ void ComponentRunner::createPorts()
         };
         inputs_[spec.name] = std::make_unique<InputPort>(
             participant_, spec.name, config_.inputs.at(spec.name), *spec.type, spec.required, std::move(hooks),
-            spec.qosProfile.empty() ? dds::kReaderProfile : spec.qosProfile);
+            profileOf(spec, dds::kReaderProfile));
     }
     for (const PortSpec& spec : type().manifest.outputs) {
         outputs_[spec.name] = std::make_unique<OutputPort>(
             participant_, spec.name, config_.outputs.at(spec.name), *spec.type, config_.name,
-            spec.qosProfile.empty() ? dds::kWriterProfile : spec.qosProfile);
+            profileOf(spec, dds::kWriterProfile));
     }
 }
 

@@ -75,6 +75,7 @@ class ComponentRunner : public ComponentContext
 
   private:
     void createPorts();
+    std::string profileOf(const PortSpec& spec, const char* fallback) const;
     void updateConnection();
     bool allRequiredMatched() const;
     // Runs a hook or callback; an exception puts the component in `failed`.

@@ -1,5 +1,7 @@
 #include <smx/scenario.h>
 
+#include <smx/dds.h>
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -17,7 +19,7 @@ namespace fs = std::filesystem;
 
 const std::vector<std::string> kTopKeys = {"scenario", "domain", "include", "components"};
 const std::vector<std::string> kComponentKeys = {"name",   "type",    "process", "properties",
-                                                 "inputs", "outputs", "restart", "deadline"};
+                                                 "inputs", "outputs", "restart", "deadline", "qos"};
 
 std::string join(const std::vector<std::string>& items, const std::string& sep = ", ")
 {
@@ -163,6 +165,8 @@ class Loader
                      const std::map<std::string, Entry>& e);
     void setProperties(ComponentConfig& c, const Manifest& m, const YAML::Node& props, const std::string& key);
     void setPorts(ComponentConfig& c, const Manifest& m, const YAML::Node& ports, const std::string& key, bool input);
+    // `qos: {port: profile}`: a reader (input) or writer (output) profile of the QoS file per port.
+    void setQos(ComponentConfig& c, const Manifest& m, const YAML::Node& qos, const std::string& key);
     void useTopic(const std::string& topic, const PortSpec& port, const std::string& user, SourceLocation loc,
                   const std::string& key);
     ComponentConfig* findComponent(const std::string& name);
@@ -324,6 +328,7 @@ void Loader::loadComponent(const YAML::Node& node, const std::string& key)
     setProperties(c, *m, value("properties"), key);
     setPorts(c, *m, value("inputs"), key, true);
     setPorts(c, *m, value("outputs"), key, false);
+    setQos(c, *m, value("qos"), key);
     s_.components.push_back(std::move(c));
     keys_.push_back(key);
 }
@@ -418,6 +423,33 @@ void Loader::setPorts(ComponentConfig& c, const Manifest& m, const YAML::Node& p
         topics[port.name] = port.defaultTopic.empty() ? "/" + c.name + "/" + port.name : port.defaultTopic;
         useTopic(topics[port.name], port, c.name + "." + port.name, c.location, subKey(prefix, port.name));
     }
+}
+
+void Loader::setQos(ComponentConfig& c, const Manifest& m, const YAML::Node& qos, const std::string& key)
+{
+    const std::string prefix = key + ".qos";
+    forEachEntry(qos, prefix, [&](const std::string& k, const Entry& entry) {
+        const bool input = m.findInput(k) != nullptr;
+        if (!input && !m.findOutput(k)) {
+            std::vector<std::string> all = portNames(m.inputs);
+            for (const std::string& o : portNames(m.outputs)) all.push_back(o);
+            fail(entry.key, subKey(prefix, k),
+                 "unknown port '" + k + "' of " + m.type + " (ports: " + (all.empty() ? "none" : join(all)) + ")");
+        }
+        const std::string profile = scalar(entry, subKey(prefix, k), "a QoS profile name");
+        bool known = false;
+        try {
+            known = dds::hasProfile(profile, input);
+        } catch (const std::runtime_error& e) {
+            fail(entry.value, subKey(prefix, k), e.what());
+        }
+        if (!known) {
+            fail(entry.value, subKey(prefix, k),
+                 "no " + std::string(input ? "data_reader" : "data_writer") + " profile '" + profile + "' in " +
+                     dds::qosFile() + " (input ports take reader profiles, e.g. smx_reader_sensor)");
+        }
+        c.qos[k] = profile;
+    });
 }
 
 void Loader::useTopic(const std::string& topic, const PortSpec& port, const std::string& user, SourceLocation loc,

@@ -281,6 +281,26 @@ TEST_CASE("bad scenario files name file, line and key", "[scenario]")
                "topic 'examples/ticks' must start with '/'");
     checkError(bad("bad_topic_reserved.yaml"), data("bad_topic_reserved.yaml"), 5, "components[0].inputs.in",
                "is reserved");
+    checkError(bad("bad_qos_profile.yaml"), data("bad_qos_profile.yaml"), 5, "components[0].qos.in",
+               "no data_reader profile 'smx_writer' in");
+    checkError(bad("bad_qos_port.yaml"), data("bad_qos_port.yaml"), 6, "components[0].qos.input",
+               "unknown port 'input' of Relay (ports: in, out)");
+    checkError(bad("bad_deadline.yaml"), data("bad_deadline.yaml"), 5, "components[0].deadline",
+               "seconds a callback may run; 0: no watchdog");
+}
+
+TEST_CASE("deadline and qos: the watchdog's limit and a port's QoS profile", "[scenario]")
+{
+    Scenario s = load("good_deadline_qos.yaml");
+    REQUIRE(s.components.size() == 1);
+    CHECK(s.components[0].deadline == 0.5);
+    CHECK(s.components[0].qos.at("in") == "smx_reader_sensor");
+    CHECK(s.components[0].qos.at("out") == "smx_writer_deep");
+    Scenario d = load("good_ticker_relay.yaml");
+    for (const ComponentConfig& c : d.components) {
+        CHECK(c.deadline == ComponentConfig::kDefaultDeadline);
+        CHECK(c.qos.empty());
+    }
 }
 
 TEST_CASE("a topic used with two message types names both uses", "[scenario]")

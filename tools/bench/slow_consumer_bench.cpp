@@ -1,8 +1,10 @@
 // smx_bench_slow_consumer: a consumer that needs a second per cloud behind a 30 Hz stream of VGA
-// clouds (a TabletopSimulator in its own `smx host`). Its reader's history is bounded (KEEP_LAST, the
-// smx QoS), so the clouds it cannot take are dropped and counted; its resident memory must not grow.
-// The consumer's RSS is read from /proc every second over the run, beside a baseline run of the same
-// consumer keeping up (work_s 0). Reports; does not assert.
+// clouds (a TabletopSimulator in its own `smx host`). Its reader's history is bounded (KEEP_LAST), so
+// the clouds it cannot take are dropped and counted; its resident memory must not grow. Two slow
+// runs: with smx's default reader profile (smx_reader, 32 samples) and with the sensor profile the
+// scenario can give an input (qos: {in: smx_reader_sensor}, 4 samples). The consumer's RSS is read
+// from /proc every second, beside a baseline run of the same consumer keeping up (work_s 0, default
+// profile). Reports; does not assert.
 #include "bench_process.h"
 
 #include <CLI/CLI.hpp>
@@ -35,6 +37,7 @@ double rssMb(pid_t pid)
 
 struct Run
 {
+    std::string profile;
     double workS = 0, seconds = 0;
     double rssFirst = -1;          // at the first cloud received
     double rssAt10 = -1, rssEnd = -1, rssMax = 0;
@@ -59,9 +62,9 @@ bool lastReceived(const std::string& log, uint64_t& received, uint64_t& skipped)
     return found;
 }
 
-Run runOnce(const Options& o, double workS, double seconds, const std::string& dir)
+Run runOnce(const Options& o, double workS, double seconds, const std::string& profile, const std::string& dir)
 {
-    const std::string scenario = fmt::format("{}/slow_consumer_{}.yaml", dir, workS);
+    const std::string scenario = fmt::format("{}/slow_consumer_{}_{}.yaml", dir, workS, profile);
     {
         std::ofstream f(scenario);
         f << fmt::format(R"(scenario: slow_consumer_bench
@@ -74,10 +77,11 @@ components:
     type: BenchSlowConsumer
     properties: {{work_s: {}}}
     inputs: {{in: /bench/points}}
+    qos: {{in: {}}}
 )",
-                         o.rate, workS);
+                         o.rate, workS, profile);
     }
-    const std::string consumerLog = fmt::format("{}/consumer_{}.log", dir, workS);
+    const std::string consumerLog = fmt::format("{}/consumer_{}_{}.log", dir, workS, profile);
     auto consumer = spawn("consumer",
                           {SMX_BENCH_SMX_BINARY, "host", "--scenario", scenario, "--process", "consumer", "--domain",
                            std::to_string(o.domain)},
@@ -85,8 +89,9 @@ components:
     auto simulator = spawn("simulator",
                            {SMX_BENCH_SMX_BINARY, "host", "--scenario", scenario, "--process", "simulator", "--domain",
                             std::to_string(o.domain)},
-                           fmt::format("{}/simulator_{}.log", dir, workS), SIGTERM);
+                           fmt::format("{}/simulator_{}_{}.log", dir, workS, profile), SIGTERM);
     Run r;
+    r.profile = profile;
     r.workS = workS;
     r.seconds = seconds;
     // From the first cloud on.
@@ -134,45 +139,54 @@ int main(int argc, char** argv)
                              "BenchSlowConsumer ({:g} s a cloud) for {:.0f} s; baseline: the same consumer keeping up "
                              "(0 s a cloud) for {:.0f} s; domain {}; logs in {}\n",
                              o.rate, o.workS, o.seconds, o.baselineSeconds, o.domain, dir);
-    Run slow, base;
+    Run base;
+    std::vector<Run> slow;
     try {
         if (o.baselineSeconds > 0) {
-            std::cout << "running: baseline ...\n" << std::flush;
-            base = runOnce(o, 0.0, o.baselineSeconds, dir);
+            std::cout << "running: baseline (smx_reader) ...\n" << std::flush;
+            base = runOnce(o, 0.0, o.baselineSeconds, "smx_reader", dir);
         }
-        std::cout << "running: slow consumer ...\n" << std::flush;
-        slow = runOnce(o, o.workS, o.seconds, dir);
+        for (const char* profile : {"smx_reader", "smx_reader_sensor"}) {
+            std::cout << "running: slow consumer (" << profile << ") ...\n" << std::flush;
+            slow.push_back(runOnce(o, o.workS, o.seconds, profile, dir));
+        }
     } catch (const std::exception& e) {
         std::cerr << "smx_bench_slow_consumer: " << e.what() << "\nlogs in " << dir << "\n";
         return 1;
     }
     std::cout << "\n  consumer RSS (MB) over time, from its first cloud\n";
-    std::cout << fmt::format("  {:>8} {:>12} {:>12}\n", "s", "slow", "baseline");
-    for (size_t i = 0; i < slow.samples.size(); ++i) {
+    std::cout << fmt::format("  {:>8} {:>14} {:>18} {:>12}\n", "s", "slow (32)", "slow sensor (4)", "baseline");
+    for (size_t i = 0; i < slow[0].samples.size(); ++i) {
         const size_t s = i + 1;
-        if (!(s <= 5 || s % 10 == 0 || i + 1 == slow.samples.size())) continue;
+        if (!(s <= 5 || s % 10 == 0 || i + 1 == slow[0].samples.size())) continue;
         std::string b = i < base.samples.size() ? fmt::format("{:.1f}", base.samples[i].second) : "-";
-        std::cout << fmt::format("  {:>8} {:>12.1f} {:>12}\n", s, slow.samples[i].second, b);
+        std::string q = i < slow[1].samples.size() ? fmt::format("{:.1f}", slow[1].samples[i].second) : "-";
+        std::cout << fmt::format("  {:>8} {:>14.1f} {:>18} {:>12}\n", s, slow[0].samples[i].second, q, b);
     }
-    auto row = [](const char* what, const Run& r) {
-        return fmt::format("  {:<10} {:>7.0f} s {:>10.1f} {:>10.1f} {:>10.1f} {:>10.1f} {:>9} {:>9}\n", what, r.seconds,
+    auto row = [](const std::string& what, const Run& r) {
+        return fmt::format("  {:<26} {:>7.0f} s {:>10.1f} {:>10.1f} {:>10.1f} {:>10.1f} {:>9} {:>9}\n", what, r.seconds,
                            r.rssFirst, r.rssAt10, r.rssMax, r.rssEnd, r.received, r.skipped);
     };
-    std::cout << fmt::format("\n  {:<10} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9}\n", "run", "length", "RSS first",
-                             "RSS 10 s", "RSS max", "RSS end", "received", "skipped");
-    std::cout << row("slow", slow);
-    if (o.baselineSeconds > 0) std::cout << row("baseline", base);
-    const double growth = slow.rssEnd - slow.rssFirst, peakGrowth = slow.rssMax - slow.rssFirst;
-    std::cout << fmt::format("\n  slow consumer: end − first {:+.1f} MB, max − first {:+.1f} MB", growth, peakGrowth);
-    if (o.baselineSeconds > 0)
-        std::cout << fmt::format("; baseline end − first {:+.1f} MB; slow/baseline RSS at the end {:.2f}",
-                                 base.rssEnd - base.rssFirst, base.rssEnd > 0 ? slow.rssEnd / base.rssEnd : 0.0);
-    std::cout << fmt::format("\n  clouds the slow consumer skipped (dropped by its bounded history): {} of {}\n",
-                             slow.skipped, slow.skipped + slow.received);
+    std::cout << fmt::format("\n  {:<26} {:>9} {:>10} {:>10} {:>10} {:>10} {:>9} {:>9}\n", "run (reader profile)",
+                             "length", "RSS first", "RSS 10 s", "RSS max", "RSS end", "received", "skipped");
+    for (const Run& r : slow) std::cout << row("slow, " + r.profile, r);
+    if (o.baselineSeconds > 0) std::cout << row("baseline, " + base.profile, base);
+    std::cout << "\n";
+    for (const Run& r : slow) {
+        std::cout << fmt::format("  slow ({}): max − first {:+.1f} MB, end − 10 s {:+.1f} MB; skipped {} of {} clouds "
+                                 "(dropped by its bounded history)",
+                                 r.profile, r.rssMax - r.rssFirst, r.rssEnd - r.rssAt10, r.skipped, r.skipped + r.received);
+        if (o.baselineSeconds > 0 && base.rssEnd > 0)
+            std::cout << fmt::format("; RSS at the end {:.2f} × the baseline's", r.rssEnd / base.rssEnd);
+        std::cout << "\n";
+    }
     std::cout << "\nTargets\n";
-    std::cout << fmt::format("slow consumer ({:g} s a cloud) behind {:.0f} Hz VGA for {:.0f} s: RSS max − first {:+.1f} MB "
-                             "(target: within 50 MB) {}\n",
-                             o.workS, o.rate, o.seconds, peakGrowth, std::abs(peakGrowth) <= 50 ? "PASS" : "MISS");
+    for (const Run& r : slow) {
+        const double growth = r.rssMax - r.rssFirst;
+        std::cout << fmt::format("slow consumer ({:g} s a cloud, {}) behind {:.0f} Hz VGA for {:.0f} s: RSS max − first "
+                                 "{:+.1f} MB (target: within 50 MB) {}\n",
+                                 o.workS, r.profile, o.rate, o.seconds, growth, std::abs(growth) <= 50 ? "PASS" : "MISS");
+    }
     std::filesystem::remove_all(dir);
     return 0;
 }

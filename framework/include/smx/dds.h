@@ -40,6 +40,9 @@ inline constexpr const char* kControlReplyTopic = "smx/control/reply";
 const std::string& qosFile();
 void loadQosProfiles();
 
+// Whether the QoS file has a data_reader (input) or data_writer profile of that name.
+bool hasProfile(const std::string& name, bool reader);
+
 // --domain, else $SMX_DOMAIN, else the scenario's `domain:`, else 0.
 int resolveDomain(std::optional<int> cli, std::optional<int> scenario);
 

@@ -46,6 +46,7 @@ struct ComponentConfig
     std::map<std::string, PropertyValue> properties;  // every declared property, defaults filled in
     std::map<std::string, std::string> inputs;        // port -> topic, every declared input
     std::map<std::string, std::string> outputs;       // port -> topic, every declared output
+    std::map<std::string, std::string> qos;           // `qos:` port -> reader/writer profile of the QoS file
     RestartPolicy restart = RestartPolicy::Never;
     // `deadline:` s an input callback or timer may run before the component is reported `stalled`
     // (0: never).

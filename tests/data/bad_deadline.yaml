@@ -1,0 +1,5 @@
+scenario: bad_deadline
+components:
+  - name: relay
+    type: Relay
+    deadline: -1
