@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <regex>
 #include <sstream>
 
@@ -17,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kTopKeys = {"scenario", "domain", "include", "components"};
+const std::vector<std::string> kTopKeys = {"scenario", "domain", "include", "components", "hosts"};
 const std::vector<std::string> kComponentKeys = {"name",   "type",    "process", "properties",
                                                  "inputs", "outputs", "restart", "deadline", "qos"};
 
@@ -139,8 +140,11 @@ class Loader
     void loadTop(const std::string& path);
     void applyOverride(const std::string& entry);
     void checkRequired() const;
+    // `hosts:`, once every component is known: agent names and process groups that exist.
+    void checkHosts();
 
   private:
+    std::optional<Entry> hosts_;
     [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& message) const
     {
         throw ConfigError(locate(file_, n.Mark()), key, message);
@@ -270,6 +274,9 @@ void Loader::loadTopEntry(const std::string& key, const Entry& entry, bool top)
         }
     } else if (key == "include") {
         loadIncludes(entry);
+    } else if (key == "hosts") {
+        if (!top) fail(entry.key, key, "hosts: belongs in the top-level scenario, not in an included file");
+        hosts_ = entry;
     } else if (key == "components") {
         loadComponents(entry);
     } else {
@@ -452,6 +459,29 @@ void Loader::setQos(ComponentConfig& c, const Manifest& m, const YAML::Node& qos
     });
 }
 
+void Loader::checkHosts()
+{
+    if (!hosts_) return;
+    const std::string saved = file_;
+    file_ = s_.file;  // `hosts:` is always in the top-level file
+    const std::vector<std::string> groups = s_.processes();
+    forEachEntry(hosts_->value, "hosts", [&](const std::string& agent, const Entry& entry) {
+        if (!isIdentifier(agent)) fail(entry.key, "hosts." + agent, "invalid agent name (use [A-Za-z0-9_])");
+        if (!entry.value.IsSequence()) fail(entry.at(), "hosts." + agent, "expected a list of process groups");
+        for (size_t i = 0; i < entry.value.size(); ++i) {
+            const YAML::Node& g = entry.value[i];
+            const std::string key = "hosts." + agent + "[" + std::to_string(i) + "]";
+            if (!g.IsScalar()) fail(g, key, "expected a process group name");
+            const std::string group = g.Scalar();
+            if (std::find(groups.begin(), groups.end(), group) == groups.end())
+                fail(g, key, "no process group '" + group + "' (groups: " + join(groups) + ")");
+            auto [it, inserted] = s_.hostOf.emplace(group, agent);
+            if (!inserted) fail(g, key, "process group '" + group + "' is already on host '" + it->second + "'");
+        }
+    });
+    file_ = saved;
+}
+
 void Loader::useTopic(const std::string& topic, const PortSpec& port, const std::string& user, SourceLocation loc,
                       const std::string& key)
 {
@@ -567,6 +597,7 @@ Scenario loadScenario(const std::string& path, const TypeCatalog& catalog, const
     loader.loadTop(path);
     for (const auto& entry : overrides) loader.applyOverride(entry);
     loader.checkRequired();
+    loader.checkHosts();
     return s;
 }
 

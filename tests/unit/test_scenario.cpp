@@ -276,7 +276,7 @@ TEST_CASE("bad scenario files name file, line and key", "[scenario]")
     checkError(bad("bad_unknown_key.yaml"), data("bad_unknown_key.yaml"), 5, "components[0].propertes",
                "unknown key 'propertes'");
     checkError(bad("bad_unknown_top_key.yaml"), data("bad_unknown_top_key.yaml"), 2, "domian",
-               "unknown key 'domian' (expected one of: scenario, domain, include, components)");
+               "unknown key 'domian' (expected one of: scenario, domain, include, components, hosts)");
     checkError(bad("bad_topic_name.yaml"), data("bad_topic_name.yaml"), 6, "components[0].outputs.out",
                "topic 'examples/ticks' must start with '/'");
     checkError(bad("bad_topic_reserved.yaml"), data("bad_topic_reserved.yaml"), 5, "components[0].inputs.in",

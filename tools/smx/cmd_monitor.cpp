@@ -39,9 +39,12 @@ double ageSeconds(const msg::ComponentStatus& s)
     return double(msg::nowNs() - s.header().stamp_ns()) * 1e-9;
 }
 
+// A component whose host stopped publishing (a link down, a machine gone) shows disconnected, with
+// what it last said; one that exited says so itself.
 std::string stateOf(const msg::ComponentStatus& s, const MonitorOptions& o)
 {
-    return ageSeconds(s) > o.stale ? s.state() + " (stale " + fmt::format("{:.0f} s", ageSeconds(s)) + ")" : s.state();
+    if (ageSeconds(s) <= o.stale || s.state() == "exited") return s.state();
+    return fmt::format("disconnected (no status for {:.0f} s; last {})", ageSeconds(s), s.state());
 }
 
 std::string megabytes(uint64_t bytes)
@@ -70,6 +73,7 @@ nlohmann::json toJson(const msg::ComponentStatus& s, const MonitorOptions& o)
     j["pid"] = s.pid();
     j["state"] = s.state();
     j["stale"] = ageSeconds(s) > o.stale;
+    j["shown_state"] = ageSeconds(s) > o.stale && s.state() != "exited" ? "disconnected" : s.state();
     j["age_s"] = ageSeconds(s);
     j["build_id"] = s.build_id();
     j["previous_build_id"] = s.previous_build_id();
@@ -92,7 +96,8 @@ nlohmann::json toJson(const msg::ComponentStatus& s, const MonitorOptions& o)
                               {"count", p.count()},
                               {"rate_hz", p.rate_hz()},
                               {"latency_ms", p.latency_ms()},
-                              {"drops", p.drops()}});
+                              {"drops", p.drops()},
+                              {"invalid", p.invalid()}});
     }
     return j;
 }

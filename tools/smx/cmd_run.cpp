@@ -1,6 +1,8 @@
 // smx run: validates a scenario, starts one `smx host` per process group, shows the components'
 // states, restarts hosts per their restart policy, and stops everything in reverse order.
 #include "common.h"
+#include "control_client.h"
+#include "host_processes.h"
 
 #include <smx/dds.h>
 #include <smx/status_watcher.h>
@@ -25,17 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-struct HostProcess
-{
-    std::string group;
-    RestartPolicy restart = RestartPolicy::Never;
-    pid_t pid = -1;
-    int restarts = 0;
-    Clock::time_point started;
-    Clock::time_point restartAt;  // pending restart when pid < 0 and restartPending
-    bool restartPending = false;
-};
-
 struct RunOptions
 {
     std::string file;
@@ -44,23 +35,6 @@ struct RunOptions
     std::vector<std::string> processes;  // --processes: only these groups (empty: all)
     std::string secure;                  // --secure DIR: DDS Security with the files made for the scenario
 };
-
-// The strictest policy among the group's components.
-RestartPolicy groupPolicy(const Scenario& s, const std::string& group)
-{
-    RestartPolicy p = RestartPolicy::Never;
-    for (const ComponentConfig* c : s.componentsIn(group)) {
-        if (c->restart == RestartPolicy::Always) return RestartPolicy::Always;
-        if (c->restart == RestartPolicy::OnFailure) p = RestartPolicy::OnFailure;
-    }
-    return p;
-}
-
-std::string describeExit(int status)
-{
-    if (WIFSIGNALED(status)) return fmt::format("killed by signal {} ({})", WTERMSIG(status), strsignal(WTERMSIG(status)));
-    return fmt::format("exited with status {}", WEXITSTATUS(status));
-}
 
 class Supervisor
 {
@@ -77,12 +51,11 @@ class Supervisor
     int run();
 
   private:
-    void spawn(HostProcess& h);
-    void reap();
-    void restartDue();
-    void stopAll();
+    // Process groups on another host (`hosts:`): started and stopped by that host's `smx agent`.
+    bool startRemote(dds::Participant& participant);
+    void stopRemote(dds::Participant& participant);
+    void stopAll(dds::Participant& participant);
     void printStatus(const msg::ComponentStatus& st);
-    bool anyAlive() const;
     void say(const std::string& line)
     {
         std::lock_guard<std::mutex> lock(printMutex_);
@@ -94,107 +67,77 @@ class Supervisor
     int domain_;
     std::vector<std::string> groups_;   // the process groups run (--processes, else all)
     std::set<std::string> components_;  // their components
-    std::vector<HostProcess> hosts_;
     std::mutex printMutex_;
+    HostProcesses local_{[this](const std::string& line) { say(line); }};
+    std::vector<std::string> remote_;   // groups started through agents, in order
     std::map<std::string, std::pair<std::string, int32_t>> shown_;  // component -> (state, pid)
     Clock::time_point start_ = Clock::now();
     bool allConnectedSaid_ = false;
 };
 
-void Supervisor::spawn(HostProcess& h)
+bool Supervisor::startRemote(dds::Participant& participant)
 {
-    std::vector<std::string> args = {"/proc/self/exe", "host", "--scenario", options_.file, "--process", h.group,
-                                     "--domain", std::to_string(domain_)};
-    for (const std::string& o : options_.overrides) args.insert(args.end(), {"--set", o});
-    for (const std::string& lib : librariesOf(scenario_)) args.insert(args.end(), {"--plugin", lib});
-    std::cout.flush();
-    pid_t pid = fork();
-    if (pid < 0) throw std::runtime_error(std::string("fork: ") + strerror(errno));
-    if (pid == 0) {
-        // Own process group: a terminal's Ctrl-C reaches only `smx run`, which stops hosts in order.
-        setpgid(0, 0);
-        prctl(PR_SET_PDEATHSIG, SIGTERM);
-        sigset_t none;
-        sigemptyset(&none);
-        sigprocmask(SIG_SETMASK, &none, nullptr);
-        // Each host proves the identity of its process group (config/security/smx-security.sh).
-        if (std::getenv("SMX_SECURITY")) setenv("SMX_IDENTITY", h.group.c_str(), 1);
-        std::vector<char*> argv;
-        for (std::string& a : args) argv.push_back(a.data());
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
-    }
-    h.pid = pid;
-    h.started = Clock::now();
-    h.restartPending = false;
-    std::string names;
-    for (const ComponentConfig* c : scenario_.componentsIn(h.group)) names += (names.empty() ? "" : ", ") + c->name;
-    say(fmt::format("started host '{}' (pid {}): {}", h.group, pid, names));
-}
-
-bool Supervisor::anyAlive() const
-{
-    for (const HostProcess& h : hosts_) {
-        if (h.pid > 0 || h.restartPending) return true;
-    }
-    return false;
-}
-
-void Supervisor::reap()
-{
-    for (HostProcess& h : hosts_) {
-        if (h.pid <= 0) continue;
-        int status = 0;
-        if (waitpid(h.pid, &status, WNOHANG) != h.pid) continue;
-        bool failed = !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
-        std::string what = fmt::format("host '{}' (pid {}) {}", h.group, h.pid, describeExit(status));
-        h.pid = -1;
-        bool restart = h.restart == RestartPolicy::Always || (h.restart == RestartPolicy::OnFailure && failed);
-        if (!restart) {
-            say(what + fmt::format("; not restarted (restart: {})", toString(h.restart)));
-            continue;
+    std::error_code ec;
+    const std::string file = std::filesystem::absolute(options_.file, ec).string();
+    const std::string cwd = std::filesystem::current_path(ec).string();
+    for (const std::string& g : groups_) {
+        auto host = scenario_.hostOf.find(g);
+        if (host == scenario_.hostOf.end()) continue;
+        msg::Control c;
+        c.target("agent/" + host->second);
+        c.command("start");
+        auto arg = [&](const std::string& k, const std::string& v) {
+            msg::KeyValue kv;
+            kv.key(k);
+            kv.value(v);
+            c.args().push_back(kv);
+        };
+        arg("scenario", file);
+        arg("process", g);
+        arg("domain", std::to_string(domain_));
+        arg("restart", toString(groupPolicy(scenario_, g)));
+        arg("cwd", cwd);
+        for (const std::string& o : options_.overrides) arg("set", o);
+        for (const std::string& lib : librariesOf(scenario_)) arg("plugin", lib);
+        const std::optional<msg::ControlReply> reply = controlRequest(participant, c, 15.0);
+        if (!reply) {
+            say(fmt::format("host '{}' (process group '{}'): no `smx agent --name {}` answered on domain {} in 15 s",
+                            host->second, g, host->second, domain_));
+            return false;
         }
-        // Backoff 0.5 s, 1 s, 2 s ... 8 s; a host that ran 10 s or more starts again from 0.5 s.
-        if (Clock::now() - h.started > std::chrono::seconds(10)) h.restarts = 0;
-        double delay = std::min(8.0, 0.5 * double(1 << std::min(h.restarts, 4)));
-        ++h.restarts;
-        h.restartPending = true;
-        h.restartAt = Clock::now() + std::chrono::milliseconds(int(delay * 1000));
-        say(what + fmt::format("; restarting in {:.1f} s (restart {})", delay, h.restarts));
+        if (!reply->ok()) {
+            say(fmt::format("host '{}' refused process group '{}': {}", host->second, g, reply->message()));
+            return false;
+        }
+        remote_.push_back(g);
+        say(fmt::format("host '{}': {}", host->second, reply->message()));
     }
+    return true;
 }
 
-void Supervisor::restartDue()
+void Supervisor::stopRemote(dds::Participant& participant)
 {
-    for (HostProcess& h : hosts_) {
-        if (h.restartPending && Clock::now() >= h.restartAt) spawn(h);
+    for (auto it = remote_.rbegin(); it != remote_.rend(); ++it) {
+        const std::string& host = scenario_.hostOf.at(*it);
+        msg::Control c;
+        c.target("agent/" + host);
+        c.command("stop");
+        msg::KeyValue kv;
+        kv.key("process");
+        kv.value(*it);
+        c.args().push_back(kv);
+        const std::optional<msg::ControlReply> reply = controlRequest(participant, c, 5.0);
+        say(reply ? fmt::format("host '{}': {}", host, reply->message())
+                  : fmt::format("host '{}': no answer to stopping process group '{}' (the link is down?)", host, *it));
     }
+    remote_.clear();
 }
 
-void Supervisor::stopAll()
+void Supervisor::stopAll(dds::Participant& participant)
 {
-    auto t0 = Clock::now();
-    for (auto it = hosts_.rbegin(); it != hosts_.rend(); ++it) {
-        HostProcess& h = *it;
-        h.restartPending = false;
-        if (h.pid <= 0) continue;
-        kill(h.pid, SIGTERM);
-        int status = 0;
-        auto deadline = Clock::now() + std::chrono::milliseconds(1500);
-        pid_t r = 0;
-        while ((r = waitpid(h.pid, &status, WNOHANG)) == 0 && Clock::now() < deadline) {
-            std::this_thread::sleep_for(std::chrono::milliseconds(5));
-        }
-        if (r == 0) {
-            kill(h.pid, SIGKILL);
-            waitpid(h.pid, &status, 0);
-            say(fmt::format("host '{}' (pid {}) did not stop within 1.5 s; killed", h.group, h.pid));
-        } else {
-            say(fmt::format("host '{}' (pid {}) {}", h.group, h.pid, describeExit(status)));
-        }
-        h.pid = -1;
-    }
+    const auto t0 = Clock::now();
+    stopRemote(participant);
+    local_.stopAll();
     say(fmt::format("stopped in {:.2f} s", std::chrono::duration<double>(Clock::now() - t0).count()));
 }
 
@@ -226,12 +169,22 @@ int Supervisor::run()
     say(fmt::format("scenario '{}' ({}): {} components in {} processes, domain {}", scenario_.name, options_.file,
                     components_.size(), groups_.size(), domain_));
     for (const std::string& g : groups_) {
-        HostProcess h;
+        if (scenario_.hostOf.count(g)) continue;
+        HostSpec h;
         h.group = g;
+        h.scenario = options_.file;
+        h.overrides = options_.overrides;
+        h.plugins = librariesOf(scenario_);
+        h.domain = domain_;
         h.restart = groupPolicy(scenario_, g);
-        hosts_.push_back(h);
+        std::string names;
+        for (const ComponentConfig* c : scenario_.componentsIn(g)) names += (names.empty() ? "" : ", ") + c->name;
+        local_.start(std::move(h), names);
     }
-    for (HostProcess& h : hosts_) spawn(h);
+    if (!startRemote(participant)) {
+        stopAll(participant);
+        return kFailure;
+    }
 
     sigset_t stopSignals;
     sigemptyset(&stopSignals);
@@ -242,12 +195,11 @@ int Supervisor::run()
         int sig = sigtimedwait(&stopSignals, nullptr, &tick);
         if (sig == SIGINT || sig == SIGTERM) {
             say(fmt::format("stopping ({})", sig == SIGINT ? "SIGINT" : "SIGTERM"));
-            stopAll();
+            stopAll(participant);
             return kOk;
         }
-        reap();
-        restartDue();
-        if (!anyAlive()) {
+        local_.poll();
+        if (remote_.empty() && !local_.anyAlive()) {
             say("every host has exited");
             return kFailure;
         }

@@ -44,5 +44,6 @@ void execSibling(const std::string& name, const std::vector<std::string>& args, 
 void addSet(CLI::App* component, int& status); // smx component set
 void addSwap(CLI::App& app, int& status);
 void addSecurity(CLI::App& app, int& status);
+void addAgent(CLI::App& app, int& status);
 
 }  // namespace smx::cli

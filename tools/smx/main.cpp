@@ -25,6 +25,7 @@ int main(int argc, char** argv)
     smx::cli::addTest(app, status);
     smx::cli::addSwap(app, status);
     smx::cli::addSecurity(app, status);
+    smx::cli::addAgent(app, status);
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {

@@ -61,6 +61,9 @@ struct Scenario
     std::string file;             // the top-level file
     std::optional<int> domain;    // `domain:` key
     std::vector<ComponentConfig> components;  // in file order (includes first, where they stand)
+    // `hosts: {<agent>: [groups]}`: process groups started by the `smx agent` of that name (another
+    // machine, a network namespace); the others run where `smx run` runs. group -> agent.
+    std::map<std::string, std::string> hostOf;
 
     // Process groups in order of first appearance.
     std::vector<std::string> processes() const;
