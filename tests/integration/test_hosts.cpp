@@ -104,8 +104,8 @@ bool waitUntil(const std::function<bool()>& f, std::chrono::seconds timeout)
 
 TEST_CASE("the main scenario split over two network namespaces: end to end, a cut link shown, rejoined unrestarted")
 {
-    if (::geteuid() != 0) {
-        WARN("skipped: network namespaces need root");
+    if (::geteuid() != 0 || !std::filesystem::exists("/usr/sbin/ip")) {
+        WARN("skipped: network namespaces need root and iproute2 (tools/setup.sh installs it)");
         return;
     }
     Netns ns;
