@@ -127,7 +127,7 @@ bool canCreateWriter(int domain, const std::string& topic, const smx::msg::Messa
 
 }  // namespace
 
-TEST_CASE("secure ticker_relay: strangers see and touch nothing; the flow and the monitor work")
+TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and the monitor work")
 {
     if (std::system("command -v openssl > /dev/null") != 0) {
         WARN("skipped: openssl is not installed (tools/setup.sh installs it)");
