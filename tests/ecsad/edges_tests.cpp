@@ -119,7 +119,7 @@ TEST_CASE("edges: surface variation is zero on a plane and high on an edge")
     CHECK(m[220] > 0.01f);
 }
 
-TEST_CASE("edges: the forest's confidence is the number of trees voting edge; saved and loaded")
+TEST_CASE("edges: the forest's confidence is the number of trees voting edge, saved and loaded")
 {
     // Two features; edge when the first is above 0.5, the second is noise.
     std::mt19937 rng(2);

@@ -122,7 +122,7 @@ TEST_CASE("executor: corrections add up, and after max_corrections the grasp is 
     CHECK(e.message() == "collision 5 after 4 corrections: giving up");
 }
 
-TEST_CASE("executor: an unknown fingertip is taken as the one farthest ahead; an approach that ends short fails")
+TEST_CASE("executor: an unknown fingertip is taken as the one farthest ahead, an approach that ends short fails")
 {
     Executor e;
     e.start(at(0, 0, 0.1), at(0.1, 0, 0.1));

@@ -56,7 +56,7 @@ TEST_CASE("smx validate accepts the example scenario")
     CHECK(r.out.find("ok: scenario 'ticker_relay', 3 components in 3 processes") != std::string::npos);
 }
 
-TEST_CASE("smx component describe prints ports, properties and a snippet; unknown types list the known ones")
+TEST_CASE("smx component describe prints ports, properties and a snippet, unknown types list the known ones")
 {
     auto r = runCommand({SMX_BIN, "component", "describe", "Ticker"});
     CHECK(r.exitCode == 0);

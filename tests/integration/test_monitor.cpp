@@ -85,7 +85,7 @@ TEST_CASE("smx topic bw reports the serialized size received and what the publis
     REQUIRE(run.wait(10s));
 }
 
-TEST_CASE("smx component set changes a dynamic property from the next message on; bad requests change nothing")
+TEST_CASE("smx component set changes a dynamic property from the next message on, bad requests change nothing")
 {
     const int domain = smx::testing::testDomain("set");
     const std::string d = std::to_string(domain);
@@ -153,7 +153,7 @@ std::pair<uint32_t, uint32_t> pngSize(const std::string& file)
 }
 } // namespace
 
-TEST_CASE("smx view writes a streaming cloud's colours, depth and ground-truth labels as PNG; other types are refused")
+TEST_CASE("smx view writes a streaming cloud's colours, depth and ground-truth labels as PNG, other types are refused")
 {
     const int domain = smx::testing::testDomain("view");
     const std::string d = std::to_string(domain);

@@ -205,8 +205,9 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     const std::string dir = securityFor(scenario, "main");
     const int domain = smx::testing::testDomain("security_main");
     const std::string out = dir + "/eval_out";
-    Child run({SMX_BIN, "run", scenario, "--secure", dir, "--domain", std::to_string(domain), "--set",
-               "evaluator.output_dir=" + out},
+    // From the source tree: the scenario's scene file is relative to it.
+    Child run({"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir, "--domain",
+               std::to_string(domain), "--set", "evaluator.output_dir=" + out},
               "/tmp/smx_it_security_main.log");
     // The verifier pushes three times and is done; seen through the monitor identity.
     bool done = false;

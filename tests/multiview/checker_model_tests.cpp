@@ -59,7 +59,7 @@ TEST_CASE("checker: none on the table, or looked for in the wrong place, is not 
     CHECK(measureChecker(with.views[0].points, with.views[0].camera_pose, checkerPlacement(rig, 0)).found);
 }
 
-TEST_CASE("model: the forest, names and instances saved and loaded whole; bad files named")
+TEST_CASE("model: the forest, names and instances saved and loaded whole, bad files named")
 {
     const Rig rig = makeRig();
     RecognitionModel m;

@@ -38,7 +38,7 @@ TEST_CASE("dataset: 40 objects in pairs of the same shape and of the same colour
     CHECK(same_colour >= 8);
 }
 
-TEST_CASE("dataset: three cameras see the object and their checker; the lighting shows in the colours")
+TEST_CASE("dataset: three cameras see the object and their checker, the lighting shows in the colours")
 {
     const Rig rig = makeRig();
     const CatalogueObject& o = catalogue()[0];

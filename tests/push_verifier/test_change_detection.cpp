@@ -37,7 +37,7 @@ TEST_CASE("a camera shift of up to four pixels is compensated, not reported as c
     CHECK_FALSE(r.anything());
 }
 
-TEST_CASE("nothing moved: nothing changed; a colour change alone counts")
+TEST_CASE("nothing moved: nothing changed, a colour change alone counts")
 {
     const RgbdCloud scene = tableScene(40, 30, {{5, 5, 15, 15, 0.05f, 200, 30, 30}});
     CHECK_FALSE(detectChange(scene, scene).anything());
@@ -45,7 +45,7 @@ TEST_CASE("nothing moved: nothing changed; a colour change alone counts")
     CHECK(detectChange(scene, repainted).changedPointsBefore == 100);
 }
 
-TEST_CASE("a pixel that loses its measurement has changed; two missing ones have not")
+TEST_CASE("a pixel that loses its measurement has changed, two missing ones have not")
 {
     RgbdCloud before = tableScene(20, 20, {});
     RgbdCloud after = before;

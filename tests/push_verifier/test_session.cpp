@@ -35,7 +35,7 @@ SessionParams params()
 
 }  // namespace
 
-TEST_CASE("session: the table plane gives up and the push target; the box is pushed toward the centre")
+TEST_CASE("session: the table plane gives up and the push target, the box is pushed toward the centre")
 {
     const RgbdCloud c = tableScene(100, 60, texturedBox(20, 24));
     VerificationSession s(params());
@@ -108,7 +108,7 @@ TEST_CASE("session: two boxes moving together end up in one followed hypothesis 
     CHECK(s.tracked()->points.size() >= 100);
 }
 
-TEST_CASE("session: an object pushed out of view is not verified; the session ends in a defined state")
+TEST_CASE("session: an object pushed out of view is not verified, the session ends in a defined state")
 {
     VerificationSession s(params());
     const RgbdCloud c0 = tableScene(100, 60, texturedBox(80, 24));

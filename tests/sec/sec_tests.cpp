@@ -4,7 +4,7 @@
 
 using namespace smx::sec;
 
-TEST_CASE("SEC from strings and back; bad rows and relations are named")
+TEST_CASE("SEC from strings and back, bad rows and relations are named")
 {
     const Sec s = Sec::fromStrings({"NNTTN", "AANTT"}, {{3, 9}, {6, 9}});
     CHECK(s.rowCount() == 2);

@@ -79,7 +79,7 @@ TEST_CASE("threshold: only the values right of bin k* count for tau, not those i
     CHECK(t.tau != Approx(771.0 / 9));
 }
 
-TEST_CASE("threshold: degenerate matrices; one model is 100, two models 80 % alike give 100")
+TEST_CASE("threshold: degenerate matrices, one model is 100, two models 80 % alike give 100")
 {
     // Empty: the initial tau of Fig. 4 (c).
     CHECK(computeThreshold({}).tau == 100);

@@ -253,7 +253,7 @@ TEST_CASE("grasp: a fingertip that touches an object pushes it (physics)", "[gra
     CHECK_FALSE(r.report.success);
 }
 
-TEST_CASE("grasp: speed 0 stops the hand midway; a new command retreats and approaches again", "[grasp]")
+TEST_CASE("grasp: speed 0 stops the hand midway, a new command retreats and approaches again", "[grasp]")
 {
     const Scene scene = loadScene(scenePath("grasp_can"));
     World w(scene);

@@ -233,7 +233,7 @@ TEST_CASE("plugin: a frame on connect, a push, a PushResult and a new frame afte
     std::remove(file.c_str());
 }
 
-TEST_CASE("plugin: a grasp over DDS: images, hands in the camera frame, a successful GraspOutcome; an object "
+TEST_CASE("plugin: a grasp over DDS: images, hands in the camera frame, a successful GraspOutcome, an object "
           "motion gives images too",
           "[plugin][grasp]")
 {
@@ -246,7 +246,7 @@ TEST_CASE("plugin: a grasp over DDS: images, hands in the camera frame, a succes
     const std::string file = "/tmp/smx_simulator_test_" + std::to_string(getpid()) + "_g.yaml";
     std::ofstream(file) << "scenario: simulator_grasp_test\ncomponents:\n"
                            "  - name: sim\n    type: TabletopSimulator\n    process: p\n"
-                           "    properties: {scene: " SMX_SCENES_DIR "/grasp_can.yaml, real_time_factor: 4}\n"
+                           "    properties: {scene: " SMX_SCENES_DIR "/grasping/can.yaml, real_time_factor: 4}\n"
                            "    inputs: {grasp: /simg/grasp, object_motion: /simg/motion}\n"
                            "    outputs: {image: /simg/image, hand_camera: /simg/hand_camera, grasp_outcome: "
                            "/simg/outcome, ground_truth: /simg/truth}\n"

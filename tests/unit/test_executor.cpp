@@ -21,7 +21,7 @@ TEST_CASE("executor runs posted tasks in order on its own thread")
     for (int i = 0; i < 100; ++i) CHECK(order[i] == i);
 }
 
-TEST_CASE("executor timers fire repeatedly until cancelled; stop drops what is queued")
+TEST_CASE("executor timers fire repeatedly until cancelled, stop drops what is queued")
 {
     smx::Executor ex("unit");
     std::atomic<int> ticks{0};

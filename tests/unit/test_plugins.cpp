@@ -26,7 +26,7 @@ TEST_CASE("plugins on the path register their types with manifests and their lib
     CHECK(smx::loadPlugins({SMX_PLUGIN_BUILD_DIR}).empty());
 }
 
-TEST_CASE("a plugin file that cannot be loaded is reported by name; the others still load")
+TEST_CASE("a plugin file that cannot be loaded is reported by name, the others still load")
 {
     std::string dir = "/tmp/smx_unit_plugins_" + std::to_string(getpid());
     mkdir(dir.c_str(), 0755);
