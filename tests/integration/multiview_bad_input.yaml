@@ -1,7 +1,7 @@
 # Bad input to the multi-view recognition gives clear states, not a crash (issue 8): a view that does not
 # come is "missing" (with the topic and the timeout), a bare table "no object" in every view, a view without
-# a checker "no checker" (the calibrator saying why); a malformed view is counted and dropped by its
-# calibrator; a model file that is no model fails that recognizer, naming the property and the file, while
+# a checker "no checker" (the calibrator saying why); a malformed view is counted and dropped at its
+# calibrator's input (the framework's validation, kind "xyz size"); a model file that is no model fails that recognizer, naming the property and the file, while
 # the others go on.
 name: multiview_bad_input
 timeout: 150
@@ -40,5 +40,5 @@ steps:
       topic: /mvfault/camera0/raw
       type: CameraView
       data: {camera: camera0, shot: 999, width: 4, height: 2, xyz: [0, 0, 1], rgb: [1, 2, 3]}
-  - wait: {component: calibrate0, state: connected, where: {metrics.malformed: "1"}, timeout: 20}
+  - wait: {component: calibrate0, state: connected, where: {ports.view.invalid: 1, ports.view.invalid_kinds.xyz size: "1"}, timeout: 20}
   - expect: {watch: results, count: {ge: 4}, within: 40}
