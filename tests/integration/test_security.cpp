@@ -125,6 +125,17 @@ bool canCreateWriter(int domain, const std::string& topic, const smx::msg::Messa
     }
 }
 
+// Until `what` shows in the child's log (smx run prints states as they come).
+bool logShows(const Child& c, const std::string& what, std::chrono::seconds timeout)
+{
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+        if (c.log().find(what) != std::string::npos) return true;
+        std::this_thread::sleep_for(200ms);
+    }
+    return false;
+}
+
 }  // namespace
 
 TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and the monitor work")
@@ -150,8 +161,13 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and th
     }
     const int domain = smx::testing::testDomain("security_ticker_relay");
     Child run({SMX_BIN, "run", scenario, "--secure", dir, "--domain", std::to_string(domain)}, "/tmp/smx_it_security_run.log");
+    // First the hosts authenticate each other and connect (smx run, itself the identity "monitor", says so) ...
+    {
+        INFO(run.log());
+        REQUIRE(logShows(run, "all 3 components connected", 40s));
+    }
 
-    // The monitor identity sees all three, connected, with messages flowing through the relay.
+    // ... then the monitor identity sees all three, connected, with messages flowing through the relay.
     nlohmann::json j;
     bool flowing = false;
     for (int attempt = 0; attempt < 30 && !flowing; ++attempt) {
@@ -209,10 +225,15 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     Child run({"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir, "--domain",
                std::to_string(domain), "--set", "evaluator.output_dir=" + out},
               "/tmp/smx_it_security_main.log");
-    // The verifier pushes three times and is done; seen through the monitor identity.
+    // The verifier pushes three times and is done (its log line through smx run), then the monitor
+    // identity sees it so.
+    {
+        INFO(run.log());
+        REQUIRE(logShows(run, "done after 3 pushes", 60s));
+    }
     bool done = false;
     nlohmann::json j;
-    for (int attempt = 0; attempt < 90 && !done; ++attempt) {
+    for (int attempt = 0; attempt < 20 && !done; ++attempt) {
         j = monitorAs(dir, "monitor", domain);
         for (const auto& c : j.value("components", nlohmann::json::array())) {
             if (c["name"] != "verifier") continue;

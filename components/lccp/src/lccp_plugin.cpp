@@ -64,6 +64,14 @@ class LccpSegmenterComponent : public Component
                    base_.voxel_resolution, base_.seed_resolution, base_.n_filter, base_.remove_ground_plane,
                    base_.use_single_camera_transform, base_.supervoxel_refinement);
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { process(m); });
+        // Topics are volatile: a labels reader that matches after the last cloud was segmented (a
+        // verifier started or restarted later, slower matching with DDS Security) gets those labels
+        // once it is seen, as the simulator does with its frame.
+        every(0.05, [this] {
+            const int readers = labelsOut_->subscribers();
+            if (readers > labelReaders_ && !labeled_.labels().empty()) labelsOut_->publish(labeled_);
+            labelReaders_ = readers;
+        });
     }
 
   private:
@@ -81,6 +89,7 @@ class LccpSegmenterComponent : public Component
         labeled_.header().frame_id(m.header().frame_id());
         fillGraph(m, r);
         labelsOut_->publish(labeled_);
+        labelReaders_ = labelsOut_->subscribers();
         segmentsOut_->publish(graph_);
 
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -128,6 +137,7 @@ class LccpSegmenterComponent : public Component
 
     std::optional<Output<msg::LabeledPointCloud>> labelsOut_;
     std::optional<Output<msg::SegmentGraph>> segmentsOut_;
+    int labelReaders_ = 0;
     LccpParams base_;
     pcl::PointCloud<pcl::PointXYZRGBA> cloud_;
     msg::LabeledPointCloud labeled_;
