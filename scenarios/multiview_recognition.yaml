@@ -2,8 +2,8 @@
 # Krueger): the simulated work cell shows one of its 40 catalogue objects a shot, under standard, dark and
 # bright light in turn (shot n: object n mod 40, light n mod 3; poses from 100 on, unlike the training's), to three cameras about 120 deg apart; each camera's ColorCalibrator maps its colours
 # by the 24-patch checker lying before it (section III-C); the ObjectRecognizer merges the three views'
-# textlets, classifies their relation histograms with the shipped forest
-# (config/models/multiview_objects.yml.gz, trained on the standard and bright light: smx eval multiview
+# textlets, classifies their relation histograms with the forest the build trains
+# (build/models/multiview_objects.yml.gz, on the standard and bright light: smx eval multiview
 # --write-model) and poses the object from its nearest training instance (section V). The simulator's truth
 # makes every result say whether it is right, and how far the posed object's centre is from the true one.
 #   smx run scenarios/multiview_recognition.yaml

@@ -8,3 +8,12 @@ target_link_libraries(smx_eval PRIVATE smx_simulator smx_lccp smx_push_verificat
   fmt::fmt nlohmann_json::nlohmann_json CLI11::CLI11)
 target_compile_definitions(smx_eval PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_eval)
+
+# The ObjectRecognizer's model (components/multiview): trained by smx_eval into the build tree.
+add_custom_command(OUTPUT ${SMX_MULTIVIEW_MODEL}
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${CMAKE_BINARY_DIR}/models
+  COMMAND $<TARGET_FILE:smx_eval> multiview --write-model ${SMX_MULTIVIEW_MODEL} --model-only
+  DEPENDS smx_eval
+  COMMENT "Training the multi-view recognition model into ${SMX_MULTIVIEW_MODEL} (about 2 min)"
+  VERBATIM)
+add_custom_target(smx_multiview_model ALL DEPENDS ${SMX_MULTIVIEW_MODEL})

@@ -37,8 +37,9 @@ class ObjectRecognizerComponent : public Component
         m.input<msg::ObjectPose>("truth").optional().description(
             "the shot's true object and pose (a simulator's), stamped as its views: each result then says whether it is right");
         m.output<msg::ObjectRecognition>("recognition").description("one per shot: the object, its confidence, the views' states, the pose");
-        m.property("model_file", "config/models/multiview_objects.yml.gz")
-            .description("the trained model: objects, forest, training instances (smx eval multiview --write-model)");
+        m.property("model_file", SMX_MULTIVIEW_MODEL)
+            .description("the trained model: objects, forest, training instances (smx eval multiview --write-model; "
+                         "the default is made by the build)");
         m.property("views", 3).range(1, 3).description("views a shot has: view0 .. view<N-1>");
         m.property("min_confidence", 0.25)
             .range(0, 1)
