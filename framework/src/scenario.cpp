@@ -171,6 +171,9 @@ class Loader
     void setPorts(ComponentConfig& c, const Manifest& m, const YAML::Node& ports, const std::string& key, bool input);
     // `qos: {port: profile}`: a reader (input) or writer (output) profile of the QoS file per port.
     void setQos(ComponentConfig& c, const Manifest& m, const YAML::Node& qos, const std::string& key);
+    // A number in [min, max] (domain:, deadline:), parsed as a property value is; `hint` ends the error.
+    PropertyValue number(const Entry& entry, const std::string& key, PropertyType type, double min, double max,
+                         const std::string& hint) const;
     void useTopic(const std::string& topic, const PortSpec& port, const std::string& user, SourceLocation loc,
                   const std::string& key);
     ComponentConfig* findComponent(const std::string& name);
@@ -261,17 +264,8 @@ void Loader::loadTopEntry(const std::string& key, const Entry& entry, bool top)
         std::string name = scalar(entry, key, "the scenario's name");
         if (top) s_.name = name;
     } else if (key == "domain") {
-        PropertySpec spec;
-        spec.name = "domain";
-        spec.type = PropertyType::Int;
-        spec.min = 0;
-        spec.max = 232;
-        try {
-            int domain = static_cast<int>(std::get<int64_t>(parseValue(spec, entry.value)));
-            if (top || !s_.domain) s_.domain = domain;
-        } catch (const PropertyError& e) {
-            fail(entry.at(), key, e.what());
-        }
+        const int domain = static_cast<int>(std::get<int64_t>(number(entry, key, PropertyType::Int, 0, 232, "")));
+        if (top || !s_.domain) s_.domain = domain;
     } else if (key == "include") {
         loadIncludes(entry);
     } else if (key == "hosts") {
@@ -374,17 +368,23 @@ void Loader::setIdentity(ComponentConfig& c, const YAML::Node& node, const std::
         if (!ok) fail(restart.at(), key + ".restart", "expected one of never, on-failure, always");
     }
     if (e.count("deadline")) {
-        const Entry& deadline = e.at("deadline");
-        PropertySpec spec;
-        spec.name = "deadline";
-        spec.type = PropertyType::Double;
-        spec.min = 0;
-        spec.max = 86400;
-        try {
-            c.deadline = std::get<double>(parseValue(spec, deadline.value));
-        } catch (const PropertyError& ex) {
-            fail(deadline.at(), key + ".deadline", std::string(ex.what()) + " (seconds a callback may run; 0: no watchdog)");
-        }
+        c.deadline = std::get<double>(number(e.at("deadline"), key + ".deadline", PropertyType::Double, 0, 86400,
+                                             " (seconds a callback may run; 0: no watchdog)"));
+    }
+}
+
+PropertyValue Loader::number(const Entry& entry, const std::string& key, PropertyType type, double min, double max,
+                             const std::string& hint) const
+{
+    PropertySpec spec;
+    spec.name = key;
+    spec.type = type;
+    spec.min = min;
+    spec.max = max;
+    try {
+        return parseValue(spec, entry.value);
+    } catch (const PropertyError& e) {
+        fail(entry.at(), key, e.what() + hint);
     }
 }
 
