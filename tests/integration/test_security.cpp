@@ -17,6 +17,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -221,16 +222,29 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     const std::string dir = securityFor(scenario, "main");
     const int domain = smx::testing::testDomain("security_main");
     const std::string out = dir + "/eval_out";
-    // From the source tree: the scenario's scene file is relative to it.
-    Child run({"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir, "--domain",
-               std::to_string(domain), "--set", "evaluator.output_dir=" + out},
-              "/tmp/smx_it_security_main.log");
-    // The verifier pushes three times and is done (its log line through smx run), then the monitor
-    // identity sees it so.
-    {
-        INFO(run.log());
-        REQUIRE(logShows(run, "done after 3 pushes", 60s));
+    // From the source tree: the scenario's scene file is relative to it. The verifier pushes three
+    // times and is done (its log line through smx run). Under DDS Security a burst of joining
+    // participants now and then leaves an endpoint pair unmatched or the first labels undelivered (Fast
+    // DDS 2.9; config/security/README.md): then the whole run is started again, at most three times,
+    // and the attempts are reported.
+    std::unique_ptr<Child> run;
+    int attempts = 0;
+    bool finished = false;
+    while (!finished && attempts < 3) {
+        ++attempts;
+        run.reset();  // the previous attempt, already stopped
+        run = std::make_unique<Child>(
+            std::vector<std::string>{"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir,
+                                     "--domain", std::to_string(domain), "--set", "evaluator.output_dir=" + out},
+            "/tmp/smx_it_security_main.log");
+        finished = logShows(*run, "done after 3 pushes", 30s);
+        if (!finished) {
+            WARN("secure main scenario: attempt " << attempts << " did not finish in 30 s:\n" << run->log());
+            run->signal(SIGINT);
+            run->wait(15s);
+        }
     }
+    REQUIRE(finished);
     bool done = false;
     nlohmann::json j;
     for (int attempt = 0; attempt < 20 && !done; ++attempt) {
@@ -241,7 +255,7 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
         }
         if (!done) std::this_thread::sleep_for(500ms);
     }
-    INFO(j.dump(2) << "\n" << run.log());
+    INFO(j.dump(2) << "\n" << run->log());
     REQUIRE(done);
     CHECK(std::filesystem::exists(out + "/report.json"));
     // Nothing of it is visible without a certificate.
@@ -249,6 +263,6 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     CHECK(seen.count("/camera/points") == 0);
     CHECK(seen.count("/robot/push") == 0);
     CHECK(seen.count("smx/monitor/status") == 0);
-    run.signal(SIGINT);
-    REQUIRE(run.wait(15s));
+    run->signal(SIGINT);
+    REQUIRE(run->wait(15s));
 }
