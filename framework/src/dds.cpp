@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <fastdds/rtps/attributes/ServerAttributes.h>
 #include <fastrtps/xmlparser/XMLProfileManager.h>
 
 #include <algorithm>
@@ -14,6 +15,7 @@
 #include <cstdlib>
 #include <unistd.h>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 
 namespace smx::dds {
@@ -53,6 +55,13 @@ bool hasProfile(const std::string& name, bool reader)
     return xml::XMLProfileManager::fillPublisherAttributes(name, a, false) == xml::XMLP_ret::XML_OK;
 }
 
+const char* defaultReaderProfile(const msg::MessageType& type)
+{
+    static const std::set<std::string> bulk = {"smx::msg::PointCloud", "smx::msg::LabeledPointCloud",
+                                               "smx::msg::Image", "smx::msg::CameraView"};
+    return bulk.count(type.name) ? kSensorReaderProfile : kReaderProfile;
+}
+
 int resolveDomain(std::optional<int> cli, std::optional<int> scenario)
 {
     if (cli) return *cli;
@@ -63,6 +72,28 @@ int resolveDomain(std::optional<int> cli, std::optional<int> scenario)
         return static_cast<int>(d);
     }
     return scenario.value_or(0);
+}
+
+std::string discoveryServerFromEnvironment()
+{
+    const char* v = std::getenv("SMX_DISCOVERY_SERVER");
+    return v ? v : "";
+}
+
+void useDiscoveryServers(fdds::DomainParticipantQos& qos, const std::string& list, bool superClient)
+{
+    namespace rtps = eprosima::fastrtps::rtps;
+    auto& d = qos.wire_protocol().builtin.discovery_config;
+    rtps::RemoteServerList_t servers;
+    // Fast DDS's own parser of ROS_DISCOVERY_SERVER: "ip[:port];ip[:port]...", the position is the
+    // server's id (`fast-discovery-server -i <id>`), whose GUID prefix the client must know.
+    if (!rtps::load_environment_server_info(list, servers) || servers.empty()) {
+        throw std::runtime_error("SMX_DISCOVERY_SERVER='" + list +
+                                 "' is not a list of discovery servers 'ip[:port];...' (the n-th entry is the "
+                                 "server started with fast-discovery-server -i n; port default 11811)");
+    }
+    d.discoveryProtocol = superClient ? rtps::DiscoveryProtocol_t::SUPER_CLIENT : rtps::DiscoveryProtocol_t::CLIENT;
+    d.m_DiscoveryServers = servers;
 }
 
 Security securityFromEnvironment()
@@ -138,6 +169,10 @@ Participant::Participant(int domain, const std::string& profile, fdds::DomainPar
         qos.wire_protocol().participant_id = participantIdFor(domain);
         for (const auto& [key, value] : securityProperties(securityFromEnvironment()))
             qos.properties().properties().emplace_back(key, value);
+        // Hosts are plain clients (the server tells them about the endpoints that match theirs); every
+        // other participant (monitor, topic, record, agent, tests) a super client that learns them all.
+        if (const std::string servers = discoveryServerFromEnvironment(); !servers.empty())
+            useDiscoveryServers(qos, servers, name.rfind(kHostParticipantPrefix, 0) != 0);
         participant_ = factory->create_participant(domain, qos, listener, mask);
     }
     if (!participant_) {

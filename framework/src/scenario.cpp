@@ -18,7 +18,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kTopKeys = {"scenario", "domain", "include", "components", "hosts"};
+const std::vector<std::string> kTopKeys = {"scenario", "domain", "include", "components", "hosts", "security"};
 const std::vector<std::string> kComponentKeys = {"name",   "type",    "process", "properties",
                                                  "inputs", "outputs", "restart", "deadline", "qos"};
 
@@ -271,6 +271,12 @@ void Loader::loadTopEntry(const std::string& key, const Entry& entry, bool top)
     } else if (key == "hosts") {
         if (!top) fail(entry.key, key, "hosts: belongs in the top-level scenario, not in an included file");
         hosts_ = entry;
+    } else if (key == "security") {
+        if (!top) fail(entry.key, key, "security: belongs in the top-level scenario, not in an included file");
+        fs::path dir(scalar(entry, key, "the directory config/security/smx-security.sh made for this scenario"));
+        if (dir.is_relative()) dir = fs::path(file_).parent_path() / dir;
+        s_.security = dir.lexically_normal().string();
+        s_.securityAt = locate(file_, entry.value.Mark());
     } else if (key == "components") {
         loadComponents(entry);
     } else {

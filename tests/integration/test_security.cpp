@@ -17,6 +17,7 @@
 #include <csignal>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <memory>
 #include <mutex>
 #include <set>
@@ -160,8 +161,27 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and th
         open.signal(SIGINT);
         REQUIRE(open.wait(15s));
     }
+    // This run takes its security from the scenario (`security:`, relative to the file), not from --secure:
+    // a scenario that includes ticker_relay and names the directory beside it.
+    const std::string secured = dir + ".yaml";
+    {
+        std::ofstream f(secured);
+        f << "scenario: ticker_relay_secure\ninclude: " << scenario << "\nsecurity: "
+          << std::filesystem::path(dir).filename().string() << "\n";
+    }
+    // Agents have no identity yet: security with hosts: is refused before anything starts.
+    {
+        const std::string split = dir + "_hosts.yaml";
+        std::ofstream(split) << "scenario: ticker_relay_split\ninclude: " << scenario << "\nhosts: {far: [sink]}\nsecurity: "
+                             << std::filesystem::path(dir).filename().string() << "\n";
+        auto r = smx::testing::runCommand({SMX_BIN, "run", split}, 20s);
+        INFO(r.out);
+        CHECK(r.exitCode == 2);
+        CHECK(r.out.find(split + ":4:11: security: hosts: and DDS Security together are not supported yet") !=
+              std::string::npos);
+    }
     const int domain = smx::testing::testDomain("security_ticker_relay");
-    Child run({SMX_BIN, "run", scenario, "--secure", dir, "--domain", std::to_string(domain)}, "/tmp/smx_it_security_run.log");
+    Child run({SMX_BIN, "run", secured, "--domain", std::to_string(domain)}, "/tmp/smx_it_security_run.log");
     // First the hosts authenticate each other and connect (smx run, itself the identity "monitor", says so) ...
     {
         INFO(run.log());
@@ -265,4 +285,22 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     CHECK(seen.count("smx/monitor/status") == 0);
     run->signal(SIGINT);
     REQUIRE(run->wait(15s));
+}
+
+TEST_CASE("security: a scenario's security directory that lacks a file is named with the key's place")
+{
+    const std::string dir = "/tmp/smx_it_security_missing_" + std::to_string(::getpid());
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string file = dir + "/secured.yaml";
+    {
+        std::ofstream f(file);
+        f << "scenario: secured\ninclude: " SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml\nsecurity: nowhere\n";
+    }
+    auto r = smx::testing::runCommand({SMX_BIN, "run", file}, 20s);
+    INFO(r.out);
+    CHECK(r.exitCode == 2);
+    CHECK(r.out.find(file + ":3:11: security: SMX_SECURITY=" + dir + "/nowhere, identity 'monitor': " + dir +
+                     "/nowhere/ca.pem not found (make it with config/security/smx-security.sh") != std::string::npos);
+    std::filesystem::remove_all(dir);
 }

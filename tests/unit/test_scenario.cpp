@@ -1,3 +1,4 @@
+#include <smx/dds.h>
 #include <smx/manifest.h>
 #include <smx/scenario.h>
 
@@ -276,7 +277,7 @@ TEST_CASE("bad scenario files name file, line and key", "[scenario]")
     checkError(bad("bad_unknown_key.yaml"), data("bad_unknown_key.yaml"), 5, "components[0].propertes",
                "unknown key 'propertes'");
     checkError(bad("bad_unknown_top_key.yaml"), data("bad_unknown_top_key.yaml"), 2, "domian",
-               "unknown key 'domian' (expected one of: scenario, domain, include, components, hosts)");
+               "unknown key 'domian' (expected one of: scenario, domain, include, components, hosts, security)");
     checkError(bad("bad_topic_name.yaml"), data("bad_topic_name.yaml"), 6, "components[0].outputs.out",
                "topic 'examples/ticks' must start with '/'");
     checkError(bad("bad_topic_reserved.yaml"), data("bad_topic_reserved.yaml"), 5, "components[0].inputs.in",
@@ -285,6 +286,8 @@ TEST_CASE("bad scenario files name file, line and key", "[scenario]")
                "no data_reader profile 'smx_writer' in");
     checkError(bad("bad_qos_port.yaml"), data("bad_qos_port.yaml"), 6, "components[0].qos.input",
                "unknown port 'input' of Relay (ports: in, out)");
+    checkError(bad("bad_security.yaml"), data("bad_security.yaml"), 3, "security",
+               "expected the directory config/security/smx-security.sh made for this scenario");
     checkError(bad("bad_deadline.yaml"), data("bad_deadline.yaml"), 5, "components[0].deadline",
                "seconds a callback may run; 0: no watchdog");
 }
@@ -301,6 +304,26 @@ TEST_CASE("deadline and qos: the watchdog's limit and a port's QoS profile", "[s
         CHECK(c.deadline == ComponentConfig::kDefaultDeadline);
         CHECK(c.qos.empty());
     }
+}
+
+TEST_CASE("security: the directory relative to the scenario file, off when absent", "[scenario]")
+{
+    Scenario s = load("good_security.yaml");
+    CHECK(s.security == std::filesystem::path(kData + "/../security_dir").lexically_normal().string());
+    CHECK(s.securityAt.line == 3);
+    CHECK(load("good_ticker_relay.yaml").security.empty());
+}
+
+TEST_CASE("an input without a qos profile of its own gets the sensor profile for bulk types", "[scenario]")
+{
+    // Megabytes a sample: at most 4 wait for a slow consumer (smx_bench_slow_consumer measures it).
+    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::PointCloud>())) == "smx_reader_sensor");
+    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::LabeledPointCloud>())) == "smx_reader_sensor");
+    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::Image>())) == "smx_reader_sensor");
+    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::CameraView>())) == "smx_reader_sensor");
+    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::Payload>())) == "smx_reader");
+    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::PushResult>())) == "smx_reader");
+    CHECK(smx::dds::hasProfile(smx::dds::defaultReaderProfile(msg::typeOf<msg::PointCloud>()), true));
 }
 
 TEST_CASE("a topic used with two message types names both uses", "[scenario]")

@@ -204,7 +204,13 @@ void addAgent(CLI::App& app, int& status)
     static std::optional<int> domain;
     cmd->add_option("--name", name, "the name `hosts:` gives this machine (default: the host name)");
     cmd->add_option("--domain", domain, "DDS domain id (default: $SMX_DOMAIN, then 0)");
+    static std::string discoveryServer;
+    addDiscoveryServerOption(cmd, discoveryServer);
     cmd->callback([&status] {
+        if (!applyDiscoveryServer("smx agent", discoveryServer)) {
+            status = kBadInput;
+            return;
+        }
         loadPluginsOrWarn();
         if (name.empty()) name = hostName();
         try {

@@ -34,6 +34,7 @@ struct RunOptions
     std::optional<int> domain;
     std::vector<std::string> processes;  // --processes: only these groups (empty: all)
     std::string secure;                  // --secure DIR: DDS Security with the files made for the scenario
+    std::string discoveryServer;         // --discovery-server LIST
 };
 
 class Supervisor
@@ -221,7 +222,24 @@ void addRun(CLI::App& app, int& status)
                     "DDS Security: authentication, encryption and access control with the identities and signed "
                     "documents in DIR (config/security/smx-security.sh <scenario> DIR); hosts prove their process "
                     "group, smx run the identity 'monitor'");
+    addDiscoveryServerOption(cmd, options.discoveryServer);
     cmd->callback([&status] {
+        if (!applyDiscoveryServer("smx run", options.discoveryServer)) {
+            status = kBadInput;
+            return;
+        }
+        loadPluginsOrWarn();
+        auto s = loadScenarioOrReport(options.file, options.overrides);
+        if (!s) {
+            status = kBadInput;
+            return;
+        }
+        // --secure DIR, else the scenario's `security:`; where a file is missing, say which of the two.
+        std::string where = "smx run: --secure: ";
+        if (options.secure.empty() && !s->security.empty()) {
+            options.secure = s->security;
+            where = fmt::format("{}:{}:{}: security: ", s->securityAt.file, s->securityAt.line, s->securityAt.column);
+        }
         if (!options.secure.empty()) {
             std::error_code ec;
             const std::string dir = std::filesystem::absolute(options.secure, ec).string();
@@ -230,16 +248,16 @@ void addRun(CLI::App& app, int& status)
             try {
                 (void)dds::securityProperties(dds::securityFromEnvironment());
             } catch (const std::exception& e) {
-                std::cerr << "smx run: --secure: " << e.what() << "\n";
+                std::cerr << where << e.what() << "\n";
                 status = kBadInput;
                 return;
             }
-        }
-        loadPluginsOrWarn();
-        auto s = loadScenarioOrReport(options.file, options.overrides);
-        if (!s) {
-            status = kBadInput;
-            return;
+            if (!s->hostOf.empty()) {
+                std::cerr << where << "hosts: and DDS Security together are not supported yet (`smx agent` has no "
+                                      "identity of its own); run the scenario without security, or without hosts:\n";
+                status = kBadInput;
+                return;
+            }
         }
         const std::vector<std::string> groups = s->processes();
         for (const std::string& p : options.processes) {
@@ -255,7 +273,7 @@ void addRun(CLI::App& app, int& status)
                 try {
                     (void)dds::securityProperties(dds::Security{std::getenv("SMX_SECURITY"), g});
                 } catch (const std::exception& e) {
-                    std::cerr << "smx run: --secure: process group '" << g << "': " << e.what() << "\n";
+                    std::cerr << where << "process group '" << g << "': " << e.what() << "\n";
                     status = kBadInput;
                     return;
                 }

@@ -1,6 +1,9 @@
 #include "common.h"
 
+#include <smx/dds.h>
+
 #include <csignal>
+#include <cstdlib>
 
 #include <iostream>
 #include <set>
@@ -25,6 +28,29 @@ void loadPluginsOrWarn(const std::vector<std::string>& only)
     for (const std::string& e : only.empty() ? loadPlugins() : loadPluginFiles(only)) {
         std::cerr << "smx: warning: cannot load plugin " << e << "\n";
     }
+}
+
+void addDiscoveryServerOption(CLI::App* cmd, std::string& list)
+{
+    cmd->add_option("--discovery-server", list,
+                    "discover through Fast DDS discovery servers instead of multicast: 'ip[:port];...', the n-th "
+                    "the one started with `fast-discovery-server -i n` (port default 11811); default "
+                    "$SMX_DISCOVERY_SERVER");
+}
+
+bool applyDiscoveryServer(const std::string& command, const std::string& list)
+{
+    if (!list.empty()) setenv("SMX_DISCOVERY_SERVER", list.c_str(), 1);
+    const std::string servers = dds::discoveryServerFromEnvironment();
+    if (servers.empty()) return true;
+    try {
+        dds::fdds::DomainParticipantQos qos;
+        dds::useDiscoveryServers(qos, servers, false);
+    } catch (const std::exception& e) {
+        std::cerr << command << ": --discovery-server: " << e.what() << "\n";
+        return false;
+    }
+    return true;
 }
 
 std::optional<Scenario> loadScenarioOrReport(const std::string& file, const std::vector<std::string>& overrides)

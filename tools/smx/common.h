@@ -19,6 +19,12 @@ inline constexpr int kBadInput = 2;  // bad scenario, bad arguments
 
 // Loads the plugins (`only` empty: every plugin on the path), printing load failures to stderr.
 void loadPluginsOrWarn(const std::vector<std::string>& only = {});
+// `--discovery-server LIST` of smx run and smx agent: an option that, when given, sets
+// $SMX_DISCOVERY_SERVER for this process and the hosts it starts (dds.h).
+void addDiscoveryServerOption(CLI::App* cmd, std::string& list);
+// Sets $SMX_DISCOVERY_SERVER from `list` (when not empty) and checks it; false, with the error printed
+// as "<command>: --discovery-server: ...", when it cannot be read.
+bool applyDiscoveryServer(const std::string& command, const std::string& list);
 
 // Loads and validates a scenario; prints the one-line error and returns nullopt on failure.
 std::optional<Scenario> loadScenarioOrReport(const std::string& file, const std::vector<std::string>& overrides);

@@ -26,6 +26,7 @@ using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 inline constexpr const char* kParticipantProfile = "smx_participant";
 inline constexpr const char* kWriterProfile = "smx_writer";
 inline constexpr const char* kReaderProfile = "smx_reader";
+inline constexpr const char* kSensorReaderProfile = "smx_reader_sensor";
 inline constexpr const char* kStatusWriterProfile = "smx_status_writer";
 inline constexpr const char* kStatusReaderProfile = "smx_status_reader";
 
@@ -39,6 +40,12 @@ inline constexpr const char* kControlReplyTopic = "smx/control/reply";
 // process; throws std::runtime_error naming the file when it cannot be loaded.
 const std::string& qosFile();
 void loadQosProfiles();
+
+// The reader profile of an input port that neither the scenario's `qos:` nor the port names:
+// smx_reader_sensor (4 samples) for the bulk sensor types (point clouds, labeled clouds, images,
+// camera views: megabytes a sample, so that a consumer slower than its camera holds at most 4 of
+// them, as ROS 2's sensor-data QoS), smx_reader (32) for every other type.
+const char* defaultReaderProfile(const msg::MessageType& type);
 
 // Whether the QoS file has a data_reader (input) or data_writer profile of that name.
 bool hasProfile(const std::string& name, bool reader);
@@ -59,6 +66,14 @@ struct Security
 Security securityFromEnvironment();
 // The participant properties that turn security on for `s` (checks that the files exist).
 std::vector<std::pair<std::string, std::string>> securityProperties(const Security& s);
+
+// Discovery through Fast DDS discovery servers (`fast-discovery-server -i <id> [-l ip] [-p port]`,
+// Debian's fastdds-tools) instead of multicast: on when $SMX_DISCOVERY_SERVER is "ip[:port];..." (the
+// n-th entry the server with id n, port default 11811), for every participant smx creates from its
+// profile (hosts as CLIENT, tools and agents as SUPER_CLIENT, which learn every endpoint). Empty: off.
+std::string discoveryServerFromEnvironment();
+// Makes `qos` a client of the servers in `list`; throws std::runtime_error naming a list it cannot read.
+void useDiscoveryServers(fdds::DomainParticipantQos& qos, const std::string& list, bool superClient);
 
 // The participant name prefix of every `smx host` (monitors count the hosts they discover by it).
 inline const std::string kHostParticipantPrefix = "smx host ";

@@ -64,6 +64,10 @@ struct Scenario
     // `hosts: {<agent>: [groups]}`: process groups started by the `smx agent` of that name (another
     // machine, a network namespace); the others run where `smx run` runs. group -> agent.
     std::map<std::string, std::string> hostOf;
+    // `security: DIR`: run with DDS Security, as `smx run --secure DIR` (relative to the scenario file;
+    // --secure overrides it). Empty: off.
+    std::string security;
+    SourceLocation securityAt;
 
     // Process groups in order of first appearance.
     std::vector<std::string> processes() const;

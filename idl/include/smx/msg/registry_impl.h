@@ -34,7 +34,11 @@ MessageType makeMessageType(const char* name)
     t.name = name;
     t.makeTopicType = []() -> eprosima::fastdds::dds::TopicDataType* {
         auto* type = new GuardedPubSub<PubSub>();
-        type->auto_fill_type_object(true);
+        // Discovery carries the type's TypeInformation (its identifiers), not its TypeObject: a Fast DDS
+        // 2.9.1 participant that does not know smx's types crashes building a dynamic type from a
+        // received TypeObject (TypeObjectFactory::get_sequence_identifier; seen with
+        // fast-discovery-server, SIGSEGV on the first smx reader it learnt of).
+        type->auto_fill_type_object(false);
         type->auto_fill_type_information(true);
         return type;
     };

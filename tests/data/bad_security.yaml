@@ -1,0 +1,3 @@
+scenario: bad_security
+include: part_source.yaml
+security: [a, b]

@@ -1,0 +1,3 @@
+scenario: secured
+include: part_source.yaml
+security: ../security_dir
