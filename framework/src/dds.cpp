@@ -15,7 +15,6 @@
 #include <cstdlib>
 #include <unistd.h>
 #include <fstream>
-#include <set>
 #include <stdexcept>
 
 namespace smx::dds {
@@ -53,13 +52,6 @@ bool hasProfile(const std::string& name, bool reader)
     }
     eprosima::fastrtps::PublisherAttributes a;
     return xml::XMLProfileManager::fillPublisherAttributes(name, a, false) == xml::XMLP_ret::XML_OK;
-}
-
-const char* defaultReaderProfile(const msg::MessageType& type)
-{
-    static const std::set<std::string> bulk = {"smx::msg::PointCloud", "smx::msg::LabeledPointCloud",
-                                               "smx::msg::Image", "smx::msg::CameraView"};
-    return bulk.count(type.name) ? kSensorReaderProfile : kReaderProfile;
 }
 
 int resolveDomain(std::optional<int> cli, std::optional<int> scenario)

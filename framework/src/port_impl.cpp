@@ -4,6 +4,10 @@
 
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+#include <fastdds/dds/topic/TopicDataType.hpp>
+
+#include <algorithm>
 
 namespace smx::detail {
 
@@ -56,30 +60,56 @@ PortStats::Snapshot PortStats::snapshot(bool advance)
 
 InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
                      bool required, Hooks hooks, const std::string& qosProfile)
-    : PortBase(std::move(name), std::move(topic), type, required), participant_(p), hooks_(std::move(hooks))
+    : PortBase(std::move(name), std::move(topic), type, required), participant_(p), hooks_(std::move(hooks)),
+      sizer_(type.makeTopicType())
 {
-    sample_ = type_.create();
     reader_ = participant_.createReader(topic_, type_, qosProfile, this);
+    const auto& history = reader_->get_qos().history();
+    if (history.kind == dds::fdds::KEEP_LAST_HISTORY_QOS && history.depth > 0)
+        depth_ = static_cast<size_t>(history.depth);
+    else
+        depth_ = static_cast<size_t>(std::max(1, reader_->get_qos().resource_limits().max_samples));
 }
 
 InputPort::~InputPort()
 {
     close();
-    type_.destroy(sample_);
 }
 
 void InputPort::close()
 {
     if (reader_) {
+        // A take() under way ends before closing_ is set; later ones do not touch the reader. No DDS
+        // call under takeMutex_ but the take itself (a listener may hold the reader's own lock).
+        {
+            std::lock_guard<std::mutex> lock(takeMutex_);
+            closing_ = true;
+        }
         reader_->set_listener(nullptr);
         participant_.deleteReader(reader_);
         reader_ = nullptr;
     }
+    clearQueue();
 }
 
-void InputPort::on_data_available(dds::fdds::DataReader*)
+void InputPort::clearQueue()
 {
-    // Coalesced: one drain queued at a time, the drain takes everything there is.
+    std::lock_guard<std::mutex> lock(queueMutex_);
+    for (const Waiting& w : queue_) type_.destroy(w.sample);
+    queue_.clear();
+    queueBytes_ = 0;
+}
+
+std::pair<size_t, size_t> InputPort::queued() const
+{
+    std::lock_guard<std::mutex> lock(queueMutex_);
+    return {queue_.size(), queueBytes_};
+}
+
+void InputPort::on_data_available(dds::fdds::DataReader* reader)
+{
+    take(reader);
+    // Coalesced: one drain queued at a time, the drain delivers everything there is.
     if (!pending_.exchange(true)) hooks_.post([this] { drain(); });
 }
 
@@ -89,21 +119,57 @@ void InputPort::on_subscription_matched(dds::fdds::DataReader*, const dds::fdds:
     hooks_.post(hooks_.onMatched);
 }
 
+void InputPort::take(dds::fdds::DataReader* reader)
+{
+    std::lock_guard<std::mutex> takeLock(takeMutex_);
+    if (closing_) return;
+    dds::fdds::SampleInfo info;
+    for (;;) {
+        void* sample = type_.create();
+        if (reader->take_next_sample(sample, &info) != ReturnCode_t::RETCODE_OK) {
+            type_.destroy(sample);
+            break;
+        }
+        if (!info.valid_data) {
+            type_.destroy(sample);
+            continue;
+        }
+        const size_t bytes = sizer_->getSerializedSizeProvider(sample)();
+        std::lock_guard<std::mutex> lock(queueMutex_);
+        queue_.push_back({sample, bytes});
+        queueBytes_ += bytes;
+        // Bounded by count and by bytes; the newest stays even when it alone is over the bytes.
+        while (queue_.size() > depth_ || (queueBytes_ > kQueueBytes && queue_.size() > 1)) {
+            queueBytes_ -= queue_.front().bytes;
+            type_.destroy(queue_.front().sample);
+            queue_.pop_front();
+            ++overflowed_;
+        }
+    }
+}
+
 void InputPort::drain()
 {
     pending_ = false;
-    if (!reader_ || !hooks_.accepting()) return;
-    dds::fdds::SampleInfo info;
-    while (reader_->take_next_sample(sample_, &info) == ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        const msg::Problem problem = type_.validate(sample_);
+    if (!hooks_.accepting()) return;
+    for (;;) {
+        Waiting w{};
+        {
+            std::lock_guard<std::mutex> lock(queueMutex_);
+            if (queue_.empty()) break;
+            w = queue_.front();
+            queue_.pop_front();
+            queueBytes_ -= w.bytes;
+        }
+        std::unique_ptr<void, void (*)(void*)> owned(w.sample, type_.destroy);
+        const msg::Problem problem = type_.validate(w.sample);
         if (!problem.ok()) {
-            if (stats_.recordInvalid(type_.header(sample_), problem.kind) && hooks_.firstInvalid)
-                hooks_.firstInvalid(*this, type_.header(sample_), problem);
+            if (stats_.recordInvalid(type_.header(w.sample), problem.kind) && hooks_.firstInvalid)
+                hooks_.firstInvalid(*this, type_.header(w.sample), problem);
             continue;
         }
-        stats_.record(type_.header(sample_), true);
-        if (callback_) hooks_.deliver([this] { callback_(sample_); });
+        stats_.record(type_.header(w.sample), true);
+        if (callback_) hooks_.deliver([this, &w] { callback_(w.sample); });
         if (!hooks_.accepting()) break;  // failed or disconnected in the callback: the rest waits
     }
 }

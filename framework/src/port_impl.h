@@ -7,6 +7,8 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <atomic>
+#include <deque>
+#include <memory>
 #include <functional>
 #include <map>
 #include <mutex>
@@ -72,10 +74,17 @@ class PortBase : public PortImpl
     PortStats stats_;
 };
 
-// An input: DDS listener events are handed to the component's executor; samples are taken there.
+// An input: samples are taken from the DDS reader as they arrive (on Fast DDS's listener thread) into
+// the port's own queue, and delivered from there on the component's executor. The queue is bounded
+// twice: by the reader profile's history depth (samples) and by kQueueBytes (serialized bytes, the
+// newest sample always kept); past either the oldest waiting sample is dropped (a gap in its source's
+// sequence numbers, counted as a drop). So a consumer slower than a camera holds a few megabytes of
+// its clouds, not 32 of them, while small messages keep the depth their profile gives.
 class InputPort : public PortBase, public dds::fdds::DataReaderListener
 {
   public:
+    static constexpr size_t kQueueBytes = 24u << 20;  // 24 MiB: 5 VGA clouds (4.6 MB), 4 labeled (5.8 MB)
+
     // `post` queues work on the component's thread; `onMatched` runs there after a match change;
     // `deliver` runs the callback under the component's error guard.
     struct Hooks
@@ -96,19 +105,38 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     void setCallback(std::function<void(const void*)> cb) override { callback_ = std::move(cb); }
     const std::function<void(const void*)>& callback() const { return callback_; }
     void close();
-    // Takes and delivers what the reader holds (on the component's thread). Samples that arrive
-    // before the component is connected wait in the reader's history until then.
+    // Delivers what the queue holds (on the component's thread). Samples that arrive before the
+    // component is connected wait in the queue until then.
     void drain();
+    // Samples waiting and their bytes (for tests and the monitor).
+    std::pair<size_t, size_t> queued() const;
+    // Samples dropped because the queue was full (also counted as drops from sequence gaps).
+    uint64_t overflowed() const { return overflowed_.load(); }
 
     void on_data_available(dds::fdds::DataReader* reader) override;
     void on_subscription_matched(dds::fdds::DataReader* reader,
                                  const dds::fdds::SubscriptionMatchedStatus& info) override;
 
   private:
+    struct Waiting
+    {
+        void* sample;
+        size_t bytes;
+    };
+    void take(dds::fdds::DataReader* reader);  // from the reader into the queue (its listener's thread)
+    void clearQueue();
+
     dds::Participant& participant_;
     Hooks hooks_;
     dds::fdds::DataReader* reader_ = nullptr;
-    void* sample_ = nullptr;
+    std::unique_ptr<dds::fdds::TopicDataType> sizer_;  // serialized sizes of samples
+    mutable std::mutex queueMutex_;
+    std::mutex takeMutex_;
+    bool closing_ = false;  // under takeMutex_
+    std::deque<Waiting> queue_;
+    size_t queueBytes_ = 0;
+    size_t depth_ = 32;
+    std::atomic<uint64_t> overflowed_{0};
     std::atomic<bool> pending_{false};
     std::function<void(const void*)> callback_;
 };

@@ -42,7 +42,7 @@ void ComponentRunner::createPorts()
         };
         inputs_[spec.name] = std::make_unique<InputPort>(
             participant_, spec.name, config_.inputs.at(spec.name), *spec.type, spec.required, std::move(hooks),
-            profileOf(spec, dds::defaultReaderProfile(*spec.type)));
+            profileOf(spec, dds::kReaderProfile));
     }
     for (const PortSpec& spec : type().manifest.outputs) {
         outputs_[spec.name] = std::make_unique<OutputPort>(

@@ -1,4 +1,3 @@
-#include <smx/dds.h>
 #include <smx/manifest.h>
 #include <smx/scenario.h>
 
@@ -312,18 +311,6 @@ TEST_CASE("security: the directory relative to the scenario file, off when absen
     CHECK(s.security == std::filesystem::path(kData + "/../security_dir").lexically_normal().string());
     CHECK(s.securityAt.line == 3);
     CHECK(load("good_ticker_relay.yaml").security.empty());
-}
-
-TEST_CASE("an input without a qos profile of its own gets the sensor profile for bulk types", "[scenario]")
-{
-    // Megabytes a sample: at most 4 wait for a slow consumer (smx_bench_slow_consumer measures it).
-    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::PointCloud>())) == "smx_reader_sensor");
-    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::LabeledPointCloud>())) == "smx_reader_sensor");
-    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::Image>())) == "smx_reader_sensor");
-    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::CameraView>())) == "smx_reader_sensor");
-    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::Payload>())) == "smx_reader");
-    CHECK(std::string(smx::dds::defaultReaderProfile(msg::typeOf<msg::PushResult>())) == "smx_reader");
-    CHECK(smx::dds::hasProfile(smx::dds::defaultReaderProfile(msg::typeOf<msg::PointCloud>()), true));
 }
 
 TEST_CASE("a topic used with two message types names both uses", "[scenario]")

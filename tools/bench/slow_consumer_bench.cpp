@@ -1,11 +1,11 @@
 // smx_bench_slow_consumer: a consumer that needs a second per cloud behind a 30 Hz stream of VGA
-// clouds (a TabletopSimulator in its own `smx host`). Its reader's history is bounded (KEEP_LAST), so
-// the clouds it cannot take are dropped and counted; its resident memory must not grow. Two slow
-// runs: with the profile an input gets by default (no `qos:`; for a PointCloud input that is
-// smx_reader_sensor, 4 samples, dds::defaultReaderProfile) and, for comparison, with smx's general
-// reader profile given by the scenario (qos: {in: smx_reader}, 32 samples). The consumer's RSS is read
-// from /proc every second, beside a baseline run of the same consumer keeping up (work_s 0, default
-// profile). Reports; does not assert.
+// clouds (a TabletopSimulator in its own `smx host`). Its input queue is bounded (the reader
+// profile's depth and InputPort::kQueueBytes), so the clouds it cannot take are dropped and counted;
+// its resident memory must not grow. Two slow runs: with the profile an input gets by default (no
+// `qos:`: smx_reader, 32 samples, of which the 24 MiB byte bound keeps 5 VGA clouds) and with the
+// sensor profile a scenario can give an input (qos: {in: smx_reader_sensor}, 4 samples). The
+// consumer's RSS is read from /proc every second, beside a baseline run of the same consumer keeping
+// up (work_s 0, default profile). Reports; does not assert.
 #include "bench_process.h"
 
 #include <CLI/CLI.hpp>
@@ -147,7 +147,7 @@ int main(int argc, char** argv)
             std::cout << "running: baseline (default profile) ...\n" << std::flush;
             base = runOnce(o, 0.0, o.baselineSeconds, "", dir);
         }
-        for (const std::string profile : {"", "smx_reader"}) {
+        for (const std::string profile : {"", "smx_reader_sensor"}) {
             std::cout << "running: slow consumer (" << (profile.empty() ? "default profile" : profile) << ") ...\n"
                       << std::flush;
             slow.push_back(runOnce(o, o.workS, o.seconds, profile, dir));
@@ -157,7 +157,7 @@ int main(int argc, char** argv)
         return 1;
     }
     std::cout << "\n  consumer RSS (MB) over time, from its first cloud\n";
-    std::cout << fmt::format("  {:>8} {:>14} {:>18} {:>12}\n", "s", "slow default", "slow smx_reader", "baseline");
+    std::cout << fmt::format("  {:>8} {:>14} {:>18} {:>12}\n", "s", "slow default", "slow sensor (4)", "baseline");
     for (size_t i = 0; i < slow[0].samples.size(); ++i) {
         const size_t s = i + 1;
         if (!(s <= 5 || s % 10 == 0 || i + 1 == slow[0].samples.size())) continue;
@@ -187,10 +187,7 @@ int main(int argc, char** argv)
         const double growth = r.rssMax - r.rssFirst;
         std::cout << fmt::format("slow consumer ({:g} s a cloud, {}) behind {:.0f} Hz VGA for {:.0f} s: RSS max − first "
                                  "{:+.1f} MB (target: within 50 MB) {}\n",
-                                 o.workS, r.profile, o.rate, o.seconds, growth,
-                                 r.profile != "default"      ? "(not the target: smx_reader given by the scenario)"
-                                 : std::abs(growth) <= 50 ? "PASS"
-                                                          : "MISS");
+                                 o.workS, r.profile, o.rate, o.seconds, growth, std::abs(growth) <= 50 ? "PASS" : "MISS");
     }
     std::filesystem::remove_all(dir);
     return 0;

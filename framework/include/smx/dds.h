@@ -26,7 +26,6 @@ using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 inline constexpr const char* kParticipantProfile = "smx_participant";
 inline constexpr const char* kWriterProfile = "smx_writer";
 inline constexpr const char* kReaderProfile = "smx_reader";
-inline constexpr const char* kSensorReaderProfile = "smx_reader_sensor";
 inline constexpr const char* kStatusWriterProfile = "smx_status_writer";
 inline constexpr const char* kStatusReaderProfile = "smx_status_reader";
 
@@ -40,12 +39,6 @@ inline constexpr const char* kControlReplyTopic = "smx/control/reply";
 // process; throws std::runtime_error naming the file when it cannot be loaded.
 const std::string& qosFile();
 void loadQosProfiles();
-
-// The reader profile of an input port that neither the scenario's `qos:` nor the port names:
-// smx_reader_sensor (4 samples) for the bulk sensor types (point clouds, labeled clouds, images,
-// camera views: megabytes a sample, so that a consumer slower than its camera holds at most 4 of
-// them, as ROS 2's sensor-data QoS), smx_reader (32) for every other type.
-const char* defaultReaderProfile(const msg::MessageType& type);
 
 // Whether the QoS file has a data_reader (input) or data_writer profile of that name.
 bool hasProfile(const std::string& name, bool reader);
