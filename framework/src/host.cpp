@@ -15,6 +15,7 @@
 #include <map>
 #include <set>
 #include <condition_variable>
+#include <future>
 #include <csignal>
 #include <cstdlib>
 #include <thread>
@@ -326,12 +327,18 @@ bool Host::Impl::handle(const msg::Control& c, msg::ControlReply& reply)
         }
     }
     std::string done;
+    std::future<void> applied;
     for (auto& [name, value] : values) {
         done += (done.empty() ? "" : ", ") + name + " = " + formatValue(value);
-        runner->setProperty(name, std::move(value));
+        applied = runner->setProperty(name, std::move(value));
     }
     reply.ok(true);
-    reply.message(done + " (applied between two messages)");
+    // The reply comes once the change is in: what the component publishes after it was computed with
+    // the new values. A callback that runs on (a stalled component) is not waited for.
+    if (applied.wait_for(std::chrono::seconds(2)) == std::future_status::ready)
+        reply.message(done + " (applied between two messages)");
+    else
+        reply.message(done + " (queued: the component's callback has been running for over 2 s; applied when it returns)");
     return true;
 }
 

@@ -152,26 +152,28 @@ void InputPort::drain()
 {
     pending_ = false;
     if (!hooks_.accepting()) return;
-    for (;;) {
-        Waiting w{};
-        {
-            std::lock_guard<std::mutex> lock(queueMutex_);
-            if (queue_.empty()) break;
-            w = queue_.front();
-            queue_.pop_front();
-            queueBytes_ -= w.bytes;
-        }
-        std::unique_ptr<void, void (*)(void*)> owned(w.sample, type_.destroy);
-        const msg::Problem problem = type_.validate(w.sample);
-        if (!problem.ok()) {
-            if (stats_.recordInvalid(type_.header(w.sample), problem.kind) && hooks_.firstInvalid)
-                hooks_.firstInvalid(*this, type_.header(w.sample), problem);
-            continue;
-        }
+    Waiting w{};
+    bool more = false;
+    {
+        std::lock_guard<std::mutex> lock(queueMutex_);
+        if (queue_.empty()) return;
+        w = queue_.front();
+        queue_.pop_front();
+        queueBytes_ -= w.bytes;
+        more = !queue_.empty();
+    }
+    std::unique_ptr<void, void (*)(void*)> owned(w.sample, type_.destroy);
+    const msg::Problem problem = type_.validate(w.sample);
+    if (!problem.ok()) {
+        if (stats_.recordInvalid(type_.header(w.sample), problem.kind) && hooks_.firstInvalid)
+            hooks_.firstInvalid(*this, type_.header(w.sample), problem);
+    } else {
         stats_.record(type_.header(w.sample), true);
         if (callback_) hooks_.deliver([this, &w] { callback_(w.sample); });
-        if (!hooks_.accepting()) break;  // failed or disconnected in the callback: the rest waits
     }
+    // One sample per task: a property change, swap or timer queued meanwhile comes before the next
+    // one. Failed or disconnected in the callback: the rest waits.
+    if (more && hooks_.accepting() && !pending_.exchange(true)) hooks_.post([this] { drain(); });
 }
 
 OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,

@@ -216,20 +216,27 @@ std::map<std::string, PropertyValue> ComponentRunner::properties() const
     return properties_;
 }
 
-void ComponentRunner::setProperty(const std::string& name, PropertyValue value)
+std::future<void> ComponentRunner::setProperty(const std::string& name, PropertyValue value)
 {
-    executor_.post([this, name, value = std::move(value)] {
+    auto applied = std::make_shared<std::promise<void>>();
+    std::future<void> done = applied->get_future();
+    executor_.post([this, name, value = std::move(value), applied] {
         std::string was;
         {
             std::lock_guard<std::mutex> lock(mutex_);
             auto it = properties_.find(name);
-            if (it == properties_.end()) return; // checked by the host against the manifest
+            if (it == properties_.end()) {  // checked by the host against the manifest
+                applied->set_value();
+                return;
+            }
             was = formatValue(it->second);
             it->second = value;
         }
         logger_->info("property {} = {} (was {})", name, formatValue(value), was);
+        applied->set_value();
         if (changed_) changed_();
     });
+    return done;
 }
 
 const PropertyValue& ComponentRunner::propertyValue(const std::string& name) const

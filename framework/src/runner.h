@@ -6,6 +6,7 @@
 #include <smx/component.h>
 #include <smx/plugin.h>
 
+#include <future>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -35,7 +36,8 @@ class ComponentRunner : public ComponentContext
     // The properties as they are now (a dynamic one may have been set while running).
     std::map<std::string, PropertyValue> properties() const;
     // Applies a validated value on the component's thread, between two messages; then the changed hook.
-    void setProperty(const std::string& name, PropertyValue value);
+    // Applied on the component's thread between two messages; the future is ready once it is.
+    std::future<void> setProperty(const std::string& name, PropertyValue value);
 
     // Hot swap, make-before-break: between two messages, on the component's thread, an instance of
     // `type` takes over the ports (their DDS readers and writers stay): the old instance's
