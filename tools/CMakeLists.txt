@@ -4,7 +4,9 @@ endif()
 
 # smx_idl_text: the IDL of every message (idl/*.idl concatenated, #include lines removed) as
 # smx::msg::kIdlText (smx/idl_text.h), for the schemas of `smx record` and for smx_msg_yaml.
+# Not PlainCloud.idl: its fixed-array types are the zero-copy transport's, no topic type of its own.
 file(GLOB smx_idl_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/idl/*.idl)
+list(FILTER smx_idl_files EXCLUDE REGEX "/PlainCloud\\.idl$")
 set(SMX_IDL_TEXT "")
 foreach(f ${smx_idl_files})
   file(READ ${f} text)

@@ -181,26 +181,36 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and th
               std::string::npos);
     }
     const int domain = smx::testing::testDomain("security_ticker_relay");
-    Child run({SMX_BIN, "run", secured, "--domain", std::to_string(domain)}, "/tmp/smx_it_security_run.log");
-    // First the hosts authenticate each other and connect (smx run, itself the identity "monitor", says so) ...
-    {
-        INFO(run.log());
-        REQUIRE(logShows(run, "all 3 components connected", 40s));
-    }
-
-    // ... then the monitor identity sees all three, connected, with messages flowing through the relay.
+    // First the hosts authenticate each other and connect (smx run, itself the identity "monitor", says so),
+    // then the monitor identity sees all three, connected, with messages flowing through the relay. Fast
+    // DDS 2.9.1 now and then leaves a pair unmatched when secure participants join in a burst (upstream's
+    // SecurityManager races, fixed after 2.9.1; config/security/README.md): then the run is started
+    // again, at most three times, each failed attempt reported.
+    std::unique_ptr<Child> run;
     nlohmann::json j;
     bool flowing = false;
-    for (int attempt = 0; attempt < 30 && !flowing; ++attempt) {
-        j = monitorAs(dir, "monitor", domain);
-        flowing = j.contains("components") && j["components"].size() == 3;
-        for (const auto& c : j.value("components", nlohmann::json::array())) {
-            flowing = flowing && c["state"] == "connected";
-            for (const auto& p : c["ports"]) flowing = flowing && p["rate_hz"].get<double>() > 50;
+    for (int attempt = 1; attempt <= 3 && !flowing; ++attempt) {
+        run.reset();
+        run = std::make_unique<Child>(std::vector<std::string>{SMX_BIN, "run", secured, "--domain", std::to_string(domain)},
+                                      "/tmp/smx_it_security_run.log");
+        if (logShows(*run, "all 3 components connected", 40s)) {
+            for (int poll = 0; poll < 30 && !flowing; ++poll) {
+                j = monitorAs(dir, "monitor", domain);
+                flowing = j.contains("components") && j["components"].size() == 3;
+                for (const auto& c : j.value("components", nlohmann::json::array())) {
+                    flowing = flowing && c["state"] == "connected";
+                    for (const auto& p : c["ports"]) flowing = flowing && p["rate_hz"].get<double>() > 50;
+                }
+                if (!flowing) std::this_thread::sleep_for(500ms);
+            }
         }
-        if (!flowing) std::this_thread::sleep_for(500ms);
+        if (!flowing) {
+            WARN("secure ticker_relay: attempt " << attempt << " did not flow:\n" << j.dump(2) << "\n" << run->log());
+            run->signal(SIGINT);
+            run->wait(15s);
+        }
     }
-    INFO(j.dump(2) << "\n" << run.log());
+    INFO(j.dump(2) << "\n" << run->log());
     REQUIRE(flowing);
 
     // Without a certificate: no smx topic is discovered, and the monitor sees nothing.
@@ -228,8 +238,8 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and th
         CHECK_FALSE(canCreateReader(domain, "/examples/relayed", smx::msg::typeOf<smx::msg::Payload>()));
         CHECK_FALSE(canCreateWriter(domain, "/examples/ticks", smx::msg::typeOf<smx::msg::Payload>()));
     }
-    run.signal(SIGINT);
-    REQUIRE(run.wait(15s));
+    run->signal(SIGINT);
+    REQUIRE(run->wait(15s));
 }
 
 TEST_CASE("secure main scenario: the deliverable's flow runs end to end with every host authenticated")

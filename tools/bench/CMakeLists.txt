@@ -112,3 +112,10 @@ target_compile_definitions(smx_bench_slow_consumer PRIVATE
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>")
 add_dependencies(smx_bench_slow_consumer smx smx_bench_components smx_simulator_plugin)
 smx_warnings(smx_bench_slow_consumer)
+
+# Zero-copy benchmark (issue 10): one-way delivery of a VGA labeled cloud between two processes,
+# a plain type through data sharing with loans against the serialized path and Fast DDS's defaults.
+add_executable(smx_bench_zero_copy zero_copy_bench.cpp)
+target_include_directories(smx_bench_zero_copy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smx_bench_zero_copy PRIVATE smx_framework CLI11::CLI11 fmt::fmt)
+smx_warnings(smx_bench_zero_copy)

@@ -71,6 +71,7 @@ class PushVerifier : public Component
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { onCloud(m); });
         input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) { onLabels(m); });
         input<msg::PushResult>("push_result").onMessage([this](const msg::PushResult& m) { onPushResult(m); });
+        every(0.1, [this] { flushPush(); });
     }
 
   private:
@@ -133,7 +134,24 @@ class PushVerifier : public Component
         c.direction(vec(plan->direction));
         c.distance(plan->distance);
         c.speed(plan->speed);
-        waiting_ = push_->publish(c);
+        pendingPush_ = c;
+        flushPush();
+    }
+
+    // A push goes out once a reader of it is matched: published before (a verifier that has just
+    // started, its inputs already there), the command would reach nobody and the session would wait
+    // for a result forever (seen once in the chaos test). Retried on a 0.1 s timer.
+    void flushPush()
+    {
+        if (!pendingPush_) return;
+        if (push_->subscribers() == 0) {
+            if (!waitingLogged_) log().info("the push waits for a reader of {}", push_->topic());
+            waitingLogged_ = true;
+            return;
+        }
+        waitingLogged_ = false;
+        waiting_ = push_->publish(*pendingPush_);
+        pendingPush_.reset();
         if (!waiting_) log().error("could not publish the push command");
     }
 
@@ -199,6 +217,8 @@ class PushVerifier : public Component
     std::optional<VerificationSession> session_;
     std::deque<msg::PointCloud> clouds_;
     bool waiting_ = false;
+    std::optional<msg::PushCommand> pendingPush_;  // built, not yet sent (no reader matched)
+    bool waitingLogged_ = false;
     std::optional<Output<msg::PushCommand>> push_;
     std::optional<Output<msg::ObjectHypotheses>> hypotheses_;
     std::optional<Output<msg::VerifiedObject>> verified_;
