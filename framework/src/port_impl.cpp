@@ -98,6 +98,29 @@ void InputPort::clearQueue()
     for (const Waiting& w : queue_) type_.destroy(w.sample);
     queue_.clear();
     queueBytes_ = 0;
+    for (void* s : spare_) type_.destroy(s);
+    spare_.clear();
+}
+
+void* InputPort::sampleToFill()
+{
+    {
+        std::lock_guard<std::mutex> lock(queueMutex_);
+        if (!spare_.empty()) {
+            void* s = spare_.back();
+            spare_.pop_back();
+            return s;
+        }
+    }
+    return type_.create();
+}
+
+void InputPort::recycle(void* sample)
+{
+    // With queueMutex_ held. A spare keeps its vectors' storage: the next sample of the same size is
+    // taken without allocating (and faulting in) megabytes again.
+    if (spare_.size() < kSpares) spare_.push_back(sample);
+    else type_.destroy(sample);
 }
 
 std::pair<size_t, size_t> InputPort::queued() const
@@ -125,14 +148,15 @@ void InputPort::take(dds::fdds::DataReader* reader)
     if (closing_) return;
     dds::fdds::SampleInfo info;
     for (;;) {
-        void* sample = type_.create();
-        if (reader->take_next_sample(sample, &info) != ReturnCode_t::RETCODE_OK) {
-            type_.destroy(sample);
+        void* sample = sampleToFill();
+        const bool got = reader->take_next_sample(sample, &info) == ReturnCode_t::RETCODE_OK;
+        if (!got || !info.valid_data) {
+            {
+                std::lock_guard<std::mutex> lock(queueMutex_);
+                recycle(sample);
+            }
+            if (got) continue;  // a disposal or unregistration, no data: look further
             break;
-        }
-        if (!info.valid_data) {
-            type_.destroy(sample);
-            continue;
         }
         const size_t bytes = sizer_->getSerializedSizeProvider(sample)();
         std::lock_guard<std::mutex> lock(queueMutex_);
@@ -141,7 +165,7 @@ void InputPort::take(dds::fdds::DataReader* reader)
         // Bounded by count and by bytes; the newest stays even when it alone is over the bytes.
         while (queue_.size() > depth_ || (queueBytes_ > kQueueBytes && queue_.size() > 1)) {
             queueBytes_ -= queue_.front().bytes;
-            type_.destroy(queue_.front().sample);
+            recycle(queue_.front().sample);
             queue_.pop_front();
             ++overflowed_;
         }
@@ -162,7 +186,16 @@ void InputPort::drain()
         queueBytes_ -= w.bytes;
         more = !queue_.empty();
     }
-    std::unique_ptr<void, void (*)(void*)> owned(w.sample, type_.destroy);
+    struct Recycle
+    {
+        InputPort* port;
+        void* sample;
+        ~Recycle()
+        {
+            std::lock_guard<std::mutex> lock(port->queueMutex_);
+            port->recycle(sample);
+        }
+    } recycleAfter{this, w.sample};
     const msg::Problem problem = type_.validate(w.sample);
     if (!problem.ok()) {
         if (stats_.recordInvalid(type_.header(w.sample), problem.kind) && hooks_.firstInvalid)

@@ -125,6 +125,9 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     };
     void take(dds::fdds::DataReader* reader);  // from the reader into the queue (its listener's thread)
     void clearQueue();
+    void* sampleToFill();        // a spare sample, else a new one
+    void recycle(void* sample);  // with queueMutex_ held
+    static constexpr size_t kSpares = 2;
 
     dds::Participant& participant_;
     Hooks hooks_;
@@ -134,6 +137,7 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     std::mutex takeMutex_;
     bool closing_ = false;  // under takeMutex_
     std::deque<Waiting> queue_;
+    std::vector<void*> spare_;  // delivered samples kept for reuse (at most kSpares)
     size_t queueBytes_ = 0;
     size_t depth_ = 32;
     std::atomic<uint64_t> overflowed_{0};

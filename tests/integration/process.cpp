@@ -16,10 +16,13 @@ namespace {
 
 pid_t spawn(const std::vector<std::string>& args, const std::string& logFile)
 {
+    // Emptied here, before the fork: a test reading the log right after the spawn must not find the
+    // previous run's lines (a secure test once took an old "done after 3 pushes" for this run's).
+    if (int fd = open(logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644); fd >= 0) close(fd);
     pid_t pid = fork();
     if (pid == 0) {
         prctl(PR_SET_PDEATHSIG, SIGKILL);
-        int fd = open(logFile.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        int fd = open(logFile.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
         dup2(fd, 1);
         dup2(fd, 2);
         std::vector<char*> argv;
