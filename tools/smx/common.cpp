@@ -2,6 +2,8 @@
 
 #include <smx/dds.h>
 
+#include <fastdds/dds/log/Log.hpp>
+
 #include <csignal>
 #include <cstdlib>
 
@@ -47,7 +49,9 @@ bool applyDiscoveryServer(const std::string& command, const std::string& list)
         dds::fdds::DomainParticipantQos qos;
         dds::useDiscoveryServers(qos, servers, false);
     } catch (const std::exception& e) {
-        std::cerr << command << ": --discovery-server: " << e.what() << "\n";
+        // Fast DDS logs its own line from its log thread: let it out first, then ours in one write.
+        eprosima::fastdds::dds::Log::Flush();
+        std::cerr << (command + ": --discovery-server: " + e.what() + "\n") << std::flush;
         return false;
     }
     return true;
