@@ -7,7 +7,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
-#include <algorithm>
+#include <limits>
 
 namespace smx::detail {
 
@@ -64,11 +64,12 @@ InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, c
       sizer_(type.makeTopicType())
 {
     reader_ = participant_.createReader(topic_, type_, qosProfile, this);
-    const auto& history = reader_->get_qos().history();
-    if (history.kind == dds::fdds::KEEP_LAST_HISTORY_QOS && history.depth > 0)
-        depth_ = static_cast<size_t>(history.depth);
+    const auto& qos = reader_->get_qos();
+    const int32_t maxSamples = qos.resource_limits().max_samples;
+    if (qos.history().kind == dds::fdds::KEEP_LAST_HISTORY_QOS && qos.history().depth > 0)
+        depth_ = static_cast<size_t>(qos.history().depth);
     else
-        depth_ = static_cast<size_t>(std::max(1, reader_->get_qos().resource_limits().max_samples));
+        depth_ = maxSamples > 0 ? static_cast<size_t>(maxSamples) : std::numeric_limits<size_t>::max();
 }
 
 InputPort::~InputPort()
@@ -123,12 +124,6 @@ void InputPort::recycle(void* sample)
     else type_.destroy(sample);
 }
 
-std::pair<size_t, size_t> InputPort::queued() const
-{
-    std::lock_guard<std::mutex> lock(queueMutex_);
-    return {queue_.size(), queueBytes_};
-}
-
 void InputPort::on_data_available(dds::fdds::DataReader* reader)
 {
     take(reader);
@@ -167,7 +162,6 @@ void InputPort::take(dds::fdds::DataReader* reader)
             queueBytes_ -= queue_.front().bytes;
             recycle(queue_.front().sample);
             queue_.pop_front();
-            ++overflowed_;
         }
     }
 }

@@ -108,10 +108,6 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     // Delivers what the queue holds (on the component's thread). Samples that arrive before the
     // component is connected wait in the queue until then.
     void drain();
-    // Samples waiting and their bytes (for tests and the monitor).
-    std::pair<size_t, size_t> queued() const;
-    // Samples dropped because the queue was full (also counted as drops from sequence gaps).
-    uint64_t overflowed() const { return overflowed_.load(); }
 
     void on_data_available(dds::fdds::DataReader* reader) override;
     void on_subscription_matched(dds::fdds::DataReader* reader,
@@ -133,14 +129,13 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     Hooks hooks_;
     dds::fdds::DataReader* reader_ = nullptr;
     std::unique_ptr<dds::fdds::TopicDataType> sizer_;  // serialized sizes of samples
-    mutable std::mutex queueMutex_;
+    std::mutex queueMutex_;
     std::mutex takeMutex_;
     bool closing_ = false;  // under takeMutex_
     std::deque<Waiting> queue_;
     std::vector<void*> spare_;  // delivered samples kept for reuse (at most kSpares)
     size_t queueBytes_ = 0;
-    size_t depth_ = 32;
-    std::atomic<uint64_t> overflowed_{0};
+    size_t depth_ = 32;  // the profile's KEEP_LAST depth (KEEP_ALL: max_samples, unlimited when <= 0)
     std::atomic<bool> pending_{false};
     std::function<void(const void*)> callback_;
 };

@@ -94,6 +94,16 @@ Result runCommand(const std::vector<std::string>& args, std::chrono::millisecond
     return r;
 }
 
+bool logShows(const Child& c, const std::string& what, std::chrono::milliseconds timeout)
+{
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (std::chrono::steady_clock::now() < end) {
+        if (c.log().find(what) != std::string::npos) return true;
+        std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    }
+    return false;
+}
+
 int testDomain(const std::string& name) { return 100 + static_cast<int>(std::hash<std::string>{}(name) % 100); }
 
 bool alive(pid_t pid) { return kill(pid, 0) == 0; }

@@ -35,6 +35,9 @@ struct Result
 // Runs to completion (killed after `timeout`).
 Result runCommand(const std::vector<std::string>& args, std::chrono::milliseconds timeout = std::chrono::seconds(30));
 
+// Until `what` shows in the child's log (polled every 200 ms); false after `timeout`.
+bool logShows(const Child& c, const std::string& what, std::chrono::milliseconds timeout);
+
 // A domain id for one test, distinct per test name so tests do not hear each other.
 int testDomain(const std::string& name);
 bool alive(pid_t pid);

@@ -3,6 +3,7 @@
 // The run's hosts find each other through the server; a monitor that is a client of the same server
 // sees them; a participant on multicast alone does not; while the server is down a new monitor finds
 // nothing, and when it is back the running hosts are found again without restarting anything.
+#include "monitor_json.h"
 #include "process.h"
 
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 
 using namespace std::chrono_literals;
 using smx::testing::Child;
+using smx::testing::logShows;
 
 namespace {
 
@@ -31,26 +33,7 @@ nlohmann::json monitorVia(const std::string& servers, int domain, int* exitCode 
 }
 
 // The three components of ticker_relay connected, each port above 50 Hz.
-bool flowing(const nlohmann::json& j)
-{
-    if (!j.is_object()) return false;
-    bool ok = j.contains("components") && j["components"].size() == 3;
-    for (const auto& c : j.value("components", nlohmann::json::array())) {
-        ok = ok && c["state"] == "connected";
-        for (const auto& p : c["ports"]) ok = ok && p["rate_hz"].get<double>() > 50;
-    }
-    return ok;
-}
-
-bool logShows(const Child& c, const std::string& what, std::chrono::seconds timeout)
-{
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-        if (c.log().find(what) != std::string::npos) return true;
-        std::this_thread::sleep_for(200ms);
-    }
-    return false;
-}
+bool flowing(const nlohmann::json& j) { return smx::testing::allFlowing(j, 3, 50); }
 
 }  // namespace
 

@@ -2,6 +2,7 @@
 // documents config/security/smx-security.sh makes from them. A participant without a certificate sees
 // none of their topics; one with a certificate but no permission for a topic can neither read nor
 // write it; the permitted ones work, and the monitor works with its identity.
+#include "monitor_json.h"
 #include "process.h"
 
 #include <smx/dds.h>
@@ -25,6 +26,7 @@
 
 using namespace std::chrono_literals;
 using smx::testing::Child;
+using smx::testing::logShows;
 
 namespace {
 
@@ -127,17 +129,6 @@ bool canCreateWriter(int domain, const std::string& topic, const smx::msg::Messa
     }
 }
 
-// Until `what` shows in the child's log (smx run prints states as they come).
-bool logShows(const Child& c, const std::string& what, std::chrono::seconds timeout)
-{
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < end) {
-        if (c.log().find(what) != std::string::npos) return true;
-        std::this_thread::sleep_for(200ms);
-    }
-    return false;
-}
-
 }  // namespace
 
 TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and the monitor work")
@@ -196,11 +187,7 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and th
         if (logShows(*run, "all 3 components connected", 40s)) {
             for (int poll = 0; poll < 30 && !flowing; ++poll) {
                 j = monitorAs(dir, "monitor", domain);
-                flowing = j.contains("components") && j["components"].size() == 3;
-                for (const auto& c : j.value("components", nlohmann::json::array())) {
-                    flowing = flowing && c["state"] == "connected";
-                    for (const auto& p : c["ports"]) flowing = flowing && p["rate_hz"].get<double>() > 50;
-                }
+                flowing = smx::testing::allFlowing(j, 3, 50);
                 if (!flowing) std::this_thread::sleep_for(500ms);
             }
         }
