@@ -79,14 +79,24 @@ class PushVerifier : public Component
     {
         clouds_.push_back(m);
         if (clouds_.size() > 4) clouds_.pop_front();
+        // The labels of this cloud came first (two topics keep no order between them): start now.
+        if (!session_ && pendingLabels_ && pendingLabels_->header().stamp_ns() == m.header().stamp_ns()) {
+            const msg::LabeledPointCloud labels = std::move(*pendingLabels_);
+            pendingLabels_.reset();
+            onLabels(labels);
+        }
     }
 
-    // The first segmentation starts a session.
+    // The first segmentation starts a session, once its cloud is there too.
     void onLabels(const msg::LabeledPointCloud& m)
     {
         if (session_) return;
         const msg::PointCloud* cloud = cloudStamped(m.header().stamp_ns());
-        if (!cloud) return;
+        if (!cloud) {
+            pendingLabels_ = m;
+            return;
+        }
+        pendingLabels_.reset();
         session_.emplace(params_);
         auto plan = session_->start(toRgbd(*cloud), m.labels());
         log().info("{} hypotheses from {} segments; table normal ({:.2f}, {:.2f}, {:.2f})",
@@ -217,7 +227,8 @@ class PushVerifier : public Component
     std::optional<VerificationSession> session_;
     std::deque<msg::PointCloud> clouds_;
     bool waiting_ = false;
-    std::optional<msg::PushCommand> pendingPush_;  // built, not yet sent (no reader matched)
+    std::optional<msg::PushCommand> pendingPush_;       // built, not yet sent (no reader matched)
+    std::optional<msg::LabeledPointCloud> pendingLabels_;  // the latest labels whose cloud has not come yet
     bool waitingLogged_ = false;
     std::optional<Output<msg::PushCommand>> push_;
     std::optional<Output<msg::ObjectHypotheses>> hypotheses_;
