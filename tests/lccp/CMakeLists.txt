@@ -2,8 +2,8 @@
 # simulator library, plus one PCD file from the shared data when present).
 find_package(PCL REQUIRED COMPONENTS common io)
 
-add_executable(smx_lccp_tests main.cpp lccp_tests.cpp pcd_tests.cpp fig1_tests.cpp)
-target_link_libraries(smx_lccp_tests PRIVATE smx_lccp smx_pcd_files smx_simulator pcl_io Catch2::Catch2)
+add_executable(smx_lccp_tests main.cpp lccp_tests.cpp pcd_tests.cpp fig1_tests.cpp organized_tests.cpp)
+target_link_libraries(smx_lccp_tests PRIVATE smx_lccp smx_pcd_files smx_simulator smx_evaluation pcl_io Catch2::Catch2)
 target_compile_definitions(smx_lccp_tests PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_lccp_tests)

@@ -1,5 +1,6 @@
 // LCCP segmentation over PCL's SupervoxelClustering + LCCPSegmentation (see lccp_segmenter.h).
 #include <smx/lccp/lccp_segmenter.h>
+#include <smx/lccp/organized_supervoxels.h>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -16,6 +17,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <stdexcept>
 
 namespace smx::lccp {
 
@@ -92,7 +94,9 @@ void collectSegments(const Cloud& cloud, std::vector<uint32_t>& labels,
         double sx = 0, sy = 0, sz = 0;
         std::array<float, 3> lo{}, hi{};
     };
-    std::map<uint32_t, Acc> acc;
+    uint32_t maxRaw = 0;
+    for (uint32_t l : labels) maxRaw = std::max(maxRaw, l);
+    std::vector<Acc> acc(std::size_t(maxRaw) + 1); // by raw (supervoxel) label
     for (std::size_t i = 0; i < labels.size(); ++i) {
         if (labels[i] == 0) continue;
         const auto& p = cloud[i];
@@ -107,11 +111,12 @@ void collectSegments(const Cloud& cloud, std::vector<uint32_t>& labels,
     // Numbered 1..N in the order of their first point: PCL's supervoxel (hence segment) labels
     // follow the order of memory addresses, so one cloud segmented twice got permuted labels.
     std::vector<std::pair<std::size_t, uint32_t>> order;
-    for (const auto& [raw, a] : acc) order.emplace_back(a.first, raw);
+    for (uint32_t raw = 1; raw <= maxRaw; ++raw)
+        if (acc[raw].n > 0) order.emplace_back(acc[raw].first, raw);
     std::sort(order.begin(), order.end());
-    std::map<uint32_t, uint32_t> newLabel;
+    std::vector<uint32_t> newLabel(std::size_t(maxRaw) + 1, 0);
     for (const auto& [first, raw] : order) {
-        const Acc& a = acc.at(raw);
+        const Acc& a = acc[raw];
         Segment s;
         s.label = static_cast<uint32_t>(r.segments.size() + 1);
         s.points = a.n;
@@ -126,19 +131,91 @@ void collectSegments(const Cloud& cloud, std::vector<uint32_t>& labels,
     for (uint32_t& l : labels)
         if (l != 0) l = newLabel[l];
     std::set<std::pair<uint32_t, uint32_t>> edges;
+    auto relabel = [&](uint32_t raw) { return raw <= maxRaw ? newLabel[raw] : 0u; };
     for (const auto& [a, ns] : adjacency) {
-        auto ia = newLabel.find(a);
-        if (ia == newLabel.end()) continue;
+        const uint32_t la = relabel(a);
+        if (la == 0) continue;
         for (uint32_t b : ns) {
-            auto ib = newLabel.find(b);
-            if (ib == newLabel.end() || ib->second == ia->second) continue;
-            edges.insert(std::minmax(ia->second, ib->second));
+            const uint32_t lb = relabel(b);
+            if (lb == 0 || lb == la) continue;
+            edges.insert(std::minmax(la, lb));
         }
     }
     r.adjacency.assign(edges.begin(), edges.end());
 }
 
+// Appendix A.2-A.4: convexity graph (eq. 1-5), region growing, noise filter n_filter (PCL's LCCP).
+pcl::LCCPSegmentation<pcl::PointXYZRGBA> makeLccp(const LccpParams& p)
+{
+    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
+    lccp.setConcavityToleranceThreshold(p.concavity_tolerance_deg);
+    lccp.setSanityCheck(p.use_sanity_criterion);
+    lccp.setSmoothnessCheck(p.use_smoothness_check, p.voxel_resolution, p.seed_resolution, p.smoothness_threshold);
+    lccp.setKFactor(p.k_factor);
+    lccp.setMinSegmentSize(p.n_filter);
+    return lccp;
+}
+
+// The organized implementation's appendix A.1 (organized_supervoxels.h), then PCL's LCCP on its supervoxels.
+void segmentOrganized(const Cloud& work, const LccpParams& p, LccpResult& r)
+{
+    auto t0 = Clock::now();
+    const SupervoxelSet sv = organizedSupervoxels(work, p, p.threads);
+    r.seconds_supervoxels = since(t0);
+    r.supervoxels = sv.labels.size();
+    if (sv.labels.empty()) {
+        r.warning = sv.warning.empty() ? "no supervoxels: nothing segmented" : sv.warning + ": nothing segmented";
+        return;
+    }
+    t0 = Clock::now();
+    std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> clusters;
+    for (std::size_t i = 0; i < sv.labels.size(); ++i) {
+        pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr s(new pcl::Supervoxel<pcl::PointXYZRGBA>);
+        s->centroid_.x = sv.centroids[i][0], s->centroid_.y = sv.centroids[i][1], s->centroid_.z = sv.centroids[i][2];
+        s->normal_.normal_x = sv.normals[i][0], s->normal_.normal_y = sv.normals[i][1];
+        s->normal_.normal_z = sv.normals[i][2];
+        clusters[sv.labels[i]] = s;
+    }
+    std::multimap<uint32_t, uint32_t> svAdjacency;
+    for (const auto& [a, b] : sv.adjacency) {
+        svAdjacency.emplace(sv.labels[a], sv.labels[b]);
+        svAdjacency.emplace(sv.labels[b], sv.labels[a]);
+    }
+    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp = makeLccp(p);
+    lccp.setInputSupervoxels(clusters, svAdjacency);
+    lccp.segment();
+    std::map<uint32_t, uint32_t> svToSeg;
+    std::map<uint32_t, std::set<uint32_t>> segToSv, segAdjacency;
+    lccp.getSupervoxelToSegmentMap(svToSeg);
+    lccp.getSegmentToSupervoxelMap(segToSv);
+    lccp.getSegmentAdjacencyMap(segAdjacency);
+    std::vector<uint32_t> segOf(sv.labels.size(), 0);
+    for (std::size_t i = 0; i < sv.labels.size(); ++i) {
+        auto it = svToSeg.find(sv.labels[i]);
+        segOf[i] = it == svToSeg.end() ? 0 : it->second;
+    }
+    for (std::size_t i = 0; i < r.labels.size(); ++i) {
+        const int32_t v = sv.point_voxel[i];
+        const int32_t o = v < 0 ? -1 : sv.voxel_owner[std::size_t(v)];
+        r.labels[i] = o < 0 ? 0 : segOf[std::size_t(o)];
+    }
+    collectSegments(work, r.labels, segToSv, segAdjacency, r);
+    r.seconds_lccp = since(t0);
+}
+
 } // namespace
+
+const char* implementationName(Implementation i)
+{
+    return i == Implementation::Organized ? "organized" : "pcl";
+}
+
+Implementation parseImplementation(const std::string& name)
+{
+    if (name == "pcl") return Implementation::Pcl;
+    if (name == "organized") return Implementation::Organized;
+    throw std::invalid_argument("LCCP implementation '" + name + "' is not one of: pcl, organized");
+}
 
 LccpParams LccpParams::preset(Preset p)
 {
@@ -188,6 +265,11 @@ LccpResult LccpSegmenter::segment(const Cloud& cloud) const
         }
     }
 
+    if (p.implementation == Implementation::Organized) {
+        segmentOrganized(*work, p, r);
+        return r;
+    }
+
     // Appendix A.1: linear patch graph from supervoxels [15].
     auto t0 = Clock::now();
     pcl::SupervoxelClustering<pcl::PointXYZRGBA> super(p.voxel_resolution, p.seed_resolution);
@@ -210,12 +292,7 @@ LccpResult LccpSegmenter::segment(const Cloud& cloud) const
 
     // Appendix A.2-A.4: convexity graph (eq. 1-5), region growing, noise filter n_filter.
     t0 = Clock::now();
-    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
-    lccp.setConcavityToleranceThreshold(p.concavity_tolerance_deg);
-    lccp.setSanityCheck(p.use_sanity_criterion);
-    lccp.setSmoothnessCheck(p.use_smoothness_check, p.voxel_resolution, p.seed_resolution, p.smoothness_threshold);
-    lccp.setKFactor(p.k_factor);
-    lccp.setMinSegmentSize(p.n_filter);
+    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp = makeLccp(p);
     lccp.setInputSupervoxels(clusters, svAdjacency);
     lccp.segment();
     pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = super.getLabeledCloud(); // safe: input not empty

@@ -18,6 +18,11 @@ namespace smx::lccp {
 // Appendix, Tab. II: the paper's two parameter sets for part segmentation.
 enum class Preset { P1, P2 };
 
+// Which supervoxel implementation computes appendix A.1: PCL's SupervoxelClustering (the reference), or
+// organizedSupervoxels (organized_supervoxels.h: the same algorithm on a per-pixel voxel hash, two threads).
+// LCCP itself (appendix A.2-A.4) is PCL's LCCPSegmentation in both.
+enum class Implementation { Pcl, Organized };
+
 struct LccpParams
 {
     // Appendix, Tab. II, P1: voxel size v = 0.5 cm, seed (supervoxel) size s = 2 cm, n_filter = 3.
@@ -51,9 +56,16 @@ struct LccpParams
     int ground_ransac_iterations = 1000;
     // Clouds with fewer finite points than this give an empty segmentation and a warning.
     unsigned min_points = 100;
+    // PCL's stays the default until the organized one is shown to match it (tools/bench segmentation).
+    Implementation implementation = Implementation::Pcl;
+    unsigned threads = 2; // workers of the organized implementation
 
     static LccpParams preset(Preset p);
 };
+
+// "pcl" / "organized"; parseImplementation throws std::invalid_argument naming the allowed values.
+const char* implementationName(Implementation i);
+Implementation parseImplementation(const std::string& name);
 
 struct Segment
 {

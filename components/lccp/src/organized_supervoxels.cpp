@@ -1,0 +1,719 @@
+// VCCS supervoxels on a per-pixel voxel hash (see organized_supervoxels.h). Written against the behaviour of
+// PCL 1.13's SupervoxelClustering / OctreePointCloudAdjacency (not their code): the same voxel keys, the
+// same depth-first (Morton) voxel and seed order, the same distance and the same expansion rules.
+#include <smx/lccp/organized_supervoxels.h>
+
+#include <pcl/common/eigen.h> // pcl::eigen33: the solver PCL's normals use
+#include <pcl/common/point_tests.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <thread>
+
+namespace smx::lccp {
+
+namespace {
+
+using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+using Clock = std::chrono::steady_clock;
+constexpr int kMaxNeighbours = 27; // the 26-neighbourhood and the voxel itself (PCL lists both)
+constexpr unsigned kKeyBits = 21;
+
+double since(Clock::time_point t0)
+{
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// f(begin, end) on `threads` contiguous chunks of [0, n), the first on the calling thread.
+template <class F> void parallelFor(std::size_t n, unsigned threads, F&& f)
+{
+    if (threads < 2 || n < 4096) {
+        f(std::size_t(0), n);
+        return;
+    }
+    std::vector<std::thread> workers;
+    const std::size_t chunk = (n + threads - 1) / threads;
+    for (unsigned t = 1; t < threads; ++t) {
+        const std::size_t b = std::min(n, t * chunk), e = std::min(n, b + chunk);
+        if (b < e) workers.emplace_back([&f, b, e] { f(b, e); });
+    }
+    f(std::size_t(0), std::min(n, chunk));
+    for (auto& w : workers) w.join();
+}
+
+// Interleaved key bits, x most significant at each level: the order of an octree's depth-first leaves.
+uint64_t morton(uint32_t x, uint32_t y, uint32_t z)
+{
+    auto spread = [](uint64_t v) {
+        v &= 0x1fffff;
+        v = (v | v << 32) & 0x1f00000000ffffULL;
+        v = (v | v << 16) & 0x1f0000ff0000ffULL;
+        v = (v | v << 8) & 0x100f00f00f00f00fULL;
+        v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+        v = (v | v << 2) & 0x1249249249249249ULL;
+        return v;
+    };
+    return spread(x) << 2 | spread(y) << 1 | spread(z);
+}
+
+uint64_t pack(uint32_t x, uint32_t y, uint32_t z)
+{
+    return (uint64_t(x) << (2 * kKeyBits) | uint64_t(y) << kKeyBits | uint64_t(z)) + 1; // 0 = empty slot
+}
+
+// Open-addressing map from packed voxel key to voxel index.
+class KeyMap
+{
+  public:
+    explicit KeyMap(std::size_t expected)
+    {
+        std::size_t cap = 1024;
+        while (cap < 2 * expected) cap <<= 1;
+        keys_.assign(cap, 0);
+        values_.assign(cap, -1);
+        mask_ = cap - 1;
+    }
+    int32_t find(uint64_t key) const
+    {
+        for (std::size_t i = hash(key);; i = (i + 1) & mask_) {
+            if (keys_[i] == key) return values_[i];
+            if (keys_[i] == 0) return -1;
+        }
+    }
+    // The value for key, inserting `next` if absent (then returns next).
+    int32_t findOrInsert(uint64_t key, int32_t next)
+    {
+        for (std::size_t i = hash(key);; i = (i + 1) & mask_) {
+            if (keys_[i] == key) return values_[i];
+            if (keys_[i] == 0) {
+                keys_[i] = key;
+                values_[i] = next;
+                return next;
+            }
+        }
+    }
+    void remap(const std::vector<int32_t>& to)
+    {
+        for (std::size_t i = 0; i < keys_.size(); ++i)
+            if (keys_[i] != 0) values_[i] = to[std::size_t(values_[i])];
+    }
+
+  private:
+    std::size_t hash(uint64_t k) const { return std::size_t((k * 0x9E3779B97F4A7C15ULL) >> 20) & mask_; }
+    std::vector<uint64_t> keys_;
+    std::vector<int32_t> values_;
+    std::size_t mask_ = 0;
+};
+
+// The bounding box PCL's adjacency octree puts round the points (defineBoundingBox + getKeyBitSize).
+struct Grid
+{
+    double min[3]{}, res = 0;
+    uint32_t max_key = 0; // (1 << depth) - 1
+    bool ok = false;
+};
+
+Grid adjacencyGrid(const float lo[3], const float hi[3], float resolution)
+{
+    Grid g;
+    g.res = resolution;
+    const float eps = std::numeric_limits<float>::epsilon();
+    uint32_t maxVoxels = 2;
+    for (int k = 0; k < 3; ++k)
+        maxVoxels = std::max(maxVoxels, uint32_t(std::ceil((double(hi[k]) - double(lo[k]) - eps) / g.res)));
+    const unsigned depth = unsigned(std::max(0.0, std::ceil(std::log2(double(maxVoxels)) - eps)));
+    if (depth > kKeyBits) return g; // more than 2^21 voxels along an axis: not handled here
+    const double side = double(1u << depth) * g.res;
+    for (int k = 0; k < 3; ++k) {
+        g.min[k] = lo[k];
+        const double over = (side - (double(hi[k]) - double(lo[k]))) / 2.0;
+        if (over > eps) g.min[k] -= over;
+    }
+    g.max_key = (1u << depth) - 1;
+    g.ok = true;
+    return g;
+}
+
+// The bounding box PCL's seed octree (OctreePointCloudSearch at the seed resolution) ends with after
+// adding the voxel centroids one by one in voxel order (adoptBoundingBoxToPoint): its key origin.
+struct SeedBox
+{
+    double min[3]{}, max[3]{}, res = 0;
+    unsigned depth = 0;
+    bool defined = false;
+
+    void adopt(const float p[3])
+    {
+        const float eps = std::numeric_limits<float>::epsilon();
+        for (;;) {
+            bool hiV[3], any = !defined;
+            for (int k = 0; k < 3; ++k) {
+                hiV[k] = p[k] >= max[k];
+                any = any || p[k] < min[k] || hiV[k];
+            }
+            if (!any) return;
+            if (!defined) { // first point: a box of one cell round it, then PCL's oversize to 2 cells
+                for (int k = 0; k < 3; ++k) min[k] = p[k] - res / 2, max[k] = p[k] + res / 2;
+                uint32_t maxVoxels = 2;
+                for (int k = 0; k < 3; ++k)
+                    maxVoxels = std::max(maxVoxels, uint32_t(std::ceil((max[k] - min[k] - eps) / res)));
+                depth = unsigned(std::max(0.0, std::ceil(std::log2(double(maxVoxels)) - eps)));
+                const double side = double(1u << depth) * res;
+                for (int k = 0; k < 3; ++k) {
+                    const double over = (side - (max[k] - min[k])) / 2.0;
+                    if (over > eps) min[k] -= over, max[k] += over;
+                }
+                defined = true;
+                continue;
+            }
+            const double side = double(1ull << depth) * res;
+            for (int k = 0; k < 3; ++k)
+                if (!hiV[k]) min[k] -= side;
+            ++depth;
+            const double grown = double(1ull << depth) * res - eps;
+            for (int k = 0; k < 3; ++k) max[k] = min[k] + grown;
+        }
+    }
+};
+
+// Moments of a voxel centroid (relative to an origin): n, x, y, z, xx, xy, xz, yy, yz, zz.
+using Moments = std::array<double, 10>;
+
+void addMoments(Moments& m, const Moments& a)
+{
+    for (int i = 0; i < 10; ++i) m[i] += a[i];
+}
+
+// PCL's computePointNormal on the multiset summarised by m: plane normal (smallest eigenvector of the
+// covariance), flipped towards the camera at the origin (flipNormalTowardsViewpoint), normalized.
+std::array<float, 3> normalOf(const Moments& m, const std::array<float, 3>& at, const double origin[3])
+{
+    const double n = m[0];
+    const double mx = m[1] / n, my = m[2] / n, mz = m[3] / n;
+    Eigen::Matrix3f cov;
+    cov(0, 0) = float(m[4] / n - mx * mx);
+    cov(0, 1) = cov(1, 0) = float(m[5] / n - mx * my);
+    cov(0, 2) = cov(2, 0) = float(m[6] / n - mx * mz);
+    cov(1, 1) = float(m[7] / n - my * my);
+    cov(1, 2) = cov(2, 1) = float(m[8] / n - my * mz);
+    cov(2, 2) = float(m[9] / n - mz * mz);
+    (void)origin;
+    float value = 0;
+    Eigen::Vector3f v;
+    pcl::eigen33(cov, value, v);
+    if (v[0] * -at[0] + v[1] * -at[1] + v[2] * -at[2] < 0) v = -v;
+    const float len = v.norm();
+    if (len > 0) v /= len;
+    return {v[0], v[1], v[2]};
+}
+
+struct Voxels
+{
+    std::vector<std::array<float, 3>> xyz, rgb, normal;
+    std::vector<int32_t> nbr; // kMaxNeighbours slots per voxel
+    std::vector<uint8_t> nbrCount;
+    std::vector<Moments> moments;
+    double origin[3]{};
+    std::size_t size() const { return xyz.size(); }
+    const int32_t* nbrBegin(std::size_t v) const { return nbr.data() + v * kMaxNeighbours; }
+    const int32_t* nbrEnd(std::size_t v) const { return nbrBegin(v) + nbrCount[v]; }
+};
+
+struct Centroid
+{
+    std::array<float, 3> xyz{}, rgb{}, normal{}; // zero until the first update, as PCL's helpers start
+};
+
+struct Helper
+{
+    uint32_t label = 0;
+    std::vector<int32_t> leaves;
+    Centroid c;
+    bool alive = true;
+};
+
+class Vccs
+{
+  public:
+    Vccs(const LccpParams& p, unsigned threads) : p_(p), threads_(threads) {}
+
+    // Voxel keys per pixel (in parallel), voxel sums in point order, voxels renumbered in octree order.
+    bool voxelize(const Cloud& cloud, std::vector<int32_t>& pointVoxel)
+    {
+        const std::size_t n = cloud.size();
+        std::vector<std::array<float, 3>> keyPos(n); // the point the key is computed from
+        auto keyPoint = [&](const pcl::PointXYZRGBA& q, std::array<float, 3>& out) {
+            if (!pcl::isFinite(q)) return false;
+            out = {q.x, q.y, q.z};
+            if (p_.use_single_camera_transform) { // PCL's transformFunction
+                out = {q.x / q.z, q.y / q.z, std::log(q.z)};
+                if (!std::isfinite(out[0]) || !std::isfinite(out[1]) || !std::isfinite(out[2])) return false;
+            }
+            return true;
+        };
+        std::vector<uint8_t> valid(n, 0);
+        std::vector<std::array<float, 6>> ranges(threads_ + 1);
+        {
+            std::vector<std::array<float, 6>> part(std::max(1u, threads_));
+            std::vector<std::thread> ws;
+            const std::size_t chunk = (n + part.size() - 1) / part.size();
+            auto run = [&](std::size_t t) {
+                const float inf = std::numeric_limits<float>::max();
+                std::array<float, 6> r{inf, inf, inf, -inf, -inf, -inf};
+                for (std::size_t i = t * chunk; i < std::min(n, (t + 1) * chunk); ++i) {
+                    if (!keyPoint(cloud[i], keyPos[i])) continue;
+                    valid[i] = 1;
+                    for (int k = 0; k < 3; ++k)
+                        r[k] = std::min(r[k], keyPos[i][k]), r[3 + k] = std::max(r[3 + k], keyPos[i][k]);
+                }
+                part[t] = r;
+            };
+            for (std::size_t t = 1; t < part.size(); ++t) ws.emplace_back(run, t);
+            run(0);
+            for (auto& w : ws) w.join();
+            for (std::size_t t = 1; t < part.size(); ++t)
+                for (int k = 0; k < 3; ++k)
+                    part[0][k] = std::min(part[0][k], part[t][k]),
+                    part[0][3 + k] = std::max(part[0][3 + k], part[t][3 + k]);
+            ranges[0] = part[0];
+        }
+        if (ranges[0][0] > ranges[0][3]) return false;
+        grid_ = adjacencyGrid(ranges[0].data(), ranges[0].data() + 3, p_.voxel_resolution);
+        if (!grid_.ok) return false;
+        std::vector<uint64_t> keys(n, 0);
+        parallelFor(n, threads_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i) {
+                if (!valid[i]) continue;
+                uint32_t k[3];
+                for (int a = 0; a < 3; ++a)
+                    k[a] = std::min(grid_.max_key, uint32_t((double(keyPos[i][a]) - grid_.min[a]) / grid_.res));
+                keys[i] = pack(k[0], k[1], k[2]);
+            }
+        });
+        std::size_t finite = 0;
+        for (uint8_t ok : valid) finite += ok;
+        map_ = std::make_unique<KeyMap>(finite); // capacity >= 2 x voxels: never full
+        std::vector<std::array<float, 6>> sums;
+        std::vector<uint32_t> counts;
+        std::vector<uint64_t> voxelKey;
+        pointVoxel.assign(n, -1);
+        for (std::size_t i = 0; i < n; ++i) { // point order: PCL's float sums in the same order
+            if (!keys[i]) continue;
+            const int32_t v = map_->findOrInsert(keys[i], int32_t(sums.size()));
+            if (std::size_t(v) == sums.size()) sums.push_back({}), counts.push_back(0), voxelKey.push_back(keys[i]);
+            const auto& q = cloud[i];
+            auto& s = sums[std::size_t(v)];
+            s[0] += q.x, s[1] += q.y, s[2] += q.z, s[3] += float(q.r), s[4] += float(q.g), s[5] += float(q.b);
+            ++counts[std::size_t(v)];
+            pointVoxel[i] = v;
+        }
+        // Depth-first leaf order of the octree (PCL's voxel indices).
+        const std::size_t nv = sums.size();
+        std::vector<std::pair<uint64_t, int32_t>> order(nv);
+        for (std::size_t v = 0; v < nv; ++v) {
+            const uint64_t k = voxelKey[v] - 1, mask = (1ull << kKeyBits) - 1;
+            order[v] = {morton(uint32_t(k >> (2 * kKeyBits)), uint32_t((k >> kKeyBits) & mask), uint32_t(k & mask)),
+                        int32_t(v)};
+        }
+        std::sort(order.begin(), order.end());
+        std::vector<int32_t> newIndex(nv);
+        for (std::size_t i = 0; i < nv; ++i) newIndex[std::size_t(order[i].second)] = int32_t(i);
+        map_->remap(newIndex);
+        parallelFor(n, threads_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t i = b; i < e; ++i)
+                if (pointVoxel[i] >= 0) pointVoxel[i] = newIndex[std::size_t(pointVoxel[i])];
+        });
+        vox_.xyz.resize(nv);
+        vox_.rgb.resize(nv);
+        keyOf_.resize(nv);
+        for (std::size_t i = 0; i < nv; ++i) {
+            const std::size_t v = std::size_t(order[i].second);
+            const float c = float(counts[v]);
+            const auto& s = sums[v];
+            vox_.xyz[i] = {s[0] / c, s[1] / c, s[2] / c};
+            vox_.rgb[i] = {s[3] / c, s[4] / c, s[5] / c};
+            keyOf_[i] = voxelKey[v];
+        }
+        return true;
+    }
+
+    // Octree adjacency: the 26-neighbourhood plus the voxel itself, by key (OctreePointCloudAdjacency).
+    void adjacency()
+    {
+        const std::size_t nv = vox_.size();
+        vox_.nbr.assign(nv * kMaxNeighbours, -1);
+        vox_.nbrCount.assign(nv, 0);
+        const uint64_t mask = (1ull << kKeyBits) - 1;
+        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t v = b; v < e; ++v) {
+                const uint64_t k = keyOf_[v] - 1;
+                const int64_t x = int64_t(k >> (2 * kKeyBits)), y = int64_t((k >> kKeyBits) & mask),
+                              z = int64_t(k & mask);
+                int32_t* out = vox_.nbr.data() + v * kMaxNeighbours;
+                uint8_t c = 0;
+                for (int64_t dx = -1; dx <= 1; ++dx)
+                    for (int64_t dy = -1; dy <= 1; ++dy)
+                        for (int64_t dz = -1; dz <= 1; ++dz) {
+                            const int64_t a = x + dx, bb = y + dy, cc = z + dz, m = grid_.max_key;
+                            if (a < 0 || bb < 0 || cc < 0 || a > m || bb > m || cc > m) continue;
+                            const int32_t nb = map_->find(pack(uint32_t(a), uint32_t(bb), uint32_t(cc)));
+                            if (nb >= 0) out[c++] = nb;
+                        }
+                vox_.nbrCount[v] = c;
+            }
+        });
+    }
+
+    // Voxel normals (VCCS, PCL's computeVoxelData): the covariance of the voxel, its neighbours and their
+    // neighbours, with the multiplicities of PCL's index list, from neighbourhood moment sums.
+    void normals()
+    {
+        const std::size_t nv = vox_.size();
+        for (int k = 0; k < 3; ++k) vox_.origin[k] = nv ? vox_.xyz[0][k] : 0;
+        vox_.moments.resize(nv);
+        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t v = b; v < e; ++v) {
+                const double x = vox_.xyz[v][0] - vox_.origin[0], y = vox_.xyz[v][1] - vox_.origin[1],
+                             z = vox_.xyz[v][2] - vox_.origin[2];
+                vox_.moments[v] = {1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z};
+            }
+        });
+        std::vector<Moments> ring(nv); // sum over N(n)
+        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t v = b; v < e; ++v) {
+                Moments m{};
+                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
+                    addMoments(m, vox_.moments[std::size_t(*q)]);
+                ring[v] = m;
+            }
+        });
+        vox_.normal.resize(nv);
+        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t v = b; v < e; ++v) {
+                Moments m = vox_.moments[v];
+                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) {
+                    addMoments(m, vox_.moments[std::size_t(*q)]);
+                    addMoments(m, ring[std::size_t(*q)]);
+                }
+                vox_.normal[v] = normalOf(m, vox_.xyz[v], vox_.origin);
+            }
+        });
+    }
+
+    // VCCS refinement (PCL's refineNormals): normals from the neighbours in the same supervoxel only.
+    void refineNormals()
+    {
+        const std::size_t nv = vox_.size();
+        std::vector<Moments> ring(nv);
+        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t v = b; v < e; ++v) {
+                const int32_t o = owner_[v];
+                if (o < 0) continue;
+                Moments m{};
+                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
+                    if (owner_[std::size_t(*q)] == o) addMoments(m, vox_.moments[std::size_t(*q)]);
+                ring[v] = m;
+            }
+        });
+        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+            for (std::size_t v = b; v < e; ++v) {
+                const int32_t o = owner_[v];
+                if (o < 0) continue;
+                Moments m = vox_.moments[v];
+                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) {
+                    if (owner_[std::size_t(*q)] != o) continue;
+                    addMoments(m, vox_.moments[std::size_t(*q)]);
+                    addMoments(m, ring[std::size_t(*q)]);
+                }
+                vox_.normal[v] = normalOf(m, vox_.xyz[v], vox_.origin);
+            }
+        });
+    }
+
+    // The voxel centroid nearest to q (the kd-tree search of PCL's seeding), searched ring by ring of
+    // voxel cells round q's cell; -1 if there is none within 64 cells.
+    int32_t nearestVoxel(const std::array<float, 3>& q) const
+    {
+        int64_t c[3];
+        for (int k = 0; k < 3; ++k) c[k] = int64_t(std::floor((double(q[k]) - grid_.min[k]) / grid_.res));
+        int32_t best = -1;
+        float bestD = std::numeric_limits<float>::max();
+        for (int64_t r = 0; r <= 64; ++r) {
+            for (int64_t dx = -r; dx <= r; ++dx)
+                for (int64_t dy = -r; dy <= r; ++dy)
+                    for (int64_t dz = -r; dz <= r; ++dz) {
+                        if (std::max({std::abs(dx), std::abs(dy), std::abs(dz)}) != r) {
+                            dz = r - 1; // skip the inside of the shell
+                            continue;
+                        }
+                        const int64_t a = c[0] + dx, b = c[1] + dy, z = c[2] + dz, m = grid_.max_key;
+                        if (a < 0 || b < 0 || z < 0 || a > m || b > m || z > m) continue;
+                        const int32_t v = map_->find(pack(uint32_t(a), uint32_t(b), uint32_t(z)));
+                        if (v < 0) continue;
+                        const auto& p = vox_.xyz[std::size_t(v)];
+                        const float d =
+                            (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+                        if (d < bestD || (d == bestD && v < best)) bestD = d, best = v;
+                    }
+            const double reach = double(r) * grid_.res;
+            if (best >= 0 && double(bestD) <= reach * reach) break;
+        }
+        return best;
+    }
+
+    // Voxel centroids within `radius` of voxel v (PCL's radius search, for the seed's support check).
+    std::size_t countWithin(std::size_t v, float radius) const
+    {
+        const auto& q = vox_.xyz[v];
+        const int64_t r = int64_t(std::ceil(radius / grid_.res)) + 1;
+        int64_t c[3];
+        for (int k = 0; k < 3; ++k) c[k] = int64_t(std::floor((double(q[k]) - grid_.min[k]) / grid_.res));
+        std::size_t n = 0;
+        for (int64_t dx = -r; dx <= r; ++dx)
+            for (int64_t dy = -r; dy <= r; ++dy)
+                for (int64_t dz = -r; dz <= r; ++dz) {
+                    const int64_t a = c[0] + dx, b = c[1] + dy, z = c[2] + dz, m = grid_.max_key;
+                    if (a < 0 || b < 0 || z < 0 || a > m || b > m || z > m) continue;
+                    const int32_t w = map_->find(pack(uint32_t(a), uint32_t(b), uint32_t(z)));
+                    if (w < 0) continue;
+                    const auto& p = vox_.xyz[std::size_t(w)];
+                    const float d =
+                        (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+                    if (d <= radius * radius) ++n;
+                }
+        return n;
+    }
+
+    // VCCS seeding (PCL's selectInitialSupervoxelSeeds): one seed per occupied cell of a grid of the
+    // seed resolution (in the seed octree's order), the voxel nearest its centre, kept if enough voxels
+    // lie within half the seed size.
+    std::vector<int32_t> seeds() const
+    {
+        const std::size_t nv = vox_.size();
+        SeedBox box;
+        box.res = p_.seed_resolution;
+        for (std::size_t v = 0; v < nv; ++v) box.adopt(vox_.xyz[v].data());
+        std::vector<uint64_t> cells(nv);
+        for (std::size_t v = 0; v < nv; ++v) {
+            uint32_t k[3];
+            for (int a = 0; a < 3; ++a) k[a] = uint32_t((double(vox_.xyz[v][a]) - box.min[a]) / box.res);
+            cells[v] = morton(k[0], k[1], k[2]);
+        }
+        std::sort(cells.begin(), cells.end());
+        cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+        auto unspread = [](uint64_t v) {
+            uint32_t out = 0;
+            for (unsigned i = 0; i < kKeyBits; ++i) out |= uint32_t((v >> (3 * i)) & 1u) << i;
+            return out;
+        };
+        const float radius = 0.5f * p_.seed_resolution;
+        const float minPoints = 0.05f * radius * radius * 3.1415926536f / (p_.voxel_resolution * p_.voxel_resolution);
+        std::vector<int32_t> out;
+        out.reserve(cells.size());
+        for (uint64_t m : cells) {
+            const uint32_t k[3] = {unspread(m >> 2), unspread(m >> 1), unspread(m)};
+            std::array<float, 3> centre;
+            for (int a = 0; a < 3; ++a) centre[a] = float((double(k[a]) + 0.5f) * box.res + box.min[a]);
+            const int32_t v = nearestVoxel(centre);
+            if (v < 0) continue;
+            if (minPoints < 1.0f || float(countWithin(std::size_t(v), radius)) > minPoints) out.push_back(v);
+        }
+        return out;
+    }
+
+    // VCCS distance D (appendix A.1 weights: colour w_c, spatial w_s over the seed size, normal w_n).
+    float distance(const Centroid& c, std::size_t v) const
+    {
+        const auto& x = vox_.xyz[v];
+        const auto& n = vox_.normal[v];
+        const auto& rgb = vox_.rgb[v];
+        const float spatial =
+            std::sqrt((c.xyz[0] - x[0]) * (c.xyz[0] - x[0]) + (c.xyz[1] - x[1]) * (c.xyz[1] - x[1]) +
+                      (c.xyz[2] - x[2]) * (c.xyz[2] - x[2])) /
+            p_.seed_resolution;
+        const float colour =
+            std::sqrt((c.rgb[0] - rgb[0]) * (c.rgb[0] - rgb[0]) + (c.rgb[1] - rgb[1]) * (c.rgb[1] - rgb[1]) +
+                      (c.rgb[2] - rgb[2]) * (c.rgb[2] - rgb[2])) /
+            255.0f;
+        const float normal = 1.0f - std::abs(c.normal[0] * n[0] + c.normal[1] * n[1] + c.normal[2] * n[2]);
+        return normal * p_.normal_importance + colour * p_.color_importance + spatial * p_.spatial_importance;
+    }
+
+    void addLeaf(std::size_t h, int32_t v)
+    {
+        helpers_[h].leaves.push_back(v);
+        owner_[std::size_t(v)] = int32_t(h);
+    }
+
+    // One VCCS flow-constrained expansion step of helper h: neighbours of its voxels it is nearer to
+    // than their current owner become its own (PCL's SupervoxelHelper::expand).
+    void expand(std::size_t h, std::vector<int32_t>& fresh)
+    {
+        Helper& hp = helpers_[h];
+        fresh.clear();
+        const int32_t me = int32_t(h);
+        for (int32_t v : hp.leaves) {
+            if (owner_[std::size_t(v)] != me) continue; // stolen by another helper since
+            for (const int32_t* q = vox_.nbrBegin(std::size_t(v)); q != vox_.nbrEnd(std::size_t(v)); ++q) {
+                const std::size_t n = std::size_t(*q);
+                if (owner_[n] == me) continue;
+                const float d = distance(hp.c, n);
+                if (d < dist_[n]) {
+                    dist_[n] = d;
+                    owner_[n] = me;
+                    fresh.push_back(*q);
+                }
+            }
+        }
+        hp.leaves.insert(hp.leaves.end(), fresh.begin(), fresh.end());
+    }
+
+    // Leaves still owned, each once; the centroid of xyz, colour and normal (PCL's updateCentroid).
+    void compactAndUpdate(std::size_t h)
+    {
+        Helper& hp = helpers_[h];
+        const int32_t me = int32_t(h);
+        std::size_t k = 0;
+        for (int32_t v : hp.leaves) {
+            if (owner_[std::size_t(v)] != me || mark_[std::size_t(v)] == stamp_) continue;
+            mark_[std::size_t(v)] = stamp_;
+            hp.leaves[k++] = v;
+        }
+        hp.leaves.resize(k);
+        if (k == 0) {
+            hp.alive = false;
+            return;
+        }
+        double s[9]{};
+        for (int32_t v : hp.leaves) {
+            const std::size_t i = std::size_t(v);
+            for (int a = 0; a < 3; ++a)
+                s[a] += vox_.normal[i][a], s[3 + a] += vox_.xyz[i][a], s[6 + a] += vox_.rgb[i][a];
+        }
+        const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
+        for (int a = 0; a < 3; ++a) {
+            hp.c.normal[a] = len > 0 ? float(s[a] / len) : 0.0f;
+            hp.c.xyz[a] = float(s[3 + a] / double(k));
+            hp.c.rgb[a] = float(s[6 + a] / double(k));
+        }
+    }
+
+    // PCL's expandSupervoxels(depth): depth - 1 rounds, each helper in seed order, then the centroids.
+    void expandAll(int depth)
+    {
+        std::vector<int32_t> fresh;
+        for (int i = 1; i < depth; ++i) {
+            for (std::size_t h = 0; h < helpers_.size(); ++h)
+                if (helpers_[h].alive) expand(h, fresh);
+            ++stamp_;
+            for (std::size_t h = 0; h < helpers_.size(); ++h)
+                if (helpers_[h].alive) compactAndUpdate(h);
+        }
+    }
+
+    // Every voxel unowned, each helper restarted at the voxel nearest its centroid (reseedSupervoxels).
+    void reseed()
+    {
+        std::fill(owner_.begin(), owner_.end(), -1);
+        std::fill(dist_.begin(), dist_.end(), std::numeric_limits<float>::max());
+        for (std::size_t h = 0; h < helpers_.size(); ++h) {
+            if (!helpers_[h].alive) continue;
+            helpers_[h].leaves.clear();
+            const int32_t v = nearestVoxel(helpers_[h].c.xyz);
+            if (v < 0) {
+                helpers_[h].alive = false;
+                continue;
+            }
+            addLeaf(h, v);
+        }
+    }
+
+    SupervoxelSet run(const Cloud& cloud)
+    {
+        SupervoxelSet out;
+        auto t0 = Clock::now();
+        if (!voxelize(cloud, out.point_voxel)) {
+            out.warning = "the cloud could not be voxelized (no finite point, or too large for the voxel grid)";
+            out.point_voxel.assign(cloud.size(), -1);
+            return out;
+        }
+        adjacency();
+        out.seconds_voxels = since(t0);
+        t0 = Clock::now();
+        normals();
+        out.seconds_normals = since(t0);
+        t0 = Clock::now();
+        const std::vector<int32_t> seedVoxels = seeds();
+        out.seconds_seeds = since(t0);
+        t0 = Clock::now();
+        const std::size_t nv = vox_.size();
+        owner_.assign(nv, -1);
+        dist_.assign(nv, std::numeric_limits<float>::max());
+        mark_.assign(nv, 0);
+        helpers_.resize(seedVoxels.size());
+        for (std::size_t i = 0; i < seedVoxels.size(); ++i) {
+            helpers_[i].label = uint32_t(i + 1);
+            addLeaf(i, seedVoxels[i]);
+        }
+        const int depth = static_cast<int>(1.8f * p_.seed_resolution / p_.voxel_resolution);
+        expandAll(depth);
+        for (int it = 0; it < p_.supervoxel_refinement; ++it) {
+            refineNormals();
+            reseed();
+            expandAll(depth);
+        }
+        // Supervoxels in seed order; voxel owners renumbered to them.
+        std::vector<int32_t> index(helpers_.size(), -1);
+        for (std::size_t h = 0; h < helpers_.size(); ++h) {
+            if (!helpers_[h].alive) continue;
+            index[h] = int32_t(out.labels.size());
+            out.labels.push_back(helpers_[h].label);
+            out.centroids.push_back(helpers_[h].c.xyz);
+            out.normals.push_back(helpers_[h].c.normal);
+        }
+        out.voxel_owner.assign(nv, -1);
+        for (std::size_t v = 0; v < nv; ++v)
+            if (owner_[v] >= 0) out.voxel_owner[v] = index[std::size_t(owner_[v])];
+        // Supervoxel adjacency: owners of adjacent voxels (getSupervoxelAdjacency).
+        std::vector<uint64_t> edges;
+        for (std::size_t v = 0; v < nv; ++v) {
+            const int32_t a = out.voxel_owner[v];
+            if (a < 0) continue;
+            for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) {
+                const int32_t b = out.voxel_owner[std::size_t(*q)];
+                if (b > a) edges.push_back(uint64_t(uint32_t(a)) << 32 | uint32_t(b));
+            }
+        }
+        std::sort(edges.begin(), edges.end());
+        edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+        for (uint64_t e : edges) out.adjacency.emplace_back(uint32_t(e >> 32), uint32_t(e & 0xffffffffu));
+        out.voxels = nv;
+        out.seconds_expand = since(t0);
+        return out;
+    }
+
+  private:
+    const LccpParams& p_;
+    unsigned threads_;
+    Grid grid_;
+    std::unique_ptr<KeyMap> map_;
+    std::vector<uint64_t> keyOf_;
+    Voxels vox_;
+    std::vector<int32_t> owner_;
+    std::vector<float> dist_;
+    std::vector<uint32_t> mark_;
+    uint32_t stamp_ = 0;
+    std::vector<Helper> helpers_;
+};
+
+} // namespace
+
+SupervoxelSet organizedSupervoxels(const Cloud& cloud, const LccpParams& params, unsigned threads)
+{
+    return Vccs(params, std::max(1u, threads)).run(cloud);
+}
+
+} // namespace smx::lccp

@@ -1,0 +1,233 @@
+// The organized supervoxel implementation (Implementation::Organized) against PCL's (the reference): the
+// same segment counts on the synthetic scenes, degenerate clouds, the real Kinect cloud, and a weighted
+// overlap (appendix B, eq. 6) of at least 0.95 with PCL's labels.
+#include <smx/evaluation/measures.h>
+#include <smx/lccp/lccp_segmenter.h>
+#include <smx/lccp/organized_supervoxels.h>
+#include <smx/simulator/pcl_cloud.h>
+#include <smx/simulator/renderer.h>
+#include <smx/simulator/scene.h>
+#include <smx/simulator/world.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/io/pcd_io.h>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <limits>
+#include <map>
+#include <random>
+#include <stdexcept>
+
+namespace sim = smx::simulator;
+using smx::lccp::Implementation;
+using smx::lccp::LccpParams;
+using smx::lccp::LccpResult;
+using smx::lccp::LccpSegmenter;
+using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+
+namespace {
+
+LccpParams params(Implementation impl, bool ground = true)
+{
+    LccpParams p = LccpParams::preset(smx::lccp::Preset::P1);
+    p.remove_ground_plane = ground;
+    p.implementation = impl;
+    return p;
+}
+
+// A scene of config/scenes rendered as in the main scenario (Kinect-like noise, camera at (0, -0.7, 0.7)).
+sim::RenderedCloud render(const std::string& sceneFile, uint64_t seed)
+{
+    sim::World world(sim::loadScene(std::string(SMX_SOURCE_DIR) + "/config/scenes/" + sceneFile));
+    world.settle(5.0);
+    sim::Camera cam;
+    cam.pose = sim::Camera::lookAt(Eigen::Vector3d(0, -0.7, 0.7), Eigen::Vector3d(0, 0, 0));
+    sim::NoiseOptions noise;
+    noise.enabled = true;
+    noise.seed = seed;
+    noise.shading = true;
+    return sim::Renderer(cam, noise).render(world);
+}
+
+// Segments of which more than half the points lie on ground-truth object `object`.
+int segmentsOn(const sim::RenderedCloud& frame, const LccpResult& r, uint32_t object)
+{
+    std::map<uint32_t, std::pair<size_t, size_t>> count; // label -> (on object, total)
+    for (size_t i = 0; i < r.labels.size(); ++i) {
+        if (r.labels[i] == 0) continue;
+        auto& c = count[r.labels[i]];
+        ++c.second;
+        if (frame.labels[i] == object) ++c.first;
+    }
+    int n = 0;
+    for (const auto& [label, c] : count) n += 2 * c.first > c.second ? 1 : 0;
+    return n;
+}
+
+double overlapWithPcl(const LccpResult& pcl, const LccpResult& organized)
+{
+    return smx::evaluation::evaluateSegmentation(pcl.labels, organized.labels).wov;
+}
+
+void checkConsistent(const Cloud& in, const LccpResult& r)
+{
+    REQUIRE(r.labels.size() == in.size());
+    std::vector<uint32_t> counts(r.segments.size() + 1, 0);
+    for (std::size_t i = 0; i < in.size(); ++i) {
+        REQUIRE(r.labels[i] <= r.segments.size());
+        if (!pcl::isFinite(in[i])) CHECK(r.labels[i] == 0);
+        ++counts[r.labels[i]];
+    }
+    for (std::size_t k = 0; k < r.segments.size(); ++k) CHECK(r.segments[k].points == counts[k + 1]);
+}
+
+} // namespace
+
+TEST_CASE("organized: implementation names parse and a bad name is an error naming the choices")
+{
+    CHECK(smx::lccp::parseImplementation("pcl") == Implementation::Pcl);
+    CHECK(smx::lccp::parseImplementation("organized") == Implementation::Organized);
+    CHECK(std::string(smx::lccp::implementationName(Implementation::Organized)) == "organized");
+    CHECK_THROWS_WITH(smx::lccp::parseImplementation("fast"), Catch::Contains("pcl, organized"));
+    CHECK(LccpParams().implementation == Implementation::Pcl);
+}
+
+TEST_CASE("organized: the Fig. 1 step splits into 2 segments and the L stays 1 as with PCL (seeds 1-3)")
+{
+    for (uint64_t seed = 1; seed <= 3; ++seed) {
+        for (const char* scene : {"step.yaml", "l_shape.yaml"}) {
+            const sim::RenderedCloud frame = render(scene, seed);
+            const Cloud cloud = sim::toPcl(frame);
+            const LccpResult ref = LccpSegmenter(params(Implementation::Pcl)).segment(cloud);
+            const LccpResult org = LccpSegmenter(params(Implementation::Organized)).segment(cloud);
+            CAPTURE(seed, scene, org.warning);
+            checkConsistent(cloud, org);
+            CHECK(segmentsOn(frame, org, 1) == segmentsOn(frame, ref, 1));
+            CHECK(segmentsOn(frame, org, 1) == (std::string(scene) == "step.yaml" ? 2 : 1));
+            const double wov = overlapWithPcl(ref, org);
+            WARN(scene << " seed " << seed << ": weighted overlap with PCL " << wov << ", segments " << org.segments.size()
+                       << " (PCL " << ref.segments.size() << "), supervoxels " << org.supervoxels << " (PCL "
+                       << ref.supervoxels << ")");
+            CHECK(wov >= 0.95);
+        }
+    }
+}
+
+TEST_CASE("organized: an unorganized cloud is segmented like the organized one")
+{
+    const sim::RenderedCloud frame = render("step.yaml", 1);
+    const Cloud organized = sim::toPcl(frame);
+    Cloud cloud;
+    for (const auto& p : organized)
+        if (pcl::isFinite(p)) cloud.push_back(p);
+    std::shuffle(cloud.begin(), cloud.end(), std::mt19937(3));
+    cloud.width = static_cast<uint32_t>(cloud.size());
+    cloud.height = 1;
+    const LccpResult a = LccpSegmenter(params(Implementation::Organized)).segment(organized);
+    const LccpResult b = LccpSegmenter(params(Implementation::Organized)).segment(cloud);
+    checkConsistent(cloud, b);
+    CHECK(b.warning == a.warning);
+    CHECK(b.segments.size() >= 2);
+}
+
+TEST_CASE("organized: one and two threads give the same labels")
+{
+    const Cloud cloud = sim::toPcl(render("step.yaml", 2));
+    LccpParams one = params(Implementation::Organized);
+    one.threads = 1;
+    const LccpResult a = LccpSegmenter(one).segment(cloud);
+    const LccpResult b = LccpSegmenter(params(Implementation::Organized)).segment(cloud);
+    CHECK(a.labels == b.labels);
+}
+
+TEST_CASE("organized: degenerate clouds give an empty segmentation and a warning")
+{
+    for (bool ground : {false, true}) {
+        for (bool camera : {false, true}) {
+            LccpParams q = params(Implementation::Organized, ground);
+            q.use_single_camera_transform = camera;
+            CAPTURE(ground, camera);
+            SECTION("empty")
+            {
+                const LccpResult r = LccpSegmenter(q).segment(Cloud());
+                CHECK(r.labels.empty());
+                CHECK(r.segments.empty());
+                CHECK(!r.warning.empty());
+            }
+            SECTION("all NaN, organized")
+            {
+                Cloud c(64, 48);
+                for (auto& pt : c)
+                    pt.x = pt.y = pt.z = std::numeric_limits<float>::quiet_NaN();
+                c.is_dense = false;
+                const LccpResult r = LccpSegmenter(q).segment(c);
+                CHECK(r.labels.size() == c.size());
+                CHECK(std::all_of(r.labels.begin(), r.labels.end(), [](uint32_t l) { return l == 0; }));
+                CHECK(r.segments.empty());
+                CHECK(!r.warning.empty());
+            }
+            SECTION("tiny")
+            {
+                Cloud c;
+                for (int i = 0; i < 5; ++i) {
+                    pcl::PointXYZRGBA pt;
+                    pt.x = 0.01f * i, pt.y = 0, pt.z = 1;
+                    c.push_back(pt);
+                }
+                const LccpResult r = LccpSegmenter(q).segment(c);
+                CHECK(r.labels.size() == 5);
+                CHECK(r.segments.empty());
+                CHECK(!r.warning.empty());
+            }
+            SECTION("only a plane")
+            {
+                Cloud c(100, 100);
+                for (unsigned v = 0; v < 100; ++v)
+                    for (unsigned u = 0; u < 100; ++u)
+                        c.at(u, v).x = u * 0.01f, c.at(u, v).y = v * 0.01f, c.at(u, v).z = 1;
+                const LccpResult r = LccpSegmenter(q).segment(c);
+                checkConsistent(c, r);
+                if (ground) CHECK(r.segments.empty());
+                if (ground) CHECK(!r.warning.empty());
+                if (!ground) {
+                    const LccpResult ref =
+                        LccpSegmenter([&] {
+                            LccpParams p = q;
+                            p.implementation = Implementation::Pcl;
+                            return p;
+                        }())
+                            .segment(c);
+                    CHECK(r.segments.size() == ref.segments.size());
+                    CHECK(overlapWithPcl(ref, r) >= 0.95);
+                }
+            }
+        }
+    }
+}
+
+TEST_CASE("organized: milk_cartoon_all_small_clorox.pcd matches PCL's segmentation")
+{
+    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    if (!std::filesystem::exists(path)) {
+        WARN("skipped: " << path << " not found");
+        return;
+    }
+    Cloud cloud;
+    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
+    const LccpResult ref = LccpSegmenter(params(Implementation::Pcl)).segment(cloud);
+    const LccpResult org = LccpSegmenter(params(Implementation::Organized)).segment(cloud);
+    checkConsistent(cloud, org);
+    auto big = [](const LccpResult& r) {
+        return std::count_if(r.segments.begin(), r.segments.end(),
+                             [](const smx::lccp::Segment& s) { return s.points >= 2000; });
+    };
+    const double wov = overlapWithPcl(ref, org);
+    WARN("milk_cartoon: weighted overlap with PCL " << wov << ", segments >= 2000 points " << big(org) << " (PCL "
+                                                    << big(ref) << "), supervoxels " << org.supervoxels << " (PCL "
+                                                    << ref.supervoxels << ")");
+    CHECK(big(org) == big(ref));
+    CHECK(wov >= 0.95);
+}
