@@ -119,3 +119,12 @@ add_executable(smx_bench_zero_copy zero_copy_bench.cpp)
 target_include_directories(smx_bench_zero_copy PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smx_bench_zero_copy PRIVATE smx_framework CLI11::CLI11 fmt::fmt)
 smx_warnings(smx_bench_zero_copy)
+
+# Segmentation benchmark (issue 10, build item 2): LccpSegmenter with the organized supervoxels against
+# PCL's, on the real cloud and the simulated scenes. Run build/bin/smx_bench_segmentation (README.md).
+add_executable(smx_bench_segmentation segmentation_bench.cpp)
+target_link_libraries(smx_bench_segmentation PRIVATE smx_lccp smx_simulator smx_evaluation pcl_io CLI11::CLI11
+  fmt::fmt)
+target_compile_definitions(smx_bench_segmentation PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+  SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+smx_warnings(smx_bench_segmentation)

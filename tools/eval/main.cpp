@@ -30,6 +30,10 @@ int main(int argc, char** argv)
     cmd->add_option("--scenes", pv.scenes, "glob of scene files")->capture_default_str();
     cmd->add_option("--out", pv.out, "output folder for report.json (and the pictures)")->capture_default_str();
     cmd->add_option("--pushes", pv.pushes, "verified pushes per run")->check(CLI::Range(1, 20))->capture_default_str();
+    cmd->add_option("--lccp-implementation", pv.lccp_implementation,
+                    "supervoxels of LccpSegmenter: pcl (the reference) or organized (components/lccp)")
+        ->check(CLI::IsMember({"pcl", "organized"}))
+        ->capture_default_str();
     cmd->add_flag("--pictures", pv.pictures,
                   "also write <scene>_s<seed>_{input,truth,lccp,push<k>}.png per run into the output folder");
     cmd->callback([&] { status = smx::eval::runPushVerification(pv); });

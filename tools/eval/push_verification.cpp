@@ -106,7 +106,7 @@ struct Run
 };
 
 Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int maxPushes,
-           const ev::ReportWriter* pictures)
+           lccp::Implementation implementation, const ev::ReportWriter* pictures)
 {
     const auto tRun = Clock::now();
     Run run;
@@ -132,6 +132,7 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
     // LccpSegmenter: preset P1, ground-plane removal on (as in the scenario).
     lccp::LccpParams lp = lccp::LccpParams::preset(lccp::Preset::P1);
     lp.remove_ground_plane = true;
+    lp.implementation = implementation;
     t0 = Clock::now();
     const lccp::LccpResult lr = lccp::LccpSegmenter(lp).segment(sim::toPcl(frame));
     run.lccpMs = msSince(t0);
@@ -318,6 +319,13 @@ int runPushVerification(const PushVerificationOptions& o)
     if (!loaded) return kBadInput;
     const std::vector<sim::Scene>& scenes = loaded->scenes;
     const std::vector<std::string>& files = loaded->files;
+    lccp::Implementation implementation = lccp::Implementation::Pcl;
+    try {
+        implementation = lccp::parseImplementation(o.lccp_implementation);
+    } catch (const std::exception& e) {
+        std::cerr << "smx eval: error: --lccp-implementation: " << e.what() << "\n";
+        return kBadInput;
+    }
 
     std::optional<ev::ReportWriter> pictures;
     try {
@@ -335,7 +343,8 @@ int runPushVerification(const PushVerificationOptions& o)
         for (int seed = 1; seed <= o.seeds; ++seed) {
             progress(tty, done, total, scenes[s].name + " seed " + std::to_string(seed));
             try {
-                runs.push_back(runOne(scenes[s], files[s], uint64_t(seed), o.pushes, pictures ? &*pictures : nullptr));
+                runs.push_back(runOne(scenes[s], files[s], uint64_t(seed), o.pushes, implementation,
+                                      pictures ? &*pictures : nullptr));
             } catch (const std::exception& e) {
                 if (tty) std::fprintf(stderr, "\n");
                 std::cerr << "smx eval: error: scene " << files[s] << " seed " << seed << ": " << e.what() << "\n";
@@ -361,9 +370,9 @@ int runPushVerification(const PushVerificationOptions& o)
     }
 
     auto cell = [](const std::vector<double>& v) { return v.empty() ? std::string("    -") : fixed(mean(v)); };
-    std::printf("push verification: %zu scenes x %d seeds, LCCP P1 with ground-plane removal, up to %d verified "
-                "pushes\n\n",
-                scenes.size(), o.seeds, o.pushes);
+    std::printf("push verification: %zu scenes x %d seeds, LCCP P1 with ground-plane removal (%s supervoxels), up "
+                "to %d verified pushes\n\n",
+                scenes.size(), o.seeds, lccp::implementationName(implementation), o.pushes);
     std::printf("%-14s %6s %6s %6s %6s %6s %6s", "scene", "WOv", "fp", "fn", "F_os", "F_us", "segs");
     for (int k = 1; k <= o.pushes; ++k) std::printf("  cov%d   fp%d", k, k);
     std::printf("\n");
@@ -407,7 +416,9 @@ int runPushVerification(const PushVerificationOptions& o)
     j["seeds"] = o.seeds;
     j["scenes_glob"] = o.scenes;
     j["max_verified_pushes"] = o.pushes;
-    j["lccp"] = {{"preset", "P1"}, {"remove_ground_plane", true}};
+    j["lccp"] = {{"preset", "P1"},
+                 {"remove_ground_plane", true},
+                 {"implementation", lccp::implementationName(implementation)}};
     j["scenes"] = nlohmann::json::array();
     for (const auto& [name, m] : perScene) {
         nlohmann::json s = meanJson(m);

@@ -11,6 +11,7 @@ struct PushVerificationOptions
     std::string scenes = "config/scenes/*.yaml"; // a glob of scene files
     std::string out = "eval_out/push_verification";
     int pushes = 3; // verified pushes per run
+    std::string lccp_implementation = "pcl"; // LccpParams::implementation: "pcl" or "organized"
     bool pictures = false; // also PNGs per run: input, ground truth, LCCP labels, verified object after each push
 };
 

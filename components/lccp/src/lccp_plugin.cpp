@@ -46,6 +46,9 @@ class LccpSegmenterComponent : public Component
             .description("VCCS refinement iterations after supervoxel extraction (0: off)");
         m.property("use_single_camera_transform", false)
             .description("PCL supervoxels' camera-depth transform (organized clouds)");
+        m.enumeration("implementation", "pcl", {"pcl", "organized"})
+            .description("supervoxels by PCL's SupervoxelClustering (the reference) or the organized implementation "
+                         "(the same algorithm on a per-pixel voxel hash, two threads); LCCP is PCL's in both");
     }
 
     void onInit() override
@@ -60,9 +63,12 @@ class LccpSegmenterComponent : public Component
         base_.ground_distance = float(property<double>("ground_distance"));
         base_.use_single_camera_transform = property<bool>("use_single_camera_transform");
         base_.supervoxel_refinement = int(property<int64_t>("supervoxel_refinement"));
-        log().info("LCCP v={} m s={} m n_filter={} ground={} single_camera_transform={} refinement={}",
+        base_.implementation = parseImplementation(property<std::string>("implementation"));
+        log().info("LCCP v={} m s={} m n_filter={} ground={} single_camera_transform={} refinement={} "
+                   "implementation={}",
                    base_.voxel_resolution, base_.seed_resolution, base_.n_filter, base_.remove_ground_plane,
-                   base_.use_single_camera_transform, base_.supervoxel_refinement);
+                   base_.use_single_camera_transform, base_.supervoxel_refinement,
+                   implementationName(base_.implementation));
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { process(m); });
         // Topics are volatile: a labels reader that matches after the last cloud was segmented (a
         // verifier started or restarted later, slower matching with DDS Security) gets those labels
