@@ -28,9 +28,9 @@ double since(Clock::time_point t0)
 }
 
 // f(begin, end) on `threads` contiguous chunks of [0, n), the first on the calling thread.
-template <class F> void parallelFor(std::size_t n, unsigned threads, F&& f)
+template <class F> void parallelFor(std::size_t n, unsigned threads, F&& f, std::size_t serialBelow = 4096)
 {
-    if (threads < 2 || n < 4096) {
+    if (threads < 2 || n < serialBelow) {
         f(std::size_t(0), n);
         return;
     }
@@ -71,7 +71,8 @@ class KeyMap
     explicit KeyMap(std::size_t expected)
     {
         std::size_t cap = 1024;
-        while (cap < 2 * expected) cap <<= 1;
+        shift_ = 54;
+        while (cap < 2 * expected) cap <<= 1, --shift_;
         keys_.assign(cap, 0);
         values_.assign(cap, -1);
         mask_ = cap - 1;
@@ -83,14 +84,19 @@ class KeyMap
             if (keys_[i] == 0) return -1;
         }
     }
-    // The value for key, inserting `next` if absent (then returns next).
+    // The value for key, inserting `next` if absent (then returns next). Never more than half full.
     int32_t findOrInsert(uint64_t key, int32_t next)
     {
         for (std::size_t i = hash(key);; i = (i + 1) & mask_) {
             if (keys_[i] == key) return values_[i];
             if (keys_[i] == 0) {
+                if (2 * (size_ + 1) > keys_.size()) {
+                    grow();
+                    return findOrInsert(key, next);
+                }
                 keys_[i] = key;
                 values_[i] = next;
+                ++size_;
                 return next;
             }
         }
@@ -102,10 +108,25 @@ class KeyMap
     }
 
   private:
-    std::size_t hash(uint64_t k) const { return std::size_t((k * 0x9E3779B97F4A7C15ULL) >> 20) & mask_; }
+    void grow()
+    {
+        std::vector<uint64_t> keys(keys_.size() * 2, 0);
+        std::vector<int32_t> values(keys.size(), -1);
+        keys.swap(keys_), values.swap(values_);
+        mask_ = keys_.size() - 1, --shift_;
+        for (std::size_t j = 0; j < keys.size(); ++j) {
+            if (keys[j] == 0) continue;
+            std::size_t i = hash(keys[j]);
+            while (keys_[i] != 0) i = (i + 1) & mask_;
+            keys_[i] = keys[j], values_[i] = values[j];
+        }
+    }
+    // Fibonacci hashing on the top bits: all of x, y and z reach them.
+    std::size_t hash(uint64_t k) const { return std::size_t((k * 0x9E3779B97F4A7C15ULL) >> shift_); }
     std::vector<uint64_t> keys_;
     std::vector<int32_t> values_;
-    std::size_t mask_ = 0;
+    std::size_t mask_ = 0, size_ = 0;
+    unsigned shift_ = 54;
 };
 
 // The bounding box PCL's adjacency octree puts round the points (defineBoundingBox + getKeyBitSize).
@@ -222,6 +243,20 @@ struct Voxels
     const int32_t* nbrEnd(std::size_t v) const { return nbrBegin(v) + nbrCount[v]; }
 };
 
+// What the expansion reads and writes per voxel, together (PCL's VoxelData owner_ and distance_).
+struct VoxelState
+{
+    int32_t owner = -1;                               // helper index, -1: none
+    float dist = std::numeric_limits<float>::max();   // distance to the owner's centroid when it took the voxel
+    uint32_t seen = 0;                                // last expand() that computed its distance
+};
+
+// Position and normal of a voxel in one place for the distance (colour kept apart: its weight is 0 in P1/P2).
+struct PosNormal
+{
+    float x, y, z, nx, ny, nz;
+};
+
 struct Centroid
 {
     std::array<float, 3> xyz{}, rgb{}, normal{}; // zero until the first update, as PCL's helpers start
@@ -230,7 +265,7 @@ struct Centroid
 struct Helper
 {
     uint32_t label = 0;
-    std::vector<int32_t> leaves;
+    std::vector<int32_t> leaves;   // the voxels it owns (PCL's leaves_), stale entries dropped each round
     Centroid c;
     bool alive = true;
 };
@@ -240,71 +275,66 @@ class Vccs
   public:
     Vccs(const LccpParams& p, unsigned threads) : p_(p), threads_(threads) {}
 
-    // Voxel keys per pixel (in parallel), voxel sums in point order, voxels renumbered in octree order.
+    // The point the voxel key is computed from (PCL's transformFunction when the camera transform is on).
+    bool keyPoint(const pcl::PointXYZRGBA& q, float out[3]) const
+    {
+        if (!pcl::isFinite(q)) return false;
+        if (!p_.use_single_camera_transform) {
+            out[0] = q.x, out[1] = q.y, out[2] = q.z;
+            return true;
+        }
+        out[0] = q.x / q.z, out[1] = q.y / q.z, out[2] = std::log(q.z);
+        return std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
+    }
+
+    // The key bounding box over the pixels (in parallel), then voxel sums in point order (PCL's float sums
+    // in the same order), voxels renumbered in octree order.
     bool voxelize(const Cloud& cloud, std::vector<int32_t>& pointVoxel)
     {
         const std::size_t n = cloud.size();
-        std::vector<std::array<float, 3>> keyPos(n); // the point the key is computed from
-        auto keyPoint = [&](const pcl::PointXYZRGBA& q, std::array<float, 3>& out) {
-            if (!pcl::isFinite(q)) return false;
-            out = {q.x, q.y, q.z};
-            if (p_.use_single_camera_transform) { // PCL's transformFunction
-                out = {q.x / q.z, q.y / q.z, std::log(q.z)};
-                if (!std::isfinite(out[0]) || !std::isfinite(out[1]) || !std::isfinite(out[2])) return false;
-            }
-            return true;
-        };
-        std::vector<uint8_t> valid(n, 0);
-        std::vector<std::array<float, 6>> ranges(threads_ + 1);
+        const unsigned parts = std::max(1u, threads_);
+        std::vector<std::array<float, 7>> part(parts);
         {
-            std::vector<std::array<float, 6>> part(std::max(1u, threads_));
-            std::vector<std::thread> ws;
-            const std::size_t chunk = (n + part.size() - 1) / part.size();
+            const std::size_t chunk = (n + parts - 1) / parts;
             auto run = [&](std::size_t t) {
                 const float inf = std::numeric_limits<float>::max();
-                std::array<float, 6> r{inf, inf, inf, -inf, -inf, -inf};
+                std::array<float, 7> r{inf, inf, inf, -inf, -inf, -inf, 0};
+                float k[3];
                 for (std::size_t i = t * chunk; i < std::min(n, (t + 1) * chunk); ++i) {
-                    if (!keyPoint(cloud[i], keyPos[i])) continue;
-                    valid[i] = 1;
-                    for (int k = 0; k < 3; ++k)
-                        r[k] = std::min(r[k], keyPos[i][k]), r[3 + k] = std::max(r[3 + k], keyPos[i][k]);
+                    if (!keyPoint(cloud[i], k)) continue;
+                    r[6] += 1;
+                    for (int a = 0; a < 3; ++a) r[a] = std::min(r[a], k[a]), r[3 + a] = std::max(r[3 + a], k[a]);
                 }
                 part[t] = r;
             };
-            for (std::size_t t = 1; t < part.size(); ++t) ws.emplace_back(run, t);
+            std::vector<std::thread> ws;
+            for (std::size_t t = 1; t < parts; ++t) ws.emplace_back(run, t);
             run(0);
             for (auto& w : ws) w.join();
-            for (std::size_t t = 1; t < part.size(); ++t)
-                for (int k = 0; k < 3; ++k)
-                    part[0][k] = std::min(part[0][k], part[t][k]),
-                    part[0][3 + k] = std::max(part[0][3 + k], part[t][3 + k]);
-            ranges[0] = part[0];
-        }
-        if (ranges[0][0] > ranges[0][3]) return false;
-        grid_ = adjacencyGrid(ranges[0].data(), ranges[0].data() + 3, p_.voxel_resolution);
-        if (!grid_.ok) return false;
-        std::vector<uint64_t> keys(n, 0);
-        parallelFor(n, threads_, [&](std::size_t b, std::size_t e) {
-            for (std::size_t i = b; i < e; ++i) {
-                if (!valid[i]) continue;
-                uint32_t k[3];
+            for (std::size_t t = 1; t < parts; ++t) {
                 for (int a = 0; a < 3; ++a)
-                    k[a] = std::min(grid_.max_key, uint32_t((double(keyPos[i][a]) - grid_.min[a]) / grid_.res));
-                keys[i] = pack(k[0], k[1], k[2]);
+                    part[0][a] = std::min(part[0][a], part[t][a]), part[0][3 + a] = std::max(part[0][3 + a], part[t][3 + a]);
+                part[0][6] += part[t][6];
             }
-        });
-        std::size_t finite = 0;
-        for (uint8_t ok : valid) finite += ok;
-        map_ = std::make_unique<KeyMap>(finite); // capacity >= 2 x voxels: never full
+        }
+        if (part[0][6] < 1) return false;
+        grid_ = adjacencyGrid(part[0].data(), part[0].data() + 3, p_.voxel_resolution);
+        if (!grid_.ok) return false;
+        map_ = std::make_unique<KeyMap>(std::size_t(part[0][6]) / 4 + 64); // grows when half full
         std::vector<std::array<float, 6>> sums;
         std::vector<uint32_t> counts;
         std::vector<uint64_t> voxelKey;
         pointVoxel.assign(n, -1);
-        for (std::size_t i = 0; i < n; ++i) { // point order: PCL's float sums in the same order
-            if (!keys[i]) continue;
-            const int32_t v = map_->findOrInsert(keys[i], int32_t(sums.size()));
-            if (std::size_t(v) == sums.size()) sums.push_back({}), counts.push_back(0), voxelKey.push_back(keys[i]);
+        float kp[3];
+        for (std::size_t i = 0; i < n; ++i) {
             const auto& q = cloud[i];
+            if (!keyPoint(q, kp)) continue;
+            uint32_t k[3];
+            for (int a = 0; a < 3; ++a)
+                k[a] = std::min(grid_.max_key, uint32_t((double(kp[a]) - grid_.min[a]) / grid_.res));
+            const uint64_t key = pack(k[0], k[1], k[2]);
+            const int32_t v = map_->findOrInsert(key, int32_t(sums.size()));
+            if (std::size_t(v) == sums.size()) sums.push_back({}), counts.push_back(0), voxelKey.push_back(key);
             auto& s = sums[std::size_t(v)];
             s[0] += q.x, s[1] += q.y, s[2] += q.z, s[3] += float(q.r), s[4] += float(q.g), s[5] += float(q.b);
             ++counts[std::size_t(v)];
@@ -410,21 +440,21 @@ class Vccs
         std::vector<Moments> ring(nv);
         parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
             for (std::size_t v = b; v < e; ++v) {
-                const int32_t o = owner_[v];
+                const int32_t o = state_[v].owner;
                 if (o < 0) continue;
                 Moments m{};
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
-                    if (owner_[std::size_t(*q)] == o) addMoments(m, vox_.moments[std::size_t(*q)]);
+                    if (state_[std::size_t(*q)].owner == o) addMoments(m, vox_.moments[std::size_t(*q)]);
                 ring[v] = m;
             }
         });
         parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
             for (std::size_t v = b; v < e; ++v) {
-                const int32_t o = owner_[v];
+                const int32_t o = state_[v].owner;
                 if (o < 0) continue;
                 Moments m = vox_.moments[v];
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) {
-                    if (owner_[std::size_t(*q)] != o) continue;
+                    if (state_[std::size_t(*q)].owner != o) continue;
                     addMoments(m, vox_.moments[std::size_t(*q)]);
                     addMoments(m, ring[std::size_t(*q)]);
                 }
@@ -545,25 +575,37 @@ class Vccs
     void addLeaf(std::size_t h, int32_t v)
     {
         helpers_[h].leaves.push_back(v);
-        owner_[std::size_t(v)] = int32_t(h);
+        state_[std::size_t(v)].owner = int32_t(h);
     }
 
+
     // One VCCS flow-constrained expansion step of helper h: neighbours of its voxels it is nearer to
-    // than their current owner become its own (PCL's SupervoxelHelper::expand).
+    // than their current owner become its own (PCL's SupervoxelHelper::expand). A neighbour reached from
+    // several of its voxels gets the same distance each time: it is computed once (`seen`).
     void expand(std::size_t h, std::vector<int32_t>& fresh)
     {
         Helper& hp = helpers_[h];
         fresh.clear();
         const int32_t me = int32_t(h);
+        const uint32_t visit = ++visit_;
+        const bool colour = p_.color_importance != 0.0f;
+        const Centroid c = hp.c;
         for (int32_t v : hp.leaves) {
-            if (owner_[std::size_t(v)] != me) continue; // stolen by another helper since
+            if (state_[std::size_t(v)].owner != me) continue; // stolen by another helper since
             for (const int32_t* q = vox_.nbrBegin(std::size_t(v)); q != vox_.nbrEnd(std::size_t(v)); ++q) {
-                const std::size_t n = std::size_t(*q);
-                if (owner_[n] == me) continue;
-                const float d = distance(hp.c, n);
-                if (d < dist_[n]) {
-                    dist_[n] = d;
-                    owner_[n] = me;
+                VoxelState& st = state_[std::size_t(*q)];
+                if (st.owner == me || st.seen == visit) continue;
+                st.seen = visit;
+                const PosNormal& pn = packed_[std::size_t(*q)];
+                const float dx = c.xyz[0] - pn.x, dy = c.xyz[1] - pn.y, dz = c.xyz[2] - pn.z;
+                // Appendix A.1: D = w_c D_c + w_s D_s / seed size + w_n (1 - |n_c . n_v|).
+                float d = (1.0f - std::abs(c.normal[0] * pn.nx + c.normal[1] * pn.ny + c.normal[2] * pn.nz)) *
+                              p_.normal_importance +
+                          std::sqrt(dx * dx + dy * dy + dz * dz) / p_.seed_resolution * p_.spatial_importance;
+                if (colour) d = distance(c, std::size_t(*q));
+                if (d < st.dist) {
+                    st.dist = d;
+                    st.owner = me;
                     fresh.push_back(*q);
                 }
             }
@@ -578,7 +620,7 @@ class Vccs
         const int32_t me = int32_t(h);
         std::size_t k = 0;
         for (int32_t v : hp.leaves) {
-            if (owner_[std::size_t(v)] != me || mark_[std::size_t(v)] == stamp_) continue;
+            if (state_[std::size_t(v)].owner != me || mark_[std::size_t(v)] == stamp_) continue;
             mark_[std::size_t(v)] = stamp_;
             hp.leaves[k++] = v;
         }
@@ -604,11 +646,15 @@ class Vccs
     // PCL's expandSupervoxels(depth): depth - 1 rounds, each helper in seed order, then the centroids.
     void expandAll(int depth)
     {
+        packed_.resize(vox_.size());
+        for (std::size_t v = 0; v < vox_.size(); ++v)
+            packed_[v] = {vox_.xyz[v][0],    vox_.xyz[v][1],    vox_.xyz[v][2],
+                          vox_.normal[v][0], vox_.normal[v][1], vox_.normal[v][2]};
         std::vector<int32_t> fresh;
         for (int i = 1; i < depth; ++i) {
             for (std::size_t h = 0; h < helpers_.size(); ++h)
                 if (helpers_[h].alive) expand(h, fresh);
-            ++stamp_;
+            ++stamp_; // one stamp for the round: each voxel has one owner
             for (std::size_t h = 0; h < helpers_.size(); ++h)
                 if (helpers_[h].alive) compactAndUpdate(h);
         }
@@ -617,8 +663,7 @@ class Vccs
     // Every voxel unowned, each helper restarted at the voxel nearest its centroid (reseedSupervoxels).
     void reseed()
     {
-        std::fill(owner_.begin(), owner_.end(), -1);
-        std::fill(dist_.begin(), dist_.end(), std::numeric_limits<float>::max());
+        std::fill(state_.begin(), state_.end(), VoxelState{});
         for (std::size_t h = 0; h < helpers_.size(); ++h) {
             if (!helpers_[h].alive) continue;
             helpers_[h].leaves.clear();
@@ -650,8 +695,7 @@ class Vccs
         out.seconds_seeds = since(t0);
         t0 = Clock::now();
         const std::size_t nv = vox_.size();
-        owner_.assign(nv, -1);
-        dist_.assign(nv, std::numeric_limits<float>::max());
+        state_.assign(nv, VoxelState{});
         mark_.assign(nv, 0);
         helpers_.resize(seedVoxels.size());
         for (std::size_t i = 0; i < seedVoxels.size(); ++i) {
@@ -676,7 +720,7 @@ class Vccs
         }
         out.voxel_owner.assign(nv, -1);
         for (std::size_t v = 0; v < nv; ++v)
-            if (owner_[v] >= 0) out.voxel_owner[v] = index[std::size_t(owner_[v])];
+            if (state_[v].owner >= 0) out.voxel_owner[v] = index[std::size_t(state_[v].owner)];
         // Supervoxel adjacency: owners of adjacent voxels (getSupervoxelAdjacency).
         std::vector<uint64_t> edges;
         for (std::size_t v = 0; v < nv; ++v) {
@@ -702,10 +746,10 @@ class Vccs
     std::unique_ptr<KeyMap> map_;
     std::vector<uint64_t> keyOf_;
     Voxels vox_;
-    std::vector<int32_t> owner_;
-    std::vector<float> dist_;
+    std::vector<VoxelState> state_;
     std::vector<uint32_t> mark_;
-    uint32_t stamp_ = 0;
+    uint32_t stamp_ = 0, visit_ = 0;
+    std::vector<PosNormal> packed_;
     std::vector<Helper> helpers_;
 };
 
