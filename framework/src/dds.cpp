@@ -88,6 +88,16 @@ void useDiscoveryServers(fdds::DomainParticipantQos& qos, const std::string& lis
     d.m_DiscoveryServers = servers;
 }
 
+bool zeroCopyFromEnvironment()
+{
+    const char* v = std::getenv("SMX_ZERO_COPY");
+    if (!v || !*v) return true;
+    const std::string s(v);
+    if (s == "1" || s == "on" || s == "true" || s == "yes") return true;
+    if (s == "0" || s == "off" || s == "false" || s == "no") return false;
+    throw std::runtime_error("SMX_ZERO_COPY='" + s + "': expected on or off (also 1/0, true/false, yes/no)");
+}
+
 Security securityFromEnvironment()
 {
     Security s;
@@ -159,8 +169,10 @@ Participant::Participant(int domain, const std::string& profile, fdds::DomainPar
         }
         if (!name.empty()) qos.name(name);
         qos.wire_protocol().participant_id = participantIdFor(domain);
-        for (const auto& [key, value] : securityProperties(securityFromEnvironment()))
+        for (const auto& [key, value] : securityProperties(securityFromEnvironment())) {
             qos.properties().properties().emplace_back(key, value);
+            secure_ = true;
+        }
         // Hosts are plain clients (the server tells them about the endpoints that match theirs); every
         // other participant (monitor, topic, record, agent, tests) a super client that learns them all.
         if (const std::string servers = discoveryServerFromEnvironment(); !servers.empty())
@@ -252,6 +264,49 @@ fdds::DataReader* Participant::createReader(const std::string& topicName, const 
         throw std::runtime_error("cannot create a DDS reader on '" + topicName + "' with profile '" + profile + "'");
     }
     return r;
+}
+
+fdds::DataWriter* Participant::createWriter(const std::string& topicName, const msg::MessageType& type,
+                                            const fdds::DataWriterQos& qos, fdds::DataWriterListener* listener)
+{
+    fdds::Topic* t = topic(topicName, type);
+    auto mask = listener ? fdds::StatusMask::publication_matched() : fdds::StatusMask::none();
+    fdds::DataWriter* w = publisher_->create_datawriter(t, qos, listener, mask);
+    if (!w) {
+        release(t);
+        throw std::runtime_error("cannot create a DDS writer on '" + topicName + "' of type " + type.name);
+    }
+    return w;
+}
+
+fdds::DataReader* Participant::createReader(const std::string& topicName, const msg::MessageType& type,
+                                            const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener)
+{
+    fdds::Topic* t = topic(topicName, type);
+    auto mask = listener ? fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
+                         : fdds::StatusMask::none();
+    fdds::DataReader* r = subscriber_->create_datareader(t, qos, listener, mask);
+    if (!r) {
+        release(t);
+        throw std::runtime_error("cannot create a DDS reader on '" + topicName + "' of type " + type.name);
+    }
+    return r;
+}
+
+fdds::DataWriterQos Participant::writerQos(const std::string& profile) const
+{
+    fdds::DataWriterQos qos = fdds::DATAWRITER_QOS_DEFAULT;
+    if (!profile.empty() && publisher_->get_datawriter_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error("no data_writer profile '" + profile + "' in " + qosFile());
+    return qos;
+}
+
+fdds::DataReaderQos Participant::readerQos(const std::string& profile) const
+{
+    fdds::DataReaderQos qos = fdds::DATAREADER_QOS_DEFAULT;
+    if (!profile.empty() && subscriber_->get_datareader_qos_from_profile(profile, qos) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error("no data_reader profile '" + profile + "' in " + qosFile());
+    return qos;
 }
 
 void Participant::deleteWriter(fdds::DataWriter* w)

@@ -502,6 +502,8 @@ void Host::Impl::publishStatus(detail::ComponentRunner& r, bool periodic)
         ps.latency_ms(snap.latencyMs);
         ps.drops(snap.drops);
         ps.invalid(snap.invalid);
+        ps.zero_copy_matched(p->zeroCopyMatched());
+        ps.zero_copy(p->zeroCopyCount());
         for (const auto& [kind, n] : snap.invalidKinds) {
             msg::KeyValue kv;
             kv.key(kind);

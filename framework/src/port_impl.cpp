@@ -70,6 +70,16 @@ InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, c
         depth_ = static_cast<size_t>(qos.history().depth);
     else
         depth_ = maxSamples > 0 ? static_cast<size_t>(maxSamples) : std::numeric_limits<size_t>::max();
+    dds::fdds::DataReaderQos plainQos;
+    if ((plain_ = plainCodecFor(type_)) && zeroCopyAllowed(participant_) && plainReaderQos(qos, plainQos)) {
+        dedupe_ = true;
+        try {
+            plainReader_ = participant_.createReader(zeroCopyTopic(topic_), plain_->plainType, plainQos, &plainListener_);
+        } catch (const std::exception& e) {
+            zeroCopyProblem_ = e.what();
+            dedupe_ = false;
+        }
+    }
 }
 
 InputPort::~InputPort()
@@ -89,6 +99,11 @@ void InputPort::close()
         reader_->set_listener(nullptr);
         participant_.deleteReader(reader_);
         reader_ = nullptr;
+    }
+    if (plainReader_) {
+        plainReader_->set_listener(nullptr);
+        participant_.deleteReader(plainReader_);
+        plainReader_ = nullptr;
     }
     clearQueue();
 }
@@ -131,6 +146,18 @@ void InputPort::on_data_available(dds::fdds::DataReader* reader)
     if (!pending_.exchange(true)) hooks_.post([this] { drain(); });
 }
 
+void InputPort::PlainListener::on_data_available(dds::fdds::DataReader* reader)
+{
+    port->takePlain(reader);
+    if (!port->pending_.exchange(true)) port->hooks_.post([p = port] { p->drain(); });
+}
+
+void InputPort::PlainListener::on_subscription_matched(dds::fdds::DataReader*,
+                                                       const dds::fdds::SubscriptionMatchedStatus& info)
+{
+    port->zeroCopyMatched_ = info.current_count;
+}
+
 void InputPort::on_subscription_matched(dds::fdds::DataReader*, const dds::fdds::SubscriptionMatchedStatus& info)
 {
     matched_ = info.current_count;
@@ -153,9 +180,45 @@ void InputPort::take(dds::fdds::DataReader* reader)
             if (got) continue;  // a disposal or unregistration, no data: look further
             break;
         }
-        const size_t bytes = sizer_->getSerializedSizeProvider(sample)();
-        std::lock_guard<std::mutex> lock(queueMutex_);
-        queue_.push_back({sample, bytes});
+        enqueue(sample, false);
+    }
+}
+
+void InputPort::takePlain(dds::fdds::DataReader* reader)
+{
+    std::lock_guard<std::mutex> takeLock(takeMutex_);
+    if (closing_) return;
+    for (;;) {
+        void* sample = sampleToFill();
+        const PlainCodec::Took took = plain_->takeNext(reader, sample);
+        if (took != PlainCodec::Took::sample) {
+            std::lock_guard<std::mutex> lock(queueMutex_);
+            recycle(sample);  // overwritten while copied: lost, a gap in the sequence numbers
+            if (took == PlainCodec::Took::nothing) break;
+            continue;
+        }
+        enqueue(sample, true);
+    }
+}
+
+void InputPort::enqueue(void* sample, bool plain)
+{
+    const size_t bytes = sizer_->getSerializedSizeProvider(sample)();
+    std::lock_guard<std::mutex> lock(queueMutex_);
+    if (dedupe_) {
+        // The same sample by both ways: the writer had a reader without companion besides this one.
+        const msg::Header& h = type_.header(sample);
+        for (const Seen& s : seen_) {
+            if (s.seq == h.seq() && s.stamp == h.stamp_ns() && s.source == h.source()) {
+                recycle(sample);
+                return;
+            }
+        }
+        seen_.push_back({h.source(), h.seq(), h.stamp_ns()});
+        if (seen_.size() > kSeen) seen_.pop_front();
+    }
+    {
+        queue_.push_back({sample, bytes, plain});
         queueBytes_ += bytes;
         // Bounded by count and by bytes; the newest stays even when it alone is over the bytes.
         while (queue_.size() > depth_ || (queueBytes_ > kQueueBytes && queue_.size() > 1)) {
@@ -196,6 +259,7 @@ void InputPort::drain()
             hooks_.firstInvalid(*this, type_.header(w.sample), problem);
     } else {
         stats_.record(type_.header(w.sample), true);
+        if (w.plain) ++zeroCopyCount_;
         if (callback_) hooks_.deliver([this, &w] { callback_(w.sample); });
     }
     // One sample per task: a property change, swap or timer queued meanwhile comes before the next
@@ -208,6 +272,14 @@ OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic,
     : PortBase(std::move(name), std::move(topic), type, false), participant_(p), source_(std::move(source))
 {
     writer_ = participant_.createWriter(topic_, type_, qosProfile, this);
+    dds::fdds::DataWriterQos plainQos;
+    if ((plain_ = plainCodecFor(type_)) && zeroCopyAllowed(participant_) && plainWriterQos(writer_->get_qos(), plainQos)) {
+        try {
+            plainWriter_ = participant_.createWriter(zeroCopyTopic(topic_), plain_->plainType, plainQos, &plainListener_);
+        } catch (const std::exception& e) {
+            zeroCopyProblem_ = e.what();
+        }
+    }
 }
 
 OutputPort::~OutputPort() { close(); }
@@ -220,6 +292,11 @@ void OutputPort::close()
         participant_.deleteWriter(writer_);
         writer_ = nullptr;
     }
+    if (plainWriter_) {
+        plainWriter_->set_listener(nullptr);
+        participant_.deleteWriter(plainWriter_);
+        plainWriter_ = nullptr;
+    }
 }
 
 bool OutputPort::publish(void* sample)
@@ -229,10 +306,25 @@ bool OutputPort::publish(void* sample)
     h.seq(++seq_);
     if (h.stamp_ns() == 0) h.stamp_ns(msg::nowNs());
     std::lock_guard<std::mutex> lock(writeMutex_);
+    if (!writer_) return false;
+    // Plain to the readers of this machine that have a companion; serialized while any other reader
+    // is matched (another machine, a tool such as smx topic echo), or when the sample does not fit.
+    // Each zero-copy input has both readers, so the difference of the counts is the readers without.
+    const int plainReaders = plainWriter_ ? zeroCopyMatched_.load() : 0;
+    const bool plain = plainReaders > 0 && plain_->fits(sample) && plain_->write(plainWriter_, sample);
+    bool sent = plain;
     // DataWriter::write(void*) returns bool in Fast DDS 2.x.
-    if (!writer_ || !writer_->write(sample)) return false;
+    if (!sent || matched_.load() > plainReaders) sent = writer_->write(sample) || sent;
+    if (!sent) return false;
     stats_.record(h, false);
+    if (plain) ++zeroCopyCount_;
     return true;
+}
+
+void OutputPort::PlainListener::on_publication_matched(dds::fdds::DataWriter*,
+                                                       const dds::fdds::PublicationMatchedStatus& info)
+{
+    matched = info.current_count;
 }
 
 void OutputPort::on_publication_matched(dds::fdds::DataWriter*, const dds::fdds::PublicationMatchedStatus& info)

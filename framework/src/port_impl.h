@@ -1,6 +1,8 @@
 // Host-side ports over Fast DDS (private to the framework).
 #pragma once
 
+#include "plain_path.h"
+
 #include <smx/dds.h>
 #include <smx/ports.h>
 
@@ -62,6 +64,9 @@ class PortBase : public PortImpl
     const std::string& topic() const override { return topic_; }
     const msg::MessageType& type() const override { return type_; }
     int matched() const override { return matched_.load(); }
+    // On the zero-copy path (plain_path.h): endpoints matched, and messages delivered or published.
+    int zeroCopyMatched() const { return zeroCopyMatched_.load(); }
+    uint64_t zeroCopyCount() const { return zeroCopyCount_.load(); }
     bool required() const { return required_; }
     PortStats& stats() { return stats_; }
 
@@ -71,6 +76,8 @@ class PortBase : public PortImpl
     const msg::MessageType& type_;
     bool required_;
     std::atomic<int> matched_{0};
+    std::atomic<int> zeroCopyMatched_{0};
+    std::atomic<uint64_t> zeroCopyCount_{0};
     PortStats stats_;
 };
 
@@ -80,6 +87,9 @@ class PortBase : public PortImpl
 // newest sample always kept); past either the oldest waiting sample is dropped (a gap in its source's
 // sequence numbers, counted as a drop). So a consumer slower than a camera holds a few megabytes of
 // its clouds, not 32 of them, while small messages keep the depth their profile gives.
+// An input of PointCloud or LabeledPointCloud also reads the zero-copy companion topic (plain_path.h);
+// a sample that came both ways (while a writer still serves a reader without companion) is delivered
+// once.
 class InputPort : public PortBase, public dds::fdds::DataReaderListener
 {
   public:
@@ -105,6 +115,10 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     void setCallback(std::function<void(const void*)> cb) override { callback_ = std::move(cb); }
     const std::function<void(const void*)>& callback() const { return callback_; }
     void close();
+    bool zeroCopy() const { return plainReader_ != nullptr; }
+    // Why a port whose type has a plain form has no zero-copy companion (empty: it has one, or the
+    // path is off by $SMX_ZERO_COPY, security or durability).
+    const std::string& zeroCopyProblem() const { return zeroCopyProblem_; }
     // Delivers what the queue holds (on the component's thread). Samples that arrive before the
     // component is connected wait in the queue until then.
     void drain();
@@ -118,16 +132,40 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     {
         void* sample;
         size_t bytes;
+        bool plain;  // came by the zero-copy path
     };
     void take(dds::fdds::DataReader* reader);  // from the reader into the queue (its listener's thread)
+    void takePlain(dds::fdds::DataReader* reader);  // the same from the companion reader
+    void enqueue(void* sample, bool plain);         // with takeMutex_ held
     void clearQueue();
     void* sampleToFill();        // a spare sample, else a new one
     void recycle(void* sample);  // with queueMutex_ held
     static constexpr size_t kSpares = 2;
 
+    struct PlainListener : dds::fdds::DataReaderListener
+    {
+        InputPort* port;
+        explicit PlainListener(InputPort* p) : port(p) {}
+        void on_data_available(dds::fdds::DataReader* reader) override;
+        void on_subscription_matched(dds::fdds::DataReader*, const dds::fdds::SubscriptionMatchedStatus& info) override;
+    };
+    struct Seen
+    {
+        std::string source;
+        uint64_t seq;
+        int64_t stamp;
+    };
+    static constexpr size_t kSeen = 16;
+
     dds::Participant& participant_;
     Hooks hooks_;
     dds::fdds::DataReader* reader_ = nullptr;
+    const PlainCodec* plain_ = nullptr;
+    dds::fdds::DataReader* plainReader_ = nullptr;
+    PlainListener plainListener_{this};
+    std::string zeroCopyProblem_;
+    std::atomic<bool> dedupe_{false};
+    std::deque<Seen> seen_;  // the latest samples queued (only with a companion), under queueMutex_
     std::unique_ptr<dds::fdds::TopicDataType> sizer_;  // serialized sizes of samples
     std::mutex queueMutex_;
     std::mutex takeMutex_;
@@ -154,13 +192,26 @@ class OutputPort : public PortBase, public dds::fdds::DataWriterListener
         throw std::logic_error("onMessage() on output port '" + name_ + "'");
     }
     void close();
+    bool zeroCopy() const { return plainWriter_ != nullptr; }
+    const std::string& zeroCopyProblem() const { return zeroCopyProblem_; }
 
     void on_publication_matched(dds::fdds::DataWriter* writer,
                                 const dds::fdds::PublicationMatchedStatus& info) override;
 
   private:
+    struct PlainListener : dds::fdds::DataWriterListener
+    {
+        std::atomic<int>& matched;
+        explicit PlainListener(std::atomic<int>& m) : matched(m) {}
+        void on_publication_matched(dds::fdds::DataWriter*, const dds::fdds::PublicationMatchedStatus& info) override;
+    };
+
     dds::Participant& participant_;
     dds::fdds::DataWriter* writer_ = nullptr;
+    const PlainCodec* plain_ = nullptr;
+    dds::fdds::DataWriter* plainWriter_ = nullptr;
+    std::string zeroCopyProblem_;
+    PlainListener plainListener_{zeroCopyMatched_};
     std::string source_;
     std::atomic<uint64_t> seq_{0};
     std::mutex writeMutex_;

@@ -49,6 +49,14 @@ void ComponentRunner::createPorts()
             participant_, spec.name, config_.outputs.at(spec.name), *spec.type, config_.name,
             profileOf(spec, dds::kWriterProfile));
     }
+    for (const auto& [name, port] : inputs_)
+        if (!port->zeroCopyProblem().empty())
+            logger_->warn("input '{}' ({}): no zero-copy path, serialized only: {}", name, port->topic(),
+                          port->zeroCopyProblem());
+    for (const auto& [name, port] : outputs_)
+        if (!port->zeroCopyProblem().empty())
+            logger_->warn("output '{}' ({}): no zero-copy path, serialized only: {}", name, port->topic(),
+                          port->zeroCopyProblem());
 }
 
 void ComponentRunner::start()

@@ -48,6 +48,25 @@ TEST_CASE("smx run on a bad scenario starts nothing and exits 2")
     CHECK(r.out.find("started host") == std::string::npos);
 }
 
+TEST_CASE("smx run and smx host with an SMX_ZERO_COPY they cannot read start nothing and exit 2")
+{
+    for (const char* command : {"run", "host"}) {
+        std::vector<std::string> args = {"/usr/bin/env", "SMX_ZERO_COPY=maybe", SMX_BIN, command,
+                                         SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml"};
+        if (std::string(command) == "host") {
+            args.back() = "--scenario";
+            args.insert(args.end(), {SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--process", "ticker"});
+        }
+        auto r = runCommand(args);
+        INFO(command << ": " << r.out);
+        CHECK(r.exitCode == 2);
+        CHECK(r.out.find(std::string("smx ") + command +
+                         ": SMX_ZERO_COPY='maybe': expected on or off (also 1/0, true/false, yes/no)") !=
+              std::string::npos);
+        CHECK(r.out.find("started host") == std::string::npos);
+    }
+}
+
 TEST_CASE("smx validate accepts the example scenario")
 {
     auto r = runCommand({SMX_BIN, "validate", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml"});

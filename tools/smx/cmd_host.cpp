@@ -22,6 +22,10 @@ void addHost(CLI::App& app, int& status)
     cmd->add_option("--plugin", plugins, "plugin library to load (default: every plugin on the path)");
     cmd->add_option("--domain", domain, "DDS domain id (default: $SMX_DOMAIN, then the scenario's)");
     cmd->callback([&status] {
+        if (!checkZeroCopyEnvironment("smx host")) {
+            status = kBadInput;
+            return;
+        }
         loadPluginsOrWarn(plugins);
         auto s = loadScenarioOrReport(file, overrides);
         if (!s) {

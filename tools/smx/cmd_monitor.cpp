@@ -97,7 +97,9 @@ nlohmann::json toJson(const msg::ComponentStatus& s, const MonitorOptions& o)
                               {"rate_hz", p.rate_hz()},
                               {"latency_ms", p.latency_ms()},
                               {"drops", p.drops()},
-                              {"invalid", p.invalid()}});
+                              {"invalid", p.invalid()},
+                              {"zero_copy_matched", p.zero_copy_matched()},
+                              {"zero_copy", p.zero_copy()}});
     }
     return j;
 }
@@ -144,7 +146,10 @@ std::string tree(const StatusWatcher::Statuses& all, const MonitorOptions& o, in
             out += fmt::format("      {:<3} {:<14} {:<28} {:<18} {:>8} msgs {:>8.1f} Hz", p.is_input() ? "in" : "out",
                                p.name(), p.topic(), shortType(p.type_name()), p.count(), p.rate_hz());
             if (p.is_input()) out += fmt::format("  latency {:.2f} ms, {} dropped", p.latency_ms(), p.drops());
-            out += fmt::format("  ({} matched)\n", p.matched());
+            out += p.zero_copy_matched() > 0 || p.zero_copy() > 0
+                       ? fmt::format("  ({} matched; zero-copy: {} matched, {} msgs)\n", p.matched(),
+                                     p.zero_copy_matched(), p.zero_copy())
+                       : fmt::format("  ({} matched)\n", p.matched());
         }
     }
     if (all.empty()) out += "  (no component has published a status yet)\n";

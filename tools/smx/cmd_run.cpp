@@ -224,7 +224,7 @@ void addRun(CLI::App& app, int& status)
                     "group, smx run the identity 'monitor'");
     addDiscoveryServerOption(cmd, options.discoveryServer);
     cmd->callback([&status] {
-        if (!applyDiscoveryServer("smx run", options.discoveryServer)) {
+        if (!checkZeroCopyEnvironment("smx run") || !applyDiscoveryServer("smx run", options.discoveryServer)) {
             status = kBadInput;
             return;
         }

@@ -57,6 +57,17 @@ bool applyDiscoveryServer(const std::string& command, const std::string& list)
     return true;
 }
 
+bool checkZeroCopyEnvironment(const std::string& command)
+{
+    try {
+        dds::zeroCopyFromEnvironment();
+        return true;
+    } catch (const std::exception& e) {
+        std::cerr << command << ": " << e.what() << "\n";
+        return false;
+    }
+}
+
 std::optional<Scenario> loadScenarioOrReport(const std::string& file, const std::vector<std::string>& overrides)
 {
     try {

@@ -19,6 +19,9 @@ inline constexpr int kBadInput = 2;  // bad scenario, bad arguments
 
 // Loads the plugins (`only` empty: every plugin on the path), printing load failures to stderr.
 void loadPluginsOrWarn(const std::vector<std::string>& only = {});
+// False (after saying why on stderr as "<command>: SMX_ZERO_COPY=...") when $SMX_ZERO_COPY has a value
+// dds::zeroCopyFromEnvironment cannot read.
+bool checkZeroCopyEnvironment(const std::string& command);
 // `--discovery-server LIST` of smx run and smx agent: an option that, when given, sets
 // $SMX_DISCOVERY_SERVER for this process and the hosts it starts (dds.h).
 void addDiscoveryServerOption(CLI::App* cmd, std::string& list);

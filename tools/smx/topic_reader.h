@@ -32,20 +32,24 @@ struct TopicInfo
     std::set<std::string> readers;
 };
 
-// Learns topics, their types and endpoints from DDS discovery.
+// Learns topics, their types and endpoints from DDS discovery. The ports' zero-copy companions
+// ("smx/zc/...", plain types of the transport, not topics of a scenario) are left out.
 class Discovery : public dds::fdds::DomainParticipantListener
 {
   public:
     void on_publisher_discovery(dds::fdds::DomainParticipant*, rtps::WriterDiscoveryInfo&& info) override
     {
+        if (companion(info.info.topicName().to_string())) return;
         update(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
                info.status == rtps::WriterDiscoveryInfo::DISCOVERED_WRITER, true);
     }
     void on_subscriber_discovery(dds::fdds::DomainParticipant*, rtps::ReaderDiscoveryInfo&& info) override
     {
+        if (companion(info.info.topicName().to_string())) return;
         update(info.info.topicName().to_string(), info.info.typeName().to_string(), guid(info.info.guid()),
                info.status == rtps::ReaderDiscoveryInfo::DISCOVERED_READER, false);
     }
+    static bool companion(const std::string& topic) { return topic.rfind(dds::kZeroCopyTopicPrefix, 0) == 0; }
     void on_participant_discovery(dds::fdds::DomainParticipant*, rtps::ParticipantDiscoveryInfo&& info) override
     {
         const std::string id = guid(info.info.m_guid);

@@ -34,6 +34,8 @@ inline constexpr const char* kStatusTopic = "smx/monitor/status";
 inline constexpr const char* kLogTopic = "smx/monitor/log";
 inline constexpr const char* kControlTopic = "smx/control";
 inline constexpr const char* kControlReplyTopic = "smx/control/reply";
+// Prefix of the ports' zero-copy companion topics (framework/src/plain_path.h).
+inline constexpr const char* kZeroCopyTopicPrefix = "smx/zc/";
 
 // The QoS file: $SMX_QOS_FILE, else config/dds/smx_qos.xml of the source tree. Loaded once per
 // process; throws std::runtime_error naming the file when it cannot be loaded.
@@ -68,6 +70,11 @@ std::string discoveryServerFromEnvironment();
 // Makes `qos` a client of the servers in `list`; throws std::runtime_error naming a list it cannot read.
 void useDiscoveryServers(fdds::DomainParticipantQos& qos, const std::string& list, bool superClient);
 
+// The zero-copy path of PointCloud and LabeledPointCloud ports between processes of one machine
+// (Fast DDS data sharing): on unless $SMX_ZERO_COPY is 0, off, false or no; throws
+// std::runtime_error naming a value that is none of those nor 1, on, true, yes.
+bool zeroCopyFromEnvironment();
+
 // The participant name prefix of every `smx host` (monitors count the hosts they discover by it).
 inline const std::string kHostParticipantPrefix = "smx host ";
 
@@ -91,17 +98,28 @@ class Participant
     fdds::DataReader* createReader(const std::string& topic, const msg::MessageType& type,
                                    const std::string& profile = kReaderProfile,
                                    fdds::DataReaderListener* listener = nullptr);
+    // With QoS given in code (the zero-copy companions of ports, derived from a port's profile).
+    fdds::DataWriter* createWriter(const std::string& topic, const msg::MessageType& type,
+                                   const fdds::DataWriterQos& qos, fdds::DataWriterListener* listener);
+    fdds::DataReader* createReader(const std::string& topic, const msg::MessageType& type,
+                                   const fdds::DataReaderQos& qos, fdds::DataReaderListener* listener);
+    // A profile's QoS; throws std::runtime_error naming a profile that is not in the QoS file.
+    fdds::DataWriterQos writerQos(const std::string& profile) const;
+    fdds::DataReaderQos readerQos(const std::string& profile) const;
     void deleteWriter(fdds::DataWriter* w);
     void deleteReader(fdds::DataReader* r);
 
     fdds::DomainParticipant* get() const { return participant_; }
     int domain() const { return domain_; }
+    // Whether DDS Security is on for this participant ($SMX_SECURITY).
+    bool secure() const { return secure_; }
 
   private:
     fdds::Topic* topic(const std::string& name, const msg::MessageType& type);
     void release(const fdds::TopicDescription* t);
 
     int domain_;
+    bool secure_ = false;
     fdds::DomainParticipant* participant_ = nullptr;
     fdds::Publisher* publisher_ = nullptr;
     fdds::Subscriber* subscriber_ = nullptr;
