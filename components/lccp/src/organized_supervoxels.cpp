@@ -249,6 +249,7 @@ struct VoxelState
     int32_t owner = -1;                               // helper index, -1: none
     float dist = std::numeric_limits<float>::max();   // distance to the owner's centroid when it took the voxel
     uint32_t seen = 0;                                // last expand() that computed its distance
+    int32_t pinned = -1; // a helper that has it among its leaves without owning it (see addLeaf)
 };
 
 // Position and normal of a voxel in one place for the distance (colour kept apart: its weight is 0 in P1/P2).
@@ -265,7 +266,8 @@ struct Centroid
 struct Helper
 {
     uint32_t label = 0;
-    std::vector<int32_t> leaves;   // the voxels it owns (PCL's leaves_), stale entries dropped each round
+    std::vector<int32_t> leaves; // the voxels it owns (PCL's leaves_), stale entries dropped each round
+    std::vector<int32_t> pinned; // in PCL's leaves_ without being owned: a seed voxel another seed took too
     Centroid c;
     bool alive = true;
 };
@@ -572,10 +574,17 @@ class Vccs
         return normal * p_.normal_importance + colour * p_.color_importance + spatial * p_.spatial_importance;
     }
 
+    // PCL's addLeaf: when two seeds are the same voxel, the later one owns it but the earlier one keeps
+    // it among its leaves (it grows from it and counts it) until it takes it itself.
     void addLeaf(std::size_t h, int32_t v)
     {
+        VoxelState& st = state_[std::size_t(v)];
+        if (st.owner >= 0 && st.owner != int32_t(h)) {
+            helpers_[std::size_t(st.owner)].pinned.push_back(v);
+            st.pinned = st.owner;
+        }
         helpers_[h].leaves.push_back(v);
-        state_[std::size_t(v)].owner = int32_t(h);
+        st.owner = int32_t(h);
     }
 
 
@@ -590,8 +599,7 @@ class Vccs
         const uint32_t visit = ++visit_;
         const bool colour = p_.color_importance != 0.0f;
         const Centroid c = hp.c;
-        for (int32_t v : hp.leaves) {
-            if (state_[std::size_t(v)].owner != me) continue; // stolen by another helper since
+        auto grow = [&](int32_t v) {
             for (const int32_t* q = vox_.nbrBegin(std::size_t(v)); q != vox_.nbrEnd(std::size_t(v)); ++q) {
                 VoxelState& st = state_[std::size_t(*q)];
                 if (st.owner == me || st.seen == visit) continue;
@@ -606,10 +614,21 @@ class Vccs
                 if (d < st.dist) {
                     st.dist = d;
                     st.owner = me;
+                    if (st.pinned == me) st.pinned = -1;
                     fresh.push_back(*q);
                 }
             }
-        }
+        };
+        // PCL grows from the leaves it has when the step begins (not from ones it takes back during it).
+        std::size_t k = 0;
+        for (int32_t v : hp.leaves)
+            if (state_[std::size_t(v)].owner == me) hp.leaves[k++] = v; // else stolen by another helper since
+        hp.leaves.resize(k);
+        pinnedNow_.clear();
+        for (int32_t v : hp.pinned)
+            if (state_[std::size_t(v)].pinned == me) pinnedNow_.push_back(v);
+        for (int32_t v : hp.leaves) grow(v);
+        for (int32_t v : pinnedNow_) grow(v);
         hp.leaves.insert(hp.leaves.end(), fresh.begin(), fresh.end());
     }
 
@@ -625,16 +644,23 @@ class Vccs
             hp.leaves[k++] = v;
         }
         hp.leaves.resize(k);
+        std::size_t pk = 0;
+        for (int32_t v : hp.pinned)
+            if (state_[std::size_t(v)].pinned == me) hp.pinned[pk++] = v;
+        hp.pinned.resize(pk);
+        k += pk;
         if (k == 0) {
             hp.alive = false;
             return;
         }
         double s[9]{};
-        for (int32_t v : hp.leaves) {
+        auto add = [&](int32_t v) {
             const std::size_t i = std::size_t(v);
             for (int a = 0; a < 3; ++a)
                 s[a] += vox_.normal[i][a], s[3 + a] += vox_.xyz[i][a], s[6 + a] += vox_.rgb[i][a];
-        }
+        };
+        for (int32_t v : hp.leaves) add(v);
+        for (int32_t v : hp.pinned) add(v);
         const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
         for (int a = 0; a < 3; ++a) {
             hp.c.normal[a] = len > 0 ? float(s[a] / len) : 0.0f;
@@ -667,6 +693,7 @@ class Vccs
         for (std::size_t h = 0; h < helpers_.size(); ++h) {
             if (!helpers_[h].alive) continue;
             helpers_[h].leaves.clear();
+            helpers_[h].pinned.clear();
             const int32_t v = nearestVoxel(helpers_[h].c.xyz);
             if (v < 0) {
                 helpers_[h].alive = false;
@@ -735,6 +762,9 @@ class Vccs
         edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
         for (uint64_t e : edges) out.adjacency.emplace_back(uint32_t(e >> 32), uint32_t(e & 0xffffffffu));
         out.voxels = nv;
+        out.voxel_centroids = vox_.xyz;
+        out.voxel_normals = vox_.normal;
+        out.seed_voxels = seedVoxels;
         out.seconds_expand = since(t0);
         return out;
     }
@@ -750,6 +780,7 @@ class Vccs
     std::vector<uint32_t> mark_;
     uint32_t stamp_ = 0, visit_ = 0;
     std::vector<PosNormal> packed_;
+    std::vector<int32_t> pinnedNow_;
     std::vector<Helper> helpers_;
 };
 

@@ -19,6 +19,8 @@ struct SupervoxelSet
 {
     std::vector<int32_t> point_voxel; // per input point: its voxel, -1 for NaN / no voxel
     std::vector<int32_t> voxel_owner; // per voxel: index into `labels` of its supervoxel, -1 for none
+    std::vector<std::array<float, 3>> voxel_centroids, voxel_normals; // per voxel (normals after refinement)
+    std::vector<int32_t> seed_voxels; // the initial seeds (VCCS seeding), in label order
     // Per supervoxel (in PCL's seed order): label (seed index + 1, as PCL numbers them), centroid, normal.
     std::vector<uint32_t> labels;
     std::vector<std::array<float, 3>> centroids;
