@@ -18,6 +18,7 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <thread>
 
 namespace smx::lccp {
 
@@ -194,10 +195,21 @@ void segmentOrganized(const Cloud& work, const LccpParams& p, LccpResult& r)
         auto it = svToSeg.find(sv.labels[i]);
         segOf[i] = it == svToSeg.end() ? 0 : it->second;
     }
-    for (std::size_t i = 0; i < r.labels.size(); ++i) {
-        const int32_t v = sv.point_voxel[i];
-        const int32_t o = v < 0 ? -1 : sv.voxel_owner[std::size_t(v)];
-        r.labels[i] = o < 0 ? 0 : segOf[std::size_t(o)];
+    // Per pixel: its voxel's supervoxel's segment (two halves of the rows in parallel).
+    auto label = [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) {
+            const int32_t v = sv.point_voxel[i];
+            const int32_t o = v < 0 ? -1 : sv.voxel_owner[std::size_t(v)];
+            r.labels[i] = o < 0 ? 0 : segOf[std::size_t(o)];
+        }
+    };
+    const std::size_t n = r.labels.size();
+    if (p.threads > 1 && n >= 65536) {
+        std::thread half(label, n / 2, n);
+        label(0, n / 2);
+        half.join();
+    } else {
+        label(0, n);
     }
     collectSegments(work, r.labels, segToSv, segAdjacency, r);
     r.seconds_lccp = since(t0);

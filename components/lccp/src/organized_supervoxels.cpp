@@ -11,6 +11,9 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <condition_variable>
+#include <functional>
+#include <mutex>
 #include <thread>
 
 namespace smx::lccp {
@@ -27,22 +30,80 @@ double since(Clock::time_point t0)
     return std::chrono::duration<double>(Clock::now() - t0).count();
 }
 
-// f(begin, end) on `threads` contiguous chunks of [0, n), the first on the calling thread.
-template <class F> void parallelFor(std::size_t n, unsigned threads, F&& f, std::size_t serialBelow = 4096)
+// Workers kept for one segmentation (starting a thread per step cost as much as a small step).
+// run(n, f) calls f(begin, end, chunk) on size() contiguous chunks of [0, n), chunk 0 on the caller.
+class Team
 {
-    if (threads < 2 || n < serialBelow) {
-        f(std::size_t(0), n);
-        return;
+  public:
+    explicit Team(unsigned threads) : size_(std::max(1u, threads))
+    {
+        for (unsigned t = 1; t < size_; ++t) workers_.emplace_back([this, t] { loop(t); });
     }
-    std::vector<std::thread> workers;
-    const std::size_t chunk = (n + threads - 1) / threads;
-    for (unsigned t = 1; t < threads; ++t) {
-        const std::size_t b = std::min(n, t * chunk), e = std::min(n, b + chunk);
-        if (b < e) workers.emplace_back([&f, b, e] { f(b, e); });
+    ~Team()
+    {
+        {
+            std::lock_guard<std::mutex> l(m_);
+            stop_ = true;
+        }
+        wake_.notify_all();
+        for (auto& w : workers_) w.join();
     }
-    f(std::size_t(0), std::min(n, chunk));
-    for (auto& w : workers) w.join();
-}
+    Team(const Team&) = delete;
+    Team& operator=(const Team&) = delete;
+    unsigned size() const { return size_; }
+
+    template <class F> void run(std::size_t n, F&& f, std::size_t serialBelow = 4096)
+    {
+        if (size_ < 2 || n < serialBelow) {
+            f(std::size_t(0), n, 0u);
+            return;
+        }
+        const std::size_t chunk = (n + size_ - 1) / size_;
+        std::function<void(unsigned)> job = [&](unsigned t) {
+            const std::size_t b = std::min(n, t * chunk), e = std::min(n, b + chunk);
+            if (b < e) f(b, e, t);
+        };
+        {
+            std::lock_guard<std::mutex> l(m_);
+            job_ = &job;
+            pending_ = size_ - 1;
+            ++generation_;
+        }
+        wake_.notify_all();
+        job(0);
+        std::unique_lock<std::mutex> l(m_);
+        done_.wait(l, [&] { return pending_ == 0; });
+        job_ = nullptr;
+    }
+
+  private:
+    void loop(unsigned t)
+    {
+        uint64_t seen = 0;
+        for (;;) {
+            std::function<void(unsigned)>* job = nullptr;
+            {
+                std::unique_lock<std::mutex> l(m_);
+                wake_.wait(l, [&] { return stop_ || generation_ != seen; });
+                if (stop_) return;
+                seen = generation_;
+                job = job_;
+            }
+            (*job)(t);
+            std::lock_guard<std::mutex> l(m_);
+            if (--pending_ == 0) done_.notify_one();
+        }
+    }
+
+    unsigned size_;
+    std::vector<std::thread> workers_;
+    std::mutex m_;
+    std::condition_variable wake_, done_;
+    std::function<void(unsigned)>* job_ = nullptr;
+    unsigned pending_ = 0;
+    uint64_t generation_ = 0;
+    bool stop_ = false;
+};
 
 // Interleaved key bits, x most significant at each level: the order of an octree's depth-first leaves.
 uint64_t morton(uint32_t x, uint32_t y, uint32_t z)
@@ -275,7 +336,7 @@ struct Helper
 class Vccs
 {
   public:
-    Vccs(const LccpParams& p, unsigned threads) : p_(p), threads_(threads) {}
+    Vccs(const LccpParams& p, unsigned threads) : p_(p), team_(threads) {}
 
     // The point the voxel key is computed from (PCL's transformFunction when the camera transform is on).
     bool keyPoint(const pcl::PointXYZRGBA& q, float out[3]) const
@@ -294,25 +355,20 @@ class Vccs
     bool voxelize(const Cloud& cloud, std::vector<int32_t>& pointVoxel)
     {
         const std::size_t n = cloud.size();
-        const unsigned parts = std::max(1u, threads_);
-        std::vector<std::array<float, 7>> part(parts);
+        const unsigned parts = team_.size();
+        const float inf = std::numeric_limits<float>::max();
+        std::vector<std::array<float, 7>> part(parts, std::array<float, 7>{inf, inf, inf, -inf, -inf, -inf, 0});
         {
-            const std::size_t chunk = (n + parts - 1) / parts;
-            auto run = [&](std::size_t t) {
-                const float inf = std::numeric_limits<float>::max();
-                std::array<float, 7> r{inf, inf, inf, -inf, -inf, -inf, 0};
+            team_.run(n, [&](std::size_t b, std::size_t e, unsigned t) {
+                std::array<float, 7> r = part[t];
                 float k[3];
-                for (std::size_t i = t * chunk; i < std::min(n, (t + 1) * chunk); ++i) {
+                for (std::size_t i = b; i < e; ++i) {
                     if (!keyPoint(cloud[i], k)) continue;
                     r[6] += 1;
                     for (int a = 0; a < 3; ++a) r[a] = std::min(r[a], k[a]), r[3 + a] = std::max(r[3 + a], k[a]);
                 }
                 part[t] = r;
-            };
-            std::vector<std::thread> ws;
-            for (std::size_t t = 1; t < parts; ++t) ws.emplace_back(run, t);
-            run(0);
-            for (auto& w : ws) w.join();
+            });
             for (std::size_t t = 1; t < parts; ++t) {
                 for (int a = 0; a < 3; ++a)
                     part[0][a] = std::min(part[0][a], part[t][a]), part[0][3 + a] = std::max(part[0][3 + a], part[t][3 + a]);
@@ -354,7 +410,7 @@ class Vccs
         std::vector<int32_t> newIndex(nv);
         for (std::size_t i = 0; i < nv; ++i) newIndex[std::size_t(order[i].second)] = int32_t(i);
         map_->remap(newIndex);
-        parallelFor(n, threads_, [&](std::size_t b, std::size_t e) {
+        team_.run(n, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t i = b; i < e; ++i)
                 if (pointVoxel[i] >= 0) pointVoxel[i] = newIndex[std::size_t(pointVoxel[i])];
         });
@@ -379,7 +435,7 @@ class Vccs
         vox_.nbr.assign(nv * kMaxNeighbours, -1);
         vox_.nbrCount.assign(nv, 0);
         const uint64_t mask = (1ull << kKeyBits) - 1;
-        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
                 const uint64_t k = keyOf_[v] - 1;
                 const int64_t x = int64_t(k >> (2 * kKeyBits)), y = int64_t((k >> kKeyBits) & mask),
@@ -406,7 +462,7 @@ class Vccs
         const std::size_t nv = vox_.size();
         for (int k = 0; k < 3; ++k) vox_.origin[k] = nv ? vox_.xyz[0][k] : 0;
         vox_.moments.resize(nv);
-        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
                 const double x = vox_.xyz[v][0] - vox_.origin[0], y = vox_.xyz[v][1] - vox_.origin[1],
                              z = vox_.xyz[v][2] - vox_.origin[2];
@@ -414,7 +470,7 @@ class Vccs
             }
         });
         std::vector<Moments> ring(nv); // sum over N(n)
-        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
                 Moments m{};
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
@@ -423,7 +479,7 @@ class Vccs
             }
         });
         vox_.normal.resize(nv);
-        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
                 Moments m = vox_.moments[v];
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) {
@@ -440,7 +496,7 @@ class Vccs
     {
         const std::size_t nv = vox_.size();
         std::vector<Moments> ring(nv);
-        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
                 const int32_t o = state_[v].owner;
                 if (o < 0) continue;
@@ -450,7 +506,7 @@ class Vccs
                 ring[v] = m;
             }
         });
-        parallelFor(nv, threads_, [&](std::size_t b, std::size_t e) {
+        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
                 const int32_t o = state_[v].owner;
                 if (o < 0) continue;
@@ -490,7 +546,14 @@ class Vccs
                             (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
                         if (d < bestD || (d == bestD && v < best)) bestD = d, best = v;
                     }
-            const double reach = double(r) * grid_.res;
+            // Every voxel beyond this shell lies outside the block of cells c +- r: stop if the best is
+            // nearer than that block's nearest face.
+            double reach = std::numeric_limits<double>::max();
+            for (int k = 0; k < 3; ++k) {
+                const double lo = double(c[k] - r) * grid_.res + grid_.min[k];
+                const double hi = double(c[k] + r + 1) * grid_.res + grid_.min[k];
+                reach = std::min({reach, double(q[k]) - lo, hi - double(q[k])});
+            }
             if (best >= 0 && double(bestD) <= reach * reach) break;
         }
         return best;
@@ -598,6 +661,7 @@ class Vccs
         const int32_t me = int32_t(h);
         const uint32_t visit = ++visit_;
         const bool colour = p_.color_importance != 0.0f;
+        const float wn = p_.normal_importance, ws = p_.spatial_importance, seedSize = p_.seed_resolution;
         const Centroid c = hp.c;
         auto grow = [&](int32_t v) {
             for (const int32_t* q = vox_.nbrBegin(std::size_t(v)); q != vox_.nbrEnd(std::size_t(v)); ++q) {
@@ -607,9 +671,8 @@ class Vccs
                 const PosNormal& pn = packed_[std::size_t(*q)];
                 const float dx = c.xyz[0] - pn.x, dy = c.xyz[1] - pn.y, dz = c.xyz[2] - pn.z;
                 // Appendix A.1: D = w_c D_c + w_s D_s / seed size + w_n (1 - |n_c . n_v|).
-                float d = (1.0f - std::abs(c.normal[0] * pn.nx + c.normal[1] * pn.ny + c.normal[2] * pn.nz)) *
-                              p_.normal_importance +
-                          std::sqrt(dx * dx + dy * dy + dz * dz) / p_.seed_resolution * p_.spatial_importance;
+                float d = (1.0f - std::abs(c.normal[0] * pn.nx + c.normal[1] * pn.ny + c.normal[2] * pn.nz)) * wn +
+                          std::sqrt(dx * dx + dy * dy + dz * dz) / seedSize * ws;
                 if (colour) d = distance(c, std::size_t(*q));
                 if (d < st.dist) {
                     st.dist = d;
@@ -771,7 +834,7 @@ class Vccs
 
   private:
     const LccpParams& p_;
-    unsigned threads_;
+    Team team_;
     Grid grid_;
     std::unique_ptr<KeyMap> map_;
     std::vector<uint64_t> keyOf_;
