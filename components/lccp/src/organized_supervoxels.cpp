@@ -469,10 +469,10 @@ class Vccs
                 vox_.moments[v] = {1, x, y, z, x * x, x * y, x * z, y * y, y * z, z * z};
             }
         });
-        std::vector<Moments> ring(nv); // sum over N(n)
+        std::vector<Moments> ring(nv); // n itself and N(n): what neighbour n adds to PCL's index list
         team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
-                Moments m{};
+                Moments m = vox_.moments[v];
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
                     addMoments(m, vox_.moments[std::size_t(*q)]);
                 ring[v] = m;
@@ -482,10 +482,7 @@ class Vccs
         team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
                 Moments m = vox_.moments[v];
-                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) {
-                    addMoments(m, vox_.moments[std::size_t(*q)]);
-                    addMoments(m, ring[std::size_t(*q)]);
-                }
+                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) addMoments(m, ring[std::size_t(*q)]);
                 vox_.normal[v] = normalOf(m, vox_.xyz[v], vox_.origin);
             }
         });
@@ -500,7 +497,7 @@ class Vccs
             for (std::size_t v = b; v < e; ++v) {
                 const int32_t o = state_[v].owner;
                 if (o < 0) continue;
-                Moments m{};
+                Moments m = vox_.moments[v];
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
                     if (state_[std::size_t(*q)].owner == o) addMoments(m, vox_.moments[std::size_t(*q)]);
                 ring[v] = m;
@@ -511,11 +508,8 @@ class Vccs
                 const int32_t o = state_[v].owner;
                 if (o < 0) continue;
                 Moments m = vox_.moments[v];
-                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) {
-                    if (state_[std::size_t(*q)].owner != o) continue;
-                    addMoments(m, vox_.moments[std::size_t(*q)]);
-                    addMoments(m, ring[std::size_t(*q)]);
-                }
+                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
+                    if (state_[std::size_t(*q)].owner == o) addMoments(m, ring[std::size_t(*q)]);
                 vox_.normal[v] = normalOf(m, vox_.xyz[v], vox_.origin);
             }
         });
