@@ -124,7 +124,7 @@ int main(int argc, char** argv)
 {
     CLI::App app{"smx_bench_segmentation: organized supervoxels + LCCP against PCL's, on the real cloud and the "
                  "simulated scenes"};
-    int repeat = 5, seeds = 1;
+    int repeat = 11, seeds = 1;
     std::string dataDir = SMX_SHARED_DATA, scenes = std::string(SMX_SOURCE_DIR) + "/config/scenes/*.yaml";
     app.add_option("--repeat", repeat, "timed runs per cloud and implementation (median)")->check(CLI::Range(1, 1000));
     app.add_option("--seeds", seeds, "noise seeds per simulated scene")->check(CLI::Range(1, 100));
