@@ -217,17 +217,34 @@ TEST_CASE("organized: milk_cartoon_all_small_clorox.pcd matches PCL's segmentati
     }
     Cloud cloud;
     REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
-    const LccpResult ref = LccpSegmenter(params(Implementation::Pcl)).segment(cloud);
-    const LccpResult org = LccpSegmenter(params(Implementation::Organized)).segment(cloud);
-    checkConsistent(cloud, org);
     auto big = [](const LccpResult& r) {
         return std::count_if(r.segments.begin(), r.segments.end(),
                              [](const smx::lccp::Segment& s) { return s.points >= 2000; });
     };
-    const double wov = overlapWithPcl(ref, org);
-    WARN("milk_cartoon: weighted overlap with PCL " << wov << ", segments >= 2000 points " << big(org) << " (PCL "
-                                                    << big(ref) << "), supervoxels " << org.supervoxels << " (PCL "
-                                                    << ref.supervoxels << ")");
-    CHECK(big(org) == big(ref));
-    CHECK(wov >= 0.95);
+    for (bool camera : {false, true}) {
+        LccpParams pp = params(Implementation::Pcl), po = params(Implementation::Organized);
+        pp.use_single_camera_transform = po.use_single_camera_transform = camera;
+        const LccpResult ref = LccpSegmenter(pp).segment(cloud);
+        const LccpResult org = LccpSegmenter(po).segment(cloud);
+        checkConsistent(cloud, org);
+        const double wov = overlapWithPcl(ref, org);
+        WARN("milk_cartoon single_camera_transform=" << camera << ": weighted overlap with PCL " << wov
+                                                     << ", segments >= 2000 points " << big(org) << " (PCL " << big(ref)
+                                                     << "), supervoxels " << org.supervoxels << " (PCL "
+                                                     << ref.supervoxels << ")");
+        CHECK(big(org) == big(ref));
+        CHECK(wov >= 0.95);
+    }
+}
+
+TEST_CASE("organized: with the single camera transform the step matches PCL's segmentation")
+{
+    const Cloud cloud = sim::toPcl(render("step.yaml", 1));
+    LccpParams pp = params(Implementation::Pcl), po = params(Implementation::Organized);
+    pp.use_single_camera_transform = po.use_single_camera_transform = true;
+    const LccpResult ref = LccpSegmenter(pp).segment(cloud);
+    const LccpResult org = LccpSegmenter(po).segment(cloud);
+    checkConsistent(cloud, org);
+    CHECK(org.segments.size() == ref.segments.size());
+    CHECK(overlapWithPcl(ref, org) >= 0.95);
 }

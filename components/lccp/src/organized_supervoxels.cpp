@@ -515,14 +515,75 @@ class Vccs
         });
     }
 
-    // The voxel centroid nearest to q (the kd-tree search of PCL's seeding), searched ring by ring of
-    // voxel cells round q's cell; -1 if there is none within 64 cells.
+    // The cells the centroid searches below walk: the voxel grid itself (a voxel's centroid lies in its
+    // cell), or, with the camera transform (voxels are cells of x/z, y/z, log z), a Euclidean grid of the
+    // voxel size over the centroids.
+    void buildSearchGrid()
+    {
+        const std::size_t nv = vox_.size();
+        search_ = {};
+        if (!p_.use_single_camera_transform) {
+            for (int k = 0; k < 3; ++k) search_.min[k] = grid_.min[k];
+            search_.res = grid_.res;
+            search_.max_key = grid_.max_key;
+            return;
+        }
+        search_.res = p_.voxel_resolution;
+        search_.max_key = (1u << kKeyBits) - 1;
+        for (int k = 0; k < 3; ++k) {
+            float lo = std::numeric_limits<float>::max();
+            for (std::size_t v = 0; v < nv; ++v) lo = std::min(lo, vox_.xyz[v][k]);
+            search_.min[k] = double(lo) - search_.res;
+        }
+        std::vector<std::pair<uint64_t, int32_t>> keyed(nv);
+        for (std::size_t v = 0; v < nv; ++v) {
+            uint32_t k[3];
+            for (int a = 0; a < 3; ++a)
+                k[a] = std::min(search_.max_key, uint32_t((double(vox_.xyz[v][a]) - search_.min[a]) / search_.res));
+            keyed[v] = {pack(k[0], k[1], k[2]), int32_t(v)};
+        }
+        std::sort(keyed.begin(), keyed.end());
+        search_.cells = std::make_unique<KeyMap>(nv + 16);
+        for (std::size_t i = 0; i < nv; ++i) {
+            if (i == 0 || keyed[i].first != keyed[i - 1].first) {
+                search_.cells->findOrInsert(keyed[i].first, int32_t(search_.start.size()));
+                search_.start.push_back(int32_t(i));
+            }
+            search_.items.push_back(keyed[i].second);
+        }
+        search_.start.push_back(int32_t(nv));
+    }
+
+    // f(voxel) for the voxels whose centroids lie in search cell (a, b, c).
+    template <class F> void forCell(int64_t a, int64_t b, int64_t c, F&& f) const
+    {
+        const int64_t m = search_.max_key;
+        if (a < 0 || b < 0 || c < 0 || a > m || b > m || c > m) return;
+        const uint64_t key = pack(uint32_t(a), uint32_t(b), uint32_t(c));
+        if (!search_.cells) {
+            const int32_t v = map_->find(key);
+            if (v >= 0) f(v);
+            return;
+        }
+        const int32_t cell = search_.cells->find(key);
+        if (cell < 0) return;
+        for (int32_t i = search_.start[std::size_t(cell)]; i < search_.start[std::size_t(cell) + 1]; ++i)
+            f(search_.items[std::size_t(i)]);
+    }
+
+    // The voxel centroid nearest to q (the kd-tree search of PCL's seeding), searched shell by shell of
+    // cells round q's cell; -1 if there is none within 64 cells.
     int32_t nearestVoxel(const std::array<float, 3>& q) const
     {
         int64_t c[3];
-        for (int k = 0; k < 3; ++k) c[k] = int64_t(std::floor((double(q[k]) - grid_.min[k]) / grid_.res));
+        for (int k = 0; k < 3; ++k) c[k] = int64_t(std::floor((double(q[k]) - search_.min[k]) / search_.res));
         int32_t best = -1;
         float bestD = std::numeric_limits<float>::max();
+        auto consider = [&](int32_t v) {
+            const auto& p = vox_.xyz[std::size_t(v)];
+            const float d = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+            if (d < bestD || (d == bestD && v < best)) bestD = d, best = v;
+        };
         for (int64_t r = 0; r <= 64; ++r) {
             for (int64_t dx = -r; dx <= r; ++dx)
                 for (int64_t dy = -r; dy <= r; ++dy)
@@ -531,21 +592,14 @@ class Vccs
                             dz = r - 1; // skip the inside of the shell
                             continue;
                         }
-                        const int64_t a = c[0] + dx, b = c[1] + dy, z = c[2] + dz, m = grid_.max_key;
-                        if (a < 0 || b < 0 || z < 0 || a > m || b > m || z > m) continue;
-                        const int32_t v = map_->find(pack(uint32_t(a), uint32_t(b), uint32_t(z)));
-                        if (v < 0) continue;
-                        const auto& p = vox_.xyz[std::size_t(v)];
-                        const float d =
-                            (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
-                        if (d < bestD || (d == bestD && v < best)) bestD = d, best = v;
+                        forCell(c[0] + dx, c[1] + dy, c[2] + dz, consider);
                     }
-            // Every voxel beyond this shell lies outside the block of cells c +- r: stop if the best is
+            // Every centroid beyond this shell lies outside the block of cells c +- r: stop if the best is
             // nearer than that block's nearest face.
             double reach = std::numeric_limits<double>::max();
             for (int k = 0; k < 3; ++k) {
-                const double lo = double(c[k] - r) * grid_.res + grid_.min[k];
-                const double hi = double(c[k] + r + 1) * grid_.res + grid_.min[k];
+                const double lo = double(c[k] - r) * search_.res + search_.min[k];
+                const double hi = double(c[k] + r + 1) * search_.res + search_.min[k];
                 reach = std::min({reach, double(q[k]) - lo, hi - double(q[k])});
             }
             if (best >= 0 && double(bestD) <= reach * reach) break;
@@ -557,22 +611,18 @@ class Vccs
     std::size_t countWithin(std::size_t v, float radius) const
     {
         const auto& q = vox_.xyz[v];
-        const int64_t r = int64_t(std::ceil(radius / grid_.res)) + 1;
+        const int64_t r = int64_t(std::ceil(radius / search_.res)) + 1;
         int64_t c[3];
-        for (int k = 0; k < 3; ++k) c[k] = int64_t(std::floor((double(q[k]) - grid_.min[k]) / grid_.res));
+        for (int k = 0; k < 3; ++k) c[k] = int64_t(std::floor((double(q[k]) - search_.min[k]) / search_.res));
         std::size_t n = 0;
+        auto count = [&](int32_t w) {
+            const auto& p = vox_.xyz[std::size_t(w)];
+            const float d = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+            if (d <= radius * radius) ++n;
+        };
         for (int64_t dx = -r; dx <= r; ++dx)
             for (int64_t dy = -r; dy <= r; ++dy)
-                for (int64_t dz = -r; dz <= r; ++dz) {
-                    const int64_t a = c[0] + dx, b = c[1] + dy, z = c[2] + dz, m = grid_.max_key;
-                    if (a < 0 || b < 0 || z < 0 || a > m || b > m || z > m) continue;
-                    const int32_t w = map_->find(pack(uint32_t(a), uint32_t(b), uint32_t(z)));
-                    if (w < 0) continue;
-                    const auto& p = vox_.xyz[std::size_t(w)];
-                    const float d =
-                        (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
-                    if (d <= radius * radius) ++n;
-                }
+                for (int64_t dz = -r; dz <= r; ++dz) forCell(c[0] + dx, c[1] + dy, c[2] + dz, count);
         return n;
     }
 
@@ -775,6 +825,7 @@ class Vccs
         normals();
         out.seconds_normals = since(t0);
         t0 = Clock::now();
+        buildSearchGrid();
         const std::vector<int32_t> seedVoxels = seeds();
         out.seconds_seeds = since(t0);
         t0 = Clock::now();
@@ -831,6 +882,13 @@ class Vccs
     Team team_;
     Grid grid_;
     std::unique_ptr<KeyMap> map_;
+    struct SearchGrid
+    {
+        double min[3]{}, res = 0;
+        uint32_t max_key = 0;
+        std::unique_ptr<KeyMap> cells; // key -> cell; null: the voxel grid, one voxel a cell
+        std::vector<int32_t> start, items;
+    } search_;
     std::vector<uint64_t> keyOf_;
     Voxels vox_;
     std::vector<VoxelState> state_;
