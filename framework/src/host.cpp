@@ -173,6 +173,14 @@ void Host::start()
     }
     d.logSink = std::make_shared<DdsLogSink>(d.logWriter, d.process);
     auto console = std::make_shared<spdlog::sinks::stdout_color_sink_mt>();
+    // What killed processes left in /dev/shm (hundreds of MB after a few crashes of cloud writers).
+    if (const dds::StaleSharedMemory stale = dds::removeStaleSharedMemory(); stale.files > 0) {
+        spdlog::logger note("smx host", {console});
+        note.set_pattern("[%H:%M:%S.%e] [%^%l%$] [%n] %v");
+        note.info("removed {} files of shared memory ({:.1f} MB) that Fast DDS left "
+                                                   "behind for processes that are gone",
+                                                   stale.files, stale.bytes / 1e6);
+    }
     for (const ComponentConfig* c : d.scenario.componentsIn(d.process)) {
         const ComponentType* type = Registry::instance().findType(c->type);
         if (!type) throw std::runtime_error("component type '" + c->type + "' is not loaded");

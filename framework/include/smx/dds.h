@@ -75,6 +75,19 @@ void useDiscoveryServers(fdds::DomainParticipantQos& qos, const std::string& lis
 // std::runtime_error naming a value that is none of those nor 1, on, true, yes.
 bool zeroCopyFromEnvironment();
 
+// Shared memory that Fast DDS left behind in `dir` for processes that died without deleting their
+// entities (SIGKILL, a crash): data-sharing pools "fast_datasharing_*" (a VGA cloud writer's is 23 or
+// 29 MB) that no process of this PID namespace maps, and transport segments "fastrtps_<16 hex>" whose
+// "_el" lock no process holds (the rule of Fast DDS's `fastdds shm clean`). Files changed within the
+// last `minAgeS` seconds are left (a pool between its creation and its mapping). Removes them and
+// says how many and how much; `smx host` does this when it starts.
+struct StaleSharedMemory
+{
+    size_t files = 0;
+    uint64_t bytes = 0;
+};
+StaleSharedMemory removeStaleSharedMemory(const std::string& dir = "/dev/shm", double minAgeS = 5);
+
 // The participant name prefix of every `smx host` (monitors count the hosts they discover by it).
 inline const std::string kHostParticipantPrefix = "smx host ";
 
