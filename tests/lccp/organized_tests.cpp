@@ -248,3 +248,28 @@ TEST_CASE("organized: with the single camera transform the step matches PCL's se
     CHECK(org.segments.size() == ref.segments.size());
     CHECK(overlapWithPcl(ref, org) >= 0.95);
 }
+
+TEST_CASE("organized: preset P2 (seed support check on) matches PCL's segmentation")
+{
+    std::vector<std::pair<std::string, Cloud>> clouds;
+    clouds.emplace_back("clutter", sim::toPcl(render("clutter.yaml", 1)));
+    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    if (std::filesystem::exists(path)) {
+        Cloud c;
+        REQUIRE(pcl::io::loadPCDFile(path, c) == 0);
+        clouds.emplace_back("milk_cartoon", c);
+    }
+    for (const auto& [name, cloud] : clouds) {
+        LccpParams pp = LccpParams::preset(smx::lccp::Preset::P2);
+        pp.remove_ground_plane = true;
+        LccpParams po = pp;
+        po.implementation = Implementation::Organized;
+        const LccpResult ref = LccpSegmenter(pp).segment(cloud);
+        const LccpResult org = LccpSegmenter(po).segment(cloud);
+        checkConsistent(cloud, org);
+        const double wov = overlapWithPcl(ref, org);
+        WARN(name << " P2: weighted overlap with PCL " << wov << ", segments " << org.segments.size() << " (PCL "
+                  << ref.segments.size() << "), supervoxels " << org.supervoxels << " (PCL " << ref.supervoxels << ")");
+        CHECK(wov >= 0.95);
+    }
+}
