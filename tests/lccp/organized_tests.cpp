@@ -63,7 +63,8 @@ int segmentsOn(const sim::RenderedCloud& frame, const LccpResult& r, uint32_t ob
         if (frame.labels[i] == object) ++c.first;
     }
     int n = 0;
-    for (const auto& [label, c] : count) n += 2 * c.first > c.second ? 1 : 0;
+    for (const auto& [label, c] : count)
+        n += 2 * c.first > c.second ? 1 : 0;
     return n;
 }
 
@@ -81,7 +82,8 @@ void checkConsistent(const Cloud& in, const LccpResult& r)
         if (!pcl::isFinite(in[i])) CHECK(r.labels[i] == 0);
         ++counts[r.labels[i]];
     }
-    for (std::size_t k = 0; k < r.segments.size(); ++k) CHECK(r.segments[k].points == counts[k + 1]);
+    for (std::size_t k = 0; k < r.segments.size(); ++k)
+        CHECK(r.segments[k].points == counts[k + 1]);
 }
 
 } // namespace
@@ -108,9 +110,9 @@ TEST_CASE("organized: the Fig. 1 step splits into 2 segments and the L stays 1 a
             CHECK(segmentsOn(frame, org, 1) == segmentsOn(frame, ref, 1));
             CHECK(segmentsOn(frame, org, 1) == (std::string(scene) == "step.yaml" ? 2 : 1));
             const double wov = overlapWithPcl(ref, org);
-            WARN(scene << " seed " << seed << ": weighted overlap with PCL " << wov << ", segments " << org.segments.size()
-                       << " (PCL " << ref.segments.size() << "), supervoxels " << org.supervoxels << " (PCL "
-                       << ref.supervoxels << ")");
+            WARN(scene << " seed " << seed << ": weighted overlap with PCL " << wov << ", segments "
+                       << org.segments.size() << " (PCL " << ref.segments.size() << "), supervoxels " << org.supervoxels
+                       << " (PCL " << ref.supervoxels << ")");
             CHECK(wov >= 0.95);
         }
     }
@@ -193,13 +195,12 @@ TEST_CASE("organized: degenerate clouds give an empty segmentation and a warning
                 if (ground) CHECK(r.segments.empty());
                 if (ground) CHECK(!r.warning.empty());
                 if (!ground) {
-                    const LccpResult ref =
-                        LccpSegmenter([&] {
-                            LccpParams p = q;
-                            p.implementation = Implementation::Pcl;
-                            return p;
-                        }())
-                            .segment(c);
+                    const LccpResult ref = LccpSegmenter([&] {
+                                               LccpParams p = q;
+                                               p.implementation = Implementation::Pcl;
+                                               return p;
+                                           }())
+                                               .segment(c);
                     CHECK(r.segments.size() == ref.segments.size());
                     CHECK(overlapWithPcl(ref, r) >= 0.95);
                 }
@@ -228,10 +229,9 @@ TEST_CASE("organized: milk_cartoon_all_small_clorox.pcd matches PCL's segmentati
         const LccpResult org = LccpSegmenter(po).segment(cloud);
         checkConsistent(cloud, org);
         const double wov = overlapWithPcl(ref, org);
-        WARN("milk_cartoon single_camera_transform=" << camera << ": weighted overlap with PCL " << wov
-                                                     << ", segments >= 2000 points " << big(org) << " (PCL " << big(ref)
-                                                     << "), supervoxels " << org.supervoxels << " (PCL "
-                                                     << ref.supervoxels << ")");
+        WARN("milk_cartoon single_camera_transform="
+             << camera << ": weighted overlap with PCL " << wov << ", segments >= 2000 points " << big(org) << " (PCL "
+             << big(ref) << "), supervoxels " << org.supervoxels << " (PCL " << ref.supervoxels << ")");
         CHECK(big(org) == big(ref));
         CHECK(wov >= 0.95);
     }

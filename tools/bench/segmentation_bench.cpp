@@ -57,7 +57,8 @@ double median(std::vector<double> v)
 double mean(const std::vector<double>& v)
 {
     double s = 0;
-    for (double x : v) s += x;
+    for (double x : v)
+        s += x;
     return v.empty() ? 0 : s / double(v.size());
 }
 
@@ -66,7 +67,8 @@ std::vector<std::string> globFiles(const std::string& pattern)
     std::vector<std::string> out;
     glob_t g{};
     if (::glob(pattern.c_str(), 0, nullptr, &g) == 0)
-        for (size_t i = 0; i < g.gl_pathc; ++i) out.emplace_back(g.gl_pathv[i]);
+        for (size_t i = 0; i < g.gl_pathc; ++i)
+            out.emplace_back(g.gl_pathv[i]);
     ::globfree(&g);
     std::sort(out.begin(), out.end());
     return out;
@@ -144,7 +146,8 @@ int main(int argc, char** argv)
     const std::vector<std::string> files = globFiles(scenes);
     if (files.empty()) std::cout << "WARN: no scene file matches " << scenes << "\n";
     for (const std::string& f : files)
-        for (int s = 1; s <= seeds; ++s) inputs.push_back(renderScene(f, uint64_t(s)));
+        for (int s = 1; s <= seeds; ++s)
+            inputs.push_back(renderScene(f, uint64_t(s)));
 
     LccpParams pclParams = LccpParams::preset(smx::lccp::Preset::P1);
     pclParams.remove_ground_plane = true;
@@ -169,9 +172,10 @@ int main(int argc, char** argv)
         minRatio = std::min(minRatio, ratio);
         minRatioTotal = std::min(minRatioTotal, ratioTotal);
         minWov = std::min(minWov, wov);
-        std::cout << fmt::format("  {:<22} {:>8.1f} {:>8.1f} {:>6.2f} | {:>8.1f} {:>8.1f} {:>6.2f} | {:>6.3f} | {:>9} {:>9}\n",
-                                 in.name, median(a.total), median(b.total), ratioTotal, median(a.svLccp),
-                                 median(b.svLccp), ratio, wov, a.first.segments.size(), b.first.segments.size());
+        std::cout << fmt::format(
+            "  {:<22} {:>8.1f} {:>8.1f} {:>6.2f} | {:>8.1f} {:>8.1f} {:>6.2f} | {:>6.3f} | {:>9} {:>9}\n", in.name,
+            median(a.total), median(b.total), ratioTotal, median(a.svLccp), median(b.svLccp), ratio, wov,
+            a.first.segments.size(), b.first.segments.size());
         if (in.truth) {
             mPcl.add(ev::evaluateSegmentation(*in.truth, a.first.labels));
             mOrg.add(ev::evaluateSegmentation(*in.truth, b.first.labels));
@@ -185,12 +189,11 @@ int main(int argc, char** argv)
         std::cout << fmt::format("\n  segmentation measures against the simulator's ground truth (appendix B), mean of "
                                  "{} simulated clouds:\n",
                                  mPcl.wov.size());
-        std::cout << fmt::format("  {:<10} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}\n", "", "WOv", "fp", "fn", "F_os", "F_us",
-                                 "segs");
+        std::cout << fmt::format("  {:<10} {:>6} {:>6} {:>6} {:>6} {:>6} {:>6}\n", "", "WOv", "fp", "fn", "F_os",
+                                 "F_us", "segs");
         for (const auto& [name, m] : {std::pair<const char*, const Measures*>{"PCL", &mPcl}, {"organized", &mOrg}})
             std::cout << fmt::format("  {:<10} {:>6.3f} {:>6.3f} {:>6.3f} {:>6.3f} {:>6.3f} {:>6.1f}\n", name,
-                                     mean(m->wov), mean(m->fp), mean(m->fn), mean(m->fos), mean(m->fus),
-                                     mean(m->segs));
+                                     mean(m->wov), mean(m->fp), mean(m->fn), mean(m->fos), mean(m->fus), mean(m->segs));
         std::cout << "  (push verification measures: smx_eval push-verification --lccp-implementation pcl|organized)\n";
     }
     std::cout << "\n";

@@ -37,7 +37,8 @@ class Team
   public:
     explicit Team(unsigned threads) : size_(std::max(1u, threads))
     {
-        for (unsigned t = 1; t < size_; ++t) workers_.emplace_back([this, t] { loop(t); });
+        for (unsigned t = 1; t < size_; ++t)
+            workers_.emplace_back([this, t] { loop(t); });
     }
     ~Team()
     {
@@ -46,7 +47,8 @@ class Team
             stop_ = true;
         }
         wake_.notify_all();
-        for (auto& w : workers_) w.join();
+        for (auto& w : workers_)
+            w.join();
     }
     Team(const Team&) = delete;
     Team& operator=(const Team&) = delete;
@@ -133,7 +135,8 @@ class KeyMap
     {
         std::size_t cap = 1024;
         shift_ = 54;
-        while (cap < 2 * expected) cap <<= 1, --shift_;
+        while (cap < 2 * expected)
+            cap <<= 1, --shift_;
         keys_.assign(cap, 0);
         values_.assign(cap, -1);
         mask_ = cap - 1;
@@ -178,7 +181,8 @@ class KeyMap
         for (std::size_t j = 0; j < keys.size(); ++j) {
             if (keys[j] == 0) continue;
             std::size_t i = hash(keys[j]);
-            while (keys_[i] != 0) i = (i + 1) & mask_;
+            while (keys_[i] != 0)
+                i = (i + 1) & mask_;
             keys_[i] = keys[j], values_[i] = values[j];
         }
     }
@@ -238,7 +242,8 @@ struct SeedBox
             }
             if (!any) return;
             if (!defined) { // first point: a box of one cell round it, then PCL's oversize to 2 cells
-                for (int k = 0; k < 3; ++k) min[k] = p[k] - res / 2, max[k] = p[k] + res / 2;
+                for (int k = 0; k < 3; ++k)
+                    min[k] = p[k] - res / 2, max[k] = p[k] + res / 2;
                 uint32_t maxVoxels = 2;
                 for (int k = 0; k < 3; ++k)
                     maxVoxels = std::max(maxVoxels, uint32_t(std::ceil((max[k] - min[k] - eps) / res)));
@@ -256,7 +261,8 @@ struct SeedBox
                 if (!hiV[k]) min[k] -= side;
             ++depth;
             const double grown = double(1ull << depth) * res - eps;
-            for (int k = 0; k < 3; ++k) max[k] = min[k] + grown;
+            for (int k = 0; k < 3; ++k)
+                max[k] = min[k] + grown;
         }
     }
 };
@@ -266,7 +272,8 @@ using Moments = std::array<double, 10>;
 
 void addMoments(Moments& m, const Moments& a)
 {
-    for (int i = 0; i < 10; ++i) m[i] += a[i];
+    for (int i = 0; i < 10; ++i)
+        m[i] += a[i];
 }
 
 // PCL's computePointNormal on the multiset summarised by m: plane normal (smallest eigenvector of the
@@ -307,9 +314,9 @@ struct Voxels
 // What the expansion reads and writes per voxel, together (PCL's VoxelData owner_ and distance_).
 struct VoxelState
 {
-    int32_t owner = -1;                               // helper index, -1: none
-    float dist = std::numeric_limits<float>::max();   // distance to the owner's centroid when it took the voxel
-    uint32_t seen = 0;                                // last expand() that computed its distance
+    int32_t owner = -1;                             // helper index, -1: none
+    float dist = std::numeric_limits<float>::max(); // distance to the owner's centroid when it took the voxel
+    uint32_t seen = 0;                              // last expand() that computed its distance
     int32_t pinned = -1; // a helper that has it among its leaves without owning it (see addLeaf)
 };
 
@@ -365,13 +372,15 @@ class Vccs
                 for (std::size_t i = b; i < e; ++i) {
                     if (!keyPoint(cloud[i], k)) continue;
                     r[6] += 1;
-                    for (int a = 0; a < 3; ++a) r[a] = std::min(r[a], k[a]), r[3 + a] = std::max(r[3 + a], k[a]);
+                    for (int a = 0; a < 3; ++a)
+                        r[a] = std::min(r[a], k[a]), r[3 + a] = std::max(r[3 + a], k[a]);
                 }
                 part[t] = r;
             });
             for (std::size_t t = 1; t < parts; ++t) {
                 for (int a = 0; a < 3; ++a)
-                    part[0][a] = std::min(part[0][a], part[t][a]), part[0][3 + a] = std::max(part[0][3 + a], part[t][3 + a]);
+                    part[0][a] = std::min(part[0][a], part[t][a]),
+                    part[0][3 + a] = std::max(part[0][3 + a], part[t][3 + a]);
                 part[0][6] += part[t][6];
             }
         }
@@ -408,7 +417,8 @@ class Vccs
         }
         std::sort(order.begin(), order.end());
         std::vector<int32_t> newIndex(nv);
-        for (std::size_t i = 0; i < nv; ++i) newIndex[std::size_t(order[i].second)] = int32_t(i);
+        for (std::size_t i = 0; i < nv; ++i)
+            newIndex[std::size_t(order[i].second)] = int32_t(i);
         map_->remap(newIndex);
         team_.run(n, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t i = b; i < e; ++i)
@@ -460,7 +470,8 @@ class Vccs
     void normals()
     {
         const std::size_t nv = vox_.size();
-        for (int k = 0; k < 3; ++k) vox_.origin[k] = nv ? vox_.xyz[0][k] : 0;
+        for (int k = 0; k < 3; ++k)
+            vox_.origin[k] = nv ? vox_.xyz[0][k] : 0;
         vox_.moments.resize(nv);
         team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
@@ -482,7 +493,8 @@ class Vccs
         team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
                 Moments m = vox_.moments[v];
-                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) addMoments(m, ring[std::size_t(*q)]);
+                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
+                    addMoments(m, ring[std::size_t(*q)]);
                 vox_.normal[v] = normalOf(m, vox_.xyz[v], vox_.origin);
             }
         });
@@ -523,7 +535,8 @@ class Vccs
         const std::size_t nv = vox_.size();
         search_ = {};
         if (!p_.use_single_camera_transform) {
-            for (int k = 0; k < 3; ++k) search_.min[k] = grid_.min[k];
+            for (int k = 0; k < 3; ++k)
+                search_.min[k] = grid_.min[k];
             search_.res = grid_.res;
             search_.max_key = grid_.max_key;
             return;
@@ -532,7 +545,8 @@ class Vccs
         search_.max_key = (1u << kKeyBits) - 1;
         for (int k = 0; k < 3; ++k) {
             float lo = std::numeric_limits<float>::max();
-            for (std::size_t v = 0; v < nv; ++v) lo = std::min(lo, vox_.xyz[v][k]);
+            for (std::size_t v = 0; v < nv; ++v)
+                lo = std::min(lo, vox_.xyz[v][k]);
             search_.min[k] = double(lo) - search_.res;
         }
         std::vector<std::pair<uint64_t, int32_t>> keyed(nv);
@@ -576,12 +590,14 @@ class Vccs
     int32_t nearestVoxel(const std::array<float, 3>& q) const
     {
         int64_t c[3];
-        for (int k = 0; k < 3; ++k) c[k] = int64_t(std::floor((double(q[k]) - search_.min[k]) / search_.res));
+        for (int k = 0; k < 3; ++k)
+            c[k] = int64_t(std::floor((double(q[k]) - search_.min[k]) / search_.res));
         int32_t best = -1;
         float bestD = std::numeric_limits<float>::max();
         auto consider = [&](int32_t v) {
             const auto& p = vox_.xyz[std::size_t(v)];
-            const float d = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+            const float d =
+                (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
             if (d < bestD || (d == bestD && v < best)) bestD = d, best = v;
         };
         for (int64_t r = 0; r <= 64; ++r) {
@@ -613,16 +629,19 @@ class Vccs
         const auto& q = vox_.xyz[v];
         const int64_t r = int64_t(std::ceil(radius / search_.res)) + 1;
         int64_t c[3];
-        for (int k = 0; k < 3; ++k) c[k] = int64_t(std::floor((double(q[k]) - search_.min[k]) / search_.res));
+        for (int k = 0; k < 3; ++k)
+            c[k] = int64_t(std::floor((double(q[k]) - search_.min[k]) / search_.res));
         std::size_t n = 0;
         auto count = [&](int32_t w) {
             const auto& p = vox_.xyz[std::size_t(w)];
-            const float d = (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
+            const float d =
+                (p[0] - q[0]) * (p[0] - q[0]) + (p[1] - q[1]) * (p[1] - q[1]) + (p[2] - q[2]) * (p[2] - q[2]);
             if (d <= radius * radius) ++n;
         };
         for (int64_t dx = -r; dx <= r; ++dx)
             for (int64_t dy = -r; dy <= r; ++dy)
-                for (int64_t dz = -r; dz <= r; ++dz) forCell(c[0] + dx, c[1] + dy, c[2] + dz, count);
+                for (int64_t dz = -r; dz <= r; ++dz)
+                    forCell(c[0] + dx, c[1] + dy, c[2] + dz, count);
         return n;
     }
 
@@ -634,18 +653,21 @@ class Vccs
         const std::size_t nv = vox_.size();
         SeedBox box;
         box.res = p_.seed_resolution;
-        for (std::size_t v = 0; v < nv; ++v) box.adopt(vox_.xyz[v].data());
+        for (std::size_t v = 0; v < nv; ++v)
+            box.adopt(vox_.xyz[v].data());
         std::vector<uint64_t> cells(nv);
         for (std::size_t v = 0; v < nv; ++v) {
             uint32_t k[3];
-            for (int a = 0; a < 3; ++a) k[a] = uint32_t((double(vox_.xyz[v][a]) - box.min[a]) / box.res);
+            for (int a = 0; a < 3; ++a)
+                k[a] = uint32_t((double(vox_.xyz[v][a]) - box.min[a]) / box.res);
             cells[v] = morton(k[0], k[1], k[2]);
         }
         std::sort(cells.begin(), cells.end());
         cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
         auto unspread = [](uint64_t v) {
             uint32_t out = 0;
-            for (unsigned i = 0; i < kKeyBits; ++i) out |= uint32_t((v >> (3 * i)) & 1u) << i;
+            for (unsigned i = 0; i < kKeyBits; ++i)
+                out |= uint32_t((v >> (3 * i)) & 1u) << i;
             return out;
         };
         const float radius = 0.5f * p_.seed_resolution;
@@ -655,7 +677,8 @@ class Vccs
         for (uint64_t m : cells) {
             const uint32_t k[3] = {unspread(m >> 2), unspread(m >> 1), unspread(m)};
             std::array<float, 3> centre;
-            for (int a = 0; a < 3; ++a) centre[a] = float((double(k[a]) + 0.5f) * box.res + box.min[a]);
+            for (int a = 0; a < 3; ++a)
+                centre[a] = float((double(k[a]) + 0.5f) * box.res + box.min[a]);
             const int32_t v = nearestVoxel(centre);
             if (v < 0) continue;
             if (minPoints < 1.0f || float(countWithin(std::size_t(v), radius)) > minPoints) out.push_back(v);
@@ -669,10 +692,9 @@ class Vccs
         const auto& x = vox_.xyz[v];
         const auto& n = vox_.normal[v];
         const auto& rgb = vox_.rgb[v];
-        const float spatial =
-            std::sqrt((c.xyz[0] - x[0]) * (c.xyz[0] - x[0]) + (c.xyz[1] - x[1]) * (c.xyz[1] - x[1]) +
-                      (c.xyz[2] - x[2]) * (c.xyz[2] - x[2])) /
-            p_.seed_resolution;
+        const float spatial = std::sqrt((c.xyz[0] - x[0]) * (c.xyz[0] - x[0]) + (c.xyz[1] - x[1]) * (c.xyz[1] - x[1]) +
+                                        (c.xyz[2] - x[2]) * (c.xyz[2] - x[2])) /
+                              p_.seed_resolution;
         const float colour =
             std::sqrt((c.rgb[0] - rgb[0]) * (c.rgb[0] - rgb[0]) + (c.rgb[1] - rgb[1]) * (c.rgb[1] - rgb[1]) +
                       (c.rgb[2] - rgb[2]) * (c.rgb[2] - rgb[2])) /
@@ -693,7 +715,6 @@ class Vccs
         helpers_[h].leaves.push_back(v);
         st.owner = int32_t(h);
     }
-
 
     // One VCCS flow-constrained expansion step of helper h: neighbours of its voxels it is nearer to
     // than their current owner become its own (PCL's SupervoxelHelper::expand). A neighbour reached from
@@ -734,8 +755,10 @@ class Vccs
         pinnedNow_.clear();
         for (int32_t v : hp.pinned)
             if (state_[std::size_t(v)].pinned == me) pinnedNow_.push_back(v);
-        for (int32_t v : hp.leaves) grow(v);
-        for (int32_t v : pinnedNow_) grow(v);
+        for (int32_t v : hp.leaves)
+            grow(v);
+        for (int32_t v : pinnedNow_)
+            grow(v);
         hp.leaves.insert(hp.leaves.end(), fresh.begin(), fresh.end());
     }
 
@@ -766,8 +789,10 @@ class Vccs
             for (int a = 0; a < 3; ++a)
                 s[a] += vox_.normal[i][a], s[3 + a] += vox_.xyz[i][a], s[6 + a] += vox_.rgb[i][a];
         };
-        for (int32_t v : hp.leaves) add(v);
-        for (int32_t v : hp.pinned) add(v);
+        for (int32_t v : hp.leaves)
+            add(v);
+        for (int32_t v : hp.pinned)
+            add(v);
         const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
         for (int a = 0; a < 3; ++a) {
             hp.c.normal[a] = len > 0 ? float(s[a] / len) : 0.0f;
@@ -868,7 +893,8 @@ class Vccs
         }
         std::sort(edges.begin(), edges.end());
         edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-        for (uint64_t e : edges) out.adjacency.emplace_back(uint32_t(e >> 32), uint32_t(e & 0xffffffffu));
+        for (uint64_t e : edges)
+            out.adjacency.emplace_back(uint32_t(e >> 32), uint32_t(e & 0xffffffffu));
         out.voxels = nv;
         out.voxel_centroids = vox_.xyz;
         out.voxel_normals = vox_.normal;
