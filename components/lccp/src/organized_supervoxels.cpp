@@ -9,10 +9,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <limits>
-#include <memory>
 #include <condition_variable>
 #include <functional>
+#include <limits>
+#include <memory>
 #include <mutex>
 #include <thread>
 
@@ -278,7 +278,7 @@ void addMoments(Moments& m, const Moments& a)
 
 // PCL's computePointNormal on the multiset summarised by m: plane normal (smallest eigenvector of the
 // covariance), flipped towards the camera at the origin (flipNormalTowardsViewpoint), normalized.
-std::array<float, 3> normalOf(const Moments& m, const std::array<float, 3>& at, const double origin[3])
+std::array<float, 3> normalOf(const Moments& m, const std::array<float, 3>& at)
 {
     const double n = m[0];
     const double mx = m[1] / n, my = m[2] / n, mz = m[3] / n;
@@ -289,7 +289,6 @@ std::array<float, 3> normalOf(const Moments& m, const std::array<float, 3>& at, 
     cov(1, 1) = float(m[7] / n - my * my);
     cov(1, 2) = cov(2, 1) = float(m[8] / n - my * mz);
     cov(2, 2) = float(m[9] / n - mz * mz);
-    (void)origin;
     float value = 0;
     Eigen::Vector3f v;
     pcl::eigen33(cov, value, v);
@@ -357,6 +356,7 @@ class Vccs
         return std::isfinite(out[0]) && std::isfinite(out[1]) && std::isfinite(out[2]);
     }
 
+    // Appendix A.1 / VCCS [15]: the voxel cloud of voxel size v (Tab. II).
     // The key bounding box over the pixels (in parallel), then voxel sums in point order (PCL's float sums
     // in the same order), voxels renumbered in octree order.
     bool voxelize(const Cloud& cloud, std::vector<int32_t>& pointVoxel)
@@ -438,6 +438,7 @@ class Vccs
         return true;
     }
 
+    // Appendix A.1: the voxel adjacency under the supervoxel adjacency graph G(V, E) of [15].
     // Octree adjacency: the 26-neighbourhood plus the voxel itself, by key (OctreePointCloudAdjacency).
     void adjacency()
     {
@@ -465,6 +466,7 @@ class Vccs
         });
     }
 
+    // Appendix A.1: the normals n_i come from these voxel normals.
     // Voxel normals (VCCS, PCL's computeVoxelData): the covariance of the voxel, its neighbours and their
     // neighbours, with the multiplicities of PCL's index list, from neighbourhood moment sums.
     void normals()
@@ -495,11 +497,12 @@ class Vccs
                 Moments m = vox_.moments[v];
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
                     addMoments(m, ring[std::size_t(*q)]);
-                vox_.normal[v] = normalOf(m, vox_.xyz[v], vox_.origin);
+                vox_.normal[v] = normalOf(m, vox_.xyz[v]);
             }
         });
     }
 
+    // VCCS [15] refinement (appendix A.1; the authors' example's -refine).
     // VCCS refinement (PCL's refineNormals): normals from the neighbours in the same supervoxel only.
     void refineNormals()
     {
@@ -522,7 +525,7 @@ class Vccs
                 Moments m = vox_.moments[v];
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
                     if (state_[std::size_t(*q)].owner == o) addMoments(m, ring[std::size_t(*q)]);
-                vox_.normal[v] = normalOf(m, vox_.xyz[v], vox_.origin);
+                vox_.normal[v] = normalOf(m, vox_.xyz[v]);
             }
         });
     }
@@ -645,6 +648,7 @@ class Vccs
         return n;
     }
 
+    // VCCS [15] seeding on a grid of the supervoxel size s (appendix A.1, Tab. II).
     // VCCS seeding (PCL's selectInitialSupervoxelSeeds): one seed per occupied cell of a grid of the
     // seed resolution (in the seed octree's order), the voxel nearest its centre, kept if enough voxels
     // lie within half the seed size.
