@@ -4,3 +4,5 @@ smx_idl_library(smx_msg
 target_include_directories(smx_msg PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_msg PRIVATE fmt::fmt)
 set_source_files_properties(support/summary.cpp support/validate.cpp support/registry.cpp PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Werror")
+# The per-point checks of clouds (firstInfinite) vectorized: -O2 of g++ 12 does not.
+set_source_files_properties(support/validate.cpp PROPERTIES COMPILE_OPTIONS "-Wall;-Wextra;-Werror;-O3")

@@ -44,7 +44,7 @@ std::string zeroCopyTopic(const std::string& topic);
 // sample in the writer's shared pool is 4.6 or 5.8 MB), volatile, data sharing ON, preallocated.
 // Empty (false) when the port's durability is not VOLATILE: late joiners then get the serialized
 // history as before.
-inline constexpr int kPlainDepth = 4;
+inline constexpr int kPlainDepth = 3;
 bool plainWriterQos(const dds::fdds::DataWriterQos& port, dds::fdds::DataWriterQos& out);
 bool plainReaderQos(const dds::fdds::DataReaderQos& port, dds::fdds::DataReaderQos& out);
 
