@@ -90,7 +90,7 @@ struct Codec
         return false;
     }
 
-    static PlainCodec::Took takeNext(fdds::DataReader* r, void* p)
+    static PlainCodec::Took takeNext(fdds::DataReader* r, void* p, fdds::InstanceHandle_t* writer)
     {
         Msg& m = *static_cast<Msg*>(p);
         for (;;) {
@@ -102,6 +102,7 @@ struct Codec
                 continue;
             }
             const Plain& s = data[0];
+            *writer = infos[0].publication_handle;
             m.header().source(getName(s.header().source()));
             m.header().frame_id(getName(s.header().frame_id()));
             m.header().seq(s.header().seq());
@@ -178,6 +179,13 @@ bool plainQos(const Qos& port, Qos& out)
 }
 
 }  // namespace
+
+ParticipantKey participantOf(const fdds::InstanceHandle_t& h)
+{
+    ParticipantKey k{};
+    std::memcpy(k.data(), h.value, k.size());
+    return k;
+}
 
 const PlainCodec* plainCodecFor(const msg::MessageType& type)
 {

@@ -2,7 +2,8 @@
 // most 640 x 480 points also travels as a bounded plain type (idl/PlainCloud.idl) on a companion
 // topic that only processes of the same machine use, through Fast DDS data sharing with loaned
 // samples: the writer fills a sample in shared memory, the reader copies it out, nothing is
-// serialized or sent through a transport. Ports use it by themselves; components see no difference.
+// serialized or sent through a transport. Ports use it by themselves ($SMX_ZERO_COPY=on); components
+// see no difference.
 #pragma once
 
 #include <smx/dds.h>
@@ -10,6 +11,8 @@
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include <array>
+#include <cstdint>
 #include <string>
 
 namespace smx::detail {
@@ -24,15 +27,20 @@ struct PlainCodec
     bool (*write)(dds::fdds::DataWriter* w, const void* msg);
     enum class Took { nothing, sample, overwritten };
     // Takes the next plain sample of `r` into `msg` (a sample of the message type) and returns the
-    // loan; `overwritten`: the writer reused the shared sample while it was copied (lost).
-    Took (*takeNext)(dds::fdds::DataReader* r, void* msg);
+    // loan; `overwritten`: the writer reused the shared sample while it was copied (lost). `writer`:
+    // the sample's publication handle.
+    Took (*takeNext)(dds::fdds::DataReader* r, void* msg, dds::fdds::InstanceHandle_t* writer);
 };
+
+// The participant part (GUID prefix) of an endpoint's instance handle.
+using ParticipantKey = std::array<uint8_t, 12>;
+ParticipantKey participantOf(const dds::fdds::InstanceHandle_t& h);
 
 // nullptr for types without a plain form (every type but PointCloud and LabeledPointCloud).
 const PlainCodec* plainCodecFor(const msg::MessageType& type);
 
-// Whether ports of `p` may use the path: not with DDS Security (data sharing bypasses it), not when
-// $SMX_ZERO_COPY is 0, off or false.
+// Whether ports of `p` use the path: when $SMX_ZERO_COPY is on (dds::zeroCopyFromEnvironment), and
+// not with DDS Security (data sharing bypasses it).
 bool zeroCopyAllowed(const dds::Participant& p);
 
 // The companion topic of `topic` on this machine: "smx/zc/<16 hex digits of hostname, boot id and

@@ -180,7 +180,7 @@ void InputPort::take(dds::fdds::DataReader* reader)
             if (got) continue;  // a disposal or unregistration, no data: look further
             break;
         }
-        enqueue(sample, false);
+        enqueue(sample, false, info.publication_handle);
     }
 }
 
@@ -190,31 +190,33 @@ void InputPort::takePlain(dds::fdds::DataReader* reader)
     if (closing_) return;
     for (;;) {
         void* sample = sampleToFill();
-        const PlainCodec::Took took = plain_->takeNext(reader, sample);
+        dds::fdds::InstanceHandle_t writer;
+        const PlainCodec::Took took = plain_->takeNext(reader, sample, &writer);
         if (took != PlainCodec::Took::sample) {
             std::lock_guard<std::mutex> lock(queueMutex_);
             recycle(sample);  // overwritten while copied: lost, a gap in the sequence numbers
             if (took == PlainCodec::Took::nothing) break;
             continue;
         }
-        enqueue(sample, true);
+        enqueue(sample, true, writer);
     }
 }
 
-void InputPort::enqueue(void* sample, bool plain)
+void InputPort::enqueue(void* sample, bool plain, const dds::fdds::InstanceHandle_t& writer)
 {
     const size_t bytes = sizer_->getSerializedSizeProvider(sample)();
     std::lock_guard<std::mutex> lock(queueMutex_);
     if (dedupe_) {
         // The same sample by both ways: the writer had a reader without companion besides this one.
         const msg::Header& h = type_.header(sample);
+        const ParticipantKey from = participantOf(writer);
         for (const Seen& s : seen_) {
-            if (s.seq == h.seq() && s.stamp == h.stamp_ns() && s.source == h.source()) {
+            if (s.seq == h.seq() && s.stamp == h.stamp_ns() && s.from == from && s.source == h.source()) {
                 recycle(sample);
                 return;
             }
         }
-        seen_.push_back({h.source(), h.seq(), h.stamp_ns()});
+        seen_.push_back({from, h.source(), h.seq(), h.stamp_ns()});
         if (seen_.size() > kSeen) seen_.pop_front();
     }
     {
@@ -309,12 +311,21 @@ bool OutputPort::publish(void* sample)
     if (!writer_) return false;
     // Plain to the readers of this machine that have a companion; serialized while any other reader
     // is matched (another machine, a tool such as smx topic echo), or when the sample does not fit.
-    // Each zero-copy input has both readers, so the difference of the counts is the readers without.
-    const int plainReaders = plainWriter_ ? zeroCopyMatched_.load() : 0;
-    const bool plain = plainReaders > 0 && plain_->fits(sample) && plain_->write(plainWriter_, sample);
+    // Each zero-copy input has both readers in its participant: readers_ tells who lacks one.
+    bool anyPlain = false, anyOther = false;
+    if (plainWriter_) {
+        const auto now = std::chrono::steady_clock::now();
+        std::lock_guard<std::mutex> readersLock(readersMutex_);
+        for (const auto& [participant, r] : readers_) {
+            anyPlain = anyPlain || r.companion > 0;
+            anyOther = anyOther || r.topic > r.companion ||
+                       (r.topic > 0 && r.companion > 0 && now - r.companionSince < kFreshCompanion);
+        }
+    }
+    const bool plain = anyPlain && plain_->fits(sample) && plain_->write(plainWriter_, sample);
     bool sent = plain;
     // DataWriter::write(void*) returns bool in Fast DDS 2.x.
-    if (!sent || matched_.load() > plainReaders) sent = writer_->write(sample) || sent;
+    if (!plain || anyOther) sent = writer_->write(sample) || sent;
     if (!sent) return false;
     stats_.record(h, false);
     if (plain) ++zeroCopyCount_;
@@ -324,12 +335,24 @@ bool OutputPort::publish(void* sample)
 void OutputPort::PlainListener::on_publication_matched(dds::fdds::DataWriter*,
                                                        const dds::fdds::PublicationMatchedStatus& info)
 {
-    matched = info.current_count;
+    port->zeroCopyMatched_ = info.current_count;
+    port->track(info, true);
+}
+
+void OutputPort::track(const dds::fdds::PublicationMatchedStatus& info, bool plain)
+{
+    std::lock_guard<std::mutex> lock(readersMutex_);
+    const ParticipantKey key = participantOf(info.last_subscription_handle);
+    Readers& r = readers_[key];
+    (plain ? r.companion : r.topic) += info.current_count_change;
+    if (plain && info.current_count_change > 0) r.companionSince = std::chrono::steady_clock::now();
+    if (r.topic <= 0 && r.companion <= 0) readers_.erase(key);
 }
 
 void OutputPort::on_publication_matched(dds::fdds::DataWriter*, const dds::fdds::PublicationMatchedStatus& info)
 {
     matched_ = info.current_count;
+    track(info, false);
 }
 
 }  // namespace smx::detail

@@ -136,7 +136,8 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     };
     void take(dds::fdds::DataReader* reader);  // from the reader into the queue (its listener's thread)
     void takePlain(dds::fdds::DataReader* reader);  // the same from the companion reader
-    void enqueue(void* sample, bool plain);         // with takeMutex_ held
+    // With takeMutex_ held; `writer`: the publication handle of the writer it came from.
+    void enqueue(void* sample, bool plain, const dds::fdds::InstanceHandle_t& writer);
     void clearQueue();
     void* sampleToFill();        // a spare sample, else a new one
     void recycle(void* sample);  // with queueMutex_ held
@@ -151,6 +152,7 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     };
     struct Seen
     {
+        ParticipantKey from;  // the writer's participant: a restarted writer is another one
         std::string source;
         uint64_t seq;
         int64_t stamp;
@@ -201,17 +203,35 @@ class OutputPort : public PortBase, public dds::fdds::DataWriterListener
   private:
     struct PlainListener : dds::fdds::DataWriterListener
     {
-        std::atomic<int>& matched;
-        explicit PlainListener(std::atomic<int>& m) : matched(m) {}
+        OutputPort* port;
+        explicit PlainListener(OutputPort* p) : port(p) {}
         void on_publication_matched(dds::fdds::DataWriter*, const dds::fdds::PublicationMatchedStatus& info) override;
     };
+    // A reader matched (change > 0) or gone on the topic (plain false) or on the companion.
+    void track(const dds::fdds::PublicationMatchedStatus& info, bool plain);
+    // Readers matched per participant: on the topic, on the companion. A participant with more of the
+    // first needs the serialized sample (a tool, another machine, a companion not matched yet); one
+    // with companions only (an input whose topic reader is not matched yet, or a dead process whose
+    // endpoints linger until its lease ends) needs nothing more.
+    // A companion just matched here may not have matched this writer on its side yet, and data sharing
+    // does not repair for a volatile reader what came before (seen: a restarted verifier never got the
+    // cloud sent for it): for its first kFreshCompanion the participant gets the serialized sample too.
+    static constexpr std::chrono::milliseconds kFreshCompanion{2000};
+    struct Readers
+    {
+        int topic = 0;
+        int companion = 0;
+        std::chrono::steady_clock::time_point companionSince;
+    };
+    std::mutex readersMutex_;
+    std::map<ParticipantKey, Readers> readers_;
 
     dds::Participant& participant_;
     dds::fdds::DataWriter* writer_ = nullptr;
     const PlainCodec* plain_ = nullptr;
     dds::fdds::DataWriter* plainWriter_ = nullptr;
     std::string zeroCopyProblem_;
-    PlainListener plainListener_{zeroCopyMatched_};
+    PlainListener plainListener_{this};
     std::string source_;
     std::atomic<uint64_t> seq_{0};
     std::mutex writeMutex_;

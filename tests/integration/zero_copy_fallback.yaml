@@ -1,5 +1,5 @@
 # Issue 10: where the zero-copy path is not there, ports fall back to the serialized one by
-# themselves. The simulator runs with SMX_ZERO_COPY=off: its clouds reach the segmenter and the
+# themselves. The perception processes run with SMX_ZERO_COPY=on, the simulator with it off: its clouds reach the segmenter and the
 # verifier serialized (no companion matched, nothing counted zero-copy), while the segmenter's
 # labels, between processes that have the path, still go zero-copy; the flow is the main scenario's.
 name: zero_copy_fallback
@@ -11,6 +11,7 @@ steps:
       processes: [segmenter, verifier, evaluator]
       cwd: ${source_dir}
       set: ["evaluator.output_dir=${tmp}/eval_out"]
+      env: {SMX_ZERO_COPY: "on"}
   - watch: {topic: /robot/push, type: PushCommand, as: pushes, writers: 1}
   - launch:
       scenario: ../../scenarios/lccp_push_verification.yaml

@@ -1,5 +1,5 @@
-# Issue 10: the main scenario's VGA clouds between its four processes on this machine go by the
-# zero-copy path (data sharing, framework/src/plain_path.h), seen in the ports' status; a reader
+# Issue 10: with SMX_ZERO_COPY=on, the main scenario's VGA clouds between its four processes on this
+# machine go by the zero-copy path (data sharing, framework/src/plain_path.h), seen in the ports' status; a reader
 # without companion (this script's watch, a plain DDS reader) gets them serialized meanwhile, and the
 # components still get every cloud once (no duplicate segmentation); the flow ends as in main_scenario.
 name: zero_copy_main_scenario
@@ -11,6 +11,7 @@ steps:
       processes: [segmenter, verifier, evaluator]
       cwd: ${source_dir}
       set: ["evaluator.output_dir=${tmp}/eval_out"]
+      env: {SMX_ZERO_COPY: "on"}
   - watch: {topic: /perception/lccp/segments, type: SegmentGraph, as: segments, sequence: cloud_seq, writers: 1}
   - watch: {topic: /robot/push, type: PushCommand, as: pushes, writers: 1}
   - launch:
@@ -18,6 +19,7 @@ steps:
       name: simulator
       processes: [simulator]
       cwd: ${source_dir}
+      env: {SMX_ZERO_COPY: "on"}
   - wait: {components: all, state: connected, timeout: 30}
   # The camera cloud to the segmenter and the verifier, the labels to the verifier and the evaluator,
   # the ground truth to the evaluator: all zero-copy.
