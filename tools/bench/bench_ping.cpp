@@ -32,6 +32,9 @@ class BenchPing : public Component
         m.property("burst", 0).range(0, 1e6).description("clouds in the pipelined burst after the round trips (0: none)");
         m.property("window", 4).range(1, 64).description("clouds in flight during the burst");
         m.property("timeout_s", 2.0).unit("s").range(0.01, 600).description("a sample without echo after this is lost");
+        m.property("settle_s", 0.0).unit("s").range(0, 60).description(
+            "wait this long after the echo's reader matched before the first cloud (past the zero-copy "
+            "path's first 2 s, in which a new reader also gets serialized samples)");
     }
 
     void onInit() override
@@ -42,6 +45,7 @@ class BenchPing : public Component
         burst_ = property<int64_t>("burst");
         window_ = static_cast<size_t>(property<int64_t>("window"));
         timeout_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("timeout_s")));
+        settle_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("settle_s")));
         fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")), static_cast<uint32_t>(property<int64_t>("height")));
         out_.emplace(output<msg::LabeledPointCloud>("out"));
         input<msg::LabeledPointCloud>("in").onMessage([this](const msg::LabeledPointCloud& m) { onEcho(m); });
@@ -58,10 +62,11 @@ class BenchPing : public Component
         const auto now = Clock::now();
         switch (phase_) {
         case Phase::WaitMatch:
-            if (out_->subscribers() > 0) {
-                phase_ = Phase::RoundTrips;
-                send();
-            }
+            if (out_->subscribers() == 0) break;
+            if (matchedAt_ == Clock::time_point{}) matchedAt_ = now;
+            if (now - matchedAt_ < settle_) break;
+            phase_ = Phase::RoundTrips;
+            send();
             break;
         case Phase::RoundTrips:
             if (now - sentAt_ <= timeout_) break;
@@ -169,6 +174,8 @@ class BenchPing : public Component
     int64_t samples_ = 0, warmup_ = 0, burst_ = 0;
     size_t window_ = 1;
     Clock::duration timeout_{};
+    Clock::duration settle_{};
+    Clock::time_point matchedAt_{};
     Phase phase_ = Phase::WaitMatch;
     Clock::time_point sentAt_, burstStart_, lastProgress_, lastEcho_;
     int64_t awaited_ = -1;

@@ -425,7 +425,7 @@ ModeResult runSmx(int domain, const Options& o, const std::string& tmp, bool zer
               << "    process: bench\n"
               << "    properties: {samples: " << o.samples << ", warmup: " << o.warmup << ", width: " << o.width
               << ", height: " << o.height << ", burst: " << o.burst << ", window: " << o.window
-              << ", timeout_s: " << o.timeoutS << "}\n"
+              << ", timeout_s: " << o.timeoutS << ", settle_s: 2.5}\n"
               << "    inputs: {in: /bench/pong}\n"
               << "    outputs: {out: /bench/ping}\n"
               << "  - name: echo\n"
