@@ -115,7 +115,6 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     void setCallback(std::function<void(const void*)> cb) override { callback_ = std::move(cb); }
     const std::function<void(const void*)>& callback() const { return callback_; }
     void close();
-    bool zeroCopy() const { return plainReader_ != nullptr; }
     // Why a port whose type has a plain form has no zero-copy companion (empty: it has one, or the
     // path is off by $SMX_ZERO_COPY, security or durability).
     const std::string& zeroCopyProblem() const { return zeroCopyProblem_; }
@@ -194,7 +193,6 @@ class OutputPort : public PortBase, public dds::fdds::DataWriterListener
         throw std::logic_error("onMessage() on output port '" + name_ + "'");
     }
     void close();
-    bool zeroCopy() const { return plainWriter_ != nullptr; }
     const std::string& zeroCopyProblem() const { return zeroCopyProblem_; }
 
     void on_publication_matched(dds::fdds::DataWriter* writer,

@@ -23,13 +23,7 @@ int segmentsOnObject(const std::string& sceneFile, uint64_t seed, int refinement
 {
     sim::World world(sim::loadScene(std::string(SMX_SOURCE_DIR) + "/config/scenes/" + sceneFile));
     world.settle(5.0);
-    sim::Camera cam;
-    cam.pose = sim::Camera::lookAt(Eigen::Vector3d(0, -0.7, 0.7), Eigen::Vector3d(0, 0, 0));
-    sim::NoiseOptions noise;
-    noise.enabled = true;
-    noise.seed = seed;
-    noise.shading = true;
-    const sim::RenderedCloud frame = sim::Renderer(cam, noise).render(world);
+    const sim::RenderedCloud frame = sim::Renderer(sim::Camera(), sim::seededNoise(seed)).render(world);
 
     LccpParams p = LccpParams::preset(smx::lccp::Preset::P1);
     p.remove_ground_plane = true;

@@ -215,14 +215,17 @@ TEST_CASE("an unorganized cloud is segmented like the organized one with labels 
     CHECK(bigSegments(r, 300) == 2);
 }
 
-TEST_CASE("degenerate clouds give an empty segmentation and a warning")
+TEST_CASE("degenerate clouds give an empty segmentation and a warning, with either implementation")
 {
     LccpParams withGround;
     withGround.remove_ground_plane = true;
     for (const LccpParams& p : {LccpParams(), withGround}) {
         for (bool camera : {false, true}) {
+          for (smx::lccp::Implementation impl : {smx::lccp::Implementation::Pcl, smx::lccp::Implementation::Organized}) {
             LccpParams q = p;
             q.use_single_camera_transform = camera;
+            q.implementation = impl;
+            CAPTURE(q.remove_ground_plane, camera, smx::lccp::implementationName(impl));
             SECTION("empty")
             {
                 const LccpResult r = LccpSegmenter(q).segment(Cloud());
@@ -263,9 +266,11 @@ TEST_CASE("degenerate clouds give an empty segmentation and a warning")
                         c.at(u, v).x = u * 0.01f, c.at(u, v).y = v * 0.01f, c.at(u, v).z = 1;
                 const LccpResult r = LccpSegmenter(q).segment(c);
                 CHECK(r.labels.size() == c.size());
+                checkConsistent(c, r);
                 if (q.remove_ground_plane) CHECK(r.segments.empty());
                 if (q.remove_ground_plane) CHECK(!r.warning.empty());
             }
+          }
         }
     }
 }

@@ -43,13 +43,7 @@ sim::RenderedCloud render(const std::string& sceneFile, uint64_t seed)
 {
     sim::World world(sim::loadScene(std::string(SMX_SOURCE_DIR) + "/config/scenes/" + sceneFile));
     world.settle(5.0);
-    sim::Camera cam;
-    cam.pose = sim::Camera::lookAt(Eigen::Vector3d(0, -0.7, 0.7), Eigen::Vector3d(0, 0, 0));
-    sim::NoiseOptions noise;
-    noise.enabled = true;
-    noise.seed = seed;
-    noise.shading = true;
-    return sim::Renderer(cam, noise).render(world);
+    return sim::Renderer(sim::Camera(), sim::seededNoise(seed)).render(world);
 }
 
 // Segments of which more than half the points lie on ground-truth object `object`.
@@ -145,67 +139,23 @@ TEST_CASE("organized: one and two threads give the same labels")
     CHECK(a.labels == b.labels);
 }
 
-TEST_CASE("organized: degenerate clouds give an empty segmentation and a warning")
+// (Empty, all-NaN, tiny and plane-only clouds: lccp_tests.cpp's degenerate-cloud test, for both.)
+TEST_CASE("organized: a plane alone without ground removal is segmented as PCL's")
 {
-    for (bool ground : {false, true}) {
-        for (bool camera : {false, true}) {
-            LccpParams q = params(Implementation::Organized, ground);
-            q.use_single_camera_transform = camera;
-            CAPTURE(ground, camera);
-            SECTION("empty")
-            {
-                const LccpResult r = LccpSegmenter(q).segment(Cloud());
-                CHECK(r.labels.empty());
-                CHECK(r.segments.empty());
-                CHECK(!r.warning.empty());
-            }
-            SECTION("all NaN, organized")
-            {
-                Cloud c(64, 48);
-                for (auto& pt : c)
-                    pt.x = pt.y = pt.z = std::numeric_limits<float>::quiet_NaN();
-                c.is_dense = false;
-                const LccpResult r = LccpSegmenter(q).segment(c);
-                CHECK(r.labels.size() == c.size());
-                CHECK(std::all_of(r.labels.begin(), r.labels.end(), [](uint32_t l) { return l == 0; }));
-                CHECK(r.segments.empty());
-                CHECK(!r.warning.empty());
-            }
-            SECTION("tiny")
-            {
-                Cloud c;
-                for (int i = 0; i < 5; ++i) {
-                    pcl::PointXYZRGBA pt;
-                    pt.x = 0.01f * i, pt.y = 0, pt.z = 1;
-                    c.push_back(pt);
-                }
-                const LccpResult r = LccpSegmenter(q).segment(c);
-                CHECK(r.labels.size() == 5);
-                CHECK(r.segments.empty());
-                CHECK(!r.warning.empty());
-            }
-            SECTION("only a plane")
-            {
-                Cloud c(100, 100);
-                for (unsigned v = 0; v < 100; ++v)
-                    for (unsigned u = 0; u < 100; ++u)
-                        c.at(u, v).x = u * 0.01f, c.at(u, v).y = v * 0.01f, c.at(u, v).z = 1;
-                const LccpResult r = LccpSegmenter(q).segment(c);
-                checkConsistent(c, r);
-                if (ground) CHECK(r.segments.empty());
-                if (ground) CHECK(!r.warning.empty());
-                if (!ground) {
-                    const LccpResult ref = LccpSegmenter([&] {
-                                               LccpParams p = q;
-                                               p.implementation = Implementation::Pcl;
-                                               return p;
-                                           }())
-                                               .segment(c);
-                    CHECK(r.segments.size() == ref.segments.size());
-                    CHECK(overlapWithPcl(ref, r) >= 0.95);
-                }
-            }
-        }
+    Cloud c(100, 100);
+    for (unsigned v = 0; v < 100; ++v)
+        for (unsigned u = 0; u < 100; ++u)
+            c.at(u, v).x = u * 0.01f, c.at(u, v).y = v * 0.01f, c.at(u, v).z = 1;
+    for (bool camera : {false, true}) {
+        CAPTURE(camera);
+        LccpParams q = params(Implementation::Organized, false);
+        q.use_single_camera_transform = camera;
+        const LccpResult r = LccpSegmenter(q).segment(c);
+        checkConsistent(c, r);
+        q.implementation = Implementation::Pcl;
+        const LccpResult ref = LccpSegmenter(q).segment(c);
+        CHECK(r.segments.size() == ref.segments.size());
+        CHECK(overlapWithPcl(ref, r) >= 0.95);
     }
 }
 

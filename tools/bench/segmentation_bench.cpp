@@ -7,6 +7,8 @@
 // (the ground removal is the same code in both), speed-ups, the weighted overlap (appendix B, eq. 6)
 // of the organized labels with PCL's, segment counts; then the segmentation measures against the
 // simulator's ground truth for both. Targets: >= 2x faster, WOv >= 0.95. Reports; does not assert.
+#include "bench_process.h"
+
 #include <smx/evaluation/measures.h>
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/simulator/pcl_cloud.h>
@@ -39,20 +41,14 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+using smx::bench::median;
+
 struct Input
 {
     std::string name;
     Cloud cloud;
     std::optional<ev::Labels> truth; // simulated scenes only
 };
-
-double median(std::vector<double> v)
-{
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
-}
 
 double mean(const std::vector<double>& v)
 {
@@ -80,13 +76,7 @@ Input renderScene(const std::string& file, uint64_t seed)
     const sim::Scene scene = sim::loadScene(file);
     sim::World world(scene);
     world.settle(5.0);
-    sim::Camera cam;
-    cam.pose = sim::Camera::lookAt(Eigen::Vector3d(0, -0.7, 0.7), Eigen::Vector3d(0, 0, 0));
-    sim::NoiseOptions noise;
-    noise.enabled = true;
-    noise.seed = seed;
-    noise.shading = true;
-    const sim::RenderedCloud frame = sim::Renderer(cam, noise).render(world);
+    const sim::RenderedCloud frame = sim::Renderer(sim::Camera(), sim::seededNoise(seed)).render(world);
     Input in;
     in.name = scene.name + " s" + std::to_string(seed);
     in.cloud = sim::toPcl(frame);

@@ -117,13 +117,7 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
     // TabletopSimulator: world settled, default camera and Kinect-like noise seeded by the run's seed.
     sim::World world(scene);
     world.settle(5.0);
-    sim::Camera cam;
-    cam.pose = sim::Camera::lookAt(Eigen::Vector3d(0, -0.7, 0.7), Eigen::Vector3d(0, 0, 0));
-    sim::NoiseOptions noise;
-    noise.enabled = true;
-    noise.seed = seed;
-    noise.shading = true;
-    sim::Renderer renderer(cam, noise);
+    sim::Renderer renderer(sim::Camera(), sim::seededNoise(seed));
 
     auto t0 = Clock::now();
     sim::RenderedCloud frame = renderer.render(world);

@@ -51,6 +51,14 @@ struct NoiseOptions
     Eigen::Vector3d light = Eigen::Vector3d(0.3, -0.5, 1.0).normalized();
 };
 
+// The main scenario's sensor: NoiseOptions' defaults (Kinect-like depth noise, shading), seeded.
+inline NoiseOptions seededNoise(uint64_t seed)
+{
+    NoiseOptions n;
+    n.seed = seed;
+    return n;
+}
+
 // Plain arrays laid out as smx::msg::LabeledPointCloud (row-major, 3 floats / 3 bytes per point).
 struct RenderedCloud
 {
