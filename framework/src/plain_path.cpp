@@ -3,6 +3,7 @@
 #include <PlainCloud.h>
 #include <PlainCloudPubSubTypes.h>
 #include <PointCloud.h>
+#include <smx/msg/validate.h>
 
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
@@ -24,7 +25,7 @@ namespace {
 using dds::ReturnCode_t;
 namespace fdds = dds::fdds;
 
-constexpr size_t kMaxPoints = 640u * 480u;
+constexpr size_t kMaxPoints = kPlainMaxPoints;
 
 void putName(std::array<char, 64>& dst, const std::string& s)
 {
@@ -69,6 +70,22 @@ struct Codec
         return m.header().source().size() < 64 && m.header().frame_id().size() < 64;
     }
 
+    static void putHeader(Plain& s, const msg::Header& h)
+    {
+        putName(s.header().source(), h.source());
+        putName(s.header().frame_id(), h.frame_id());
+        s.header().seq(h.seq());
+        s.header().stamp_ns(h.stamp_ns());
+    }
+
+    static bool writeLoan(fdds::DataWriter* w, void* loan, const msg::Header& h)
+    {
+        putHeader(*static_cast<Plain*>(loan), h);
+        if (w->write(loan)) return true;
+        w->discard_loan(loan);
+        return false;
+    }
+
     static bool write(fdds::DataWriter* w, const void* p)
     {
         const Msg& m = *static_cast<const Msg*>(p);
@@ -76,56 +93,158 @@ struct Codec
         // Not initialized: every field used is written below (5.8 MB not zeroed first).
         if (w->loan_sample(loan) != ReturnCode_t::RETCODE_OK || !loan) return false;
         Plain& s = *static_cast<Plain*>(loan);
-        putName(s.header().source(), m.header().source());
-        putName(s.header().frame_id(), m.header().frame_id());
-        s.header().seq(m.header().seq());
-        s.header().stamp_ns(m.header().stamp_ns());
         s.width(m.width());
         s.height(m.height());
         std::memcpy(s.xyz().data(), m.xyz().data(), m.xyz().size() * sizeof(float));
         std::memcpy(s.rgb().data(), m.rgb().data(), m.rgb().size());
         if constexpr (kLabels) std::memcpy(s.labels().data(), m.labels().data(), m.labels().size() * sizeof(uint32_t));
-        if (w->write(loan)) return true;
-        w->discard_loan(loan);
-        return false;
+        return writeLoan(w, loan, m.header());
     }
 
-    static PlainCodec::Took takeNext(fdds::DataReader* r, void* p, fdds::InstanceHandle_t* writer)
+    static bool loanSample(fdds::DataWriter* w, uint32_t width, uint32_t height, CloudLoan::Fields& f)
+    {
+        void* loan = nullptr;
+        if (w->loan_sample(loan) != ReturnCode_t::RETCODE_OK || !loan) return false;
+        Plain& s = *static_cast<Plain*>(loan);
+        s.width(width);
+        s.height(height);
+        f.handle = loan;
+        f.xyz = s.xyz().data();
+        f.rgb = s.rgb().data();
+        if constexpr (kLabels) f.labels = s.labels().data();
+        f.zeroCopy = true;
+        return true;
+    }
+
+    static void prepare(void* p, uint32_t width, uint32_t height, CloudLoan::Fields& f)
     {
         Msg& m = *static_cast<Msg*>(p);
-        for (;;) {
-            fdds::LoanableSequence<Plain> data;
-            fdds::SampleInfoSeq infos;
-            if (r->take(data, infos, 1) != ReturnCode_t::RETCODE_OK) return PlainCodec::Took::nothing;
-            if (infos.length() == 0 || !infos[0].valid_data) {
-                r->return_loan(data, infos);
-                continue;
+        const size_t n = size_t{width} * height;
+        m.width(width);
+        m.height(height);
+        m.xyz().resize(3 * n);
+        m.rgb().resize(3 * n);
+        f.handle = p;
+        f.xyz = m.xyz().data();
+        f.rgb = m.rgb().data();
+        if constexpr (kLabels) {
+            m.labels().resize(n);
+            f.labels = m.labels().data();
+        }
+        f.zeroCopy = false;
+    }
+
+    static void toMessage(const void* plain, const msg::Header& h, void* p)
+    {
+        const Plain& s = *static_cast<const Plain*>(plain);
+        Msg& m = *static_cast<Msg*>(p);
+        const size_t n = size_t{s.width()} * s.height();  // at most VGA: loan() checked
+        m.header() = h;
+        m.width(s.width());
+        m.height(s.height());
+        copyInto(m.xyz(), s.xyz().data(), 3 * n);
+        copyInto(m.rgb(), s.rgb().data(), 3 * n);
+        if constexpr (kLabels) copyInto(m.labels(), s.labels().data(), n);
+    }
+
+    class Loan : public PlainLoan
+    {
+      public:
+        explicit Loan(fdds::DataReader* r) : reader_(r) {}
+        ~Loan() override
+        {
+            if (taken_) reader_->return_loan(data_, infos_);
+        }
+        // Takes the next sample with data; false when there is none.
+        bool take()
+        {
+            for (;;) {
+                if (reader_->take(data_, infos_, 1) != ReturnCode_t::RETCODE_OK) return false;
+                taken_ = true;
+                if (infos_.length() > 0 && infos_[0].valid_data) break;
+                reader_->return_loan(data_, infos_);
+                taken_ = false;
             }
-            const Plain& s = data[0];
-            *writer = infos[0].publication_handle;
-            m.header().source(getName(s.header().source()));
-            m.header().frame_id(getName(s.header().frame_id()));
-            m.header().seq(s.header().seq());
-            m.header().stamp_ns(s.header().stamp_ns());
+            const Plain& s = data_[0];
+            writer = infos_[0].publication_handle;
+            header.source(getName(s.header().source()));
+            header.frame_id(getName(s.header().frame_id()));
+            header.seq(s.header().seq());
+            header.stamp_ns(s.header().stamp_ns());
+            return true;
+        }
+        bool valid() const override { return reader_->is_sample_valid(&data_[0], &infos_[0]); }
+        CloudView view() const override
+        {
+            const Plain& s = data_[0];
+            CloudView v;
+            v.header = &header;
+            v.width = s.width();
+            v.height = s.height();
+            v.xyz = s.xyz().data();
+            v.rgb = s.rgb().data();
+            if constexpr (kLabels) v.labels = s.labels().data();
+            v.zeroCopy = true;
+            return v;
+        }
+        msg::Problem validate() const override
+        {
+            const Plain& s = data_[0];
+            const size_t n = points(s);
+            const size_t labels = n;
+            return msg::validateCloud(header, s.width(), s.height(), s.xyz().data(), 3 * n, 3 * n,
+                                      kLabels ? &labels : nullptr);
+        }
+        void copyTo(void* p) const override
+        {
+            const Plain& s = data_[0];
+            Msg& m = *static_cast<Msg*>(p);
+            m.header() = header;
             m.width(s.width());
             m.height(s.height());
-            // A sample claiming more points than the plain type holds gets no points: validation
-            // then drops it as inconsistent (width * height != points), as it would a serialized one.
-            const size_t n = size_t{s.width()} * s.height();
-            const size_t used = n <= kMaxPoints ? n : 0;
+            const size_t used = points(s);
             copyInto(m.xyz(), s.xyz().data(), 3 * used);
             copyInto(m.rgb(), s.rgb().data(), 3 * used);
             if constexpr (kLabels) copyInto(m.labels(), s.labels().data(), used);
-            // Data sharing lets a KEEP_LAST writer reuse the shared sample while it is read.
-            const bool valid = r->is_sample_valid(&s, &infos[0]);
-            r->return_loan(data, infos);
-            return valid ? PlainCodec::Took::sample : PlainCodec::Took::overwritten;
         }
+        // A sample claiming more points than the plain type holds has none: validation then drops
+        // it as inconsistent (width * height != points), as it would a serialized one.
+        static size_t points(const Plain& s)
+        {
+            const size_t n = size_t{s.width()} * s.height();
+            return n <= kMaxPoints ? n : 0;
+        }
+
+      private:
+        fdds::DataReader* reader_;
+        fdds::LoanableSequence<Plain> data_;
+        fdds::SampleInfoSeq infos_;
+        bool taken_ = false;
+    };
+
+    static std::unique_ptr<PlainLoan> take(fdds::DataReader* r)
+    {
+        auto loan = std::make_unique<Loan>(r);
+        if (!loan->take()) return nullptr;
+        return loan;
+    }
+
+    static CloudView viewOf(const void* p)
+    {
+        const Msg& m = *static_cast<const Msg*>(p);
+        CloudView v;
+        v.header = &m.header();
+        v.width = m.width();
+        v.height = m.height();
+        v.xyz = m.xyz().data();
+        v.rgb = m.rgb().data();
+        if constexpr (kLabels) v.labels = m.labels().data();
+        return v;
     }
 
     static const PlainCodec& codec()
     {
-        static const PlainCodec c{plainType(), &fits, &write, &takeNext};
+        static const PlainCodec c{plainType(), &fits, &write, &take, &viewOf, &loanSample, &prepare, &writeLoan, &toMessage};
         return c;
     }
 };
@@ -157,8 +276,9 @@ std::string machineKey()
     return hex;
 }
 
+// `extra`: samples beyond the history depth (a reader's samples lent to an onView callback).
 template <class Qos>
-bool plainQos(const Qos& port, Qos& out)
+bool plainQos(const Qos& port, Qos& out, int extra)
 {
     if (port.durability().kind != fdds::VOLATILE_DURABILITY_QOS) return false;
     out = port;
@@ -169,8 +289,8 @@ bool plainQos(const Qos& port, Qos& out)
     out.history().depth = depth;
     out.resource_limits().max_instances = 1;
     out.resource_limits().max_samples_per_instance = depth;
-    out.resource_limits().max_samples = depth;
-    out.resource_limits().allocated_samples = depth;
+    out.resource_limits().max_samples = depth + extra;
+    out.resource_limits().allocated_samples = depth + extra;
     // ON, not AUTOMATIC: the companion exists for data sharing; when it cannot be set up, creating
     // it fails and the port stays serialized.
     out.data_sharing().on("");
@@ -205,7 +325,10 @@ std::string zeroCopyTopic(const std::string& topic)
     return prefix + (topic.rfind('/', 0) == 0 ? "" : "/") + topic;
 }
 
-bool plainWriterQos(const fdds::DataWriterQos& port, fdds::DataWriterQos& out) { return plainQos(port, out); }
-bool plainReaderQos(const fdds::DataReaderQos& port, fdds::DataReaderQos& out) { return plainQos(port, out); }
+bool plainWriterQos(const fdds::DataWriterQos& port, fdds::DataWriterQos& out) { return plainQos(port, out, 0); }
+bool plainReaderQos(const fdds::DataReaderQos& port, fdds::DataReaderQos& out)
+{
+    return plainQos(port, out, kHeldLoans);
+}
 
 }  // namespace smx::detail

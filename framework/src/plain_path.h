@@ -1,21 +1,44 @@
 // The zero-copy path of ports (private to the framework): a PointCloud or LabeledPointCloud of at
 // most 640 x 480 points also travels as a bounded plain type (idl/PlainCloud.idl) on a companion
 // topic that only processes of the same machine use, through Fast DDS data sharing with loaned
-// samples: the writer fills a sample in shared memory, the reader copies it out, nothing is
-// serialized or sent through a transport. Ports use it by themselves ($SMX_ZERO_COPY=on); components
-// see no difference.
+// samples: the writer fills a sample in shared memory, the reader copies it out (or, for an
+// Input::onView callback, lends it), nothing is serialized or sent through a transport. Ports use it
+// by themselves ($SMX_ZERO_COPY=on); components see no difference.
 #pragma once
 
 #include <smx/dds.h>
+#include <smx/ports.h>
+
+#include <Common.h>
 
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <string>
 
 namespace smx::detail {
+
+// A plain sample taken with its loan: the sample stays in the writer's shared memory until this is
+// destroyed, which returns the loan (so before its reader is deleted).
+class PlainLoan
+{
+  public:
+    virtual ~PlainLoan() = default;
+    // False once the writer has reused the shared sample (a KEEP_LAST writer does not wait for readers).
+    virtual bool valid() const = 0;
+    // A view of the sample; its header is `header`.
+    virtual CloudView view() const = 0;
+    // The rules of msg::validate for the message type.
+    virtual msg::Problem validate() const = 0;
+    // Into `msg`, a sample of the message type.
+    virtual void copyTo(void* msg) const = 0;
+
+    msg::Header header;                   // the sample's, as a message's
+    dds::fdds::InstanceHandle_t writer;  // the sample's publication handle
+};
 
 // How one message type travels as a plain type.
 struct PlainCodec
@@ -25,12 +48,24 @@ struct PlainCodec
     bool (*fits)(const void* msg);
     // Loans a sample from `w`, fills it from `msg` and writes it. False when Fast DDS refused.
     bool (*write)(dds::fdds::DataWriter* w, const void* msg);
-    enum class Took { nothing, sample, overwritten };
-    // Takes the next plain sample of `r` into `msg` (a sample of the message type) and returns the
-    // loan; `overwritten`: the writer reused the shared sample while it was copied (lost). `writer`:
-    // the sample's publication handle.
-    Took (*takeNext)(dds::fdds::DataReader* r, void* msg, dds::fdds::InstanceHandle_t* writer);
+    // The next plain sample of `r`, with its loan; nullptr when there is none.
+    std::unique_ptr<PlainLoan> (*take)(dds::fdds::DataReader* r);
+    // A view of `msg`, a sample of the message type (for onView callbacks of serialized samples).
+    CloudView (*viewOf)(const void* msg);
+
+    // Output::loan. A plain sample loaned from `w` for width x height points (at most VGA), its
+    // fields (handle: the loaned sample); false when Fast DDS refused.
+    bool (*loan)(dds::fdds::DataWriter* w, uint32_t width, uint32_t height, CloudLoan::Fields& f);
+    // `msg`, a sample of the message type, sized for width x height points, and its fields.
+    void (*prepare)(void* msg, uint32_t width, uint32_t height, CloudLoan::Fields& f);
+    // Gives `h` to the loaned sample `plain` and writes it; false (the loan discarded) on failure.
+    bool (*writeLoan)(dds::fdds::DataWriter* w, void* plain, const msg::Header& h);
+    // The loaned sample `plain` with header `h` into `msg`, a sample of the message type.
+    void (*toMessage)(const void* plain, const msg::Header& h, void* msg);
 };
+
+// The most points a plain sample holds (640 x 480).
+inline constexpr size_t kPlainMaxPoints = 640u * 480u;
 
 // The participant part (GUID prefix) of an endpoint's instance handle.
 using ParticipantKey = std::array<uint8_t, 12>;
@@ -52,7 +87,10 @@ std::string zeroCopyTopic(const std::string& topic);
 // sample in the writer's shared pool is 4.6 or 5.8 MB), volatile, data sharing ON, preallocated.
 // Empty (false) when the port's durability is not VOLATILE: late joiners then get the serialized
 // history as before.
+// A reader holds at most kHeldLoans samples lent to onView callbacks and waiting for them: the
+// writer reuses its samples after kPlainDepth newer ones.
 inline constexpr int kPlainDepth = 3;
+inline constexpr int kHeldLoans = kPlainDepth - 1;
 bool plainWriterQos(const dds::fdds::DataWriterQos& port, dds::fdds::DataWriterQos& out);
 bool plainReaderQos(const dds::fdds::DataReaderQos& port, dds::fdds::DataReaderQos& out);
 

@@ -71,7 +71,8 @@ InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, c
     else
         depth_ = maxSamples > 0 ? static_cast<size_t>(maxSamples) : std::numeric_limits<size_t>::max();
     dds::fdds::DataReaderQos plainQos;
-    if ((plain_ = plainCodecFor(type_)) && zeroCopyAllowed(participant_) && plainReaderQos(qos, plainQos)) {
+    plain_ = plainCodecFor(type_);
+    if (plain_ && zeroCopyAllowed(participant_) && plainReaderQos(qos, plainQos)) {
         dedupe_ = true;
         try {
             plainReader_ = participant_.createReader(zeroCopyTopic(topic_), plain_->plainType, plainQos, &plainListener_);
@@ -96,6 +97,7 @@ void InputPort::close()
             std::lock_guard<std::mutex> lock(takeMutex_);
             closing_ = true;
         }
+        clearQueue();  // returns the loans while their reader exists
         reader_->set_listener(nullptr);
         participant_.deleteReader(reader_);
         reader_ = nullptr;
@@ -111,11 +113,34 @@ void InputPort::close()
 void InputPort::clearQueue()
 {
     std::lock_guard<std::mutex> lock(queueMutex_);
-    for (const Waiting& w : queue_) type_.destroy(w.sample);
+    for (const Waiting& w : queue_)
+        if (w.sample) type_.destroy(w.sample);
     queue_.clear();
     queueBytes_ = 0;
+    loans_ = 0;
     for (void* s : spare_) type_.destroy(s);
     spare_.clear();
+}
+
+void InputPort::setCallback(std::function<void(const void*)> cb)
+{
+    setCallbacks({std::move(cb), nullptr});
+}
+
+void InputPort::setViewCallback(std::function<void(const CloudView&)> cb)
+{
+    if (!plain_) throw std::logic_error("onView() on input '" + name_ + "' of " + type_.name +
+                                        ": views are for PointCloud and LabeledPointCloud");
+    setCallbacks({nullptr, std::move(cb)});
+}
+
+void InputPort::setCallbacks(const Callbacks& c)
+{
+    callback_ = c.sample;
+    viewCallback_ = c.view;
+    // From now on companion samples wait as loans (already queued copies are viewed as they are;
+    // loans left for a sample callback are copied at delivery).
+    lend_ = static_cast<bool>(viewCallback_);
 }
 
 void* InputPort::sampleToFill()
@@ -180,7 +205,11 @@ void InputPort::take(dds::fdds::DataReader* reader)
             if (got) continue;  // a disposal or unregistration, no data: look further
             break;
         }
-        enqueue(sample, false, info.publication_handle);
+        Waiting w;
+        w.sample = sample;
+        w.bytes = sizer_->getSerializedSizeProvider(sample)();
+        const msg::Header& h = type_.header(sample);
+        enqueue(std::move(w), h, info.publication_handle);
     }
 }
 
@@ -188,85 +217,132 @@ void InputPort::takePlain(dds::fdds::DataReader* reader)
 {
     std::lock_guard<std::mutex> takeLock(takeMutex_);
     if (closing_) return;
-    for (;;) {
-        void* sample = sampleToFill();
-        dds::fdds::InstanceHandle_t writer;
-        const PlainCodec::Took took = plain_->takeNext(reader, sample, &writer);
-        if (took != PlainCodec::Took::sample) {
-            std::lock_guard<std::mutex> lock(queueMutex_);
-            recycle(sample);  // overwritten while copied: lost, a gap in the sequence numbers
-            if (took == PlainCodec::Took::nothing) break;
+    while (std::unique_ptr<PlainLoan> loan = plain_->take(reader)) {
+        const dds::fdds::InstanceHandle_t writer = loan->writer;
+        Waiting w;
+        w.plain = true;
+        if (lend_) {
+            if (!loan->valid()) continue;  // overwritten before its header was read: lost
+            const msg::Header& h = loan->header;
+            w.loan = std::move(loan);
+            enqueue(std::move(w), h, writer);
             continue;
         }
-        enqueue(sample, true, writer);
+        w.sample = sampleToFill();
+        loan->copyTo(w.sample);
+        if (!loan->valid()) {
+            // Overwritten while copied: lost, a gap in the sequence numbers.
+            std::lock_guard<std::mutex> lock(queueMutex_);
+            recycle(w.sample);
+            continue;
+        }
+        loan.reset();
+        w.bytes = sizer_->getSerializedSizeProvider(w.sample)();
+        const msg::Header& h = type_.header(w.sample);
+        enqueue(std::move(w), h, writer);
     }
 }
 
-void InputPort::enqueue(void* sample, bool plain, const dds::fdds::InstanceHandle_t& writer)
+void InputPort::enqueue(Waiting w, const msg::Header& h, const dds::fdds::InstanceHandle_t& writer)
 {
-    const size_t bytes = sizer_->getSerializedSizeProvider(sample)();
     std::lock_guard<std::mutex> lock(queueMutex_);
     if (dedupe_) {
         // The same sample by both ways: the writer had a reader without companion besides this one.
-        const msg::Header& h = type_.header(sample);
         const ParticipantKey from = participantOf(writer);
         for (const Seen& s : seen_) {
             if (s.seq == h.seq() && s.stamp == h.stamp_ns() && s.from == from && s.source == h.source()) {
-                recycle(sample);
-                return;
+                if (w.sample) recycle(w.sample);
+                return;  // a loan goes back with w
             }
         }
         seen_.push_back({from, h.source(), h.seq(), h.stamp_ns()});
         if (seen_.size() > kSeen) seen_.pop_front();
     }
-    {
-        queue_.push_back({sample, bytes, plain});
-        queueBytes_ += bytes;
-        // Bounded by count and by bytes; the newest stays even when it alone is over the bytes.
-        while (queue_.size() > depth_ || (queueBytes_ > kQueueBytes && queue_.size() > 1)) {
-            queueBytes_ -= queue_.front().bytes;
-            recycle(queue_.front().sample);
-            queue_.pop_front();
-        }
+    const bool loan = static_cast<bool>(w.loan);
+    queueBytes_ += w.bytes;
+    loans_ += loan;
+    queue_.push_back(std::move(w));
+    // Bounded by count and by bytes (the newest stays even when it alone is over the bytes), and
+    // loans by what the writer keeps.
+    while (queue_.size() > depth_ || (queueBytes_ > kQueueBytes && queue_.size() > 1)) dropOldest(false);
+    if (loans_ > static_cast<size_t>(kHeldLoans)) dropOldest(true);
+}
+
+void InputPort::dropOldest(bool loan)
+{
+    auto it = queue_.begin();
+    if (loan) {
+        while (it != queue_.end() && !it->loan) ++it;
+        if (it == queue_.end()) return;
     }
+    queueBytes_ -= it->bytes;
+    loans_ -= static_cast<bool>(it->loan);
+    if (it->sample) recycle(it->sample);
+    queue_.erase(it);  // a loan goes back to its reader
 }
 
 void InputPort::drain()
 {
     pending_ = false;
     if (!hooks_.accepting()) return;
-    Waiting w{};
+    Waiting w;
     bool more = false;
     {
         std::lock_guard<std::mutex> lock(queueMutex_);
         if (queue_.empty()) return;
-        w = queue_.front();
+        w = std::move(queue_.front());
         queue_.pop_front();
         queueBytes_ -= w.bytes;
+        loans_ -= static_cast<bool>(w.loan);
         more = !queue_.empty();
     }
     struct Recycle
     {
         InputPort* port;
-        void* sample;
+        Waiting& w;
         ~Recycle()
         {
+            w.loan.reset();  // back to the reader
+            if (!w.sample) return;
             std::lock_guard<std::mutex> lock(port->queueMutex_);
-            port->recycle(sample);
+            port->recycle(w.sample);
         }
-    } recycleAfter{this, w.sample};
-    const msg::Problem problem = type_.validate(w.sample);
-    if (!problem.ok()) {
-        if (stats_.recordInvalid(type_.header(w.sample), problem.kind) && hooks_.firstInvalid)
-            hooks_.firstInvalid(*this, type_.header(w.sample), problem);
-    } else {
-        stats_.record(type_.header(w.sample), true);
-        if (w.plain) ++zeroCopyCount_;
-        if (callback_) hooks_.deliver([this, &w] { callback_(w.sample); });
+    } recycleAfter{this, w};
+    // A loan whose sample the writer reused while it waited is lost (a gap in the sequence numbers).
+    if (!w.loan || w.loan->valid()) {
+        const msg::Header& h = w.loan ? w.loan->header : type_.header(w.sample);
+        const msg::Problem problem = w.loan ? w.loan->validate() : type_.validate(w.sample);
+        if (!problem.ok()) {
+            if (stats_.recordInvalid(h, problem.kind) && hooks_.firstInvalid) hooks_.firstInvalid(*this, h, problem);
+        } else {
+            deliverValid(w, h);
+        }
     }
     // One sample per task: a property change, swap or timer queued meanwhile comes before the next
     // one. Failed or disconnected in the callback: the rest waits.
     if (more && hooks_.accepting() && !pending_.exchange(true)) hooks_.post([this] { drain(); });
+}
+
+void InputPort::deliverValid(Waiting& w, const msg::Header& h)
+{
+    stats_.record(h, true);
+    if (w.plain) ++zeroCopyCount_;
+    if (viewCallback_) {
+        const CloudView view = w.loan ? w.loan->view() : plain_->viewOf(w.sample);
+        hooks_.deliver([this, &view] { viewCallback_(view); });
+        // Detected after the fact: the callback read a sample that its writer was overwriting.
+        if (w.loan && !w.loan->valid() && stats_.recordInvalid(h, "overwritten while read") && hooks_.firstOverwritten)
+            hooks_.firstOverwritten(*this, h);
+        return;
+    }
+    if (!callback_) return;
+    if (w.loan) {
+        // Lent for a view callback that a swap has since replaced by a sample callback.
+        w.sample = sampleToFill();
+        w.loan->copyTo(w.sample);
+        if (!w.loan->valid()) return;  // overwritten while copied: lost
+    }
+    hooks_.deliver([this, &w] { callback_(w.sample); });
 }
 
 OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
@@ -284,11 +360,17 @@ OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic,
     }
 }
 
-OutputPort::~OutputPort() { close(); }
+OutputPort::~OutputPort()
+{
+    close();
+    if (spare_) type_.destroy(spare_);
+}
 
 void OutputPort::close()
 {
     std::lock_guard<std::mutex> lock(writeMutex_);
+    for (void* s : lent_) plainWriter_->discard_loan(s);  // the loans left go with the writer
+    lent_.clear();
     if (writer_) {
         writer_->set_listener(nullptr);
         participant_.deleteWriter(writer_);
@@ -301,35 +383,139 @@ void OutputPort::close()
     }
 }
 
-bool OutputPort::publish(void* sample)
+void OutputPort::stamp(msg::Header& h)
 {
-    msg::Header& h = type_.mutableHeader(sample);
     h.source(source_);
     h.seq(++seq_);
     if (h.stamp_ns() == 0) h.stamp_ns(msg::nowNs());
+}
+
+OutputPort::Route OutputPort::route()
+{
+    // Plain to the readers of this machine that have a companion; serialized while any other reader
+    // is matched (another machine, a tool such as smx topic echo). Each zero-copy input has both
+    // readers in its participant: readers_ tells who lacks one.
+    Route r;
+    if (!plainWriter_) {
+        r.serialized = true;
+        return r;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    std::lock_guard<std::mutex> readersLock(readersMutex_);
+    for (const auto& [participant, n] : readers_) {
+        r.plain = r.plain || n.companion > 0;
+        r.serialized = r.serialized || n.topic > n.companion ||
+                       (n.topic > 0 && n.companion > 0 && now - n.companionSince < kFreshCompanion);
+    }
+    return r;
+}
+
+bool OutputPort::publish(void* sample)
+{
+    msg::Header& h = type_.mutableHeader(sample);
+    stamp(h);
     std::lock_guard<std::mutex> lock(writeMutex_);
     if (!writer_) return false;
-    // Plain to the readers of this machine that have a companion; serialized while any other reader
-    // is matched (another machine, a tool such as smx topic echo), or when the sample does not fit.
-    // Each zero-copy input has both readers in its participant: readers_ tells who lacks one.
-    bool anyPlain = false, anyOther = false;
-    if (plainWriter_) {
-        const auto now = std::chrono::steady_clock::now();
-        std::lock_guard<std::mutex> readersLock(readersMutex_);
-        for (const auto& [participant, r] : readers_) {
-            anyPlain = anyPlain || r.companion > 0;
-            anyOther = anyOther || r.topic > r.companion ||
-                       (r.topic > 0 && r.companion > 0 && now - r.companionSince < kFreshCompanion);
-        }
-    }
-    const bool plain = anyPlain && plain_->fits(sample) && plain_->write(plainWriter_, sample);
+    // Serialized too when the sample does not fit the plain type.
+    const Route r = route();
+    const bool plain = r.plain && plain_->fits(sample) && plain_->write(plainWriter_, sample);
     bool sent = plain;
     // DataWriter::write(void*) returns bool in Fast DDS 2.x.
-    if (!plain || anyOther) sent = writer_->write(sample) || sent;
+    if (!plain || r.serialized) sent = writer_->write(sample) || sent;
     if (!sent) return false;
     stats_.record(h, false);
     if (plain) ++zeroCopyCount_;
     return true;
+}
+
+void* OutputPort::takeSpare()
+{
+    std::lock_guard<std::mutex> lock(spareMutex_);
+    void* s = spare_ ? spare_ : type_.create();
+    spare_ = nullptr;
+    return s;
+}
+
+void OutputPort::putSpare(void* msg)
+{
+    // One kept: its vectors' storage serves the next cloud of the same size without allocating.
+    std::lock_guard<std::mutex> lock(spareMutex_);
+    if (spare_) type_.destroy(spare_);
+    spare_ = msg;
+}
+
+CloudLoan OutputPort::loan(uint32_t width, uint32_t height)
+{
+    if (!plain_) {
+        throw std::logic_error("loan() on output '" + name_ + "' of " + type_.name +
+                               ": loans are for PointCloud and LabeledPointCloud");
+    }
+    CloudLoan::Fields f;
+    const size_t n = size_t{width} * height;
+    {
+        // Plain only when some reader takes it so: else the sample would be copied out again.
+        std::lock_guard<std::mutex> lock(writeMutex_);
+        if (plainWriter_ && n > 0 && n <= kPlainMaxPoints && route().plain &&
+            plain_->loan(plainWriter_, width, height, f)) {
+            lent_.insert(f.handle);
+            return CloudLoan(this, width, height, f);
+        }
+    }
+    plain_->prepare(takeSpare(), width, height, f);
+    return CloudLoan(this, width, height, f);
+}
+
+bool OutputPort::publishLoan(CloudLoan& loan)
+{
+    if (!loan) return false;
+    void* handle = loan.handle();
+    const bool lentPlain = loan.zeroCopy();
+    msg::Header h;
+    h.frame_id(std::move(loan.frameId));
+    h.stamp_ns(loan.stampNs);
+    loan.reset();
+    if (!lentPlain) {
+        type_.mutableHeader(handle) = h;
+        const bool ok = publish(handle);
+        putSpare(handle);
+        return ok;
+    }
+    stamp(h);
+    std::lock_guard<std::mutex> lock(writeMutex_);
+    if (!lent_.erase(handle)) return false;  // the port was closed meanwhile (and discarded it)
+    const Route r = route();
+    bool sent = false;
+    if (r.serialized || !r.plain) {
+        // A reader without companion (or none left with one): it gets a copy of the loan, serialized.
+        void* m = takeSpare();
+        plain_->toMessage(handle, h, m);
+        sent = writer_->write(m);
+        putSpare(m);
+    }
+    bool plain = false;
+    if (r.plain) {
+        plain = plain_->writeLoan(plainWriter_, handle, h);
+    } else {
+        plainWriter_->discard_loan(handle);
+    }
+    if (!sent && !plain) return false;
+    stats_.record(h, false);
+    if (plain) ++zeroCopyCount_;
+    return true;
+}
+
+void OutputPort::discardLoan(CloudLoan& loan) noexcept
+{
+    void* handle = loan.handle();
+    const bool lentPlain = loan.zeroCopy();
+    loan.reset();
+    if (!handle) return;
+    if (!lentPlain) {
+        putSpare(handle);
+        return;
+    }
+    std::lock_guard<std::mutex> lock(writeMutex_);
+    if (lent_.erase(handle)) plainWriter_->discard_loan(handle);
 }
 
 void OutputPort::PlainListener::on_publication_matched(dds::fdds::DataWriter*,

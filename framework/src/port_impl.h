@@ -14,6 +14,7 @@
 #include <functional>
 #include <map>
 #include <mutex>
+#include <set>
 
 namespace smx::detail {
 
@@ -105,6 +106,8 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
         std::function<void(const std::function<void()>&)> deliver;
         // A sample dropped by validation, the first of its kind on this port.
         std::function<void(const InputPort&, const msg::Header&, const msg::Problem&)> firstInvalid;
+        // The first sample on this port that its writer overwrote while an onView callback read it.
+        std::function<void(const InputPort&, const msg::Header&)> firstOverwritten;
     };
     InputPort(dds::Participant& p, std::string name, std::string topic, const msg::MessageType& type,
               bool required, Hooks hooks, const std::string& qosProfile = dds::kReaderProfile);
@@ -112,8 +115,19 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
 
     bool isInput() const override { return true; }
     bool publish(void*) override { throw std::logic_error("publish() on input port '" + name_ + "'"); }
-    void setCallback(std::function<void(const void*)> cb) override { callback_ = std::move(cb); }
-    const std::function<void(const void*)>& callback() const { return callback_; }
+    void setCallback(std::function<void(const void*)> cb) override;
+    void setViewCallback(std::function<void(const CloudView&)> cb) override;
+    CloudLoan loan(uint32_t, uint32_t) override { throw std::logic_error("loan() on input port '" + name_ + "'"); }
+    bool publishLoan(CloudLoan&) override { throw std::logic_error("publish() on input port '" + name_ + "'"); }
+    void discardLoan(CloudLoan& loan) noexcept override { loan.reset(); }
+    // Both callbacks (at most one is set), to restore after a failed swap.
+    struct Callbacks
+    {
+        std::function<void(const void*)> sample;
+        std::function<void(const CloudView&)> view;
+    };
+    Callbacks callbacks() const { return {callback_, viewCallback_}; }
+    void setCallbacks(const Callbacks& c);
     void close();
     // Why a port whose type has a plain form has no zero-copy companion (empty: it has one, or the
     // path is off by $SMX_ZERO_COPY, security or durability).
@@ -129,14 +143,19 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
   private:
     struct Waiting
     {
-        void* sample;
-        size_t bytes;
-        bool plain;  // came by the zero-copy path
+        void* sample = nullptr;  // a sample of type_, or
+        std::unique_ptr<PlainLoan> loan;  // a plain sample lent by the companion reader (for a view)
+        size_t bytes = 0;  // serialized size (0 for a loan: the writer's shared memory)
+        bool plain = false;  // came by the zero-copy path
     };
     void take(dds::fdds::DataReader* reader);  // from the reader into the queue (its listener's thread)
     void takePlain(dds::fdds::DataReader* reader);  // the same from the companion reader
     // With takeMutex_ held; `writer`: the publication handle of the writer it came from.
-    void enqueue(void* sample, bool plain, const dds::fdds::InstanceHandle_t& writer);
+    void enqueue(Waiting w, const msg::Header& h, const dds::fdds::InstanceHandle_t& writer);
+    // With queueMutex_ held: drops the oldest waiting sample, or the oldest loan.
+    void dropOldest(bool loan);
+    // Runs the callback set on a valid sample.
+    void deliverValid(Waiting& w, const msg::Header& h);
     void clearQueue();
     void* sampleToFill();        // a spare sample, else a new one
     void recycle(void* sample);  // with queueMutex_ held
@@ -161,7 +180,7 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     dds::Participant& participant_;
     Hooks hooks_;
     dds::fdds::DataReader* reader_ = nullptr;
-    const PlainCodec* plain_ = nullptr;
+    const PlainCodec* plain_ = nullptr;  // for PointCloud and LabeledPointCloud, with or without companion
     dds::fdds::DataReader* plainReader_ = nullptr;
     PlainListener plainListener_{this};
     std::string zeroCopyProblem_;
@@ -175,8 +194,11 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     std::vector<void*> spare_;  // delivered samples kept for reuse (at most kSpares)
     size_t queueBytes_ = 0;
     size_t depth_ = 32;  // the profile's KEEP_LAST depth (KEEP_ALL: max_samples, unlimited when <= 0)
+    size_t loans_ = 0;    // in queue_, at most kHeldLoans
     std::atomic<bool> pending_{false};
     std::function<void(const void*)> callback_;
+    std::function<void(const CloudView&)> viewCallback_;
+    std::atomic<bool> lend_{false};       // companion samples are queued as loans (a view callback is set)
 };
 
 class OutputPort : public PortBase, public dds::fdds::DataWriterListener
@@ -192,6 +214,13 @@ class OutputPort : public PortBase, public dds::fdds::DataWriterListener
     {
         throw std::logic_error("onMessage() on output port '" + name_ + "'");
     }
+    void setViewCallback(std::function<void(const CloudView&)>) override
+    {
+        throw std::logic_error("onView() on output port '" + name_ + "'");
+    }
+    CloudLoan loan(uint32_t width, uint32_t height) override;
+    bool publishLoan(CloudLoan& loan) override;
+    void discardLoan(CloudLoan& loan) noexcept override;
     void close();
     const std::string& zeroCopyProblem() const { return zeroCopyProblem_; }
 
@@ -207,6 +236,15 @@ class OutputPort : public PortBase, public dds::fdds::DataWriterListener
     };
     // A reader matched (change > 0) or gone on the topic (plain false) or on the companion.
     void track(const dds::fdds::PublicationMatchedStatus& info, bool plain);
+    // Who needs what now (see readers_): plain to some participant, serialized to some.
+    struct Route
+    {
+        bool plain = false;
+        bool serialized = false;
+    };
+    Route route();
+    // Sets source, seq and (when 0) stamp.
+    void stamp(msg::Header& h);
     // Readers matched per participant: on the topic, on the companion. A participant with more of the
     // first needs the serialized sample (a tool, another machine, a companion not matched yet); one
     // with companions only (an input whose topic reader is not matched yet, or a dead process whose
@@ -233,6 +271,13 @@ class OutputPort : public PortBase, public dds::fdds::DataWriterListener
     std::string source_;
     std::atomic<uint64_t> seq_{0};
     std::mutex writeMutex_;
+    // Loans: plain samples lent and not yet published or discarded (under writeMutex_; close()
+    // discards them), a message kept for loans without the plain path and for serialized copies.
+    std::set<void*> lent_;
+    std::mutex spareMutex_;
+    void* spare_ = nullptr;
+    void* takeSpare();
+    void putSpare(void* msg);
 };
 
 }  // namespace smx::detail

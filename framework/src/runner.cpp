@@ -40,6 +40,12 @@ void ComponentRunner::createPorts()
                           port.name(), port.topic(), port.type().name, h.source().substr(0, 64), h.seq(), p.kind,
                           p.detail);
         };
+        hooks.firstOverwritten = [this](const InputPort& port, const msg::Header& h) {
+            logger_->warn("input '{}' ({}): the sample from '{}' #{} was overwritten by its writer while the onView "
+                          "callback read it (the writer keeps {} samples; a slower callback should use onMessage, "
+                          "which copies); counted as invalid kind 'overwritten while read', not logged again",
+                          port.name(), port.topic(), h.source().substr(0, 64), h.seq(), kPlainDepth);
+        };
         inputs_[spec.name] = std::make_unique<InputPort>(
             participant_, spec.name, config_.inputs.at(spec.name), *spec.type, spec.required, std::move(hooks),
             profileOf(spec, dds::kReaderProfile));
@@ -381,9 +387,9 @@ ComponentRunner::SwapResult ComponentRunner::swap(const ComponentType& newType)
             }
         }
         // What the old instance set up, to restore if the new one fails.
-        std::map<std::string, std::function<void(const void*)>> oldCallbacks;
+        std::map<std::string, InputPort::Callbacks> oldCallbacks;
         for (auto& [name, port] : inputs_) {
-            oldCallbacks[name] = port->callback();
+            oldCallbacks[name] = port->callbacks();
             port->setCallback(nullptr); // an input the new instance does not use delivers to nobody
         }
         std::vector<TimerId> oldTimers = std::move(timers_);
@@ -421,7 +427,7 @@ ComponentRunner::SwapResult ComponentRunner::swap(const ComponentType& newType)
             // Break nothing: the old instance's callbacks, timers, properties and type come back.
             for (TimerId id : timers_) executor_.cancel(id);
             timers_ = std::move(oldTimers);
-            for (auto& [name, port] : inputs_) port->setCallback(oldCallbacks[name]);
+            for (auto& [name, port] : inputs_) port->setCallbacks(oldCallbacks[name]);
             {
                 std::lock_guard<std::mutex> lock(mutex_);
                 properties_ = std::move(oldProperties);

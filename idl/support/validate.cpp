@@ -98,7 +98,7 @@ size_t firstInfinite(const float* v, size_t n)
     return n;
 }
 
-Problem points(uint32_t w, uint32_t h, const std::vector<float>& xyz, const std::vector<uint8_t>& rgb)
+Problem points(uint32_t w, uint32_t h, const float* xyz, size_t xyzCount, size_t rgbCount)
 {
     const uint64_t n = uint64_t(w) * h;
     if (n > Limits::points) {
@@ -106,9 +106,9 @@ Problem points(uint32_t w, uint32_t h, const std::vector<float>& xyz, const std:
                                                 Limits::points));
     }
     const std::string why = fmt::format("3 × width × height = 3 × {} × {}", w, h);
-    if (Problem p = size("xyz", xyz.size(), 3 * n, why); !p.ok()) return p;
-    if (Problem p = size("rgb", rgb.size(), 3 * n, why); !p.ok()) return p;
-    if (const size_t i = firstInfinite(xyz.data(), xyz.size()); i < xyz.size()) {
+    if (Problem p = size("xyz", xyzCount, 3 * n, why); !p.ok()) return p;
+    if (Problem p = size("rgb", rgbCount, 3 * n, why); !p.ok()) return p;
+    if (const size_t i = firstInfinite(xyz, xyzCount); i < xyzCount) {
         return fail("infinite xyz", fmt::format("point {} has {} = {} (NaN marks an invalid point; infinity is not allowed)",
                                                 i / 3, "xyz"[i % 3], xyz[i]));
     }
@@ -142,16 +142,23 @@ Problem validate(const Header& h)
 
 Problem validate(const Payload& m) { return validate(m.header()); }
 
+Problem validateCloud(const Header& header, uint32_t w, uint32_t h, const float* xyz, size_t xyzCount,
+                      size_t rgbCount, const size_t* labelsCount)
+{
+    if (Problem p = first(validate(header), points(w, h, xyz, xyzCount, rgbCount)); !p.ok()) return p;
+    if (!labelsCount) return {};
+    return size("labels", *labelsCount, uint64_t(w) * h, fmt::format("width × height = {} × {}", w, h));
+}
+
 Problem validate(const PointCloud& m)
 {
-    return first(validate(m.header()), points(m.width(), m.height(), m.xyz(), m.rgb()));
+    return validateCloud(m.header(), m.width(), m.height(), m.xyz().data(), m.xyz().size(), m.rgb().size(), nullptr);
 }
 
 Problem validate(const LabeledPointCloud& m)
 {
-    if (Problem p = first(validate(m.header()), points(m.width(), m.height(), m.xyz(), m.rgb())); !p.ok()) return p;
-    return size("labels", m.labels().size(), uint64_t(m.width()) * m.height(),
-                fmt::format("width × height = {} × {}", m.width(), m.height()));
+    const size_t labels = m.labels().size();
+    return validateCloud(m.header(), m.width(), m.height(), m.xyz().data(), m.xyz().size(), m.rgb().size(), &labels);
 }
 
 Problem validate(const ObjectHypotheses& m)
@@ -316,7 +323,7 @@ Problem validate(const EdgeCloud& m)
 Problem validate(const CameraView& m)
 {
     return first(validate(m.header()), finite("camera_pose", m.camera_pose()),
-                 points(m.width(), m.height(), m.xyz(), m.rgb()));
+                 points(m.width(), m.height(), m.xyz().data(), m.xyz().size(), m.rgb().size()));
 }
 
 Problem validate(const ObjectRecognition& m)

@@ -4,6 +4,9 @@
 #include <smx/msg/types.h>
 
 #include <chrono>
+#include <cstring>
+#include <map>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -108,8 +111,105 @@ class SlowCloudSink : public Component
     int64_t received_ = 0;
 };
 
+// Reads every cloud twice, by onView on input `view` and by onMessage on input `copy` (on the same
+// topic, or `view` behind a LoanRelay), and compares what the two saw for each stamp (Input::onView).
+class CloudViewCheck : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Compares clouds taken with onView against the same clouds taken with onMessage");
+        m.input<msg::PointCloud>("view").description("clouds, read as views");
+        m.input<msg::PointCloud>("copy").description("the same clouds, read as copies");
+        m.property("work_s", 0.0).unit("s").range(0, 60).dynamic().description("time spent in each view callback, after reading it");
+    }
+
+    void onInit() override
+    {
+        input<msg::PointCloud>("view").onView([this](const CloudView& v) {
+            const uint64_t sum = checksum(v.width, v.height, v.xyz, v.rgb);
+            viewsZeroCopy_ += v.zeroCopy;
+            ++views_;
+            compare(v.header->stamp_ns(), sum, viewSums_, copySums_);
+            std::this_thread::sleep_for(std::chrono::duration<double>(property<double>("work_s")));
+            setMetric("views", std::to_string(views_));
+            setMetric("views_zero_copy", std::to_string(viewsZeroCopy_));
+        });
+        input<msg::PointCloud>("copy").onMessage([this](const msg::PointCloud& m) {
+            compare(m.header().stamp_ns(), checksum(m.width(), m.height(), m.xyz().data(), m.rgb().data()), copySums_,
+                    viewSums_);
+        });
+    }
+
+  private:
+    static uint64_t checksum(uint32_t w, uint32_t h, const float* xyz, const uint8_t* rgb)
+    {
+        const size_t n = size_t{w} * h;
+        uint64_t sum = 1469598103934665603ull ^ n;
+        for (size_t i = 0; i < 3 * n; ++i) {
+            uint32_t bits;
+            std::memcpy(&bits, xyz + i, sizeof bits);
+            sum = (sum ^ bits) * 1099511628211ull;
+            sum = (sum ^ rgb[i]) * 1099511628211ull;
+        }
+        return sum;
+    }
+
+    // A sum for the cloud stamped `stamp` from one side: compared with the other side's when it has one.
+    void compare(int64_t stamp, uint64_t sum, std::map<int64_t, uint64_t>& mine, std::map<int64_t, uint64_t>& other)
+    {
+        if (auto it = other.find(stamp); it != other.end()) {
+            ++(it->second == sum ? compared_ : mismatches_);
+            other.erase(it);
+            setMetric("compared", std::to_string(compared_));
+            setMetric("mismatches", std::to_string(mismatches_));
+        } else {
+            mine[stamp] = sum;
+            while (mine.size() > 64) mine.erase(mine.begin());
+        }
+    }
+
+    uint64_t views_ = 0, viewsZeroCopy_ = 0, compared_ = 0, mismatches_ = 0;
+    std::map<int64_t, uint64_t> viewSums_, copySums_;
+};
+
+// Republishes every PointCloud, taken as a view, from a loan of its output (Output::loan), stamp and
+// frame kept: the cloud is copied once, into the loan.
+class LoanRelay : public Component
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        m.description("Republishes each PointCloud from a loan of its output (for tests of Output::loan)");
+        m.input<msg::PointCloud>("in").description("clouds");
+        m.output<msg::PointCloud>("out").description("the same clouds");
+    }
+
+    void onInit() override
+    {
+        out_.emplace(output<msg::PointCloud>("out"));
+        input<msg::PointCloud>("in").onView([this](const CloudView& v) {
+            CloudLoan loan = out_->loan(v.width, v.height);
+            std::memcpy(loan.xyz(), v.xyz, 3 * v.points() * sizeof(float));
+            std::memcpy(loan.rgb(), v.rgb, 3 * v.points());
+            loan.frameId = v.header->frame_id();
+            loan.stampNs = v.header->stamp_ns();
+            loansZeroCopy_ += loan.zeroCopy();
+            if (!out_->publish(loan)) throw std::runtime_error("publish of a loan failed");
+            setMetric("relayed", std::to_string(++relayed_));
+            setMetric("loans_zero_copy", std::to_string(loansZeroCopy_));
+        });
+    }
+
+  private:
+    std::optional<Output<msg::PointCloud>> out_;
+    uint64_t relayed_ = 0, loansZeroCopy_ = 0;
+};
+
 }  // namespace smx::testing
 
 SMX_REGISTER_COMPONENT(smx::testing::SlowCloudSink, "SlowCloudSink")
 SMX_REGISTER_COMPONENT(smx::testing::Thrower, "Thrower")
 SMX_REGISTER_COMPONENT(smx::testing::Blocker, "Blocker")
+SMX_REGISTER_COMPONENT(smx::testing::CloudViewCheck, "CloudViewCheck")
+SMX_REGISTER_COMPONENT(smx::testing::LoanRelay, "LoanRelay")

@@ -6,6 +6,7 @@
 #include <smx/component.h>
 
 #include <chrono>
+#include <cstring>
 #include <optional>
 #include <set>
 
@@ -32,6 +33,8 @@ class BenchPing : public Component
         m.property("burst", 0).range(0, 1e6).description("clouds in the pipelined burst after the round trips (0: none)");
         m.property("window", 4).range(1, 64).description("clouds in flight during the burst");
         m.property("timeout_s", 2.0).unit("s").range(0.01, 600).description("a sample without echo after this is lost");
+        m.property("no_copy", false).description(
+            "publish each cloud from a loan (Output::loan) and take the echo with onView, not publish(msg) and onMessage");
         m.property("settle_s", 0.0).unit("s").range(0, 60).description(
             "wait this long after the echo's reader matched before the first cloud (past the zero-copy "
             "path's first 2 s, in which a new reader also gets serialized samples)");
@@ -48,7 +51,12 @@ class BenchPing : public Component
         settle_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("settle_s")));
         fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")), static_cast<uint32_t>(property<int64_t>("height")));
         out_.emplace(output<msg::LabeledPointCloud>("out"));
-        input<msg::LabeledPointCloud>("in").onMessage([this](const msg::LabeledPointCloud& m) { onEcho(m); });
+        noCopy_ = property<bool>("no_copy");
+        auto in = input<msg::LabeledPointCloud>("in");
+        if (noCopy_)
+            in.onView([this](const CloudView& v) { onEcho(v.header->stamp_ns()); });
+        else
+            in.onMessage([this](const msg::LabeledPointCloud& m) { onEcho(m.header().stamp_ns()); });
         // Starts the round trips once the echo's reader is matched, and detects lost samples.
         every(0.002, [this] { tick(); });
     }
@@ -88,11 +96,25 @@ class BenchPing : public Component
         }
     }
 
+    // The cloud filled into a loan: what a producer making its data in place does, so (as with
+    // publish(cloud_) of the ready message) the time from the stamp on is the transport's.
+    bool publishLoan()
+    {
+        CloudLoan loan = out_->loan(cloud_.width(), cloud_.height());
+        std::memcpy(loan.xyz(), cloud_.xyz().data(), cloud_.xyz().size() * sizeof(float));
+        std::memcpy(loan.rgb(), cloud_.rgb().data(), cloud_.rgb().size());
+        std::memcpy(loan.labels(), cloud_.labels().data(), cloud_.labels().size() * sizeof(uint32_t));
+        loan.frameId = cloud_.header().frame_id();
+        loan.stampNs = msg::nowNs();
+        cloud_.header().stamp_ns(loan.stampNs);  // the echo keeps it, so it identifies the reply
+        return out_->publish(loan);
+    }
+
     bool publish()
     {
         cloud_.header().stamp_ns(0);  // stamped by publish(); the echo keeps it, so it identifies the reply
         const auto t0 = Clock::now();
-        const bool ok = out_->publish(cloud_);
+        const bool ok = noCopy_ ? publishLoan() : out_->publish(cloud_);
         const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         std::lock_guard<std::mutex> lock(results_->mutex);
         results_->publishMsSum += ms;
@@ -111,10 +133,9 @@ class BenchPing : public Component
         if (publish()) awaited_ = cloud_.header().stamp_ns();
     }
 
-    void onEcho(const msg::LabeledPointCloud& m)
+    void onEcho(int64_t stamp)
     {
         const auto now = Clock::now();
-        const int64_t stamp = m.header().stamp_ns();
         if (phase_ == Phase::RoundTrips) {
             if (stamp != awaited_) return;  // a late echo of a sample given up on
             if (completed_++ >= warmup_) {
@@ -171,6 +192,7 @@ class BenchPing : public Component
     PingResults* results_ = nullptr;
     std::optional<Output<msg::LabeledPointCloud>> out_;
     msg::LabeledPointCloud cloud_;
+    bool noCopy_ = false;
     int64_t samples_ = 0, warmup_ = 0, burst_ = 0;
     size_t window_ = 1;
     Clock::duration timeout_{};

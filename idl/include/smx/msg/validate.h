@@ -25,6 +25,10 @@ Problem validate(const Header& h);
 Problem validate(const Payload& m);
 Problem validate(const PointCloud& m);
 Problem validate(const LabeledPointCloud& m);
+// The rules of the two above on a cloud's data wherever it is (a view of the zero-copy path,
+// smx/ports.h): w × h points, `xyzCount` and `rgbCount` values; `labelsCount` null for a PointCloud.
+Problem validateCloud(const Header& header, uint32_t w, uint32_t h, const float* xyz, size_t xyzCount,
+                      size_t rgbCount, const size_t* labelsCount);
 Problem validate(const ObjectHypotheses& m);
 Problem validate(const VerifiedObject& m);
 Problem validate(const SegmentGraph& m);
