@@ -15,6 +15,12 @@ steps:
   - wait: {component: check, where: {metrics.compared: {ge: 30}, metrics.views_zero_copy: {ge: 30}, ports.view.zero_copy: {ge: 30}}, timeout: 30}
   - wait: {component: relay, where: {metrics.loans_zero_copy: {ge: 30}, ports.in.zero_copy: {ge: 30}, ports.out.zero_copy: {ge: 30}}, timeout: 5}
   - wait: {component: check, where: {metrics.mismatches: 0, ports.view.invalid: 0, ports.copy.invalid: 0, ports.view.drops: {le: 30}}, timeout: 5}
+  # Loans let go unpublished go back to the writer: with 5 dropped before each relayed cloud (more
+  # than its 3 samples), the relayed ones still come from shared memory.
+  - set: {component: relay, properties: {discard: 5}}
+  - wait: {component: relay, where: {metrics.loans_zero_copy: {ge: 90}}, timeout: 10}
+  - wait: {component: check, where: {metrics.compared: {ge: 90}, metrics.mismatches: 0, metrics.views_zero_copy: {ge: 90}}, timeout: 10}
+  - set: {component: relay, properties: {discard: 0}}
   # 0.3 s a cloud, 9 frames: the writer reuses the sample the callback still reads.
   - set: {component: check, properties: {work_s: 0.3}}
   - wait: {component: check, where: {"ports.view.invalid_kinds.overwritten while read": {ge: 3}}, timeout: 20}

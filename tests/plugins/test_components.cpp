@@ -183,12 +183,18 @@ class LoanRelay : public Component
         m.description("Republishes each PointCloud from a loan of its output (for tests of Output::loan)");
         m.input<msg::PointCloud>("in").description("clouds");
         m.output<msg::PointCloud>("out").description("the same clouds");
+        m.property("discard", 0).range(0, 100).dynamic().description(
+            "loans taken and let go unpublished before each relayed cloud (each goes back to the writer)");
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::PointCloud>("out"));
         input<msg::PointCloud>("in").onView([this](const CloudView& v) {
+            for (int64_t i = property<int64_t>("discard"); i > 0; --i) {
+                CloudLoan dropped = out_->loan(v.width, v.height);
+                dropped.xyz()[0] = 0;  // touched, then discarded when it goes out of scope
+            }
             CloudLoan loan = out_->loan(v.width, v.height);
             std::memcpy(loan.xyz(), v.xyz, 3 * v.points() * sizeof(float));
             std::memcpy(loan.rgb(), v.rgb, 3 * v.points());
