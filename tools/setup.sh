@@ -10,7 +10,7 @@ packages=(
   fastddsgen libfastrtps-dev libfastcdr-dev
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev catch2
   libeigen3-dev libpcl-dev libopencv-dev libbullet-dev nlohmann-json3-dev zlib1g-dev
-  openssl util-linux iproute2 fastdds-tools
+  openssl util-linux iproute2 fastdds-tools libcpp-httplib-dev
 )
 # Node.js and npm, for the test that reads an `smx record` file with the MCAP project's own reader.
 command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)

@@ -2,6 +2,7 @@
 // (the ComponentStatus every host publishes on smx/monitor/status, TRANSIENT_LOCAL, at 1 Hz and
 // on every change).
 #include "common.h"
+#include "status_json.h"
 #include "topic_reader.h"
 
 #include <smx/dds.h>
@@ -34,11 +35,6 @@ struct MonitorOptions
     double stale = 3.5;  // a status older than this: the host stopped publishing
 };
 
-double ageSeconds(const msg::ComponentStatus& s)
-{
-    return double(msg::nowNs() - s.header().stamp_ns()) * 1e-9;
-}
-
 // A component whose host stopped publishing (a link down, a machine gone) shows disconnected, with
 // what it last said; one that exited says so itself.
 std::string stateOf(const msg::ComponentStatus& s, const MonitorOptions& o)
@@ -50,58 +46,6 @@ std::string stateOf(const msg::ComponentStatus& s, const MonitorOptions& o)
 std::string megabytes(uint64_t bytes)
 {
     return fmt::format("{:.1f} MB", double(bytes) / 1e6);
-}
-
-// Scenario, process, host, pid, component: the order of the tree.
-using Key = std::tuple<std::string, std::string, std::string, int32_t, std::string>;
-
-std::map<Key, const msg::ComponentStatus*> ordered(const StatusWatcher::Statuses& all)
-{
-    std::map<Key, const msg::ComponentStatus*> out;
-    for (const auto& [name, s] : all) out[{s.scenario(), s.process(), s.hostname(), s.pid(), name}] = &s;
-    return out;
-}
-
-nlohmann::json toJson(const msg::ComponentStatus& s, const MonitorOptions& o)
-{
-    nlohmann::json j;
-    j["name"] = s.component_name();
-    j["type"] = s.component_type();
-    j["scenario"] = s.scenario();
-    j["process"] = s.process();
-    j["hostname"] = s.hostname();
-    j["pid"] = s.pid();
-    j["state"] = s.state();
-    j["stale"] = ageSeconds(s) > o.stale;
-    j["shown_state"] = ageSeconds(s) > o.stale && s.state() != "exited" ? "disconnected" : s.state();
-    j["age_s"] = ageSeconds(s);
-    j["build_id"] = s.build_id();
-    j["previous_build_id"] = s.previous_build_id();
-    j["swaps"] = s.swaps();
-    j["last_error"] = s.last_error();
-    j["cpu_percent"] = s.cpu_percent();
-    j["rss_bytes"] = s.rss_bytes();
-    j["properties"] = nlohmann::json::object();
-    for (const auto& kv : s.properties()) j["properties"][kv.key()] = kv.value();
-    j["metrics"] = nlohmann::json::object();
-    for (const auto& kv : s.metrics()) j["metrics"][kv.key()] = kv.value();
-    j["ports"] = nlohmann::json::array();
-    for (const auto& p : s.ports()) {
-        j["ports"].push_back({{"name", p.name()},
-                              {"topic", p.topic()},
-                              {"type", p.type_name()},
-                              {"direction", p.is_input() ? "in" : "out"},
-                              {"required", p.required()},
-                              {"matched", p.matched()},
-                              {"count", p.count()},
-                              {"rate_hz", p.rate_hz()},
-                              {"latency_ms", p.latency_ms()},
-                              {"drops", p.drops()},
-                              {"invalid", p.invalid()},
-                              {"zero_copy_matched", p.zero_copy_matched()},
-                              {"zero_copy", p.zero_copy()}});
-    }
-    return j;
 }
 
 std::string shortType(const std::string& t)
@@ -219,7 +163,7 @@ int monitor(const MonitorOptions& o)
             nlohmann::json j;
             j["domain"] = domain;
             j["components"] = nlohmann::json::array();
-            for (const auto& [key, s] : ordered(all)) j["components"].push_back(toJson(*s, o));
+            for (const auto& [key, s] : ordered(all)) j["components"].push_back(statusJson(*s, o.stale));
             std::cout << j.dump(2) << std::endl;
         } else {
             std::cout << (::isatty(1) ? tree(all, o, domain) : lines(all, o)) << std::flush;
@@ -231,7 +175,7 @@ int monitor(const MonitorOptions& o)
         const auto all = watcher.latest();
         if (o.json) {
             nlohmann::json j = nlohmann::json::array();
-            for (const auto& [key, s] : ordered(all)) j.push_back(toJson(*s, o));
+            for (const auto& [key, s] : ordered(all)) j.push_back(statusJson(*s, o.stale));
             std::cout << j.dump() << std::endl;
         } else if (tty) {
             std::cout << "\033[H\033[2J" << tree(all, o, domain) << std::flush;

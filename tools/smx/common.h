@@ -36,6 +36,7 @@ std::optional<Scenario> loadScenarioOrReport(const std::string& file, const std:
 std::vector<std::string> librariesOf(const Scenario& s);
 
 void addRun(CLI::App& app, int& status);
+void addDashboard(CLI::App& app, int& status);
 void addHost(CLI::App& app, int& status);
 void addValidate(CLI::App& app, int& status);
 void addComponent(CLI::App& app, int& status);

@@ -19,6 +19,7 @@ int main(int argc, char** argv)
     smx::cli::addTopic(app, status);
     smx::cli::addEval(app, status);
     smx::cli::addMonitor(app, status);
+    smx::cli::addDashboard(app, status);
     smx::cli::addView(app, status);
     smx::cli::addRecord(app, status);
     smx::cli::addReplay(app, status);

@@ -1,0 +1,244 @@
+// `smx dashboard` (issue 11) over HTTP: the status of a running scenario, live events at its rate,
+// and control guarded by --allow-control and the token.
+#include "process.h"
+
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <catch2/catch.hpp>
+
+#include <arpa/inet.h>
+#include <csignal>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+#include <regex>
+#include <set>
+#include <thread>
+
+using namespace std::chrono_literals;
+using smx::testing::Child;
+using json = nlohmann::json;
+
+namespace {
+
+// The port and (with --allow-control) token the dashboard printed at start-up.
+struct Started
+{
+    int port = 0;
+    std::string token;
+};
+
+Started startedOn(const Child& dashboard, bool withToken)
+{
+    Started s;
+    REQUIRE(smx::testing::logShows(dashboard, "http://", 20s));
+    if (withToken) REQUIRE(smx::testing::logShows(dashboard, "control token ", 5s));
+    const std::string log = dashboard.log();
+    std::smatch m;
+    REQUIRE(std::regex_search(log, m, std::regex(R"(http://[^:]+:(\d+)/)")));
+    s.port = std::stoi(m[1]);
+    if (withToken && std::regex_search(log, m, std::regex(R"(control token ([0-9a-f]{32}))"))) s.token = m[1];
+    return s;
+}
+
+// GET /api/status until `pred` holds on it (or 20 s).
+json statusWhen(httplib::Client& c, const std::function<bool(const json&)>& pred)
+{
+    json j;
+    for (int i = 0; i < 100; ++i) {
+        if (auto r = c.Get("/api/status"); r && r->status == 200) {
+            j = json::parse(r->body);
+            if (pred(j)) return j;
+        }
+        std::this_thread::sleep_for(200ms);
+    }
+    return j;
+}
+
+bool allConnected(const json& j, size_t n)
+{
+    if (j["components"].size() != n) return false;
+    for (const auto& c : j["components"])
+        if (c["shown_state"] != "connected") return false;
+    return true;
+}
+
+httplib::Result postControl(httplib::Client& c, const std::string& token, const json& body)
+{
+    httplib::Headers h;
+    if (!token.empty()) h.emplace("Authorization", "Bearer " + token);
+    return c.Post("/api/control", h, body.dump(), "application/json");
+}
+
+}  // namespace
+
+TEST_CASE("smx dashboard serves the page, the status of every component and live events, read-only by default")
+{
+    const int domain = smx::testing::testDomain("dashboard");
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
+              "/tmp/smx_it_dashboard_run.log");
+    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--domain", std::to_string(domain)},
+               "/tmp/smx_it_dashboard.log");
+    const Started s = startedOn(dash, false);
+    httplib::Client c("127.0.0.1", s.port);
+    c.set_read_timeout(10, 0);
+
+    const json j = statusWhen(c, [](const json& j) { return allConnected(j, 3); });
+    INFO(j.dump(2) << "\n" << run.log() << "\n" << dash.log());
+    REQUIRE(allConnected(j, 3));
+    CHECK(j["domain"] == domain);
+    CHECK(j["control"] == false);
+    std::set<std::string> names;
+    for (const auto& comp : j["components"]) names.insert(comp["name"].get<std::string>());
+    CHECK(names == std::set<std::string>{"ticker", "relay", "sink"});
+
+    // The page and its script and style, from smx itself.
+    auto page = c.Get("/");
+    REQUIRE(page);
+    CHECK(page->status == 200);
+    CHECK(page->body.find("<title>smx dashboard</title>") != std::string::npos);
+    for (const char* asset : {"/app.js", "/style.css"}) {
+        auto r = c.Get(asset);
+        REQUIRE(r);
+        CHECK(r->status == 200);
+        CHECK(r->body.size() > 500);
+    }
+    CHECK(c.Get("/nothing")->status == 404);
+
+    // Server-sent events: a status at 2 Hz, each a full document.
+    int events = 0;
+    std::string stream;
+    httplib::Client sse("127.0.0.1", s.port);
+    const auto t0 = std::chrono::steady_clock::now();
+    sse.Get("/api/events", [&](const char* data, size_t n) {
+        stream.append(data, n);
+        size_t pos;
+        while ((pos = stream.find("\n\n")) != std::string::npos) {
+            const std::string ev = stream.substr(0, pos);
+            stream.erase(0, pos + 2);
+            if (ev.rfind("event: status\ndata: ", 0) == 0) {
+                const json doc = json::parse(ev.substr(20));
+                std::string names;
+                for (const auto& comp : doc["components"]) names += comp["name"].get<std::string>() + " ";
+                INFO("status event " << events << " after " << std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() << " s: " << names);
+                CHECK(doc["components"].size() == 3);
+                ++events;
+            }
+        }
+        return std::chrono::steady_clock::now() - t0 < 3s;
+    });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    INFO(events << " status events in " << seconds << " s");
+    CHECK(events >= 5);  // 2 Hz over ~3 s
+    CHECK(events <= 8);
+
+    // No control without --allow-control, whatever the token; the refusal is logged.
+    auto r = postControl(c, "0123", {{"target", "relay"}, {"command", "swap"}});
+    REQUIRE(r);
+    CHECK(r->status == 403);
+    CHECK(r->body.find("--allow-control") != std::string::npos);
+    CHECK(smx::testing::logShows(dash, "refused swap relay from 127.0.0.1: control is off", 5s));
+    const json after = statusWhen(c, [](const json&) { return true; });
+    for (const auto& comp : after["components"]) CHECK(comp["swaps"] == 0);
+
+    dash.signal(SIGINT);
+    REQUIRE(dash.wait(10s));
+    run.signal(SIGINT);
+    REQUIRE(run.wait(10s));
+}
+
+TEST_CASE("smx dashboard --allow-control: a swap with a wrong token is refused, with the printed token done")
+{
+    const int domain = smx::testing::testDomain("dashboard control");
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
+              "/tmp/smx_it_dashboard_control_run.log");
+    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--allow-control", "--domain",
+                std::to_string(domain)},
+               "/tmp/smx_it_dashboard_control.log");
+    const Started s = startedOn(dash, true);
+    REQUIRE(s.token.size() == 32);
+    httplib::Client c("127.0.0.1", s.port);
+    c.set_read_timeout(40, 0);
+    REQUIRE(allConnected(statusWhen(c, [](const json& j) { return allConnected(j, 3); }), 3));
+    CHECK(json::parse(c.Get("/api/status")->body)["control"] == true);
+
+    const json swap = {{"target", "relay"}, {"command", "swap"}};
+    auto none = postControl(c, "", swap);
+    REQUIRE(none);
+    CHECK(none->status == 403);
+    CHECK(none->body.find("no token") != std::string::npos);
+    std::string wrong = s.token;
+    wrong[0] = wrong[0] == 'a' ? 'b' : 'a';
+    auto bad = postControl(c, wrong, swap);
+    REQUIRE(bad);
+    CHECK(bad->status == 403);
+    CHECK(bad->body.find("wrong token") != std::string::npos);
+    CHECK(smx::testing::logShows(dash, "refused swap relay from 127.0.0.1: wrong token", 5s));
+    // Not swapped by the refused requests.
+    for (const auto& comp : json::parse(c.Get("/api/status")->body)["components"]) CHECK(comp["swaps"] == 0);
+
+    auto ok = postControl(c, s.token, swap);
+    REQUIRE(ok);
+    INFO(ok->body << "\n" << dash.log());
+    CHECK(ok->status == 200);
+    const json reply = json::parse(ok->body);
+    CHECK(reply["ok"] == true);
+    CHECK(reply["values"].contains("new_build_id"));
+    const json swapped = statusWhen(c, [](const json& j) {
+        for (const auto& comp : j["components"])
+            if (comp["name"] == "relay") return comp["swaps"] == 1 && comp["shown_state"] == "connected";
+        return false;
+    });
+    bool relaySwapped = false;
+    for (const auto& comp : swapped["components"])
+        if (comp["name"] == "relay") relaySwapped = comp["swaps"] == 1;
+    CHECK(relaySwapped);
+    // The action is in the dashboard's log and in the log stream every viewer gets.
+    CHECK(smx::testing::logShows(dash, "swap relay from 127.0.0.1: done", 5s));
+    bool inLogs = false;
+    for (int i = 0; i < 25 && !inLogs; ++i) {
+        for (const auto& l : json::parse(c.Get("/api/logs")->body))
+            inLogs = inLogs || l["message"].get<std::string>().find("swap relay from 127.0.0.1: done") != std::string::npos;
+        if (!inLogs) std::this_thread::sleep_for(200ms);
+    }
+    CHECK(inLogs);
+
+    // A property change the host refuses comes back as refused, with the host's reason.
+    auto refused = postControl(c, s.token, {{"target", "ticker"}, {"command", "set"}, {"args", {{"nope", "1"}}}});
+    REQUIRE(refused);
+    CHECK(refused->status == 409);
+    CHECK(refused->body.find("no property 'nope'") != std::string::npos);
+    // A malformed request names what is wrong.
+    auto malformed = c.Post("/api/control", {{"Authorization", "Bearer " + s.token}}, "{not json", "application/json");
+    REQUIRE(malformed);
+    CHECK(malformed->status == 400);
+    CHECK(malformed->body.find("not JSON") != std::string::npos);
+
+    dash.signal(SIGINT);
+    REQUIRE(dash.wait(10s));
+    run.signal(SIGINT);
+    REQUIRE(run.wait(10s));
+}
+
+TEST_CASE("smx dashboard: a port already taken is named, exit 1")
+{
+    // Another program listening on a port (a plain socket, no SO_REUSEPORT).
+    const int blocker = socket(AF_INET, SOCK_STREAM, 0);
+    REQUIRE(blocker >= 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    REQUIRE(bind(blocker, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+    REQUIRE(listen(blocker, 1) == 0);
+    socklen_t len = sizeof a;
+    REQUIRE(getsockname(blocker, reinterpret_cast<sockaddr*>(&a), &len) == 0);
+    const int port = ntohs(a.sin_port);
+    auto r = smx::testing::runCommand({SMX_BIN, "dashboard", "--port", std::to_string(port), "--bind", "127.0.0.1",
+                                       "--domain", std::to_string(smx::testing::testDomain("dashboard port"))},
+                                      20s);
+    INFO(r.out);
+    CHECK(r.exitCode == 1);
+    CHECK(r.out.find("cannot listen on 127.0.0.1:" + std::to_string(port)) != std::string::npos);
+    close(blocker);
+}

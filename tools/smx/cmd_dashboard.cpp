@@ -1,0 +1,384 @@
+// smx dashboard: a web page of the running system, served from one DDS participant (issue 11).
+// It follows smx/monitor/status and smx/monitor/log like `smx monitor`, and serves
+//   GET  /                 the page (tools/smx/dashboard/*, built into smx: nothing is fetched at run time)
+//   GET  /api/status       every component, as `smx monitor --json`, with the control settings
+//   GET  /api/logs         the latest log records (at most kLogRing)
+//   GET  /api/events       server-sent events: `status` at --rate Hz, `log` for every new record
+//   POST /api/control      {"target", "command": "swap"|"set", "args": {...}} with the token in
+//                          `Authorization: Bearer <token>`; refused unless --allow-control
+// Every control request, carried out or refused, is logged on stdout and on smx/monitor/log.
+#include "common.h"
+#include "control_client.h"
+#include "status_json.h"
+#include "topic_reader.h"
+
+#include "dashboard_assets.h"
+
+#include <smx/dds.h>
+#include <smx/status_watcher.h>
+
+#include <fmt/format.h>
+#include <httplib.h>
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <cstring>
+#include <deque>
+#include <iostream>
+#include <mutex>
+#include <random>
+#include <thread>
+
+namespace smx::cli {
+namespace {
+
+using json = nlohmann::json;
+
+struct DashboardOptions
+{
+    int port = 8080;
+    std::string bind = "0.0.0.0";
+    std::optional<int> domain;
+    bool allowControl = false;
+    double rate = 2.0;       // Hz of the status events
+    int maxViewers = 64;     // concurrent event streams
+    double stale = 3.5;      // s without status: disconnected (as smx monitor)
+    double controlTimeout = 30.0;
+};
+
+constexpr size_t kLogRing = 500;
+
+// 128 bits from the system's random source, as hex.
+std::string newToken()
+{
+    std::random_device rd;
+    std::string t;
+    for (int i = 0; i < 4; ++i) t += fmt::format("{:08x}", rd());
+    return t;
+}
+
+bool sameToken(const std::string& a, const std::string& b)
+{
+    // Constant time in the length of the secret: the page's guess learns nothing from the timing.
+    if (a.size() != b.size()) return false;
+    unsigned char d = 0;
+    for (size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
+    return d == 0;
+}
+
+const char* levelName(int level)
+{
+    static const char* names[] = {"trace", "debug", "info", "warning", "error", "critical"};
+    return level >= 0 && level <= 5 ? names[level] : "info";
+}
+
+class Dashboard
+{
+  public:
+    Dashboard(const DashboardOptions& o, int domain)
+        : o_(o), domain_(domain), participant_(domain), watcher_(participant_),
+          logs_(participant_, dds::kLogTopic, msg::typeOf<msg::LogRecord>(),
+                [this](const void* p) { addLog(*static_cast<const msg::LogRecord*>(p)); }),
+          token_(o.allowControl ? newToken() : "")
+    {
+        logWriter_ = participant_.createWriter(dds::kLogTopic, msg::typeOf<msg::LogRecord>(), dds::kWriterProfile);
+    }
+
+    ~Dashboard() { participant_.deleteWriter(logWriter_); }
+
+    const std::string& token() const { return token_; }
+
+    // Serves until a stop signal; false (after saying why) when the address cannot be bound.
+    bool serve()
+    {
+        httplib::Server svr;
+        // One thread per event stream, plus some for the other requests.
+        const int threads = o_.maxViewers + 8;
+        svr.new_task_queue = [threads] { return new httplib::ThreadPool(threads); };
+        // SO_REUSEADDR only: httplib's default SO_REUSEPORT would let a second dashboard share the port.
+        svr.set_socket_options([](int sock) {
+            int yes = 1;
+            setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
+        });
+        routes(svr);
+        int port = o_.port;
+        if (port == 0) {
+            port = svr.bind_to_any_port(o_.bind);
+            if (port < 0) return bindFailed(svr);
+        } else if (!svr.bind_to_port(o_.bind, port)) {
+            return bindFailed(svr);
+        }
+        std::cout << fmt::format("smx dashboard: domain {}, http://{}:{}/ ({})\n", domain_, o_.bind, port,
+                                 o_.allowControl ? "control allowed with the token below" : "read-only");
+        if (o_.allowControl) std::cout << "smx dashboard: control token " << token_ << "\n";
+        std::cout << std::flush;
+        std::thread ticker([this] { tick(); });
+        std::thread listener([&svr] { svr.listen_after_bind(); });
+        while (!stopSignalWithin(0.5)) {}
+        stopping_ = true;
+        cv_.notify_all();
+        svr.stop();
+        listener.join();
+        ticker.join();
+        std::cout << "smx dashboard: stopped\n";
+        return true;
+    }
+
+  private:
+    bool bindFailed(const httplib::Server&)
+    {
+        std::cerr << fmt::format("smx dashboard: cannot listen on {}:{}: {} (another program on that port? "
+                                 "--port 0 takes a free one)\n",
+                                 o_.bind, o_.port, std::strerror(errno));
+        return false;
+    }
+
+    void routes(httplib::Server& svr)
+    {
+        svr.Get("/", [](const httplib::Request&, httplib::Response& res) {
+            res.set_content(kDashboardIndexHtml, "text/html; charset=utf-8");
+        });
+        svr.Get("/app.js", [](const httplib::Request&, httplib::Response& res) {
+            res.set_content(kDashboardAppJs, "text/javascript; charset=utf-8");
+        });
+        svr.Get("/style.css", [](const httplib::Request&, httplib::Response& res) {
+            res.set_content(kDashboardStyleCss, "text/css; charset=utf-8");
+        });
+        svr.Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
+            res.set_content(statusDocument().dump(), "application/json");
+        });
+        svr.Get("/api/logs", [this](const httplib::Request&, httplib::Response& res) {
+            json a = json::array();
+            std::lock_guard<std::mutex> lock(mutex_);
+            for (const auto& l : logRing_) a.push_back(l);
+            res.set_content(a.dump(), "application/json");
+        });
+        svr.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) { events(res); });
+        svr.Post("/api/control", [this](const httplib::Request& req, httplib::Response& res) { control(req, res); });
+        svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
+            if (res.body.empty())
+                res.set_content(json{{"error", fmt::format("{} {}: {}", req.method, req.path, res.status)}}.dump(),
+                                "application/json");
+        });
+    }
+
+    json statusDocument()
+    {
+        json j;
+        j["domain"] = domain_;
+        j["control"] = o_.allowControl;
+        j["rate_hz"] = o_.rate;
+        j["components"] = json::array();
+        const auto all = watcher_.latest();
+        for (const auto& [key, s] : ordered(all)) j["components"].push_back(statusJson(*s, o_.stale));
+        return j;
+    }
+
+    // The status document made once per period for every viewer.
+    void tick()
+    {
+        const auto period = std::chrono::duration<double>(1.0 / o_.rate);
+        auto next = std::chrono::steady_clock::now();
+        while (!stopping_) {
+            std::string doc = statusDocument().dump();
+            {
+                std::lock_guard<std::mutex> lock(mutex_);
+                statusEvent_ = "event: status\ndata: " + doc + "\n\n";
+                ++statusVersion_;
+            }
+            cv_.notify_all();
+            next += std::chrono::duration_cast<std::chrono::steady_clock::duration>(period);
+            std::unique_lock<std::mutex> lock(mutex_);
+            cv_.wait_until(lock, next, [this] { return stopping_.load(); });
+        }
+    }
+
+    void events(httplib::Response& res)
+    {
+        if (viewers_.fetch_add(1) >= o_.maxViewers) {
+            viewers_.fetch_sub(1);
+            res.status = 503;
+            res.set_content(json{{"error", fmt::format("{} viewers already (--max-viewers)", o_.maxViewers)}}.dump(),
+                            "application/json");
+            return;
+        }
+        res.set_header("Cache-Control", "no-cache");
+        res.set_header("X-Accel-Buffering", "no");
+        auto sentStatus = std::make_shared<uint64_t>(0);
+        std::shared_ptr<uint64_t> sentLog;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            sentLog = std::make_shared<uint64_t>(logSeq_);  // the page fetches /api/logs for the past
+        }
+        res.set_chunked_content_provider(
+            "text/event-stream",
+            [this, sentStatus, sentLog](size_t, httplib::DataSink& sink) {
+                std::string out;
+                if (*sentStatus == 0) {
+                    // A new viewer starts from now, not from the last period's document.
+                    out = "event: status\ndata: " + statusDocument().dump() + "\n\n";
+                    std::lock_guard<std::mutex> lock(mutex_);
+                    *sentStatus = statusVersion_;
+                    return sink.write(out.data(), out.size());
+                }
+                {
+                    std::unique_lock<std::mutex> lock(mutex_);
+                    cv_.wait_for(lock, std::chrono::seconds(1), [&] {
+                        return stopping_ || statusVersion_ != *sentStatus || logSeq_ != *sentLog;
+                    });
+                    if (stopping_) return false;
+                    if (statusVersion_ != *sentStatus) {
+                        out += statusEvent_;
+                        *sentStatus = statusVersion_;
+                    }
+                    // The records this stream has not had yet (all of them still in the ring).
+                    const uint64_t first = logSeq_ - logRing_.size();
+                    for (uint64_t s = std::max(*sentLog, first); s < logSeq_; ++s)
+                        out += "event: log\ndata: " + logRing_[s - first].dump() + "\n\n";
+                    *sentLog = logSeq_;
+                }
+                if (out.empty()) out = ": keep-alive\n\n";
+                return sink.write(out.data(), out.size());
+            },
+            [this](bool) { viewers_.fetch_sub(1); });
+    }
+
+    void addLog(const msg::LogRecord& r)
+    {
+        json l{{"stamp_ns", r.header().stamp_ns()},
+               {"component", r.component_name()},
+               {"process", r.process()},
+               {"level", levelName(r.level())},
+               {"level_value", r.level()},
+               {"message", r.message()}};
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            logRing_.push_back(std::move(l));
+            if (logRing_.size() > kLogRing) logRing_.pop_front();
+            ++logSeq_;
+        }
+        cv_.notify_all();
+    }
+
+    // On stdout and on smx/monitor/log, where every viewer's log panel shows it.
+    void logAction(int level, const std::string& message)
+    {
+        std::cout << "smx dashboard: " << message << std::endl;
+        msg::LogRecord r;
+        r.header().source("smx dashboard");
+        r.header().seq(++logWriterSeq_);
+        r.header().stamp_ns(msg::nowNs());
+        r.component_name("dashboard");
+        r.process("smx dashboard");
+        r.level(level);
+        r.message(message);
+        logWriter_->write(&r);
+    }
+
+    static void reply(httplib::Response& res, int status, const json& body)
+    {
+        res.status = status;
+        res.set_content(body.dump(), "application/json");
+    }
+
+    void control(const httplib::Request& req, httplib::Response& res)
+    {
+        const std::string who = req.remote_addr;
+        json body;
+        try {
+            body = json::parse(req.body);
+        } catch (const std::exception& e) {
+            return reply(res, 400, {{"error", std::string("request body: not JSON: ") + e.what()}});
+        }
+        const std::string target = body.value("target", "");
+        const std::string command = body.value("command", "");
+        std::string args;
+        if (body.contains("args") && body["args"].is_object())
+            for (const auto& [k, v] : body["args"].items()) args += " " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
+        const std::string what = fmt::format("{} {}{} from {}", command.empty() ? "(no command)" : command,
+                                             target.empty() ? "(no target)" : target, args, who);
+        if (!o_.allowControl) {
+            logAction(3, "refused " + what + ": control is off");
+            return reply(res, 403, {{"error", "control is off: start smx dashboard with --allow-control"}});
+        }
+        std::string auth = req.get_header_value("Authorization");
+        const std::string bearer = "Bearer ";
+        const std::string given = auth.rfind(bearer, 0) == 0 ? auth.substr(bearer.size()) : "";
+        if (!sameToken(given, token_)) {
+            logAction(3, "refused " + what + (given.empty() ? ": no token" : ": wrong token"));
+            return reply(res, 403, {{"error", given.empty() ? "no token (Authorization: Bearer <token>)" : "wrong token"}});
+        }
+        if (target.empty() || (command != "swap" && command != "set"))
+            return reply(res, 400, {{"error", "expected {\"target\": component, \"command\": \"swap\" or \"set\", \"args\": {...}}"}});
+        msg::Control c;
+        c.target(target);
+        c.command(command);
+        if (body.contains("args")) {
+            if (!body["args"].is_object()) return reply(res, 400, {{"error", "args: expected an object of strings"}});
+            for (const auto& [k, v] : body["args"].items()) {
+                msg::KeyValue kv;
+                kv.key(k);
+                kv.value(v.is_string() ? v.get<std::string>() : v.dump());
+                c.args().push_back(kv);
+            }
+        }
+        if (command == "set" && c.args().empty()) return reply(res, 400, {{"error", "set: args name no property"}});
+        std::optional<msg::ControlReply> r;
+        {
+            std::lock_guard<std::mutex> lock(controlMutex_);  // one request at a time
+            r = controlRequest(participant_, c, o_.controlTimeout);
+        }
+        if (!r) {
+            logAction(4, what + ": no host running it answered");
+            return reply(res, 504, {{"error", fmt::format("no host running '{}' answered within {:.0f} s", target,
+                                                          o_.controlTimeout)}});
+        }
+        logAction(r->ok() ? 2 : 4, what + (r->ok() ? ": done: " : ": refused by its host: ") + r->message());
+        json values = json::object();
+        for (const auto& kv : r->values()) values[kv.key()] = kv.value();
+        return reply(res, r->ok() ? 200 : 409, {{"ok", r->ok()}, {"message", r->message()}, {"values", values}});
+    }
+
+    DashboardOptions o_;
+    int domain_;
+    // Before the DDS entities, whose listeners use them.
+    std::mutex mutex_;
+    std::condition_variable cv_;
+    std::atomic<bool> stopping_{false};
+    std::string statusEvent_;
+    uint64_t statusVersion_ = 0;
+    std::deque<json> logRing_;
+    uint64_t logSeq_ = 0;  // records received so far
+    std::atomic<int> viewers_{0};
+    std::mutex controlMutex_;
+
+    dds::Participant participant_;
+    StatusWatcher watcher_;
+    AnyReader logs_;
+    std::string token_;
+    dds::fdds::DataWriter* logWriter_ = nullptr;
+    uint64_t logWriterSeq_ = 0;
+};
+
+}  // namespace
+
+void addDashboard(CLI::App& app, int& status)
+{
+    auto* cmd = app.add_subcommand("dashboard", "A web page of the running system: components, rates, logs; control with a token");
+    static DashboardOptions o;
+    cmd->add_option("--port", o.port, "TCP port (0: a free one, printed)")->default_val(8080)->check(CLI::Range(0, 65535));
+    cmd->add_option("--bind", o.bind, "address to listen on (127.0.0.1: this machine only)")->default_val("0.0.0.0");
+    cmd->add_option("--domain", o.domain, "DDS domain id (default: $SMX_DOMAIN, then 0)");
+    cmd->add_flag("--allow-control", o.allowControl,
+                  "let the page swap components and change properties, with the token printed at start-up");
+    cmd->add_option("--rate", o.rate, "status updates per second to each page")->default_val(2.0)->check(CLI::Range(0.2, 20.0));
+    cmd->add_option("--max-viewers", o.maxViewers, "pages open at once")->default_val(64)->check(CLI::Range(1, 1000));
+    cmd->callback([&status] {
+        Dashboard d(o, dds::resolveDomain(o.domain, std::nullopt));
+        status = d.serve() ? kOk : kFailure;
+    });
+}
+
+}  // namespace smx::cli
