@@ -128,3 +128,16 @@ target_link_libraries(smx_bench_segmentation PRIVATE smx_lccp smx_simulator smx_
 target_compile_definitions(smx_bench_segmentation PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_bench_segmentation)
+
+# Dashboard benchmark: `smx dashboard` following the main scenario, N event streams from loopback.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+find_package(nlohmann_json REQUIRED)
+add_executable(smx_bench_dashboard dashboard_bench.cpp)
+target_include_directories(smx_bench_dashboard PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smx_bench_dashboard PRIVATE smx_framework CLI11::CLI11 fmt::fmt PkgConfig::HTTPLIB nlohmann_json::nlohmann_json)
+target_compile_definitions(smx_bench_dashboard PRIVATE
+  SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"
+  SMX_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_dependencies(smx_bench_dashboard smx smx_simulator_plugin)
+smx_warnings(smx_bench_dashboard)
