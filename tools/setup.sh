@@ -12,8 +12,10 @@ packages=(
   libeigen3-dev libpcl-dev libopencv-dev libbullet-dev nlohmann-json3-dev zlib1g-dev
   openssl util-linux iproute2 fastdds-tools libcpp-httplib-dev
 )
-# Node.js and npm, for the test that reads an `smx record` file with the MCAP project's own reader.
+# Node.js and npm, for the test that reads an `smx record` file with the MCAP project's own reader
+# and the one that drives the dashboard in headless Chromium (Debian's chromium, playwright-core).
 command -v node >/dev/null && command -v npm >/dev/null || packages+=(nodejs npm)
+packages+=(chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
@@ -31,6 +33,13 @@ if [ ! -d build/node/node_modules/@mcap/core ]; then
   mkdir -p build/node
   npm install --prefix build/node --no-audit --no-fund --loglevel=error @mcap/core@2.2.2 >> build/node/npm.log 2>&1 \
     || { cat build/node/npm.log; echo "setup: npm install @mcap/core failed"; exit 1; }
+fi
+
+# playwright-core (no browser download: it drives /usr/bin/chromium), into build/node.
+if [ ! -d build/node/node_modules/playwright-core ]; then
+  mkdir -p build/node
+  npm install --prefix build/node --no-audit --no-fund --loglevel=error playwright-core@1.56.1 >> build/node/npm.log 2>&1 \
+    || { cat build/node/npm.log; echo "setup: npm install playwright-core failed"; exit 1; }
 fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" > build.log 2>&1 || { cat build.log; exit 1; }

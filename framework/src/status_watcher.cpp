@@ -43,6 +43,10 @@ void StatusWatcher::on_data_available(dds::fdds::DataReader* reader)
         std::function<void(const msg::ComponentStatus&)> cb;
         {
             std::lock_guard<std::mutex> lock(mutex_);
+            // The newest by stamp: besides a component's host, smx run says "failed" for a host that
+            // died, and a late joiner gets both writers' last samples in no particular order.
+            auto it = latest_.find(s.component_name());
+            if (it != latest_.end() && it->second.header().stamp_ns() > s.header().stamp_ns()) continue;
             latest_[s.component_name()] = s;
             cb = callback_;
         }

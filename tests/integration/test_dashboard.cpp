@@ -9,6 +9,7 @@
 
 #include <arpa/inet.h>
 #include <csignal>
+#include <filesystem>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -241,4 +242,43 @@ TEST_CASE("smx dashboard: a port already taken is named, exit 1")
     CHECK(r.exitCode == 1);
     CHECK(r.out.find("cannot listen on 127.0.0.1:" + std::to_string(port)) != std::string::npos);
     close(blocker);
+}
+
+TEST_CASE("smx dashboard in headless Chromium: components and states, a killed component failed then back, the labels picture changing with the scene")
+{
+    namespace fs = std::filesystem;
+    const std::string modules = SMX_NODE_MODULES;
+    if (!fs::exists("/usr/bin/chromium") || !fs::exists(modules + "/playwright-core")) {
+        WARN("skipped: needs Debian's chromium and playwright-core in " << modules << " (tools/setup.sh installs both)");
+        return;
+    }
+    const int domain = smx::testing::testDomain("dashboard browser");
+    const std::string dir = "/tmp/smx_it_dashboard_browser";
+    fs::remove_all(dir);
+    fs::create_directories(dir + "/screenshots");
+    // The main scenario without its verifier, which the browser script starts to push; the scene is
+    // republished at 1 Hz without noise, so that a still scene gives the same labels each time.
+    const std::string scenario = SMX_SOURCE_SCENARIOS "/lccp_push_verification.yaml";
+    Child run({SMX_BIN, "run", scenario, "--processes", "simulator,segmenter,evaluator", "--domain", std::to_string(domain),
+               "--set", "simulator.scene=" SMX_SOURCE_DIR "/config/scenes/two_boxes.yaml", "--set", "simulator.rate_hz=1",
+               "--set", "simulator.noise=false", "--set",
+               "evaluator.output_dir=" + dir + "/eval"},
+              dir + "/run.log");
+    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--domain", std::to_string(domain)},
+               dir + "/dashboard.log");
+    const Started s = startedOn(dash, false);
+    const std::string url = "http://127.0.0.1:" + std::to_string(s.port) + "/";
+    auto r = smx::testing::runCommand({"/usr/bin/env", "NODE_PATH=" + modules, "node",
+                                       SMX_SOURCE_DIR "/tests/integration/dashboard_browser.js", url, SMX_BIN, scenario,
+                                       std::to_string(domain), dir + "/screenshots", dir + "/eval"},
+                                      180s);
+    INFO(r.out << "\n--- smx run:\n" << run.log() << "\n--- dashboard:\n" << dash.log());
+    CHECK(r.exitCode == 0);
+    CHECK(r.out.find("segmenter failed: error: host 'segmenter'") != std::string::npos);
+    for (const char* shot : {"1_connected.png", "2_failed.png", "3_restarted.png", "4_labels_before.png", "5_labels_after_push.png"})
+        CHECK((fs::exists(dir + "/screenshots/" + shot) && fs::file_size(dir + "/screenshots/" + shot) > 10000));
+    dash.signal(SIGINT);
+    CHECK(dash.wait(10s));
+    run.signal(SIGINT);
+    CHECK(run.wait(15s));
 }

@@ -4,6 +4,9 @@
 //   GET  /api/status       every component, as `smx monitor --json`, with the control settings
 //   GET  /api/logs         the latest log records (at most kLogRing)
 //   GET  /api/events       server-sent events: `status` at --rate Hz, `log` for every new record
+//   GET  /api/picture?topic=T[&what=auto|colour|labels|depth]
+//                          the newest message of a PointCloud, LabeledPointCloud or Image topic as a
+//                          PNG, drawn by `smx view --follow 1` (one per topic while it is asked for)
 //   POST /api/control      {"target", "command": "swap"|"set", "args": {...}} with the token in
 //                          `Authorization: Bearer <token>`; refused unless --allow-control
 // Every control request, carried out or refused, is logged on stdout and on smx/monitor/log.
@@ -28,8 +31,19 @@
 #include <deque>
 #include <iostream>
 #include <mutex>
+#include <filesystem>
+#include <fstream>
+#include <map>
 #include <random>
 #include <thread>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+extern char** environ;
 
 namespace smx::cli {
 namespace {
@@ -74,6 +88,143 @@ const char* levelName(int level)
     return level >= 0 && level <= 5 ? names[level] : "info";
 }
 
+// `smx view --follow 1` per (topic, what), started when a page asks for its picture and stopped
+// when no page has asked for kIdle: the same drawing code as `smx view`, OpenCV out of smx.
+class Pictures
+{
+  public:
+    static constexpr std::chrono::seconds kIdle{30};
+
+    Pictures(int domain, std::string dir) : domain_(domain), dir_(std::move(dir))
+    {
+        std::filesystem::create_directories(dir_);
+    }
+    ~Pictures()
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (auto& [key, f] : followers_) stop(f);
+        std::error_code ec;
+        std::filesystem::remove_all(dir_, ec);
+    }
+
+    struct Picture
+    {
+        int status = 200;     // 200 png, 202 not drawn yet, 4xx/5xx error
+        std::string body;     // the PNG, or the reason
+    };
+
+    Picture get(const std::string& topic, const std::string& what)
+    {
+        if (topic.empty() || topic.find_first_of(" \t\n") != std::string::npos)
+            return {400, "topic: expected a topic name, e.g. ?topic=/perception/lccp/labels"};
+        if (what != "auto" && what != "colour" && what != "labels" && what != "depth")
+            return {400, "what: expected auto, colour, labels or depth, not '" + what + "'"};
+        std::lock_guard<std::mutex> lock(mutex_);
+        Follower& f = followers_[topic + "\n" + what];
+        f.lastAsked = std::chrono::steady_clock::now();
+        if (f.pid > 0 && waitpid(f.pid, &f.status, WNOHANG) == f.pid) f.pid = -f.pid;  // it ended
+        if (f.pid < 0) {
+            Picture p{422, "smx view " + topic + ": " + tail(f.log)};
+            followers_.erase(topic + "\n" + what);  // the next request tries again
+            return p;
+        }
+        if (f.pid == 0 && !start(f, topic, what)) return {500, "cannot start smx_view: " + std::string(std::strerror(errno))};
+        std::ifstream png(f.png, std::ios::binary);
+        if (!png) return {202, "no picture of " + topic + " yet"};
+        return {200, std::string((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>())};
+    }
+
+    // Stops the followers no page asked for lately.
+    void reap()
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        const auto now = std::chrono::steady_clock::now();
+        for (auto it = followers_.begin(); it != followers_.end();) {
+            if (now - it->second.lastAsked > kIdle) {
+                stop(it->second);
+                it = followers_.erase(it);
+            } else {
+                ++it;
+            }
+        }
+    }
+
+  private:
+    struct Follower
+    {
+        pid_t pid = 0;  // > 0 running, < 0 ended (status), 0 not started
+        int status = 0;
+        std::string png, log;
+        std::chrono::steady_clock::time_point lastAsked;
+    };
+
+    bool start(Follower& f, const std::string& topic, const std::string& what)
+    {
+        const std::string base = fmt::format("{}/{}", dir_, next_++);
+        f.png = base + ".png";
+        f.log = base + ".log";
+        std::error_code ec;
+        const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+        std::vector<std::string> args{(ec ? std::filesystem::path("smx_view") : self.parent_path() / "smx_view").string(),
+                                      topic, "-o", f.png, "--what", what, "--follow", "1", "--wait", "30",
+                                      "--domain", std::to_string(domain_)};
+        std::vector<char*> argv;
+        for (std::string& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
+        posix_spawn_file_actions_t actions;
+        posix_spawn_file_actions_init(&actions);
+        posix_spawn_file_actions_addopen(&actions, 1, f.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        posix_spawn_file_actions_adddup2(&actions, 1, 2);
+        posix_spawnattr_t attr;
+        posix_spawnattr_init(&attr);
+        sigset_t none;
+        sigemptyset(&none);
+        posix_spawnattr_setsigmask(&attr, &none);  // smx blocks the stop signals for sigwait
+        posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
+        pid_t pid = 0;
+        const int rc = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
+        posix_spawn_file_actions_destroy(&actions);
+        posix_spawnattr_destroy(&attr);
+        if (rc != 0) {
+            errno = rc;
+            return false;
+        }
+        f.pid = pid;
+        return true;
+    }
+
+    static void stop(Follower& f)
+    {
+        if (f.pid <= 0) return;
+        kill(f.pid, SIGTERM);
+        for (int i = 0; i < 40 && waitpid(f.pid, &f.status, WNOHANG) == 0; ++i)
+            std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (waitpid(f.pid, &f.status, WNOHANG) == 0) {
+            kill(f.pid, SIGKILL);
+            waitpid(f.pid, &f.status, 0);
+        }
+        f.pid = 0;
+    }
+
+    static std::string tail(const std::string& file)
+    {
+        std::ifstream in(file);
+        std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+        while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+        const size_t nl = text.rfind('\n');
+        std::string last = nl == std::string::npos ? text : text.substr(nl + 1);
+        const std::string prefix = "smx view: ";
+        if (last.rfind(prefix, 0) == 0) last = last.substr(prefix.size());
+        return last.empty() ? "it ended without a message" : last;
+    }
+
+    int domain_;
+    std::string dir_;
+    std::mutex mutex_;
+    std::map<std::string, Follower> followers_;
+    int next_ = 0;
+};
+
 class Dashboard
 {
   public:
@@ -81,7 +232,8 @@ class Dashboard
         : o_(o), domain_(domain), participant_(domain), watcher_(participant_),
           logs_(participant_, dds::kLogTopic, msg::typeOf<msg::LogRecord>(),
                 [this](const void* p) { addLog(*static_cast<const msg::LogRecord*>(p)); }),
-          token_(o.allowControl ? newToken() : "")
+          token_(o.allowControl ? newToken() : ""),
+          pictures_(domain, (std::filesystem::temp_directory_path() / fmt::format("smx_dashboard_{}", getpid())).string())
     {
         logWriter_ = participant_.createWriter(dds::kLogTopic, msg::typeOf<msg::LogRecord>(), dds::kWriterProfile);
     }
@@ -157,6 +309,16 @@ class Dashboard
         });
         svr.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) { events(res); });
         svr.Post("/api/control", [this](const httplib::Request& req, httplib::Response& res) { control(req, res); });
+        svr.Get("/api/picture", [this](const httplib::Request& req, httplib::Response& res) {
+            const Pictures::Picture p =
+                pictures_.get(req.get_param_value("topic"), req.has_param("what") ? req.get_param_value("what") : "auto");
+            res.status = p.status;
+            res.set_header("Cache-Control", "no-store");
+            if (p.status == 200)
+                res.set_content(p.body, "image/png");
+            else
+                res.set_content(json{{"error", p.body}}.dump(), "application/json");
+        });
         svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
             if (res.body.empty())
                 res.set_content(json{{"error", fmt::format("{} {}: {}", req.method, req.path, res.status)}}.dump(),
@@ -182,6 +344,7 @@ class Dashboard
         const auto period = std::chrono::duration<double>(1.0 / o_.rate);
         auto next = std::chrono::steady_clock::now();
         while (!stopping_) {
+            pictures_.reap();
             std::string doc = statusDocument().dump();
             {
                 std::lock_guard<std::mutex> lock(mutex_);
@@ -360,6 +523,7 @@ class Dashboard
     std::string token_;
     dds::fdds::DataWriter* logWriter_ = nullptr;
     uint64_t logWriterSeq_ = 0;
+    Pictures pictures_;
 };
 
 }  // namespace

@@ -167,6 +167,36 @@ int Supervisor::run()
     dds::Participant participant(domain_);
     StatusWatcher watcher(participant);
     watcher.onStatus([this](const msg::ComponentStatus& st) { printStatus(st); });
+    // A host that dies cannot say so: smx run says "failed" for its components (their last status,
+    // with what happened as the error), which monitors and dashboards show until the restart reports.
+    // Not under DDS Security, where smx run's identity only reads the monitoring topics.
+    dds::fdds::DataWriter* failures = nullptr;
+    if (!participant.secure())
+        failures = participant.createWriter(dds::kStatusTopic, msg::typeOf<msg::ComponentStatus>(), dds::kStatusWriterProfile);
+    uint64_t failureSeq = 0;
+    local_.onFailure([&](const std::string& group, pid_t pid, const std::string& what) {
+        if (!failures) return;
+        for (auto [name, st] : watcher.latest()) {
+            if (st.process() != group || st.pid() != pid || st.state() == "exited") continue;
+            st.header().source("smx run");
+            st.header().seq(++failureSeq);
+            st.header().stamp_ns(msg::nowNs());
+            st.state("failed");
+            st.last_error(what);
+            failures->write(&st);
+        }
+    });
+    struct Forget
+    {
+        HostProcesses& hosts;
+        dds::Participant& participant;
+        dds::fdds::DataWriter* writer;
+        ~Forget()
+        {
+            hosts.onFailure(nullptr);
+            if (writer) participant.deleteWriter(writer);
+        }
+    } forget{local_, participant, failures};
     say(fmt::format("scenario '{}' ({}): {} components in {} processes, domain {}", scenario_.name, options_.file,
                     components_.size(), groups_.size(), domain_));
     for (const std::string& g : groups_) {

@@ -89,10 +89,13 @@ void HostProcesses::poll()
         if (waitpid(h.pid, &status, WNOHANG) != h.pid) continue;
         const bool failed = !(WIFEXITED(status) && WEXITSTATUS(status) == 0);
         const std::string what = fmt::format("host '{}' (pid {}) {}", h.spec.group, h.pid, describeExit(status));
+        const pid_t dead = h.pid;
         h.pid = -1;
         const bool restart = h.spec.restart == RestartPolicy::Always || (h.spec.restart == RestartPolicy::OnFailure && failed);
         if (!restart) {
-            say_(what + fmt::format("; not restarted (restart: {})", toString(h.spec.restart)));
+            const std::string line = what + fmt::format("; not restarted (restart: {})", toString(h.spec.restart));
+            say_(line);
+            if (failed && onFailure_) onFailure_(h.spec.group, dead, line);
             continue;
         }
         // Backoff 0.5 s, 1 s, 2 s ... 8 s; a host that ran 10 s or more starts again from 0.5 s.
@@ -101,7 +104,9 @@ void HostProcesses::poll()
         ++h.restarts;
         h.restartPending = true;
         h.restartAt = Clock::now() + std::chrono::milliseconds(int(delay * 1000));
-        say_(what + fmt::format("; restarting in {:.1f} s (restart {})", delay, h.restarts));
+        const std::string line = what + fmt::format("; restarting in {:.1f} s (restart {})", delay, h.restarts);
+        say_(line);
+        if (failed && onFailure_) onFailure_(h.spec.group, dead, line);
     }
     for (Host& h : hosts_) {
         if (h.restartPending && Clock::now() >= h.restartAt) spawn(h);

@@ -45,6 +45,9 @@ class HostProcesses
     void stopAll();
     // Reaps exited hosts and restarts those due.
     void poll();
+    // Called (under the lock of poll) for a host that ended with a failure: its group, pid and what
+    // happened ("host 'x' (pid N) killed by signal 9; restarting in 0.5 s (restart 1)").
+    void onFailure(std::function<void(const std::string&, pid_t, const std::string&)> fn) { onFailure_ = std::move(fn); }
     bool anyAlive() const;
     // (group, pid) of every host, pid -1 while one waits for its restart.
     std::vector<std::pair<std::string, pid_t>> list() const;
@@ -63,6 +66,7 @@ class HostProcesses
     void stopOne(Host& h);         // with mutex_ held
 
     std::function<void(const std::string&)> say_;
+    std::function<void(const std::string&, pid_t, const std::string&)> onFailure_;
     mutable std::mutex mutex_;
     std::vector<Host> hosts_;
 };

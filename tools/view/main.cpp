@@ -15,6 +15,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include <cmath>
+#include <cstdio>
 #include <iostream>
 #include <limits>
 
@@ -30,6 +31,7 @@ struct ViewOptions
     std::optional<int> domain;
     double wait = 5.0;
     uint32_t width = 640, height = 480; // unorganized clouds: the image they are projected into
+    double follow = 0;                  // > 0: keep going, the newest message's picture every `follow` s
 };
 
 // A depth map (m, NaN where none) as an 8-bit colour image, near warm, far cold.
@@ -149,9 +151,16 @@ int view(const ViewOptions& o)
     cv::Mat picture;
     std::string error, summary;
     bool done = false;
+    auto lastPicture = std::chrono::steady_clock::time_point{};
     cli::AnyReader reader(participant, o.topic, *type, [&](const void* sample) {
         std::lock_guard<std::mutex> lock(m);
         if (done) return;
+        if (o.follow > 0) {
+            // The newest message once per period, replacing the file whole (written aside, renamed).
+            const auto now = std::chrono::steady_clock::now();
+            if (now - lastPicture < std::chrono::duration<double>(o.follow)) return;
+            lastPicture = now;
+        }
         try {
             if (image) {
                 picture = drawImage(*static_cast<const msg::Image*>(sample));
@@ -167,9 +176,21 @@ int view(const ViewOptions& o)
         } catch (const std::exception& e) {
             error = e.what();
         }
+        if (o.follow > 0 && error.empty()) {
+            const std::string aside = o.out + ".tmp.png";
+            if (cv::imwrite(aside, picture) && std::rename(aside.c_str(), o.out.c_str()) == 0) return;
+            error = "cannot write " + o.out;
+        }
         done = true;
         cv.notify_all();
     });
+    if (o.follow > 0) {
+        // Until stopped (SIGTERM, SIGINT) or a message cannot be drawn.
+        std::unique_lock<std::mutex> lock(m);
+        cv.wait(lock, [&] { return done; });
+        std::cerr << fmt::format("smx view: {}: {}\n", o.topic, error);
+        return kFailure;
+    }
     std::unique_lock<std::mutex> lock(m);
     if (!cv.wait_for(lock, std::chrono::milliseconds(int(o.wait * 1000)), [&] { return done; })) {
         std::cerr << fmt::format("smx view: no message on '{}' within {:.1f} s\n", o.topic, o.wait);
@@ -203,6 +224,9 @@ int main(int argc, char** argv)
     app.add_option("--wait", o.wait, "seconds to wait for a publisher and a message")->default_val(5.0);
     app.add_option("--width", o.width, "unorganized clouds: picture width")->default_val(640)->check(CLI::Range(16, 8192));
     app.add_option("--height", o.height, "unorganized clouds: picture height")->default_val(480)->check(CLI::Range(16, 8192));
+    app.add_option("--follow", o.follow,
+                   "keep following the topic: the newest message's picture into --out every this many seconds, until stopped")
+        ->check(CLI::Range(0.05, 3600.0));
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {

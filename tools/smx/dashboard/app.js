@@ -141,11 +141,60 @@ $("ctl-set").onclick = () => {
 $("log-level").onchange = renderLogs;
 $("log-component").oninput = renderLogs;
 
+// Topics a picture can be drawn of (by `smx view` on the server), from the ports of the statuses.
+const kPictureTypes = ["smx::msg::PointCloud", "smx::msg::LabeledPointCloud", "smx::msg::Image"];
+function renderPictureTopics(doc) {
+  const topics = new Set();
+  for (const c of doc.components)
+    for (const p of c.ports) if (p.direction === "out" && kPictureTypes.includes(p.type)) topics.add(p.topic);
+  const sel = $("pic-topic");
+  const want = [""].concat(Array.from(topics).sort());
+  const have = Array.from(sel.options).map((o) => o.value);
+  if (want.join("\n") === have.join("\n")) return;
+  const keep = sel.value;
+  sel.replaceChildren(...want.map((t) => el("option", { value: t }, t || "(none)")));
+  if (want.includes(keep)) sel.value = keep;
+}
+
+// The chosen topic's newest picture, once a second.
+let picTimer = null;
+async function refreshPicture() {
+  const topic = $("pic-topic").value;
+  const img = $("pic");
+  if (!topic) { img.hidden = true; $("pic-note").textContent = ""; return; }
+  const url = "/api/picture?topic=" + encodeURIComponent(topic) + "&what=" + $("pic-what").value + "&t=" + Date.now();
+  try {
+    const r = await fetch(url, { cache: "no-store" });
+    if (r.status === 200) {
+      const blob = await r.blob();
+      const old = img.src;
+      img.src = URL.createObjectURL(blob);
+      if (old.startsWith("blob:")) URL.revokeObjectURL(old);
+      img.hidden = false;
+      window.smxPictures = (window.smxPictures || 0) + 1;  // for tests
+      $("pic-note").textContent = new Date().toLocaleTimeString();
+    } else {
+      const j = await r.json();
+      $("pic-note").textContent = j.error;
+    }
+  } catch (e) {
+    $("pic-note").textContent = "failed: " + e;
+  }
+}
+function pictureChanged() {
+  if (picTimer) clearInterval(picTimer);
+  refreshPicture();
+  picTimer = setInterval(refreshPicture, 1000);
+}
+$("pic-topic").onchange = pictureChanged;
+$("pic-what").onchange = pictureChanged;
+
 function onStatus(doc) {
   latest = doc;
   renderSummary(doc);
   renderTree(doc);
   renderControl(doc);
+  renderPictureTopics(doc);
   window.smxStatusUpdates = (window.smxStatusUpdates || 0) + 1;  // for tests and benchmarks
 }
 
