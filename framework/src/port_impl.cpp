@@ -328,7 +328,11 @@ void InputPort::deliverValid(Waiting& w, const msg::Header& h)
     stats_.record(h, true);
     if (w.plain) ++zeroCopyCount_;
     if (viewCallback_) {
-        const CloudView view = w.loan ? w.loan->view() : plain_->viewOf(w.sample);
+        CloudView view = w.loan ? w.loan->view() : plain_->viewOf(w.sample);
+        if (w.loan) {
+            view.token_ = w.loan.get();
+            view.check_ = [](const void* loan) { return static_cast<const PlainLoan*>(loan)->valid(); };
+        }
         hooks_.deliver([this, &view] { viewCallback_(view); });
         // Detected after the fact: the callback read a sample that its writer was overwriting.
         if (w.loan && !w.loan->valid() && stats_.recordInvalid(h, "overwritten while read") && hooks_.firstOverwritten)

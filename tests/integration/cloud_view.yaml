@@ -24,7 +24,7 @@ steps:
   # 0.3 s a cloud, 9 frames: the writer reuses the sample the callback still reads.
   - set: {component: check, properties: {work_s: 0.3}}
   - wait: {component: check, where: {"ports.view.invalid_kinds.overwritten while read": {ge: 3}}, timeout: 20}
-  - run: {command: [grep, -c, "overwritten by its writer while the onView callback read it", "${tmp}/zc.log"], stdout: {matches: "^1\\s*$"}}
+  - run: {command: [grep, -c, "\\[check\\] input 'view'.*overwritten by its writer while the onView callback read it", "${tmp}/zc.log"], stdout: {matches: "^1\\s*$"}}
   - set: {component: check, properties: {work_s: 0}}
   - watch: {topic: /relay/points, type: PointCloud, as: relayed, writers: 1, every: {width: 640, height: 480}}
   - expect: {watch: relayed, count: {ge: 10}, within: 10}

@@ -3,7 +3,8 @@
 //   1. every component of the scenario shows, each with its state, all connected;
 //   2. the segmenter's host, SIGKILLed here, turns failed, then connected again after its restart;
 //   3. the picture of the LCCP labels changes when the scene does: the verifier, started here,
-//      pushes an object (before it the picture of consecutive frames is compared too).
+//      pushes an object (before it the picture of consecutive frames is compared too);
+//   4. the evaluator's report (the dashboard's --report) shows its table of pushes.
 // Screenshots go to OUT_DIR. Exit 0 when all hold, else 1 with the reason.
 // Usage: node dashboard_browser.js URL SMX_BIN SCENARIO DOMAIN OUT_DIR EVAL_DIR
 "use strict";
@@ -108,10 +109,15 @@ async function nextPicture(page, seconds) {
   const deadline = Date.now() + 60000;
   while (moved < Math.max(0.01, 3 * still) && Date.now() < deadline) moved = differing(first, await nextPicture(page, 10));
   await page.screenshot({ path: path.join(outDir, "5_labels_after_push.png"), fullPage: true });
-  verifier.kill("SIGINT");
   console.log(`labels picture: ${(100 * still).toFixed(2)} % of pixels differ between two frames before the push, ` +
               `${(100 * moved).toFixed(2)} % after it`);
   if (moved < Math.max(0.01, 3 * still)) fail("the labels' picture did not change when the verifier pushed");
+
+  // 4. The evaluator's report (--report): its push table once the verifier's object came.
+  await waitFor(page, "the report's table of pushes", async () => (await page.$('[data-table="pushes"] tbody tr')) !== null, 40);
+  await page.screenshot({ path: path.join(outDir, "6_report.png"), fullPage: true });
+  console.log("report shows " + (await page.$$('[data-table="pushes"] tbody tr')).length + " push rows");
+  verifier.kill("SIGINT");
   await browser.close();
   console.log("dashboard_browser: ok, screenshots in " + outDir);
 })().catch((e) => fail(e.stack || String(e)));

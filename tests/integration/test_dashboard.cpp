@@ -10,6 +10,7 @@
 #include <arpa/inet.h>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -264,7 +265,9 @@ TEST_CASE("smx dashboard in headless Chromium: components and states, a killed c
                "--set", "simulator.noise=false", "--set",
                "evaluator.output_dir=" + dir + "/eval"},
               dir + "/run.log");
-    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--domain", std::to_string(domain)},
+    fs::create_directories(dir + "/eval");
+    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--report", dir + "/eval", "--domain",
+                std::to_string(domain)},
                dir + "/dashboard.log");
     const Started s = startedOn(dash, false);
     const std::string url = "http://127.0.0.1:" + std::to_string(s.port) + "/";
@@ -275,10 +278,108 @@ TEST_CASE("smx dashboard in headless Chromium: components and states, a killed c
     INFO(r.out << "\n--- smx run:\n" << run.log() << "\n--- dashboard:\n" << dash.log());
     CHECK(r.exitCode == 0);
     CHECK(r.out.find("segmenter failed: error: host 'segmenter'") != std::string::npos);
-    for (const char* shot : {"1_connected.png", "2_failed.png", "3_restarted.png", "4_labels_before.png", "5_labels_after_push.png"})
+    for (const char* shot : {"1_connected.png", "2_failed.png", "3_restarted.png", "4_labels_before.png", "5_labels_after_push.png",
+                             "6_report.png"})
         CHECK((fs::exists(dir + "/screenshots/" + shot) && fs::file_size(dir + "/screenshots/" + shot) > 10000));
     dash.signal(SIGINT);
     CHECK(dash.wait(10s));
     run.signal(SIGINT);
     CHECK(run.wait(15s));
+}
+
+TEST_CASE("smx dashboard follows SEC learning: each model's event chain and tau over the samples")
+{
+    const int domain = smx::testing::testDomain("dashboard sec");
+    // The dashboard first: it shows what is published from its start on.
+    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--domain", std::to_string(domain)},
+               "/tmp/smx_it_dashboard_sec.log");
+    const Started s = startedOn(dash, false);
+    std::this_thread::sleep_for(1s);
+    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/sec_learning.yaml", "--domain", std::to_string(domain)},
+              "/tmp/smx_it_dashboard_sec_run.log");
+    httplib::Client c("127.0.0.1", s.port);
+    json sec;
+    for (int i = 0; i < 450; ++i) {
+        sec = json::parse(c.Get("/api/sec")->body);
+        if (sec["labels"].contains("/sec/labels") && sec["labels"]["/sec/labels"].size() >= 24 &&
+            sec["labels"].contains("/sec/classes") && sec["labels"]["/sec/classes"].size() >= 24 &&
+            sec["matrices"].contains("/sec/models"))
+            break;
+        std::this_thread::sleep_for(200ms);
+    }
+    INFO(sec.dump().substr(0, 3000) << "\n" << run.log());
+    REQUIRE(sec["labels"].contains("/sec/labels"));
+    const json& samples = sec["labels"]["/sec/labels"];
+    CHECK(samples.size() >= 24);
+    std::set<uint64_t> recordings;
+    for (const auto& l : samples) {
+        CHECK(l["tau"].get<double>() >= 0);
+        CHECK(l["tau"].get<double>() <= 100);
+        CHECK(l["models"].get<int>() >= 1);
+        recordings.insert(l["recording"].get<uint64_t>());
+    }
+    CHECK(recordings.size() == samples.size());  // one sample per recording, none twice
+    REQUIRE(sec["matrices"].contains("/sec/models"));
+    const json& models = sec["matrices"]["/sec/models"];
+    REQUIRE(!models.empty());
+    // The last sample's model count is the number of models whose chains are shown.
+    CHECK(models.size() == samples.back()["models"].get<size_t>());
+    for (const auto& m : models) {
+        CHECK(m["label"].get<uint64_t>() > 0);
+        CHECK(m["samples"].get<int>() >= 1);
+        REQUIRE(m["relations"].size() == m["rows"].get<size_t>());
+        for (const auto& row : m["relations"]) {
+            const std::string r = row.get<std::string>();
+            CHECK(r.size() == m["cols"].get<size_t>());
+            CHECK(r.find_first_not_of("ANT") == std::string::npos);
+        }
+    }
+    dash.signal(SIGINT);
+    CHECK(dash.wait(10s));
+    run.signal(SIGINT);
+    CHECK(run.wait(15s));
+}
+
+TEST_CASE("smx dashboard --report DIR serves the report and its pictures, nothing else of the file system")
+{
+    namespace fs = std::filesystem;
+    const std::string dir = "/tmp/smx_it_dashboard_report";
+    fs::remove_all(dir);
+    fs::create_directories(dir);
+    std::ofstream(dir + "/secret.txt") << "not served";
+    const int domain = smx::testing::testDomain("dashboard report");
+    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--report", dir, "--domain",
+                std::to_string(domain)},
+               "/tmp/smx_it_dashboard_report.log");
+    const Started s = startedOn(dash, false);
+    httplib::Client c("127.0.0.1", s.port);
+    auto none = c.Get("/api/report");
+    CHECK(none->status == 404);
+    CHECK(none->body.find("no report yet") != std::string::npos);
+    std::ofstream(dir + "/report.json") << R"({"pushes": [{"pushes": 1, "coverage": 0.9)";  // half written
+    auto half = c.Get("/api/report");
+    CHECK(half->status == 503);
+    CHECK(half->body.find("not readable JSON yet") != std::string::npos);
+    std::ofstream(dir + "/report.json") << R"({"pushes": [{"pushes": 1, "coverage": 0.9}], "segmentation": {"wov": 0.88}})";
+    std::ofstream(dir + "/segments.png", std::ios::binary) << "\x89PNG fake";
+    auto r = c.Get("/api/report");
+    REQUIRE(r->status == 200);
+    const json j = json::parse(r->body);
+    CHECK(j["report"]["segmentation"]["wov"] == 0.88);
+    CHECK(j["pictures"] == json::array({"segments.png"}));
+    auto pic = c.Get("/api/report/picture?name=segments.png");
+    CHECK(pic->status == 200);
+    CHECK(pic->body == "\x89PNG fake");
+    for (const char* bad : {"../report.json", "secret.txt", "/etc/passwd", ".png", "missing.png"}) {
+        auto b = c.Get(std::string("/api/report/picture?name=") + httplib::detail::encode_query_param(bad));
+        INFO(bad << ": " << b->status << " " << b->body);
+        CHECK((b->status == 400 || b->status == 404));
+        CHECK(b->body.find("not served") == std::string::npos);
+    }
+    // A directory that does not exist is named at start-up.
+    auto missing = smx::testing::runCommand({SMX_BIN, "dashboard", "--port", "0", "--report", dir + "/nope"}, 20s);
+    CHECK(missing.exitCode == 2);
+    CHECK(missing.out.find("--report") != std::string::npos);
+    dash.signal(SIGINT);
+    CHECK(dash.wait(10s));
 }

@@ -130,7 +130,7 @@ class CloudViewCheck : public Component
             const uint64_t sum = checksum(v.width, v.height, v.xyz, v.rgb);
             viewsZeroCopy_ += v.zeroCopy;
             ++views_;
-            compare(v.header->stamp_ns(), sum, viewSums_, copySums_);
+            if (v.intact()) compare(v.header->stamp_ns(), sum, viewSums_, copySums_);  // else a torn read: not compared
             std::this_thread::sleep_for(std::chrono::duration<double>(property<double>("work_s")));
             setMetric("views", std::to_string(views_));
             setMetric("views_zero_copy", std::to_string(viewsZeroCopy_));
@@ -200,6 +200,11 @@ class LoanRelay : public Component
             std::memcpy(loan.rgb(), v.rgb, 3 * v.points());
             loan.frameId = v.header->frame_id();
             loan.stampNs = v.header->stamp_ns();
+            if (!v.intact()) {
+                // Overwritten while copied (a first callback slow with page faults): not relayed torn.
+                setMetric("torn", std::to_string(++torn_));
+                return;
+            }
             loansZeroCopy_ += loan.zeroCopy();
             if (!out_->publish(loan)) throw std::runtime_error("publish of a loan failed");
             setMetric("relayed", std::to_string(++relayed_));
@@ -209,7 +214,7 @@ class LoanRelay : public Component
 
   private:
     std::optional<Output<msg::PointCloud>> out_;
-    uint64_t relayed_ = 0, loansZeroCopy_ = 0;
+    uint64_t relayed_ = 0, loansZeroCopy_ = 0, torn_ = 0;
 };
 
 }  // namespace smx::testing

@@ -7,6 +7,12 @@
 //   GET  /api/picture?topic=T[&what=auto|colour|labels|depth]
 //                          the newest message of a PointCloud, LabeledPointCloud or Image topic as a
 //                          PNG, drawn by `smx view --follow 1` (one per topic while it is asked for)
+//   GET  /api/sec          what SEC learning published since the dashboard started: the latest event
+//                          chain of each model (SecMatrix topics), and per SecLabel topic the samples
+//                          with their tau, similarity and model count
+//   GET  /api/report       with --report DIR: DIR/report.json (an evaluator's output_dir, on this
+//                          machine or a shared file system) and the names of its pictures, which
+//   GET  /api/report/picture?name=N.png serves
 //   POST /api/control      {"target", "command": "swap"|"set", "args": {...}} with the token in
 //                          `Authorization: Bearer <token>`; refused unless --allow-control
 // Every control request, carried out or refused, is logged on stdout and on smx/monitor/log.
@@ -60,6 +66,7 @@ struct DashboardOptions
     int maxViewers = 64;     // concurrent event streams
     double stale = 3.5;      // s without status: disconnected (as smx monitor)
     double controlTimeout = 30.0;
+    std::string report;      // an evaluator's output_dir: report.json and its pictures
 };
 
 constexpr size_t kLogRing = 500;
@@ -225,11 +232,93 @@ class Pictures
     int next_ = 0;
 };
 
+// SEC topics (SecMatrix, SecLabel) found by discovery, followed from then on.
+class SecStore
+{
+  public:
+    static constexpr size_t kMaxMatrices = 32;  // per topic, the latest by label (or recording)
+    static constexpr size_t kMaxSamples = 2000; // per label topic
+
+    // Subscribes to the SEC topics `discovery` knows that are not followed yet.
+    void follow(dds::Participant& p, const Discovery& discovery)
+    {
+        for (const auto& [topic, info] : discovery.topics()) {
+            if (info.writers.empty() || readers_.count(topic)) continue;
+            if (info.types.count(msg::typeOf<msg::SecMatrix>().name)) {
+                readers_[topic] = std::make_unique<AnyReader>(p, topic, msg::typeOf<msg::SecMatrix>(), [this, topic](const void* m) {
+                    addMatrix(topic, *static_cast<const msg::SecMatrix*>(m));
+                });
+            } else if (info.types.count(msg::typeOf<msg::SecLabel>().name)) {
+                readers_[topic] = std::make_unique<AnyReader>(p, topic, msg::typeOf<msg::SecLabel>(), [this, topic](const void* m) {
+                    addLabel(topic, *static_cast<const msg::SecLabel*>(m));
+                });
+            }
+        }
+    }
+
+    json document()
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        json j{{"matrices", json::object()}, {"labels", json::object()}};
+        for (const auto& [topic, byKey] : matrices_) {
+            json a = json::array();
+            for (const auto& [key, m] : byKey) a.push_back(m.second);
+            j["matrices"][topic] = a;
+        }
+        for (const auto& [topic, samples] : labels_) j["labels"][topic] = json(samples);
+        return j;
+    }
+
+  private:
+    void addMatrix(const std::string& topic, const msg::SecMatrix& m)
+    {
+        json rows = json::array();
+        for (uint32_t r = 0; r < m.rows(); ++r) {
+            std::string row;
+            for (uint32_t c = 0; c < m.cols() && size_t(r) * m.cols() + c < m.relations().size(); ++c)
+                row += char(m.relations()[size_t(r) * m.cols() + c]);
+            rows.push_back(row);
+        }
+        json j{{"label", m.label()}, {"samples", m.samples()}, {"recording", m.recording()}, {"rows", m.rows()},
+               {"cols", m.cols()}, {"segment_a", m.segment_a()}, {"segment_b", m.segment_b()},
+               {"key_frames", m.key_frames()}, {"relations", rows}, {"denoised", m.denoised()},
+               {"stamp_ns", m.header().stamp_ns()}};
+        // A model's chain replaces its previous one; chains of samples (label 0) by recording.
+        const uint64_t key = m.label() ? m.label() : (uint64_t(1) << 63) | m.recording();
+        std::lock_guard<std::mutex> lock(mutex_);
+        auto& byKey = matrices_[topic];
+        byKey[key] = {++order_, j};
+        while (byKey.size() > kMaxMatrices) {
+            auto oldest = byKey.begin();
+            for (auto it = byKey.begin(); it != byKey.end(); ++it)
+                if (it->second.first < oldest->second.first) oldest = it;
+            byKey.erase(oldest);
+        }
+    }
+
+    void addLabel(const std::string& topic, const msg::SecLabel& l)
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        auto& samples = labels_[topic];
+        samples.push_back({{"sample", samples.size() + 1}, {"recording", l.recording()}, {"label", l.label()},
+                           {"new_model", l.new_model()}, {"unknown", l.unknown()}, {"similarity", l.similarity()},
+                           {"tau", l.tau()}, {"models", l.models()}});
+        if (samples.size() > kMaxSamples) samples.erase(samples.begin());
+    }
+
+    std::mutex mutex_;
+    uint64_t order_ = 0;
+    std::map<std::string, std::map<uint64_t, std::pair<uint64_t, json>>> matrices_;
+    std::map<std::string, std::vector<json>> labels_;
+    std::map<std::string, std::unique_ptr<AnyReader>> readers_;  // last: its callbacks use the above
+};
+
 class Dashboard
 {
   public:
     Dashboard(const DashboardOptions& o, int domain)
-        : o_(o), domain_(domain), participant_(domain), watcher_(participant_),
+        : o_(o), domain_(domain),
+          participant_(domain, dds::kParticipantProfile, &discovery_, dds::fdds::StatusMask::none()), watcher_(participant_),
           logs_(participant_, dds::kLogTopic, msg::typeOf<msg::LogRecord>(),
                 [this](const void* p) { addLog(*static_cast<const msg::LogRecord*>(p)); }),
           token_(o.allowControl ? newToken() : ""),
@@ -309,6 +398,13 @@ class Dashboard
         });
         svr.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) { events(res); });
         svr.Post("/api/control", [this](const httplib::Request& req, httplib::Response& res) { control(req, res); });
+        svr.Get("/api/report", [this](const httplib::Request&, httplib::Response& res) { report(res); });
+        svr.Get("/api/report/picture", [this](const httplib::Request& req, httplib::Response& res) {
+            reportPicture(req.get_param_value("name"), res);
+        });
+        svr.Get("/api/sec", [this](const httplib::Request&, httplib::Response& res) {
+            res.set_content(sec_.document().dump(), "application/json");
+        });
         svr.Get("/api/picture", [this](const httplib::Request& req, httplib::Response& res) {
             const Pictures::Picture p =
                 pictures_.get(req.get_param_value("topic"), req.has_param("what") ? req.get_param_value("what") : "auto");
@@ -345,6 +441,7 @@ class Dashboard
         auto next = std::chrono::steady_clock::now();
         while (!stopping_) {
             pictures_.reap();
+            sec_.follow(participant_, discovery_);
             std::string doc = statusDocument().dump();
             {
                 std::lock_guard<std::mutex> lock(mutex_);
@@ -440,6 +537,43 @@ class Dashboard
         logWriter_->write(&r);
     }
 
+    void report(httplib::Response& res)
+    {
+        namespace fs = std::filesystem;
+        if (o_.report.empty())
+            return reply(res, 404, {{"error", "no report: start smx dashboard with --report DIR (an evaluator's output_dir)"}});
+        const fs::path file = fs::path(o_.report) / "report.json";
+        std::ifstream in(file);
+        if (!in) return reply(res, 404, {{"error", file.string() + ": no report yet"}});
+        json j{{"dir", o_.report}};
+        try {
+            j["report"] = json::parse(in);
+        } catch (const std::exception& e) {
+            // The evaluator rewrites it after every cloud: a read in the middle of that sees half a file.
+            return reply(res, 503, {{"error", file.string() + ": not readable JSON yet (" + e.what() + ")"}});
+        }
+        std::error_code ec;
+        j["modified_s_ago"] = std::chrono::duration<double>(fs::file_time_type::clock::now() - fs::last_write_time(file, ec)).count();
+        std::vector<std::string> pictures;
+        for (const auto& entry : fs::directory_iterator(o_.report, ec))
+            if (entry.path().extension() == ".png") pictures.push_back(entry.path().filename().string());
+        std::sort(pictures.begin(), pictures.end());
+        j["pictures"] = pictures;
+        reply(res, 200, j);
+    }
+
+    void reportPicture(const std::string& name, httplib::Response& res)
+    {
+        // Only the report directory's own pictures: a plain file name ending in .png.
+        if (o_.report.empty() || name.empty() || name.find('/') != std::string::npos || name[0] == '.' ||
+            name.size() < 5 || name.substr(name.size() - 4) != ".png")
+            return reply(res, 400, {{"error", "name: expected the file name of one of the report's pictures"}});
+        std::ifstream in(std::filesystem::path(o_.report) / name, std::ios::binary);
+        if (!in) return reply(res, 404, {{"error", name + ": not in " + o_.report}});
+        res.set_header("Cache-Control", "no-store");
+        res.set_content(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "image/png");
+    }
+
     static void reply(httplib::Response& res, int status, const json& body)
     {
         res.status = status;
@@ -517,6 +651,7 @@ class Dashboard
     std::atomic<int> viewers_{0};
     std::mutex controlMutex_;
 
+    Discovery discovery_;  // topics, for the SEC ones
     dds::Participant participant_;
     StatusWatcher watcher_;
     AnyReader logs_;
@@ -524,6 +659,7 @@ class Dashboard
     dds::fdds::DataWriter* logWriter_ = nullptr;
     uint64_t logWriterSeq_ = 0;
     Pictures pictures_;
+    SecStore sec_;  // after the participant: its readers go first
 };
 
 }  // namespace
@@ -539,6 +675,9 @@ void addDashboard(CLI::App& app, int& status)
                   "let the page swap components and change properties, with the token printed at start-up");
     cmd->add_option("--rate", o.rate, "status updates per second to each page")->default_val(2.0)->check(CLI::Range(0.2, 20.0));
     cmd->add_option("--max-viewers", o.maxViewers, "pages open at once")->default_val(64)->check(CLI::Range(1, 1000));
+    cmd->add_option("--report", o.report,
+                    "an evaluator's output_dir (on this machine or a shared file system): its report.json and pictures on the page")
+        ->check(CLI::ExistingDirectory);
     cmd->callback([&status] {
         Dashboard d(o, dds::resolveDomain(o.domain, std::nullopt));
         status = d.serve() ? kOk : kFailure;

@@ -30,6 +30,13 @@ struct CloudView
     const uint32_t* labels = nullptr;  // 1 per point; nullptr for a PointCloud
     bool zeroCopy = false;             // points into the writer's shared memory
     size_t points() const { return size_t{width} * height; }
+    // False once the writer has reused the shared sample (always true off the zero-copy path): a
+    // callback that copies the view can ask afterwards whether what it copied is whole.
+    bool intact() const { return !check_ || check_(token_); }
+
+    // For the port that lends the sample.
+    const void* token_ = nullptr;
+    bool (*check_)(const void*) = nullptr;
 };
 
 class PortImpl;

@@ -189,6 +189,134 @@ function pictureChanged() {
 $("pic-topic").onchange = pictureChanged;
 $("pic-what").onchange = pictureChanged;
 
+// SEC learning: tau and similarity over the samples (an SVG plot per SecLabel topic) and each
+// model's chain as a coloured table (A: touching, N: not touching, T: absent), every 2 s.
+const kSvg = "http://www.w3.org/2000/svg";
+function svg(tag, attrs) {
+  const e = document.createElementNS(kSvg, tag);
+  for (const [k, v] of Object.entries(attrs)) e.setAttribute(k, v);
+  return e;
+}
+
+function tauPlot(topic, samples) {
+  const W = 600, H = 180, L = 40, B = 24;
+  const n = samples.length;
+  const x = (i) => L + (W - L - 10) * (n > 1 ? i / (n - 1) : 0.5);
+  const y = (v) => H - B - (H - B - 10) * Math.max(0, Math.min(100, v)) / 100;
+  const plot = svg("svg", { width: W, height: H, class: "tau-plot", "data-topic": topic });
+  plot.append(svg("line", { x1: L, y1: y(0), x2: W - 10, y2: y(0), stroke: "#999" }));
+  plot.append(svg("line", { x1: L, y1: y(0), x2: L, y2: y(100), stroke: "#999" }));
+  for (const v of [0, 50, 100]) {
+    const t = svg("text", { x: 4, y: y(v) + 4, "font-size": 11 });
+    t.textContent = v;
+    plot.append(t);
+  }
+  const tau = samples.map((s, i) => x(i) + "," + y(s.tau)).join(" ");
+  plot.append(svg("polyline", { points: tau, fill: "none", stroke: "#c22", "stroke-width": 2 }));
+  samples.forEach((s, i) => plot.append(svg("circle", { cx: x(i), cy: y(s.similarity), r: 2.5,
+    fill: s.new_model ? "#26c" : "#2a6" })));
+  const cap = svg("text", { x: L + 4, y: H - 6, "font-size": 11 });
+  cap.textContent = n + " samples; red: tau, dots: similarity to the closest model (blue: a new model); " +
+    (n ? samples[n - 1].models + " models" : "");
+  plot.append(cap);
+  return el("div", {}, el("h3", {}, "tau over samples, " + topic), plot);
+}
+
+function chainTable(m) {
+  const rows = m.relations.map((r, i) => el("tr", {},
+    el("th", {}, m.segment_a[i] + "–" + m.segment_b[i]),
+    ...Array.from(r).map((c) => el("td", { class: "rel rel-" + c }, c))));
+  const title = m.label ? "model " + m.label + " (" + m.samples + " samples)" : "recording " + m.recording;
+  return el("div", { class: "chain", "data-label": m.label },
+    el("div", {}, title + ", " + m.rows + " x " + m.cols),
+    el("table", { class: "sec" }, el("tbody", {}, ...rows)));
+}
+
+async function refreshSec() {
+  try {
+    const doc = await (await fetch("/api/sec", { cache: "no-store" })).json();
+    const plots = Object.entries(doc.labels).map(([t, samples]) => tauPlot(t, samples));
+    const models = Object.entries(doc.matrices).map(([t, ms]) =>
+      el("div", {}, el("h3", {}, "event chains, " + t),
+        el("div", { class: "chains" }, ...ms.slice().sort((a, b) => a.label - b.label).map(chainTable))));
+    $("sec").hidden = plots.length + models.length === 0;
+    $("sec-plots").replaceChildren(...plots);
+    $("sec-models").replaceChildren(...models);
+  } catch (e) { /* the next refresh tries again */ }
+}
+setInterval(refreshSec, 2000);
+refreshSec();
+
+// The evaluation report (--report DIR): its values as tables, the push curve as a plot, its pictures.
+function valueTable(obj, top) {
+  const rows = [];
+  for (const [k, v] of Object.entries(obj)) {
+    if (Array.isArray(v) && v.length && typeof v[0] === "object") continue;  // tables of their own
+    if (top && v && typeof v === "object" && !Array.isArray(v)) continue;     // so are objects at the top
+    rows.push(el("tr", {}, el("th", {}, k),
+      el("td", {}, typeof v === "number" ? (Number.isInteger(v) ? v : v.toFixed(3)) :
+        typeof v === "object" ? JSON.stringify(v) : String(v))));
+  }
+  return el("table", { class: "report" }, el("tbody", {}, ...rows));
+}
+
+function arrayTable(name, items) {
+  const keys = Array.from(new Set(items.flatMap((o) => Object.keys(o))));
+  return el("div", {}, el("h3", {}, name),
+    el("table", { class: "report", "data-table": name },
+      el("thead", {}, el("tr", {}, ...keys.map((k) => el("th", {}, k)))),
+      el("tbody", {}, ...items.map((o) => el("tr", {}, ...keys.map((k) => {
+        const v = o[k];
+        return el("td", { class: "num" }, typeof v === "number" ? (Number.isInteger(v) ? v : v.toFixed(3)) : String(v));
+      }))))));
+}
+
+function curvePlot(curve) {
+  const W = 420, H = 180, L = 40, B = 24;
+  const n = curve.length;
+  const x = (i) => L + (W - L - 10) * (n > 1 ? i / (n - 1) : 0.5);
+  const y = (v) => H - B - (H - B - 10) * Math.max(0, Math.min(1, v));
+  const plot = svg("svg", { width: W, height: H, class: "tau-plot", "data-plot": "push_curve" });
+  plot.append(svg("line", { x1: L, y1: y(0), x2: W - 10, y2: y(0), stroke: "#999" }));
+  plot.append(svg("line", { x1: L, y1: y(0), x2: L, y2: y(1), stroke: "#999" }));
+  for (const [key, colour] of [["mean_coverage", "#2a6"], ["mean_false_positive_ratio", "#c22"]]) {
+    plot.append(svg("polyline", { points: curve.map((c, i) => x(i) + "," + y(c[key] || 0)).join(" "),
+      fill: "none", stroke: colour, "stroke-width": 2 }));
+  }
+  const cap = svg("text", { x: L + 4, y: H - 6, "font-size": 11 });
+  cap.textContent = "after push 1.." + n + ": green coverage, red false positives (0..1)";
+  plot.append(cap);
+  return plot;
+}
+
+let reportShown = "";
+async function refreshReport() {
+  try {
+    const r = await fetch("/api/report", { cache: "no-store" });
+    const doc = await r.json();
+    if (r.status === 404 && !doc.error.includes("no report yet")) { $("report").hidden = true; return; }
+    $("report").hidden = false;
+    if (!r.ok) { $("report-note").textContent = doc.error; return; }
+    $("report-note").textContent = doc.dir + "/report.json, written " + doc.modified_s_ago.toFixed(0) + " s ago";
+    const key = JSON.stringify(doc.report) + doc.pictures.join();
+    if (key === reportShown) return;
+    reportShown = key;
+    const rep = doc.report;
+    const tables = [valueTable(rep, true)];
+    for (const [k, v] of Object.entries(rep)) {
+      if (Array.isArray(v) && v.length && typeof v[0] === "object") tables.push(arrayTable(k, v));
+      else if (v && typeof v === "object" && !Array.isArray(v)) tables.push(el("div", {}, el("h3", {}, k), valueTable(v)));
+    }
+    $("report-tables").replaceChildren(...tables);
+    $("report-plots").replaceChildren(...(Array.isArray(rep.push_curve) && rep.push_curve.length ? [curvePlot(rep.push_curve)] : []));
+    $("report-pictures").replaceChildren(...doc.pictures.map((p) => el("figure", {},
+      el("img", { src: "/api/report/picture?name=" + encodeURIComponent(p) + "&t=" + Date.now(), width: 320 }),
+      el("figcaption", {}, p))));
+  } catch (e) { /* the next refresh tries again */ }
+}
+setInterval(refreshReport, 3000);
+refreshReport();
+
 function onStatus(doc) {
   latest = doc;
   renderSummary(doc);
