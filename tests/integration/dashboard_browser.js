@@ -105,6 +105,11 @@ async function nextPicture(page, seconds) {
   await page.screenshot({ path: path.join(outDir, "4_labels_before.png"), fullPage: true });
   const verifier = spawn(smx, ["run", scenario, "--processes", "verifier", "--domain", domain,
                                "--set", "evaluator.output_dir=" + evalDir], { stdio: "ignore" });
+  await waitFor(page, "the verifier connected too (every component of the scenario)", async () => {
+    const s = await states(page);
+    return expected.concat(["verifier"]).every((n) => s[n] === "connected");
+  }, 40);
+  console.log("page shows all four: " + JSON.stringify(await states(page)));
   let moved = 0;
   const deadline = Date.now() + 60000;
   while (moved < Math.max(0.01, 3 * still) && Date.now() < deadline) moved = differing(first, await nextPicture(page, 10));
