@@ -298,14 +298,21 @@ TEST_CASE("smx dashboard follows SEC learning: each model's event chain and tau 
     Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/sec_learning.yaml", "--domain", std::to_string(domain)},
               "/tmp/smx_it_dashboard_sec_run.log");
     httplib::Client c("127.0.0.1", s.port);
+    // The models shown are the set published after the last sample shown: as many as it says.
+    auto consistent = [](const json& sec) {
+        const json& models = sec["matrices"]["/sec/models"];
+        const json& last = sec["labels"]["/sec/labels"].back();
+        if (models.empty() || models[0]["recording"] != last["recording"]) return false;
+        return models.size() == last["models"].get<size_t>();
+    };
     json sec;
     for (int i = 0; i < 450; ++i) {
         sec = json::parse(c.Get("/api/sec")->body);
         if (sec["labels"].contains("/sec/labels") && sec["labels"]["/sec/labels"].size() >= 24 &&
             sec["labels"].contains("/sec/classes") && sec["labels"]["/sec/classes"].size() >= 24 &&
-            sec["matrices"].contains("/sec/models"))
+            sec["matrices"].contains("/sec/models") && consistent(sec))
             break;
-        std::this_thread::sleep_for(200ms);
+        std::this_thread::sleep_for(100ms);
     }
     INFO(sec.dump().substr(0, 3000) << "\n" << run.log());
     REQUIRE(sec["labels"].contains("/sec/labels"));
@@ -322,8 +329,8 @@ TEST_CASE("smx dashboard follows SEC learning: each model's event chain and tau 
     REQUIRE(sec["matrices"].contains("/sec/models"));
     const json& models = sec["matrices"]["/sec/models"];
     REQUIRE(!models.empty());
-    // The last sample's model count is the number of models whose chains are shown.
-    CHECK(models.size() == samples.back()["models"].get<size_t>());
+    // The last sample's model count is the number of models whose chains are shown (merged ones gone).
+    CHECK(consistent(sec));
     for (const auto& m : models) {
         CHECK(m["label"].get<uint64_t>() > 0);
         CHECK(m["samples"].get<int>() >= 1);

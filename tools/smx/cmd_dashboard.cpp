@@ -283,10 +283,16 @@ class SecStore
                {"cols", m.cols()}, {"segment_a", m.segment_a()}, {"segment_b", m.segment_b()},
                {"key_frames", m.key_frames()}, {"relations", rows}, {"denoised", m.denoised()},
                {"stamp_ns", m.header().stamp_ns()}};
-        // A model's chain replaces its previous one; chains of samples (label 0) by recording.
+        // Chains of samples (label 0) by recording. Models come as a set after each sample, each with
+        // that sample's recording: a new recording starts a new set (models merged away are gone).
         const uint64_t key = m.label() ? m.label() : (uint64_t(1) << 63) | m.recording();
         std::lock_guard<std::mutex> lock(mutex_);
         auto& byKey = matrices_[topic];
+        if (m.label()) {
+            auto [set, fresh] = modelSet_.try_emplace(topic, m.recording());
+            if (!fresh && set->second != m.recording()) byKey.clear();
+            set->second = m.recording();
+        }
         byKey[key] = {++order_, j};
         while (byKey.size() > kMaxMatrices) {
             auto oldest = byKey.begin();
@@ -310,6 +316,7 @@ class SecStore
     uint64_t order_ = 0;
     std::map<std::string, std::map<uint64_t, std::pair<uint64_t, json>>> matrices_;
     std::map<std::string, std::vector<json>> labels_;
+    std::map<std::string, uint64_t> modelSet_;  // per models topic: the recording of the set shown
     std::map<std::string, std::unique_ptr<AnyReader>> readers_;  // last: its callbacks use the above
 };
 

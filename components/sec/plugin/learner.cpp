@@ -42,7 +42,7 @@ class SecLearnerComponent : public Component
         m.input<msg::SecMatrix>("chains").qos("smx_reader_deep").description("de-noised event chains, one per sample");
         m.output<msg::SecLabel>("labels").description("per sample: its model, tau, the number of models");
         m.output<msg::SecMatrix>("models").description(
-            "after each sample, every model's chain (label and samples set)");
+            "after each sample, every model's chain (label and samples set; recording: that sample's)");
         m.property("model_file", "").description(
             "models loaded at start when the file exists and saved after every sample (empty: none)");
     }
@@ -78,6 +78,7 @@ class SecLearnerComponent : public Component
             msg::SecMatrix out = toMsg(m.sec(), 0, true);
             out.label(m.label());
             out.samples(uint32_t(m.sampleCount()));
+            out.recording(c.recording());  // the sample after which the models are these: one set per sample
             models_->publish(out);
         }
         if (!file_.empty()) learner_.save(file_);
