@@ -383,6 +383,15 @@ TEST_CASE("smx dashboard --report DIR serves the report and its pictures, nothin
         CHECK((b->status == 400 || b->status == 404));
         CHECK(b->body.find("not served") == std::string::npos);
     }
+    // Pictures: a bad request is named; at most 8 topics are drawn at once (an smx_view each).
+    CHECK(c.Get("/api/picture")->status == 400);
+    CHECK(c.Get("/api/picture?topic=/a&what=sepia")->body.find("what: expected auto, colour, labels or depth") !=
+          std::string::npos);
+    for (int i = 0; i < 8; ++i) CHECK(c.Get("/api/picture?topic=/nothing/" + std::to_string(i))->status == 202);
+    auto ninth = c.Get("/api/picture?topic=/nothing/8");
+    CHECK(ninth->status == 429);
+    CHECK(ninth->body.find("8 topics are drawn already") != std::string::npos);
+    CHECK(c.Get("/api/picture?topic=/nothing/0")->status == 202);  // one already drawn is still served
     // A directory that does not exist is named at start-up.
     auto missing = smx::testing::runCommand({SMX_BIN, "dashboard", "--port", "0", "--report", dir + "/nope"}, 20s);
     CHECK(missing.exitCode == 2);

@@ -101,6 +101,7 @@ class Pictures
 {
   public:
     static constexpr std::chrono::seconds kIdle{30};
+    static constexpr size_t kMaxFollowers = 8;  // topics drawn at once (each is an smx_view process)
 
     Pictures(int domain, std::string dir) : domain_(domain), dir_(std::move(dir))
     {
@@ -127,6 +128,9 @@ class Pictures
         if (what != "auto" && what != "colour" && what != "labels" && what != "depth")
             return {400, "what: expected auto, colour, labels or depth, not '" + what + "'"};
         std::lock_guard<std::mutex> lock(mutex_);
+        if (!followers_.count(topic + "\n" + what) && followers_.size() >= kMaxFollowers)
+            return {429, fmt::format("{} topics are drawn already; one is stopped {} s after its last request",
+                                     kMaxFollowers, kIdle.count())};
         Follower& f = followers_[topic + "\n" + what];
         f.lastAsked = std::chrono::steady_clock::now();
         if (f.pid > 0 && waitpid(f.pid, &f.status, WNOHANG) == f.pid) f.pid = -f.pid;  // it ended
