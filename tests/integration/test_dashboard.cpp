@@ -44,6 +44,24 @@ Started startedOn(const Child& dashboard, bool withToken)
     return s;
 }
 
+// `smx dashboard` on a free port of loopback, on `domain`, with `extra` options; its log in `log`.
+Child dashboard(int domain, const std::string& log, std::vector<std::string> extra = {})
+{
+    std::vector<std::string> args{SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--domain",
+                                  std::to_string(domain)};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return Child(args, log);
+}
+
+// SIGINT to each, in order; each must end within `timeout`.
+void stopInOrder(std::initializer_list<Child*> children, std::chrono::seconds timeout)
+{
+    for (Child* c : children) {
+        c->signal(SIGINT);
+        REQUIRE(c->wait(timeout));
+    }
+}
+
 // GET /api/status until `pred` holds on it (or 20 s).
 json statusWhen(httplib::Client& c, const std::function<bool(const json&)>& pred)
 {
@@ -80,8 +98,7 @@ TEST_CASE("smx dashboard serves the page, the status of every component and live
     const int domain = smx::testing::testDomain("dashboard");
     Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
               "/tmp/smx_it_dashboard_run.log");
-    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--domain", std::to_string(domain)},
-               "/tmp/smx_it_dashboard.log");
+    Child dash = dashboard(domain, "/tmp/smx_it_dashboard.log");
     const Started s = startedOn(dash, false);
     httplib::Client c("127.0.0.1", s.port);
     c.set_read_timeout(10, 0);
@@ -144,10 +161,7 @@ TEST_CASE("smx dashboard serves the page, the status of every component and live
     const json after = statusWhen(c, [](const json&) { return true; });
     for (const auto& comp : after["components"]) CHECK(comp["swaps"] == 0);
 
-    dash.signal(SIGINT);
-    REQUIRE(dash.wait(10s));
-    run.signal(SIGINT);
-    REQUIRE(run.wait(10s));
+    stopInOrder({&dash, &run}, 15s);
 }
 
 TEST_CASE("smx dashboard --allow-control: a swap with a wrong token is refused, with the printed token done")
@@ -155,9 +169,7 @@ TEST_CASE("smx dashboard --allow-control: a swap with a wrong token is refused, 
     const int domain = smx::testing::testDomain("dashboard control");
     Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
               "/tmp/smx_it_dashboard_control_run.log");
-    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--allow-control", "--domain",
-                std::to_string(domain)},
-               "/tmp/smx_it_dashboard_control.log");
+    Child dash = dashboard(domain, "/tmp/smx_it_dashboard_control.log", {"--allow-control"});
     const Started s = startedOn(dash, true);
     REQUIRE(s.token.size() == 32);
     httplib::Client c("127.0.0.1", s.port);
@@ -217,10 +229,7 @@ TEST_CASE("smx dashboard --allow-control: a swap with a wrong token is refused, 
     CHECK(malformed->status == 400);
     CHECK(malformed->body.find("not JSON") != std::string::npos);
 
-    dash.signal(SIGINT);
-    REQUIRE(dash.wait(10s));
-    run.signal(SIGINT);
-    REQUIRE(run.wait(10s));
+    stopInOrder({&dash, &run}, 15s);
 }
 
 TEST_CASE("smx dashboard: a port already taken is named, exit 1")
@@ -266,9 +275,7 @@ TEST_CASE("smx dashboard in headless Chromium: components and states, a killed c
                "evaluator.output_dir=" + dir + "/eval"},
               dir + "/run.log");
     fs::create_directories(dir + "/eval");
-    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--report", dir + "/eval", "--domain",
-                std::to_string(domain)},
-               dir + "/dashboard.log");
+    Child dash = dashboard(domain, dir + "/dashboard.log", {"--report", dir + "/eval"});
     const Started s = startedOn(dash, false);
     const std::string url = "http://127.0.0.1:" + std::to_string(s.port) + "/";
     auto r = smx::testing::runCommand({"/usr/bin/env", "NODE_PATH=" + modules, "node",
@@ -281,18 +288,14 @@ TEST_CASE("smx dashboard in headless Chromium: components and states, a killed c
     for (const char* shot : {"1_connected.png", "2_failed.png", "3_restarted.png", "4_labels_before.png", "5_labels_after_push.png",
                              "6_report.png"})
         CHECK((fs::exists(dir + "/screenshots/" + shot) && fs::file_size(dir + "/screenshots/" + shot) > 10000));
-    dash.signal(SIGINT);
-    CHECK(dash.wait(10s));
-    run.signal(SIGINT);
-    CHECK(run.wait(15s));
+    stopInOrder({&dash, &run}, 15s);
 }
 
 TEST_CASE("smx dashboard follows SEC learning: each model's event chain and tau over the samples")
 {
     const int domain = smx::testing::testDomain("dashboard sec");
     // The dashboard first: it shows what is published from its start on.
-    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--domain", std::to_string(domain)},
-               "/tmp/smx_it_dashboard_sec.log");
+    Child dash = dashboard(domain, "/tmp/smx_it_dashboard_sec.log");
     const Started s = startedOn(dash, false);
     std::this_thread::sleep_for(1s);
     Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/sec_learning.yaml", "--domain", std::to_string(domain)},
@@ -341,10 +344,7 @@ TEST_CASE("smx dashboard follows SEC learning: each model's event chain and tau 
             CHECK(r.find_first_not_of("ANT") == std::string::npos);
         }
     }
-    dash.signal(SIGINT);
-    CHECK(dash.wait(10s));
-    run.signal(SIGINT);
-    CHECK(run.wait(15s));
+    stopInOrder({&dash, &run}, 15s);
 }
 
 TEST_CASE("smx dashboard --report DIR serves the report and its pictures, nothing else of the file system")
@@ -355,9 +355,7 @@ TEST_CASE("smx dashboard --report DIR serves the report and its pictures, nothin
     fs::create_directories(dir);
     std::ofstream(dir + "/secret.txt") << "not served";
     const int domain = smx::testing::testDomain("dashboard report");
-    Child dash({SMX_BIN, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--report", dir, "--domain",
-                std::to_string(domain)},
-               "/tmp/smx_it_dashboard_report.log");
+    Child dash = dashboard(domain, "/tmp/smx_it_dashboard_report.log", {"--report", dir});
     const Started s = startedOn(dash, false);
     httplib::Client c("127.0.0.1", s.port);
     auto none = c.Get("/api/report");
@@ -396,6 +394,5 @@ TEST_CASE("smx dashboard --report DIR serves the report and its pictures, nothin
     auto missing = smx::testing::runCommand({SMX_BIN, "dashboard", "--port", "0", "--report", dir + "/nope"}, 20s);
     CHECK(missing.exitCode == 2);
     CHECK(missing.out.find("--report") != std::string::npos);
-    dash.signal(SIGINT);
-    CHECK(dash.wait(10s));
+    stopInOrder({&dash}, 15s);
 }

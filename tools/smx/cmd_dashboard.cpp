@@ -174,10 +174,7 @@ class Pictures
         const std::string base = fmt::format("{}/{}", dir_, next_++);
         f.png = base + ".png";
         f.log = base + ".log";
-        std::error_code ec;
-        const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-        std::vector<std::string> args{(ec ? std::filesystem::path("smx_view") : self.parent_path() / "smx_view").string(),
-                                      topic, "-o", f.png, "--what", what, "--follow", "1", "--wait", "30",
+        std::vector<std::string> args{siblingPath("smx_view"), topic, "-o", f.png, "--what", what, "--follow", "1", "--wait", "30",
                                       "--domain", std::to_string(domain_)};
         std::vector<char*> argv;
         for (std::string& a : args) argv.push_back(a.data());
@@ -419,12 +416,9 @@ class Dashboard
         svr.Get("/api/picture", [this](const httplib::Request& req, httplib::Response& res) {
             const Pictures::Picture p =
                 pictures_.get(req.get_param_value("topic"), req.has_param("what") ? req.get_param_value("what") : "auto");
-            res.status = p.status;
+            if (p.status != 200) return reply(res, p.status, {{"error", p.body}});
             res.set_header("Cache-Control", "no-store");
-            if (p.status == 200)
-                res.set_content(p.body, "image/png");
-            else
-                res.set_content(json{{"error", p.body}}.dump(), "application/json");
+            res.set_content(p.body, "image/png");
         });
         svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
             if (res.body.empty())
@@ -470,10 +464,7 @@ class Dashboard
     {
         if (viewers_.fetch_add(1) >= o_.maxViewers) {
             viewers_.fetch_sub(1);
-            res.status = 503;
-            res.set_content(json{{"error", fmt::format("{} viewers already (--max-viewers)", o_.maxViewers)}}.dump(),
-                            "application/json");
-            return;
+            return reply(res, 503, {{"error", fmt::format("{} viewers already (--max-viewers)", o_.maxViewers)}});
         }
         res.set_header("Cache-Control", "no-cache");
         res.set_header("X-Accel-Buffering", "no");

@@ -13,11 +13,16 @@
 
 namespace smx::cli {
 
-void execSibling(const std::string& name, const std::vector<std::string>& args, int& status)
+std::string siblingPath(const std::string& name)
 {
     std::error_code ec;
     const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
-    const std::string exe = (ec ? std::filesystem::path(name) : self.parent_path() / name).string();
+    return (ec ? std::filesystem::path(name) : self.parent_path() / name).string();
+}
+
+void execSibling(const std::string& name, const std::vector<std::string>& args, int& status)
+{
+    const std::string exe = siblingPath(name);
     std::vector<std::string> all{exe};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
