@@ -274,6 +274,9 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     }
     INFO(j.dump(2) << "\n" << run->log());
     REQUIRE(done);
+    // The evaluator writes its report when the verifier's object reaches it, which can be after the
+    // verifier says it is done.
+    for (int i = 0; i < 50 && !std::filesystem::exists(out + "/report.json"); ++i) std::this_thread::sleep_for(200ms);
     CHECK(std::filesystem::exists(out + "/report.json"));
     // Nothing of it is visible without a certificate.
     const std::set<std::string> seen = spyTopics(domain, 3s);
