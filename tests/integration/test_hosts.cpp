@@ -182,7 +182,8 @@ TEST_CASE("the main scenario split over two network namespaces: end to end, a cu
     CHECK(back);
 
     run.signal(SIGINT);
-    CHECK(run.wait(20s));
+    CHECK(run.wait(30s));
+    INFO("--- smx run after the stop\n" << run.log() << "\n--- agent b\n" << agentB.log());
     CHECK(run.log().find("host 'b': stopped process group 'verifier'") != std::string::npos);
     monitor.signal(SIGINT);
     agentA.signal(SIGINT);

@@ -127,9 +127,11 @@ void Supervisor::stopRemote(dds::Participant& participant)
         kv.key("process");
         kv.value(*it);
         c.args().push_back(kv);
-        const std::optional<msg::ControlReply> reply = controlRequest(participant, c, 5.0);
+        // 10 s: a link just back needs its participants found again before the request reaches the agent.
+        const std::optional<msg::ControlReply> reply = controlRequest(participant, c, 10.0);
         say(reply ? fmt::format("host '{}': {}", host, reply->message())
-                  : fmt::format("host '{}': no answer to stopping process group '{}' (the link is down?)", host, *it));
+                  : fmt::format("host '{}': no answer in 10 s to stopping process group '{}' (the link is down?)",
+                                host, *it));
     }
     remote_.clear();
 }
