@@ -5,6 +5,7 @@ include(Catch)
 file(GLOB SMX_UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/*.cpp)
 add_executable(smx_unit_tests ${SMX_UNIT_TESTS})
 target_link_libraries(smx_unit_tests PRIVATE smx_framework yaml-cpp Catch2::Catch2)
+target_include_directories(smx_unit_tests PRIVATE ${PROJECT_SOURCE_DIR}/framework/src)  # seqlock.h
 target_compile_definitions(smx_unit_tests PRIVATE SMX_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   SMX_PLUGIN_BUILD_DIR="${SMX_PLUGIN_DIR}")
 add_dependencies(smx_unit_tests smx_examples)

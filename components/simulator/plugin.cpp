@@ -254,9 +254,10 @@ class TabletopSimulatorComponent : public Component
         if (frame_.xyz.empty()) return;
         cloud_.header().stamp_ns(0);
         truth_.header().stamp_ns(0);
+        // Counted before: a reader matched while these go out is sent the frame again by the timer.
+        readers_ = cloudOut_->subscribers() + truthOut_->subscribers();
         cloudOut_->publish(cloud_);
         truthOut_->publish(truth_);
-        readers_ = cloudOut_->subscribers() + truthOut_->subscribers();
     }
 
     // Contact point and direction are in header.frame_id: "world" (or "table"), else the camera frame.

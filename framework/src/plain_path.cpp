@@ -1,4 +1,5 @@
 #include "plain_path.h"
+#include "seqlock.h"
 
 #include <PlainCloud.h>
 #include <PlainCloudPubSubTypes.h>
@@ -80,7 +81,9 @@ struct Codec
 
     static bool writeLoan(fdds::DataWriter* w, void* loan, const msg::Header& h)
     {
-        putHeader(*static_cast<Plain*>(loan), h);
+        Plain& s = *static_cast<Plain*>(loan);
+        putHeader(s, h);
+        endFill(s.header().generation());
         if (w->write(loan)) return true;
         w->discard_loan(loan);
         return false;
@@ -93,6 +96,7 @@ struct Codec
         // Not initialized: every field used is written below (5.8 MB not zeroed first).
         if (w->loan_sample(loan) != ReturnCode_t::RETCODE_OK || !loan) return false;
         Plain& s = *static_cast<Plain*>(loan);
+        beginFill(s.header().generation());
         s.width(m.width());
         s.height(m.height());
         std::memcpy(s.xyz().data(), m.xyz().data(), m.xyz().size() * sizeof(float));
@@ -106,6 +110,7 @@ struct Codec
         void* loan = nullptr;
         if (w->loan_sample(loan) != ReturnCode_t::RETCODE_OK || !loan) return false;
         Plain& s = *static_cast<Plain*>(loan);
+        beginFill(s.header().generation());
         s.width(width);
         s.height(height);
         f.handle = loan;
@@ -167,20 +172,27 @@ struct Codec
             }
             const Plain& s = data_[0];
             writer = infos_[0].publication_handle;
+            generation = readBegin(s.header().generation());
+            width_ = s.width();
+            height_ = s.height();
             header.source(getName(s.header().source()));
             header.frame_id(getName(s.header().frame_id()));
             header.seq(s.header().seq());
             header.stamp_ns(s.header().stamp_ns());
             return true;
         }
-        bool valid() const override { return reader_->is_sample_valid(&data_[0], &infos_[0]); }
+        bool valid() const override
+        {
+            return readEnd(data_[0].header().generation(), generation) &&
+                   reader_->is_sample_valid(&data_[0], &infos_[0]);
+        }
         CloudView view() const override
         {
             const Plain& s = data_[0];
             CloudView v;
             v.header = &header;
-            v.width = s.width();
-            v.height = s.height();
+            v.width = width_;
+            v.height = height_;
             v.xyz = s.xyz().data();
             v.rgb = s.rgb().data();
             if constexpr (kLabels) v.labels = s.labels().data();
@@ -190,9 +202,9 @@ struct Codec
         msg::Problem validate() const override
         {
             const Plain& s = data_[0];
-            const size_t n = points(s);
+            const size_t n = points();
             const size_t labels = n;
-            return msg::validateCloud(header, s.width(), s.height(), s.xyz().data(), 3 * n, 3 * n,
+            return msg::validateCloud(header, width_, height_, s.xyz().data(), 3 * n, 3 * n,
                                       kLabels ? &labels : nullptr);
         }
         void copyTo(void* p) const override
@@ -200,22 +212,23 @@ struct Codec
             const Plain& s = data_[0];
             Msg& m = *static_cast<Msg*>(p);
             m.header() = header;
-            m.width(s.width());
-            m.height(s.height());
-            const size_t used = points(s);
+            m.width(width_);
+            m.height(height_);
+            const size_t used = points();
             copyInto(m.xyz(), s.xyz().data(), 3 * used);
             copyInto(m.rgb(), s.rgb().data(), 3 * used);
             if constexpr (kLabels) copyInto(m.labels(), s.labels().data(), used);
         }
         // A sample claiming more points than the plain type holds has none: validation then drops
         // it as inconsistent (width * height != points), as it would a serialized one.
-        static size_t points(const Plain& s)
+        size_t points() const
         {
-            const size_t n = size_t{s.width()} * s.height();
+            const size_t n = size_t{width_} * height_;
             return n <= kMaxPoints ? n : 0;
         }
 
       private:
+        uint32_t width_ = 0, height_ = 0;  // as read with the header, under the seqlock
         fdds::DataReader* reader_;
         fdds::LoanableSequence<Plain> data_;
         fdds::SampleInfoSeq infos_;

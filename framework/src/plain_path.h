@@ -27,7 +27,8 @@ class PlainLoan
 {
   public:
     virtual ~PlainLoan() = default;
-    // False once the writer has reused the shared sample (a KEEP_LAST writer does not wait for readers).
+    // False once the writer has begun to reuse the shared sample (a KEEP_LAST writer does not wait for
+    // readers), or if it was filling it when taken: what was read of it since take() is then torn.
     virtual bool valid() const = 0;
     // A view of the sample; its header is `header`.
     virtual CloudView view() const = 0;
@@ -38,6 +39,8 @@ class PlainLoan
 
     msg::Header header;                   // the sample's, as a message's
     dds::fdds::InstanceHandle_t writer;  // the sample's publication handle
+    // Its generation when taken (PlainHeader::generation): greater for every newer sample of a writer.
+    uint64_t generation = 0;
 };
 
 // How one message type travels as a plain type.

@@ -219,10 +219,11 @@ void InputPort::takePlain(dds::fdds::DataReader* reader)
     if (closing_) return;
     while (std::unique_ptr<PlainLoan> loan = plain_->take(reader)) {
         const dds::fdds::InstanceHandle_t writer = loan->writer;
+        // Being filled, or overwritten before its header was read: lost. Or taken already.
+        if (!loan->valid() || !newerPlain(writer, loan->generation)) continue;
         Waiting w;
         w.plain = true;
         if (lend_) {
-            if (!loan->valid()) continue;  // overwritten before its header was read: lost
             const msg::Header& h = loan->header;
             w.loan = std::move(loan);
             enqueue(std::move(w), h, writer);
@@ -241,6 +242,19 @@ void InputPort::takePlain(dds::fdds::DataReader* reader)
         const msg::Header& h = type_.header(w.sample);
         enqueue(std::move(w), h, writer);
     }
+}
+
+bool InputPort::newerPlain(const dds::fdds::InstanceHandle_t& writer, uint64_t generation)
+{
+    for (auto& [w, g] : plainGenerations_) {
+        if (w != writer) continue;
+        if (generation <= g) return false;
+        g = generation;
+        return true;
+    }
+    if (plainGenerations_.size() >= kPlainWriters) plainGenerations_.clear();  // writers come and go
+    plainGenerations_.emplace_back(writer, generation);
+    return true;
 }
 
 void InputPort::enqueue(Waiting w, const msg::Header& h, const dds::fdds::InstanceHandle_t& writer)

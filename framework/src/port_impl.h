@@ -176,6 +176,12 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
         int64_t stamp;
     };
     static constexpr size_t kSeen = 16;
+    // Whether a plain sample of `writer` with `generation` is newer than every one taken of it (with
+    // takeMutex_ held). An older one is a sample its writer refilled and published again while this
+    // reader still held it, already taken once.
+    bool newerPlain(const dds::fdds::InstanceHandle_t& writer, uint64_t generation);
+    std::vector<std::pair<dds::fdds::InstanceHandle_t, uint64_t>> plainGenerations_;  // under takeMutex_
+    static constexpr size_t kPlainWriters = 64;
 
     dds::Participant& participant_;
     Hooks hooks_;

@@ -94,8 +94,9 @@ class LccpSegmenterComponent : public Component
         labeled_.header().stamp_ns(m.header().stamp_ns()); // end-to-end latency
         labeled_.header().frame_id(m.header().frame_id());
         fillGraph(m, r);
-        labelsOut_->publish(labeled_);
+        // Counted before: a reader matched while these go out is sent them again by the timer.
         labelReaders_ = labelsOut_->subscribers();
+        labelsOut_->publish(labeled_);
         segmentsOut_->publish(graph_);
 
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
