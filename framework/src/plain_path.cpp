@@ -307,6 +307,13 @@ bool plainQos(const Qos& port, Qos& out, int extra)
     // ON, not AUTOMATIC: the companion exists for data sharing; when it cannot be set up, creating
     // it fails and the port stays serialized.
     out.data_sharing().on("");
+    // BEST_EFFORT on both ends, whatever the port's: between live processes data sharing loses
+    // nothing a KEEP_LAST writer keeps, and a reliable writer keeps a proxy per reader. With readers
+    // SIGKILLed, a restarted writer's first reliable write spun in
+    // StatefulWriter::deliver_sample_to_network holding the lock its discovery needs (2 of 26 loaded
+    // chaos runs hung so); a best-effort writer has no proxies. What a reader misses while it
+    // matches, or takes torn, the seqlock (seqlock.h) and the serialized path make up for.
+    out.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
     out.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
     return true;
 }

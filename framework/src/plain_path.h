@@ -86,7 +86,7 @@ bool zeroCopyAllowed(const dds::Participant& p);
 // cannot reach this one's shared memory) never match it and get the serialized samples instead.
 std::string zeroCopyTopic(const std::string& topic);
 
-// The companions' QoS, from the port's: its reliability, KEEP_LAST at most kPlainDepth deep (each
+// The companions' QoS, from the port's: BEST_EFFORT (plain_path.cpp says why), KEEP_LAST at most kPlainDepth deep (each
 // sample in the writer's shared pool is 4.6 or 5.8 MB), volatile, data sharing ON, preallocated.
 // Empty (false) when the port's durability is not VOLATILE: late joiners then get the serialized
 // history as before.

@@ -112,14 +112,30 @@ void InputPort::close()
 
 void InputPort::clearQueue()
 {
-    std::lock_guard<std::mutex> lock(queueMutex_);
-    for (const Waiting& w : queue_)
-        if (w.sample) type_.destroy(w.sample);
-    queue_.clear();
-    queueBytes_ = 0;
-    loans_ = 0;
-    for (void* s : spare_) type_.destroy(s);
-    spare_.clear();
+    {
+        std::lock_guard<std::mutex> lock(queueMutex_);
+        for (Waiting& w : queue_) {
+            if (w.sample) type_.destroy(w.sample);
+            if (w.loan) returning_.push_back(std::move(w.loan));
+        }
+        queue_.clear();
+        queueBytes_ = 0;
+        loans_ = 0;
+        for (void* s : spare_) type_.destroy(s);
+        spare_.clear();
+    }
+    returnLoans();
+}
+
+void InputPort::returnLoans()
+{
+    std::vector<std::unique_ptr<PlainLoan>> loans;
+    {
+        std::lock_guard<std::mutex> lock(queueMutex_);
+        loans.swap(returning_);
+    }
+    // Destroyed here, with none of the port's locks held: return_loan takes the companion reader's
+    // lock, which its listener holds while it waits for takeMutex_ (a deadlock seen in cloud_view).
 }
 
 void InputPort::setCallback(std::function<void(const void*)> cb)
@@ -191,6 +207,12 @@ void InputPort::on_subscription_matched(dds::fdds::DataReader*, const dds::fdds:
 
 void InputPort::take(dds::fdds::DataReader* reader)
 {
+    takeLocked(reader);
+    returnLoans();  // the loans it dropped for newer samples
+}
+
+void InputPort::takeLocked(dds::fdds::DataReader* reader)
+{
     std::lock_guard<std::mutex> takeLock(takeMutex_);
     if (closing_) return;
     dds::fdds::SampleInfo info;
@@ -214,6 +236,12 @@ void InputPort::take(dds::fdds::DataReader* reader)
 }
 
 void InputPort::takePlain(dds::fdds::DataReader* reader)
+{
+    takePlainLocked(reader);
+    returnLoans();
+}
+
+void InputPort::takePlainLocked(dds::fdds::DataReader* reader)
 {
     std::lock_guard<std::mutex> takeLock(takeMutex_);
     if (closing_) return;
@@ -266,7 +294,8 @@ void InputPort::enqueue(Waiting w, const msg::Header& h, const dds::fdds::Instan
         for (const Seen& s : seen_) {
             if (s.seq == h.seq() && s.stamp == h.stamp_ns() && s.from == from && s.source == h.source()) {
                 if (w.sample) recycle(w.sample);
-                return;  // a loan goes back with w
+                if (w.loan) returning_.push_back(std::move(w.loan));
+                return;
             }
         }
         seen_.push_back({from, h.source(), h.seq(), h.stamp_ns()});
@@ -292,7 +321,8 @@ void InputPort::dropOldest(bool loan)
     queueBytes_ -= it->bytes;
     loans_ -= static_cast<bool>(it->loan);
     if (it->sample) recycle(it->sample);
-    queue_.erase(it);  // a loan goes back to its reader
+    if (it->loan) returning_.push_back(std::move(it->loan));  // returned once the locks are let go
+    queue_.erase(it);
 }
 
 void InputPort::drain()

@@ -150,6 +150,11 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     };
     void take(dds::fdds::DataReader* reader);  // from the reader into the queue (its listener's thread)
     void takePlain(dds::fdds::DataReader* reader);  // the same from the companion reader
+    void takeLocked(dds::fdds::DataReader* reader);
+    void takePlainLocked(dds::fdds::DataReader* reader);
+    // Returns the loans dropped from the queue (returning_) to the companion reader; with none of the
+    // port's locks held (lock order: the companion reader's, takeMutex_, queueMutex_).
+    void returnLoans();
     // With takeMutex_ held; `writer`: the publication handle of the writer it came from.
     void enqueue(Waiting w, const msg::Header& h, const dds::fdds::InstanceHandle_t& writer);
     // With queueMutex_ held: drops the oldest waiting sample, or the oldest loan.
@@ -175,7 +180,9 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
         uint64_t seq;
         int64_t stamp;
     };
-    static constexpr size_t kSeen = 16;
+    // 4 s of 30 Hz: a serialized copy can lag that far behind its plain twin on a loaded machine
+    // (deeper than the KEEP_LAST histories of both ends, so no copy comes later).
+    static constexpr size_t kSeen = 128;
     // Whether a plain sample of `writer` with `generation` is newer than every one taken of it (with
     // takeMutex_ held). An older one is a sample its writer refilled and published again while this
     // reader still held it, already taken once.
@@ -197,6 +204,7 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     std::mutex takeMutex_;
     bool closing_ = false;  // under takeMutex_
     std::deque<Waiting> queue_;
+    std::vector<std::unique_ptr<PlainLoan>> returning_;  // dropped loans to return, under queueMutex_
     std::vector<void*> spare_;  // delivered samples kept for reuse (at most kSpares)
     size_t queueBytes_ = 0;
     size_t depth_ = 32;  // the profile's KEEP_LAST depth (KEEP_ALL: max_samples, unlimited when <= 0)
