@@ -91,7 +91,7 @@ void useDiscoveryServers(fdds::DomainParticipantQos& qos, const std::string& lis
 bool zeroCopyFromEnvironment()
 {
     const char* v = std::getenv("SMX_ZERO_COPY");
-    if (!v || !*v) return false;  // opt-in for now: see the known limitation in README.md
+    if (!v || !*v) return true;  // on unless turned off
     const std::string s(v);
     if (s == "1" || s == "on" || s == "true" || s == "yes") return true;
     if (s == "0" || s == "off" || s == "false" || s == "no") return false;

@@ -9,9 +9,13 @@
 #include <fastdds/dds/core/LoanableSequence.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
+#include <sys/statvfs.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -337,6 +341,23 @@ const PlainCodec* plainCodecFor(const msg::MessageType& type)
 bool zeroCopyAllowed(const dds::Participant& p)
 {
     return !p.secure() && dds::zeroCopyFromEnvironment();
+}
+
+std::string sharedMemoryProblem(const std::string& dir, uint64_t need)
+{
+    struct statvfs fs{};
+    if (statvfs(dir.c_str(), &fs) != 0) return fmt::format("{} cannot be read ({})", dir, std::strerror(errno));
+    const uint64_t free = uint64_t{fs.f_bavail} * fs.f_frsize;
+    if (free >= need) return {};
+    return fmt::format("{} has {} MiB free, the zero-copy path needs {} MiB (SMX_ZERO_COPY=off turns it off "
+                       "without this warning)",
+                       dir, free >> 20, need >> 20);
+}
+
+std::string zeroCopyUnavailable()
+{
+    static const std::string why = sharedMemoryProblem("/dev/shm", kMinSharedMemory);
+    return why;
 }
 
 std::string zeroCopyTopic(const std::string& topic)

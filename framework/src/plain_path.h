@@ -3,7 +3,7 @@
 // topic that only processes of the same machine use, through Fast DDS data sharing with loaned
 // samples: the writer fills a sample in shared memory, the reader copies it out (or, for an
 // Input::onView callback, lends it), nothing is serialized or sent through a transport. Ports use it
-// by themselves ($SMX_ZERO_COPY=on); components see no difference.
+// by themselves (unless $SMX_ZERO_COPY=off); components see no difference.
 #pragma once
 
 #include <smx/dds.h>
@@ -77,9 +77,17 @@ ParticipantKey participantOf(const dds::fdds::InstanceHandle_t& h);
 // nullptr for types without a plain form (every type but PointCloud and LabeledPointCloud).
 const PlainCodec* plainCodecFor(const msg::MessageType& type);
 
-// Whether ports of `p` use the path: when $SMX_ZERO_COPY is on (dds::zeroCopyFromEnvironment), and
-// not with DDS Security (data sharing bypasses it).
+// Whether ports of `p` use the path: when $SMX_ZERO_COPY is on (dds::zeroCopyFromEnvironment, the
+// default), and not with DDS Security (data sharing bypasses it).
 bool zeroCopyAllowed(const dds::Participant& p);
+
+// Why this machine cannot carry the path (empty: it can): /dev/shm with less than kMinSharedMemory
+// free. A writer's pool is 14 or 18 MB, mapped sparse; filling it on a full tmpfs would end the
+// process with SIGBUS, so ports stay serialized and say why instead.
+std::string zeroCopyUnavailable();
+inline constexpr uint64_t kMinSharedMemory = 256ull << 20;
+// Why `dir` cannot hold `need` more bytes (it cannot be read, or has less free), empty when it can.
+std::string sharedMemoryProblem(const std::string& dir, uint64_t need);
 
 // The companion topic of `topic` on this machine: "smx/zc/<16 hex digits of hostname, boot id and
 // network namespace>" followed by the topic, so that processes of other machines (whose data sharing

@@ -7,6 +7,7 @@
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
+#include <algorithm>
 #include <limits>
 
 namespace smx::detail {
@@ -72,7 +73,9 @@ InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, c
         depth_ = maxSamples > 0 ? static_cast<size_t>(maxSamples) : std::numeric_limits<size_t>::max();
     dds::fdds::DataReaderQos plainQos;
     plain_ = plainCodecFor(type_);
-    if (plain_ && zeroCopyAllowed(participant_) && plainReaderQos(qos, plainQos)) {
+    if (plain_ && zeroCopyAllowed(participant_) && !(zeroCopyProblem_ = zeroCopyUnavailable()).empty()) {
+        // Serialized only, said once by the runner.
+    } else if (plain_ && zeroCopyAllowed(participant_) && plainReaderQos(qos, plainQos)) {
         dedupe_ = true;
         try {
             plainReader_ = participant_.createReader(zeroCopyTopic(topic_), plain_->plainType, plainQos, &plainListener_);
@@ -289,17 +292,25 @@ void InputPort::enqueue(Waiting w, const msg::Header& h, const dds::fdds::Instan
 {
     std::lock_guard<std::mutex> lock(queueMutex_);
     if (dedupe_) {
-        // The same sample by both ways: the writer had a reader without companion besides this one.
+        // Both ways come from a writer that had a reader without companion besides this one (and
+        // for a companion matched in the last kFreshCompanion): the serialized copy is dropped, and
+        // so is a sample that comes after a newer one by the other way (the serialized way is the
+        // slower), so that the callback sees each sample once and in order.
         const ParticipantKey from = participantOf(writer);
-        for (const Seen& s : seen_) {
-            if (s.seq == h.seq() && s.stamp == h.stamp_ns() && s.from == from && s.source == h.source()) {
+        auto it = std::find_if(newest_.begin(), newest_.end(),
+                               [&](const Newest& n) { return n.from == from && n.source == h.source(); });
+        if (it == newest_.end()) {
+            if (newest_.size() >= kNewest) newest_.clear();  // writers come and go
+            newest_.push_back({from, h.source(), h.seq(), w.plain});
+        } else {
+            it->plain = it->plain || w.plain;
+            if (it->plain && h.seq() <= it->seq) {
                 if (w.sample) recycle(w.sample);
                 if (w.loan) returning_.push_back(std::move(w.loan));
                 return;
             }
+            it->seq = std::max(it->seq, h.seq());
         }
-        seen_.push_back({from, h.source(), h.seq(), h.stamp_ns()});
-        if (seen_.size() > kSeen) seen_.pop_front();
     }
     const bool loan = static_cast<bool>(w.loan);
     queueBytes_ += w.bytes;
@@ -399,7 +410,10 @@ OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic,
 {
     writer_ = participant_.createWriter(topic_, type_, qosProfile, this);
     dds::fdds::DataWriterQos plainQos;
-    if ((plain_ = plainCodecFor(type_)) && zeroCopyAllowed(participant_) && plainWriterQos(writer_->get_qos(), plainQos)) {
+    plain_ = plainCodecFor(type_);
+    if (plain_ && zeroCopyAllowed(participant_) && !(zeroCopyProblem_ = zeroCopyUnavailable()).empty()) {
+        // Serialized only, said once by the runner.
+    } else if (plain_ && zeroCopyAllowed(participant_) && plainWriterQos(writer_->get_qos(), plainQos)) {
         try {
             plainWriter_ = participant_.createWriter(zeroCopyTopic(topic_), plain_->plainType, plainQos, &plainListener_);
         } catch (const std::exception& e) {

@@ -173,16 +173,19 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
         void on_data_available(dds::fdds::DataReader* reader) override;
         void on_subscription_matched(dds::fdds::DataReader*, const dds::fdds::SubscriptionMatchedStatus& info) override;
     };
-    struct Seen
+    // The newest sequence number queued per writing participant and source (only with a companion).
+    // Participants that send plain samples are smx ports, whose sequence numbers only grow (a swap
+    // keeps the ports; a restarted process is another participant): from them, a sample not newer is
+    // a serialized copy of one that came plain, or one overtaken by its plain successor, and is
+    // dropped. Others (tools, replays of recordings) are taken as they come.
+    struct Newest
     {
-        ParticipantKey from;  // the writer's participant: a restarted writer is another one
+        ParticipantKey from;  // the writer's participant
         std::string source;
         uint64_t seq;
-        int64_t stamp;
+        bool plain;  // it sent plain samples
     };
-    // 4 s of 30 Hz: a serialized copy can lag that far behind its plain twin on a loaded machine
-    // (deeper than the KEEP_LAST histories of both ends, so no copy comes later).
-    static constexpr size_t kSeen = 128;
+    static constexpr size_t kNewest = 64;
     // Whether a plain sample of `writer` with `generation` is newer than every one taken of it (with
     // takeMutex_ held). An older one is a sample its writer refilled and published again while this
     // reader still held it, already taken once.
@@ -198,7 +201,7 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     PlainListener plainListener_{this};
     std::string zeroCopyProblem_;
     std::atomic<bool> dedupe_{false};
-    std::deque<Seen> seen_;  // the latest samples queued (only with a companion), under queueMutex_
+    std::vector<Newest> newest_;  // under queueMutex_
     std::unique_ptr<dds::fdds::TopicDataType> sizer_;  // serialized sizes of samples
     std::mutex queueMutex_;
     std::mutex takeMutex_;

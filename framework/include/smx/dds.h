@@ -71,8 +71,8 @@ std::string discoveryServerFromEnvironment();
 void useDiscoveryServers(fdds::DomainParticipantQos& qos, const std::string& list, bool superClient);
 
 // The zero-copy path of PointCloud and LabeledPointCloud ports between processes of one machine
-// (Fast DDS data sharing): on when $SMX_ZERO_COPY is 1, on, true or yes; off when unset, empty, 0,
-// off, false or no; throws std::runtime_error naming any other value.
+// (Fast DDS data sharing): on when $SMX_ZERO_COPY is unset, empty, 1, on, true or yes; off when it is
+// 0, off, false or no; throws std::runtime_error naming any other value.
 bool zeroCopyFromEnvironment();
 
 // Shared memory that Fast DDS left behind in `dir` for processes that died without deleting their

@@ -18,7 +18,7 @@ class LabeledPointCloud;
 }  // namespace msg
 
 // A received PointCloud or LabeledPointCloud without a copy (Input::onView). On the zero-copy path
-// (same machine, SMX_ZERO_COPY=on) it points into the writer's shared memory; otherwise into the
+// (same machine, unless SMX_ZERO_COPY=off) it points into the writer's shared memory; otherwise into the
 // port's deserialized sample. Valid only during the callback.
 struct CloudView
 {
