@@ -24,4 +24,6 @@ steps:
   - wait: {component: verifier, where: {metrics.done: "true", metrics.pushes: {ge: 3}}, timeout: 20}
   - wait: {component: simulator, where: {ports.cloud.zero_copy_matched: 0, ports.cloud.zero_copy: 0, ports.cloud.count: {ge: 4}}, timeout: 5}
   - wait: {component: segmenter, where: {ports.cloud.zero_copy: 0, ports.cloud.count: {ge: 4}, ports.labels.zero_copy: {ge: 4}}, timeout: 5}
-  - wait: {component: verifier, where: {ports.cloud.zero_copy: 0, ports.labels.zero_copy: {ge: 4}}, timeout: 5}
+  # The first labels after the verifier matched may come serialized only (the best-effort companion
+  # reader not matched yet; the serialized copy goes too for a fresh companion): most come zero-copy.
+  - wait: {component: verifier, where: {ports.cloud.zero_copy: 0, ports.labels.count: {ge: 4}, ports.labels.zero_copy: {ge: 2}}, timeout: 5}

@@ -170,6 +170,7 @@ async function refreshPicture() {
       const old = img.src;
       img.src = URL.createObjectURL(blob);
       if (old.startsWith("blob:")) URL.revokeObjectURL(old);
+      await img.decode();  // counted, and shown, once it can be drawn (a picture that does not decode: the catch)
       img.hidden = false;
       window.smxPictures = (window.smxPictures || 0) + 1;  // for tests
       $("pic-note").textContent = new Date().toLocaleTimeString();
