@@ -176,7 +176,7 @@ struct Codec
             }
             const Plain& s = data_[0];
             writer = infos_[0].publication_handle;
-            generation = readBegin(s.header().generation());
+            generation_ = readBegin(s.header().generation());
             width_ = s.width();
             height_ = s.height();
             header.source(getName(s.header().source()));
@@ -187,7 +187,7 @@ struct Codec
         }
         bool valid() const override
         {
-            return readEnd(data_[0].header().generation(), generation) &&
+            return readEnd(data_[0].header().generation(), generation_) &&
                    reader_->is_sample_valid(&data_[0], &infos_[0]);
         }
         CloudView view() const override
@@ -232,6 +232,7 @@ struct Codec
         }
 
       private:
+        uint64_t generation_ = 0;          // when taken (seqlock.h)
         uint32_t width_ = 0, height_ = 0;  // as read with the header, under the seqlock
         fdds::DataReader* reader_;
         fdds::LoanableSequence<Plain> data_;
@@ -338,9 +339,12 @@ const PlainCodec* plainCodecFor(const msg::MessageType& type)
     return nullptr;
 }
 
-bool zeroCopyAllowed(const dds::Participant& p)
+bool zeroCopyAllowed(const dds::Participant& p, std::string& problem)
 {
-    return !p.secure() && dds::zeroCopyFromEnvironment();
+    if (p.secure() || !dds::zeroCopyFromEnvironment()) return false;
+    static const std::string shm = sharedMemoryProblem("/dev/shm", kMinSharedMemory);  // once a process
+    problem = shm;
+    return shm.empty();
 }
 
 std::string sharedMemoryProblem(const std::string& dir, uint64_t need)
@@ -352,12 +356,6 @@ std::string sharedMemoryProblem(const std::string& dir, uint64_t need)
     return fmt::format("{} has {} MiB free, the zero-copy path needs {} MiB (SMX_ZERO_COPY=off turns it off "
                        "without this warning)",
                        dir, free >> 20, need >> 20);
-}
-
-std::string zeroCopyUnavailable()
-{
-    static const std::string why = sharedMemoryProblem("/dev/shm", kMinSharedMemory);
-    return why;
 }
 
 std::string zeroCopyTopic(const std::string& topic)

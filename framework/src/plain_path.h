@@ -39,8 +39,6 @@ class PlainLoan
 
     msg::Header header;                   // the sample's, as a message's
     dds::fdds::InstanceHandle_t writer;  // the sample's publication handle
-    // Its generation when taken (PlainHeader::generation): greater for every newer sample of a writer.
-    uint64_t generation = 0;
 };
 
 // How one message type travels as a plain type.
@@ -78,13 +76,11 @@ ParticipantKey participantOf(const dds::fdds::InstanceHandle_t& h);
 const PlainCodec* plainCodecFor(const msg::MessageType& type);
 
 // Whether ports of `p` use the path: when $SMX_ZERO_COPY is on (dds::zeroCopyFromEnvironment, the
-// default), and not with DDS Security (data sharing bypasses it).
-bool zeroCopyAllowed(const dds::Participant& p);
-
-// Why this machine cannot carry the path (empty: it can): /dev/shm with less than kMinSharedMemory
-// free. A writer's pool is 14 or 18 MB, mapped sparse; filling it on a full tmpfs would end the
-// process with SIGBUS, so ports stay serialized and say why instead.
-std::string zeroCopyUnavailable();
+// default), not with DDS Security (data sharing bypasses it), and not when /dev/shm has less than
+// kMinSharedMemory free: a writer's pool is 14 or 18 MB, mapped sparse, and filling it on a full
+// tmpfs would end the process with SIGBUS. In that last case `problem` says why, for the port to
+// log; the ports stay serialized.
+bool zeroCopyAllowed(const dds::Participant& p, std::string& problem);
 inline constexpr uint64_t kMinSharedMemory = 256ull << 20;
 // Why `dir` cannot hold `need` more bytes (it cannot be read, or has less free), empty when it can.
 std::string sharedMemoryProblem(const std::string& dir, uint64_t need);

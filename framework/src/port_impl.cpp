@@ -73,9 +73,7 @@ InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, c
         depth_ = maxSamples > 0 ? static_cast<size_t>(maxSamples) : std::numeric_limits<size_t>::max();
     dds::fdds::DataReaderQos plainQos;
     plain_ = plainCodecFor(type_);
-    if (plain_ && zeroCopyAllowed(participant_) && !(zeroCopyProblem_ = zeroCopyUnavailable()).empty()) {
-        // Serialized only, said once by the runner.
-    } else if (plain_ && zeroCopyAllowed(participant_) && plainReaderQos(qos, plainQos)) {
+    if (plain_ && zeroCopyAllowed(participant_, zeroCopyProblem_) && plainReaderQos(qos, plainQos)) {
         dedupe_ = true;
         try {
             plainReader_ = participant_.createReader(zeroCopyTopic(topic_), plain_->plainType, plainQos, &plainListener_);
@@ -250,8 +248,9 @@ void InputPort::takePlainLocked(dds::fdds::DataReader* reader)
     if (closing_) return;
     while (std::unique_ptr<PlainLoan> loan = plain_->take(reader)) {
         const dds::fdds::InstanceHandle_t writer = loan->writer;
-        // Being filled, or overwritten before its header was read: lost. Or taken already.
-        if (!loan->valid() || !newerPlain(writer, loan->generation)) continue;
+        // Being filled, or overwritten before its header was read: lost. One refilled and written
+        // again while held (taken early, whole) comes again: enqueue drops it as not newer.
+        if (!loan->valid()) continue;
         Waiting w;
         w.plain = true;
         if (lend_) {
@@ -273,19 +272,6 @@ void InputPort::takePlainLocked(dds::fdds::DataReader* reader)
         const msg::Header& h = type_.header(w.sample);
         enqueue(std::move(w), h, writer);
     }
-}
-
-bool InputPort::newerPlain(const dds::fdds::InstanceHandle_t& writer, uint64_t generation)
-{
-    for (auto& [w, g] : plainGenerations_) {
-        if (w != writer) continue;
-        if (generation <= g) return false;
-        g = generation;
-        return true;
-    }
-    if (plainGenerations_.size() >= kPlainWriters) plainGenerations_.clear();  // writers come and go
-    plainGenerations_.emplace_back(writer, generation);
-    return true;
 }
 
 void InputPort::enqueue(Waiting w, const msg::Header& h, const dds::fdds::InstanceHandle_t& writer)
@@ -411,9 +397,7 @@ OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic,
     writer_ = participant_.createWriter(topic_, type_, qosProfile, this);
     dds::fdds::DataWriterQos plainQos;
     plain_ = plainCodecFor(type_);
-    if (plain_ && zeroCopyAllowed(participant_) && !(zeroCopyProblem_ = zeroCopyUnavailable()).empty()) {
-        // Serialized only, said once by the runner.
-    } else if (plain_ && zeroCopyAllowed(participant_) && plainWriterQos(writer_->get_qos(), plainQos)) {
+    if (plain_ && zeroCopyAllowed(participant_, zeroCopyProblem_) && plainWriterQos(writer_->get_qos(), plainQos)) {
         try {
             plainWriter_ = participant_.createWriter(zeroCopyTopic(topic_), plain_->plainType, plainQos, &plainListener_);
         } catch (const std::exception& e) {

@@ -176,7 +176,8 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     // The newest sequence number queued per writing participant and source (only with a companion).
     // Participants that send plain samples are smx ports, whose sequence numbers only grow (a swap
     // keeps the ports; a restarted process is another participant): from them, a sample not newer is
-    // a serialized copy of one that came plain, or one overtaken by its plain successor, and is
+    // a serialized copy of one that came plain, one overtaken by its plain successor, or a plain one
+    // taken a second time (its slot refilled and written while the reader still held it), and is
     // dropped. Others (tools, replays of recordings) are taken as they come.
     struct Newest
     {
@@ -186,12 +187,6 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
         bool plain;  // it sent plain samples
     };
     static constexpr size_t kNewest = 64;
-    // Whether a plain sample of `writer` with `generation` is newer than every one taken of it (with
-    // takeMutex_ held). An older one is a sample its writer refilled and published again while this
-    // reader still held it, already taken once.
-    bool newerPlain(const dds::fdds::InstanceHandle_t& writer, uint64_t generation);
-    std::vector<std::pair<dds::fdds::InstanceHandle_t, uint64_t>> plainGenerations_;  // under takeMutex_
-    static constexpr size_t kPlainWriters = 64;
 
     dds::Participant& participant_;
     Hooks hooks_;

@@ -174,8 +174,8 @@ class Pictures
         const std::string base = fmt::format("{}/{}", dir_, next_++);
         f.png = base + ".png";
         f.log = base + ".log";
-        std::vector<std::string> args{siblingPath("smx_view"), topic, "-o", f.png, "--what", what, "--follow", "1", "--wait", "30",
-                                      "--domain", std::to_string(domain_)};
+        std::vector<std::string> args{siblingPath("smx_view"), topic, "-o", f.png, "--what", what, "--follow", "1",
+                                      "--wait", "30", "--domain", std::to_string(domain_)};
         std::vector<char*> argv;
         for (std::string& a : args) argv.push_back(a.data());
         argv.push_back(nullptr);

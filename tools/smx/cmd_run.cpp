@@ -128,10 +128,11 @@ void Supervisor::stopRemote(dds::Participant& participant)
         kv.value(*it);
         c.args().push_back(kv);
         // 10 s: a link just back needs its participants found again before the request reaches the agent.
-        const std::optional<msg::ControlReply> reply = controlRequest(participant, c, 10.0);
+        constexpr double kStopTimeoutS = 10.0;
+        const std::optional<msg::ControlReply> reply = controlRequest(participant, c, kStopTimeoutS);
         say(reply ? fmt::format("host '{}': {}", host, reply->message())
-                  : fmt::format("host '{}': no answer in 10 s to stopping process group '{}' (the link is down?)",
-                                host, *it));
+                  : fmt::format("host '{}': no answer in {:.0f} s to stopping process group '{}' (the link is down?)",
+                                host, kStopTimeoutS, *it));
     }
     remote_.clear();
 }

@@ -49,9 +49,9 @@ void addView(CLI::App& app, int& status);
 void addRecord(CLI::App& app, int& status);
 void addReplay(CLI::App& app, int& status);
 void addTest(CLI::App& app, int& status);  // execs smx_test
-// Replaces this process by the program `name` next to it (or on PATH), with `args`; sets status on failure.
 // The program `name` next to this executable (smx_view, smx_eval, ...); `name` alone when that is unknown.
 std::string siblingPath(const std::string& name);
+// Replaces this process by the program `name` next to it (or on PATH), with `args`; sets status on failure.
 void execSibling(const std::string& name, const std::vector<std::string>& args, int& status);
 void addSet(CLI::App* component, int& status); // smx component set
 void addSwap(CLI::App& app, int& status);
