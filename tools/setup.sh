@@ -11,6 +11,7 @@ packages=(
   libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev catch2
   libeigen3-dev libpcl-dev libopencv-dev libbullet-dev nlohmann-json3-dev zlib1g-dev
   openssl util-linux iproute2 fastdds-tools libcpp-httplib-dev
+  cyclonedds-dev cyclonedds-tools
 )
 # Node.js and npm, for the test that reads an `smx record` file with the MCAP project's own reader
 # and the one that drives the dashboard in headless Chromium (Debian's chromium, playwright-core).

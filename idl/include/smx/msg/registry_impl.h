@@ -34,12 +34,14 @@ MessageType makeMessageType(const char* name)
     t.name = name;
     t.makeTopicType = []() -> eprosima::fastdds::dds::TopicDataType* {
         auto* type = new GuardedPubSub<PubSub>();
-        // Discovery carries the type's TypeInformation (its identifiers), not its TypeObject: a Fast DDS
-        // 2.9.1 participant that does not know smx's types crashes building a dynamic type from a
-        // received TypeObject (TypeObjectFactory::get_sequence_identifier; seen with
-        // fast-discovery-server, SIGSEGV on the first smx reader it learnt of).
+        // Discovery carries neither the type's TypeObject nor its TypeInformation, only its name (as
+        // DDS before XTypes): a Fast DDS 2.9.1 participant that does not know smx's types crashes
+        // building a dynamic type from a received TypeObject (TypeObjectFactory::get_sequence_identifier;
+        // seen with fast-discovery-server), and other vendors reject Fast DDS 2.9's TypeInformation
+        // encoding (Cyclone DDS 0.10: "pid 75 (TYPE_INFORMATION) invalid", the endpoint dropped;
+        // tests/integration/cyclone_*.yaml). smx's own tools know the types from the IDL text.
         type->auto_fill_type_object(false);
-        type->auto_fill_type_information(true);
+        type->auto_fill_type_information(false);
         return type;
     };
     t.create = []() -> void* { return new T(); };
