@@ -1,6 +1,9 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/mcap/CMakeLists.txt)
   add_subdirectory(mcap)
 endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/foxglove/CMakeLists.txt)
+  add_subdirectory(foxglove)
+endif()
 
 # smx_idl_text: the IDL of every message (idl/*.idl concatenated, #include lines removed) as
 # smx::msg::kIdlText (smx/idl_text.h), for the schemas of `smx record` and for smx_msg_yaml.
@@ -43,7 +46,7 @@ if(SMX_TOOL_SOURCES)
   find_package(PkgConfig REQUIRED)
   pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
   add_executable(smx ${SMX_TOOL_SOURCES} ${CMAKE_BINARY_DIR}/generated/smx_dashboard_assets.cpp)
-  target_link_libraries(smx PRIVATE smx_framework smx_mcap smx_idl_text CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json
+  target_link_libraries(smx PRIVATE smx_framework smx_mcap smx_foxglove smx_idl_text CLI11::CLI11 yaml-cpp nlohmann_json::nlohmann_json
                                     PkgConfig::HTTPLIB)
   smx_warnings(smx)
 endif()

@@ -1,9 +1,12 @@
 // smx record: topics of the domain into an MCAP file (smx_mcap), each message as its CDR bytes
 // (encoding "cdr", with the 4-byte encapsulation header as on the wire) under a schema carrying the
-// IDL of all smx messages (encoding "omgidl"), so that MCAP tools can list and decode it.
+// IDL of all smx messages (encoding "omgidl"), so that MCAP tools can list and decode it. Beside each
+// cloud, image and pose topic, unless --no-foxglove: its Foxglove view (smx_foxglove), on
+// "<topic>/foxglove", which Foxglove's 3D and image panels draw.
 #include "common.h"
 #include "topic_reader.h"
 
+#include <smx/foxglove.h>
 #include <smx/idl_text.h>
 #include <smx/mcap.h>
 
@@ -29,6 +32,7 @@ struct RecordOptions
     bool all = false;
     std::optional<int> domain;
     double duration = 0; // s; 0: until Ctrl-C
+    bool foxglove = true; // the Foxglove view channels too
 };
 
 
@@ -36,9 +40,13 @@ struct Recorder
 {
     std::mutex mutex;
     mcap::Writer writer;
+    foxglove::ViewChannels views{writer};
     std::map<std::string, uint16_t> schemas; // type -> schema id
     uint64_t bytes = 0;
     std::map<std::string, uint64_t> counts;  // topic -> messages
+    uint64_t viewBytes = 0;
+    std::map<std::string, uint64_t> viewCounts;   // view topic -> messages
+    std::map<std::string, uint64_t> viewFailures; // smx topic -> messages without a view (bad sizes)
     std::string failure;                     // the write that failed (disk full): recording stops
     explicit Recorder(const std::string& path) : writer(path) {}
 };
@@ -88,6 +96,7 @@ int record(const RecordOptions& o)
                 continue;
             }
             uint16_t channel = 0;
+            std::optional<uint16_t> view;
             {
                 std::lock_guard<std::mutex> lock(rec->mutex);
                 if (!rec->failure.empty()) break;
@@ -96,6 +105,7 @@ int record(const RecordOptions& o)
                     if (s == rec->schemas.end())
                         s = rec->schemas.emplace(type->name, rec->writer.addSchema(type->name, "omgidl", msg::kIdlText)).first;
                     channel = rec->writer.addChannel(s->second, topic, "cdr", {{"smx_type", type->name}});
+                    if (o.foxglove) view = rec->views.add(topic, type->name);
                 } catch (const mcap::McapError& e) {
                     rec->failure = e.what();
                     break;
@@ -106,24 +116,51 @@ int record(const RecordOptions& o)
             dds::fdds::TopicDataType* ser = tr.serializer.get();
             Recorder* r = rec.get();
             const std::string name = topic;
-            tr.reader = std::make_unique<AnyReader>(participant, topic, *type, [r, ser, type, channel, name](const void* sample) {
+            tr.reader = std::make_unique<AnyReader>(participant, topic, *type, [r, ser, type, channel, view, name](const void* sample) {
                 void* data = const_cast<void*>(sample);
                 eprosima::fastrtps::rtps::SerializedPayload_t payload(ser->getSerializedSizeProvider(data)());
                 if (!ser->serialize(data, &payload)) return;
                 const msg::Header& h = type->header(sample);
+                const uint64_t logTime = uint64_t(msg::nowNs());
+                // The view from the same CDR bytes, outside the lock (`smx convert --foxglove` does the same).
+                std::vector<uint8_t> viewCdr;
+                std::string viewError;
+                if (view) {
+                    try {
+                        viewCdr = foxglove::convert(type->name, payload.data, payload.length);
+                    } catch (const foxglove::ConvertError& e) {
+                        viewError = e.what();
+                    }
+                }
                 std::lock_guard<std::mutex> lock(r->mutex);
                 if (!r->failure.empty()) return;
                 try {
-                    r->writer.write(channel, uint32_t(h.seq()), uint64_t(msg::nowNs()), uint64_t(h.stamp_ns()),
-                                    payload.data, payload.length);
+                    r->writer.write(channel, uint32_t(h.seq()), logTime, uint64_t(h.stamp_ns()), payload.data,
+                                    payload.length);
+                    if (view && viewError.empty())
+                        r->writer.write(*view, uint32_t(h.seq()), logTime, uint64_t(h.stamp_ns()), viewCdr.data(),
+                                        viewCdr.size());
                 } catch (const mcap::McapError& e) {
                     r->failure = e.what();
                     return;
                 }
                 r->bytes += payload.length;
                 ++r->counts[name];
+                if (!view) return;
+                if (!viewError.empty()) {
+                    if (r->viewFailures[name]++ == 0)
+                        std::cerr << fmt::format("smx record: {} message {}: no Foxglove view: {}\n", name, h.seq(),
+                                                 viewError);
+                    return;
+                }
+                r->viewBytes += viewCdr.size();
+                ++r->viewCounts[foxglove::viewTopic(name)];
             }, "smx_reader_deep"); // 1000 samples of history: a recorder that falls behind catches up, loses nothing
-            std::cout << fmt::format("smx record: recording {} ({})\n", topic, type->name) << std::flush;
+            std::cout << fmt::format("smx record: recording {} ({}){}\n", topic, type->name,
+                                     view ? fmt::format(", its Foxglove view on {} ({})", foxglove::viewTopic(topic),
+                                                        foxglove::viewSchemaName(type->name))
+                                          : "")
+                      << std::flush;
         }
         {
             std::lock_guard<std::mutex> lock(rec->mutex);
@@ -167,6 +204,15 @@ int record(const RecordOptions& o)
     std::cout << fmt::format("smx record: {} messages on {} topic(s), {:.1f} MB, in {}\n", total, rec->counts.size(),
                              double(rec->bytes) / 1e6, o.out);
     for (const auto& [topic, n] : rec->counts) std::cout << fmt::format("  {:<32} {}\n", topic, n);
+    if (!rec->viewCounts.empty() || !rec->viewFailures.empty()) {
+        uint64_t views = 0;
+        for (const auto& [topic, n] : rec->viewCounts) views += n;
+        std::cout << fmt::format("smx record: plus {} Foxglove view messages, {:.1f} MB\n", views,
+                                 double(rec->viewBytes) / 1e6);
+        for (const auto& [topic, n] : rec->viewCounts) std::cout << fmt::format("  {:<32} {}\n", topic, n);
+        for (const auto& [topic, n] : rec->viewFailures)
+            std::cout << fmt::format("  {:<32} {} message(s) without a view (see above)\n", topic, n);
+    }
     return kOk;
 }
 
@@ -181,6 +227,8 @@ void addRecord(CLI::App& app, int& status)
     cmd->add_flag("--all", o.all, "every topic with an smx type (not the reserved smx/ topics)");
     cmd->add_option("--domain", o.domain, "DDS domain id (default: $SMX_DOMAIN, then 0)");
     cmd->add_option("--duration", o.duration, "seconds to record (0: until Ctrl-C)")->check(CLI::Range(0.0, 1e9));
+    cmd->add_flag("!--no-foxglove", o.foxglove,
+                  "no Foxglove view channels (<topic>/foxglove: foxglove::PointCloud, RawImage, PoseInFrame)");
     cmd->callback([&status] { status = record(o); });
 }
 

@@ -1,8 +1,10 @@
 // smx replay: the messages of an MCAP file written by `smx record`, published again on their topics
 // with their headers as recorded and the recorded timing (scaled by --rate), optionally in a loop.
+// The Foxglove view channels (smx_foxglove: "<topic>/foxglove", foxglove:: schemas) are not published.
 #include "common.h"
 
 #include <smx/dds.h>
+#include <smx/foxglove.h>
 #include <smx/mcap.h>
 
 #include <smx/msg/types.h>
@@ -55,7 +57,20 @@ int replay(const ReplayOptions& o)
     const int domain = dds::resolveDomain(o.domain, std::nullopt);
     dds::Participant participant(domain);
     std::map<uint16_t, Output> outputs; // by channel id
+    size_t views = 0;
     for (const auto& [id, c] : summary.channels) {
+        const auto schema = summary.schemas.find(c.schemaId);
+        if (foxglove::isViewChannel(c, schema != summary.schemas.end() ? schema->second.name : "")) {
+            if (only.count(c.topic)) {
+                std::cerr << fmt::format("smx replay: {}: '{}' is a Foxglove view of {}, for viewing only: not replayed\n",
+                                         o.file, c.topic,
+                                         c.metadata.count(foxglove::kViewOfKey) ? c.metadata.at(foxglove::kViewOfKey)
+                                                                                : "an smx topic");
+                return kBadInput;
+            }
+            ++views;
+            continue;
+        }
         if (!only.empty() && !only.count(c.topic)) continue;
         auto it = c.metadata.find("smx_type");
         const msg::MessageType* type = msg::findType(it != c.metadata.end() ? it->second : "");
@@ -79,8 +94,9 @@ int replay(const ReplayOptions& o)
             return kBadInput;
         }
     }
-    std::cout << fmt::format("smx replay: {} messages on {} topic(s) from {} on domain {}, rate {}x{}\n",
-                             summary.messages, outputs.size(), o.file, domain, o.rate, o.loop ? ", looping" : "")
+    std::cout << fmt::format("smx replay: {} messages on {} topic(s) from {} on domain {}, rate {}x{}{}\n",
+                             summary.messages, outputs.size(), o.file, domain, o.rate, o.loop ? ", looping" : "",
+                             views ? fmt::format(" ({} Foxglove view channel(s) not replayed)", views) : "")
               << std::flush;
     if (stopSignalWithin(o.waitSubscribers)) return kOk;
     bool stop = false;

@@ -5,6 +5,10 @@
 
 #include <iostream>
 
+namespace smx::cli {
+void addConvert(CLI::App& app, int& status); // cmd_convert.cpp
+}
+
 int main(int argc, char** argv)
 {
     // Stop signals are taken synchronously (sigwait) by the commands that run until stopped.
@@ -23,6 +27,7 @@ int main(int argc, char** argv)
     smx::cli::addView(app, status);
     smx::cli::addRecord(app, status);
     smx::cli::addReplay(app, status);
+    smx::cli::addConvert(app, status);
     smx::cli::addTest(app, status);
     smx::cli::addSwap(app, status);
     smx::cli::addSecurity(app, status);
