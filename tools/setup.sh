@@ -36,6 +36,15 @@ if [ ! -d build/node/node_modules/@mcap/core ]; then
     || { cat build/node/npm.log; echo "setup: npm install @mcap/core failed"; exit 1; }
 fi
 
+# Foxglove's OMG IDL parser and CDR decoder (what Foxglove decodes omgidl channels with), for the tests
+# that read the Foxglove views of `smx record` / `smx convert --foxglove`, into build/node.
+if [ ! -d build/node/node_modules/@foxglove/omgidl-parser ] || [ ! -d build/node/node_modules/@foxglove/omgidl-serialization ]; then
+  mkdir -p build/node
+  npm install --prefix build/node --no-audit --no-fund --loglevel=error \
+    @foxglove/omgidl-parser@1.1.0 @foxglove/omgidl-serialization@1.0.3 >> build/node/npm.log 2>&1 \
+    || { cat build/node/npm.log; echo "setup: npm install @foxglove/omgidl-parser @foxglove/omgidl-serialization failed"; exit 1; }
+fi
+
 # playwright-core (no browser download: it drives /usr/bin/chromium), into build/node.
 if [ ! -d build/node/node_modules/playwright-core ]; then
   mkdir -p build/node

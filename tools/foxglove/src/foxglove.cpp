@@ -376,9 +376,11 @@ std::vector<uint8_t> convert(const std::string& smxType, const uint8_t* cdr, siz
 Rgb labelColour(uint32_t label)
 {
     if (label == 0) return {128, 128, 128};
-    // Hue in golden-ratio steps; saturation and value high, so that every label stands out from grey.
+    // Hue in golden-ratio steps, saturation high, so that every label stands out from grey; the value
+    // changes every 256 labels, so that the first 1024 labels have 1024 colours.
+    static const double kValues[4] = {0.95, 0.7, 0.85, 0.6};
     const double hue = std::fmod(double(label) * 0.6180339887498949, 1.0) * 6.0;
-    const double s = 0.85, v = 0.95;
+    const double s = 0.85, v = kValues[(label / 256) % 4];
     const int sector = int(hue) % 6;
     const double f = hue - std::floor(hue);
     const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));

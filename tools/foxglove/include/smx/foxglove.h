@@ -50,7 +50,8 @@ struct CloudCounts
 std::vector<uint8_t> convert(const std::string& smxType, const uint8_t* cdr, size_t size, CloudCounts* counts = nullptr);
 
 // The colour a LabeledPointCloud point of `label` gets in the view: label 0 grey (128,128,128), every
-// other label its own hue (golden-ratio steps round the colour wheel), so that neighbouring labels differ.
+// other label its own hue (golden-ratio steps round the colour wheel), so that neighbouring labels differ;
+// labels 1 to 1024 have 1024 different colours.
 struct Rgb
 {
     uint8_t r = 0, g = 0, b = 0;
