@@ -60,7 +60,8 @@ void checkTimeAndFrame(Reader& r, uint64_t seq, const std::string& frame)
 std::vector<double> readPose(Reader& r)
 {
     std::vector<double> p(7);
-    for (double& v : p) v = r.get<double>();
+    for (double& v : p)
+        v = r.get<double>();
     return p;
 }
 
@@ -95,7 +96,8 @@ CloudView readCloud(const std::vector<uint8_t>& cdr, uint64_t seq)
 std::vector<std::string> fieldText(const CloudView& v)
 {
     std::vector<std::string> s;
-    for (const Field& f : v.fields) s.push_back(f.name + "@" + std::to_string(f.offset) + ":" + std::to_string(f.type));
+    for (const Field& f : v.fields)
+        s.push_back(f.name + "@" + std::to_string(f.offset) + ":" + std::to_string(f.type));
     return s;
 }
 
@@ -110,8 +112,8 @@ TEST_CASE("a PointCloud's view: its finite points in order with their colours, N
     const CloudView v = readCloud(out, 5);
     CHECK(v.stride == 16);
     // NumericType: UINT8 1, FLOAT32 7.
-    CHECK(fieldText(v) == std::vector<std::string>{"x@0:7", "y@4:7", "z@8:7", "red@12:1", "green@13:1", "blue@14:1",
-                                                   "alpha@15:1"});
+    CHECK(fieldText(v) ==
+          std::vector<std::string>{"x@0:7", "y@4:7", "z@8:7", "red@12:1", "green@13:1", "blue@14:1", "alpha@15:1"});
     size_t k = 0, invalid = 0;
     for (size_t i = 0; i < 32; ++i) {
         if (invalidPoint(i)) {
@@ -232,7 +234,8 @@ TEST_CASE("the view schemas: Foxglove's names and types, self-contained OMG IDL"
     CHECK(viewSchemaName("smx::msg::Payload").empty());
     const std::string& pc = viewSchemaText("foxglove::PointCloud");
     CHECK(pc.find("module foxglove {") != std::string::npos);
-    for (const char* s : {"struct Time", "enum NumericType", "struct PackedElementField", "struct Pose", "struct PointCloud"})
+    for (const char* s :
+         {"struct Time", "enum NumericType", "struct PackedElementField", "struct Pose", "struct PointCloud"})
         CHECK(pc.find(s) != std::string::npos);
     CHECK(pc.find("#include") == std::string::npos);
     CHECK(viewSchemaText("foxglove::RawImage").find("struct RawImage") != std::string::npos);
@@ -277,11 +280,13 @@ TEST_CASE("bad messages are refused with what is wrong, never read past their en
     {
         std::vector<uint8_t> be = good;
         be[1] = 0x00;
-        CHECK_THROWS_WITH(convert("smx::msg::LabeledPointCloud", be.data(), be.size()), Catch::Contains("not little-endian CDR"));
+        CHECK_THROWS_WITH(convert("smx::msg::LabeledPointCloud", be.data(), be.size()),
+                          Catch::Contains("not little-endian CDR"));
     }
     SECTION("a type without a view")
     {
-        CHECK_THROWS_WITH(convert("smx::msg::Payload", good.data(), good.size()), "smx::msg::Payload has no Foxglove view");
+        CHECK_THROWS_WITH(convert("smx::msg::Payload", good.data(), good.size()),
+                          "smx::msg::Payload has no Foxglove view");
     }
 }
 

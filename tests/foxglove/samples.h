@@ -38,7 +38,10 @@ template <class T> void setHeader(T& m, uint64_t seq, const char* frame)
 
 // width x height points; point i at (i, 2i, 3i) cm with colour (i, 2i, 3i) mod 256; every 5th point
 // has a NaN coordinate (x, y or z in turn), every 7th an infinite one (when not a 5th).
-inline bool invalidPoint(size_t i) { return i % 5 == 0 || i % 7 == 0; }
+inline bool invalidPoint(size_t i)
+{
+    return i % 5 == 0 || i % 7 == 0;
+}
 
 template <class Cloud> void fillCloud(Cloud& c, uint32_t width, uint32_t height)
 {
@@ -52,8 +55,10 @@ template <class Cloud> void fillCloud(Cloud& c, uint32_t width, uint32_t height)
             xyz[3 * i + k] = 0.01f * float(i * (k + 1));
             rgb[3 * i + k] = uint8_t(i * (k + 1));
         }
-        if (i % 5 == 0) xyz[3 * i + (i / 5) % 3] = std::numeric_limits<float>::quiet_NaN();
-        else if (i % 7 == 0) xyz[3 * i + 2] = -std::numeric_limits<float>::infinity();
+        if (i % 5 == 0)
+            xyz[3 * i + (i / 5) % 3] = std::numeric_limits<float>::quiet_NaN();
+        else if (i % 7 == 0)
+            xyz[3 * i + 2] = -std::numeric_limits<float>::infinity();
     }
     c.xyz(xyz);
     c.rgb(rgb);
@@ -74,7 +79,8 @@ inline msg::LabeledPointCloud labeledCloud(uint64_t seq = 1, uint32_t width = 8,
     setHeader(c, seq, "camera");
     fillCloud(c, width, height);
     std::vector<uint32_t> labels(size_t(width) * height);
-    for (size_t i = 0; i < labels.size(); ++i) labels[i] = uint32_t(3 * i % 11);
+    for (size_t i = 0; i < labels.size(); ++i)
+        labels[i] = uint32_t(3 * i % 11);
     c.labels(labels);
     return c;
 }
@@ -88,7 +94,8 @@ inline msg::Image image(uint64_t seq = 1)
     m.encoding("rgb8");
     m.step(12);
     std::vector<uint8_t> data(36);
-    for (size_t i = 0; i < data.size(); ++i) data[i] = uint8_t(7 * i);
+    for (size_t i = 0; i < data.size(); ++i)
+        data[i] = uint8_t(7 * i);
     m.data(data);
     return m;
 }
@@ -112,7 +119,8 @@ inline msg::HandPose handPose(uint64_t seq = 1)
     setHeader(h, seq, "world");
     h.palm(pose(1));
     std::vector<msg::Vector3> tips(5);
-    for (size_t i = 0; i < tips.size(); ++i) tips[i].x(double(i));
+    for (size_t i = 0; i < tips.size(); ++i)
+        tips[i].x(double(i));
     h.fingertips(tips);
     return h;
 }

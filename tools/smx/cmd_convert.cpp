@@ -73,7 +73,9 @@ int convert(const ConvertOptions& o)
         if (!foxglove::isViewChannel(c, schema != s.schemas.end() ? schema->second.name : "")) continue;
         auto of = c.metadata.find(foxglove::kViewOfKey);
         const std::string suffix = foxglove::kViewTopicSuffix;
-        viewed.insert(of != c.metadata.end() ? of->second : c.topic.substr(0, c.topic.size() - std::min(c.topic.size(), suffix.size())));
+        viewed.insert(of != c.metadata.end()
+                          ? of->second
+                          : c.topic.substr(0, c.topic.size() - std::min(c.topic.size(), suffix.size())));
     }
     const std::string partial = o.out + ".partial";
     uint64_t copied = 0, views = 0, viewBytes = 0, dropped = 0;
@@ -83,13 +85,16 @@ int convert(const ConvertOptions& o)
         wo.profile = s.profile;
         mcap::Writer w(partial, wo);
         std::map<uint16_t, uint16_t> schemaIds, channelIds, viewIds; // input id -> output id
-        for (const auto& [id, schema] : s.schemas) schemaIds[id] = w.addSchema(schema.name, schema.encoding, schema.data);
+        for (const auto& [id, schema] : s.schemas)
+            schemaIds[id] = w.addSchema(schema.name, schema.encoding, schema.data);
         std::map<uint16_t, std::string> types; // input channel -> the smx type of its view
         for (const auto& [id, c] : s.channels) {
             if (c.schemaId != 0 && !schemaIds.count(c.schemaId))
-                throw mcap::McapError(fmt::format("{}: channel {} ({}) refers to schema {}, which the file does not have",
-                                                  o.in, c.id, c.topic, c.schemaId));
-            channelIds[id] = w.addChannel(c.schemaId ? schemaIds[c.schemaId] : 0, c.topic, c.messageEncoding, c.metadata);
+                throw mcap::McapError(
+                    fmt::format("{}: channel {} ({}) refers to schema {}, which the file does not have", o.in, c.id,
+                                c.topic, c.schemaId));
+            channelIds[id] =
+                w.addChannel(c.schemaId ? schemaIds[c.schemaId] : 0, c.topic, c.messageEncoding, c.metadata);
         }
         foxglove::ViewChannels added(w);
         for (const auto& [id, c] : s.channels) {
@@ -135,7 +140,8 @@ int convert(const ConvertOptions& o)
                              cmd, copied, views, double(viewBytes) / 1e6, dropped, o.out);
     for (const auto& [topic, n] : failures)
         std::cout << fmt::format("  {:<32} {} message(s) without a view (see above)\n", topic, n);
-    if (views == 0 && failures.empty()) std::cout << cmd << ": no cloud, image or pose channel without a view in " << o.in << "\n";
+    if (views == 0 && failures.empty())
+        std::cout << cmd << ": no cloud, image or pose channel without a view in " << o.in << "\n";
     return kOk;
 }
 

@@ -81,8 +81,10 @@ const char* const kPoseInFrame = R"(  struct PoseInFrame {
 
 std::string moduleText(std::initializer_list<const char*> parts)
 {
-    std::string s = "// Foxglove's schema (foxglove/schemas, OMG IDL), written by smx for its Foxglove views.\nmodule foxglove {\n";
-    for (const char* p : parts) s += p;
+    std::string s =
+        "// Foxglove's schema (foxglove/schemas, OMG IDL), written by smx for its Foxglove views.\nmodule foxglove {\n";
+    for (const char* p : parts)
+        s += p;
     return s + "};\n";
 }
 
@@ -222,7 +224,8 @@ void putTimeAndFrame(CdrOut& out, const Header& h)
 
 void putPose(CdrOut& out, const double (&p)[7])
 {
-    for (double v : p) out.put<double>(v);
+    for (double v : p)
+        out.put<double>(v);
 }
 
 void putField(CdrOut& out, const char* name, uint32_t offset, NumericType type)
@@ -317,7 +320,8 @@ void readPose(CdrIn& in, double (&p)[7])
 {
     static const char* const names[7] = {"position.x",    "position.y",    "position.z",   "orientation.x",
                                          "orientation.y", "orientation.z", "orientation.w"};
-    for (int i = 0; i < 7; ++i) p[i] = in.get<double>(names[i]);
+    for (int i = 0; i < 7; ++i)
+        p[i] = in.get<double>(names[i]);
 }
 
 std::vector<uint8_t> poseInFrame(const Header& h, const double (&p)[7])
@@ -345,7 +349,10 @@ const std::string& viewSchemaText(const std::string& schemaName)
     return it->second;
 }
 
-std::string viewTopic(const std::string& smxTopic) { return smxTopic + kViewTopicSuffix; }
+std::string viewTopic(const std::string& smxTopic)
+{
+    return smxTopic + kViewTopicSuffix;
+}
 
 bool isViewChannel(const mcap::Channel& channel, const std::string& schemaName)
 {
@@ -386,12 +393,24 @@ Rgb labelColour(uint32_t label)
     const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
     double r = v, g = t, b = p;
     switch (sector) {
-    case 0: r = v, g = t, b = p; break;
-    case 1: r = q, g = v, b = p; break;
-    case 2: r = p, g = v, b = t; break;
-    case 3: r = p, g = q, b = v; break;
-    case 4: r = t, g = p, b = v; break;
-    default: r = v, g = p, b = q; break;
+    case 0:
+        r = v, g = t, b = p;
+        break;
+    case 1:
+        r = q, g = v, b = p;
+        break;
+    case 2:
+        r = p, g = v, b = t;
+        break;
+    case 3:
+        r = p, g = q, b = v;
+        break;
+    case 4:
+        r = t, g = p, b = v;
+        break;
+    default:
+        r = v, g = p, b = q;
+        break;
     }
     return {uint8_t(std::lround(r * 255)), uint8_t(std::lround(g * 255)), uint8_t(std::lround(b * 255))};
 }
@@ -401,7 +420,8 @@ std::optional<uint16_t> ViewChannels::add(const std::string& smxTopic, const std
     const std::string schema = viewSchemaName(smxType);
     if (schema.empty()) return std::nullopt;
     auto s = schemas_.find(schema);
-    if (s == schemas_.end()) s = schemas_.emplace(schema, writer_.addSchema(schema, "omgidl", viewSchemaText(schema))).first;
+    if (s == schemas_.end())
+        s = schemas_.emplace(schema, writer_.addSchema(schema, "omgidl", viewSchemaText(schema))).first;
     return writer_.addChannel(s->second, viewTopic(smxTopic), "cdr", {{kViewOfKey, smxTopic}});
 }
 

@@ -47,7 +47,8 @@ struct CloudCounts
 };
 
 // The view of one smx message (its CDR with the encapsulation header). Throws ConvertError.
-std::vector<uint8_t> convert(const std::string& smxType, const uint8_t* cdr, size_t size, CloudCounts* counts = nullptr);
+std::vector<uint8_t> convert(const std::string& smxType, const uint8_t* cdr, size_t size,
+                             CloudCounts* counts = nullptr);
 
 // The colour a LabeledPointCloud point of `label` gets in the view: label 0 grey (128,128,128), every
 // other label its own hue (golden-ratio steps round the colour wheel), so that neighbouring labels differ;
