@@ -139,7 +139,7 @@ Messages messagesOf(const std::string& file, smx::mcap::FileSummary* summary = n
 
 } // namespace
 
-TEST_CASE("smx record writes Foxglove views beside the smx channels, which stay as without them; Foxglove's decoders read all")
+TEST_CASE("smx record writes Foxglove views beside the smx channels, which stay as without them, and Foxglove decoders read all")
 {
     const std::string d = std::to_string(smx::testing::testDomain("foxglove_record"));
     Child run({"/usr/bin/env", "SMX_PLUGIN_PATH=" SMX_PLUGIN_BUILD_DIR, SMX_BIN, "run", simulatorScenario(), "--domain", d},
@@ -233,7 +233,7 @@ TEST_CASE("smx record writes Foxglove views beside the smx channels, which stay 
     std::remove((stem + "_with.mcap").c_str());
 }
 
-TEST_CASE("smx convert --foxglove adds the views to a recording and copies the rest; its errors name the file")
+TEST_CASE("smx convert --foxglove adds the views to a recording and copies the rest, and its errors name the file")
 {
     const std::string stem = "/tmp/smx_it_convert_" + std::to_string(::getpid());
     // A recording without views: the ticker's Payloads (no view) and a simulator cloud.
