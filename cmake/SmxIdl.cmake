@@ -89,3 +89,34 @@ ${registrations}    });
   # Generated code is not ours: no -Werror, and its warnings hidden.
   set_source_files_properties(${gen_sources} PROPERTIES COMPILE_OPTIONS "-w")
 endfunction()
+
+# smx_idl_plain_library(<target> IDL_DIR <dir> GEN_DIR <name>): fastddsgen on every <dir>/*.idl (one
+# run for all, as they include each other) into build/generated/<name>, and a shared library of the
+# generated types and their PubSubTypes; no smx registry and no TypeObjects. For the types of other
+# frameworks (idl/ros2/: ROS 2's messages as ROS 2 puts them on DDS).
+function(smx_idl_plain_library target)
+  cmake_parse_arguments(I "" "IDL_DIR;GEN_DIR" "" ${ARGN})
+  find_program(FASTDDSGEN fastddsgen REQUIRED)
+  file(GLOB idl_files CONFIGURE_DEPENDS ${I_IDL_DIR}/*.idl)
+  set(gen_dir ${CMAKE_BINARY_DIR}/generated/${I_GEN_DIR})
+  file(MAKE_DIRECTORY ${gen_dir})
+  set(outs "")
+  set(gen_sources "")
+  foreach(idl ${idl_files})
+    get_filename_component(stem ${idl} NAME_WE)
+    list(APPEND outs ${gen_dir}/${stem}.cxx ${gen_dir}/${stem}.h ${gen_dir}/${stem}PubSubTypes.cxx
+                     ${gen_dir}/${stem}PubSubTypes.h)
+    list(APPEND gen_sources ${gen_dir}/${stem}.cxx ${gen_dir}/${stem}PubSubTypes.cxx)
+  endforeach()
+  add_custom_command(
+    OUTPUT ${outs}
+    COMMAND ${FASTDDSGEN} -replace -d ${gen_dir} -I ${I_IDL_DIR} ${idl_files} > /dev/null
+    DEPENDS ${idl_files}
+    COMMENT "fastddsgen ${I_IDL_DIR}/*.idl"
+    VERBATIM)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${idl_files})
+  add_library(${target} SHARED ${gen_sources})
+  target_include_directories(${target} PUBLIC ${gen_dir})
+  target_link_libraries(${target} PUBLIC fastrtps fastcdr)
+  set_source_files_properties(${gen_sources} PROPERTIES COMPILE_OPTIONS "-w")
+endfunction()

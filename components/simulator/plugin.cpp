@@ -252,8 +252,10 @@ class TabletopSimulatorComponent : public Component
     void publishFrame()
     {
         if (frame_.xyz.empty()) return;
-        cloud_.header().stamp_ns(0);
-        truth_.header().stamp_ns(0);
+        // One stamp for the cloud and its ground truth: consumers pair the two by it.
+        const int64_t stamp = msg::nowNs();
+        cloud_.header().stamp_ns(stamp);
+        truth_.header().stamp_ns(stamp);
         // Counted before: a reader matched while these go out is sent the frame again by the timer.
         readers_ = cloudOut_->subscribers() + truthOut_->subscribers();
         cloudOut_->publish(cloud_);
@@ -315,6 +317,7 @@ class TabletopSimulatorComponent : public Component
                                                   o.settle.settled ? "yes" : "no", o.settle.time));
         publishSceneGraphs(before, o);
         const double renderMs = renderAndPublish();
+        r.cloud_stamp_ns(cloud_.header().stamp_ns());  // stamped by the publish: the cloud after this push
         log().info("push of {:.3f} m: {} (physics {:.0f} ms, render {:.0f} ms)", o.distanceMoved, r.message(),
                    simulatedMs, renderMs);
         resultOut_->publish(r);

@@ -220,5 +220,71 @@
       </qos>
       <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
     </data_reader>
+    <!-- Ros2Bridge's ROS 2 side. Writers as a ROS 2 publisher with the default QoS profile (reliable,
+         volatile, keep last 10): matched by ROS 2's default (reliable) and sensor-data (best-effort)
+         subscriptions alike. Camera readers keep the 5 newest samples; reliable by default (they
+         match ROS 2 publishers of the default profile and get lost fragments of large clouds
+         repaired: best effort over UDP lost every VGA cloud of a Cyclone DDS writer here, whose
+         burst overflows the socket buffer), best effort with the bridge's camera_reliable: false
+         (to match a driver publishing with the sensor-data profile). -->
+    <data_writer profile_name="smx_ros2_writer">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>10</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <times>
+        <heartbeatPeriod>
+          <sec>0</sec>
+          <nanosec>100000000</nanosec>
+        </heartbeatPeriod>
+      </times>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_writer>
+
+    <data_reader profile_name="smx_ros2_reader">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>5</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>RELIABLE</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
+
+    <data_reader profile_name="smx_ros2_reader_best_effort">
+      <topic>
+        <historyQos>
+          <kind>KEEP_LAST</kind>
+          <depth>5</depth>
+        </historyQos>
+      </topic>
+      <qos>
+        <reliability>
+          <kind>BEST_EFFORT</kind>
+        </reliability>
+        <durability>
+          <kind>VOLATILE</kind>
+        </durability>
+      </qos>
+      <historyMemoryPolicy>PREALLOCATED_WITH_REALLOC</historyMemoryPolicy>
+    </data_reader>
   </profiles>
 </dds>

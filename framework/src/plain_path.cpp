@@ -3,6 +3,7 @@
 
 #include <PlainCloud.h>
 #include <PlainCloudPubSubTypes.h>
+#include <smx/msg/type_support.h>
 #include <PointCloud.h>
 #include <smx/msg/validate.h>
 
@@ -59,7 +60,7 @@ struct Codec
     static const msg::MessageType& plainType()
     {
         static const msg::MessageType t{PubSub().getName(),
-                                        []() -> fdds::TopicDataType* { return new PubSub(); },
+                                        []() -> fdds::TopicDataType* { return msg::withNameOnly(new PubSub()); },
                                         nullptr, nullptr, nullptr, nullptr, nullptr, nullptr};
         return t;
     }

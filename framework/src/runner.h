@@ -74,6 +74,7 @@ class ComponentRunner : public ComponentContext
     void cancel(TimerId id) override;
     spdlog::logger& logger() override { return *logger_; }
     void setMetric(const std::string& key, const std::string& value) override;
+    int domain() const override { return participant_.domain(); }
 
   private:
     void createPorts();

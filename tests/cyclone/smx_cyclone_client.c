@@ -14,12 +14,27 @@
  *                                            the PCD's cloud as PointCloud on T, N times; each must be
  *                                            answered on A by a LabeledPointCloud with its stamp and
  *                                            the same points and colours
+ *   ros2-mirror --smx-topic T --ros-topic R --count N [--labeled 1]
+ *                                            N sensor_msgs/PointCloud2 from the Ros2Bridge's rt/<R>, each
+ *                                            paired by its stamp with the smx (Labeled)PointCloud on T:
+ *                                            fields x y z rgb (FLOAT32) [label UINT32], point_step,
+ *                                            row_step, is_dense, frame_id and every point checked
+ *   ros2-points --ros-topic R --count N      N PointCloud2 of some labeled points (hypotheses, verified
+ *                                            objects) on rt/<R>: smx's layout with labels, at least one
+ *                                            point, every point finite and labeled
+ *   ros2-relay  --in R --out R2 --count N    as a ROS 2 camera driver: PointCloud2 from rt/<R> written on
+ *                                            rt/<R2> (decoded and encoded again by Cyclone)
+ *   ros2-publish-pcd --pcd F --topic R --answers A --count N
+ *                                            the PCD's cloud as a PointCloud2 on rt/<R> (x y z rgb,
+ *                                            point_step 16, as PCL's and the drivers'); each must be
+ *                                            answered on the smx topic A with labels of its stamp
  *   Common: --domain D (0), --timeout S (30)
  */
 #include "Examples.h"
 #include "Monitor.h"
 #include "PointCloud.h"
 #include "pcd.h"
+#include "sensor_msgs.h"
 
 #include <dds/dds.h>
 
@@ -32,10 +47,22 @@
 
 typedef struct options
 {
-    const char *mode, *topic, *in, *out, *type, *pcd, *answers, *components, *state, *frame;
-    int domain, count, readers;
+    const char *mode, *topic, *in, *out, *type, *pcd, *answers, *components, *state, *frame, *smx_topic, *ros_topic;
+    int domain, count, readers, labeled;
     double timeout;
 } options;
+
+/* Cyclone's log, printed as it would be, with the discovery data it rejected counted: an smx
+ * endpoint that Cyclone cannot parse ("invalid parameter list", "Invalid ...BuiltinTopicData") fails
+ * every mode, whatever the mode itself saw. */
+static int rejected_discovery = 0;
+
+static void log_sink(void *arg, const dds_log_data_t *d)
+{
+    (void)arg;
+    fwrite(d->message, 1, d->size, stderr);
+    if (strstr(d->message, "invalid parameter list") || strstr(d->message, "BuiltinTopicData")) ++rejected_discovery;
+}
 
 static double now_s(void)
 {
@@ -264,6 +291,8 @@ static bool same_float_bits_or_nan(const float *a, const float *b, size_t n, siz
     return true;
 }
 
+static const char *ros_dds_topic(const char *ros, char *buf, size_t n);
+
 static int run_publish_pcd(dds_entity_t p, const options *o)
 {
     pcd_cloud cloud;
@@ -278,7 +307,11 @@ static int run_publish_pcd(dds_entity_t p, const options *o)
     printf("publish-pcd: %s: %ux%u, %zu finite points\n", o->pcd, cloud.width, cloud.height, finite);
 
     const double deadline = now_s() + o->timeout;
-    dds_entity_t w = make_writer(p, &smx_msg_PointCloud_desc, o->topic, 4);
+    const bool ros = !strcmp(o->mode, "ros2-publish-pcd");
+    char dds_name[256];
+    dds_entity_t w = ros ? make_writer(p, &sensor_msgs_msg_dds__PointCloud2__desc,
+                                       ros_dds_topic(o->topic, dds_name, sizeof dds_name), 4)
+                         : make_writer(p, &smx_msg_PointCloud_desc, o->topic, 4);
     dds_entity_t r = make_reader(p, &smx_msg_LabeledPointCloud_desc, o->answers, 4, false);
     dds_entity_t ws = waitset_for(p, r);
     if (!wait_readers(w, o->readers, deadline)) {
@@ -295,12 +328,42 @@ static int run_publish_pcd(dds_entity_t p, const options *o)
     m.xyz._length = m.xyz._maximum = (uint32_t)(3 * n);
     m.rgb._buffer = cloud.rgb;
     m.rgb._length = m.rgb._maximum = (uint32_t)(3 * n);
+    /* As a ROS 2 driver sends it: x y z rgb (FLOAT32; rgb's bits 0x00RRGGBB), point_step 16. */
+    sensor_msgs_msg_dds__PointCloud2_ r2;
+    memset(&r2, 0, sizeof r2);
+    static const char *names[] = {"x", "y", "z", "rgb"};
+    sensor_msgs_msg_dds__PointField_ fields[4];
+    for (uint32_t i = 0; i < 4; ++i) {
+        fields[i].name = (char *)names[i];
+        fields[i].offset = 4 * i;
+        fields[i].datatype = 7;
+        fields[i].count = 1;
+    }
+    r2.header.frame_id = (char *)o->frame;
+    r2.height = cloud.height;
+    r2.width = cloud.width;
+    r2.fields._buffer = fields;
+    r2.fields._length = r2.fields._maximum = 4;
+    r2.point_step = 16;
+    r2.row_step = 16 * cloud.width;
+    r2.data._length = r2.data._maximum = (uint32_t)(16 * n);
+    r2.data._buffer = ros ? malloc(16 * n) : NULL;
+    r2.is_dense = true;
+    for (size_t i = 0; ros && i < n; ++i) {
+        uint8_t *pt = r2.data._buffer + 16 * i;
+        const uint32_t packed = ((uint32_t)cloud.rgb[3 * i] << 16) | ((uint32_t)cloud.rgb[3 * i + 1] << 8) | cloud.rgb[3 * i + 2];
+        memcpy(pt, cloud.xyz + 3 * i, 12);
+        memcpy(pt + 12, &packed, 4);
+        r2.is_dense = r2.is_dense && isfinite(cloud.xyz[3 * i + 2]);
+    }
     int answered = 0;
     for (int k = 1; k <= o->count; ++k) {
         m.header.seq = (unsigned long long)k;
         m.header.stamp_ns = wall_ns();
+        r2.header.stamp.sec = (int32_t)(m.header.stamp_ns / 1000000000LL);
+        r2.header.stamp.nanosec = (uint32_t)(m.header.stamp_ns % 1000000000LL);
         const double sent = now_s();
-        dds_return_t rc = dds_write(w, &m);
+        dds_return_t rc = dds_write(w, ros ? (const void *)&r2 : (const void *)&m);
         if (rc != DDS_RETCODE_OK) die_dds("write", rc);
         void *sample[1];
         dds_sample_info_t info;
@@ -338,8 +401,229 @@ static int run_publish_pcd(dds_entity_t p, const options *o)
                          (long long)m.header.stamp_ns, o->answers, o->timeout);
     }
     printf("publish-pcd: %d of %d clouds answered with labels\n", answered, o->count);
+    free(r2.data._buffer);
     pcd_free(&cloud);
     return answered == o->count ? 0 : 1;
+}
+
+
+/* ---- ROS 2 ---- */
+
+/* "rt" + the ROS 2 topic name, as ROS 2 names its DDS topics. */
+static const char *ros_dds_topic(const char *ros, char *buf, size_t n)
+{
+    snprintf(buf, n, "rt%s", ros);
+    return buf;
+}
+
+static int64_t ros_stamp_ns(const builtin_interfaces_msg_dds__Time_ *t)
+{
+    return (int64_t)t->sec * 1000000000LL + t->nanosec;
+}
+
+/* What smx's Ros2Bridge must send: x y z rgb FLOAT32 at 0 4 8 12 [label UINT32 at 16], count 1. */
+static bool layout_ok(const sensor_msgs_msg_dds__PointCloud2_ *m, bool labeled, char *why, size_t n)
+{
+    static const char *names[] = {"x", "y", "z", "rgb", "label"};
+    const uint32_t want = labeled ? 5 : 4;
+    if (m->fields._length != want) return snprintf(why, n, "%u fields, expected %u", m->fields._length, want), false;
+    for (uint32_t i = 0; i < want; ++i) {
+        const sensor_msgs_msg_dds__PointField_ *f = &m->fields._buffer[i];
+        const uint8_t type = i == 4 ? 6 : 7; /* UINT32 : FLOAT32 */
+        if (strcmp(f->name, names[i]) || f->offset != 4 * i || f->datatype != type || f->count != 1)
+            return snprintf(why, n, "field %u is %s offset %u datatype %u count %u, expected %s offset %u datatype %u count 1",
+                            i, f->name, f->offset, f->datatype, f->count, names[i], 4 * i, type), false;
+    }
+    const uint32_t step = labeled ? 20 : 16;
+    if (m->point_step != step) return snprintf(why, n, "point_step %u, expected %u", m->point_step, step), false;
+    if (m->row_step != m->width * step) return snprintf(why, n, "row_step %u, expected width x %u", m->row_step, step), false;
+    if (m->data._length != m->row_step * m->height)
+        return snprintf(why, n, "%u data bytes, expected row_step x height", m->data._length), false;
+    if (m->is_bigendian) return snprintf(why, n, "is_bigendian true"), false;
+    return true;
+}
+
+/* Compares every point of a PointCloud2 in smx's layout with an smx cloud; sets whether one is not finite. */
+static bool points_equal(const sensor_msgs_msg_dds__PointCloud2_ *m, const float *xyz, const uint8_t *rgb,
+                         const uint32_t *labels, bool *any_nan, size_t *at)
+{
+    const size_t n = (size_t)m->width * m->height;
+    *any_nan = false;
+    for (size_t i = 0; i < n; ++i) {
+        const uint8_t *p = m->data._buffer + i * m->point_step;
+        float f[3];
+        uint32_t packed, label = 0;
+        memcpy(f, p, 12);
+        memcpy(&packed, p + 12, 4);
+        if (labels) memcpy(&label, p + 16, 4);
+        const uint32_t want = ((uint32_t)rgb[3 * i] << 16) | ((uint32_t)rgb[3 * i + 1] << 8) | rgb[3 * i + 2];
+        size_t where = 0;
+        if (!same_float_bits_or_nan(f, xyz + 3 * i, 3, &where) || packed != want || (labels && label != labels[i])) {
+            *at = i;
+            return false;
+        }
+        if (!isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2])) *any_nan = true;
+    }
+    return true;
+}
+
+typedef struct kept_cloud
+{
+    int64_t stamp;
+    void *sample; /* a loan of the smx reader */
+} kept_cloud;
+
+static int run_ros2_mirror(dds_entity_t p, const options *o)
+{
+    char dds_name[256];
+    const dds_topic_descriptor_t *smx_desc = o->labeled ? &smx_msg_LabeledPointCloud_desc : &smx_msg_PointCloud_desc;
+    dds_entity_t smx_r = make_reader(p, smx_desc, o->smx_topic, 16, false);
+    dds_entity_t ros_r = make_reader(p, &sensor_msgs_msg_dds__PointCloud2__desc,
+                                     ros_dds_topic(o->ros_topic, dds_name, sizeof dds_name), 4, false);
+    dds_entity_t ws = check(dds_create_waitset(p), "waitset");
+    check(dds_waitset_attach(ws, check(dds_create_readcondition(smx_r, DDS_ANY_STATE), "condition"), smx_r), "attach");
+    check(dds_waitset_attach(ws, check(dds_create_readcondition(ros_r, DDS_ANY_STATE), "condition"), ros_r), "attach");
+    kept_cloud kept[16];
+    int nkept = 0, checked = 0, failed = 0, skipped = 0;
+    int64_t first_smx = 0;
+    const double deadline = now_s() + o->timeout;
+    while (checked < o->count && now_s() < deadline) {
+        dds_waitset_wait(ws, NULL, 0, DDS_MSECS(50));
+        void *s[1] = {NULL};
+        dds_sample_info_t info;
+        while (dds_take(smx_r, s, &info, 1, 1) > 0) { /* smx side: keep the 16 newest by stamp */
+            if (!info.valid_data) { dds_return_loan(smx_r, s, 1); s[0] = NULL; continue; }
+            if (nkept == 16) {
+                dds_return_loan(smx_r, &kept[0].sample, 1);
+                memmove(kept, kept + 1, 15 * sizeof(kept_cloud));
+                --nkept;
+            }
+            kept[nkept].stamp = ((const smx_msg_PointCloud *)s[0])->header.stamp_ns;
+            if (first_smx == 0 || kept[nkept].stamp < first_smx) first_smx = kept[nkept].stamp;
+            kept[nkept++].sample = s[0];
+            s[0] = NULL;
+        }
+        /* ROS side: each PointCloud2 waits in the reader until the smx cloud of its stamp has come.
+         * One older than the first smx cloud seen was sent before this program's smx reader matched the
+         * smx writer: passed over (counted). */
+        s[0] = NULL;
+        dds_return_t n = dds_read(ros_r, s, &info, 1, 1);
+        if (n <= 0) continue;
+        const bool valid = info.valid_data;
+        const int64_t stamp = valid ? ros_stamp_ns(&((const sensor_msgs_msg_dds__PointCloud2_ *)s[0])->header.stamp) : 0;
+        dds_return_loan(ros_r, s, n);
+        int found = -1;
+        for (int i = 0; valid && i < nkept; ++i)
+            if (kept[i].stamp == stamp) found = i;
+        if (valid && found < 0 && (nkept == 0 || stamp > kept[nkept - 1].stamp)) continue; /* its cloud may come */
+        s[0] = NULL;
+        if (dds_take(ros_r, s, &info, 1, 1) <= 0) continue;
+        const sensor_msgs_msg_dds__PointCloud2_ *m = s[0];
+        if (!valid || (found < 0 && stamp < first_smx)) {
+            skipped += valid ? 1 : 0;
+            dds_return_loan(ros_r, s, 1);
+            continue;
+        }
+        if (found < 0) {
+            printf("ros2-mirror: PointCloud2 of stamp %lld has no smx cloud of that stamp on %s\n", (long long)stamp, o->smx_topic);
+            ++failed;
+            ++checked;
+            dds_return_loan(ros_r, s, 1);
+            continue;
+        }
+        const smx_msg_LabeledPointCloud *lc = kept[found].sample; /* PointCloud's members are its prefix */
+        const smx_msg_PointCloud *c = kept[found].sample;
+        char why[256] = "";
+        bool ok = layout_ok(m, o->labeled, why, sizeof why);
+        if (ok && (m->width != c->width || m->height != c->height))
+            ok = false, snprintf(why, sizeof why, "%ux%u, the smx cloud %ux%u", m->width, m->height, c->width, c->height);
+        if (ok && strcmp(m->header.frame_id, c->header.frame_id))
+            ok = false, snprintf(why, sizeof why, "frame_id '%s', the smx cloud's '%s'", m->header.frame_id, c->header.frame_id);
+        bool any_nan = false;
+        size_t at = 0;
+        if (ok && !points_equal(m, c->xyz._buffer, c->rgb._buffer, o->labeled ? lc->labels._buffer : NULL, &any_nan, &at))
+            ok = false, snprintf(why, sizeof why, "point %zu differs from the smx cloud's", at);
+        if (ok && m->is_dense == any_nan)
+            ok = false, snprintf(why, sizeof why, "is_dense %s, but %s point is not finite", m->is_dense ? "true" : "false",
+                                 any_nan ? "a" : "no");
+        printf("ros2-mirror: %s %ux%u stamp %d.%09u frame '%s', point_step %u, row_step %u, is_dense %s, %u fields: %s%s\n",
+               dds_name, m->width, m->height, m->header.stamp.sec, m->header.stamp.nanosec, m->header.frame_id,
+               m->point_step, m->row_step, m->is_dense ? "true" : "false", m->fields._length,
+               ok ? "every point equal to the smx cloud of its stamp" : "WRONG: ", ok ? "" : why);
+        failed += ok ? 0 : 1;
+        ++checked;
+        dds_return_loan(ros_r, s, 1);
+    }
+    for (int i = 0; i < nkept; ++i) dds_return_loan(smx_r, &kept[i].sample, 1);
+    printf("ros2-mirror: %d of %d PointCloud2 checked against %s, %d wrong (%d sent before the smx reader matched, "
+           "passed over)\n", checked, o->count, o->smx_topic, failed, skipped);
+    return checked == o->count && failed == 0 ? 0 : 1;
+}
+
+static int run_ros2_points(dds_entity_t p, const options *o)
+{
+    char name[256];
+    dds_entity_t r = make_reader(p, &sensor_msgs_msg_dds__PointCloud2__desc, ros_dds_topic(o->ros_topic, name, sizeof name), 8, false);
+    dds_entity_t ws = waitset_for(p, r);
+    const double deadline = now_s() + o->timeout;
+    void *sample[1];
+    dds_sample_info_t info;
+    int got = 0, wrong = 0;
+    while (got < o->count && take_next(r, ws, sample, &info, deadline)) {
+        const sensor_msgs_msg_dds__PointCloud2_ *m = sample[0];
+        char why[256] = "";
+        bool ok = layout_ok(m, true, why, sizeof why);
+        if (ok && (m->height != 1 || m->width == 0)) ok = false, snprintf(why, sizeof why, "%ux%u points", m->width, m->height);
+        uint32_t first_label = 0, labels = 0;
+        for (uint32_t i = 0; ok && i < m->width; ++i) {
+            const uint8_t *pt = m->data._buffer + (size_t)i * m->point_step;
+            float f[3];
+            uint32_t label;
+            memcpy(f, pt, 12);
+            memcpy(&label, pt + 16, 4);
+            if (!isfinite(f[0]) || !isfinite(f[1]) || !isfinite(f[2]) || label == 0)
+                ok = false, snprintf(why, sizeof why, "point %u: (%g %g %g) label %u", i, f[0], f[1], f[2], label);
+            if (i == 0) first_label = label;
+            if (label != first_label) ++labels;
+        }
+        printf("ros2-points: %s: %u points, stamp %d.%09u frame '%s', label %u%s: %s%s\n", name, m->width,
+               m->header.stamp.sec, m->header.stamp.nanosec, m->header.frame_id, first_label,
+               labels ? " and others" : "", ok ? "ok" : "WRONG: ", ok ? "" : why);
+        wrong += ok ? 0 : 1;
+        ++got;
+        dds_return_loan(r, sample, 1);
+    }
+    printf("ros2-points: %d of %d PointCloud2 on %s, %d wrong\n", got, o->count, name, wrong);
+    return got == o->count && wrong == 0 ? 0 : 1;
+}
+
+static int run_ros2_relay(dds_entity_t p, const options *o)
+{
+    char in_name[256], out_name[256];
+    const double deadline = now_s() + o->timeout;
+    dds_entity_t w = make_writer(p, &sensor_msgs_msg_dds__PointCloud2__desc, ros_dds_topic(o->out, out_name, sizeof out_name), 4);
+    if (!wait_readers(w, o->readers, deadline)) {
+        printf("ros2-relay: fewer than %d readers of %s matched within %.0f s\n", o->readers, out_name, o->timeout);
+        return 1;
+    }
+    dds_entity_t r = make_reader(p, &sensor_msgs_msg_dds__PointCloud2__desc, ros_dds_topic(o->in, in_name, sizeof in_name), 4, false);
+    dds_entity_t ws = waitset_for(p, r);
+    void *sample[1];
+    dds_sample_info_t info;
+    int relayed = 0;
+    uint32_t width = 0, height = 0;
+    while ((o->count == 0 || relayed < o->count) && take_next(r, ws, sample, &info, deadline)) {
+        const sensor_msgs_msg_dds__PointCloud2_ *m = sample[0];
+        width = m->width;
+        height = m->height;
+        dds_return_t rc = dds_write(w, sample[0]);
+        if (rc != DDS_RETCODE_OK) die_dds("write", rc);
+        ++relayed;
+        dds_return_loan(r, sample, 1);
+    }
+    dds_wait_for_acks(w, DDS_SECS(10));
+    printf("ros2-relay: %d PointCloud2 %ux%u from %s to %s\n", relayed, width, height, in_name, out_name);
+    return o->count == 0 || relayed == o->count ? 0 : 1;
 }
 
 static void usage(void)
@@ -366,6 +650,9 @@ int main(int argc, char **argv)
         else if (!strcmp(k, "--components")) o.components = v;
         else if (!strcmp(k, "--state")) o.state = v;
         else if (!strcmp(k, "--frame")) o.frame = v;
+        else if (!strcmp(k, "--smx-topic")) o.smx_topic = v;
+        else if (!strcmp(k, "--ros-topic")) o.ros_topic = v;
+        else if (!strcmp(k, "--labeled")) o.labeled = atoi(v);
         else if (!strcmp(k, "--count")) o.count = atoi(v);
         else if (!strcmp(k, "--readers")) o.readers = atoi(v);
         else if (!strcmp(k, "--timeout")) o.timeout = atof(v);
@@ -375,14 +662,30 @@ int main(int argc, char **argv)
         }
     }
     const bool payload = !strcmp(o.mode, "payload"), status = !strcmp(o.mode, "status"), echo = !strcmp(o.mode, "echo"),
-               pcd = !strcmp(o.mode, "publish-pcd");
+               pcd = !strcmp(o.mode, "publish-pcd"), mirror = !strcmp(o.mode, "ros2-mirror"),
+               relay = !strcmp(o.mode, "ros2-relay"), ros_pcd = !strcmp(o.mode, "ros2-publish-pcd"),
+               points = !strcmp(o.mode, "ros2-points");
     if ((payload && !o.topic) || (status && !o.components) || (echo && (!o.in || !o.out || !o.type)) ||
-        (pcd && (!o.pcd || !o.topic || !o.answers)) || !(payload || status || echo || pcd)) {
+        ((pcd || ros_pcd) && (!o.pcd || !o.topic || !o.answers)) || (mirror && (!o.smx_topic || !o.ros_topic)) ||
+        (relay && (!o.in || !o.out)) || (points && !o.ros_topic) ||
+        !(payload || status || echo || pcd || mirror || relay || ros_pcd || points)) {
         fprintf(stderr, "smx_cyclone_client: mode '%s' without its options\n", o.mode);
         usage();
     }
+    dds_set_log_sink(log_sink, NULL);
     dds_entity_t p = check(dds_create_participant((dds_domainid_t)o.domain, NULL, NULL), "participant");
-    int rc = payload ? run_payload(p, &o) : status ? run_status(p, &o) : echo ? run_echo(p, &o) : run_publish_pcd(p, &o);
+    int rc = payload  ? run_payload(p, &o)
+             : status ? run_status(p, &o)
+             : echo   ? run_echo(p, &o)
+             : pcd    ? run_publish_pcd(p, &o)
+             : mirror ? run_ros2_mirror(p, &o)
+             : relay  ? run_ros2_relay(p, &o)
+             : points ? run_ros2_points(p, &o)
+                      : run_publish_pcd(p, &o);
     dds_delete(p);
+    if (rejected_discovery) {
+        printf("cyclone: %d discovery messages of other participants rejected (see above)\n", rejected_discovery);
+        return 1;
+    }
     return rc;
 }

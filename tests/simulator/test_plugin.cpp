@@ -1,5 +1,6 @@
 // The TabletopSimulator plugin in an in-process host over real DDS: first frame on connect, a push
 // from a PushCommand, a new frame and a PushResult after it; a bad scene file fails the component.
+#include <algorithm>
 #include <smx/component.h>
 #include <smx/host.h>
 #include <smx/scenario.h>
@@ -39,6 +40,7 @@ class PushDriver : public smx::Component
             for (uint32_t l : c.labels())
                 labelled += l == 1 ? 1 : 0;
             labelled_.push_back(labelled);
+            stamps_.push_back(c.header().stamp_ns());
             width_ = c.width();
             ++clouds;
         });
@@ -48,6 +50,7 @@ class PushDriver : public smx::Component
             distance = r.distance_moved();
             message = r.message();
             cloudsAtResult = clouds.load();
+            resultCloudStamp = r.cloud_stamp_ns();
             ++results;
         });
         every(0.05, [this] {
@@ -70,6 +73,8 @@ class PushDriver : public smx::Component
     std::atomic<double> distance{0};
     std::string message;
     std::vector<size_t> labelled_;
+    std::vector<int64_t> stamps_;  // of the ground truth, the stamp of its cloud
+    std::atomic<int64_t> resultCloudStamp{0};
     uint32_t width_ = 0;
 
   private:
@@ -227,6 +232,11 @@ TEST_CASE("plugin: a frame on connect, a push, a PushResult and a new frame afte
     CHECK(driver->hands >= 3);
     REQUIRE(eventually([&] { return driver->clouds >= 2; }));
     CHECK(driver->cloudsAtResult >= 2); // the new frame is published before the result
+    // The result names the frame after the push by its stamp, which its ground truth carries too.
+    CHECK(driver->resultCloudStamp != 0);
+    CHECK(driver->resultCloudStamp != driver->stamps_.front());
+    CHECK(std::find(driver->stamps_.begin(), driver->stamps_.end(), driver->resultCloudStamp.load()) !=
+          driver->stamps_.end());
     CHECK(driver->width_ == 640);
     CHECK(driver->labelled_.front() > 1000); // the box is in view
     host.stop();

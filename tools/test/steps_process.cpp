@@ -361,6 +361,32 @@ std::string labelRun(const Opts& o)
     return s + (c.size() > 4 ? " ..." : "");
 }
 
+// The exit status and output of a finished command against the step's expect_exit (default 0) and stdout.
+Outcome checkExit(Context& ctx, const Opts& o, int status, const std::string& log)
+{
+    std::ifstream in(log);
+    std::stringstream text;
+    text << in.rdbuf();
+    const std::string out = text.str();
+    if (o.has("as")) ctx.vars.results[o.str("as")] = {{"stdout", out}, {"exit", std::to_string(WEXITSTATUS(status))}};
+    const std::string how = describeStatus(status);
+    const int want = int(o.num("expect_exit", 0));
+    if (!WIFEXITED(status) || WEXITSTATUS(status) != want) {
+        return {false, how, fmt::format("expected exit status {}; output:\n{}", want, tail(log, 10))};
+    }
+    if (o.has("stdout")) {
+        std::string why;
+        if (!msgyaml::matches(YAML::Node(out), o.tree("stdout"), "stdout", &why)) {
+            return {false, how, why + "; output:\n" + tail(log, 10)};
+        }
+    }
+    // The command's last line (what it measured) goes into the step's line.
+    std::string last, line;
+    for (std::istringstream lines(out); std::getline(lines, line);)
+        if (!line.empty()) last = line;
+    return {true, last.empty() ? how : how + ": " + last, ""};
+}
+
 Outcome runRun(Context& ctx, const Opts& o, Clock::time_point deadline)
 {
     auto args = o.strings("command");
@@ -382,23 +408,62 @@ Outcome runRun(Context& ctx, const Opts& o, Clock::time_point deadline)
         waitpid(pid, &status, 0);
         return {false, "", fmt::format("still running at the timeout; killed (log {})", log)};
     }
-    std::ifstream in(log);
-    std::stringstream text;
-    text << in.rdbuf();
-    const std::string out = text.str();
-    if (o.has("as")) ctx.vars.results[o.str("as")] = {{"stdout", out}, {"exit", std::to_string(WEXITSTATUS(status))}};
-    const std::string how = describeStatus(status);
-    const int want = int(o.num("expect_exit", 0));
-    if (!WIFEXITED(status) || WEXITSTATUS(status) != want) {
-        return {false, how, fmt::format("expected exit status {}; output:\n{}", want, tail(log, 10))};
+    return checkExit(ctx, o, status, log);
+}
+
+// ---- spawn, join ---------------------------------------------------------------------------------
+
+void checkSpawn(const Opts& o, Vars& vars)
+{
+    if (o.strings("command").empty()) o.fail("command", "expected the command as a list: [program, args...]");
+    o.str("cwd");
+    const std::string name = o.requiredStr("name");
+    if (vars.named.count(name)) o.fail("name", fmt::format("'{}' is already the name of a {} step", name, vars.named[name]));
+    vars.named[name] = "spawn";
+}
+
+std::string labelSpawn(const Opts& o) { return "spawn " + o.str("name") + ": " + labelRun(o).substr(4); }
+
+Outcome runSpawn(Context& ctx, const Opts& o, Clock::time_point)
+{
+    auto args = o.strings("command");
+    if (args[0] == "smx") args[0] = smxBinary();
+    Background b;
+    b.name = o.str("name");
+    b.what = "spawn";
+    b.log = ctx.vars.fixed.at("tmp") + "/" + b.name + ".log";
+    b.pid = spawn(args, b.log, o.str("cwd"));
+    ctx.background.push_back(b);
+    if (o.has("as")) ctx.vars.results[o.str("as")] = {{"pid", std::to_string(b.pid)}};
+    return {true, fmt::format("pid {}; log {}", b.pid, b.log), ""};
+}
+
+void checkJoin(const Opts& o, Vars& vars)
+{
+    const std::string name = o.requiredStr("name");
+    if (!vars.named.count(name) || vars.named[name] != "spawn")
+        o.fail("name", fmt::format("no earlier spawn step is named '{}'", name));
+    o.optNum("expect_exit");
+    o.tree("stdout");
+}
+
+std::string labelJoin(const Opts& o) { return "join " + o.str("name"); }
+
+// Waits for a spawned command to end by itself (killed at the timeout), then checks it as `run` does.
+Outcome runJoin(Context& ctx, const Opts& o, Clock::time_point deadline)
+{
+    Background* b = ctx.findBackground(o.str("name"));
+    if (!b) return {false, "", "not started"};
+    while (!b->exited && Clock::now() < deadline) {
+        if (waitpid(b->pid, &b->status, WNOHANG) == b->pid) b->exited = true;
+        else std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
-    if (o.has("stdout")) {
-        std::string why;
-        if (!msgyaml::matches(YAML::Node(out), o.tree("stdout"), "stdout", &why)) {
-            return {false, how, why + "; output:\n" + tail(log, 10)};
-        }
+    if (!b->exited) {
+        ctx.stop(*b, 1.0);
+        return {false, "", fmt::format("still running at the timeout; stopped (log {}):\n{}", b->log, tail(b->log, 10))};
     }
-    return {true, how, ""};
+    b->stopped = true;
+    return checkExit(ctx, o, b->status, b->log);
 }
 
 }  // namespace
@@ -412,6 +477,8 @@ std::vector<StepKind> processSteps()
         {"record", {"output", "topics", "all", "name"}, 10, checkRecord, labelRecord, runRecord},
         {"stop", {"name", "expect_exit"}, 10, checkStop, labelStop, runStop},
         {"run", {"command", "expect_exit", "stdout", "cwd"}, 30, checkRun, labelRun, runRun},
+        {"spawn", {"command", "name", "cwd"}, 10, checkSpawn, labelSpawn, runSpawn},
+        {"join", {"name", "expect_exit", "stdout"}, 60, checkJoin, labelJoin, runJoin},
     };
 }
 

@@ -53,6 +53,10 @@ class PushVerifier : public Component
         m.property("min_hypothesis_points", 300).range(10, 1000000).description("smaller segments are not pushed");
         m.property("max_color_distance_m", 0.10).unit("m").range(0.0, 1.0).description(
             "section IV-A: the maximal colour distance is worth this cartesian distance");
+        m.property("after_cloud_wait_s", 5.0)
+            .unit("s")
+            .range(0.1, 600)
+            .description("a push result whose cloud has not come after this long is logged (and still waited for)");
         m.property("min_motion", 0.03).unit("m").range(0.0, 1.0).description("footnote 3: accepted motions");
     }
 
@@ -71,7 +75,11 @@ class PushVerifier : public Component
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { onCloud(m); });
         input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) { onLabels(m); });
         input<msg::PushResult>("push_result").onMessage([this](const msg::PushResult& m) { onPushResult(m); });
-        every(0.1, [this] { flushPush(); });
+        afterCloudWait_ = property<double>("after_cloud_wait_s");
+        every(0.1, [this] {
+            flushPush();
+            warnLateCloud();
+        });
     }
 
   private:
@@ -79,6 +87,12 @@ class PushVerifier : public Component
     {
         clouds_.push_back(m);
         if (clouds_.size() > 4) clouds_.pop_front();
+        // The push result came first and names this cloud as its "after" (never paired by arrival).
+        if (pendingResult_ && pendingResult_->cloud_stamp_ns() == m.header().stamp_ns()) {
+            const msg::PushResult r = std::move(*pendingResult_);
+            pendingResult_.reset();
+            afterPush(r, clouds_.back());
+        }
         // The labels of this cloud came first (two topics keep no order between them): start now.
         if (!session_ && pendingLabels_ && pendingLabels_->header().stamp_ns() == m.header().stamp_ns()) {
             const msg::LabeledPointCloud labels = std::move(*pendingLabels_);
@@ -106,14 +120,50 @@ class PushVerifier : public Component
         sendPush(plan);
     }
 
+    // The cloud after a push is the one its result names (cloud_stamp_ns): it may come before or after
+    // the result, over another path; until it has come the result waits. A result that names none (a
+    // robot that does not say) takes the newest cloud, as before, and says so once.
     void onPushResult(const msg::PushResult& r)
     {
         if (!session_ || !waiting_) return;
         waiting_ = false;
-        if (clouds_.empty()) return;
+        if (r.cloud_stamp_ns() == 0) {
+            if (!unnamedLogged_)
+                log().warn("push #{}: the push result names no cloud (cloud_stamp_ns 0): the newest cloud is taken as "
+                           "the one after the push, which is right only if it came after the push settled",
+                           r.command_seq());
+            unnamedLogged_ = true;
+            if (!clouds_.empty()) afterPush(r, clouds_.back());
+            return;
+        }
+        if (const msg::PointCloud* c = cloudStamped(r.cloud_stamp_ns())) {
+            afterPush(r, *c);
+            return;
+        }
+        pendingResult_ = r;
+        pendingSince_ = std::chrono::steady_clock::now();
+        lateLogged_ = false;
+    }
+
+    void warnLateCloud()
+    {
+        if (!pendingResult_ || lateLogged_) return;
+        const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - pendingSince_).count();
+        if (waited < afterCloudWait_) return;
+        log().warn("push #{}: the cloud after it (stamp {}, named by the push result) has not come on {} within {:.1f} "
+                   "s; still waiting for it",
+                   pendingResult_->command_seq(), pendingResult_->cloud_stamp_ns(),
+                   input<msg::PointCloud>("cloud").topic(), waited);
+        lateLogged_ = true;
+    }
+
+    void afterPush(const msg::PushResult& r, const msg::PointCloud& after)
+    {
+        if (lateLogged_) log().info("push #{}: its cloud came; going on", r.command_seq());
+        lateLogged_ = false;
         std::optional<PushPlan> next;
         const auto t0 = std::chrono::steady_clock::now();
-        const StepReport s = session_->afterPush(toRgbd(clouds_.back()), next);
+        const StepReport s = session_->afterPush(toRgbd(after), next);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         setMetric("analysis_ms", fmt::format("{:.0f}", ms));
         if (!r.success()) log().warn("push #{} reported failure: {}", r.command_seq(), r.message());
@@ -125,8 +175,8 @@ class PushVerifier : public Component
         }
         setMetric("pushes", std::to_string(s.push));
         setMetric("verified_points", std::to_string(s.verifiedPoints));
-        publishVerified(s);
-        publishHypotheses(clouds_.back().header().seq());
+        publishVerified(s, after.header().stamp_ns());
+        publishHypotheses(after.header().seq());
         sendPush(next);
     }
 
@@ -184,7 +234,7 @@ class PushVerifier : public Component
         hypotheses_->publish(out);
     }
 
-    void publishVerified(const StepReport& s)
+    void publishVerified(const StepReport& s, int64_t cloudStamp)
     {
         const Hypothesis* t = session_->tracked();
         msg::VerifiedObject v;
@@ -204,7 +254,7 @@ class PushVerifier : public Component
         pose.orientation(mq);
         v.motion(pose);
         v.confidence(t && !t->points.empty() ? float(s.verifiedPoints) / float(t->points.size()) : 0.0f);
-        v.header().stamp_ns(clouds_.back().header().stamp_ns());
+        v.header().stamp_ns(cloudStamp);  // the cloud its point indices refer to
         verified_->publish(v);
     }
 
@@ -229,6 +279,10 @@ class PushVerifier : public Component
     bool waiting_ = false;
     std::optional<msg::PushCommand> pendingPush_;       // built, not yet sent (no reader matched)
     std::optional<msg::LabeledPointCloud> pendingLabels_;  // the latest labels whose cloud has not come yet
+    std::optional<msg::PushResult> pendingResult_;         // a push result whose "after" cloud has not come yet
+    std::chrono::steady_clock::time_point pendingSince_;
+    double afterCloudWait_ = 5.0;
+    bool lateLogged_ = false, unnamedLogged_ = false;
     bool waitingLogged_ = false;
     std::optional<Output<msg::PushCommand>> push_;
     std::optional<Output<msg::ObjectHypotheses>> hypotheses_;

@@ -34,6 +34,8 @@ class ComponentContext
     virtual void cancel(TimerId id) = 0;
     virtual spdlog::logger& logger() = 0;
     virtual void setMetric(const std::string& key, const std::string& value) = 0;
+    // The DDS domain of the host (for components that open a DDS world of their own, as Ros2Bridge).
+    virtual int domain() const = 0;
 };
 
 class Component
@@ -78,6 +80,8 @@ class Component
     spdlog::logger& log() const { return ctx().logger(); }
     // A component-defined counter shown in ComponentStatus.metrics.
     void setMetric(const std::string& key, const std::string& value) { ctx().setMetric(key, value); }
+    // The DDS domain the component's ports are on.
+    int domain() const { return ctx().domain(); }
 
   private:
     ComponentContext& ctx() const

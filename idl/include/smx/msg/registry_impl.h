@@ -3,6 +3,7 @@
 
 #include <smx/msg/registry.h>
 #include <smx/msg/summary.h>
+#include <smx/msg/type_support.h>
 #include <smx/msg/validate.h>
 
 #include <fastcdr/exceptions/Exception.h>
@@ -33,16 +34,7 @@ MessageType makeMessageType(const char* name)
     MessageType t;
     t.name = name;
     t.makeTopicType = []() -> eprosima::fastdds::dds::TopicDataType* {
-        auto* type = new GuardedPubSub<PubSub>();
-        // Discovery carries neither the type's TypeObject nor its TypeInformation, only its name (as
-        // DDS before XTypes): a Fast DDS 2.9.1 participant that does not know smx's types crashes
-        // building a dynamic type from a received TypeObject (TypeObjectFactory::get_sequence_identifier;
-        // seen with fast-discovery-server), and other vendors reject Fast DDS 2.9's TypeInformation
-        // encoding (Cyclone DDS 0.10: "pid 75 (TYPE_INFORMATION) invalid", the endpoint dropped;
-        // tests/integration/cyclone_*.yaml). smx's own tools know the types from the IDL text.
-        type->auto_fill_type_object(false);
-        type->auto_fill_type_information(false);
-        return type;
+        return withNameOnly(new GuardedPubSub<PubSub>());
     };
     t.create = []() -> void* { return new T(); };
     t.destroy = [](void* p) { delete static_cast<T*>(p); };

@@ -1,0 +1,556 @@
+// Ros2Bridge: smx topics mirrored as ROS 2 topics (rt/<name>, sensor_msgs/geometry_msgs types as
+// ROS 2 puts them on DDS, idl/ros2/), and a ROS 2 camera driver's cloud or image pair published as
+// an smx PointCloud. ROS 2 nodes (rmw_fastrtps, rmw_cyclonedds) see the bridge's topics in
+// `ros2 topic list` and rviz2; no ROS 2 package is needed on either side.
+#include <smx/component.h>
+#include <smx/dds.h>
+
+#include <smx/msg/type_support.h>
+#include <smx/msg/types.h>
+#include <smx/ros2_bridge/bridge_params.h>
+#include <smx/ros2_bridge/point_cloud2.h>
+#include <smx/ros2_bridge/ros_names.h>
+
+#include <geometry_msgsPubSubTypes.h>
+#include <sensor_msgsPubSubTypes.h>
+
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <chrono>
+#include <set>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+namespace smx::ros2_bridge {
+namespace {
+
+namespace fdds = eprosima::fastdds::dds;
+namespace ros_sensor = sensor_msgs::msg::dds_;
+namespace ros_geometry = geometry_msgs::msg::dds_;
+
+// What dds::Participant needs of a type (its name and its serializer); ROS types have no smx header.
+template <class PubSub>
+msg::MessageType rosType()
+{
+    msg::MessageType t{};
+    PubSub probe;
+    t.name = probe.getName();
+    t.makeTopicType = []() -> fdds::TopicDataType* { return msg::withNameOnly(new PubSub()); };
+    return t;
+}
+
+template <class RosHeader>
+void setHeader(RosHeader& h, const msg::Header& from)
+{
+    const RosTime t = toRosTime(from.stamp_ns());
+    h.stamp().sec(t.sec);
+    h.stamp().nanosec(t.nanosec);
+    h.frame_id(from.frame_id());
+}
+
+void fillCloud2(ros_sensor::PointCloud2_& out, const CloudView& v)
+{
+    setHeader(out.header(), *v.header);
+    out.height(v.height);
+    out.width(v.width);
+    const bool labels = v.labels != nullptr;
+    out.fields().clear();
+    for (const Field& f : smxLayout(labels)) {
+        ros_sensor::PointField_ pf;
+        pf.name(f.name);
+        pf.offset(f.offset);
+        pf.datatype(uint8_t(f.type));
+        pf.count(f.count);
+        out.fields().push_back(pf);
+    }
+    out.is_bigendian(false);
+    out.point_step(pointStep(labels));
+    out.row_step(v.width * pointStep(labels));
+    out.data().resize(v.points() * pointStep(labels));
+    out.is_dense(packPoints(v.points(), v.xyz, v.rgb, v.labels, out.data().data()));
+}
+
+// A cloud kept for the messages that name it (hypotheses by its header.seq, verified objects by its stamp).
+struct KeptCloud
+{
+    uint64_t seq = 0;
+    int64_t stamp = 0;
+    std::string frameId;
+    uint32_t width = 0, height = 0;
+    std::vector<float> xyz;
+    std::vector<uint8_t> rgb;
+};
+
+}  // namespace
+
+class Ros2Bridge : public Component, public fdds::DataReaderListener
+{
+  public:
+    static void describe(ManifestBuilder& m)
+    {
+        const BridgeParams d;
+        m.description("Mirrors smx topics as ROS 2 topics (rt/<name>: sensor_msgs/PointCloud2, Image, "
+                      "geometry_msgs/PoseStamped) and publishes a ROS 2 camera's PointCloud2 or depth+colour "
+                      "images as an smx PointCloud; no ROS 2 packages needed");
+        m.input<msg::PointCloud>("cloud").optional().description(
+            "mirrored as PointCloud2 (x y z rgb); hypotheses and verified objects take their points from it");
+        m.input<msg::LabeledPointCloud>("labels").optional().description("mirrored as PointCloud2 (x y z rgb label)");
+        m.input<msg::Image>("image").optional().description("mirrored as sensor_msgs/Image (encoding kept)");
+        m.input<msg::HandPose>("pose").optional().description("the palm pose, mirrored as PoseStamped");
+        m.input<msg::ObjectHypotheses>("hypotheses").optional().description(
+            "the hypotheses' points of the `cloud` whose header.seq is their cloud_seq, as PointCloud2 "
+            "(x y z rgb label = hypothesis id)");
+        m.input<msg::VerifiedObject>("verified").optional().description(
+            "the verified object's points of the `cloud` with its stamp, as PointCloud2 (label = object id)");
+        m.output<msg::PointCloud>("camera").description("the ROS 2 camera's cloud (camera_*_ros_topic)");
+        m.property("ros_domain", d.ros_domain).range(-1, 232).description("ROS_DOMAIN_ID of the ROS 2 side (-1: the host's domain)");
+        const char* mirrored = "ROS 2 topic of the mirrored `{}` input (\"\": the smx topic it is wired to)";
+        m.property("cloud_ros_topic", d.cloud_ros_topic).description(fmt::format(mirrored, "cloud"));
+        m.property("labels_ros_topic", d.labels_ros_topic).description(fmt::format(mirrored, "labels"));
+        m.property("image_ros_topic", d.image_ros_topic).description(fmt::format(mirrored, "image"));
+        m.property("pose_ros_topic", d.pose_ros_topic).description(fmt::format(mirrored, "pose"));
+        m.property("hypotheses_ros_topic", d.hypotheses_ros_topic).description(fmt::format(mirrored, "hypotheses"));
+        m.property("verified_ros_topic", d.verified_ros_topic).description(fmt::format(mirrored, "verified"));
+        m.property("camera_points_ros_topic", d.camera_points_ros_topic)
+            .description("ROS 2 PointCloud2 topic published as `camera` (e.g. /camera/depth/color/points; \"\": none)");
+        m.property("camera_depth_ros_topic", d.camera_depth_ros_topic)
+            .description("ROS 2 depth Image (16UC1 or 32FC1) registered to the colour image (\"\": none)");
+        m.property("camera_color_ros_topic", d.camera_color_ros_topic)
+            .description("ROS 2 colour Image (rgb8, bgr8, rgba8, bgra8, mono8) paired with the depth image by stamp");
+        m.property("camera_info_ros_topic", d.camera_info_ros_topic)
+            .description("ROS 2 CameraInfo of the depth image (its K gives fx, fy, cx, cy)");
+        m.property("camera_reliable", d.camera_reliable)
+            .description("camera readers reliable (ROS 2's default profile; large clouds repaired), or best effort "
+                         "(false: to match a driver publishing with the sensor-data profile)");
+        m.property("depth_scale", d.depth_scale).unit("m").range(1e-6, 1).description("metres per unit of a 16UC1 depth image");
+        m.property("frame_id", d.frame_id).description("header.frame_id of the camera clouds (\"\": the ROS message's)");
+        m.property("pairing_timeout_s", d.pairing_timeout_s)
+            .unit("s")
+            .range(0.01, 60)
+            .description("how long hypotheses and verified objects wait for the cloud they name");
+    }
+
+    ~Ros2Bridge() override { closeRos(); }
+
+    void onInit() override
+    {
+        p_.ros_domain = property<int64_t>("ros_domain");
+        p_.camera_points_ros_topic = property<std::string>("camera_points_ros_topic");
+        p_.camera_depth_ros_topic = property<std::string>("camera_depth_ros_topic");
+        p_.camera_color_ros_topic = property<std::string>("camera_color_ros_topic");
+        p_.camera_info_ros_topic = property<std::string>("camera_info_ros_topic");
+        p_.camera_reliable = property<bool>("camera_reliable");
+        p_.depth_scale = property<double>("depth_scale");
+        p_.frame_id = property<std::string>("frame_id");
+        p_.pairing_timeout_s = property<double>("pairing_timeout_s");
+        const bool images = !p_.camera_depth_ros_topic.empty() || !p_.camera_color_ros_topic.empty() ||
+                            !p_.camera_info_ros_topic.empty();
+        if (images && (p_.camera_depth_ros_topic.empty() || p_.camera_color_ros_topic.empty() ||
+                       p_.camera_info_ros_topic.empty()))
+            throw std::invalid_argument("camera_depth_ros_topic, camera_color_ros_topic and camera_info_ros_topic go "
+                                        "together: set all three (or none)");
+        if (images && !p_.camera_points_ros_topic.empty())
+            throw std::invalid_argument("camera_points_ros_topic and the camera image topics are two ways to give "
+                                        "the camera: set one of them");
+
+        const int rosDomain = p_.ros_domain >= 0 ? int(p_.ros_domain) : domain();
+        ros_ = std::make_unique<dds::Participant>(rosDomain, dds::kParticipantProfile, nullptr,
+                                                  fdds::StatusMask::none(), "smx ros2 bridge " + name());
+        camera_.emplace(output<msg::PointCloud>("camera"));
+
+        mirrorCloud("cloud", "cloud_ros_topic", false);
+        mirrorCloud("labels", "labels_ros_topic", true);
+        mirror<msg::Image, ros_sensor::Image_PubSubType>("image", "image_ros_topic", [this](const msg::Image& m) {
+            ros_sensor::Image_ out;
+            setHeader(out.header(), m.header());
+            out.height(m.height());
+            out.width(m.width());
+            out.encoding(m.encoding());
+            out.is_bigendian(0);
+            out.step(m.step());
+            out.data(m.data());
+            write(imageWriter_, &out);
+        }, imageWriter_);
+        mirror<msg::HandPose, ros_geometry::PoseStamped_PubSubType>("pose", "pose_ros_topic", [this](const msg::HandPose& m) {
+            ros_geometry::PoseStamped_ out;
+            setHeader(out.header(), m.header());
+            out.pose().position().x(m.palm().position().x());
+            out.pose().position().y(m.palm().position().y());
+            out.pose().position().z(m.palm().position().z());
+            out.pose().orientation().x(m.palm().orientation().x());
+            out.pose().orientation().y(m.palm().orientation().y());
+            out.pose().orientation().z(m.palm().orientation().z());
+            out.pose().orientation().w(m.palm().orientation().w());
+            write(poseWriter_, &out);
+        }, poseWriter_);
+        mirror<msg::ObjectHypotheses, ros_sensor::PointCloud2_PubSubType>(
+            "hypotheses", "hypotheses_ros_topic", [this](const msg::ObjectHypotheses& m) {
+                pendingHypotheses_.push_back({m, now()});
+                flushPending();
+            }, hypothesesWriter_);
+        mirror<msg::VerifiedObject, ros_sensor::PointCloud2_PubSubType>(
+            "verified", "verified_ros_topic", [this](const msg::VerifiedObject& m) {
+                pendingVerified_.push_back({m, now()});
+                flushPending();
+            }, verifiedWriter_);
+        if ((hypothesesWriter_ || verifiedWriter_) && !cloudWriter_)
+            throw std::invalid_argument("the hypotheses and verified inputs take their points from the `cloud` "
+                                        "input: wire it too (to the cloud they were computed from)");
+        if (hypothesesWriter_ || verifiedWriter_) every(0.1, [this] { flushPending(); });
+
+        if (!p_.camera_points_ros_topic.empty()) {
+            pointsReader_ = rosReader<ros_sensor::PointCloud2_PubSubType>(p_.camera_points_ros_topic);
+            log().info("camera in: ROS 2 PointCloud2 {} -> {}", p_.camera_points_ros_topic, camera_->topic());
+        } else if (images) {
+            depthReader_ = rosReader<ros_sensor::Image_PubSubType>(p_.camera_depth_ros_topic);
+            colorReader_ = rosReader<ros_sensor::Image_PubSubType>(p_.camera_color_ros_topic);
+            infoReader_ = rosReader<ros_sensor::CameraInfo_PubSubType>(p_.camera_info_ros_topic);
+            log().info("camera in: ROS 2 depth {} + colour {} (paired by stamp), intrinsics from {} -> {}",
+                       p_.camera_depth_ros_topic, p_.camera_color_ros_topic, p_.camera_info_ros_topic,
+                       camera_->topic());
+        }
+        // ROS 2 subscribers of the mirrored topics, for monitors and scripts (metrics.ros2_subscribers).
+        every(0.2, [this] {
+            int readers = 0;
+            for (fdds::DataWriter* w : {cloudWriter_, labelsWriter_, imageWriter_, poseWriter_, hypothesesWriter_,
+                                        verifiedWriter_}) {
+                fdds::PublicationMatchedStatus st;
+                if (w && w->get_publication_matched_status(st) == ReturnCode_t::RETCODE_OK) readers += st.current_count;
+            }
+            setMetric("ros2_subscribers", std::to_string(readers));
+        });
+        log().info("ROS 2 side on domain {}: {} topic(s) mirrored{}", rosDomain, mirrored_.size(),
+                   mirrored_.empty() ? "" : ": " + fmt::format("{}", fmt::join(mirrored_, ", ")));
+    }
+
+    void onExit() override { closeRos(); }
+
+    // DataReaderListener (Fast DDS's thread): the camera in.
+    void on_data_available(fdds::DataReader* reader) override
+    {
+        try {
+            if (reader == pointsReader_) takeCloud2(reader);
+            else if (reader == infoReader_) takeInfo(reader);
+            else takeImage(reader, reader == depthReader_);
+        } catch (const std::exception& e) {
+            warnOnce(std::string("camera in: ") + e.what());
+        }
+    }
+
+  private:
+    template <class PubSub>
+    struct Pending
+    {
+        PubSub message;
+        double since;
+    };
+
+    static double now()
+    {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    }
+
+    // The ROS 2 topic of an input: its property, else the smx topic it is wired to.
+    std::string rosTopicOf(const std::string& smxTopic, const std::string& property) const
+    {
+        const std::string set = this->property<std::string>(property);
+        return set.empty() ? smxTopic : set;
+    }
+
+    template <class PubSub>
+    fdds::DataWriter* rosWriter(const std::string& rosTopic)
+    {
+        static const msg::MessageType type = rosType<PubSub>();
+        fdds::DataWriter* w = ros_->createWriter(ddsTopic(rosTopic), type, "smx_ros2_writer");
+        mirrored_.push_back(rosTopic);
+        return w;
+    }
+
+    template <class PubSub>
+    fdds::DataReader* rosReader(const std::string& rosTopic)
+    {
+        static const msg::MessageType type = rosType<PubSub>();
+        return ros_->createReader(ddsTopic(rosTopic), type,
+                                  p_.camera_reliable ? "smx_ros2_reader" : "smx_ros2_reader_best_effort", this);
+    }
+
+    // Whether an input is wired in the scenario: one left out reads its default topic /<component>/<port>
+    // and is not mirrored.
+    bool wired(const std::string& port, const std::string& topic) const { return topic != "/" + name() + "/" + port; }
+
+    // An input wired in the scenario gets its ROS 2 writer and its callback; one left unwired nothing.
+    template <class T, class PubSub, class F>
+    void mirror(const std::string& port, const std::string& property, F&& callback, fdds::DataWriter*& writer)
+    {
+        Input<T> in = input<T>(port);
+        if (!wired(port, in.topic())) return;
+        writer = rosWriter<PubSub>(rosTopicOf(in.topic(), property));
+        in.onMessage(std::forward<F>(callback));
+    }
+
+    void mirrorCloud(const std::string& port, const std::string& property, bool labeled)
+    {
+        fdds::DataWriter*& w = labeled ? labelsWriter_ : cloudWriter_;
+        auto view = [this, labeled](const CloudView& v) {
+            if (!labeled && (hypothesesWriter_ || verifiedWriter_)) keep(v);
+            fdds::DataWriter* writer = labeled ? labelsWriter_ : cloudWriter_;
+            ros_sensor::PointCloud2_& out = labeled ? labelsOut_ : cloudOut_;
+            fillCloud2(out, v);
+            write(writer, &out);
+            setMetric(labeled ? "labels_out" : "cloud_out", std::to_string(++(labeled ? labelsOutCount_ : cloudsOut_)));
+            if (!labeled) flushPending();
+        };
+        if (labeled) {
+            Input<msg::LabeledPointCloud> in = input<msg::LabeledPointCloud>(port);
+            if (!wired(port, in.topic())) return;
+            w = rosWriter<ros_sensor::PointCloud2_PubSubType>(rosTopicOf(in.topic(), property));
+            in.onView(view);
+        } else {
+            Input<msg::PointCloud> in = input<msg::PointCloud>(port);
+            if (!wired(port, in.topic())) return;
+            w = rosWriter<ros_sensor::PointCloud2_PubSubType>(rosTopicOf(in.topic(), property));
+            in.onView(view);
+        }
+    }
+
+    void write(fdds::DataWriter* w, void* sample)
+    {
+        if (w && !w->write(sample)) warnOnce(fmt::format("cannot write on {}", w->get_topic()->get_name()));
+    }
+
+    void keep(const CloudView& v)
+    {
+        KeptCloud c;
+        c.seq = v.header->seq();
+        c.stamp = v.header->stamp_ns();
+        c.frameId = v.header->frame_id();
+        c.width = v.width;
+        c.height = v.height;
+        c.xyz.assign(v.xyz, v.xyz + 3 * v.points());
+        c.rgb.assign(v.rgb, v.rgb + 3 * v.points());
+        if (kept_.size() >= 8) kept_.pop_front();
+        kept_.push_back(std::move(c));
+    }
+
+    // A PointCloud2 of some points of a kept cloud, each with a label.
+    void publishSubset(fdds::DataWriter* w, const KeptCloud& c, int64_t stamp,
+                       const std::vector<std::pair<uint32_t, uint32_t>>& pointLabels)
+    {
+        ros_sensor::PointCloud2_ out;
+        msg::Header h;
+        h.stamp_ns(stamp);
+        h.frame_id(c.frameId);
+        setHeader(out.header(), h);
+        std::vector<float> xyz;
+        std::vector<uint8_t> rgb;
+        std::vector<uint32_t> labels;
+        for (const auto& [index, label] : pointLabels) {
+            if (index >= size_t{c.width} * c.height) continue;
+            xyz.insert(xyz.end(), &c.xyz[3 * size_t{index}], &c.xyz[3 * size_t{index}] + 3);
+            rgb.insert(rgb.end(), &c.rgb[3 * size_t{index}], &c.rgb[3 * size_t{index}] + 3);
+            labels.push_back(label);
+        }
+        out.height(1);
+        out.width(uint32_t(labels.size()));
+        for (const Field& f : smxLayout(true)) {
+            ros_sensor::PointField_ pf;
+            pf.name(f.name);
+            pf.offset(f.offset);
+            pf.datatype(uint8_t(f.type));
+            pf.count(f.count);
+            out.fields().push_back(pf);
+        }
+        out.point_step(pointStep(true));
+        out.row_step(out.width() * pointStep(true));
+        out.data().resize(labels.size() * pointStep(true));
+        out.is_dense(packPoints(labels.size(), xyz.data(), rgb.data(), labels.data(), out.data().data()));
+        write(w, &out);
+    }
+
+    // Hypotheses and verified objects whose cloud has come are mirrored; those that waited longer than
+    // pairing_timeout_s are dropped, with a warning naming what they waited for.
+    void flushPending()
+    {
+        const double t = now();
+        for (auto it = pendingHypotheses_.begin(); it != pendingHypotheses_.end();) {
+            const msg::ObjectHypotheses& m = it->message;
+            const KeptCloud* c = find([&](const KeptCloud& k) { return k.seq == m.cloud_seq(); });
+            if (c) {
+                std::vector<std::pair<uint32_t, uint32_t>> points;
+                for (const msg::ObjectHypothesis& h : m.hypotheses())
+                    for (uint32_t i : h.point_indices()) points.emplace_back(i, h.id());
+                publishSubset(hypothesesWriter_, *c, c->stamp, points);
+            } else if (t - it->since < p_.pairing_timeout_s) {
+                ++it;
+                continue;
+            } else {
+                log().warn("hypotheses of cloud seq {}: no such cloud on the `cloud` input within {} s; not mirrored",
+                           m.cloud_seq(), p_.pairing_timeout_s);
+            }
+            it = pendingHypotheses_.erase(it);
+        }
+        for (auto it = pendingVerified_.begin(); it != pendingVerified_.end();) {
+            const msg::VerifiedObject& m = it->message;
+            const KeptCloud* c = find([&](const KeptCloud& k) { return k.stamp == m.header().stamp_ns(); });
+            if (c) {
+                std::vector<std::pair<uint32_t, uint32_t>> points;
+                for (uint32_t i : m.point_indices()) points.emplace_back(i, m.object_id());
+                publishSubset(verifiedWriter_, *c, c->stamp, points);
+            } else if (t - it->since < p_.pairing_timeout_s) {
+                ++it;
+                continue;
+            } else {
+                log().warn("verified object {}: no cloud of its stamp {} on the `cloud` input within {} s; not mirrored",
+                           m.object_id(), m.header().stamp_ns(), p_.pairing_timeout_s);
+            }
+            it = pendingVerified_.erase(it);
+        }
+    }
+
+    template <class P>
+    const KeptCloud* find(P&& pred) const
+    {
+        for (auto it = kept_.rbegin(); it != kept_.rend(); ++it)
+            if (pred(*it)) return &*it;
+        return nullptr;
+    }
+
+    // ---- camera in (on Fast DDS's listener thread; the camera output is the only port used there) ----
+
+    void publishCamera(const RosTime& stamp, const std::string& frameId)
+    {
+        cameraMsg_.header().stamp_ns(fromRosTime(stamp));
+        cameraMsg_.header().frame_id(p_.frame_id.empty() ? frameId : p_.frame_id);
+        if (!camera_->publish(cameraMsg_)) warnOnce("cannot publish on " + camera_->topic());
+        setMetric("camera_in", std::to_string(++cameraIn_));
+    }
+
+    void takeCloud2(fdds::DataReader* r)
+    {
+        fdds::SampleInfo info;
+        while (r->take_next_sample(&cloud2In_, &info) == ReturnCode_t::RETCODE_OK) {
+            if (!info.valid_data) continue;
+            const ros_sensor::PointCloud2_& m = cloud2In_;
+            Cloud2View v;
+            v.width = m.width();
+            v.height = m.height();
+            for (const auto& f : m.fields()) v.fields.push_back({f.name(), f.offset(), FieldType(f.datatype()), f.count()});
+            v.bigEndian = m.is_bigendian();
+            v.pointStep = m.point_step();
+            v.rowStep = m.row_step();
+            v.data = m.data().data();
+            v.size = m.data().size();
+            const size_t n = size_t{v.width} * v.height;
+            cameraMsg_.width(v.width);
+            cameraMsg_.height(v.height);
+            cameraMsg_.xyz().resize(3 * n);
+            cameraMsg_.rgb().resize(3 * n);
+            const std::string error = unpackCloud(v, cameraMsg_.xyz().data(), cameraMsg_.rgb().data());
+            if (!error.empty()) {
+                warnOnce(fmt::format("{}: PointCloud2 not read: {}", p_.camera_points_ros_topic, error));
+                continue;
+            }
+            publishCamera({m.header().stamp().sec(), m.header().stamp().nanosec()}, m.header().frame_id());
+        }
+    }
+
+    void takeInfo(fdds::DataReader* r)
+    {
+        fdds::SampleInfo info;
+        ros_sensor::CameraInfo_ m;
+        while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+            if (!info.valid_data) continue;
+            std::lock_guard<std::mutex> lock(imagesMutex_);
+            intrinsics_ = Intrinsics{m.k()[0], m.k()[4], m.k()[2], m.k()[5]};
+        }
+        std::lock_guard<std::mutex> lock(imagesMutex_);
+        pairImages();
+    }
+
+    // Depth and colour are paired by their stamp (never by arrival): each waits in a short queue for
+    // its partner; intrinsics come from the CameraInfo (the same for every frame).
+    void takeImage(fdds::DataReader* r, bool depth)
+    {
+        fdds::SampleInfo info;
+        ros_sensor::Image_ m;
+        while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
+            if (!info.valid_data) continue;
+            std::lock_guard<std::mutex> lock(imagesMutex_);
+            auto& q = depth ? depthQueue_ : colorQueue_;
+            q.push_back(m);
+            if (q.size() > 8) q.pop_front();
+            pairImages();
+        }
+    }
+
+    void pairImages()
+    {
+        if (!intrinsics_) return;
+        for (auto d = depthQueue_.begin(); d != depthQueue_.end(); ++d) {
+            for (auto c = colorQueue_.begin(); c != colorQueue_.end(); ++c) {
+                if (d->header().stamp().sec() != c->header().stamp().sec() ||
+                    d->header().stamp().nanosec() != c->header().stamp().nanosec())
+                    continue;
+                const ImageView dv{d->width(), d->height(), d->step(), d->encoding(), d->is_bigendian() != 0,
+                                   d->data().data(), d->data().size()};
+                const ImageView cv{c->width(), c->height(), c->step(), c->encoding(), c->is_bigendian() != 0,
+                                   c->data().data(), c->data().size()};
+                const size_t n = size_t{d->width()} * d->height();
+                cameraMsg_.width(d->width());
+                cameraMsg_.height(d->height());
+                cameraMsg_.xyz().resize(3 * n);
+                cameraMsg_.rgb().resize(3 * n);
+                const std::string error = cloudFromImages(dv, cv, *intrinsics_, p_.depth_scale, cameraMsg_.xyz().data(),
+                                                          cameraMsg_.rgb().data());
+                if (error.empty()) publishCamera({d->header().stamp().sec(), d->header().stamp().nanosec()}, d->header().frame_id());
+                else warnOnce(fmt::format("{} + {}: images not read: {}", p_.camera_depth_ros_topic, p_.camera_color_ros_topic, error));
+                // This pair and everything older in both queues are done.
+                depthQueue_.erase(depthQueue_.begin(), std::next(d));
+                colorQueue_.erase(colorQueue_.begin(), std::next(c));
+                return pairImages();
+            }
+        }
+    }
+
+    void warnOnce(const std::string& what)
+    {
+        std::lock_guard<std::mutex> lock(warnedMutex_);
+        if (warned_.insert(what).second) log().warn("{}", what);
+    }
+
+    void closeRos()
+    {
+        // Listeners stop before the members they use go away.
+        if (ros_) ros_.reset();
+    }
+
+    BridgeParams p_;
+    std::unique_ptr<dds::Participant> ros_;
+    std::optional<Output<msg::PointCloud>> camera_;
+    std::vector<std::string> mirrored_;
+    fdds::DataWriter *cloudWriter_ = nullptr, *labelsWriter_ = nullptr, *imageWriter_ = nullptr,
+                     *poseWriter_ = nullptr, *hypothesesWriter_ = nullptr, *verifiedWriter_ = nullptr;
+    fdds::DataReader *pointsReader_ = nullptr, *depthReader_ = nullptr, *colorReader_ = nullptr,
+                     *infoReader_ = nullptr;
+    ros_sensor::PointCloud2_ cloudOut_, labelsOut_, cloud2In_;
+    msg::PointCloud cameraMsg_;
+    std::deque<KeptCloud> kept_;
+    std::deque<Pending<msg::ObjectHypotheses>> pendingHypotheses_;
+    std::deque<Pending<msg::VerifiedObject>> pendingVerified_;
+    std::mutex imagesMutex_;
+    std::deque<ros_sensor::Image_> depthQueue_, colorQueue_;
+    std::optional<Intrinsics> intrinsics_;
+    uint64_t cameraIn_ = 0, cloudsOut_ = 0, labelsOutCount_ = 0;
+    std::mutex warnedMutex_;
+    std::set<std::string> warned_;
+};
+
+}  // namespace smx::ros2_bridge
+
+SMX_REGISTER_COMPONENT(smx::ros2_bridge::Ros2Bridge, "Ros2Bridge")
