@@ -22,8 +22,9 @@
  *   ros2-points --ros-topic R --count N      N PointCloud2 of some labeled points (hypotheses, verified
  *                                            objects) on rt/<R>: smx's layout with labels, at least one
  *                                            point, every point finite and labeled
- *   ros2-relay  --in R --out R2 --count N    as a ROS 2 camera driver: PointCloud2 from rt/<R> written on
- *                                            rt/<R2> (decoded and encoded again by Cyclone)
+ *   ros2-relay  --in R --out R2 [--count N]  as a ROS 2 camera driver: PointCloud2 from rt/<R> written on
+ *                                            rt/<R2> (decoded and encoded again by Cyclone); N 0 (the
+ *                                            default here): until SIGINT or the timeout
  *   ros2-publish-pcd --pcd F --topic R --answers A --count N
  *                                            the PCD's cloud as a PointCloud2 on rt/<R> (x y z rgb,
  *                                            point_step 16, as PCL's and the drivers'); each must be
@@ -39,6 +40,7 @@
 #include <dds/dds.h>
 
 #include <math.h>
+#include <signal.h>
 #include <stdbool.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,6 +58,14 @@ typedef struct options
  * endpoint that Cyclone cannot parse ("invalid parameter list", "Invalid ...BuiltinTopicData") fails
  * every mode, whatever the mode itself saw. */
 static int rejected_discovery = 0;
+
+/* SIGINT / SIGTERM end the mode's loop: it prints what it did and exits as it would at its end. */
+static volatile sig_atomic_t stopping = 0;
+static void on_signal(int sig)
+{
+    (void)sig;
+    stopping = 1;
+}
 
 static void log_sink(void *arg, const dds_log_data_t *d)
 {
@@ -129,10 +139,21 @@ static bool wait_readers(dds_entity_t w, int n, double deadline)
     return false;
 }
 
+/* Until `r` has at least one matched writer; false at the deadline. */
+static bool wait_writer(dds_entity_t r, double deadline)
+{
+    dds_subscription_matched_status_t s;
+    while (now_s() < deadline && !stopping) {
+        if (dds_get_subscription_matched_status(r, &s) == DDS_RETCODE_OK && s.current_count >= 1) return true;
+        dds_sleepfor(DDS_MSECS(20));
+    }
+    return false;
+}
+
 /* Takes the next valid sample of `r` as a loan (return it with dds_return_loan); 0 at the deadline. */
 static int take_next(dds_entity_t r, dds_entity_t ws, void **sample, dds_sample_info_t *info, double deadline)
 {
-    while (now_s() < deadline) {
+    while (now_s() < deadline && !stopping) {
         sample[0] = NULL;
         dds_return_t n = dds_take(r, sample, info, 1, 1);
         if (n < 0) die_dds("take", n);
@@ -316,6 +337,11 @@ static int run_publish_pcd(dds_entity_t p, const options *o)
     dds_entity_t ws = waitset_for(p, r);
     if (!wait_readers(w, o->readers, deadline)) {
         printf("publish-pcd: no reader of %s matched within %.0f s\n", o->topic, o->timeout);
+        return 1;
+    }
+    /* The answers are volatile: their writer must know this reader before the first cloud goes. */
+    if (!wait_writer(r, deadline)) {
+        printf("publish-pcd: no writer of %s matched within %.0f s\n", o->answers, o->timeout);
         return 1;
     }
     smx_msg_PointCloud m;
@@ -673,6 +699,8 @@ int main(int argc, char **argv)
         usage();
     }
     dds_set_log_sink(log_sink, NULL);
+    signal(SIGINT, on_signal);
+    signal(SIGTERM, on_signal);
     dds_entity_t p = check(dds_create_participant((dds_domainid_t)o.domain, NULL, NULL), "participant");
     int rc = payload  ? run_payload(p, &o)
              : status ? run_status(p, &o)

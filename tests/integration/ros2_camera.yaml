@@ -17,7 +17,7 @@ steps:
   - spawn:
       name: relay
       command: ["${build_dir}/bin/smx_cyclone_client", ros2-relay, --domain, "${domain}", --in, /sim/camera/points,
-                --out, /camera/depth/color/points, --count, "4", --timeout, "120"]
+                --out, /camera/depth/color/points, --count, "0", --timeout, "150"]
   - wait: {component: ros2_out, where: {metrics.ros2_subscribers: {ge: 1}}, timeout: 30}
   - watch: {topic: /robot/push, type: PushCommand, as: pushes, writers: 1}
   - launch:
@@ -30,7 +30,8 @@ steps:
   # As good as on one machine (coverage 0.985, false positives 0.000 after 3 pushes there).
   - wait: {component: evaluator, where: {metrics.pushes: {ge: 3}, metrics.coverage: {ge: 0.9}}, timeout: 20}
   - wait: {component: ros2_in, where: {metrics.camera_in: {ge: 4}}, timeout: 10}
-  - join: {name: relay, stdout: {contains: "4 PointCloud2 640x480 from rt/sim/camera/points to rt/camera/depth/color/points"}}
+  - stop: {name: relay, expect_exit: 0}
+  - run: {command: [cat, "${tmp}/relay.log"], stdout: {matches: "[4-9] PointCloud2 640x480 from rt/sim/camera/points to rt/camera/depth/color/points"}}
   - spawn:
       name: pcd
       command: ["${build_dir}/bin/smx_cyclone_client", ros2-publish-pcd, --domain, "${domain}",

@@ -141,3 +141,15 @@ target_compile_definitions(smx_bench_dashboard PRIVATE
   SMX_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(smx_bench_dashboard smx smx_simulator_plugin)
 smx_warnings(smx_bench_dashboard)
+
+# Ros2Bridge benchmark (issue 25): a simulator host's VGA cloud, a bridge mirroring it to ROS 2 and a
+# bridge taking it back as a camera; the latency each adds beside the plain smx transport.
+add_executable(smx_bench_ros2_bridge ros2_bridge_bench.cpp)
+target_include_directories(smx_bench_ros2_bridge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smx_bench_ros2_bridge PRIVATE smx_framework smx_ros2_msg CLI11::CLI11 fmt::fmt)
+target_compile_definitions(smx_bench_ros2_bridge PRIVATE
+  SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"
+  SMX_BENCH_PLUGINS_DIR="$<TARGET_FILE_DIR:smx_simulator_plugin>")
+add_dependencies(smx_bench_ros2_bridge smx smx_simulator_plugin smx_ros2_bridge_component)
+smx_warnings(smx_bench_ros2_bridge)

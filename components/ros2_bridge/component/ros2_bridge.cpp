@@ -34,17 +34,6 @@ namespace fdds = eprosima::fastdds::dds;
 namespace ros_sensor = sensor_msgs::msg::dds_;
 namespace ros_geometry = geometry_msgs::msg::dds_;
 
-// What dds::Participant needs of a type (its name and its serializer); ROS types have no smx header.
-template <class PubSub>
-msg::MessageType rosType()
-{
-    msg::MessageType t{};
-    PubSub probe;
-    t.name = probe.getName();
-    t.makeTopicType = []() -> fdds::TopicDataType* { return msg::withNameOnly(new PubSub()); };
-    return t;
-}
-
 template <class RosHeader>
 void setHeader(RosHeader& h, const msg::Header& from)
 {
@@ -266,7 +255,7 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
     template <class PubSub>
     fdds::DataWriter* rosWriter(const std::string& rosTopic)
     {
-        static const msg::MessageType type = rosType<PubSub>();
+        static const msg::MessageType type = msg::foreignType<PubSub>();
         fdds::DataWriter* w = ros_->createWriter(ddsTopic(rosTopic), type, "smx_ros2_writer");
         mirrored_.push_back(rosTopic);
         return w;
@@ -275,7 +264,7 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
     template <class PubSub>
     fdds::DataReader* rosReader(const std::string& rosTopic)
     {
-        static const msg::MessageType type = rosType<PubSub>();
+        static const msg::MessageType type = msg::foreignType<PubSub>();
         return ros_->createReader(ddsTopic(rosTopic), type,
                                   p_.camera_reliable ? "smx_ros2_reader" : "smx_ros2_reader_best_effort", this);
     }
@@ -303,7 +292,14 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
             ros_sensor::PointCloud2_& out = labeled ? labelsOut_ : cloudOut_;
             fillCloud2(out, v);
             write(writer, &out);
-            setMetric(labeled ? "labels_out" : "cloud_out", std::to_string(++(labeled ? labelsOutCount_ : cloudsOut_)));
+            const uint64_t n = ++(labeled ? labelsOutCount_ : cloudsOut_);
+            setMetric(labeled ? "labels_out" : "cloud_out", std::to_string(n));
+            if (n == 1) {
+                fdds::PublicationMatchedStatus st;
+                writer->get_publication_matched_status(st);
+                log().info("first {}x{} cloud mirrored to {} ({} ROS 2 subscriber(s))", v.width, v.height,
+                           writer->get_topic()->get_name(), st.current_count);
+            }
             if (!labeled) flushPending();
         };
         if (labeled) {

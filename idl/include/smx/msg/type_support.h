@@ -1,6 +1,8 @@
 // How every type smx registers with Fast DDS is announced in discovery.
 #pragma once
 
+#include <smx/msg/registry.h>
+
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 namespace smx::msg {
@@ -18,6 +20,17 @@ T* withNameOnly(T* type)
     type->auto_fill_type_object(false);
     type->auto_fill_type_information(false);
     return type;
+}
+
+// A type that is not smx's (no smx Header: ROS 2's messages of idl/ros2/) as a MessageType with only
+// what smx::dds::Participant uses: its DDS name and its serializer.
+template <class PubSub>
+MessageType foreignType()
+{
+    MessageType t{};
+    t.name = PubSub().getName();
+    t.makeTopicType = []() -> eprosima::fastdds::dds::TopicDataType* { return withNameOnly(new PubSub()); };
+    return t;
 }
 
 }  // namespace smx::msg
