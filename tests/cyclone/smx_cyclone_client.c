@@ -13,7 +13,8 @@
  *   publish-pcd --pcd F --topic T --answers A --count N [--frame F]
  *                                            the PCD's cloud as PointCloud on T, N times; each must be
  *                                            answered on A by a LabeledPointCloud with its stamp and
- *                                            the same points and colours
+ *                                            the same points and colours (--min-answered M: at least
+ *                                            M of them; see tests/integration/ros2_bridge_bad_input.yaml)
  *   ros2-mirror --smx-topic T --ros-topic R --count N [--labeled 1]
  *                                            N sensor_msgs/PointCloud2 from the Ros2Bridge's rt/<R>, each
  *                                            paired by its stamp with the smx (Labeled)PointCloud on T:
@@ -28,7 +29,9 @@
  *   ros2-publish-pcd --pcd F --topic R --answers A --count N
  *                                            the PCD's cloud as a PointCloud2 on rt/<R> (x y z rgb,
  *                                            point_step 16, as PCL's and the drivers'); each must be
- *                                            answered on the smx topic A with labels of its stamp
+ *                                            answered on the smx topic A with labels of its stamp;
+ *                                            --layout no-z: without its z field (a cloud the bridge
+ *                                            must refuse)
  *   Common: --domain D (0), --timeout S (30)
  */
 #include "Examples.h"
@@ -49,8 +52,8 @@
 
 typedef struct options
 {
-    const char *mode, *topic, *in, *out, *type, *pcd, *answers, *components, *state, *frame, *smx_topic, *ros_topic;
-    int domain, count, readers, labeled;
+    const char *mode, *topic, *in, *out, *type, *pcd, *answers, *components, *state, *frame, *smx_topic, *ros_topic, *layout;
+    int domain, count, readers, labeled, min_answered;
     double timeout;
 } options;
 
@@ -370,6 +373,10 @@ static int run_publish_pcd(dds_entity_t p, const options *o)
     r2.width = cloud.width;
     r2.fields._buffer = fields;
     r2.fields._length = r2.fields._maximum = 4;
+    if (o->layout && !strcmp(o->layout, "no-z")) { /* x y rgb: z left out of the fields */
+        fields[2] = fields[3];
+        r2.fields._length = 3;
+    }
     r2.point_step = 16;
     r2.row_step = 16 * cloud.width;
     r2.data._length = r2.data._maximum = (uint32_t)(16 * n);
@@ -429,7 +436,7 @@ static int run_publish_pcd(dds_entity_t p, const options *o)
     printf("publish-pcd: %d of %d clouds answered with labels\n", answered, o->count);
     free(r2.data._buffer);
     pcd_free(&cloud);
-    return answered == o->count ? 0 : 1;
+    return answered >= (o->min_answered > 0 ? o->min_answered : o->count) ? 0 : 1;
 }
 
 
@@ -679,6 +686,8 @@ int main(int argc, char **argv)
         else if (!strcmp(k, "--smx-topic")) o.smx_topic = v;
         else if (!strcmp(k, "--ros-topic")) o.ros_topic = v;
         else if (!strcmp(k, "--labeled")) o.labeled = atoi(v);
+        else if (!strcmp(k, "--layout")) o.layout = v;
+        else if (!strcmp(k, "--min-answered")) o.min_answered = atoi(v);
         else if (!strcmp(k, "--count")) o.count = atoi(v);
         else if (!strcmp(k, "--readers")) o.readers = atoi(v);
         else if (!strcmp(k, "--timeout")) o.timeout = atof(v);

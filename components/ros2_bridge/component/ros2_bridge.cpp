@@ -193,6 +193,7 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
                                         "input: wire it too (to the cloud they were computed from)");
         if (hypothesesWriter_ || verifiedWriter_) every(0.1, [this] { flushPending(); });
 
+        if (!p_.camera_points_ros_topic.empty() || images) setMetric("camera_in", "0");
         if (!p_.camera_points_ros_topic.empty()) {
             pointsReader_ = rosReader<ros_sensor::PointCloud2_PubSubType>(p_.camera_points_ros_topic);
             log().info("camera in: ROS 2 PointCloud2 {} -> {}", p_.camera_points_ros_topic, camera_->topic());
