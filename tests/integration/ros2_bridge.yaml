@@ -3,7 +3,9 @@
 # sensor_msgs/PointCloud2 on rt/camera/points and rt/perception/lccp/labels with the smx cloud of
 # the same stamp and checks the layout (x y z rgb FLOAT32 [label UINT32], point_step, row_step,
 # is_dense), the frame id and every point; the hypotheses and the verified object arrive as
-# labeled points. The readers are up before the simulator starts, so no frame goes by unseen.
+# labeled points. The readers are up before the simulator starts; the simulator streams its frame
+# at 2 Hz, so that the pairs do not hang on the first frames (a Cyclone reader of the simulator's new
+# writer misses what it sends before they have matched).
 name: ros2_bridge
 timeout: 150
 steps:
@@ -38,6 +40,7 @@ steps:
       name: simulator
       processes: [simulator]
       cwd: ${source_dir}
+      set: [simulator.rate_hz=2]
   - join: {name: clouds, stdout: {contains: "3 of 3 PointCloud2 checked against /camera/points, 0 wrong"}, timeout: 90}
   - join: {name: labels, stdout: {contains: "3 of 3 PointCloud2 checked against /perception/lccp/labels, 0 wrong"}, timeout: 60}
   - join: {name: hypotheses, stdout: {contains: "2 of 2 PointCloud2 on rt/perception/push/hypotheses, 0 wrong"}, timeout: 60}

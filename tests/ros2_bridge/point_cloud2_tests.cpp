@@ -209,7 +209,7 @@ TEST_CASE("depth and colour images make an organized cloud by the pinhole model"
     CHECK(cloudFromImages(d, bgr, Intrinsics{}, 0.001, xyz.data(), rgb.data()).find("positive focal") != std::string::npos);
 }
 
-TEST_CASE("ROS 2 topic names map to rt/ DDS topics; bad names are refused with the reason")
+TEST_CASE("ROS 2 topic names map to rt/ DDS topics, bad names are refused with the reason")
 {
     CHECK(ddsTopic("/camera/points") == "rt/camera/points");
     CHECK(ddsTopic("/a_1/b") == "rt/a_1/b");

@@ -43,14 +43,16 @@ void setHeader(RosHeader& h, const msg::Header& from)
     h.frame_id(from.frame_id());
 }
 
-void fillCloud2(ros_sensor::PointCloud2_& out, const CloudView& v)
+// A PointCloud2 in smx's layout (point_cloud2.h) of width x height points; labels may be null.
+void fillCloud2(ros_sensor::PointCloud2_& out, const msg::Header& header, uint32_t width, uint32_t height,
+                const float* xyz, const uint8_t* rgb, const uint32_t* labels)
 {
-    setHeader(out.header(), *v.header);
-    out.height(v.height);
-    out.width(v.width);
-    const bool labels = v.labels != nullptr;
+    setHeader(out.header(), header);
+    out.height(height);
+    out.width(width);
+    const bool labeled = labels != nullptr;
     out.fields().clear();
-    for (const Field& f : smxLayout(labels)) {
+    for (const Field& f : smxLayout(labeled)) {
         ros_sensor::PointField_ pf;
         pf.name(f.name);
         pf.offset(f.offset);
@@ -59,10 +61,11 @@ void fillCloud2(ros_sensor::PointCloud2_& out, const CloudView& v)
         out.fields().push_back(pf);
     }
     out.is_bigendian(false);
-    out.point_step(pointStep(labels));
-    out.row_step(v.width * pointStep(labels));
-    out.data().resize(v.points() * pointStep(labels));
-    out.is_dense(packPoints(v.points(), v.xyz, v.rgb, v.labels, out.data().data()));
+    out.point_step(pointStep(labeled));
+    out.row_step(width * pointStep(labeled));
+    const size_t points = size_t{width} * height;
+    out.data().resize(points * pointStep(labeled));
+    out.is_dense(packPoints(points, xyz, rgb, labels, out.data().data()));
 }
 
 // A cloud kept for the messages that name it (hypotheses by its header.seq, verified objects by its stamp).
@@ -291,7 +294,7 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
             if (!labeled && (hypothesesWriter_ || verifiedWriter_)) keep(v);
             fdds::DataWriter* writer = labeled ? labelsWriter_ : cloudWriter_;
             ros_sensor::PointCloud2_& out = labeled ? labelsOut_ : cloudOut_;
-            fillCloud2(out, v);
+            fillCloud2(out, *v.header, v.width, v.height, v.xyz, v.rgb, v.labels);
             write(writer, &out);
             const uint64_t n = ++(labeled ? labelsOutCount_ : cloudsOut_);
             setMetric(labeled ? "labels_out" : "cloud_out", std::to_string(n));
@@ -339,11 +342,9 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
     void publishSubset(fdds::DataWriter* w, const KeptCloud& c, int64_t stamp,
                        const std::vector<std::pair<uint32_t, uint32_t>>& pointLabels)
     {
-        ros_sensor::PointCloud2_ out;
         msg::Header h;
         h.stamp_ns(stamp);
         h.frame_id(c.frameId);
-        setHeader(out.header(), h);
         std::vector<float> xyz;
         std::vector<uint8_t> rgb;
         std::vector<uint32_t> labels;
@@ -353,20 +354,9 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
             rgb.insert(rgb.end(), &c.rgb[3 * size_t{index}], &c.rgb[3 * size_t{index}] + 3);
             labels.push_back(label);
         }
-        out.height(1);
-        out.width(uint32_t(labels.size()));
-        for (const Field& f : smxLayout(true)) {
-            ros_sensor::PointField_ pf;
-            pf.name(f.name);
-            pf.offset(f.offset);
-            pf.datatype(uint8_t(f.type));
-            pf.count(f.count);
-            out.fields().push_back(pf);
-        }
-        out.point_step(pointStep(true));
-        out.row_step(out.width() * pointStep(true));
-        out.data().resize(labels.size() * pointStep(true));
-        out.is_dense(packPoints(labels.size(), xyz.data(), rgb.data(), labels.data(), out.data().data()));
+        ros_sensor::PointCloud2_ out;
+        static const uint32_t noLabel = 0;  // an empty set keeps the labeled layout (data() may be null)
+        fillCloud2(out, h, uint32_t(labels.size()), 1, xyz.data(), rgb.data(), labels.empty() ? &noLabel : labels.data());
         write(w, &out);
     }
 
