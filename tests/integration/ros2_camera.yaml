@@ -2,7 +2,10 @@
 # ros2_camera_main.yaml): the simulator's cloud leaves through one Ros2Bridge, a ROS 2 program
 # (the Cyclone DDS client, as a camera driver) relays it on rt/camera/depth/color/points, and a
 # second Ros2Bridge brings it in for the segmenter and the verifier, which push and verify as on
-# one machine. Then the client publishes a real Kinect cloud from a PCD as a PointCloud2 (x y z rgb,
+# one machine (it pairs each push result with the cloud it names, by stamp, whichever comes first).
+# The simulator streams its frame at 2 Hz: a Cyclone DDS reader can miss the first sample of a
+# writer that has sent nothing before (the bridge's ROS 2 writer), and the flow would wait for a
+# frame that never came (seen in a fresh-clone CI run). Then the client publishes a real Kinect cloud from a PCD as a PointCloud2 (x y z rgb,
 # point_step 16, as ROS 2 drivers do) and LCCP answers it with labels of its stamp and its points.
 name: ros2_camera
 timeout: 180
@@ -25,13 +28,14 @@ steps:
       name: simulator
       processes: [simulator]
       cwd: ${source_dir}
+      set: [simulator.rate_hz=2]
   - expect: {watch: pushes, count: {ge: 3}, within: 90}
   - wait: {component: verifier, where: {metrics.done: "true", metrics.pushes: {ge: 3}}, timeout: 60}
   # As good as on one machine (coverage 0.985, false positives 0.000 after 3 pushes there).
   - wait: {component: evaluator, where: {metrics.pushes: {ge: 3}, metrics.coverage: {ge: 0.9}}, timeout: 20}
   - wait: {component: ros2_in, where: {metrics.camera_in: {ge: 4}}, timeout: 10}
   - stop: {name: relay, expect_exit: 0}
-  - run: {command: [cat, "${tmp}/relay.log"], stdout: {matches: "[4-9] PointCloud2 640x480 from rt/sim/camera/points to rt/camera/depth/color/points"}}
+  - run: {command: [cat, "${tmp}/relay.log"], stdout: {matches: "([4-9]|[1-9][0-9]+) PointCloud2 640x480 from rt/sim/camera/points to rt/camera/depth/color/points"}}
   - spawn:
       name: pcd
       command: ["${build_dir}/bin/smx_cyclone_client", ros2-publish-pcd, --domain, "${domain}",

@@ -10,6 +10,11 @@ steps:
   - watch: {topic: /simsec/raw, as: raw, type: SecMatrix, every: {recording: 1, rows: {ge: 2}, denoised: false}}
   - watch: {topic: /simsec/chains, as: chains, type: SecMatrix, every: {recording: 1, rows: {ge: 1}, denoised: true}}
   - watch: {topic: /simsec/labels, as: labels, type: SecLabel, every: {recording: 1, new_model: true, models: 1}}
+  # The extractor's writer must know the learner's reader (and this script's) before the one chain
+  # goes out: a reader that has matched the writer is not yet always matched by it (the learner
+  # missed the chain once in a fresh-clone CI run, 0 labels).
+  - wait: {component: extractor, where: {ports.denoised.matched: {ge: 2}}, timeout: 10}
+  - wait: {component: simulator, where: {ports.scene_graph.matched: {ge: 1}}, timeout: 10}
   - publish:
       topic: /simsec/push
       type: PushCommand

@@ -87,8 +87,9 @@ class PushVerifier : public Component
     {
         clouds_.push_back(m);
         if (clouds_.size() > 4) clouds_.pop_front();
-        // The push result came first and names this cloud as its "after" (never paired by arrival).
-        if (pendingResult_ && pendingResult_->cloud_stamp_ns() == m.header().stamp_ns()) {
+        // The push result came first and names this cloud, or one before it that did not come (lost on
+        // the way), as its "after" (never paired by arrival).
+        if (pendingResult_ && m.header().stamp_ns() >= pendingResult_->cloud_stamp_ns()) {
             const msg::PushResult r = std::move(*pendingResult_);
             pendingResult_.reset();
             afterPush(r, clouds_.back());
@@ -121,8 +122,10 @@ class PushVerifier : public Component
     }
 
     // The cloud after a push is the one its result names (cloud_stamp_ns): it may come before or after
-    // the result, over another path; until it has come the result waits. A result that names none (a
-    // robot that does not say) takes the newest cloud, as before, and says so once.
+    // the result, over another path; until it has come the result waits. When a cloud stamped later
+    // comes instead (the named one lost on the way: a stream over a lossy hop), that one is taken: it
+    // too shows the scene after the push settled. A result that names none (a robot that does not
+    // say) takes the newest cloud, as before, and says so once.
     void onPushResult(const msg::PushResult& r)
     {
         if (!session_ || !waiting_) return;
@@ -136,7 +139,7 @@ class PushVerifier : public Component
             if (!clouds_.empty()) afterPush(r, clouds_.back());
             return;
         }
-        if (const msg::PointCloud* c = cloudStamped(r.cloud_stamp_ns())) {
+        if (const msg::PointCloud* c = cloudAtOrAfter(r.cloud_stamp_ns())) {
             afterPush(r, *c);
             return;
         }
@@ -159,7 +162,12 @@ class PushVerifier : public Component
 
     void afterPush(const msg::PushResult& r, const msg::PointCloud& after)
     {
-        if (lateLogged_) log().info("push #{}: its cloud came; going on", r.command_seq());
+        if (r.cloud_stamp_ns() != 0 && after.header().stamp_ns() != r.cloud_stamp_ns())
+            log().info("push #{}: its cloud (stamp {}) did not come; the later cloud of stamp {} is taken as the "
+                       "scene after the push",
+                       r.command_seq(), r.cloud_stamp_ns(), after.header().stamp_ns());
+        else if (lateLogged_)
+            log().info("push #{}: its cloud came; going on", r.command_seq());
         lateLogged_ = false;
         std::optional<PushPlan> next;
         const auto t0 = std::chrono::steady_clock::now();
@@ -256,6 +264,16 @@ class PushVerifier : public Component
         v.confidence(t && !t->points.empty() ? float(s.verifiedPoints) / float(t->points.size()) : 0.0f);
         v.header().stamp_ns(cloudStamp);  // the cloud its point indices refer to
         verified_->publish(v);
+    }
+
+    // The cloud of that stamp, else the earliest stamped after it; nullptr when neither has come.
+    const msg::PointCloud* cloudAtOrAfter(int64_t stamp) const
+    {
+        const msg::PointCloud* best = nullptr;
+        for (const auto& c : clouds_) {
+            if (c.header().stamp_ns() >= stamp && (!best || c.header().stamp_ns() < best->header().stamp_ns())) best = &c;
+        }
+        return best;
     }
 
     const msg::PointCloud* cloudStamped(int64_t stamp) const
