@@ -240,25 +240,36 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     const int domain = smx::testing::testDomain("security_main");
     const std::string out = dir + "/eval_out";
     // From the source tree: the scenario's scene file is relative to it. The verifier pushes three
-    // times and is done (its log line through smx run). Under DDS Security a burst of joining
-    // participants now and then leaves an endpoint pair unmatched or the first labels undelivered (Fast
-    // DDS 2.9; config/security/README.md): then the whole run is started again, at most three times,
-    // and the attempts are reported.
+    // times and is done (its log line through smx run), and the evaluator writes its report when the
+    // verified object reaches it. Under DDS Security a burst of joining participants now and then
+    // leaves an endpoint pair unmatched or the first labels undelivered (Fast DDS 2.9;
+    // config/security/README.md; seen in a fresh-clone CI run: the evaluator's labels input matched 0
+    // writers, no report): then the whole run is started again, at most three times, and the attempts
+    // are reported.
     std::unique_ptr<Child> run;
     int attempts = 0;
-    bool finished = false;
-    while (!finished && attempts < 3) {
+    bool finished = false, reported = false;
+    while (!reported && attempts < 3) {
         ++attempts;
         run.reset();  // the previous attempt, already stopped
+        std::filesystem::remove_all(out);
         run = std::make_unique<Child>(
             std::vector<std::string>{"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir,
                                      "--domain", std::to_string(domain), "--set", "evaluator.output_dir=" + out},
             "/tmp/smx_it_security_main.log");
         finished = logShows(*run, "done after 3 pushes", 30s);
-        if (!finished) {
-            WARN("secure main scenario: attempt " << attempts << " did not finish in 30 s:\n" << run->log());
-            run->signal(SIGINT);
-            run->wait(15s);
+        // The report is written when the verified object reaches the evaluator, which can be after
+        // the verifier says it is done.
+        for (int i = 0; finished && i < 50 && !std::filesystem::exists(out + "/report.json"); ++i)
+            std::this_thread::sleep_for(200ms);
+        reported = finished && std::filesystem::exists(out + "/report.json");
+        if (!reported) {
+            WARN("secure main scenario: attempt " << attempts << (finished ? " wrote no report.json in 10 s" : " did not finish in 30 s")
+                                                  << ":\n" << run->log());
+            if (attempts < 3) {
+                run->signal(SIGINT);
+                run->wait(15s);
+            }
         }
     }
     REQUIRE(finished);
@@ -274,10 +285,7 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     }
     INFO(j.dump(2) << "\n" << run->log());
     REQUIRE(done);
-    // The evaluator writes its report when the verifier's object reaches it, which can be after the
-    // verifier says it is done.
-    for (int i = 0; i < 50 && !std::filesystem::exists(out + "/report.json"); ++i) std::this_thread::sleep_for(200ms);
-    CHECK(std::filesystem::exists(out + "/report.json"));
+    CHECK(reported);
     // Nothing of it is visible without a certificate.
     const std::set<std::string> seen = spyTopics(domain, 3s);
     CHECK(seen.count("/camera/points") == 0);
