@@ -147,6 +147,65 @@ TEST_CASE("plugin: scores segments and the verified object, writes report.json a
     unlink(file.c_str());
 }
 
+TEST_CASE("plugin: labels and verified objects are scored against the ground truth of their stamp, whatever comes first")
+{
+    REQUIRE(smx::loadPluginFiles({SMX_EVALUATOR_PLUGIN}).empty());
+    const fs::path out = fs::temp_directory_path() / ("smx_evaluator_pairing_" + std::to_string(getpid()));
+    fs::remove_all(out);
+    const std::string file = writeScenario(out, "pairing");
+    const smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
+    const int domain = 110 + static_cast<int>((getpid() + 5) % 9);
+    smx::Host host(s, "p", domain);
+    host.start();
+    smx::dds::Participant side(domain);
+    auto* gtW = side.createWriter("/evt/gt", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
+    auto* labelsW = side.createWriter("/evt/labels", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
+    auto* verifiedW = side.createWriter("/evt/verified", smx::msg::typeOf<smx::msg::VerifiedObject>());
+    REQUIRE(eventually([&] { return matched(gtW) && matched(labelsW) && matched(verifiedW); }));
+    REQUIRE(eventually([&] { return host.state("eval") == smx::State::Connected; }));
+
+    // Two frames whose ground truths differ: in frame A points 1 and 2 are one object, in frame B
+    // points 2 and 3 (the object was pushed).
+    auto gtA = cloud({0, 1, 1, 2}, 1), gtB = cloud({0, 1, 2, 2}, 2);
+    gtA.header().stamp_ns(1000);
+    gtB.header().stamp_ns(2000);
+    // B's segment labels and A's verified object come first, a second before any ground truth.
+    auto labelsB = cloud({0, 4, 3, 3}, 1);
+    labelsB.header().stamp_ns(2000);
+    smx::msg::VerifiedObject v;
+    v.header().stamp_ns(1000);
+    v.object_id(3);
+    v.pushes(1);
+    v.verified(true);
+    v.point_indices(std::vector<uint32_t>{1, 2});
+    REQUIRE(labelsW->write(&labelsB));
+    REQUIRE(verifiedW->write(&v));
+    std::this_thread::sleep_for(1s);
+    const fs::path report = out / "report.json";
+    CHECK(readReport(report).empty());  // nothing scored without its ground truth
+    REQUIRE(gtW->write(&gtA));
+    REQUIRE(gtW->write(&gtB));
+    REQUIRE(eventually([&] {
+        const auto j = readReport(report);
+        return j.value("segmentation", nlohmann::json()).is_object() && j.value("pushes", nlohmann::json::array()).size() == 1;
+    }));
+    const nlohmann::json j = readReport(report);
+    // Against B the labels are exact; against A (the latest when they came, or the first) they would not be.
+    CHECK(j["segmentation"]["wov"].get<double>() == Approx(1.0));
+    CHECK(j["ground_truth_seq"] == 2);
+    // Against A the verified points are all of object 1; against B they would be half of each.
+    CHECK(j["pushes"][0]["matched_gt_label"] == 1);
+    CHECK(j["pushes"][0]["coverage"].get<double>() == Approx(1.0));
+    CHECK(j["pushes"][0]["false_positive_ratio"].get<double>() == Approx(0.0));
+
+    host.stop();
+    side.deleteWriter(gtW);
+    side.deleteWriter(labelsW);
+    side.deleteWriter(verifiedW);
+    fs::remove_all(out);
+    unlink(file.c_str());
+}
+
 TEST_CASE("plugin: an output_dir that cannot be created puts the component in failed")
 {
     REQUIRE(smx::loadPluginFiles({SMX_EVALUATOR_PLUGIN}).empty());

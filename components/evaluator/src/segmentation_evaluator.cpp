@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <deque>
 #include <map>
 #include <optional>
 #include <utility>
@@ -25,49 +26,120 @@ class SegmentationEvaluator : public Component
         m.input<msg::LabeledPointCloud>("labels").description("segment label per point from the segmenter, 0 = none");
         m.input<msg::VerifiedObject>("verified")
             .optional()
-            .description("verified object; point_indices index the latest ground-truth cloud");
+            .description("verified object; point_indices index the ground-truth cloud of its stamp");
         m.property("output_dir", "eval_out").description("folder for report.json and the pictures (created)");
     }
 
     void onInit() override
     {
         writer_.emplace(property<std::string>("output_dir")); // throws naming the folder if it cannot be made
+        // Pairing by stamp, never by arrival: labels are scored against the ground truth of their
+        // cloud's stamp (the simulator stamps a frame's cloud and ground truth alike, LCCP keeps the
+        // cloud's stamp), a verified object against the ground truth of the cloud its point indices
+        // refer to (its stamp), or the first later one if that one was lost (the scene after the push
+        // settled). What waits for its ground truth is kept until it comes.
         input<msg::LabeledPointCloud>("ground_truth").onMessage([this](const msg::LabeledPointCloud& m) {
-            groundTruth_ = m;
-            setGroundTruthLabels(m);
-            if (labels_ && !labelsEvaluated_) evaluateSegments();
+            onGroundTruth(m);
         });
         input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) {
-            labels_ = m;
-            labelsEvaluated_ = false;
-            evaluateSegments();
+            pendingLabels_ = m;
+            pairLabels();
         });
-        input<msg::VerifiedObject>("verified").onMessage([this](const msg::VerifiedObject& m) { evaluatePush(m); });
+        input<msg::VerifiedObject>("verified").onMessage([this](const msg::VerifiedObject& m) {
+            pendingVerified_.push_back(m);
+            if (pendingVerified_.size() > 16) pendingVerified_.pop_front();
+            pairVerified();
+        });
         setMetric("evaluations", "0");
     }
 
   private:
-    // Points without a position (missing depth) are background: no segmenter can label them.
-    void setGroundTruthLabels(const msg::LabeledPointCloud& m)
+    struct Truth
     {
-        try {
-            gtLabels_ = withoutInvalidPoints(m.labels(), m.xyz());
-        } catch (const std::invalid_argument& e) {
-            log().warn("ground truth {}: {}; its labels are used as they are", m.header().seq(), e.what());
-            gtLabels_ = m.labels();
+        msg::LabeledPointCloud cloud;
+        Labels labels;  // with invalid points set to 0
+    };
+
+    void onGroundTruth(const msg::LabeledPointCloud& m)
+    {
+        truths_.push_back({m, groundTruthLabels(m)});
+        if (truths_.size() > kTruths) truths_.pop_front();
+        pairLabels();
+        pairVerified();
+    }
+
+    // The ground truth of that stamp, or (laterToo) the earliest stamped after it; nullptr if none came.
+    const Truth* truthAt(int64_t stamp, bool laterToo) const
+    {
+        const Truth* best = nullptr;
+        for (const Truth& t : truths_) {
+            const int64_t ts = t.cloud.header().stamp_ns();
+            if (ts == stamp) return &t;
+            if (laterToo && ts > stamp && (!best || ts < best->cloud.header().stamp_ns())) best = &t;
+        }
+        return best;
+    }
+
+    bool laterTruthCame(int64_t stamp) const
+    {
+        for (const Truth& t : truths_)
+            if (t.cloud.header().stamp_ns() > stamp) return true;
+        return false;
+    }
+
+    void pairLabels()
+    {
+        if (!pendingLabels_) return;
+        const int64_t stamp = pendingLabels_->header().stamp_ns();
+        if (const Truth* t = truthAt(stamp, false)) {
+            labels_ = std::move(*pendingLabels_);
+            pendingLabels_.reset();
+            evaluateSegments(*t);
+        } else if (laterTruthCame(stamp)) {
+            log().warn("segment labels of the cloud of stamp {}: no ground truth of that stamp came (a later one did); "
+                       "not scored",
+                       stamp);
+            pendingLabels_.reset();
         }
     }
 
-    void evaluateSegments()
+    void pairVerified()
     {
-        if (!groundTruth_ || !labels_) return;
-        if (gtLabels_.size() != labels_->labels().size()) {
-            log().warn("segment labels of {} points and ground truth of {} points differ in size; waiting for a match",
-                       labels_->labels().size(), gtLabels_.size());
+        for (auto it = pendingVerified_.begin(); it != pendingVerified_.end();) {
+            if (const Truth* t = truthAt(it->header().stamp_ns(), true)) {
+                if (t->cloud.header().stamp_ns() != it->header().stamp_ns())
+                    log().info("verified object {}: no ground truth of its stamp {} came; scored against the later one "
+                               "of stamp {} (the scene after the push)",
+                               it->object_id(), it->header().stamp_ns(), t->cloud.header().stamp_ns());
+                evaluatePush(*it, *t);
+                it = pendingVerified_.erase(it);
+            } else {
+                ++it;
+            }
+        }
+    }
+
+    // Points without a position (missing depth) are background: no segmenter can label them.
+    Labels groundTruthLabels(const msg::LabeledPointCloud& m)
+    {
+        try {
+            return withoutInvalidPoints(m.labels(), m.xyz());
+        } catch (const std::invalid_argument& e) {
+            log().warn("ground truth {}: {}; its labels are used as they are", m.header().seq(), e.what());
+            return m.labels();
+        }
+    }
+
+    void evaluateSegments(const Truth& truth)
+    {
+        const Labels& gtLabels = truth.labels;
+        if (gtLabels.size() != labels_->labels().size()) {
+            log().warn("segment labels of {} points and ground truth of {} points differ in size; not scored",
+                       labels_->labels().size(), gtLabels.size());
             return;
         }
-        labelsEvaluated_ = true;
-        segmentation_ = evaluateSegmentation(gtLabels_, labels_->labels());
+        truthSeq_ = truth.cloud.header().seq();
+        segmentation_ = evaluateSegmentation(gtLabels, labels_->labels());
         const SegmentationScores& s = *segmentation_;
         ++evaluations_;
         log().info("segments {} vs {} objects: WOv {:.3f}, fp {:.3f}, fn {:.3f}, F_os {:.3f}, F_us {:.3f}; {}",
@@ -85,24 +157,21 @@ class SegmentationEvaluator : public Component
             if (size_t(w) * h == 0) return;
             writer_->writeImage("input.png", colourImage(w, h, labels_->rgb()));
             writer_->writeImage("segments.png", labelImage(w, h, labels_->labels()));
-            writer_->writeImage("ground_truth.png", labelImage(w, h, gtLabels_));
+            writer_->writeImage("ground_truth.png", labelImage(w, h, gtLabels));
         });
         writeReport();
     }
 
-    void evaluatePush(const msg::VerifiedObject& m)
+    void evaluatePush(const msg::VerifiedObject& m, const Truth& truth)
     {
-        if (!groundTruth_) {
-            log().warn("verified object {} arrived before any ground truth; not scored", m.object_id());
-            return;
-        }
+        const Labels& gtLabels = truth.labels;
         PushRecord rec;
         rec.object_id = m.object_id();
         rec.hypothesis_id = m.hypothesis_id();
         rec.pushes = m.pushes();
         rec.verified = m.verified();
         try {
-            rec.scores = evaluateVerifiedObject(gtLabels_, m.point_indices());
+            rec.scores = evaluateVerifiedObject(gtLabels, m.point_indices());
         } catch (const std::out_of_range& e) {
             log().warn("verified object {} not scored: {}", m.object_id(), e.what());
             return;
@@ -116,11 +185,11 @@ class SegmentationEvaluator : public Component
         setMetric("coverage", fmt::format("{:.4f}", rec.scores.coverage));
         setMetric("false_positive_ratio", fmt::format("{:.4f}", rec.scores.false_positive_ratio));
         tryWrite([&] {
-            const uint32_t w = groundTruth_->width(), h = groundTruth_->height();
+            const uint32_t w = truth.cloud.width(), h = truth.cloud.height();
             if (size_t(w) * h == 0) return;
             writer_->writeImage(
                 picture,
-                verifiedOverlay(w, h, groundTruth_->rgb(), gtLabels_, m.point_indices(), rec.scores.matched_gt_label));
+                verifiedOverlay(w, h, truth.cloud.rgb(), gtLabels, m.point_indices(), rec.scores.matched_gt_label));
         });
         writeReport();
     }
@@ -128,7 +197,7 @@ class SegmentationEvaluator : public Component
     void writeReport()
     {
         nlohmann::json j;
-        j["ground_truth_seq"] = groundTruth_ ? groundTruth_->header().seq() : 0;
+        j["ground_truth_seq"] = truthSeq_;
         j["labels_seq"] = labels_ ? labels_->header().seq() : 0;
         j["segmentation"] = segmentation_ ? toJson(*segmentation_) : nlohmann::json();
         j["pushes"] = nlohmann::json::array();
@@ -151,9 +220,11 @@ class SegmentationEvaluator : public Component
     }
 
     std::optional<ReportWriter> writer_;
-    std::optional<msg::LabeledPointCloud> groundTruth_, labels_;
-    Labels gtLabels_; // groundTruth_'s labels with invalid points set to 0
-    bool labelsEvaluated_ = false;
+    static constexpr size_t kTruths = 6;  // ground truths kept for what names them (6 VGA frames: 35 MB)
+    std::deque<Truth> truths_;
+    std::optional<msg::LabeledPointCloud> labels_, pendingLabels_;  // the labels scored last, those waiting
+    std::deque<msg::VerifiedObject> pendingVerified_;               // waiting for their ground truth
+    uint64_t truthSeq_ = 0;                                         // of the ground truth scored last
     std::optional<SegmentationScores> segmentation_;
     std::map<std::pair<uint32_t, uint32_t>, PushRecord> pushes_; // (object id, pushes) -> scores
     int64_t evaluations_ = 0;
