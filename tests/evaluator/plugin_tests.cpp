@@ -13,6 +13,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <thread>
 #include <unistd.h>
 
@@ -77,27 +78,55 @@ bool matched(eprosima::fastdds::dds::DataWriter* w)
     return st.current_count >= 1;
 }
 
+// An evaluator in an in-process host and, once connect() is called, a participant writing its three inputs.
+struct EvaluatorRun
+{
+    EvaluatorRun(const std::string& tag, int domainOffset)
+        : out(fs::temp_directory_path() / ("smx_evaluator_" + tag + "_" + std::to_string(getpid()))),
+          file((fs::remove_all(out), writeScenario(out, tag))), scenario(smx::loadScenario(file, smx::Registry::instance())),
+          domain(110 + static_cast<int>((getpid() + domainOffset) % 9)), host(scenario, "p", domain)
+    {
+        host.start();
+    }
+    ~EvaluatorRun()
+    {
+        host.stop();
+        for (auto* w : {gtW, labelsW, verifiedW})
+            if (w) side->deleteWriter(w);
+        fs::remove_all(out);
+        unlink(file.c_str());
+    }
+    void connect()
+    {
+        side.emplace(domain);
+        gtW = side->createWriter("/evt/gt", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
+        labelsW = side->createWriter("/evt/labels", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
+        verifiedW = side->createWriter("/evt/verified", smx::msg::typeOf<smx::msg::VerifiedObject>());
+        REQUIRE(eventually([&] { return matched(gtW) && matched(labelsW) && matched(verifiedW); }));
+        REQUIRE(eventually([&] { return host.state("eval") == smx::State::Connected; }));
+    }
+
+    const fs::path out;
+    const std::string file;
+    const smx::Scenario scenario;
+    const int domain;
+    smx::Host host;
+    std::optional<smx::dds::Participant> side;
+    eprosima::fastdds::dds::DataWriter *gtW = nullptr, *labelsW = nullptr, *verifiedW = nullptr;
+};
+
 } // namespace
 
 TEST_CASE("plugin: scores segments and the verified object, writes report.json and pictures")
 {
     REQUIRE(smx::loadPluginFiles({SMX_EVALUATOR_PLUGIN}).empty());
-    const fs::path out = fs::temp_directory_path() / ("smx_evaluator_plugin_" + std::to_string(getpid()));
-    fs::remove_all(out);
-    const std::string file = writeScenario(out, "ok");
-    const smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
-    const int domain = 110 + static_cast<int>(getpid() % 9);
-    smx::Host host(s, "p", domain);
-    host.start();
-    REQUIRE(host.state("eval") == smx::State::Initialized);
+    EvaluatorRun run("plugin", 0);
+    const fs::path& out = run.out;
+    REQUIRE(run.host.state("eval") == smx::State::Initialized);
     CHECK(fs::is_directory(out));
-
-    smx::dds::Participant side(domain);
-    auto* gtW = side.createWriter("/evt/gt", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
-    auto* labelsW = side.createWriter("/evt/labels", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
-    auto* verifiedW = side.createWriter("/evt/verified", smx::msg::typeOf<smx::msg::VerifiedObject>());
-    REQUIRE(eventually([&] { return matched(gtW) && matched(labelsW) && matched(verifiedW); }));
-    REQUIRE(eventually([&] { return host.state("eval") == smx::State::Connected; }));
+    run.connect();
+    auto &host = run.host;
+    auto *gtW = run.gtW, *labelsW = run.labelsW, *verifiedW = run.verifiedW;
 
     // Ground truth: background, object 1 (2 points), object 2; segments match it exactly.
     auto gt = cloud({0, 1, 1, 2}, 1);
@@ -138,31 +167,15 @@ TEST_CASE("plugin: scores segments and the verified object, writes report.json a
     std::this_thread::sleep_for(200ms);
     CHECK(host.state("eval") == smx::State::Connected);
     CHECK(readReport(report)["pushes"].size() == 1);
-
-    host.stop();
-    side.deleteWriter(gtW);
-    side.deleteWriter(labelsW);
-    side.deleteWriter(verifiedW);
-    fs::remove_all(out);
-    unlink(file.c_str());
 }
 
 TEST_CASE("plugin: labels and verified objects are scored against the ground truth of their stamp, whatever comes first")
 {
     REQUIRE(smx::loadPluginFiles({SMX_EVALUATOR_PLUGIN}).empty());
-    const fs::path out = fs::temp_directory_path() / ("smx_evaluator_pairing_" + std::to_string(getpid()));
-    fs::remove_all(out);
-    const std::string file = writeScenario(out, "pairing");
-    const smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
-    const int domain = 110 + static_cast<int>((getpid() + 5) % 9);
-    smx::Host host(s, "p", domain);
-    host.start();
-    smx::dds::Participant side(domain);
-    auto* gtW = side.createWriter("/evt/gt", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
-    auto* labelsW = side.createWriter("/evt/labels", smx::msg::typeOf<smx::msg::LabeledPointCloud>());
-    auto* verifiedW = side.createWriter("/evt/verified", smx::msg::typeOf<smx::msg::VerifiedObject>());
-    REQUIRE(eventually([&] { return matched(gtW) && matched(labelsW) && matched(verifiedW); }));
-    REQUIRE(eventually([&] { return host.state("eval") == smx::State::Connected; }));
+    EvaluatorRun run("pairing", 5);
+    run.connect();
+    const fs::path& out = run.out;
+    auto *gtW = run.gtW, *labelsW = run.labelsW, *verifiedW = run.verifiedW;
 
     // Two frames whose ground truths differ: in frame A points 1 and 2 are one object, in frame B
     // points 2 and 3 (the object was pushed).
@@ -197,13 +210,6 @@ TEST_CASE("plugin: labels and verified objects are scored against the ground tru
     CHECK(j["pushes"][0]["matched_gt_label"] == 1);
     CHECK(j["pushes"][0]["coverage"].get<double>() == Approx(1.0));
     CHECK(j["pushes"][0]["false_positive_ratio"].get<double>() == Approx(0.0));
-
-    host.stop();
-    side.deleteWriter(gtW);
-    side.deleteWriter(labelsW);
-    side.deleteWriter(verifiedW);
-    fs::remove_all(out);
-    unlink(file.c_str());
 }
 
 TEST_CASE("plugin: an output_dir that cannot be created puts the component in failed")
