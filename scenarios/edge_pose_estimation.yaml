@@ -1,5 +1,5 @@
 # Edge-based pose estimation (issue 7, section 6.2 of Jorgensen, Buch, Kraft): the milk carton
-# (../shared/data/pcl/milk_color.pcd, its frame at its centroid) found in the Kinect cloud it was cut
+# (data/pcl/milk_color.pcd, its frame at its centroid) found in the Kinect cloud it was cut
 # from. The PoseEstimator runs section 6.2's edge detection itself (ECSAD at 15 mm on 3 mm voxels, the
 # shipped forest config/models/ecsad_edges.yml.gz, non-maximum suppression), matches the edges, RANSAC,
 # ICP; it publishes the pose, the scene's edge features and an overlay cloud, and writes
@@ -14,14 +14,14 @@ components:
   - name: pcd
     type: PcdProvider
     properties:
-      path: ../shared/data/pcl/milk_cartoon_all_small_clorox.pcd
+      path: data/pcl/milk_cartoon_all_small_clorox.pcd
       rate_hz: 0.2
       wait_for_subscribers: 1
     outputs: {cloud: /pose/points}
   - name: pose
     type: PoseEstimator
     properties:
-      model_file: ../shared/data/pcl/milk_color.pcd
+      model_file: data/pcl/milk_color.pcd
       features: edges
       remove_plane: 0.005
       picture_dir: eval_out/edge_pose

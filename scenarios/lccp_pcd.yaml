@@ -1,4 +1,4 @@
-# A recorded Kinect cloud (../shared/data/pcl/, PCL's test data) through LCCP with ground-plane
+# A recorded Kinect cloud (data/pcl/, PCL's test data) through LCCP with ground-plane
 # removal, as in the LCCP paper's robot application; pictures of the segments in eval_out/pcd/.
 #   smx run scenarios/lccp_pcd.yaml
 scenario: lccp_pcd
@@ -6,7 +6,7 @@ components:
   - name: pcd
     type: PcdProvider
     properties:
-      path: ../shared/data/pcl/milk_cartoon_all_small_clorox.pcd
+      path: data/pcl/milk_cartoon_all_small_clorox.pcd
       rate_hz: 0.2
       wait_for_subscribers: 1
     outputs: {cloud: /camera/points}

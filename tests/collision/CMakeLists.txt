@@ -5,6 +5,6 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
 add_executable(smx_collision_tests main.cpp collision_tests.cpp)
 target_link_libraries(smx_collision_tests PRIVATE smx_collision opencv_imgproc opencv_imgcodecs Catch2::Catch2)
-target_compile_definitions(smx_collision_tests PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(smx_collision_tests PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 smx_warnings(smx_collision_tests)
 catch_discover_tests(smx_collision_tests TEST_PREFIX "collision: ")

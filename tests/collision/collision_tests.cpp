@@ -297,12 +297,11 @@ TEST_CASE("decision counts: a_i / n_i > 0.5 with masked pixels in neither count"
 
 TEST_CASE("the two real Kinect frames (no hand in view): no collision, no error")
 {
-    const std::string dir = std::string(SMX_SHARED_DATA) + "/pcl/";
+    const std::string dir = std::string(SMX_DATA_DIR) + "/pcl/";
     const std::string a = dir + "frame_20121214T142255.814212_rgb.tiff",
                       b = dir + "frame_20121214T142256.068683_rgb.tiff";
     if (!std::filesystem::exists(a) || !std::filesystem::exists(b)) {
-        WARN("skipped: the Kinect frames are not in " << dir);
-        return;
+        FAIL("missing test data: the Kinect frames are not in " << dir << " (data/pcl/ of the repository)");
     }
     const cv::Mat first = cv::imread(a), second = cv::imread(b);
     REQUIRE(first.size() == cv::Size(640, 480));

@@ -332,10 +332,9 @@ TEST_CASE("Malformed PCL inputs throw", "[pcl][errors]")
 
 TEST_CASE("A recorded Kinect PCD converts round trip", "[pcl][data]")
 {
-    const std::filesystem::path file = std::filesystem::path(SMX_SHARED_DATA) / "pcl/milk_cartoon_all_small_clorox.pcd";
+    const std::filesystem::path file = std::filesystem::path(SMX_DATA_DIR) / "pcl/milk_cartoon_all_small_clorox.pcd";
     if (!std::filesystem::exists(file)) {
-        WARN("skipped: " << file.string() << " not found");
-        return;
+        FAIL("missing test data: " << file.string() << " not found (data/pcl/ of the repository)");
     }
     pcl::PointCloud<pcl::PointXYZRGBA> cloud;
     REQUIRE(pcl::io::loadPCDFile(file.string(), cloud) == 0);

@@ -1,4 +1,4 @@
-// Section 6.2: the acceptance criterion, and the milk carton (../shared/data/pcl/milk_color.pcd, moved by a
+// Section 6.2: the acceptance criterion, and the milk carton (data/pcl/milk_color.pcd, moved by a
 // known pose) found in the Kinect scene it was cut from, by the edge variant with the shipped forest.
 #include <smx/ecsad/pose.h>
 #include <smx/ecsad/shapes.h>
@@ -81,10 +81,9 @@ TEST_CASE("pose: an assembly recognized in a simulated Kinect scene, the table r
 
 TEST_CASE("pose: the milk carton found in its Kinect scene by the edge variant")
 {
-    const std::string data = std::string(SMX_SOURCE_DIR) + "/../shared/data/pcl/";
+    const std::string data = std::string(SMX_SOURCE_DIR) + "/data/pcl/";
     if (!std::filesystem::exists(data + "milk_color.pcd") || !std::filesystem::exists(data + "milk_cartoon_all_small_clorox.pcd")) {
-        WARN("skipped: " << data << "milk_color.pcd or milk_cartoon_all_small_clorox.pcd not found (../shared/data absent)");
-        return;
+        FAIL("missing test data: " << data << "milk_color.pcd or milk_cartoon_all_small_clorox.pcd (data/pcl/ of the repository)");
     }
     auto model = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
     auto scene = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();

@@ -4,7 +4,7 @@ find_package(PCL REQUIRED COMPONENTS common io)
 
 add_executable(smx_lccp_tests main.cpp lccp_tests.cpp pcd_tests.cpp fig1_tests.cpp organized_tests.cpp)
 target_link_libraries(smx_lccp_tests PRIVATE smx_lccp smx_pcd_files smx_simulator smx_evaluation pcl_io Catch2::Catch2)
-target_compile_definitions(smx_lccp_tests PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+target_compile_definitions(smx_lccp_tests PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_lccp_tests)
 catch_discover_tests(smx_lccp_tests TEST_PREFIX "lccp: ")

@@ -293,10 +293,9 @@ TEST_CASE("time per VGA frame of two synthetic boxes with P1 and P2 (printed not
 
 TEST_CASE("milk_cartoon_all_small_clorox.pcd with ground removal has at least 3 segments of 2000 points or more")
 {
-    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
     if (!std::filesystem::exists(path)) {
-        WARN("skipped: " << path << " not found");
-        return;
+        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
     }
     Cloud cloud;
     REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
@@ -322,10 +321,9 @@ TEST_CASE("milk_cartoon_all_small_clorox.pcd with ground removal has at least 3 
 
 TEST_CASE("one cloud segmented again, after other allocations, gets the same labels (numbered by first pixel)")
 {
-    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
     if (!std::filesystem::exists(path)) {
-        WARN("skipped: " << path << " not found");
-        return;
+        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
     }
     Cloud cloud;
     REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);

@@ -161,10 +161,9 @@ TEST_CASE("organized: a plane alone without ground removal is segmented as PCL's
 
 TEST_CASE("organized: milk_cartoon_all_small_clorox.pcd matches PCL's segmentation")
 {
-    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
     if (!std::filesystem::exists(path)) {
-        WARN("skipped: " << path << " not found");
-        return;
+        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
     }
     Cloud cloud;
     REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
@@ -203,7 +202,7 @@ TEST_CASE("organized: preset P2 (seed support check on) matches PCL's segmentati
 {
     std::vector<std::pair<std::string, Cloud>> clouds;
     clouds.emplace_back("clutter", sim::toPcl(render("clutter.yaml", 1)));
-    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
     if (std::filesystem::exists(path)) {
         Cloud c;
         REQUIRE(pcl::io::loadPCDFile(path, c) == 0);

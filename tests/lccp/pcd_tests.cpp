@@ -101,10 +101,9 @@ TEST_CASE("pcd: missing and malformed and field-less files throw naming the file
 
 TEST_CASE("pcd: the shared Kinect cloud loads organized 640x480")
 {
-    const std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
     if (!fs::exists(path)) {
-        WARN("skipped: " << path << " not found");
-        return;
+        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
     }
     pcl::PointCloud<pcl::PointXYZRGBA> out;
     loadPcd(path, out);

@@ -63,7 +63,7 @@ smx_warnings(smx_bench_record)
 add_executable(smx_bench_collision collision_bench.cpp)
 target_link_libraries(smx_bench_collision PRIVATE smx_collision opencv_imgproc opencv_imgcodecs opencv_video
   CLI11::CLI11 fmt::fmt)
-target_compile_definitions(smx_bench_collision PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(smx_bench_collision PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 smx_warnings(smx_bench_collision)
 
 # Hand tracking benchmark (issue 5, item 2): HandTracker against a biased FK on rendered grasp approaches.
@@ -84,7 +84,7 @@ add_executable(smx_bench_ecsad ecsad_bench.cpp)
 target_include_directories(smx_bench_ecsad SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(smx_bench_ecsad PRIVATE smx_ecsad pcl_io pcl_features pcl_filters pcl_search pcl_kdtree
   CLI11::CLI11 fmt::fmt)
-target_compile_definitions(smx_bench_ecsad PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data")
+target_compile_definitions(smx_bench_ecsad PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 smx_warnings(smx_bench_ecsad)
 
 # Pose estimation benchmark (issue 7): section 6.2's edge variant against the surface variant on the same
@@ -92,7 +92,7 @@ smx_warnings(smx_bench_ecsad)
 add_executable(smx_bench_ecsad_pose ecsad_pose_bench.cpp)
 target_include_directories(smx_bench_ecsad_pose SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(smx_bench_ecsad_pose PRIVATE smx_ecsad pcl_io pcl_common CLI11::CLI11 fmt::fmt)
-target_compile_definitions(smx_bench_ecsad_pose PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+target_compile_definitions(smx_bench_ecsad_pose PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_bench_ecsad_pose)
 
@@ -125,7 +125,7 @@ smx_warnings(smx_bench_zero_copy)
 add_executable(smx_bench_segmentation segmentation_bench.cpp)
 target_link_libraries(smx_bench_segmentation PRIVATE smx_lccp smx_simulator smx_evaluation pcl_io CLI11::CLI11
   fmt::fmt)
-target_compile_definitions(smx_bench_segmentation PRIVATE SMX_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
+target_compile_definitions(smx_bench_segmentation PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_bench_segmentation)
 

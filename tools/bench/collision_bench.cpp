@@ -2,7 +2,7 @@
 // and hand masks, ego-motion homography, x-means, decision; CollisionDetector::detect) on VGA frames, against
 // plain cv::calcOpticalFlowFarneback on the full VGA grey images with OpenCV's sample parameters (0.5, 3,
 // 15, 3, 5, 1.2), on the same frames in the same run, the two alternating. Frame pairs: the two real Kinect
-// frames of ../shared/data/pcl (when present) and three synthetic pairs (an object moving in front of the
+// frames of data/pcl (when present) and three synthetic pairs (an object moving in front of the
 // hand under ego-motion, ego-motion alone, a distractor far from the hand). Target: the step at >= 25 Hz.
 // Reports; does not assert.
 #include <smx/collision/collision_detector.h>
@@ -81,7 +81,7 @@ int main(int argc, char** argv)
     CLI::App app{"smx_bench_collision: the collision detection step on VGA against plain Farneback"};
     int samples = 60, threads = 0;
     float scale = CollisionParams{}.scale;
-    std::string dataDir = SMX_SHARED_DATA, pictures;
+    std::string dataDir = SMX_DATA_DIR, pictures;
     app.add_option("--samples", samples, "timed steps per frame pair and method")->check(CLI::PositiveNumber);
     app.add_option("--threads", threads, "cv::setNumThreads (0: OpenCV's default, all cores)");
     app.add_option("--scale", scale, "the detector's processing scale")->check(CLI::Range(0.05, 1.0));

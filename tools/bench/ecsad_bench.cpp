@@ -75,7 +75,7 @@ Cloud::Ptr syntheticScene()
 int main(int argc, char** argv)
 {
     CLI::App app{"ECSAD against PCL's FPFH and SHOT on the same down-sampled points (single-threaded)"};
-    std::string path = std::string(SMX_SHARED_DATA) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
     float resolution = 0.004f;
     int repeat = 3;
     app.add_option("--cloud", path, "PCD file (XYZ used); a synthetic table top when it does not exist");

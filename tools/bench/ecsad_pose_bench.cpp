@@ -1,7 +1,7 @@
 // Pose estimation benchmark (issue 7): section 6.2's edge variant against its surface variant (ECSAD
 // features at every down-sampled point) on the same simulated scenes (smx_ecsad's makePoseScene: an
 // assembly or a block on a table behind 0-3 occluders, Kinect-like view, known pose), and on views of the
-// milk carton of ../shared/data/pcl behind a virtual occluder (occludedView) when it is there; beside them
+// milk carton of data/pcl behind a virtual occluder (occludedView) when it is there; beside them
 // the edge variant with the table plane removed first. Per pose: the scene's features, matching, RANSAC and
 // ICP (the model is described once, as the PoseEstimator does); on two threads (ECSAD in parallel).
 // Prints the figures and the recognition rates; exit status 0 unless the edge variant is less than twice
@@ -171,7 +171,7 @@ int main(int argc, char** argv)
     // recorded data on which both variants recognize; the target is judged here when the data are there.
     double judged = ratio;
     std::string judged_on = "the simulated scenes";
-    const std::string data = std::string(SMX_SHARED_DATA) + "/pcl/";
+    const std::string data = std::string(SMX_DATA_DIR) + "/pcl/";
     Cloud milk, kinect;
     if (milk_scenes > 0 && std::filesystem::exists(data + "milk_color.pcd") &&
         std::filesystem::exists(data + "milk_cartoon_all_small_clorox.pcd") && pcl::io::loadPCDFile(data + "milk_color.pcd", milk) == 0 &&

@@ -1,7 +1,7 @@
 // smx_bench_segmentation (issue 10, build item 2): LccpSegmenter with PCL's supervoxels (the reference,
 // Implementation::Pcl) against the organized implementation (Implementation::Organized), both with PCL's
 // LCCP, P1 and the RANSAC ground-plane removal of the main scenario, on the same clouds in the same run,
-// the two alternating: ../shared/data/pcl/milk_cartoon_all_small_clorox.pcd (when present) and the
+// the two alternating: data/pcl/milk_cartoon_all_small_clorox.pcd (when present) and the
 // simulated scenes of the main scenario (config/scenes/*.yaml rendered as smx eval push-verification
 // renders them). Per cloud: median ms of the whole segment() call and of its supervoxels + LCCP part
 // (the ground removal is the same code in both), speed-ups, the weighted overlap (appendix B, eq. 6)
@@ -117,7 +117,7 @@ int main(int argc, char** argv)
     CLI::App app{"smx_bench_segmentation: organized supervoxels + LCCP against PCL's, on the real cloud and the "
                  "simulated scenes"};
     int repeat = 11, seeds = 1;
-    std::string dataDir = SMX_SHARED_DATA, scenes = std::string(SMX_SOURCE_DIR) + "/config/scenes/*.yaml";
+    std::string dataDir = SMX_DATA_DIR, scenes = std::string(SMX_SOURCE_DIR) + "/config/scenes/*.yaml";
     app.add_option("--repeat", repeat, "timed runs per cloud and implementation (median)")->check(CLI::Range(1, 1000));
     app.add_option("--seeds", seeds, "noise seeds per simulated scene")->check(CLI::Range(1, 100));
     app.add_option("--scenes", scenes, "glob of scene files")->capture_default_str();

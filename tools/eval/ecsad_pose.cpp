@@ -303,7 +303,7 @@ nlohmann::json report(const Series& s, const std::string& png)
 // (milk_color.pcd, cut from the scene, its frame at its centroid) moved by a random known pose.
 std::optional<Series> milkSeries(const EcsadPoseOptions& o, const EdgeForest& forest, bool tty)
 {
-    const std::string data = std::string(SMX_SOURCE_DIR) + "/../shared/data/pcl/";
+    const std::string data = std::string(SMX_SOURCE_DIR) + "/data/pcl/";
     Cloud model, scene;
     if (!std::filesystem::exists(data + "milk_color.pcd") || !std::filesystem::exists(data + "milk_cartoon_all_small_clorox.pcd") ||
         pcl::io::loadPCDFile(data + "milk_color.pcd", model) != 0 ||

@@ -14,7 +14,7 @@ struct EcsadPoseOptions
     unsigned seed = 1;     // scene i is drawn from seed * 1000 + i
     int scenes = 24;       // occluders cycle 0, 1, 2, 3; object kinds cycle too
     std::string sensor = "kinect"; // of the simulated scenes: kinect, stereo or laser (Mian et al.'s data)
-    int milk_scenes = 20;  // the milk carton behind a virtual occluder (0: none; skipped without ../shared/data)
+    int milk_scenes = 20;  // the milk carton behind a virtual occluder (0: none)
     bool surface = true;   // also the surface variant (ECSAD at every point)
     bool fpfh = false;     // also PCL's SampleConsensusPrerejective with FPFH (slow)
     // > 0: also the edge variant with the scene's table plane removed first, within this distance (m)

@@ -149,7 +149,7 @@ int main(int argc, char** argv)
         ->check(CLI::IsMember({"kinect", "stereo", "laser"}))
         ->capture_default_str();
     pcmd->add_option("--milk-scenes", ep.milk_scenes,
-                     "the milk carton in its Kinect scene behind a virtual occluder (skipped without ../shared/data)")
+                     "the milk carton in its Kinect scene behind a virtual occluder")
         ->check(CLI::Range(0, 10000))
         ->capture_default_str();
     pcmd->add_flag("!--no-surface", ep.surface, "skip the surface variant (ECSAD features at every point)");
