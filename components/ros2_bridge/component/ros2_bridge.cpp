@@ -18,14 +18,13 @@
 
 #include <fmt/format.h>
 
-#include <atomic>
 #include <chrono>
-#include <set>
 #include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
 
 namespace smx::ros2_bridge {
 namespace {
@@ -237,10 +236,11 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
     }
 
   private:
-    template <class PubSub>
+    // A message that waits for the cloud it names, since when (s, steady clock).
+    template <class Message>
     struct Pending
     {
-        PubSub message;
+        Message message;
         double since;
     };
 
