@@ -51,6 +51,8 @@ if(SMX_TOOL_SOURCES)
   smx_warnings(smx)
 endif()
 
+add_subdirectory(load)
+
 if(SMX_BUILD_BENCH AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/bench/CMakeLists.txt)
   add_subdirectory(bench)
 endif()
