@@ -153,3 +153,30 @@ target_compile_definitions(smx_bench_ros2_bridge PRIVATE
   SMX_BENCH_PLUGINS_DIR="$<TARGET_FILE_DIR:smx_simulator_plugin>")
 add_dependencies(smx_bench_ros2_bridge smx smx_simulator_plugin smx_ros2_bridge_component)
 smx_warnings(smx_bench_ros2_bridge)
+
+# Cross-host benchmark (issue 26, item 2): a VGA cloud stream between two network namespaces (veth,
+# UDP only), raw Fast DDS (default QoS, tuned) against smx ports, quiet and under smx_cpu_hog. Needs
+# root. Run build/bin/smx_bench_crosshost (see README.md).
+# BenchStreamPing (the ping side of the smx variant) is a plugin beside the bench plugin, so that the
+# echo's `smx host` knows its type when it validates the scenario.
+smx_plugin(smx_bench_crosshost_components
+  SOURCES crosshost_ping.cpp
+  OUTPUT_DIR ${SMX_BENCH_PLUGIN_DIR})
+target_include_directories(smx_bench_crosshost_components PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+add_executable(smx_bench_crosshost crosshost_bench.cpp)
+target_include_directories(smx_bench_crosshost PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(smx_bench_crosshost PRIVATE smx_framework CLI11::CLI11 ${CMAKE_DL_LIBS})
+target_compile_definitions(smx_bench_crosshost PRIVATE
+  SMX_BENCH_PLUGIN_DIR="${SMX_BENCH_PLUGIN_DIR}"
+  SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"
+  SMX_BENCH_CPU_HOG="$<$<TARGET_EXISTS:smx_cpu_hog>:$<TARGET_FILE:smx_cpu_hog>>")
+# What it starts: smx host (the echo side), BenchEcho and BenchStreamPing, and the CPU hog once the
+# target exists (defined elsewhere, possibly after this directory: checked at the end of the configure).
+add_dependencies(smx_bench_crosshost smx smx_bench_components smx_bench_crosshost_components)
+function(smx_bench_crosshost_hog)
+  if(TARGET smx_cpu_hog)
+    add_dependencies(smx_bench_crosshost smx_cpu_hog)
+  endif()
+endfunction()
+cmake_language(DEFER DIRECTORY ${PROJECT_SOURCE_DIR} CALL smx_bench_crosshost_hog)
+smx_warnings(smx_bench_crosshost)
