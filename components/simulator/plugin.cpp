@@ -398,7 +398,7 @@ class TabletopSimulatorComponent : public Component
     // A new systematic forward kinematics error (per grasp command): Gaussian per axis.
     void drawFkError() { fkError_ = forwardKinematicsError(fkRng_, fkErrorPosition_, fkErrorRotation_); }
 
-    void publishObject()
+    void publishObject(int64_t stamp)
     {
         if (localized_ == 0) return;
         auto fill = [&](const Eigen::Isometry3d& frame, const std::string& id, msg::ObjectPose& o) {
@@ -415,19 +415,24 @@ class TabletopSimulatorComponent : public Component
         msg::ObjectPose world, camera;
         fill(Eigen::Isometry3d::Identity(), "world", world);
         fill(head_->camera().pose, "camera", camera);
+        world.header().stamp_ns(stamp);
+        camera.header().stamp_ns(stamp);
         objectOut_->publish(world);
         objectCameraOut_->publish(camera);
     }
 
     // Renders the head camera's image at the current ego-motion pose; returns the render time, ms.
-    double renderImageAndPublish()
+    // Stamped `stamp` (0: now) with the hand and object poses of the frame.
+    double renderImageAndPublish(int64_t stamp = 0)
     {
         const auto t0 = std::chrono::steady_clock::now();
         head_->setPose(ego_.pose(headBase_, world_->time()));
         const RenderedImage img = head_->renderImage(world_->shapes());
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        // One stamp for the image, the hand poses and the object poses of a frame: consumers pair them by it.
+        if (stamp == 0) stamp = msg::nowNs();
         image_.header().frame_id("camera");
-        image_.header().stamp_ns(0);
+        image_.header().stamp_ns(stamp);
         image_.width(img.width);
         image_.height(img.height);
         image_.encoding("rgb8");
@@ -438,12 +443,14 @@ class TabletopSimulatorComponent : public Component
         if (world_->hasHand()) {
             msg::HandPose world = handIn(Eigen::Isometry3d::Identity(), "world");
             msg::HandPose camera = handIn(head_->camera().pose, "camera");
+            msg::HandPose fk = handIn(head_->camera().pose, "camera", fkError_);
+            for (msg::HandPose* h : {&world, &camera, &fk})
+                h->header().stamp_ns(stamp);
             handOut_->publish(world);
             handCameraOut_->publish(camera);
-            msg::HandPose fk = handIn(head_->camera().pose, "camera", fkError_);
             handFkOut_->publish(fk);
         }
-        publishObject();
+        publishObject(stamp);
         setMetric("image_ms", fmt::format("{:.1f}", ms));
         return ms;
     }
@@ -454,11 +461,13 @@ class TabletopSimulatorComponent : public Component
     {
         if (!busy_) return;
         const auto t0 = std::chrono::steady_clock::now();
+        // A motion that ended in this frame is stamped as the frame's image and hand: the hand where it ended.
+        const int64_t stamp = msg::nowNs();
         for (const GraspReport& r : runner_->advance(framePeriod_))
-            publishOutcome(r);
+            publishOutcome(r, stamp);
         const double physicsMs =
             std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        const double imageMs = renderImageAndPublish();
+        const double imageMs = renderImageAndPublish(stamp);
         ++frames_;
         physicsMs_ += physicsMs;
         imageMs_ += imageMs;
@@ -480,10 +489,11 @@ class TabletopSimulatorComponent : public Component
         }
     }
 
-    void publishOutcome(const GraspReport& r)
+    void publishOutcome(const GraspReport& r, int64_t stamp = 0)
     {
         msg::GraspOutcome o;
         o.header().frame_id("world");
+        o.header().stamp_ns(stamp); // 0: stamped at publish
         o.command_seq(r.seq);
         o.success(r.success);
         o.reached(r.reached);

@@ -1,10 +1,13 @@
 # Unit tests for smx_collision: synthetic image pairs made in code (ego-motion, an object moving in front
 # of the hand, a distractor, motion under the hand), region and fingertip geometry, plus the two real
-# Kinect frames from the shared data when present.
+# Kinect frames from the shared data when present; the plugin in an in-process host pairing images with
+# their hand and object poses.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 
-add_executable(smx_collision_tests main.cpp collision_tests.cpp)
-target_link_libraries(smx_collision_tests PRIVATE smx_collision opencv_imgproc opencv_imgcodecs Catch2::Catch2)
-target_compile_definitions(smx_collision_tests PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
+add_executable(smx_collision_tests main.cpp collision_tests.cpp pairing_tests.cpp)
+target_link_libraries(smx_collision_tests PRIVATE smx_collision smx_framework opencv_imgproc opencv_imgcodecs Catch2::Catch2)
+target_compile_definitions(smx_collision_tests PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
+  SMX_COLLISION_PLUGIN="$<TARGET_FILE:smx_collision_plugin>")
+add_dependencies(smx_collision_tests smx_collision_plugin)
 smx_warnings(smx_collision_tests)
 catch_discover_tests(smx_collision_tests TEST_PREFIX "collision: ")

@@ -1,11 +1,12 @@
 # Unit tests for smx_hand_tracker on images rendered by the simulator's library (grasp scenes, the hand
 # placed, the head camera): marker localisation, tracking against a biased forward kinematics, the interval
-# around FK, the hand out of view, the cues.
+# around FK, the hand out of view, the cues; the plugin in an in-process host pairing images with their FK.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
-add_executable(smx_hand_tracker_tests main.cpp hand_tracker_tests.cpp)
-target_link_libraries(smx_hand_tracker_tests PRIVATE smx_hand_tracker smx_simulator opencv_imgproc Catch2::Catch2)
-target_compile_definitions(smx_hand_tracker_tests PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(smx_hand_tracker_tests main.cpp hand_tracker_tests.cpp pairing_tests.cpp)
+target_link_libraries(smx_hand_tracker_tests PRIVATE smx_hand_tracker smx_simulator smx_framework opencv_imgproc Catch2::Catch2)
+target_compile_definitions(smx_hand_tracker_tests PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  SMX_HAND_TRACKER_PLUGIN="$<TARGET_FILE:smx_hand_tracker_plugin>")
 smx_warnings(smx_hand_tracker_tests)
 catch_discover_tests(smx_hand_tracker_tests TEST_PREFIX "hand_tracker: ")
 

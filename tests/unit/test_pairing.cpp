@@ -89,6 +89,7 @@ TEST_CASE("pairing: an A whose partner does not come within the timeout comes ou
     CHECK(late[0].why == P::Why::Timeout);
     CHECK_FALSE(late[0].b);
     CHECK(late[0].waited_s == Approx(3.0));
+    CHECK(P::explain(late[0]) == "waited 3.0 s");
     p.addB(20, 2);
     const auto rs = p.poll(3.5);
     REQUIRE(rs.size() == 1);
@@ -163,4 +164,22 @@ TEST_CASE("pairing: bounded, the oldest A pushed out by newer ones says so and o
     for (int k = 0; k < 10; ++k)
         p.addB(100 + k, k);
     CHECK(p.partners() == 2);
+}
+
+TEST_CASE("pairing: not waiting, or past the timeout with best_on_timeout, an A takes the best partner there is")
+{
+    using Q = smx::Pairing<std::string, int>;
+    Q q(Q::Options{Q::Match::AtOrBefore, 0, 3.0, 64, true});
+    q.addB(5, 1);
+    q.addA(10, "a10", 0);
+    CHECK(q.poll(1).empty());
+    const auto late = q.poll(3);
+    REQUIRE(late.size() == 1);
+    CHECK(late[0].why == Q::Why::Timeout);
+    CHECK(*late[0].b == 1);
+    q.addA(20, "a20", 4);
+    const auto now = q.poll(4, false);
+    REQUIRE(now.size() == 1);
+    CHECK(now[0].why == Q::Why::Paired);
+    CHECK(*now[0].b == 1);
 }

@@ -4,11 +4,13 @@
 #include <smx/collision/collision_detector.h>
 #include <smx/convert/opencv.h>
 #include <smx/msg/types.h>
+#include <smx/pairing.h>
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -25,10 +27,11 @@ class CollisionDetectorComponent : public Component
                       "of the hand (a_i/n_i > 0.5, III-C) is a collision");
         m.input<msg::Image>("image").description("camera images, rgb8 or bgr8 (or mono8)");
         m.input<msg::HandPose>("hand").description(
-            "the tracked hand in the camera frame (frame_id camera); the latest one is used for each image");
+            "the tracked hand in the camera frame (frame_id camera); each image takes the one of its stamp");
         m.input<msg::ObjectPose>("object").optional().description(
             "the localized object in the camera frame: the fingertip of a collision is the one nearest its box "
-            "(IV-A); without it, the one nearest the moving pixels in the image");
+            "(IV-A); each image takes the newest stamped at or before it; without it, the one nearest the moving "
+            "pixels in the image");
         m.output<msg::CollisionEvent>("collision").description("one per image pair, collision true or false");
         m.property("fx", 525.0).unit("px").range(1, 1e5).description("focal length x of the image");
         m.property("fy", 525.0).unit("px").range(1, 1e5).description("focal length y");
@@ -77,6 +80,15 @@ class CollisionDetectorComponent : public Component
             .description("added to every mask radius (full-resolution px)");
         m.enumeration("approach_axis", "x", {"x", "y", "z", "-x", "-y", "-z"})
             .description("the palm frame's axis that points along the approach");
+        m.property("hand_tolerance_ms", 5.0)
+            .unit("ms")
+            .range(0, 10000)
+            .description("an image takes the hand pose nearest its stamp within ± this");
+        m.property("pairing_wait_s", 3.0)
+            .unit("s")
+            .range(0.01, 600)
+            .description("an image waits this long for its hand pose (then skipped) and, while object poses come, "
+                         "for the object pose of its time (then it goes without), logged");
         m.property("debug_dir", "").description("where to write Fig. 4 PNGs (empty: none)");
         m.property("debug_every", 30)
             .range(0, 1000000)
@@ -119,6 +131,16 @@ class CollisionDetectorComponent : public Component
         input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) { onHand(h); });
         input<msg::ObjectPose>("object").onMessage([this](const msg::ObjectPose& o) { onObject(o); });
         input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
+        Hands::Options h;
+        h.tolerance = int64_t(property<double>("hand_tolerance_ms") * 1e6);
+        h.timeout_s = property<double>("pairing_wait_s");
+        hands_ = Hands(h);
+        Objects::Options o;
+        o.match = Objects::Match::AtOrBefore;
+        o.timeout_s = h.timeout_s;
+        o.best_on_timeout = true;
+        objects_ = Objects(o);
+        every(0.1, [this] { drain(); });
     }
 
   private:
@@ -139,7 +161,8 @@ class CollisionDetectorComponent : public Component
         s.approach = axisSign_ * rot.normalized().toRotationMatrix().col(axisIndex_);
         for (const msg::Vector3& f : h.fingertips())
             s.fingertips.push_back(vec(f));
-        hand_ = std::move(s);
+        hands_.addB(h.header().stamp_ns(), std::move(s));
+        drain();
     }
 
     void onObject(const msg::ObjectPose& o)
@@ -157,22 +180,62 @@ class CollisionDetectorComponent : public Component
         b.pose = Eigen::Translation3f(vec(o.placement().position())) * rot.normalized();
         b.centre = b.pose.inverse() * vec(o.centre());
         b.extent = vec(o.extent());
-        object_ = b;
+        objects_.addB(o.header().stamp_ns(), b);
+        objectsComing_ = true;
+        drain();
+    }
+
+    static double now()
+    {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
     }
 
     void onImage(const msg::Image& m)
     {
-        if (!hand_) {
-            if (!warnedHand_) log().warn("image #{} before any hand pose: skipped", m.header().seq());
-            warnedHand_ = true;
-            return;
+        hands_.addA(m.header().stamp_ns(), m, now());
+        drain();
+    }
+
+    // Each image with the hand pose of its stamp, then the object pose of its time (the newest stamped at
+    // or before it, decided once one stamped at or after it came), in stamp order; never the latest.
+    void drain()
+    {
+        const double t = now();
+        for (Hands::Result& r : hands_.poll(t)) {
+            if (r.b) {
+                objects_.addA(r.key, Paired{std::move(r.a), std::move(*r.b)}, t);
+                continue;
+            }
+            setMetric("skipped_images", std::to_string(++skipped_));
+            if (!skipLogged_)
+                log().warn("image #{} (stamp {}) skipped: no hand pose of its stamp on {} ({}); further ones counted "
+                           "in the metric skipped_images",
+                           r.a.header().seq(), r.key, input<msg::HandPose>("hand").topic(), Hands::explain(r));
+            skipLogged_ = true;
         }
+        // Object poses are waited for only while they come (the input is optional, and a localization may stop).
+        const bool wait = objectsComing_ && input<msg::ObjectPose>("object").publishers() > 0;
+        for (Objects::Result& r : objects_.poll(t, wait)) {
+            if (r.why == Objects::Why::Timeout) {
+                objectsComing_ = false;
+                log().warn(
+                    "image #{} (stamp {}): no object pose stamped at or after it on {} ({}); it and later images "
+                    "take the newest object pose before them until object poses come again",
+                    r.a.image.header().seq(), r.key, input<msg::ObjectPose>("object").topic(), Objects::explain(r));
+            }
+            skipLogged_ = false;
+            onPair(r.a.image, r.a.hand, r.b ? &*r.b : nullptr);
+        }
+    }
+
+    void onPair(const msg::Image& m, const HandState& hand, const ObjectBox* object)
+    {
         cv::Mat image = convert::toMat(m);
         if (m.encoding() == "rgb8")
             cv::cvtColor(image, image, cv::COLOR_RGB2BGR);
         else if (m.encoding() != "bgr8" && m.encoding() != "mono8")
             throw std::invalid_argument("image encoding '" + m.encoding() + "': rgb8, bgr8 or mono8 expected");
-        const CollisionResult r = detector_.detect(image, *hand_, object_ ? &*object_ : nullptr);
+        const CollisionResult r = detector_.detect(image, hand, object);
         if (r.warning == "first image") return; // one event per image pair
         ++pairs_;
         publish(m, r);
@@ -217,14 +280,23 @@ class CollisionDetectorComponent : public Component
 
     std::optional<Output<msg::CollisionEvent>> out_;
     CollisionDetector detector_;
-    std::optional<HandState> hand_;
-    std::optional<ObjectBox> object_;
+    struct Paired
+    {
+        msg::Image image;
+        HandState hand;
+    };
+    using Hands = Pairing<msg::Image, HandState>;
+    using Objects = Pairing<Paired, ObjectBox>;
+    Hands hands_;     // images waiting for the hand pose of their stamp
+    Objects objects_; // images with their hand waiting for the object pose of their time
+    bool objectsComing_ = true, skipLogged_ = false; // object poses waited for until one is late
+    uint64_t skipped_ = 0;
     float axisSign_ = 1;
     int axisIndex_ = 0;
     std::string debugDir_;
     int64_t debugEvery_ = 30;
     uint64_t pairs_ = 0, collisions_ = 0;
-    bool warnedFrame_ = false, warnedHand_ = false, warnedObjectFrame_ = false;
+    bool warnedFrame_ = false, warnedObjectFrame_ = false;
     msg::CollisionEvent ev_;
 };
 

@@ -4,13 +4,13 @@
 #include <smx/convert/opencv.h>
 #include <smx/hand_tracker/hand_tracker.h>
 #include <smx/msg/types.h>
+#include <smx/pairing.h>
 
 #include <Eigen/Geometry>
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
-#include <cstdlib>
-#include <deque>
+#include <chrono>
 #include <optional>
 #include <stdexcept>
 
@@ -28,7 +28,7 @@ class HandTrackerComponent : public Component
         m.input<msg::Image>("image").description("camera images, rgb8 or bgr8");
         m.input<msg::HandPose>("hand_fk").description(
             "the robot's forward kinematics of the hand in the camera frame (palm pose; fingertips unused, the "
-            "finger configuration is taken as 0); the one nearest in stamp to each image (match_stamps)");
+            "finger configuration is taken as 0); each image takes the one of its stamp (within fk_tolerance_ms)");
         m.output<msg::HandPose>("hand").description(
             "the tracked hand in the camera frame (frame_id camera): palm pose and fingertips (thumb first), "
             "stamped with the image's stamp");
@@ -78,13 +78,15 @@ class HandTrackerComponent : public Component
         m.property("fy", d.intrinsics.fy).unit("px").range(1, 1e5).description("focal length y");
         m.property("cx", d.intrinsics.cx).unit("px").range(-1e5, 1e5).description("principal point x");
         m.property("cy", d.intrinsics.cy).unit("px").range(-1e5, 1e5).description("principal point y");
-        m.property("match_stamps", true)
-            .description("pair each image with the hand_fk nearest in stamp, waiting for one stamped at or after the "
-                         "image (less fk_tolerance_ms) until the next image; false: the latest hand_fk");
         m.property("fk_tolerance_ms", 5.0)
             .unit("ms")
             .range(0, 10000)
-            .description("a hand_fk stamped at most this much before an image is taken as the image's own");
+            .description(
+                "an image takes the hand_fk nearest its stamp within ± this (the simulator stamps both alike)");
+        m.property("fk_wait_s", 3.0)
+            .unit("s")
+            .range(0.01, 600)
+            .description("an image whose hand_fk has not come after this long is skipped, logged");
         m.property("seed", int64_t(d.seed)).range(0, 1e15).description("seed of the particle noise");
     }
 
@@ -110,8 +112,10 @@ class HandTrackerComponent : public Component
         p.intrinsics = {property<double>("fx"), property<double>("fy"), property<double>("cx"), property<double>("cy")};
         p.seed = uint64_t(property<int64_t>("seed"));
         tracker_.setParams(p);
-        matchStamps_ = property<bool>("match_stamps");
-        toleranceNs_ = int64_t(property<double>("fk_tolerance_ms") * 1e6);
+        Inputs::Options o;
+        o.tolerance = int64_t(property<double>("fk_tolerance_ms") * 1e6);
+        o.timeout_s = property<double>("fk_wait_s");
+        inputs_ = Inputs(o);
         log().info("hand tracking: {} particles, {} annealing iterations, interval ±{} m / {}° / {}°, weights ({}, {}, "
                    "{}, {}, {}), K = ({}, {}, {}, {})",
                    p.particles, p.annealing_iterations, p.interval_position, p.interval_rotation_deg,
@@ -119,6 +123,7 @@ class HandTrackerComponent : public Component
                    p.intrinsics.fx, p.intrinsics.fy, p.intrinsics.cx, p.intrinsics.cy);
         input<msg::HandPose>("hand_fk").onMessage([this](const msg::HandPose& h) { onFk(h); });
         input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
+        every(0.1, [this] { drain(); });
     }
 
   private:
@@ -135,41 +140,38 @@ class HandTrackerComponent : public Component
         T.linear() = rot.normalized().toRotationMatrix();
         const auto& t = h.palm().position();
         T.translation() = Eigen::Vector3d(t.x(), t.y(), t.z());
-        fks_.push_back({h.header().stamp_ns(), T});
-        if (fks_.size() > 64) fks_.pop_front();
-        // The pending image's own FK (the simulator publishes an image before the hand poses of its frame).
-        if (pending_ && h.header().stamp_ns() >= pending_->header().stamp_ns() - toleranceNs_) processPending();
+        inputs_.addB(h.header().stamp_ns(), T);
+        drain();
     }
 
-    // The hand_fk nearest in stamp to `stamp`.
-    const Eigen::Isometry3d& nearestFk(int64_t stamp) const
+    static double now()
     {
-        const StampedFk* best = &fks_.back();
-        for (const StampedFk& f : fks_)
-            if (std::llabs(f.stamp - stamp) < std::llabs(best->stamp - stamp)) best = &f;
-        return best->pose;
+        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
     }
 
-    void processPending()
-    {
-        const msg::Image m = std::move(*pending_);
-        pending_.reset();
-        process(m, nearestFk(m.header().stamp_ns()));
-    }
-
+    // Each image with the hand_fk of its stamp, in stamp order, whichever came first (never the latest).
     void onImage(const msg::Image& m)
     {
-        if (fks_.empty()) {
-            if (!warnedFk_) log().warn("image #{} before any hand_fk: skipped (until the first one)", m.header().seq());
-            warnedFk_ = true;
-            return;
+        inputs_.addA(m.header().stamp_ns(), m, now());
+        drain();
+    }
+
+    void drain()
+    {
+        for (Inputs::Result& r : inputs_.poll(now())) {
+            if (r.b) {
+                process(r.a, *r.b);
+                skipLogged_ = false;
+                continue;
+            }
+            // One line when images start going without their FK; the rest are counted.
+            setMetric("skipped_images", std::to_string(++skipped_));
+            if (!skipLogged_)
+                log().warn("image #{} (stamp {}) skipped: no hand_fk of its stamp on {} ({}); further ones counted in "
+                           "the metric skipped_images",
+                           r.a.header().seq(), r.key, input<msg::HandPose>("hand_fk").topic(), Inputs::explain(r));
+            skipLogged_ = true;
         }
-        if (!matchStamps_) return process(m, fks_.back().pose);
-        if (pending_) processPending(); // no FK of its own came before the next image: the nearest there is
-        if (fks_.back().stamp >= m.header().stamp_ns() - toleranceNs_)
-            process(m, nearestFk(m.header().stamp_ns()));
-        else
-            pending_ = m;
     }
 
     void process(const msg::Image& m, const Eigen::Isometry3d& fk)
@@ -223,17 +225,11 @@ class HandTrackerComponent : public Component
 
     std::optional<Output<msg::HandPose>> out_;
     HandTracker tracker_;
-    struct StampedFk
-    {
-        int64_t stamp;
-        Eigen::Isometry3d pose;
-    };
-    std::deque<StampedFk> fks_; // the latest hand_fk poses
-    std::optional<msg::Image> pending_;
-    bool matchStamps_ = true;
-    int64_t toleranceNs_ = 5000000;
-    uint64_t images_ = 0, markers_ = 0;
-    bool warnedFrame_ = false, warnedFk_ = false, lastTracked_ = false, lastMarker_ = false;
+    using Inputs = Pairing<msg::Image, Eigen::Isometry3d>;
+    Inputs inputs_; // images waiting for the hand_fk of their stamp, and the hand_fk poses
+    uint64_t images_ = 0, markers_ = 0, skipped_ = 0;
+    bool skipLogged_ = false;
+    bool warnedFrame_ = false, lastTracked_ = false, lastMarker_ = false;
     msg::HandPose message_;
 };
 

@@ -5,9 +5,11 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cstdio>
 #include <iterator>
 #include <map>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -22,7 +24,10 @@ namespace smx {
 // - Results come in A's key order (an A is decided only after every earlier one: what a stateful
 //   consumer, a filter or consecutive images, needs).
 // - Bounded: at most `capacity` A's and B's are kept; an A that waited `timeout_s` for its partner, or
-//   pushed out by newer ones, comes out without it (Why says which), for the caller to log and skip.
+//   pushed out by newer ones, comes out without it (Why says which), for the caller to log and skip;
+//   with `best_on_timeout`, it takes the best partner that has come instead (why is still Timeout).
+// - poll(now, false): nothing waits; every A takes the best partner there is (an optional input that
+//   is not being waited for, e.g. no writer of it).
 template <class A, class B, class Key = int64_t> class Pairing
 {
   public:
@@ -39,12 +44,13 @@ template <class A, class B, class Key = int64_t> class Pairing
         Key tolerance = 0;
         double timeout_s = 3.0;
         size_t capacity = 64;
+        bool best_on_timeout = false;
     };
     struct Result
     {
         Key key;
         A a;
-        std::optional<B> b; // empty unless why == Paired
+        std::optional<B> b; // empty unless why == Paired (or the best there was: best_on_timeout, poll(now, false))
         Key partner_key;    // b's key (when paired)
         Why why;
         double waited_s; // since the A came
@@ -65,23 +71,36 @@ template <class A, class B, class Key = int64_t> class Pairing
     }
 
     // Everything decided by `now`, in key order: A's with their partner, and those without one.
-    std::vector<Result> poll(double now)
+    std::vector<Result> poll(double now, bool wait = true)
     {
         std::vector<Result> out;
         while (as_.size() > o_.capacity)
             take(as_.begin(), std::nullopt, Why::Overflow, now, out);
         while (!as_.empty()) {
             const auto it = as_.begin();
-            const Decision d = decide(it->first);
+            const Decision d = decide(it->first, !wait);
             if (d.decided)
                 take(it, d.partner, d.partner ? Why::Paired : Why::NoPartner, now, out);
             else if (now - it->second.since >= o_.timeout_s)
-                take(it, std::nullopt, Why::Timeout, now, out);
+                take(it, o_.best_on_timeout ? decide(it->first, true).partner : std::nullopt, Why::Timeout, now, out);
             else
                 break;
         }
         if (!out.empty()) prune(out.back().key);
         return out;
+    }
+
+    // Why an A came out alone, for the log line: "waited 3.0 s", "a later one came", "too many waiting".
+    static std::string explain(const Result& r)
+    {
+        if (r.why == Why::Timeout) {
+            char text[48];
+            std::snprintf(text, sizeof text, "waited %.1f s", r.waited_s);
+            return text;
+        }
+        if (r.why == Why::NoPartner) return "a later one came";
+        if (r.why == Why::Overflow) return "too many waiting";
+        return "paired";
     }
 
     size_t waiting() const { return as_.size(); }
@@ -106,15 +125,15 @@ template <class A, class B, class Key = int64_t> class Pairing
         std::optional<BIt> partner;
     };
 
-    // Decided once a B keyed at or after k has come (one writer's stream comes in order).
-    Decision decide(Key k) const
+    // Decided once a B keyed at or after k has come (one writer's stream comes in order), or `now`.
+    Decision decide(Key k, bool now) const
     {
         Decision d;
         const auto later = bs_.lower_bound(k);
-        if (later == bs_.end()) return d;
+        if (later == bs_.end() && !now) return d;
         d.decided = true;
         if (o_.match == Match::AtOrBefore) {
-            if (later->first == k)
+            if (later != bs_.end() && later->first == k)
                 d.partner = later;
             else if (later != bs_.begin())
                 d.partner = std::prev(later);

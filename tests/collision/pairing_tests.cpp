@@ -1,0 +1,114 @@
+// The CollisionDetector plugin in an in-process host pairs each image with the hand pose of its stamp
+// and the object pose of its time, whichever comes first and however late (issue 26): the same frames
+// fed in order, partners first, and partners a second late give the same events. The region in front
+// of the hand in each event is where that image's hand puts it.
+#include "../common/plugin_run.h"
+
+#include <catch2/catch.hpp>
+
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+int64_t stampOf(int k)
+{
+    return 1000000000 + int64_t(k) * 100000000;
+}
+
+smx::msg::Image image(int k)
+{
+    smx::msg::Image m;
+    m.header().stamp_ns(stampOf(k));
+    m.header().frame_id("camera");
+    m.width(64);
+    m.height(48);
+    m.encoding("mono8");
+    m.step(64);
+    std::vector<uint8_t> px(64 * 48);
+    for (size_t i = 0; i < px.size(); ++i)
+        px[i] = uint8_t((i * 37 + (i / 64) * 11) % 251); // texture, the same in every image (no flow)
+    m.data(px);
+    return m;
+}
+
+smx::msg::HandPose hand(int64_t stamp, double x)
+{
+    smx::msg::HandPose h;
+    h.header().stamp_ns(stamp);
+    h.header().frame_id("camera");
+    h.palm().position().x(x);
+    h.palm().position().z(1.0);
+    h.palm().orientation().w(1.0);
+    return h;
+}
+
+smx::msg::ObjectPose object(int64_t stamp)
+{
+    smx::msg::ObjectPose o;
+    o.header().stamp_ns(stamp);
+    o.header().frame_id("camera");
+    o.placement().position().z(1.0);
+    o.placement().orientation().w(1.0);
+    o.extent().x(0.05), o.extent().y(0.05), o.extent().z(0.05);
+    return o;
+}
+
+enum class Order { InOrder, PartnersFirst, PartnersLate };
+
+// Four frames; the region of each event (the later image's hand) as "stamp:x,y,w,h".
+std::vector<std::string> events(Order order)
+{
+    smx::test::PluginRun run(
+        SMX_COLLISION_PLUGIN, "collision_pairing",
+        "  - name: detector\n"
+        "    type: CollisionDetector\n"
+        "    process: p\n"
+        "    properties: {fx: 50, fy: 50, cx: 31.5, cy: 23.5, region_size: 0.2, pairing_wait_s: 60}\n"
+        "    inputs: {image: /cdp/image, hand: /cdp/hand, object: /cdp/object}\n"
+        "    outputs: {collision: /cdp/collision}\n");
+    auto* images = run.writer<smx::msg::Image>("/cdp/image");
+    auto* hands = run.writer<smx::msg::HandPose>("/cdp/hand");
+    auto* objects = run.writer<smx::msg::ObjectPose>("/cdp/object");
+    auto* out = run.reader<smx::msg::CollisionEvent>("/cdp/collision");
+    run.connect("detector");
+    const auto partners = [&](int k) {
+        smx::test::write(hands, hand(stampOf(k), -0.25 + 0.1 * k));
+        smx::test::write(objects, object(stampOf(k)));
+        smx::test::write(hands, hand(stampOf(k) + 50000000, 0.3)); // a distractor between the frames
+    };
+    if (order == Order::PartnersFirst)
+        for (int k = 1; k <= 4; ++k)
+            partners(k);
+    for (int k = 1; k <= 4; ++k) {
+        smx::test::write(images, image(k));
+        if (order == Order::InOrder) partners(k);
+    }
+    if (order == Order::PartnersLate) {
+        std::this_thread::sleep_for(std::chrono::seconds(1));
+        for (int k = 1; k <= 4; ++k)
+            partners(k);
+    }
+    std::vector<std::string> got;
+    for (const auto& e : smx::test::take<smx::msg::CollisionEvent>(out, 3))
+        got.push_back(std::to_string(e.header().stamp_ns()) + ":" + std::to_string(e.region_x()) + "," +
+                      std::to_string(e.region_y()) + "," + std::to_string(e.region_width()) + "," +
+                      std::to_string(e.region_height()));
+    CHECK(run.state("detector") == smx::State::Connected);
+    return got;
+}
+
+} // namespace
+
+TEST_CASE("plugin: each image takes the hand pose of its stamp, in order, partners first or a second late")
+{
+    const std::vector<std::string> inOrder = events(Order::InOrder);
+    REQUIRE(inOrder.size() == 3);
+    CHECK(inOrder[0].rfind(std::to_string(stampOf(2)) + ":", 0) == 0);
+    // Each image's own hand: the regions move along x with it (the distractor would put them all in one place).
+    CHECK(inOrder[0] != inOrder[1]);
+    CHECK(inOrder[1] != inOrder[2]);
+    CHECK(events(Order::PartnersFirst) == inOrder);
+    CHECK(events(Order::PartnersLate) == inOrder);
+}
