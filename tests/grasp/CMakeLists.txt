@@ -1,5 +1,8 @@
-# smx_grasp on plain data: the corrective offsets of the four strategies and the retreat.
-add_executable(smx_grasp_tests main.cpp correction_tests.cpp executor_tests.cpp)
-target_link_libraries(smx_grasp_tests PRIVATE smx_grasp Catch2::Catch2)
+# smx_grasp on plain data: the corrective offsets of the four strategies and the retreat; the
+# GraspExecutor plugin in an in-process host pairing collisions and motion ends with their hand poses.
+add_executable(smx_grasp_tests main.cpp correction_tests.cpp executor_tests.cpp pairing_tests.cpp)
+target_link_libraries(smx_grasp_tests PRIVATE smx_grasp smx_framework Catch2::Catch2)
+target_compile_definitions(smx_grasp_tests PRIVATE SMX_GRASP_PLUGIN="$<TARGET_FILE:smx_grasp_plugin>")
+add_dependencies(smx_grasp_tests smx_grasp_plugin)
 smx_warnings(smx_grasp_tests)
 catch_discover_tests(smx_grasp_tests TEST_PREFIX "grasp: ")

@@ -5,7 +5,10 @@
 #include <smx/convert/eigen.h>
 #include <smx/grasp/executor.h>
 #include <smx/msg/types.h>
+#include <smx/pairing.h>
 
+#include <chrono>
+#include <map>
 #include <optional>
 
 namespace smx::grasp {
@@ -18,13 +21,19 @@ class GraspExecutorComponent : public Component
         m.description("Executes grasps with visual collision checking and corrective reactions (Schiebener, "
                       "Vahrenkamp, Asfour, section IV): retreat 2 cm, 2 cm more with half of the offset, correct the "
                       "grasp pose by the strategy, approach again");
-        m.input<msg::GraspCommand>("request").optional().description("grasps to execute (pre-grasp and grasp palm poses, world)");
-        m.input<msg::CollisionEvent>("collision").description("the collision detector's verdict per image pair");
-        m.input<msg::HandPose>("hand").description("the hand's palm pose and fingertips, world frame");
+        m.input<msg::GraspCommand>("request").optional().description(
+            "grasps to execute (pre-grasp and grasp palm poses, world)");
+        m.input<msg::CollisionEvent>("collision")
+            .description(
+                "the collision detector's verdict per image pair; a collision takes the hand pose of its stamp");
+        m.input<msg::HandPose>("hand").description(
+            "the hand's palm pose and fingertips, world frame, stamped as the images (the simulator's frames)");
         m.input<msg::ObjectPose>("object").optional().description(
             "the localized object (world): grasps are kept relative to it, each new approach goes to the "
-            "corrected grasp on the object where it is seen now (Fig. 3's visual servoing)");
-        m.input<msg::GraspOutcome>("motion_result").description("the end of each commanded motion (by command_seq)");
+            "corrected grasp on the object where it is seen at the end of the retreat (Fig. 3's visual servoing)");
+        m.input<msg::GraspOutcome>("motion_result")
+            .description("the end of each commanded motion (by command_seq); takes the hand pose of its stamp as where "
+                         "it ended");
         m.output<msg::GraspCommand>("motion").description("straight-line hand motions: to pre-grasp, then to grasp");
         m.output<msg::GraspCorrection>("correction").description("each corrective reaction");
         m.output<msg::GraspOutcome>("outcome").description("each requested grasp's result (by its command_seq)");
@@ -33,6 +42,14 @@ class GraspExecutorComponent : public Component
             .dynamic();
         m.property("max_corrections", 4).range(0, 100).description("corrections before giving up (Fig. 5: 4)");
         m.property("seed", 1).range(0, 1e9).description("seed of the random_rotation strategy");
+        m.property("hand_tolerance_ms", 5.0)
+            .unit("ms")
+            .range(0, 10000)
+            .description("a collision takes the hand pose nearest its stamp within ± this");
+        m.property("pairing_wait_s", 3.0)
+            .unit("s")
+            .range(0.01, 600)
+            .description("a collision or motion end waits this long for the hand pose of its stamp, logged");
     }
 
     void onInit() override
@@ -41,7 +58,20 @@ class GraspExecutorComponent : public Component
         correctionOut_.emplace(output<msg::GraspCorrection>("correction"));
         outcomeOut_.emplace(output<msg::GraspOutcome>("outcome"));
         input<msg::GraspCommand>("request").onMessage([this](const msg::GraspCommand& c) { onRequest(c); });
-        input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) { hand_ = h; });
+        Collisions::Options c;
+        c.tolerance = int64_t(property<double>("hand_tolerance_ms") * 1e6);
+        c.timeout_s = property<double>("pairing_wait_s");
+        collisions_ = Collisions(c);
+        MotionEnds::Options e;
+        e.match = MotionEnds::Match::AtOrBefore;
+        e.timeout_s = c.timeout_s;
+        e.best_on_timeout = true;
+        motionEnds_ = MotionEnds(e);
+        input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) {
+            collisions_.addB(h.header().stamp_ns(), h);
+            motionEnds_.addB(h.header().stamp_ns(), h);
+            drain();
+        });
         input<msg::ObjectPose>("object").onMessage([this](const msg::ObjectPose& o) {
             if (o.header().frame_id() != "world" && !o.header().frame_id().empty()) {
                 if (!warnedObjectFrame_)
@@ -49,14 +79,65 @@ class GraspExecutorComponent : public Component
                 warnedObjectFrame_ = true;
                 return;
             }
-            object_ = convert::toEigen(o.placement());
-            if (executor_) executor_->onObject(*object_);
+            objects_[o.header().stamp_ns()] = convert::toEigen(o.placement());
+            while (objects_.size() > 64)
+                objects_.erase(objects_.begin());
         });
-        input<msg::CollisionEvent>("collision").onMessage([this](const msg::CollisionEvent& e) { onCollision(e); });
-        input<msg::GraspOutcome>("motion_result").onMessage([this](const msg::GraspOutcome& o) { onMotionEnded(o); });
+        input<msg::CollisionEvent>("collision").onMessage([this](const msg::CollisionEvent& e) {
+            // Only a collision seen in images taken after the current approach began counts.
+            if (!executor_ || !e.collision() || e.header().stamp_ns() < motionStamp_) return;
+            collisions_.addA(e.header().stamp_ns(), e, now());
+            drain();
+        });
+        input<msg::GraspOutcome>("motion_result").onMessage([this](const msg::GraspOutcome& o) {
+            if (!executor_ || o.command_seq() != motionSeq_) return; // a motion replaced by a newer one
+            motionEnds_.addA(o.header().stamp_ns(), o, now());
+            drain();
+        });
+        every(0.1, [this] { drain(); });
     }
 
   private:
+    static double now()
+    {
+        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+    }
+
+    // The object pose (world) stamped at or before `stamp` among those that have come (not waited for: the
+    // simulator localizes only while something moves); nullopt when none.
+    std::optional<Eigen::Isometry3d> objectAt(int64_t stamp) const
+    {
+        auto it = objects_.upper_bound(stamp);
+        if (it == objects_.begin()) return std::nullopt;
+        return std::prev(it)->second;
+    }
+
+    // Collisions and motion ends with the hand pose of their stamp, in stamp order (never the latest hand).
+    void drain()
+    {
+        const double t = now();
+        auto cs = collisions_.poll(t);
+        auto es = motionEnds_.poll(t);
+        size_t i = 0, j = 0;
+        while (i < cs.size() || j < es.size()) {
+            if (j == es.size() || (i < cs.size() && cs[i].key <= es[j].key)) {
+                Collisions::Result& r = cs[i++];
+                if (r.b)
+                    onCollision(r.a, *r.b);
+                else
+                    log().warn("collision at stamp {} ignored: no hand pose of its stamp on {} ({})", r.key,
+                               input<msg::HandPose>("hand").topic(), Collisions::explain(r));
+            } else {
+                MotionEnds::Result& r = es[j++];
+                if (r.why != MotionEnds::Why::Paired)
+                    log().warn("motion #{} ended (stamp {}): no hand pose stamped at or after it on {} ({}); {}",
+                               r.a.command_seq(), r.key, input<msg::HandPose>("hand").topic(), MotionEnds::explain(r),
+                               r.b ? "the newest before it is taken as where it ended" : "no hand pose at all");
+                onMotionEnded(r.a, r.b);
+            }
+        }
+    }
+
     void onRequest(const msg::GraspCommand& c)
     {
         ExecutorParams p;
@@ -67,18 +148,19 @@ class GraspExecutorComponent : public Component
         lastMotionMessage_.clear();
         requestSeq_ = c.header().seq();
         speed_ = c.speed();
-        send(executor_->start(convert::toEigen(c.pregrasp()), convert::toEigen(c.grasp()), object_));
+        const std::optional<Eigen::Isometry3d> object = objectAt(c.header().stamp_ns());
+        send(executor_->start(convert::toEigen(c.pregrasp()), convert::toEigen(c.grasp()), object));
         log().info("grasp #{} ({}): approaching{}", requestSeq_, property<std::string>("strategy"),
-                   object_ ? ", relative to the localized object" : "");
+                   object ? ", relative to the localized object" : "");
     }
 
-    void onCollision(const msg::CollisionEvent& e)
+    void onCollision(const msg::CollisionEvent& e, const msg::HandPose& hand)
     {
-        // Only a collision seen in images taken after the current approach began counts.
-        if (!executor_ || !e.collision() || !hand_ || e.header().stamp_ns() < motionStamp_) return;
+        if (!executor_ || e.header().stamp_ns() < motionStamp_) return; // a newer approach began meanwhile
         std::vector<Eigen::Vector3d> tips;
-        for (const msg::Vector3& t : hand_->fingertips()) tips.push_back(convert::toEigen(t));
-        const auto reaction = executor_->onCollision(convert::toEigen(hand_->palm()), tips, e.fingertip());
+        for (const msg::Vector3& t : hand.fingertips())
+            tips.push_back(convert::toEigen(t));
+        const auto reaction = executor_->onCollision(convert::toEigen(hand.palm()), tips, e.fingertip());
         if (!reaction) {
             if (executor_->phase() == Executor::Phase::Done) finish();
             return;
@@ -98,10 +180,12 @@ class GraspExecutorComponent : public Component
         send(reaction->retreat);
     }
 
-    void onMotionEnded(const msg::GraspOutcome& o)
+    // `hand`: where the hand was when the motion ended (its pose at the outcome's stamp).
+    void onMotionEnded(const msg::GraspOutcome& o, const std::optional<msg::HandPose>& hand)
     {
         if (!executor_ || o.command_seq() != motionSeq_) return; // a motion replaced by a newer one
-        const Eigen::Isometry3d here = hand_ ? convert::toEigen(hand_->palm()) : Eigen::Isometry3d::Identity();
+        const Eigen::Isometry3d here = hand ? convert::toEigen(hand->palm()) : Eigen::Isometry3d::Identity();
+        if (const auto object = objectAt(o.header().stamp_ns())) executor_->onObject(*object); // seen then
         if (!o.success()) lastMotionMessage_ = o.message();
         if (auto next = executor_->onMotionEnded(o.reached(), o.success(), here)) {
             send(*next);
@@ -142,8 +226,11 @@ class GraspExecutorComponent : public Component
     std::optional<Output<msg::GraspCorrection>> correctionOut_;
     std::optional<Output<msg::GraspOutcome>> outcomeOut_;
     std::optional<Executor> executor_;
-    std::optional<msg::HandPose> hand_;
-    std::optional<Eigen::Isometry3d> object_;
+    using Collisions = Pairing<msg::CollisionEvent, msg::HandPose>;
+    using MotionEnds = Pairing<msg::GraspOutcome, msg::HandPose>;
+    Collisions collisions_;                        // collisions waiting for the hand pose of their stamp
+    MotionEnds motionEnds_;                        // motion ends waiting for the hand pose of their time
+    std::map<int64_t, Eigen::Isometry3d> objects_; // object poses (world) by stamp
     bool warnedObjectFrame_ = false;
     uint64_t requestSeq_ = 0, motionSeq_ = 0;
     int64_t motionStamp_ = 0;
@@ -151,6 +238,6 @@ class GraspExecutorComponent : public Component
     std::string lastMotionMessage_;
 };
 
-}  // namespace smx::grasp
+} // namespace smx::grasp
 
 SMX_REGISTER_COMPONENT(smx::grasp::GraspExecutorComponent, "GraspExecutor")

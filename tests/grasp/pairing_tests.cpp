@@ -1,0 +1,118 @@
+// The GraspExecutor plugin in an in-process host pairs a collision with the hand pose of its stamp and
+// a motion's end with the hand pose of its time, whichever comes first and however late (issue 26): in
+// order, hand poses first, and hand poses a second late, the retreat and the next approach are the same.
+#include "../common/plugin_run.h"
+
+#include <catch2/catch.hpp>
+
+#include <fmt/format.h>
+
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+smx::msg::Pose pose(double x, double y, double z)
+{
+    smx::msg::Pose p;
+    p.position().x(x), p.position().y(y), p.position().z(z);
+    p.orientation().w(1.0);
+    return p;
+}
+
+smx::msg::HandPose hand(int64_t stamp, double x, double y, double z)
+{
+    smx::msg::HandPose h;
+    h.header().stamp_ns(stamp);
+    h.header().frame_id("world");
+    h.palm(pose(x, y, z));
+    for (double dy : {0.03, -0.03}) {
+        smx::msg::Vector3 t;
+        t.x(x - 0.02), t.y(y + dy), t.z(z);
+        h.fingertips().push_back(t);
+    }
+    return h;
+}
+
+std::string where(const smx::msg::GraspCommand& c)
+{
+    const auto& a = c.pregrasp().position();
+    const auto& b = c.grasp().position();
+    return fmt::format("({:.4f} {:.4f} {:.4f}) -> ({:.4f} {:.4f} {:.4f})", a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
+}
+
+enum class Order { InOrder, HandsFirst, HandsLate };
+
+// A grasp, a collision during its approach, the end of the retreat: the retreat and the next approach.
+std::vector<std::string> motions(Order order)
+{
+    smx::test::PluginRun run(
+        SMX_GRASP_PLUGIN, "grasp_pairing",
+        "  - name: executor\n"
+        "    type: GraspExecutor\n"
+        "    process: p\n"
+        "    properties: {strategy: translation, pairing_wait_s: 60}\n"
+        "    inputs: {request: /gep/request, collision: /gep/collision, hand: /gep/hand, "
+        "motion_result: /gep/motion_result}\n"
+        "    outputs: {motion: /gep/motion, correction: /gep/correction, outcome: /gep/outcome}\n");
+    auto* requests = run.writer<smx::msg::GraspCommand>("/gep/request");
+    auto* collisions = run.writer<smx::msg::CollisionEvent>("/gep/collision");
+    auto* hands = run.writer<smx::msg::HandPose>("/gep/hand");
+    auto* results = run.writer<smx::msg::GraspOutcome>("/gep/motion_result");
+    auto* motionOut = run.reader<smx::msg::GraspCommand>("/gep/motion");
+    run.connect("executor");
+
+    smx::msg::GraspCommand request;
+    request.pregrasp(pose(0.35, 0.0, 0.1));
+    request.grasp(pose(0.2, 0.0, 0.1));
+    request.speed(0.05);
+    smx::test::write(requests, request);
+    REQUIRE(smx::test::take<smx::msg::GraspCommand>(motionOut, 1).size() == 1); // the approach
+    // Stamps after the approach began (its stamp is the executor's clock): a second ahead.
+    const int64_t s = smx::msg::nowNs() + 1000000000, s2 = s + 200000000;
+    const auto send = [&](auto first, auto partners) {
+        if (order == Order::HandsFirst) partners();
+        first();
+        if (order == Order::HandsLate) std::this_thread::sleep_for(std::chrono::seconds(1));
+        if (order != Order::HandsFirst) partners();
+    };
+    smx::msg::CollisionEvent e;
+    e.header().stamp_ns(s);
+    e.collision(true);
+    e.fingertip(0);
+    send([&] { smx::test::write(collisions, e); },
+         [&] {
+             smx::test::write(hands, hand(s, 0.26, 0.0, 0.1));
+             smx::test::write(hands, hand(s + 50000000, 0.5, 0.3, 0.3)); // a later one
+         });
+    const auto retreat = smx::test::take<smx::msg::GraspCommand>(motionOut, 1);
+    REQUIRE(retreat.size() == 1);
+    smx::msg::GraspOutcome end;
+    end.header().stamp_ns(s2);
+    end.command_seq(retreat[0].header().seq());
+    end.reached(true);
+    send([&] { smx::test::write(results, end); },
+         [&] {
+             smx::test::write(hands, hand(s2, 0.3, 0.01, 0.12));
+             smx::test::write(hands, hand(s2 + 50000000, 0.5, 0.3, 0.3));
+         });
+    const auto approach = smx::test::take<smx::msg::GraspCommand>(motionOut, 1);
+    REQUIRE(approach.size() == 1);
+    CHECK(run.state("executor") == smx::State::Connected);
+    return {where(retreat[0]), where(approach[0])};
+}
+
+} // namespace
+
+TEST_CASE(
+    "plugin: a collision and a motion end take the hand pose of their stamp, in order, hands first or a second late")
+{
+    const std::vector<std::string> inOrder = motions(Order::InOrder);
+    // The next approach starts where the hand was when the retreat ended (not at the later pose).
+    CHECK(inOrder[1].rfind("(0.3000 0.0100 0.1200)", 0) == 0);
+    // The retreat goes back from the palm at the collision: 2 cm back along the approach (+x here).
+    CHECK(inOrder[0].rfind("(0.2800 0.0000 0.1000)", 0) == 0);
+    CHECK(motions(Order::HandsFirst) == inOrder);
+    CHECK(motions(Order::HandsLate) == inOrder);
+}
