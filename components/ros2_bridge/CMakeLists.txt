@@ -6,4 +6,4 @@ target_include_directories(smx_ros2_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/in
 target_link_libraries(smx_ros2_bridge PRIVATE fmt::fmt)
 smx_warnings(smx_ros2_bridge)
 
-smx_plugin(smx_ros2_bridge_component SOURCES component/ros2_bridge.cpp LIBS smx_ros2_bridge smx_ros2_msg fmt::fmt)
+smx_plugin(smx_ros2_bridge_component SOURCES component/ros2_bridge.cpp component/ros2_input.cpp LIBS smx_ros2_bridge smx_ros2_msg fmt::fmt)

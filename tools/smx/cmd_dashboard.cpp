@@ -18,10 +18,9 @@
 // Every control request, carried out or refused, is logged on stdout and on smx/monitor/log.
 #include "common.h"
 #include "control_client.h"
+#include "dashboard_http.h"
 #include "status_json.h"
 #include "topic_reader.h"
-
-#include "dashboard_assets.h"
 
 #include <smx/dds.h>
 #include <smx/status_watcher.h>
@@ -62,11 +61,11 @@ struct DashboardOptions
     std::string bind = "0.0.0.0";
     std::optional<int> domain;
     bool allowControl = false;
-    double rate = 2.0;       // Hz of the status events
-    int maxViewers = 64;     // concurrent event streams
-    double stale = 3.5;      // s without status: disconnected (as smx monitor)
+    double rate = 2.0;   // Hz of the status events
+    int maxViewers = 64; // concurrent event streams
+    double stale = 3.5;  // s without status: disconnected (as smx monitor)
     double controlTimeout = 30.0;
-    std::string report;      // an evaluator's output_dir: report.json and its pictures
+    std::string report; // an evaluator's output_dir: report.json and its pictures
 };
 
 constexpr size_t kLogRing = 500;
@@ -76,17 +75,9 @@ std::string newToken()
 {
     std::random_device rd;
     std::string t;
-    for (int i = 0; i < 4; ++i) t += fmt::format("{:08x}", rd());
+    for (int i = 0; i < 4; ++i)
+        t += fmt::format("{:08x}", rd());
     return t;
-}
-
-bool sameToken(const std::string& a, const std::string& b)
-{
-    // Constant time in the length of the secret: the page's guess learns nothing from the timing.
-    if (a.size() != b.size()) return false;
-    unsigned char d = 0;
-    for (size_t i = 0; i < a.size(); ++i) d |= static_cast<unsigned char>(a[i] ^ b[i]);
-    return d == 0;
 }
 
 const char* levelName(int level)
@@ -101,7 +92,7 @@ class Pictures
 {
   public:
     static constexpr std::chrono::seconds kIdle{30};
-    static constexpr size_t kMaxFollowers = 8;  // topics drawn at once (each is an smx_view process)
+    static constexpr size_t kMaxFollowers = 8; // topics drawn at once (each is an smx_view process)
 
     Pictures(int domain, std::string dir) : domain_(domain), dir_(std::move(dir))
     {
@@ -110,36 +101,31 @@ class Pictures
     ~Pictures()
     {
         std::lock_guard<std::mutex> lock(mutex_);
-        for (auto& [key, f] : followers_) stop(f);
+        for (auto& [key, f] : followers_)
+            stop(f);
         std::error_code ec;
         std::filesystem::remove_all(dir_, ec);
     }
 
-    struct Picture
-    {
-        int status = 200;     // 200 png, 202 not drawn yet, 4xx/5xx error
-        std::string body;     // the PNG, or the reason
-    };
+    using Picture = dashboard::Picture;
 
+    // `topic` and `what` are checked by the API (dashboard_http.cpp).
     Picture get(const std::string& topic, const std::string& what)
     {
-        if (topic.empty() || topic.find_first_of(" \t\n") != std::string::npos)
-            return {400, "topic: expected a topic name, e.g. ?topic=/perception/lccp/labels"};
-        if (what != "auto" && what != "colour" && what != "labels" && what != "depth")
-            return {400, "what: expected auto, colour, labels or depth, not '" + what + "'"};
         std::lock_guard<std::mutex> lock(mutex_);
         if (!followers_.count(topic + "\n" + what) && followers_.size() >= kMaxFollowers)
             return {429, fmt::format("{} topics are drawn already; one is stopped {} s after its last request",
                                      kMaxFollowers, kIdle.count())};
         Follower& f = followers_[topic + "\n" + what];
         f.lastAsked = std::chrono::steady_clock::now();
-        if (f.pid > 0 && waitpid(f.pid, &f.status, WNOHANG) == f.pid) f.pid = -f.pid;  // it ended
+        if (f.pid > 0 && waitpid(f.pid, &f.status, WNOHANG) == f.pid) f.pid = -f.pid; // it ended
         if (f.pid < 0) {
             Picture p{422, "smx view " + topic + ": " + tail(f.log)};
-            followers_.erase(topic + "\n" + what);  // the next request tries again
+            followers_.erase(topic + "\n" + what); // the next request tries again
             return p;
         }
-        if (f.pid == 0 && !start(f, topic, what)) return {500, "cannot start smx_view: " + std::string(std::strerror(errno))};
+        if (f.pid == 0 && !start(f, topic, what))
+            return {500, "cannot start smx_view: " + std::string(std::strerror(errno))};
         std::ifstream png(f.png, std::ios::binary);
         if (!png) return {202, "no picture of " + topic + " yet"};
         return {200, std::string((std::istreambuf_iterator<char>(png)), std::istreambuf_iterator<char>())};
@@ -163,7 +149,7 @@ class Pictures
   private:
     struct Follower
     {
-        pid_t pid = 0;  // > 0 running, < 0 ended (status), 0 not started
+        pid_t pid = 0; // > 0 running, < 0 ended (status), 0 not started
         int status = 0;
         std::string png, log;
         std::chrono::steady_clock::time_point lastAsked;
@@ -174,10 +160,12 @@ class Pictures
         const std::string base = fmt::format("{}/{}", dir_, next_++);
         f.png = base + ".png";
         f.log = base + ".log";
-        std::vector<std::string> args{siblingPath("smx_view"), topic, "-o", f.png, "--what", what, "--follow", "1",
-                                      "--wait", "30", "--domain", std::to_string(domain_)};
+        std::vector<std::string> args{
+            siblingPath("smx_view"), topic, "-o", f.png, "--what", what, "--follow", "1", "--wait", "30", "--domain",
+            std::to_string(domain_)};
         std::vector<char*> argv;
-        for (std::string& a : args) argv.push_back(a.data());
+        for (std::string& a : args)
+            argv.push_back(a.data());
         argv.push_back(nullptr);
         posix_spawn_file_actions_t actions;
         posix_spawn_file_actions_init(&actions);
@@ -187,7 +175,7 @@ class Pictures
         posix_spawnattr_init(&attr);
         sigset_t none;
         sigemptyset(&none);
-        posix_spawnattr_setsigmask(&attr, &none);  // smx blocks the stop signals for sigwait
+        posix_spawnattr_setsigmask(&attr, &none); // smx blocks the stop signals for sigwait
         posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETSIGMASK);
         pid_t pid = 0;
         const int rc = posix_spawn(&pid, argv[0], &actions, &attr, argv.data(), environ);
@@ -218,7 +206,8 @@ class Pictures
     {
         std::ifstream in(file);
         std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-        while (!text.empty() && (text.back() == '\n' || text.back() == ' ')) text.pop_back();
+        while (!text.empty() && (text.back() == '\n' || text.back() == ' '))
+            text.pop_back();
         const size_t nl = text.rfind('\n');
         std::string last = nl == std::string::npos ? text : text.substr(nl + 1);
         const std::string prefix = "smx view: ";
@@ -246,13 +235,15 @@ class SecStore
         for (const auto& [topic, info] : discovery.topics()) {
             if (info.writers.empty() || readers_.count(topic)) continue;
             if (info.types.count(msg::typeOf<msg::SecMatrix>().name)) {
-                readers_[topic] = std::make_unique<AnyReader>(p, topic, msg::typeOf<msg::SecMatrix>(), [this, topic](const void* m) {
-                    addMatrix(topic, *static_cast<const msg::SecMatrix*>(m));
-                });
+                readers_[topic] =
+                    std::make_unique<AnyReader>(p, topic, msg::typeOf<msg::SecMatrix>(), [this, topic](const void* m) {
+                        addMatrix(topic, *static_cast<const msg::SecMatrix*>(m));
+                    });
             } else if (info.types.count(msg::typeOf<msg::SecLabel>().name)) {
-                readers_[topic] = std::make_unique<AnyReader>(p, topic, msg::typeOf<msg::SecLabel>(), [this, topic](const void* m) {
-                    addLabel(topic, *static_cast<const msg::SecLabel*>(m));
-                });
+                readers_[topic] =
+                    std::make_unique<AnyReader>(p, topic, msg::typeOf<msg::SecLabel>(), [this, topic](const void* m) {
+                        addLabel(topic, *static_cast<const msg::SecLabel*>(m));
+                    });
             }
         }
     }
@@ -263,10 +254,12 @@ class SecStore
         json j{{"matrices", json::object()}, {"labels", json::object()}};
         for (const auto& [topic, byKey] : matrices_) {
             json a = json::array();
-            for (const auto& [key, m] : byKey) a.push_back(m.second);
+            for (const auto& [key, m] : byKey)
+                a.push_back(m.second);
             j["matrices"][topic] = a;
         }
-        for (const auto& [topic, samples] : labels_) j["labels"][topic] = json(samples);
+        for (const auto& [topic, samples] : labels_)
+            j["labels"][topic] = json(samples);
         return j;
     }
 
@@ -280,9 +273,16 @@ class SecStore
                 row += char(m.relations()[size_t(r) * m.cols() + c]);
             rows.push_back(row);
         }
-        json j{{"label", m.label()}, {"samples", m.samples()}, {"recording", m.recording()}, {"rows", m.rows()},
-               {"cols", m.cols()}, {"segment_a", m.segment_a()}, {"segment_b", m.segment_b()},
-               {"key_frames", m.key_frames()}, {"relations", rows}, {"denoised", m.denoised()},
+        json j{{"label", m.label()},
+               {"samples", m.samples()},
+               {"recording", m.recording()},
+               {"rows", m.rows()},
+               {"cols", m.cols()},
+               {"segment_a", m.segment_a()},
+               {"segment_b", m.segment_b()},
+               {"key_frames", m.key_frames()},
+               {"relations", rows},
+               {"denoised", m.denoised()},
                {"stamp_ns", m.header().stamp_ns()}};
         // Chains of samples (label 0) by recording. Models come as a set after each sample, each with
         // that sample's recording: a new recording starts a new set (models merged away are gone).
@@ -307,9 +307,14 @@ class SecStore
     {
         std::lock_guard<std::mutex> lock(mutex_);
         auto& samples = labels_[topic];
-        samples.push_back({{"sample", samples.size() + 1}, {"recording", l.recording()}, {"label", l.label()},
-                           {"new_model", l.new_model()}, {"unknown", l.unknown()}, {"similarity", l.similarity()},
-                           {"tau", l.tau()}, {"models", l.models()}});
+        samples.push_back({{"sample", samples.size() + 1},
+                           {"recording", l.recording()},
+                           {"label", l.label()},
+                           {"new_model", l.new_model()},
+                           {"unknown", l.unknown()},
+                           {"similarity", l.similarity()},
+                           {"tau", l.tau()},
+                           {"models", l.models()}});
         if (samples.size() > kMaxSamples) samples.erase(samples.begin());
     }
 
@@ -317,20 +322,22 @@ class SecStore
     uint64_t order_ = 0;
     std::map<std::string, std::map<uint64_t, std::pair<uint64_t, json>>> matrices_;
     std::map<std::string, std::vector<json>> labels_;
-    std::map<std::string, uint64_t> modelSet_;  // per models topic: the recording of the set shown
-    std::map<std::string, std::unique_ptr<AnyReader>> readers_;  // last: its callbacks use the above
+    std::map<std::string, uint64_t> modelSet_;                  // per models topic: the recording of the set shown
+    std::map<std::string, std::unique_ptr<AnyReader>> readers_; // last: its callbacks use the above
 };
 
-class Dashboard
+class Dashboard : public dashboard::Backend
 {
   public:
     Dashboard(const DashboardOptions& o, int domain)
         : o_(o), domain_(domain),
-          participant_(domain, dds::kParticipantProfile, &discovery_, dds::fdds::StatusMask::none()), watcher_(participant_),
-          logs_(participant_, dds::kLogTopic, msg::typeOf<msg::LogRecord>(),
-                [this](const void* p) { addLog(*static_cast<const msg::LogRecord*>(p)); }),
+          participant_(domain, dds::kParticipantProfile, &discovery_, dds::fdds::StatusMask::none()),
+          watcher_(participant_), logs_(participant_, dds::kLogTopic, msg::typeOf<msg::LogRecord>(),
+                                        [this](const void* p) { addLog(*static_cast<const msg::LogRecord*>(p)); }),
           token_(o.allowControl ? newToken() : ""),
-          pictures_(domain, (std::filesystem::temp_directory_path() / fmt::format("smx_dashboard_{}", getpid())).string())
+          pictures_(domain,
+                    (std::filesystem::temp_directory_path() / fmt::format("smx_dashboard_{}", getpid())).string()),
+          api_(*this, {o.allowControl, token_, o.report, o.controlTimeout})
     {
         logWriter_ = participant_.createWriter(dds::kLogTopic, msg::typeOf<msg::LogRecord>(), dds::kWriterProfile);
     }
@@ -351,7 +358,7 @@ class Dashboard
             int yes = 1;
             setsockopt(sock, SOL_SOCKET, SO_REUSEADDR, &yes, sizeof yes);
         });
-        routes(svr);
+        api_.install(svr);
         int port = o_.port;
         if (port == 0) {
             port = svr.bind_to_any_port(o_.bind);
@@ -365,7 +372,8 @@ class Dashboard
         std::cout << std::flush;
         std::thread ticker([this] { tick(); });
         std::thread listener([&svr] { svr.listen_after_bind(); });
-        while (!stopSignalWithin(0.5)) {}
+        while (!stopSignalWithin(0.5)) {
+        }
         stopping_ = true;
         cv_.notify_all();
         svr.stop();
@@ -384,49 +392,6 @@ class Dashboard
         return false;
     }
 
-    void routes(httplib::Server& svr)
-    {
-        svr.Get("/", [](const httplib::Request&, httplib::Response& res) {
-            res.set_content(kDashboardIndexHtml, "text/html; charset=utf-8");
-        });
-        svr.Get("/app.js", [](const httplib::Request&, httplib::Response& res) {
-            res.set_content(kDashboardAppJs, "text/javascript; charset=utf-8");
-        });
-        svr.Get("/style.css", [](const httplib::Request&, httplib::Response& res) {
-            res.set_content(kDashboardStyleCss, "text/css; charset=utf-8");
-        });
-        svr.Get("/api/status", [this](const httplib::Request&, httplib::Response& res) {
-            res.set_content(statusDocument().dump(), "application/json");
-        });
-        svr.Get("/api/logs", [this](const httplib::Request&, httplib::Response& res) {
-            json a = json::array();
-            std::lock_guard<std::mutex> lock(mutex_);
-            for (const auto& l : logRing_) a.push_back(l);
-            res.set_content(a.dump(), "application/json");
-        });
-        svr.Get("/api/events", [this](const httplib::Request&, httplib::Response& res) { events(res); });
-        svr.Post("/api/control", [this](const httplib::Request& req, httplib::Response& res) { control(req, res); });
-        svr.Get("/api/report", [this](const httplib::Request&, httplib::Response& res) { report(res); });
-        svr.Get("/api/report/picture", [this](const httplib::Request& req, httplib::Response& res) {
-            reportPicture(req.get_param_value("name"), res);
-        });
-        svr.Get("/api/sec", [this](const httplib::Request&, httplib::Response& res) {
-            res.set_content(sec_.document().dump(), "application/json");
-        });
-        svr.Get("/api/picture", [this](const httplib::Request& req, httplib::Response& res) {
-            const Pictures::Picture p =
-                pictures_.get(req.get_param_value("topic"), req.has_param("what") ? req.get_param_value("what") : "auto");
-            if (p.status != 200) return reply(res, p.status, {{"error", p.body}});
-            res.set_header("Cache-Control", "no-store");
-            res.set_content(p.body, "image/png");
-        });
-        svr.set_error_handler([](const httplib::Request& req, httplib::Response& res) {
-            if (res.body.empty())
-                res.set_content(json{{"error", fmt::format("{} {}: {}", req.method, req.path, res.status)}}.dump(),
-                                "application/json");
-        });
-    }
-
     json statusDocument()
     {
         json j;
@@ -435,7 +400,8 @@ class Dashboard
         j["rate_hz"] = o_.rate;
         j["components"] = json::array();
         const auto all = watcher_.latest();
-        for (const auto& [key, s] : ordered(all)) j["components"].push_back(statusJson(*s, o_.stale));
+        for (const auto& [key, s] : ordered(all))
+            j["components"].push_back(statusJson(*s, o_.stale));
         return j;
     }
 
@@ -447,7 +413,7 @@ class Dashboard
         while (!stopping_) {
             pictures_.reap();
             sec_.follow(participant_, discovery_);
-            std::string doc = statusDocument().dump();
+            std::string doc = dashboard::dumpJson(statusDocument());
             {
                 std::lock_guard<std::mutex> lock(mutex_);
                 statusEvent_ = "event: status\ndata: " + doc + "\n\n";
@@ -460,11 +426,12 @@ class Dashboard
         }
     }
 
-    void events(httplib::Response& res)
+    void events(httplib::Response& res) override
     {
         if (viewers_.fetch_add(1) >= o_.maxViewers) {
             viewers_.fetch_sub(1);
-            return reply(res, 503, {{"error", fmt::format("{} viewers already (--max-viewers)", o_.maxViewers)}});
+            return dashboard::reply(res, 503,
+                                    {{"error", fmt::format("{} viewers already (--max-viewers)", o_.maxViewers)}});
         }
         res.set_header("Cache-Control", "no-cache");
         res.set_header("X-Accel-Buffering", "no");
@@ -472,7 +439,7 @@ class Dashboard
         std::shared_ptr<uint64_t> sentLog;
         {
             std::lock_guard<std::mutex> lock(mutex_);
-            sentLog = std::make_shared<uint64_t>(logSeq_);  // the page fetches /api/logs for the past
+            sentLog = std::make_shared<uint64_t>(logSeq_); // the page fetches /api/logs for the past
         }
         res.set_chunked_content_provider(
             "text/event-stream",
@@ -480,16 +447,15 @@ class Dashboard
                 std::string out;
                 if (*sentStatus == 0) {
                     // A new viewer starts from now, not from the last period's document.
-                    out = "event: status\ndata: " + statusDocument().dump() + "\n\n";
+                    out = "event: status\ndata: " + dashboard::dumpJson(statusDocument()) + "\n\n";
                     std::lock_guard<std::mutex> lock(mutex_);
                     *sentStatus = statusVersion_;
                     return sink.write(out.data(), out.size());
                 }
                 {
                     std::unique_lock<std::mutex> lock(mutex_);
-                    cv_.wait_for(lock, std::chrono::seconds(1), [&] {
-                        return stopping_ || statusVersion_ != *sentStatus || logSeq_ != *sentLog;
-                    });
+                    cv_.wait_for(lock, std::chrono::seconds(1),
+                                 [&] { return stopping_ || statusVersion_ != *sentStatus || logSeq_ != *sentLog; });
                     if (stopping_) return false;
                     if (statusVersion_ != *sentStatus) {
                         out += statusEvent_;
@@ -498,7 +464,7 @@ class Dashboard
                     // The records this stream has not had yet (all of them still in the ring).
                     const uint64_t first = logSeq_ - logRing_.size();
                     for (uint64_t s = std::max(*sentLog, first); s < logSeq_; ++s)
-                        out += "event: log\ndata: " + logRing_[s - first].dump() + "\n\n";
+                        out += "event: log\ndata: " + dashboard::dumpJson(logRing_[s - first]) + "\n\n";
                     *sentLog = logSeq_;
                 }
                 if (out.empty()) out = ": keep-alive\n\n";
@@ -509,12 +475,8 @@ class Dashboard
 
     void addLog(const msg::LogRecord& r)
     {
-        json l{{"stamp_ns", r.header().stamp_ns()},
-               {"component", r.component_name()},
-               {"process", r.process()},
-               {"level", levelName(r.level())},
-               {"level_value", r.level()},
-               {"message", r.message()}};
+        json l{{"stamp_ns", r.header().stamp_ns()}, {"component", r.component_name()}, {"process", r.process()},
+               {"level", levelName(r.level())},     {"level_value", r.level()},        {"message", r.message()}};
         {
             std::lock_guard<std::mutex> lock(mutex_);
             logRing_.push_back(std::move(l));
@@ -525,7 +487,7 @@ class Dashboard
     }
 
     // On stdout and on smx/monitor/log, where every viewer's log panel shows it.
-    void logAction(int level, const std::string& message)
+    void logAction(int level, const std::string& message) override
     {
         std::cout << "smx dashboard: " << message << std::endl;
         msg::LogRecord r;
@@ -539,105 +501,50 @@ class Dashboard
         logWriter_->write(&r);
     }
 
-    void report(httplib::Response& res)
+    // ---- dashboard::Backend: called by the API with checked requests ----
+
+    json status() override { return statusDocument(); }
+
+    json logs() override
     {
-        namespace fs = std::filesystem;
-        if (o_.report.empty())
-            return reply(res, 404, {{"error", "no report: start smx dashboard with --report DIR (an evaluator's output_dir)"}});
-        const fs::path file = fs::path(o_.report) / "report.json";
-        std::ifstream in(file);
-        if (!in) return reply(res, 404, {{"error", file.string() + ": no report yet"}});
-        json j{{"dir", o_.report}};
-        try {
-            j["report"] = json::parse(in);
-        } catch (const std::exception& e) {
-            // The evaluator rewrites it after every cloud: a read in the middle of that sees half a file.
-            return reply(res, 503, {{"error", file.string() + ": not readable JSON yet (" + e.what() + ")"}});
-        }
-        std::error_code ec;
-        j["modified_s_ago"] = std::chrono::duration<double>(fs::file_time_type::clock::now() - fs::last_write_time(file, ec)).count();
-        std::vector<std::string> pictures;
-        for (const auto& entry : fs::directory_iterator(o_.report, ec))
-            if (entry.path().extension() == ".png") pictures.push_back(entry.path().filename().string());
-        std::sort(pictures.begin(), pictures.end());
-        j["pictures"] = pictures;
-        reply(res, 200, j);
+        json a = json::array();
+        std::lock_guard<std::mutex> lock(mutex_);
+        for (const auto& l : logRing_)
+            a.push_back(l);
+        return a;
     }
 
-    void reportPicture(const std::string& name, httplib::Response& res)
+    json sec() override { return sec_.document(); }
+
+    dashboard::Picture picture(const std::string& topic, const std::string& what) override
     {
-        // Only the report directory's own pictures: a plain file name ending in .png.
-        if (o_.report.empty() || name.empty() || name.find('/') != std::string::npos || name[0] == '.' ||
-            name.size() < 5 || name.substr(name.size() - 4) != ".png")
-            return reply(res, 400, {{"error", "name: expected the file name of one of the report's pictures"}});
-        std::ifstream in(std::filesystem::path(o_.report) / name, std::ios::binary);
-        if (!in) return reply(res, 404, {{"error", name + ": not in " + o_.report}});
-        res.set_header("Cache-Control", "no-store");
-        res.set_content(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()), "image/png");
+        return pictures_.get(topic, what);
     }
 
-    static void reply(httplib::Response& res, int status, const json& body)
+    dashboard::ControlAnswer control(const dashboard::ControlRequest& request) override
     {
-        res.status = status;
-        res.set_content(body.dump(), "application/json");
-    }
-
-    void control(const httplib::Request& req, httplib::Response& res)
-    {
-        const std::string who = req.remote_addr;
-        json body;
-        try {
-            body = json::parse(req.body);
-        } catch (const std::exception& e) {
-            return reply(res, 400, {{"error", std::string("request body: not JSON: ") + e.what()}});
-        }
-        const std::string target = body.value("target", "");
-        const std::string command = body.value("command", "");
-        std::string args;
-        if (body.contains("args") && body["args"].is_object())
-            for (const auto& [k, v] : body["args"].items()) args += " " + k + "=" + (v.is_string() ? v.get<std::string>() : v.dump());
-        const std::string what = fmt::format("{} {}{} from {}", command.empty() ? "(no command)" : command,
-                                             target.empty() ? "(no target)" : target, args, who);
-        if (!o_.allowControl) {
-            logAction(3, "refused " + what + ": control is off");
-            return reply(res, 403, {{"error", "control is off: start smx dashboard with --allow-control"}});
-        }
-        std::string auth = req.get_header_value("Authorization");
-        const std::string bearer = "Bearer ";
-        const std::string given = auth.rfind(bearer, 0) == 0 ? auth.substr(bearer.size()) : "";
-        if (!sameToken(given, token_)) {
-            logAction(3, "refused " + what + (given.empty() ? ": no token" : ": wrong token"));
-            return reply(res, 403, {{"error", given.empty() ? "no token (Authorization: Bearer <token>)" : "wrong token"}});
-        }
-        if (target.empty() || (command != "swap" && command != "set"))
-            return reply(res, 400, {{"error", "expected {\"target\": component, \"command\": \"swap\" or \"set\", \"args\": {...}}"}});
         msg::Control c;
-        c.target(target);
-        c.command(command);
-        if (body.contains("args")) {
-            if (!body["args"].is_object()) return reply(res, 400, {{"error", "args: expected an object of strings"}});
-            for (const auto& [k, v] : body["args"].items()) {
-                msg::KeyValue kv;
-                kv.key(k);
-                kv.value(v.is_string() ? v.get<std::string>() : v.dump());
-                c.args().push_back(kv);
-            }
+        c.target(request.target);
+        c.command(request.command);
+        for (const auto& [k, v] : request.args) {
+            msg::KeyValue kv;
+            kv.key(k);
+            kv.value(v);
+            c.args().push_back(kv);
         }
-        if (command == "set" && c.args().empty()) return reply(res, 400, {{"error", "set: args name no property"}});
         std::optional<msg::ControlReply> r;
         {
-            std::lock_guard<std::mutex> lock(controlMutex_);  // one request at a time
+            std::lock_guard<std::mutex> lock(controlMutex_); // one request at a time
             r = controlRequest(participant_, c, o_.controlTimeout);
         }
-        if (!r) {
-            logAction(4, what + ": no host running it answered");
-            return reply(res, 504, {{"error", fmt::format("no host running '{}' answered within {:.0f} s", target,
-                                                          o_.controlTimeout)}});
-        }
-        logAction(r->ok() ? 2 : 4, what + (r->ok() ? ": done: " : ": refused by its host: ") + r->message());
-        json values = json::object();
-        for (const auto& kv : r->values()) values[kv.key()] = kv.value();
-        return reply(res, r->ok() ? 200 : 409, {{"ok", r->ok()}, {"message", r->message()}, {"values", values}});
+        dashboard::ControlAnswer a;
+        if (!r) return a;
+        a.answered = true;
+        a.ok = r->ok();
+        a.message = r->message();
+        for (const auto& kv : r->values())
+            a.values.emplace_back(kv.key(), kv.value());
+        return a;
     }
 
     DashboardOptions o_;
@@ -649,11 +556,11 @@ class Dashboard
     std::string statusEvent_;
     uint64_t statusVersion_ = 0;
     std::deque<json> logRing_;
-    uint64_t logSeq_ = 0;  // records received so far
+    uint64_t logSeq_ = 0; // records received so far
     std::atomic<int> viewers_{0};
     std::mutex controlMutex_;
 
-    Discovery discovery_;  // topics, for the SEC ones
+    Discovery discovery_; // topics, for the SEC ones
     dds::Participant participant_;
     StatusWatcher watcher_;
     AnyReader logs_;
@@ -661,24 +568,31 @@ class Dashboard
     dds::fdds::DataWriter* logWriter_ = nullptr;
     uint64_t logWriterSeq_ = 0;
     Pictures pictures_;
-    SecStore sec_;  // after the participant: its readers go first
+    SecStore sec_;       // after the participant: its readers go first
+    dashboard::Api api_; // last: it uses the above
 };
 
-}  // namespace
+} // namespace
 
 void addDashboard(CLI::App& app, int& status)
 {
-    auto* cmd = app.add_subcommand("dashboard", "A web page of the running system: components, rates, logs; control with a token");
+    auto* cmd = app.add_subcommand("dashboard",
+                                   "A web page of the running system: components, rates, logs; control with a token");
     static DashboardOptions o;
-    cmd->add_option("--port", o.port, "TCP port (0: a free one, printed)")->default_val(8080)->check(CLI::Range(0, 65535));
+    cmd->add_option("--port", o.port, "TCP port (0: a free one, printed)")
+        ->default_val(8080)
+        ->check(CLI::Range(0, 65535));
     cmd->add_option("--bind", o.bind, "address to listen on (127.0.0.1: this machine only)")->default_val("0.0.0.0");
     cmd->add_option("--domain", o.domain, "DDS domain id (default: $SMX_DOMAIN, then 0)");
     cmd->add_flag("--allow-control", o.allowControl,
                   "let the page swap components and change properties, with the token printed at start-up");
-    cmd->add_option("--rate", o.rate, "status updates per second to each page")->default_val(2.0)->check(CLI::Range(0.2, 20.0));
+    cmd->add_option("--rate", o.rate, "status updates per second to each page")
+        ->default_val(2.0)
+        ->check(CLI::Range(0.2, 20.0));
     cmd->add_option("--max-viewers", o.maxViewers, "pages open at once")->default_val(64)->check(CLI::Range(1, 1000));
     cmd->add_option("--report", o.report,
-                    "an evaluator's output_dir (on this machine or a shared file system): its report.json and pictures on the page")
+                    "an evaluator's output_dir (on this machine or a shared file system): its report.json and pictures "
+                    "on the page")
         ->check(CLI::ExistingDirectory);
     cmd->callback([&status] {
         Dashboard d(o, dds::resolveDomain(o.domain, std::nullopt));
@@ -686,4 +600,4 @@ void addDashboard(CLI::App& app, int& status)
     });
 }
 
-}  // namespace smx::cli
+} // namespace smx::cli

@@ -5,11 +5,14 @@
 #include <smx/component.h>
 #include <smx/dds.h>
 
+#include <smx/msg/registry_impl.h>
 #include <smx/msg/type_support.h>
 #include <smx/msg/types.h>
 #include <smx/ros2_bridge/bridge_params.h>
 #include <smx/ros2_bridge/point_cloud2.h>
 #include <smx/ros2_bridge/ros_names.h>
+
+#include "ros2_input.h"
 
 #include <geometry_msgsPubSubTypes.h>
 #include <sensor_msgsPubSubTypes.h>
@@ -33,13 +36,22 @@ namespace fdds = eprosima::fastdds::dds;
 namespace ros_sensor = sensor_msgs::msg::dds_;
 namespace ros_geometry = geometry_msgs::msg::dds_;
 
-template <class RosHeader>
-void setHeader(RosHeader& h, const msg::Header& from)
+template <class RosHeader> void setHeader(RosHeader& h, const msg::Header& from)
 {
     const RosTime t = toRosTime(from.stamp_ns());
     h.stamp().sec(t.sec);
     h.stamp().nanosec(t.nanosec);
     h.frame_id(from.frame_id());
+}
+
+// A ROS 2 type whose deserialize() refuses a sample Fast CDR cannot read (a bad encapsulation, a bool
+// byte that is not 0 or 1) instead of throwing into the reader's take(), as smx's own types
+// (smx/msg/registry_impl.h; found by tests/fuzz/fuzz_ros2_bridge).
+template <class PubSub> msg::MessageType guardedRosType()
+{
+    msg::MessageType t = msg::foreignType<PubSub>();
+    t.makeTopicType = []() -> fdds::TopicDataType* { return msg::withNameOnly(new msg::GuardedPubSub<PubSub>()); };
+    return t;
 }
 
 // A PointCloud2 in smx's layout (point_cloud2.h) of width x height points; labels may be null.
@@ -78,7 +90,7 @@ struct KeptCloud
     std::vector<uint8_t> rgb;
 };
 
-}  // namespace
+} // namespace
 
 class Ros2Bridge : public Component, public fdds::DataReaderListener
 {
@@ -94,13 +106,18 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         m.input<msg::LabeledPointCloud>("labels").optional().description("mirrored as PointCloud2 (x y z rgb label)");
         m.input<msg::Image>("image").optional().description("mirrored as sensor_msgs/Image (encoding kept)");
         m.input<msg::HandPose>("pose").optional().description("the palm pose, mirrored as PoseStamped");
-        m.input<msg::ObjectHypotheses>("hypotheses").optional().description(
-            "the hypotheses' points of the `cloud` whose header.seq is their cloud_seq, as PointCloud2 "
-            "(x y z rgb label = hypothesis id)");
-        m.input<msg::VerifiedObject>("verified").optional().description(
-            "the verified object's points of the `cloud` with its stamp, as PointCloud2 (label = object id)");
+        m.input<msg::ObjectHypotheses>("hypotheses")
+            .optional()
+            .description("the hypotheses' points of the `cloud` whose header.seq is their cloud_seq, as PointCloud2 "
+                         "(x y z rgb label = hypothesis id)");
+        m.input<msg::VerifiedObject>("verified")
+            .optional()
+            .description(
+                "the verified object's points of the `cloud` with its stamp, as PointCloud2 (label = object id)");
         m.output<msg::PointCloud>("camera").description("the ROS 2 camera's cloud (camera_*_ros_topic)");
-        m.property("ros_domain", d.ros_domain).range(-1, 232).description("ROS_DOMAIN_ID of the ROS 2 side (-1: the host's domain)");
+        m.property("ros_domain", d.ros_domain)
+            .range(-1, 232)
+            .description("ROS_DOMAIN_ID of the ROS 2 side (-1: the host's domain)");
         const char* mirrored = "ROS 2 topic of the mirrored `{}` input (\"\": the smx topic it is wired to)";
         m.property("cloud_ros_topic", d.cloud_ros_topic).description(fmt::format(mirrored, "cloud"));
         m.property("labels_ros_topic", d.labels_ros_topic).description(fmt::format(mirrored, "labels"));
@@ -119,8 +136,12 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         m.property("camera_reliable", d.camera_reliable)
             .description("camera readers reliable (ROS 2's default profile; large clouds repaired), or best effort "
                          "(false: to match a driver publishing with the sensor-data profile)");
-        m.property("depth_scale", d.depth_scale).unit("m").range(1e-6, 1).description("metres per unit of a 16UC1 depth image");
-        m.property("frame_id", d.frame_id).description("header.frame_id of the camera clouds (\"\": the ROS message's)");
+        m.property("depth_scale", d.depth_scale)
+            .unit("m")
+            .range(1e-6, 1)
+            .description("metres per unit of a 16UC1 depth image");
+        m.property("frame_id", d.frame_id)
+            .description("header.frame_id of the camera clouds (\"\": the ROS message's)");
         m.property("pairing_timeout_s", d.pairing_timeout_s)
             .unit("s")
             .range(0.01, 60)
@@ -157,45 +178,59 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
 
         mirrorCloud("cloud", "cloud_ros_topic", false);
         mirrorCloud("labels", "labels_ros_topic", true);
-        mirror<msg::Image, ros_sensor::Image_PubSubType>("image", "image_ros_topic", [this](const msg::Image& m) {
-            ros_sensor::Image_ out;
-            setHeader(out.header(), m.header());
-            out.height(m.height());
-            out.width(m.width());
-            out.encoding(m.encoding());
-            out.is_bigendian(0);
-            out.step(m.step());
-            out.data(m.data());
-            write(imageWriter_, &out);
-        }, imageWriter_);
-        mirror<msg::HandPose, ros_geometry::PoseStamped_PubSubType>("pose", "pose_ros_topic", [this](const msg::HandPose& m) {
-            ros_geometry::PoseStamped_ out;
-            setHeader(out.header(), m.header());
-            out.pose().position().x(m.palm().position().x());
-            out.pose().position().y(m.palm().position().y());
-            out.pose().position().z(m.palm().position().z());
-            out.pose().orientation().x(m.palm().orientation().x());
-            out.pose().orientation().y(m.palm().orientation().y());
-            out.pose().orientation().z(m.palm().orientation().z());
-            out.pose().orientation().w(m.palm().orientation().w());
-            write(poseWriter_, &out);
-        }, poseWriter_);
+        mirror<msg::Image, ros_sensor::Image_PubSubType>(
+            "image", "image_ros_topic",
+            [this](const msg::Image& m) {
+                ros_sensor::Image_ out;
+                setHeader(out.header(), m.header());
+                out.height(m.height());
+                out.width(m.width());
+                out.encoding(m.encoding());
+                out.is_bigendian(0);
+                out.step(m.step());
+                out.data(m.data());
+                write(imageWriter_, &out);
+            },
+            imageWriter_);
+        mirror<msg::HandPose, ros_geometry::PoseStamped_PubSubType>(
+            "pose", "pose_ros_topic",
+            [this](const msg::HandPose& m) {
+                ros_geometry::PoseStamped_ out;
+                setHeader(out.header(), m.header());
+                out.pose().position().x(m.palm().position().x());
+                out.pose().position().y(m.palm().position().y());
+                out.pose().position().z(m.palm().position().z());
+                out.pose().orientation().x(m.palm().orientation().x());
+                out.pose().orientation().y(m.palm().orientation().y());
+                out.pose().orientation().z(m.palm().orientation().z());
+                out.pose().orientation().w(m.palm().orientation().w());
+                write(poseWriter_, &out);
+            },
+            poseWriter_);
         mirror<msg::ObjectHypotheses, ros_sensor::PointCloud2_PubSubType>(
-            "hypotheses", "hypotheses_ros_topic", [this](const msg::ObjectHypotheses& m) {
+            "hypotheses", "hypotheses_ros_topic",
+            [this](const msg::ObjectHypotheses& m) {
                 pendingHypotheses_.push_back({m, now()});
                 flushPending();
-            }, hypothesesWriter_);
+            },
+            hypothesesWriter_);
         mirror<msg::VerifiedObject, ros_sensor::PointCloud2_PubSubType>(
-            "verified", "verified_ros_topic", [this](const msg::VerifiedObject& m) {
+            "verified", "verified_ros_topic",
+            [this](const msg::VerifiedObject& m) {
                 pendingVerified_.push_back({m, now()});
                 flushPending();
-            }, verifiedWriter_);
+            },
+            verifiedWriter_);
         if ((hypothesesWriter_ || verifiedWriter_) && !cloudWriter_)
             throw std::invalid_argument("the hypotheses and verified inputs take their points from the `cloud` "
                                         "input: wire it too (to the cloud they were computed from)");
         if (hypothesesWriter_ || verifiedWriter_) every(0.1, [this] { flushPending(); });
 
-        if (!p_.camera_points_ros_topic.empty() || images) setMetric("camera_in", "0");
+        if (!p_.camera_points_ros_topic.empty() || images) {
+            setMetric("camera_in", "0");
+            setMetric("camera_invalid", "0");
+            setMetric("camera_invalid_kinds", "");
+        }
         if (!p_.camera_points_ros_topic.empty()) {
             pointsReader_ = rosReader<ros_sensor::PointCloud2_PubSubType>(p_.camera_points_ros_topic);
             log().info("camera in: ROS 2 PointCloud2 {} -> {}", p_.camera_points_ros_topic, camera_->topic());
@@ -210,8 +245,8 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         // ROS 2 subscribers of the mirrored topics, for monitors and scripts (metrics.ros2_subscribers).
         every(0.2, [this] {
             int readers = 0;
-            for (fdds::DataWriter* w : {cloudWriter_, labelsWriter_, imageWriter_, poseWriter_, hypothesesWriter_,
-                                        verifiedWriter_}) {
+            for (fdds::DataWriter* w :
+                 {cloudWriter_, labelsWriter_, imageWriter_, poseWriter_, hypothesesWriter_, verifiedWriter_}) {
                 fdds::PublicationMatchedStatus st;
                 if (w && w->get_publication_matched_status(st) == ReturnCode_t::RETCODE_OK) readers += st.current_count;
             }
@@ -227,9 +262,12 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
     void on_data_available(fdds::DataReader* reader) override
     {
         try {
-            if (reader == pointsReader_) takeCloud2(reader);
-            else if (reader == infoReader_) takeInfo(reader);
-            else takeImage(reader, reader == depthReader_);
+            if (reader == pointsReader_)
+                takeCloud2(reader);
+            else if (reader == infoReader_)
+                takeInfo(reader);
+            else
+                takeImage(reader, reader == depthReader_);
         } catch (const std::exception& e) {
             warnOnce(std::string("camera in: ") + e.what());
         }
@@ -237,8 +275,7 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
 
   private:
     // A message that waits for the cloud it names, since when (s, steady clock).
-    template <class Message>
-    struct Pending
+    template <class Message> struct Pending
     {
         Message message;
         double since;
@@ -256,19 +293,17 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         return set.empty() ? smxTopic : set;
     }
 
-    template <class PubSub>
-    fdds::DataWriter* rosWriter(const std::string& rosTopic)
+    template <class PubSub> fdds::DataWriter* rosWriter(const std::string& rosTopic)
     {
-        static const msg::MessageType type = msg::foreignType<PubSub>();
+        static const msg::MessageType type = guardedRosType<PubSub>();
         fdds::DataWriter* w = ros_->createWriter(ddsTopic(rosTopic), type, "smx_ros2_writer");
         mirrored_.push_back(rosTopic);
         return w;
     }
 
-    template <class PubSub>
-    fdds::DataReader* rosReader(const std::string& rosTopic)
+    template <class PubSub> fdds::DataReader* rosReader(const std::string& rosTopic)
     {
-        static const msg::MessageType type = msg::foreignType<PubSub>();
+        static const msg::MessageType type = guardedRosType<PubSub>();
         return ros_->createReader(ddsTopic(rosTopic), type,
                                   p_.camera_reliable ? "smx_ros2_reader" : "smx_ros2_reader_best_effort", this);
     }
@@ -355,8 +390,9 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
             labels.push_back(label);
         }
         ros_sensor::PointCloud2_ out;
-        static const uint32_t noLabel = 0;  // an empty set keeps the labeled layout (data() may be null)
-        fillCloud2(out, h, uint32_t(labels.size()), 1, xyz.data(), rgb.data(), labels.empty() ? &noLabel : labels.data());
+        static const uint32_t noLabel = 0; // an empty set keeps the labeled layout (data() may be null)
+        fillCloud2(out, h, uint32_t(labels.size()), 1, xyz.data(), rgb.data(),
+                   labels.empty() ? &noLabel : labels.data());
         write(w, &out);
     }
 
@@ -371,7 +407,8 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
             if (c) {
                 std::vector<std::pair<uint32_t, uint32_t>> points;
                 for (const msg::ObjectHypothesis& h : m.hypotheses())
-                    for (uint32_t i : h.point_indices()) points.emplace_back(i, h.id());
+                    for (uint32_t i : h.point_indices())
+                        points.emplace_back(i, h.id());
                 publishSubset(hypothesesWriter_, *c, c->stamp, points);
             } else if (t - it->since < p_.pairing_timeout_s) {
                 ++it;
@@ -387,21 +424,22 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
             const KeptCloud* c = find([&](const KeptCloud& k) { return k.stamp == m.header().stamp_ns(); });
             if (c) {
                 std::vector<std::pair<uint32_t, uint32_t>> points;
-                for (uint32_t i : m.point_indices()) points.emplace_back(i, m.object_id());
+                for (uint32_t i : m.point_indices())
+                    points.emplace_back(i, m.object_id());
                 publishSubset(verifiedWriter_, *c, c->stamp, points);
             } else if (t - it->since < p_.pairing_timeout_s) {
                 ++it;
                 continue;
             } else {
-                log().warn("verified object {}: no cloud of its stamp {} on the `cloud` input within {} s; not mirrored",
-                           m.object_id(), m.header().stamp_ns(), p_.pairing_timeout_s);
+                log().warn(
+                    "verified object {}: no cloud of its stamp {} on the `cloud` input within {} s; not mirrored",
+                    m.object_id(), m.header().stamp_ns(), p_.pairing_timeout_s);
             }
             it = pendingVerified_.erase(it);
         }
     }
 
-    template <class P>
-    const KeptCloud* find(P&& pred) const
+    template <class P> const KeptCloud* find(P&& pred) const
     {
         for (auto it = kept_.rbegin(); it != kept_.rend(); ++it)
             if (pred(*it)) return &*it;
@@ -418,31 +456,30 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         setMetric("camera_in", std::to_string(++cameraIn_));
     }
 
+    // A sample of another vendor that cannot be read: counted by kind (metrics camera_invalid and
+    // camera_invalid_kinds), the first of each kind logged with what is wrong, nothing published.
+    void refuse(const std::string& topic, const char* type, const Problem& p)
+    {
+        if (refusals_.count(p.kind))
+            log().warn("{}: {} refused ({}): {} (counted in metrics camera_invalid; logged once per kind)", topic, type,
+                       p.kind, p.detail);
+        setMetric("camera_invalid", std::to_string(refusals_.total()));
+        setMetric("camera_invalid_kinds", refusals_.kinds());
+    }
+
     void takeCloud2(fdds::DataReader* r)
     {
         fdds::SampleInfo info;
         while (r->take_next_sample(&cloud2In_, &info) == ReturnCode_t::RETCODE_OK) {
             if (!info.valid_data) continue;
             const ros_sensor::PointCloud2_& m = cloud2In_;
-            Cloud2View v;
-            v.width = m.width();
-            v.height = m.height();
-            for (const auto& f : m.fields()) v.fields.push_back({f.name(), f.offset(), FieldType(f.datatype()), f.count()});
-            v.bigEndian = m.is_bigendian();
-            v.pointStep = m.point_step();
-            v.rowStep = m.row_step();
-            v.data = m.data().data();
-            v.size = m.data().size();
-            const size_t n = size_t{v.width} * v.height;
-            cameraMsg_.width(v.width);
-            cameraMsg_.height(v.height);
-            cameraMsg_.xyz().resize(3 * n);
-            cameraMsg_.rgb().resize(3 * n);
-            const std::string error = unpackCloud(v, cameraMsg_.xyz().data(), cameraMsg_.rgb().data());
-            if (!error.empty()) {
-                warnOnce(fmt::format("{}: PointCloud2 not read: {}", p_.camera_points_ros_topic, error));
+            const Problem p = readCloud2(m, cameraMsg_.xyz(), cameraMsg_.rgb());
+            if (!p.ok()) {
+                refuse(p_.camera_points_ros_topic, "PointCloud2", p);
                 continue;
             }
+            cameraMsg_.width(m.width());
+            cameraMsg_.height(m.height());
             publishCamera({m.header().stamp().sec(), m.header().stamp().nanosec()}, m.header().frame_id());
         }
     }
@@ -453,21 +490,31 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         ros_sensor::CameraInfo_ m;
         while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
             if (!info.valid_data) continue;
+            const Intrinsics k = intrinsicsOf(m);
+            if (const Problem p = checkIntrinsics(k); !p.ok()) {
+                refuse(p_.camera_info_ros_topic, "CameraInfo", p); // the last good intrinsics stay
+                continue;
+            }
             std::lock_guard<std::mutex> lock(imagesMutex_);
-            intrinsics_ = Intrinsics{m.k()[0], m.k()[4], m.k()[2], m.k()[5]};
+            intrinsics_ = k;
         }
         std::lock_guard<std::mutex> lock(imagesMutex_);
         pairImages();
     }
 
     // Depth and colour are paired by their stamp (never by arrival): each waits in a short queue for
-    // its partner; intrinsics come from the CameraInfo (the same for every frame).
+    // its partner; intrinsics come from the CameraInfo (the same for every frame). An image that
+    // cannot be read is refused on arrival, not queued.
     void takeImage(fdds::DataReader* r, bool depth)
     {
         fdds::SampleInfo info;
         ros_sensor::Image_ m;
         while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
             if (!info.valid_data) continue;
+            if (const Problem p = checkImage(viewOf(m), depth); !p.ok()) {
+                refuse(depth ? p_.camera_depth_ros_topic : p_.camera_color_ros_topic, "Image", p);
+                continue;
+            }
             std::lock_guard<std::mutex> lock(imagesMutex_);
             auto& q = depth ? depthQueue_ : colorQueue_;
             q.push_back(m);
@@ -484,19 +531,14 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
                 if (d->header().stamp().sec() != c->header().stamp().sec() ||
                     d->header().stamp().nanosec() != c->header().stamp().nanosec())
                     continue;
-                const ImageView dv{d->width(), d->height(), d->step(), d->encoding(), d->is_bigendian() != 0,
-                                   d->data().data(), d->data().size()};
-                const ImageView cv{c->width(), c->height(), c->step(), c->encoding(), c->is_bigendian() != 0,
-                                   c->data().data(), c->data().size()};
-                const size_t n = size_t{d->width()} * d->height();
-                cameraMsg_.width(d->width());
-                cameraMsg_.height(d->height());
-                cameraMsg_.xyz().resize(3 * n);
-                cameraMsg_.rgb().resize(3 * n);
-                const std::string error = cloudFromImages(dv, cv, *intrinsics_, p_.depth_scale, cameraMsg_.xyz().data(),
-                                                          cameraMsg_.rgb().data());
-                if (error.empty()) publishCamera({d->header().stamp().sec(), d->header().stamp().nanosec()}, d->header().frame_id());
-                else warnOnce(fmt::format("{} + {}: images not read: {}", p_.camera_depth_ros_topic, p_.camera_color_ros_topic, error));
+                const Problem p = readImages(*d, *c, *intrinsics_, p_.depth_scale, cameraMsg_.xyz(), cameraMsg_.rgb());
+                if (p.ok()) {
+                    cameraMsg_.width(d->width());
+                    cameraMsg_.height(d->height());
+                    publishCamera({d->header().stamp().sec(), d->header().stamp().nanosec()}, d->header().frame_id());
+                } else {
+                    refuse(p_.camera_depth_ros_topic + " + " + p_.camera_color_ros_topic, "image pair", p);
+                }
                 // This pair and everything older in both queues are done.
                 depthQueue_.erase(depthQueue_.begin(), std::next(d));
                 colorQueue_.erase(colorQueue_.begin(), std::next(c));
@@ -521,10 +563,9 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
     std::unique_ptr<dds::Participant> ros_;
     std::optional<Output<msg::PointCloud>> camera_;
     std::vector<std::string> mirrored_;
-    fdds::DataWriter *cloudWriter_ = nullptr, *labelsWriter_ = nullptr, *imageWriter_ = nullptr,
-                     *poseWriter_ = nullptr, *hypothesesWriter_ = nullptr, *verifiedWriter_ = nullptr;
-    fdds::DataReader *pointsReader_ = nullptr, *depthReader_ = nullptr, *colorReader_ = nullptr,
-                     *infoReader_ = nullptr;
+    fdds::DataWriter *cloudWriter_ = nullptr, *labelsWriter_ = nullptr, *imageWriter_ = nullptr, *poseWriter_ = nullptr,
+                     *hypothesesWriter_ = nullptr, *verifiedWriter_ = nullptr;
+    fdds::DataReader *pointsReader_ = nullptr, *depthReader_ = nullptr, *colorReader_ = nullptr, *infoReader_ = nullptr;
     ros_sensor::PointCloud2_ cloudOut_, labelsOut_, cloud2In_;
     msg::PointCloud cameraMsg_;
     std::deque<KeptCloud> kept_;
@@ -534,10 +575,11 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
     std::deque<ros_sensor::Image_> depthQueue_, colorQueue_;
     std::optional<Intrinsics> intrinsics_;
     uint64_t cameraIn_ = 0, cloudsOut_ = 0, labelsOutCount_ = 0;
+    Refusals refusals_;
     std::mutex warnedMutex_;
     std::set<std::string> warned_;
 };
 
-}  // namespace smx::ros2_bridge
+} // namespace smx::ros2_bridge
 
 SMX_REGISTER_COMPONENT(smx::ros2_bridge::Ros2Bridge, "Ros2Bridge")

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -13,13 +14,17 @@ size_t sizeOf(FieldType t)
 {
     switch (t) {
     case FieldType::Int8:
-    case FieldType::UInt8: return 1;
+    case FieldType::UInt8:
+        return 1;
     case FieldType::Int16:
-    case FieldType::UInt16: return 2;
+    case FieldType::UInt16:
+        return 2;
     case FieldType::Int32:
     case FieldType::UInt32:
-    case FieldType::Float32: return 4;
-    case FieldType::Float64: return 8;
+    case FieldType::Float32:
+        return 4;
+    case FieldType::Float64:
+        return 8;
     }
     return 0;
 }
@@ -43,7 +48,7 @@ float readCoordinate(const uint8_t* p, FieldType t)
     return float(d);
 }
 
-}  // namespace
+} // namespace
 
 std::vector<Field> smxLayout(bool labels)
 {
@@ -55,7 +60,10 @@ std::vector<Field> smxLayout(bool labels)
     return f;
 }
 
-uint32_t pointStep(bool labels) { return labels ? 20 : 16; }
+uint32_t pointStep(bool labels)
+{
+    return labels ? 20 : 16;
+}
 
 bool packPoints(size_t points, const float* xyz, const uint8_t* rgb, const uint32_t* labels, uint8_t* data)
 {
@@ -73,38 +81,79 @@ bool packPoints(size_t points, const float* xyz, const uint8_t* rgb, const uint3
     return dense;
 }
 
-std::string unpackCloud(const Cloud2View& in, float* xyz, uint8_t* rgb)
+Problem checkCloud2(const Cloud2View& in)
 {
-    if (in.bigEndian) return "is_bigendian: big-endian point data is not read";
+    if (in.bigEndian) return {"is_bigendian", "is_bigendian: big-endian point data is not read"};
+    if (in.fields.size() > kMaxFields)
+        return {"too many fields", fmt::format("fields: {} fields, at most {} are read", in.fields.size(), kMaxFields)};
+    for (const Field& g : in.fields)
+        if (sizeOf(g.type) == 0)
+            return {"field datatype", fmt::format("fields: '{}' is of datatype {}, not a PointField datatype (1..8)",
+                                                  g.name, int(g.type))};
     const Field* f[3] = {find(in.fields, "x"), find(in.fields, "y"), find(in.fields, "z")};
     for (int i = 0; i < 3; ++i) {
         const char* name = i == 0 ? "x" : i == 1 ? "y" : "z";
-        if (!f[i]) return fmt::format("fields: no field '{}'", name);
+        if (!f[i]) return {"xyz fields", fmt::format("fields: no field '{}'", name)};
         if (f[i]->type != FieldType::Float32 && f[i]->type != FieldType::Float64)
-            return fmt::format("fields: '{}' is of datatype {}, expected FLOAT32 (7) or FLOAT64 (8)", name,
-                               int(f[i]->type));
+            return {"xyz fields", fmt::format("fields: '{}' is of datatype {}, expected FLOAT32 (7) or FLOAT64 (8)",
+                                              name, int(f[i]->type))};
     }
     const Field* colour = find(in.fields, "rgb");
     if (!colour) colour = find(in.fields, "rgba");
     if (colour && colour->type != FieldType::Float32 && colour->type != FieldType::UInt32 &&
         colour->type != FieldType::Int32)
-        return fmt::format("fields: '{}' is of datatype {}, expected FLOAT32 (7) or UINT32 (6) packed 0x00RRGGBB",
-                           colour->name, int(colour->type));
-    for (const Field* g : {f[0], f[1], f[2], colour}) {
-        if (g && g->offset + sizeOf(g->type) > in.pointStep)
-            return fmt::format("fields: '{}' at offset {} ends past point_step {}", g->name, g->offset, in.pointStep);
+        return {"colour field",
+                fmt::format("fields: '{}' is of datatype {}, expected FLOAT32 (7) or UINT32 (6) packed 0x00RRGGBB",
+                            colour->name, int(colour->type))};
+    // Every field's bytes: [offset, offset + size x count) (count 0 taken as 1), inside point_step,
+    // none shared with another field.
+    std::vector<std::pair<uint64_t, uint64_t>> spans;
+    for (const Field& g : in.fields) {
+        const uint64_t end = uint64_t{g.offset} + sizeOf(g.type) * std::max<uint64_t>(g.count, 1);
+        if (end > in.pointStep)
+            return {"field past point_step",
+                    g.count > 1 ? fmt::format("fields: '{}' at offset {} ({} x {} bytes) ends past point_step {}",
+                                              g.name, g.offset, g.count, sizeOf(g.type), in.pointStep)
+                                : fmt::format("fields: '{}' at offset {} ends past point_step {}", g.name, g.offset,
+                                              in.pointStep)};
+        spans.emplace_back(g.offset, end);
     }
-    if (in.rowStep < size_t{in.width} * in.pointStep)
-        return fmt::format("row_step {} is less than width {} x point_step {}", in.rowStep, in.width, in.pointStep);
-    if (in.size < size_t{in.rowStep} * in.height)
-        return fmt::format("data holds {} bytes, expected row_step {} x height {} = {}", in.size, in.rowStep, in.height,
-                           size_t{in.rowStep} * in.height);
+    std::vector<size_t> order(spans.size());
+    for (size_t i = 0; i < order.size(); ++i)
+        order[i] = i;
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return spans[a] < spans[b]; });
+    for (size_t i = 1; i < order.size(); ++i) {
+        const size_t a = order[i - 1], b = order[i];
+        if (spans[b].first < spans[a].second)
+            return {"fields overlap", fmt::format("fields: '{}' (bytes {}..{}) and '{}' (bytes {}..{}) overlap",
+                                                  in.fields[a].name, spans[a].first, spans[a].second - 1,
+                                                  in.fields[b].name, spans[b].first, spans[b].second - 1)};
+    }
+    if (uint64_t{in.width} * in.height > kMaxPoints)
+        return {"points",
+                fmt::format("width {} x height {} points, at most {} are read", in.width, in.height, kMaxPoints)};
+    if (in.rowStep < uint64_t{in.width} * in.pointStep)
+        return {"row_step",
+                fmt::format("row_step {} is less than width {} x point_step {}", in.rowStep, in.width, in.pointStep)};
+    if (in.size != uint64_t{in.rowStep} * in.height || (in.size > 0 && !in.data))
+        return {"data size", fmt::format("data holds {} bytes, expected row_step {} x height {} = {}", in.size,
+                                         in.rowStep, in.height, uint64_t{in.rowStep} * in.height)};
+    return {};
+}
+
+std::string unpackCloud(const Cloud2View& in, float* xyz, uint8_t* rgb)
+{
+    if (const Problem p = checkCloud2(in); !p.ok()) return p.detail;
+    const Field* f[3] = {find(in.fields, "x"), find(in.fields, "y"), find(in.fields, "z")};
+    const Field* colour = find(in.fields, "rgb");
+    if (!colour) colour = find(in.fields, "rgba");
     for (uint32_t r = 0; r < in.height; ++r) {
         const uint8_t* row = in.data + size_t{r} * in.rowStep;
         for (uint32_t c = 0; c < in.width; ++c) {
             const uint8_t* p = row + size_t{c} * in.pointStep;
             const size_t i = size_t{r} * in.width + c;
-            for (int k = 0; k < 3; ++k) xyz[3 * i + k] = readCoordinate(p + f[k]->offset, f[k]->type);
+            for (int k = 0; k < 3; ++k)
+                xyz[3 * i + k] = readCoordinate(p + f[k]->offset, f[k]->type);
             uint32_t packed = 0;
             if (colour) std::memcpy(&packed, p + colour->offset, 4);
             rgb[3 * i] = uint8_t(packed >> 16);
@@ -115,32 +164,87 @@ std::string unpackCloud(const Cloud2View& in, float* xyz, uint8_t* rgb)
     return "";
 }
 
+namespace {
+
+// Bytes per pixel and the channel order of a colour encoding; 0 when not read.
+struct ColourLayout
+{
+    int channels = 0;
+    int r = 0, g = 1, b = 2;
+};
+
+ColourLayout colourLayout(const std::string& encoding)
+{
+    if (encoding == "rgb8") return {3, 0, 1, 2};
+    if (encoding == "bgr8") return {3, 2, 1, 0};
+    if (encoding == "rgba8") return {4, 0, 1, 2};
+    if (encoding == "bgra8") return {4, 2, 1, 0};
+    if (encoding == "mono8") return {1, 0, 0, 0};
+    return {};
+}
+
+bool millimetres(const std::string& encoding)
+{
+    return encoding == "16UC1" || encoding == "mono16";
+}
+
+} // namespace
+
+Problem checkImage(const ImageView& image, bool depth)
+{
+    const char* which = depth ? "depth" : "colour";
+    size_t bytes = 0;
+    if (depth) {
+        if (!millimetres(image.encoding) && image.encoding != "32FC1")
+            return {"encoding", fmt::format("depth encoding '{}': expected 16UC1, mono16 or 32FC1", image.encoding)};
+        if (image.bigEndian) return {"is_bigendian", "depth image: big-endian data is not read"};
+        bytes = millimetres(image.encoding) ? 2 : 4;
+    } else {
+        bytes = size_t(colourLayout(image.encoding).channels);
+        if (bytes == 0)
+            return {"encoding",
+                    fmt::format("colour encoding '{}': expected rgb8, bgr8, rgba8, bgra8 or mono8", image.encoding)};
+    }
+    if (image.width > kMaxImageSide || image.height > kMaxImageSide)
+        return {"image size", fmt::format("{} image: {}x{}, at most {} px a side are read", which, image.width,
+                                          image.height, kMaxImageSide)};
+    if (image.step < uint64_t{image.width} * bytes)
+        return {"step", fmt::format("{} image: step {} is less than width {} x {} bytes ({})", which, image.step,
+                                    image.width, bytes, image.encoding)};
+    if (image.size != uint64_t{image.step} * image.height || (image.size > 0 && !image.data))
+        return {"data size", fmt::format("{} image: step {} x height {} = {} bytes, data holds {}", which, image.step,
+                                         image.height, uint64_t{image.step} * image.height, image.size)};
+    return {};
+}
+
+Problem checkIntrinsics(const Intrinsics& k)
+{
+    if (!(k.fx > 0) || !(k.fy > 0) || !std::isfinite(k.fx) || !std::isfinite(k.fy) || !std::isfinite(k.cx) ||
+        !std::isfinite(k.cy))
+        return {"k", fmt::format("intrinsics fx {} fy {} cx {} cy {}: expected positive focal lengths and a finite "
+                                 "centre (CameraInfo k: fx 0 cx / 0 fy cy / 0 0 1)",
+                                 k.fx, k.fy, k.cx, k.cy)};
+    return {};
+}
+
+Problem checkImages(const ImageView& depth, const ImageView& color, const Intrinsics& k)
+{
+    if (depth.width != color.width || depth.height != color.height)
+        return {"image sizes differ",
+                fmt::format("depth image {}x{} and colour image {}x{} differ in size (register depth to colour)",
+                            depth.width, depth.height, color.width, color.height)};
+    if (Problem p = checkImage(depth, true); !p.ok()) return p;
+    if (Problem p = checkImage(color, false); !p.ok()) return p;
+    return checkIntrinsics(k);
+}
+
 std::string cloudFromImages(const ImageView& depth, const ImageView& color, const Intrinsics& k, double depthScale,
                             float* xyz, uint8_t* rgb)
 {
-    if (depth.width != color.width || depth.height != color.height)
-        return fmt::format("depth image {}x{} and colour image {}x{} differ in size (register depth to colour)",
-                           depth.width, depth.height, color.width, color.height);
-    if (!(k.fx > 0) || !(k.fy > 0)) return fmt::format("intrinsics fx {} fy {}: expected positive focal lengths", k.fx, k.fy);
-    const bool mm = depth.encoding == "16UC1" || depth.encoding == "mono16";
-    if (!mm && depth.encoding != "32FC1")
-        return fmt::format("depth encoding '{}': expected 16UC1, mono16 or 32FC1", depth.encoding);
-    if (depth.bigEndian) return "depth image: big-endian data is not read";
-    int channels = 0;
-    int r = 0, g = 1, b = 2;
-    if (color.encoding == "rgb8") channels = 3;
-    else if (color.encoding == "bgr8") channels = 3, r = 2, b = 0;
-    else if (color.encoding == "rgba8") channels = 4;
-    else if (color.encoding == "bgra8") channels = 4, r = 2, b = 0;
-    else if (color.encoding == "mono8") channels = 1, r = g = b = 0;
-    else return fmt::format("colour encoding '{}': expected rgb8, bgr8, rgba8, bgra8 or mono8", color.encoding);
-    const size_t depthBytes = mm ? 2 : 4;
-    if (depth.step < depth.width * depthBytes || depth.size < size_t{depth.step} * depth.height)
-        return fmt::format("depth image: step {} and {} bytes do not hold {}x{} {}", depth.step, depth.size, depth.width,
-                           depth.height, depth.encoding);
-    if (color.step < color.width * size_t(channels) || color.size < size_t{color.step} * color.height)
-        return fmt::format("colour image: step {} and {} bytes do not hold {}x{} {}", color.step, color.size,
-                           color.width, color.height, color.encoding);
+    if (const Problem p = checkImages(depth, color, k); !p.ok()) return p.detail;
+    const bool mm = millimetres(depth.encoding);
+    const ColourLayout layout = colourLayout(color.encoding);
+    const int channels = layout.channels, r = layout.r, g = layout.g, b = layout.b;
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (uint32_t v = 0; v < depth.height; ++v) {
         const uint8_t* drow = depth.data + size_t{v} * depth.step;
@@ -174,4 +278,4 @@ std::string cloudFromImages(const ImageView& depth, const ImageView& color, cons
     return "";
 }
 
-}  // namespace smx::ros2_bridge
+} // namespace smx::ros2_bridge
