@@ -9,6 +9,7 @@
 #include <smx/multiview/instance_pose.h>
 #include <smx/multiview/model.h>
 #include <smx/multiview/recognizer.h>
+#include <smx/pairing.h>
 
 #include "camera_view.h"
 
@@ -35,7 +36,8 @@ class ObjectRecognizerComponent : public Component
         m.input<msg::CameraView>("view1").optional().description("the second camera's view (with views >= 2)");
         m.input<msg::CameraView>("view2").optional().description("the third camera's view (with views = 3)");
         m.input<msg::ObjectPose>("truth").optional().description(
-            "the shot's true object and pose (a simulator's), stamped as its views: each result then says whether it is right");
+            "the shot's true object and pose (a simulator's), stamped as its views: each result then says whether it "
+            "is right (a shot waits for the truth of its stamp while the input has a writer)");
         m.output<msg::ObjectRecognition>("recognition").description("one per shot: the object, its confidence, the views' states, the pose");
         m.property("model_file", SMX_MULTIVIEW_MODEL)
             .description("the trained model: objects, forest, training instances (smx eval multiview --write-model; "
@@ -45,10 +47,15 @@ class ObjectRecognizerComponent : public Component
             .range(0, 1)
             .description("below this vote ratio the object is unknown (section III-H: 0.25)")
             .dynamic();
-        m.property("view_timeout", 1.0)
+        m.property("view_timeout", 3.0)
             .unit("s")
             .range(0.01, 60)
             .description("a shot is recognized without the views that have not come this long after its first");
+        m.property("truth_wait_s", 3.0)
+            .unit("s")
+            .range(0.01, 600)
+            .description("with truth wired, a shot waits this long for the truth of its stamp (then it goes "
+                         "without, logged)");
         m.property("require_calibration", true).description("a view whose colours are not calibrated is reported 'no checker'");
         m.property("pose", true).description("estimate the pose after recognition (section V)");
         m.property("workspace_radius", 0.2).unit("m").range(0.01, 5).description("the object is the cluster nearest the workspace centre, within this");
@@ -77,11 +84,17 @@ class ObjectRecognizerComponent : public Component
             topics_[size_t(k)] = port.topic();
             port.onMessage([this, k](const msg::CameraView& v) { arrived(size_t(k), v); });
         }
+        Truths::Options o;
+        o.timeout_s = property<double>("truth_wait_s");
+        truths_ = Truths(o);
         input<msg::ObjectPose>("truth").onMessage([this](const msg::ObjectPose& t) {
-            truths_[t.header().stamp_ns()] = t;
-            while (truths_.size() > 64) truths_.erase(truths_.begin());
+            truths_.addB(t.header().stamp_ns(), t);
+            recognizeReady();
         });
-        every(0.05, [this] { expire(); });
+        every(0.05, [this] {
+            expire();
+            recognizeReady();
+        });
     }
 
   private:
@@ -116,15 +129,30 @@ class ObjectRecognizerComponent : public Component
             finish(pending_.begin());
     }
 
+    // A shot whose views are in (or late) waits for the truth of its stamp, when truth has a writer.
     void finish(std::map<int64_t, Shot>::iterator it)
     {
-        Shot s = std::move(it->second);
-        const int64_t stamp = it->first;
+        truths_.addA(it->first, std::move(it->second), now());
         pending_.erase(it);
-        recognize(s, stamp);
+        recognizeReady();
     }
 
-    void recognize(const Shot& s, int64_t stamp)
+    static double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
+
+    // Shots with the truth of their stamp, in stamp order; never the truth that happened to be there.
+    void recognizeReady()
+    {
+        const bool wait = input<msg::ObjectPose>("truth").publishers() > 0;
+        for (Truths::Result& r : truths_.poll(now(), wait)) {
+            if (wait && !r.b && !truthLogged_)
+                log().warn("shot #{} (stamp {}): no truth of its stamp on {} ({}); recognized without (said once)",
+                           r.a.shot, r.key, input<msg::ObjectPose>("truth").topic(), Truths::explain(r));
+            truthLogged_ = truthLogged_ || (wait && !r.b);
+            recognize(r.a, r.key, r.b ? &*r.b : nullptr);
+        }
+    }
+
+    void recognize(const Shot& s, int64_t stamp, const msg::ObjectPose* truth)
     {
         const auto t0 = std::chrono::steady_clock::now();
         msg::ObjectRecognition r;
@@ -197,10 +225,9 @@ class ObjectRecognizerComponent : public Component
                 r.message("pose: " + ip.error);
             }
         }
-        const auto truth = truths_.find(stamp);
         std::string verdict;
-        if (truth != truths_.end()) {
-            const msg::ObjectPose& t = truth->second;
+        if (truth) {
+            const msg::ObjectPose& t = *truth;
             r.truth_id(int32_t(t.object_id()));
             r.correct(r.object_id() == r.truth_id());
             verdict = r.correct() ? " - right" : fmt::format(" - WRONG: it was '{}' ({})", size_t(t.object_id()) < model_.objects.size() ? model_.objects[t.object_id()] : "?", t.object_id());
@@ -244,7 +271,9 @@ class ObjectRecognizerComponent : public Component
     std::array<std::string, 3> topics_;
     std::map<int64_t, Shot> pending_;
     std::map<std::string, uint64_t> counts_;
-    std::map<int64_t, msg::ObjectPose> truths_;
+    using Truths = Pairing<Shot, msg::ObjectPose>;
+    Truths truths_; // shots waiting for the truth of their stamp, and the truths
+    bool truthLogged_ = false;
     uint64_t right_ = 0;
     int views_ = 3;
     double timeout_ = 1;

@@ -1,0 +1,89 @@
+// The ObjectRecognizer plugin in an in-process host pairs each shot with the truth of its stamp,
+// whichever comes first and however late (issue 26): in order, truth first, and truth a second late,
+// every result names its own shot's true object. Views without points give "no object" (no model work).
+#include "../common/plugin_run.h"
+
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+int64_t stampOf(int k)
+{
+    return 1000000000 + int64_t(k) * 500000000;
+}
+
+smx::msg::CameraView view(int k)
+{
+    smx::msg::CameraView v;
+    v.header().stamp_ns(stampOf(k));
+    v.header().frame_id("camera0");
+    v.camera("camera0");
+    v.shot(uint64_t(k));
+    v.camera_pose().orientation().w(1.0);
+    v.width(4);
+    v.height(3);
+    v.xyz(std::vector<float>(36, std::nanf("")));
+    v.rgb(std::vector<uint8_t>(36, 0));
+    v.calibration("calibrated");
+    return v;
+}
+
+smx::msg::ObjectPose truth(int k)
+{
+    smx::msg::ObjectPose t;
+    t.header().stamp_ns(stampOf(k));
+    t.header().frame_id("world");
+    t.object_id(uint32_t(10 + k));
+    t.placement().orientation().w(1.0);
+    return t;
+}
+
+enum class Order { InOrder, TruthFirst, TruthLate };
+
+// Three shots of one view: "shot:truth_id" per result.
+std::vector<std::string> results(Order order)
+{
+    smx::test::PluginRun run(SMX_MULTIVIEW_PLUGIN, "recognizer_pairing",
+                             "  - name: recognizer\n"
+                             "    type: ObjectRecognizer\n"
+                             "    process: p\n"
+                             "    properties: {views: 1, truth_wait_s: 60}\n"
+                             "    inputs: {view0: /orp/view0, truth: /orp/truth}\n"
+                             "    outputs: {recognition: /orp/recognition}\n");
+    auto* views = run.writer<smx::msg::CameraView>("/orp/view0");
+    auto* truths = run.writer<smx::msg::ObjectPose>("/orp/truth");
+    auto* out = run.reader<smx::msg::ObjectRecognition>("/orp/recognition");
+    run.connect("recognizer");
+    if (order == Order::TruthFirst)
+        for (int k = 1; k <= 3; ++k)
+            smx::test::write(truths, truth(k));
+    for (int k = 1; k <= 3; ++k) {
+        smx::test::write(views, view(k));
+        if (order == Order::InOrder) smx::test::write(truths, truth(k));
+    }
+    if (order == Order::TruthLate) {
+        std::this_thread::sleep_for(std::chrono::seconds(1));
+        for (int k = 1; k <= 3; ++k)
+            smx::test::write(truths, truth(k));
+    }
+    std::vector<std::string> got;
+    for (const auto& r : smx::test::take<smx::msg::ObjectRecognition>(out, 3))
+        got.push_back(std::to_string(r.shot()) + ":" + std::to_string(r.truth_id()) + ":" + r.state());
+    CHECK(run.state("recognizer") == smx::State::Connected);
+    return got;
+}
+
+} // namespace
+
+TEST_CASE("plugin: each shot is judged against the truth of its stamp, in order, truth first or a second late")
+{
+    const std::vector<std::string> inOrder = results(Order::InOrder);
+    CHECK(inOrder == std::vector<std::string>{"1:11:no object", "2:12:no object", "3:13:no object"});
+    CHECK(results(Order::TruthFirst) == inOrder);
+    CHECK(results(Order::TruthLate) == inOrder);
+}
