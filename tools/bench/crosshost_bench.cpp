@@ -67,7 +67,7 @@ constexpr const char* kIp = "/usr/sbin/ip";
 constexpr const char* kFlowName = "smx_bench_flow";
 constexpr double kMB = 1e6;
 
-enum class Variant { Default, DefaultReliable, Tuned, Smx };
+enum class Variant { Default, DefaultReliable, Tuned, Smx, SmxCompare };
 const char* variantName(Variant v)
 {
     switch (v) {
@@ -75,6 +75,7 @@ const char* variantName(Variant v)
     case Variant::DefaultReliable: return "default-reliable";
     case Variant::Tuned: return "tuned";
     case Variant::Smx: return "smx";
+    case Variant::SmxCompare: return "smx-compare";
     }
     return "?";
 }
@@ -85,6 +86,7 @@ const char* variantLabel(Variant v)
     case Variant::DefaultReliable: return "raw, default + rel. reader";
     case Variant::Tuned: return "raw, tuned";
     case Variant::Smx: return "smx ports";
+    case Variant::SmxCompare: return "smx ports, --compare-qos";
     }
     return "?";
 }
@@ -102,7 +104,7 @@ struct Tuning
 {
     uint32_t socketBuffer = 4194304;  // UDP send and receive buffer, bytes (the kernel caps at net.core.[rw]mem_max)
     uint32_t maxMessage = 65500;      // UDP datagram (and so fragment) size
-    bool async = true;                // ASYNCHRONOUS publish mode
+    bool async = false;               // ASYNCHRONOUS publish mode (measured slower here: README)
     int32_t flowBytes = 0;            // flow controller: bytes per period (0: no limit)
     uint32_t flowPeriodMs = 10;
     double heartbeatMs = 20;          // writer heartbeat period
@@ -143,6 +145,7 @@ struct Options
     bool noHog = false;
     bool hogOnly = false;
     std::string hog;
+    std::string compareQos;  // a second QoS file for the smx ports (a row of its own)
     bool keepTemp = false;
     Tuning tuning;
     // internal roles
@@ -431,6 +434,31 @@ StreamPingResults* streamPingResults()
     return fn();
 }
 
+std::string kB(uint32_t bytes) { return bytes ? fmt::format("{} kB", bytes / 1024) : std::string("OS default"); }
+
+// What the ports get from the QoS file: transports of smx_participant, smx_writer and smx_reader.
+std::string describeSmxQos(dds::Participant& p)
+{
+    std::string transports;
+    for (const auto& d : p.get()->get_qos().transport().user_transports) {
+        if (!transports.empty()) transports += " + ";
+        if (auto* udp = dynamic_cast<frtps::UDPv4TransportDescriptor*>(d.get()))
+            transports += fmt::format("UDPv4 (socket buffers {} / {}, max message {} B)", kB(udp->sendBufferSize),
+                                      kB(udp->receiveBufferSize), udp->maxMessageSize);
+        else
+            transports += "other";
+    }
+    const auto w = p.writerQos(dds::kWriterProfile);
+    const auto r = p.readerQos(dds::kReaderProfile);
+    const auto hb = w.reliable_writer_qos().times.heartbeatPeriod;
+    return fmt::format("{} (smx_qos.xml made UDP only, data sharing off), SMX_ZERO_COPY=off; smx_writer: {}, keep last {}, heartbeat {} ms, "
+                       "{} publishing; smx_reader: {}, keep last {}",
+                       transports, w.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort",
+                       w.history().depth, hb.seconds * 1000 + hb.nanosec / 1000000,
+                       w.publish_mode().kind == fdds::ASYNCHRONOUS_PUBLISH_MODE ? "asynchronous" : "synchronous",
+                       r.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort", r.history().depth);
+}
+
 int runSmxPing(const Options& o)
 {
     PingOut res;
@@ -471,7 +499,7 @@ int runSmxPing(const Options& o)
             std::istringstream in(metricOf(it->second, "delivery_ms"));
             for (double v; in >> v;) res.oneWayMs.push_back(v);
         }
-        res.qos = "smx QoS file " + dds::qosFile() + " (smx_participant, smx_writer, smx_reader)";
+        res.qos = describeSmxQos(watcherParticipant);
         host.stop();
     } catch (const std::exception& ex) {
         res.error = ex.what();
@@ -553,10 +581,10 @@ void watchSignals()
 
 // smx's QoS file with UDP only (the namespaces share /dev/shm, so the SHM transport and data sharing
 // would carry the clouds past the link), as tests/integration/test_hosts.cpp makes it.
-std::string udpOnlyQos(const std::string& dir)
+std::string udpOnlyQos(const std::string& dir, const std::string& source, const std::string& name)
 {
-    std::ifstream in(dds::qosFile());
-    if (!in) throw std::runtime_error("cannot read the QoS file " + dds::qosFile());
+    std::ifstream in(source);
+    if (!in) throw std::runtime_error("cannot read the QoS file " + source);
     std::stringstream ss;
     ss << in.rdbuf();
     std::string x = ss.str();
@@ -567,9 +595,9 @@ std::string udpOnlyQos(const std::string& dir)
     };
     if (replaceAll("<transport_id>smx_shm</transport_id>\n          <transport_id>smx_udp</transport_id>",
                    "<transport_id>smx_udp</transport_id>") != 1)
-        throw std::runtime_error("cannot make " + dds::qosFile() + " UDP only (its smx_participant's userTransports are not smx_shm, smx_udp)");
+        throw std::runtime_error("cannot make " + source + " UDP only (its smx_participant's userTransports are not smx_shm, smx_udp)");
     replaceAll("<kind>AUTOMATIC</kind>", "<kind>OFF</kind>");
-    const std::string file = dir + "/smx_qos_udp.xml";
+    const std::string file = dir + "/" + name;
     std::ofstream(file) << x;
     return file;
 }
@@ -624,7 +652,7 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
         std::unique_ptr<Child> echo, ping;
         const std::string d = std::to_string(domain);
         const std::string self = selfExe();
-        if (v == Variant::Smx) {
+        if (v == Variant::Smx || v == Variant::SmxCompare) {
             const std::string file = tmp + "/crosshost_" + tag + ".yaml";
             std::ofstream(file) << "# Generated by smx_bench_crosshost: BenchStreamPing in namespace A, BenchEcho in B.\n"
                                 << "scenario: bench_crosshost_" << getpid() << "\n"
@@ -689,7 +717,7 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
             }
         }
         if (!res.error.empty()) throw std::runtime_error(res.error + "\n  ping log:\n" + ping->logTail() + "  echo log:\n" + echo->logTail());
-        if (v != Variant::Smx) {
+        if (v == Variant::Default || v == Variant::DefaultReliable || v == Variant::Tuned) {
             std::ifstream el(echo->log());
             for (std::string line; std::getline(el, line);) {
                 if (line.rfind("o ", 0) != 0) continue;
@@ -746,7 +774,12 @@ int runBenchmark(const Options& o)
     char tmpl[] = "/tmp/smx_bench_crosshost.XXXXXX";
     if (!mkdtemp(tmpl)) throw std::runtime_error(std::string("mkdtemp: ") + strerror(errno));
     const std::string tmp = tmpl;
-    const std::string smxQos = udpOnlyQos(tmp);
+    const std::string smxQos = udpOnlyQos(tmp, dds::qosFile(), "smx_qos_udp.xml");
+    const std::string compareQos = o.compareQos.empty() ? "" : udpOnlyQos(tmp, o.compareQos, "compare_qos_udp.xml");
+    if (!o.compareQos.empty()) {
+        auto it = std::find(variants.begin(), variants.end(), Variant::Smx);
+        variants.insert(it == variants.end() ? variants.end() : it + 1, Variant::SmxCompare);
+    }
 
     Netns ns;
     g_netns = &ns;
@@ -767,7 +800,7 @@ int runBenchmark(const Options& o)
     auto runAll = [&](bool hogOn, pid_t hogPid) {
         for (Variant v : variants) {
             std::cout << fmt::format("running: {}{} ...\n", variantLabel(v), hogOn ? ", under the CPU hog" : ", quiet") << std::flush;
-            results.push_back(runVariant(v, hogOn, domain++, o, ns, tmp, smxQos, hogPid));
+            results.push_back(runVariant(v, hogOn, domain++, o, ns, tmp, v == Variant::SmxCompare ? compareQos : smxQos, hogPid));
             if (!results.back().error.empty()) std::cout << "  could not run: " << results.back().error << "\n" << std::flush;
         }
     };
@@ -819,7 +852,10 @@ int runBenchmark(const Options& o)
     for (const Result& r : results)
         if (!r.qos.empty() && !shown[r.variant]) {
             shown[r.variant] = true;
-            std::cout << fmt::format("    {}: {}\n", variantLabel(r.variant), r.qos);
+            const std::string file = r.variant == Variant::Smx          ? dds::qosFile() + ": "
+                                     : r.variant == Variant::SmxCompare ? o.compareQos + ": "
+                                                                        : "";
+            std::cout << fmt::format("    {}: {}{}\n", variantLabel(r.variant), file, r.qos);
         }
     for (const Result& r : results)
         if (r.ran && !r.note.empty() && !r.rttMs.empty())
@@ -903,6 +939,7 @@ int main(int argc, char** argv)
     app.add_flag("--no-hog", o.noHog, "quiet runs only");
     app.add_flag("--hog-only", o.hogOnly, "runs under the CPU hog only");
     app.add_option("--hog", o.hog, "the CPU hog program (default: smx_cpu_hog of this build)");
+    app.add_option("--compare-qos", o.compareQos, "also run the smx ports with this QoS file (a row of its own)")->check(CLI::ExistingFile);
     app.add_flag("--keep-temp", o.keepTemp, "keep the logs and generated files");
     Tuning& t = o.tuning;
     app.add_option("--tune-buffer", t.socketBuffer, "raw tuned: UDP socket buffers, bytes");
