@@ -30,7 +30,9 @@
  *                                            the PCD's cloud as a PointCloud2 on rt/<R> (x y z rgb,
  *                                            point_step 16, as PCL's and the drivers'); each must be
  *                                            answered on the smx topic A with labels of its stamp;
- *                                            --layout no-z: without its z field (a cloud the bridge
+ *                                            --layout no-z: without its z field; short-step: point_step
+ *                                            12 (rgb ends past it); short-data: one point fewer than
+ *                                            row_step x height; overlap: rgb over z (clouds the bridge
  *                                            must refuse)
  *   Common: --domain D (0), --timeout S (30)
  */
@@ -380,6 +382,9 @@ static int run_publish_pcd(dds_entity_t p, const options *o)
     r2.point_step = 16;
     r2.row_step = 16 * cloud.width;
     r2.data._length = r2.data._maximum = (uint32_t)(16 * n);
+    if (o->layout && !strcmp(o->layout, "short-step")) r2.point_step = 12;
+    if (o->layout && !strcmp(o->layout, "short-data") && r2.data._length >= 16) r2.data._length -= 16;
+    if (o->layout && !strcmp(o->layout, "overlap")) fields[3].offset = 8;
     r2.data._buffer = ros ? malloc(16 * n) : NULL;
     r2.is_dense = true;
     for (size_t i = 0; ros && i < n; ++i) {
