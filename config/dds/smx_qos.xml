@@ -20,6 +20,14 @@
       <transport_descriptor>
         <transport_id>smx_udp</transport_id>
         <type>UDPv4</type>
+        <!-- 4 MB socket buffers, not the kernel's 208 KB default: a VGA cloud (4.6 MB, ~72 UDP
+             datagrams) arrives as one burst, which overflowed a 208 KB receive buffer, so every
+             repair of it was mostly dropped again. Across two namespaces with 5 ms delay and 1 %
+             loss the main scenario moved 27 GB in 33 s (one cloud waited 30 s) with the default,
+             137 MB in 1.5 s with these (tools/crosshost_loop.sh, issue 26). The kernel caps them at
+             net.core.rmem_max / wmem_max (README: raise those on hosts where they are lower). -->
+        <sendBufferSize>4194304</sendBufferSize>
+        <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
     </transport_descriptors>
 

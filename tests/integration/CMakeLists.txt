@@ -14,8 +14,10 @@ target_compile_definitions(smx_integration_tests PRIVATE
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SMX_NODE_MODULES="${CMAKE_BINARY_DIR}/node/node_modules"
   SMX_MCAP_CHECK_JS="${PROJECT_SOURCE_DIR}/tests/mcap/check_with_mcap_core.js"
-  SMX_FOXGLOVE_CHECK_JS="${PROJECT_SOURCE_DIR}/tests/mcap/check_foxglove.js")
-add_dependencies(smx_integration_tests smx smx_view smx_examples smx_simulator_plugin smx_test_components smx_swap_relay smx_swap_test_components)
+  SMX_FOXGLOVE_CHECK_JS="${PROJECT_SOURCE_DIR}/tests/mcap/check_foxglove.js"
+  SMX_CPU_HOG_BIN="$<TARGET_FILE:smx_cpu_hog>"
+  SMX_BADLINK_BIN="$<TARGET_FILE:smx_badlink>")
+add_dependencies(smx_integration_tests smx smx_cpu_hog smx_badlink smx_view smx_examples smx_simulator_plugin smx_test_components smx_swap_relay smx_swap_test_components)
 smx_warnings(smx_integration_tests)
 catch_discover_tests(smx_integration_tests TEST_PREFIX "integration: " PROPERTIES RUN_SERIAL TRUE)
 if(TARGET smx_test)

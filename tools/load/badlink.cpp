@@ -6,8 +6,9 @@
 // packet read from one is written to the other after the delay, or dropped with the loss
 // probability (each packet on its own, as netem's loss without correlation).
 //   smx_badlink --a NS:DEV:ADDR/LEN --b NS:DEV:ADDR/LEN [--delay-ms 5] [--loss-percent 1] [--seed 1]
-// Prints `smx_badlink: ready, ...` once both ends are up; on SIGINT/SIGTERM the packets carried and
-// dropped each way, then removes the devices (they go with the program). The link can be cut and
+//               [--report-s S]
+// Prints `smx_badlink: ready, ...` once both ends are up, every S s (if given) the traffic since the
+// last line, and on SIGINT/SIGTERM the packets carried and dropped each way; then removes the devices (they go with the program). The link can be cut and
 // restored by setting a device down and up in its namespace (`ip -n NS link set DEV down`).
 #include <algorithm>
 #include <atomic>
@@ -43,7 +44,7 @@ struct End
 
 struct Stats
 {
-    unsigned long long packets = 0, bytes = 0, lost = 0, overflow = 0;
+    std::atomic<unsigned long long> packets{0}, bytes{0}, lost{0}, overflow{0};
 };
 
 bool parseEnd(const std::string& s, End& e)
@@ -146,7 +147,7 @@ int usage(const std::string& what)
 int main(int argc, char** argv)
 {
     End a, b;
-    double delayMs = 5, lossPercent = 1;
+    double delayMs = 5, lossPercent = 1, reportS = 0;
     unsigned seed = 1;
     bool haveA = false, haveB = false;
     for (int i = 1; i < argc; ++i) {
@@ -156,13 +157,14 @@ int main(int argc, char** argv)
         if (k == "--a" || k == "--b") {
             if (!parseEnd(v, k == "--a" ? a : b)) return usage("bad " + k + " '" + v + "': expected NS:DEV:ADDR/LEN");
             (k == "--a" ? haveA : haveB) = true;
-        } else if (k == "--delay-ms" || k == "--loss-percent" || k == "--seed") {
+        } else if (k == "--delay-ms" || k == "--loss-percent" || k == "--seed" || k == "--report-s") {
             char* end = nullptr;
             const double x = std::strtod(v.c_str(), &end);
             if (*end != '\0' || x < 0 || (k == "--loss-percent" && x > 100))
                 return usage("bad value for " + k + ": '" + v + "'");
             if (k == "--delay-ms") delayMs = x;
             else if (k == "--loss-percent") lossPercent = x;
+            else if (k == "--report-s") reportS = x;
             else seed = static_cast<unsigned>(x);
         } else {
             return usage("unknown argument '" + k + "'");
@@ -186,12 +188,25 @@ int main(int argc, char** argv)
     std::printf("smx_badlink: ready, %s (%s) <-> %s (%s), delay %.1f ms, loss %.1f %%\n", a.addr.c_str(), a.ns.c_str(),
                 b.addr.c_str(), b.ns.c_str(), delayMs, lossPercent);
     std::fflush(stdout);
+    unsigned long long lastAb = 0, lastBa = 0;
+    auto lastReport = Clock::now();
+    while (!stop) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        if (reportS <= 0 || Clock::now() - lastReport < std::chrono::duration<double>(reportS)) continue;
+        const double s = std::chrono::duration<double>(Clock::now() - lastReport).count();
+        lastReport = Clock::now();
+        const unsigned long long nab = ab.bytes, nba = ba.bytes;
+        std::printf("smx_badlink: %s->%s %.1f MB/s, %s->%s %.1f MB/s\n", a.ns.c_str(), b.ns.c_str(), (nab - lastAb) / s / 1e6,
+                    b.ns.c_str(), a.ns.c_str(), (nba - lastBa) / s / 1e6);
+        std::fflush(stdout);
+        lastAb = nab, lastBa = nba;
+    }
     t1.join();
     t2.join();
     std::printf("smx_badlink: %s->%s %llu packets (%llu bytes), %llu lost, %llu over a full queue; %s->%s %llu packets "
                 "(%llu bytes), %llu lost, %llu over a full queue\n",
-                a.ns.c_str(), b.ns.c_str(), ab.packets, ab.bytes, ab.lost, ab.overflow, b.ns.c_str(), a.ns.c_str(),
-                ba.packets, ba.bytes, ba.lost, ba.overflow);
+                a.ns.c_str(), b.ns.c_str(), ab.packets.load(), ab.bytes.load(), ab.lost.load(), ab.overflow.load(),
+                b.ns.c_str(), a.ns.c_str(), ba.packets.load(), ba.bytes.load(), ba.lost.load(), ba.overflow.load());
     ::close(a.fd);
     ::close(b.fd);
     return 0;
