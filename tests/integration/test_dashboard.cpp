@@ -91,6 +91,40 @@ httplib::Result postControl(httplib::Client& c, const std::string& token, const 
     return c.Post("/api/control", h, body.dump(), "application/json");
 }
 
+// The first answer to raw bytes sent on a new connection to 127.0.0.1:`port`: its head and its body
+// of Content-Length bytes (the dashboard may keep the connection open for the next request).
+std::string rawRequest(int port, const std::string& bytes)
+{
+    const int fd = socket(AF_INET, SOCK_STREAM, 0);
+    REQUIRE(fd >= 0);
+    timeval tv{30, 0}; // a safety net only
+    setsockopt(fd, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    a.sin_port = htons(uint16_t(port));
+    REQUIRE(connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0);
+    for (size_t sent = 0; sent < bytes.size();) {
+        const ssize_t n = send(fd, bytes.data() + sent, bytes.size() - sent, MSG_NOSIGNAL);
+        if (n <= 0) break; // the dashboard may answer and close before it has read everything
+        sent += size_t(n);
+    }
+    std::string answer;
+    char buf[4096];
+    for (ssize_t n; (n = recv(fd, buf, sizeof buf, 0)) > 0;) {
+        answer.append(buf, size_t(n));
+        const size_t head = answer.find("\r\n\r\n");
+        if (head == std::string::npos) continue;
+        std::smatch m;
+        const std::string headers = answer.substr(0, head);
+        const size_t length =
+            std::regex_search(headers, m, std::regex("Content-Length: (\\d+)")) ? std::stoul(m[1]) : 0;
+        if (answer.size() >= head + 4 + length) break;
+    }
+    close(fd);
+    return answer;
+}
+
 }  // namespace
 
 TEST_CASE("smx dashboard serves the page, the status of every component and live events, read-only by default")
@@ -394,5 +428,57 @@ TEST_CASE("smx dashboard --report DIR serves the report and its pictures, nothin
     auto missing = smx::testing::runCommand({SMX_BIN, "dashboard", "--port", "0", "--report", dir + "/nope"}, 20s);
     CHECK(missing.exitCode == 2);
     CHECK(missing.out.find("--report") != std::string::npos);
+    stopInOrder({&dash}, 15s);
+}
+
+TEST_CASE("smx dashboard answers every bad request with a 4xx naming what is wrong, and keeps serving")
+{
+    const int domain = smx::testing::testDomain("dashboard bad requests");
+    Child dash = dashboard(domain, "/tmp/smx_it_dashboard_bad.log", {"--allow-control"});
+    const Started s = startedOn(dash, true);
+    httplib::Client c("127.0.0.1", s.port);
+    auto post = [&](const std::string& body) {
+        return "POST /api/control HTTP/1.1\r\nAuthorization: Bearer " + s.token +
+               "\r\nContent-Length: " + std::to_string(body.size()) + "\r\n\r\n" + body;
+    };
+    struct Case
+    {
+        std::string request; // after "GET ": the target, or a whole raw request when it has a space
+        int status;
+        std::string says;
+    };
+    const std::vector<Case> cases = {
+        // Issue 26: answered 500 (an exception escaped on the topic's bytes).
+        {"/api/picture?topic=%00%ff", 400, R"(topic: '\\x00\\xff' must start with '/')"},
+        {"/api/picture?topic=/camera/po%zzints", 400, "topic: '%zz' at offset 10 is not percent-encoding"},
+        {"/api/picture?topic=/camera-points", 400, "may only contain letters, digits, '_' and '/'"},
+        {"/api/picture?topic=/a&what=sepia", 400, "what: expected auto, colour, labels or depth, not 'sepia'"},
+        {"/api/picture?topic=/a&topic=/b", 400, "topic: given more than once"},
+        {"/api/nothing%ff", 404, R"(no such path '/api/nothing\\xff')"},
+        {"/api/status%g", 400, "path: '%g' at offset 11 is not percent-encoding"},
+        {"DELETE /api/status HTTP/1.1\r\nHost: x\r\n\r\n", 405, "method 'DELETE': /api/status takes GET"},
+        {"GET /api/control HTTP/1.1\r\nHost: x\r\n\r\n", 405, "method 'GET': /api/control takes POST"},
+        {"BREW /pot HTTP/1.1\r\n\r\n", 400, "method 'BREW' is not an HTTP method"},
+        {"GET /api/status HTTP/7.0\r\n\r\n", 400, "version 'HTTP/7.0': expected HTTP/1.1 or HTTP/1.0"},
+        {"GET /api/status HTTP/1.1\r\nX-Big: " + std::string(10000, 'a') + "\r\n\r\n", 400, "a header"},
+        {"GET /" + std::string(10000, 'b') + " HTTP/1.1\r\n\r\n", 414, "request line longer than 8192 bytes"},
+        {"POST /api/control HTTP/1.1\r\nContent-Length: 100000\r\n\r\n{}", 413, "request body larger than 65536 bytes"},
+        {post(R"({"target": 1, "command": 2})"), 400, "request body: target: expected a string"},
+        {post("[1, 2]"), 400, "request body: expected {"},
+        {post("{\"target\": \"\xff"), 400, "request body: not JSON"},
+    };
+    for (const Case& k : cases) {
+        const bool raw = k.request.find(' ') != std::string::npos;
+        const std::string answer = rawRequest(
+            s.port, raw ? k.request : "GET " + k.request + " HTTP/1.1\r\nHost: x\r\nConnection: close\r\n\r\n");
+        INFO(k.request.substr(0, 120) << "\n-> " << answer.substr(0, 600));
+        CHECK(answer.rfind("HTTP/1.1 " + std::to_string(k.status) + " ", 0) == 0);
+        CHECK(answer.find(k.says) != std::string::npos);
+    }
+    // Nothing stopped: the page and the API still answer.
+    auto st = c.Get("/api/status");
+    REQUIRE(st);
+    CHECK(st->status == 200);
+    CHECK(c.Get("/")->status == 200);
     stopInOrder({&dash}, 15s);
 }
