@@ -795,6 +795,13 @@ int runBenchmark(const Options& o)
                              [] { std::ifstream f("/proc/sys/net/core/rmem_max"); std::string s; f >> s; return s; }())
               << std::flush;
 
+    auto loadavg = [] {
+        std::ifstream f("/proc/loadavg");
+        std::string a, b, c;
+        f >> a >> b >> c;
+        return a + " " + b + " " + c;
+    };
+    const std::string loadBefore = loadavg();
     std::vector<Result> results;
     int domain = o.domainBase;
     auto runAll = [&](bool hogOn, pid_t hogPid) {
@@ -820,6 +827,7 @@ int runBenchmark(const Options& o)
     }
     ns.remove();
     g_netns = nullptr;
+    const std::string loadAfter = loadavg();
 
     bool failed = false;
     std::cout << fmt::format("\nVGA cloud between two network namespaces, {} Hz; one way = echo's receive time - ping's send stamp "
@@ -863,6 +871,8 @@ int runBenchmark(const Options& o)
     for (const Result& r : results)
         if (r.ran && r.warmupLost)
             std::cout << fmt::format("  {} ({}): {} warm-up clouds without echo\n", variantLabel(r.variant), r.hog ? "hog" : "quiet", r.warmupLost);
+    std::cout << fmt::format("  load average (1, 5, 15 min) before the run: {}; after: {} (other processes on this machine)\n",
+                             loadBefore, loadAfter);
     if (!o.noHog) {
         std::cout << "  CPU hog: " << hogNote << "\n";
         for (const Result& r : results)
