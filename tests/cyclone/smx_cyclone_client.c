@@ -15,6 +15,8 @@
  *                                            answered on A by a LabeledPointCloud with its stamp and
  *                                            the same points and colours (--min-answered M: at least
  *                                            M of them; see tests/integration/ros2_bridge_bad_input.yaml)
+ *                                            --layout bad-size: width one more than the points sent
+ *                                            (a cloud smx must refuse: tests/integration/cyclone_invalid_cloud.yaml)
  *   ros2-mirror --smx-topic T --ros-topic R --count N [--labeled 1]
  *                                            N sensor_msgs/PointCloud2 from the Ros2Bridge's rt/<R>, each
  *                                            paired by its stamp with the smx (Labeled)PointCloud on T:
@@ -355,6 +357,7 @@ static int run_publish_pcd(dds_entity_t p, const options *o)
     m.header.frame_id = (char *)o->frame;
     m.width = cloud.width;
     m.height = cloud.height;
+    if (o->layout && !strcmp(o->layout, "bad-size")) m.width = cloud.width + 1;
     m.xyz._buffer = cloud.xyz;
     m.xyz._length = m.xyz._maximum = (uint32_t)(3 * n);
     m.rgb._buffer = cloud.rgb;
