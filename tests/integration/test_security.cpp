@@ -172,29 +172,19 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and th
               std::string::npos);
     }
     const int domain = smx::testing::testDomain("security_ticker_relay");
-    // First the hosts authenticate each other and connect (smx run, itself the identity "monitor", says so),
-    // then the monitor identity sees all three, connected, with messages flowing through the relay. Fast
-    // DDS 2.9.1 now and then leaves a pair unmatched when secure participants join in a burst (upstream's
-    // SecurityManager races, fixed after 2.9.1; config/security/README.md): then the run is started
-    // again, at most three times, each failed attempt reported.
-    std::unique_ptr<Child> run;
+    // First the hosts authenticate each other and connect, one at a time (smx run, itself the identity
+    // "monitor", starts a host once those before it have matched it: Fast DDS 2.9.1 races when several
+    // participants authenticate at once), then the monitor identity sees all three, connected, with
+    // messages flowing through the relay. One run, no retry.
+    auto run = std::make_unique<Child>(std::vector<std::string>{SMX_BIN, "run", secured, "--domain", std::to_string(domain)},
+                                       "/tmp/smx_it_security_run.log");
     nlohmann::json j;
     bool flowing = false;
-    for (int attempt = 1; attempt <= 3 && !flowing; ++attempt) {
-        run.reset();
-        run = std::make_unique<Child>(std::vector<std::string>{SMX_BIN, "run", secured, "--domain", std::to_string(domain)},
-                                      "/tmp/smx_it_security_run.log");
-        if (logShows(*run, "all 3 components connected", 40s)) {
-            for (int poll = 0; poll < 30 && !flowing; ++poll) {
-                j = monitorAs(dir, "monitor", domain);
-                flowing = smx::testing::allFlowing(j, 3, 50);
-                if (!flowing) std::this_thread::sleep_for(500ms);
-            }
-        }
-        if (!flowing) {
-            WARN("secure ticker_relay: attempt " << attempt << " did not flow:\n" << j.dump(2) << "\n" << run->log());
-            run->signal(SIGINT);
-            run->wait(15s);
+    if (logShows(*run, "all 3 components connected", 40s)) {
+        for (int poll = 0; poll < 30 && !flowing; ++poll) {
+            j = monitorAs(dir, "monitor", domain);
+            flowing = smx::testing::allFlowing(j, 3, 50);
+            if (!flowing) std::this_thread::sleep_for(500ms);
         }
     }
     INFO(j.dump(2) << "\n" << run->log());
@@ -241,37 +231,19 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     const std::string out = dir + "/eval_out";
     // From the source tree: the scenario's scene file is relative to it. The verifier pushes three
     // times and is done (its log line through smx run), and the evaluator writes its report when the
-    // verified object reaches it. Under DDS Security a burst of joining participants now and then
-    // leaves an endpoint pair unmatched or the first labels undelivered (Fast DDS 2.9;
-    // config/security/README.md; seen in a fresh-clone CI run: the evaluator's labels input matched 0
-    // writers, no report): then the whole run is started again, at most three times, and the attempts
-    // are reported.
-    std::unique_ptr<Child> run;
-    int attempts = 0;
-    bool finished = false, reported = false;
-    while (!reported && attempts < 3) {
-        ++attempts;
-        run.reset();  // the previous attempt, already stopped
-        std::filesystem::remove_all(out);
-        run = std::make_unique<Child>(
-            std::vector<std::string>{"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir,
-                                     "--domain", std::to_string(domain), "--set", "evaluator.output_dir=" + out},
-            "/tmp/smx_it_security_main.log");
-        finished = logShows(*run, "done after 3 pushes", 30s);
-        // The report is written when the verified object reaches the evaluator, which can be after
-        // the verifier says it is done.
-        for (int i = 0; finished && i < 50 && !std::filesystem::exists(out + "/report.json"); ++i)
-            std::this_thread::sleep_for(200ms);
-        reported = finished && std::filesystem::exists(out + "/report.json");
-        if (!reported) {
-            WARN("secure main scenario: attempt " << attempts << (finished ? " wrote no report.json in 10 s" : " did not finish in 30 s")
-                                                  << ":\n" << run->log());
-            if (attempts < 3) {
-                run->signal(SIGINT);
-                run->wait(15s);
-            }
-        }
-    }
+    // verified object reaches it. The hosts join one at a time (smx run), so that no burst of secure
+    // participants authenticating at once meets Fast DDS 2.9.1's handshake races. One run, no retry.
+    auto run = std::make_unique<Child>(
+        std::vector<std::string>{"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir,
+                                 "--domain", std::to_string(domain), "--set", "evaluator.output_dir=" + out},
+        "/tmp/smx_it_security_main.log");
+    const bool finished = logShows(*run, "done after 3 pushes", 60s);
+    // The report is written when the verified object reaches the evaluator, which can be after
+    // the verifier says it is done.
+    for (int i = 0; finished && i < 50 && !std::filesystem::exists(out + "/report.json"); ++i)
+        std::this_thread::sleep_for(200ms);
+    const bool reported = finished && std::filesystem::exists(out + "/report.json");
+    INFO(run->log());
     REQUIRE(finished);
     bool done = false;
     nlohmann::json j;

@@ -57,6 +57,12 @@ class Supervisor
     void stopRemote(dds::Participant& participant);
     void stopAll(dds::Participant& participant);
     void printStatus(const msg::ComponentStatus& st);
+    // Starts the local process group `g`; under DDS Security only once every host already started
+    // has matched it (joinSecure).
+    void startLocal(const std::string& g);
+    bool joinSecure(const std::string& g, const StatusWatcher& watcher);
+    std::string unmatched(const StatusWatcher::Statuses& latest) const;
+    static bool stopRequested();
     void say(const std::string& line)
     {
         std::lock_guard<std::mutex> lock(printMutex_);
@@ -72,6 +78,7 @@ class Supervisor
     HostProcesses local_{[this](const std::string& line) { say(line); }};
     std::vector<std::string> remote_;   // groups started through agents, in order
     std::map<std::string, std::pair<std::string, int32_t>> shown_;  // component -> (state, pid)
+    std::set<std::string> joined_;      // components of the local groups started so far
     Clock::time_point start_ = Clock::now();
     bool allConnectedSaid_ = false;
 };
@@ -165,6 +172,96 @@ void Supervisor::printStatus(const msg::ComponentStatus& st)
     }
 }
 
+void Supervisor::startLocal(const std::string& g)
+{
+    HostSpec h;
+    h.group = g;
+    h.scenario = options_.file;
+    h.overrides = options_.overrides;
+    h.plugins = librariesOf(scenario_);
+    h.domain = domain_;
+    h.restart = groupPolicy(scenario_, g);
+    std::string names;
+    for (const ComponentConfig* c : scenario_.componentsIn(g)) names += (names.empty() ? "" : ", ") + c->name;
+    local_.start(std::move(h), names);
+}
+
+bool Supervisor::stopRequested()
+{
+    sigset_t pending;
+    sigpending(&pending);
+    return sigismember(&pending, SIGINT) == 1 || sigismember(&pending, SIGTERM) == 1;
+}
+
+// Every port of the components started so far against what the scenario wires to it among them:
+// "relay.in (in, /examples/ticks): 0 of 1 writers; ...", empty when all have matched (a port may
+// match more: tools, other scenarios). Only statuses of the hosts running now count.
+std::string Supervisor::unmatched(const StatusWatcher::Statuses& latest) const
+{
+    std::map<std::string, pid_t> pidOf;
+    for (const auto& [group, pid] : local_.list()) pidOf[group] = pid;
+    std::map<std::string, int> writers, readers;  // topic -> ports among the joined components
+    for (const ComponentConfig& c : scenario_.components) {
+        if (!joined_.count(c.name)) continue;
+        for (const auto& [port, topic] : c.outputs) ++writers[topic];
+        for (const auto& [port, topic] : c.inputs) ++readers[topic];
+    }
+    std::string missing;
+    for (const ComponentConfig& c : scenario_.components) {
+        if (!joined_.count(c.name)) continue;
+        auto st = latest.find(c.name);
+        if (st == latest.end() || st->second.scenario() != scenario_.name || st->second.pid() != pidOf[c.process]) {
+            missing += fmt::format("{}: no status yet; ", c.name);
+            continue;
+        }
+        for (const msg::PortStatus& p : st->second.ports()) {
+            const bool in = p.is_input();
+            const int expected = in ? writers[p.topic()] : readers[p.topic()];
+            if (int(p.matched()) < expected)
+                missing += fmt::format("{}.{} ({}, {}): {} of {} {}; ", c.name, p.name(), in ? "in" : "out", p.topic(),
+                                       p.matched(), expected, in ? "writers" : "readers");
+        }
+    }
+    if (missing.size() >= 2) missing.resize(missing.size() - 2);
+    return missing;
+}
+
+// Under DDS Security the hosts join one at a time: Fast DDS 2.9.1 can leave a pair of participants
+// unauthenticated or unmatched when several authenticate at once (upstream eProsima/Fast-DDS #3362,
+// #4188, #4220, #4268; config/security/README.md). A host is started once every host before it has
+// matched everything the scenario wires between them; one that has not within 15 s is started again,
+// at most 3 times. false when a stop was asked meanwhile.
+bool Supervisor::joinSecure(const std::string& g, const StatusWatcher& watcher)
+{
+    constexpr double kJoinS = 15.0;
+    constexpr int kStarts = 3;
+    for (const ComponentConfig* c : scenario_.componentsIn(g)) joined_.insert(c->name);
+    for (int start = 1;; ++start) {
+        startLocal(g);
+        const auto t0 = Clock::now();
+        std::string missing = "not checked";
+        while (std::chrono::duration<double>(Clock::now() - t0).count() < kJoinS) {
+            if (stopRequested()) return false;
+            local_.poll();
+            missing = unmatched(watcher.latest());
+            if (missing.empty()) break;
+            std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        }
+        if (missing.empty()) {
+            if (start > 1) say(fmt::format("host '{}' joined after {} starts", g, start));
+            return true;
+        }
+        if (start == kStarts) {
+            say(fmt::format("host '{}': not matched after {} starts of {:.0f} s each under DDS Security ({}); going on",
+                            g, kStarts, kJoinS, missing));
+            return true;
+        }
+        say(fmt::format("host '{}': not matched in {:.0f} s under DDS Security ({}); starting it again", g, kJoinS,
+                        missing));
+        local_.stop(g);
+    }
+}
+
 int Supervisor::run()
 {
     dds::Participant participant(domain_);
@@ -204,18 +301,13 @@ int Supervisor::run()
                     components_.size(), groups_.size(), domain_));
     for (const std::string& g : groups_) {
         if (scenario_.hostOf.count(g)) continue;
-        HostSpec h;
-        h.group = g;
-        h.scenario = options_.file;
-        h.overrides = options_.overrides;
-        h.plugins = librariesOf(scenario_);
-        h.domain = domain_;
-        h.restart = groupPolicy(scenario_, g);
-        std::string names;
-        for (const ComponentConfig* c : scenario_.componentsIn(g)) names += (names.empty() ? "" : ", ") + c->name;
-        local_.start(std::move(h), names);
+        if (!participant.secure()) {
+            startLocal(g);
+            continue;
+        }
+        if (!joinSecure(g, watcher)) break;  // stopped meanwhile (Ctrl-C): the loop below stops the rest
     }
-    if (!startRemote(participant)) {
+    if (!stopRequested() && !startRemote(participant)) {
         stopAll(participant);
         return kFailure;
     }
