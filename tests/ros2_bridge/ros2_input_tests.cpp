@@ -126,6 +126,10 @@ TEST_CASE("a PointCloud2 with a bad datatype, too few fields, a short row_step o
     many.width(1u << 13);
     many.height(1u << 12);
     requireRefused(many, "points", "width 8192 x height 4096 points");
+    auto rows = cloud2(0, 1); // no points, 2^31 empty rows (found by fuzz_ros2_bridge: a long loop)
+    rows.height(1u << 31);
+    rows.row_step(0);
+    requireRefused(rows, "points", "width 0 x height 2147483648 points");
     auto fields = cloud2(1, 1);
     for (int i = 0; i < 70; ++i)
         fields.fields().push_back(fields.fields()[0]);

@@ -129,7 +129,8 @@ Problem checkCloud2(const Cloud2View& in)
                                                   in.fields[a].name, spans[a].first, spans[a].second - 1,
                                                   in.fields[b].name, spans[b].first, spans[b].second - 1)};
     }
-    if (uint64_t{in.width} * in.height > kMaxPoints)
+    // Each side too: an empty cloud of 2^31 rows is no cloud either (and a loop over its rows is long).
+    if (uint64_t{in.width} * in.height > kMaxPoints || in.width > kMaxPoints || in.height > kMaxPoints)
         return {"points",
                 fmt::format("width {} x height {} points, at most {} are read", in.width, in.height, kMaxPoints)};
     if (in.rowStep < uint64_t{in.width} * in.pointStep)
@@ -147,6 +148,7 @@ std::string unpackCloud(const Cloud2View& in, float* xyz, uint8_t* rgb)
     const Field* f[3] = {find(in.fields, "x"), find(in.fields, "y"), find(in.fields, "z")};
     const Field* colour = find(in.fields, "rgb");
     if (!colour) colour = find(in.fields, "rgba");
+    if (in.width == 0) return "";
     for (uint32_t r = 0; r < in.height; ++r) {
         const uint8_t* row = in.data + size_t{r} * in.rowStep;
         for (uint32_t c = 0; c < in.width; ++c) {

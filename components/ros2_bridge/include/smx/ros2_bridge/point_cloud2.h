@@ -65,7 +65,7 @@ struct Cloud2View
 //   "too many fields"        more than kMaxFields
 //   "field past point_step"  a field (offset + size x count) ends past point_step: point_step too small
 //   "fields overlap"         two fields share bytes
-//   "points"                 width x height above kMaxPoints
+//   "points"                 width x height, or width or height alone, above kMaxPoints
 //   "row_step"               row_step less than width x point_step
 //   "data size"              data not row_step x height bytes
 Problem checkCloud2(const Cloud2View& in);
