@@ -848,12 +848,14 @@ int runBenchmark(const Options& o)
             continue;
         }
         const auto& ow = r.oneWayMs;
-        std::cout << fmt::format("  {:<28} {:<6} {:>7} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f} {:>8.2f} {:>5} {:>6.2f}x {:>5.2f} ms\n",
+        const double g = growth(ow);
+        std::cout << fmt::format("  {:<28} {:<6} {:>7} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f} {:>8.2f} {:>5} {:>7} {:>5.2f} ms\n",
                                  variantLabel(r.variant), load, fmt::format("{}/{}", r.rttMs.size(), r.sent), median(ow),
                                  percentile(ow, 90), ow.empty() ? 0.0 : *std::max_element(ow.begin(), ow.end()), median(r.rttMs) / 2,
-                                 *std::max_element(r.rttMs.begin(), r.rttMs.end()), r.lost, growth(ow), r.writeMs);
+                                 *std::max_element(r.rttMs.begin(), r.rttMs.end()), r.lost,
+                                 g > 0 ? fmt::format("{:.2f}x", g) : std::string("-"), r.writeMs);
     }
-    std::cout << "  (ms; clouds: echoed/sent after the warm-up; growth: one-way median of the last 20 % / first 20 %; "
+    std::cout << "  (ms; clouds: echoed/sent after the warm-up; growth: one-way median of the last 20 % / first 20 % (- under 10 clouds); "
                  "write: mean time in write()/publish())\n";
     std::cout << "  QoS:\n";
     std::map<Variant, bool> shown;
