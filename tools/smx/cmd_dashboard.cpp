@@ -16,6 +16,10 @@
 //   POST /api/control      {"target", "command": "swap"|"set", "args": {...}} with the token in
 //                          `Authorization: Bearer <token>`; refused unless --allow-control
 // Every control request, carried out or refused, is logged on stdout and on smx/monitor/log.
+// Every bad request (a bad topic name or percent-encoding, an unknown path, a wrong method, a header
+// or request line httplib cannot read, a body too large or not the JSON expected, a bad query value)
+// is answered 4xx with {"error": what is wrong}; the API, without DDS, is in dashboard_http.cpp
+// (fuzzed by tests/fuzz/fuzz_dashboard.cpp).
 #include "common.h"
 #include "control_client.h"
 #include "dashboard_http.h"
