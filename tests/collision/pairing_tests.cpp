@@ -7,7 +7,6 @@
 #include <catch2/catch.hpp>
 
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace {
@@ -17,20 +16,13 @@ int64_t stampOf(int k)
     return 1000000000 + int64_t(k) * 100000000;
 }
 
+// Texture, the same in every image (no flow).
 smx::msg::Image image(int k)
 {
-    smx::msg::Image m;
-    m.header().stamp_ns(stampOf(k));
-    m.header().frame_id("camera");
-    m.width(64);
-    m.height(48);
-    m.encoding("mono8");
-    m.step(64);
     std::vector<uint8_t> px(64 * 48);
     for (size_t i = 0; i < px.size(); ++i)
-        px[i] = uint8_t((i * 37 + (i / 64) * 11) % 251); // texture, the same in every image (no flow)
-    m.data(px);
-    return m;
+        px[i] = uint8_t((i * 37 + (i / 64) * 11) % 251);
+    return smx::test::image(stampOf(k), "mono8", 64, 48, px);
 }
 
 smx::msg::HandPose hand(int64_t stamp, double x)
@@ -55,7 +47,7 @@ smx::msg::ObjectPose object(int64_t stamp)
     return o;
 }
 
-enum class Order { InOrder, PartnersFirst, PartnersLate };
+using smx::test::Order;
 
 // Four frames; the region of each event (the later image's hand) as "stamp:x,y,w,h".
 std::vector<std::string> events(Order order)
@@ -73,23 +65,13 @@ std::vector<std::string> events(Order order)
     auto* objects = run.writer<smx::msg::ObjectPose>("/cdp/object");
     auto* out = run.reader<smx::msg::CollisionEvent>("/cdp/collision");
     run.connect("detector");
-    const auto partners = [&](int k) {
-        smx::test::write(hands, hand(stampOf(k), -0.25 + 0.1 * k));
-        smx::test::write(objects, object(stampOf(k)));
-        smx::test::write(hands, hand(stampOf(k) + 50000000, 0.3)); // a distractor between the frames
-    };
-    if (order == Order::PartnersFirst)
-        for (int k = 1; k <= 4; ++k)
-            partners(k);
-    for (int k = 1; k <= 4; ++k) {
-        smx::test::write(images, image(k));
-        if (order == Order::InOrder) partners(k);
-    }
-    if (order == Order::PartnersLate) {
-        std::this_thread::sleep_for(std::chrono::seconds(1));
-        for (int k = 1; k <= 4; ++k)
-            partners(k);
-    }
+    smx::test::feed(
+        order, 4, [&](int k) { smx::test::write(images, image(k)); },
+        [&](int k) {
+            smx::test::write(hands, hand(stampOf(k), -0.25 + 0.1 * k));
+            smx::test::write(objects, object(stampOf(k)));
+            smx::test::write(hands, hand(stampOf(k) + 50000000, 0.3)); // a distractor between the frames
+        });
     std::vector<std::string> got;
     for (const auto& e : smx::test::take<smx::msg::CollisionEvent>(out, 3))
         got.push_back(std::to_string(e.header().stamp_ns()) + ":" + std::to_string(e.region_x()) + "," +

@@ -1,11 +1,13 @@
 // One plugin component in an in-process Host, fed and read over DDS by another participant (the
 // pattern of tests/evaluator/plugin_tests.cpp, for the pairing tests of issue 26): writers and readers
-// are matched before anything is sent, and outputs are awaited by count, never by time.
+// are matched on both sides before anything is sent (optional inputs too: the component's status says
+// so), and outputs are awaited by count, never by time.
 #pragma once
 
 #include <smx/dds.h>
 #include <smx/host.h>
 #include <smx/plugin.h>
+#include <smx/status_watcher.h>
 
 #include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 #include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
@@ -17,6 +19,7 @@
 
 #include <chrono>
 #include <fstream>
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <thread>
@@ -65,16 +68,36 @@ class PluginRun
     template <class T> eprosima::fastdds::dds::DataWriter* writer(const std::string& topic)
     {
         writers_.push_back(side_->createWriter(topic, msg::typeOf<T>()));
+        topics_.push_back(topic);
         return writers_.back();
     }
     template <class T> eprosima::fastdds::dds::DataReader* reader(const std::string& topic)
     {
         readers_.push_back(side_->createReader(topic, msg::typeOf<T>()));
+        topics_.push_back(topic);
         return readers_.back();
     }
-    // Every writer and reader matched with the host's ports, and `component` connected.
+    // Every writer and reader matched with the host's ports, on both sides, and `component` connected.
     void connect(const std::string& component)
     {
+        StatusWatcher watcher(*side_);
+        const bool portsMatched = watcher.waitFor(
+            [&](const StatusWatcher::Statuses& all) {
+                const auto it = all.find(component);
+                if (it == all.end()) return false;
+                for (const msg::PortStatus& port : it->second.ports())
+                    if (std::count(topics_.begin(), topics_.end(), port.topic()) && port.matched() < 1) return false;
+                return true;
+            },
+            std::chrono::seconds(60));
+        if (!portsMatched) {
+            const auto all = watcher.latest();
+            const auto it = all.find(component);
+            if (it == all.end()) FAIL("no status of " << component);
+            for (const msg::PortStatus& port : it->second.ports())
+                UNSCOPED_INFO(port.name() << " on " << port.topic() << ": " << port.matched() << " matched");
+        }
+        REQUIRE(portsMatched);
         REQUIRE(eventually([&] {
             for (auto* w : writers_) {
                 eprosima::fastdds::dds::PublicationMatchedStatus st;
@@ -100,6 +123,7 @@ class PluginRun
     std::optional<dds::Participant> side_;
     std::vector<eprosima::fastdds::dds::DataWriter*> writers_;
     std::vector<eprosima::fastdds::dds::DataReader*> readers_;
+    std::vector<std::string> topics_; // of the writers and readers
 };
 
 // Takes samples from `r` until `n` have come (or 30 s went by: then fewer), in arrival order.
@@ -119,6 +143,41 @@ template <class T> std::vector<T> take(eprosima::fastdds::dds::DataReader* r, si
 template <class T> void write(eprosima::fastdds::dds::DataWriter* w, T m)
 {
     REQUIRE(w->write(&m));
+}
+
+// How a pairing test feeds a component: each primary message then its partners, the partners first,
+// or the partners a second after the primaries.
+enum class Order { InOrder, PartnersFirst, PartnersLate };
+
+// Sends primary(k) and partners(k) for k = 1..n in `order`.
+template <class Primary, class Partners> void feed(Order order, int n, Primary primary, Partners partners)
+{
+    if (order == Order::PartnersFirst)
+        for (int k = 1; k <= n; ++k)
+            partners(k);
+    for (int k = 1; k <= n; ++k) {
+        primary(k);
+        if (order == Order::InOrder) partners(k);
+    }
+    if (order == Order::PartnersLate) {
+        std::this_thread::sleep_for(std::chrono::seconds(1));
+        for (int k = 1; k <= n; ++k)
+            partners(k);
+    }
+}
+
+inline msg::Image image(int64_t stamp, const std::string& encoding, uint32_t width, uint32_t height,
+                        std::vector<uint8_t> data)
+{
+    msg::Image m;
+    m.header().stamp_ns(stamp);
+    m.header().frame_id("camera");
+    m.width(width);
+    m.height(height);
+    m.encoding(encoding);
+    m.step(uint32_t(data.size() / height));
+    m.data(std::move(data));
+    return m;
 }
 
 } // namespace smx::test

@@ -8,7 +8,6 @@
 #include <fmt/format.h>
 
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace {
@@ -42,7 +41,7 @@ std::string where(const smx::msg::GraspCommand& c)
     return fmt::format("({:.4f} {:.4f} {:.4f}) -> ({:.4f} {:.4f} {:.4f})", a.x(), a.y(), a.z(), b.x(), b.y(), b.z());
 }
 
-enum class Order { InOrder, HandsFirst, HandsLate };
+using smx::test::Order;
 
 // A grasp, a collision during its approach, the end of the retreat: the retreat and the next approach.
 std::vector<std::string> motions(Order order)
@@ -71,32 +70,28 @@ std::vector<std::string> motions(Order order)
     REQUIRE(smx::test::take<smx::msg::GraspCommand>(motionOut, 1).size() == 1); // the approach
     // Stamps after the approach began (its stamp is the executor's clock): a second ahead.
     const int64_t s = smx::msg::nowNs() + 1000000000, s2 = s + 200000000;
-    const auto send = [&](auto first, auto partners) {
-        if (order == Order::HandsFirst) partners();
-        first();
-        if (order == Order::HandsLate) std::this_thread::sleep_for(std::chrono::seconds(1));
-        if (order != Order::HandsFirst) partners();
-    };
     smx::msg::CollisionEvent e;
     e.header().stamp_ns(s);
     e.collision(true);
     e.fingertip(0);
-    send([&] { smx::test::write(collisions, e); },
-         [&] {
-             smx::test::write(hands, hand(s, 0.26, 0.0, 0.1));
-             smx::test::write(hands, hand(s + 50000000, 0.5, 0.3, 0.3)); // a later one
-         });
+    smx::test::feed(
+        order, 1, [&](int) { smx::test::write(collisions, e); },
+        [&](int) {
+            smx::test::write(hands, hand(s, 0.26, 0.0, 0.1));
+            smx::test::write(hands, hand(s + 50000000, 0.5, 0.3, 0.3)); // a later one
+        });
     const auto retreat = smx::test::take<smx::msg::GraspCommand>(motionOut, 1);
     REQUIRE(retreat.size() == 1);
     smx::msg::GraspOutcome end;
     end.header().stamp_ns(s2);
     end.command_seq(retreat[0].header().seq());
     end.reached(true);
-    send([&] { smx::test::write(results, end); },
-         [&] {
-             smx::test::write(hands, hand(s2, 0.3, 0.01, 0.12));
-             smx::test::write(hands, hand(s2 + 50000000, 0.5, 0.3, 0.3));
-         });
+    smx::test::feed(
+        order, 1, [&](int) { smx::test::write(results, end); },
+        [&](int) {
+            smx::test::write(hands, hand(s2, 0.3, 0.01, 0.12));
+            smx::test::write(hands, hand(s2 + 50000000, 0.5, 0.3, 0.3));
+        });
     const auto approach = smx::test::take<smx::msg::GraspCommand>(motionOut, 1);
     REQUIRE(approach.size() == 1);
     CHECK(run.state("executor") == smx::State::Connected);
@@ -113,6 +108,6 @@ TEST_CASE(
     CHECK(inOrder[1].rfind("(0.3000 0.0100 0.1200)", 0) == 0);
     // The retreat goes back from the palm at the collision: 2 cm back along the approach (+x here).
     CHECK(inOrder[0].rfind("(0.2800 0.0000 0.1000)", 0) == 0);
-    CHECK(motions(Order::HandsFirst) == inOrder);
-    CHECK(motions(Order::HandsLate) == inOrder);
+    CHECK(motions(Order::PartnersFirst) == inOrder);
+    CHECK(motions(Order::PartnersLate) == inOrder);
 }

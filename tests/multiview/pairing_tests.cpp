@@ -7,7 +7,6 @@
 
 #include <cmath>
 #include <string>
-#include <thread>
 #include <vector>
 
 namespace {
@@ -43,7 +42,7 @@ smx::msg::ObjectPose truth(int k)
     return t;
 }
 
-enum class Order { InOrder, TruthFirst, TruthLate };
+using smx::test::Order;
 
 // Three shots of one view: "shot:truth_id" per result.
 std::vector<std::string> results(Order order)
@@ -59,18 +58,8 @@ std::vector<std::string> results(Order order)
     auto* truths = run.writer<smx::msg::ObjectPose>("/orp/truth");
     auto* out = run.reader<smx::msg::ObjectRecognition>("/orp/recognition");
     run.connect("recognizer");
-    if (order == Order::TruthFirst)
-        for (int k = 1; k <= 3; ++k)
-            smx::test::write(truths, truth(k));
-    for (int k = 1; k <= 3; ++k) {
-        smx::test::write(views, view(k));
-        if (order == Order::InOrder) smx::test::write(truths, truth(k));
-    }
-    if (order == Order::TruthLate) {
-        std::this_thread::sleep_for(std::chrono::seconds(1));
-        for (int k = 1; k <= 3; ++k)
-            smx::test::write(truths, truth(k));
-    }
+    smx::test::feed(
+        order, 3, [&](int k) { smx::test::write(views, view(k)); }, [&](int k) { smx::test::write(truths, truth(k)); });
     std::vector<std::string> got;
     for (const auto& r : smx::test::take<smx::msg::ObjectRecognition>(out, 3))
         got.push_back(std::to_string(r.shot()) + ":" + std::to_string(r.truth_id()) + ":" + r.state());
@@ -84,6 +73,6 @@ TEST_CASE("plugin: each shot is judged against the truth of its stamp, in order,
 {
     const std::vector<std::string> inOrder = results(Order::InOrder);
     CHECK(inOrder == std::vector<std::string>{"1:11:no object", "2:12:no object", "3:13:no object"});
-    CHECK(results(Order::TruthFirst) == inOrder);
-    CHECK(results(Order::TruthLate) == inOrder);
+    CHECK(results(Order::PartnersFirst) == inOrder);
+    CHECK(results(Order::PartnersLate) == inOrder);
 }

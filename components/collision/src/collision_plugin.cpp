@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
-#include <chrono>
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
@@ -185,14 +184,9 @@ class CollisionDetectorComponent : public Component
         drain();
     }
 
-    static double now()
-    {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    }
-
     void onImage(const msg::Image& m)
     {
-        hands_.addA(m.header().stamp_ns(), m, now());
+        hands_.addA(m.header().stamp_ns(), m, steadySeconds());
         drain();
     }
 
@@ -200,7 +194,7 @@ class CollisionDetectorComponent : public Component
     // or before it, decided once one stamped at or after it came), in stamp order; never the latest.
     void drain()
     {
-        const double t = now();
+        const double t = steadySeconds();
         for (Hands::Result& r : hands_.poll(t)) {
             if (r.b) {
                 objects_.addA(r.key, Paired{std::move(r.a), std::move(*r.b)}, t);
@@ -287,8 +281,8 @@ class CollisionDetectorComponent : public Component
     };
     using Hands = Pairing<msg::Image, HandState>;
     using Objects = Pairing<Paired, ObjectBox>;
-    Hands hands_;     // images waiting for the hand pose of their stamp
-    Objects objects_; // images with their hand waiting for the object pose of their time
+    Hands hands_;                                    // images waiting for the hand pose of their stamp
+    Objects objects_;                                // images with their hand waiting for the object pose of their time
     bool objectsComing_ = true, skipLogged_ = false; // object poses waited for until one is late
     uint64_t skipped_ = 0;
     float axisSign_ = 1;

@@ -7,7 +7,6 @@
 #include <smx/msg/types.h>
 #include <smx/pairing.h>
 
-#include <chrono>
 #include <map>
 #include <optional>
 
@@ -86,23 +85,18 @@ class GraspExecutorComponent : public Component
         input<msg::CollisionEvent>("collision").onMessage([this](const msg::CollisionEvent& e) {
             // Only a collision seen in images taken after the current approach began counts.
             if (!executor_ || !e.collision() || e.header().stamp_ns() < motionStamp_) return;
-            collisions_.addA(e.header().stamp_ns(), e, now());
+            collisions_.addA(e.header().stamp_ns(), e, steadySeconds());
             drain();
         });
         input<msg::GraspOutcome>("motion_result").onMessage([this](const msg::GraspOutcome& o) {
             if (!executor_ || o.command_seq() != motionSeq_) return; // a motion replaced by a newer one
-            motionEnds_.addA(o.header().stamp_ns(), o, now());
+            motionEnds_.addA(o.header().stamp_ns(), o, steadySeconds());
             drain();
         });
         every(0.1, [this] { drain(); });
     }
 
   private:
-    static double now()
-    {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    }
-
     // The object pose (world) stamped at or before `stamp` among those that have come (not waited for: the
     // simulator localizes only while something moves); nullopt when none.
     std::optional<Eigen::Isometry3d> objectAt(int64_t stamp) const
@@ -115,7 +109,7 @@ class GraspExecutorComponent : public Component
     // Collisions and motion ends with the hand pose of their stamp, in stamp order (never the latest hand).
     void drain()
     {
-        const double t = now();
+        const double t = steadySeconds();
         auto cs = collisions_.poll(t);
         auto es = motionEnds_.poll(t);
         size_t i = 0, j = 0;
@@ -130,7 +124,7 @@ class GraspExecutorComponent : public Component
             } else {
                 MotionEnds::Result& r = es[j++];
                 if (r.why != MotionEnds::Why::Paired)
-                    log().warn("motion #{} ended (stamp {}): no hand pose stamped at or after it on {} ({}); {}",
+                    log().warn("motion #{} ended (stamp {}): no hand pose of its time on {} ({}); {}",
                                r.a.command_seq(), r.key, input<msg::HandPose>("hand").topic(), MotionEnds::explain(r),
                                r.b ? "the newest before it is taken as where it ended" : "no hand pose at all");
                 onMotionEnded(r.a, r.b);

@@ -10,7 +10,6 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
-#include <chrono>
 #include <optional>
 #include <stdexcept>
 
@@ -144,21 +143,16 @@ class HandTrackerComponent : public Component
         drain();
     }
 
-    static double now()
-    {
-        return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-    }
-
     // Each image with the hand_fk of its stamp, in stamp order, whichever came first (never the latest).
     void onImage(const msg::Image& m)
     {
-        inputs_.addA(m.header().stamp_ns(), m, now());
+        inputs_.addA(m.header().stamp_ns(), m, steadySeconds());
         drain();
     }
 
     void drain()
     {
-        for (Inputs::Result& r : inputs_.poll(now())) {
+        for (Inputs::Result& r : inputs_.poll(steadySeconds())) {
             if (r.b) {
                 process(r.a, *r.b);
                 skipLogged_ = false;

@@ -132,18 +132,17 @@ class ObjectRecognizerComponent : public Component
     // A shot whose views are in (or late) waits for the truth of its stamp, when truth has a writer.
     void finish(std::map<int64_t, Shot>::iterator it)
     {
-        truths_.addA(it->first, std::move(it->second), now());
+        truths_.addA(it->first, std::move(it->second), steadySeconds());
         pending_.erase(it);
         recognizeReady();
     }
 
-    static double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }
 
     // Shots with the truth of their stamp, in stamp order; never the truth that happened to be there.
     void recognizeReady()
     {
         const bool wait = input<msg::ObjectPose>("truth").publishers() > 0;
-        for (Truths::Result& r : truths_.poll(now(), wait)) {
+        for (Truths::Result& r : truths_.poll(steadySeconds(), wait)) {
             if (wait && !r.b && !truthLogged_)
                 log().warn("shot #{} (stamp {}): no truth of its stamp on {} ({}); recognized without (said once)",
                            r.a.shot, r.key, input<msg::ObjectPose>("truth").topic(), Truths::explain(r));

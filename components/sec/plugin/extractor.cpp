@@ -19,8 +19,10 @@ class SecExtractor : public Component
     {
         m.description("Semantic Event Chains from scene graphs (Aksoy, Tamosiunaite, Woergoetter, section 3.3): main "
                       "graphs, the chain of A/N/T relations, static rows removed, de-noised by appendix A");
-        m.input<msg::SceneGraph>("graphs").qos("smx_reader_deep").description(
-            "frames of recordings; a recording ends with last = true or when the next recording's frames start");
+        m.input<msg::SceneGraph>("graphs")
+            .qos("smx_reader_deep")
+            .description(
+                "frames of recordings; a recording ends with last = true or when the next recording's frames start");
         m.output<msg::SecMatrix>("raw").description("the event chain of each recording (static rows removed)");
         m.output<msg::SecMatrix>("denoised").description("the same after appendix A's de-noising");
         m.property("max_frames", 100000)
@@ -64,22 +66,27 @@ class SecExtractor : public Component
         const KeyFrameSegments segments = keyFrameSegments(frames_);
         const DenoiseResult d = denoise(raw, &segments); // appendix A
         msg::SecMatrix rawMsg = toMsg(raw, recording_, false), denoisedMsg = toMsg(d.sec, recording_, true);
+        // The chain before it on these writers: a classifier takes the models learned up to that one.
+        rawMsg.previous_recording(previous_);
+        denoisedMsg.previous_recording(previous_);
+        previous_ = recording_;
         raw_->publish(rawMsg);
         denoised_->publish(denoisedMsg);
         ++chains_;
         setMetric("chains", std::to_string(chains_));
-        log().info("recording {}: {} frames -> {} x {} raw, {} x {} de-noised{}{}", recording_, frames_.size(),
-                   raw.rowCount(), raw.columnCount(), d.sec.rowCount(), d.sec.columnCount(),
-                   d.roles ? fmt::format(" (manipulator {}, primary object {})", d.roles->manipulator,
-                                         d.roles->primary_object)
-                           : std::string(),
-                   why.empty() ? "" : "; " + why);
+        log().info(
+            "recording {}: {} frames -> {} x {} raw, {} x {} de-noised{}{}", recording_, frames_.size(), raw.rowCount(),
+            raw.columnCount(), d.sec.rowCount(), d.sec.columnCount(),
+            d.roles ? fmt::format(" (manipulator {}, primary object {})", d.roles->manipulator, d.roles->primary_object)
+                    : std::string(),
+            why.empty() ? "" : "; " + why);
         frames_.clear();
     }
 
     std::optional<Output<msg::SecMatrix>> raw_, denoised_;
     std::vector<SceneGraph> frames_;
     uint64_t recording_ = 0, warnedRecording_ = 0, chains_ = 0, badFrames_ = 0;
+    uint64_t previous_ = 0; // the recording of the chain published last
     size_t maxFrames_ = 100000;
 };
 

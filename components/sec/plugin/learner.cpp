@@ -2,6 +2,7 @@
 #include "convert.h"
 
 #include <smx/component.h>
+#include <smx/pairing.h>
 #include <smx/sec/classifier.h>
 #include <smx/sec/learner.h>
 #include <smx/sec/similarity.h>
@@ -36,15 +37,16 @@ class SecLearnerComponent : public Component
   public:
     static void describe(ManifestBuilder& m)
     {
-        m.description("Unsupervised incremental learning of manipulation models from event chains (Aksoy, "
-                      "Tamosiunaite, Woergoetter, section 3.4): tau by Otsu over the model similarities, join, start or "
-                      "merge, models updated by appendix C");
+        m.description(
+            "Unsupervised incremental learning of manipulation models from event chains (Aksoy, "
+            "Tamosiunaite, Woergoetter, section 3.4): tau by Otsu over the model similarities, join, start or "
+            "merge, models updated by appendix C");
         m.input<msg::SecMatrix>("chains").qos("smx_reader_deep").description("de-noised event chains, one per sample");
         m.output<msg::SecLabel>("labels").description("per sample: its model, tau, the number of models");
         m.output<msg::SecMatrix>("models").description(
             "after each sample, every model's chain (label and samples set; recording: that sample's)");
-        m.property("model_file", "").description(
-            "models loaded at start when the file exists and saved after every sample (empty: none)");
+        m.property("model_file", "")
+            .description("models loaded at start when the file exists and saved after every sample (empty: none)");
     }
 
     void onInit() override
@@ -78,7 +80,8 @@ class SecLearnerComponent : public Component
             msg::SecMatrix out = toMsg(m.sec(), 0, true);
             out.label(m.label());
             out.samples(uint32_t(m.sampleCount()));
-            out.recording(c.recording());  // the sample after which the models are these: one set per sample
+            out.recording(c.recording()); // the sample after which the models are these: one set per sample
+            out.models(uint32_t(learner_.models().size()));
             models_->publish(out);
         }
         if (!file_.empty()) learner_.save(file_);
@@ -103,12 +106,21 @@ class SecClassifierComponent : public Component
     {
         m.description("Classifies event chains by the learned models (section 4.3): the most similar model above a "
                       "static threshold, else Unknown");
-        m.input<msg::SecMatrix>("chains").qos("smx_reader_deep").description("de-noised event chains to classify");
+        m.input<msg::SecMatrix>("chains")
+            .qos("smx_reader_deep")
+            .description(
+                "de-noised event chains to classify; each is classified by the models learned up to the chain it "
+                "names as its previous_recording");
         m.input<msg::SecMatrix>("models").optional().description(
-            "learned models (label, samples): each replaces the class with its label");
+            "learned models (label, samples), a set per sample (recording, models): the classes");
         m.output<msg::SecLabel>("labels").description("per chain: its class, or unknown");
         m.property("threshold", 72.0).range(0, 100).description("static threshold (section 4.3: 72)");
         m.property("min_samples", 1).range(1, 1e6).description("models with fewer samples are not classes");
+        m.property("models_wait_s", 5.0)
+            .unit("s")
+            .range(0.01, 600)
+            .description("with models wired, a chain waits this long for the models learned up to the chain "
+                         "before it (then it takes the newest set there is, logged)");
     }
 
     void onInit() override
@@ -116,35 +128,77 @@ class SecClassifierComponent : public Component
         out_.emplace(output<msg::SecLabel>("labels"));
         params_.static_threshold = property<double>("threshold");
         params_.min_samples = size_t(property<int64_t>("min_samples"));
+        Chains::Options o;
+        o.match = Chains::Match::AtOrBefore; // the set named, or when it never comes the newest before it
+        o.timeout_s = property<double>("models_wait_s");
+        o.best_on_timeout = true;
+        chains_ = Chains(o);
+        chains_.addB(0, {}); // a chain with none before it: no models yet
         input<msg::SecMatrix>("models").onMessage([this](const msg::SecMatrix& m) { onModel(m); });
-        input<msg::SecMatrix>("chains").onMessage([this](const msg::SecMatrix& c) { onChain(c); });
+        input<msg::SecMatrix>("chains").onMessage([this](const msg::SecMatrix& c) {
+            chains_.addA(c.previous_recording(), c, steadySeconds());
+            drain();
+        });
+        every(0.1, [this] { drain(); });
     }
 
   private:
+    using Classes = std::map<uint64_t, Sec>; // label -> model chain
+    struct Set
+    {
+        uint32_t expected = 0;
+        std::map<uint64_t, std::pair<uint32_t, Sec>> models; // label -> (samples, chain)
+    };
+    using Chains = Pairing<msg::SecMatrix, Classes, uint64_t>;
+
+    // A set is complete when all `models` of its recording have come; then it is the partner of the chains
+    // that name that recording as their previous one.
     void onModel(const msg::SecMatrix& m)
     {
+        Set& set = sets_[m.recording()];
+        set.expected = m.models();
         try {
-            if (m.samples() >= params_.min_samples)
-                classes_[m.label()] = fromMsg(m);
-            else
-                classes_.erase(m.label());
-            classifier_.reset(); // rebuilt for the next chain
+            set.models[m.label()] = {m.samples(), fromMsg(m)};
         } catch (const std::invalid_argument& e) {
             log().warn("model {}: {}: ignored", m.label(), e.what());
+            set.models[m.label()] = {0, Sec{}};
+        }
+        if (set.models.size() >= set.expected) {
+            Classes classes;
+            for (auto& [label, model] : set.models)
+                if (model.first >= params_.min_samples) classes[label] = std::move(model.second);
+            chains_.addB(m.recording(), std::move(classes));
+            sets_.erase(m.recording());
+            drain();
+        }
+        while (sets_.size() > 8)
+            sets_.erase(sets_.begin());
+    }
+
+    void drain()
+    {
+        const bool wait = input<msg::SecMatrix>("models").publishers() > 0;
+        for (Chains::Result& r : chains_.poll(steadySeconds(), wait)) {
+            const bool named = r.b && r.partner_key == r.key;
+            if (wait && !named && r.key != 0 && !lateLogged_)
+                log().warn("recording {}: the models learned up to recording {} have not come on {} ({}); classified "
+                           "by the newest set before them (said once)",
+                           r.a.recording(), r.key, input<msg::SecMatrix>("models").topic(),
+                           r.why == Chains::Why::Paired ? std::string("a later set came") : Chains::explain(r));
+            lateLogged_ = lateLogged_ || (wait && !named && r.key != 0);
+            onChain(r.a, r.b ? *r.b : Classes{});
         }
     }
 
-    void onChain(const msg::SecMatrix& c)
+    void onChain(const msg::SecMatrix& c, const Classes& models)
     {
         const std::optional<Sec> chain = chainOf(c, log());
         if (!chain) return;
-        if (!classifier_) {
-            std::vector<SecClass> classes;
-            for (const auto& [label, model] : classes_)
-                classes.push_back({label, model});
-            classifier_.emplace(std::move(classes), kSimilarity, params_);
-        }
-        const Classification k = classifier_->classify(*chain);
+        std::vector<SecClass> classes;
+        for (const auto& [label, model] : models)
+            classes.push_back({label, model});
+        const SecClassifier classifier(std::move(classes), kSimilarity, params_);
+        const Classification k = classifier.classify(*chain);
         msg::SecLabel l;
         l.recording(c.recording());
         l.label(k.unknown ? 0 : k.label);
@@ -152,13 +206,15 @@ class SecClassifierComponent : public Component
         l.similarity(k.similarity);
         out_->publish(l);
         log().info("recording {}: {} (similarity {:.1f}, {} classes)", c.recording(),
-                   k.unknown ? std::string("unknown") : "class " + std::to_string(k.label), k.similarity, classifier_->classes().size());
+                   k.unknown ? std::string("unknown") : "class " + std::to_string(k.label), k.similarity,
+                   classifier.classes().size());
     }
 
     std::optional<Output<msg::SecLabel>> out_;
     ClassifierParams params_;
-    std::map<uint64_t, Sec> classes_;
-    std::optional<SecClassifier> classifier_; // of classes_, built when a chain needs it
+    std::map<uint64_t, Set> sets_; // model sets still coming, by the recording they follow
+    Chains chains_;                // chains waiting for the models learned up to the chain before them
+    bool lateLogged_ = false;
 };
 
 } // namespace smx::sec

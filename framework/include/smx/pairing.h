@@ -3,6 +3,7 @@
 // on any steady clock), so a test can fake it.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -14,6 +15,12 @@
 #include <vector>
 
 namespace smx {
+
+// Seconds on the steady clock: the `now` a component passes to Pairing.
+inline double steadySeconds()
+{
+    return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 // Each message of a primary stream A (the one an output is made for) is paired with the partner B of
 // its key, whichever comes first. The partners are one writer's stream, which comes in key order: once
