@@ -160,17 +160,6 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and th
         f << "scenario: ticker_relay_secure\ninclude: " << scenario << "\nsecurity: "
           << std::filesystem::path(dir).filename().string() << "\n";
     }
-    // Agents have no identity yet: security with hosts: is refused before anything starts.
-    {
-        const std::string split = dir + "_hosts.yaml";
-        std::ofstream(split) << "scenario: ticker_relay_split\ninclude: " << scenario << "\nhosts: {far: [sink]}\nsecurity: "
-                             << std::filesystem::path(dir).filename().string() << "\n";
-        auto r = smx::testing::runCommand({SMX_BIN, "run", split}, 20s);
-        INFO(r.out);
-        CHECK(r.exitCode == 2);
-        CHECK(r.out.find(split + ":4:11: security: hosts: and DDS Security together are not supported yet") !=
-              std::string::npos);
-    }
     const int domain = smx::testing::testDomain("security_ticker_relay");
     // First the hosts authenticate each other and connect, one at a time (smx run, itself the identity
     // "monitor", starts a host once those before it have matched it: Fast DDS 2.9.1 races when several
@@ -265,6 +254,53 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     CHECK(seen.count("smx/monitor/status") == 0);
     run->signal(SIGINT);
     REQUIRE(run->wait(15s));
+}
+
+TEST_CASE("secure two-host main scenario: smx run and an smx agent per machine, each with its own identity")
+{
+    if (std::system("command -v openssl > /dev/null") != 0) FAIL("openssl is not installed (tools/setup.sh installs it)");
+    // hosts: {a: [simulator, segmenter], b: [verifier, evaluator]}: identities agent_a and agent_b
+    // beside the groups' and monitor's. Both agents on this machine (names, not network, tell them apart).
+    const std::string scenario = SMX_SOURCE_DIR "/tests/integration/scenarios/main_two_hosts.yaml";
+    const std::string dir = securityFor(scenario, "two_hosts");
+    CHECK(std::filesystem::exists(dir + "/identities/agent_a/cert.pem"));
+    CHECK(std::filesystem::exists(dir + "/identities/agent_b/permissions.p7s"));
+    const std::string domain = std::to_string(smx::testing::testDomain("security_two_hosts"));
+    // An agent whose name is not a machine of the scenario has no identity: refused, naming it.
+    {
+        auto r = smx::testing::runCommand({SMX_BIN, "agent", "--name", "c", "--secure", dir, "--domain", domain}, 20s);
+        INFO(r.out);
+        CHECK(r.exitCode == 2);
+        CHECK(r.out.find("identity 'agent_c'") != std::string::npos);
+        CHECK(r.out.find("is 'c' a machine of the scenario's hosts:?") != std::string::npos);
+    }
+    Child agentA({SMX_BIN, "agent", "--name", "a", "--secure", dir, "--domain", domain}, dir + "/agent_a.log");
+    Child agentB({SMX_BIN, "agent", "--name", "b", "--secure", dir, "--domain", domain}, dir + "/agent_b.log");
+    REQUIRE(logShows(agentA, "ready", 20s));
+    REQUIRE(logShows(agentB, "ready", 20s));
+    const std::string out = dir + "/eval_out";
+    Child run({"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir, "--domain", domain,
+               "--set", "evaluator.output_dir=" + out},
+              dir + "/run.log");
+    const bool finished = logShows(agentB, "done after 3 pushes", 90s);
+    for (int i = 0; finished && i < 50 && !std::filesystem::exists(out + "/report.json"); ++i)
+        std::this_thread::sleep_for(200ms);
+    INFO(run.log() << "\n--- agent a\n" << agentA.log() << "\n--- agent b\n" << agentB.log());
+    REQUIRE(finished);
+    CHECK(std::filesystem::exists(out + "/report.json"));
+    CHECK(run.log().find("host 'a': started process group 'simulator'") != std::string::npos);
+    CHECK(run.log().find("host 'b': started process group 'verifier'") != std::string::npos);
+    // Nothing of it is visible without a certificate.
+    const std::set<std::string> seen = spyTopics(std::stoi(domain), 3s);
+    CHECK(seen.count("/camera/points") == 0);
+    CHECK(seen.count("smx/control") == 0);
+    run.signal(SIGINT);
+    CHECK(run.wait(30s));
+    CHECK(run.log().find("host 'b': stopped process group 'verifier'") != std::string::npos);
+    agentA.signal(SIGINT);
+    agentB.signal(SIGINT);
+    CHECK(agentA.wait(10s));
+    CHECK(agentB.wait(10s));
 }
 
 TEST_CASE("security: a scenario's security directory that lacks a file is named with the key's place")

@@ -14,7 +14,9 @@
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fmt/format.h>
 
+
 #include <csignal>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <mutex>
@@ -204,8 +206,12 @@ void addAgent(CLI::App& app, int& status)
     static std::optional<int> domain;
     cmd->add_option("--name", name, "the name `hosts:` gives this machine (default: the host name)");
     cmd->add_option("--domain", domain, "DDS domain id (default: $SMX_DOMAIN, then 0)");
-    static std::string discoveryServer;
+    static std::string discoveryServer, secure;
     addDiscoveryServerOption(cmd, discoveryServer);
+    cmd->add_option("--secure", secure,
+                    "DDS Security: prove the identity agent_<name> of DIR (config/security/smx-security.sh "
+                    "<scenario with hosts:> DIR, the same DIR path as smx run's); the hosts it starts prove their "
+                    "process groups'");
     cmd->callback([&status] {
         if (!applyDiscoveryServer("smx agent", discoveryServer)) {
             status = kBadInput;
@@ -213,6 +219,20 @@ void addAgent(CLI::App& app, int& status)
         }
         loadPluginsOrWarn();
         if (name.empty()) name = hostName();
+        if (!secure.empty()) {
+            std::error_code ec;
+            const std::string dir = std::filesystem::absolute(secure, ec).string();
+            setenv("SMX_SECURITY", dir.c_str(), 1);
+            setenv("SMX_IDENTITY", ("agent_" + name).c_str(), 1);
+            try {
+                (void)dds::securityProperties(dds::securityFromEnvironment());
+            } catch (const std::exception& e) {
+                std::cerr << "smx agent " << name << ": --secure: " << e.what()
+                          << " (is '" << name << "' a machine of the scenario's hosts:?)\n";
+                status = kBadInput;
+                return;
+            }
+        }
         try {
             Agent agent(name, dds::resolveDomain(domain, std::nullopt));
             status = agent.run();

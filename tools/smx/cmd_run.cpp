@@ -53,7 +53,7 @@ class Supervisor
 
   private:
     // Process groups on another host (`hosts:`): started and stopped by that host's `smx agent`.
-    bool startRemote(dds::Participant& participant);
+    bool startRemote(dds::Participant& participant, const StatusWatcher& watcher);
     void stopRemote(dds::Participant& participant);
     void stopAll(dds::Participant& participant);
     void printStatus(const msg::ComponentStatus& st);
@@ -61,6 +61,9 @@ class Supervisor
     // has matched it (joinSecure).
     void startLocal(const std::string& g);
     bool joinSecure(const std::string& g, const StatusWatcher& watcher);
+    // Until every joined component's ports have matched (empty) or kJoinS passed (what is missing).
+    std::string waitMatched(const StatusWatcher& watcher);
+    static constexpr double kJoinS = 15.0;
     std::string unmatched(const StatusWatcher::Statuses& latest) const;
     static bool stopRequested();
     void say(const std::string& line)
@@ -83,7 +86,7 @@ class Supervisor
     bool allConnectedSaid_ = false;
 };
 
-bool Supervisor::startRemote(dds::Participant& participant)
+bool Supervisor::startRemote(dds::Participant& participant, const StatusWatcher& watcher)
 {
     std::error_code ec;
     const std::string file = std::filesystem::absolute(options_.file, ec).string();
@@ -119,6 +122,14 @@ bool Supervisor::startRemote(dds::Participant& participant)
         }
         remote_.push_back(g);
         say(fmt::format("host '{}': {}", host->second, reply->message()));
+        if (!participant.secure()) continue;
+        // Under DDS Security one at a time, as the local ones (joinSecure); the agent restarts its hosts.
+        for (const ComponentConfig* c : scenario_.componentsIn(g)) joined_.insert(c->name);
+        const std::string missing = waitMatched(watcher);
+        if (stopRequested()) return true;
+        if (!missing.empty())
+            say(fmt::format("host '{}' (process group '{}'): not matched in {:.0f} s under DDS Security ({}); going on",
+                            host->second, g, kJoinS, missing));
     }
     return true;
 }
@@ -210,7 +221,9 @@ std::string Supervisor::unmatched(const StatusWatcher::Statuses& latest) const
     for (const ComponentConfig& c : scenario_.components) {
         if (!joined_.count(c.name)) continue;
         auto st = latest.find(c.name);
-        if (st == latest.end() || st->second.scenario() != scenario_.name || st->second.pid() != pidOf[c.process]) {
+        const bool remote = scenario_.hostOf.count(c.process) > 0;  // its pid is the agent's to know
+        if (st == latest.end() || st->second.scenario() != scenario_.name || st->second.state() == "exited" ||
+            (!remote && st->second.pid() != pidOf[c.process])) {
             missing += fmt::format("{}: no status yet; ", c.name);
             continue;
         }
@@ -226,6 +239,18 @@ std::string Supervisor::unmatched(const StatusWatcher::Statuses& latest) const
     return missing;
 }
 
+std::string Supervisor::waitMatched(const StatusWatcher& watcher)
+{
+    const auto t0 = Clock::now();
+    std::string missing = unmatched(watcher.latest());
+    while (!missing.empty() && std::chrono::duration<double>(Clock::now() - t0).count() < kJoinS && !stopRequested()) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+        local_.poll();
+        missing = unmatched(watcher.latest());
+    }
+    return missing;
+}
+
 // Under DDS Security the hosts join one at a time: Fast DDS 2.9.1 can leave a pair of participants
 // unauthenticated or unmatched when several authenticate at once (upstream eProsima/Fast-DDS #3362,
 // #4188, #4220, #4268; config/security/README.md). A host is started once every host before it has
@@ -233,20 +258,12 @@ std::string Supervisor::unmatched(const StatusWatcher::Statuses& latest) const
 // at most 3 times. false when a stop was asked meanwhile.
 bool Supervisor::joinSecure(const std::string& g, const StatusWatcher& watcher)
 {
-    constexpr double kJoinS = 15.0;
     constexpr int kStarts = 3;
     for (const ComponentConfig* c : scenario_.componentsIn(g)) joined_.insert(c->name);
     for (int start = 1;; ++start) {
         startLocal(g);
-        const auto t0 = Clock::now();
-        std::string missing = "not checked";
-        while (std::chrono::duration<double>(Clock::now() - t0).count() < kJoinS) {
-            if (stopRequested()) return false;
-            local_.poll();
-            missing = unmatched(watcher.latest());
-            if (missing.empty()) break;
-            std::this_thread::sleep_for(std::chrono::milliseconds(100));
-        }
+        const std::string missing = waitMatched(watcher);
+        if (stopRequested()) return false;
         if (missing.empty()) {
             if (start > 1) say(fmt::format("host '{}' joined after {} starts", g, start));
             return true;
@@ -307,7 +324,7 @@ int Supervisor::run()
         }
         if (!joinSecure(g, watcher)) break;  // stopped meanwhile (Ctrl-C): the loop below stops the rest
     }
-    if (!stopRequested() && !startRemote(participant)) {
+    if (!stopRequested() && !startRemote(participant, watcher)) {
         stopAll(participant);
         return kFailure;
     }
@@ -374,12 +391,6 @@ void addRun(CLI::App& app, int& status)
                 (void)dds::securityProperties(dds::securityFromEnvironment());
             } catch (const std::exception& e) {
                 std::cerr << where << e.what() << "\n";
-                status = kBadInput;
-                return;
-            }
-            if (!s->hostOf.empty()) {
-                std::cerr << where << "hosts: and DDS Security together are not supported yet (`smx agent` has no "
-                                      "identity of its own); run the scenario without security, or without hosts:\n";
                 status = kBadInput;
                 return;
             }

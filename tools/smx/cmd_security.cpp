@@ -3,7 +3,8 @@
 // is an identity that may publish exactly the topics its components' outputs are wired to and
 // subscribe exactly those of their inputs, plus what a host needs of the reserved topics; the
 // identity "monitor" (smx run, smx monitor, smx test) reads the monitor topics and sends control
-// requests. Extra identities (--identity) may join the domain but read and write nothing.
+// requests; the identity agent_<name> of each machine of `hosts:` (smx agent --secure) takes them.
+// Extra identities (--identity) may join the domain but read and write nothing.
 #include "common.h"
 
 #include <smx/dds.h>
@@ -142,6 +143,22 @@ int documents(const std::string& file, const std::string& out, const std::vector
     Grant& monitor = grants["monitor"];
     monitor.subscribe.insert({dds::kStatusTopic, dds::kLogTopic, dds::kControlReplyTopic});
     monitor.publish.insert(dds::kControlTopic);
+    // The `smx agent` of each machine of `hosts:` (identity agent_<name>, `smx agent --secure`): takes
+    // smx run's requests, answers them and logs what it starts; its hosts prove their groups' identities.
+    std::set<std::string> agents;
+    for (const auto& [group, agent] : s->hostOf) agents.insert(agent);
+    for (const std::string& agent : agents) {
+        const std::string id = "agent_" + agent;
+        if (!isIdentifier(agent) || grants.count(id)) {
+            std::cerr << fmt::format("smx security: {}: hosts: '{}': {}\n", file, agent,
+                                     grants.count(id) ? "its identity " + id + " is also a process group's name"
+                                                      : "a machine's name must be [A-Za-z0-9_] to be an identity");
+            return kBadInput;
+        }
+        Grant& g = grants[id];
+        g.subscribe.insert(dds::kControlTopic);
+        g.publish.insert({dds::kControlReplyTopic, dds::kLogTopic});
+    }
     for (const std::string& id : extra) {
         if (!isIdentifier(id) || grants.count(id)) {
             std::cerr << fmt::format("smx security: --identity '{}': {}\n", id,
