@@ -27,13 +27,7 @@ smx::msg::Image image(int k)
 
 smx::msg::HandPose hand(int64_t stamp, double x)
 {
-    smx::msg::HandPose h;
-    h.header().stamp_ns(stamp);
-    h.header().frame_id("camera");
-    h.palm().position().x(x);
-    h.palm().position().z(1.0);
-    h.palm().orientation().w(1.0);
-    return h;
+    return smx::test::handPose(stamp, "camera", x, 0, 1.0);
 }
 
 smx::msg::ObjectPose object(int64_t stamp)

@@ -166,6 +166,19 @@ template <class Primary, class Partners> void feed(Order order, int n, Primary p
     }
 }
 
+// A palm at (x, y, z) in `frame`, unrotated, no fingertips.
+inline msg::HandPose handPose(int64_t stamp, const std::string& frame, double x, double y, double z)
+{
+    msg::HandPose h;
+    h.header().stamp_ns(stamp);
+    h.header().frame_id(frame);
+    h.palm().position().x(x);
+    h.palm().position().y(y);
+    h.palm().position().z(z);
+    h.palm().orientation().w(1.0);
+    return h;
+}
+
 inline msg::Image image(int64_t stamp, const std::string& encoding, uint32_t width, uint32_t height,
                         std::vector<uint8_t> data)
 {

@@ -20,12 +20,10 @@ smx::msg::Pose pose(double x, double y, double z)
     return p;
 }
 
+// A palm with two fingertips 2 cm behind it, 3 cm to either side.
 smx::msg::HandPose hand(int64_t stamp, double x, double y, double z)
 {
-    smx::msg::HandPose h;
-    h.header().stamp_ns(stamp);
-    h.header().frame_id("world");
-    h.palm(pose(x, y, z));
+    smx::msg::HandPose h = smx::test::handPose(stamp, "world", x, y, z);
     for (double dy : {0.03, -0.03}) {
         smx::msg::Vector3 t;
         t.x(x - 0.02), t.y(y + dy), t.z(z);
