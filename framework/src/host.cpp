@@ -520,6 +520,23 @@ void Host::Impl::publishStatus(detail::ComponentRunner& r, bool periodic)
         }
         s.ports().push_back(ps);
     }
+    for (const ForeignPort& f : r.foreignPorts()) {
+        msg::PortStatus ps;
+        ps.name(f.name);
+        ps.topic(f.topic);
+        ps.type_name(f.type_name);
+        ps.is_input(f.is_input);
+        ps.matched(f.matched);
+        ps.count(f.count);
+        ps.invalid(f.invalid);
+        for (const auto& [kind, n] : f.invalid_kinds) {
+            msg::KeyValue kv;
+            kv.key(kind);
+            kv.value(std::to_string(n));
+            ps.invalid_kinds().push_back(kv);
+        }
+        s.ports().push_back(ps);
+    }
     s.cpu_percent(cpu);
     s.rss_bytes(lastSample.rssBytes);
     statusWriter->write(&s);

@@ -204,6 +204,20 @@ void ComponentRunner::setMetric(const std::string& key, const std::string& value
     metrics_[key] = value;
 }
 
+void ComponentRunner::setForeignPort(const ForeignPort& port)
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    foreignPorts_[port.name] = port;
+}
+
+std::vector<ForeignPort> ComponentRunner::foreignPorts() const
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::vector<ForeignPort> out;
+    for (const auto& [name, port] : foreignPorts_) out.push_back(port);
+    return out;
+}
+
 PortImpl& ComponentRunner::port(const std::string& name, const msg::MessageType& type, bool input)
 {
     PortBase* p = nullptr;

@@ -74,6 +74,8 @@ class ComponentRunner : public ComponentContext
     void cancel(TimerId id) override;
     spdlog::logger& logger() override { return *logger_; }
     void setMetric(const std::string& key, const std::string& value) override;
+    void setForeignPort(const ForeignPort& port) override;
+    std::vector<ForeignPort> foreignPorts() const;
     int domain() const override { return participant_.domain(); }
 
   private:
@@ -101,6 +103,7 @@ class ComponentRunner : public ComponentContext
     mutable std::mutex mutex_;
     std::string lastError_;
     std::map<std::string, std::string> metrics_;
+    std::map<std::string, ForeignPort> foreignPorts_;
     std::map<std::string, PropertyValue> properties_; // written on the component's thread only
     std::map<std::string, std::unique_ptr<InputPort>> inputs_;
     std::map<std::string, std::unique_ptr<OutputPort>> outputs_;

@@ -1,5 +1,6 @@
 # Issue 26: malformed PointCloud2s of another vendor (Cyclone DDS) are refused at the Ros2Bridge's
-# camera input, each counted by the rule it breaks (metrics camera_invalid and camera_invalid_kinds)
+# camera input, each counted by the rule it breaks (metrics camera_invalid and camera_invalid_kinds;
+# PortStatus.invalid of the bridge's port "ROS 2 <topic>")
 # and logged once per kind; the bridge stays connected and a good cloud after them is segmented.
 # Of the 2 good ones 1 must be answered, not both (a Cyclone volatile reader can miss the first
 # sample of the segmenter: tests/integration/ros2_bridge_bad_input.yaml).
@@ -36,6 +37,9 @@ steps:
         metrics.camera_in: {eq: "0"}
         metrics.camera_invalid: {eq: "4"}
         metrics.camera_invalid_kinds: {eq: "data size: 1, field past point_step: 2, fields overlap: 1"}
+        # The ROS 2 topic as a port of the bridge in its ComponentStatus, counted as smx's inputs are.
+        "ports.ROS 2 /camera/depth/color/points.invalid": {eq: 4}
+        "ports.ROS 2 /camera/depth/color/points.count": {eq: 4}
       timeout: 20
   # Logged once per kind: the second short-step cloud is counted, not logged again.
   - run:

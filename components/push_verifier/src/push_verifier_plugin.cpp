@@ -57,6 +57,10 @@ class PushVerifier : public Component
             .unit("s")
             .range(0.1, 600)
             .description("a push result whose cloud has not come after this long is logged (and still waited for)");
+        m.property("push_result_wait_s", 10.0)
+            .unit("s")
+            .range(0.1, 600)
+            .description("a push whose result has not come after this long is logged (and still waited for)");
         m.property("min_motion", 0.03).unit("m").range(0.0, 1.0).description("footnote 3: accepted motions");
     }
 
@@ -76,9 +80,11 @@ class PushVerifier : public Component
         input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) { onLabels(m); });
         input<msg::PushResult>("push_result").onMessage([this](const msg::PushResult& m) { onPushResult(m); });
         afterCloudWait_ = property<double>("after_cloud_wait_s");
+        resultWait_ = property<double>("push_result_wait_s");
         every(0.1, [this] {
             flushPush();
             warnLateCloud();
+            warnLateResult();
         });
     }
 
@@ -130,6 +136,8 @@ class PushVerifier : public Component
     {
         if (!session_ || !waiting_) return;
         waiting_ = false;
+        if (resultLateLogged_) log().info("push #{}: its result came; going on", r.command_seq());
+        resultLateLogged_ = false;
         if (r.cloud_stamp_ns() == 0) {
             if (!unnamedLogged_)
                 log().warn("push #{}: the push result names no cloud (cloud_stamp_ns 0): the newest cloud is taken as "
@@ -146,6 +154,18 @@ class PushVerifier : public Component
         pendingResult_ = r;
         pendingSince_ = std::chrono::steady_clock::now();
         lateLogged_ = false;
+    }
+
+    // Sent, and no result yet: said once (the robot, or the link to it, may be down).
+    void warnLateResult()
+    {
+        if (!waiting_ || resultLateLogged_) return;
+        const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - pushSentAt_).count();
+        if (waited < resultWait_) return;
+        log().warn("push: no result on {} {:.1f} s after the push command went out on {} ({} reader(s)); still "
+                   "waiting for it",
+                   input<msg::PushResult>("push_result").topic(), waited, push_->topic(), push_->subscribers());
+        resultLateLogged_ = true;
     }
 
     void warnLateCloud()
@@ -219,6 +239,7 @@ class PushVerifier : public Component
         }
         waitingLogged_ = false;
         waiting_ = push_->publish(*pendingPush_);
+        pushSentAt_ = std::chrono::steady_clock::now();
         pendingPush_.reset();
         if (!waiting_) log().error("could not publish the push command");
     }
@@ -300,7 +321,9 @@ class PushVerifier : public Component
     std::optional<msg::PushResult> pendingResult_;         // a push result whose "after" cloud has not come yet
     std::chrono::steady_clock::time_point pendingSince_;
     double afterCloudWait_ = 5.0;
-    bool lateLogged_ = false, unnamedLogged_ = false;
+    bool lateLogged_ = false, unnamedLogged_ = false, resultLateLogged_ = false;
+    double resultWait_ = 0;
+    std::chrono::steady_clock::time_point pushSentAt_;
     bool waitingLogged_ = false;
     std::optional<Output<msg::PushCommand>> push_;
     std::optional<Output<msg::ObjectHypotheses>> hypotheses_;

@@ -17,6 +17,7 @@
 #include <geometry_msgsPubSubTypes.h>
 #include <sensor_msgsPubSubTypes.h>
 
+#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <fmt/format.h>
@@ -456,10 +457,40 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         setMetric("camera_in", std::to_string(++cameraIn_));
     }
 
+    // A ROS 2 camera topic's samples, taken and refused (by kind), shown as a port of the bridge in
+    // ComponentStatus ("ROS 2 <topic>", invalid and invalid_kinds as for smx's inputs).
+    void countRos(const std::string& rosTopic, const char* type, fdds::DataReader* r, const std::string* invalidKind)
+    {
+        ForeignPort f;
+        {
+            std::lock_guard<std::mutex> lock(rosPortsMutex_);
+            RosPortCounts& c = rosPorts_[rosTopic];
+            ++c.count;
+            if (invalidKind) {
+                ++c.invalid;
+                ++c.kinds[*invalidKind];
+            }
+            f.count = c.count;
+            f.invalid = c.invalid;
+            f.invalid_kinds = c.kinds;
+        }
+        f.name = "ROS 2 " + rosTopic;
+        f.topic = rosTopic.find(" + ") == std::string::npos ? ddsTopic(rosTopic) : rosTopic;
+        f.type_name = std::string("sensor_msgs::msg::dds_::") + type + "_";
+        f.is_input = true;
+        if (r) {
+            fdds::SubscriptionMatchedStatus st;
+            r->get_subscription_matched_status(st);
+            f.matched = st.current_count;
+        }
+        reportForeignPort(f);
+    }
+
     // A sample of another vendor that cannot be read: counted by kind (metrics camera_invalid and
     // camera_invalid_kinds), the first of each kind logged with what is wrong, nothing published.
-    void refuse(const std::string& topic, const char* type, const Problem& p)
+    void refuse(const std::string& topic, const char* type, const Problem& p, fdds::DataReader* r)
     {
+        countRos(topic, std::string(type) == "image pair" ? "Image" : type, r, &p.kind);
         if (refusals_.count(p.kind))
             log().warn("{}: {} refused ({}): {} (counted in metrics camera_invalid; logged once per kind)", topic, type,
                        p.kind, p.detail);
@@ -474,8 +505,9 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
             if (!info.valid_data) continue;
             const ros_sensor::PointCloud2_& m = cloud2In_;
             const Problem p = readCloud2(m, cameraMsg_.xyz(), cameraMsg_.rgb());
+            if (p.ok()) countRos(p_.camera_points_ros_topic, "PointCloud2", r, nullptr);
             if (!p.ok()) {
-                refuse(p_.camera_points_ros_topic, "PointCloud2", p);
+                refuse(p_.camera_points_ros_topic, "PointCloud2", p, r);
                 continue;
             }
             cameraMsg_.width(m.width());
@@ -491,8 +523,10 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
             if (!info.valid_data) continue;
             const Intrinsics k = intrinsicsOf(m);
-            if (const Problem p = checkIntrinsics(k); !p.ok()) {
-                refuse(p_.camera_info_ros_topic, "CameraInfo", p); // the last good intrinsics stay
+            const Problem p = checkIntrinsics(k);
+            if (p.ok()) countRos(p_.camera_info_ros_topic, "CameraInfo", r, nullptr);
+            if (!p.ok()) {
+                refuse(p_.camera_info_ros_topic, "CameraInfo", p, r); // the last good intrinsics stay
                 continue;
             }
             std::lock_guard<std::mutex> lock(imagesMutex_);
@@ -511,8 +545,10 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
         ros_sensor::Image_ m;
         while (r->take_next_sample(&m, &info) == ReturnCode_t::RETCODE_OK) {
             if (!info.valid_data) continue;
-            if (const Problem p = checkImage(viewOf(m), depth); !p.ok()) {
-                refuse(depth ? p_.camera_depth_ros_topic : p_.camera_color_ros_topic, "Image", p);
+            const Problem p = checkImage(viewOf(m), depth);
+            if (p.ok()) countRos(depth ? p_.camera_depth_ros_topic : p_.camera_color_ros_topic, "Image", r, nullptr);
+            if (!p.ok()) {
+                refuse(depth ? p_.camera_depth_ros_topic : p_.camera_color_ros_topic, "Image", p, r);
                 continue;
             }
             std::lock_guard<std::mutex> lock(imagesMutex_);
@@ -537,7 +573,7 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
                     cameraMsg_.height(d->height());
                     publishCamera({d->header().stamp().sec(), d->header().stamp().nanosec()}, d->header().frame_id());
                 } else {
-                    refuse(p_.camera_depth_ros_topic + " + " + p_.camera_color_ros_topic, "image pair", p);
+                    refuse(p_.camera_depth_ros_topic + " + " + p_.camera_color_ros_topic, "image pair", p, depthReader_);
                 }
                 // This pair and everything older in both queues are done.
                 depthQueue_.erase(depthQueue_.begin(), std::next(d));
@@ -576,6 +612,13 @@ class Ros2Bridge : public Component, public fdds::DataReaderListener
     std::optional<Intrinsics> intrinsics_;
     uint64_t cameraIn_ = 0, cloudsOut_ = 0, labelsOutCount_ = 0;
     Refusals refusals_;
+    struct RosPortCounts
+    {
+        uint64_t count = 0, invalid = 0;
+        std::map<std::string, uint64_t> kinds;
+    };
+    std::mutex rosPortsMutex_;
+    std::map<std::string, RosPortCounts> rosPorts_;  // ROS 2 camera topic -> its samples
     std::mutex warnedMutex_;
     std::set<std::string> warned_;
 };

@@ -12,7 +12,9 @@
 #include <spdlog/logger.h>
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 
@@ -21,6 +23,20 @@ namespace smx {
 // created → initialized → connected ⇄ disconnected → exited, plus failed.
 enum class State { Created, Initialized, Connected, Disconnected, Exited, Failed };
 const char* toString(State s);
+
+// A topic a component reads or writes with DDS endpoints of its own, outside smx's ports (the ROS 2
+// topics of Ros2Bridge): shown in ComponentStatus.ports beside the others, as the component counts it.
+struct ForeignPort
+{
+    std::string name;       // as a port's name, e.g. "camera_points (ROS 2)"
+    std::string topic;      // the DDS topic, e.g. "rt/camera/depth/color/points"
+    std::string type_name;  // the DDS type name
+    bool is_input = true;
+    int matched = 0;
+    uint64_t count = 0;                              // samples taken (inputs) or written (outputs)
+    uint64_t invalid = 0;                            // inputs: samples refused
+    std::map<std::string, uint64_t> invalid_kinds;  // those by the rule they broke
+};
 
 // What a component can ask of its host. Implemented by the host's runner.
 class ComponentContext
@@ -34,6 +50,7 @@ class ComponentContext
     virtual void cancel(TimerId id) = 0;
     virtual spdlog::logger& logger() = 0;
     virtual void setMetric(const std::string& key, const std::string& value) = 0;
+    virtual void setForeignPort(const ForeignPort& port) = 0;
     // The DDS domain of the host (for components that open a DDS world of their own, as Ros2Bridge).
     virtual int domain() const = 0;
 };
@@ -80,6 +97,9 @@ class Component
     spdlog::logger& log() const { return ctx().logger(); }
     // A component-defined counter shown in ComponentStatus.metrics.
     void setMetric(const std::string& key, const std::string& value) { ctx().setMetric(key, value); }
+    // The latest counts of a topic the component reads or writes itself (by port.name), shown with
+    // its ports in ComponentStatus (PortStatus; invalid and invalid_kinds as for smx's inputs).
+    void reportForeignPort(const ForeignPort& port) { ctx().setForeignPort(port); }
     // The DDS domain the component's ports are on.
     int domain() const { return ctx().domain(); }
 
