@@ -50,9 +50,9 @@ class ComponentContext
     virtual void cancel(TimerId id) = 0;
     virtual spdlog::logger& logger() = 0;
     virtual void setMetric(const std::string& key, const std::string& value) = 0;
-    virtual void setForeignPort(const ForeignPort& port) = 0;
     // The DDS domain of the host (for components that open a DDS world of their own, as Ros2Bridge).
     virtual int domain() const = 0;
+    virtual void setForeignPort(const ForeignPort& port) = 0;
 };
 
 class Component
