@@ -25,7 +25,14 @@
              repair of it was mostly dropped again. Across two namespaces with 5 ms delay and 1 %
              loss the main scenario moved 27 GB in 33 s (one cloud waited 30 s) with the default,
              137 MB in 1.5 s with these (tools/crosshost_loop.sh, issue 26). The kernel caps them at
-             net.core.rmem_max / wmem_max (README: raise those on hosts where they are lower). -->
+             net.core.rmem_max / wmem_max (README: raise those on hosts where they are lower).
+             smx_bench_crosshost (a 640x480 LabeledPointCloud, 5.8 MB, at 5 Hz between two namespaces
+             over veth, smx ports, one run comparing both files, load average 2 to 18 from other work):
+             one-way median 28.1 ms (p90 49.6) with the default, 17.2 ms (p90 20.9) with 4 MB; under
+             smx_cpu_hog 97 of 100 clouds lost with the default, 0 lost (49.3 ms) with 4 MB
+             (tools/bench/README.md). Kept synchronous publishing, Fast DDS's 65500 B messages and
+             the 100 ms heartbeat: asynchronous publishing, a flow controller, smaller messages and a
+             20 ms heartbeat measured no gain there. -->
         <sendBufferSize>4194304</sendBufferSize>
         <receiveBufferSize>4194304</receiveBufferSize>
       </transport_descriptor>
