@@ -50,6 +50,7 @@
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -619,7 +620,39 @@ struct Result
     std::vector<double> oneWayMs, rttMs;  // measured clouds, send order
     double writeMs = 0;
     double hogBusy = 0;      // the hog's share of the CPU meanwhile, % of all cores (from /proc)
+    double machineBusy = 0;  // all cores busy meanwhile, % (/proc/stat: everything, this benchmark included)
+    std::string foreignHogs; // other smx_cpu_hog processes seen meanwhile (someone else's load)
 };
+
+// Busy and total jiffies of all cores (/proc/stat).
+std::pair<double, double> cpuJiffies()
+{
+    std::ifstream in("/proc/stat");
+    std::string cpu;
+    in >> cpu;
+    double v[10] = {}, total = 0;
+    for (double& x : v) {
+        in >> x;
+        total += x;
+    }
+    return {total - v[3] - v[4], total};  // minus idle and iowait
+}
+
+// smx_cpu_hog processes other than `ours`.
+std::set<pid_t> foreignHogs(pid_t ours)
+{
+    std::set<pid_t> out;
+    for (const auto& e : fs::directory_iterator("/proc")) {
+        const std::string name = e.path().filename().string();
+        if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+        std::ifstream f(e.path() / "comm");
+        std::string comm;
+        std::getline(f, comm);
+        const pid_t pid = std::stoi(name);
+        if (comm == "smx_cpu_hog" && pid != ours) out.insert(pid);
+    }
+    return out;
+}
 
 double cpuTicks(pid_t pid)
 {
@@ -685,13 +718,20 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
             ping = spawn("ping", ns.in(ns.a, pingArgs), tmp + "/ping_" + tag + ".log", SIGTERM);
         }
         const double hog0 = hogPid > 0 ? cpuTicks(hogPid) : 0;
+        const auto cpu0 = cpuJiffies();
+        std::set<pid_t> others = foreignHogs(hogPid);
         const auto t0 = Clock::now();
         const auto budget = std::chrono::duration<double>(40 + count / o.rateHz + 2 * o.timeoutS);
-        while (ping->alive()) {
+        for (int polls = 0; ping->alive(); ++polls) {
+            if (polls % 20 == 0)
+                for (pid_t p : foreignHogs(hogPid)) others.insert(p);
             if (Clock::now() - t0 > budget) throw std::runtime_error("the ping process did not finish in time; its log:\n" + ping->logTail());
             if (!echo->alive()) throw std::runtime_error("the echo process " + echo->describeExit() + "; its log:\n" + echo->logTail());
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
+        const auto cpu1 = cpuJiffies();
+        if (cpu1.second > cpu0.second) res.machineBusy = 100 * (cpu1.first - cpu0.first) / (cpu1.second - cpu0.second);
+        for (pid_t p : others) res.foreignHogs += (res.foreignHogs.empty() ? "" : ", ") + std::to_string(p);
         if (hogPid > 0) res.hogBusy = (cpuTicks(hogPid) - hog0) / sysconf(_SC_CLK_TCK) / seconds(Clock::now() - t0) /
                                       std::thread::hardware_concurrency() * 100;
         if (!WIFEXITED(ping->status()) || WEXITSTATUS(ping->status()) != 0)
@@ -875,6 +915,14 @@ int runBenchmark(const Options& o)
             std::cout << fmt::format("  {} ({}): {} warm-up clouds without echo\n", variantLabel(r.variant), r.hog ? "hog" : "quiet", r.warmupLost);
     std::cout << fmt::format("  load average (1, 5, 15 min) before the run: {}; after: {} (other processes on this machine)\n",
                              loadBefore, loadAfter);
+    std::cout << "  all cores busy during each variant (/proc/stat; this benchmark's own processes and hog included):";
+    for (const Result& r : results)
+        if (r.ran) std::cout << fmt::format("{} {} {} {:.0f} %", &r == &results.front() ? "" : ",", variantName(r.variant), r.hog ? "hog" : "quiet", r.machineBusy);
+    std::cout << "\n";
+    for (const Result& r : results)
+        if (!r.foreignHogs.empty())
+            std::cout << fmt::format("  WARNING: someone else's smx_cpu_hog ran during {} ({}): pid {}\n", variantLabel(r.variant),
+                                     r.hog ? "hog" : "quiet", r.foreignHogs);
     if (!o.noHog) {
         std::cout << "  CPU hog: " << hogNote << "\n";
         for (const Result& r : results)
