@@ -72,22 +72,32 @@ enum class Variant { Default, DefaultReliable, Tuned, Smx, SmxCompare };
 const char* variantName(Variant v)
 {
     switch (v) {
-    case Variant::Default: return "default";
-    case Variant::DefaultReliable: return "default-reliable";
-    case Variant::Tuned: return "tuned";
-    case Variant::Smx: return "smx";
-    case Variant::SmxCompare: return "smx-compare";
+    case Variant::Default:
+        return "default";
+    case Variant::DefaultReliable:
+        return "default-reliable";
+    case Variant::Tuned:
+        return "tuned";
+    case Variant::Smx:
+        return "smx";
+    case Variant::SmxCompare:
+        return "smx-compare";
     }
     return "?";
 }
 const char* variantLabel(Variant v)
 {
     switch (v) {
-    case Variant::Default: return "raw, default QoS";
-    case Variant::DefaultReliable: return "raw, default + rel. reader";
-    case Variant::Tuned: return "raw, tuned";
-    case Variant::Smx: return "smx ports";
-    case Variant::SmxCompare: return "smx ports, --compare-qos";
+    case Variant::Default:
+        return "raw, default QoS";
+    case Variant::DefaultReliable:
+        return "raw, default + rel. reader";
+    case Variant::Tuned:
+        return "raw, tuned";
+    case Variant::Smx:
+        return "smx ports";
+    case Variant::SmxCompare:
+        return "smx ports, --compare-qos";
     }
     return "?";
 }
@@ -103,33 +113,48 @@ Variant variantFromName(const std::string& s)
 // The raw tuned variant's settings (all of them are in smx's reach: XML profile fields).
 struct Tuning
 {
-    uint32_t socketBuffer = 4194304;  // UDP send and receive buffer, bytes (the kernel caps at net.core.[rw]mem_max)
-    uint32_t maxMessage = 65500;      // UDP datagram (and so fragment) size
-    bool async = false;               // ASYNCHRONOUS publish mode (measured slower here: README)
-    int32_t flowBytes = 0;            // flow controller: bytes per period (0: no limit)
+    uint32_t socketBuffer = 4194304; // UDP send and receive buffer, bytes (the kernel caps at net.core.[rw]mem_max)
+    uint32_t maxMessage = 65500;     // UDP datagram (and so fragment) size
+    bool async = false;              // ASYNCHRONOUS publish mode (measured slower here: README)
+    int32_t flowBytes = 0;           // flow controller: bytes per period (0: no limit)
     uint32_t flowPeriodMs = 10;
-    double heartbeatMs = 20;          // writer heartbeat period
-    double nackResponseMs = 0;        // writer's delay before answering a NACK
-    double hbResponseMs = 0;          // reader's delay before answering a heartbeat
-    int depth = 4;                    // KEEP_LAST depth, writer and reader
+    double heartbeatMs = 20;   // writer heartbeat period
+    double nackResponseMs = 0; // writer's delay before answering a NACK
+    double hbResponseMs = 0;   // reader's delay before answering a heartbeat
+    int depth = 4;             // KEEP_LAST depth, writer and reader
 
     std::vector<std::string> args() const
     {
-        return {"--tune-buffer", std::to_string(socketBuffer), "--tune-max-message", std::to_string(maxMessage),
-                "--tune-async", async ? "1" : "0", "--tune-flow-bytes", std::to_string(flowBytes),
-                "--tune-flow-period-ms", std::to_string(flowPeriodMs), "--tune-heartbeat-ms", fmt::format("{}", heartbeatMs),
-                "--tune-nack-response-ms", fmt::format("{}", nackResponseMs), "--tune-hb-response-ms",
-                fmt::format("{}", hbResponseMs), "--tune-depth", std::to_string(depth)};
+        return {"--tune-buffer",
+                std::to_string(socketBuffer),
+                "--tune-max-message",
+                std::to_string(maxMessage),
+                "--tune-async",
+                async ? "1" : "0",
+                "--tune-flow-bytes",
+                std::to_string(flowBytes),
+                "--tune-flow-period-ms",
+                std::to_string(flowPeriodMs),
+                "--tune-heartbeat-ms",
+                fmt::format("{}", heartbeatMs),
+                "--tune-nack-response-ms",
+                fmt::format("{}", nackResponseMs),
+                "--tune-hb-response-ms",
+                fmt::format("{}", hbResponseMs),
+                "--tune-depth",
+                std::to_string(depth)};
     }
     std::string describe() const
     {
         std::string flow = !async ? "synchronous publishing"
-                           : flowBytes > 0 ? fmt::format("asynchronous publishing, flow controller {} kB per {} ms ({:.0f} MB/s)",
-                                                         flowBytes / 1000, flowPeriodMs, flowBytes / 1e3 / flowPeriodMs)
-                                           : "asynchronous publishing, no flow limit";
-        return fmt::format("UDPv4 only, socket buffers {} kB, max message {} B; {}; reliable, keep last {}, heartbeat {} ms, "
-                           "nack response {} ms, reader heartbeat response {} ms",
-                           socketBuffer / 1024, maxMessage, flow, depth, heartbeatMs, nackResponseMs, hbResponseMs);
+                           : flowBytes > 0
+                               ? fmt::format("asynchronous publishing, flow controller {} kB per {} ms ({:.0f} MB/s)",
+                                             flowBytes / 1000, flowPeriodMs, flowBytes / 1e3 / flowPeriodMs)
+                               : "asynchronous publishing, no flow limit";
+        return fmt::format(
+            "UDPv4 only, socket buffers {} kB, max message {} B; {}; reliable, keep last {}, heartbeat {} ms, "
+            "nack response {} ms, reader heartbeat response {} ms",
+            socketBuffer / 1024, maxMessage, flow, depth, heartbeatMs, nackResponseMs, hbResponseMs);
     }
 };
 
@@ -146,7 +171,7 @@ struct Options
     bool noHog = false;
     bool hogOnly = false;
     std::string hog;
-    std::string compareQos;  // a second QoS file for the smx ports (a row of its own)
+    std::string compareQos; // a second QoS file for the smx ports (a row of its own)
     bool keepTemp = false;
     Tuning tuning;
     // internal roles
@@ -161,7 +186,8 @@ struct Options
 eprosima::fastrtps::Duration_t durationMs(double ms)
 {
     const int64_t ns = static_cast<int64_t>(ms * 1e6);
-    return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000), static_cast<uint32_t>(ns % 1000000000));
+    return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000),
+                                          static_cast<uint32_t>(ns % 1000000000));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -187,9 +213,9 @@ void makeRaw(RawEntities& e, Variant v, const Tuning& t, int domain, const std::
              const std::string& readTopic, fdds::DataReaderListener* listener)
 {
     const bool tuned = v == Variant::Tuned;
-    fdds::DomainParticipantQos pq;  // Fast DDS's defaults
+    fdds::DomainParticipantQos pq; // Fast DDS's defaults
     pq.name("smx_bench_crosshost raw");
-    pq.transport().use_builtin_transports = false;  // UDP only: the namespaces share /dev/shm
+    pq.transport().use_builtin_transports = false; // UDP only: the namespaces share /dev/shm
     auto udp = std::make_shared<frtps::UDPv4TransportDescriptor>();
     if (tuned) {
         udp->sendBufferSize = t.socketBuffer;
@@ -208,15 +234,16 @@ void makeRaw(RawEntities& e, Variant v, const Tuning& t, int domain, const std::
     if (!e.participant) throw std::runtime_error("cannot create the raw participant");
     const auto& type = msg::typeOf<msg::LabeledPointCloud>();
     fdds::TypeSupport support(type.makeTopicType());
-    if (support.register_type(e.participant) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot register " + type.name);
+    if (support.register_type(e.participant) != ReturnCode_t::RETCODE_OK)
+        throw std::runtime_error("cannot register " + type.name);
     fdds::Topic* wt = e.participant->create_topic(writeTopic, type.name, fdds::TOPIC_QOS_DEFAULT);
     fdds::Topic* rt = e.participant->create_topic(readTopic, type.name, fdds::TOPIC_QOS_DEFAULT);
     fdds::Publisher* pub = e.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     fdds::Subscriber* sub = e.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (!wt || !rt || !pub || !sub) throw std::runtime_error("cannot create topics, publisher or subscriber");
 
-    fdds::DataWriterQos wq;  // defaults: reliable, keep last 1, synchronous, heartbeat 3 s
-    fdds::DataReaderQos rq;  // defaults: best effort, keep last 1
+    fdds::DataWriterQos wq; // defaults: reliable, keep last 1, synchronous, heartbeat 3 s
+    fdds::DataReaderQos rq; // defaults: best effort, keep last 1
     if (v == Variant::DefaultReliable) rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
     if (tuned) {
         wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
@@ -239,10 +266,15 @@ void makeRaw(RawEntities& e, Variant v, const Tuning& t, int domain, const std::
     e.reader = sub->create_datareader(rt, rq, listener,
                                       fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
     if (!e.writer || !e.reader) throw std::runtime_error("cannot create the raw writer or reader");
-    auto rel = [](fdds::ReliabilityQosPolicyKind k) { return k == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort"; };
-    e.qos = tuned ? t.describe()
-                  : fmt::format("UDPv4 only, Fast DDS's default QoS; writer {}, keep last {}, heartbeat 3 s; reader {}, keep last {}",
-                                rel(wq.reliability().kind), wq.history().depth, rel(rq.reliability().kind), rq.history().depth);
+    auto rel = [](fdds::ReliabilityQosPolicyKind k) {
+        return k == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort";
+    };
+    e.qos =
+        tuned
+            ? t.describe()
+            : fmt::format(
+                  "UDPv4 only, Fast DDS's default QoS; writer {}, keep last {}, heartbeat 3 s; reader {}, keep last {}",
+                  rel(wq.reliability().kind), wq.history().depth, rel(rq.reliability().kind), rq.history().depth);
 }
 
 bool matched(const RawEntities& e)
@@ -297,7 +329,8 @@ int runRawEcho(const Options& o)
         e.reader->set_listener(nullptr);
     }
     std::ostringstream out;
-    for (const auto& [seq, ms] : listener.oneWay()) out << fmt::format("o {} {:.3f}\n", seq, ms);
+    for (const auto& [seq, ms] : listener.oneWay())
+        out << fmt::format("o {} {:.3f}\n", seq, ms);
     std::cout << out.str() << "raw echo done" << std::endl;
     return 0;
 }
@@ -344,7 +377,7 @@ class RawPongListener : public fdds::DataReaderListener
 struct PingOut
 {
     std::vector<double> rttMs;
-    std::vector<double> oneWayMs;  // smx: from BenchEcho's metric, in arrival order
+    std::vector<double> oneWayMs; // smx: from BenchEcho's metric, in arrival order
     double writeMs = 0;
     int sent = 0;
     std::string qos, error, note;
@@ -354,8 +387,10 @@ void writePingOut(const std::string& file, const PingOut& p)
 {
     std::ofstream f(file);
     f << "n " << p.sent << "\n";
-    for (size_t i = 0; i < p.rttMs.size(); ++i) f << fmt::format("s {} {:.3f}\n", i, p.rttMs[i]);
-    for (size_t i = 0; i < p.oneWayMs.size(); ++i) f << fmt::format("o {} {:.3f}\n", i, p.oneWayMs[i]);
+    for (size_t i = 0; i < p.rttMs.size(); ++i)
+        f << fmt::format("s {} {:.3f}\n", i, p.rttMs[i]);
+    for (size_t i = 0; i < p.oneWayMs.size(); ++i)
+        f << fmt::format("o {} {:.3f}\n", i, p.oneWayMs[i]);
     f << fmt::format("w {:.3f}\n", p.writeMs);
     if (!p.qos.empty()) f << "q " << p.qos << "\n";
     if (!p.note.empty()) f << "x " << p.note << "\n";
@@ -376,14 +411,14 @@ int runRawPing(const Options& o)
             if (Clock::now() > deadline) throw std::runtime_error("the echo was not discovered within 20 s");
             std::this_thread::sleep_for(std::chrono::milliseconds(5));
         }
-        std::this_thread::sleep_for(std::chrono::seconds(1));  // as BenchStreamPing's settle_s
+        std::this_thread::sleep_for(std::chrono::seconds(1)); // as BenchStreamPing's settle_s
 
         msg::LabeledPointCloud cloud;
         fillCloud(cloud, o.width, o.height);
         std::vector<Clock::time_point> sentAt(n);
         const auto period = std::chrono::duration<double>(1.0 / o.rateHz);
         const auto start = Clock::now();
-        const size_t giveUpAfter = static_cast<size_t>((o.warmupS + 5) * o.rateHz);  // clouds without any echo
+        const size_t giveUpAfter = static_cast<size_t>((o.warmupS + 5) * o.rateHz); // clouds without any echo
         double writeMsSum = 0;
         for (size_t i = 0; i < n; ++i) {
             std::this_thread::sleep_until(start + std::chrono::duration_cast<Clock::duration>(period * double(i)));
@@ -398,14 +433,16 @@ int runRawPing(const Options& o)
                 break;
             }
         }
-        const auto until = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeoutS));
+        const auto until =
+            Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeoutS));
         while (listener.count() < static_cast<size_t>(res.sent) && Clock::now() < until)
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
         e.reader->set_listener(nullptr);
         const auto arrived = listener.arrived();
         res.rttMs.assign(static_cast<size_t>(res.sent), -1.0);
         for (size_t i = 0; i < static_cast<size_t>(res.sent); ++i)
-            if (arrived[i] != Clock::time_point{}) res.rttMs[i] = std::chrono::duration<double, std::milli>(arrived[i] - sentAt[i]).count();
+            if (arrived[i] != Clock::time_point{})
+                res.rttMs[i] = std::chrono::duration<double, std::milli>(arrived[i] - sentAt[i]).count();
         res.writeMs = res.sent ? writeMsSum / res.sent : 0;
     } catch (const std::exception& ex) {
         res.error = ex.what();
@@ -430,12 +467,15 @@ StreamPingResults* streamPingResults()
     void* handle = dlopen(lib.c_str(), RTLD_NOW | RTLD_NOLOAD);
     if (!handle) throw std::runtime_error(lib + " is not loaded: " + dlerror());
     auto fn = reinterpret_cast<StreamPingResultsFn>(dlsym(handle, kStreamPingSymbol));
-    dlclose(handle);  // still loaded by loadPlugins
+    dlclose(handle); // still loaded by loadPlugins
     if (!fn) throw std::runtime_error(lib + ": no symbol " + kStreamPingSymbol);
     return fn();
 }
 
-std::string kB(uint32_t bytes) { return bytes ? fmt::format("{} kB", bytes / 1024) : std::string("OS default"); }
+std::string kB(uint32_t bytes)
+{
+    return bytes ? fmt::format("{} kB", bytes / 1024) : std::string("OS default");
+}
 
 // What the ports get from the QoS file: transports of smx_participant, smx_writer and smx_reader.
 std::string describeSmxQos(dds::Participant& p)
@@ -452,19 +492,22 @@ std::string describeSmxQos(dds::Participant& p)
     const auto w = p.writerQos(dds::kWriterProfile);
     const auto r = p.readerQos(dds::kReaderProfile);
     const auto hb = w.reliable_writer_qos().times.heartbeatPeriod;
-    return fmt::format("{} (smx_qos.xml made UDP only, data sharing off), SMX_ZERO_COPY=off; smx_writer: {}, keep last {}, heartbeat {} ms, "
+    return fmt::format("{} (smx_qos.xml made UDP only, data sharing off), SMX_ZERO_COPY=off; smx_writer: {}, keep last "
+                       "{}, heartbeat {} ms, "
                        "{} publishing; smx_reader: {}, keep last {}",
                        transports, w.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort",
                        w.history().depth, hb.seconds * 1000 + hb.nanosec / 1000000,
                        w.publish_mode().kind == fdds::ASYNCHRONOUS_PUBLISH_MODE ? "asynchronous" : "synchronous",
-                       r.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort", r.history().depth);
+                       r.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort",
+                       r.history().depth);
 }
 
 int runSmxPing(const Options& o)
 {
     PingOut res;
     try {
-        for (const std::string& e : loadPlugins({SMX_BENCH_PLUGIN_DIR})) throw std::runtime_error("cannot load plugin " + e);
+        for (const std::string& e : loadPlugins({SMX_BENCH_PLUGIN_DIR}))
+            throw std::runtime_error("cannot load plugin " + e);
         StreamPingResults* ping = streamPingResults();
         Scenario scenario = loadScenario(o.scenario, Registry::instance());
         dds::Participant watcherParticipant(o.domain);
@@ -472,10 +515,12 @@ int runSmxPing(const Options& o)
         Host host(scenario, "ping", o.domain);
         host.start();
         if (host.state("ping") == State::Failed) throw std::runtime_error("BenchStreamPing failed in onInit");
-        const auto budget = Clock::now() + std::chrono::seconds(30) +
-                            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.count / o.rateHz + o.timeoutS));
+        const auto budget =
+            Clock::now() + std::chrono::seconds(30) +
+            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.count / o.rateHz + o.timeoutS));
         while (!ping->done) {
-            if (Clock::now() > budget) throw std::runtime_error("BenchStreamPing did not finish in time (echo not matched?)");
+            if (Clock::now() > budget)
+                throw std::runtime_error("BenchStreamPing did not finish in time (echo not matched?)");
             if (host.state("ping") == State::Failed) throw std::runtime_error("BenchStreamPing failed");
             std::this_thread::sleep_for(std::chrono::milliseconds(20));
         }
@@ -488,7 +533,8 @@ int runSmxPing(const Options& o)
         }
         // BenchEcho's one-way times (publish() stamp to its callback), with its status, once a second.
         int received = 0;
-        for (double v : res.rttMs) received += v >= 0;
+        for (double v : res.rttMs)
+            received += v >= 0;
         watcher.waitFor(
             [&](const StatusWatcher::Statuses& s) {
                 auto it = s.find("echo");
@@ -498,7 +544,8 @@ int runSmxPing(const Options& o)
         auto all = watcher.latest();
         if (auto it = all.find("echo"); it != all.end()) {
             std::istringstream in(metricOf(it->second, "delivery_ms"));
-            for (double v; in >> v;) res.oneWayMs.push_back(v);
+            for (double v; in >> v;)
+                res.oneWayMs.push_back(v);
         }
         res.qos = describeSmxQos(watcherParticipant);
         host.stop();
@@ -507,13 +554,16 @@ int runSmxPing(const Options& o)
     }
     writePingOut(o.out, res);
     std::cout.flush();
-    std::_Exit(0);  // the Host's threads are stopped; skip static destructors of the plugin
+    std::_Exit(0); // the Host's threads are stopped; skip static destructors of the plugin
 }
 
 // ---------------------------------------------------------------------------------------------
 // The two namespaces.
 
-int sh(const std::string& cmd) { return std::system((cmd + " > /dev/null 2>&1").c_str()); }
+int sh(const std::string& cmd)
+{
+    return std::system((cmd + " > /dev/null 2>&1").c_str());
+}
 
 struct Netns
 {
@@ -553,7 +603,8 @@ struct Netns
         made = false;
     }
     ~Netns() { remove(); }
-    std::vector<std::string> in(const std::string& ns, std::vector<std::string> args, const std::vector<std::string>& env = {}) const
+    std::vector<std::string> in(const std::string& ns, std::vector<std::string> args,
+                                const std::vector<std::string>& env = {}) const
     {
         std::vector<std::string> all = {kIp, "netns", "exec", ns, "/usr/bin/env"};
         all.insert(all.end(), env.begin(), env.end());
@@ -591,12 +642,14 @@ std::string udpOnlyQos(const std::string& dir, const std::string& source, const 
     std::string x = ss.str();
     auto replaceAll = [&](const std::string& from, const std::string& to) {
         int n = 0;
-        for (size_t p = x.find(from); p != std::string::npos; p = x.find(from, p + to.size()), ++n) x.replace(p, from.size(), to);
+        for (size_t p = x.find(from); p != std::string::npos; p = x.find(from, p + to.size()), ++n)
+            x.replace(p, from.size(), to);
         return n;
     };
     if (replaceAll("<transport_id>smx_shm</transport_id>\n          <transport_id>smx_udp</transport_id>",
                    "<transport_id>smx_udp</transport_id>") != 1)
-        throw std::runtime_error("cannot make " + source + " UDP only (its smx_participant's userTransports are not smx_shm, smx_udp)");
+        throw std::runtime_error("cannot make " + source +
+                                 " UDP only (its smx_participant's userTransports are not smx_shm, smx_udp)");
     replaceAll("<kind>AUTOMATIC</kind>", "<kind>OFF</kind>");
     const std::string file = dir + "/" + name;
     std::ofstream(file) << x;
@@ -610,14 +663,14 @@ struct Result
 {
     Variant variant = Variant::Default;
     bool hog = false;
-    bool ran = false;        // the variant ran (it may still not have delivered)
-    std::string error;       // could not run
+    bool ran = false;  // the variant ran (it may still not have delivered)
+    std::string error; // could not run
     std::string note;
     std::string qos;
-    int sent = 0;            // measured clouds sent (after the warm-up)
-    int lost = 0;            // measured clouds without echo
+    int sent = 0; // measured clouds sent (after the warm-up)
+    int lost = 0; // measured clouds without echo
     int warmupLost = 0;
-    std::vector<double> oneWayMs, rttMs;  // measured clouds, send order
+    std::vector<double> oneWayMs, rttMs; // measured clouds, send order
     double writeMs = 0;
     double hogBusy = 0;      // the hog's share of the CPU meanwhile, % of all cores (from /proc)
     double machineBusy = 0;  // all cores busy meanwhile, % (/proc/stat: everything, this benchmark included)
@@ -635,7 +688,7 @@ std::pair<double, double> cpuJiffies()
         in >> x;
         total += x;
     }
-    return {total - v[3] - v[4], total};  // minus idle and iowait
+    return {total - v[3] - v[4], total}; // minus idle and iowait
 }
 
 // smx_cpu_hog processes other than `ours`.
@@ -687,33 +740,55 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
         const std::string self = selfExe();
         if (v == Variant::Smx || v == Variant::SmxCompare) {
             const std::string file = tmp + "/crosshost_" + tag + ".yaml";
-            std::ofstream(file) << "# Generated by smx_bench_crosshost: BenchStreamPing in namespace A, BenchEcho in B.\n"
-                                << "scenario: bench_crosshost_" << getpid() << "\n"
-                                << "domain: " << domain << "\n"
-                                << "components:\n"
-                                << "  - name: ping\n    type: BenchStreamPing\n    process: ping\n"
-                                << "    properties: {rate_hz: " << o.rateHz << ", count: " << count << ", width: " << o.width
-                                << ", height: " << o.height << ", settle_s: 1.0, timeout_s: " << o.timeoutS << "}\n"
-                                << "    inputs: {in: /bench/xhost/pong}\n    outputs: {out: /bench/xhost/ping}\n"
-                                << "  - name: echo\n    type: BenchEcho\n    process: echo\n"
-                                << "    inputs: {in: /bench/xhost/ping}\n    outputs: {out: /bench/xhost/pong}\n";
+            std::ofstream(file)
+                << "# Generated by smx_bench_crosshost: BenchStreamPing in namespace A, BenchEcho in B.\n"
+                << "scenario: bench_crosshost_" << getpid() << "\n"
+                << "domain: " << domain << "\n"
+                << "components:\n"
+                << "  - name: ping\n    type: BenchStreamPing\n    process: ping\n"
+                << "    properties: {rate_hz: " << o.rateHz << ", count: " << count << ", width: " << o.width
+                << ", height: " << o.height << ", settle_s: 1.0, timeout_s: " << o.timeoutS << "}\n"
+                << "    inputs: {in: /bench/xhost/pong}\n    outputs: {out: /bench/xhost/ping}\n"
+                << "  - name: echo\n    type: BenchEcho\n    process: echo\n"
+                << "    inputs: {in: /bench/xhost/ping}\n    outputs: {out: /bench/xhost/pong}\n";
             const std::vector<std::string> env = {"SMX_QOS_FILE=" + smxQos, "SMX_ZERO_COPY=off",
                                                   std::string("SMX_PLUGIN_PATH=") + SMX_BENCH_PLUGIN_DIR};
-            echo = spawn("echo", ns.in(ns.b, {SMX_BENCH_SMX_BINARY, "host", "--scenario", file, "--process", "echo", "--domain", d}, env),
+            echo = spawn("echo",
+                         ns.in(ns.b,
+                               {SMX_BENCH_SMX_BINARY, "host", "--scenario", file, "--process", "echo", "--domain", d},
+                               env),
                          tmp + "/echo_" + tag + ".log", SIGTERM);
-            ping = spawn("ping", ns.in(ns.a, {self, "--role", "smx-ping", "--scenario", file, "--domain", d, "--rate", fmt::format("{}", o.rateHz),
-                                              "--count", std::to_string(count), "--timeout", fmt::format("{}", o.timeoutS), "--out", out}, env),
+            ping = spawn("ping",
+                         ns.in(ns.a,
+                               {self, "--role", "smx-ping", "--scenario", file, "--domain", d, "--rate",
+                                fmt::format("{}", o.rateHz), "--count", std::to_string(count), "--timeout",
+                                fmt::format("{}", o.timeoutS), "--out", out},
+                               env),
                          tmp + "/ping_" + tag + ".log", SIGTERM);
         } else {
             std::vector<std::string> common = {"--variant", variantName(v), "--domain", d};
-            for (const auto& a : o.tuning.args()) common.push_back(a);
+            for (const auto& a : o.tuning.args())
+                common.push_back(a);
             std::vector<std::string> echoArgs = {self, "--role", "raw-echo"};
             echoArgs.insert(echoArgs.end(), common.begin(), common.end());
             echo = spawn("echo", ns.in(ns.b, echoArgs), tmp + "/echo_" + tag + ".log", SIGTERM);
-            std::vector<std::string> pingArgs = {self, "--role", "raw-ping", "--count", std::to_string(count), "--rate",
-                                                 fmt::format("{}", o.rateHz), "--warmup", fmt::format("{}", o.warmupS),
-                                                 "--timeout", fmt::format("{}", o.timeoutS), "--width", std::to_string(o.width),
-                                                 "--height", std::to_string(o.height), "--out", out};
+            std::vector<std::string> pingArgs = {self,
+                                                 "--role",
+                                                 "raw-ping",
+                                                 "--count",
+                                                 std::to_string(count),
+                                                 "--rate",
+                                                 fmt::format("{}", o.rateHz),
+                                                 "--warmup",
+                                                 fmt::format("{}", o.warmupS),
+                                                 "--timeout",
+                                                 fmt::format("{}", o.timeoutS),
+                                                 "--width",
+                                                 std::to_string(o.width),
+                                                 "--height",
+                                                 std::to_string(o.height),
+                                                 "--out",
+                                                 out};
             pingArgs.insert(pingArgs.end(), common.begin(), common.end());
             ping = spawn("ping", ns.in(ns.a, pingArgs), tmp + "/ping_" + tag + ".log", SIGTERM);
         }
@@ -724,16 +799,21 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
         const auto budget = std::chrono::duration<double>(40 + count / o.rateHz + 2 * o.timeoutS);
         for (int polls = 0; ping->alive(); ++polls) {
             if (polls % 20 == 0)
-                for (pid_t p : foreignHogs(hogPid)) others.insert(p);
-            if (Clock::now() - t0 > budget) throw std::runtime_error("the ping process did not finish in time; its log:\n" + ping->logTail());
-            if (!echo->alive()) throw std::runtime_error("the echo process " + echo->describeExit() + "; its log:\n" + echo->logTail());
+                for (pid_t p : foreignHogs(hogPid))
+                    others.insert(p);
+            if (Clock::now() - t0 > budget)
+                throw std::runtime_error("the ping process did not finish in time; its log:\n" + ping->logTail());
+            if (!echo->alive())
+                throw std::runtime_error("the echo process " + echo->describeExit() + "; its log:\n" + echo->logTail());
             std::this_thread::sleep_for(std::chrono::milliseconds(50));
         }
         const auto cpu1 = cpuJiffies();
         if (cpu1.second > cpu0.second) res.machineBusy = 100 * (cpu1.first - cpu0.first) / (cpu1.second - cpu0.second);
-        for (pid_t p : others) res.foreignHogs += (res.foreignHogs.empty() ? "" : ", ") + std::to_string(p);
-        if (hogPid > 0) res.hogBusy = (cpuTicks(hogPid) - hog0) / sysconf(_SC_CLK_TCK) / seconds(Clock::now() - t0) /
-                                      std::thread::hardware_concurrency() * 100;
+        for (pid_t p : others)
+            res.foreignHogs += (res.foreignHogs.empty() ? "" : ", ") + std::to_string(p);
+        if (hogPid > 0)
+            res.hogBusy = (cpuTicks(hogPid) - hog0) / sysconf(_SC_CLK_TCK) / seconds(Clock::now() - t0) /
+                          std::thread::hardware_concurrency() * 100;
         if (!WIFEXITED(ping->status()) || WEXITSTATUS(ping->status()) != 0)
             throw std::runtime_error("the ping process " + ping->describeExit() + "; its log:\n" + ping->logTail());
         echo->stop(SIGTERM, std::chrono::seconds(5));
@@ -742,21 +822,44 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
         std::ifstream f(out);
         if (!f) throw std::runtime_error("no results from the ping process; its log:\n" + ping->logTail());
         std::vector<double> rtt;
-        std::map<int64_t, double> oneWay;  // raw: by seq (1-based); smx: by arrival index (0-based)
+        std::map<int64_t, double> oneWay; // raw: by seq (1-based); smx: by arrival index (0-based)
         for (std::string line; std::getline(f, line);) {
             if (line.size() < 2) continue;
             std::istringstream ls(line.substr(2));
             switch (line[0]) {
-            case 's': { size_t i; double ms; ls >> i >> ms; rtt.push_back(ms); break; }
-            case 'o': { int64_t i; double ms; ls >> i >> ms; oneWay[i] = ms; break; }
-            case 'w': ls >> res.writeMs; break;
-            case 'q': res.qos = line.substr(2); break;
-            case 'x': res.note = line.substr(2); break;
-            case 'e': res.error = line.substr(2); break;
-            default: break;
+            case 's': {
+                size_t i;
+                double ms;
+                ls >> i >> ms;
+                rtt.push_back(ms);
+                break;
+            }
+            case 'o': {
+                int64_t i;
+                double ms;
+                ls >> i >> ms;
+                oneWay[i] = ms;
+                break;
+            }
+            case 'w':
+                ls >> res.writeMs;
+                break;
+            case 'q':
+                res.qos = line.substr(2);
+                break;
+            case 'x':
+                res.note = line.substr(2);
+                break;
+            case 'e':
+                res.error = line.substr(2);
+                break;
+            default:
+                break;
             }
         }
-        if (!res.error.empty()) throw std::runtime_error(res.error + "\n  ping log:\n" + ping->logTail() + "  echo log:\n" + echo->logTail());
+        if (!res.error.empty())
+            throw std::runtime_error(res.error + "\n  ping log:\n" + ping->logTail() + "  echo log:\n" +
+                                     echo->logTail());
         if (v == Variant::Default || v == Variant::DefaultReliable || v == Variant::Tuned) {
             std::ifstream el(echo->log());
             for (std::string line; std::getline(el, line);) {
@@ -764,7 +867,7 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
                 std::istringstream ls(line.substr(2));
                 int64_t seq;
                 double ms;
-                if (ls >> seq >> ms) oneWay[seq - 1] = ms;  // to 0-based
+                if (ls >> seq >> ms) oneWay[seq - 1] = ms; // to 0-based
             }
         }
         for (size_t i = 0; i < rtt.size(); ++i) {
@@ -777,7 +880,8 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
             if (rtt[i] >= 0) res.rttMs.push_back(rtt[i]);
             if (auto it = oneWay.find(static_cast<int64_t>(i)); it != oneWay.end()) res.oneWayMs.push_back(it->second);
         }
-        if (static_cast<int>(rtt.size()) < count && res.note.empty()) res.note = fmt::format("{} of {} clouds sent", rtt.size(), count);
+        if (static_cast<int>(rtt.size()) < count && res.note.empty())
+            res.note = fmt::format("{} of {} clouds sent", rtt.size(), count);
         res.ran = true;
     } catch (const std::exception& e) {
         res.error = e.what();
@@ -785,7 +889,10 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
     return res;
 }
 
-std::string passMiss(bool ok) { return ok ? "PASS" : "MISS"; }
+std::string passMiss(bool ok)
+{
+    return ok ? "PASS" : "MISS";
+}
 
 // Median of the last 20 % over the median of the first 20 % (send order).
 double growth(const std::vector<double>& v)
@@ -798,7 +905,8 @@ double growth(const std::vector<double>& v)
 
 int runBenchmark(const Options& o)
 {
-    if (::geteuid() != 0 || !fs::exists(kIp)) throw std::runtime_error("needs root and iproute2 (/usr/sbin/ip) for the namespaces");
+    if (::geteuid() != 0 || !fs::exists(kIp))
+        throw std::runtime_error("needs root and iproute2 (/usr/sbin/ip) for the namespaces");
     std::vector<Variant> variants;
     for (std::string s, list = o.variants; !list.empty();) {
         const size_t c = list.find(',');
@@ -823,17 +931,25 @@ int runBenchmark(const Options& o)
 
     Netns ns;
     g_netns = &ns;
-    if (std::string err = ns.make(); !err.empty()) throw std::runtime_error("cannot make the namespaces and the veth pair: " + err);
+    if (std::string err = ns.make(); !err.empty())
+        throw std::runtime_error("cannot make the namespaces and the veth pair: " + err);
 
     msg::LabeledPointCloud probe;
     fillCloud(probe, o.width, o.height);
     const double payloadMB = payloadBytes(probe) / kMB;
-    std::cout << fmt::format("smx_bench_crosshost: {}x{} LabeledPointCloud ({:.2f} MB of points) at {} Hz, {} s per variant after "
-                             "{} s warm-up; namespaces {} (10.212.0.1) and {} (10.212.0.2) over veth, MTU 1500, UDP only; "
-                             "net.core.rmem_max {} B\n",
-                             o.width, o.height, payloadMB, o.rateHz, o.durationS, o.warmupS, ns.a, ns.b,
-                             [] { std::ifstream f("/proc/sys/net/core/rmem_max"); std::string s; f >> s; return s; }())
-              << std::flush;
+    std::cout
+        << fmt::format(
+               "smx_bench_crosshost: {}x{} LabeledPointCloud ({:.2f} MB of points) at {} Hz, {} s per variant after "
+               "{} s warm-up; namespaces {} (10.212.0.1) and {} (10.212.0.2) over veth, MTU 1500, UDP only; "
+               "net.core.rmem_max {} B\n",
+               o.width, o.height, payloadMB, o.rateHz, o.durationS, o.warmupS, ns.a, ns.b,
+               [] {
+                   std::ifstream f("/proc/sys/net/core/rmem_max");
+                   std::string s;
+                   f >> s;
+                   return s;
+               }())
+        << std::flush;
 
     auto loadavg = [] {
         std::ifstream f("/proc/loadavg");
@@ -846,9 +962,12 @@ int runBenchmark(const Options& o)
     int domain = o.domainBase;
     auto runAll = [&](bool hogOn, pid_t hogPid) {
         for (Variant v : variants) {
-            std::cout << fmt::format("running: {}{} ...\n", variantLabel(v), hogOn ? ", under the CPU hog" : ", quiet") << std::flush;
-            results.push_back(runVariant(v, hogOn, domain++, o, ns, tmp, v == Variant::SmxCompare ? compareQos : smxQos, hogPid));
-            if (!results.back().error.empty()) std::cout << "  could not run: " << results.back().error << "\n" << std::flush;
+            std::cout << fmt::format("running: {}{} ...\n", variantLabel(v), hogOn ? ", under the CPU hog" : ", quiet")
+                      << std::flush;
+            results.push_back(
+                runVariant(v, hogOn, domain++, o, ns, tmp, v == Variant::SmxCompare ? compareQos : smxQos, hogPid));
+            if (!results.back().error.empty())
+                std::cout << "  could not run: " << results.back().error << "\n" << std::flush;
         }
     };
     if (!o.hogOnly) runAll(false, 0);
@@ -858,7 +977,8 @@ int runBenchmark(const Options& o)
             hogNote = "not run: no smx_cpu_hog at " + hog + " (build it, or --hog PATH)";
         } else {
             const unsigned cores = std::thread::hardware_concurrency();
-            auto hogChild = spawn("cpu hog", {hog, "--threads", std::to_string(cores), "--seconds", "0"}, tmp + "/cpu_hog.log", SIGTERM);
+            auto hogChild = spawn("cpu hog", {hog, "--threads", std::to_string(cores), "--seconds", "0"},
+                                  tmp + "/cpu_hog.log", SIGTERM);
             std::this_thread::sleep_for(std::chrono::milliseconds(500));
             hogNote = fmt::format("{} --threads {} (pid {})", hog, cores, hogChild->pid());
             runAll(true, hogChild->pid());
@@ -870,11 +990,13 @@ int runBenchmark(const Options& o)
     const std::string loadAfter = loadavg();
 
     bool failed = false;
-    std::cout << fmt::format("\nVGA cloud between two network namespaces, {} Hz; one way = echo's receive time - ping's send stamp "
-                             "(one clock); {} s measured per variant\n",
-                             o.rateHz, o.durationS);
-    std::cout << fmt::format("  {:<28} {:<6} {:>7} {:>8} {:>8} {:>8} {:>9} {:>8} {:>5} {:>7} {:>8}\n", "variant", "load", "clouds",
-                             "1-way md", "1-way 90", "1-way mx", "RTT/2 md", "RTT mx", "lost", "growth", "write");
+    std::cout << fmt::format(
+        "\nVGA cloud between two network namespaces, {} Hz; one way = echo's receive time - ping's send stamp "
+        "(one clock); {} s measured per variant\n",
+        o.rateHz, o.durationS);
+    std::cout << fmt::format("  {:<28} {:<6} {:>7} {:>8} {:>8} {:>8} {:>9} {:>8} {:>5} {:>7} {:>8}\n", "variant",
+                             "load", "clouds", "1-way md", "1-way 90", "1-way mx", "RTT/2 md", "RTT mx", "lost",
+                             "growth", "write");
     for (const Result& r : results) {
         const std::string load = r.hog ? "hog" : "quiet";
         if (!r.ran) {
@@ -889,13 +1011,15 @@ int runBenchmark(const Options& o)
         }
         const auto& ow = r.oneWayMs;
         const double g = growth(ow);
-        std::cout << fmt::format("  {:<28} {:<6} {:>7} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f} {:>8.2f} {:>5} {:>7} {:>5.2f} ms\n",
-                                 variantLabel(r.variant), load, fmt::format("{}/{}", r.rttMs.size(), r.sent), median(ow),
-                                 percentile(ow, 90), ow.empty() ? 0.0 : *std::max_element(ow.begin(), ow.end()), median(r.rttMs) / 2,
-                                 *std::max_element(r.rttMs.begin(), r.rttMs.end()), r.lost,
-                                 g > 0 ? fmt::format("{:.2f}x", g) : std::string("-"), r.writeMs);
+        std::cout << fmt::format(
+            "  {:<28} {:<6} {:>7} {:>8.2f} {:>8.2f} {:>8.2f} {:>9.2f} {:>8.2f} {:>5} {:>7} {:>5.2f} ms\n",
+            variantLabel(r.variant), load, fmt::format("{}/{}", r.rttMs.size(), r.sent), median(ow), percentile(ow, 90),
+            ow.empty() ? 0.0 : *std::max_element(ow.begin(), ow.end()), median(r.rttMs) / 2,
+            *std::max_element(r.rttMs.begin(), r.rttMs.end()), r.lost,
+            g > 0 ? fmt::format("{:.2f}x", g) : std::string("-"), r.writeMs);
     }
-    std::cout << "  (ms; clouds: echoed/sent after the warm-up; growth: one-way median of the last 20 % / first 20 % (- under 10 clouds); "
+    std::cout << "  (ms; clouds: echoed/sent after the warm-up; growth: one-way median of the last 20 % / first 20 % "
+                 "(- under 10 clouds); "
                  "write: mean time in write()/publish())\n";
     std::cout << "  QoS:\n";
     std::map<Variant, bool> shown;
@@ -912,21 +1036,27 @@ int runBenchmark(const Options& o)
             std::cout << fmt::format("  {} ({}): {}\n", variantLabel(r.variant), r.hog ? "hog" : "quiet", r.note);
     for (const Result& r : results)
         if (r.ran && r.warmupLost)
-            std::cout << fmt::format("  {} ({}): {} warm-up clouds without echo\n", variantLabel(r.variant), r.hog ? "hog" : "quiet", r.warmupLost);
-    std::cout << fmt::format("  load average (1, 5, 15 min) before the run: {}; after: {} (other processes on this machine)\n",
-                             loadBefore, loadAfter);
+            std::cout << fmt::format("  {} ({}): {} warm-up clouds without echo\n", variantLabel(r.variant),
+                                     r.hog ? "hog" : "quiet", r.warmupLost);
+    std::cout << fmt::format(
+        "  load average (1, 5, 15 min) before the run: {}; after: {} (other processes on this machine)\n", loadBefore,
+        loadAfter);
     std::cout << "  all cores busy during each variant (/proc/stat; this benchmark's own processes and hog included):";
     for (const Result& r : results)
-        if (r.ran) std::cout << fmt::format("{} {} {} {:.0f} %", &r == &results.front() ? "" : ",", variantName(r.variant), r.hog ? "hog" : "quiet", r.machineBusy);
+        if (r.ran)
+            std::cout << fmt::format("{} {} {} {:.0f} %", &r == &results.front() ? "" : ",", variantName(r.variant),
+                                     r.hog ? "hog" : "quiet", r.machineBusy);
     std::cout << "\n";
     for (const Result& r : results)
         if (!r.foreignHogs.empty())
-            std::cout << fmt::format("  WARNING: someone else's smx_cpu_hog ran during {} ({}): pid {}\n", variantLabel(r.variant),
-                                     r.hog ? "hog" : "quiet", r.foreignHogs);
+            std::cout << fmt::format("  WARNING: someone else's smx_cpu_hog ran during {} ({}): pid {}\n",
+                                     variantLabel(r.variant), r.hog ? "hog" : "quiet", r.foreignHogs);
     if (!o.noHog) {
         std::cout << "  CPU hog: " << hogNote << "\n";
         for (const Result& r : results)
-            if (r.hog && r.ran) std::cout << fmt::format("    during {}: the hog had {:.0f} % of all cores\n", variantLabel(r.variant), r.hogBusy);
+            if (r.hog && r.ran)
+                std::cout << fmt::format("    during {}: the hog had {:.0f} % of all cores\n", variantLabel(r.variant),
+                                         r.hogBusy);
     }
 
     // Targets, on the quiet machine.
@@ -941,24 +1071,28 @@ int runBenchmark(const Options& o)
     if (smxQ && tunedQ) {
         const double r = median(smxQ->oneWayMs) / median(tunedQ->oneWayMs);
         const double rr = median(smxQ->rttMs) / median(tunedQ->rttMs);
-        std::cout << fmt::format("smx vs raw tuned, one-way median: {:.2f} / {:.2f} ms = {:.2f}x (target <= 1.2x) {}  [RTT: {:.2f}x]\n",
-                                 median(smxQ->oneWayMs), median(tunedQ->oneWayMs), r, passMiss(r <= 1.2), rr);
+        std::cout << fmt::format(
+            "smx vs raw tuned, one-way median: {:.2f} / {:.2f} ms = {:.2f}x (target <= 1.2x) {}  [RTT: {:.2f}x]\n",
+            median(smxQ->oneWayMs), median(tunedQ->oneWayMs), r, passMiss(r <= 1.2), rr);
     } else {
         std::cout << "smx vs raw tuned: not measured (a variant was left out or did not deliver) MISS\n";
     }
     if (smxQ) {
         const double m = median(smxQ->oneWayMs);
-        std::cout << fmt::format("smx VGA at {} Hz, one-way median: {:.2f} ms (p90 {:.2f}, max {:.2f}; target <= 60 ms) {}\n", o.rateHz, m,
-                                 percentile(smxQ->oneWayMs, 90), *std::max_element(smxQ->oneWayMs.begin(), smxQ->oneWayMs.end()),
-                                 passMiss(m <= 60));
+        std::cout << fmt::format(
+            "smx VGA at {} Hz, one-way median: {:.2f} ms (p90 {:.2f}, max {:.2f}; target <= 60 ms) {}\n", o.rateHz, m,
+            percentile(smxQ->oneWayMs, 90), *std::max_element(smxQ->oneWayMs.begin(), smxQ->oneWayMs.end()),
+            passMiss(m <= 60));
         const double g = growth(smxQ->oneWayMs);
         const size_t k = smxQ->oneWayMs.size() / 5;
-        std::cout << fmt::format("smx no latency growth over {} s: last 20 % median {:.2f} ms / first 20 % median {:.2f} ms = {:.2f}x "
-                                 "(target <= 1.2x){} {}\n",
-                                 o.durationS, median({smxQ->oneWayMs.end() - static_cast<std::ptrdiff_t>(k), smxQ->oneWayMs.end()}),
-                                 median({smxQ->oneWayMs.begin(), smxQ->oneWayMs.begin() + static_cast<std::ptrdiff_t>(k)}), g,
-                                 o.durationS < 120 ? "; the issue's 2 minutes: --duration 120" : "", passMiss(g > 0 && g <= 1.2));
-        std::cout << fmt::format("smx lost: {} of {} clouds (target 0) {}\n", smxQ->lost, smxQ->sent, passMiss(smxQ->lost == 0));
+        std::cout << fmt::format(
+            "smx no latency growth over {} s: last 20 % median {:.2f} ms / first 20 % median {:.2f} ms = {:.2f}x "
+            "(target <= 1.2x){} {}\n",
+            o.durationS, median({smxQ->oneWayMs.end() - static_cast<std::ptrdiff_t>(k), smxQ->oneWayMs.end()}),
+            median({smxQ->oneWayMs.begin(), smxQ->oneWayMs.begin() + static_cast<std::ptrdiff_t>(k)}), g,
+            o.durationS < 120 ? "; the issue's 2 minutes: --duration 120" : "", passMiss(g > 0 && g <= 1.2));
+        std::cout << fmt::format("smx lost: {} of {} clouds (target 0) {}\n", smxQ->lost, smxQ->sent,
+                                 passMiss(smxQ->lost == 0));
     } else {
         std::cout << "smx ports: not measured MISS\n";
     }
@@ -980,26 +1114,30 @@ int runBenchmark(const Options& o)
     return failed ? 1 : 0;
 }
 
-}  // namespace
-}  // namespace smx::bench
+} // namespace
+} // namespace smx::bench
 
 int main(int argc, char** argv)
 {
     using namespace smx::bench;
     Options o;
-    CLI::App app{"smx_bench_crosshost: a VGA cloud stream between two network namespaces, raw Fast DDS against smx ports"};
-    app.add_option("--duration", o.durationS, "seconds measured per variant (after the warm-up)")->check(CLI::Range(1.0, 3600.0));
+    CLI::App app{
+        "smx_bench_crosshost: a VGA cloud stream between two network namespaces, raw Fast DDS against smx ports"};
+    app.add_option("--duration", o.durationS, "seconds measured per variant (after the warm-up)")
+        ->check(CLI::Range(1.0, 3600.0));
     app.add_option("--warmup", o.warmupS, "seconds of clouds before measuring")->check(CLI::Range(0.0, 600.0));
     app.add_option("--rate", o.rateHz, "clouds per second")->check(CLI::Range(0.1, 100.0));
     app.add_option("--timeout", o.timeoutS, "seconds to wait for the last echoes")->check(CLI::Range(0.1, 60.0));
     app.add_option("--width", o.width, "cloud width")->check(CLI::Range(1, 8192));
     app.add_option("--height", o.height, "cloud height")->check(CLI::Range(1, 8192));
-    app.add_option("--domain-base", o.domainBase, "first DDS domain (one per variant and load)")->check(CLI::Range(0, 220));
+    app.add_option("--domain-base", o.domainBase, "first DDS domain (one per variant and load)")
+        ->check(CLI::Range(0, 220));
     app.add_option("--variants", o.variants, "comma-separated: default,default-reliable,tuned,smx");
     app.add_flag("--no-hog", o.noHog, "quiet runs only");
     app.add_flag("--hog-only", o.hogOnly, "runs under the CPU hog only");
     app.add_option("--hog", o.hog, "the CPU hog program (default: smx_cpu_hog of this build)");
-    app.add_option("--compare-qos", o.compareQos, "also run the smx ports with this QoS file (a row of its own)")->check(CLI::ExistingFile);
+    app.add_option("--compare-qos", o.compareQos, "also run the smx ports with this QoS file (a row of its own)")
+        ->check(CLI::ExistingFile);
     app.add_flag("--keep-temp", o.keepTemp, "keep the logs and generated files");
     Tuning& t = o.tuning;
     app.add_option("--tune-buffer", t.socketBuffer, "raw tuned: UDP socket buffers, bytes");

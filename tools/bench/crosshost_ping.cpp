@@ -29,9 +29,14 @@ class BenchStreamPing : public Component
         m.property("count", 100).range(1, 1e7).description("clouds to send");
         m.property("width", 640).range(1, 8192).description("cloud width");
         m.property("height", 480).range(1, 8192).description("cloud height");
-        m.property("settle_s", 1.0).unit("s").range(0, 60).description(
-            "wait after both directions matched before the first cloud");
-        m.property("timeout_s", 3.0).unit("s").range(0.01, 600).description("wait for the last echoes after the last cloud");
+        m.property("settle_s", 1.0)
+            .unit("s")
+            .range(0, 60)
+            .description("wait after both directions matched before the first cloud");
+        m.property("timeout_s", 3.0)
+            .unit("s")
+            .range(0.01, 600)
+            .description("wait for the last echoes after the last cloud");
     }
 
     void onInit() override
@@ -39,9 +44,12 @@ class BenchStreamPing : public Component
         results_ = smx_bench_stream_ping_results();
         periodS_ = 1.0 / property<double>("rate_hz");
         count_ = property<int64_t>("count");
-        settle_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("settle_s")));
-        timeout_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("timeout_s")));
-        fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")), static_cast<uint32_t>(property<int64_t>("height")));
+        settle_ =
+            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("settle_s")));
+        timeout_ =
+            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("timeout_s")));
+        fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")),
+                  static_cast<uint32_t>(property<int64_t>("height")));
         {
             std::lock_guard<std::mutex> lock(results_->mutex);
             results_->rttMs.assign(static_cast<size_t>(count_), -1.0);
@@ -67,7 +75,8 @@ class BenchStreamPing : public Component
             start_ = now;
         }
         if (next_ < count_) {
-            const auto due = start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(periodS_ * next_));
+            const auto due =
+                start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(periodS_ * next_));
             if (now < due) return;
             // Stamped here (publish() keeps a stamp that is set), so that the echo, which keeps it
             // too, finds its cloud even when it comes back before publish() returned.
@@ -114,11 +123,11 @@ class BenchStreamPing : public Component
     Clock::duration settle_{}, timeout_{};
     Clock::time_point matchedAt_{}, start_{}, lastSend_{};
     bool started_ = false;
-    int64_t next_ = 0;  // index of the next cloud to send
+    int64_t next_ = 0; // index of the next cloud to send
     std::mutex mutex_;
-    std::map<int64_t, std::pair<int64_t, Clock::time_point>> pending_;  // stamp -> (index, sent at)
+    std::map<int64_t, std::pair<int64_t, Clock::time_point>> pending_; // stamp -> (index, sent at)
 };
 
-}  // namespace smx::bench
+} // namespace smx::bench
 
 SMX_REGISTER_COMPONENT(smx::bench::BenchStreamPing, "BenchStreamPing")

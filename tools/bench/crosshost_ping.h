@@ -14,14 +14,14 @@ namespace smx::bench {
 struct StreamPingResults
 {
     std::mutex mutex;
-    std::vector<double> rttMs;  // per cloud in send order; < 0: no echo
+    std::vector<double> rttMs; // per cloud in send order; < 0: no echo
     double publishMsSum = 0;
     int published = 0;
     bool publishFailed = false;
-    std::atomic<bool> done{false};  // every cloud sent, and each came back or timeout_s passed after the last
+    std::atomic<bool> done{false}; // every cloud sent, and each came back or timeout_s passed after the last
 };
 
 using StreamPingResultsFn = StreamPingResults* (*)();
 inline constexpr const char* kStreamPingSymbol = "smx_bench_stream_ping_results";
 
-}  // namespace smx::bench
+} // namespace smx::bench
