@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The two-host main scenario N times in a row (issue 26): each run is the integration test
-# "the main scenario split over two network namespaces under load on a lossy link" (one-host
+# "main scenario on two hosts, loaded and lossy: ..." (one-host
 # reference, then the same scene and seed over two namespaces with both cores busy, 5 ms delay and
 # 1 % loss; every push's coverage and false positives within 0.02 of the one-host run).
 #   tools/crosshost_loop.sh [N, default 20] [--smx PATH]    (needs root; build/ built)
@@ -21,7 +21,7 @@ bin=build/bin/smx_integration_tests
 [ -x "$bin" ] || { echo "crosshost_loop: $bin not built (tools/setup.sh)"; exit 2; }
 logs=/tmp/smx_crosshost_loop
 rm -rf "$logs"; mkdir -p "$logs"
-test="the main scenario split over two network namespaces under load on a lossy link*"
+test="main scenario on two hosts*"
 passed=0
 for i in $(seq 1 "$n"); do
   start=$(date +%s)

@@ -169,8 +169,9 @@ bool finished(const Child& monitor, const std::string& report, std::chrono::seco
 
 }  // namespace
 
-TEST_CASE("the main scenario split over two network namespaces under load on a lossy link: the one-host result, a "
-          "cut link shown, rejoined unrestarted")
+// (Catch2's console reporter indents a test name's wrapped lines to its first ": " and aborts when
+// that lies past its 80 columns: the ": " stays early.)
+TEST_CASE("main scenario on two hosts, loaded and lossy: the one-host result, a cut link shown, rejoined unrestarted")
 {
     if (::geteuid() != 0 || !std::filesystem::exists("/usr/sbin/ip") || !std::filesystem::exists("/dev/net/tun"))
         FAIL("network namespaces and TUN devices need root, iproute2 (tools/setup.sh installs it) and /dev/net/tun");
