@@ -25,8 +25,12 @@ test="main scenario on two hosts*"
 passed=0
 for i in $(seq 1 "$n"); do
   start=$(date +%s)
-  SMX_IT_SMX="$smx" "$bin" "$test" -r compact > "$logs/run_$i.log" 2>&1
+  SMX_IT_KEEP=1 SMX_IT_SMX="$smx" "$bin" "$test" -r compact > "$logs/run_$i.log" 2>&1
   rc=$?
+  kept=$(sed -n 's/^logs in //p' "$logs/run_$i.log" | head -1)
+  if [ -n "$kept" ] && [ -d "$kept" ]; then
+    if [ $rc -eq 0 ]; then rm -rf "$kept"; else mv "$kept" "$logs/run_${i}_logs"; fi
+  fi
   secs=$(( $(date +%s) - start ))
   two=$(grep -m1 "^two hosts" "$logs/run_$i.log" | sed 's/^two hosts, loaded, 5 ms and 1 % loss: *//')
   if [ $rc -eq 0 ]; then

@@ -54,7 +54,7 @@ struct Netns
         l << lossPercent;
         link.emplace(std::vector<std::string>{SMX_BADLINK_BIN, "--a", a + ":" + da + ":10.211.0.1/24", "--b",
                                               b + ":" + db + ":10.211.0.2/24", "--delay-ms", d.str(), "--loss-percent",
-                                              l.str()},
+                                              l.str(), "--report-s", "5"},
                      dir + "/badlink.log");
         ok = smx::testing::logShows(*link, "smx_badlink: ready", 10s);
     }
@@ -177,6 +177,7 @@ TEST_CASE("main scenario on two hosts, loaded and lossy: the one-host result, a 
         FAIL("network namespaces and TUN devices need root, iproute2 (tools/setup.sh installs it) and /dev/net/tun");
     const std::string dir = "/tmp/smx_it_hosts_" + std::to_string(::getpid());
     std::filesystem::create_directories(dir);
+    std::cout << "logs in " << dir << "\n";
     const std::string scenario = SMX_SOURCE_DIR "/tests/integration/scenarios/main_two_hosts.yaml";
 
     // The one-host run of the same scene and seed, on a quiet machine: what the two hosts must give.
@@ -290,6 +291,9 @@ TEST_CASE("main scenario on two hosts, loaded and lossy: the one-host result, a 
     CHECK(agentB.wait(10s));
     hog.signal(SIGINT);
     std::cout << ns.stop() << "\n";
-    if (shownCut && back) std::filesystem::remove_all(dir);  // else kept for a look at the logs
+    // Kept for a look at the logs when the link checks failed, or always with SMX_IT_KEEP set
+    // (tools/crosshost_loop.sh keeps those of failed runs).
+    const char* keep = std::getenv("SMX_IT_KEEP");
+    if (shownCut && back && !(keep && *keep)) std::filesystem::remove_all(dir);
     else std::cout << "logs kept in " << dir << "\n";
 }
