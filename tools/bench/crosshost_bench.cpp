@@ -161,6 +161,7 @@ struct Tuning
 struct Options
 {
     double durationS = 20;
+    int rounds = 1;
     double warmupS = 2;
     double rateHz = 5;
     double timeoutS = 3;
@@ -939,10 +940,11 @@ int runBenchmark(const Options& o)
     const double payloadMB = payloadBytes(probe) / kMB;
     std::cout
         << fmt::format(
-               "smx_bench_crosshost: {}x{} LabeledPointCloud ({:.2f} MB of points) at {} Hz, {} s per variant after "
+               "smx_bench_crosshost: {}x{} LabeledPointCloud ({:.2f} MB of points) at {} Hz, {} s per variant{} after "
                "{} s warm-up; namespaces {} (10.212.0.1) and {} (10.212.0.2) over veth, MTU 1500, UDP only; "
                "net.core.rmem_max {} B\n",
-               o.width, o.height, payloadMB, o.rateHz, o.durationS, o.warmupS, ns.a, ns.b,
+               o.width, o.height, payloadMB, o.rateHz, o.durationS,
+               o.rounds > 1 ? fmt::format(" in {} rounds taken in turn", o.rounds) : "", o.warmupS, ns.a, ns.b,
                [] {
                    std::ifstream f("/proc/sys/net/core/rmem_max");
                    std::string s;
@@ -959,15 +961,45 @@ int runBenchmark(const Options& o)
     };
     const std::string loadBefore = loadavg();
     std::vector<Result> results;
-    int domain = o.domainBase;
+    int domain = 0;
+    // --rounds N: every variant N times, in turn, each for duration / N, so that a change of the
+    // machine's load meets all of them alike; the rounds of a variant are merged.
+    Options round = o;
+    round.durationS = o.durationS / o.rounds;
     auto runAll = [&](bool hogOn, pid_t hogPid) {
-        for (Variant v : variants) {
-            std::cout << fmt::format("running: {}{} ...\n", variantLabel(v), hogOn ? ", under the CPU hog" : ", quiet")
-                      << std::flush;
-            results.push_back(
-                runVariant(v, hogOn, domain++, o, ns, tmp, v == Variant::SmxCompare ? compareQos : smxQos, hogPid));
-            if (!results.back().error.empty())
-                std::cout << "  could not run: " << results.back().error << "\n" << std::flush;
+        const size_t first = results.size();
+        for (int k = 0; k < o.rounds; ++k) {
+            for (size_t i = 0; i < variants.size(); ++i) {
+                const Variant v = variants[i];
+                std::cout << fmt::format("running: {}{}{} ...\n", variantLabel(v),
+                                         hogOn ? ", under the CPU hog" : ", quiet",
+                                         o.rounds > 1 ? fmt::format(", round {} of {}", k + 1, o.rounds) : "")
+                          << std::flush;
+                Result r = runVariant(v, hogOn, o.domainBase + (domain++ % 16), round, ns, tmp,
+                                      v == Variant::SmxCompare ? compareQos : smxQos, hogPid);
+                if (!r.error.empty()) std::cout << "  could not run: " << r.error << "\n" << std::flush;
+                if (k == 0) {
+                    results.push_back(std::move(r));
+                    continue;
+                }
+                Result& m = results[first + i];
+                if (!r.ran) {
+                    m.ran = false;
+                    m.error = r.error;
+                    continue;
+                }
+                m.oneWayMs.insert(m.oneWayMs.end(), r.oneWayMs.begin(), r.oneWayMs.end());
+                m.rttMs.insert(m.rttMs.end(), r.rttMs.begin(), r.rttMs.end());
+                m.writeMs = (m.writeMs * k + r.writeMs) / (k + 1);
+                m.machineBusy = (m.machineBusy * k + r.machineBusy) / (k + 1);
+                m.hogBusy = (m.hogBusy * k + r.hogBusy) / (k + 1);
+                m.sent += r.sent;
+                m.lost += r.lost;
+                m.warmupLost += r.warmupLost;
+                if (!r.foreignHogs.empty()) m.foreignHogs += (m.foreignHogs.empty() ? "" : ", ") + r.foreignHogs;
+                if (!r.note.empty() && m.note.find(r.note) == std::string::npos)
+                    m.note += (m.note.empty() ? "" : "; ") + r.note;
+            }
         }
     };
     if (!o.hogOnly) runAll(false, 0);
@@ -992,8 +1024,8 @@ int runBenchmark(const Options& o)
     bool failed = false;
     std::cout << fmt::format(
         "\nVGA cloud between two network namespaces, {} Hz; one way = echo's receive time - ping's send stamp "
-        "(one clock); {} s measured per variant\n",
-        o.rateHz, o.durationS);
+        "(one clock); {} s measured per variant{}\n",
+        o.rateHz, o.durationS, o.rounds > 1 ? fmt::format(" ({} rounds merged)", o.rounds) : "");
     std::cout << fmt::format("  {:<28} {:<6} {:>7} {:>8} {:>8} {:>8} {:>9} {:>8} {:>5} {:>7} {:>8}\n", "variant",
                              "load", "clouds", "1-way md", "1-way 90", "1-way mx", "RTT/2 md", "RTT mx", "lost",
                              "growth", "write");
@@ -1090,7 +1122,12 @@ int runBenchmark(const Options& o)
             "(target <= 1.2x){} {}\n",
             o.durationS, median({smxQ->oneWayMs.end() - static_cast<std::ptrdiff_t>(k), smxQ->oneWayMs.end()}),
             median({smxQ->oneWayMs.begin(), smxQ->oneWayMs.begin() + static_cast<std::ptrdiff_t>(k)}), g,
-            o.durationS < 120 ? "; the issue's 2 minutes: --duration 120" : "", passMiss(g > 0 && g <= 1.2));
+            o.rounds > 1        ? fmt::format("; {} rounds: first and last 20 % of their clouds, not one stream; "
+                                                     "the issue's 2 minutes: --duration 120 --rounds 1",
+                                              o.rounds)
+            : o.durationS < 120 ? "; the issue's 2 minutes: --duration 120"
+                                : "",
+            passMiss(g > 0 && g <= 1.2));
         std::cout << fmt::format("smx lost: {} of {} clouds (target 0) {}\n", smxQ->lost, smxQ->sent,
                                  passMiss(smxQ->lost == 0));
     } else {
@@ -1123,6 +1160,8 @@ int main(int argc, char** argv)
     Options o;
     CLI::App app{
         "smx_bench_crosshost: a VGA cloud stream between two network namespaces, raw Fast DDS against smx ports"};
+    app.add_option("--rounds", o.rounds, "run the variants in turn this many times, each for duration / rounds")
+        ->check(CLI::Range(1, 100));
     app.add_option("--duration", o.durationS, "seconds measured per variant (after the warm-up)")
         ->check(CLI::Range(1.0, 3600.0));
     app.add_option("--warmup", o.warmupS, "seconds of clouds before measuring")->check(CLI::Range(0.0, 600.0));
