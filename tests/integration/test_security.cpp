@@ -282,7 +282,8 @@ TEST_CASE("secure two-host main scenario: smx run and an smx agent per machine, 
     Child run({"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir, "--domain", domain,
                "--set", "evaluator.output_dir=" + out},
               dir + "/run.log");
-    const bool finished = logShows(agentB, "done after 3 pushes", 90s);
+    // Up to 3 starts of 15 s per host when one has not matched (smx run; Fast DDS 2.9.1 handshake races).
+    const bool finished = logShows(agentB, "done after 3 pushes", 150s);
     for (int i = 0; finished && i < 50 && !std::filesystem::exists(out + "/report.json"); ++i)
         std::this_thread::sleep_for(200ms);
     INFO(run.log() << "\n--- agent a\n" << agentA.log() << "\n--- agent b\n" << agentB.log());

@@ -82,6 +82,13 @@ class Supervisor
     std::vector<std::string> remote_;   // groups started through agents, in order
     std::map<std::string, std::pair<std::string, int32_t>> shown_;  // component -> (state, pid)
     std::set<std::string> joined_;      // components of the local groups started so far
+    // Requests to the agents, on endpoints that stay (made at the first request).
+    ControlClient& control(dds::Participant& participant)
+    {
+        if (!control_) control_ = std::make_unique<ControlClient>(participant);
+        return *control_;
+    }
+    std::unique_ptr<ControlClient> control_;
     Clock::time_point start_ = Clock::now();
     bool allConnectedSaid_ = false;
 };
@@ -110,26 +117,40 @@ bool Supervisor::startRemote(dds::Participant& participant, const StatusWatcher&
         arg("cwd", cwd);
         for (const std::string& o : options_.overrides) arg("set", o);
         for (const std::string& lib : librariesOf(scenario_)) arg("plugin", lib);
-        const std::optional<msg::ControlReply> reply = controlRequest(participant, c, 15.0);
-        if (!reply) {
-            say(fmt::format("host '{}' (process group '{}'): no `smx agent --name {}` answered on domain {} in 15 s",
-                            host->second, g, host->second, domain_));
-            return false;
-        }
-        if (!reply->ok()) {
-            say(fmt::format("host '{}' refused process group '{}': {}", host->second, g, reply->message()));
-            return false;
-        }
-        remote_.push_back(g);
-        say(fmt::format("host '{}': {}", host->second, reply->message()));
-        if (!participant.secure()) continue;
-        // Under DDS Security one at a time, as the local ones (joinSecure); the agent restarts its hosts.
-        for (const ComponentConfig* c : scenario_.componentsIn(g)) joined_.insert(c->name);
-        const std::string missing = waitMatched(watcher);
-        if (stopRequested()) return true;
-        if (!missing.empty())
-            say(fmt::format("host '{}' (process group '{}'): not matched in {:.0f} s under DDS Security ({}); going on",
+        // Under DDS Security one at a time, as the local ones (joinSecure): asked again (the agent
+        // stops the group's host first) when it has not matched within kJoinS, at most 3 starts.
+        constexpr int kStarts = 3;
+        for (int start = 1;; ++start) {
+            const std::optional<msg::ControlReply> reply = control(participant).request(c, 15.0);
+            if (!reply) {
+                say(fmt::format("host '{}' (process group '{}'): no `smx agent --name {}` answered on domain {} in 15 s",
+                                host->second, g, host->second, domain_));
+                return false;
+            }
+            if (!reply->ok()) {
+                say(fmt::format("host '{}' refused process group '{}': {}", host->second, g, reply->message()));
+                return false;
+            }
+            if (start == 1) remote_.push_back(g);
+            say(fmt::format("host '{}': {}", host->second, reply->message()));
+            if (!participant.secure()) break;
+            for (const ComponentConfig* cc : scenario_.componentsIn(g)) joined_.insert(cc->name);
+            const std::string missing = waitMatched(watcher);
+            if (stopRequested()) return true;
+            if (missing.empty()) {
+                if (start > 1) say(fmt::format("host '{}': process group '{}' joined after {} starts", host->second, g, start));
+                break;
+            }
+            if (start == kStarts) {
+                say(fmt::format("host '{}' (process group '{}'): not matched after {} starts of {:.0f} s each under DDS "
+                                "Security ({}); going on",
+                                host->second, g, kStarts, kJoinS, missing));
+                break;
+            }
+            say(fmt::format("host '{}' (process group '{}'): not matched in {:.0f} s under DDS Security ({}); starting "
+                            "it again",
                             host->second, g, kJoinS, missing));
+        }
     }
     return true;
 }
@@ -147,7 +168,7 @@ void Supervisor::stopRemote(dds::Participant& participant)
         c.args().push_back(kv);
         // 10 s: a link just back needs its participants found again before the request reaches the agent.
         constexpr double kStopTimeoutS = 10.0;
-        const std::optional<msg::ControlReply> reply = controlRequest(participant, c, kStopTimeoutS);
+        const std::optional<msg::ControlReply> reply = control(participant).request(c, kStopTimeoutS);
         say(reply ? fmt::format("host '{}': {}", host, reply->message())
                   : fmt::format("host '{}': no answer in {:.0f} s to stopping process group '{}' (the link is down?)",
                                 host, kStopTimeoutS, *it));
@@ -282,6 +303,14 @@ bool Supervisor::joinSecure(const std::string& g, const StatusWatcher& watcher)
 int Supervisor::run()
 {
     dds::Participant participant(domain_);
+    // The agents' control endpoints go before the participant they live on; made now, so that they
+    // are matched by the time of the first request.
+    struct DropControl
+    {
+        std::unique_ptr<ControlClient>& client;
+        ~DropControl() { client.reset(); }
+    } dropControl{control_};
+    if (!scenario_.hostOf.empty()) control(participant);
     StatusWatcher watcher(participant);
     watcher.onStatus([this](const msg::ComponentStatus& st) { printStatus(st); });
     // A host that dies cannot say so: smx run says "failed" for its components (their last status,
