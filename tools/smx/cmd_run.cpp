@@ -66,6 +66,15 @@ class Supervisor
     static constexpr double kJoinS = 15.0;
     std::string unmatched(const StatusWatcher::Statuses& latest) const;
     static bool stopRequested();
+    // The groups in file order; under DDS Security, where they start one at a time, last first: the
+    // consumers (listed after their producers in a scenario) are there before anything flows, so
+    // that none misses what the others send while it is still joining.
+    std::vector<std::string> startOrder(bool secure) const
+    {
+        std::vector<std::string> order = groups_;
+        if (secure) std::reverse(order.begin(), order.end());
+        return order;
+    }
     void say(const std::string& line)
     {
         std::lock_guard<std::mutex> lock(printMutex_);
@@ -98,7 +107,7 @@ bool Supervisor::startRemote(dds::Participant& participant, const StatusWatcher&
     std::error_code ec;
     const std::string file = std::filesystem::absolute(options_.file, ec).string();
     const std::string cwd = std::filesystem::current_path(ec).string();
-    for (const std::string& g : groups_) {
+    for (const std::string& g : startOrder(participant.secure())) {
         auto host = scenario_.hostOf.find(g);
         if (host == scenario_.hostOf.end()) continue;
         msg::Control c;
@@ -345,7 +354,7 @@ int Supervisor::run()
     } forget{local_, participant, failures};
     say(fmt::format("scenario '{}' ({}): {} components in {} processes, domain {}", scenario_.name, options_.file,
                     components_.size(), groups_.size(), domain_));
-    for (const std::string& g : groups_) {
+    for (const std::string& g : startOrder(participant.secure())) {
         if (scenario_.hostOf.count(g)) continue;
         if (!participant.secure()) {
             startLocal(g);
