@@ -66,14 +66,26 @@ class Supervisor
     static constexpr double kJoinS = 15.0;
     std::string unmatched(const StatusWatcher::Statuses& latest) const;
     static bool stopRequested();
-    // The groups in file order; under DDS Security, where they start one at a time, last first: the
-    // consumers (listed after their producers in a scenario) are there before anything flows, so
-    // that none misses what the others send while it is still joining.
+    // The groups in file order; under DDS Security, where they start one at a time, the sinks first
+    // (groups whose outputs no other group reads, as the evaluator), so that they are there before
+    // the flow they take in starts; then the others in file order, producers before the consumers
+    // that start the flow (a pair that did not match is then found and restarted before much flows).
     std::vector<std::string> startOrder(bool secure) const
     {
-        std::vector<std::string> order = groups_;
-        if (secure) std::reverse(order.begin(), order.end());
-        return order;
+        if (!secure) return groups_;
+        std::map<std::string, std::set<std::string>> readers;  // topic -> groups reading it
+        for (const ComponentConfig& c : scenario_.components)
+            for (const auto& [port, topic] : c.inputs) readers[topic].insert(c.process);
+        std::vector<std::string> sinks, rest;
+        for (const std::string& g : groups_) {
+            bool feedsOthers = false;
+            for (const ComponentConfig* c : scenario_.componentsIn(g))
+                for (const auto& [port, topic] : c->outputs)
+                    for (const std::string& r : readers[topic]) feedsOthers = feedsOthers || r != g;
+            (feedsOthers ? rest : sinks).push_back(g);
+        }
+        sinks.insert(sinks.end(), rest.begin(), rest.end());
+        return sinks;
     }
     void say(const std::string& line)
     {
