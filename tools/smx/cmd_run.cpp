@@ -63,7 +63,9 @@ class Supervisor
     bool joinSecure(const std::string& g, const StatusWatcher& watcher);
     // Until every joined component's ports have matched (empty) or kJoinS passed (what is missing).
     std::string waitMatched(const StatusWatcher& watcher);
+    // Under DDS Security: how long a new host may take to match, and how often it is started.
     static constexpr double kJoinS = 15.0;
+    static constexpr int kStarts = 3;
     std::string unmatched(const StatusWatcher::Statuses& latest) const;
     static bool stopRequested();
     // The groups in file order; under DDS Security, where they start one at a time, the sinks first
@@ -102,7 +104,7 @@ class Supervisor
     HostProcesses local_{[this](const std::string& line) { say(line); }};
     std::vector<std::string> remote_;   // groups started through agents, in order
     std::map<std::string, std::pair<std::string, int32_t>> shown_;  // component -> (state, pid)
-    std::set<std::string> joined_;      // components of the local groups started so far
+    std::set<std::string> joined_;      // components of the groups started so far (local and remote)
     // Requests to the agents, on endpoints that stay (made at the first request).
     ControlClient& control(dds::Participant& participant)
     {
@@ -140,7 +142,6 @@ bool Supervisor::startRemote(dds::Participant& participant, const StatusWatcher&
         for (const std::string& lib : librariesOf(scenario_)) arg("plugin", lib);
         // Under DDS Security one at a time, as the local ones (joinSecure): asked again (the agent
         // stops the group's host first) when it has not matched within kJoinS, at most 3 starts.
-        constexpr int kStarts = 3;
         for (int start = 1;; ++start) {
             const std::optional<msg::ControlReply> reply = control(participant).request(c, 15.0);
             if (!reply) {
@@ -300,7 +301,6 @@ std::string Supervisor::waitMatched(const StatusWatcher& watcher)
 // at most 3 times. false when a stop was asked meanwhile.
 bool Supervisor::joinSecure(const std::string& g, const StatusWatcher& watcher)
 {
-    constexpr int kStarts = 3;
     for (const ComponentConfig* c : scenario_.componentsIn(g)) joined_.insert(c->name);
     for (int start = 1;; ++start) {
         startLocal(g);
