@@ -3,7 +3,9 @@
 
 #include <smx/msg/types.h>
 
+#include <chrono>
 #include <deque>
+#include <thread>
 
 namespace smx::examples {
 
@@ -19,6 +21,7 @@ class Relay : public Component
             .range(0, 1000)
             .description("hold messages until `out` has this many readers");
         m.property("buffer", 1000).range(1, 1000000).description("messages held at most while waiting (oldest dropped)");
+        m.property("work_ms", 0.0).unit("ms").range(0, 10000).description("time each message takes (a slow stage)");
     }
 
     void onInit() override
@@ -26,12 +29,14 @@ class Relay : public Component
         out_.emplace(output<msg::Payload>("out"));
         waitFor_ = property<int64_t>("wait_for_subscribers");
         capacity_ = static_cast<size_t>(property<int64_t>("buffer"));
+        work_ = std::chrono::microseconds(static_cast<int64_t>(property<double>("work_ms") * 1000));
         input<msg::Payload>("in").onMessage([this](const msg::Payload& m) { relay(m); });
     }
 
   private:
     void relay(const msg::Payload& m)
     {
+        if (work_.count() > 0) std::this_thread::sleep_for(work_);
         if (out_->subscribers() < waitFor_) {
             held_.push_back(m);
             if (held_.size() > capacity_) held_.pop_front();
@@ -48,6 +53,7 @@ class Relay : public Component
     std::deque<msg::Payload> held_;
     int64_t waitFor_ = 0;
     size_t capacity_ = 1000;
+    std::chrono::microseconds work_{0};
 };
 
 }  // namespace smx::examples

@@ -44,6 +44,7 @@ class Ticker : public Component
         tick_.header().stamp_ns(0);  // stamped at publish
         if (out_->publish(tick_)) ++sent_;
         setMetric("sent", std::to_string(sent_));
+        if (count_ > 0 && sent_ >= count_) setDone();  // end_when_done: ticker ends the run here
     }
 
     std::optional<Output<msg::Payload>> out_;

@@ -62,6 +62,12 @@ void Executor::runSync(const std::function<void()>& task)
     }
 }
 
+bool Executor::idle()
+{
+    std::lock_guard<std::mutex> lock(mutex_);
+    return tasks_.empty() && !running_;
+}
+
 void Executor::stop()
 {
     {
@@ -80,9 +86,11 @@ void Executor::loop()
         if (!tasks_.empty()) {
             auto task = std::move(tasks_.front());
             tasks_.pop_front();
+            running_ = true;
             lock.unlock();
             task();
             lock.lock();
+            running_ = false;
             continue;
         }
         auto now = std::chrono::steady_clock::now();
@@ -97,9 +105,11 @@ void Executor::loop()
             // Fixed rate; after a long stall, skip the missed ticks rather than bursting.
             due->second.next += due->second.period;
             if (due->second.next < now) due->second.next = now + due->second.period;
+            running_ = true;
             lock.unlock();
             task();
             lock.lock();
+            running_ = false;
         } else {
             cv_.wait_until(lock, due->second.next);
         }

@@ -89,15 +89,25 @@ class ControlHandler : public dds::fdds::DataReaderListener
     // After this no request is handled and nothing is written: the host is stopping.
     void detach()
     {
-        std::lock_guard<std::mutex> lock(mutex_);
-        detached_ = true;
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            detached_ = true;
+        }
+        if (drainThread_.joinable()) drainThread_.join();
     }
 
   private:
+    // Writes the answer to request `id` (and keeps it for repeats); with mutex_ held.
+    void answer(const std::pair<std::string, uint64_t>& id, msg::ControlReply reply);
+
     Host::Impl& host_;
     std::mutex mutex_;
     bool detached_ = false;
     std::map<std::pair<std::string, uint64_t>, msg::ControlReply> handled_; // answers by request (source, seq)
+    // A drain waits for acknowledgements, which arrive on the DDS thread that delivers requests: it
+    // runs on a thread of its own and answers from there (repeats meanwhile are not answered).
+    std::thread drainThread_;
+    std::set<std::pair<std::string, uint64_t>> draining_;
 };
 
 struct Host::Impl
@@ -119,6 +129,11 @@ struct Host::Impl
     bool handle(const msg::Control& c, msg::ControlReply& reply);
     // "swap": args type and library (both optional); see smx swap.
     void swap(detail::ComponentRunner& runner, const msg::Control& c, msg::ControlReply& reply);
+    // "drain" to "host/<process>": the end of a scenario (smx run, end_when_done). Answers once none
+    // of this host's components has anything left to do (no callback running or queued, no sample
+    // waiting in an input; seen twice, 50 ms apart) and every output's readers have acknowledged what
+    // it wrote: what this host was sent is processed, what it wrote is with its readers. Arg timeout_s.
+    void drain(const msg::Control& c, msg::ControlReply& reply);
 
     const Scenario& scenario;
     std::string process;
@@ -271,23 +286,51 @@ void ControlHandler::on_data_available(dds::fdds::DataReader* reader)
         msg::ControlReply reply;
         if (auto it = handled_.find(id); it != handled_.end()) {
             reply = it->second;
+        } else if (draining_.count(id)) {
+            continue;  // answered when the drain is over
+        } else if (c.target() == "host/" + host_.process && c.command() == "drain") {
+            if (drainThread_.joinable()) drainThread_.join();  // an earlier drain, answered
+            draining_.insert(id);
+            drainThread_ = std::thread([this, c, id] {
+                msg::ControlReply r;
+                host_.handle(c, r);
+                std::lock_guard<std::mutex> lock(mutex_);
+                draining_.erase(id);
+                if (!detached_) answer(id, std::move(r));
+            });
+            continue;
         } else if (!host_.handle(c, reply)) {
             continue; // another host's component
-        } else {
-            if (handled_.size() > 1000) handled_.clear();
-            handled_[id] = reply;
         }
-        reply.request_source(c.header().source());
-        reply.request_seq(c.header().seq());
-        reply.header().source(host_.process);
-        reply.header().seq(++host_.replySeq);
-        reply.header().stamp_ns(msg::nowNs());
-        if (host_.replyWriter) host_.replyWriter->write(&reply);
+        answer(id, std::move(reply));
     }
+}
+
+void ControlHandler::answer(const std::pair<std::string, uint64_t>& id, msg::ControlReply reply)
+{
+    if (!handled_.count(id)) {
+        if (handled_.size() > 1000) handled_.clear();
+        handled_[id] = reply;
+    }
+    reply.request_source(id.first);
+    reply.request_seq(id.second);
+    reply.header().source(host_.process);
+    reply.header().seq(++host_.replySeq);
+    reply.header().stamp_ns(msg::nowNs());
+    if (host_.replyWriter) host_.replyWriter->write(&reply);
 }
 
 bool Host::Impl::handle(const msg::Control& c, msg::ControlReply& reply)
 {
+    if (c.target() == "host/" + process) {
+        reply.target(c.target());
+        reply.ok(false);
+        if (c.command() == "drain")
+            drain(c, reply);
+        else
+            reply.message("unknown command '" + c.command() + "' for a host (a host knows: drain)");
+        return true;
+    }
     detail::ComponentRunner* runner = nullptr;
     for (auto& r : runners) {
         if (r->componentName() == c.target()) runner = r.get();
@@ -361,6 +404,52 @@ void addValue(msg::ControlReply& reply, const std::string& key, const std::strin
 }
 
 }  // namespace
+
+void Host::Impl::drain(const msg::Control& c, msg::ControlReply& reply)
+{
+    double timeoutS = 10;
+    for (const msg::KeyValue& kv : c.args()) {
+        if (kv.key() != "timeout_s") {
+            reply.message("drain: unknown argument '" + kv.key() + "' (known: timeout_s)");
+            return;
+        }
+        try {
+            timeoutS = std::stod(kv.value());
+        } catch (const std::exception&) {
+            reply.message("drain: timeout_s: expected seconds, got '" + kv.value() + "'");
+            return;
+        }
+    }
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    const auto until = t0 + std::chrono::milliseconds(static_cast<int64_t>(timeoutS * 1000));
+    auto pending = [this]() -> std::string {
+        for (auto& r : runners)
+            if (std::string what = r->pendingWork(); !what.empty()) return r->componentName() + ": " + what;
+        return {};
+    };
+    std::string what;
+    for (int quiet = 0; quiet < 2;) {
+        what = pending();
+        quiet = what.empty() ? quiet + 1 : 0;
+        if (quiet < 2 && Clock::now() >= until) {
+            reply.message(fmt::format("not drained in {:.1f} s: {} still had work", timeoutS, what));
+            return;
+        }
+        std::this_thread::sleep_for(std::chrono::milliseconds(what.empty() ? 50 : 10));
+    }
+    for (auto& r : runners) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - Clock::now());
+        std::string port;
+        if (!r->waitAcknowledged(std::max(left, std::chrono::milliseconds(1)), &port)) {
+            reply.message(fmt::format("not drained in {:.1f} s: {}'s {} not acknowledged by all its readers",
+                                      timeoutS, r->componentName(), port));
+            return;
+        }
+    }
+    reply.ok(true);
+    reply.message(fmt::format("drained in {:.2f} s", std::chrono::duration<double>(Clock::now() - t0).count()));
+}
 
 void Host::Impl::swap(detail::ComponentRunner& runner, const msg::Control& c, msg::ControlReply& reply)
 {

@@ -111,6 +111,21 @@ void InputPort::close()
     clearQueue();
 }
 
+bool InputPort::idle()
+{
+    {
+        std::lock_guard<std::mutex> lock(queueMutex_);
+        if (!queue_.empty()) return false;
+    }
+    {
+        std::lock_guard<std::mutex> lock(takeMutex_);
+        if (closing_) return true;
+    }
+    // Not under takeMutex_: a listener may hold the reader's lock while it waits for it. The readers
+    // live until close(), which the host calls only after the drain request has been answered.
+    return (!reader_ || reader_->get_unread_count() == 0) && (!plainReader_ || plainReader_->get_unread_count() == 0);
+}
+
 void InputPort::clearQueue()
 {
     {
@@ -427,6 +442,21 @@ void OutputPort::close()
         participant_.deleteWriter(plainWriter_);
         plainWriter_ = nullptr;
     }
+}
+
+bool OutputPort::waitAcknowledged(std::chrono::milliseconds timeout)
+{
+    std::lock_guard<std::mutex> lock(writeMutex_);
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (dds::fdds::DataWriter* w : {writer_, plainWriter_}) {
+        if (!w) continue;
+        const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(until - std::chrono::steady_clock::now());
+        if (left.count() <= 0) return false;
+        eprosima::fastrtps::Duration_t d(static_cast<int32_t>(left.count() / 1000000000),
+                                         static_cast<uint32_t>(left.count() % 1000000000));
+        if (w->wait_for_acknowledgments(d) != dds::ReturnCode_t::RETCODE_OK) return false;
+    }
+    return true;
 }
 
 void OutputPort::stamp(msg::Header& h)

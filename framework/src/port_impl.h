@@ -135,6 +135,8 @@ class InputPort : public PortBase, public dds::fdds::DataReaderListener
     // Delivers what the queue holds (on the component's thread). Samples that arrive before the
     // component is connected wait in the queue until then.
     void drain();
+    // Nothing waits to be delivered: the queue is empty and the readers hold no sample not taken yet.
+    bool idle();
 
     void on_data_available(dds::fdds::DataReader* reader) override;
     void on_subscription_matched(dds::fdds::DataReader* reader,
@@ -235,6 +237,8 @@ class OutputPort : public PortBase, public dds::fdds::DataWriterListener
     void discardLoan(CloudLoan& loan) noexcept override;
     void close();
     const std::string& zeroCopyProblem() const { return zeroCopyProblem_; }
+    // Until every reliable reader matched has acknowledged what was written, or `timeout`; false then.
+    bool waitAcknowledged(std::chrono::milliseconds timeout);
 
     void on_publication_matched(dds::fdds::DataWriter* writer,
                                 const dds::fdds::PublicationMatchedStatus& info) override;

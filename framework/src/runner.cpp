@@ -184,6 +184,27 @@ std::string ComponentRunner::lastError() const
     return lastError_;
 }
 
+std::string ComponentRunner::pendingWork()
+{
+    if (busySinceNs_.load() != 0 || !executor_.idle()) return "a callback or timer";
+    for (const auto& [name, port] : inputs_)
+        if (!port->idle()) return "input '" + name + "'";
+    return {};
+}
+
+bool ComponentRunner::waitAcknowledged(std::chrono::milliseconds timeout, std::string* which)
+{
+    const auto until = std::chrono::steady_clock::now() + timeout;
+    for (const auto& [name, port] : outputs_) {
+        const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(until - std::chrono::steady_clock::now());
+        if (left.count() <= 0 || !port->waitAcknowledged(left)) {
+            if (which) *which = "output '" + name + "' (" + port->topic() + ")";
+            return false;
+        }
+    }
+    return true;
+}
+
 std::vector<PortBase*> ComponentRunner::ports() const
 {
     std::vector<PortBase*> out;

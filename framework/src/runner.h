@@ -65,6 +65,11 @@ class ComponentRunner : public ComponentContext
     Busy busy() const;
     // Waits up to `timeout` for the running callback to return; false if it is still running.
     bool waitIdle(std::chrono::milliseconds timeout) const;
+    // For smx run's drain at the end of a scenario: what still waits to run here ("input 'cloud'",
+    // "a callback", ...; empty when nothing does), and waiting until every output's reliable readers
+    // have acknowledged what it wrote (false: not within `timeout`; `which` names the port).
+    std::string pendingWork();
+    bool waitAcknowledged(std::chrono::milliseconds timeout, std::string* which);
 
     // ComponentContext
     const std::string& componentName() const override { return config_.name; }

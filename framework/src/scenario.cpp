@@ -18,7 +18,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-const std::vector<std::string> kTopKeys = {"scenario", "domain", "include", "components", "hosts", "security"};
+const std::vector<std::string> kTopKeys = {"scenario", "domain",   "include",      "components",
+                                           "hosts",    "security", "end_when_done"};
 const std::vector<std::string> kComponentKeys = {"name",   "type",    "process", "properties",
                                                  "inputs", "outputs", "restart", "deadline", "qos"};
 
@@ -142,9 +143,12 @@ class Loader
     void checkRequired() const;
     // `hosts:`, once every component is known: agent names and process groups that exist.
     void checkHosts();
+    // `end_when_done:`, once every component is known: the components exist.
+    void checkEndWhenDone();
 
   private:
     std::optional<Entry> hosts_;
+    std::optional<Entry> endWhenDone_;
     [[noreturn]] void fail(const YAML::Node& n, const std::string& key, const std::string& message) const
     {
         throw ConfigError(locate(file_, n.Mark()), key, message);
@@ -277,6 +281,9 @@ void Loader::loadTopEntry(const std::string& key, const Entry& entry, bool top)
         if (dir.is_relative()) dir = fs::path(file_).parent_path() / dir;
         s_.security = dir.lexically_normal().string();
         s_.securityAt = locate(file_, entry.value.Mark());
+    } else if (key == "end_when_done") {
+        if (!top) fail(entry.key, key, "end_when_done: belongs in the top-level scenario, not in an included file");
+        endWhenDone_ = entry;
     } else if (key == "components") {
         loadComponents(entry);
     } else {
@@ -488,6 +495,33 @@ void Loader::checkHosts()
     file_ = saved;
 }
 
+void Loader::checkEndWhenDone()
+{
+    if (!endWhenDone_) return;
+    const std::string saved = file_;
+    file_ = s_.file;  // always in the top-level file
+    const YAML::Node& v = endWhenDone_->value;
+    std::vector<std::string> names;
+    for (const ComponentConfig& c : s_.components) names.push_back(c.name);
+    auto add = [&](const YAML::Node& n, const std::string& key) {
+        if (!n.IsScalar() || n.Scalar().empty()) fail(n, key, "expected a component name");
+        const std::string name = n.Scalar();
+        if (std::find(names.begin(), names.end(), name) == names.end())
+            fail(n, key, "no component '" + name + "' (components: " + join(names) + ")");
+        if (std::find(s_.endWhenDone.begin(), s_.endWhenDone.end(), name) != s_.endWhenDone.end())
+            fail(n, key, "component '" + name + "' is named twice");
+        s_.endWhenDone.push_back(name);
+    };
+    if (v.IsSequence()) {
+        if (v.size() == 0) fail(endWhenDone_->at(), "end_when_done", "expected a component name or a list of them");
+        for (size_t i = 0; i < v.size(); ++i) add(v[i], "end_when_done[" + std::to_string(i) + "]");
+    } else {
+        add(v.IsNull() ? endWhenDone_->key : v, "end_when_done");
+    }
+    s_.endWhenDoneAt = locate(file_, endWhenDone_->value.Mark());
+    file_ = saved;
+}
+
 void Loader::useTopic(const std::string& topic, const PortSpec& port, const std::string& user, SourceLocation loc,
                       const std::string& key)
 {
@@ -604,6 +638,7 @@ Scenario loadScenario(const std::string& path, const TypeCatalog& catalog, const
     for (const auto& entry : overrides) loader.applyOverride(entry);
     loader.checkRequired();
     loader.checkHosts();
+    loader.checkEndWhenDone();
     return s;
 }
 

@@ -12,6 +12,7 @@
 #include <cstdlib>
 #include <set>
 #include <sys/wait.h>
+#include <thread>
 
 using namespace std::chrono_literals;
 using smx::StatusWatcher;
@@ -99,6 +100,45 @@ TEST_CASE("ticker -> relay -> sink across three processes delivers 1000 messages
     CHECK(pids.size() == 3);
     CHECK(run.interrupt() == 0);
     CHECK(run.child.log().find("stopped in") != std::string::npos);
+}
+
+TEST_CASE("end_when_done: the run ends by itself, exit 0, once the slow relay has passed every message on")
+{
+    // The ticker is done after 0.3 s; the relay needs 3 s for its 300 messages: without the drain the
+    // hosts would stop with most of them still queued, and the sink would not log its 300.
+    const int domain = smx::testing::testDomain("chain_ends");
+    Child child({SMX_BIN, "run", kData + "chain_ends.yaml", "--domain", std::to_string(domain)},
+                "/tmp/smx_it_chain_ends.log");
+    const auto status = child.wait(60s);
+    INFO(child.log());
+    REQUIRE(status);
+    CHECK(WIFEXITED(*status));
+    CHECK(WEXITSTATUS(*status) == 0);
+    const std::string log = child.log();
+    CHECK(log.find("ends by itself once ticker is done") != std::string::npos);
+    CHECK(log.find("ticker done after") != std::string::npos);
+    CHECK(log.find("the flow drained in") != std::string::npos);
+    CHECK(log.find("[sink] received 300 messages: 0 lost, 0 out of order") != std::string::npos);
+    CHECK(log.find("stopped in") != std::string::npos);
+}
+
+TEST_CASE("end_when_done with --keep-running: the run goes on after the ticker is done, until Ctrl-C")
+{
+    const int domain = smx::testing::testDomain("chain_keeps");
+    smx::dds::Participant participant(domain);
+    StatusWatcher watcher(participant);
+    Child child({SMX_BIN, "run", kData + "chain_ends.yaml", "--domain", std::to_string(domain), "--keep-running"},
+                "/tmp/smx_it_chain_keeps.log");
+    REQUIRE(watcher.waitFor([](const auto& all) { return metricInt(all, "sink", "received") == 300; }, 60s));
+    // Done (and drained) 2 s ago at the latest: a run that ends by itself would have exited by now.
+    std::this_thread::sleep_for(2s);
+    INFO(child.log());
+    CHECK(child.log().find("the flow drained") == std::string::npos);
+    CHECK(child.log().find("stopped in") == std::string::npos);
+    child.signal(SIGINT);
+    const auto status = child.wait(15s);
+    REQUIRE(status);
+    CHECK(WEXITSTATUS(*status) == 0);
 }
 
 TEST_CASE("kill -9 of the relay's host is seen, the host restarted, and the flow resumes")

@@ -276,7 +276,7 @@ TEST_CASE("bad scenario files name file, line and key", "[scenario]")
     checkError(bad("bad_unknown_key.yaml"), data("bad_unknown_key.yaml"), 5, "components[0].propertes",
                "unknown key 'propertes'");
     checkError(bad("bad_unknown_top_key.yaml"), data("bad_unknown_top_key.yaml"), 2, "domian",
-               "unknown key 'domian' (expected one of: scenario, domain, include, components, hosts, security)");
+               "unknown key 'domian' (expected one of: scenario, domain, include, components, hosts, security, end_when_done)");
     checkError(bad("bad_topic_name.yaml"), data("bad_topic_name.yaml"), 6, "components[0].outputs.out",
                "topic 'examples/ticks' must start with '/'");
     checkError(bad("bad_topic_reserved.yaml"), data("bad_topic_reserved.yaml"), 5, "components[0].inputs.in",
@@ -311,6 +311,16 @@ TEST_CASE("security: the directory relative to the scenario file, off when absen
     CHECK(s.security == std::filesystem::path(kData + "/../security_dir").lexically_normal().string());
     CHECK(s.securityAt.line == 3);
     CHECK(load("good_ticker_relay.yaml").security.empty());
+}
+
+TEST_CASE("end_when_done: the components whose done ends the run, in the top-level file only", "[scenario]")
+{
+    Scenario s = load("good_end_when_done.yaml");
+    CHECK(s.endWhenDone == std::vector<std::string>{"ticker"});
+    CHECK(s.endWhenDoneAt.line == 3);
+    CHECK(load("good_ticker_relay.yaml").endWhenDone.empty());
+    checkError(errorOf(data("bad_end_when_done.yaml")), data("bad_end_when_done.yaml"), 3, "end_when_done[1]",
+               "no component 'tickr' (components: ticker)");
 }
 
 TEST_CASE("a topic used with two message types names both uses", "[scenario]")

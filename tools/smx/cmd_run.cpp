@@ -35,6 +35,7 @@ struct RunOptions
     std::vector<std::string> processes;  // --processes: only these groups (empty: all)
     std::string secure;                  // --secure DIR: DDS Security with the files made for the scenario
     std::string discoveryServer;         // --discovery-server LIST
+    bool keepRunning = false;            // --keep-running: the scenario's end_when_done is not applied
 };
 
 class Supervisor
@@ -47,6 +48,9 @@ class Supervisor
             groups_.push_back(g);
             for (const ComponentConfig* c : s.componentsIn(g)) components_.insert(c->name);
         }
+        if (!o.keepRunning)
+            for (const std::string& c : s.endWhenDone)
+                if (components_.count(c)) endWhen_.push_back(c);
     }
 
     int run();
@@ -68,6 +72,14 @@ class Supervisor
     static constexpr int kStarts = 3;
     std::string unmatched(const StatusWatcher::Statuses& latest) const;
     static bool stopRequested();
+    // `end_when_done:`: every one of them (those run here) says done, from the host that runs it now.
+    bool allDone(const StatusWatcher::Statuses& latest);
+    // The groups run, producers before their consumers (a group is next once no group left writes a
+    // topic it reads), ties and cycles in file order: the order in which the flow is drained.
+    std::vector<std::string> flowOrder() const;
+    // Asks every host, in flowOrder, to finish what it was sent and have its writes acknowledged.
+    void drainAll(dds::Participant& participant);
+    std::vector<std::string> endWhen_;  // end_when_done's components among those run here
     // The groups in file order; under DDS Security, where they start one at a time, the sinks first
     // (groups whose outputs no other group reads, as the evaluator), so that they are there before
     // the flow they take in starts; then the others in file order, producers before the consumers
@@ -206,6 +218,69 @@ void Supervisor::stopAll(dds::Participant& participant)
     say(fmt::format("stopped in {:.2f} s", std::chrono::duration<double>(Clock::now() - t0).count()));
 }
 
+bool Supervisor::allDone(const StatusWatcher::Statuses& latest)
+{
+    std::map<std::string, pid_t> pidOf;
+    for (const auto& [group, pid] : local_.list()) pidOf[group] = pid;
+    for (const std::string& name : endWhen_) {
+        auto st = latest.find(name);
+        if (st == latest.end() || st->second.scenario() != scenario_.name) return false;
+        const ComponentConfig* c = scenario_.find(name);
+        if (!scenario_.hostOf.count(c->process) && st->second.pid() != pidOf[c->process]) return false;
+        bool done = false;
+        for (const msg::KeyValue& kv : st->second.metrics()) done = done || (kv.key() == "done" && kv.value() == "true");
+        if (!done) return false;
+    }
+    return true;
+}
+
+std::vector<std::string> Supervisor::flowOrder() const
+{
+    std::map<std::string, std::set<std::string>> writers;  // topic -> groups writing it
+    for (const std::string& g : groups_)
+        for (const ComponentConfig* c : scenario_.componentsIn(g))
+            for (const auto& [port, topic] : c->outputs) writers[topic].insert(g);
+    std::vector<std::string> left = groups_, order;
+    while (!left.empty()) {
+        auto fed = [&](const std::string& g) {  // a group still left writes one of g's inputs
+            for (const ComponentConfig* c : scenario_.componentsIn(g))
+                for (const auto& [port, topic] : c->inputs)
+                    for (const std::string& w : writers[topic])
+                        if (w != g && std::find(left.begin(), left.end(), w) != left.end()) return true;
+            return false;
+        };
+        auto next = std::find_if(left.begin(), left.end(), [&](const std::string& g) { return !fed(g); });
+        if (next == left.end()) next = left.begin();  // a cycle (the verifier's pushes): file order
+        order.push_back(*next);
+        left.erase(next);
+    }
+    return order;
+}
+
+void Supervisor::drainAll(dds::Participant& participant)
+{
+    const auto t0 = Clock::now();
+    constexpr double kDrainS = 10.0;
+    std::string problems;
+    for (const std::string& g : flowOrder()) {
+        msg::Control c;
+        c.target("host/" + g);
+        c.command("drain");
+        msg::KeyValue kv;
+        kv.key("timeout_s");
+        kv.value(fmt::format("{}", kDrainS));
+        c.args().push_back(kv);
+        const std::optional<msg::ControlReply> reply = control(participant).request(c, kDrainS + 5);
+        if (!reply)
+            problems += fmt::format("; host '{}': no answer in {:.0f} s", g, kDrainS + 5);
+        else if (!reply->ok())
+            problems += fmt::format("; host '{}': {}", g, reply->message());
+    }
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    say(problems.empty() ? fmt::format("the flow drained in {:.2f} s ({} hosts, producers first)", s, groups_.size())
+                         : fmt::format("the flow did not drain fully in {:.2f} s{}", s, problems));
+}
+
 void Supervisor::printStatus(const msg::ComponentStatus& st)
 {
     if (st.scenario() != scenario_.name || !components_.count(st.component_name())) return;
@@ -331,7 +406,7 @@ int Supervisor::run()
         std::unique_ptr<ControlClient>& client;
         ~DropControl() { client.reset(); }
     } dropControl{control_};
-    if (!scenario_.hostOf.empty()) control(participant);
+    if (!scenario_.hostOf.empty() || !endWhen_.empty()) control(participant);
     StatusWatcher watcher(participant);
     watcher.onStatus([this](const msg::ComponentStatus& st) { printStatus(st); });
     // A host that dies cannot say so: smx run says "failed" for its components (their last status,
@@ -366,6 +441,14 @@ int Supervisor::run()
     } forget{local_, participant, failures};
     say(fmt::format("scenario '{}' ({}): {} components in {} processes, domain {}", scenario_.name, options_.file,
                     components_.size(), groups_.size(), domain_));
+    if (!endWhen_.empty()) {
+        std::string names;
+        for (const std::string& c : endWhen_) names += (names.empty() ? "" : ", ") + c;
+        say(fmt::format("ends by itself once {} {} done (end_when_done; --keep-running: only on Ctrl-C)", names,
+                        endWhen_.size() > 1 ? "are" : "is"));
+    } else if (!scenario_.endWhenDone.empty() && !options_.keepRunning) {
+        say("end_when_done names no component run here (--processes): stop it with Ctrl-C");
+    }
     for (const std::string& g : startOrder(participant.secure())) {
         if (scenario_.hostOf.count(g)) continue;
         if (!participant.secure()) {
@@ -384,7 +467,7 @@ int Supervisor::run()
     sigaddset(&stopSignals, SIGINT);
     sigaddset(&stopSignals, SIGTERM);
     timespec tick{0, 20 * 1000 * 1000};
-    while (true) {
+    for (unsigned ticks = 0;; ++ticks) {
         int sig = sigtimedwait(&stopSignals, nullptr, &tick);
         if (sig == SIGINT || sig == SIGTERM) {
             say(fmt::format("stopping ({})", sig == SIGINT ? "SIGINT" : "SIGTERM"));
@@ -392,6 +475,15 @@ int Supervisor::run()
             return kOk;
         }
         local_.poll();
+        if (!endWhen_.empty() && ticks % 10 == 0 && allDone(watcher.latest())) {
+            std::string names;
+            for (const std::string& c : endWhen_) names += (names.empty() ? "" : ", ") + c;
+            say(fmt::format("{} done after {:.2f} s: the flow drains, then the hosts stop", names,
+                            std::chrono::duration<double>(Clock::now() - start_).count()));
+            drainAll(participant);
+            stopAll(participant);
+            return kOk;
+        }
         if (remote_.empty() && !local_.anyAlive()) {
             say("every host has exited");
             return kFailure;
@@ -414,6 +506,8 @@ void addRun(CLI::App& app, int& status)
                     "DDS Security: authentication, encryption and access control with the identities and signed "
                     "documents in DIR (config/security/smx-security.sh <scenario> DIR); hosts prove their process "
                     "group, smx run the identity 'monitor'");
+    cmd->add_flag("--keep-running", options.keepRunning,
+                  "run until Ctrl-C even when the scenario's end_when_done components are done");
     addDiscoveryServerOption(cmd, options.discoveryServer);
     cmd->callback([&status] {
         if (!checkZeroCopyEnvironment("smx run") || !applyDiscoveryServer("smx run", options.discoveryServer)) {

@@ -45,7 +45,9 @@ const Background* Context::deadLaunch()
         if (!b.exited && b.pid > 0 && waitpid(b.pid, &b.status, WNOHANG) == b.pid) b.exited = true;
     }
     for (const Background& b : background) {
-        if (b.exited && !b.stopped && b.what == "launch") return &b;
+        if (b.exited && !b.stopped && b.what == "launch" &&
+            !(b.endsByItself && WIFEXITED(b.status) && WEXITSTATUS(b.status) == 0))
+            return &b;
     }
     return nullptr;
 }

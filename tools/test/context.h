@@ -37,6 +37,7 @@ struct Background
     bool stopped = false;  // by a stop step or at the end (not a death to report)
     int status = 0;        // wait status, when exited
     std::vector<std::string> components; // launch: the components it runs
+    bool endsByItself = false;  // launch: its scenario's end_when_done applies; exit 0 is no death
 };
 
 class Watch; // watch.h

@@ -93,6 +93,7 @@ void checkLaunch(const Opts& o, Vars& vars)
         }
     }
     o.str("cwd");
+    o.flag("ends_by_itself", false);
     if (o.has("env")) {
         if (!o.get("env").IsMap()) o.fail("env", "expected a map of variable: value");
         for (const auto& kv : o.get("env")) {
@@ -120,9 +121,13 @@ Outcome runLaunch(Context& ctx, const Opts& o, Clock::time_point)
     for (const std::string& s : o.strings("set")) args.insert(args.end(), {"--set", s});
     const auto procs = o.strings("processes");
     if (!procs.empty()) args.insert(args.end(), {"--processes", joined(procs, ",")});
+    // The script decides when a launch ends: the scenario's end_when_done only with ends_by_itself.
+    const bool endsByItself = o.flag("ends_by_itself", false);
+    if (!endsByItself) args.push_back("--keep-running");
     Background b;
     b.name = name;
     b.what = "launch";
+    b.endsByItself = endsByItself;
     b.log = ctx.vars.fixed.at("tmp") + "/" + name + ".log";
     std::vector<std::pair<std::string, std::string>> comps;
     outline(file, comps);
@@ -471,7 +476,8 @@ Outcome runJoin(Context& ctx, const Opts& o, Clock::time_point deadline)
 std::vector<StepKind> processSteps()
 {
     return {
-        {"launch", {"scenario", "set", "processes", "name", "cwd", "env"}, 10, checkLaunch, labelLaunch, runLaunch},
+        {"launch", {"scenario", "set", "processes", "name", "cwd", "env", "ends_by_itself"}, 10, checkLaunch, labelLaunch,
+         runLaunch},
         {"kill", {"process", "component", "signal"}, 10, checkKill, labelKill, runKill},
         {"chaos", {"processes", "every", "for", "signal", "seed"}, 10, checkChaos, labelChaos, runChaos},
         {"record", {"output", "topics", "all", "name"}, 10, checkRecord, labelRecord, runRecord},

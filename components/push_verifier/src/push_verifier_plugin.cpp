@@ -212,7 +212,7 @@ class PushVerifier : public Component
     {
         if (!plan) {
             log().info("done after {} pushes ({} of a verified object)", session_->pushes(), session_->verifiedPushes());
-            setMetric("done", "true");
+            setDone();
             return;
         }
         msg::PushCommand c;

@@ -97,6 +97,10 @@ class Component
     spdlog::logger& log() const { return ctx().logger(); }
     // A component-defined counter shown in ComponentStatus.metrics.
     void setMetric(const std::string& key, const std::string& value) { ctx().setMetric(key, value); }
+    // Says the component's work is done (a provider after its last file, the verifier after its last
+    // push): metric `done` = `true`. A scenario's `end_when_done:` ends the run on it (smx run lets
+    // the flow drain, stops the hosts, exits 0).
+    void setDone() { ctx().setMetric("done", "true"); }
     // The latest counts of a topic the component reads or writes itself (by port.name), shown with
     // its ports in ComponentStatus (PortStatus; invalid and invalid_kinds as for smx's inputs).
     void reportForeignPort(const ForeignPort& port) { ctx().setForeignPort(port); }

@@ -32,6 +32,8 @@ class Executor
     // Finishes the running task, drops queued ones and timers, joins the thread. Idempotent.
     void stop();
     bool onThread() const { return std::this_thread::get_id() == thread_.get_id(); }
+    // No task queued and none running (timers not due yet do not count).
+    bool idle();
 
   private:
     struct Timer
@@ -49,6 +51,7 @@ class Executor
     std::map<TimerId, Timer> timers_;
     TimerId nextTimer_ = 1;
     bool stopping_ = false;
+    bool running_ = false;  // a task or timer runs now (under mutex_)
     std::thread thread_;
 };
 

@@ -68,6 +68,10 @@ struct Scenario
     // --secure overrides it). Empty: off.
     std::string security;
     SourceLocation securityAt;
+    // `end_when_done: <component> | [components]`: once each of them says it is done (its metric
+    // `done` is `true`, Component::setDone), `smx run` lets the flow drain, stops the hosts and exits 0.
+    std::vector<std::string> endWhenDone;
+    SourceLocation endWhenDoneAt;
 
     // Process groups in order of first appearance.
     std::vector<std::string> processes() const;
