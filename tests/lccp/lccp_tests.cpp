@@ -346,3 +346,145 @@ TEST_CASE("one cloud segmented again, after other allocations, gets the same lab
         ++next;
     }
 }
+
+namespace {
+
+double angleDeg(const std::array<float, 4>& a, const std::array<float, 4>& b)
+{
+    const double dot = double(a[0]) * b[0] + double(a[1]) * b[1] + double(a[2]) * b[2];
+    return std::acos(std::min(1.0, std::abs(dot))) * 180.0 / M_PI;
+}
+
+} // namespace
+
+TEST_CASE("the sampled ground fit gives the plane of PCL's RANSAC on every point on the test clouds")
+{
+    std::vector<std::pair<std::string, Cloud>> clouds{{"boxes 320x240", renderScene(320, 240)},
+                                                      {"boxes VGA", renderScene(640, 480)}};
+    Cloud shuffled;
+    for (const auto& p : clouds[0].second)
+        if (pcl::isFinite(p)) shuffled.push_back(p);
+    std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
+    shuffled.width = static_cast<uint32_t>(shuffled.size()), shuffled.height = 1;
+    clouds.emplace_back("boxes unorganized", shuffled);
+    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
+    if (!std::filesystem::exists(path)) {
+        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
+    }
+    Cloud milk;
+    REQUIRE(pcl::io::loadPCDFile(path, milk) == 0);
+    clouds.emplace_back("milk_cartoon", milk);
+    LccpParams full;
+    full.ground_sample_points = 0;
+    const LccpParams sampled;
+    REQUIRE(sampled.ground_sample_points > 0);
+    for (const auto& [name, cloud] : clouds) {
+        const smx::lccp::GroundPlane a = LccpSegmenter(full).groundPlane(cloud);
+        const smx::lccp::GroundPlane b = LccpSegmenter(sampled).groundPlane(cloud);
+        REQUIRE(a.found);
+        REQUIRE(b.found);
+        std::size_t differ = 0, finite = 0;
+        for (std::size_t i = 0; i < cloud.size(); ++i)
+            differ += a.removed[i] != b.removed[i], finite += pcl::isFinite(cloud[i]);
+        const double angle = angleDeg(a.plane, b.plane), offset = std::abs(a.plane[3] - b.plane[3]);
+        const double fraction = double(differ) / double(finite);
+        INFO(name << ": angle " << angle << " deg, offset " << offset * 1000 << " mm, ground of " << differ
+                  << " points differs (" << 100 * fraction << " %)");
+        // PCL's own fit moves by up to 0.23 deg, 1.6 mm and 1.06 % of milk_cartoon's points from one RANSAC seed to
+        // another; the sampled fit measured 0.22 deg, 1.2 mm, 0.93 % there and <= 0.06 deg, 0.7 mm, 0.003 % on the
+        // rendered scenes.
+        CHECK(angle <= 0.5);
+        CHECK(offset <= 0.003);
+        CHECK(fraction <= 0.02);
+        // One cloud twice: the same plane (the sample and the RANSAC seed are fixed).
+        CHECK(LccpSegmenter(sampled).groundPlane(cloud).plane == b.plane);
+    }
+}
+
+TEST_CASE("a plane with more points behind it than in front is not taken for the ground")
+{
+    // A floor 0.6 m below the camera (y down), a dense wall-like layer at z = 1.5 m in front of a crowd of
+    // points behind it: the layer holds the most points within ground_distance, most of the rest is behind it.
+    Cloud c;
+    auto add = [&](float x, float y, float z) {
+        pcl::PointXYZRGBA p;
+        p.x = x, p.y = y, p.z = z, p.r = p.g = p.b = 128, p.a = 255;
+        c.push_back(p);
+    };
+    // Floor 26 %, layer 36 %, crowd 39 % of the points; 60 % behind the layer, 4 % in front of it.
+    for (int k = 0; k < 200; ++k)
+        for (int j = 0; j < 133; ++j)
+            add(-1.0f + 0.015f * float(j), 0.6f, 1.0f + 0.015f * float(k));
+    for (int k = 0; k < 184; ++k)
+        for (int j = 0; j < 200; ++j)
+            add(-0.5f + 0.005f * float(j), -0.5f + 0.005f * float(k), 1.5f);
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<float> ux(-1.0f, 1.0f), uy(-0.5f, 0.55f), uz(2.0f, 4.0f);
+    for (int i = 0; i < 40000; ++i)
+        add(ux(rng), uy(rng), uz(rng));
+    c.width = static_cast<uint32_t>(c.size()), c.height = 1;
+    const smx::lccp::GroundPlane g = LccpSegmenter().groundPlane(c);
+    REQUIRE(g.found);
+    CHECK(std::abs(g.plane[1]) > 0.999f); // the floor's normal is the camera's y axis
+    CHECK(g.plane[3] == Approx(0.6).margin(0.005));
+    LccpParams full;
+    full.ground_sample_points = 0; // PCL's RANSAC has no such check: it takes the layer
+    const smx::lccp::GroundPlane layer = LccpSegmenter(full).groundPlane(c);
+    REQUIRE(layer.found);
+    CHECK(std::abs(layer.plane[2]) > 0.999f);
+}
+
+TEST_CASE("points beyond max_depth get label 0 and the rest is segmented")
+{
+    const Cloud cloud = renderScene(320, 240);
+    for (smx::lccp::Implementation impl : {smx::lccp::Implementation::Pcl, smx::lccp::Implementation::Organized}) {
+        LccpParams p;
+        p.max_depth = 0.95f;
+        p.implementation = impl;
+        const LccpResult r = LccpSegmenter(p).segment(cloud);
+        checkConsistent(cloud, r);
+        std::size_t far = 0, near = 0;
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
+            if (!pcl::isFinite(cloud[i])) continue;
+            if (cloud[i].z > p.max_depth) {
+                ++far;
+                CHECK(r.labels[i] == 0);
+            } else {
+                near += r.labels[i] != 0;
+            }
+        }
+        CHECK(far > 1000);
+        CHECK(near > 1000);
+        CHECK(bigSegments(r, 300) >= 1);
+    }
+}
+
+TEST_CASE("most supervoxels left as segments of their own give a warning with the fraction and the fix")
+{
+    // Points 2 cm apart: P1's 0.5 cm voxels never touch, every supervoxel is one voxel without a neighbour.
+    Cloud sparse(60, 60);
+    for (unsigned v = 0; v < 60; ++v)
+        for (unsigned u = 0; u < 60; ++u)
+            sparse.at(u, v).x = 0.02f * u - 0.6f, sparse.at(u, v).y = 0.02f * v - 0.6f, sparse.at(u, v).z = 2.0f;
+    for (smx::lccp::Implementation impl : {smx::lccp::Implementation::Pcl, smx::lccp::Implementation::Organized}) {
+        CAPTURE(smx::lccp::implementationName(impl));
+        LccpParams p;
+        p.implementation = impl;
+        const LccpResult r = LccpSegmenter(p).segment(sparse);
+        checkConsistent(sparse, r);
+        CHECK(r.supervoxels > 1000);
+        CHECK_THAT(r.warning, Catch::Contains(" supervoxels (") && Catch::Contains(" %) are segments of their own"));
+        const std::size_t at = r.warning.find(" supervoxels (");
+        REQUIRE(at != std::string::npos);
+        CHECK(std::stoi(r.warning.substr(at + 14)) > 50); // the fraction, in per cent
+        CHECK_THAT(r.warning, Catch::Contains("use_single_camera_transform") && Catch::Contains("max_depth") &&
+                                  Catch::Contains("voxel_resolution"));
+        // Voxels larger than the spacing connect them: no warning.
+        p.voxel_resolution = 0.03f, p.seed_resolution = 0.12f;
+        const LccpResult coarse = LccpSegmenter(p).segment(sparse);
+        CHECK(coarse.warning.empty());
+        CHECK(coarse.segments.size() < 10);
+    }
+    // The two boxes scene: no warning either.
+    CHECK(LccpSegmenter().segment(renderScene(320, 240)).warning.empty());
+}

@@ -17,6 +17,7 @@ class LccpSegmenterComponent : public Component
   public:
     static void describe(ManifestBuilder& m)
     {
+        const LccpParams d; // the defaults (the paper's, P1)
         m.description("LCCP segmentation (Stein et al., deliverable section 2.1): supervoxels + locally convex "
                       "connected patches, optional RANSAC ground-plane removal first");
         m.input<msg::PointCloud>("cloud").description("the cloud to segment (organized or not)");
@@ -29,24 +30,32 @@ class LccpSegmenterComponent : public Component
             .unit("m")
             .range(0, 10)
             .description("supervoxel seed size s (0: the preset's)");
-        m.property("concavity_tolerance_deg", 10.0)
+        m.property("concavity_tolerance_deg", double(d.concavity_tolerance_deg))
             .unit("deg")
             .range(0, 180)
             .description("beta_Thresh of the convexity criterion (eq. 1)")
             .dynamic();
         m.property("n_filter", -1).range(-1, 100000).description("noise filter size in supervoxels (-1: the preset's)");
-        m.property("remove_ground_plane", false)
+        m.property("remove_ground_plane", d.remove_ground_plane)
             .description("remove the dominant (RANSAC) plane and what lies behind it first");
-        m.property("ground_distance", 0.01)
+        m.property("ground_distance", double(d.ground_distance))
             .unit("m")
             .range(0.0001, 1)
             .description("points closer to the plane are ground");
-        m.property("supervoxel_refinement", 2)
+        m.property("ground_sample_points", int64_t(d.ground_sample_points))
+            .range(0, 10000000)
+            .description("RANSAC hypotheses scored on about this many points, refined on all inliers; a plane with "
+                         "more points behind it than in front is skipped (0: PCL's RANSAC on every point)");
+        m.property("max_depth", double(d.max_depth))
+            .unit("m")
+            .range(0, 100)
+            .description("points farther (camera z) get label 0 (0: no limit)");
+        m.property("supervoxel_refinement", int64_t(d.supervoxel_refinement))
             .range(0, 10)
             .description("VCCS refinement iterations after supervoxel extraction (0: off)");
-        m.property("use_single_camera_transform", false)
-            .description("PCL supervoxels' camera-depth transform (organized clouds)");
-        m.enumeration("implementation", "pcl", {"pcl", "organized"})
+        m.property("use_single_camera_transform", d.use_single_camera_transform)
+            .description("PCL supervoxels' camera-depth transform: voxels grow with the depth (v at 1 m)");
+        m.enumeration("implementation", implementationName(d.implementation), {"pcl", "organized"})
             .description("supervoxels by PCL's SupervoxelClustering (the reference) or the organized implementation "
                          "(the same algorithm on a per-pixel voxel hash, two threads); LCCP is PCL's in both");
     }
@@ -61,14 +70,16 @@ class LccpSegmenterComponent : public Component
         if (int64_t n = property<int64_t>("n_filter"); n >= 0) base_.n_filter = unsigned(n);
         base_.remove_ground_plane = property<bool>("remove_ground_plane");
         base_.ground_distance = float(property<double>("ground_distance"));
+        base_.ground_sample_points = unsigned(property<int64_t>("ground_sample_points"));
+        base_.max_depth = float(property<double>("max_depth"));
         base_.use_single_camera_transform = property<bool>("use_single_camera_transform");
         base_.supervoxel_refinement = int(property<int64_t>("supervoxel_refinement"));
         base_.implementation = parseImplementation(property<std::string>("implementation"));
-        log().info("LCCP v={} m s={} m n_filter={} ground={} single_camera_transform={} refinement={} "
-                   "implementation={}",
+        log().info("LCCP v={} m s={} m n_filter={} ground={} (sample {}) max_depth={} m single_camera_transform={} "
+                   "refinement={} implementation={}",
                    base_.voxel_resolution, base_.seed_resolution, base_.n_filter, base_.remove_ground_plane,
-                   base_.use_single_camera_transform, base_.supervoxel_refinement,
-                   implementationName(base_.implementation));
+                   base_.ground_sample_points, base_.max_depth, base_.use_single_camera_transform,
+                   base_.supervoxel_refinement, implementationName(base_.implementation));
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { process(m); });
         // Topics are volatile: a labels reader that matches after the last cloud was segmented (a
         // verifier started or restarted later, slower matching with DDS Security) gets those labels

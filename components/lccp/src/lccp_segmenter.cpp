@@ -11,11 +11,15 @@
 #include <pcl/segmentation/sac_segmentation.h>
 #include <pcl/segmentation/supervoxel_clustering.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
+#include <random>
 #include <set>
 #include <stdexcept>
 #include <thread>
@@ -37,20 +41,22 @@ void invalidate(pcl::PointXYZRGBA& p)
     p.x = p.y = p.z = std::numeric_limits<float>::quiet_NaN();
 }
 
+void addWarning(LccpResult& r, const std::string& w)
+{
+    r.warning += (r.warning.empty() ? "" : "; ") + w;
+}
+
 std::size_t countFinite(const Cloud& c)
 {
     return static_cast<std::size_t>(
         std::count_if(c.begin(), c.end(), [](const pcl::PointXYZRGBA& p) { return pcl::isFinite(p); }));
 }
 
-// Section III.C: ground plane subtraction (RANSAC plane fit); removed points become NaN in `work`.
-void removeGroundPlane(Cloud& work, const LccpParams& params, LccpResult& r)
+// Section III.C: ground plane subtraction, PCL's RANSAC plane fit on every finite point (the reference,
+// ground_sample_points = 0). False when no plane is found; the plane as a, b, c, d otherwise.
+bool fitPlaneFull(const Cloud& work, const pcl::PointIndices::Ptr& finite, const LccpParams& params,
+                  std::array<float, 4>& plane)
 {
-    pcl::PointIndices::Ptr finite(new pcl::PointIndices);
-    for (std::size_t i = 0; i < work.size(); ++i)
-        if (pcl::isFinite(work[i])) finite->indices.push_back(static_cast<int>(i));
-    if (finite->indices.size() < 3) return;
-
     pcl::SACSegmentation<pcl::PointXYZRGBA> sac;
     sac.setOptimizeCoefficients(true);
     sac.setModelType(pcl::SACMODEL_PLANE);
@@ -63,23 +69,112 @@ void removeGroundPlane(Cloud& work, const LccpParams& params, LccpResult& r)
     pcl::PointIndices inliers;
     pcl::ModelCoefficients coeff;
     sac.segment(inliers, coeff);
-    if (inliers.indices.empty() || coeff.values.size() != 4) {
-        r.warning = "no ground plane found; segmenting the whole cloud";
-        return;
+    if (inliers.indices.empty() || coeff.values.size() != 4) return false;
+    plane = {coeff.values[0], coeff.values[1], coeff.values[2], coeff.values[3]};
+    return true;
+}
+
+// Section III.C: ground plane subtraction, RANSAC (Fischler & Bolles 1981) with the hypotheses scored on a
+// sample, then the least-squares plane of all finite points within ground_distance of the best one (what
+// PCL's optimizeModelCoefficients computes: the smallest eigenvector of their covariance, through their mean).
+bool fitPlaneSampled(const Cloud& work, const std::vector<int>& finite, const LccpParams& params,
+                     std::array<float, 4>& plane)
+{
+    const std::size_t stride = std::max<std::size_t>(1, finite.size() / std::max(1u, params.ground_sample_points));
+    std::vector<float> x, y, z;
+    for (std::size_t k = 0; k < finite.size(); k += stride) {
+        const auto& p = work[std::size_t(finite[k])];
+        x.push_back(p.x), y.push_back(p.y), z.push_back(p.z);
     }
-    float a = coeff.values[0], b = coeff.values[1], c = coeff.values[2], d = coeff.values[3];
+    const std::size_t n = x.size();
+    const float t = params.ground_distance;
+    std::mt19937 rng(12345); // fixed: the same cloud gives the same plane
+    std::uniform_int_distribution<std::size_t> pick(0, n - 1);
+    std::size_t best = 0;
+    std::array<float, 4> h{};
+    for (int it = 0; it < params.ground_ransac_iterations; ++it) {
+        const std::size_t i = pick(rng), j = pick(rng), k = pick(rng);
+        const Eigen::Vector3f a(x[i], y[i], z[i]), b(x[j], y[j], z[j]), c(x[k], y[k], z[k]);
+        Eigen::Vector3f nrm = (b - a).cross(c - a);
+        const float len = nrm.norm();
+        if (!(len > 1e-12f)) continue; // two points the same, or collinear
+        nrm /= len;
+        float d = -nrm.dot(a);
+        if (d < 0) nrm = -nrm, d = -d; // towards the camera at the origin
+        std::size_t in = 0, behind = 0, front = 0;
+        for (std::size_t q = 0; q < n; ++q) {
+            const float s = nrm[0] * x[q] + nrm[1] * y[q] + nrm[2] * z[q] + d;
+            in += std::abs(s) < t;
+            behind += s <= -t;
+            front += s >= t;
+        }
+        // Ground carries the scene on its camera side: a plane with more behind it than in front is not it
+        // (on a room frame the best-scored plane ran through the nearest people's backs, 88 % behind it).
+        if (behind > front) continue;
+        if (in > best) best = in, h = {nrm[0], nrm[1], nrm[2], d};
+    }
+    if (best < 3) return false;
+    Eigen::Matrix3d sum = Eigen::Matrix3d::Zero();
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    std::size_t count = 0;
+    for (int i : finite) {
+        const auto& p = work[std::size_t(i)];
+        if (std::abs(h[0] * p.x + h[1] * p.y + h[2] * p.z + h[3]) >= t) continue;
+        const Eigen::Vector3d v(p.x, p.y, p.z);
+        mean += v, sum += v * v.transpose(), ++count;
+    }
+    if (count < 3) return false;
+    mean /= double(count);
+    const Eigen::Matrix3d cov = sum / double(count) - mean * mean.transpose();
+    const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+    const Eigen::Vector3d nrm = eig.eigenvectors().col(0); // eigenvalues ascending
+    plane = {float(nrm[0]), float(nrm[1]), float(nrm[2]), float(-nrm.dot(mean))};
+    return true;
+}
+
+// Section III.C: ground plane subtraction on the finite points of `work`.
+GroundPlane findGround(const Cloud& work, const LccpParams& params)
+{
+    GroundPlane g;
+    g.removed.assign(work.size(), 0);
+    const auto t0 = Clock::now();
+    pcl::PointIndices::Ptr finite(new pcl::PointIndices);
+    for (std::size_t i = 0; i < work.size(); ++i)
+        if (pcl::isFinite(work[i])) finite->indices.push_back(static_cast<int>(i));
+    if (finite->indices.size() < 3) return g;
+    std::array<float, 4> plane{};
+    const bool found = params.ground_sample_points == 0 ? fitPlaneFull(work, finite, params, plane)
+                                                        : fitPlaneSampled(work, finite->indices, params, plane);
+    if (!found) {
+        g.warning = "no ground plane found; segmenting the whole cloud";
+        g.seconds = since(t0);
+        return g;
+    }
+    auto [a, b, c, d] = plane;
     if (d < 0) { // orient the normal towards the camera at the origin
         a = -a, b = -b, c = -c, d = -d;
     }
-    r.ground_plane = {a, b, c, d};
-    r.ground_found = true;
+    g.plane = {a, b, c, d};
+    g.found = true;
     // Keep only points on the camera side, farther than ground_distance from the plane.
     for (int i : finite->indices) {
-        pcl::PointXYZRGBA& p = work[static_cast<std::size_t>(i)];
+        const pcl::PointXYZRGBA& p = work[static_cast<std::size_t>(i)];
         if (a * p.x + b * p.y + c * p.z + d < params.ground_distance) {
-            invalidate(p);
-            ++r.ground_points;
+            g.removed[std::size_t(i)] = 1;
+            ++g.points;
         }
+    }
+    g.seconds = since(t0);
+    return g;
+}
+
+// Points segment() does not consider become NaN: with the camera transform those at z <= 0 (it takes
+// log z), and those beyond max_depth.
+void dropUnusable(Cloud& work, const LccpParams& p)
+{
+    for (auto& pt : work) {
+        if (p.use_single_camera_transform && !(pt.z > 0)) invalidate(pt);
+        if (p.max_depth > 0 && pt.z > p.max_depth) invalidate(pt);
     }
 }
 
@@ -96,7 +191,8 @@ void collectSegments(const Cloud& cloud, std::vector<uint32_t>& labels,
         std::array<float, 3> lo{}, hi{};
     };
     uint32_t maxRaw = 0;
-    for (uint32_t l : labels) maxRaw = std::max(maxRaw, l);
+    for (uint32_t l : labels)
+        maxRaw = std::max(maxRaw, l);
     std::vector<Acc> acc(std::size_t(maxRaw) + 1); // by raw (supervoxel) label
     for (std::size_t i = 0; i < labels.size(); ++i) {
         if (labels[i] == 0) continue;
@@ -165,7 +261,7 @@ void segmentOrganized(const Cloud& work, const LccpParams& p, LccpResult& r)
     r.seconds_supervoxels = since(t0);
     r.supervoxels = sv.labels.size();
     if (sv.labels.empty()) {
-        r.warning = sv.warning.empty() ? "no supervoxels: nothing segmented" : sv.warning + ": nothing segmented";
+        addWarning(r, sv.warning.empty() ? "no supervoxels: nothing segmented" : sv.warning + ": nothing segmented");
         return;
     }
     t0 = Clock::now();
@@ -215,6 +311,62 @@ void segmentOrganized(const Cloud& work, const LccpParams& p, LccpResult& r)
     r.seconds_lccp = since(t0);
 }
 
+// PCL's appendix A.1 (SupervoxelClustering), then its LCCP (A.2-A.4) on those supervoxels.
+void segmentPcl(const Cloud::Ptr& work, const LccpParams& p, LccpResult& r)
+{
+    // Appendix A.1: linear patch graph from supervoxels [15].
+    auto t0 = Clock::now();
+    pcl::SupervoxelClustering<pcl::PointXYZRGBA> super(p.voxel_resolution, p.seed_resolution);
+    super.setUseSingleCameraTransform(p.use_single_camera_transform);
+    super.setInputCloud(work);
+    super.setColorImportance(p.color_importance);
+    super.setSpatialImportance(p.spatial_importance);
+    super.setNormalImportance(p.normal_importance);
+    std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> clusters;
+    super.extract(clusters);
+    if (p.supervoxel_refinement > 0 && !clusters.empty()) super.refineSupervoxels(p.supervoxel_refinement, clusters);
+    r.seconds_supervoxels = since(t0);
+    r.supervoxels = clusters.size();
+    if (clusters.empty()) {
+        addWarning(r, "no supervoxels: nothing segmented");
+        return;
+    }
+    std::multimap<uint32_t, uint32_t> svAdjacency;
+    super.getSupervoxelAdjacency(svAdjacency);
+
+    // Appendix A.2-A.4: convexity graph (eq. 1-5), region growing, noise filter n_filter.
+    t0 = Clock::now();
+    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp = makeLccp(p);
+    lccp.setInputSupervoxels(clusters, svAdjacency);
+    lccp.segment();
+    pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = super.getLabeledCloud(); // safe: input not empty
+    lccp.relabelCloud(*labeled);
+    std::map<uint32_t, std::set<uint32_t>> segToSv, segAdjacency;
+    lccp.getSegmentToSupervoxelMap(segToSv);
+    lccp.getSegmentAdjacencyMap(segAdjacency);
+    for (std::size_t i = 0; i < labeled->size() && i < r.labels.size(); ++i)
+        r.labels[i] = (*labeled)[i].label;
+    collectSegments(*work, r.labels, segToSv, segAdjacency, r);
+    r.seconds_lccp = since(t0);
+}
+
+// Most supervoxels left as segments of their own: nothing connected them (appendix A.1's adjacency needs
+// voxels that touch; far points of a Kinect are farther apart than a 0.5 cm voxel).
+void warnIfSingletons(const LccpParams& p, LccpResult& r)
+{
+    if (r.supervoxels == 0) return;
+    const auto single = std::size_t(
+        std::count_if(r.segments.begin(), r.segments.end(), [](const Segment& s) { return s.supervoxels == 1; }));
+    const double fraction = double(single) / double(r.supervoxels);
+    if (!(fraction > p.singleton_warning_fraction)) return;
+    char pct[16];
+    std::snprintf(pct, sizeof pct, "%.0f", 100 * fraction);
+    addWarning(r, std::to_string(single) + " of " + std::to_string(r.supervoxels) + " supervoxels (" + pct +
+                      " %) are segments of their own: the voxels are too small for the point spacing (far or "
+                      "sparse points); set use_single_camera_transform: true, a max_depth, or a larger "
+                      "voxel_resolution");
+}
+
 } // namespace
 
 const char* implementationName(Implementation i)
@@ -255,68 +407,42 @@ LccpResult LccpSegmenter::segment(const Cloud& cloud) const
     }
     Cloud::Ptr work(new Cloud(cloud));
     work->is_dense = false;
-    if (p.use_single_camera_transform) {
-        // The camera transform takes log(z): points at or behind the camera have no voxel.
-        for (auto& pt : *work)
-            if (!(pt.z > 0)) invalidate(pt);
-    }
+    dropUnusable(*work, p);
     std::size_t finite = countFinite(*work);
     if (finite < p.min_points) {
         r.warning = "cloud has " + std::to_string(finite) + " finite points (fewer than " +
-                    std::to_string(p.min_points) + "): nothing segmented";
+                    std::to_string(p.min_points) + (p.max_depth > 0 ? " within max_depth" : "") +
+                    "): nothing segmented";
         return r;
     }
     if (p.remove_ground_plane) {
-        auto t0 = Clock::now();
-        removeGroundPlane(*work, p, r);
-        r.seconds_ground = since(t0);
+        const GroundPlane g = findGround(*work, p);
+        r.seconds_ground = g.seconds;
+        if (!g.warning.empty()) addWarning(r, g.warning);
+        r.ground_found = g.found;
+        r.ground_plane = g.plane;
+        r.ground_points = g.points;
+        for (std::size_t i = 0; i < work->size(); ++i)
+            if (g.removed[i]) invalidate((*work)[i]);
         finite -= r.ground_points;
         if (finite < p.min_points) {
             r.warning = "only " + std::to_string(finite) + " points off the ground plane: nothing segmented";
             return r;
         }
     }
-
-    if (p.implementation == Implementation::Organized) {
+    if (p.implementation == Implementation::Organized)
         segmentOrganized(*work, p, r);
-        return r;
-    }
-
-    // Appendix A.1: linear patch graph from supervoxels [15].
-    auto t0 = Clock::now();
-    pcl::SupervoxelClustering<pcl::PointXYZRGBA> super(p.voxel_resolution, p.seed_resolution);
-    super.setUseSingleCameraTransform(p.use_single_camera_transform);
-    super.setInputCloud(work);
-    super.setColorImportance(p.color_importance);
-    super.setSpatialImportance(p.spatial_importance);
-    super.setNormalImportance(p.normal_importance);
-    std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> clusters;
-    super.extract(clusters);
-    if (p.supervoxel_refinement > 0 && !clusters.empty()) super.refineSupervoxels(p.supervoxel_refinement, clusters);
-    r.seconds_supervoxels = since(t0);
-    r.supervoxels = clusters.size();
-    if (clusters.empty()) {
-        r.warning = "no supervoxels: nothing segmented";
-        return r;
-    }
-    std::multimap<uint32_t, uint32_t> svAdjacency;
-    super.getSupervoxelAdjacency(svAdjacency);
-
-    // Appendix A.2-A.4: convexity graph (eq. 1-5), region growing, noise filter n_filter.
-    t0 = Clock::now();
-    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp = makeLccp(p);
-    lccp.setInputSupervoxels(clusters, svAdjacency);
-    lccp.segment();
-    pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = super.getLabeledCloud(); // safe: input not empty
-    lccp.relabelCloud(*labeled);
-    std::map<uint32_t, std::set<uint32_t>> segToSv, segAdjacency;
-    lccp.getSegmentToSupervoxelMap(segToSv);
-    lccp.getSegmentAdjacencyMap(segAdjacency);
-    for (std::size_t i = 0; i < labeled->size() && i < r.labels.size(); ++i)
-        r.labels[i] = (*labeled)[i].label;
-    collectSegments(*work, r.labels, segToSv, segAdjacency, r);
-    r.seconds_lccp = since(t0);
+    else
+        segmentPcl(work, p, r);
+    warnIfSingletons(p, r);
     return r;
+}
+
+GroundPlane LccpSegmenter::groundPlane(const Cloud& cloud) const
+{
+    Cloud work(cloud);
+    dropUnusable(work, params_);
+    return findGround(work, params_);
 }
 
 } // namespace smx::lccp

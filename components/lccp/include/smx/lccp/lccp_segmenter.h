@@ -54,6 +54,15 @@ struct LccpParams
     bool remove_ground_plane = false;
     float ground_distance = 0.01f; // m
     int ground_ransac_iterations = 1000;
+    // RANSAC hypotheses are scored on every k-th finite point, about this many, then refined by least
+    // squares on all inliers; a hypothesis with more points behind it than in front is no ground plane.
+    // 0: PCL's SACSegmentation on every finite point, without that check (the reference; 2.3 s on five_people.pcd).
+    unsigned ground_sample_points = 4096;
+    // Points farther than this (camera z) get label 0 before anything else; 0: no limit.
+    float max_depth = 0.0f; // m
+    // A warning when more than this fraction of the supervoxels are segments of their own (nothing
+    // merged them: voxels too small for the point spacing, e.g. far points without the camera transform).
+    float singleton_warning_fraction = 0.5f;
     // Clouds with fewer finite points than this give an empty segmentation and a warning.
     unsigned min_points = 100;
     // PCL's stays the default until the organized one is shown to match it (tools/bench segmentation).
@@ -90,6 +99,18 @@ struct LccpResult
     double seconds_ground = 0, seconds_supervoxels = 0, seconds_lccp = 0;
 };
 
+// Section III.C's ground plane as segment() removes it, fitted once the points beyond max_depth (and, with
+// the camera transform, those at z <= 0) are dropped.
+struct GroundPlane
+{
+    bool found = false;
+    std::array<float, 4> plane{}; // n.x, n.y, n.z, d with n towards the camera
+    std::vector<uint8_t> removed; // per input point: 1 = on or behind the plane (label 0 in segment())
+    std::size_t points = 0;       // points removed
+    std::string warning;          // set when no plane was found
+    double seconds = 0;
+};
+
 class LccpSegmenter
 {
   public:
@@ -101,6 +122,8 @@ class LccpSegmenter
 
     // Never throws for degenerate input (empty, all NaN, tiny): returns an empty result with a warning.
     LccpResult segment(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud) const;
+    // Only the ground plane of segment() (whatever remove_ground_plane says): for tests and benchmarks.
+    GroundPlane groundPlane(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud) const;
 
   private:
     LccpParams params_;

@@ -1,0 +1,137 @@
+// A room-scale Kinect frame (data/pcl/five_people.pcd: five people walking down a corridor, 1.5-10 m): the
+// room settings of components/lccp/README.md give a few large segments; P1's 0.5 cm voxels warn.
+#include <smx/evaluation/measures.h>
+#include <smx/lccp/lccp_segmenter.h>
+
+#include <pcl/common/point_tests.h>
+#include <pcl/io/pcd_io.h>
+
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+using smx::lccp::Implementation;
+using smx::lccp::LccpParams;
+using smx::lccp::LccpResult;
+using smx::lccp::LccpSegmenter;
+using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+
+namespace {
+
+Cloud loadFivePeople()
+{
+    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/five_people.pcd";
+    if (!std::filesystem::exists(path)) {
+        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
+    }
+    Cloud cloud;
+    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
+    REQUIRE(cloud.width == 640);
+    REQUIRE(cloud.height == 480);
+    return cloud;
+}
+
+// The room settings (components/lccp/README.md): Tab. II's P2 seeds, voxels of 1.5 cm at 1 m growing with the
+// depth (single camera transform), nothing beyond 5 m, the ground plane removed.
+LccpParams roomSettings(Implementation impl)
+{
+    LccpParams p = LccpParams::preset(smx::lccp::Preset::P2);
+    p.voxel_resolution = 0.015f;
+    p.use_single_camera_transform = true;
+    p.max_depth = 5.0f;
+    p.remove_ground_plane = true;
+    p.implementation = impl;
+    return p;
+}
+
+std::vector<uint32_t> sizesLargestFirst(const LccpResult& r)
+{
+    std::vector<uint32_t> s;
+    for (const auto& seg : r.segments)
+        s.push_back(seg.points);
+    std::sort(s.rbegin(), s.rend());
+    return s;
+}
+
+} // namespace
+
+TEST_CASE("five_people.pcd with the room settings: the floor removed, a few large segments hold the room")
+{
+    const Cloud cloud = loadFivePeople();
+    for (Implementation impl : {Implementation::Pcl, Implementation::Organized}) {
+        CAPTURE(smx::lccp::implementationName(impl));
+        const LccpParams p = roomSettings(impl);
+        const LccpResult r = LccpSegmenter(p).segment(cloud);
+        INFO("warning: " << r.warning);
+        CHECK(r.warning.empty());
+        // The ground plane is the floor, 1.2-1.5 m below the camera (normal along the camera's y axis), not the
+        // plane through the nearest people's backs that PCL's RANSAC with seed 12345 fits on every point.
+        REQUIRE(r.ground_found);
+        CHECK(std::abs(r.ground_plane[1]) > 0.95f);
+        CHECK(r.ground_plane[3] > 1.1f);
+        CHECK(r.ground_plane[3] < 1.6f);
+        std::size_t within = 0, labeled = 0;
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
+            if (!pcl::isFinite(cloud[i])) continue;
+            if (cloud[i].z > p.max_depth) {
+                CHECK(r.labels[i] == 0);
+                continue;
+            }
+            ++within;
+            labeled += r.labels[i] != 0;
+        }
+        // Everything within 5 m that is not ground is in a segment.
+        CHECK(double(labeled) >= 0.95 * double(within - r.ground_points));
+        const std::vector<uint32_t> sizes = sizesLargestFirst(r);
+        std::size_t cover80 = 0, acc = 0;
+        while (cover80 < sizes.size() && double(acc) < 0.8 * double(labeled))
+            acc += sizes[cover80++];
+        const auto big = std::size_t(std::count_if(sizes.begin(), sizes.end(), [](uint32_t s) { return s >= 500; }));
+        std::size_t inBig = 0;
+        for (uint32_t s : sizes)
+            if (s >= 500) inBig += s;
+        std::size_t top5 = 0;
+        for (std::size_t k = 0; k < 5 && k < sizes.size(); ++k)
+            top5 += sizes[k];
+        INFO(r.segments.size() << " segments, " << cover80 << " hold 80 % of the " << labeled << " labeled points, "
+                               << big << " of >= 500 points hold " << double(inBig) / double(labeled)
+                               << ", the largest 5 " << double(top5) / double(labeled));
+        // Measured (pcl and organized): 104 segments, 20 hold 80 %, 46-47 of >= 500 points hold 96.5 %, the
+        // largest 5 52 %. P1 gave 30287 segments, 1961 holding 80 %.
+        CHECK(cover80 <= 35);
+        CHECK(big >= 25);
+        CHECK(big <= 80);
+        CHECK(double(inBig) >= 0.85 * double(labeled));
+        CHECK(double(top5) >= 0.35 * double(labeled));
+    }
+}
+
+TEST_CASE("five_people.pcd with P1 and ground removal (the issue's settings) warns of singleton supervoxels")
+{
+    const Cloud cloud = loadFivePeople();
+    LccpParams p = LccpParams::preset(smx::lccp::Preset::P1);
+    p.remove_ground_plane = true;
+    p.implementation = Implementation::Organized; // the same supervoxels as PCL's, twice as fast
+    const LccpResult r = LccpSegmenter(p).segment(cloud);
+    CHECK(r.segments.size() > 10000);
+    CHECK_THAT(r.warning,
+               Catch::Contains(" %) are segments of their own") && Catch::Contains("use_single_camera_transform"));
+    const std::size_t at = r.warning.find(" supervoxels (");
+    REQUIRE(at != std::string::npos);
+    CHECK(std::stoi(r.warning.substr(at + 14)) > 50); // measured 69 %
+}
+
+TEST_CASE("organized: five_people.pcd with the room settings (camera transform) matches PCL's segmentation")
+{
+    const Cloud cloud = loadFivePeople();
+    const LccpResult ref = LccpSegmenter(roomSettings(Implementation::Pcl)).segment(cloud);
+    const LccpResult org = LccpSegmenter(roomSettings(Implementation::Organized)).segment(cloud);
+    const double wov = smx::evaluation::evaluateSegmentation(ref.labels, org.labels).wov;
+    INFO("weighted overlap " << wov << ", supervoxels " << org.supervoxels << " (PCL " << ref.supervoxels
+                             << "), segments " << org.segments.size() << " (PCL " << ref.segments.size() << ")");
+    CHECK(wov >= 0.95); // measured 0.997, 653 against 654 supervoxels
+    CHECK(org.ground_plane == ref.ground_plane);
+}
