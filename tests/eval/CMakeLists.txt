@@ -67,3 +67,15 @@ if(TARGET smx_eval)
     PASS_REGULAR_EXPRESSION "cue +calibrated +not calibrated.*shape +[0-9.]+ \\+- [0-9.]+ +[0-9.]+.*colour +[0-9.]+.*combined +[0-9.]+.*top-4 accuracy [0-9.]+.*views +1 +2 +3\n +1 +[0-9.]+ +[0-9.]+ +[0-9.]+\n +2 .*\n +3 .*report.json"
     TIMEOUT 120)
 endif()
+
+# smx_eval lccp-osd on the three mOSD scenes of data/osd/: Table I through the components (PCL's and
+# the organized supervoxels side by side, the same WOv within 0.005), a coarse Fig. 4 sweep.
+if(TARGET smx_eval)
+  add_test(NAME "eval: lccp-osd on data/osd, P1, both implementations, beta every 90 deg"
+    COMMAND smx_eval lccp-osd ${PROJECT_SOURCE_DIR}/data/osd --presets P1 --beta-step 90
+            --out ${CMAKE_BINARY_DIR}/eval_test_lccp_osd)
+  set_tests_properties("eval: lccp-osd on data/osd, P1, both implementations, beta every 90 deg" PROPERTIES
+    PASS_REGULAR_EXPRESSION "Table I, objects ground truth.*boxes +1 .*stacked boxes +1 .*cylindric +1 .*all +3 .*Table I, parts.*P1 organized +[0-9.]+ ms: [0-9.]+x (faster|slower); WOv \\(objects\\) within 0\\.00[0-4][0-9] of pcl on 3 scenes.*P1 +90 .*Fig. 4: .*report: "
+    FAIL_REGULAR_EXPRESSION "runs with problems"
+    TIMEOUT 300)
+endif()

@@ -7,8 +7,11 @@
 #include <smx/msg/summary.h>
 
 #include <catch2/catch.hpp>
+#include <nlohmann/json.hpp>
 
 #include <csignal>
+#include <filesystem>
+#include <fstream>
 #include <cstdlib>
 #include <set>
 #include <sys/wait.h>
@@ -139,6 +142,48 @@ TEST_CASE("end_when_done with --keep-running: the run goes on after the ticker i
     const auto status = child.wait(15s);
     REQUIRE(status);
     CHECK(WEXITSTATUS(*status) == 0);
+}
+
+TEST_CASE("scenarios/lccp_osd.yaml: three real mOSD scenes segmented and scored, then it ends by itself, exit 0")
+{
+    // data/osd/: learn0, learn20, learn40 with their labels; the evaluator's report has a frame per
+    // scene, each scored for the objects and the parts ground truth.
+    for (const char* scene : {"learn0.pcd", "learn20.pcd", "learn40.pcd"}) {
+        INFO("the scenario's data: " << SMX_SOURCE_DIR "/data/osd/" << scene);
+        REQUIRE(std::filesystem::is_regular_file(std::string(SMX_SOURCE_DIR "/data/osd/") + scene));
+    }
+    const std::string out = "/tmp/smx_it_lccp_osd";
+    std::filesystem::remove_all(out);
+    const int domain = smx::testing::testDomain("lccp_osd");
+    Child child({"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", "scenarios/lccp_osd.yaml", "--domain",
+                 std::to_string(domain), "--set", "evaluator.output_dir=" + out},
+                "/tmp/smx_it_lccp_osd.log");
+    const auto status = child.wait(120s);
+    INFO(child.log());
+    REQUIRE(status);
+    CHECK(WIFEXITED(*status));
+    CHECK(WEXITSTATUS(*status) == 0);
+    CHECK(child.log().find("dataset done after") != std::string::npos);
+    CHECK(child.log().find("the flow drained in") != std::string::npos);
+    std::ifstream in(out + "/report.json");
+    REQUIRE(in);
+    nlohmann::json report;
+    in >> report;
+    CHECK(report["ground_truth_labels"] == "osd");
+    const nlohmann::json& frames = report["frames"];
+    REQUIRE(frames.size() == 3);
+    std::set<std::string> scenes;
+    for (const nlohmann::json& f : frames) {
+        scenes.insert(f["frame"].get<std::string>());
+        INFO(f["frame"] << ": objects WOv " << f["objects"]["wov"] << ", parts WOv " << f["parts"]["wov"]);
+        // LCCP P1, beta 10 deg finds these table-top objects (measured 0.95-0.98): a broken segmenter,
+        // pairing or ground truth mapping falls far below.
+        CHECK(f["objects"]["wov"].get<double>() >= 0.9);
+        CHECK(f["objects"]["gt_region_count"].get<int>() >= 2);
+        CHECK(f["parts"]["wov"].get<double>() >= 0.85);
+        CHECK(std::filesystem::is_regular_file(out + "/segments_" + f["frame"].get<std::string>() + ".png"));
+    }
+    CHECK(scenes == std::set<std::string>{"learn0", "learn20", "learn40"});
 }
 
 TEST_CASE("kill -9 of the relay's host is seen, the host restarted, and the flow resumes")

@@ -2,6 +2,7 @@
 #include "push_verification.h"
 #include "ecsad_edges.h"
 #include "ecsad_pose.h"
+#include "lccp_osd.h"
 #include "multiview.h"
 #include "sec_learning.h"
 #include "visual_collision.h"
@@ -163,6 +164,34 @@ int main(int argc, char** argv)
     pcmd->add_option("--write-test-scene", ep.write_test_scene,
                      "only write box_model.pcd and box_scene.pcd (the model's points on a table) into this folder");
     pcmd->callback([&] { status = smx::eval::runEcsadPose(ep); });
+
+    smx::eval::LccpOsdOptions lo;
+    CLI::App* lcmd = app.add_subcommand(
+        "lccp-osd",
+        "the LCCP paper's Table I and Fig. 4 on the modified Object Segmentation Database (mOSD), through the "
+        "components (PcdProvider -> LccpSegmenter -> SegmentationEvaluator, one smx run per setting): WOv, tp, fp, fn, "
+        "F_os, F_us for the objects and the parts ground truth per scene category, the measures over beta_Thresh, "
+        "time per scene of both supervoxel implementations");
+    lcmd->add_option("dir", lo.dir, "folder of mOSD scenes (learn*.pcd, test*.pcd) or a glob")->required();
+    lcmd->add_option("--out", lo.out, "output folder (report.json, fig4.png, runs/)")->capture_default_str();
+    lcmd->add_option("--presets", lo.presets, "appendix Tab. II presets")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"P1", "P2"}))
+        ->capture_default_str();
+    lcmd->add_option("--implementations", lo.implementations, "supervoxels of Table I's runs, side by side")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"pcl", "organized"}))
+        ->capture_default_str();
+    lcmd->add_option("--beta", lo.beta, "beta_Thresh of Table I (deg)")->check(CLI::Range(0.0, 180.0))->capture_default_str();
+    lcmd->add_option("--beta-step", lo.beta_step, "Fig. 4: beta_Thresh from 0 to 180 in these steps (0: no sweep)")
+        ->check(CLI::Range(0.0, 180.0))
+        ->capture_default_str();
+    lcmd->add_option("--sweep-implementation", lo.sweep_implementation, "supervoxels of Fig. 4's runs")
+        ->check(CLI::IsMember({"pcl", "organized"}))
+        ->capture_default_str();
+    lcmd->add_flag("--pictures", lo.pictures, "segments and ground truth per scene as PNG (the first run's folder)");
+    lcmd->add_option("--domain", lo.domain, "DDS domain of the runs (default: 150 + pid % 80)")->check(CLI::Range(0, 232));
+    lcmd->callback([&] { status = smx::eval::runLccpOsd(lo); });
 
     smx::eval::MultiviewOptions mv;
     CLI::App* mcmd = app.add_subcommand(

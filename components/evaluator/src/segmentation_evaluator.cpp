@@ -1,13 +1,16 @@
 // SegmentationEvaluator: DDS plumbing around smx_evaluation (measures.h, report.h); no measures here.
 #include <smx/component.h>
 #include <smx/evaluation/measures.h>
+#include <smx/evaluation/osd.h>
 #include <smx/evaluation/report.h>
 
 #include <smx/msg/types.h>
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <deque>
+#include <filesystem>
 #include <map>
 #include <optional>
 #include <utility>
@@ -27,12 +30,23 @@ class SegmentationEvaluator : public Component
         m.input<msg::VerifiedObject>("verified")
             .optional()
             .description("verified object; point_indices index the ground-truth cloud of its stamp");
+        m.input<msg::SegmentGraph>("segments")
+            .optional()
+            .description("the segmenter's segment graph: its stage times go into report.json's frames (by stamp)");
         m.property("output_dir", "eval_out").description("folder for report.json and the pictures (created)");
+        m.enumeration("ground_truth_labels", "plain", {"plain", "osd"})
+            .description("plain: 0 background, every other label an object; osd: mOSD's (0 no depth, 1-9 the "
+                         "table, 10k+j part j of object k), scored for the objects (label / 10) and the parts");
+        m.property("pictures_per_frame", false)
+            .description("also segments_<frame>.png and ground_truth_<frame>.png per scored cloud (frame: its "
+                         "header.frame_id, else its stamp)");
     }
 
     void onInit() override
     {
         writer_.emplace(property<std::string>("output_dir")); // throws naming the folder if it cannot be made
+        osd_ = property<std::string>("ground_truth_labels") == "osd";
+        picturesPerFrame_ = property<bool>("pictures_per_frame");
         // Pairing by stamp, never by arrival: labels are scored against the ground truth of their
         // cloud's stamp (the simulator stamps a frame's cloud and ground truth alike, LCCP keeps the
         // cloud's stamp), a verified object against the ground truth of the cloud its point indices
@@ -45,6 +59,7 @@ class SegmentationEvaluator : public Component
             pendingLabels_ = m;
             pairLabels();
         });
+        input<msg::SegmentGraph>("segments").onMessage([this](const msg::SegmentGraph& g) { onSegments(g); });
         input<msg::VerifiedObject>("verified").onMessage([this](const msg::VerifiedObject& m) {
             pendingVerified_.push_back(m);
             if (pendingVerified_.size() > 16) pendingVerified_.pop_front();
@@ -119,6 +134,35 @@ class SegmentationEvaluator : public Component
         }
     }
 
+    // Stage times by stamp, whichever of the graph and the labels comes first.
+    void onSegments(const msg::SegmentGraph& g)
+    {
+        nlohmann::json t = {{"ground_ms", g.ground_ms()},
+                            {"supervoxel_ms", g.supervoxel_ms()},
+                            {"lccp_ms", g.lccp_ms()},
+                            {"total_ms", g.ground_ms() + g.supervoxel_ms() + g.lccp_ms()}};
+        for (nlohmann::json& f : frames_) {
+            if (f["stamp_ns"] == g.header().stamp_ns()) {
+                f["time"] = std::move(t);
+                writeReport();
+                return;
+            }
+        }
+        times_[g.header().stamp_ns()] = std::move(t);
+        if (times_.size() > 64) times_.erase(times_.begin());
+    }
+
+    // A file name for a frame: its frame_id (PcdProvider's frame_id_from_file: the file's name, without
+    // the extension here), else its stamp; anything but [A-Za-z0-9._-] becomes '_'.
+    static std::string frameName(const msg::LabeledPointCloud& m)
+    {
+        std::string f = std::filesystem::path(m.header().frame_id()).stem().string();
+        if (f.empty()) f = std::to_string(m.header().stamp_ns());
+        for (char& c : f)
+            if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
+        return f;
+    }
+
     // Points without a position (missing depth) are background: no segmenter can label them.
     Labels groundTruthLabels(const msg::LabeledPointCloud& m)
     {
@@ -139,12 +183,30 @@ class SegmentationEvaluator : public Component
             return;
         }
         truthSeq_ = truth.cloud.header().seq();
-        segmentation_ = evaluateSegmentation(gtLabels, labels_->labels());
+        // Table I of the LCCP paper scores mOSD twice: objects (label / 10) and parts (every label).
+        segmentation_ = evaluateSegmentation(osd_ ? osdObjects(gtLabels) : gtLabels, labels_->labels());
+        std::optional<SegmentationScores> parts;
+        if (osd_) parts = evaluateSegmentation(osdParts(gtLabels), labels_->labels());
         const SegmentationScores& s = *segmentation_;
         ++evaluations_;
-        log().info("segments {} vs {} objects: WOv {:.3f}, fp {:.3f}, fn {:.3f}, F_os {:.3f}, F_us {:.3f}; {}",
-                   s.segment_count, s.gt_region_count, s.wov, s.fp, s.fn, s.f_os, s.f_us,
+        const std::string frame = frameName(*labels_);
+        log().info("{}segments {} vs {} objects: WOv {:.3f}, fp {:.3f}, fn {:.3f}, F_os {:.3f}, F_us {:.3f}{}; {}",
+                   osd_ || picturesPerFrame_ ? frame + ": " : "", s.segment_count, s.gt_region_count, s.wov, s.fp,
+                   s.fn, s.f_os, s.f_us,
+                   parts ? fmt::format("; {} parts: WOv {:.3f}, fp {:.3f}", parts->gt_region_count, parts->wov,
+                                       parts->fp)
+                         : "",
                    (writer_->dir() / "segments.png").string());
+        nlohmann::json record = {{"frame", frame},
+                                 {"stamp_ns", labels_->header().stamp_ns()},
+                                 {"labels_seq", labels_->header().seq()},
+                                 {"objects", toJson(s)}};
+        if (parts) record["parts"] = toJson(*parts);
+        if (auto t = times_.find(labels_->header().stamp_ns()); t != times_.end()) {
+            record["time"] = std::move(t->second);
+            times_.erase(t);
+        }
+        frames_.push_back(std::move(record));
         setMetric("evaluations", std::to_string(evaluations_));
         setMetric("wov", fmt::format("{:.4f}", s.wov));
         setMetric("tp", fmt::format("{:.4f}", s.tp));
@@ -158,6 +220,9 @@ class SegmentationEvaluator : public Component
             writer_->writeImage("input.png", colourImage(w, h, labels_->rgb()));
             writer_->writeImage("segments.png", labelImage(w, h, labels_->labels()));
             writer_->writeImage("ground_truth.png", labelImage(w, h, gtLabels));
+            if (!picturesPerFrame_) return;
+            writer_->writeImage("segments_" + frame + ".png", labelImage(w, h, labels_->labels()));
+            writer_->writeImage("ground_truth_" + frame + ".png", labelImage(w, h, gtLabels));
         });
         writeReport();
     }
@@ -207,6 +272,8 @@ class SegmentationEvaluator : public Component
             records.push_back(rec);
         }
         j["push_curve"] = toJson(pushCurve(records));
+        j["ground_truth_labels"] = osd_ ? "osd" : "plain";
+        j["frames"] = frames_;  // every scored cloud, in the order scored
         tryWrite([&] { writer_->writeJson("report.json", j); });
     }
 
@@ -228,6 +295,9 @@ class SegmentationEvaluator : public Component
     std::optional<SegmentationScores> segmentation_;
     std::map<std::pair<uint32_t, uint32_t>, PushRecord> pushes_; // (object id, pushes) -> scores
     int64_t evaluations_ = 0;
+    bool osd_ = false, picturesPerFrame_ = false;
+    nlohmann::json frames_ = nlohmann::json::array();
+    std::map<int64_t, nlohmann::json> times_;  // stage times of graphs whose labels were not scored yet
 };
 
 } // namespace smx::evaluation

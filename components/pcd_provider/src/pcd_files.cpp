@@ -46,7 +46,7 @@ bool hasField(const pcl::PCLPointCloud2& c, const std::string& name)
 
 } // namespace
 
-void loadPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZRGBA>& out)
+bool loadPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZRGBA>& out, std::vector<uint32_t>* labels)
 {
     std::error_code ec;
     if (!fs::is_regular_file(path, ec)) throw std::runtime_error("PCD file '" + path + "' does not exist");
@@ -74,6 +74,14 @@ void loadPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZRGBA>& out)
     }
     for (auto& p : out)
         p.a = 255;
+    if (labels) labels->clear();
+    if (!labels || !hasField(blob, "label")) return false;
+    pcl::PointCloud<pcl::Label> l;
+    pcl::fromPCLPointCloud2(blob, l);
+    labels->reserve(l.size());
+    for (const pcl::Label& p : l)
+        labels->push_back(p.label);
+    return true;
 }
 
 } // namespace smx::pcd

@@ -5,6 +5,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -14,8 +15,11 @@ namespace smx::pcd {
 // Throws std::runtime_error naming `pattern` when nothing matches.
 std::vector<std::string> listPcdFiles(const std::string& pattern);
 
-// Loads `path` into `out` (layout kept; XYZ-only files get grey 128, alpha 255).
+// Loads `path` into `out` (layout kept; XYZ-only files get grey 128, alpha 255) and, when `labels`
+// is given, the file's `label` field in point order (a labeled data set's ground truth, as mOSD's),
+// or nothing when it has none. Returns whether it had one.
 // Throws std::runtime_error naming the file when it is missing, unreadable, malformed or has no x, y, z.
-void loadPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZRGBA>& out);
+bool loadPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZRGBA>& out,
+             std::vector<uint32_t>* labels = nullptr);
 
 } // namespace smx::pcd
