@@ -1,9 +1,12 @@
 # The deliverable's main data flow (its Fig. 1.1, dashed arrow): a simulated table top is
 # segmented by LCCP; the verifier pushes a segment, and what moved verifies, corrects and
 # extends it; the evaluator scores both against the simulator's ground truth. A host that crashes
-# is started again (restart: on-failure); the flow picks up where the restarted one rejoins.
+# is started again (restart: on-failure); the flow picks up where the restarted one rejoins. The run
+# ends by itself once the verifier is done and the evaluator has scored what it sent (--keep-running:
+# it runs on until Ctrl-C).
 #   smx run scenarios/lccp_push_verification.yaml
 scenario: lccp_push_verification
+end_when_done: verifier
 components:
   - name: simulator
     restart: on-failure

@@ -103,7 +103,7 @@ async function nextPicture(page, seconds) {
   const first = await nextPicture(page, 20);
   const still = differing(first, await nextPicture(page, 10));
   await page.screenshot({ path: path.join(outDir, "4_labels_before.png"), fullPage: true });
-  const verifier = spawn(smx, ["run", scenario, "--processes", "verifier", "--domain", domain,
+  const verifier = spawn(smx, ["run", scenario, "--processes", "verifier", "--keep-running", "--domain", domain,
                                "--set", "evaluator.output_dir=" + evalDir], { stdio: "ignore" });
   await waitFor(page, "the verifier connected too (every component of the scenario)", async () => {
     const s = await states(page);

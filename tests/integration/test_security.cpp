@@ -224,7 +224,7 @@ TEST_CASE("secure main scenario: the deliverable's flow runs end to end with eve
     // participants authenticating at once meets Fast DDS 2.9.1's handshake races. One run, no retry.
     auto run = std::make_unique<Child>(
         std::vector<std::string>{"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", scenario, "--secure", dir,
-                                 "--domain", std::to_string(domain), "--set", "evaluator.output_dir=" + out},
+                                 "--domain", std::to_string(domain), "--set", "evaluator.output_dir=" + out, "--keep-running"},
         "/tmp/smx_it_security_main.log");
     const bool finished = logShows(*run, "done after 3 pushes", 60s);
     // The report is written when the verified object reaches the evaluator, which can be after

@@ -87,7 +87,7 @@ int run(const Options& o)
     const std::string domain = std::to_string(o.domain);
     auto scenario = spawn("smx run",
                           {SMX_BENCH_SMX_BINARY, "run", SMX_BENCH_SOURCE_DIR "/scenarios/lccp_push_verification.yaml",
-                           "--domain", domain, "--set", "evaluator.output_dir=" + dir + "/eval"},
+                           "--domain", domain, "--set", "evaluator.output_dir=" + dir + "/eval", "--keep-running"},
                           dir + "/run.log", SIGTERM);
     auto dashboard = spawn("smx dashboard",
                            {SMX_BENCH_SMX_BINARY, "dashboard", "--port", "0", "--bind", "127.0.0.1", "--domain", domain,
