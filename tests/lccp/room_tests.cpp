@@ -135,3 +135,27 @@ TEST_CASE("organized: five_people.pcd with the room settings (camera transform) 
     CHECK(wov >= 0.95); // measured 0.997, 653 against 654 supervoxels
     CHECK(org.ground_plane == ref.ground_plane);
 }
+
+TEST_CASE("one room frame segmented again, after other allocations, gets the same labels with either implementation")
+{
+    const Cloud cloud = loadFivePeople();
+    for (Implementation impl : {Implementation::Pcl, Implementation::Organized}) {
+        CAPTURE(smx::lccp::implementationName(impl));
+        const LccpSegmenter segmenter(roomSettings(impl));
+        const LccpResult first = segmenter.segment(cloud);
+        // PCL's LCCP keeps its supervoxel graph in a boost::adjacency_list<setS, setS>: vertices in the order of
+        // their addresses, which the noise filter (appendix A.4) merged in. Other allocations in between changed
+        // that order: the organized implementation's labels differed on 4924-16366 points from run to run.
+        for (int round = 1; round <= 4; ++round) {
+            std::vector<std::vector<char>> heap;
+            for (int i = 0; i < 1000 * round; ++i)
+                heap.emplace_back(40 + i % 200);
+            const LccpResult again = segmenter.segment(cloud);
+            std::size_t differ = 0;
+            for (std::size_t i = 0; i < cloud.size(); ++i)
+                differ += again.labels[i] != first.labels[i];
+            CAPTURE(round);
+            CHECK(differ == 0);
+        }
+    }
+}

@@ -241,7 +241,7 @@ void collectSegments(const Cloud& cloud, std::vector<uint32_t>& labels,
     r.adjacency.assign(edges.begin(), edges.end());
 }
 
-// Appendix A.2-A.4: convexity graph (eq. 1-5), region growing, noise filter n_filter (PCL's LCCP).
+// Appendix A.2-A.3: convexity graph (eq. 1-5) and region growing (PCL's LCCP); its noise filter is off here.
 pcl::LCCPSegmentation<pcl::PointXYZRGBA> makeLccp(const LccpParams& p)
 {
     pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp;
@@ -249,8 +249,80 @@ pcl::LCCPSegmentation<pcl::PointXYZRGBA> makeLccp(const LccpParams& p)
     lccp.setSanityCheck(p.use_sanity_criterion);
     lccp.setSmoothnessCheck(p.use_smoothness_check, p.voxel_resolution, p.seed_resolution, p.smoothness_threshold);
     lccp.setKFactor(p.k_factor);
-    lccp.setMinSegmentSize(p.n_filter);
+    lccp.setMinSegmentSize(0); // appendix A.4 in mergeSmallSegments below
     return lccp;
+}
+
+using SegmentMap = std::map<uint32_t, std::set<uint32_t>>; // segment -> supervoxels, or -> neighbour segments
+
+// Segments that share a supervoxel adjacency (PCL's computeSegmentAdjacency).
+SegmentMap segmentNeighbours(const std::map<uint32_t, uint32_t>& svToSeg,
+                             const std::multimap<uint32_t, uint32_t>& svAdjacency)
+{
+    SegmentMap out;
+    for (const auto& [a, b] : svAdjacency) {
+        const auto ia = svToSeg.find(a), ib = svToSeg.find(b);
+        if (ia == svToSeg.end() || ib == svToSeg.end() || ia->second == ib->second) continue;
+        out[ia->second].insert(ib->second);
+        out[ib->second].insert(ia->second);
+    }
+    return out;
+}
+
+// Appendix A.4: segments of <= n_filter supervoxels merge into their largest neighbour. PCL's
+// mergeSmallSegments, rule for rule, but visiting the supervoxels in label order: PCL visits the vertices of
+// its boost::adjacency_list<setS, setS> in the order of their addresses, so its labels changed with the heap
+// (the organized implementation's labels of one room frame differed on up to 16366 points between runs).
+void mergeSmallSegments(unsigned n, std::map<uint32_t, uint32_t>& svToSeg, SegmentMap& segToSv,
+                        const std::multimap<uint32_t, uint32_t>& svAdjacency, SegmentMap& neighbours)
+{
+    neighbours = segmentNeighbours(svToSeg, svAdjacency);
+    if (n == 0) return;
+    for (bool again = true; again;) {
+        again = false;
+        std::set<uint32_t> filtered;
+        for (auto& [sv, seg] : svToSeg) {
+            const uint32_t current = seg;
+            const auto nb = neighbours.find(current);
+            if (nb == neighbours.end() || nb->second.empty()) continue;
+            if (segToSv[current].size() > n) continue;
+            again = true;
+            uint32_t largest = current;
+            std::size_t largestSize = segToSv[current].size();
+            for (uint32_t other : nb->second) {
+                if (segToSv[other].size() >= largestSize) largest = other, largestSize = segToSv[other].size();
+            }
+            if (largest == current || filtered.count(largest) > 0) continue;
+            seg = largest;
+            filtered.insert(current);
+            const std::set<uint32_t> moved = segToSv[current];
+            segToSv[largest].insert(moved.begin(), moved.end());
+        }
+        for (uint32_t f : filtered)
+            segToSv.erase(f);
+        neighbours = segmentNeighbours(svToSeg, svAdjacency);
+    }
+}
+
+// Appendix A.2-A.4 on the supervoxels: PCL's convexity graph and region growing, then the noise filter.
+// Segments are numbered as PCL numbers them when it visits the supervoxels in label order.
+void groupSupervoxels(const LccpParams& p, const std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr>& clusters,
+                      const std::multimap<uint32_t, uint32_t>& svAdjacency, std::map<uint32_t, uint32_t>& svToSeg,
+                      SegmentMap& segToSv, SegmentMap& segAdjacency)
+{
+    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp = makeLccp(p);
+    lccp.setInputSupervoxels(clusters, svAdjacency);
+    lccp.segment();
+    std::map<uint32_t, uint32_t> grown;
+    lccp.getSupervoxelToSegmentMap(grown);
+    std::map<uint32_t, uint32_t> renumber;
+    svToSeg.clear(), segToSv.clear();
+    for (const auto& [sv, seg] : grown) {
+        const uint32_t label = renumber.emplace(seg, uint32_t(renumber.size() + 1)).first->second;
+        svToSeg[sv] = label;
+        segToSv[label].insert(sv);
+    }
+    mergeSmallSegments(p.n_filter, svToSeg, segToSv, svAdjacency, segAdjacency);
 }
 
 // The organized implementation's appendix A.1 (organized_supervoxels.h), then PCL's LCCP on its supervoxels.
@@ -278,14 +350,9 @@ void segmentOrganized(const Cloud& work, const LccpParams& p, LccpResult& r)
         svAdjacency.emplace(sv.labels[a], sv.labels[b]);
         svAdjacency.emplace(sv.labels[b], sv.labels[a]);
     }
-    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp = makeLccp(p);
-    lccp.setInputSupervoxels(clusters, svAdjacency);
-    lccp.segment();
     std::map<uint32_t, uint32_t> svToSeg;
-    std::map<uint32_t, std::set<uint32_t>> segToSv, segAdjacency;
-    lccp.getSupervoxelToSegmentMap(svToSeg);
-    lccp.getSegmentToSupervoxelMap(segToSv);
-    lccp.getSegmentAdjacencyMap(segAdjacency);
+    SegmentMap segToSv, segAdjacency;
+    groupSupervoxels(p, clusters, svAdjacency, svToSeg, segToSv, segAdjacency);
     std::vector<uint32_t> segOf(sv.labels.size(), 0);
     for (std::size_t i = 0; i < sv.labels.size(); ++i) {
         auto it = svToSeg.find(sv.labels[i]);
@@ -336,16 +403,14 @@ void segmentPcl(const Cloud::Ptr& work, const LccpParams& p, LccpResult& r)
 
     // Appendix A.2-A.4: convexity graph (eq. 1-5), region growing, noise filter n_filter.
     t0 = Clock::now();
-    pcl::LCCPSegmentation<pcl::PointXYZRGBA> lccp = makeLccp(p);
-    lccp.setInputSupervoxels(clusters, svAdjacency);
-    lccp.segment();
+    std::map<uint32_t, uint32_t> svToSeg;
+    SegmentMap segToSv, segAdjacency;
+    groupSupervoxels(p, clusters, svAdjacency, svToSeg, segToSv, segAdjacency);
     pcl::PointCloud<pcl::PointXYZL>::Ptr labeled = super.getLabeledCloud(); // safe: input not empty
-    lccp.relabelCloud(*labeled);
-    std::map<uint32_t, std::set<uint32_t>> segToSv, segAdjacency;
-    lccp.getSegmentToSupervoxelMap(segToSv);
-    lccp.getSegmentAdjacencyMap(segAdjacency);
-    for (std::size_t i = 0; i < labeled->size() && i < r.labels.size(); ++i)
-        r.labels[i] = (*labeled)[i].label;
+    for (std::size_t i = 0; i < labeled->size() && i < r.labels.size(); ++i) {
+        const auto it = svToSeg.find((*labeled)[i].label); // supervoxel label; 0 (none) is in no segment
+        r.labels[i] = it == svToSeg.end() ? 0 : it->second;
+    }
     collectSegments(*work, r.labels, segToSv, segAdjacency, r);
     r.seconds_lccp = since(t0);
 }
