@@ -478,7 +478,9 @@ int main(int argc, char** argv)
         ->capture_default_str();
     app.add_option("--room", room, "the room-scale cloud (default: <data>/pcl/five_people.pcd)");
     app.add_option("--picture", picture, "where the room picture goes ('' for none)")->capture_default_str();
-    app.add_option("--osd", osd, "a folder of mOSD learn*.pcd scenes (development measure; adds the osd section)");
+    app.add_option("--osd", osd,
+                   "a folder of mOSD learn*.pcd scenes (development measure; adds the osd section, and the scenes "
+                   "to the ground section)");
     app.add_option("--osd-implementation", osdImplementation, "pcl or organized")->capture_default_str();
     CLI11_PARSE(app, argc, argv);
     const std::set<std::string> want(sections.begin(), sections.end());
@@ -500,7 +502,11 @@ int main(int argc, char** argv)
         Input people;
         people.name = "five_people (real)";
         if (loadPcd(room, people.cloud)) inputs.insert(inputs.begin(), std::move(people));
-        groundSection(inputs, repeat);
+        std::vector<Input> withOsd = inputs; // the mOSD scenes too, when given (development measure)
+        if (!osd.empty())
+            for (OsdScene& scene : loadOsd(osd))
+                withOsd.push_back(Input{"mOSD " + scene.name, std::move(scene.cloud), std::nullopt});
+        groundSection(withOsd, repeat);
     }
     if (want.count("room")) roomSection(room, repeat, picture);
     if (!osd.empty() || want.count("osd")) {

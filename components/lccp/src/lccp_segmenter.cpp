@@ -109,7 +109,7 @@ bool fitPlaneSampled(const Cloud& work, const std::vector<int>& finite, const Lc
             front += s >= t;
         }
         // Ground carries the scene on its camera side: a plane with more behind it than in front is not it
-        // (on a room frame the best-scored plane ran through the nearest people's backs, 88 % behind it).
+        // (five_people.pcd: without this a plane through the nearest people's backs, 88 % of a sample behind it).
         if (behind > front) continue;
         if (in > best) best = in, h = {nrm[0], nrm[1], nrm[2], d};
     }
