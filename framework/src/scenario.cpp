@@ -282,8 +282,8 @@ void Loader::loadTopEntry(const std::string& key, const Entry& entry, bool top)
         s_.security = dir.lexically_normal().string();
         s_.securityAt = locate(file_, entry.value.Mark());
     } else if (key == "end_when_done") {
-        if (!top) fail(entry.key, key, "end_when_done: belongs in the top-level scenario, not in an included file");
-        endWhenDone_ = entry;
+        // As `scenario:`: an included file's is not the including scenario's (it ends as its own file says).
+        if (top) endWhenDone_ = entry;
     } else if (key == "components") {
         loadComponents(entry);
     } else {

@@ -749,7 +749,7 @@ TEST_CASE("select errors: an unknown field lists the fields there: an index out 
             "(header) (fields: source, seq, stamp_ns, frame_id)");
     REQUIRE(err("segment.size") ==
             "select 'segment.size' on smx::msg::SegmentGraph: no field 'segment' in smx::msg::SegmentGraph "
-            "(fields: header, cloud_seq, segments, edge_a, edge_b, ground_points, warning)");
+            "(fields: header, cloud_seq, segments, edge_a, edge_b, ground_points, warning, ground_ms, supervoxel_ms, lccp_ms)");
     REQUIRE(err("segments[1].colour")
                 .find("no field 'colour' in smx::msg::Segment (segments[1]) (fields: label, "
                       "points, supervoxels, centroid, bbox_min, bbox_max)") != std::string::npos);
@@ -848,7 +848,7 @@ TEST_CASE("decode errors: truncated data names the field where the data ended")
     for (size_t n = 0; n < cdr.size(); ++n) {
         INFO("length " << n);
         REQUIRE(errorOf([&] { schema().decode("SegmentGraph", cdr.data(), n); }) != "(no error)");
-        REQUIRE(errorOf([&] { schema().select("SegmentGraph", cdr.data(), n, "warning"); }) != "(no error)");
+        REQUIRE(errorOf([&] { schema().select("SegmentGraph", cdr.data(), n, "lccp_ms"); }) != "(no error)");
     }
     // Cut inside segments[1].centroid.y (the double 24691.0).
     const double y = 24691.0;
@@ -864,9 +864,18 @@ TEST_CASE("decode errors: truncated data names the field where the data ended")
                 schema().select("SegmentGraph", cdr.data(), cut, "ground_points");
             }).find("segments[1].centroid.y: the data ends") != std::string::npos);
     REQUIRE(errorOf([&] { schema().decode("SegmentGraph", cdr.data(), cdr.size() - 1); }) ==
+            fmt::format("smx::msg::SegmentGraph: lccp_ms: the data ends at byte {} of {} (8 bytes needed for the "
+                        "double)",
+                        cdr.size() - 8, cdr.size() - 1));
+    // Cut inside the warning's characters ("few points" and its NUL: 11 bytes).
+    const std::string few = "few points";
+    const auto chars = std::search(cdr.begin(), cdr.end(), few.begin(), few.end());
+    REQUIRE(chars != cdr.end());
+    const size_t inWarning = size_t(chars - cdr.begin()) + 5;
+    REQUIRE(errorOf([&] { schema().decode("SegmentGraph", cdr.data(), inWarning); }) ==
             fmt::format("smx::msg::SegmentGraph: warning: the data ends at byte {} of {} (11 bytes needed for the "
                         "characters)",
-                        cdr.size() - 11, cdr.size() - 1));
+                        inWarning - 5, inWarning));
 
     // A cloud cut inside xyz: the sequence is checked as a whole.
     msg::PointCloud c;

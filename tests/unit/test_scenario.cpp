@@ -319,6 +319,8 @@ TEST_CASE("end_when_done: the components whose done ends the run, in the top-lev
     CHECK(s.endWhenDone == std::vector<std::string>{"ticker"});
     CHECK(s.endWhenDoneAt.line == 3);
     CHECK(load("good_ticker_relay.yaml").endWhenDone.empty());
+    // An included file's end_when_done is not the including scenario's.
+    CHECK(load("good_include_ends.yaml").endWhenDone.empty());
     checkError(errorOf(data("bad_end_when_done.yaml")), data("bad_end_when_done.yaml"), 3, "end_when_done[1]",
                "no component 'tickr' (components: ticker)");
 }

@@ -68,7 +68,8 @@ struct Scenario
     // --secure overrides it). Empty: off.
     std::string security;
     SourceLocation securityAt;
-    // `end_when_done: <component> | [components]`: once each of them says it is done (its metric
+    // `end_when_done: <component> | [components]` of the top-level file (an included file's is not
+    // applied, as its `scenario:` name): once each of them says it is done (its metric
     // `done` is `true`, Component::setDone), `smx run` lets the flow drain, stops the hosts and exits 0.
     std::vector<std::string> endWhenDone;
     SourceLocation endWhenDoneAt;
