@@ -151,6 +151,9 @@ class LccpSegmenterComponent : public Component
         }
         graph_.ground_points(static_cast<uint32_t>(r.ground_points));
         graph_.warning(r.warning);
+        graph_.ground_ms(1000 * r.seconds_ground);
+        graph_.supervoxel_ms(1000 * r.seconds_supervoxels);
+        graph_.lccp_ms(1000 * r.seconds_lccp);
     }
 
     std::optional<Output<msg::LabeledPointCloud>> labelsOut_;
