@@ -5,7 +5,7 @@
 
 using namespace smx::evaluation;
 
-TEST_CASE("osd: objects are label / 10, parts every label from 10; the table and no depth are background")
+TEST_CASE("osd: objects are label / 10, parts every label from 10, the table and no depth background")
 {
     // 0 no depth, 1 and 3 table parts, 20 21 one object in two pieces, 30 another, 45 a fourth's part
     const Labels osd = {0, 1, 3, 20, 21, 21, 30, 45};
