@@ -12,6 +12,11 @@ add_dependencies(smx_unit_tests smx_examples)
 smx_warnings(smx_unit_tests)
 catch_discover_tests(smx_unit_tests TEST_PREFIX "unit: ")
 
+# No property default written outside its parameter struct, beyond what property_defaults_todo.txt
+# still allows (issue 28; smx/params.h).
+add_test(NAME "check: property defaults only in parameter structs"
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_property_defaults.cmake)
+
 # One folder per module's tests (convert/, plugins/, integration/, ...), each with its CMakeLists.txt.
 # plugins/ first: integration/ uses the directory it defines.
 add_subdirectory(plugins)

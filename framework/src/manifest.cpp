@@ -150,6 +150,21 @@ PropertyBuilder ManifestBuilder::addProperty(std::string name, PropertyType type
     return PropertyBuilder(m_.properties.back());
 }
 
+void ManifestBuilder::declare(PropertySpec spec)
+{
+    if (spec.name.empty()) throw std::logic_error(m_.type + ": a property needs a name");
+    if (m_.findProperty(spec.name)) throw std::logic_error(m_.type + ": duplicate property '" + spec.name + "'");
+    if (spec.defaultValue) {
+        try {
+            validate(spec, *spec.defaultValue);
+        } catch (const PropertyError& e) {
+            throw std::logic_error(m_.type + ": the default of property '" + spec.name + "' " +
+                                   formatValue(*spec.defaultValue) + ": " + e.what());
+        }
+    }
+    m_.properties.push_back(std::move(spec));
+}
+
 PropertyBuilder ManifestBuilder::enumeration(std::string name, std::string defaultValue,
                                              std::vector<std::string> choices)
 {

@@ -32,6 +32,57 @@ msg::Vector3 vec(const Eigen::Vector3f& v)
     return o;
 }
 
+// What the component's properties set: the session's parameters (their defaults are the paper's, in
+// session.h and the structs it holds) and the plugin's own waits.
+struct Settings
+{
+    SessionParams session;
+    double afterCloudWaitS = 5.0;    // a push result whose cloud has not come is logged after this long
+    double pushResultWaitS = 10.0;   // a push whose result has not come is logged after this long
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind<int>("max_pushes", [](Settings& s) -> int& { return s.session.maxPushes; })
+            .range(1, 20)
+            .description("pushes of a verified object (section IV-B)");
+        b.bind<int>("max_attempts", [](Settings& s) -> int& { return s.session.maxAttempts; })
+            .range(1, 50)
+            .description("pushes that moved nothing before giving up");
+        b.bind<float>("push_distance", [](Settings& s) -> float& { return s.session.push.distance; })
+            .unit("m")
+            .range(0.1, 0.2)
+            .description("section III-B: 10-20 cm");
+        b.bind<float>("push_speed", [](Settings& s) -> float& { return s.session.push.speed; })
+            .unit("m/s")
+            .range(0.001, 1)
+            .description("pusher speed");
+        b.bind<size_t>("min_hypothesis_points", [](Settings& s) -> size_t& { return s.session.minSegmentPoints; })
+            .range(10, 1000000)
+            .description("smaller segments are not pushed");
+        b.bind<float>("max_color_distance_m", [](Settings& s) -> float& { return s.session.motion.maxColorDistanceM; })
+            .unit("m")
+            .range(0.0, 1.0)
+            .description("section IV-A: the maximal colour distance is worth this cartesian distance");
+        b.bind("after_cloud_wait_s", &Settings::afterCloudWaitS)
+            .unit("s")
+            .range(0.1, 600)
+            .description("a push result whose cloud has not come after this long is logged (and still waited for)");
+        b.bind("push_result_wait_s", &Settings::pushResultWaitS)
+            .unit("s")
+            .range(0.1, 600)
+            .description("a push whose result has not come after this long is logged (and still waited for)");
+        b.bind<float>("min_motion", [](Settings& s) -> float& { return s.session.motion.minMotion; })
+            .unit("m")
+            .range(0.0, 1.0)
+            .description("footnote 3: accepted motions");
+        return b;
+    }();
+    return b;
+}
+
 }  // namespace
 
 class PushVerifier : public Component
@@ -46,41 +97,18 @@ class PushVerifier : public Component
         m.output<msg::PushCommand>("push").description("the push to execute");
         m.output<msg::ObjectHypotheses>("hypotheses").description("the hypotheses after every step");
         m.output<msg::VerifiedObject>("verified").description("the followed object after every push");
-        m.property("max_pushes", 3).range(1, 20).description("pushes of a verified object (section IV-B)");
-        m.property("max_attempts", 5).range(1, 50).description("pushes that moved nothing before giving up");
-        m.property("push_distance", 0.15).unit("m").range(0.1, 0.2).description("section III-B: 10-20 cm");
-        m.property("push_speed", 0.05).unit("m/s").range(0.001, 1).description("pusher speed");
-        m.property("min_hypothesis_points", 300).range(10, 1000000).description("smaller segments are not pushed");
-        m.property("max_color_distance_m", 0.10).unit("m").range(0.0, 1.0).description(
-            "section IV-A: the maximal colour distance is worth this cartesian distance");
-        m.property("after_cloud_wait_s", 5.0)
-            .unit("s")
-            .range(0.1, 600)
-            .description("a push result whose cloud has not come after this long is logged (and still waited for)");
-        m.property("push_result_wait_s", 10.0)
-            .unit("s")
-            .range(0.1, 600)
-            .description("a push whose result has not come after this long is logged (and still waited for)");
-        m.property("min_motion", 0.03).unit("m").range(0.0, 1.0).description("footnote 3: accepted motions");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
-        params_.maxPushes = int(property<int64_t>("max_pushes"));
-        params_.maxAttempts = int(property<int64_t>("max_attempts"));
-        params_.push.distance = float(property<double>("push_distance"));
-        params_.push.speed = float(property<double>("push_speed"));
-        params_.minSegmentPoints = size_t(property<int64_t>("min_hypothesis_points"));
-        params_.motion.maxColorDistanceM = float(property<double>("max_color_distance_m"));
-        params_.motion.minMotion = float(property<double>("min_motion"));
+        applyProperties(bindings(), settings_);
         push_.emplace(output<msg::PushCommand>("push"));
         hypotheses_.emplace(output<msg::ObjectHypotheses>("hypotheses"));
         verified_.emplace(output<msg::VerifiedObject>("verified"));
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { onCloud(m); });
         input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) { onLabels(m); });
         input<msg::PushResult>("push_result").onMessage([this](const msg::PushResult& m) { onPushResult(m); });
-        afterCloudWait_ = property<double>("after_cloud_wait_s");
-        resultWait_ = property<double>("push_result_wait_s");
         every(0.1, [this] {
             flushPush();
             warnLateCloud();
@@ -118,7 +146,7 @@ class PushVerifier : public Component
             return;
         }
         pendingLabels_.reset();
-        session_.emplace(params_);
+        session_.emplace(settings_.session);
         auto plan = session_->start(toRgbd(*cloud), m.labels());
         log().info("{} hypotheses from {} segments; table normal ({:.2f}, {:.2f}, {:.2f})",
                    session_->hypotheses().size(), countLabels(m.labels()), session_->table().up.x(),
@@ -161,7 +189,7 @@ class PushVerifier : public Component
     {
         if (!waiting_ || resultLateLogged_) return;
         const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - pushSentAt_).count();
-        if (waited < resultWait_) return;
+        if (waited < settings_.pushResultWaitS) return;
         log().warn("push: no result on {} {:.1f} s after the push command went out on {} ({} reader(s)); still "
                    "waiting for it",
                    input<msg::PushResult>("push_result").topic(), waited, push_->topic(), push_->subscribers());
@@ -172,7 +200,7 @@ class PushVerifier : public Component
     {
         if (!pendingResult_ || lateLogged_) return;
         const double waited = std::chrono::duration<double>(std::chrono::steady_clock::now() - pendingSince_).count();
-        if (waited < afterCloudWait_) return;
+        if (waited < settings_.afterCloudWaitS) return;
         log().warn("push #{}: the cloud after it (stamp {}, named by the push result) has not come on {} within {:.1f} "
                    "s; still waiting for it",
                    pendingResult_->command_seq(), pendingResult_->cloud_stamp_ns(),
@@ -312,7 +340,7 @@ class PushVerifier : public Component
         return maxLabel;
     }
 
-    SessionParams params_;
+    Settings settings_;
     std::optional<VerificationSession> session_;
     std::deque<msg::PointCloud> clouds_;
     bool waiting_ = false;
@@ -320,9 +348,7 @@ class PushVerifier : public Component
     std::optional<msg::LabeledPointCloud> pendingLabels_;  // the latest labels whose cloud has not come yet
     std::optional<msg::PushResult> pendingResult_;         // a push result whose "after" cloud has not come yet
     std::chrono::steady_clock::time_point pendingSince_;
-    double afterCloudWait_ = 5.0;
     bool lateLogged_ = false, unnamedLogged_ = false, resultLateLogged_ = false;
-    double resultWait_ = 0;
     std::chrono::steady_clock::time_point pushSentAt_;
     bool waitingLogged_ = false;
     std::optional<Output<msg::PushCommand>> push_;

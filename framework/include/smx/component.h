@@ -5,6 +5,7 @@
 
 #include <smx/executor.h>
 #include <smx/manifest.h>
+#include <smx/params.h>
 #include <smx/plugin.h>
 #include <smx/ports.h>
 #include <smx/property.h>
@@ -86,6 +87,18 @@ class Component
 
     template <class T>
     T property(const std::string& name) const { return propertyAs<T>(ctx().propertyValue(name)); }
+    // The properties `b` binds (params.h) applied to `p`: all of them (in onInit), or only the dynamic
+    // ones (again before a message, as they may have been set since).
+    template <class P>
+    void applyProperties(const ParamBindings<P>& b, P& p) const
+    {
+        b.apply(p, [this](const std::string& n) -> const PropertyValue& { return ctx().propertyValue(n); });
+    }
+    template <class P>
+    void applyDynamicProperties(const ParamBindings<P>& b, P& p) const
+    {
+        b.applyDynamic(p, [this](const std::string& n) -> const PropertyValue& { return ctx().propertyValue(n); });
+    }
 
     // Runs `task` on the component's thread every `period_s` seconds while connected.
     TimerId every(double period_s, std::function<void()> task)

@@ -96,6 +96,9 @@ class ManifestBuilder
     PropertyBuilder required(std::string name) { return addProperty(std::move(name), PropertyTraits<T>::type, std::nullopt); }
     // A string property restricted to `choices`.
     PropertyBuilder enumeration(std::string name, std::string defaultValue, std::vector<std::string> choices);
+    // A whole spec (ParamBindings, params.h); its default must lie in its range and choices
+    // (std::logic_error naming the type and property otherwise).
+    void declare(PropertySpec spec);
 
   private:
     PortBuilder addPort(std::vector<PortSpec>& ports, std::string name, const msg::MessageType* type, bool input);
