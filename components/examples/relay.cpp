@@ -9,27 +9,46 @@
 
 namespace smx::examples {
 
+struct RelayParams
+{
+    int64_t wait_for_subscribers = 0;
+    int64_t buffer = 1000;
+    double work_ms = 0;
+};
+
 class Relay : public Component
 {
   public:
+    static const ParamBindings<RelayParams>& bindings()
+    {
+        static const ParamBindings<RelayParams> b = [] {
+            ParamBindings<RelayParams> b;
+            b.bind("wait_for_subscribers", &RelayParams::wait_for_subscribers)
+                .range(0, 1000)
+                .description("hold messages until `out` has this many readers");
+            b.bind("buffer", &RelayParams::buffer).range(1, 1000000).description("messages held at most while waiting (oldest dropped)");
+            b.bind("work_ms", &RelayParams::work_ms).unit("ms").range(0, 10000).description("time each message takes (a slow stage)");
+            return b;
+        }();
+        return b;
+    }
+
     static void describe(ManifestBuilder& m)
     {
         m.description("Republishes every Payload it receives (stamp kept, so latency is end to end)");
         m.input<msg::Payload>("in").qos("smx_reader_deep").description("messages to relay");
         m.output<msg::Payload>("out").qos("smx_writer_deep").description("the same messages, with the relay's sequence numbers");
-        m.property("wait_for_subscribers", 0)
-            .range(0, 1000)
-            .description("hold messages until `out` has this many readers");
-        m.property("buffer", 1000).range(1, 1000000).description("messages held at most while waiting (oldest dropped)");
-        m.property("work_ms", 0.0).unit("ms").range(0, 10000).description("time each message takes (a slow stage)");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::Payload>("out"));
-        waitFor_ = property<int64_t>("wait_for_subscribers");
-        capacity_ = static_cast<size_t>(property<int64_t>("buffer"));
-        work_ = std::chrono::microseconds(static_cast<int64_t>(property<double>("work_ms") * 1000));
+        RelayParams p;
+        applyProperties(bindings(), p);
+        waitFor_ = p.wait_for_subscribers;
+        capacity_ = static_cast<size_t>(p.buffer);
+        work_ = std::chrono::microseconds(static_cast<int64_t>(p.work_ms * 1000));
         input<msg::Payload>("in").onMessage([this](const msg::Payload& m) { relay(m); });
     }
 

@@ -7,19 +7,38 @@
 
 namespace smx::examples {
 
+struct SinkParams
+{
+    int64_t expect_count = 0;  // 0: never
+};
+
 class Sink : public Component
 {
   public:
+    static const ParamBindings<SinkParams>& bindings()
+    {
+        static const ParamBindings<SinkParams> b = [] {
+            ParamBindings<SinkParams> b;
+            b.bind("expect_count", &SinkParams::expect_count)
+                .range(0, 1e12)
+                .description("log a summary once this many arrived (0: never)");
+            return b;
+        }();
+        return b;
+    }
+
     static void describe(ManifestBuilder& m)
     {
         m.description("Counts Payload messages, checks their order, reports latency (metrics in its status)");
         m.input<msg::Payload>("in").qos("smx_reader_deep").description("messages to count");
-        m.property("expect_count", 0).range(0, 1e12).description("log a summary once this many arrived (0: never)");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
-        expect_ = property<int64_t>("expect_count");
+        SinkParams p;
+        applyProperties(bindings(), p);
+        expect_ = p.expect_count;
         input<msg::Payload>("in").onMessage([this](const msg::Payload& m) { receive(m); });
         publishMetrics();
     }

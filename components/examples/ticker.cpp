@@ -5,30 +5,50 @@
 
 namespace smx::examples {
 
+// The properties, with their defaults: bound to the component's properties below (smx/params.h).
+struct TickerParams
+{
+    double rate_hz = 10.0;
+    int64_t payload_bytes = 0;
+    int64_t count = 0;  // 0: unlimited
+    int64_t wait_for_subscribers = 0;
+};
+
 class Ticker : public Component
 {
   public:
+    static const ParamBindings<TickerParams>& bindings()
+    {
+        static const ParamBindings<TickerParams> b = [] {
+            ParamBindings<TickerParams> b;
+            b.bind("rate_hz", &TickerParams::rate_hz).unit("Hz").range(0.001, 100000).description("publishing rate");
+            b.bind("payload_bytes", &TickerParams::payload_bytes)
+                .unit("bytes")
+                .range(0, 100000000)
+                .dynamic()
+                .description("size of the payload (dynamic: smx component set)");
+            b.bind("count", &TickerParams::count).range(0, 1e12).description("messages to publish, then stop (0: unlimited)");
+            b.bind("wait_for_subscribers", &TickerParams::wait_for_subscribers)
+                .range(0, 1000)
+                .description("publish only once `out` has this many readers");
+            return b;
+        }();
+        return b;
+    }
+
     static void describe(ManifestBuilder& m)
     {
         m.description("Publishes Payload messages at a set rate, with a payload of a set size");
         m.output<msg::Payload>("out").qos("smx_writer_deep").description("the ticks");
-        m.property("rate_hz", 10.0).unit("Hz").range(0.001, 100000).description("publishing rate");
-        m.property("payload_bytes", 0)
-            .unit("bytes")
-            .range(0, 100000000)
-            .dynamic()
-            .description("size of the payload (dynamic: smx component set)");
-        m.property("count", 0).range(0, 1e12).description("messages to publish, then stop (0: unlimited)");
-        m.property("wait_for_subscribers", 0).range(0, 1000).description("publish only once `out` has this many readers");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::Payload>("out"));
-        count_ = property<int64_t>("count");
-        waitFor_ = property<int64_t>("wait_for_subscribers");
-        tick_.data().resize(static_cast<size_t>(property<int64_t>("payload_bytes")));
-        every(1.0 / property<double>("rate_hz"), [this] { tick(); });
+        applyProperties(bindings(), p_);
+        tick_.data().resize(static_cast<size_t>(p_.payload_bytes));
+        every(1.0 / p_.rate_hz, [this] { tick(); });
     }
 
     // Hot swap: the replacement goes on counting toward `count`.
@@ -38,19 +58,19 @@ class Ticker : public Component
   private:
     void tick()
     {
-        if (count_ > 0 && sent_ >= count_) return;
-        if (out_->subscribers() < waitFor_) return;
-        tick_.data().resize(static_cast<size_t>(property<int64_t>("payload_bytes"))); // dynamic
+        if (p_.count > 0 && sent_ >= p_.count) return;
+        if (out_->subscribers() < p_.wait_for_subscribers) return;
+        applyDynamicProperties(bindings(), p_);  // payload_bytes
+        tick_.data().resize(static_cast<size_t>(p_.payload_bytes));
         tick_.header().stamp_ns(0);  // stamped at publish
         if (out_->publish(tick_)) ++sent_;
         setMetric("sent", std::to_string(sent_));
-        if (count_ > 0 && sent_ >= count_) setDone();  // end_when_done: ticker ends the run here
+        if (p_.count > 0 && sent_ >= p_.count) setDone();  // end_when_done: ticker ends the run here
     }
 
     std::optional<Output<msg::Payload>> out_;
     msg::Payload tick_;
-    int64_t count_ = 0;
-    int64_t waitFor_ = 0;
+    TickerParams p_;
     int64_t sent_ = 0;
 };
 
