@@ -283,6 +283,7 @@ void writeFig4(const std::map<std::string, std::vector<std::pair<double, Json>>>
     for (const auto& [preset, points] : sweep) {
         const int x0 = panel++ * pw;
         auto at = [&](double beta, double v) {
+            v = std::clamp(v, 0.0, 1.0);  // F_us passes 1 (points wrongly joined, per object point): clipped
             return cv::Point(x0 + left + static_cast<int>((pw - left - right) * beta / 180.0),
                              top + static_cast<int>((ph - top - bottom) * (1.0 - v)));
         };
@@ -301,9 +302,10 @@ void writeFig4(const std::map<std::string, std::vector<std::pair<double, Json>>>
             for (size_t i = 1; i < points.size(); ++i)
                 cv::line(img, at(points[i - 1].first, points[i - 1].second[m]["mean"].get<double>()),
                          at(points[i].first, points[i].second[m]["mean"].get<double>()), colour, 2, cv::LINE_AA);
-            const cv::Point l(x0 + pw - 110, top + 14 + 16 * legend++);
+            const cv::Point l(x0 + pw - 130, top + 14 + 16 * legend++);
             cv::line(img, l, l + cv::Point(20, 0), colour, 2);
-            cv::putText(img, m == "wov" ? "WOv" : m, l + cv::Point(26, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1);
+            cv::putText(img, m == "wov" ? "WOv" : m == "f_us" ? "F_us (to 1)" : m == "f_os" ? "F_os" : m,
+                        l + cv::Point(26, 4), cv::FONT_HERSHEY_SIMPLEX, 0.4, colour, 1);
         }
     }
     cv::imwrite(file.string(), img);
