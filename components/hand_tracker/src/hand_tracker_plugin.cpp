@@ -12,8 +12,106 @@
 
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
+#include <utility>
 
 namespace smx::hand_tracker {
+
+namespace {
+
+// What the component's properties set: the tracker's parameters (their defaults, with the paper's
+// section, in hand_tracker.h) and the plugin's own pairing of images with their forward kinematics.
+struct Settings
+{
+    HandTrackerParams tracker;
+    double fkToleranceMs = 5.0; // an image takes the hand_fk nearest its stamp within ± this
+    double fkWaitS = 3.0;       // an image whose hand_fk has not come after this long is skipped
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        using P = HandTrackerParams;
+        // A member of the tracker's parameters.
+        const auto tracker = [&b](const char* name, auto P::*member) {
+            using M = std::remove_reference_t<decltype(std::declval<P&>().*member)>;
+            return b.bind<M>(name, [member](Settings& s) -> M& { return s.tracker.*member; });
+        };
+        tracker("particles", &P::particles).range(1, 100000).description("particles (III-A: not given)");
+        tracker("annealing_iterations", &P::annealing_iterations)
+            .range(1, 20)
+            .description("simulated annealing iterations per image (III-A: two)");
+        tracker("annealing_beta", &P::annealing_beta)
+            .range(0.01, 1)
+            .description("iteration m of M rates with exp(β^(M-1-m)·Σω_j q_j)");
+        tracker("annealing_noise", &P::annealing_noise)
+            .range(0.01, 1)
+            .description("iteration m adds noise scaled by this^m");
+        tracker("sigma_position", &P::sigma_position).unit("m").range(0, 1).description("noise per axis per image");
+        tracker("sigma_rotation_deg", &P::sigma_rotation_deg).unit("deg").range(0, 90).description("rotation noise");
+        tracker("sigma_finger_deg", &P::sigma_finger_deg).unit("deg").range(0, 90).description("finger angle noise");
+        tracker("interval_position", &P::interval_position)
+            .unit("m")
+            .range(0, 2)
+            .description("particles within ± this of FK per camera axis (III-A)");
+        tracker("interval_rotation_deg", &P::interval_rotation_deg)
+            .unit("deg")
+            .range(0, 180)
+            .description("particles' rotation at most this far from FK's (III-A)");
+        tracker("interval_finger_deg", &P::interval_finger_deg)
+            .unit("deg")
+            .range(0, 180)
+            .description("finger angles within ± this of the measured ones (III-A)");
+        const char* cue[5] = {"marker distance q1 = 1/d", "fingertip-coloured pixel count q2",
+                              "fingertip-coloured fraction q3", "edges on the fingertip contours q4",
+                              "edge directions along the contours q5"};
+        for (size_t j = 0; j < 5; ++j)
+            b.bind<double>(fmt::format("weight_{}", j + 1),
+                           [j](Settings& s) -> double& { return s.tracker.weights[j]; })
+                .range(0, 1000)
+                .description(fmt::format("ω_{}: weight of the {} (III-A)", j + 1, cue[j]));
+        tracker("marker_radius_weight", &P::marker_radius_weight)
+            .range(0, 100)
+            .description("q1's d also counts this times the marker's radius difference (px): the mono depth cue");
+        tracker("tip_chromaticity", &P::tip_chromaticity)
+            .range(0, 1)
+            .description("fingertip colour: blue / (R+G+B) at least this");
+        tracker("marker_chromaticity", &P::marker_chromaticity)
+            .range(0, 1)
+            .description("marker colour: red / (R+G+B) at least this");
+        b.bind<double>("fx", [](Settings& s) -> double& { return s.tracker.intrinsics.fx; })
+            .unit("px")
+            .range(1, 1e5)
+            .description("focal length x of the image");
+        b.bind<double>("fy", [](Settings& s) -> double& { return s.tracker.intrinsics.fy; })
+            .unit("px")
+            .range(1, 1e5)
+            .description("focal length y");
+        b.bind<double>("cx", [](Settings& s) -> double& { return s.tracker.intrinsics.cx; })
+            .unit("px")
+            .range(-1e5, 1e5)
+            .description("principal point x");
+        b.bind<double>("cy", [](Settings& s) -> double& { return s.tracker.intrinsics.cy; })
+            .unit("px")
+            .range(-1e5, 1e5)
+            .description("principal point y");
+        b.bind("fk_tolerance_ms", &Settings::fkToleranceMs)
+            .unit("ms")
+            .range(0, 10000)
+            .description(
+                "an image takes the hand_fk nearest its stamp within ± this (the simulator stamps both alike)");
+        b.bind("fk_wait_s", &Settings::fkWaitS)
+            .unit("s")
+            .range(0.01, 600)
+            .description("an image whose hand_fk has not come after this long is skipped, logged");
+        tracker("seed", &P::seed).range(0, 1e15).description("seed of the particle noise");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
 
 class HandTrackerComponent : public Component
 {
@@ -31,89 +129,19 @@ class HandTrackerComponent : public Component
         m.output<msg::HandPose>("hand").description(
             "the tracked hand in the camera frame (frame_id camera): palm pose and fingertips (thumb first), "
             "stamped with the image's stamp");
-        const HandTrackerParams d;
-        m.property("particles", int64_t(d.particles)).range(1, 100000).description("particles (III-A: not given)");
-        m.property("annealing_iterations", int64_t(d.annealing_iterations))
-            .range(1, 20)
-            .description("simulated annealing iterations per image (III-A: two)");
-        m.property("annealing_beta", d.annealing_beta)
-            .range(0.01, 1)
-            .description("iteration m of M rates with exp(β^(M-1-m)·Σω_j q_j)");
-        m.property("annealing_noise", d.annealing_noise)
-            .range(0.01, 1)
-            .description("iteration m adds noise scaled by this^m");
-        m.property("sigma_position", d.sigma_position).unit("m").range(0, 1).description("noise per axis per image");
-        m.property("sigma_rotation_deg", d.sigma_rotation_deg).unit("deg").range(0, 90).description("rotation noise");
-        m.property("sigma_finger_deg", d.sigma_finger_deg).unit("deg").range(0, 90).description("finger angle noise");
-        m.property("interval_position", d.interval_position)
-            .unit("m")
-            .range(0, 2)
-            .description("particles within ± this of FK per camera axis (III-A)");
-        m.property("interval_rotation_deg", d.interval_rotation_deg)
-            .unit("deg")
-            .range(0, 180)
-            .description("particles' rotation at most this far from FK's (III-A)");
-        m.property("interval_finger_deg", d.interval_finger_deg)
-            .unit("deg")
-            .range(0, 180)
-            .description("finger angles within ± this of the measured ones (III-A)");
-        const char* cue[5] = {"marker distance q1 = 1/d", "fingertip-coloured pixel count q2",
-                              "fingertip-coloured fraction q3", "edges on the fingertip contours q4",
-                              "edge directions along the contours q5"};
-        for (int j = 0; j < 5; ++j)
-            m.property(fmt::format("weight_{}", j + 1), d.weights[size_t(j)])
-                .range(0, 1000)
-                .description(fmt::format("ω_{}: weight of the {} (III-A)", j + 1, cue[j]));
-        m.property("marker_radius_weight", d.marker_radius_weight)
-            .range(0, 100)
-            .description("q1's d also counts this times the marker's radius difference (px): the mono depth cue");
-        m.property("tip_chromaticity", d.tip_chromaticity)
-            .range(0, 1)
-            .description("fingertip colour: blue / (R+G+B) at least this");
-        m.property("marker_chromaticity", d.marker_chromaticity)
-            .range(0, 1)
-            .description("marker colour: red / (R+G+B) at least this");
-        m.property("fx", d.intrinsics.fx).unit("px").range(1, 1e5).description("focal length x of the image");
-        m.property("fy", d.intrinsics.fy).unit("px").range(1, 1e5).description("focal length y");
-        m.property("cx", d.intrinsics.cx).unit("px").range(-1e5, 1e5).description("principal point x");
-        m.property("cy", d.intrinsics.cy).unit("px").range(-1e5, 1e5).description("principal point y");
-        m.property("fk_tolerance_ms", 5.0)
-            .unit("ms")
-            .range(0, 10000)
-            .description(
-                "an image takes the hand_fk nearest its stamp within ± this (the simulator stamps both alike)");
-        m.property("fk_wait_s", 3.0)
-            .unit("s")
-            .range(0.01, 600)
-            .description("an image whose hand_fk has not come after this long is skipped, logged");
-        m.property("seed", int64_t(d.seed)).range(0, 1e15).description("seed of the particle noise");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::HandPose>("hand"));
-        HandTrackerParams p;
-        p.particles = int(property<int64_t>("particles"));
-        p.annealing_iterations = int(property<int64_t>("annealing_iterations"));
-        p.annealing_beta = property<double>("annealing_beta");
-        p.annealing_noise = property<double>("annealing_noise");
-        p.sigma_position = property<double>("sigma_position");
-        p.sigma_rotation_deg = property<double>("sigma_rotation_deg");
-        p.sigma_finger_deg = property<double>("sigma_finger_deg");
-        p.interval_position = property<double>("interval_position");
-        p.interval_rotation_deg = property<double>("interval_rotation_deg");
-        p.interval_finger_deg = property<double>("interval_finger_deg");
-        for (int j = 0; j < 5; ++j)
-            p.weights[size_t(j)] = property<double>(fmt::format("weight_{}", j + 1));
-        p.marker_radius_weight = property<double>("marker_radius_weight");
-        p.tip_chromaticity = property<double>("tip_chromaticity");
-        p.marker_chromaticity = property<double>("marker_chromaticity");
-        p.intrinsics = {property<double>("fx"), property<double>("fy"), property<double>("cx"), property<double>("cy")};
-        p.seed = uint64_t(property<int64_t>("seed"));
+        Settings s;
+        applyProperties(bindings(), s);
+        const HandTrackerParams& p = s.tracker;
         tracker_.setParams(p);
         Inputs::Options o;
-        o.tolerance = int64_t(property<double>("fk_tolerance_ms") * 1e6);
-        o.timeout_s = property<double>("fk_wait_s");
+        o.tolerance = int64_t(s.fkToleranceMs * 1e6);
+        o.timeout_s = s.fkWaitS;
         inputs_ = Inputs(o);
         log().info("hand tracking: {} particles, {} annealing iterations, interval ±{} m / {}° / {}°, weights ({}, {}, "
                    "{}, {}, {}), K = ({}, {}, {}, {})",
