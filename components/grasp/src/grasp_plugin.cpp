@@ -9,8 +9,59 @@
 
 #include <map>
 #include <optional>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace smx::grasp {
+
+namespace {
+
+// The executor's parameters (their defaults, with the paper's section, in executor.h).
+const ParamBindings<ExecutorParams>& executorBindings()
+{
+    static const ParamBindings<ExecutorParams> b = [] {
+        ParamBindings<ExecutorParams> b;
+        std::vector<std::pair<std::string, Strategy>> strategies;
+        for (Strategy s : {Strategy::RandomRotation, Strategy::Translation, Strategy::Rotation, Strategy::Combined})
+            strategies.emplace_back(toString(s), s);
+        b.bindEnum("strategy", &ExecutorParams::strategy, strategies)
+            .description("corrective offset (section IV-B; the paper's best: rotation or combined)")
+            .dynamic();
+        b.bind("max_corrections", &ExecutorParams::max_corrections)
+            .range(0, 100)
+            .description("corrections before giving up (Fig. 5: 4)");
+        b.bind("seed", &ExecutorParams::seed).range(0, 1e9).description("seed of the random_rotation strategy");
+        return b;
+    }();
+    return b;
+}
+
+// The plugin's own: the pairing of collisions and motion ends with the hand poses of their stamps.
+struct PairingSettings
+{
+    double handToleranceMs = 5.0; // a collision takes the hand pose nearest its stamp within ± this
+    double pairingWaitS = 3.0;    // a collision or motion end waits this long for the hand pose of its stamp
+};
+
+const ParamBindings<PairingSettings>& pairingBindings()
+{
+    static const ParamBindings<PairingSettings> b = [] {
+        ParamBindings<PairingSettings> b;
+        b.bind("hand_tolerance_ms", &PairingSettings::handToleranceMs)
+            .unit("ms")
+            .range(0, 10000)
+            .description("a collision takes the hand pose nearest its stamp within ± this");
+        b.bind("pairing_wait_s", &PairingSettings::pairingWaitS)
+            .unit("s")
+            .range(0.01, 600)
+            .description("a collision or motion end waits this long for the hand pose of its stamp, logged");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
 
 class GraspExecutorComponent : public Component
 {
@@ -36,30 +87,22 @@ class GraspExecutorComponent : public Component
         m.output<msg::GraspCommand>("motion").description("straight-line hand motions: to pre-grasp, then to grasp");
         m.output<msg::GraspCorrection>("correction").description("each corrective reaction");
         m.output<msg::GraspOutcome>("outcome").description("each requested grasp's result (by its command_seq)");
-        m.enumeration("strategy", "rotation", {"random_rotation", "translation", "rotation", "combined"})
-            .description("corrective offset (section IV-B; the paper's best: rotation or combined)")
-            .dynamic();
-        m.property("max_corrections", 4).range(0, 100).description("corrections before giving up (Fig. 5: 4)");
-        m.property("seed", 1).range(0, 1e9).description("seed of the random_rotation strategy");
-        m.property("hand_tolerance_ms", 5.0)
-            .unit("ms")
-            .range(0, 10000)
-            .description("a collision takes the hand pose nearest its stamp within ± this");
-        m.property("pairing_wait_s", 3.0)
-            .unit("s")
-            .range(0.01, 600)
-            .description("a collision or motion end waits this long for the hand pose of its stamp, logged");
+        executorBindings().declare(m);
+        pairingBindings().declare(m);
     }
 
     void onInit() override
     {
+        applyProperties(executorBindings(), executorParams_);
+        PairingSettings pairing;
+        applyProperties(pairingBindings(), pairing);
         motionOut_.emplace(output<msg::GraspCommand>("motion"));
         correctionOut_.emplace(output<msg::GraspCorrection>("correction"));
         outcomeOut_.emplace(output<msg::GraspOutcome>("outcome"));
         input<msg::GraspCommand>("request").onMessage([this](const msg::GraspCommand& c) { onRequest(c); });
         Collisions::Options c;
-        c.tolerance = int64_t(property<double>("hand_tolerance_ms") * 1e6);
-        c.timeout_s = property<double>("pairing_wait_s");
+        c.tolerance = int64_t(pairing.handToleranceMs * 1e6);
+        c.timeout_s = pairing.pairingWaitS;
         collisions_ = Collisions(c);
         MotionEnds::Options e;
         e.match = MotionEnds::Match::AtOrBefore;
@@ -134,17 +177,14 @@ class GraspExecutorComponent : public Component
 
     void onRequest(const msg::GraspCommand& c)
     {
-        ExecutorParams p;
-        p.strategy = strategyFromString(property<std::string>("strategy"));
-        p.max_corrections = static_cast<int>(property<int64_t>("max_corrections"));
-        p.seed = static_cast<uint32_t>(property<int64_t>("seed"));
-        executor_.emplace(p);
+        applyDynamicProperties(executorBindings(), executorParams_); // strategy (smx component set)
+        executor_.emplace(executorParams_);
         lastMotionMessage_.clear();
         requestSeq_ = c.header().seq();
         speed_ = c.speed();
         const std::optional<Eigen::Isometry3d> object = objectAt(c.header().stamp_ns());
         send(executor_->start(convert::toEigen(c.pregrasp()), convert::toEigen(c.grasp()), object));
-        log().info("grasp #{} ({}): approaching{}", requestSeq_, property<std::string>("strategy"),
+        log().info("grasp #{} ({}): approaching{}", requestSeq_, toString(executorParams_.strategy),
                    object ? ", relative to the localized object" : "");
     }
 
@@ -216,6 +256,7 @@ class GraspExecutorComponent : public Component
         executor_.reset();
     }
 
+    ExecutorParams executorParams_; // as the properties set it; strategy re-read at each request
     std::optional<Output<msg::GraspCommand>> motionOut_;
     std::optional<Output<msg::GraspCorrection>> correctionOut_;
     std::optional<Output<msg::GraspOutcome>> outcomeOut_;
