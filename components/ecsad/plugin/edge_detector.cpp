@@ -13,6 +13,52 @@
 
 namespace smx::ecsad {
 
+namespace {
+
+enum class Confidence { Forest, Curvature };
+
+// What the component's properties set: the detector's parameters (their defaults are the paper's, in
+// edges.h and ecsad_estimation.h) and the plugin's own: which confidence, and the forest's file.
+struct Settings
+{
+    DetectorParams detector;
+    Confidence confidence = Confidence::Forest;
+    std::string model_file = "config/models/ecsad_edges.yml.gz";
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind<float>("resolution", [](Settings& s) -> float& { return s.detector.estimation.resolution; })
+            .unit("m")
+            .range(0.0005, 0.1)
+            .description("down-sampling (section 4: 4 mm)");
+        b.bind<float>("support_radius", [](Settings& s) -> float& { return s.detector.estimation.support_radius; })
+            .unit("m")
+            .range(0, 1)
+            .description("ECSAD support (0: 5 x resolution, 20 mm)");
+        b.bindEnum("confidence", &Settings::confidence,
+                   {{"forest", Confidence::Forest}, {"curvature", Confidence::Curvature}})
+            .description("trees voting edge (section 4) or the ECSAD curvature estimate (section 3)");
+        b.bind("model_file", &Settings::model_file)
+            .description("the random forest (smx eval ecsad-edges --write-model), for confidence: forest");
+        b.bind<float>("min_confidence", [](Settings& s) -> float& { return s.detector.min_confidence; })
+            .range(-1, 1000)
+            .description("edge candidates above this (-1: half the trees, or 0.05 for the curvature)")
+            .dynamic();
+        b.bind<bool>("suppress", [](Settings& s) -> bool& { return s.detector.suppress; })
+            .description("non-maximum suppression over the 20 closest edge points (section 5)");
+        b.bind<int>("smoothing_neighbours", [](Settings& s) -> int& { return s.detector.smoothing_neighbours; })
+            .range(0, 100)
+            .description("confidences averaged over this many closest points");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
+
 class EdgeDetectorComponent : public Component
 {
   public:
@@ -23,34 +69,17 @@ class EdgeDetectorComponent : public Component
                       "smoothed over the ten closest points, thinned by non-maximum suppression (eq. 1-3)");
         m.input<msg::PointCloud>("cloud").description("the cloud (camera frame: normals turn toward the origin)");
         m.output<msg::EdgeCloud>("edges").description("the edge points with their directions and confidences");
-        m.property("resolution", 0.004).unit("m").range(0.0005, 0.1).description("down-sampling (section 4: 4 mm)");
-        m.property("support_radius", 0.0)
-            .unit("m")
-            .range(0, 1)
-            .description("ECSAD support (0: 5 x resolution, 20 mm)");
-        m.enumeration("confidence", "forest", {"forest", "curvature"})
-            .description("trees voting edge (section 4) or the ECSAD curvature estimate (section 3)");
-        m.property("model_file", "config/models/ecsad_edges.yml.gz")
-            .description("the random forest (smx eval ecsad-edges --write-model), for confidence: forest");
-        m.property("min_confidence", -1.0)
-            .range(-1, 1000)
-            .description("edge candidates above this (-1: half the trees, or 0.05 for the curvature)")
-            .dynamic();
-        m.property("suppress", true).description("non-maximum suppression over the 20 closest edge points (section 5)");
-        m.property("smoothing_neighbours", 10).range(0, 100).description("confidences averaged over this many closest points");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         edgesOut_.emplace(output<msg::EdgeCloud>("edges"));
-        params_.estimation.resolution = float(property<double>("resolution"));
-        params_.estimation.support_radius = float(property<double>("support_radius"));
-        params_.estimation.threads = 0; // ECSAD on every core
-        params_.suppress = property<bool>("suppress");
-        params_.smoothing_neighbours = int(property<int64_t>("smoothing_neighbours"));
-        useForest_ = property<std::string>("confidence") == "forest";
+        applyProperties(bindings(), settings_);
+        settings_.detector.estimation.threads = 0; // ECSAD on every core
+        useForest_ = settings_.confidence == Confidence::Forest;
         if (useForest_) {
-            const std::string file = property<std::string>("model_file");
+            const std::string& file = settings_.model_file;
             try {
                 forest_.load(file);
             } catch (const std::exception& e) {
@@ -68,8 +97,8 @@ class EdgeDetectorComponent : public Component
         auto xyz = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
         for (const auto& p : rgba_.points)
             if (std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.z)) xyz->push_back({p.x, p.y, p.z});
-        params_.min_confidence = float(property<double>("min_confidence")); // dynamic
-        const DetectedEdges e = detectEdges(xyz, params_, useForest_ ? &forest_ : nullptr);
+        applyDynamicProperties(bindings(), settings_); // min_confidence
+        const DetectedEdges e = detectEdges(xyz, settings_.detector, useForest_ ? &forest_ : nullptr);
         msg::EdgeCloud out;
         out.header().stamp_ns(m.header().stamp_ns());
         out.header().frame_id(m.header().frame_id());
@@ -81,7 +110,7 @@ class EdgeDetectorComponent : public Component
         out.confidences(e.confidences);
         out.sampled_points(uint32_t(e.sampled));
         out.confidence(useForest_ ? "forest" : "curvature");
-        out.suppressed(params_.suppress);
+        out.suppressed(settings_.detector.suppress);
         out.seconds(e.seconds);
         edgesOut_->publish(out);
         setMetric("edges", std::to_string(e.points.size()));
@@ -91,7 +120,7 @@ class EdgeDetectorComponent : public Component
     }
 
     std::optional<Output<msg::EdgeCloud>> edgesOut_;
-    DetectorParams params_;
+    Settings settings_;
     EdgeForest forest_;
     bool useForest_ = true;
     pcl::PointCloud<pcl::PointXYZRGBA> rgba_;

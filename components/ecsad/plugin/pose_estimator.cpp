@@ -65,6 +65,68 @@ cv::Mat posePicture(const pcl::PointCloud<pcl::PointXYZRGBA>& scene, const pcl::
     return img;
 }
 
+// What the component's properties set: the estimation's parameters (their defaults are the paper's,
+// in pose.h) and the plugin's own: the files, the published id, the pictures' folder.
+struct Settings
+{
+    PoseParams pose;
+    // "features" (an enum, bound to a member of Settings itself): PoseParams::edges, whose default it reads.
+    bool edge_features = PoseParams{}.edges;
+    std::string model_file; // required: loadModel refuses it empty
+    int64_t object_id = 1;
+    std::string forest_file = "config/models/ecsad_edges.yml.gz";
+    std::string picture_dir; // empty: no pictures
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind("model_file", &Settings::model_file).description("the object model, a PCD file (required)");
+        b.bind("object_id", &Settings::object_id)
+            .range(0, 1000000)
+            .description("ObjectPose.object_id of the published poses");
+        b.bindEnum("features", &Settings::edge_features, {{"edges", true}, {"surface", false}})
+            .description("features at the learned edges (section 6.2) or at every down-sampled point");
+        b.bind("forest_file", &Settings::forest_file)
+            .description("the edge forest (smx eval ecsad-edges --write-model), for features: edges");
+        b.bind<float>("voxel", [](Settings& s) -> float& { return s.pose.voxel; })
+            .unit("m")
+            .range(0.0005, 0.05)
+            .description("down-sampling of model and scene (3 mm)");
+        b.bind<float>("support_radius", [](Settings& s) -> float& { return s.pose.support_radius; })
+            .unit("m")
+            .range(0.001, 0.5)
+            .description("ECSAD support (15 mm)");
+        b.bind<float>("remove_plane", [](Settings& s) -> float& { return s.pose.remove_plane; })
+            .unit("m")
+            .range(0, 0.1)
+            .description(
+                "the scene's dominant plane (a table) removed within this distance first (0: kept, as section 6.2)");
+        b.bind<float>("match_radius", [](Settings& s) -> float& { return s.pose.match_radius; })
+            .range(0.01, 100)
+            .description("descriptor matches within this distance");
+        b.bind<int>("max_matches", [](Settings& s) -> int& { return s.pose.max_matches; })
+            .range(0, 1000000)
+            .description("per model feature the closest this many matches within the radius (0: all, section 6.2)");
+        b.bind<int>("max_iterations", [](Settings& s) -> int& { return s.pose.max_iterations; })
+            .range(1, 100000000)
+            .description("RANSAC iterations at most");
+        b.bind<float>("inlier_fraction", [](Settings& s) -> float& { return s.pose.inlier_fraction; })
+            .range(0, 1)
+            .description("RANSAC stops above this share of model points");
+        b.bind<int>("icp_iterations", [](Settings& s) -> int& { return s.pose.icp_iterations; })
+            .range(0, 1000)
+            .description("ICP refinement iterations");
+        b.bind<uint32_t>("seed", [](Settings& s) -> uint32_t& { return s.pose.seed; })
+            .range(0, 4294967295.0)
+            .description("RANSAC's random stream");
+        b.bind("picture_dir", &Settings::picture_dir).description("where to write pose_<seq>.png (empty: none)");
+        return b;
+    }();
+    return b;
+}
+
 } // namespace
 
 class PoseEstimatorComponent : public Component
@@ -82,27 +144,7 @@ class PoseEstimatorComponent : public Component
         m.output<msg::PointCloud>("overlay").description(
             "the scene in grey, the aligned model in green and the scene's edge features in red (smx view)");
         m.output<msg::EdgeCloud>("edges").description("the scene's edge features that were matched (edge variant)");
-        m.property("model_file", "").description("the object model, a PCD file (required)");
-        m.property("object_id", 1).range(0, 1000000).description("ObjectPose.object_id of the published poses");
-        m.enumeration("features", "edges", {"edges", "surface"})
-            .description("features at the learned edges (section 6.2) or at every down-sampled point");
-        m.property("forest_file", "config/models/ecsad_edges.yml.gz")
-            .description("the edge forest (smx eval ecsad-edges --write-model), for features: edges");
-        m.property("voxel", 0.003).unit("m").range(0.0005, 0.05).description("down-sampling of model and scene (3 mm)");
-        m.property("support_radius", 0.015).unit("m").range(0.001, 0.5).description("ECSAD support (15 mm)");
-        m.property("remove_plane", 0.0)
-            .unit("m")
-            .range(0, 0.1)
-            .description("the scene's dominant plane (a table) removed within this distance first (0: kept, as section 6.2)");
-        m.property("match_radius", 1.0).range(0.01, 100).description("descriptor matches within this distance");
-        m.property("max_matches", 0)
-            .range(0, 1000000)
-            .description("per model feature the closest this many matches within the radius (0: all, section 6.2)");
-        m.property("max_iterations", 100000).range(1, 100000000).description("RANSAC iterations at most");
-        m.property("inlier_fraction", 0.15).range(0, 1).description("RANSAC stops above this share of model points");
-        m.property("icp_iterations", 10).range(0, 1000).description("ICP refinement iterations");
-        m.property("seed", 1).range(0, 4294967295.0).description("RANSAC's random stream");
-        m.property("picture_dir", "").description("where to write pose_<seq>.png (empty: none)");
+        bindings().declare(m);
     }
 
     void onInit() override
@@ -110,31 +152,22 @@ class PoseEstimatorComponent : public Component
         poseOut_.emplace(output<msg::ObjectPose>("pose"));
         overlayOut_.emplace(output<msg::PointCloud>("overlay"));
         edgesOut_.emplace(output<msg::EdgeCloud>("edges"));
-        params_.edges = property<std::string>("features") == "edges";
-        params_.voxel = float(property<double>("voxel"));
-        params_.support_radius = float(property<double>("support_radius"));
-        params_.remove_plane = float(property<double>("remove_plane"));
-        params_.match_radius = float(property<double>("match_radius"));
-        params_.max_matches = int(property<int64_t>("max_matches"));
-        params_.max_iterations = int(property<int64_t>("max_iterations"));
-        params_.inlier_fraction = float(property<double>("inlier_fraction"));
-        params_.icp_iterations = int(property<int64_t>("icp_iterations"));
-        params_.seed = uint32_t(property<int64_t>("seed"));
-        objectId_ = uint32_t(property<int64_t>("object_id"));
-        pictureDir_ = property<std::string>("picture_dir");
-        if (params_.edges) {
-            const std::string file = property<std::string>("forest_file");
+        applyProperties(bindings(), settings_);
+        settings_.pose.edges = settings_.edge_features;
+        if (settings_.pose.edges) {
+            const std::string& file = settings_.forest_file;
             try {
                 forest_.load(file);
             } catch (const std::exception& e) {
                 throw std::runtime_error("property forest_file: " + std::string(e.what()));
             }
         }
-        loadModel(property<std::string>("model_file"));
-        if (!pictureDir_.empty()) std::filesystem::create_directories(pictureDir_);
-        log().info("model {}: {} points, {} of {} voxels as features ({:.0f} ms){}", property<std::string>("model_file"),
+        loadModel(settings_.model_file);
+        if (!settings_.picture_dir.empty()) std::filesystem::create_directories(settings_.picture_dir);
+        log().info("model {}: {} points, {} of {} voxels as features ({:.0f} ms){}", settings_.model_file,
                    model_->size(), modelFeatures_.features.size(), modelFeatures_.points->size(),
-                   1000 * modelFeatures_.seconds, pictureDir_.empty() ? "" : ", pictures in " + pictureDir_);
+                   1000 * modelFeatures_.seconds,
+                   settings_.picture_dir.empty() ? "" : ", pictures in " + settings_.picture_dir);
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { process(m); });
     }
 
@@ -163,7 +196,8 @@ class PoseEstimatorComponent : public Component
             lo = lo.cwiseMin(p.getVector3fMap()), hi = hi.cwiseMax(p.getVector3fMap());
         boxCentre_ = (lo + hi) / 2;
         boxExtent_ = hi - lo;
-        modelFeatures_ = poseFeatures(model_, PoseSide::Object, params_, params_.edges ? &forest_ : nullptr);
+        modelFeatures_ =
+            poseFeatures(model_, PoseSide::Object, settings_.pose, settings_.pose.edges ? &forest_ : nullptr);
     }
 
     void process(const msg::PointCloud& m)
@@ -176,14 +210,15 @@ class PoseEstimatorComponent : public Component
             log().warn("cloud #{} on {}: no finite point, no pose", m.header().seq(), input<msg::PointCloud>("cloud").topic());
             return;
         }
-        const PoseFeatures scene = poseFeatures(xyz, PoseSide::Scene, params_, params_.edges ? &forest_ : nullptr);
-        const PoseResult r = estimatePose(modelFeatures_, scene, params_);
+        const PoseFeatures scene =
+            poseFeatures(xyz, PoseSide::Scene, settings_.pose, settings_.pose.edges ? &forest_ : nullptr);
+        const PoseResult r = estimatePose(modelFeatures_, scene, settings_.pose);
         const Eigen::Isometry3d T(r.pose.cast<double>());
         msg::ObjectPose out;
         out.header().stamp_ns(m.header().stamp_ns());
         out.header().frame_id(m.header().frame_id());
         out.header().seq(m.header().seq());
-        out.object_id(objectId_);
+        out.object_id(uint32_t(settings_.object_id));
         out.placement(convert::toMsg(T));
         out.centre(convert::toMsg(Eigen::Vector3d(T * boxCentre_.cast<double>())));
         out.extent(convert::toMsg(Eigen::Vector3d(boxExtent_.cast<double>())));
@@ -202,14 +237,14 @@ class PoseEstimatorComponent : public Component
             e.xyz().insert(e.xyz().end(), {p.x, p.y, p.z});
         }
         e.sampled_points(uint32_t(scene.points->size()));
-        e.confidence(params_.edges ? "forest" : "none (surface)");
-        e.suppressed(params_.edges);
+        e.confidence(settings_.pose.edges ? "forest" : "none (surface)");
+        e.suppressed(settings_.pose.edges);
         e.seconds(scene.seconds);
         edgesOut_->publish(e);
         publishOverlay(m, aligned, edges);
         std::string picture;
-        if (!pictureDir_.empty()) {
-            picture = fmt::format("{}/pose_{:06d}.png", pictureDir_, m.header().seq());
+        if (!settings_.picture_dir.empty()) {
+            picture = fmt::format("{}/pose_{:06d}.png", settings_.picture_dir, m.header().seq());
             if (!cv::imwrite(picture, posePicture(rgba_, aligned, edges))) {
                 log().warn("could not write {}", picture);
                 picture.clear();
@@ -257,13 +292,11 @@ class PoseEstimatorComponent : public Component
     std::optional<Output<msg::ObjectPose>> poseOut_;
     std::optional<Output<msg::PointCloud>> overlayOut_;
     std::optional<Output<msg::EdgeCloud>> edgesOut_;
-    PoseParams params_;
+    Settings settings_;
     EdgeForest forest_;
     pcl::PointCloud<pcl::PointXYZ>::Ptr model_;
     PoseFeatures modelFeatures_;
     Eigen::Vector3f boxCentre_ = Eigen::Vector3f::Zero(), boxExtent_ = Eigen::Vector3f::Zero();
-    uint32_t objectId_ = 1;
-    std::string pictureDir_;
     pcl::PointCloud<pcl::PointXYZRGBA> rgba_;
 };
 
