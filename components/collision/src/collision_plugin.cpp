@@ -13,8 +13,130 @@
 #include <filesystem>
 #include <optional>
 #include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <utility>
 
 namespace smx::collision {
+
+namespace {
+
+// The palm frame's axis that points along the approach (in the order of the property's names).
+enum class ApproachAxis { X, Y, Z, MinusX, MinusY, MinusZ };
+
+// What the component's properties set: the detector's parameters (their defaults, with the paper's
+// section, in collision_detector.h) and the plugin's own settings.
+struct Settings
+{
+    CollisionParams detector;
+    ApproachAxis approachAxis = ApproachAxis::X;
+    double handToleranceMs = 5.0; // an image takes the hand pose nearest its stamp within ± this
+    double pairingWaitS = 3.0;    // an image waits this long for its hand pose and its object pose
+    std::string debugDir;         // Fig. 4 PNGs go here (empty: none)
+    int64_t debugEvery = 30;      // with debugDir: a PNG every Nth image pair besides every collision
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        using P = CollisionParams;
+        // A member of the detector's parameters.
+        const auto detector = [&b](const char* name, auto P::*member) {
+            using M = std::remove_reference_t<decltype(std::declval<P&>().*member)>;
+            return b.bind<M>(name, [member](Settings& s) -> M& { return s.detector.*member; });
+        };
+        b.bind<float>("fx", [](Settings& s) -> float& { return s.detector.intrinsics.fx; })
+            .unit("px")
+            .range(1, 1e5)
+            .description("focal length x of the image");
+        b.bind<float>("fy", [](Settings& s) -> float& { return s.detector.intrinsics.fy; })
+            .unit("px")
+            .range(1, 1e5)
+            .description("focal length y");
+        b.bind<float>("cx", [](Settings& s) -> float& { return s.detector.intrinsics.cx; })
+            .unit("px")
+            .range(-1e5, 1e5)
+            .description("principal point x");
+        b.bind<float>("cy", [](Settings& s) -> float& { return s.detector.intrinsics.cy; })
+            .unit("px")
+            .range(-1e5, 1e5)
+            .description("principal point y");
+        detector("scale", &P::scale)
+            .range(0.05, 1)
+            .description("processing scale: flow and clustering on the image resized by this (the speed setting)");
+        detector("region_size", &P::region_size)
+            .unit("m")
+            .range(0.005, 2)
+            .description("side of the square region in front of the hand, about the object's size (III-C)");
+        detector("region_offset", &P::region_offset)
+            .unit("m")
+            .range(0, 2)
+            .description("translation from the palm along its motion to the region's centre (III-C)");
+        detector("ratio_threshold", &P::ratio_threshold)
+            .range(0, 1)
+            .description("collision when a_i / n_i > this (III-C)");
+        detector("min_region_fraction", &P::min_region_fraction)
+            .range(0, 1)
+            .description("the colliding cluster's a_i is at least this fraction of the region's counted pixels");
+        detector("min_flow_difference", &P::min_flow_difference)
+            .unit("px")
+            .range(0, 100)
+            .description("the colliding cluster's flow differs from the scene's by at least this (full-resolution px)");
+        detector("compensate_ego_motion", &P::compensate_ego_motion)
+            .description("subtract a homography fitted to the flow outside hand and region before clustering");
+        b.bind<int>("max_clusters", [](Settings& s) -> int& { return s.detector.xmeans.maxClusters; })
+            .range(1, 20)
+            .description("x-means: largest k tried (from 1)");
+        detector("grid_step", &P::grid_step)
+            .range(1, 64)
+            .unit("px")
+            .description("x-means runs on every grid_step-th processing pixel");
+        detector("min_texture", &P::min_texture)
+            .range(0, 255)
+            .unit("grey/px")
+            .description("RMS gradient below which a pixel has no flow (III-B) and is not counted");
+        detector("palm_radius", &P::palm_radius).unit("m").range(0, 1).description("hand mask: disc around the palm");
+        detector("fingertip_radius", &P::fingertip_radius)
+            .unit("m")
+            .range(0, 1)
+            .description("hand mask: disc per fingertip");
+        detector("arm_radius", &P::arm_radius).unit("m").range(0, 1).description("hand mask: forearm band half width");
+        detector("arm_length", &P::arm_length)
+            .unit("m")
+            .range(0, 2)
+            .description("hand mask: forearm band length, from the palm against the approach direction");
+        detector("mask_margin_px", &P::mask_margin_px)
+            .unit("px")
+            .range(0, 200)
+            .description("added to every mask radius (full-resolution px)");
+        b.bindEnum("approach_axis", &Settings::approachAxis,
+                   {{"x", ApproachAxis::X},
+                    {"y", ApproachAxis::Y},
+                    {"z", ApproachAxis::Z},
+                    {"-x", ApproachAxis::MinusX},
+                    {"-y", ApproachAxis::MinusY},
+                    {"-z", ApproachAxis::MinusZ}})
+            .description("the palm frame's axis that points along the approach");
+        b.bind("hand_tolerance_ms", &Settings::handToleranceMs)
+            .unit("ms")
+            .range(0, 10000)
+            .description("an image takes the hand pose nearest its stamp within ± this");
+        b.bind("pairing_wait_s", &Settings::pairingWaitS)
+            .unit("s")
+            .range(0.01, 600)
+            .description("an image waits this long for its hand pose (then skipped) and, while object poses come, "
+                         "for the object pose of its time (then it goes without), logged");
+        b.bind("debug_dir", &Settings::debugDir).description("where to write Fig. 4 PNGs (empty: none)");
+        b.bind("debug_every", &Settings::debugEvery)
+            .range(0, 1000000)
+            .description("with debug_dir: a PNG every Nth image pair besides every collision (0: collisions only)");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
 
 class CollisionDetectorComponent : public Component
 {
@@ -32,95 +154,20 @@ class CollisionDetectorComponent : public Component
             "(IV-A); each image takes the newest stamped at or before it; without it, the one nearest the moving "
             "pixels in the image");
         m.output<msg::CollisionEvent>("collision").description("one per image pair, collision true or false");
-        m.property("fx", 525.0).unit("px").range(1, 1e5).description("focal length x of the image");
-        m.property("fy", 525.0).unit("px").range(1, 1e5).description("focal length y");
-        m.property("cx", 319.5).unit("px").range(-1e5, 1e5).description("principal point x");
-        m.property("cy", 239.5).unit("px").range(-1e5, 1e5).description("principal point y");
-        m.property("scale", 0.5)
-            .range(0.05, 1)
-            .description("processing scale: flow and clustering on the image resized by this (the speed setting)");
-        m.property("region_size", 0.10)
-            .unit("m")
-            .range(0.005, 2)
-            .description("side of the square region in front of the hand, about the object's size (III-C)");
-        m.property("region_offset", 0.12)
-            .unit("m")
-            .range(0, 2)
-            .description("translation from the palm along its motion to the region's centre (III-C)");
-        m.property("ratio_threshold", 0.5).range(0, 1).description("collision when a_i / n_i > this (III-C)");
-        m.property("min_region_fraction", 0.05)
-            .range(0, 1)
-            .description("the colliding cluster's a_i is at least this fraction of the region's counted pixels");
-        m.property("min_flow_difference", 0.5)
-            .unit("px")
-            .range(0, 100)
-            .description("the colliding cluster's flow differs from the scene's by at least this (full-resolution px)");
-        m.property("compensate_ego_motion", true)
-            .description("subtract a homography fitted to the flow outside hand and region before clustering");
-        m.property("max_clusters", 6).range(1, 20).description("x-means: largest k tried (from 1)");
-        m.property("grid_step", 4)
-            .range(1, 64)
-            .unit("px")
-            .description("x-means runs on every grid_step-th processing pixel");
-        m.property("min_texture", 2.0)
-            .range(0, 255)
-            .unit("grey/px")
-            .description("RMS gradient below which a pixel has no flow (III-B) and is not counted");
-        m.property("palm_radius", 0.05).unit("m").range(0, 1).description("hand mask: disc around the palm");
-        m.property("fingertip_radius", 0.02).unit("m").range(0, 1).description("hand mask: disc per fingertip");
-        m.property("arm_radius", 0.05).unit("m").range(0, 1).description("hand mask: forearm band half width");
-        m.property("arm_length", 0.40)
-            .unit("m")
-            .range(0, 2)
-            .description("hand mask: forearm band length, from the palm against the approach direction");
-        m.property("mask_margin_px", 10.0)
-            .unit("px")
-            .range(0, 200)
-            .description("added to every mask radius (full-resolution px)");
-        m.enumeration("approach_axis", "x", {"x", "y", "z", "-x", "-y", "-z"})
-            .description("the palm frame's axis that points along the approach");
-        m.property("hand_tolerance_ms", 5.0)
-            .unit("ms")
-            .range(0, 10000)
-            .description("an image takes the hand pose nearest its stamp within ± this");
-        m.property("pairing_wait_s", 3.0)
-            .unit("s")
-            .range(0.01, 600)
-            .description("an image waits this long for its hand pose (then skipped) and, while object poses come, "
-                         "for the object pose of its time (then it goes without), logged");
-        m.property("debug_dir", "").description("where to write Fig. 4 PNGs (empty: none)");
-        m.property("debug_every", 30)
-            .range(0, 1000000)
-            .description("with debug_dir: a PNG every Nth image pair besides every collision (0: collisions only)");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::CollisionEvent>("collision"));
-        CollisionParams p;
-        p.intrinsics = {float(property<double>("fx")), float(property<double>("fy")), float(property<double>("cx")),
-                        float(property<double>("cy"))};
-        p.scale = float(property<double>("scale"));
-        p.region_size = float(property<double>("region_size"));
-        p.region_offset = float(property<double>("region_offset"));
-        p.ratio_threshold = float(property<double>("ratio_threshold"));
-        p.min_region_fraction = float(property<double>("min_region_fraction"));
-        p.min_flow_difference = float(property<double>("min_flow_difference"));
-        p.compensate_ego_motion = property<bool>("compensate_ego_motion");
-        p.xmeans.maxClusters = int(property<int64_t>("max_clusters"));
-        p.grid_step = int(property<int64_t>("grid_step"));
-        p.min_texture = float(property<double>("min_texture"));
-        p.palm_radius = float(property<double>("palm_radius"));
-        p.fingertip_radius = float(property<double>("fingertip_radius"));
-        p.arm_radius = float(property<double>("arm_radius"));
-        p.arm_length = float(property<double>("arm_length"));
-        p.mask_margin_px = float(property<double>("mask_margin_px"));
+        Settings s;
+        applyProperties(bindings(), s);
+        const CollisionParams& p = s.detector;
         detector_.setParams(p);
-        const std::string axis = property<std::string>("approach_axis");
-        axisSign_ = axis[0] == '-' ? -1.0f : 1.0f;
-        axisIndex_ = axis.back() - 'x';
-        debugDir_ = property<std::string>("debug_dir");
-        debugEvery_ = property<int64_t>("debug_every");
+        axisIndex_ = int(s.approachAxis) % 3;
+        axisSign_ = int(s.approachAxis) < 3 ? 1.0f : -1.0f;
+        debugDir_ = s.debugDir;
+        debugEvery_ = s.debugEvery;
         if (!debugDir_.empty()) std::filesystem::create_directories(debugDir_);
         log().info("collision detection: scale {} region {} m at {} m ahead, a/n > {}, ego-motion compensation {}, "
                    "K = ({}, {}, {}, {}){}",
@@ -131,8 +178,8 @@ class CollisionDetectorComponent : public Component
         input<msg::ObjectPose>("object").onMessage([this](const msg::ObjectPose& o) { onObject(o); });
         input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
         Hands::Options h;
-        h.tolerance = int64_t(property<double>("hand_tolerance_ms") * 1e6);
-        h.timeout_s = property<double>("pairing_wait_s");
+        h.tolerance = int64_t(s.handToleranceMs * 1e6);
+        h.timeout_s = s.pairingWaitS;
         hands_ = Hands(h);
         Objects::Options o;
         o.match = Objects::Match::AtOrBefore;
