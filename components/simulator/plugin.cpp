@@ -16,8 +16,160 @@
 #include <cmath>
 #include <optional>
 #include <random>
+#include <string>
+#include <vector>
 
 namespace smx::simulator {
+
+namespace {
+
+// What the component's properties set: the camera, the sensor model, the ego-motion and the push
+// parameters of smx_simulator (their defaults in renderer.h and world.h) and the plugin's own settings.
+struct Settings
+{
+    std::string scene = "config/scenes/two_boxes.yaml"; // or "random"
+    uint64_t seed = 0;                                  // of the noise, a random scene and the FK error
+    int randomObjects = 6;                              // objects in a random scene
+    Camera camera;                                      // image size and intrinsics (its pose: the two below)
+    std::vector<double> cameraPosition{0, -0.7, 0.7};   // m, world frame
+    std::vector<double> cameraLookAt{0, 0, 0};          // m, world frame
+    NoiseOptions noise;                                 // noise and shading on or off (its seed: `seed`)
+    double rateHz = 0;                                  // republishing the frame (0: on connect and after pushes)
+    PushParams push;                                    // the pusher's radius and the settle time limit
+    double imageRateHz = 15;                            // images per simulated second while something moves
+    double realTimeFactor = 1;                          // simulated seconds per wall-clock second (at most)
+    EgoMotion ego;                                      // the head camera's
+    std::vector<double> armShoulder{0.45, -0.55, 0.35}; // m, world frame
+    uint32_t localizedObject = 1;                       // 0: none
+    double fkErrorPosition = 0.02;                      // m, σ per axis
+    double fkErrorRotationDeg = 3.0;                    // σ per axis
+    int renderThreads = 2;                              // 0: one per core
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind("scene", &Settings::scene).description("scene file, or 'random' for a seeded random scene");
+        b.bind("seed", &Settings::seed).range(0, 1e15).description("seed of the noise and of the random scene");
+        b.bind("random_objects", &Settings::randomObjects)
+            .range(1, 20)
+            .description("objects in a random scene (scene: random)");
+        b.bind<int>("width", [](Settings& s) -> int& { return s.camera.width; })
+            .unit("px")
+            .range(1, 4096)
+            .description("image width");
+        b.bind<int>("height", [](Settings& s) -> int& { return s.camera.height; })
+            .unit("px")
+            .range(1, 4096)
+            .description("image height");
+        b.bind<double>("fx", [](Settings& s) -> double& { return s.camera.fx; })
+            .unit("px")
+            .range(1, 1e5)
+            .description("focal length x");
+        b.bind<double>("fy", [](Settings& s) -> double& { return s.camera.fy; })
+            .unit("px")
+            .range(1, 1e5)
+            .description("focal length y");
+        b.bind<double>("cx", [](Settings& s) -> double& { return s.camera.cx; })
+            .unit("px")
+            .range(-1e5, 1e5)
+            .description("principal point x");
+        b.bind<double>("cy", [](Settings& s) -> double& { return s.camera.cy; })
+            .unit("px")
+            .range(-1e5, 1e5)
+            .description("principal point y");
+        // camera_position, camera_look_at (kPoints)
+        b.bind<bool>("noise", [](Settings& s) -> bool& {
+             return s.noise.enabled;
+         }).description("Kinect-like depth noise and disparity quantization");
+        b.bind<bool>("shading", [](Settings& s) -> bool& {
+             return s.noise.shading;
+         }).description("shade colours by a light from above (off: the scene's flat colours)");
+        b.bind("rate_hz", &Settings::rateHz)
+            .unit("Hz")
+            .range(0, 100)
+            .description("republish the current frame at this rate (0: only on connect and after pushes)");
+        b.bind<double>("pusher_radius", [](Settings& s) -> double& { return s.push.pusherRadius; })
+            .unit("m")
+            .range(0.001, 0.1)
+            .description("radius of the pusher sphere");
+        b.bind("image_rate_hz", &Settings::imageRateHz)
+            .unit("Hz")
+            .range(1, 120)
+            .description("images per simulated second while a grasp or an object motion runs");
+        b.bind("real_time_factor", &Settings::realTimeFactor)
+            .range(0.01, 100)
+            .description("simulated seconds per wall-clock second while a grasp or object motion runs (at most: "
+                         "a frame takes as long as it takes to render)");
+        b.bind<double>("ego_motion_deg", [](Settings& s) -> double& { return s.ego.amplitudeDeg; })
+            .unit("deg")
+            .range(0, 10)
+            .description("head camera ego-motion: amplitude of pan (tilt 0.6 of it)");
+        b.bind<double>("ego_motion_mm", [](Settings& s) -> double& { return s.ego.amplitudeMm; })
+            .unit("mm")
+            .range(0, 100)
+            .description("head camera ego-motion: translation");
+        b.bind<double>("ego_motion_hz", [](Settings& s) -> double& { return s.ego.frequencyHz; })
+            .unit("Hz")
+            .range(0, 10)
+            .description("head camera ego-motion: frequency");
+        // arm_shoulder (kPoints)
+        b.bind("localized_object", &Settings::localizedObject)
+            .range(0, 65533)
+            .description("the object whose pose object and object_camera report (0: none)");
+        b.bind("fk_error_position", &Settings::fkErrorPosition)
+            .unit("m")
+            .range(0, 0.5)
+            .description("hand_fk: standard deviation of the forward kinematics' position error, per axis");
+        b.bind("fk_error_rotation_deg", &Settings::fkErrorRotationDeg)
+            .unit("deg")
+            .range(0, 90)
+            .description("hand_fk: standard deviation of its rotation error, per axis");
+        b.bind("render_threads", &Settings::renderThreads)
+            .range(0, 64)
+            .description("ray casting threads (0: one per core)");
+        b.bind<double>("settle_time_limit", [](Settings& s) -> double& { return s.push.settleLimit; })
+            .unit("s")
+            .range(0.01, 60)
+            .description("simulated time to wait for the world to come to rest");
+        return b;
+    }();
+    return b;
+}
+
+// The points, lists [x, y, z] (m, world frame), which ParamBindings does not bind (scalars and strings
+// only): declared with their defaults from Settings too, each after the bound property `after`.
+struct PointProperty
+{
+    const char* after;
+    const char* name;
+    std::vector<double> Settings::*member;
+    const char* description;
+};
+const PointProperty kPoints[] = {
+    {"cy", "camera_position", &Settings::cameraPosition, "camera position, world frame"},
+    {"cy", "camera_look_at", &Settings::cameraLookAt, "point the optical axis goes through, world frame"},
+    {"ego_motion_hz", "arm_shoulder", &Settings::armShoulder,
+     "where the rendered upper arm ends, world frame (out of view)"},
+};
+
+// The bound properties and the points, in their order.
+void declareProperties(ManifestBuilder& m)
+{
+    Manifest bound;
+    ManifestBuilder scratch(bound);
+    bindings().declare(scratch);
+    const Settings defaults;
+    for (PropertySpec& spec : bound.properties) {
+        const std::string name = spec.name;
+        m.declare(std::move(spec));
+        for (const PointProperty& p : kPoints)
+            if (name == p.after) m.property(p.name, defaults.*p.member).unit("m").description(p.description);
+    }
+}
+
+} // namespace
 
 class TabletopSimulatorComponent : public Component
 {
@@ -58,62 +210,7 @@ class TabletopSimulatorComponent : public Component
         m.output<msg::GraspOutcome>("grasp_outcome")
             .description("one per GraspCommand: success when the grasp pose is reached with an object between "
                          "thumb and fingers");
-        m.property("scene", "config/scenes/two_boxes.yaml")
-            .description("scene file, or 'random' for a seeded random scene");
-        m.property("seed", 0).range(0, 1e15).description("seed of the noise and of the random scene");
-        m.property("random_objects", 6).range(1, 20).description("objects in a random scene (scene: random)");
-        m.property("width", 640).unit("px").range(1, 4096).description("image width");
-        m.property("height", 480).unit("px").range(1, 4096).description("image height");
-        m.property("fx", 525.0).unit("px").range(1, 1e5).description("focal length x");
-        m.property("fy", 525.0).unit("px").range(1, 1e5).description("focal length y");
-        m.property("cx", 319.5).unit("px").range(-1e5, 1e5).description("principal point x");
-        m.property("cy", 239.5).unit("px").range(-1e5, 1e5).description("principal point y");
-        m.property("camera_position", std::vector<double>{0, -0.7, 0.7})
-            .unit("m")
-            .description("camera position, world frame");
-        m.property("camera_look_at", std::vector<double>{0, 0, 0})
-            .unit("m")
-            .description("point the optical axis goes through, world frame");
-        m.property("noise", true).description("Kinect-like depth noise and disparity quantization");
-        m.property("shading", true).description("shade colours by a light from above (off: the scene's flat colours)");
-        m.property("rate_hz", 0.0)
-            .unit("Hz")
-            .range(0, 100)
-            .description("republish the current frame at this rate (0: only on connect and after pushes)");
-        m.property("pusher_radius", 0.01).unit("m").range(0.001, 0.1).description("radius of the pusher sphere");
-        m.property("image_rate_hz", 15.0)
-            .unit("Hz")
-            .range(1, 120)
-            .description("images per simulated second while a grasp or an object motion runs");
-        m.property("real_time_factor", 1.0)
-            .range(0.01, 100)
-            .description("simulated seconds per wall-clock second while a grasp or object motion runs (at most: "
-                         "a frame takes as long as it takes to render)");
-        m.property("ego_motion_deg", 1.0)
-            .unit("deg")
-            .range(0, 10)
-            .description("head camera ego-motion: amplitude of pan (tilt 0.6 of it)");
-        m.property("ego_motion_mm", 5.0).unit("mm").range(0, 100).description("head camera ego-motion: translation");
-        m.property("ego_motion_hz", 0.5).unit("Hz").range(0, 10).description("head camera ego-motion: frequency");
-        m.property("arm_shoulder", std::vector<double>{0.45, -0.55, 0.35})
-            .unit("m")
-            .description("where the rendered upper arm ends, world frame (out of view)");
-        m.property("localized_object", 1)
-            .range(0, 65533)
-            .description("the object whose pose object and object_camera report (0: none)");
-        m.property("fk_error_position", 0.02)
-            .unit("m")
-            .range(0, 0.5)
-            .description("hand_fk: standard deviation of the forward kinematics' position error, per axis");
-        m.property("fk_error_rotation_deg", 3.0)
-            .unit("deg")
-            .range(0, 90)
-            .description("hand_fk: standard deviation of its rotation error, per axis");
-        m.property("render_threads", 2).range(0, 64).description("ray casting threads (0: one per core)");
-        m.property("settle_time_limit", 5.0)
-            .unit("s")
-            .range(0.01, 60)
-            .description("simulated time to wait for the world to come to rest");
+        declareProperties(m);
     }
 
     void onInit() override
@@ -130,59 +227,44 @@ class TabletopSimulatorComponent : public Component
         objectOut_.emplace(output<msg::ObjectPose>("object"));
         objectCameraOut_.emplace(output<msg::ObjectPose>("object_camera"));
 
-        const std::string scenePath = property<std::string>("scene");
-        const auto seed = static_cast<uint64_t>(property<int64_t>("seed"));
+        applyProperties(bindings(), s_);
+        for (const PointProperty& p : kPoints)
+            s_.*p.member = property<std::vector<double>>(p.name);
         Scene scene;
-        if (scenePath == "random") {
+        if (s_.scene == "random") {
             RandomSceneOptions ro;
-            ro.minObjects = ro.maxObjects = static_cast<int>(property<int64_t>("random_objects"));
-            scene = randomScene(seed, ro);
+            ro.minObjects = ro.maxObjects = s_.randomObjects;
+            scene = randomScene(s_.seed, ro);
         } else {
-            scene = loadScene(scenePath); // SceneError names file, line and key: the component fails with it
+            scene = loadScene(s_.scene); // SceneError names file, line and key: the component fails with it
         }
         world_ = std::make_unique<World>(scene);
-        localized_ = static_cast<uint32_t>(property<int64_t>("localized_object"));
-        if (localized_ != 0) {
+        if (s_.localizedObject != 0) {
             try {
-                localizedBounds_ = objectBounds(scene, localized_);
+                localizedBounds_ = objectBounds(scene, s_.localizedObject);
             } catch (const std::out_of_range&) {
                 throw std::invalid_argument(fmt::format("property localized_object: scene '{}' has no object {}",
-                                                        scene.name, localized_));
+                                                        scene.name, s_.localizedObject));
             }
         }
-        fkErrorPosition_ = property<double>("fk_error_position");
-        fkErrorRotation_ = property<double>("fk_error_rotation_deg") * M_PI / 180.0;
-        fkRng_.seed(seed + 1);
+        fkRng_.seed(s_.seed + 1);
         drawFkError();
-        const SettleResult s = world_->settle(property<double>("settle_time_limit"));
+        const SettleResult s = world_->settle(s_.push.settleLimit);
 
-        Camera cam;
-        cam.width = static_cast<int>(property<int64_t>("width"));
-        cam.height = static_cast<int>(property<int64_t>("height"));
-        cam.fx = property<double>("fx");
-        cam.fy = property<double>("fy");
-        cam.cx = property<double>("cx");
-        cam.cy = property<double>("cy");
-        cam.pose = Camera::lookAt(vec3("camera_position"), vec3("camera_look_at"));
-        NoiseOptions noise;
-        noise.enabled = property<bool>("noise");
-        noise.seed = seed;
-        noise.shading = property<bool>("shading");
+        Camera cam = s_.camera;
+        cam.pose =
+            Camera::lookAt(point(s_.cameraPosition, "camera_position"), point(s_.cameraLookAt, "camera_look_at"));
+        NoiseOptions noise = s_.noise;
+        noise.seed = s_.seed;
         renderer_.emplace(cam, noise);
-        const auto threads = static_cast<int>(property<int64_t>("render_threads"));
-        renderer_->setThreads(threads);
+        renderer_->setThreads(s_.renderThreads);
         head_.emplace(cam, noise);
-        head_->setThreads(threads);
+        head_->setThreads(s_.renderThreads);
         headBase_ = cam.pose;
-        ego_.amplitudeDeg = property<double>("ego_motion_deg");
-        ego_.amplitudeMm = property<double>("ego_motion_mm");
-        ego_.frequencyHz = property<double>("ego_motion_hz");
-        head_->setPose(ego_.pose(headBase_, world_->time()));
-        world_->setHandGeometry(HandGeometry{}, vec3("arm_shoulder"));
+        head_->setPose(s_.ego.pose(headBase_, world_->time()));
+        world_->setHandGeometry(HandGeometry{}, point(s_.armShoulder, "arm_shoulder"));
         runner_.emplace(*world_);
-        framePeriod_ = 1.0 / property<double>("image_rate_hz");
-        pusherRadius_ = property<double>("pusher_radius");
-        settleLimit_ = property<double>("settle_time_limit");
+        framePeriod_ = 1.0 / s_.imageRateHz;
         log().info("scene '{}': {} objects, settled {} after {:.2f} s simulated", scene.name, scene.objects.size(),
                    s.settled ? "yes" : "no", s.time);
         setMetric("scene", scene.name);
@@ -192,7 +274,7 @@ class TabletopSimulatorComponent : public Component
         input<msg::ObjectMotionCommand>("object_motion").onMessage([this](const msg::ObjectMotionCommand& c) {
             onObjectMotion(c);
         });
-        every(framePeriod_ / property<double>("real_time_factor"), [this] { onFrame(); });
+        every(framePeriod_ / s_.realTimeFactor, [this] { onFrame(); });
         // Topics are volatile: a reader that matches later gets the current frame once it is seen.
         every(0.05, [this] {
             const int readers = cloudOut_->subscribers() + truthOut_->subscribers();
@@ -202,8 +284,7 @@ class TabletopSimulatorComponent : public Component
             if (imageReaders > imageReaders_ && !image_.data().empty()) imageOut_->publish(image_);
             imageReaders_ = imageReaders;
         });
-        const double rate = property<double>("rate_hz");
-        if (rate > 0) every(1.0 / rate, [this] { publishFrame(); });
+        if (s_.rateHz > 0) every(1.0 / s_.rateHz, [this] { publishFrame(); });
     }
 
     void onConnect() override
@@ -213,9 +294,8 @@ class TabletopSimulatorComponent : public Component
     }
 
   private:
-    Eigen::Vector3d vec3(const std::string& name) const
+    static Eigen::Vector3d point(const std::vector<double>& v, const std::string& name)
     {
-        const auto v = property<std::vector<double>>(name);
         if (v.size() != 3) throw std::invalid_argument("property " + name + ": expected 3 numbers [x, y, z]");
         return {v[0], v[1], v[2]};
     }
@@ -272,8 +352,8 @@ class TabletopSimulatorComponent : public Component
         PushParams p = pushInWorld(T, Eigen::Vector3d(cp.x(), cp.y(), cp.z()), Eigen::Vector3d(d.x(), d.y(), d.z()));
         p.distance = c.distance();
         p.speed = c.speed();
-        p.pusherRadius = pusherRadius_;
-        p.settleLimit = settleLimit_;
+        p.pusherRadius = s_.push.pusherRadius;
+        p.settleLimit = s_.push.settleLimit;
 
         msg::PushResult r;
         r.command_seq(c.header().seq());
@@ -396,15 +476,18 @@ class TabletopSimulatorComponent : public Component
     }
 
     // A new systematic forward kinematics error (per grasp command): Gaussian per axis.
-    void drawFkError() { fkError_ = forwardKinematicsError(fkRng_, fkErrorPosition_, fkErrorRotation_); }
+    void drawFkError()
+    {
+        fkError_ = forwardKinematicsError(fkRng_, s_.fkErrorPosition, s_.fkErrorRotationDeg * M_PI / 180.0);
+    }
 
     void publishObject(int64_t stamp)
     {
-        if (localized_ == 0) return;
+        if (s_.localizedObject == 0) return;
         auto fill = [&](const Eigen::Isometry3d& frame, const std::string& id, msg::ObjectPose& o) {
             o.header().frame_id(id);
-            o.object_id(localized_);
-            const Eigen::Isometry3d T = frame.inverse() * world_->pose(localized_).isometry();
+            o.object_id(s_.localizedObject);
+            const Eigen::Isometry3d T = frame.inverse() * world_->pose(s_.localizedObject).isometry();
             toMsg(T, o.placement());
             const Eigen::Vector3d c = T * localizedBounds_.centre;
             o.centre().x(c.x()), o.centre().y(c.y()), o.centre().z(c.z());
@@ -426,7 +509,7 @@ class TabletopSimulatorComponent : public Component
     double renderImageAndPublish(int64_t stamp = 0)
     {
         const auto t0 = std::chrono::steady_clock::now();
-        head_->setPose(ego_.pose(headBase_, world_->time()));
+        head_->setPose(s_.ego.pose(headBase_, world_->time()));
         const RenderedImage img = head_->renderImage(world_->shapes());
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         // One stamp for the image, the hand poses and the object poses of a frame: consumers pair them by it.
@@ -478,7 +561,7 @@ class TabletopSimulatorComponent : public Component
         }
         restFrames_ = world_->atRest() ? restFrames_ + 1 : 0;
         const bool settled = restFrames_ * framePeriod_ >= world_->options().settleHold - 1e-9;
-        if (settled || world_->time() - idleSince_ > settleLimit_) {
+        if (settled || world_->time() - idleSince_ > s_.push.settleLimit) {
             busy_ = false;
             const double ms = renderAndPublish();
             log().info("motion done after {} frames: settled {}; per frame physics {:.1f} ms, image {:.1f} ms "
@@ -579,14 +662,12 @@ class TabletopSimulatorComponent : public Component
     std::optional<Output<msg::GraspOutcome>> outcomeOut_;
     std::optional<Output<msg::HandPose>> handFkOut_;
     std::optional<Output<msg::ObjectPose>> objectOut_, objectCameraOut_;
-    uint32_t localized_ = 1;
+    Settings s_; // as the properties set it
     Bounds localizedBounds_;
-    double fkErrorPosition_ = 0.02, fkErrorRotation_ = 0.05;
     std::mt19937_64 fkRng_;
     Eigen::Isometry3d fkError_ = Eigen::Isometry3d::Identity(); // palm_fk = palm · fkError: about the palm, hand frame
-    std::optional<Renderer> head_; // the head camera of the images (ego-motion)
+    std::optional<Renderer> head_;                              // the head camera of the images (ego-motion)
     Eigen::Isometry3d headBase_ = Eigen::Isometry3d::Identity();
-    EgoMotion ego_;
     std::optional<GraspRunner> runner_;
     msg::Image image_;
     double framePeriod_ = 1.0 / 15; // simulated s per image
@@ -602,8 +683,6 @@ class TabletopSimulatorComponent : public Component
     RenderedCloud frame_;
     msg::PointCloud cloud_;
     msg::LabeledPointCloud truth_;
-    double pusherRadius_ = 0.01;
-    double settleLimit_ = 5.0;
     static constexpr double maxPushDistance_ = 1.0;  // m
     static constexpr double maxPushDuration_ = 60.0; // s
     int readers_ = 0;                                // matched readers of cloud + ground_truth when last published
