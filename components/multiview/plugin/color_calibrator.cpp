@@ -16,6 +16,41 @@
 
 namespace smx::multiview {
 
+namespace {
+
+// What the component's properties set (besides the required `checker`): the checker's patch geometry
+// (checker.h) and the calibration's parameters (color.h, the paper's m).
+struct Settings
+{
+    CheckerPlacement placement; // centre and yaw from `checker`
+    CalibrationParams calibration;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind<float>("patch_pitch", [](Settings& s) -> float& { return s.placement.pitch; })
+            .unit("m")
+            .range(0.001, 1)
+            .description("patch centre to patch centre");
+        b.bind<float>("patch_size", [](Settings& s) -> float& { return s.placement.patch; })
+            .unit("m")
+            .range(0.001, 1)
+            .description("a patch's edge");
+        b.bind<float>("margin", [](Settings& s) -> float& { return s.calibration.margin; })
+            .range(0, 100)
+            .description("eq. 1: m (section III-C: 10)");
+        b.bind<float>("min_contrast", [](Settings& s) -> float& { return s.calibration.min_contrast; })
+            .range(0, 255)
+            .description("the seen white and black at least this far apart in grey");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
+
 class ColorCalibratorComponent : public Component
 {
   public:
@@ -30,10 +65,7 @@ class ColorCalibratorComponent : public Component
         m.required<std::vector<double>>("checker").description(
             "where the checker lies on the table, world frame: [x, y, yaw_deg] (yaw: its rows' direction toward "
             "the camera)");
-        m.property("patch_pitch", 0.025).unit("m").range(0.001, 1).description("patch centre to patch centre");
-        m.property("patch_size", 0.022).unit("m").range(0.001, 1).description("a patch's edge");
-        m.property("margin", 10.0).range(0, 100).description("eq. 1: m (section III-C: 10)");
-        m.property("min_contrast", 20.0).range(0, 255).description("the seen white and black at least this far apart in grey");
+        bindings().declare(m);
     }
 
     void onInit() override
@@ -41,14 +73,13 @@ class ColorCalibratorComponent : public Component
         out_.emplace(output<msg::CameraView>("calibrated"));
         const auto c = property<std::vector<double>>("checker");
         if (c.size() != 3) throw std::invalid_argument(fmt::format("property checker: {} numbers, expected [x, y, yaw_deg]", c.size()));
-        placement_.centre = Eigen::Vector2f(float(c[0]), float(c[1]));
-        placement_.yaw = float(c[2] * M_PI / 180);
-        placement_.pitch = float(property<double>("patch_pitch"));
-        placement_.patch = float(property<double>("patch_size"));
-        if (placement_.patch > placement_.pitch)
-            throw std::invalid_argument(fmt::format("property patch_size: {} m is more than patch_pitch {} m", placement_.patch, placement_.pitch));
-        params_.margin = float(property<double>("margin"));
-        params_.min_contrast = float(property<double>("min_contrast"));
+        applyProperties(bindings(), settings_);
+        CheckerPlacement& placement = settings_.placement;
+        placement.centre = Eigen::Vector2f(float(c[0]), float(c[1]));
+        placement.yaw = float(c[2] * M_PI / 180);
+        if (placement.patch > placement.pitch)
+            throw std::invalid_argument(fmt::format("property patch_size: {} m is more than patch_pitch {} m",
+                                                    placement.patch, placement.pitch));
         input<msg::CameraView>("view").onMessage([this](const msg::CameraView& m) { process(m); });
     }
 
@@ -65,11 +96,12 @@ class ColorCalibratorComponent : public Component
         msg::CameraView out = in;
         out.header().seq(0);
         out.header().stamp_ns(in.header().stamp_ns());
-        const CheckerMeasurement seen = measureChecker(viewPoints(in), cameraPose(in), placement_);
+        const CheckerMeasurement seen = measureChecker(viewPoints(in), cameraPose(in), settings_.placement);
         std::string why = seen.reason;
         if (seen.found) {
             try {
-                const ColorCalibration cal = calibrate(seen.patches, checkerReference(), params_); // eq. 1-2
+                const ColorCalibration cal =
+                    calibrate(seen.patches, checkerReference(), settings_.calibration); // eq. 1-2
                 for (size_t i = 0; i < out.rgb().size(); i += 3) {
                     const Rgb c = cal.apply(Rgb(out.rgb()[i], out.rgb()[i + 1], out.rgb()[i + 2]));
                     for (size_t k = 0; k < 3; ++k)
@@ -90,14 +122,13 @@ class ColorCalibratorComponent : public Component
         out.calibration("no checker: " + why);
         out.calibration_residual(-1);
         setMetric("no_checker", std::to_string(++missed_));
-        log().warn("camera {} shot {}: checker not found at ({:.3f}, {:.3f}): {}; colours passed on as seen", in.camera(), in.shot(),
-                   placement_.centre.x(), placement_.centre.y(), why);
+        log().warn("camera {} shot {}: checker not found at ({:.3f}, {:.3f}): {}; colours passed on as seen",
+                   in.camera(), in.shot(), settings_.placement.centre.x(), settings_.placement.centre.y(), why);
         out_->publish(out);
     }
 
     std::optional<Output<msg::CameraView>> out_;
-    CheckerPlacement placement_;
-    CalibrationParams params_;
+    Settings settings_;
     uint64_t calibrated_ = 0, missed_ = 0, malformed_ = 0;
 };
 

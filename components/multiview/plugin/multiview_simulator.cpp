@@ -13,6 +13,67 @@
 
 namespace smx::multiview {
 
+namespace {
+
+enum class LightingChoice { Standard, Dark, Bright, Cycle };
+const std::vector<std::pair<std::string, LightingChoice>> kLightingChoices = {{"standard", LightingChoice::Standard},
+                                                                              {"dark", LightingChoice::Dark},
+                                                                              {"bright", LightingChoice::Bright},
+                                                                              {"cycle", LightingChoice::Cycle}};
+
+// What the component's properties set (besides `objects`, a list): the samples' options (dataset.h) and
+// the plugin's own: the light, the pace, the faults it can show.
+struct Settings
+{
+    SampleOptions sample; // checker, seed
+    LightingChoice lighting = LightingChoice::Cycle;
+    double rate_hz = 1.0;
+    uint64_t shots = 0; // 0: no end
+    int first_pose = 100;
+    int missing_camera = -1;  // -1: none
+    uint64_t empty_every = 0; // 0: never
+    int wait_for_subscribers = 1;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bindEnum("lighting", &Settings::lighting, kLightingChoices)
+            .description("the light of every shot, or standard, dark, bright in turn (objects in turn too)");
+        b.bind("rate_hz", &Settings::rate_hz).unit("Hz").range(0.01, 100).description("shots per second");
+        b.bind("shots", &Settings::shots).range(0, 1e9).description("shots before it stops (0: no end)");
+        b.bind<uint64_t>("seed", [](Settings& s) -> uint64_t& { return s.sample.seed; })
+            .range(0, 1e15)
+            .description("seed of poses, light variation and noise");
+        b.bind("first_pose", &Settings::first_pose)
+            .range(0, 1e9)
+            .description("pose number of the first shot (the model was trained on poses 0-9 of each lighting)");
+        b.bind<bool>("checker", [](Settings& s) -> bool& { return s.sample.checker; })
+            .description("the colour checkers on the table (false: none, for the no-checker state)");
+        b.bind("missing_camera", &Settings::missing_camera)
+            .range(-1, 2)
+            .description("this camera publishes nothing (-1: none), for the missing-view state");
+        b.bind("empty_every", &Settings::empty_every)
+            .range(0, 1e9)
+            .description("every Nth shot shows the bare table (0: never), for the empty-cluster state");
+        b.bind("wait_for_subscribers", &Settings::wait_for_subscribers)
+            .range(0, 1000)
+            .description("start shooting once every camera output has this many readers");
+        return b;
+    }();
+    return b;
+}
+
+const std::string& choiceName(LightingChoice c)
+{
+    for (const auto& [name, choice] : kLightingChoices)
+        if (choice == c) return name;
+    throw std::logic_error("lighting without a name");
+}
+
+} // namespace
+
 class MultiViewSimulatorComponent : public Component
 {
   public:
@@ -29,20 +90,7 @@ class MultiViewSimulatorComponent : public Component
             "the shot's object and its pose (world frame; stamped as its views), for evaluation; none for a bare table");
         m.property("objects", std::vector<int64_t>{})
             .description("catalogue ids shown in turn (0..39; empty: all)");
-        m.enumeration("lighting", "cycle", {"standard", "dark", "bright", "cycle"})
-            .description("the light of every shot, or standard, dark, bright in turn (objects in turn too)");
-        m.property("rate_hz", 1.0).unit("Hz").range(0.01, 100).description("shots per second");
-        m.property("shots", 0).range(0, 1e9).description("shots before it stops (0: no end)");
-        m.property("seed", 1).range(0, 1e15).description("seed of poses, light variation and noise");
-        m.property("first_pose", 100)
-            .range(0, 1e9)
-            .description("pose number of the first shot (the model was trained on poses 0-9 of each lighting)");
-        m.property("checker", true).description("the colour checkers on the table (false: none, for the no-checker state)");
-        m.property("missing_camera", -1).range(-1, 2).description("this camera publishes nothing (-1: none), for the missing-view state");
-        m.property("empty_every", 0).range(0, 1e9).description("every Nth shot shows the bare table (0: never), for the empty-cluster state");
-        m.property("wait_for_subscribers", 1)
-            .range(0, 1000)
-            .description("start shooting once every camera output has this many readers");
+        bindings().declare(m);
     }
 
     void onInit() override
@@ -58,40 +106,35 @@ class MultiViewSimulatorComponent : public Component
         if (objects_.empty())
             for (const CatalogueObject& o : catalogue())
                 objects_.push_back(o.id);
-        lighting_ = property<std::string>("lighting");
-        shots_ = uint64_t(property<int64_t>("shots"));
-        options_.seed = uint64_t(property<int64_t>("seed"));
-        options_.checker = property<bool>("checker");
-        options_.organized = true;
-        firstPose_ = int(property<int64_t>("first_pose"));
-        missing_ = int(property<int64_t>("missing_camera"));
-        emptyEvery_ = uint64_t(property<int64_t>("empty_every"));
-        waitFor_ = int(property<int64_t>("wait_for_subscribers"));
-        log().info("{} object(s), lighting {}, checker {}, {}", objects_.size(), lighting_, options_.checker ? "on" : "off",
-                   missing_ >= 0 ? fmt::format("camera {} missing", missing_) : std::string("three cameras"));
-        timer_ = every(1.0 / property<double>("rate_hz"), [this] { tick(); });
+        applyProperties(bindings(), settings_);
+        settings_.sample.organized = true;
+        log().info("{} object(s), lighting {}, checker {}, {}", objects_.size(), choiceName(settings_.lighting),
+                   settings_.sample.checker ? "on" : "off",
+                   settings_.missing_camera >= 0 ? fmt::format("camera {} missing", settings_.missing_camera)
+                                                 : std::string("three cameras"));
+        timer_ = every(1.0 / settings_.rate_hz, [this] { tick(); });
     }
 
   private:
     void tick()
     {
         for (auto& c : cameras_)
-            if (c.subscribers() < waitFor_) return;
+            if (c.subscribers() < settings_.wait_for_subscribers) return;
         const uint64_t n = ++shot_;
         const size_t count = objects_.size();
         const CatalogueObject& object = catalogue()[size_t(objects_[(n - 1) % count])];
         Lighting light = Lighting::Standard;
-        if (lighting_ == "cycle") light = kLightings[(n - 1) % 3];
-        if (lighting_ == "dark") light = Lighting::Dark;
-        if (lighting_ == "bright") light = Lighting::Bright;
-        SampleOptions o = options_;
-        o.object = !(emptyEvery_ > 0 && n % emptyEvery_ == 0);
+        if (settings_.lighting == LightingChoice::Cycle) light = kLightings[(n - 1) % 3];
+        if (settings_.lighting == LightingChoice::Dark) light = Lighting::Dark;
+        if (settings_.lighting == LightingChoice::Bright) light = Lighting::Bright;
+        SampleOptions o = settings_.sample;
+        o.object = !(settings_.empty_every > 0 && n % settings_.empty_every == 0);
         const auto t0 = std::chrono::steady_clock::now();
-        const Sample s = renderSample(object, light, firstPose_ + int(n - 1), rig_, o);
+        const Sample s = renderSample(object, light, settings_.first_pose + int(n - 1), rig_, o);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         const int64_t stamp = std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch()).count();
         for (int k = 0; k < 3; ++k) {
-            if (k == missing_) continue;
+            if (k == settings_.missing_camera) continue;
             const View& v = s.views[size_t(k)];
             msg::CameraView m;
             m.header().stamp_ns(stamp);
@@ -115,20 +158,18 @@ class MultiViewSimulatorComponent : public Component
         setMetric("shots", std::to_string(n));
         log().info("shot #{}: {} under {} light ({:.0f} ms)", n,
                    o.object ? fmt::format("'{}' ({})", object.name, object.id) : std::string("the bare table"), lightingName(light), ms);
-        if (shots_ > 0 && n >= shots_) {
+        if (settings_.shots > 0 && n >= settings_.shots) {
             cancel(timer_);
-            log().info("all {} shots published", shots_);
+            log().info("all {} shots published", settings_.shots);
         }
     }
 
     std::vector<Output<msg::CameraView>> cameras_;
     std::optional<Output<msg::ObjectPose>> truth_;
     std::vector<int> objects_;
-    std::string lighting_;
-    SampleOptions options_;
+    Settings settings_;
     Rig rig_ = makeRig();
-    uint64_t shot_ = 0, shots_ = 0, emptyEvery_ = 0;
-    int firstPose_ = 100, missing_ = -1, waitFor_ = 1;
+    uint64_t shot_ = 0;
     TimerId timer_{};
 };
 

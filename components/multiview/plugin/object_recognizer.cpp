@@ -22,6 +22,57 @@
 
 namespace smx::multiview {
 
+namespace {
+
+// What the component's properties set: the recognition's parameters (recognizer.h) and the plugin's own:
+// the model, the views of a shot and how long to wait for them and the truth, the unknown threshold.
+struct Settings
+{
+    RecognitionParams recognition; // workspace_radius
+    std::string model_file = SMX_MULTIVIEW_MODEL;
+    int views = 3;
+    double min_confidence = 0.25; // section III-H: "0.25"
+    double view_timeout = 3.0;    // s
+    double truth_wait_s = 3.0;
+    bool require_calibration = true;
+    bool pose = true;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind("model_file", &Settings::model_file)
+            .description("the trained model: objects, forest, training instances (smx eval multiview --write-model; "
+                         "the default is made by the build)");
+        b.bind("views", &Settings::views).range(1, 3).description("views a shot has: view0 .. view<N-1>");
+        b.bind("min_confidence", &Settings::min_confidence)
+            .range(0, 1)
+            .description("below this vote ratio the object is unknown (section III-H: 0.25)")
+            .dynamic();
+        b.bind("view_timeout", &Settings::view_timeout)
+            .unit("s")
+            .range(0.01, 60)
+            .description("a shot is recognized without the views that have not come this long after its first");
+        b.bind("truth_wait_s", &Settings::truth_wait_s)
+            .unit("s")
+            .range(0.01, 600)
+            .description("with truth wired, a shot waits this long for the truth of its stamp (then it goes "
+                         "without, logged)");
+        b.bind("require_calibration", &Settings::require_calibration)
+            .description("a view whose colours are not calibrated is reported 'no checker'");
+        b.bind("pose", &Settings::pose).description("estimate the pose after recognition (section V)");
+        b.bind<float>("workspace_radius", [](Settings& s) -> float& { return s.recognition.workspace_radius; })
+            .unit("m")
+            .range(0.01, 5)
+            .description("the object is the cluster nearest the workspace centre, within this");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
+
 class ObjectRecognizerComponent : public Component
 {
   public:
@@ -39,32 +90,15 @@ class ObjectRecognizerComponent : public Component
             "the shot's true object and pose (a simulator's), stamped as its views: each result then says whether it "
             "is right (a shot waits for the truth of its stamp while the input has a writer)");
         m.output<msg::ObjectRecognition>("recognition").description("one per shot: the object, its confidence, the views' states, the pose");
-        m.property("model_file", SMX_MULTIVIEW_MODEL)
-            .description("the trained model: objects, forest, training instances (smx eval multiview --write-model; "
-                         "the default is made by the build)");
-        m.property("views", 3).range(1, 3).description("views a shot has: view0 .. view<N-1>");
-        m.property("min_confidence", 0.25)
-            .range(0, 1)
-            .description("below this vote ratio the object is unknown (section III-H: 0.25)")
-            .dynamic();
-        m.property("view_timeout", 3.0)
-            .unit("s")
-            .range(0.01, 60)
-            .description("a shot is recognized without the views that have not come this long after its first");
-        m.property("truth_wait_s", 3.0)
-            .unit("s")
-            .range(0.01, 600)
-            .description("with truth wired, a shot waits this long for the truth of its stamp (then it goes "
-                         "without, logged)");
-        m.property("require_calibration", true).description("a view whose colours are not calibrated is reported 'no checker'");
-        m.property("pose", true).description("estimate the pose after recognition (section V)");
-        m.property("workspace_radius", 0.2).unit("m").range(0.01, 5).description("the object is the cluster nearest the workspace centre, within this");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::ObjectRecognition>("recognition"));
-        const std::string file = property<std::string>("model_file");
+        applyProperties(bindings(), settings_);
+        settings_.recognition.calibrate = false; // the ColorCalibrators did it
+        const std::string& file = settings_.model_file;
         try {
             model_ = loadModel(file);
         } catch (const std::exception& e) {
@@ -73,19 +107,13 @@ class ObjectRecognizerComponent : public Component
         log().info("model {}: {} objects, {} trees over {} {} features, {} instances for the pose ({})", file, model_.objects.size(),
                    model_.forest.treeCount(), model_.forest.featureCount(), cueName(model_.cue), model_.instances.size(),
                    model_.provenance);
-        views_ = int(property<int64_t>("views"));
-        timeout_ = property<double>("view_timeout");
-        requireCalibration_ = property<bool>("require_calibration");
-        pose_ = property<bool>("pose");
-        params_.calibrate = false; // the ColorCalibrators did it
-        params_.workspace_radius = float(property<double>("workspace_radius"));
-        for (int k = 0; k < views_; ++k) {
+        for (int k = 0; k < settings_.views; ++k) {
             auto port = input<msg::CameraView>("view" + std::to_string(k));
             topics_[size_t(k)] = port.topic();
             port.onMessage([this, k](const msg::CameraView& v) { arrived(size_t(k), v); });
         }
         Truths::Options o;
-        o.timeout_s = property<double>("truth_wait_s");
+        o.timeout_s = settings_.truth_wait_s;
         truths_ = Truths(o);
         input<msg::ObjectPose>("truth").onMessage([this](const msg::ObjectPose& t) {
             truths_.addB(t.header().stamp_ns(), t);
@@ -112,9 +140,9 @@ class ObjectRecognizerComponent : public Component
         if (s.views[k]) log().warn("shot {}: a second view on {}; the first kept", v.shot(), topics_[k]);
         else s.views[k] = v;
         int have = 0;
-        for (int i = 0; i < views_; ++i)
+        for (int i = 0; i < settings_.views; ++i)
             have += s.views[size_t(i)].has_value();
-        if (have == views_) {
+        if (have == settings_.views) {
             const int64_t stamp = v.header().stamp_ns();
             // Older shots still waiting will not complete now: their missing views are late.
             while (!pending_.empty() && pending_.begin()->first < stamp) finish(pending_.begin());
@@ -125,7 +153,8 @@ class ObjectRecognizerComponent : public Component
     void expire()
     {
         const auto now = std::chrono::steady_clock::now();
-        while (!pending_.empty() && std::chrono::duration<double>(now - pending_.begin()->second.first).count() > timeout_)
+        while (!pending_.empty() &&
+               std::chrono::duration<double>(now - pending_.begin()->second.first).count() > settings_.view_timeout)
             finish(pending_.begin());
     }
 
@@ -162,20 +191,22 @@ class ObjectRecognizerComponent : public Component
         r.truth_id(-1);
         r.pose_error(-1);
         std::vector<ViewTextlets> parts;
-        for (int k = 0; k < views_; ++k) {
+        for (int k = 0; k < settings_.views; ++k) {
             const auto& v = s.views[size_t(k)];
             ViewTextlets part;
             if (!v) {
                 part.report.state = ViewState::Missing;
-                part.report.message = fmt::format("view {}: no view on {} within {} s", k, topics_[size_t(k)], timeout_);
+                part.report.message =
+                    fmt::format("view {}: no view on {} within {} s", k, topics_[size_t(k)], settings_.view_timeout);
             } else {
                 try {
                     checkView(*v);
                     ViewInput in;
                     in.points = viewPoints(*v);
                     in.camera_pose = cameraPose(*v);
-                    part = describeView(in, size_t(k), params_);
-                    if (part.report.state == ViewState::Ok && requireCalibration_ && v->calibration() != "calibrated") {
+                    part = describeView(in, size_t(k), settings_.recognition);
+                    if (part.report.state == ViewState::Ok && settings_.require_calibration &&
+                        v->calibration() != "calibrated") {
                         part.report.state = ViewState::NoChecker;
                         part.report.message = fmt::format("view {} ({}): colours not calibrated ({}); used as seen", k, v->camera(), v->calibration());
                     }
@@ -189,7 +220,7 @@ class ObjectRecognizerComponent : public Component
             r.view_messages().push_back(part.report.message);
             parts.push_back(std::move(part));
         }
-        const Description d = mergeViews(parts, params_); // section III-A: "combined in the 3D space"
+        const Description d = mergeViews(parts, settings_.recognition); // section III-A: "combined in the 3D space"
         r.textlets(uint32_t(d.textlets.size()));
         if (!d.ok) {
             r.state("no object");
@@ -199,7 +230,8 @@ class ObjectRecognizerComponent : public Component
             for (const auto& [label, votes] : p.ranked)
                 r.ranked_ids().push_back(label), r.ranked_votes().push_back(votes);
             r.confidence(p.confidence);
-            const double minConfidence = property<double>("min_confidence"); // dynamic
+            applyDynamicProperties(bindings(), settings_); // min_confidence
+            const double minConfidence = settings_.min_confidence;
             if (p.label < 0 || p.confidence < minConfidence) {
                 r.state("unknown");
                 r.message(fmt::format("confidence {:.2f} below {:.2f} (best '{}')", p.confidence, minConfidence,
@@ -212,7 +244,7 @@ class ObjectRecognizerComponent : public Component
         }
         r.recognition_seconds(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
         std::optional<Eigen::Isometry3f> posedObject; // object -> world
-        if (pose_ && r.object_id() >= 0) {
+        if (settings_.pose && r.object_id() >= 0) {
             const InstancePose ip = estimateInstancePose(model_.instances, int(r.object_id()), d); // section V
             r.pose_seconds(ip.seconds);
             if (ip.ok) {
@@ -266,7 +298,7 @@ class ObjectRecognizerComponent : public Component
 
     std::optional<Output<msg::ObjectRecognition>> out_;
     RecognitionModel model_;
-    RecognitionParams params_;
+    Settings settings_;
     std::array<std::string, 3> topics_;
     std::map<int64_t, Shot> pending_;
     std::map<std::string, uint64_t> counts_;
@@ -274,9 +306,6 @@ class ObjectRecognizerComponent : public Component
     Truths truths_; // shots waiting for the truth of their stamp, and the truths
     bool truthLogged_ = false;
     uint64_t right_ = 0;
-    int views_ = 3;
-    double timeout_ = 1;
-    bool requireCalibration_ = true, pose_ = true;
 };
 
 } // namespace smx::multiview
