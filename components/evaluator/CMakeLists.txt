@@ -5,7 +5,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 add_library(smx_evaluation SHARED src/measures.cpp src/report.cpp src/osd.cpp)
 target_include_directories(smx_evaluation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # report.h uses nlohmann::json and cv::Mat, so both are part of the interface.
-target_link_libraries(smx_evaluation PUBLIC nlohmann_json::nlohmann_json opencv_core PRIVATE opencv_imgcodecs)
+target_link_libraries(smx_evaluation PUBLIC nlohmann_json::nlohmann_json opencv_core PRIVATE opencv_imgcodecs smx_colour)
 smx_warnings(smx_evaluation)
 
 smx_plugin(smx_evaluator SOURCES src/segmentation_evaluator.cpp src/segmentation_pictures.cpp LIBS smx_evaluation)

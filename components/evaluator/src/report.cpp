@@ -1,5 +1,7 @@
 #include <smx/evaluation/report.h>
 
+#include <smx/colour/hsv.h>
+
 #include <opencv2/imgcodecs.hpp>
 
 #include <cmath>
@@ -101,32 +103,9 @@ nlohmann::json toJson(const std::vector<PushCurvePoint>& curve)
 cv::Vec3b paletteColour(Label label)
 {
     if (label == 0) return {0, 0, 0};
-    const double h = std::fmod(label * 0.618033988749895, 1.0) * 6.0; // hue in [0, 6)
     const double s = (label % 2) ? 0.85 : 0.6, v = (label % 3 == 0) ? 0.75 : 0.95;
-    const int sector = int(h);
-    const double f = h - sector, p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-    double r = v, g = t, b = p;
-    switch (sector) {
-    case 1:
-        r = q, g = v, b = p;
-        break;
-    case 2:
-        r = p, g = v, b = t;
-        break;
-    case 3:
-        r = p, g = q, b = v;
-        break;
-    case 4:
-        r = t, g = p, b = v;
-        break;
-    case 5:
-        r = v, g = p, b = q;
-        break;
-    default:
-        break;
-    }
-    auto byte = [](double x) { return static_cast<uint8_t>(std::lround(x * 255.0)); };
-    return {byte(r), byte(g), byte(b)};
+    const auto c = colour::hsvToRgb(colour::labelHue(label), s, v);
+    return {c[0], c[1], c[2]};
 }
 
 cv::Mat colourImage(uint32_t width, uint32_t height, const std::vector<uint8_t>& rgb)

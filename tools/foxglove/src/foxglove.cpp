@@ -1,5 +1,7 @@
 #include <smx/foxglove.h>
 
+#include <smx/colour/hsv.h>
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -386,33 +388,8 @@ Rgb labelColour(uint32_t label)
     // Hue in golden-ratio steps, saturation high, so that every label stands out from grey; the value
     // changes every 256 labels, so that the first 1024 labels have 1024 colours.
     static const double kValues[4] = {0.95, 0.7, 0.85, 0.6};
-    const double hue = std::fmod(double(label) * 0.6180339887498949, 1.0) * 6.0;
-    const double s = 0.85, v = kValues[(label / 256) % 4];
-    const int sector = int(hue) % 6;
-    const double f = hue - std::floor(hue);
-    const double p = v * (1 - s), q = v * (1 - s * f), t = v * (1 - s * (1 - f));
-    double r = v, g = t, b = p;
-    switch (sector) {
-    case 0:
-        r = v, g = t, b = p;
-        break;
-    case 1:
-        r = q, g = v, b = p;
-        break;
-    case 2:
-        r = p, g = v, b = t;
-        break;
-    case 3:
-        r = p, g = q, b = v;
-        break;
-    case 4:
-        r = t, g = p, b = v;
-        break;
-    default:
-        r = v, g = p, b = q;
-        break;
-    }
-    return {uint8_t(std::lround(r * 255)), uint8_t(std::lround(g * 255)), uint8_t(std::lround(b * 255))};
+    const auto c = colour::hsvToRgb(colour::labelHue(label), 0.85, kValues[(label / 256) % 4]);
+    return {c[0], c[1], c[2]};
 }
 
 std::optional<uint16_t> ViewChannels::add(const std::string& smxTopic, const std::string& smxType)
