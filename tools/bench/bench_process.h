@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fcntl.h>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <iostream>
@@ -219,6 +220,19 @@ inline double median(std::vector<double> v)
     if (v.empty()) return 0;
     std::sort(v.begin(), v.end());
     return v.size() % 2 ? v[v.size() / 2] : (v[v.size() / 2 - 1] + v[v.size() / 2]) / 2;
+}
+
+// The end of a benchmark run: its temporary folder `tmp` kept (and said, with `what` it holds) when
+// a target failed or --keep-temp asked for it, removed otherwise; the exit status (1: failed).
+inline int finishRun(bool failed, bool keep, const std::string& tmp, const std::string& what)
+{
+    if (failed || keep) {
+        std::cout << "\n" << what << " kept in " << tmp << "\n";
+    } else {
+        std::error_code ec;
+        std::filesystem::remove_all(tmp, ec);
+    }
+    return failed ? 1 : 0;
 }
 
 } // namespace smx::bench

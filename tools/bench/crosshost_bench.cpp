@@ -1142,13 +1142,7 @@ int runBenchmark(const Options& o)
         std::cout << ")\n";
     }
 
-    if (failed || o.keepTemp) {
-        std::cout << "\nlogs kept in " << tmp << "\n";
-    } else {
-        std::error_code ec;
-        fs::remove_all(tmp, ec);
-    }
-    return failed ? 1 : 0;
+    return finishRun(failed, o.keepTemp, tmp, "logs");
 }
 
 } // namespace

@@ -687,13 +687,7 @@ int runBenchmark(const Options& o)
 
     printTargets(o, lccpF, pushF, renderF);
 
-    if (failed || o.keepTemp) {
-        std::cout << "\nlogs and the generated scenario kept in " << tmp << "\n";
-    } else {
-        std::error_code ec;
-        fs::remove_all(tmp, ec);
-    }
-    return failed ? 1 : 0;
+    return finishRun(failed, o.keepTemp, tmp, "logs and the generated scenario");
 }
 
 } // namespace

@@ -856,13 +856,7 @@ int runBenchmark(const Options& o)
         }
     }
 
-    if (failed || o.keepTemp) {
-        std::cout << "\nlogs and generated scenarios kept in " << tmp << "\n";
-    } else {
-        std::error_code ec;
-        fs::remove_all(tmp, ec);
-    }
-    return failed ? 1 : 0;
+    return finishRun(failed, o.keepTemp, tmp, "logs and generated scenarios");
 }
 
 }  // namespace
