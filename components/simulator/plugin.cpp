@@ -79,7 +79,10 @@ const ParamBindings<Settings>& bindings()
             .unit("px")
             .range(-1e5, 1e5)
             .description("principal point y");
-        // camera_position, camera_look_at (kPoints)
+        b.bind("camera_position", &Settings::cameraPosition).unit("m").description("camera position, world frame");
+        b.bind("camera_look_at", &Settings::cameraLookAt)
+            .unit("m")
+            .description("point the optical axis goes through, world frame");
         b.bind<bool>("noise", [](Settings& s) -> bool& {
              return s.noise.enabled;
          }).description("Kinect-like depth noise and disparity quantization");
@@ -114,7 +117,9 @@ const ParamBindings<Settings>& bindings()
             .unit("Hz")
             .range(0, 10)
             .description("head camera ego-motion: frequency");
-        // arm_shoulder (kPoints)
+        b.bind("arm_shoulder", &Settings::armShoulder)
+            .unit("m")
+            .description("where the rendered upper arm ends, world frame (out of view)");
         b.bind("localized_object", &Settings::localizedObject)
             .range(0, 65533)
             .description("the object whose pose object and object_camera report (0: none)");
@@ -136,37 +141,6 @@ const ParamBindings<Settings>& bindings()
         return b;
     }();
     return b;
-}
-
-// The points, lists [x, y, z] (m, world frame), which ParamBindings does not bind (scalars and strings
-// only): declared with their defaults from Settings too, each after the bound property `after`.
-struct PointProperty
-{
-    const char* after;
-    const char* name;
-    std::vector<double> Settings::*member;
-    const char* description;
-};
-const PointProperty kPoints[] = {
-    {"cy", "camera_position", &Settings::cameraPosition, "camera position, world frame"},
-    {"cy", "camera_look_at", &Settings::cameraLookAt, "point the optical axis goes through, world frame"},
-    {"ego_motion_hz", "arm_shoulder", &Settings::armShoulder,
-     "where the rendered upper arm ends, world frame (out of view)"},
-};
-
-// The bound properties and the points, in their order.
-void declareProperties(ManifestBuilder& m)
-{
-    Manifest bound;
-    ManifestBuilder scratch(bound);
-    bindings().declare(scratch);
-    const Settings defaults;
-    for (PropertySpec& spec : bound.properties) {
-        const std::string name = spec.name;
-        m.declare(std::move(spec));
-        for (const PointProperty& p : kPoints)
-            if (name == p.after) m.property(p.name, defaults.*p.member).unit("m").description(p.description);
-    }
 }
 
 } // namespace
@@ -210,7 +184,7 @@ class TabletopSimulatorComponent : public Component
         m.output<msg::GraspOutcome>("grasp_outcome")
             .description("one per GraspCommand: success when the grasp pose is reached with an object between "
                          "thumb and fingers");
-        declareProperties(m);
+        bindings().declare(m);
     }
 
     void onInit() override
@@ -228,8 +202,6 @@ class TabletopSimulatorComponent : public Component
         objectCameraOut_.emplace(output<msg::ObjectPose>("object_camera"));
 
         applyProperties(bindings(), s_);
-        for (const PointProperty& p : kPoints)
-            s_.*p.member = property<std::vector<double>>(p.name);
         Scene scene;
         if (s_.scene == "random") {
             RandomSceneOptions ro;

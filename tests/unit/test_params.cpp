@@ -25,6 +25,7 @@ struct Params
     std::string name = "camera";
     Inner inner;
     Mode mode = Mode::Exact;
+    std::vector<double> position{0, -0.7, 0.7};
 };
 
 ParamBindings<Params> bindings()
@@ -37,6 +38,7 @@ ParamBindings<Params> bindings()
     b.bind("name", &Params::name);
     b.bind<double>("gain", [](Params& p) -> double& { return p.inner.gain; }).range(0, 1);
     b.bindEnum("mode", &Params::mode, {{"fast", Mode::Fast}, {"exact", Mode::Exact}});
+    b.bind("position", &Params::position).unit("m");
     return b;
 }
 
@@ -54,7 +56,9 @@ Manifest declared(const ParamBindings<Params>& b, Params defaults = {})
 TEST_CASE("params: each property is declared from its member, its default read from the struct")
 {
     const Manifest m = declared(bindings());
-    REQUIRE(m.properties.size() == 7);
+    REQUIRE(m.properties.size() == 8);
+    CHECK(m.findProperty("position")->type == PropertyType::DoubleList);
+    CHECK(std::get<std::vector<double>>(*m.findProperty("position")->defaultValue) == std::vector<double>{0, -0.7, 0.7});
     const PropertySpec* d = m.findProperty("distance");
     REQUIRE(d);
     CHECK(d->type == PropertyType::Double);
@@ -99,7 +103,8 @@ TEST_CASE("params: values are applied to the struct, nested members and enums to
     const ParamBindings<Params> b = bindings();
     std::map<std::string, PropertyValue> values = {
         {"distance", 0.12}, {"count", int64_t(5)},         {"points", int64_t(1000)},       {"enabled", false},
-        {"name", std::string("head")}, {"gain", 0.5}, {"mode", std::string("fast")}};
+        {"name", std::string("head")}, {"gain", 0.5}, {"mode", std::string("fast")},
+        {"position", std::vector<double>{1, 2, 3}}};
     auto value = [&](const std::string& n) -> const PropertyValue& { return values.at(n); };
     Params p;
     b.apply(p, value);
@@ -110,12 +115,14 @@ TEST_CASE("params: values are applied to the struct, nested members and enums to
     CHECK(p.name == "head");
     CHECK(p.inner.gain == 0.5);
     CHECK(p.mode == Mode::Fast);
+    CHECK(p.position == std::vector<double>{1, 2, 3});
 
     Params q;
     b.applyDynamic(q, value);
     CHECK(q.distance == 0.12f);  // dynamic
     CHECK(q.count == 3);         // not dynamic: unchanged
-    CHECK(b.names() == std::vector<std::string>{"distance", "count", "points", "enabled", "name", "gain", "mode"});
+    CHECK(b.names() ==
+          std::vector<std::string>{"distance", "count", "points", "enabled", "name", "gain", "mode", "position"});
 }
 
 TEST_CASE("params: a name bound twice and a negative value for an unsigned member are errors")

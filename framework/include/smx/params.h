@@ -36,7 +36,8 @@ template <class P>
 class ParamBindings
 {
   public:
-    // A property bound to a data member of P (bool, an integer, float or double, std::string).
+    // A property bound to a data member of P (bool, an integer, float or double, std::string, or a
+    // std::vector of double, int64_t or std::string).
     template <class M>
     PropertyBuilder bind(std::string name, M P::*member)
     {
@@ -126,8 +127,13 @@ class ParamBindings
         if constexpr (std::is_same_v<M, bool>) return PropertyType::Bool;
         else if constexpr (std::is_integral_v<M>) return PropertyType::Int;
         else if constexpr (std::is_floating_point_v<M>) return PropertyType::Double;
+        else if constexpr (std::is_same_v<M, std::vector<double>>) return PropertyType::DoubleList;
+        else if constexpr (std::is_same_v<M, std::vector<int64_t>>) return PropertyType::IntList;
+        else if constexpr (std::is_same_v<M, std::vector<std::string>>) return PropertyType::StringList;
         else {
-            static_assert(std::is_same_v<M, std::string>, "bind a bool, an integer, float, double or std::string");
+            static_assert(std::is_same_v<M, std::string>,
+                          "bind a bool, an integer, float, double, std::string or a std::vector of double, int64_t "
+                          "or std::string");
             return PropertyType::String;
         }
     }
@@ -153,7 +159,7 @@ class ParamBindings
         } else if constexpr (std::is_floating_point_v<M>) {
             return static_cast<M>(std::get<double>(v));
         } else {
-            return std::get<std::string>(v);
+            return std::get<M>(v);  // std::string and the lists are stored as they are
         }
     }
     // The double a float default reads as (0.15f: 0.15, not 0.15000000596...): its shortest decimal.
