@@ -12,6 +12,28 @@
 
 namespace smx::sec {
 
+namespace {
+
+// The plugin's own setting (the extraction and de-noising have none here).
+struct Settings
+{
+    size_t max_frames = 100000;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind("max_frames", &Settings::max_frames)
+            .range(1, 1e9)
+            .description("a recording longer than this is cut there (bounded memory), with a warning");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
+
 class SecExtractor : public Component
 {
   public:
@@ -25,16 +47,14 @@ class SecExtractor : public Component
                 "frames of recordings; a recording ends with last = true or when the next recording's frames start");
         m.output<msg::SecMatrix>("raw").description("the event chain of each recording (static rows removed)");
         m.output<msg::SecMatrix>("denoised").description("the same after appendix A's de-noising");
-        m.property("max_frames", 100000)
-            .range(1, 1e9)
-            .description("a recording longer than this is cut there (bounded memory), with a warning");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         raw_.emplace(output<msg::SecMatrix>("raw"));
         denoised_.emplace(output<msg::SecMatrix>("denoised"));
-        maxFrames_ = size_t(property<int64_t>("max_frames"));
+        applyProperties(bindings(), settings_);
         input<msg::SceneGraph>("graphs").onMessage([this](const msg::SceneGraph& g) { onGraph(g); });
     }
 
@@ -52,7 +72,7 @@ class SecExtractor : public Component
                 log().warn("recording {} frame {}: {}: frame dropped", m.recording(), m.frame(), e.what());
             warnedRecording_ = recording_;
         }
-        if (frames_.size() >= maxFrames_ && !m.last()) {
+        if (frames_.size() >= settings_.max_frames && !m.last()) {
             log().warn("recording {}: {} frames, max_frames reached: extracted so far", recording_, frames_.size());
             finish("max_frames");
         }
@@ -87,7 +107,7 @@ class SecExtractor : public Component
     std::vector<SceneGraph> frames_;
     uint64_t recording_ = 0, warnedRecording_ = 0, chains_ = 0, badFrames_ = 0;
     uint64_t previous_ = 0; // the recording of the chain published last
-    size_t maxFrames_ = 100000;
+    Settings settings_;
 };
 
 } // namespace smx::sec

@@ -30,6 +30,51 @@ std::optional<Sec> chainOf(const msg::SecMatrix& c, spdlog::logger& log)
     }
 }
 
+// SecLearner's setting: the plugin's own (the learner's parameters are the paper's, learner.h).
+struct LearnerSettings
+{
+    std::string model_file; // empty: none
+};
+
+const ParamBindings<LearnerSettings>& learnerBindings()
+{
+    static const ParamBindings<LearnerSettings> b = [] {
+        ParamBindings<LearnerSettings> b;
+        b.bind("model_file", &LearnerSettings::model_file)
+            .description("models loaded at start when the file exists and saved after every sample (empty: none)");
+        return b;
+    }();
+    return b;
+}
+
+// SecClassifier's settings: the classifier's parameters (classifier.h, section 4.3's 72) and the plugin's
+// wait for the models.
+struct ClassifierSettings
+{
+    ClassifierParams classifier;
+    double models_wait_s = 5.0;
+};
+
+const ParamBindings<ClassifierSettings>& classifierBindings()
+{
+    static const ParamBindings<ClassifierSettings> b = [] {
+        ParamBindings<ClassifierSettings> b;
+        b.bind<double>("threshold", [](ClassifierSettings& s) -> double& { return s.classifier.static_threshold; })
+            .range(0, 100)
+            .description("static threshold (section 4.3: 72)");
+        b.bind<size_t>("min_samples", [](ClassifierSettings& s) -> size_t& { return s.classifier.min_samples; })
+            .range(1, 1e6)
+            .description("models with fewer samples are not classes");
+        b.bind("models_wait_s", &ClassifierSettings::models_wait_s)
+            .unit("s")
+            .range(0.01, 600)
+            .description("with models wired, a chain waits this long for the models learned up to the chain "
+                         "before it (then it takes the newest set there is, logged)");
+        return b;
+    }();
+    return b;
+}
+
 } // namespace
 
 class SecLearnerComponent : public Component
@@ -45,18 +90,18 @@ class SecLearnerComponent : public Component
         m.output<msg::SecLabel>("labels").description("per sample: its model, tau, the number of models");
         m.output<msg::SecMatrix>("models").description(
             "after each sample, every model's chain (label and samples set; recording: that sample's)");
-        m.property("model_file", "")
-            .description("models loaded at start when the file exists and saved after every sample (empty: none)");
+        learnerBindings().declare(m);
     }
 
     void onInit() override
     {
         labels_.emplace(output<msg::SecLabel>("labels"));
         models_.emplace(output<msg::SecMatrix>("models"));
-        file_ = property<std::string>("model_file");
-        if (!file_.empty() && std::filesystem::exists(file_)) {
-            learner_.load(file_); // a bad file: "<path>:<line>: ..." and the component fails
-            log().info("{} models loaded from {}, tau {:.1f}", learner_.models().size(), file_, learner_.tau());
+        applyProperties(learnerBindings(), settings_);
+        const std::string& file = settings_.model_file;
+        if (!file.empty() && std::filesystem::exists(file)) {
+            learner_.load(file); // a bad file: "<path>:<line>: ..." and the component fails
+            log().info("{} models loaded from {}, tau {:.1f}", learner_.models().size(), file, learner_.tau());
         }
         input<msg::SecMatrix>("chains").onMessage([this](const msg::SecMatrix& c) { onChain(c); });
     }
@@ -84,7 +129,7 @@ class SecLearnerComponent : public Component
             out.models(uint32_t(learner_.models().size()));
             models_->publish(out);
         }
-        if (!file_.empty()) learner_.save(file_);
+        if (!settings_.model_file.empty()) learner_.save(settings_.model_file);
         setMetric("samples", std::to_string(r.sample + 1));
         setMetric("models", std::to_string(r.model_count));
         setMetric("tau", fmt::format("{:.1f}", r.tau));
@@ -96,7 +141,7 @@ class SecLearnerComponent : public Component
     std::optional<Output<msg::SecLabel>> labels_;
     std::optional<Output<msg::SecMatrix>> models_;
     SecLearner learner_{kSimilarity};
-    std::string file_;
+    LearnerSettings settings_;
 };
 
 class SecClassifierComponent : public Component
@@ -114,23 +159,16 @@ class SecClassifierComponent : public Component
         m.input<msg::SecMatrix>("models").optional().description(
             "learned models (label, samples), a set per sample (recording, models): the classes");
         m.output<msg::SecLabel>("labels").description("per chain: its class, or unknown");
-        m.property("threshold", 72.0).range(0, 100).description("static threshold (section 4.3: 72)");
-        m.property("min_samples", 1).range(1, 1e6).description("models with fewer samples are not classes");
-        m.property("models_wait_s", 5.0)
-            .unit("s")
-            .range(0.01, 600)
-            .description("with models wired, a chain waits this long for the models learned up to the chain "
-                         "before it (then it takes the newest set there is, logged)");
+        classifierBindings().declare(m);
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::SecLabel>("labels"));
-        params_.static_threshold = property<double>("threshold");
-        params_.min_samples = size_t(property<int64_t>("min_samples"));
+        applyProperties(classifierBindings(), settings_);
         Chains::Options o;
         o.match = Chains::Match::AtOrBefore; // the set named, or when it never comes the newest before it
-        o.timeout_s = property<double>("models_wait_s");
+        o.timeout_s = settings_.models_wait_s;
         o.best_on_timeout = true;
         chains_ = Chains(o);
         chains_.addB(0, {}); // a chain with none before it: no models yet
@@ -166,7 +204,7 @@ class SecClassifierComponent : public Component
         if (set.models.size() >= set.expected) {
             Classes classes;
             for (auto& [label, model] : set.models)
-                if (model.first >= params_.min_samples) classes[label] = std::move(model.second);
+                if (model.first >= settings_.classifier.min_samples) classes[label] = std::move(model.second);
             chains_.addB(m.recording(), std::move(classes));
             sets_.erase(m.recording());
             drain();
@@ -197,7 +235,7 @@ class SecClassifierComponent : public Component
         std::vector<SecClass> classes;
         for (const auto& [label, model] : models)
             classes.push_back({label, model});
-        const SecClassifier classifier(std::move(classes), kSimilarity, params_);
+        const SecClassifier classifier(std::move(classes), kSimilarity, settings_.classifier);
         const Classification k = classifier.classify(*chain);
         msg::SecLabel l;
         l.recording(c.recording());
@@ -211,7 +249,7 @@ class SecClassifierComponent : public Component
     }
 
     std::optional<Output<msg::SecLabel>> out_;
-    ClassifierParams params_;
+    ClassifierSettings settings_;
     std::map<uint64_t, Set> sets_; // model sets still coming, by the recording they follow
     Chains chains_;                // chains waiting for the models learned up to the chain before them
     bool lateLogged_ = false;

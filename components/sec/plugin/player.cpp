@@ -14,6 +14,55 @@
 
 namespace smx::sec {
 
+namespace {
+
+enum class RecordingSet { Training, Pouring, Chained };
+const std::vector<std::pair<std::string, RecordingSet>> kRecordingSets = {
+    {"training", RecordingSet::Training}, {"pouring", RecordingSet::Pouring}, {"chained", RecordingSet::Chained}};
+
+// What the component's properties set: the generator's parameters (demonstrations.h) and the plugin's
+// own: which recordings, in which order, how many, how fast, for how many readers.
+struct Settings
+{
+    GeneratorParams generator; // seed, noise_level
+    RecordingSet set = RecordingSet::Training;
+    bool shuffle = true;
+    size_t recordings = 0; // 0: all
+    double rate_hz = 600.0;
+    int subscribers = 1;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bindEnum("set", &Settings::set, kRecordingSets).description("which recordings");
+        b.bind<uint64_t>("seed", [](Settings& s) -> uint64_t& { return s.generator.seed; })
+            .range(0, 1e15)
+            .description("generator seed; also shuffles the order");
+        b.bind<double>("noise", [](Settings& s) -> double& { return s.generator.noise_level; })
+            .range(0, 10)
+            .description("generator noise level (2: doubled)");
+        b.bind("shuffle", &Settings::shuffle).description("play the recordings in a random order (by seed)");
+        b.bind("recordings", &Settings::recordings).range(0, 100000).description("play at most this many (0: all)");
+        b.bind("rate_hz", &Settings::rate_hz).unit("Hz").range(1, 100000).description("frames per second");
+        b.bind("subscribers", &Settings::subscribers)
+            .range(0, 1000)
+            .description("start playing once this many readers of graphs are matched (the topic is volatile)");
+        return b;
+    }();
+    return b;
+}
+
+const std::string& setName(RecordingSet set)
+{
+    for (const auto& [name, s] : kRecordingSets)
+        if (s == set) return name;
+    throw std::logic_error("recording set without a name");
+}
+
+} // namespace
+
 class DemonstrationPlayer : public Component
 {
   public:
@@ -23,25 +72,15 @@ class DemonstrationPlayer : public Component
                       "pouring, chained sequences) as SceneGraph streams");
         m.output<msg::SceneGraph>("graphs").qos("smx_writer_deep").description(
             "one per frame; recording counts from 1, the last frame of each has last = true");
-        m.enumeration("set", "training", {"training", "pouring", "chained"}).description("which recordings");
-        m.property("seed", 1).range(0, 1e15).description("generator seed; also shuffles the order");
-        m.property("noise", 1.0).range(0, 10).description("generator noise level (2: doubled)");
-        m.property("shuffle", true).description("play the recordings in a random order (by seed)");
-        m.property("recordings", 0).range(0, 100000).description("play at most this many (0: all)");
-        m.property("rate_hz", 600.0).unit("Hz").range(1, 100000).description("frames per second");
-        m.property("subscribers", 1)
-            .range(0, 1000)
-            .description("start playing once this many readers of graphs are matched (the topic is volatile)");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::SceneGraph>("graphs"));
-        GeneratorParams p;
-        p.seed = uint64_t(property<int64_t>("seed"));
-        p.noise_level = property<double>("noise");
-        const std::string set = property<std::string>("set");
-        if (set == "chained") {
+        applyProperties(bindings(), settings_);
+        const GeneratorParams& p = settings_.generator;
+        if (settings_.set == RecordingSet::Chained) {
             for (const ChainedSequence& c : chainedSet(p.seed, p)) {
                 std::string parts;
                 for (const auto& [kind, range] : c.parts)
@@ -49,19 +88,19 @@ class DemonstrationPlayer : public Component
                 recordings_.push_back({c.name + ": " + parts, c.frames});
             }
         } else {
-            for (const Demonstration& d : set == "training" ? trainingSet(p.seed, p) : pouringSet(p.seed, p))
+            for (const Demonstration& d :
+                 settings_.set == RecordingSet::Training ? trainingSet(p.seed, p) : pouringSet(p.seed, p))
                 recordings_.push_back(
                     {fmt::format("{} (actor {}, version {})", manipulationName(d.kind), d.actor, d.version), d.frames});
         }
-        if (property<bool>("shuffle")) {
+        if (settings_.shuffle) {
             std::mt19937 rng(uint32_t(p.seed));
             std::shuffle(recordings_.begin(), recordings_.end(), rng);
         }
-        const auto most = size_t(property<int64_t>("recordings"));
+        const size_t most = settings_.recordings;
         if (most > 0 && most < recordings_.size()) recordings_.resize(most);
-        log().info("{} {} recordings, noise level {}", recordings_.size(), set, p.noise_level);
-        minSubscribers_ = int(property<int64_t>("subscribers"));
-        every(1.0 / property<double>("rate_hz"), [this] { tick(); });
+        log().info("{} {} recordings, noise level {}", recordings_.size(), setName(settings_.set), p.noise_level);
+        every(1.0 / settings_.rate_hz, [this] { tick(); });
     }
 
   private:
@@ -75,7 +114,7 @@ class DemonstrationPlayer : public Component
     {
         if (!connected_ || current_ >= recordings_.size()) return;
         if (!started_) {
-            if (out_->subscribers() < minSubscribers_) return;
+            if (out_->subscribers() < settings_.subscribers) return;
             started_ = true;
         }
         const Recording& r = recordings_[current_];
@@ -97,7 +136,7 @@ class DemonstrationPlayer : public Component
     std::vector<Recording> recordings_;
     size_t current_ = 0, frame_ = 0;
     bool connected_ = false, started_ = false;
-    int minSubscribers_ = 1;
+    Settings settings_;
 };
 
 } // namespace smx::sec
