@@ -17,6 +17,37 @@
 
 namespace smx::evaluation {
 
+namespace {
+
+enum class GroundTruthLabels { Plain, Osd };
+
+// What the component's properties set: the plugin's own (the measures have no parameters).
+struct Settings
+{
+    std::string output_dir = "eval_out";
+    GroundTruthLabels ground_truth_labels = GroundTruthLabels::Plain;
+    bool pictures_per_frame = false;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind("output_dir", &Settings::output_dir).description("folder for report.json and the pictures (created)");
+        b.bindEnum("ground_truth_labels", &Settings::ground_truth_labels,
+                   {{"plain", GroundTruthLabels::Plain}, {"osd", GroundTruthLabels::Osd}})
+            .description("plain: 0 background, every other label an object; osd: mOSD's (0 no depth, 1-9 the "
+                         "table, 10k+j part j of object k), scored for the objects (label / 10) and the parts");
+        b.bind("pictures_per_frame", &Settings::pictures_per_frame)
+            .description("also segments_<frame>.png and ground_truth_<frame>.png per scored cloud (frame: its "
+                         "header.frame_id, else its stamp)");
+        return b;
+    }();
+    return b;
+}
+
+}  // namespace
+
 class SegmentationEvaluator : public Component
 {
   public:
@@ -33,20 +64,14 @@ class SegmentationEvaluator : public Component
         m.input<msg::SegmentGraph>("segments")
             .optional()
             .description("the segmenter's segment graph: its stage times go into report.json's frames (by stamp)");
-        m.property("output_dir", "eval_out").description("folder for report.json and the pictures (created)");
-        m.enumeration("ground_truth_labels", "plain", {"plain", "osd"})
-            .description("plain: 0 background, every other label an object; osd: mOSD's (0 no depth, 1-9 the "
-                         "table, 10k+j part j of object k), scored for the objects (label / 10) and the parts");
-        m.property("pictures_per_frame", false)
-            .description("also segments_<frame>.png and ground_truth_<frame>.png per scored cloud (frame: its "
-                         "header.frame_id, else its stamp)");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
-        writer_.emplace(property<std::string>("output_dir")); // throws naming the folder if it cannot be made
-        osd_ = property<std::string>("ground_truth_labels") == "osd";
-        picturesPerFrame_ = property<bool>("pictures_per_frame");
+        applyProperties(bindings(), settings_);
+        writer_.emplace(settings_.output_dir); // throws naming the folder if it cannot be made
+        osd_ = settings_.ground_truth_labels == GroundTruthLabels::Osd;
         // Pairing by stamp, never by arrival: labels are scored against the ground truth of their
         // cloud's stamp (the simulator stamps a frame's cloud and ground truth alike, LCCP keeps the
         // cloud's stamp), a verified object against the ground truth of the cloud its point indices
@@ -191,8 +216,8 @@ class SegmentationEvaluator : public Component
         ++evaluations_;
         const std::string frame = frameName(*labels_);
         log().info("{}segments {} vs {} objects: WOv {:.3f}, fp {:.3f}, fn {:.3f}, F_os {:.3f}, F_us {:.3f}{}; {}",
-                   osd_ || picturesPerFrame_ ? frame + ": " : "", s.segment_count, s.gt_region_count, s.wov, s.fp,
-                   s.fn, s.f_os, s.f_us,
+                   osd_ || settings_.pictures_per_frame ? frame + ": " : "", s.segment_count, s.gt_region_count,
+                   s.wov, s.fp, s.fn, s.f_os, s.f_us,
                    parts ? fmt::format("; {} parts: WOv {:.3f}, fp {:.3f}", parts->gt_region_count, parts->wov,
                                        parts->fp)
                          : "",
@@ -220,7 +245,7 @@ class SegmentationEvaluator : public Component
             writer_->writeImage("input.png", colourImage(w, h, labels_->rgb()));
             writer_->writeImage("segments.png", labelImage(w, h, labels_->labels()));
             writer_->writeImage("ground_truth.png", labelImage(w, h, gtLabels));
-            if (!picturesPerFrame_) return;
+            if (!settings_.pictures_per_frame) return;
             writer_->writeImage("segments_" + frame + ".png", labelImage(w, h, labels_->labels()));
             writer_->writeImage("ground_truth_" + frame + ".png", labelImage(w, h, gtLabels));
         });
@@ -295,7 +320,8 @@ class SegmentationEvaluator : public Component
     std::optional<SegmentationScores> segmentation_;
     std::map<std::pair<uint32_t, uint32_t>, PushRecord> pushes_; // (object id, pushes) -> scores
     int64_t evaluations_ = 0;
-    bool osd_ = false, picturesPerFrame_ = false;
+    Settings settings_;
+    bool osd_ = false;  // ground_truth_labels: osd
     nlohmann::json frames_ = nlohmann::json::array();
     std::map<int64_t, nlohmann::json> times_;  // stage times of graphs whose labels were not scored yet
 };

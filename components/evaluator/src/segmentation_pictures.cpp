@@ -11,6 +11,30 @@
 
 namespace smx::evaluation {
 
+namespace {
+
+// What the component's properties set: the plugin's own.
+struct Settings
+{
+    std::string output_dir = "eval_out/pictures";
+    size_t min_segment_points = 2000;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind("output_dir", &Settings::output_dir).description("folder for the pictures (created)");
+        b.bind("min_segment_points", &Settings::min_segment_points)
+            .range(0, 1e9)
+            .description("segments this large are counted in the log");
+        return b;
+    }();
+    return b;
+}
+
+}  // namespace
+
 class SegmentationPictures : public Component
 {
   public:
@@ -18,14 +42,13 @@ class SegmentationPictures : public Component
     {
         m.description("Writes <n>_input.png and <n>_segments.png for every labeled cloud (no ground truth needed)");
         m.input<msg::LabeledPointCloud>("labels").description("segment label per point, 0 = none");
-        m.property("output_dir", "eval_out/pictures").description("folder for the pictures (created)");
-        m.property("min_segment_points", 2000).range(0, 1e9).description("segments this large are counted in the log");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
-        writer_.emplace(property<std::string>("output_dir"));  // throws naming the folder if it cannot be made
-        minPoints_ = size_t(property<int64_t>("min_segment_points"));
+        applyProperties(bindings(), settings_);
+        writer_.emplace(settings_.output_dir);  // throws naming the folder if it cannot be made
         input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) { write(m); });
     }
 
@@ -42,15 +65,15 @@ class SegmentationPictures : public Component
             if (l != 0) ++sizes[l];
         }
         size_t large = 0;
-        for (const auto& [label, n] : sizes) large += n >= minPoints_;
+        for (const auto& [label, n] : sizes) large += n >= settings_.min_segment_points;
         log().info("cloud #{}: {} segments, {} of them with at least {} points; pictures {} and {}", m.header().seq(),
-                   sizes.size(), large, minPoints_, input.string(), segments.string());
+                   sizes.size(), large, settings_.min_segment_points, input.string(), segments.string());
         setMetric("segments", std::to_string(sizes.size()));
         setMetric("large_segments", std::to_string(large));
     }
 
     std::optional<ReportWriter> writer_;
-    size_t minPoints_ = 2000;
+    Settings settings_;
     int count_ = 0;
 };
 
