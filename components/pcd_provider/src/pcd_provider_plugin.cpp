@@ -13,6 +13,62 @@
 
 namespace smx::pcd {
 
+namespace {
+
+// What the component's properties set (besides the required `path`): the plugin's own, and the
+// association of TUM-RGB-D folders (rgbd_folder.h).
+struct Settings
+{
+    double rate_hz = 1.0;
+    bool loop = true;
+    std::string frame_id = "camera";
+    bool frame_id_from_file = false;
+    int64_t wait_for_subscribers = 0;
+    int64_t wait_for_ground_truth_subscribers = 0;
+    double match_settle_s = 0.5;
+    double rgbd_max_difference = kRgbdMaxDifference;
+    double pace_timeout_s = 30.0;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bind("rate_hz", &Settings::rate_hz)
+            .unit("Hz")
+            .range(0.001, 1000)
+            .description("files published per second (at most)");
+        b.bind("loop", &Settings::loop)
+            .description("start again after the last file (false: each file once, then done)");
+        b.bind("frame_id", &Settings::frame_id).description("header.frame_id of the published clouds");
+        b.bind("frame_id_from_file", &Settings::frame_id_from_file)
+            .description("header.frame_id is the file's name (e.g. learn12.pcd), for evaluations per file");
+        b.bind("wait_for_subscribers", &Settings::wait_for_subscribers)
+            .range(0, 1000)
+            .description("publish only once `cloud` has this many readers");
+        b.bind("wait_for_ground_truth_subscribers", &Settings::wait_for_ground_truth_subscribers)
+            .range(0, 1000)
+            .description("and `ground_truth` this many (e.g. the evaluator's)");
+        b.bind("match_settle_s", &Settings::match_settle_s)
+            .unit("s")
+            .range(0, 60)
+            .description("with wait_for_*: start this long after the readers have matched (Fast DDS matches the "
+                         "two ends of a pair one after the other; what is written in between is lost to the reader)");
+        b.bind("rgbd_max_difference", &Settings::rgbd_max_difference)
+            .unit("s")
+            .range(1e-6, 10)
+            .description("TUM-RGB-D folders: colour and depth frames further apart in time are not paired");
+        b.bind("pace_timeout_s", &Settings::pace_timeout_s)
+            .unit("s")
+            .range(0.1, 3600)
+            .description("with `pace` matched: publish the next file anyway after this long (logged)");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
+
 class PcdProvider : public Component
 {
   public:
@@ -30,39 +86,17 @@ class PcdProvider : public Component
         m.required<std::string>("path").description(
             "a .pcd file, a folder of them, a glob (e.g. data/*.pcd), or a TUM-RGB-D-style folder (rgb.txt and "
             "depth.txt, or rgb/ and depth/; camera.txt for the intrinsics)");
-        m.property("rate_hz", 1.0).unit("Hz").range(0.001, 1000).description("files published per second (at most)");
-        m.property("loop", true).description("start again after the last file (false: each file once, then done)");
-        m.property("frame_id", "camera").description("header.frame_id of the published clouds");
-        m.property("frame_id_from_file", false)
-            .description("header.frame_id is the file's name (e.g. learn12.pcd), for evaluations per file");
-        m.property("wait_for_subscribers", 0)
-            .range(0, 1000)
-            .description("publish only once `cloud` has this many readers");
-        m.property("wait_for_ground_truth_subscribers", 0)
-            .range(0, 1000)
-            .description("and `ground_truth` this many (e.g. the evaluator's)");
-        m.property("match_settle_s", 0.5)
-            .unit("s")
-            .range(0, 60)
-            .description("with wait_for_*: start this long after the readers have matched (Fast DDS matches the "
-                         "two ends of a pair one after the other; what is written in between is lost to the reader)");
-        m.property("rgbd_max_difference", 0.02)
-            .unit("s")
-            .range(1e-6, 10)
-            .description("TUM-RGB-D folders: colour and depth frames further apart in time are not paired");
-        m.property("pace_timeout_s", 30.0)
-            .unit("s")
-            .range(0.1, 3600)
-            .description("with `pace` matched: publish the next file anyway after this long (logged)");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         out_.emplace(output<msg::PointCloud>("cloud"));
         truthOut_.emplace(output<msg::LabeledPointCloud>("ground_truth"));
+        applyProperties(bindings(), settings_);
         const std::string path = property<std::string>("path");
         if (isRgbdFolder(path)) {
-            for (const RgbdFrame& f : listRgbdFolder(path, property<double>("rgbd_max_difference"))) {
+            for (const RgbdFrame& f : listRgbdFolder(path, settings_.rgbd_max_difference)) {
                 files_.push_back(f.depth_path);
                 rgbd_.push_back(f);
             }
@@ -70,13 +104,8 @@ class PcdProvider : public Component
         } else {
             files_ = listPcdFiles(path);
         }
-        loop_ = property<bool>("loop");
-        frameId_ = property<std::string>("frame_id");
-        fromFile_ = property<bool>("frame_id_from_file");
-        waitFor_ = property<int64_t>("wait_for_subscribers");
-        waitForTruth_ = property<int64_t>("wait_for_ground_truth_subscribers");
-        paceTimeoutNs_ = static_cast<int64_t>(property<double>("pace_timeout_s") * 1e9);
-        settleNs_ = static_cast<int64_t>(property<double>("match_settle_s") * 1e9);
+        paceTimeoutNs_ = static_cast<int64_t>(settings_.pace_timeout_s * 1e9);
+        settleNs_ = static_cast<int64_t>(settings_.match_settle_s * 1e9);
         load(0); // a missing or malformed first file fails at init, naming the file
         if (rgbd_.empty())
             log().info("{} PCD file(s), first {} ({} x {}{})", files_.size(), files_.front(), msg_.width(),
@@ -89,7 +118,7 @@ class PcdProvider : public Component
         pace_->onMessage([this](const msg::LabeledPointCloud& m) {
             if (waiting_ && m.header().stamp_ns() == sentStamp_) waiting_ = false;
         });
-        timer_ = every(1.0 / property<double>("rate_hz"), [this] { tick(); });
+        timer_ = every(1.0 / settings_.rate_hz, [this] { tick(); });
     }
 
   private:
@@ -106,9 +135,9 @@ class PcdProvider : public Component
             hasTruth_ = loadPcd(files_[i], cloud_, &labels_);
             convert::fromPcl(cloud_, msg_);
         }
-        const std::string frame = !fromFile_       ? frameId_
-                                  : rgbd_.empty() ? std::filesystem::path(files_[i]).filename().string()
-                                                  : rgbd_[i].name;
+        const std::string frame = !settings_.frame_id_from_file ? settings_.frame_id
+                                  : rgbd_.empty()               ? std::filesystem::path(files_[i]).filename().string()
+                                                                : rgbd_[i].name;
         msg_.header().frame_id(frame);
         if (hasTruth_) {
             convert::fromPcl(cloud_, labels_, truth_);
@@ -120,11 +149,13 @@ class PcdProvider : public Component
     void tick()
     {
         if (done_) return;
-        if (out_->subscribers() < waitFor_ || truthOut_->subscribers() < waitForTruth_) {
+        const int64_t waitFor = settings_.wait_for_subscribers,
+                      waitForTruth = settings_.wait_for_ground_truth_subscribers;
+        if (out_->subscribers() < waitFor || truthOut_->subscribers() < waitForTruth) {
             matchedAt_ = 0;
             return;
         }
-        if ((waitFor_ > 0 || waitForTruth_ > 0) && published_ == 0) {
+        if ((waitFor > 0 || waitForTruth > 0) && published_ == 0) {
             if (matchedAt_ == 0) matchedAt_ = msg::nowNs();
             if (msg::nowNs() - matchedAt_ < settleNs_) return;
         }
@@ -150,7 +181,7 @@ class PcdProvider : public Component
         setMetric("file", files_[next_]);
         if (++next_ == files_.size()) {
             next_ = 0;
-            if (!loop_) {
+            if (!settings_.loop) {
                 done_ = true;
                 cancel(timer_);
                 log().info("published all {} file(s); not looping", files_.size());
@@ -170,14 +201,13 @@ class PcdProvider : public Component
     std::vector<uint32_t> labels_;
     msg::PointCloud msg_;
     msg::LabeledPointCloud truth_;
-    std::string frameId_;
+    Settings settings_;
     size_t loaded_ = SIZE_MAX, next_ = 0, sent_ = 0;
     uint64_t published_ = 0;
-    int64_t waitFor_ = 0, waitForTruth_ = 0;
     int64_t paceTimeoutNs_ = 0;
     int64_t sentStamp_ = 0;
     int64_t settleNs_ = 0, matchedAt_ = 0;
-    bool loop_ = true, done_ = false, fromFile_ = false, hasTruth_ = false, waiting_ = false;
+    bool done_ = false, hasTruth_ = false, waiting_ = false;
     TimerId timer_{};
 };
 

@@ -50,7 +50,9 @@ bool isRgbdFolder(const std::string& path);
 // The folder's associated frames (layouts above). Throws std::runtime_error naming the folder or the
 // file and line: no such folder, neither layout, only one of rgb.txt / depth.txt, a malformed line
 // (`depth.txt:4: ...`), a listed file that does not exist, no pair at all, max_difference <= 0.
-std::vector<RgbdFrame> listRgbdFolder(const std::string& folder, double max_difference = 0.02);
+// kRgbdMaxDifference: associate.py's default --max_difference (s).
+inline constexpr double kRgbdMaxDifference = 0.02;
+std::vector<RgbdFrame> listRgbdFolder(const std::string& folder, double max_difference = kRgbdMaxDifference);
 
 // The defaults above, overridden by `folder`/camera.txt when it exists: lines `key value` with keys
 // fx, fy, cx, cy, depth_scale (any subset), `#` comments. Throws naming camera.txt:line for an unknown
