@@ -20,11 +20,18 @@
 //   osd     (only with --osd DIR, a development measure: no test or default reads mOSD) the scenes
 //           DIR/learn*.pcd (fields label x y z rgba): objects and parts WOv (appendix B) and the other
 //           measures of the variants (P1, camera transform, max_depth, P2, ground fits, room settings).
+//   osd-speed (with --osd DIR; issue 27's "Done when") the same scenes with P1, beta 10 deg, no ground removal,
+//           pcl and organized alternating, --repeat runs each: per scene the median ms of the supervoxels
+//           (appendix A.1) and of the LCCP stage (A.2-A.4 and the labels), the organized supervoxels' steps
+//           (organizedSupervoxels() called alone), WOv (appendix B, eq. 6) of both against the ground truth
+//           and against each other; the medians over the scenes beside the baseline (before the speed-up).
+//           Targets: sv + LCCP >= 3x faster than pcl (median), organized <= 120 ms, WOv within 0.005.
 #include "bench_process.h"
 
 #include <smx/evaluation/measures.h>
 #include <smx/evaluation/report.h>
 #include <smx/lccp/lccp_segmenter.h>
+#include <smx/lccp/organized_supervoxels.h>
 #include <smx/simulator/pcl_cloud.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
@@ -49,6 +56,7 @@
 #include <set>
 #include <string>
 #include <thread>
+#include <tuple>
 #include <vector>
 
 namespace sim = smx::simulator;
@@ -397,6 +405,114 @@ void osdSection(const std::string& dir, const std::string& implementation)
                  "fp .. segs: objects)\n";
 }
 
+// ---- osd-speed: organized against pcl on the mOSD scenes (issue 27) -------------------------------------
+
+// Medians over the 45 learn scenes (ms) of the per-scene medians, measured before the speed-up: this bench
+// with libsmx_lccp.so built from af01055 (LD_LIBRARY_PATH), --repeat 5, load 3.1-3.3 on 2 cores: the
+// figures this section prints its own beside.
+struct OsdSpeedFigures
+{
+    double pclSv, pclLccp, pclSum, orgSv, orgLccp, orgSum, orgVoxels, orgNormals, orgSeeds, orgExpand;
+};
+constexpr OsdSpeedFigures kOsdBaseline{226.1, 17.3, 241.6, 86.5, 11.3, 98.3, 12.8, 7.8, 5.3, 58.9};
+constexpr const char* kOsdBaselineNote = "af01055, --repeat 5, load 3.1-3.3";
+
+void osdSpeedSection(const std::vector<OsdScene>& scenes, int repeat, bool perScene)
+{
+    LccpParams pclP = LccpParams::preset(smx::lccp::Preset::P1); // P1, beta 10 deg, no ground removal
+    LccpParams orgP = pclP;
+    orgP.implementation = Implementation::Organized;
+    std::cout << fmt::format("\nosd-speed: {} mOSD scenes, P1, beta {} deg, no ground removal, pcl and organized "
+                             "alternating, median of {} runs per scene; organized with {} threads, {} cores; load {}\n",
+                             scenes.size(), pclP.concavity_tolerance_deg, repeat, orgP.threads,
+                             std::thread::hardware_concurrency(), loadAverage());
+    if (perScene)
+        std::cout << fmt::format("  {:<8} {:>7} {:>7} {:>7} | {:>7} {:>7} {:>7} {:>5} | {:>6} {:>6} {:>6} {:>6} | "
+                                 "{:>6} {:>6} {:>7} {:>6} | {:>5} {:>5}\n",
+                                 "scene", "pcl sv", "LCCP", "sum", "org sv", "LCCP", "sum", "x", "voxels", "normal",
+                                 "seeds", "expand", "WOv p", "WOv o", "d", "p~o", "segs", "segs");
+    std::vector<double> pSv, pL, pSum, oSv, oL, oSum, oVox, oNrm, oSeed, oExp, ratios, dObj, dPrt, cross;
+    for (const OsdScene& s : scenes) {
+        std::vector<double> psv, pl, osv, ol, vox, nrm, seed, exp;
+        LccpResult firstP, firstO;
+        for (int i = 0; i < repeat; ++i) {
+            LccpResult rp = smx::lccp::LccpSegmenter(pclP).segment(s.cloud);
+            LccpResult ro = smx::lccp::LccpSegmenter(orgP).segment(s.cloud);
+            const smx::lccp::SupervoxelSet sv = smx::lccp::organizedSupervoxels(s.cloud, orgP, orgP.threads);
+            psv.push_back(1000 * rp.seconds_supervoxels), pl.push_back(1000 * rp.seconds_lccp);
+            osv.push_back(1000 * ro.seconds_supervoxels), ol.push_back(1000 * ro.seconds_lccp);
+            vox.push_back(1000 * sv.seconds_voxels), nrm.push_back(1000 * sv.seconds_normals);
+            seed.push_back(1000 * sv.seconds_seeds), exp.push_back(1000 * sv.seconds_expand);
+            if (i == 0) firstP = std::move(rp), firstO = std::move(ro);
+        }
+        std::vector<double> psum, osum;
+        for (std::size_t i = 0; i < psv.size(); ++i)
+            psum.push_back(psv[i] + pl[i]), osum.push_back(osv[i] + ol[i]);
+        pSv.push_back(median(psv)), pL.push_back(median(pl)), pSum.push_back(median(psum));
+        oSv.push_back(median(osv)), oL.push_back(median(ol)), oSum.push_back(median(osum));
+        oVox.push_back(median(vox)), oNrm.push_back(median(nrm)), oSeed.push_back(median(seed));
+        oExp.push_back(median(exp));
+        ratios.push_back(pSum.back() / std::max(1e-9, oSum.back()));
+        const double wp = ev::evaluateSegmentation(s.objects, firstP.labels).wov;
+        const double wo = ev::evaluateSegmentation(s.objects, firstO.labels).wov;
+        dObj.push_back(wo - wp);
+        dPrt.push_back(ev::evaluateSegmentation(s.parts, firstO.labels).wov -
+                       ev::evaluateSegmentation(s.parts, firstP.labels).wov);
+        cross.push_back(ev::evaluateSegmentation(firstP.labels, firstO.labels).wov);
+        if (perScene)
+            std::cout << fmt::format("  {:<8} {:>7.1f} {:>7.1f} {:>7.1f} | {:>7.1f} {:>7.1f} {:>7.1f} {:>5.2f} | "
+                                     "{:>6.1f} {:>6.1f} {:>6.1f} {:>6.1f} | {:>6.4f} {:>6.4f} {:>+7.4f} {:>6.4f} | "
+                                     "{:>5} {:>5}\n",
+                                     s.name, pSv.back(), pL.back(), pSum.back(), oSv.back(), oL.back(), oSum.back(),
+                                     ratios.back(), oVox.back(), oNrm.back(), oSeed.back(), oExp.back(), wp, wo,
+                                     dObj.back(), cross.back(), firstP.segments.size(), firstO.segments.size());
+    }
+    const OsdSpeedFigures now{median(pSv),  median(pL),   median(pSum), median(oSv),   median(oL),
+                              median(oSum), median(oVox), median(oNrm), median(oSeed), median(oExp)};
+    const OsdSpeedFigures& b = kOsdBaseline;
+    std::cout << fmt::format("  median over the scenes (ms)        {:>9} {:>9}   (baseline: {})\n", "now", "baseline",
+                             kOsdBaselineNote);
+    const std::vector<std::tuple<const char*, double, double>> rows{
+        {"pcl supervoxels (A.1)", now.pclSv, b.pclSv},
+        {"pcl LCCP (A.2-A.4, labels)", now.pclLccp, b.pclLccp},
+        {"pcl supervoxels + LCCP", now.pclSum, b.pclSum},
+        {"organized supervoxels (A.1)", now.orgSv, b.orgSv},
+        {"  voxels + adjacency", now.orgVoxels, b.orgVoxels},
+        {"  normals", now.orgNormals, b.orgNormals},
+        {"  seeds", now.orgSeeds, b.orgSeeds},
+        {"  expansion, refinement, output", now.orgExpand, b.orgExpand},
+        {"organized LCCP (A.2-A.4, labels)", now.orgLccp, b.orgLccp},
+        {"organized supervoxels + LCCP", now.orgSum, b.orgSum}};
+    for (const auto& [name, v, base] : rows)
+        std::cout << fmt::format("  {:<34} {:>9.1f} {:>9.1f}\n", name, v, base);
+    const double ratio = now.pclSum / std::max(1e-9, now.orgSum);
+    const double baseRatio = b.orgSum > 0 ? b.pclSum / b.orgSum : 0;
+    std::cout << fmt::format(
+        "  {:<34} {:>8.2f}x {:>8.2f}x   (median of the per-scene ratios {:.2f}x, lowest {:.2f}x)\n",
+        "pcl / organized, sv + LCCP", ratio, baseRatio, median(ratios),
+        *std::min_element(ratios.begin(), ratios.end()));
+    auto maxAbs = [](const std::vector<double>& v) {
+        double m = 0;
+        for (double x : v)
+            m = std::max(m, std::abs(x));
+        return m;
+    };
+    std::cout << fmt::format("  WOv against the ground truth, organized - pcl, per scene: objects max |d| {:.4f} (mean "
+                             "{:+.4f}), parts max |d| {:.4f} (mean {:+.4f}); organized against pcl's labels: lowest "
+                             "{:.4f}, mean {:.4f}\n",
+                             maxAbs(dObj), mean(dObj), maxAbs(dPrt), mean(dPrt),
+                             *std::min_element(cross.begin(), cross.end()), mean(cross));
+    std::cout << fmt::format("{} organized supervoxels + LCCP >= 3x faster than pcl's (median {:.1f} / {:.1f} ms = "
+                             "{:.2f}x)\n",
+                             ratio >= 3.0 ? "PASS" : "MISS", now.pclSum, now.orgSum, ratio);
+    std::cout << fmt::format("{} organized supervoxels + LCCP <= 120 ms a scene (median {:.1f} ms; load {})\n",
+                             now.orgSum <= 120 ? "PASS" : "MISS", now.orgSum, loadAverage());
+    std::cout << fmt::format("{} WOv against the ground truth within 0.005 of pcl's on every scene (objects {:.4f}, "
+                             "parts {:.4f})\n",
+                             std::max(maxAbs(dObj), maxAbs(dPrt)) <= 0.005 ? "PASS" : "MISS", maxAbs(dObj),
+                             maxAbs(dPrt));
+}
+
 // ---- implementations: organized against PCL's (issue 10) -----------------------------------------------
 
 void implementationsSection(const std::vector<Input>& inputs, int repeat)
@@ -469,11 +585,14 @@ int main(int argc, char** argv)
     std::string dataDir = SMX_DATA_DIR, scenes = std::string(SMX_SOURCE_DIR) + "/config/scenes/*.yaml";
     std::vector<std::string> sections{"implementations", "ground", "room"};
     std::string osd, osdImplementation = "organized", picture = "/tmp/room_segments.png", room;
+    bool perScene = false;
     app.add_option("--repeat", repeat, "timed runs per cloud and implementation (median)")->check(CLI::Range(1, 1000));
     app.add_option("--seeds", seeds, "noise seeds per simulated scene")->check(CLI::Range(1, 100));
     app.add_option("--scenes", scenes, "glob of scene files")->capture_default_str();
     app.add_option("--data", dataDir, "the shared data folder")->capture_default_str();
-    app.add_option("--sections", sections, "implementations, ground, room (osd: with --osd)")
+    app.add_option("--sections", sections,
+                   "implementations, ground, room, osd, osd-speed (osd and osd-speed need --osd; --osd alone adds osd "
+                   "unless osd-speed is asked for)")
         ->delimiter(',')
         ->capture_default_str();
     app.add_option("--room", room, "the room-scale cloud (default: <data>/pcl/five_people.pcd)");
@@ -482,6 +601,7 @@ int main(int argc, char** argv)
                    "a folder of mOSD learn*.pcd scenes (development measure; adds the osd section, and the scenes "
                    "to the ground section)");
     app.add_option("--osd-implementation", osdImplementation, "pcl or organized")->capture_default_str();
+    app.add_flag("--per-scene", perScene, "osd-speed: a row per scene");
     CLI11_PARSE(app, argc, argv);
     const std::set<std::string> want(sections.begin(), sections.end());
     if (room.empty()) room = dataDir + "/pcl/five_people.pcd";
@@ -509,7 +629,13 @@ int main(int argc, char** argv)
         groundSection(withOsd, repeat);
     }
     if (want.count("room")) roomSection(room, repeat, picture);
-    if (!osd.empty() || want.count("osd")) {
+    if (want.count("osd-speed")) {
+        if (osd.empty())
+            std::cout << "WARN: the osd-speed section needs --osd DIR\n";
+        else
+            osdSpeedSection(loadOsd(osd), repeat, perScene);
+    }
+    if (want.count("osd") || (!osd.empty() && !want.count("osd-speed"))) {
         if (osd.empty())
             std::cout << "WARN: the osd section needs --osd DIR\n";
         else
