@@ -7,6 +7,7 @@
 #include <pcl/common/point_tests.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -22,7 +23,6 @@ namespace {
 
 using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
 using Clock = std::chrono::steady_clock;
-constexpr int kMaxNeighbours = 27; // the 26-neighbourhood and the voxel itself (PCL lists both)
 constexpr unsigned kKeyBits = 21;
 
 double since(Clock::time_point t0)
@@ -31,14 +31,18 @@ double since(Clock::time_point t0)
 }
 
 // Workers kept for one segmentation (starting a thread per step cost as much as a small step).
-// run(n, f) calls f(begin, end, chunk) on size() contiguous chunks of [0, n), chunk 0 on the caller.
+// run(n, f) calls f(begin, end, chunk) on kChunks contiguous chunks of [0, n) (chunk in order of begin),
+// which the caller and the workers take one at a time: a worker that wakes late (the cores are shared with
+// other jobs) finds the chunks taken instead of holding up the caller with half the work.
 class Team
 {
   public:
+    static constexpr unsigned kChunks = 16;
+
     explicit Team(unsigned threads) : size_(std::max(1u, threads))
     {
         for (unsigned t = 1; t < size_; ++t)
-            workers_.emplace_back([this, t] { loop(t); });
+            workers_.emplace_back([this] { loop(); });
     }
     ~Team()
     {
@@ -60,40 +64,48 @@ class Team
             f(std::size_t(0), n, 0u);
             return;
         }
-        const std::size_t chunk = (n + size_ - 1) / size_;
-        std::function<void(unsigned)> job = [&](unsigned t) {
-            const std::size_t b = std::min(n, t * chunk), e = std::min(n, b + chunk);
-            if (b < e) f(b, e, t);
+        const std::size_t chunk = (n + kChunks - 1) / kChunks;
+        std::function<void(unsigned)> job = [&](unsigned c) {
+            const std::size_t b = std::min(n, c * chunk), e = std::min(n, b + chunk);
+            if (b < e) f(b, e, c);
         };
         {
             std::lock_guard<std::mutex> l(m_);
             job_ = &job;
-            pending_ = size_ - 1;
+            next_.store(0, std::memory_order_relaxed);
             ++generation_;
         }
         wake_.notify_all();
-        job(0);
+        work(job);
         std::unique_lock<std::mutex> l(m_);
-        done_.wait(l, [&] { return pending_ == 0; });
-        job_ = nullptr;
+        job_ = nullptr; // a worker not started yet stays out
+        done_.wait(l, [&] { return active_ == 0; });
     }
 
   private:
-    void loop(unsigned t)
+    void work(const std::function<void(unsigned)>& job)
+    {
+        for (unsigned c; (c = next_.fetch_add(1, std::memory_order_relaxed)) < kChunks;)
+            job(c);
+    }
+
+    void loop()
     {
         uint64_t seen = 0;
         for (;;) {
-            std::function<void(unsigned)>* job = nullptr;
+            const std::function<void(unsigned)>* job = nullptr;
             {
                 std::unique_lock<std::mutex> l(m_);
                 wake_.wait(l, [&] { return stop_ || generation_ != seen; });
                 if (stop_) return;
                 seen = generation_;
                 job = job_;
+                if (!job) continue; // the caller has finished it alone
+                ++active_;
             }
-            (*job)(t);
+            work(*job);
             std::lock_guard<std::mutex> l(m_);
-            if (--pending_ == 0) done_.notify_one();
+            if (--active_ == 0) done_.notify_one();
         }
     }
 
@@ -101,8 +113,9 @@ class Team
     std::vector<std::thread> workers_;
     std::mutex m_;
     std::condition_variable wake_, done_;
-    std::function<void(unsigned)>* job_ = nullptr;
-    unsigned pending_ = 0;
+    const std::function<void(unsigned)>* job_ = nullptr;
+    std::atomic<unsigned> next_{0};
+    unsigned active_ = 0;
     uint64_t generation_ = 0;
     bool stop_ = false;
 };
@@ -192,6 +205,63 @@ class KeyMap
     std::vector<int32_t> values_;
     std::size_t mask_ = 0, size_ = 0;
     unsigned shift_ = 54;
+};
+
+// Voxel key -> voxel index in bricks of 4 x 4 x 4 keys (a brick's 64 slots in Morton order, one hash lookup
+// per brick): a voxel's neighbours and the cells a search walks mostly lie in a few bricks, which the
+// caller's Cursor keeps (one entry per parity of the brick coordinates: any 2 x 2 x 2 bricks at once), so
+// most lookups are an array read instead of a probe into a table larger than the cache.
+class BrickMap
+{
+  public:
+    struct Cursor
+    {
+        uint64_t brick[8]{}; // packed brick key of slots[i], 0: none
+        const int32_t* slots[8]{};
+    };
+
+    explicit BrickMap(std::size_t expectedBricks) : bricks_(expectedBricks) {}
+
+    int32_t find(uint32_t x, uint32_t y, uint32_t z, Cursor& c) const
+    {
+        const uint32_t bx = x >> 2, by = y >> 2, bz = z >> 2;
+        const uint64_t b = pack(bx, by, bz);
+        const unsigned e = (bx & 1) << 2 | (by & 1) << 1 | (bz & 1);
+        if (b != c.brick[e]) {
+            const int32_t i = bricks_.find(b);
+            c.brick[e] = b;
+            c.slots[e] = i < 0 ? nullptr : slots_.data() + std::size_t(i) * 64;
+        }
+        return c.slots[e] ? c.slots[e][slot(x, y, z)] : -1;
+    }
+    // The voxel at the key, `next` inserted if there is none (then returns next).
+    int32_t findOrInsert(uint32_t x, uint32_t y, uint32_t z, int32_t next)
+    {
+        const uint64_t b = pack(x >> 2, y >> 2, z >> 2);
+        if (b != last_) {
+            const int32_t i = bricks_.findOrInsert(b, int32_t(slots_.size() / 64));
+            if (std::size_t(i) == slots_.size() / 64) slots_.resize(slots_.size() + 64, -1);
+            last_ = b, lastIndex_ = std::size_t(i) * 64;
+        }
+        int32_t& v = slots_[lastIndex_ + slot(x, y, z)];
+        if (v < 0) v = next;
+        return v;
+    }
+    void remap(const std::vector<int32_t>& to)
+    {
+        for (int32_t& v : slots_)
+            if (v >= 0) v = to[std::size_t(v)];
+    }
+
+  private:
+    static unsigned slot(uint32_t x, uint32_t y, uint32_t z)
+    {
+        return (x & 2) << 4 | (y & 2) << 3 | (z & 2) << 2 | (x & 1) << 2 | (y & 1) << 1 | (z & 1);
+    }
+    KeyMap bricks_;
+    std::vector<int32_t> slots_;
+    uint64_t last_ = 0;
+    std::size_t lastIndex_ = 0;
 };
 
 // The bounding box PCL's adjacency octree puts round the points (defineBoundingBox + getKeyBitSize).
@@ -301,22 +371,14 @@ std::array<float, 3> normalOf(const Moments& m, const std::array<float, 3>& at)
 struct Voxels
 {
     std::vector<std::array<float, 3>> xyz, rgb, normal;
-    std::vector<int32_t> nbr; // kMaxNeighbours slots per voxel
-    std::vector<uint8_t> nbrCount;
+    // The neighbours of voxel v (the voxel itself among them, in key order dx, dy, dz = -1 .. 1):
+    // nbr[nbrStart[v]] .. nbr[nbrStart[v + 1] - 1].
+    std::vector<int32_t> nbrStart, nbr;
     std::vector<Moments> moments;
     double origin[3]{};
     std::size_t size() const { return xyz.size(); }
-    const int32_t* nbrBegin(std::size_t v) const { return nbr.data() + v * kMaxNeighbours; }
-    const int32_t* nbrEnd(std::size_t v) const { return nbrBegin(v) + nbrCount[v]; }
-};
-
-// What the expansion reads and writes per voxel, together (PCL's VoxelData owner_ and distance_).
-struct VoxelState
-{
-    int32_t owner = -1;                             // helper index, -1: none
-    float dist = std::numeric_limits<float>::max(); // distance to the owner's centroid when it took the voxel
-    uint32_t seen = 0;                              // last expand() that computed its distance
-    int32_t pinned = -1; // a helper that has it among its leaves without owning it (see addLeaf)
+    const int32_t* nbrBegin(std::size_t v) const { return nbr.data() + nbrStart[v]; }
+    const int32_t* nbrEnd(std::size_t v) const { return nbr.data() + nbrStart[v + 1]; }
 };
 
 // Position and normal of a voxel in one place for the distance (colour kept apart: its weight is 0 in P1/P2).
@@ -362,7 +424,7 @@ class Vccs
     bool voxelize(const Cloud& cloud, std::vector<int32_t>& pointVoxel)
     {
         const std::size_t n = cloud.size();
-        const unsigned parts = team_.size();
+        const unsigned parts = Team::kChunks;
         const float inf = std::numeric_limits<float>::max();
         std::vector<std::array<float, 7>> part(parts, std::array<float, 7>{inf, inf, inf, -inf, -inf, -inf, 0});
         {
@@ -387,7 +449,7 @@ class Vccs
         if (part[0][6] < 1) return false;
         grid_ = adjacencyGrid(part[0].data(), part[0].data() + 3, p_.voxel_resolution);
         if (!grid_.ok) return false;
-        map_ = std::make_unique<KeyMap>(std::size_t(part[0][6]) / 4 + 64); // grows when half full
+        map_ = std::make_unique<BrickMap>(std::size_t(part[0][6]) / 64 + 64); // grows when half full
         std::vector<std::array<float, 6>> sums;
         std::vector<uint32_t> counts;
         std::vector<uint64_t> voxelKey;
@@ -400,7 +462,7 @@ class Vccs
             for (int a = 0; a < 3; ++a)
                 k[a] = std::min(grid_.max_key, uint32_t((double(kp[a]) - grid_.min[a]) / grid_.res));
             const uint64_t key = pack(k[0], k[1], k[2]);
-            const int32_t v = map_->findOrInsert(key, int32_t(sums.size()));
+            const int32_t v = map_->findOrInsert(k[0], k[1], k[2], int32_t(sums.size()));
             if (std::size_t(v) == sums.size()) sums.push_back({}), counts.push_back(0), voxelKey.push_back(key);
             auto& s = sums[std::size_t(v)];
             s[0] += q.x, s[1] += q.y, s[2] += q.z, s[3] += float(q.r), s[4] += float(q.g), s[5] += float(q.b);
@@ -443,27 +505,35 @@ class Vccs
     void adjacency()
     {
         const std::size_t nv = vox_.size();
-        vox_.nbr.assign(nv * kMaxNeighbours, -1);
-        vox_.nbrCount.assign(nv, 0);
+        vox_.nbrStart.assign(nv + 1, 0);
         const uint64_t mask = (1ull << kKeyBits) - 1;
-        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
+        std::vector<std::vector<int32_t>> lists(Team::kChunks); // per chunk, its voxels' lists one after another
+        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned t) {
+            std::vector<int32_t>& out = lists[t];
+            BrickMap::Cursor cursor;
+            out.reserve((e - b) * 12);
             for (std::size_t v = b; v < e; ++v) {
                 const uint64_t k = keyOf_[v] - 1;
                 const int64_t x = int64_t(k >> (2 * kKeyBits)), y = int64_t((k >> kKeyBits) & mask),
                               z = int64_t(k & mask);
-                int32_t* out = vox_.nbr.data() + v * kMaxNeighbours;
-                uint8_t c = 0;
+                const std::size_t before = out.size();
                 for (int64_t dx = -1; dx <= 1; ++dx)
                     for (int64_t dy = -1; dy <= 1; ++dy)
                         for (int64_t dz = -1; dz <= 1; ++dz) {
                             const int64_t a = x + dx, bb = y + dy, cc = z + dz, m = grid_.max_key;
                             if (a < 0 || bb < 0 || cc < 0 || a > m || bb > m || cc > m) continue;
-                            const int32_t nb = map_->find(pack(uint32_t(a), uint32_t(bb), uint32_t(cc)));
-                            if (nb >= 0) out[c++] = nb;
+                            const int32_t nb = map_->find(uint32_t(a), uint32_t(bb), uint32_t(cc), cursor);
+                            if (nb >= 0) out.push_back(nb);
                         }
-                vox_.nbrCount[v] = c;
+                vox_.nbrStart[v + 1] = int32_t(out.size() - before); // a count for now
             }
         });
+        for (std::size_t v = 0; v < nv; ++v)
+            vox_.nbrStart[v + 1] += vox_.nbrStart[v];
+        vox_.nbr.clear();
+        vox_.nbr.reserve(std::size_t(vox_.nbrStart[nv]));
+        for (const auto& l : lists) // the chunks are consecutive voxel ranges in chunk order
+            vox_.nbr.insert(vox_.nbr.end(), l.begin(), l.end());
     }
 
     // Appendix A.1: the normals n_i come from these voxel normals.
@@ -510,21 +580,21 @@ class Vccs
         std::vector<Moments> ring(nv);
         team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
-                const int32_t o = state_[v].owner;
+                const int32_t o = owner_[v];
                 if (o < 0) continue;
                 Moments m = vox_.moments[v];
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
-                    if (state_[std::size_t(*q)].owner == o) addMoments(m, vox_.moments[std::size_t(*q)]);
+                    if (owner_[std::size_t(*q)] == o) addMoments(m, vox_.moments[std::size_t(*q)]);
                 ring[v] = m;
             }
         });
         team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t v = b; v < e; ++v) {
-                const int32_t o = state_[v].owner;
+                const int32_t o = owner_[v];
                 if (o < 0) continue;
                 Moments m = vox_.moments[v];
                 for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
-                    if (state_[std::size_t(*q)].owner == o) addMoments(m, ring[std::size_t(*q)]);
+                    if (owner_[std::size_t(*q)] == o) addMoments(m, ring[std::size_t(*q)]);
                 vox_.normal[v] = normalOf(m, vox_.xyz[v]);
             }
         });
@@ -572,17 +642,16 @@ class Vccs
     }
 
     // f(voxel) for the voxels whose centroids lie in search cell (a, b, c).
-    template <class F> void forCell(int64_t a, int64_t b, int64_t c, F&& f) const
+    template <class F> void forCell(int64_t a, int64_t b, int64_t c, BrickMap::Cursor& cursor, F&& f) const
     {
         const int64_t m = search_.max_key;
         if (a < 0 || b < 0 || c < 0 || a > m || b > m || c > m) return;
-        const uint64_t key = pack(uint32_t(a), uint32_t(b), uint32_t(c));
         if (!search_.cells) {
-            const int32_t v = map_->find(key);
+            const int32_t v = map_->find(uint32_t(a), uint32_t(b), uint32_t(c), cursor);
             if (v >= 0) f(v);
             return;
         }
-        const int32_t cell = search_.cells->find(key);
+        const int32_t cell = search_.cells->find(pack(uint32_t(a), uint32_t(b), uint32_t(c)));
         if (cell < 0) return;
         for (int32_t i = search_.start[std::size_t(cell)]; i < search_.start[std::size_t(cell) + 1]; ++i)
             f(search_.items[std::size_t(i)]);
@@ -597,6 +666,7 @@ class Vccs
             c[k] = int64_t(std::floor((double(q[k]) - search_.min[k]) / search_.res));
         int32_t best = -1;
         float bestD = std::numeric_limits<float>::max();
+        BrickMap::Cursor cursor;
         auto consider = [&](int32_t v) {
             const auto& p = vox_.xyz[std::size_t(v)];
             const float d =
@@ -611,7 +681,7 @@ class Vccs
                             dz = r - 1; // skip the inside of the shell
                             continue;
                         }
-                        forCell(c[0] + dx, c[1] + dy, c[2] + dz, consider);
+                        forCell(c[0] + dx, c[1] + dy, c[2] + dz, cursor, consider);
                     }
             // Every centroid beyond this shell lies outside the block of cells c +- r: stop if the best is
             // nearer than that block's nearest face.
@@ -635,6 +705,7 @@ class Vccs
         for (int k = 0; k < 3; ++k)
             c[k] = int64_t(std::floor((double(q[k]) - search_.min[k]) / search_.res));
         std::size_t n = 0;
+        BrickMap::Cursor cursor;
         auto count = [&](int32_t w) {
             const auto& p = vox_.xyz[std::size_t(w)];
             const float d =
@@ -644,7 +715,7 @@ class Vccs
         for (int64_t dx = -r; dx <= r; ++dx)
             for (int64_t dy = -r; dy <= r; ++dy)
                 for (int64_t dz = -r; dz <= r; ++dz)
-                    forCell(c[0] + dx, c[1] + dy, c[2] + dz, count);
+                    forCell(c[0] + dx, c[1] + dy, c[2] + dz, cursor, count);
         return n;
     }
 
@@ -652,7 +723,7 @@ class Vccs
     // VCCS seeding (PCL's selectInitialSupervoxelSeeds): one seed per occupied cell of a grid of the
     // seed resolution (in the seed octree's order), the voxel nearest its centre, kept if enough voxels
     // lie within half the seed size.
-    std::vector<int32_t> seeds() const
+    std::vector<int32_t> seeds()
     {
         const std::size_t nv = vox_.size();
         SeedBox box;
@@ -676,17 +747,26 @@ class Vccs
         };
         const float radius = 0.5f * p_.seed_resolution;
         const float minPoints = 0.05f * radius * radius * 3.1415926536f / (p_.voxel_resolution * p_.voxel_resolution);
+        std::vector<int32_t> chosen(cells.size(), -1); // per cell, independent of the others: both threads
+        team_.run(
+            cells.size(),
+            [&](std::size_t b, std::size_t e, unsigned) {
+                for (std::size_t i = b; i < e; ++i) {
+                    const uint64_t m = cells[i];
+                    const uint32_t k[3] = {unspread(m >> 2), unspread(m >> 1), unspread(m)};
+                    std::array<float, 3> centre;
+                    for (int a = 0; a < 3; ++a)
+                        centre[a] = float((double(k[a]) + 0.5f) * box.res + box.min[a]);
+                    const int32_t v = nearestVoxel(centre);
+                    if (v < 0) continue;
+                    if (minPoints < 1.0f || float(countWithin(std::size_t(v), radius)) > minPoints) chosen[i] = v;
+                }
+            },
+            256);
         std::vector<int32_t> out;
         out.reserve(cells.size());
-        for (uint64_t m : cells) {
-            const uint32_t k[3] = {unspread(m >> 2), unspread(m >> 1), unspread(m)};
-            std::array<float, 3> centre;
-            for (int a = 0; a < 3; ++a)
-                centre[a] = float((double(k[a]) + 0.5f) * box.res + box.min[a]);
-            const int32_t v = nearestVoxel(centre);
-            if (v < 0) continue;
-            if (minPoints < 1.0f || float(countWithin(std::size_t(v), radius)) > minPoints) out.push_back(v);
-        }
+        for (int32_t v : chosen)
+            if (v >= 0) out.push_back(v);
         return out;
     }
 
@@ -711,59 +791,79 @@ class Vccs
     // it among its leaves (it grows from it and counts it) until it takes it itself.
     void addLeaf(std::size_t h, int32_t v)
     {
-        VoxelState& st = state_[std::size_t(v)];
-        if (st.owner >= 0 && st.owner != int32_t(h)) {
-            helpers_[std::size_t(st.owner)].pinned.push_back(v);
-            st.pinned = st.owner;
+        const std::size_t i = std::size_t(v);
+        if (owner_[i] >= 0 && owner_[i] != int32_t(h)) {
+            helpers_[std::size_t(owner_[i])].pinned.push_back(v);
+            pinned_[i] = owner_[i];
         }
         helpers_[h].leaves.push_back(v);
-        st.owner = int32_t(h);
+        owner_[i] = int32_t(h);
     }
 
     // One VCCS flow-constrained expansion step of helper h: neighbours of its voxels it is nearer to
     // than their current owner become its own (PCL's SupervoxelHelper::expand). A neighbour reached from
-    // several of its voxels gets the same distance each time: it is computed once (`seen`).
-    void expand(std::size_t h, std::vector<int32_t>& fresh)
+    // several of its voxels gets the same distance each time: it is computed once. `tag_` == this step's
+    // visit marks both what needs no distance: the voxels it owns (every owned voxel is among its leaves)
+    // and those met already. Each neighbour's decision reads only its own distance and the step's
+    // centroid, so the neighbours are first listed in the order PCL meets them, then decided, both
+    // without branches (the outcome of either test is too irregular to predict).
+    void expand(std::size_t h)
     {
         Helper& hp = helpers_[h];
-        fresh.clear();
         const int32_t me = int32_t(h);
         const uint32_t visit = ++visit_;
-        const bool colour = p_.color_importance != 0.0f;
-        const float wn = p_.normal_importance, ws = p_.spatial_importance, seedSize = p_.seed_resolution;
-        const Centroid c = hp.c;
-        auto grow = [&](int32_t v) {
-            for (const int32_t* q = vox_.nbrBegin(std::size_t(v)); q != vox_.nbrEnd(std::size_t(v)); ++q) {
-                VoxelState& st = state_[std::size_t(*q)];
-                if (st.owner == me || st.seen == visit) continue;
-                st.seen = visit;
-                const PosNormal& pn = packed_[std::size_t(*q)];
-                const float dx = c.xyz[0] - pn.x, dy = c.xyz[1] - pn.y, dz = c.xyz[2] - pn.z;
-                // Appendix A.1: D = w_c D_c + w_s D_s / seed size + w_n (1 - |n_c . n_v|).
-                float d = (1.0f - std::abs(c.normal[0] * pn.nx + c.normal[1] * pn.ny + c.normal[2] * pn.nz)) * wn +
-                          std::sqrt(dx * dx + dy * dy + dz * dz) / seedSize * ws;
-                if (colour) d = distance(c, std::size_t(*q));
-                if (d < st.dist) {
-                    st.dist = d;
-                    st.owner = me;
-                    if (st.pinned == me) st.pinned = -1;
-                    fresh.push_back(*q);
-                }
-            }
-        };
+        int32_t* owner = owner_.data();
+        int32_t* pinned = pinned_.data();
+        float* dist = dist_.data();
+        uint32_t* tag = tag_.data();
         // PCL grows from the leaves it has when the step begins (not from ones it takes back during it).
         std::size_t k = 0;
         for (int32_t v : hp.leaves)
-            if (state_[std::size_t(v)].owner == me) hp.leaves[k++] = v; // else stolen by another helper since
+            if (owner[std::size_t(v)] == me) { // else stolen by another helper since
+                hp.leaves[k++] = v;
+                tag[std::size_t(v)] = visit;
+            }
         hp.leaves.resize(k);
         pinnedNow_.clear();
         for (int32_t v : hp.pinned)
-            if (state_[std::size_t(v)].pinned == me) pinnedNow_.push_back(v);
+            if (pinned[std::size_t(v)] == me) pinnedNow_.push_back(v);
+        int32_t* cand = cand_.data(); // one slot more than voxels: the last write may be no candidate
+        std::size_t n = 0;
+        auto collect = [&](int32_t v) {
+            for (const int32_t* q = vox_.nbrBegin(std::size_t(v)); q != vox_.nbrEnd(std::size_t(v)); ++q) {
+                const std::size_t i = std::size_t(*q);
+                cand[n] = *q;
+                n += tag[i] != visit;
+                tag[i] = visit;
+            }
+        };
         for (int32_t v : hp.leaves)
-            grow(v);
+            collect(v);
         for (int32_t v : pinnedNow_)
-            grow(v);
-        hp.leaves.insert(hp.leaves.end(), fresh.begin(), fresh.end());
+            collect(v);
+        const bool colour = p_.color_importance != 0.0f;
+        const float wn = p_.normal_importance, ws = p_.spatial_importance, seedSize = p_.seed_resolution;
+        const Centroid c = hp.c;
+        const PosNormal* packed = packed_.data();
+        hp.leaves.resize(k + n);
+        int32_t* taken = hp.leaves.data() + k;
+        std::size_t t = 0;
+        for (std::size_t j = 0; j < n; ++j) {
+            const std::size_t i = std::size_t(cand[j]);
+            const PosNormal& pn = packed[i];
+            const float dx = c.xyz[0] - pn.x, dy = c.xyz[1] - pn.y, dz = c.xyz[2] - pn.z;
+            // Appendix A.1: D = w_c D_c + w_s D_s / seed size + w_n (1 - |n_c . n_v|).
+            float d = (1.0f - std::abs(c.normal[0] * pn.nx + c.normal[1] * pn.ny + c.normal[2] * pn.nz)) * wn +
+                      std::sqrt(dx * dx + dy * dy + dz * dz) / seedSize * ws;
+            if (colour) d = distance(c, i);
+            const bool take = d < dist[i];
+            dist[i] = take ? d : dist[i];
+            owner[i] = take ? me : owner[i];
+            pinned[i] = take && pinned[i] == me ? -1 : pinned[i];
+            taken[t] = cand[j];
+            t += take;
+        }
+        hp.leaves.resize(k + t);
     }
 
     // Leaves still owned, each once; the centroid of xyz, colour and normal (PCL's updateCentroid).
@@ -773,14 +873,14 @@ class Vccs
         const int32_t me = int32_t(h);
         std::size_t k = 0;
         for (int32_t v : hp.leaves) {
-            if (state_[std::size_t(v)].owner != me || mark_[std::size_t(v)] == stamp_) continue;
+            if (owner_[std::size_t(v)] != me || mark_[std::size_t(v)] == stamp_) continue;
             mark_[std::size_t(v)] = stamp_;
             hp.leaves[k++] = v;
         }
         hp.leaves.resize(k);
         std::size_t pk = 0;
         for (int32_t v : hp.pinned)
-            if (state_[std::size_t(v)].pinned == me) hp.pinned[pk++] = v;
+            if (pinned_[std::size_t(v)] == me) hp.pinned[pk++] = v;
         hp.pinned.resize(pk);
         k += pk;
         if (k == 0) {
@@ -789,14 +889,18 @@ class Vccs
         }
         double s[9]{};
         auto add = [&](int32_t v) {
-            const std::size_t i = std::size_t(v);
-            for (int a = 0; a < 3; ++a)
-                s[a] += vox_.normal[i][a], s[3 + a] += vox_.xyz[i][a], s[6 + a] += vox_.rgb[i][a];
+            const PosNormal& pn = packed_[std::size_t(v)];
+            s[0] += pn.nx, s[1] += pn.ny, s[2] += pn.nz, s[3] += pn.x, s[4] += pn.y, s[5] += pn.z;
         };
         for (int32_t v : hp.leaves)
             add(v);
         for (int32_t v : hp.pinned)
             add(v);
+        if (p_.color_importance != 0.0f) // the colour centroid is read by the distance only then
+            for (const auto* list : {&hp.leaves, &hp.pinned})
+                for (int32_t v : *list)
+                    for (int a = 0; a < 3; ++a)
+                        s[6 + a] += vox_.rgb[std::size_t(v)][a];
         const double len = std::sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]);
         for (int a = 0; a < 3; ++a) {
             hp.c.normal[a] = len > 0 ? float(s[a] / len) : 0.0f;
@@ -812,25 +916,40 @@ class Vccs
         for (std::size_t v = 0; v < vox_.size(); ++v)
             packed_[v] = {vox_.xyz[v][0],    vox_.xyz[v][1],    vox_.xyz[v][2],
                           vox_.normal[v][0], vox_.normal[v][1], vox_.normal[v][2]};
-        std::vector<int32_t> fresh;
         for (int i = 1; i < depth; ++i) {
             for (std::size_t h = 0; h < helpers_.size(); ++h)
-                if (helpers_[h].alive) expand(h, fresh);
+                if (helpers_[h].alive) expand(h);
             ++stamp_; // one stamp for the round: each voxel has one owner
             for (std::size_t h = 0; h < helpers_.size(); ++h)
                 if (helpers_[h].alive) compactAndUpdate(h);
         }
     }
 
+    void resetOwnership()
+    {
+        const std::size_t nv = vox_.size();
+        owner_.assign(nv, -1);
+        pinned_.assign(nv, -1);
+        dist_.assign(nv, std::numeric_limits<float>::max());
+    }
+
     // Every voxel unowned, each helper restarted at the voxel nearest its centroid (reseedSupervoxels).
     void reseed()
     {
-        std::fill(state_.begin(), state_.end(), VoxelState{});
+        resetOwnership();
+        std::vector<int32_t> nearest(helpers_.size(), -1); // per helper, independent: both threads
+        team_.run(
+            helpers_.size(),
+            [&](std::size_t b, std::size_t e, unsigned) {
+                for (std::size_t h = b; h < e; ++h)
+                    if (helpers_[h].alive) nearest[h] = nearestVoxel(helpers_[h].c.xyz);
+            },
+            256);
         for (std::size_t h = 0; h < helpers_.size(); ++h) {
             if (!helpers_[h].alive) continue;
             helpers_[h].leaves.clear();
             helpers_[h].pinned.clear();
-            const int32_t v = nearestVoxel(helpers_[h].c.xyz);
+            const int32_t v = nearest[h];
             if (v < 0) {
                 helpers_[h].alive = false;
                 continue;
@@ -859,7 +978,9 @@ class Vccs
         out.seconds_seeds = since(t0);
         t0 = Clock::now();
         const std::size_t nv = vox_.size();
-        state_.assign(nv, VoxelState{});
+        resetOwnership();
+        tag_.assign(nv, 0);
+        cand_.resize(nv + 1);
         mark_.assign(nv, 0);
         helpers_.resize(seedVoxels.size());
         for (std::size_t i = 0; i < seedVoxels.size(); ++i) {
@@ -884,7 +1005,7 @@ class Vccs
         }
         out.voxel_owner.assign(nv, -1);
         for (std::size_t v = 0; v < nv; ++v)
-            if (state_[v].owner >= 0) out.voxel_owner[v] = index[std::size_t(state_[v].owner)];
+            if (owner_[v] >= 0) out.voxel_owner[v] = index[std::size_t(owner_[v])];
         // Supervoxel adjacency: owners of adjacent voxels (getSupervoxelAdjacency).
         std::vector<uint64_t> edges;
         for (std::size_t v = 0; v < nv; ++v) {
@@ -911,7 +1032,7 @@ class Vccs
     const LccpParams& p_;
     Team team_;
     Grid grid_;
-    std::unique_ptr<KeyMap> map_;
+    std::unique_ptr<BrickMap> map_;
     struct SearchGrid
     {
         double min[3]{}, res = 0;
@@ -921,11 +1042,16 @@ class Vccs
     } search_;
     std::vector<uint64_t> keyOf_;
     Voxels vox_;
-    std::vector<VoxelState> state_;
+    // Per voxel, what the expansion reads and writes (PCL's VoxelData owner_ and distance_): its helper (-1:
+    // none), the distance to that helper's centroid when it took it, a helper that has it among its leaves
+    // without owning it (see addLeaf; -1: none), and the last expand() step that needs no distance for it.
+    std::vector<int32_t> owner_, pinned_;
+    std::vector<float> dist_;
+    std::vector<uint32_t> tag_;
     std::vector<uint32_t> mark_;
     uint32_t stamp_ = 0, visit_ = 0;
     std::vector<PosNormal> packed_;
-    std::vector<int32_t> pinnedNow_;
+    std::vector<int32_t> pinnedNow_, cand_;
     std::vector<Helper> helpers_;
 };
 
