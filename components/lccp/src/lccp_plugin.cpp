@@ -12,74 +12,109 @@
 
 namespace smx::lccp {
 
+namespace {
+
+// What the component's properties set: the preset (appendix Tab. II) and, over it, voxel and seed size
+// and n_filter when set (0 / -1: the preset's), and LccpParams' other members (their defaults are the
+// paper's, lccp_segmenter.h).
+struct Settings
+{
+    Preset preset = Preset::P1;
+    double voxel_resolution = 0; // m; 0: the preset's
+    double seed_resolution = 0;  // m; 0: the preset's
+    int64_t n_filter = -1;       // -1: the preset's
+    // "implementation" (an enum, bound to a member of Settings itself): LccpParams::implementation,
+    // whose default it reads.
+    Implementation implementation = LccpParams{}.implementation;
+    LccpParams lccp;
+};
+
+const ParamBindings<Settings>& bindings()
+{
+    static const ParamBindings<Settings> b = [] {
+        ParamBindings<Settings> b;
+        b.bindEnum("preset", &Settings::preset, {{"P1", Preset::P1}, {"P2", Preset::P2}})
+            .description("the paper's parameter set (appendix Tab. II)");
+        b.bind("voxel_resolution", &Settings::voxel_resolution)
+            .unit("m")
+            .range(0, 1)
+            .description("voxel size v (0: the preset's)");
+        b.bind("seed_resolution", &Settings::seed_resolution)
+            .unit("m")
+            .range(0, 10)
+            .description("supervoxel seed size s (0: the preset's)");
+        b.bind<float>("concavity_tolerance_deg", [](Settings& s) -> float& { return s.lccp.concavity_tolerance_deg; })
+            .unit("deg")
+            .range(0, 180)
+            .description("beta_Thresh of the convexity criterion (eq. 1)")
+            .dynamic();
+        b.bind("n_filter", &Settings::n_filter)
+            .range(-1, 100000)
+            .description("noise filter size in supervoxels (-1: the preset's)");
+        b.bind<bool>("remove_ground_plane", [](Settings& s) -> bool& { return s.lccp.remove_ground_plane; })
+            .description("remove the dominant (RANSAC) plane and what lies behind it first");
+        b.bind<float>("ground_distance", [](Settings& s) -> float& { return s.lccp.ground_distance; })
+            .unit("m")
+            .range(0.0001, 1)
+            .description("points closer to the plane are ground");
+        b.bind<unsigned>("ground_sample_points", [](Settings& s) -> unsigned& { return s.lccp.ground_sample_points; })
+            .range(0, 10000000)
+            .description("RANSAC hypotheses scored on about this many points, refined on all inliers; a plane with "
+                         "more points behind it than in front is skipped (0: PCL's RANSAC on every point)");
+        b.bind<float>("max_depth", [](Settings& s) -> float& { return s.lccp.max_depth; })
+            .unit("m")
+            .range(0, 100)
+            .description("points farther (camera z) get label 0 (0: no limit)");
+        b.bind<int>("supervoxel_refinement", [](Settings& s) -> int& { return s.lccp.supervoxel_refinement; })
+            .range(0, 10)
+            .description("VCCS refinement iterations after supervoxel extraction (0: off)");
+        b.bind<bool>("use_single_camera_transform",
+                     [](Settings& s) -> bool& { return s.lccp.use_single_camera_transform; })
+            .description("PCL supervoxels' camera-depth transform: voxels grow with the depth (v at 1 m)");
+        b.bindEnum("implementation", &Settings::implementation,
+                   {{implementationName(Implementation::Pcl), Implementation::Pcl},
+                    {implementationName(Implementation::Organized), Implementation::Organized}})
+            .description("supervoxels by PCL's SupervoxelClustering (the reference) or the organized implementation "
+                         "(the same algorithm on a per-pixel voxel hash, two threads); LCCP is PCL's in both");
+        return b;
+    }();
+    return b;
+}
+
+} // namespace
+
 class LccpSegmenterComponent : public Component
 {
   public:
     static void describe(ManifestBuilder& m)
     {
-        const LccpParams d; // the defaults (the paper's, P1)
         m.description("LCCP segmentation (Stein et al., deliverable section 2.1): supervoxels + locally convex "
                       "connected patches, optional RANSAC ground-plane removal first");
         m.input<msg::PointCloud>("cloud").description("the cloud to segment (organized or not)");
         m.output<msg::LabeledPointCloud>("labels").description(
             "the input cloud with one segment label per point (0: none)");
         m.output<msg::SegmentGraph>("segments").description("segments (points, centroid, box) and their adjacency");
-        m.enumeration("preset", "P1", {"P1", "P2"}).description("the paper's parameter set (appendix Tab. II)");
-        m.property("voxel_resolution", 0.0).unit("m").range(0, 1).description("voxel size v (0: the preset's)");
-        m.property("seed_resolution", 0.0)
-            .unit("m")
-            .range(0, 10)
-            .description("supervoxel seed size s (0: the preset's)");
-        m.property("concavity_tolerance_deg", double(d.concavity_tolerance_deg))
-            .unit("deg")
-            .range(0, 180)
-            .description("beta_Thresh of the convexity criterion (eq. 1)")
-            .dynamic();
-        m.property("n_filter", -1).range(-1, 100000).description("noise filter size in supervoxels (-1: the preset's)");
-        m.property("remove_ground_plane", d.remove_ground_plane)
-            .description("remove the dominant (RANSAC) plane and what lies behind it first");
-        m.property("ground_distance", double(d.ground_distance))
-            .unit("m")
-            .range(0.0001, 1)
-            .description("points closer to the plane are ground");
-        m.property("ground_sample_points", int64_t(d.ground_sample_points))
-            .range(0, 10000000)
-            .description("RANSAC hypotheses scored on about this many points, refined on all inliers; a plane with "
-                         "more points behind it than in front is skipped (0: PCL's RANSAC on every point)");
-        m.property("max_depth", double(d.max_depth))
-            .unit("m")
-            .range(0, 100)
-            .description("points farther (camera z) get label 0 (0: no limit)");
-        m.property("supervoxel_refinement", int64_t(d.supervoxel_refinement))
-            .range(0, 10)
-            .description("VCCS refinement iterations after supervoxel extraction (0: off)");
-        m.property("use_single_camera_transform", d.use_single_camera_transform)
-            .description("PCL supervoxels' camera-depth transform: voxels grow with the depth (v at 1 m)");
-        m.enumeration("implementation", implementationName(d.implementation), {"pcl", "organized"})
-            .description("supervoxels by PCL's SupervoxelClustering (the reference) or the organized implementation "
-                         "(the same algorithm on a per-pixel voxel hash, two threads); LCCP is PCL's in both");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         labelsOut_.emplace(output<msg::LabeledPointCloud>("labels"));
         segmentsOut_.emplace(output<msg::SegmentGraph>("segments"));
-        base_ = LccpParams::preset(property<std::string>("preset") == "P2" ? Preset::P2 : Preset::P1);
-        if (double v = property<double>("voxel_resolution"); v > 0) base_.voxel_resolution = float(v);
-        if (double s = property<double>("seed_resolution"); s > 0) base_.seed_resolution = float(s);
-        if (int64_t n = property<int64_t>("n_filter"); n >= 0) base_.n_filter = unsigned(n);
-        base_.remove_ground_plane = property<bool>("remove_ground_plane");
-        base_.ground_distance = float(property<double>("ground_distance"));
-        base_.ground_sample_points = unsigned(property<int64_t>("ground_sample_points"));
-        base_.max_depth = float(property<double>("max_depth"));
-        base_.use_single_camera_transform = property<bool>("use_single_camera_transform");
-        base_.supervoxel_refinement = int(property<int64_t>("supervoxel_refinement"));
-        base_.implementation = parseImplementation(property<std::string>("implementation"));
+        // The preset's parameters, then every bound property over them (the preset read by the first pass).
+        applyProperties(bindings(), settings_);
+        settings_.lccp = LccpParams::preset(settings_.preset);
+        applyProperties(bindings(), settings_);
+        LccpParams& p = settings_.lccp;
+        if (settings_.voxel_resolution > 0) p.voxel_resolution = float(settings_.voxel_resolution);
+        if (settings_.seed_resolution > 0) p.seed_resolution = float(settings_.seed_resolution);
+        if (settings_.n_filter >= 0) p.n_filter = unsigned(settings_.n_filter);
+        p.implementation = settings_.implementation;
         log().info("LCCP v={} m s={} m n_filter={} ground={} (sample {}) max_depth={} m single_camera_transform={} "
                    "refinement={} implementation={}",
-                   base_.voxel_resolution, base_.seed_resolution, base_.n_filter, base_.remove_ground_plane,
-                   base_.ground_sample_points, base_.max_depth, base_.use_single_camera_transform,
-                   base_.supervoxel_refinement, implementationName(base_.implementation));
+                   p.voxel_resolution, p.seed_resolution, p.n_filter, p.remove_ground_plane, p.ground_sample_points,
+                   p.max_depth, p.use_single_camera_transform, p.supervoxel_refinement,
+                   implementationName(p.implementation));
         input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { process(m); });
         // Topics are volatile: a labels reader that matches after the last cloud was segmented (a
         // verifier started or restarted later, slower matching with DDS Security) gets those labels
@@ -95,10 +130,9 @@ class LccpSegmenterComponent : public Component
     void process(const msg::PointCloud& m)
     {
         const auto t0 = std::chrono::steady_clock::now();
-        LccpParams params = base_;
-        params.concavity_tolerance_deg = float(property<double>("concavity_tolerance_deg")); // dynamic
+        applyDynamicProperties(bindings(), settings_); // concavity_tolerance_deg
         convert::toPcl(m, cloud_);
-        const LccpResult r = LccpSegmenter(params).segment(cloud_);
+        const LccpResult r = LccpSegmenter(settings_.lccp).segment(cloud_);
         if (!r.warning.empty()) log().warn("cloud #{}: {}", m.header().seq(), r.warning);
 
         convert::fromPcl(cloud_, r.labels, labeled_);
@@ -159,7 +193,7 @@ class LccpSegmenterComponent : public Component
     std::optional<Output<msg::LabeledPointCloud>> labelsOut_;
     std::optional<Output<msg::SegmentGraph>> segmentsOut_;
     int labelReaders_ = 0;
-    LccpParams base_;
+    Settings settings_; // settings_.lccp: the parameters segmented with
     pcl::PointCloud<pcl::PointXYZRGBA> cloud_;
     msg::LabeledPointCloud labeled_;
     msg::SegmentGraph graph_;
