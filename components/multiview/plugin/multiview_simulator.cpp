@@ -21,11 +21,12 @@ const std::vector<std::pair<std::string, LightingChoice>> kLightingChoices = {{"
                                                                               {"bright", LightingChoice::Bright},
                                                                               {"cycle", LightingChoice::Cycle}};
 
-// What the component's properties set (besides `objects`, a list): the samples' options (dataset.h) and
-// the plugin's own: the light, the pace, the faults it can show.
+// What the component's properties set: the samples' options (dataset.h) and the plugin's own: the
+// objects, the light, the pace, the faults it can show.
 struct Settings
 {
-    SampleOptions sample; // checker, seed
+    SampleOptions sample;         // checker, seed
+    std::vector<int64_t> objects; // catalogue ids (empty: all)
     LightingChoice lighting = LightingChoice::Cycle;
     double rate_hz = 1.0;
     uint64_t shots = 0; // 0: no end
@@ -39,6 +40,7 @@ const ParamBindings<Settings>& bindings()
 {
     static const ParamBindings<Settings> b = [] {
         ParamBindings<Settings> b;
+        b.bind("objects", &Settings::objects).description("catalogue ids shown in turn (0..39; empty: all)");
         b.bindEnum("lighting", &Settings::lighting, kLightingChoices)
             .description("the light of every shot, or standard, dark, bright in turn (objects in turn too)");
         b.bind("rate_hz", &Settings::rate_hz).unit("Hz").range(0.01, 100).description("shots per second");
@@ -88,8 +90,6 @@ class MultiViewSimulatorComponent : public Component
                 .description(fmt::format("camera {}'s view: organized 320 x 240 cloud, camera frame, its pose", k));
         m.output<msg::ObjectPose>("truth").description(
             "the shot's object and its pose (world frame; stamped as its views), for evaluation; none for a bare table");
-        m.property("objects", std::vector<int64_t>{})
-            .description("catalogue ids shown in turn (0..39; empty: all)");
         bindings().declare(m);
     }
 
@@ -98,7 +98,8 @@ class MultiViewSimulatorComponent : public Component
         for (int k = 0; k < 3; ++k)
             cameras_.emplace_back(output<msg::CameraView>("camera" + std::to_string(k)));
         truth_.emplace(output<msg::ObjectPose>("truth"));
-        for (int64_t id : property<std::vector<int64_t>>("objects")) {
+        applyProperties(bindings(), settings_);
+        for (int64_t id : settings_.objects) {
             if (id < 0 || id >= int64_t(catalogue().size()))
                 throw std::invalid_argument(fmt::format("property objects: {} is no catalogue id (0..{})", id, catalogue().size() - 1));
             objects_.push_back(int(id));
@@ -106,7 +107,6 @@ class MultiViewSimulatorComponent : public Component
         if (objects_.empty())
             for (const CatalogueObject& o : catalogue())
                 objects_.push_back(o.id);
-        applyProperties(bindings(), settings_);
         settings_.sample.organized = true;
         log().info("{} object(s), lighting {}, checker {}, {}", objects_.size(), choiceName(settings_.lighting),
                    settings_.sample.checker ? "on" : "off",
