@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <map>
 #include <random>
@@ -255,53 +256,130 @@ pcl::LCCPSegmentation<pcl::PointXYZRGBA> makeLccp(const LccpParams& p)
 
 using SegmentMap = std::map<uint32_t, std::set<uint32_t>>; // segment -> supervoxels, or -> neighbour segments
 
-// Segments that share a supervoxel adjacency (PCL's computeSegmentAdjacency).
-SegmentMap segmentNeighbours(const std::map<uint32_t, uint32_t>& svToSeg,
-                             const std::multimap<uint32_t, uint32_t>& svAdjacency)
+// Appendix A.4's data on arrays: supervoxels by position in label order, segments by label (1..S).
+class SegmentMerger
 {
-    SegmentMap out;
-    for (const auto& [a, b] : svAdjacency) {
-        const auto ia = svToSeg.find(a), ib = svToSeg.find(b);
-        if (ia == svToSeg.end() || ib == svToSeg.end() || ia->second == ib->second) continue;
-        out[ia->second].insert(ib->second);
-        out[ib->second].insert(ia->second);
+  public:
+    SegmentMerger(const std::map<uint32_t, uint32_t>& svToSeg, const std::multimap<uint32_t, uint32_t>& svAdjacency)
+    {
+        uint32_t maxSv = 0, maxSeg = 0;
+        for (const auto& [sv, seg] : svToSeg)
+            maxSv = std::max(maxSv, sv), maxSeg = std::max(maxSeg, seg);
+        std::vector<int32_t> position(std::size_t(maxSv) + 1, -1);
+        for (const auto& [sv, seg] : svToSeg) {
+            position[sv] = int32_t(sv_.size());
+            sv_.push_back(sv), seg_.push_back(seg);
+        }
+        members_.resize(std::size_t(maxSeg) + 1);
+        for (std::size_t i = 0; i < sv_.size(); ++i)
+            members_[seg_[i]].push_back(sv_[i]); // in label order: sorted
+        for (const auto& [a, b] : svAdjacency) {
+            const int32_t ia = a <= maxSv ? position[a] : -1, ib = b <= maxSv ? position[b] : -1;
+            if (ia >= 0 && ib >= 0) pairs_.emplace_back(uint32_t(ia), uint32_t(ib));
+        }
+        neighbours();
     }
-    return out;
-}
+
+    // PCL's mergeSmallSegments, rule for rule (see mergeSmallSegments below), on the arrays.
+    void merge(unsigned n)
+    {
+        std::vector<char> filtered(members_.size(), 0);
+        std::vector<uint32_t> filteredList, joined;
+        for (bool again = true; again;) {
+            again = false;
+            for (uint32_t& seg : seg_) { // supervoxels in label order
+                const uint32_t current = seg;
+                if (start_[current] == start_[current + 1]) continue; // no neighbour segment
+                if (members_[current].size() > n) continue;
+                again = true;
+                uint32_t largest = current;
+                std::size_t largestSize = members_[current].size();
+                for (uint32_t k = start_[current]; k < start_[current + 1]; ++k) { // neighbours ascending
+                    const uint32_t other = list_[k];
+                    if (members_[other].size() >= largestSize) largest = other, largestSize = members_[other].size();
+                }
+                if (largest == current || filtered[largest]) continue;
+                seg = largest;
+                if (!filtered[current]) filtered[current] = 1, filteredList.push_back(current);
+                joined.clear();
+                std::set_union(members_[largest].begin(), members_[largest].end(), members_[current].begin(),
+                               members_[current].end(), std::back_inserter(joined));
+                members_[largest].swap(joined);
+            }
+            for (uint32_t f : filteredList)
+                members_[f].clear(), filtered[f] = 0;
+            filteredList.clear();
+            neighbours();
+        }
+    }
+
+    void output(std::map<uint32_t, uint32_t>& svToSeg, SegmentMap& segToSv, SegmentMap& segNeighbours) const
+    {
+        svToSeg.clear(), segToSv.clear(), segNeighbours.clear();
+        for (std::size_t i = 0; i < sv_.size(); ++i)
+            svToSeg.emplace_hint(svToSeg.end(), sv_[i], seg_[i]);
+        for (std::size_t s = 0; s < members_.size(); ++s) {
+            if (!members_[s].empty())
+                segToSv.emplace_hint(segToSv.end(), uint32_t(s),
+                                     std::set<uint32_t>(members_[s].begin(), members_[s].end()));
+            if (start_[s] < start_[s + 1])
+                segNeighbours.emplace_hint(
+                    segNeighbours.end(), uint32_t(s),
+                    std::set<uint32_t>(list_.begin() + start_[s], list_.begin() + start_[s + 1]));
+        }
+    }
+
+  private:
+    // Segments that share a supervoxel adjacency (PCL's computeSegmentAdjacency): per segment its neighbour
+    // segments, ascending and each once, in list_[start_[s]] .. list_[start_[s + 1] - 1].
+    void neighbours()
+    {
+        const std::size_t segs = members_.size();
+        start_.assign(segs + 1, 0);
+        for (const auto& [i, j] : pairs_)
+            if (seg_[i] != seg_[j]) ++start_[seg_[i] + 1], ++start_[seg_[j] + 1];
+        for (std::size_t s = 0; s < segs; ++s)
+            start_[s + 1] += start_[s];
+        list_.resize(start_[segs]);
+        std::vector<uint32_t> fill(start_.begin(), start_.end() - 1);
+        for (const auto& [i, j] : pairs_) {
+            const uint32_t a = seg_[i], b = seg_[j];
+            if (a != b) list_[fill[a]++] = b, list_[fill[b]++] = a;
+        }
+        uint32_t out = 0; // sort and deduplicate each segment's list in place
+        for (std::size_t s = 0; s < segs; ++s) {
+            const auto b = list_.begin() + start_[s], e = list_.begin() + start_[s + 1];
+            std::sort(b, e);
+            const uint32_t begin = out;
+            for (auto it = b; it != e; ++it)
+                if (it == b || *it != *(it - 1)) list_[out++] = *it;
+            start_[s] = begin;
+        }
+        start_[segs] = out;
+        list_.resize(out);
+    }
+
+    std::vector<uint32_t> sv_, seg_;                   // per supervoxel in label order: label, segment
+    std::vector<std::vector<uint32_t>> members_;       // per segment: its supervoxels (PCL's set), sorted
+    std::vector<std::pair<uint32_t, uint32_t>> pairs_; // the supervoxel adjacency, as positions
+    std::vector<uint32_t> start_, list_;               // neighbour segments (neighbours())
+};
 
 // Appendix A.4: segments of <= n_filter supervoxels merge into their largest neighbour. PCL's
 // mergeSmallSegments, rule for rule, but visiting the supervoxels in label order: PCL visits the vertices of
 // its boost::adjacency_list<setS, setS> in the order of their addresses, so its labels changed with the heap
 // (the organized implementation's labels of one room frame differed on up to 16366 points between runs).
+// Its rules, kept: a pass visits every supervoxel (a small segment's supervoxels each choose the largest
+// neighbour then, by the segment sizes of that moment), the neighbours are those of the pass's start, a
+// supervoxel stays if its choice has been merged away in the pass, the merged segments' supervoxel sets are
+// dropped at the pass's end; neighbour ties go to the higher label. Arrays instead of std::map / std::set
+// (the same sets, in the same order): on the mOSD scenes the filter took 3.5 ms of a scene's 11 ms LCCP stage.
 void mergeSmallSegments(unsigned n, std::map<uint32_t, uint32_t>& svToSeg, SegmentMap& segToSv,
                         const std::multimap<uint32_t, uint32_t>& svAdjacency, SegmentMap& neighbours)
 {
-    neighbours = segmentNeighbours(svToSeg, svAdjacency);
-    if (n == 0) return;
-    for (bool again = true; again;) {
-        again = false;
-        std::set<uint32_t> filtered;
-        for (auto& [sv, seg] : svToSeg) {
-            const uint32_t current = seg;
-            const auto nb = neighbours.find(current);
-            if (nb == neighbours.end() || nb->second.empty()) continue;
-            if (segToSv[current].size() > n) continue;
-            again = true;
-            uint32_t largest = current;
-            std::size_t largestSize = segToSv[current].size();
-            for (uint32_t other : nb->second) {
-                if (segToSv[other].size() >= largestSize) largest = other, largestSize = segToSv[other].size();
-            }
-            if (largest == current || filtered.count(largest) > 0) continue;
-            seg = largest;
-            filtered.insert(current);
-            const std::set<uint32_t> moved = segToSv[current];
-            segToSv[largest].insert(moved.begin(), moved.end());
-        }
-        for (uint32_t f : filtered)
-            segToSv.erase(f);
-        neighbours = segmentNeighbours(svToSeg, svAdjacency);
-    }
+    SegmentMerger merger(svToSeg, svAdjacency);
+    if (n > 0) merger.merge(n);
+    merger.output(svToSeg, segToSv, neighbours);
 }
 
 // Appendix A.2-A.4 on the supervoxels: PCL's convexity graph and region growing, then the noise filter.
