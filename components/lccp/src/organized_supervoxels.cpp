@@ -239,18 +239,35 @@ class BrickMap
     {
         const uint64_t b = pack(x >> 2, y >> 2, z >> 2);
         if (b != last_) {
-            const int32_t i = bricks_.findOrInsert(b, int32_t(slots_.size() / 64));
-            if (std::size_t(i) == slots_.size() / 64) slots_.resize(slots_.size() + 64, -1);
+            const int32_t i = bricks_.findOrInsert(b, int32_t(keys_.size()));
+            if (std::size_t(i) == keys_.size()) slots_.resize(slots_.size() + 64, -1), keys_.push_back(b);
             last_ = b, lastIndex_ = std::size_t(i) * 64;
         }
         int32_t& v = slots_[lastIndex_ + slot(x, y, z)];
         if (v < 0) v = next;
         return v;
     }
-    void remap(const std::vector<int32_t>& to)
+    // The voxels renumbered in the Morton order of their keys (the octree's depth-first leaf order): bricks in
+    // the Morton order of their keys, in each its slots. Returns the old number of each new one.
+    std::vector<int32_t> renumberInMortonOrder(std::size_t voxels)
     {
-        for (int32_t& v : slots_)
-            if (v >= 0) v = to[std::size_t(v)];
+        const uint64_t mask = (1ull << kKeyBits) - 1;
+        std::vector<std::pair<uint64_t, uint32_t>> order(keys_.size());
+        for (std::size_t i = 0; i < keys_.size(); ++i) {
+            const uint64_t k = keys_[i] - 1;
+            order[i] = {morton(uint32_t(k >> (2 * kKeyBits)), uint32_t((k >> kKeyBits) & mask), uint32_t(k & mask)),
+                        uint32_t(i)};
+        }
+        std::sort(order.begin(), order.end());
+        std::vector<int32_t> oldOf;
+        oldOf.reserve(voxels);
+        for (const auto& [m, brick] : order)
+            for (int32_t *v = slots_.data() + std::size_t(brick) * 64, *e = v + 64; v != e; ++v)
+                if (*v >= 0) {
+                    oldOf.push_back(*v);
+                    *v = int32_t(oldOf.size() - 1);
+                }
+        return oldOf;
     }
 
   private:
@@ -260,6 +277,7 @@ class BrickMap
     }
     KeyMap bricks_;
     std::vector<int32_t> slots_;
+    std::vector<uint64_t> keys_; // per brick its packed key
     uint64_t last_ = 0;
     std::size_t lastIndex_ = 0;
 };
@@ -450,20 +468,31 @@ class Vccs
         grid_ = adjacencyGrid(part[0].data(), part[0].data() + 3, p_.voxel_resolution);
         if (!grid_.ok) return false;
         map_ = std::make_unique<BrickMap>(std::size_t(part[0][6]) / 64 + 64); // grows when half full
+        // Each point's voxel key (both threads), then its voxel and the voxel sums in point order (PCL's float
+        // sums in the same order).
+        std::vector<uint64_t> pointKey(n, 0); // packed key, 0: no voxel
+        team_.run(n, [&](std::size_t b, std::size_t e, unsigned) {
+            float kp[3];
+            for (std::size_t i = b; i < e; ++i) {
+                if (!keyPoint(cloud[i], kp)) continue;
+                uint32_t k[3];
+                for (int a = 0; a < 3; ++a)
+                    k[a] = std::min(grid_.max_key, uint32_t((double(kp[a]) - grid_.min[a]) / grid_.res));
+                pointKey[i] = pack(k[0], k[1], k[2]);
+            }
+        });
         std::vector<std::array<float, 6>> sums;
         std::vector<uint32_t> counts;
         std::vector<uint64_t> voxelKey;
         pointVoxel.assign(n, -1);
-        float kp[3];
+        const uint64_t mask = (1ull << kKeyBits) - 1;
         for (std::size_t i = 0; i < n; ++i) {
+            if (pointKey[i] == 0) continue;
+            const uint64_t k = pointKey[i] - 1;
+            const int32_t v = map_->findOrInsert(uint32_t(k >> (2 * kKeyBits)), uint32_t((k >> kKeyBits) & mask),
+                                                 uint32_t(k & mask), int32_t(sums.size()));
+            if (std::size_t(v) == sums.size()) sums.push_back({}), counts.push_back(0), voxelKey.push_back(pointKey[i]);
             const auto& q = cloud[i];
-            if (!keyPoint(q, kp)) continue;
-            uint32_t k[3];
-            for (int a = 0; a < 3; ++a)
-                k[a] = std::min(grid_.max_key, uint32_t((double(kp[a]) - grid_.min[a]) / grid_.res));
-            const uint64_t key = pack(k[0], k[1], k[2]);
-            const int32_t v = map_->findOrInsert(k[0], k[1], k[2], int32_t(sums.size()));
-            if (std::size_t(v) == sums.size()) sums.push_back({}), counts.push_back(0), voxelKey.push_back(key);
             auto& s = sums[std::size_t(v)];
             s[0] += q.x, s[1] += q.y, s[2] += q.z, s[3] += float(q.r), s[4] += float(q.g), s[5] += float(q.b);
             ++counts[std::size_t(v)];
@@ -471,17 +500,10 @@ class Vccs
         }
         // Depth-first leaf order of the octree (PCL's voxel indices).
         const std::size_t nv = sums.size();
-        std::vector<std::pair<uint64_t, int32_t>> order(nv);
-        for (std::size_t v = 0; v < nv; ++v) {
-            const uint64_t k = voxelKey[v] - 1, mask = (1ull << kKeyBits) - 1;
-            order[v] = {morton(uint32_t(k >> (2 * kKeyBits)), uint32_t((k >> kKeyBits) & mask), uint32_t(k & mask)),
-                        int32_t(v)};
-        }
-        std::sort(order.begin(), order.end());
+        const std::vector<int32_t> oldOf = map_->renumberInMortonOrder(nv);
         std::vector<int32_t> newIndex(nv);
         for (std::size_t i = 0; i < nv; ++i)
-            newIndex[std::size_t(order[i].second)] = int32_t(i);
-        map_->remap(newIndex);
+            newIndex[std::size_t(oldOf[i])] = int32_t(i);
         team_.run(n, [&](std::size_t b, std::size_t e, unsigned) {
             for (std::size_t i = b; i < e; ++i)
                 if (pointVoxel[i] >= 0) pointVoxel[i] = newIndex[std::size_t(pointVoxel[i])];
@@ -490,7 +512,7 @@ class Vccs
         vox_.rgb.resize(nv);
         keyOf_.resize(nv);
         for (std::size_t i = 0; i < nv; ++i) {
-            const std::size_t v = std::size_t(order[i].second);
+            const std::size_t v = std::size_t(oldOf[i]);
             const float c = float(counts[v]);
             const auto& s = sums[v];
             vox_.xyz[i] = {s[0] / c, s[1] / c, s[2] / c};
@@ -958,6 +980,35 @@ class Vccs
         }
     }
 
+    // Appendix A.1: the supervoxel adjacency graph, owners of adjacent voxels (getSupervoxelAdjacency), pairs
+    // a < b ascending. Each supervoxel's voxels are its helper's leaves after the last round: both threads.
+    void supervoxelAdjacency(const std::vector<int32_t>& index, SupervoxelSet& out)
+    {
+        std::vector<std::vector<std::pair<uint32_t, uint32_t>>> parts(Team::kChunks);
+        team_.run(
+            helpers_.size(),
+            [&](std::size_t hb, std::size_t he, unsigned t) {
+                std::vector<int32_t> seen(out.labels.size(), -1); // the last supervoxel that listed it
+                std::vector<uint32_t> bs;
+                for (std::size_t h = hb; h < he; ++h) {
+                    const int32_t a = index[h];
+                    if (a < 0) continue;
+                    bs.clear();
+                    for (int32_t v : helpers_[h].leaves)
+                        for (const int32_t* q = vox_.nbrBegin(std::size_t(v)); q != vox_.nbrEnd(std::size_t(v)); ++q) {
+                            const int32_t b = out.voxel_owner[std::size_t(*q)];
+                            if (b > a && seen[std::size_t(b)] != a) seen[std::size_t(b)] = a, bs.push_back(uint32_t(b));
+                        }
+                    std::sort(bs.begin(), bs.end());
+                    for (uint32_t b : bs)
+                        parts[t].emplace_back(uint32_t(a), b);
+                }
+            },
+            256);
+        for (const auto& part : parts) // chunks in helper order: a ascending
+            out.adjacency.insert(out.adjacency.end(), part.begin(), part.end());
+    }
+
     SupervoxelSet run(const Cloud& cloud)
     {
         SupervoxelSet out;
@@ -1004,25 +1055,14 @@ class Vccs
             out.normals.push_back(helpers_[h].c.normal);
         }
         out.voxel_owner.assign(nv, -1);
-        for (std::size_t v = 0; v < nv; ++v)
-            if (owner_[v] >= 0) out.voxel_owner[v] = index[std::size_t(owner_[v])];
-        // Supervoxel adjacency: owners of adjacent voxels (getSupervoxelAdjacency).
-        std::vector<uint64_t> edges;
-        for (std::size_t v = 0; v < nv; ++v) {
-            const int32_t a = out.voxel_owner[v];
-            if (a < 0) continue;
-            for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q) {
-                const int32_t b = out.voxel_owner[std::size_t(*q)];
-                if (b > a) edges.push_back(uint64_t(uint32_t(a)) << 32 | uint32_t(b));
-            }
-        }
-        std::sort(edges.begin(), edges.end());
-        edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-        for (uint64_t e : edges)
-            out.adjacency.emplace_back(uint32_t(e >> 32), uint32_t(e & 0xffffffffu));
+        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
+            for (std::size_t v = b; v < e; ++v)
+                if (owner_[v] >= 0) out.voxel_owner[v] = index[std::size_t(owner_[v])];
+        });
+        supervoxelAdjacency(index, out);
         out.voxels = nv;
-        out.voxel_centroids = vox_.xyz;
-        out.voxel_normals = vox_.normal;
+        out.voxel_centroids = std::move(vox_.xyz); // the last use of the voxels
+        out.voxel_normals = std::move(vox_.normal);
         out.seed_voxels = seedVoxels;
         out.seconds_expand = since(t0);
         return out;
