@@ -408,14 +408,14 @@ void osdSection(const std::string& dir, const std::string& implementation)
 // ---- osd-speed: organized against pcl on the mOSD scenes (issue 27) -------------------------------------
 
 // Medians over the 45 learn scenes (ms) of the per-scene medians, measured before the speed-up: this bench
-// with libsmx_lccp.so built from af01055 (LD_LIBRARY_PATH), --repeat 5, load 3.1-3.3 on 2 cores: the
+// with libsmx_lccp.so built from af01055 (LD_LIBRARY_PATH), --repeat 5, load 1.0-1.1 on 2 cores: the
 // figures this section prints its own beside.
 struct OsdSpeedFigures
 {
     double pclSv, pclLccp, pclSum, orgSv, orgLccp, orgSum, orgVoxels, orgNormals, orgSeeds, orgExpand;
 };
-constexpr OsdSpeedFigures kOsdBaseline{226.1, 17.3, 241.6, 86.5, 11.3, 98.3, 12.8, 7.8, 5.3, 58.9};
-constexpr const char* kOsdBaselineNote = "af01055, --repeat 5, load 3.1-3.3";
+constexpr OsdSpeedFigures kOsdBaseline{197.8, 15.6, 214.5, 66.1, 9.5, 75.7, 9.1, 4.2, 5.1, 47.7};
+constexpr const char* kOsdBaselineNote = "af01055, --repeat 5, load 1.0-1.1";
 
 void osdSpeedSection(const std::vector<OsdScene>& scenes, int repeat, bool perScene)
 {
