@@ -1,6 +1,6 @@
 # A room-scale Kinect frame (data/pcl/five_people.pcd: five people down a corridor, 1.5-10 m) through
-# LCCP with the room settings of components/lccp/README.md ("Room-scale clouds": depth-dependent
-# voxels of 1.5 cm at 1 m, P2's seeds, nothing beyond 5 m, the floor removed); the segments as a
+# LCCP with the room settings of components/lccp/README.md ("Room-scale clouds", scale: room:
+# depth-dependent voxels of 1.5 cm at 1 m, P2's seeds, nothing beyond 5 m, the floor removed); the segments as a
 # picture in eval_out/room/. Ends by itself once the frame is segmented and drawn.
 #   smx run scenarios/lccp_room.yaml
 scenario: lccp_room
@@ -16,8 +16,7 @@ components:
     outputs: {cloud: /camera/points}
   - name: segmenter
     type: LccpSegmenter
-    properties: {preset: P2, voxel_resolution: 0.015, use_single_camera_transform: true, max_depth: 5,
-                 remove_ground_plane: true}
+    properties: {scale: room}  # what scale: auto (the default) chooses for this frame too
     inputs: {cloud: /camera/points}
     outputs:
       labels: /perception/lccp/labels

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -38,11 +39,7 @@ Cloud loadFivePeople()
 // depth (single camera transform), nothing beyond 5 m, the ground plane removed.
 LccpParams roomSettings(Implementation impl)
 {
-    LccpParams p = LccpParams::preset(smx::lccp::Preset::P2);
-    p.voxel_resolution = 0.015f;
-    p.use_single_camera_transform = true;
-    p.max_depth = 5.0f;
-    p.remove_ground_plane = true;
+    LccpParams p = LccpParams::roomScale();
     p.implementation = impl;
     return p;
 }
@@ -157,5 +154,45 @@ TEST_CASE("one room frame segmented again, after other allocations, gets the sam
             CAPTURE(round);
             CHECK(differ == 0);
         }
+    }
+}
+
+TEST_CASE("room scale: the room settings are P2's seeds with 1.5 cm depth-dependent voxels, 5 m, ground removed")
+{
+    const LccpParams p = LccpParams::roomScale();
+    const LccpParams p2 = LccpParams::preset(smx::lccp::Preset::P2);
+    CHECK(p.seed_resolution == p2.seed_resolution);
+    CHECK(p.n_filter == p2.n_filter);
+    CHECK(p.voxel_resolution == 0.015f);
+    CHECK(p.use_single_camera_transform);
+    CHECK(p.max_depth == 5.0f);
+    CHECK(p.remove_ground_plane);
+    CHECK(p.concavity_tolerance_deg == LccpParams{}.concavity_tolerance_deg);
+}
+
+TEST_CASE("room scale: the median depth tells the room frame from the table tops (LccpSegmenter scale: auto)")
+{
+    Cloud c;
+    c.width = 5;
+    c.height = 1;
+    for (float z : {1.0f, std::numeric_limits<float>::quiet_NaN(), 3.0f, 2.0f, 0.0f}) {
+        pcl::PointXYZRGBA p;
+        p.x = p.y = 0;
+        p.z = z;
+        c.push_back(p);
+    }
+    c.width = 5;
+    CHECK(smx::lccp::medianDepth(c, 1) == 2.0f);  // 1, 2, 3: NaN and 0 (no depth) left out
+    CHECK(smx::lccp::medianDepth(Cloud{}) == 0.0f);
+    // The plugin's room_depth (2 m) between them: five_people beyond, the table tops of the tests within.
+    CHECK(smx::lccp::medianDepth(loadFivePeople()) > 2.0f);
+    for (const char* f : {"/pcl/milk_cartoon_all_small_clorox.pcd", "/osd/learn0.pcd", "/osd/learn20.pcd",
+                          "/osd/learn40.pcd"}) {
+        const std::string path = std::string(SMX_DATA_DIR) + f;
+        INFO(path);
+        REQUIRE(std::filesystem::exists(path));
+        Cloud t;
+        REQUIRE(pcl::io::loadPCDFile(path, t) == 0);
+        CHECK(smx::lccp::medianDepth(t) < 1.5f);
     }
 }

@@ -17,8 +17,14 @@ namespace {
 // What the component's properties set: the preset (appendix Tab. II) and, over it, voxel and seed size
 // and n_filter when set (0 / -1: the preset's), and LccpParams' other members (their defaults are the
 // paper's, lccp_segmenter.h).
+enum class Scale { Auto, Table, Room };
+
 struct Settings
 {
+    // auto: the room settings (LccpParams::roomScale) for a cloud whose median depth is beyond
+    // room_depth, the table-top ones (the preset and the properties below) otherwise.
+    Scale scale = Scale::Auto;
+    double room_depth = 2.0;  // m; mOSD's and the simulator's table tops lie within 1.7 m, rooms beyond
     Preset preset = Preset::P1;
     double voxel_resolution = 0; // m; 0: the preset's
     double seed_resolution = 0;  // m; 0: the preset's
@@ -33,6 +39,14 @@ const ParamBindings<Settings>& bindings()
 {
     static const ParamBindings<Settings> b = [] {
         ParamBindings<Settings> b;
+        b.bindEnum("scale", &Settings::scale, {{"auto", Scale::Auto}, {"table", Scale::Table}, {"room", Scale::Room}})
+            .description("table: the preset and the properties below; room: the room settings (P2 seeds, 1.5 cm "
+                         "depth-dependent voxels, max_depth 5 m, ground removed; README); auto: room for a cloud "
+                         "whose median depth is beyond room_depth");
+        b.bind("room_depth", &Settings::room_depth)
+            .unit("m")
+            .range(0.1, 100)
+            .description("scale auto: the median depth beyond which a cloud gets the room settings");
         b.bindEnum("preset", &Settings::preset, {{"P1", Preset::P1}, {"P2", Preset::P2}})
             .description("the paper's parameter set (appendix Tab. II)");
         b.bind("voxel_resolution", &Settings::voxel_resolution)
@@ -127,12 +141,43 @@ class LccpSegmenterComponent : public Component
     }
 
   private:
+    // The table-top parameters, or the room settings (with the properties' beta, implementation,
+    // ground distance and refinement) by `scale`; a change of choice is logged.
+    LccpParams paramsFor(const msg::PointCloud& m)
+    {
+        bool room = settings_.scale == Scale::Room;
+        float depth = 0;
+        if (settings_.scale == Scale::Auto) {
+            depth = medianDepth(cloud_);
+            room = depth > settings_.room_depth;
+        }
+        LccpParams p = settings_.lccp;
+        if (room) {
+            const LccpParams& t = settings_.lccp;
+            p = LccpParams::roomScale();
+            p.concavity_tolerance_deg = t.concavity_tolerance_deg;
+            p.implementation = t.implementation;
+            p.ground_distance = t.ground_distance;
+            p.ground_sample_points = t.ground_sample_points;
+            p.supervoxel_refinement = t.supervoxel_refinement;
+        }
+        if (room != room_ || m.header().seq() == 1 || !chosen_) {
+            if (settings_.scale == Scale::Auto)
+                log().info("cloud #{}: median depth {:.2f} m {} room_depth {} m: the {} settings (scale: auto)",
+                           m.header().seq(), depth, room ? ">" : "<=", settings_.room_depth, room ? "room" : "table-top");
+            chosen_ = true;
+            room_ = room;
+        }
+        setMetric("scale", room ? "room" : "table");
+        return p;
+    }
+
     void process(const msg::PointCloud& m)
     {
         const auto t0 = std::chrono::steady_clock::now();
         applyDynamicProperties(bindings(), settings_); // concavity_tolerance_deg
         convert::toPcl(m, cloud_);
-        const LccpResult r = LccpSegmenter(settings_.lccp).segment(cloud_);
+        const LccpResult r = LccpSegmenter(paramsFor(m)).segment(cloud_);
         if (!r.warning.empty()) log().warn("cloud #{}: {}", m.header().seq(), r.warning);
 
         convert::fromPcl(cloud_, r.labels, labeled_);
@@ -190,6 +235,7 @@ class LccpSegmenterComponent : public Component
         graph_.lccp_ms(1000 * r.seconds_lccp);
     }
 
+    bool room_ = false, chosen_ = false;
     std::optional<Output<msg::LabeledPointCloud>> labelsOut_;
     std::optional<Output<msg::SegmentGraph>> segmentsOut_;
     int labelReaders_ = 0;

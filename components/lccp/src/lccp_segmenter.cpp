@@ -535,6 +535,27 @@ LccpParams LccpParams::preset(Preset p)
     return params;
 }
 
+LccpParams LccpParams::roomScale()
+{
+    LccpParams params = preset(Preset::P2);
+    params.voxel_resolution = 0.015f;  // log-z voxel depth that joins the Kinect's depth layers (2.9e-3 z) up to 5 m
+    params.use_single_camera_transform = true;
+    params.max_depth = 5.0f;
+    params.remove_ground_plane = true;
+    return params;
+}
+
+float medianDepth(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud, size_t stride)
+{
+    std::vector<float> z;
+    z.reserve(cloud.size() / std::max<size_t>(1, stride) + 1);
+    for (size_t i = 0; i < cloud.size(); i += std::max<size_t>(1, stride))
+        if (std::isfinite(cloud[i].z) && cloud[i].z > 0) z.push_back(cloud[i].z);
+    if (z.empty()) return 0;
+    std::nth_element(z.begin(), z.begin() + z.size() / 2, z.end());
+    return z[z.size() / 2];
+}
+
 LccpResult LccpSegmenter::segment(const Cloud& cloud) const
 {
     LccpResult r;

@@ -70,7 +70,14 @@ struct LccpParams
     unsigned threads = 2; // workers of the organized implementation
 
     static LccpParams preset(Preset p);
+    // Room-scale frames (0.5-5 m, components/lccp/README.md "Room-scale clouds"): P2's seeds and noise
+    // filter, 1.5 cm depth-dependent voxels (single-camera transform), nothing beyond 5 m, the
+    // floor removed as ground. Measured on data/pcl/five_people.pcd; on table tops it under-segments.
+    static LccpParams roomScale();
 };
+
+// The median camera depth (z) of the finite points, from every `stride`-th point; 0 when none.
+float medianDepth(const pcl::PointCloud<pcl::PointXYZRGBA>& cloud, size_t stride = 7);
 
 // "pcl" / "organized"; parseImplementation throws std::invalid_argument naming the allowed values.
 const char* implementationName(Implementation i);
