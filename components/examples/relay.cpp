@@ -44,21 +44,17 @@ class Relay : public Component
     void onInit() override
     {
         out_.emplace(output<msg::Payload>("out"));
-        RelayParams p;
-        applyProperties(bindings(), p);
-        waitFor_ = p.wait_for_subscribers;
-        capacity_ = static_cast<size_t>(p.buffer);
-        work_ = std::chrono::microseconds(static_cast<int64_t>(p.work_ms * 1000));
+        applyProperties(bindings(), p_);
         input<msg::Payload>("in").onMessage([this](const msg::Payload& m) { relay(m); });
     }
 
   private:
     void relay(const msg::Payload& m)
     {
-        if (work_.count() > 0) std::this_thread::sleep_for(work_);
-        if (out_->subscribers() < waitFor_) {
+        if (p_.work_ms > 0) std::this_thread::sleep_for(std::chrono::duration<double, std::milli>(p_.work_ms));
+        if (out_->subscribers() < p_.wait_for_subscribers) {
             held_.push_back(m);
-            if (held_.size() > capacity_) held_.pop_front();
+            if (held_.size() > static_cast<size_t>(p_.buffer)) held_.pop_front();
             return;
         }
         for (msg::Payload& h : held_) out_->publish(h);
@@ -70,9 +66,7 @@ class Relay : public Component
     std::optional<Output<msg::Payload>> out_;
     msg::Payload copy_;
     std::deque<msg::Payload> held_;
-    int64_t waitFor_ = 0;
-    size_t capacity_ = 1000;
-    std::chrono::microseconds work_{0};
+    RelayParams p_;
 };
 
 }  // namespace smx::examples

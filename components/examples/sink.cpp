@@ -36,9 +36,7 @@ class Sink : public Component
 
     void onInit() override
     {
-        SinkParams p;
-        applyProperties(bindings(), p);
-        expect_ = p.expect_count;
+        applyProperties(bindings(), p_);
         input<msg::Payload>("in").onMessage([this](const msg::Payload& m) { receive(m); });
         publishMetrics();
     }
@@ -55,7 +53,7 @@ class Sink : public Component
         latencySumMs_ += latencyMs;
         maxLatencyMs_ = std::max(maxLatencyMs_, latencyMs);
         publishMetrics();
-        if (expect_ > 0 && received_ == expect_) {
+        if (p_.expect_count > 0 && received_ == p_.expect_count) {
             log().info("received {} messages: {} lost, {} out of order, mean latency {:.3f} ms, max {:.3f} ms",
                        received_, lost_, outOfOrder_, latencySumMs_ / received_, maxLatencyMs_);
         }
@@ -70,7 +68,7 @@ class Sink : public Component
         setMetric("mean_latency_ms", fmt::format("{:.3f}", received_ ? latencySumMs_ / received_ : 0.0));
     }
 
-    int64_t expect_ = 0;
+    SinkParams p_;
     int64_t received_ = 0;
     uint64_t lost_ = 0;
     uint64_t outOfOrder_ = 0;

@@ -4,6 +4,7 @@
 #include "push_verification.h"  // kOk, kFailure, kBadInput
 
 #include <smx/evaluation/osd.h>
+#include <smx/pcd_provider/pcd_files.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -31,20 +32,6 @@ namespace {
 namespace fs = std::filesystem;
 using Json = nlohmann::json;
 
-// The scenes as PcdProvider lists them: a folder's *.pcd, else a glob; sorted.
-std::vector<std::string> sceneFiles(const std::string& dir)
-{
-    std::vector<std::string> files;
-    std::error_code ec;
-    if (fs::is_directory(dir, ec)) {
-        for (const auto& e : fs::directory_iterator(dir, ec))
-            if (e.is_regular_file() && e.path().extension() == ".pcd") files.push_back(e.path().string());
-        std::sort(files.begin(), files.end());
-        return files;
-    }
-    return globFiles(dir);
-}
-
 struct RunSpec
 {
     std::string name;            // folder under <out>/runs
@@ -71,41 +58,20 @@ struct RunResult
     double seconds = 0;
 };
 
-std::string yamlQuoted(const std::string& s)
-{
-    std::string out = "'";
-    for (char c : s) out += c == '\'' ? std::string("''") : std::string(1, c);
-    return out + "'";
-}
+// The repository's scenario, every run's flow (PcdProvider -> LccpSegmenter -> SegmentationEvaluator).
+const char* const kScenario = SMX_SOURCE_DIR "/scenarios/lccp_osd.yaml";
 
-// The scenario of one run: scenarios/lccp_osd.yaml with the run's folder, preset, beta and implementation.
-void writeScenario(const RunSpec& r, const std::string& dataPath, const fs::path& runDir)
+// Its settings for one run: the scenes, the run's segmentation (Table II's preset at a table top's
+// scale: the paper's parameters), and the evaluator's folder.
+std::vector<std::string> overrides(const RunSpec& r, const std::string& dataPath, const fs::path& runDir)
 {
-    std::ofstream f(runDir / "scenario.yaml");
-    f << "# Written by smx eval lccp-osd: run " << r.name << "\n"
-      << "scenario: lccp_osd_" << r.name << "\n"
-      << "end_when_done: dataset\n"
-      << "components:\n"
-      << "  - name: dataset\n"
-      << "    type: PcdProvider\n"
-      << "    properties: {path: " << yamlQuoted(dataPath)
-      << ", rate_hz: 50, loop: false, frame_id_from_file: true, wait_for_subscribers: 1, "
-         "wait_for_ground_truth_subscribers: 1}\n"
-      << "    inputs: {pace: /perception/lccp/labels}\n"
-      << "    outputs: {cloud: /camera/points, ground_truth: /camera/ground_truth}\n"
-      << "  - name: segmenter\n"
-      << "    type: LccpSegmenter\n"
-      << "    properties: {preset: " << r.preset << ", concavity_tolerance_deg: " << r.beta
-      << ", implementation: " << r.implementation << "}\n"
-      << "    inputs: {cloud: /camera/points}\n"
-      << "    outputs: {labels: /perception/lccp/labels, segments: /perception/lccp/segments}\n"
-      << "  - name: evaluator\n"
-      << "    type: SegmentationEvaluator\n"
-      << "    properties: {output_dir: " << yamlQuoted(runDir.string())
-      << ", ground_truth_labels: osd, pictures_per_frame: " << (r.pictures ? "true" : "false") << "}\n"
-      << "    inputs: {ground_truth: /camera/ground_truth, labels: /perception/lccp/labels, segments: "
-         "/perception/lccp/segments}\n";
-    if (!f) throw std::runtime_error("cannot write " + (runDir / "scenario.yaml").string());
+    return {"dataset.path=" + dataPath,
+            "segmenter.scale=table",
+            "segmenter.preset=" + r.preset,
+            fmt::format("segmenter.concavity_tolerance_deg={}", r.beta),
+            "segmenter.implementation=" + r.implementation,
+            "evaluator.output_dir=" + runDir.string(),
+            std::string("evaluator.pictures_per_frame=") + (r.pictures ? "true" : "false")};
 }
 
 fs::path siblingSmx()
@@ -114,12 +80,14 @@ fs::path siblingSmx()
     return fs::read_symlink("/proc/self/exe", ec).parent_path() / "smx";
 }
 
-// `smx run <scenario> --domain D`, output into `log`; the exit status, or nullopt after `timeout` (then
-// stopped with SIGINT, killed 15 s later).
-std::optional<int> runSmx(const fs::path& scenario, const fs::path& log, int domain, std::chrono::seconds timeout)
+// `smx run <scenario> --domain D --set ...`, output into `log`; the exit status, or nullopt after
+// `timeout` (then stopped with SIGINT, killed 15 s later).
+std::optional<int> runSmx(const std::string& scenario, const std::vector<std::string>& sets, const fs::path& log,
+                          int domain, std::chrono::seconds timeout)
 {
     const std::string smx = siblingSmx().string();
-    const std::string file = scenario.string(), d = std::to_string(domain);
+    std::vector<std::string> args = {smx, "run", scenario, "--domain", std::to_string(domain)};
+    for (const std::string& v : sets) args.insert(args.end(), {"--set", v});
     const pid_t pid = fork();
     if (pid < 0) throw std::runtime_error("fork failed");
     if (pid == 0) {
@@ -129,9 +97,9 @@ std::optional<int> runSmx(const fs::path& scenario, const fs::path& log, int dom
             dup2(fd, 2);
             close(fd);
         }
-        std::vector<char*> argv = {const_cast<char*>(smx.c_str()), const_cast<char*>("run"),
-                                   const_cast<char*>(file.c_str()), const_cast<char*>("--domain"),
-                                   const_cast<char*>(d.c_str()), nullptr};
+        std::vector<char*> argv;
+        for (std::string& a : args) argv.push_back(a.data());
+        argv.push_back(nullptr);
         execv(smx.c_str(), argv.data());
         _exit(127);
     }
@@ -163,9 +131,8 @@ RunResult run(const RunSpec& spec, const std::string& dataPath, size_t sceneCoun
     fs::remove_all(dir, ec);
     fs::create_directories(dir, ec);
     if (ec) throw std::runtime_error("cannot create " + dir.string() + ": " + ec.message());
-    writeScenario(spec, dataPath, dir);
     const auto t0 = std::chrono::steady_clock::now();
-    const auto status = runSmx(dir / "scenario.yaml", dir / "run.log", domain,
+    const auto status = runSmx(kScenario, overrides(spec, dataPath, dir), dir / "run.log", domain,
                                std::chrono::seconds(60 + 30 * static_cast<long>(sceneCount)));
     r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!status) {
@@ -315,9 +282,11 @@ void writeFig4(const std::map<std::string, std::vector<std::pair<double, Json>>>
 
 int runLccpOsd(const LccpOsdOptions& o)
 {
-    const std::vector<std::string> files = sceneFiles(o.dir);
-    if (files.empty()) {
-        std::cerr << "smx eval lccp-osd: " << o.dir << ": no .pcd scene (a folder of mOSD scenes or a glob)\n";
+    std::vector<std::string> files;  // as the PcdProvider of the runs lists them
+    try {
+        files = pcd::listPcdFiles(o.dir);
+    } catch (const std::exception& e) {
+        std::cerr << "smx eval lccp-osd: " << e.what() << " (a folder of mOSD scenes or a glob)\n";
         return kBadInput;
     }
     std::error_code ec;

@@ -1,8 +1,8 @@
 // smx eval lccp-osd DIR: the LCCP paper's Table I and Fig. 4 (Stein et al., CVPR 2014, section 4.1
 // and appendix B) on the modified Object Segmentation Database, through the real components: for
-// every run a scenario (PcdProvider over DIR -> LccpSegmenter -> SegmentationEvaluator, ground truth
-// in mOSD's labels) is run by `smx run` until it ends by itself (end_when_done), and the evaluator's
-// report.json is read back.
+// every run `smx run scenarios/lccp_osd.yaml` (PcdProvider over DIR -> LccpSegmenter ->
+// SegmentationEvaluator, ground truth in mOSD's labels), with the run's settings as --set, until it
+// ends by itself (end_when_done); then the evaluator's report.json is read back.
 #pragma once
 
 #include <string>
@@ -24,7 +24,7 @@ struct LccpOsdOptions
 };
 
 // Prints the tables to stdout, progress to stderr; writes <out>/report.json, <out>/fig4.png and each
-// run's folder <out>/runs/<name>/ (scenario.yaml, run.log, the evaluator's report.json and pictures).
+// run's folder <out>/runs/<name>/ (run.log, the evaluator's report.json and pictures).
 int runLccpOsd(const LccpOsdOptions& o);
 
 }  // namespace smx::eval

@@ -161,7 +161,7 @@ class LccpSegmenterComponent : public Component
             p.ground_sample_points = t.ground_sample_points;
             p.supervoxel_refinement = t.supervoxel_refinement;
         }
-        if (room != room_ || m.header().seq() == 1 || !chosen_) {
+        if (!chosen_ || room != room_) {
             if (settings_.scale == Scale::Auto)
                 log().info("cloud #{}: median depth {:.2f} m {} room_depth {} m: the {} settings (scale: auto)",
                            m.header().seq(), depth, room ? ">" : "<=", settings_.room_depth, room ? "room" : "table-top");

@@ -104,8 +104,6 @@ class PcdProvider : public Component
         } else {
             files_ = listPcdFiles(path);
         }
-        paceTimeoutNs_ = static_cast<int64_t>(settings_.pace_timeout_s * 1e9);
-        settleNs_ = static_cast<int64_t>(settings_.match_settle_s * 1e9);
         load(0); // a missing or malformed first file fails at init, naming the file
         if (rgbd_.empty())
             log().info("{} PCD file(s), first {} ({} x {}{})", files_.size(), files_.front(), msg_.width(),
@@ -157,12 +155,12 @@ class PcdProvider : public Component
         }
         if ((waitFor > 0 || waitForTruth > 0) && published_ == 0) {
             if (matchedAt_ == 0) matchedAt_ = msg::nowNs();
-            if (msg::nowNs() - matchedAt_ < settleNs_) return;
+            if ((msg::nowNs() - matchedAt_) * 1e-9 < settings_.match_settle_s) return;
         }
         if (waiting_) {
-            if (msg::nowNs() - sentStamp_ < paceTimeoutNs_) return;
+            if ((msg::nowNs() - sentStamp_) * 1e-9 < settings_.pace_timeout_s) return;
             log().warn("pace: nothing stamped as {} came back in {:.1f} s; publishing the next file",
-                       files_[sent_], paceTimeoutNs_ * 1e-9);
+                       files_[sent_], settings_.pace_timeout_s);
             waiting_ = false;
         }
         if (loaded_ != next_) load(next_);
@@ -204,9 +202,8 @@ class PcdProvider : public Component
     Settings settings_;
     size_t loaded_ = SIZE_MAX, next_ = 0, sent_ = 0;
     uint64_t published_ = 0;
-    int64_t paceTimeoutNs_ = 0;
     int64_t sentStamp_ = 0;
-    int64_t settleNs_ = 0, matchedAt_ = 0;
+    int64_t matchedAt_ = 0;
     bool done_ = false, hasTruth_ = false, waiting_ = false;
     TimerId timer_{};
 };
