@@ -52,6 +52,7 @@ if(SMX_FUZZ)
   add_subdirectory(tests/fuzz)
   return()
 endif()
+add_subdirectory(perception)
 add_subdirectory(components)
 add_subdirectory(tools)
 

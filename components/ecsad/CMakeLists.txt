@@ -21,6 +21,5 @@ smx_warnings(smx_ecsad)
 # SSE load, a known false positive of -Warray-bounds with Eigen's vectorized 3-vectors; off for this file only.
 set_source_files_properties(src/pose.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
 
-smx_plugin(smx_ecsad_plugin SOURCES plugin/edge_detector.cpp LIBS smx_ecsad smx_convert fmt::fmt)
-smx_plugin(smx_ecsad_pose_plugin SOURCES plugin/pose_estimator.cpp LIBS smx_ecsad smx_convert smx_pcd_files fmt::fmt
+smx_plugin(smx_ecsad_component SOURCES component/edge_detector.cpp component/pose_estimator.cpp LIBS smx_ecsad smx_perception smx_pcd_provider fmt::fmt
   opencv_imgproc opencv_imgcodecs)

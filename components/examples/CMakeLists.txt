@@ -1,1 +1,1 @@
-smx_plugin(smx_examples SOURCES ticker.cpp relay.cpp sink.cpp)
+smx_plugin(smx_examples_component SOURCES component/ticker.cpp component/relay.cpp component/sink.cpp)

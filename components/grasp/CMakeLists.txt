@@ -5,5 +5,5 @@ target_include_directories(smx_grasp PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_grasp PUBLIC Eigen3::Eigen PRIVATE fmt::fmt)
 smx_warnings(smx_grasp)
 
-smx_plugin(smx_grasp_plugin SOURCES src/grasp_plugin.cpp LIBS smx_grasp)
-target_include_directories(smx_grasp_plugin PRIVATE ${PROJECT_SOURCE_DIR}/components/common/include)
+smx_plugin(smx_grasp_component SOURCES component/grasp_plugin.cpp LIBS smx_grasp)
+target_include_directories(smx_grasp_component PRIVATE ${PROJECT_SOURCE_DIR}/perception/include)

@@ -1,4 +1,4 @@
-# smx_lccp: LCCP segmentation on plain PCL clouds (no DDS); smx_lccp_plugin: the LccpSegmenter component.
+# smx_lccp: LCCP segmentation on plain PCL clouds (no DDS); smx_lccp_component: the LccpSegmenter component.
 find_package(PCL REQUIRED COMPONENTS common segmentation sample_consensus octree search kdtree features)
 
 add_library(smx_lccp SHARED src/lccp_segmenter.cpp src/organized_supervoxels.cpp)
@@ -8,4 +8,4 @@ target_link_libraries(smx_lccp PUBLIC pcl_common PRIVATE pcl_segmentation pcl_sa
   pcl_kdtree pcl_features Threads::Threads)
 smx_warnings(smx_lccp)
 
-smx_plugin(smx_lccp_plugin SOURCES src/lccp_plugin.cpp LIBS smx_lccp smx_convert)
+smx_plugin(smx_lccp_component SOURCES component/lccp_plugin.cpp LIBS smx_lccp smx_perception)

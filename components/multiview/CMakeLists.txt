@@ -24,9 +24,9 @@ target_link_libraries(smx_multiview_sim PUBLIC smx_multiview smx_simulator)
 smx_warnings(smx_multiview_sim)
 
 # The components: the simulated work cell, the per-camera colour calibration, the recognizer.
-smx_plugin(smx_multiview_sim_plugin SOURCES plugin/multiview_simulator.cpp LIBS smx_multiview_sim smx_convert fmt::fmt)
-smx_plugin(smx_multiview_plugin SOURCES plugin/color_calibrator.cpp plugin/object_recognizer.cpp LIBS smx_multiview smx_convert fmt::fmt)
+smx_plugin(smx_multiview_component SOURCES component/multiview_simulator.cpp component/color_calibrator.cpp component/object_recognizer.cpp
+  LIBS smx_multiview smx_multiview_sim smx_perception fmt::fmt)
 # The ObjectRecognizer's default model: generated output, made at build time in the build tree by
 # smx_eval (tools/eval/CMakeLists.txt, target smx_multiview_model, about 2 min).
 set(SMX_MULTIVIEW_MODEL ${CMAKE_BINARY_DIR}/models/multiview_objects.yml.gz CACHE INTERNAL "")
-target_compile_definitions(smx_multiview_plugin PRIVATE SMX_MULTIVIEW_MODEL="${SMX_MULTIVIEW_MODEL}")
+target_compile_definitions(smx_multiview_component PRIVATE SMX_MULTIVIEW_MODEL="${SMX_MULTIVIEW_MODEL}")

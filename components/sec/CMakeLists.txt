@@ -8,4 +8,4 @@ target_link_libraries(smx_sec PRIVATE fmt::fmt)
 smx_warnings(smx_sec)
 
 # The components: DemonstrationPlayer, SecExtractor, SecLearner, SecClassifier.
-smx_plugin(smx_sec_plugin SOURCES plugin/player.cpp plugin/extractor.cpp plugin/learner.cpp LIBS smx_sec fmt::fmt)
+smx_plugin(smx_sec_component SOURCES component/player.cpp component/extractor.cpp component/learner.cpp LIBS smx_sec fmt::fmt)

@@ -15,4 +15,4 @@ target_link_libraries(smx_simulator PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::f
 smx_warnings(smx_simulator)
 
 # The plugin: ports and properties around the library.
-smx_plugin(smx_simulator_plugin SOURCES plugin.cpp LIBS smx_simulator)
+smx_plugin(smx_simulator_component SOURCES component/simulator_plugin.cpp LIBS smx_simulator)

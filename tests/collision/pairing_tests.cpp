@@ -2,7 +2,7 @@
 // and the object pose of its time, whichever comes first and however late (issue 26): the same frames
 // fed in order, partners first, and partners a second late give the same events. The region in front
 // of the hand in each event is where that image's hand puts it.
-#include "../common/plugin_run.h"
+#include "../support/plugin_run.h"
 
 #include <catch2/catch.hpp>
 

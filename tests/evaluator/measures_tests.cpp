@@ -1,12 +1,12 @@
 // Measures on hand-made label arrays; every expected value is computed by hand in the comment above it.
-#include <smx/evaluation/measures.h>
+#include <smx/evaluator/measures.h>
 
 #include <catch2/catch.hpp>
 
 #include <limits>
 #include <stdexcept>
 
-using namespace smx::evaluation;
+using namespace smx::evaluator;
 
 namespace {
 

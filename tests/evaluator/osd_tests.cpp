@@ -1,9 +1,9 @@
 // mOSD's label conventions and OSD's scene categories on hand-made data.
-#include <smx/evaluation/osd.h>
+#include <smx/evaluator/osd.h>
 
 #include <catch2/catch.hpp>
 
-using namespace smx::evaluation;
+using namespace smx::evaluator;
 
 TEST_CASE("osd: objects are label / 10, parts every label from 10, the table and no depth background")
 {

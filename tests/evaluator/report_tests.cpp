@@ -1,5 +1,5 @@
 // Report writing: JSON fields, palette, pictures and the output folder.
-#include <smx/evaluation/report.h>
+#include <smx/evaluator/report.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -9,7 +9,7 @@
 #include <set>
 #include <unistd.h>
 
-using namespace smx::evaluation;
+using namespace smx::evaluator;
 namespace fs = std::filesystem;
 
 namespace {

@@ -1,7 +1,7 @@
 // The GraspExecutor plugin in an in-process host pairs a collision with the hand pose of its stamp and
 // a motion's end with the hand pose of its time, whichever comes first and however late (issue 26): in
 // order, hand poses first, and hand poses a second late, the retreat and the next approach are the same.
-#include "../common/plugin_run.h"
+#include "../support/plugin_run.h"
 
 #include <catch2/catch.hpp>
 

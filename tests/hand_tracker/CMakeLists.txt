@@ -6,12 +6,12 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 add_executable(smx_hand_tracker_tests main.cpp hand_tracker_tests.cpp pairing_tests.cpp)
 target_link_libraries(smx_hand_tracker_tests PRIVATE smx_hand_tracker smx_simulator smx_framework opencv_imgproc Catch2::Catch2)
 target_compile_definitions(smx_hand_tracker_tests PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-  SMX_HAND_TRACKER_PLUGIN="$<TARGET_FILE:smx_hand_tracker_plugin>")
+  SMX_HAND_TRACKER_PLUGIN="$<TARGET_FILE:smx_hand_tracker_component>")
 smx_warnings(smx_hand_tracker_tests)
 catch_discover_tests(smx_hand_tracker_tests TEST_PREFIX "hand_tracker: ")
 
 # The component over DDS (real `smx run` / `smx host` processes): the smx test script hand_tracker_dds.yaml.
-add_dependencies(smx_hand_tracker_tests smx_hand_tracker_plugin smx_simulator_plugin)
+add_dependencies(smx_hand_tracker_tests smx_hand_tracker_component smx_simulator_component)
 add_test(NAME "hand_tracker: over DDS, simulator image and hand_fk in, a camera-frame hand per image out"
   COMMAND $<TARGET_FILE:smx> test ${CMAKE_CURRENT_SOURCE_DIR}/hand_tracker_dds.yaml
     --junit ${CMAKE_BINARY_DIR}/test-results/hand_tracker_dds.xml)

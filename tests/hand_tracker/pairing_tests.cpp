@@ -2,7 +2,7 @@
 // whichever comes first and however late (issue 26): fed the same frames in order, forward kinematics
 // first, and forward kinematics a second late, it publishes the same hands. Black images keep the hand
 // out of view, so each output is the FK it was paired with (README: "FK's pose when the hand is not in view").
-#include "../common/plugin_run.h"
+#include "../support/plugin_run.h"
 
 #include <catch2/catch.hpp>
 

@@ -17,7 +17,7 @@ target_compile_definitions(smx_integration_tests PRIVATE
   SMX_FOXGLOVE_CHECK_JS="${PROJECT_SOURCE_DIR}/tests/mcap/check_foxglove.js"
   SMX_CPU_HOG_BIN="$<TARGET_FILE:smx_cpu_hog>"
   SMX_BADLINK_BIN="$<TARGET_FILE:smx_badlink>")
-add_dependencies(smx_integration_tests smx smx_cpu_hog smx_badlink smx_view smx_examples smx_simulator_plugin smx_test_components smx_swap_relay smx_swap_test_components)
+add_dependencies(smx_integration_tests smx smx_cpu_hog smx_badlink smx_view smx_examples_component smx_simulator_component smx_test_components smx_swap_relay smx_swap_test_components)
 smx_warnings(smx_integration_tests)
 catch_discover_tests(smx_integration_tests TEST_PREFIX "integration: " PROPERTIES RUN_SERIAL TRUE)
 if(TARGET smx_test)

@@ -13,4 +13,4 @@ steps:
       expect: error
       message: {contains: onConnect}
   - expect: {watch: relayed, count: {ge: 150}, within: 5, no_loss: true, no_duplicates: true, max_gap: 0.2}
-  - wait: {component: relay, state: connected, where: {swaps: 0, build_id: {contains: libsmx_examples}}, timeout: 5}
+  - wait: {component: relay, state: connected, where: {swaps: 0, build_id: {contains: libsmx_examples_component}}, timeout: 5}

@@ -12,11 +12,11 @@ steps:
   - wait: {components: all, state: connected}
   - watch: {topic: /perception/lccp/segments, as: segments, sequence: cloud_seq, writers: 1}
   - expect: {watch: segments, count: {ge: 15}, within: 5}
-  - swap: {component: segmenter, library: "${build_dir}/plugins/libsmx_lccp_plugin.so", as: swap1}
+  - swap: {component: segmenter, library: "${build_dir}/plugins/libsmx_lccp_component.so", as: swap1}
   - expect: {watch: segments, count: {ge: 45}, within: 5}
-  - swap: {component: segmenter, library: "${build_dir}/plugins/libsmx_lccp_plugin.so", as: swap2}
+  - swap: {component: segmenter, library: "${build_dir}/plugins/libsmx_lccp_component.so", as: swap2}
   - expect: {watch: segments, count: {ge: 75}, within: 5}
-  - swap: {component: segmenter, library: "${build_dir}/plugins/libsmx_lccp_plugin.so", as: swap3}
+  - swap: {component: segmenter, library: "${build_dir}/plugins/libsmx_lccp_component.so", as: swap3}
   - expect:
       watch: segments
       count: {ge: 105}

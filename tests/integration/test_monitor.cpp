@@ -43,7 +43,7 @@ TEST_CASE("smx monitor --once --json lists every component of a running scenario
         CHECK(c["scenario"] == "ticker_relay");
         CHECK(c["stale"] == false);
         // The plugin file and its GNU build id.
-        CHECK_THAT(c["build_id"].get<std::string>(), Catch::Matches("libsmx_examples\\.so@[0-9a-f]{16}"));
+        CHECK_THAT(c["build_id"].get<std::string>(), Catch::Matches("libsmx_examples_component\\.so@[0-9a-f]{16}"));
         CHECK(c["rss_bytes"].get<uint64_t>() > 0);
         for (const auto& p : c["ports"]) CHECK(p["rate_hz"].get<double>() == Approx(100.0).margin(20.0));
     }

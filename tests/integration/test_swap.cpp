@@ -55,7 +55,7 @@ TEST_CASE("smx swap replaces the Relay between two messages: nothing lost, state
     INFO(run.log());
     REQUIRE(flowing(sink));
     const std::string original = statusOf(domain, "relay")["build_id"];
-    CHECK_THAT(original, Catch::Matches("libsmx_examples\\.so@[0-9a-f]{16}"));
+    CHECK_THAT(original, Catch::Matches("libsmx_examples_component\\.so@[0-9a-f]{16}"));
 
     // No arguments: a fresh copy of the same plugin file.
     auto same = smx::testing::runCommand({SMX_BIN, "swap", "relay", "--domain", d}, 60s);
@@ -108,7 +108,7 @@ TEST_CASE("smx swap replaces the Relay between two messages: nothing lost, state
     CHECK(noType.exitCode == 1);
     CHECK_THAT(noType.out, Catch::Contains("registers no type 'Nope' (it registers: Relay)"));
     auto wrongPorts = smx::testing::runCommand(
-        {SMX_BIN, "swap", "relay", "--type", "TabletopSimulator", "--library", SMX_PLUGIN_BUILD_DIR "/libsmx_simulator_plugin.so", "--domain", d}, 60s);
+        {SMX_BIN, "swap", "relay", "--type", "TabletopSimulator", "--library", SMX_PLUGIN_BUILD_DIR "/libsmx_simulator_component.so", "--domain", d}, 60s);
     CHECK(wrongPorts.exitCode == 1);
     CHECK_THAT(wrongPorts.out, Catch::Contains("TabletopSimulator declares input 'push', which the running Relay has not"));
     auto missing = smx::testing::runCommand({SMX_BIN, "swap", "relay", "--library", "/nonexistent/libx.so", "--domain", d}, 30s);

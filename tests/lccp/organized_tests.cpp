@@ -1,7 +1,7 @@
 // The organized supervoxel implementation (Implementation::Organized) against PCL's (the reference): the
 // same segment counts on the synthetic scenes, degenerate clouds, the real Kinect cloud, and a weighted
 // overlap (appendix B, eq. 6) of at least 0.95 with PCL's labels.
-#include <smx/evaluation/measures.h>
+#include <smx/evaluator/measures.h>
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/lccp/organized_supervoxels.h>
 #include <smx/simulator/pcl_cloud.h>
@@ -64,7 +64,7 @@ int segmentsOn(const sim::RenderedCloud& frame, const LccpResult& r, uint32_t ob
 
 double overlapWithPcl(const LccpResult& pcl, const LccpResult& organized)
 {
-    return smx::evaluation::evaluateSegmentation(pcl.labels, organized.labels).wov;
+    return smx::evaluator::evaluateSegmentation(pcl.labels, organized.labels).wov;
 }
 
 void checkConsistent(const Cloud& in, const LccpResult& r)

@@ -1,6 +1,6 @@
 // A room-scale Kinect frame (data/pcl/five_people.pcd: five people walking down a corridor, 1.5-10 m): the
 // room settings of components/lccp/README.md give a few large segments; P1's 0.5 cm voxels warn.
-#include <smx/evaluation/measures.h>
+#include <smx/evaluator/measures.h>
 #include <smx/lccp/lccp_segmenter.h>
 
 #include <pcl/common/point_tests.h>
@@ -126,7 +126,7 @@ TEST_CASE("organized: five_people.pcd with the room settings (camera transform) 
     const Cloud cloud = loadFivePeople();
     const LccpResult ref = LccpSegmenter(roomSettings(Implementation::Pcl)).segment(cloud);
     const LccpResult org = LccpSegmenter(roomSettings(Implementation::Organized)).segment(cloud);
-    const double wov = smx::evaluation::evaluateSegmentation(ref.labels, org.labels).wov;
+    const double wov = smx::evaluator::evaluateSegmentation(ref.labels, org.labels).wov;
     INFO("weighted overlap " << wov << ", supervoxels " << org.supervoxels << " (PCL " << ref.supervoxels
                              << "), segments " << org.segments.size() << " (PCL " << ref.segments.size() << ")");
     CHECK(wov >= 0.95); // measured 0.997, 653 against 654 supervoxels

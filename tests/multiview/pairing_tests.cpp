@@ -1,7 +1,7 @@
 // The ObjectRecognizer plugin in an in-process host pairs each shot with the truth of its stamp,
 // whichever comes first and however late (issue 26): in order, truth first, and truth a second late,
 // every result names its own shot's true object. Views without points give "no object" (no model work).
-#include "../common/plugin_run.h"
+#include "../support/plugin_run.h"
 
 #include <catch2/catch.hpp>
 

@@ -1,11 +1,11 @@
 // Small synthetic organized scenes for the push tests: a table plane seen from above, with boxes.
 #pragma once
 
-#include <smx/push/rgbd_cloud.h>
+#include <smx/push_verifier/rgbd_cloud.h>
 
 #include <limits>
 
-namespace smx::push::testing {
+namespace smx::push_verifier::testing {
 
 struct Box
 {
@@ -58,4 +58,4 @@ inline Hypothesis pixels(const RgbdCloud& c, uint32_t id, int x0, int y0, int x1
 // The camera looks along +z at the table, so "up" (against gravity) is -z.
 inline const Eigen::Vector3f kUp{0.0f, 0.0f, -1.0f};
 
-}  // namespace smx::push::testing
+}  // namespace smx::push_verifier::testing

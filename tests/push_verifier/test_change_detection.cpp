@@ -1,12 +1,12 @@
 // Change detection between the clouds before and after a push (section III-C).
 #include "scene.h"
 
-#include <smx/push/change_detection.h>
+#include <smx/push_verifier/change_detection.h>
 
 #include <catch2/catch.hpp>
 
-using namespace smx::push;
-using namespace smx::push::testing;
+using namespace smx::push_verifier;
+using namespace smx::push_verifier::testing;
 
 TEST_CASE("a box that moved changes its old and its new place, nothing else")
 {

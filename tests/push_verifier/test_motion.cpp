@@ -1,13 +1,13 @@
 // Motion estimation by ICP on the combined distance, and verification (sections IV-A, IV-B).
 #include "scene.h"
 
-#include <smx/push/initial_poses.h>
-#include <smx/push/motion.h>
+#include <smx/push_verifier/initial_poses.h>
+#include <smx/push_verifier/motion.h>
 
 #include <catch2/catch.hpp>
 
-using namespace smx::push;
-using namespace smx::push::testing;
+using namespace smx::push_verifier;
+using namespace smx::push_verifier::testing;
 
 namespace {
 

@@ -1,12 +1,12 @@
 // Choosing the hypothesis to push and planning the push (section III-B).
 #include "scene.h"
 
-#include <smx/push/push_planning.h>
+#include <smx/push_verifier/push_planning.h>
 
 #include <catch2/catch.hpp>
 
-using namespace smx::push;
-using namespace smx::push::testing;
+using namespace smx::push_verifier;
+using namespace smx::push_verifier::testing;
 
 namespace {
 

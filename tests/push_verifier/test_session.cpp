@@ -1,12 +1,12 @@
 // A whole verification session on synthetic scenes: the defined outcome of each kind of push.
 #include "scene.h"
 
-#include <smx/push/session.h>
+#include <smx/push_verifier/session.h>
 
 #include <catch2/catch.hpp>
 
-using namespace smx::push;
-using namespace smx::push::testing;
+using namespace smx::push_verifier;
+using namespace smx::push_verifier::testing;
 
 namespace {
 

@@ -1,7 +1,7 @@
 // The SecClassifier plugin in an in-process host classifies each chain by the models learned up to the
 // chain before it (the chain's previous_recording, the models' recording and set size), whichever comes
 // first and however late (issue 26): models in order, first, and a second late give the same classes.
-#include "../common/plugin_run.h"
+#include "../support/plugin_run.h"
 
 #include <catch2/catch.hpp>
 

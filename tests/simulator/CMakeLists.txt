@@ -3,6 +3,6 @@ add_executable(smx_simulator_tests main.cpp test_scene.cpp test_world.cpp test_r
 target_link_libraries(smx_simulator_tests PRIVATE smx_simulator smx_framework Catch2::Catch2)
 target_compile_definitions(smx_simulator_tests PRIVATE SMX_SCENES_DIR="${PROJECT_SOURCE_DIR}/config/scenes"
   SMX_PLUGIN_BUILD_DIR="${SMX_PLUGIN_DIR}")
-add_dependencies(smx_simulator_tests smx_simulator_plugin)
+add_dependencies(smx_simulator_tests smx_simulator_component)
 smx_warnings(smx_simulator_tests)
 catch_discover_tests(smx_simulator_tests TEST_PREFIX "simulator: ")

@@ -207,7 +207,7 @@ std::string writeScenario(const std::string& scene, bool withDriver)
 
 void loadSimulatorPlugin()
 {
-    const auto errors = smx::loadPluginFiles({SMX_PLUGIN_BUILD_DIR "/libsmx_simulator_plugin.so"});
+    const auto errors = smx::loadPluginFiles({SMX_PLUGIN_BUILD_DIR "/libsmx_simulator_component.so"});
     for (const auto& e : errors)
         FAIL(e);
 }

@@ -17,7 +17,7 @@ target_compile_definitions(smx_bench_transport PRIVATE
   SMX_BENCH_PLUGIN_DIR="${SMX_BENCH_PLUGIN_DIR}"
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>")
 # Everything it starts: the smx tool, the bench plugin, and the examples plugin (startup scenario).
-add_dependencies(smx_bench_transport smx smx_bench_components smx_examples)
+add_dependencies(smx_bench_transport smx smx_bench_components smx_examples_component)
 smx_warnings(smx_bench_transport)
 
 # Perception benchmark (issue 3): the LccpSegmenter component in an `smx host` process against PCL
@@ -29,14 +29,14 @@ add_executable(smx_bench_perception perception_bench.cpp lccp_direct.cpp lccp_co
 target_include_directories(smx_bench_perception PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # Bullet for the ray-test baseline; its paths are the simulator's (components/simulator).
 target_include_directories(smx_bench_perception SYSTEM PRIVATE ${SMX_BULLET_INCLUDE_DIR} ${PCL_INCLUDE_DIRS})
-target_link_libraries(smx_bench_perception PRIVATE smx_framework smx_convert smx_lccp smx_push_verification smx_simulator
+target_link_libraries(smx_bench_perception PRIVATE smx_framework smx_perception smx_lccp smx_push_verifier smx_simulator
   pcl_segmentation pcl_sample_consensus pcl_octree pcl_search pcl_kdtree pcl_features
   ${SMX_BULLET_COLLISION} ${SMX_BULLET_LINEARMATH} CLI11::CLI11)
 target_compile_definitions(smx_bench_perception PRIVATE
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>")
 # What it starts: the smx tool and the LccpSegmenter plugin.
-add_dependencies(smx_bench_perception smx smx_lccp_plugin)
+add_dependencies(smx_bench_perception smx smx_lccp_component)
 smx_warnings(smx_bench_perception)
 
 # Monitoring benchmark: three `smx host` processes (examples plugin) with status publishing on and off.
@@ -45,8 +45,8 @@ target_include_directories(smx_bench_monitor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}
 target_link_libraries(smx_bench_monitor PRIVATE smx_framework CLI11::CLI11)
 target_compile_definitions(smx_bench_monitor PRIVATE
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"
-  SMX_BENCH_EXAMPLES_DIR="$<TARGET_FILE_DIR:smx_examples>")
-add_dependencies(smx_bench_monitor smx smx_examples)
+  SMX_BENCH_EXAMPLES_DIR="$<TARGET_FILE_DIR:smx_examples_component>")
+add_dependencies(smx_bench_monitor smx smx_examples_component)
 smx_warnings(smx_bench_monitor)
 
 # Recording benchmark: a TabletopSimulator host publishing VGA clouds, `smx record` of them.
@@ -55,8 +55,8 @@ target_include_directories(smx_bench_record PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smx_bench_record PRIVATE smx_mcap CLI11::CLI11 fmt::fmt)
 target_compile_definitions(smx_bench_record PRIVATE
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"
-  SMX_BENCH_PLUGINS_DIR="$<TARGET_FILE_DIR:smx_simulator_plugin>")
-add_dependencies(smx_bench_record smx smx_simulator_plugin)
+  SMX_BENCH_PLUGINS_DIR="$<TARGET_FILE_DIR:smx_simulator_component>")
+add_dependencies(smx_bench_record smx smx_simulator_component)
 smx_warnings(smx_bench_record)
 
 # Collision detection benchmark (issue 5): CollisionDetector's step on VGA against plain Farneback.
@@ -110,7 +110,7 @@ target_link_libraries(smx_bench_slow_consumer PRIVATE CLI11::CLI11 fmt::fmt)
 target_compile_definitions(smx_bench_slow_consumer PRIVATE
   SMX_BENCH_PLUGIN_DIR="${SMX_BENCH_PLUGIN_DIR}"
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>")
-add_dependencies(smx_bench_slow_consumer smx smx_bench_components smx_simulator_plugin)
+add_dependencies(smx_bench_slow_consumer smx smx_bench_components smx_simulator_component)
 smx_warnings(smx_bench_slow_consumer)
 
 # Zero-copy benchmark (issue 10): one-way delivery of a VGA labeled cloud between two processes,
@@ -123,7 +123,7 @@ smx_warnings(smx_bench_zero_copy)
 # Segmentation benchmark (issue 10, build item 2): LccpSegmenter with the organized supervoxels against
 # PCL's, on the real cloud and the simulated scenes. Run build/bin/smx_bench_segmentation (README.md).
 add_executable(smx_bench_segmentation segmentation_bench.cpp)
-target_link_libraries(smx_bench_segmentation PRIVATE smx_lccp smx_simulator smx_evaluation pcl_io CLI11::CLI11
+target_link_libraries(smx_bench_segmentation PRIVATE smx_lccp smx_simulator smx_evaluator pcl_io CLI11::CLI11
   fmt::fmt)
 target_compile_definitions(smx_bench_segmentation PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -139,7 +139,7 @@ target_link_libraries(smx_bench_dashboard PRIVATE smx_framework CLI11::CLI11 fmt
 target_compile_definitions(smx_bench_dashboard PRIVATE
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"
   SMX_BENCH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-add_dependencies(smx_bench_dashboard smx smx_simulator_plugin)
+add_dependencies(smx_bench_dashboard smx smx_simulator_component)
 smx_warnings(smx_bench_dashboard)
 
 # Ros2Bridge benchmark (issue 25): a simulator host's VGA cloud, a bridge mirroring it to ROS 2 and a
@@ -150,8 +150,8 @@ target_link_libraries(smx_bench_ros2_bridge PRIVATE smx_framework smx_ros2_msg C
 target_compile_definitions(smx_bench_ros2_bridge PRIVATE
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"
-  SMX_BENCH_PLUGINS_DIR="$<TARGET_FILE_DIR:smx_simulator_plugin>")
-add_dependencies(smx_bench_ros2_bridge smx smx_simulator_plugin smx_ros2_bridge_component)
+  SMX_BENCH_PLUGINS_DIR="$<TARGET_FILE_DIR:smx_simulator_component>")
+add_dependencies(smx_bench_ros2_bridge smx smx_simulator_component smx_ros2_bridge_component)
 smx_warnings(smx_bench_ros2_bridge)
 
 # Cross-host benchmark (issue 26, item 2): a VGA cloud stream between two network namespaces (veth,

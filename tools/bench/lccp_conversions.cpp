@@ -2,7 +2,7 @@
 
 #include "bench_process.h"
 
-#include <smx/convert/pcl.h>
+#include <smx/perception/pcl.h>
 
 namespace smx::bench {
 
@@ -18,10 +18,10 @@ ConversionTimes timeConversions(const simulator::RenderedCloud& frame, const std
     ConversionTimes t;
     for (int i = 0; i < samples + 1; ++i) { // the first one allocates: not counted
         auto t0 = Clock::now();
-        convert::toPcl(in, cloud);
+        perception::toPcl(in, cloud);
         const double a = millis(Clock::now() - t0);
         t0 = Clock::now();
-        convert::fromPcl(cloud, labels, out);
+        perception::fromPcl(cloud, labels, out);
         const double b = millis(Clock::now() - t0);
         if (i == 0) continue;
         t.toPclMs.push_back(a);

@@ -1,5 +1,5 @@
 // Part of the LCCP benchmark's overhead split: the message <-> PCL conversions the LccpSegmenter
-// component makes for every cloud (smx_convert), timed in-process without DDS.
+// component makes for every cloud (smx_perception), timed in-process without DDS.
 #pragma once
 
 #include <smx/simulator/renderer.h>

@@ -18,7 +18,7 @@
 
 #include <smx/executor.h>
 #include <smx/lccp/lccp_segmenter.h>
-#include <smx/push/session.h>
+#include <smx/push_verifier/session.h>
 #include <smx/simulator/pcl_cloud.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
@@ -104,9 +104,9 @@ sim::Renderer renderer(uint64_t seed)
 }
 
 
-push::RgbdCloud toRgbd(const sim::RenderedCloud& c)
+push_verifier::RgbdCloud toRgbd(const sim::RenderedCloud& c)
 {
-    push::RgbdCloud r;
+    push_verifier::RgbdCloud r;
     r.width = c.width;
     r.height = c.height;
     r.xyz = c.xyz;
@@ -320,7 +320,7 @@ void pushRun(const sim::Scene& sc, uint64_t seed, PushFigures& f)
     const lccp::LccpResult segmentation = lccp::LccpSegmenter(lccpParams()).segment(sim::toPcl(frame));
 
     // The PushVerifier plugin's property defaults.
-    push::SessionParams sp;
+    push_verifier::SessionParams sp;
     sp.maxPushes = 3;
     sp.maxAttempts = 5;
     sp.push.distance = 0.15f;
@@ -328,8 +328,8 @@ void pushRun(const sim::Scene& sc, uint64_t seed, PushFigures& f)
     sp.minSegmentPoints = 300;
     sp.motion.maxColorDistanceM = 0.10f;
     sp.motion.minMotion = 0.03f;
-    push::VerificationSession session(sp);
-    std::optional<push::PushPlan> plan = session.start(toRgbd(frame), segmentation.labels);
+    push_verifier::VerificationSession session(sp);
+    std::optional<push_verifier::PushPlan> plan = session.start(toRgbd(frame), segmentation.labels);
     while (plan) {
         // As TabletopSimulator::onPush: contact and direction in the camera frame.
         sim::PushParams pp =
@@ -338,10 +338,10 @@ void pushRun(const sim::Scene& sc, uint64_t seed, PushFigures& f)
         pp.speed = plan->speed;
         world.push(pp);
         frame = r.render(world);
-        push::RgbdCloud after = toRgbd(frame); // not timed
-        std::optional<push::PushPlan> next;
+        push_verifier::RgbdCloud after = toRgbd(frame); // not timed
+        std::optional<push_verifier::PushPlan> next;
         const auto t0 = Clock::now();
-        const push::StepReport s = session.afterPush(std::move(after), next);
+        const push_verifier::StepReport s = session.afterPush(std::move(after), next);
         const double ms = millis(Clock::now() - t0);
         f.pushes.push_back({sc.name, seed, s.push, ms, s.changedPoints, s.verified});
         plan = next;

@@ -28,8 +28,8 @@
 //           Targets: sv + LCCP >= 3x faster than pcl (median), organized <= 120 ms, WOv within 0.005.
 #include "bench_process.h"
 
-#include <smx/evaluation/measures.h>
-#include <smx/evaluation/report.h>
+#include <smx/evaluator/measures.h>
+#include <smx/evaluator/report.h>
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/lccp/organized_supervoxels.h>
 #include <smx/simulator/pcl_cloud.h>
@@ -60,7 +60,7 @@
 #include <vector>
 
 namespace sim = smx::simulator;
-namespace ev = smx::evaluation;
+namespace ev = smx::evaluator;
 using smx::lccp::Implementation;
 using smx::lccp::LccpParams;
 using smx::lccp::LccpResult;

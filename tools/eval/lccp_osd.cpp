@@ -3,7 +3,7 @@
 #include "common.h"
 #include "push_verification.h"  // kOk, kFailure, kBadInput
 
-#include <smx/evaluation/osd.h>
+#include <smx/evaluator/osd.h>
 #include <smx/pcd_provider/pcd_files.h>
 
 #include <fmt/format.h>
@@ -150,7 +150,7 @@ RunResult run(const RunSpec& spec, const std::string& dataPath, size_t sceneCoun
     for (const Json& f : report.value("frames", Json::array())) {
         SceneResult s;
         s.scene = f.value("frame", "");
-        s.category = evaluation::osdCategory(s.scene);
+        s.category = evaluator::osdCategory(s.scene);
         s.objects = f.value("objects", Json::object());
         s.parts = f.value("parts", Json::object());
         if (f.contains("time")) s.total_ms = f["time"].value("total_ms", NAN);
@@ -218,7 +218,7 @@ void printTable(const RunResult& r, bool parts, Json& out)
               << fmt::format("  {:<14} {:>6}  {:>13}  {:>13}  {:>13}  {:>13}  {:>6}  {:>6}\n", "category", "scenes",
                              "WOv", "tp", "fp", "fn", "F_os", "F_us");
     std::vector<std::string> cats;
-    for (const std::string& c : evaluation::osdCategories())
+    for (const std::string& c : evaluator::osdCategories())
         for (const SceneResult& s : r.scenes)
             if (s.category == c) {
                 cats.push_back(c);
@@ -284,7 +284,7 @@ int runLccpOsd(const LccpOsdOptions& o)
 {
     std::vector<std::string> files;  // as the PcdProvider of the runs lists them
     try {
-        files = pcd::listPcdFiles(o.dir);
+        files = pcd_provider::listPcdFiles(o.dir);
     } catch (const std::exception& e) {
         std::cerr << "smx eval lccp-osd: " << e.what() << " (a folder of mOSD scenes or a glob)\n";
         return kBadInput;
@@ -303,7 +303,7 @@ int runLccpOsd(const LccpOsdOptions& o)
     }
     const int domain = o.domain >= 0 ? o.domain : 150 + static_cast<int>(getpid() % 80);
     size_t categorized = 0;
-    for (const std::string& f : files) categorized += !evaluation::osdCategory(f).empty();
+    for (const std::string& f : files) categorized += !evaluator::osdCategory(f).empty();
 
     std::vector<RunSpec> table, sweep;
     for (const std::string& impl : o.implementations)

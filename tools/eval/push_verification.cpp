@@ -6,10 +6,10 @@
 
 #include "common.h"
 
-#include <smx/evaluation/measures.h>
-#include <smx/evaluation/report.h>
+#include <smx/evaluator/measures.h>
+#include <smx/evaluator/report.h>
 #include <smx/lccp/lccp_segmenter.h>
-#include <smx/push/session.h>
+#include <smx/push_verifier/session.h>
 #include <smx/simulator/pcl_cloud.h>
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
@@ -34,7 +34,7 @@ namespace smx::eval {
 namespace {
 
 namespace sim = smx::simulator;
-namespace ev = smx::evaluation;
+namespace ev = smx::evaluator;
 using Clock = std::chrono::steady_clock;
 
 double msSince(Clock::time_point t0)
@@ -42,9 +42,9 @@ double msSince(Clock::time_point t0)
     return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-push::RgbdCloud toRgbd(const sim::RenderedCloud& c)
+push_verifier::RgbdCloud toRgbd(const sim::RenderedCloud& c)
 {
-    push::RgbdCloud r;
+    push_verifier::RgbdCloud r;
     r.width = c.width;
     r.height = c.height;
     r.xyz = c.xyz;
@@ -144,7 +144,7 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
     }
 
     // PushVerifier: the plugin's defaults.
-    push::SessionParams sp;
+    push_verifier::SessionParams sp;
     sp.maxPushes = maxPushes;
     sp.maxAttempts = 5;
     sp.push.distance = 0.15f;
@@ -152,8 +152,8 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
     sp.minSegmentPoints = 300;
     sp.motion.maxColorDistanceM = 0.10f;
     sp.motion.minMotion = 0.03f;
-    push::VerificationSession session(sp);
-    std::optional<push::PushPlan> plan = session.start(toRgbd(frame), lr.labels);
+    push_verifier::VerificationSession session(sp);
+    std::optional<push_verifier::PushPlan> plan = session.start(toRgbd(frame), lr.labels);
     run.hypotheses = session.hypotheses().size();
     if (!plan) run.steps.push_back("no hypothesis eligible for a push");
 
@@ -173,15 +173,15 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
         frame = renderer.render(world);
         run.renderAfterMs.push_back(msSince(t0));
 
-        std::optional<push::PushPlan> next;
+        std::optional<push_verifier::PushPlan> next;
         t0 = Clock::now();
-        const push::StepReport s = session.afterPush(toRgbd(frame), next);
+        const push_verifier::StepReport s = session.afterPush(toRgbd(frame), next);
         run.analysisMs.push_back(msSince(t0));
 
         if (pictures) {
             // The change between the clouds, on the cloud after the push: changed where something
             // appeared (green), changed where something left (red), unchanged (dark input colours).
-            const push::ChangeResult& c = session.lastChange();
+            const push_verifier::ChangeResult& c = session.lastChange();
             cv::Mat img = ev::colourImage(frame.width, frame.height, frame.rgb) * 0.3;
             for (size_t i = 0; i < c.changedAfter.size(); ++i) {
                 if (!c.changedAfter[i]) continue;
@@ -199,7 +199,7 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
             PushScore ps;
             ps.k = session.verifiedPushes();
             ps.hypothesis = s.hypothesis;
-            if (const push::Hypothesis* t = session.tracked()) {
+            if (const push_verifier::Hypothesis* t = session.tracked()) {
                 ps.scores = ev::evaluateVerifiedObject(gtNow, t->points);
                 if (pictures) {
                     pictures->writeImage(picturePrefix + "push" + std::to_string(ps.k) + ".png",

@@ -129,7 +129,7 @@ struct Trial
         head.setPose(cameraAt());
         const sim::RenderedImage img = head.renderImage(world->shapes());
         cv::Mat rgb(int(img.height), int(img.width), CV_8UC3, const_cast<uint8_t*>(img.rgb.data()));
-        cv::Mat bgr; // as the component gets it from smx_convert
+        cv::Mat bgr; // as the component gets it from smx_perception
         cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
         col::HandState h;
         Eigen::Isometry3d inCam = head.camera().pose.inverse() * palm;

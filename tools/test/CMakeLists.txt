@@ -5,7 +5,7 @@ if(TARGET smx_msg_yaml AND TARGET smx_idl_text)
     steps_control.cpp steps_compare.cpp ${PROJECT_SOURCE_DIR}/tools/smx/control_client.cpp)
   target_include_directories(smx_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/smx)
   find_package(PCL REQUIRED COMPONENTS common io)
-  target_link_libraries(smx_test PRIVATE smx_framework smx_msg_yaml smx_idl_text smx_convert smx_mcap pcl_io
+  target_link_libraries(smx_test PRIVATE smx_framework smx_msg_yaml smx_idl_text smx_perception smx_mcap pcl_io
     CLI11::CLI11 yaml-cpp)
   target_compile_definitions(smx_test PRIVATE SMX_BUILD_DIR="${CMAKE_BINARY_DIR}" SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   smx_warnings(smx_test)

@@ -4,7 +4,7 @@
 
 #include "control_client.h"
 
-#include <smx/convert/pcl.h>
+#include <smx/perception/pcl.h>
 #include <smx/mcap.h>
 
 #include <fastdds/rtps/common/SerializedPayload.h>
@@ -230,9 +230,9 @@ Outcome runPublish(Context& ctx, const Opts& o, Clock::time_point deadline)
             pcl::PointCloud<pcl::PointXYZRGBA> cloud;
             if (pcl::io::loadPCDFile(file, cloud) != 0) return {false, "", "cannot read PCD file " + file};
             if (type.name == "smx::msg::PointCloud") {
-                convert::fromPcl(cloud, *static_cast<msg::PointCloud*>(sample.p));
+                perception::fromPcl(cloud, *static_cast<msg::PointCloud*>(sample.p));
             } else {
-                convert::fromPcl(cloud, std::vector<uint32_t>(cloud.size(), 0),
+                perception::fromPcl(cloud, std::vector<uint32_t>(cloud.size(), 0),
                                  *static_cast<msg::LabeledPointCloud*>(sample.p));
             }
             type.mutableHeader(sample.p).frame_id(o.str("frame_id", "camera"));

@@ -5,7 +5,7 @@
 #include "topic_reader.h"
 
 #include <smx/dds.h>
-#include <smx/evaluation/report.h>
+#include <smx/evaluator/report.h>
 
 #include <smx/msg/types.h>
 
@@ -86,9 +86,9 @@ cv::Mat drawCloud(uint32_t width, uint32_t height, const std::vector<float>& xyz
             for (int k = 0; k < 3; ++k) outRgb[3 * p + k] = rgb[3 * i + k];
         if (labels && labels->size() == n) outLabels[p] = (*labels)[i];
     }
-    if (what == "labels") return smx::evaluation::labelImage(W, H, outLabels);
+    if (what == "labels") return smx::evaluator::labelImage(W, H, outLabels);
     if (what == "depth" || rgb.size() != 3 * n) return depthImage(depth);
-    return smx::evaluation::colourImage(W, H, outRgb);
+    return smx::evaluator::colourImage(W, H, outRgb);
 }
 
 cv::Mat drawImage(const smx::msg::Image& m)

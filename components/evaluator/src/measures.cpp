@@ -1,11 +1,11 @@
-#include <smx/evaluation/measures.h>
+#include <smx/evaluator/measures.h>
 
 #include <cmath>
 #include <map>
 #include <stdexcept>
 #include <string>
 
-namespace smx::evaluation {
+namespace smx::evaluator {
 
 namespace {
 
@@ -134,4 +134,4 @@ VerificationScores evaluateVerifiedObject(const Labels& groundTruth, const std::
     return out;
 }
 
-} // namespace smx::evaluation
+} // namespace smx::evaluator

@@ -1,9 +1,9 @@
-#include <smx/evaluation/osd.h>
+#include <smx/evaluator/osd.h>
 
 #include <filesystem>
 #include <regex>
 
-namespace smx::evaluation {
+namespace smx::evaluator {
 
 Labels osdObjects(const Labels& osd)
 {
@@ -49,4 +49,4 @@ std::string osdCategory(const std::string& sceneName)
     return {};
 }
 
-} // namespace smx::evaluation
+} // namespace smx::evaluator

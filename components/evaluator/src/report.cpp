@@ -1,6 +1,6 @@
-#include <smx/evaluation/report.h>
+#include <smx/evaluator/report.h>
 
-#include <smx/colour/hsv.h>
+#include <smx/perception/hsv.h>
 
 #include <opencv2/imgcodecs.hpp>
 
@@ -11,7 +11,7 @@
 #include <system_error>
 #include <unordered_set>
 
-namespace smx::evaluation {
+namespace smx::evaluator {
 
 namespace {
 
@@ -104,7 +104,7 @@ cv::Vec3b paletteColour(Label label)
 {
     if (label == 0) return {0, 0, 0};
     const double s = (label % 2) ? 0.85 : 0.6, v = (label % 3 == 0) ? 0.75 : 0.95;
-    const auto c = colour::hsvToRgb(colour::labelHue(label), s, v);
+    const auto c = perception::hsvToRgb(perception::labelHue(label), s, v);
     return {c[0], c[1], c[2]};
 }
 
@@ -198,4 +198,4 @@ std::filesystem::path ReportWriter::writeImage(const std::string& fileName, cons
     return path;
 }
 
-} // namespace smx::evaluation
+} // namespace smx::evaluator

@@ -10,7 +10,7 @@
 #include <filesystem>
 #include <stdexcept>
 
-namespace smx::pcd {
+namespace smx::pcd_provider {
 
 namespace fs = std::filesystem;
 
@@ -84,4 +84,4 @@ bool loadPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZRGBA>& out, s
     return true;
 }
 
-} // namespace smx::pcd
+} // namespace smx::pcd_provider

@@ -14,7 +14,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace smx::pcd {
+namespace smx::pcd_provider {
 
 namespace fs = std::filesystem;
 
@@ -262,4 +262,4 @@ void loadRgbdFrame(const RgbdFrame& frame, const RgbdIntrinsics& k, RgbdCloud& o
     }
 }
 
-} // namespace smx::pcd
+} // namespace smx::pcd_provider

@@ -1,4 +1,4 @@
-#include <smx/push/change_detection.h>
+#include <smx/push_verifier/change_detection.h>
 
 #include "point_grid.h"
 
@@ -7,7 +7,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace smx::push {
+namespace smx::push_verifier {
 namespace {
 
 void checkCloud(const RgbdCloud& c, const char* which)
@@ -196,4 +196,4 @@ double changedFraction(const Hypothesis& h, const std::vector<uint8_t>& changed)
     return double(n) / double(h.points.size());
 }
 
-}  // namespace smx::push
+}  // namespace smx::push_verifier

@@ -1,11 +1,11 @@
-#include <smx/push/initial_poses.h>
+#include <smx/push_verifier/initial_poses.h>
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <tuple>
 
-namespace smx::push {
+namespace smx::push_verifier {
 namespace {
 
 // The histogram bin of point i (normalized r and g), or -1 when it is too dark to have a colour.
@@ -118,4 +118,4 @@ std::vector<Eigen::Isometry3f> colourHistogramGuesses(const RgbdCloud& before, c
     return guesses;
 }
 
-} // namespace smx::push
+} // namespace smx::push_verifier

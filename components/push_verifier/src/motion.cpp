@@ -1,11 +1,11 @@
-#include <smx/push/motion.h>
+#include <smx/push_verifier/motion.h>
 #include "point_grid.h"
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
-namespace smx::push {
+namespace smx::push_verifier {
 namespace {
 
 std::vector<uint32_t> validOnly(const RgbdCloud& c, const std::vector<uint32_t>& pts)
@@ -264,4 +264,4 @@ Verification MotionEstimator::verify(const RgbdCloud& before, const Hypothesis& 
     return verifyOnGrid(before, h, after_, *grid_, change, initialGuesses, params_);
 }
 
-}  // namespace smx::push
+}  // namespace smx::push_verifier

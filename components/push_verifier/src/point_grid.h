@@ -1,7 +1,7 @@
-// A uniform grid over the valid points of a cloud, for neighbour queries (private to smx_push_verification).
+// A uniform grid over the valid points of a cloud, for neighbour queries (private to smx_push_verifier).
 #pragma once
 
-#include <smx/push/rgbd_cloud.h>
+#include <smx/push_verifier/rgbd_cloud.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include <unordered_map>
 #include <vector>
 
-namespace smx::push {
+namespace smx::push_verifier {
 
 // nearest(): the combined distance of section IV-A (cartesian + colour, maxColour = 0: cartesian only).
 class PointGrid
@@ -99,4 +99,4 @@ class PointGrid
     std::unordered_map<int64_t, std::vector<uint32_t>> cells_;
 };
 
-}  // namespace smx::push
+}  // namespace smx::push_verifier

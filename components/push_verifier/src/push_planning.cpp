@@ -1,4 +1,4 @@
-#include <smx/push/push_planning.h>
+#include <smx/push_verifier/push_planning.h>
 
 #include <Eigen/Geometry>
 
@@ -7,7 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace smx::push {
+namespace smx::push_verifier {
 namespace {
 
 Eigen::Vector3f centroidOf(const RgbdCloud& cloud, const Hypothesis& h, size_t& valid)
@@ -113,4 +113,4 @@ PushPlan planPush(const RgbdCloud& cloud, const Hypothesis& h, const PushParams&
     return plan;
 }
 
-}  // namespace smx::push
+}  // namespace smx::push_verifier

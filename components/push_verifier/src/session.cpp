@@ -1,4 +1,4 @@
-#include <smx/push/session.h>
+#include <smx/push_verifier/session.h>
 
 #include <algorithm>
 #include <atomic>
@@ -6,7 +6,7 @@
 #include <random>
 #include <thread>
 
-namespace smx::push {
+namespace smx::push_verifier {
 
 std::optional<TablePlane> estimateTablePlane(const RgbdCloud& cloud, uint32_t seed, float tolerance)
 {
@@ -226,4 +226,4 @@ StepReport VerificationSession::afterPush(RgbdCloud cloud, std::optional<PushPla
     return r;
 }
 
-}  // namespace smx::push
+}  // namespace smx::push_verifier

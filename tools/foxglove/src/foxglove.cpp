@@ -1,6 +1,6 @@
 #include <smx/foxglove.h>
 
-#include <smx/colour/hsv.h>
+#include <smx/perception/hsv.h>
 
 #include <fmt/format.h>
 
@@ -388,7 +388,7 @@ Rgb labelColour(uint32_t label)
     // Hue in golden-ratio steps, saturation high, so that every label stands out from grey; the value
     // changes every 256 labels, so that the first 1024 labels have 1024 colours.
     static const double kValues[4] = {0.95, 0.7, 0.85, 0.6};
-    const auto c = colour::hsvToRgb(colour::labelHue(label), 0.85, kValues[(label / 256) % 4]);
+    const auto c = perception::hsvToRgb(perception::labelHue(label), 0.85, kValues[(label / 256) % 4]);
     return {c[0], c[1], c[2]};
 }
 

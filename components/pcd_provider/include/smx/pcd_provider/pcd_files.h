@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace smx::pcd {
+namespace smx::pcd_provider {
 
 // `pattern` is a .pcd file, a folder (its *.pcd files) or a glob; the result is sorted by path.
 // Throws std::runtime_error naming `pattern` when nothing matches.
@@ -22,4 +22,4 @@ std::vector<std::string> listPcdFiles(const std::string& pattern);
 bool loadPcd(const std::string& path, pcl::PointCloud<pcl::PointXYZRGBA>& out,
              std::vector<uint32_t>* labels = nullptr);
 
-} // namespace smx::pcd
+} // namespace smx::pcd_provider

@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-namespace smx::pcd {
+namespace smx::pcd_provider {
 
 // Pinhole intrinsics of the depth camera and the depth PNG's scale. Defaults: TUM RGB-D's "ROS default"
 // calibration (File Formats page, "Intrinsic Camera Calibration of the Kinect") and its factor 5000
@@ -35,7 +35,7 @@ struct RgbdFrame
     std::string rgb_path, depth_path;
 };
 
-// Organized: point i is pixel (i % width, i / width), as smx::push::RgbdCloud. NaN xyz: no depth.
+// Organized: point i is pixel (i % width, i / width), as smx::push_verifier::RgbdCloud. NaN xyz: no depth.
 struct RgbdCloud
 {
     uint32_t width = 0;
@@ -64,4 +64,4 @@ RgbdIntrinsics readRgbdIntrinsics(const std::string& folder);
 // differ; or intrinsics with fx, fy or depth_scale <= 0.
 void loadRgbdFrame(const RgbdFrame& frame, const RgbdIntrinsics& intrinsics, RgbdCloud& out);
 
-} // namespace smx::pcd
+} // namespace smx::pcd_provider

@@ -1,0 +1,16 @@
+# smx_perception: the perception layer the components share: conversions between smx messages and
+# PCL / OpenCV / Eigen types, and label colours.
+find_package(PCL REQUIRED COMPONENTS common io)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc)
+
+add_library(smx_perception SHARED src/pcl.cpp src/opencv.cpp)
+target_include_directories(smx_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# The public headers use pcl::PointCloud and cv::Mat, so both are part of the interface.
+# Imported targets: their include dirs reach consumers as SYSTEM dirs, so PCL warnings don't trip -Werror.
+target_link_libraries(smx_perception PUBLIC smx_msg pcl_common opencv_core)
+smx_warnings(smx_perception)
+
+# smx_perception_colour: the label colours alone (smx/perception/hsv.h, header only, no dependencies), for
+# the evaluator's pictures and the Foxglove views without PCL or OpenCV.
+add_library(smx_perception_colour INTERFACE)
+target_include_directories(smx_perception_colour INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)

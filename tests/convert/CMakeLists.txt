@@ -1,8 +1,0 @@
-# Unit tests for smx_convert (plain data, plus one PCD file from the shared data when present).
-find_package(PCL REQUIRED COMPONENTS common io)
-
-add_executable(smx_convert_tests main.cpp pcl_tests.cpp opencv_tests.cpp)
-target_link_libraries(smx_convert_tests PRIVATE smx_convert pcl_io Catch2::Catch2)
-target_compile_definitions(smx_convert_tests PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
-smx_warnings(smx_convert_tests)
-catch_discover_tests(smx_convert_tests TEST_PREFIX "convert: ")

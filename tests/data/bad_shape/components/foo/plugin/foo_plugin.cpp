@@ -1,0 +1,1 @@
+SMX_REGISTER_COMPONENT(smx::foo::Foo, "Foo")

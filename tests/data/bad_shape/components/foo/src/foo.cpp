@@ -1,0 +1,2 @@
+#include <smx/component.h>
+namespace smx::foo {}
