@@ -14,3 +14,11 @@ smx_warnings(smx_perception)
 # the evaluator's pictures and the Foxglove views without PCL or OpenCV.
 add_library(smx_perception_colour INTERFACE)
 target_include_directories(smx_perception_colour INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# smx_perception_xmeans: x-means clustering (smx/perception/xmeans.h, Eigen only), for the push verification's
+# new hypotheses and the collision detection's flow clusters.
+find_package(Eigen3 REQUIRED NO_MODULE)
+add_library(smx_perception_xmeans SHARED src/xmeans.cpp)
+target_include_directories(smx_perception_xmeans PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(smx_perception_xmeans PUBLIC Eigen3::Eigen)
+smx_warnings(smx_perception_xmeans)

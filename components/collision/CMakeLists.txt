@@ -1,10 +1,10 @@
-# smx_collision: visual collision detection on plain OpenCV images (no DDS), with the x-means of
-# smx_push_verifier; smx_collision_component: the CollisionDetector component.
+# smx_collision: visual collision detection on plain OpenCV images (no DDS), with the perception layer's
+# x-means; smx_collision_component: the CollisionDetector component.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d imgcodecs)
 
 add_library(smx_collision SHARED src/collision_detector.cpp src/synthetic_scene.cpp)
 target_include_directories(smx_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(smx_collision PUBLIC smx_push_verifier opencv_core PRIVATE opencv_imgproc opencv_video
+target_link_libraries(smx_collision PUBLIC smx_perception_xmeans opencv_core PRIVATE opencv_imgproc opencv_video
   opencv_calib3d opencv_imgcodecs)
 smx_warnings(smx_collision)
 

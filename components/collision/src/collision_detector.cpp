@@ -165,7 +165,7 @@ FlowClustering clusterFlow(const cv::Mat& flow, const cv::Mat& counted, const Co
     c.samples = int(pts.size());
     if (pts.size() < 10) return c;
     // III-C: x-means [20] of the 2-D flow vectors.
-    const push_verifier::ClusteringOf<2> x = push_verifier::xmeansOf<2>(pts, p.xmeans);
+    const perception::ClusteringOf<2> x = perception::xmeansOf<2>(pts, p.xmeans);
     c.k = x.k;
     c.centres = x.centres;
     if (c.k == 0) return c;

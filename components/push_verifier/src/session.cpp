@@ -140,7 +140,7 @@ std::vector<Hypothesis> VerificationSession::candidates(const ChangeResult& chan
             idx.push_back(uint32_t(i));
         }
     }
-    const Clustering c = xmeans(pts, p_.xmeans);
+    const perception::Clustering c = perception::xmeans(pts, p_.xmeans);
     for (int k = 0; k < c.k; ++k) {
         Hypothesis h;
         h.id = 100000 + uint32_t(k);

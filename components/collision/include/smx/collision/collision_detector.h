@@ -7,7 +7,7 @@
 // CollisionDetector keeps the previous image and hand pose and runs them in order.
 #pragma once
 
-#include <smx/push_verifier/xmeans.h>
+#include <smx/perception/xmeans.h>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
@@ -77,7 +77,7 @@ struct CollisionParams
     // III-C: x-means [20] of the flow vectors (k-means for each k, best BIC). Paper silent on the range;
     // k = 1 lets a scene that moves as a whole be one cluster. Run on a grid subsample (every grid_step
     // processing px), then every pixel goes to its nearest centre.
-    push_verifier::XMeansParams xmeans{1, 6, 20, 1};
+    perception::XMeansParams xmeans{1, 6, 20, 1};
     int grid_step = 4;
 
     // III-C notes that the static scene's flow "is not equal throughout the image" under camera motion;

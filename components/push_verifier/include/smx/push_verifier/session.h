@@ -6,7 +6,7 @@
 #include <smx/push_verifier/initial_poses.h>
 #include <smx/push_verifier/motion.h>
 #include <smx/push_verifier/push_planning.h>
-#include <smx/push_verifier/xmeans.h>
+#include <smx/perception/xmeans.h>
 
 #include <optional>
 #include <string>
@@ -23,7 +23,7 @@ struct SessionParams
     ChangeParams change;
     MotionParams motion;
     HistogramGuessParams histogram;
-    XMeansParams xmeans;
+    perception::XMeansParams xmeans;
     bool estimateTable = true;    // take `up` and the push target from the table plane
 };
 

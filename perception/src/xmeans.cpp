@@ -1,10 +1,10 @@
-#include <smx/push_verifier/xmeans.h>
+#include <smx/perception/xmeans.h>
 
 #include <cmath>
 #include <limits>
 #include <random>
 
-namespace smx::push_verifier {
+namespace smx::perception {
 namespace {
 
 // k-means++ seeding, then Lloyd iterations.
@@ -98,4 +98,4 @@ template ClusteringOf<3> xmeansOf<3>(const std::vector<PointOf<3>>&, const XMean
 template double bicScoreOf<2>(const std::vector<PointOf<2>>&, const ClusteringOf<2>&);
 template double bicScoreOf<3>(const std::vector<PointOf<3>>&, const ClusteringOf<3>&);
 
-}  // namespace smx::push_verifier
+}  // namespace smx::perception

@@ -1,11 +1,11 @@
 // x-means on changed points (section III-C: 2-5 clusters chosen by BIC).
-#include <smx/push_verifier/xmeans.h>
+#include <smx/perception/xmeans.h>
 
 #include <catch2/catch.hpp>
 
 #include <random>
 
-using namespace smx::push_verifier;
+using namespace smx::perception;
 
 namespace {
 

@@ -1,7 +1,7 @@
 // x-means clustering of the changed points into new hypotheses (Schiebener et al., section III-C,
 // after Pelleg and Moore 2000: k-means for each k, scored by the Bayesian information criterion).
-// Generic in the dimension of the points: 3-D points here, 2-D optical flow vectors in
-// components/collision (Schiebener, Vahrenkamp, Asfour, section III-C).
+// Generic in the dimension of the points, shared by two components: 3-D points in push_verifier
+// (session.cpp), 2-D optical flow vectors in collision (Schiebener, Vahrenkamp, Asfour, section III-C).
 #pragma once
 
 #include <Eigen/Core>
@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace smx::push_verifier {
+namespace smx::perception {
 
 struct XMeansParams
 {
@@ -54,4 +54,4 @@ inline double bicScore(const std::vector<Eigen::Vector3f>& points, const Cluster
     return bicScoreOf<3>(points, c);
 }
 
-}  // namespace smx::push_verifier
+}  // namespace smx::perception
