@@ -22,3 +22,9 @@ add_library(smx_perception_xmeans SHARED src/xmeans.cpp)
 target_include_directories(smx_perception_xmeans PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_perception_xmeans PUBLIC Eigen3::Eigen)
 smx_warnings(smx_perception_xmeans)
+
+# smx_perception_hand: the hand's geometry (smx/perception/hand.h, header only, Eigen only), which the
+# simulator renders and the hand tracker predicts.
+add_library(smx_perception_hand INTERFACE)
+target_include_directories(smx_perception_hand INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(smx_perception_hand INTERFACE Eigen3::Eigen)

@@ -10,7 +10,7 @@ add_library(smx_simulator STATIC src/scene.cpp src/world.cpp src/renderer.cpp sr
 set_target_properties(smx_simulator PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(smx_simulator PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(smx_simulator SYSTEM PRIVATE ${SMX_BULLET_INCLUDE_DIR})
-target_link_libraries(smx_simulator PUBLIC Eigen3::Eigen PRIVATE yaml-cpp fmt::fmt Threads::Threads
+target_link_libraries(smx_simulator PUBLIC Eigen3::Eigen smx_perception_hand PRIVATE yaml-cpp fmt::fmt Threads::Threads
   ${SMX_BULLET_DYNAMICS} ${SMX_BULLET_COLLISION} ${SMX_BULLET_LINEARMATH})
 smx_warnings(smx_simulator)
 

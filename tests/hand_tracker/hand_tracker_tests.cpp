@@ -320,7 +320,7 @@ TEST_CASE("the cues rate the true configuration above displaced ones", "[hand_tr
 TEST_CASE("the finger configuration: 0 is HandGeometry's straight fingers, flexion closes the hand", "[hand_tracker]")
 {
     HandTracker tracker;
-    const sim::HandGeometry& g = tracker.hand();
+    const smx::perception::HandGeometry& g = tracker.hand();
     Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
     palm.translation() = Eigen::Vector3d(0.1, 0.0, 0.8);
     const std::vector<Eigen::Vector3d> straight = tracker.fingertips(palm, {0, 0}), ref = g.fingertips(palm);

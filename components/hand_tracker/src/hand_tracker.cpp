@@ -84,7 +84,7 @@ struct HandTracker::Frame
     int tipsInView = 0;
 };
 
-HandTracker::HandTracker(const HandTrackerParams& params, const simulator::HandGeometry& hand) : hand_(hand)
+HandTracker::HandTracker(const HandTrackerParams& params, const perception::HandGeometry& hand) : hand_(hand)
 {
     setParams(params);
 }

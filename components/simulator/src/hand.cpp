@@ -32,23 +32,6 @@ Shape cylinder(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double r, con
 
 } // namespace
 
-std::vector<Eigen::Vector3d> HandGeometry::fingertips() const
-{
-    std::vector<Eigen::Vector3d> tips;
-    tips.emplace_back(thumbLength, -fingerY, thumbZ);
-    for (double z : fingerZ)
-        tips.emplace_back(fingerLength, fingerY, z);
-    return tips;
-}
-
-std::vector<Eigen::Vector3d> HandGeometry::fingertips(const Eigen::Isometry3d& palm) const
-{
-    std::vector<Eigen::Vector3d> tips = fingertips();
-    for (auto& t : tips)
-        t = palm * t;
-    return tips;
-}
-
 std::vector<Shape> HandGeometry::handShapes() const
 {
     std::vector<Shape> out;

@@ -9,14 +9,15 @@
 // One head camera (mono), not the paper's stereo pair: every cue is evaluated in that one image; the
 // marker's distance comes from its apparent radius (see README.md).
 //
-// The hand model is the simulator's (smx::simulator::HandGeometry) with 2 finger DoF: thumb flexion and
-// finger flexion (all three fingers together), each rotating the fingertip about the finger's root on the
-// palm face towards the other side of the hand (0: HandGeometry's straight fingers). State: 6 + 2 = 8
+// The hand model is the perception layer's (smx::perception::HandGeometry, the simulator's hand's geometry)
+// with 2 finger DoF: thumb flexion and finger flexion (all three fingers together), each rotating the
+// fingertip about the finger's root on the palm face towards the other side of the hand (0:
+// HandGeometry's straight fingers). State: 6 + 2 = 8
 // dimensions (the paper's ARMAR-III hand: 12).
 // Plain data in, plain data out: no DDS.
 #pragma once
 
-#include <smx/simulator/hand.h>
+#include <smx/perception/hand.h>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -156,11 +157,11 @@ struct TrackedHand
 class HandTracker
 {
   public:
-    explicit HandTracker(const HandTrackerParams& params = {}, const simulator::HandGeometry& hand = {});
+    explicit HandTracker(const HandTrackerParams& params = {}, const perception::HandGeometry& hand = {});
 
     const HandTrackerParams& params() const { return params_; }
     void setParams(const HandTrackerParams& p);
-    const simulator::HandGeometry& hand() const { return hand_; }
+    const perception::HandGeometry& hand() const { return hand_; }
 
     // One image (BGR CV_8UC3) with the forward-kinematics palm pose in the camera frame and the measured
     // finger angles (thumb, fingers; rad).
@@ -191,7 +192,7 @@ class HandTracker
     HandParticle weightedMean() const;
 
     HandTrackerParams params_;
-    simulator::HandGeometry hand_;
+    perception::HandGeometry hand_;
     std::mt19937_64 rng_;
     std::vector<HandParticle> particles_;
     std::vector<double> weights_;

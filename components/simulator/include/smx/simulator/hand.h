@@ -1,16 +1,10 @@
-// The simulated hand and arm of the TabletopSimulator, modelled on ARMAR-III's hand as the visual
-// collision detection paper shows it (Schiebener, Vahrenkamp, Asfour, section III-A): a palm, a thumb
-// opposing the other fingers, blue fingertips and a red spherical marker on the wrist.
-//
-// The hand frame H is the "palm" pose of smx::msg::HandPose:
-//   origin  the centre of the palm's inner face;
-//   +x      the approach direction, along which thumb and fingers point;
-//   +y      from the thumb towards the fingers;
-//   +z      x × y (the back of the hand's "up" in a side grasp from the right).
-// Every number below is in metres in H; a tracker predicts fingertips and marker from a palm pose with
-// fingertips(palm) and markerCentre(palm).
+// The simulated hand and arm of the TabletopSimulator: the perception layer's hand geometry
+// (smx/perception/hand.h: ARMAR-III's hand as the visual collision detection paper shows it, Schiebener,
+// Vahrenkamp, Asfour, section III-A, and the hand frame H) with the colours, the arm and the shapes the
+// simulator renders and collides. Every number below is in metres in H.
 #pragma once
 
+#include <smx/perception/hand.h>
 #include <smx/simulator/scene.h>
 
 #include <random>
@@ -23,18 +17,8 @@ namespace smx::simulator {
 constexpr uint32_t kHandLabel = 65534;
 constexpr uint32_t kArmLabel = 65535;
 
-struct HandGeometry
+struct HandGeometry : perception::HandGeometry
 {
-    Eigen::Vector3d palmSize{0.03, 0.11, 0.09};      // box behind the origin: x from −0.03 to 0
-    double fingerY = 0.05;                           // |y| of the thumb (−y) and finger (+y) axes
-    std::vector<double> fingerZ{0.025, 0.0, -0.025}; // z of the fingers' axes: three fingers
-    double thumbZ = 0.0;
-    double fingerLength = 0.075; // from the palm face to the fingertip sphere's centre, along +x
-    double thumbLength = 0.065;
-    double fingerRadius = 0.009;               // finger cylinders
-    double tipRadius = 0.011;                  // fingertip spheres (blue)
-    Eigen::Vector3d marker{-0.035, 0.0, 0.06}; // wrist marker centre (red sphere)
-    double markerRadius = 0.02;
     // The arm (rendered only, no collision shape): a forearm from the wrist back along −x, an elbow
     // sphere, an upper arm from the elbow to the shoulder (a point in the world, out of view).
     Eigen::Vector3d wrist{-0.03, 0.0, 0.0};
@@ -47,14 +31,6 @@ struct HandGeometry
     Color tipColor{30, 60, 220};
     Color markerColor{220, 30, 30};
     Color armColor{165, 165, 170};
-
-    size_t fingers() const { return fingerZ.size() + 1; } // the thumb included
-    // Fingertip sphere centres in H: index 0 the thumb, then the fingers in the order of fingerZ
-    // (the same order as HandPose.fingertips).
-    std::vector<Eigen::Vector3d> fingertips() const;
-    // The same for a palm pose in some frame (world, camera): the points in that frame.
-    std::vector<Eigen::Vector3d> fingertips(const Eigen::Isometry3d& palm) const;
-    Eigen::Vector3d markerCentre(const Eigen::Isometry3d& palm) const { return palm * marker; }
 
     // The hand's primitives with poses in H: palm box, finger cylinders (axis along x), fingertip
     // spheres, marker sphere. These are also its collision shapes.
