@@ -12,15 +12,16 @@ TEST_CASE("Relay republishes every Payload in order, stamp and data kept")
     auto* w = run.writer<smx::msg::Payload>("/ex/in");
     auto* r = run.reader<smx::msg::Payload>("/ex/out");
     run.connect("relay");
-    for (int i = 1; i <= 50; ++i) {
+    // 30: within the side writer's and reader's KEEP_LAST depth of 32 (config/dds/smx_qos.xml smx_writer).
+    for (int i = 1; i <= 30; ++i) {
         smx::msg::Payload m;
         m.header().stamp_ns(1000 + i);
         m.data(std::vector<uint8_t>(static_cast<size_t>(i), static_cast<uint8_t>(i)));
-        REQUIRE(w->write(&m) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK);
+        REQUIRE(w->write(&m));
     }
-    const auto got = take<smx::msg::Payload>(r, 50);
-    REQUIRE(got.size() == 50);
-    for (int i = 1; i <= 50; ++i) {
+    const auto got = take<smx::msg::Payload>(r, 30);
+    REQUIRE(got.size() == 30);
+    for (int i = 1; i <= 30; ++i) {
         INFO("message " << i);
         CHECK(got[i - 1].header().stamp_ns() == 1000 + i);
         CHECK(got[i - 1].data() == std::vector<uint8_t>(static_cast<size_t>(i), static_cast<uint8_t>(i)));
