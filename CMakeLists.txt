@@ -54,6 +54,7 @@ if(SMX_FUZZ)
 endif()
 add_subdirectory(perception)
 add_subdirectory(components)
+add_subdirectory(datasets)
 add_subdirectory(tools)
 
 if(SMX_BUILD_TESTS)

@@ -28,3 +28,9 @@ smx_warnings(smx_perception_xmeans)
 add_library(smx_perception_hand INTERFACE)
 target_include_directories(smx_perception_hand INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_perception_hand INTERFACE Eigen3::Eigen)
+
+# smx_perception_search: one-query-at-a-time nearest-neighbour search in a PCL cloud on FLANN's single
+# k-d tree (smx/perception/point_search.h, header only), for ECSAD and the shape data set.
+add_library(smx_perception_search INTERFACE)
+target_include_directories(smx_perception_search INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(smx_perception_search INTERFACE pcl_common)

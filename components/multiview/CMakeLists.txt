@@ -17,15 +17,10 @@ target_link_libraries(smx_multiview PUBLIC Eigen3::Eigen PRIVATE opencv_core ope
 set_source_files_properties(src/instance_pose.cpp PROPERTIES COMPILE_OPTIONS "-Wno-array-bounds")
 smx_warnings(smx_multiview)
 
-# smx_multiview_sim: the simulated dataset (three cameras, lighting, checker, 40 objects) on the
-# simulator's renderer.
-add_library(smx_multiview_sim SHARED src/dataset.cpp)
-target_link_libraries(smx_multiview_sim PUBLIC smx_multiview smx_simulator)
-smx_warnings(smx_multiview_sim)
-
-# The components: the simulated work cell, the per-camera colour calibration, the recognizer.
+# The components: the simulated work cell (on the data set smx_datasets_multiview, datasets/), the
+# per-camera colour calibration, the recognizer.
 smx_plugin(smx_multiview_component SOURCES component/multiview_simulator.cpp component/color_calibrator.cpp component/object_recognizer.cpp
-  LIBS smx_multiview smx_multiview_sim smx_perception fmt::fmt)
+  LIBS smx_multiview smx_datasets_multiview smx_perception fmt::fmt)
 # The ObjectRecognizer's default model: generated output, made at build time in the build tree by
 # smx_eval (tools/eval/CMakeLists.txt, target smx_multiview_model, about 2 min).
 set(SMX_MULTIVIEW_MODEL ${CMAKE_BINARY_DIR}/models/multiview_objects.yml.gz CACHE INTERNAL "")

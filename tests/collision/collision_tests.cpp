@@ -1,5 +1,5 @@
 #include <smx/collision/collision_detector.h>
-#include <smx/collision/synthetic_scene.h>
+#include <smx/datasets/collision_scene.h>
 
 #include <catch2/catch.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -9,6 +9,7 @@
 #include <string>
 
 using namespace smx::collision;
+using namespace smx::datasets;
 
 namespace {
 

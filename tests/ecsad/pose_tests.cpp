@@ -1,7 +1,7 @@
 // Section 6.2: the acceptance criterion, and the milk carton (data/pcl/milk_color.pcd, moved by a
 // known pose) found in the Kinect scene it was cut from, by the edge variant with the shipped forest.
 #include <smx/ecsad/pose.h>
-#include <smx/ecsad/shapes.h>
+#include <smx/datasets/shapes.h>
 
 #include <catch2/catch.hpp>
 #include <pcl/common/centroid.h>
@@ -11,6 +11,7 @@
 #include <filesystem>
 
 using namespace smx::ecsad;
+using namespace smx::datasets;
 
 TEST_CASE("pose: the acceptance criterion of 12 deg and 5 mm")
 {

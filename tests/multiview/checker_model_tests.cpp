@@ -1,7 +1,7 @@
 // The checker measured where the work cell has it (checker.h) against the renderer's ground truth, its
 // absence and a wrong placement reported; the recognition model saved and loaded whole, its bad files named.
 #include <smx/multiview/checker.h>
-#include <smx/multiview/dataset.h>
+#include <smx/datasets/multiview.h>
 #include <smx/multiview/model.h>
 
 #include <catch2/catch.hpp>
@@ -11,6 +11,7 @@
 #include <fstream>
 
 using namespace smx::multiview;
+using namespace smx::datasets;
 
 TEST_CASE("checker: the patches measured at the checker's place agree with the renderer's own")
 {

@@ -1,13 +1,14 @@
 // Section III-A on the simulated work cell: a sample's three views give one object's textlets; a missing
 // view, a view without the object and one without a checker are reported, not fatal; the same object in
 // two poses is closer to itself than to its look-alikes.
-#include <smx/multiview/dataset.h>
+#include <smx/datasets/multiview.h>
 #include <smx/multiview/instance_pose.h>
 #include <smx/multiview/recognizer.h>
 
 #include <catch2/catch.hpp>
 
 using namespace smx::multiview;
+using namespace smx::datasets;
 
 TEST_CASE("recognizer: three views of a box merge into one object, calibrated")
 {

@@ -61,7 +61,7 @@ smx_warnings(smx_bench_record)
 
 # Collision detection benchmark (issue 5): CollisionDetector's step on VGA against plain Farneback.
 add_executable(smx_bench_collision collision_bench.cpp)
-target_link_libraries(smx_bench_collision PRIVATE smx_collision opencv_imgproc opencv_imgcodecs opencv_video
+target_link_libraries(smx_bench_collision PRIVATE smx_collision smx_datasets_collision opencv_imgproc opencv_imgcodecs opencv_video
   CLI11::CLI11 fmt::fmt)
 target_compile_definitions(smx_bench_collision PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 smx_warnings(smx_bench_collision)
@@ -91,7 +91,7 @@ smx_warnings(smx_bench_ecsad)
 # scenes. Run build/bin/smx_bench_ecsad_pose (see README.md).
 add_executable(smx_bench_ecsad_pose ecsad_pose_bench.cpp)
 target_include_directories(smx_bench_ecsad_pose SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(smx_bench_ecsad_pose PRIVATE smx_ecsad pcl_io pcl_common CLI11::CLI11 fmt::fmt)
+target_link_libraries(smx_bench_ecsad_pose PRIVATE smx_ecsad smx_datasets_ecsad pcl_io pcl_common CLI11::CLI11 fmt::fmt)
 target_compile_definitions(smx_bench_ecsad_pose PRIVATE SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data"
   SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_bench_ecsad_pose)
@@ -99,7 +99,7 @@ smx_warnings(smx_bench_ecsad_pose)
 # Multi-view recognition benchmark (issue 8): the time from three views to an object id. Run
 # build/bin/smx_bench_multiview (see components/multiview/README.md).
 add_executable(smx_bench_multiview multiview_bench.cpp)
-target_link_libraries(smx_bench_multiview PRIVATE smx_multiview smx_multiview_sim CLI11::CLI11 fmt::fmt)
+target_link_libraries(smx_bench_multiview PRIVATE smx_multiview smx_datasets_multiview CLI11::CLI11 fmt::fmt)
 smx_warnings(smx_bench_multiview)
 
 # Slow-consumer benchmark (issue 9): a 1 Hz BenchSlowConsumer behind a 30 Hz VGA TabletopSimulator,

@@ -6,7 +6,7 @@
 // hand under ego-motion, ego-motion alone, a distractor far from the hand). Target: the step at >= 25 Hz.
 // Reports; does not assert.
 #include <smx/collision/collision_detector.h>
-#include <smx/collision/synthetic_scene.h>
+#include <smx/datasets/collision_scene.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -23,6 +23,7 @@
 #include <vector>
 
 using namespace smx::collision;
+using namespace smx::datasets;
 
 namespace {
 

@@ -8,7 +8,7 @@
 // as fast as the surface variant (median over the carton's views, or over the simulated scenes without the
 // data) or takes more than 500 ms a pose on the simulated scenes (median).
 #include <smx/ecsad/pose.h>
-#include <smx/ecsad/shapes.h>
+#include <smx/datasets/shapes.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -23,6 +23,7 @@
 namespace {
 
 using namespace smx::ecsad;
+using namespace smx::datasets;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 double median(std::vector<double> v)

@@ -5,7 +5,7 @@
 // instance (section V). Prints the median and maximum of the stages, the share recognized and posed;
 // exit status 0 when the recognition's median is at most 100 ms and recognition plus pose at most 500 ms
 // (the targets; the paper: "under 500 ms").
-#include <smx/multiview/dataset.h>
+#include <smx/datasets/multiview.h>
 #include <smx/multiview/forest.h>
 #include <smx/multiview/instance_pose.h>
 #include <smx/multiview/recognizer.h>
@@ -18,6 +18,7 @@
 #include <vector>
 
 using namespace smx::multiview;
+using namespace smx::datasets;
 using Clock = std::chrono::steady_clock;
 
 namespace {

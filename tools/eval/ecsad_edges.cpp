@@ -4,7 +4,7 @@
 
 #include <smx/ecsad/ecsad_estimation.h>
 #include <smx/ecsad/edges.h>
-#include <smx/ecsad/shapes.h>
+#include <smx/datasets/shapes.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -33,6 +33,7 @@ namespace smx::eval {
 namespace {
 
 using namespace smx::ecsad;
+using namespace smx::datasets;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Clock = std::chrono::steady_clock;
 

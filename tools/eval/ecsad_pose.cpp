@@ -4,7 +4,7 @@
 #include "push_verification.h"
 
 #include <smx/ecsad/pose.h>
-#include <smx/ecsad/shapes.h>
+#include <smx/datasets/shapes.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -27,6 +27,7 @@ namespace smx::eval {
 namespace {
 
 using namespace smx::ecsad;
+using namespace smx::datasets;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 enum class Method { Edges, Surface, Fpfh };

@@ -3,7 +3,7 @@
 #include "common.h"
 #include "push_verification.h"
 
-#include <smx/multiview/dataset.h>
+#include <smx/datasets/multiview.h>
 #include <smx/multiview/forest.h>
 #include <smx/multiview/model.h>
 #include <smx/multiview/recognizer.h>
@@ -28,6 +28,7 @@ namespace smx::eval {
 namespace {
 
 using namespace smx::multiview;
+using namespace smx::datasets;
 
 // One rendered sample, described every way the experiments need: per calibration (0 off, 1 on) the
 // signatures of views {0}, {0, 1} and {0, 1, 2}.

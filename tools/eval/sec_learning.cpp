@@ -5,7 +5,8 @@
 #include "push_verification.h" // exit statuses
 
 #include <smx/sec/classifier.h>
-#include <smx/sec/demonstrations.h>
+#include <smx/datasets/demonstrations.h>
+#include <smx/sec/decompose.h>
 #include <smx/sec/denoise.h>
 #include <smx/sec/extract.h>
 #include <smx/sec/learner.h>
@@ -35,12 +36,12 @@
 namespace smx::eval {
 namespace {
 
-using sec::Manipulation;
+using datasets::Manipulation;
 
 // Section 4: cutting and chopping have the same SEC; they are one class.
 std::string className(Manipulation m)
 {
-    return m == Manipulation::Cutting || m == Manipulation::Chopping ? "cutting/chopping" : sec::manipulationName(m);
+    return m == Manipulation::Cutting || m == Manipulation::Chopping ? "cutting/chopping" : datasets::manipulationName(m);
 }
 
 struct Sample
@@ -283,7 +284,7 @@ Experiment runExperiment(const SecLearningOptions& o, double noise, const std::s
     x.noise = noise;
     const bool tty = ::isatty(2) != 0;
     const auto step = [&](int k, const std::string& what) { progress(tty, k, 4, stage + what); };
-    sec::GeneratorParams gp;
+    datasets::GeneratorParams gp;
     gp.seed = o.seed;
     gp.noise_level = noise;
     gp.chain_hand_leaves_probability = o.chain_hand_leaves;
@@ -291,14 +292,14 @@ Experiment runExperiment(const SecLearningOptions& o, double noise, const std::s
     step(0, "generating recordings");
     std::vector<Sample>& training = x.training;
     std::vector<Sample>& pouring = x.pouring;
-    for (const sec::Demonstration& d : sec::trainingSet(o.seed, gp))
+    for (const datasets::Demonstration& d : datasets::trainingSet(o.seed, gp))
         training.push_back({d.kind, chainOf(d.frames)});
-    for (const sec::Demonstration& d : sec::pouringSet(o.seed, gp))
+    for (const datasets::Demonstration& d : datasets::pouringSet(o.seed, gp))
         pouring.push_back({d.kind, chainOf(d.frames)});
     std::vector<Part>& chainedParts = x.chainedParts;
-    const std::vector<sec::ChainedSequence> sequences = sec::chainedSet(o.seed, gp);
+    const std::vector<datasets::ChainedSequence> sequences = datasets::chainedSet(o.seed, gp);
     x.sequences = sequences.size();
-    for (const sec::ChainedSequence& c : sequences) {
+    for (const datasets::ChainedSequence& c : sequences) {
         x.parts += int(c.parts.size());
         // The chain split by its main manipulator; each piece named by the part it overlaps most.
         for (const auto& range : sec::decomposeByManipulator(c.frames, c.manipulator)) {
@@ -314,7 +315,7 @@ Experiment runExperiment(const SecLearningOptions& o, double noise, const std::s
 
     if (o.chains && noise == o.noise) {
         for (size_t i = 0; i < training.size(); ++i)
-            std::cout << fmt::format("sample {} ({}):\n{}", i, sec::manipulationName(training[i].kind),
+            std::cout << fmt::format("sample {} ({}):\n{}", i, datasets::manipulationName(training[i].kind),
                                      training[i].chain.str());
         std::cout << "\n";
     }
@@ -498,7 +499,7 @@ int runSecLearning(const SecLearningOptions& o)
     }
     std::ofstream(o.out + "/report.json") << report.dump(2) << "\n";
     std::vector<std::string> names;
-    for (Manipulation m : sec::trainingManipulations())
+    for (Manipulation m : datasets::trainingManipulations())
         if (std::find(names.begin(), names.end(), className(m)) == names.end()) names.push_back(className(m));
     plotTau(first.tau, o.out + "/tau.png");
     plotConfusion(validation, names, "validation (training set)", o.out + "/confusion_validation.png");

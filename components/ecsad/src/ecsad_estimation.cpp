@@ -1,6 +1,6 @@
 #include <smx/ecsad/ecsad_estimation.h>
 
-#include "point_search.h"
+#include <smx/perception/point_search.h>
 
 #include <pcl/filters/uniform_sampling.h>
 
@@ -12,6 +12,8 @@
 #include <string>
 
 namespace smx::ecsad {
+
+using perception::PointSearch;
 
 namespace {
 

@@ -1,6 +1,6 @@
 #include <smx/ecsad/edges.h>
 
-#include "point_search.h"
+#include <smx/perception/point_search.h>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/core.hpp>
@@ -13,6 +13,8 @@
 #include <string>
 
 namespace smx::ecsad {
+
+using perception::PointSearch;
 
 namespace {
 

@@ -1,6 +1,6 @@
 #include <smx/ecsad/pose.h>
 
-#include "point_search.h"
+#include <smx/perception/point_search.h>
 
 #include <Eigen/Geometry>
 #include <flann/flann.hpp>
@@ -18,6 +18,8 @@
 #include <stdexcept>
 
 namespace smx::ecsad {
+
+using perception::PointSearch;
 
 namespace {
 

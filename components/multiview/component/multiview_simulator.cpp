@@ -4,7 +4,7 @@
 
 #include <smx/perception/eigen.h>
 #include <smx/msg/types.h>
-#include <smx/multiview/dataset.h>
+#include <smx/datasets/multiview.h>
 
 #include <fmt/format.h>
 
@@ -12,6 +12,8 @@
 #include <optional>
 
 namespace smx::multiview {
+
+using namespace smx::datasets;
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include "convert.h"
 
 #include <smx/component.h>
-#include <smx/sec/demonstrations.h>
+#include <smx/datasets/demonstrations.h>
 
 #include <fmt/format.h>
 
@@ -13,6 +13,8 @@
 #include <random>
 
 namespace smx::sec {
+
+using namespace smx::datasets;
 
 namespace {
 

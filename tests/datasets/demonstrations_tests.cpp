@@ -1,6 +1,8 @@
 // The demonstration generator: counts, determinism, the relation scripts of
-// components/sec/DEMONSTRATIONS.md, the variations and the noise model.
-#include <smx/sec/demonstrations.h>
+// datasets/DEMONSTRATIONS.md, the variations and the noise model; and smx_sec's decomposition of the
+// chained sequences back into their parts.
+#include <smx/datasets/demonstrations.h>
+#include <smx/sec/decompose.h>
 
 #include <catch2/catch.hpp>
 
@@ -9,6 +11,7 @@
 #include <set>
 
 using namespace smx::sec;
+using namespace smx::datasets;
 
 namespace {
 

@@ -1,11 +1,13 @@
-#include <smx/multiview/dataset.h>
+#include <smx/datasets/multiview.h>
 
 #include <algorithm>
 #include <cmath>
 #include <random>
 #include <stdexcept>
 
-namespace smx::multiview {
+namespace smx::datasets {
+
+using namespace smx::multiview;
 
 namespace {
 
@@ -341,4 +343,4 @@ std::vector<ViewInput> viewInputs(const Sample& sample)
     return in;
 }
 
-} // namespace smx::multiview
+} // namespace smx::datasets

@@ -1,6 +1,6 @@
-#include <smx/ecsad/shapes.h>
+#include <smx/datasets/shapes.h>
 
-#include "point_search.h"
+#include <smx/perception/point_search.h>
 
 
 #include <algorithm>
@@ -10,7 +10,9 @@
 #include <stdexcept>
 #include <tuple>
 
-namespace smx::ecsad {
+namespace smx::datasets {
+
+using perception::PointSearch;
 
 namespace {
 
@@ -620,4 +622,4 @@ OccludedView occludedView(const CutObject& c, int k, int n, std::mt19937& rng)
     return o;
 }
 
-} // namespace smx::ecsad
+} // namespace smx::datasets

@@ -1,4 +1,5 @@
-// Training and test data for the edge detectors (section 4, Fig. 3): CAD-like shapes as triangle meshes
+// Training and test data for the ECSAD edge detectors (section 4, Fig. 3) and pose estimation (section 6.2;
+// a data set beside the simulator, not in smx_ecsad): CAD-like shapes as triangle meshes
 // (boxes, L and T blocks, chamfered blocks, cylinders, cones, and table tops with objects on them),
 // point clouds sampled from them -- the whole surface ("an ideal CAD model, resampled to a point
 // cloud"), or one view with stereo-like or Kinect-like noise -- and labels from the geometry: points
@@ -18,7 +19,7 @@
 #include <string>
 #include <vector>
 
-namespace smx::ecsad {
+namespace smx::datasets {
 
 struct Mesh
 {
@@ -155,4 +156,4 @@ struct OccludedView
 // frame (a turn up to pi about a random axis, up to 10 cm away).
 OccludedView occludedView(const CutObject& object, int k, int n, std::mt19937& rng);
 
-} // namespace smx::ecsad
+} // namespace smx::datasets

@@ -1,6 +1,6 @@
 // Section IV-A, simulated: 40 objects in pairs, three cameras that all see the object and their checker,
 // the lighting conditions, reproducible samples.
-#include <smx/multiview/dataset.h>
+#include <smx/datasets/multiview.h>
 
 #include <catch2/catch.hpp>
 
@@ -8,6 +8,7 @@
 #include <set>
 
 using namespace smx::multiview;
+using namespace smx::datasets;
 
 TEST_CASE("dataset: 40 objects in pairs of the same shape and of the same colour")
 {

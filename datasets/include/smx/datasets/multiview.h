@@ -1,4 +1,5 @@
-// The multi-view dataset, simulated (Mustafa et al., section IV-A, with the simulator's renderer): a work
+// The multi-view dataset, simulated (Mustafa et al., section IV-A, with the simulator's renderer; a data set
+// beside the simulator, not in smx_multiview): a work
 // cell watched by three Kinect-like cameras in a near-equilateral triangle with known extrinsics, a
 // 24-patch colour checker in front of each, three lighting conditions, and a catalogue of 40 objects
 // chosen as the paper chose its own: pairs of the same shape in different colours and of the same colour
@@ -17,7 +18,7 @@
 #include <string>
 #include <vector>
 
-namespace smx::multiview {
+namespace smx::datasets {
 
 // Section IV-A: "'standard', 'dark' and 'bright'".
 enum class Lighting { Standard, Dark, Bright };
@@ -52,13 +53,13 @@ Rig makeRig();
 
 // Where camera `camera`'s checker lies: 0.19 m from the workspace centre toward the camera, 0.12 m to
 // the side, facing it (its patches of 2.2 cm, 2.5 cm apart).
-CheckerPlacement checkerPlacement(const Rig& rig, int camera);
+multiview::CheckerPlacement checkerPlacement(const Rig& rig, int camera);
 
 struct View
 {
-    std::vector<ColoredPoint> points; // the whole view (table, checker, object), camera frame, lit colours
+    std::vector<multiview::ColoredPoint> points; // the whole view (table, checker, object), camera frame, lit colours
     Eigen::Isometry3f camera_pose = Eigen::Isometry3f::Identity(); // camera -> world
-    CheckerPatches checker{};         // the checker's patches as this camera sees them (mean colour)
+    multiview::CheckerPatches checker{};         // the checker's patches as this camera sees them (mean colour)
     bool checker_seen = false;        // every patch with enough pixels
     size_t object_pixels = 0;         // ground truth, for the dataset's statistics
     // With SampleOptions::organized: the camera's whole image as an organized cloud (row-major, NaN where
@@ -92,7 +93,7 @@ Sample renderSample(const CatalogueObject& object, Lighting lighting, int index,
                     const SampleOptions& options = {});
 
 // What the recognizer gets of a view (its points, its camera's pose, its checker when seen).
-ViewInput viewInput(const View& view);
-std::vector<ViewInput> viewInputs(const Sample& sample);
+multiview::ViewInput viewInput(const View& view);
+std::vector<multiview::ViewInput> viewInputs(const Sample& sample);
 
-} // namespace smx::multiview
+} // namespace smx::datasets

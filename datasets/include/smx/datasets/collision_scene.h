@@ -1,4 +1,5 @@
-// Synthetic image pairs for the collision detector's tests and benchmark: a textured background moved by
+// Synthetic image pairs for the collision detector's tests and benchmark (a data set beside the simulator,
+// not in smx_collision): a textured background moved by
 // an ego-motion (a 2x3 affine warp between the two frames), textured patches (the object in front of the
 // hand, distractors) moved by their own image motions, and the hand drawn as a textured palm disc and
 // fingertip discs moved with its pose.
@@ -11,7 +12,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace smx::collision {
+namespace smx::datasets {
 
 struct SyntheticPatch
 {
@@ -26,8 +27,8 @@ struct SyntheticSpec
     cv::Matx23f ego = cv::Matx23f(1, 0, 3, 0, 1, -2); // background: frame-1 pixel = ego * frame-0 pixel
     std::vector<SyntheticPatch> patches;
     bool draw_hand = true;
-    HandState hand0, hand1; // the hand at each frame (camera frame)
-    Intrinsics intrinsics;
+    collision::HandState hand0, hand1; // the hand at each frame (camera frame)
+    collision::Intrinsics intrinsics;
     float palm_radius = 0.04f;       // m, drawn size
     float fingertip_radius = 0.012f; // m
     uint32_t seed = 1;
@@ -45,6 +46,6 @@ SyntheticPair makeSyntheticPair(const SyntheticSpec& spec);
 
 // A hand at palm (camera frame) approaching along +x of the image with two fingertips 8 cm ahead
 // of the palm, 4 cm above and below it.
-HandState syntheticHand(const Eigen::Vector3f& palm, const Eigen::Vector3f& approach = Eigen::Vector3f::UnitX());
+collision::HandState syntheticHand(const Eigen::Vector3f& palm, const Eigen::Vector3f& approach = Eigen::Vector3f::UnitX());
 
-} // namespace smx::collision
+} // namespace smx::datasets

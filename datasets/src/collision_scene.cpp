@@ -1,8 +1,10 @@
-#include <smx/collision/synthetic_scene.h>
+#include <smx/datasets/collision_scene.h>
 
 #include <opencv2/imgproc.hpp>
 
-namespace smx::collision {
+namespace smx::datasets {
+
+using collision::HandState;
 
 cv::Mat syntheticTexture(cv::Size size, uint32_t seed, int channels)
 {
@@ -87,4 +89,4 @@ HandState syntheticHand(const Eigen::Vector3f& palm, const Eigen::Vector3f& appr
     return h;
 }
 
-} // namespace smx::collision
+} // namespace smx::datasets

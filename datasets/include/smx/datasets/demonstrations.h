@@ -1,9 +1,10 @@
-// Demonstration generator (issue 6, item 6): scripted manipulation demonstrations as one SceneGraph a
-// frame, standing in for the Kinect recordings of Aksoy, Tamosiunaite, Wörgötter, "Model-free
-// incremental learning of the semantics of manipulation actions" (section 3.1: eight manipulations,
-// 15 versions each by 5 actors; section 4.3: 20 chained sequences with 103 manipulations and Pouring
-// as the novel one). Each manipulation's relation script, the variations and the noise model are in
-// components/sec/DEMONSTRATIONS.md. Deterministic for a seed; no DDS here.
+// Demonstration generator (issue 6, item 6; a data set beside the simulator, not in smx_sec): scripted
+// manipulation demonstrations as one smx::sec::SceneGraph a frame, standing in for the Kinect recordings
+// of Aksoy, Tamosiunaite, Wörgötter, "Model-free incremental learning of the semantics of manipulation
+// actions" (section 3.1: eight manipulations, 15 versions each by 5 actors; section 4.3: 20 chained
+// sequences with 103 manipulations and Pouring as the novel one). Each manipulation's relation script,
+// the variations and the noise model are in datasets/DEMONSTRATIONS.md. Deterministic for a seed; no DDS.
+// Splitting a chained sequence into its parts is smx_sec's (smx/sec/decompose.h).
 #pragma once
 
 #include <smx/sec/sec.h>
@@ -14,7 +15,7 @@
 #include <utility>
 #include <vector>
 
-namespace smx::sec {
+namespace smx::datasets {
 
 // Section 3.1's eight manipulations, then Pouring (section 4.3, the novel one).
 enum class Manipulation {
@@ -95,7 +96,7 @@ struct Demonstration
     Manipulation kind = Manipulation::Pushing;
     int actor = 0;   // 0..4
     int version = 0; // 0..2 per actor
-    std::vector<SceneGraph> frames;
+    std::vector<sec::SceneGraph> frames;
     // Ground truth.
     uint32_t manipulator = 0;
     uint32_t primary = 0;
@@ -124,7 +125,7 @@ std::vector<Demonstration> pouringSet(uint64_t seed, const GeneratorParams& para
 struct ChainedSequence
 {
     std::string name; // "making a sandwich 1", ...
-    std::vector<SceneGraph> frames;
+    std::vector<sec::SceneGraph> frames;
     std::vector<std::pair<Manipulation, std::pair<uint64_t, uint64_t>>> parts;
     uint32_t manipulator = 0;
     std::vector<SegmentInfo> segments;
@@ -134,22 +135,4 @@ struct ChainedSequence
 // The 20 chained sequences with 103 manipulations in total (section 4.3). `seed` replaces params.seed.
 std::vector<ChainedSequence> chainedSet(uint64_t seed, const GeneratorParams& params);
 
-// Splits a sequence by the main manipulator: a manipulation is a maximal run of frames in which the
-// manipulator touches something, runs separated by fewer than min_free_frames free frames (e.g. a
-// flicker) joined; each boundary lies in the middle of the free gap between two runs, the first range
-// starts at frame 0 and the last ends at frames.size(). Ranges are [begin, end) frame indices.
-std::vector<std::pair<uint64_t, uint64_t>> decomposeByManipulator(const std::vector<SceneGraph>& frames,
-                                                                  uint32_t manipulator, int min_free_frames = 6);
-
-// Frames [begin, end) of a chained sequence as a recording of their own (frames keep their indices).
-std::vector<SceneGraph> sliceFrames(const std::vector<SceneGraph>& frames, std::pair<uint64_t, uint64_t> range);
-
-// A decomposed part as a single manipulation (appendix A, rule 5: "before and after the manipulation
-// the hand is not in the scene"): sliceFrames, then the manipulator taken out of the graphs in the first
-// half of the free frames before its first touch and the last half of those after its last touch, so
-// that a part whose hand stayed in view between manipulations gives eq. A.1's A N T ... T N A row, not
-// N T ... T N. Frames where the manipulator touches something are never changed.
-std::vector<SceneGraph> framedPart(const std::vector<SceneGraph>& frames, std::pair<uint64_t, uint64_t> range,
-                                   uint32_t manipulator);
-
-} // namespace smx::sec
+} // namespace smx::datasets

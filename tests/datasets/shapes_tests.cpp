@@ -1,12 +1,12 @@
 // The training shapes: meshes with the sharp edges a reader can count, labels from the geometry, and
 // views with the sensors' noise.
-#include <smx/ecsad/shapes.h>
+#include <smx/datasets/shapes.h>
 
 #include <catch2/catch.hpp>
 
 #include <cmath>
 
-using namespace smx::ecsad;
+using namespace smx::datasets;
 
 TEST_CASE("shapes: the sharp edges of boxes, blocks, cylinders and cones")
 {

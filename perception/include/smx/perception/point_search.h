@@ -3,7 +3,7 @@
 // (measured: most of a RANSAC run's time in thread start-up and futex calls). This is the same tree (FLANN's
 // single k-d tree, 15 points a leaf) searched with the same result sets, so the neighbours come in the same
 // order as from KdTreeFLANN (unsorted radius searches: the tree's order) and the results are identical.
-// Internal to smx_ecsad.
+// Header only (target smx_perception_search): ECSAD's edges and pose estimation, the shape data set.
 #pragma once
 
 #include <flann/algorithms/dist.h>
@@ -18,7 +18,7 @@
 #include <memory>
 #include <vector>
 
-namespace smx::ecsad {
+namespace smx::perception {
 
 class PointSearch
 {
@@ -88,4 +88,4 @@ private:
 
 inline thread_local std::vector<size_t> PointSearch::ids_;
 
-} // namespace smx::ecsad
+} // namespace smx::perception
