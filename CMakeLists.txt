@@ -14,8 +14,10 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O2")
 
 find_program(SMX_CCACHE ccache)
 if(SMX_CCACHE)
-  set(CMAKE_C_COMPILER_LAUNCHER ${SMX_CCACHE})
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${SMX_CCACHE})
+  # The sloppiness lets ccache cache the sources built with a precompiled header (ccache's manual,
+  # "Precompiled headers"); ccache 4.7 takes it from the environment only.
+  set(CMAKE_C_COMPILER_LAUNCHER env CCACHE_SLOPPINESS=pch_defines,time_macros ${SMX_CCACHE})
+  set(CMAKE_CXX_COMPILER_LAUNCHER env CCACHE_SLOPPINESS=pch_defines,time_macros ${SMX_CCACHE})
 endif()
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
