@@ -1,6 +1,13 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
 
+# Every test program links smx_catch_main instead of Catch2::Catch2: Catch2's main compiled once (it was
+# one main.cpp per folder, each about 3 s), and catch.hpp precompiled per program for its sources (about
+# 0.3 s of a test file's 1.5-3.5 s; build time, issue 28).
+add_library(smx_catch_main STATIC support/catch_main.cpp)
+target_link_libraries(smx_catch_main PUBLIC Catch2::Catch2)
+target_precompile_headers(smx_catch_main INTERFACE <catch2/catch.hpp>)
+
 # No property default written outside its parameter struct, beyond what property_defaults_todo.txt
 # still allows (issue 28; smx/params.h).
 add_test(NAME "check: property defaults only in parameter structs"

@@ -1,5 +1,4 @@
 // The example components in an in-process host, fed and read over DDS by another participant.
-#define CATCH_CONFIG_MAIN
 #include "../support/plugin_run.h"
 
 using smx::test::PluginRun;

@@ -1,7 +1,7 @@
 # Foxglove views (smx_foxglove) on plain data, and `smx convert --foxglove` read by Foxglove's own
 # decoders (@foxglove/omgidl-parser, @foxglove/omgidl-serialization; node modules from tools/setup.sh).
-add_executable(smx_foxglove_tests main.cpp foxglove_tests.cpp)
-target_link_libraries(smx_foxglove_tests PRIVATE smx_foxglove smx_msg Catch2::Catch2)
+add_executable(smx_foxglove_tests foxglove_tests.cpp)
+target_link_libraries(smx_foxglove_tests PRIVATE smx_foxglove smx_msg smx_catch_main)
 smx_warnings(smx_foxglove_tests)
 catch_discover_tests(smx_foxglove_tests TEST_PREFIX "foxglove: ")
 

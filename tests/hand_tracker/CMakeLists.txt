@@ -3,8 +3,8 @@
 # around FK, the hand out of view, the cues; the plugin in an in-process host pairing images with their FK.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
-add_executable(smx_hand_tracker_tests main.cpp hand_tracker_tests.cpp pairing_tests.cpp)
-target_link_libraries(smx_hand_tracker_tests PRIVATE smx_hand_tracker smx_simulator smx_framework opencv_imgproc Catch2::Catch2)
+add_executable(smx_hand_tracker_tests hand_tracker_tests.cpp pairing_tests.cpp)
+target_link_libraries(smx_hand_tracker_tests PRIVATE smx_hand_tracker smx_simulator smx_framework opencv_imgproc smx_catch_main)
 target_compile_definitions(smx_hand_tracker_tests PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   SMX_HAND_TRACKER_PLUGIN="$<TARGET_FILE:smx_hand_tracker_component>")
 smx_warnings(smx_hand_tracker_tests)

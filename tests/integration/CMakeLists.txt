@@ -1,9 +1,9 @@
 # Integration tests: real `smx run` / `smx host` processes over real Fast DDS.
 find_package(nlohmann_json REQUIRED)
-add_executable(smx_integration_tests main.cpp process.cpp test_run.cpp test_cli.cpp test_monitor.cpp test_record.cpp test_swap.cpp test_script.cpp test_security.cpp test_hosts.cpp test_discovery_server.cpp test_dashboard.cpp)
+add_executable(smx_integration_tests process.cpp test_run.cpp test_cli.cpp test_monitor.cpp test_record.cpp test_swap.cpp test_script.cpp test_security.cpp test_hosts.cpp test_discovery_server.cpp test_dashboard.cpp)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
-target_link_libraries(smx_integration_tests PRIVATE smx_framework smx_mcap Catch2::Catch2 nlohmann_json::nlohmann_json
+target_link_libraries(smx_integration_tests PRIVATE smx_framework smx_mcap smx_catch_main nlohmann_json::nlohmann_json
                                                     PkgConfig::HTTPLIB)
 target_compile_definitions(smx_integration_tests PRIVATE
   SMX_BIN="$<TARGET_FILE:smx>"
