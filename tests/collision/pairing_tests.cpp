@@ -46,14 +46,12 @@ using smx::test::Order;
 // Four frames; the region of each event (the later image's hand) as "stamp:x,y,w,h".
 std::vector<std::string> events(Order order)
 {
-    smx::test::PluginRun run(
-        SMX_COLLISION_PLUGIN, "collision_pairing",
-        "  - name: detector\n"
-        "    type: CollisionDetector\n"
-        "    process: p\n"
-        "    properties: {fx: 50, fy: 50, cx: 31.5, cy: 23.5, region_size: 0.2, pairing_wait_s: 60}\n"
-        "    inputs: {image: /cdp/image, hand: /cdp/hand, object: /cdp/object}\n"
-        "    outputs: {collision: /cdp/collision}\n");
+    smx::test::PluginRun run(SMX_COLLISION_PLUGIN, "collision_pairing",
+                             smx::test::componentEntry("detector", "CollisionDetector",
+                                                       "fx: 50, fy: 50, cx: 31.5, cy: 23.5, region_size: 0.2, "
+                                                       "pairing_wait_s: 60",
+                                                       "image: /cdp/image, hand: /cdp/hand, object: /cdp/object",
+                                                       "collision: /cdp/collision"));
     auto* images = run.writer<smx::msg::Image>("/cdp/image");
     auto* hands = run.writer<smx::msg::HandPose>("/cdp/hand");
     auto* objects = run.writer<smx::msg::ObjectPose>("/cdp/object");
@@ -66,11 +64,12 @@ std::vector<std::string> events(Order order)
             smx::test::write(objects, object(stampOf(k)));
             smx::test::write(hands, hand(stampOf(k) + 50000000, 0.3)); // a distractor between the frames
         });
-    std::vector<std::string> got;
-    for (const auto& e : smx::test::take<smx::msg::CollisionEvent>(out, 3))
-        got.push_back(std::to_string(e.header().stamp_ns()) + ":" + std::to_string(e.region_x()) + "," +
-                      std::to_string(e.region_y()) + "," + std::to_string(e.region_width()) + "," +
-                      std::to_string(e.region_height()));
+    const std::vector<std::string> got =
+        smx::test::takeDescribed<smx::msg::CollisionEvent>(out, 3, [](const smx::msg::CollisionEvent& e) {
+            return std::to_string(e.header().stamp_ns()) + ":" + std::to_string(e.region_x()) + "," +
+                   std::to_string(e.region_y()) + "," + std::to_string(e.region_width()) + "," +
+                   std::to_string(e.region_height());
+        });
     CHECK(run.state("detector") == smx::State::Connected);
     return got;
 }
@@ -79,12 +78,10 @@ std::vector<std::string> events(Order order)
 
 TEST_CASE("plugin: each image takes the hand pose of its stamp, in order, partners first or a second late")
 {
-    const std::vector<std::string> inOrder = events(Order::InOrder);
+    const std::vector<std::string> inOrder = smx::test::sameInEveryOrder(events);
     REQUIRE(inOrder.size() == 3);
     CHECK(inOrder[0].rfind(std::to_string(stampOf(2)) + ":", 0) == 0);
     // Each image's own hand: the regions move along x with it (the distractor would put them all in one place).
     CHECK(inOrder[0] != inOrder[1]);
     CHECK(inOrder[1] != inOrder[2]);
-    CHECK(events(Order::PartnersFirst) == inOrder);
-    CHECK(events(Order::PartnersLate) == inOrder);
 }

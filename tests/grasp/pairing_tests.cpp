@@ -46,13 +46,10 @@ std::vector<std::string> motions(Order order)
 {
     smx::test::PluginRun run(
         SMX_GRASP_PLUGIN, "grasp_pairing",
-        "  - name: executor\n"
-        "    type: GraspExecutor\n"
-        "    process: p\n"
-        "    properties: {strategy: translation, pairing_wait_s: 60}\n"
-        "    inputs: {request: /gep/request, collision: /gep/collision, hand: /gep/hand, "
-        "motion_result: /gep/motion_result}\n"
-        "    outputs: {motion: /gep/motion, correction: /gep/correction, outcome: /gep/outcome}\n");
+        smx::test::componentEntry(
+            "executor", "GraspExecutor", "strategy: translation, pairing_wait_s: 60",
+            "request: /gep/request, collision: /gep/collision, hand: /gep/hand, motion_result: /gep/motion_result",
+            "motion: /gep/motion, correction: /gep/correction, outcome: /gep/outcome"));
     auto* requests = run.writer<smx::msg::GraspCommand>("/gep/request");
     auto* collisions = run.writer<smx::msg::CollisionEvent>("/gep/collision");
     auto* hands = run.writer<smx::msg::HandPose>("/gep/hand");
@@ -101,11 +98,9 @@ std::vector<std::string> motions(Order order)
 TEST_CASE(
     "plugin: a collision and a motion end take the hand pose of their stamp, in order, hands first or a second late")
 {
-    const std::vector<std::string> inOrder = motions(Order::InOrder);
+    const std::vector<std::string> inOrder = smx::test::sameInEveryOrder(motions);
     // The next approach starts where the hand was when the retreat ended (not at the later pose).
     CHECK(inOrder[1].rfind("(0.3000 0.0100 0.1200)", 0) == 0);
     // The retreat goes back from the palm at the collision: 2 cm back along the approach (+x here).
     CHECK(inOrder[0].rfind("(0.2800 0.0000 0.1000)", 0) == 0);
-    CHECK(motions(Order::PartnersFirst) == inOrder);
-    CHECK(motions(Order::PartnersLate) == inOrder);
 }

@@ -20,12 +20,8 @@ smx::msg::HandPose fk(int64_t stamp, double x)
 TEST_CASE("plugin: each image is tracked with the hand_fk of its stamp, in order, reordered or a second late")
 {
     smx::test::PluginRun run(SMX_HAND_TRACKER_PLUGIN, "hand_tracker_pairing",
-                             "  - name: tracker\n"
-                             "    type: HandTracker\n"
-                             "    process: p\n"
-                             "    properties: {particles: 20, fk_wait_s: 60}\n"
-                             "    inputs: {image: /htp/image, hand_fk: /htp/hand_fk}\n"
-                             "    outputs: {hand: /htp/hand}\n");
+                             smx::test::componentEntry("tracker", "HandTracker", "particles: 20, fk_wait_s: 60",
+                                                       "image: /htp/image, hand_fk: /htp/hand_fk", "hand: /htp/hand"));
     auto* images = run.writer<smx::msg::Image>("/htp/image");
     auto* fks = run.writer<smx::msg::HandPose>("/htp/hand_fk");
     auto* hands = run.reader<smx::msg::HandPose>("/htp/hand");

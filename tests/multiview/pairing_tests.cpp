@@ -48,21 +48,19 @@ using smx::test::Order;
 std::vector<std::string> results(Order order)
 {
     smx::test::PluginRun run(SMX_MULTIVIEW_PLUGIN, "recognizer_pairing",
-                             "  - name: recognizer\n"
-                             "    type: ObjectRecognizer\n"
-                             "    process: p\n"
-                             "    properties: {views: 1, truth_wait_s: 60}\n"
-                             "    inputs: {view0: /orp/view0, truth: /orp/truth}\n"
-                             "    outputs: {recognition: /orp/recognition}\n");
+                             smx::test::componentEntry("recognizer", "ObjectRecognizer", "views: 1, truth_wait_s: 60",
+                                                       "view0: /orp/view0, truth: /orp/truth",
+                                                       "recognition: /orp/recognition"));
     auto* views = run.writer<smx::msg::CameraView>("/orp/view0");
     auto* truths = run.writer<smx::msg::ObjectPose>("/orp/truth");
     auto* out = run.reader<smx::msg::ObjectRecognition>("/orp/recognition");
     run.connect("recognizer");
     smx::test::feed(
         order, 3, [&](int k) { smx::test::write(views, view(k)); }, [&](int k) { smx::test::write(truths, truth(k)); });
-    std::vector<std::string> got;
-    for (const auto& r : smx::test::take<smx::msg::ObjectRecognition>(out, 3))
-        got.push_back(std::to_string(r.shot()) + ":" + std::to_string(r.truth_id()) + ":" + r.state());
+    const std::vector<std::string> got =
+        smx::test::takeDescribed<smx::msg::ObjectRecognition>(out, 3, [](const smx::msg::ObjectRecognition& r) {
+            return std::to_string(r.shot()) + ":" + std::to_string(r.truth_id()) + ":" + r.state();
+        });
     CHECK(run.state("recognizer") == smx::State::Connected);
     return got;
 }
@@ -71,8 +69,6 @@ std::vector<std::string> results(Order order)
 
 TEST_CASE("plugin: each shot is judged against the truth of its stamp, in order, truth first or a second late")
 {
-    const std::vector<std::string> inOrder = results(Order::InOrder);
-    CHECK(inOrder == std::vector<std::string>{"1:11:no object", "2:12:no object", "3:13:no object"});
-    CHECK(results(Order::PartnersFirst) == inOrder);
-    CHECK(results(Order::PartnersLate) == inOrder);
+    CHECK(smx::test::sameInEveryOrder(results) ==
+          std::vector<std::string>{"1:11:no object", "2:12:no object", "3:13:no object"});
 }

@@ -50,12 +50,9 @@ using smx::test::Order;
 std::vector<std::string> classes(Order order)
 {
     smx::test::PluginRun run(SMX_SEC_PLUGIN, "sec_classifier_pairing",
-                             "  - name: classifier\n"
-                             "    type: SecClassifier\n"
-                             "    process: p\n"
-                             "    properties: {models_wait_s: 60}\n"
-                             "    inputs: {chains: /scp/chains, models: /scp/models}\n"
-                             "    outputs: {labels: /scp/classes}\n");
+                             smx::test::componentEntry("classifier", "SecClassifier", "models_wait_s: 60",
+                                                       "chains: /scp/chains, models: /scp/models",
+                                                       "labels: /scp/classes"));
     auto* chains = run.writer<smx::msg::SecMatrix>("/scp/chains");
     auto* models = run.writer<smx::msg::SecMatrix>("/scp/models");
     auto* out = run.reader<smx::msg::SecLabel>("/scp/classes");
@@ -71,9 +68,10 @@ std::vector<std::string> classes(Order order)
                 for (const auto& m : sets[size_t(k - 1)])
                     smx::test::write(models, m);
         });
-    std::vector<std::string> got;
-    for (const auto& l : smx::test::take<smx::msg::SecLabel>(out, 3))
-        got.push_back(std::to_string(l.recording()) + ":" + (l.unknown() ? "unknown" : std::to_string(l.label())));
+    const std::vector<std::string> got =
+        smx::test::takeDescribed<smx::msg::SecLabel>(out, 3, [](const smx::msg::SecLabel& l) {
+            return std::to_string(l.recording()) + ":" + (l.unknown() ? "unknown" : std::to_string(l.label()));
+        });
     CHECK(run.state("classifier") == smx::State::Connected);
     return got;
 }
@@ -83,8 +81,5 @@ std::vector<std::string> classes(Order order)
 TEST_CASE("plugin: each chain is classified by the models learned up to the chain before it, in order, models first or "
           "a second late")
 {
-    const std::vector<std::string> inOrder = classes(Order::InOrder);
-    CHECK(inOrder == std::vector<std::string>{"1:unknown", "2:1", "3:2"});
-    CHECK(classes(Order::PartnersFirst) == inOrder);
-    CHECK(classes(Order::PartnersLate) == inOrder);
+    CHECK(smx::test::sameInEveryOrder(classes) == std::vector<std::string>{"1:unknown", "2:1", "3:2"});
 }

@@ -38,6 +38,15 @@ template <class Pred> bool eventually(Pred p, std::chrono::milliseconds timeout 
     return p();
 }
 
+// One component's entry in a PluginRun's scenario, in process "p": properties, inputs and outputs are
+// the insides of YAML flow maps ("a: 1, b: 2").
+inline std::string componentEntry(const std::string& name, const std::string& type, const std::string& properties,
+                                  const std::string& inputs, const std::string& outputs)
+{
+    return "  - name: " + name + "\n    type: " + type + "\n    process: p\n    properties: {" + properties +
+           "}\n    inputs: {" + inputs + "}\n    outputs: {" + outputs + "}\n";
+}
+
 // A scenario of one process "p" holding the components given as YAML list entries (each "  - name: ...").
 class PluginRun
 {
@@ -140,6 +149,16 @@ template <class T> std::vector<T> take(eprosima::fastdds::dds::DataReader* r, si
     return got;
 }
 
+// Takes `n` samples from `r` as take() does, each described by `describe` (a string to compare runs by).
+template <class T, class Describe>
+std::vector<std::string> takeDescribed(eprosima::fastdds::dds::DataReader* r, size_t n, Describe describe)
+{
+    std::vector<std::string> got;
+    for (const T& m : take<T>(r, n))
+        got.push_back(describe(m));
+    return got;
+}
+
 template <class T> void write(eprosima::fastdds::dds::DataWriter* w, T m)
 {
     REQUIRE(w->write(&m));
@@ -164,6 +183,16 @@ template <class Primary, class Partners> void feed(Order order, int n, Primary p
         for (int k = 1; k <= n; ++k)
             partners(k);
     }
+}
+
+// The pairing tests' claim: `run(order)` (what a component published, fed in that order) gives the same
+// in every order. Returns the in-order result for the test's own checks.
+template <class Run> auto sameInEveryOrder(Run run)
+{
+    const auto inOrder = run(Order::InOrder);
+    CHECK(run(Order::PartnersFirst) == inOrder);
+    CHECK(run(Order::PartnersLate) == inOrder);
+    return inOrder;
 }
 
 // A palm at (x, y, z) in `frame`, unrotated, no fingertips.
