@@ -8,9 +8,64 @@
 #include <fastdds/dds/topic/TopicDataType.hpp>
 
 #include <algorithm>
+#include <cstdlib>
+#include <deque>
+#include <cstring>
 #include <limits>
 
+namespace smx {
+
+namespace {
+struct CopyCounter
+{
+    std::mutex mutex;
+    std::deque<CloudCopy> copies;
+};
+CopyCounter& copyCounter()
+{
+    static CopyCounter* c = new CopyCounter;  // never destroyed: copies may be counted during exit
+    return *c;
+}
+}  // namespace
+
+void countCloudCopy(const std::string& topic, const std::string& where, size_t points, int64_t stamp)
+{
+    CopyCounter& c = copyCounter();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    c.copies.push_back({topic, where, stamp, points});
+    if (c.copies.size() > kCloudCopiesKept) c.copies.pop_front();
+}
+
+std::vector<CloudCopy> cloudCopies()
+{
+    CopyCounter& c = copyCounter();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    return {c.copies.begin(), c.copies.end()};
+}
+
+void resetCloudCopies()
+{
+    CopyCounter& c = copyCounter();
+    std::lock_guard<std::mutex> lock(c.mutex);
+    c.copies.clear();
+}
+
+bool cloudViewsOn()
+{
+    const char* v = std::getenv("SMX_CLOUD_VIEWS");
+    return !(v && std::strcmp(v, "off") == 0);
+}
+
+}  // namespace smx
+
 namespace smx::detail {
+
+namespace {
+std::string participantName(dds::Participant& p)
+{
+    return p.get() ? p.get()->get_qos().name().to_string() : std::string("?");
+}
+}  // namespace
 
 using dds::ReturnCode_t;
 
@@ -73,6 +128,7 @@ InputPort::InputPort(dds::Participant& p, std::string name, std::string topic, c
         depth_ = maxSamples > 0 ? static_cast<size_t>(maxSamples) : std::numeric_limits<size_t>::max();
     dds::fdds::DataReaderQos plainQos;
     plain_ = plainCodecFor(type_);
+    if (plain_) copier_ = participantName(participant_) + ", input '" + name_ + "'";
     if (plain_ && zeroCopyAllowed(participant_, zeroCopyProblem_) && plainReaderQos(qos, plainQos)) {
         dedupe_ = true;
         try {
@@ -247,6 +303,7 @@ void InputPort::takeLocked(dds::fdds::DataReader* reader)
         w.sample = sample;
         w.bytes = sizer_->getSerializedSizeProvider(sample)();
         const msg::Header& h = type_.header(sample);
+        if (plain_) countCopy("serialized -> message", plain_->viewOf(sample).points(), h);
         enqueue(std::move(w), h, info.publication_handle);
     }
 }
@@ -276,6 +333,7 @@ void InputPort::takePlainLocked(dds::fdds::DataReader* reader)
         }
         w.sample = sampleToFill();
         loan->copyTo(w.sample);
+        countCopy("shared sample -> message", plain_->viewOf(w.sample).points(), loan->header);
         if (!loan->valid()) {
             // Overwritten while copied: lost, a gap in the sequence numbers.
             std::lock_guard<std::mutex> lock(queueMutex_);
@@ -400,6 +458,7 @@ void InputPort::deliverValid(Waiting& w, const msg::Header& h)
         // Lent for a view callback that a swap has since replaced by a sample callback.
         w.sample = sampleToFill();
         w.loan->copyTo(w.sample);
+        countCopy("shared sample -> message", plain_->viewOf(w.sample).points(), h);
         if (!w.loan->valid()) return;  // overwritten while copied: lost
     }
     hooks_.deliver([this, &w] { callback_(w.sample); });
@@ -412,6 +471,7 @@ OutputPort::OutputPort(dds::Participant& p, std::string name, std::string topic,
     writer_ = participant_.createWriter(topic_, type_, qosProfile, this);
     dds::fdds::DataWriterQos plainQos;
     plain_ = plainCodecFor(type_);
+    if (plain_) copier_ = participantName(participant_) + ", output '" + name_ + "'";
     if (plain_ && zeroCopyAllowed(participant_, zeroCopyProblem_) && plainWriterQos(writer_->get_qos(), plainQos)) {
         try {
             plainWriter_ = participant_.createWriter(zeroCopyTopic(topic_), plain_->plainType, plainQos, &plainListener_);
@@ -495,9 +555,13 @@ bool OutputPort::publish(void* sample)
     // Serialized too when the sample does not fit the plain type.
     const Route r = route();
     const bool plain = r.plain && plain_->fits(sample) && plain_->write(plainWriter_, sample);
+    if (plain) countCopy("message -> shared sample", plain_->viewOf(sample).points(), h);
     bool sent = plain;
     // DataWriter::write(void*) returns bool in Fast DDS 2.x.
-    if (!plain || r.serialized) sent = writer_->write(sample) || sent;
+    if (!plain || r.serialized) {
+        sent = writer_->write(sample) || sent;
+        if (plain_) countCopy("message -> serialized", plain_->viewOf(sample).points(), h);
+    }
     if (!sent) return false;
     stats_.record(h, false);
     if (plain) ++zeroCopyCount_;
@@ -566,6 +630,9 @@ bool OutputPort::publishLoan(CloudLoan& loan)
         void* m = takeSpare();
         plain_->toMessage(handle, h, m);
         sent = writer_->write(m);
+        const size_t n = plain_->viewOf(m).points();
+        countCopy("loan -> message", n, h);
+        countCopy("message -> serialized", n, h);
         putSpare(m);
     }
     bool plain = false;

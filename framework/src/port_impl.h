@@ -80,6 +80,12 @@ class PortBase : public PortImpl
     std::atomic<int> zeroCopyMatched_{0};
     std::atomic<uint64_t> zeroCopyCount_{0};
     PortStats stats_;
+    // For countCloudCopy: "<participant name>, <input|output> '<port>'" (clouds only).
+    std::string copier_;
+    void countCopy(const char* what, size_t points, const msg::Header& h) const
+    {
+        countCloudCopy(topic_, copier_ + ": " + what, points, h.stamp_ns());
+    }
 };
 
 // An input: samples are taken from the DDS reader as they arrive (on Fast DDS's listener thread) into

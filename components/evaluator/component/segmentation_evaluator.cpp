@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include <cctype>
+#include <cmath>
 #include <deque>
 #include <filesystem>
 #include <map>
@@ -77,13 +78,41 @@ class SegmentationEvaluator : public Component
         // cloud's stamp), a verified object against the ground truth of the cloud its point indices
         // refer to (its stamp), or the first later one if that one was lost (the scene after the push
         // settled). What waits for its ground truth is kept until it comes.
-        input<msg::LabeledPointCloud>("ground_truth").onMessage([this](const msg::LabeledPointCloud& m) {
-            onGroundTruth(m);
-        });
-        input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) {
-            pendingLabels_ = m;
-            pairLabels();
-        });
+        const std::string gtTopic = input<msg::LabeledPointCloud>("ground_truth").topic();
+        const std::string labelsTopic = input<msg::LabeledPointCloud>("labels").topic();
+        if (cloudViewsOn()) {
+            // Views: of each cloud only its colours and labels are copied (the ground truth's labels
+            // without the points that have no position), not its 3.7 MB of coordinates.
+            input<msg::LabeledPointCloud>("ground_truth").onView([this, gtTopic](const CloudView& v) {
+                Truth t{kept(v), {}};
+                t.labels = t.cloud.labels;
+                for (size_t k = 0; k < t.labels.size(); ++k) {
+                    // withoutInvalidPoints on the view's coordinates (see groundTruthLabels).
+                    const float* q = v.xyz + 3 * k;
+                    if (!std::isfinite(q[0]) || !std::isfinite(q[1]) || !std::isfinite(q[2])) t.labels[k] = 0;
+                }
+                countCloudCopy(gtTopic, "evaluator: view -> colours and labels", v.points(), v.header->stamp_ns());
+                if (v.intact()) onGroundTruth(std::move(t));
+            });
+            input<msg::LabeledPointCloud>("labels").onView([this, labelsTopic](const CloudView& v) {
+                Kept k = kept(v);
+                countCloudCopy(labelsTopic, "evaluator: view -> colours and labels", v.points(), v.header->stamp_ns());
+                if (!v.intact()) return;
+                pendingLabels_ = std::move(k);
+                pairLabels();
+            });
+        } else {
+            // The copying path ($SMX_CLOUD_VIEWS=off): the port's messages.
+            input<msg::LabeledPointCloud>("ground_truth").onMessage([this, gtTopic](const msg::LabeledPointCloud& m) {
+                onGroundTruth(Truth{kept(m), groundTruthLabels(m)});
+                countCloudCopy(gtTopic, "evaluator: message -> colours and labels", m.labels().size(), m.header().stamp_ns());
+            });
+            input<msg::LabeledPointCloud>("labels").onMessage([this, labelsTopic](const msg::LabeledPointCloud& m) {
+                pendingLabels_ = kept(m);
+                countCloudCopy(labelsTopic, "evaluator: message -> colours and labels", m.labels().size(), m.header().stamp_ns());
+                pairLabels();
+            });
+        }
         input<msg::SegmentGraph>("segments").onMessage([this](const msg::SegmentGraph& g) { onSegments(g); });
         input<msg::VerifiedObject>("verified").onMessage([this](const msg::VerifiedObject& m) {
             pendingVerified_.push_back(m);
@@ -94,15 +123,31 @@ class SegmentationEvaluator : public Component
     }
 
   private:
+    // What is kept of a labeled cloud: its header, size, colours and labels (not its coordinates).
+    struct Kept
+    {
+        msg::Header header;
+        uint32_t width = 0, height = 0;
+        std::vector<uint8_t> rgb;
+        Labels labels;
+    };
     struct Truth
     {
-        msg::LabeledPointCloud cloud;
+        Kept cloud;
         Labels labels;  // with invalid points set to 0
     };
 
-    void onGroundTruth(const msg::LabeledPointCloud& m)
+    static Kept kept(const msg::LabeledPointCloud& m) { return Kept{m.header(), m.width(), m.height(), m.rgb(), m.labels()}; }
+    static Kept kept(const CloudView& v)
     {
-        truths_.push_back({m, groundTruthLabels(m)});
+        const size_t n = v.points();
+        return Kept{*v.header, v.width, v.height, std::vector<uint8_t>(v.rgb, v.rgb + 3 * n),
+                    Labels(v.labels, v.labels + n)};
+    }
+
+    void onGroundTruth(Truth t)
+    {
+        truths_.push_back(std::move(t));
         if (truths_.size() > kTruths) truths_.pop_front();
         pairLabels();
         pairVerified();
@@ -113,9 +158,9 @@ class SegmentationEvaluator : public Component
     {
         const Truth* best = nullptr;
         for (const Truth& t : truths_) {
-            const int64_t ts = t.cloud.header().stamp_ns();
+            const int64_t ts = t.cloud.header.stamp_ns();
             if (ts == stamp) return &t;
-            if (laterToo && ts > stamp && (!best || ts < best->cloud.header().stamp_ns())) best = &t;
+            if (laterToo && ts > stamp && (!best || ts < best->cloud.header.stamp_ns())) best = &t;
         }
         return best;
     }
@@ -123,14 +168,14 @@ class SegmentationEvaluator : public Component
     bool laterTruthCame(int64_t stamp) const
     {
         for (const Truth& t : truths_)
-            if (t.cloud.header().stamp_ns() > stamp) return true;
+            if (t.cloud.header.stamp_ns() > stamp) return true;
         return false;
     }
 
     void pairLabels()
     {
         if (!pendingLabels_) return;
-        const int64_t stamp = pendingLabels_->header().stamp_ns();
+        const int64_t stamp = pendingLabels_->header.stamp_ns();
         if (const Truth* t = truthAt(stamp, false)) {
             labels_ = std::move(*pendingLabels_);
             pendingLabels_.reset();
@@ -147,10 +192,10 @@ class SegmentationEvaluator : public Component
     {
         for (auto it = pendingVerified_.begin(); it != pendingVerified_.end();) {
             if (const Truth* t = truthAt(it->header().stamp_ns(), true)) {
-                if (t->cloud.header().stamp_ns() != it->header().stamp_ns())
+                if (t->cloud.header.stamp_ns() != it->header().stamp_ns())
                     log().info("verified object {}: no ground truth of its stamp {} came; scored against the later one "
                                "of stamp {} (the scene after the push)",
-                               it->object_id(), it->header().stamp_ns(), t->cloud.header().stamp_ns());
+                               it->object_id(), it->header().stamp_ns(), t->cloud.header.stamp_ns());
                 evaluatePush(*it, *t);
                 it = pendingVerified_.erase(it);
             } else {
@@ -179,10 +224,10 @@ class SegmentationEvaluator : public Component
 
     // A file name for a frame: its frame_id (PcdProvider's frame_id_from_file: the file's name, without
     // the extension here), else its stamp; anything but [A-Za-z0-9._-] becomes '_'.
-    static std::string frameName(const msg::LabeledPointCloud& m)
+    static std::string frameName(const Kept& m)
     {
-        std::string f = std::filesystem::path(m.header().frame_id()).stem().string();
-        if (f.empty()) f = std::to_string(m.header().stamp_ns());
+        std::string f = std::filesystem::path(m.header.frame_id()).stem().string();
+        if (f.empty()) f = std::to_string(m.header.stamp_ns());
         for (char& c : f)
             if (!std::isalnum(static_cast<unsigned char>(c)) && c != '.' && c != '_' && c != '-') c = '_';
         return f;
@@ -202,16 +247,16 @@ class SegmentationEvaluator : public Component
     void evaluateSegments(const Truth& truth)
     {
         const Labels& gtLabels = truth.labels;
-        if (gtLabels.size() != labels_->labels().size()) {
+        if (gtLabels.size() != labels_->labels.size()) {
             log().warn("segment labels of {} points and ground truth of {} points differ in size; not scored",
-                       labels_->labels().size(), gtLabels.size());
+                       labels_->labels.size(), gtLabels.size());
             return;
         }
-        truthSeq_ = truth.cloud.header().seq();
+        truthSeq_ = truth.cloud.header.seq();
         // Table I of the LCCP paper scores mOSD twice: objects (label / 10) and parts (every label).
-        segmentation_ = evaluateSegmentation(osd_ ? osdObjects(gtLabels) : gtLabels, labels_->labels());
+        segmentation_ = evaluateSegmentation(osd_ ? osdObjects(gtLabels) : gtLabels, labels_->labels);
         std::optional<SegmentationScores> parts;
-        if (osd_) parts = evaluateSegmentation(osdParts(gtLabels), labels_->labels());
+        if (osd_) parts = evaluateSegmentation(osdParts(gtLabels), labels_->labels);
         const SegmentationScores& s = *segmentation_;
         ++evaluations_;
         const std::string frame = frameName(*labels_);
@@ -223,11 +268,11 @@ class SegmentationEvaluator : public Component
                          : "",
                    (writer_->dir() / "segments.png").string());
         nlohmann::json record = {{"frame", frame},
-                                 {"stamp_ns", labels_->header().stamp_ns()},
-                                 {"labels_seq", labels_->header().seq()},
+                                 {"stamp_ns", labels_->header.stamp_ns()},
+                                 {"labels_seq", labels_->header.seq()},
                                  {"objects", toJson(s)}};
         if (parts) record["parts"] = toJson(*parts);
-        if (auto t = times_.find(labels_->header().stamp_ns()); t != times_.end()) {
+        if (auto t = times_.find(labels_->header.stamp_ns()); t != times_.end()) {
             record["time"] = std::move(t->second);
             times_.erase(t);
         }
@@ -240,13 +285,13 @@ class SegmentationEvaluator : public Component
         setMetric("f_os", fmt::format("{:.4f}", s.f_os));
         setMetric("f_us", fmt::format("{:.4f}", s.f_us));
         tryWrite([&] {
-            const uint32_t w = labels_->width(), h = labels_->height();
+            const uint32_t w = labels_->width, h = labels_->height;
             if (size_t(w) * h == 0) return;
-            writer_->writeImage("input.png", colourImage(w, h, labels_->rgb()));
-            writer_->writeImage("segments.png", labelImage(w, h, labels_->labels()));
+            writer_->writeImage("input.png", colourImage(w, h, labels_->rgb));
+            writer_->writeImage("segments.png", labelImage(w, h, labels_->labels));
             writer_->writeImage("ground_truth.png", labelImage(w, h, gtLabels));
             if (!settings_.pictures_per_frame) return;
-            writer_->writeImage("segments_" + frame + ".png", labelImage(w, h, labels_->labels()));
+            writer_->writeImage("segments_" + frame + ".png", labelImage(w, h, labels_->labels));
             writer_->writeImage("ground_truth_" + frame + ".png", labelImage(w, h, gtLabels));
         });
         writeReport();
@@ -275,11 +320,11 @@ class SegmentationEvaluator : public Component
         setMetric("coverage", fmt::format("{:.4f}", rec.scores.coverage));
         setMetric("false_positive_ratio", fmt::format("{:.4f}", rec.scores.false_positive_ratio));
         tryWrite([&] {
-            const uint32_t w = truth.cloud.width(), h = truth.cloud.height();
+            const uint32_t w = truth.cloud.width, h = truth.cloud.height;
             if (size_t(w) * h == 0) return;
             writer_->writeImage(
                 picture,
-                verifiedOverlay(w, h, truth.cloud.rgb(), gtLabels, m.point_indices(), rec.scores.matched_gt_label));
+                verifiedOverlay(w, h, truth.cloud.rgb, gtLabels, m.point_indices(), rec.scores.matched_gt_label));
         });
         writeReport();
     }
@@ -288,7 +333,7 @@ class SegmentationEvaluator : public Component
     {
         nlohmann::json j;
         j["ground_truth_seq"] = truthSeq_;
-        j["labels_seq"] = labels_ ? labels_->header().seq() : 0;
+        j["labels_seq"] = labels_ ? labels_->header.seq() : 0;
         j["segmentation"] = segmentation_ ? toJson(*segmentation_) : nlohmann::json();
         j["pushes"] = nlohmann::json::array();
         std::vector<PushRecord> records;
@@ -314,7 +359,7 @@ class SegmentationEvaluator : public Component
     std::optional<ReportWriter> writer_;
     static constexpr size_t kTruths = 6;  // ground truths kept for what names them (6 VGA frames: 35 MB)
     std::deque<Truth> truths_;
-    std::optional<msg::LabeledPointCloud> labels_, pendingLabels_;  // the labels scored last, those waiting
+    std::optional<Kept> labels_, pendingLabels_;  // the labels scored last, those waiting
     std::deque<msg::VerifiedObject> pendingVerified_;               // waiting for their ground truth
     uint64_t truthSeq_ = 0;                                         // of the ground truth scored last
     std::optional<SegmentationScores> segmentation_;

@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 
 #include <chrono>
+#include <cmath>
 #include <optional>
 
 namespace smx::lccp {
@@ -129,7 +130,23 @@ class LccpSegmenterComponent : public Component
                    p.voxel_resolution, p.seed_resolution, p.n_filter, p.remove_ground_plane, p.ground_sample_points,
                    p.max_depth, p.use_single_camera_transform, p.supervoxel_refinement,
                    implementationName(p.implementation));
-        input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { process(m); });
+        const std::string topic = input<msg::PointCloud>("cloud").topic();
+        if (cloudViewsOn()) {
+            // A view: its points are copied once, into the PCL cloud that is segmented (and kept).
+            input<msg::PointCloud>("cloud").onView([this, topic](const CloudView& v) {
+                toPcl(v, cloud_);
+                countCloudCopy(topic, "segmenter: view -> PCL", v.points(), v.header->stamp_ns());
+                if (!v.intact()) return;  // overwritten while copied (the port counts it and logs the first)
+                process(*v.header);
+            });
+        } else {
+            // The copying path, as it was ($SMX_CLOUD_VIEWS=off): the port's message, converted.
+            input<msg::PointCloud>("cloud").onMessage([this, topic](const msg::PointCloud& m) {
+                perception::toPcl(m, cloud_);
+                countCloudCopy(topic, "segmenter: message -> PCL", m.width() * size_t{m.height()}, m.header().stamp_ns());
+                process(m.header());
+            });
+        }
         // Topics are volatile: a labels reader that matches after the last cloud was segmented (a
         // verifier started or restarted later, slower matching with DDS Security) gets those labels
         // once it is seen, as the simulator does with its frame.
@@ -141,9 +158,34 @@ class LccpSegmenterComponent : public Component
     }
 
   private:
+    // As perception::toPcl of a message: frame id and stamp (us), width x height, alpha 255, is_dense
+    // when every point is finite.
+    static void toPcl(const CloudView& v, pcl::PointCloud<pcl::PointXYZRGBA>& out)
+    {
+        const size_t n = v.points();
+        out.header.frame_id = v.header->frame_id();
+        out.header.stamp = v.header->stamp_ns() > 0 ? uint64_t(v.header->stamp_ns()) / 1000 : 0;
+        out.points.resize(n);
+        out.width = v.width;
+        out.height = v.height;
+        bool dense = true;
+        for (size_t i = 0; i < n; ++i) {
+            pcl::PointXYZRGBA& p = out.points[i];
+            p.x = v.xyz[3 * i];
+            p.y = v.xyz[3 * i + 1];
+            p.z = v.xyz[3 * i + 2];
+            p.r = v.rgb[3 * i];
+            p.g = v.rgb[3 * i + 1];
+            p.b = v.rgb[3 * i + 2];
+            p.a = 255;
+            dense &= std::isfinite(p.x) & std::isfinite(p.y) & std::isfinite(p.z);
+        }
+        out.is_dense = dense;
+    }
+
     // The table-top parameters, or the room settings (with the properties' beta, implementation,
     // ground distance and refinement) by `scale`; a change of choice is logged.
-    LccpParams paramsFor(const msg::PointCloud& m)
+    LccpParams paramsFor(const msg::Header& h)
     {
         bool room = settings_.scale == Scale::Room;
         float depth = 0;
@@ -164,7 +206,7 @@ class LccpSegmenterComponent : public Component
         if (!chosen_ || room != room_) {
             if (settings_.scale == Scale::Auto)
                 log().info("cloud #{}: median depth {:.2f} m {} room_depth {} m: the {} settings (scale: auto)",
-                           m.header().seq(), depth, room ? ">" : "<=", settings_.room_depth, room ? "room" : "table-top");
+                           h.seq(), depth, room ? ">" : "<=", settings_.room_depth, room ? "room" : "table-top");
             chosen_ = true;
             room_ = room;
         }
@@ -172,18 +214,19 @@ class LccpSegmenterComponent : public Component
         return p;
     }
 
-    void process(const msg::PointCloud& m)
+    // cloud_: the cloud of header `h`, converted.
+    void process(const msg::Header& h)
     {
         const auto t0 = std::chrono::steady_clock::now();
         applyDynamicProperties(bindings(), settings_); // concavity_tolerance_deg
-        perception::toPcl(m, cloud_);
-        const LccpResult r = LccpSegmenter(paramsFor(m)).segment(cloud_);
-        if (!r.warning.empty()) log().warn("cloud #{}: {}", m.header().seq(), r.warning);
+        const LccpResult r = LccpSegmenter(paramsFor(h)).segment(cloud_);
+        if (!r.warning.empty()) log().warn("cloud #{}: {}", h.seq(), r.warning);
 
         perception::fromPcl(cloud_, r.labels, labeled_);
-        labeled_.header().stamp_ns(m.header().stamp_ns()); // end-to-end latency
-        labeled_.header().frame_id(m.header().frame_id());
-        fillGraph(m, r);
+        countCloudCopy(labelsOut_->topic(), "segmenter: PCL -> message", r.labels.size(), h.stamp_ns());
+        labeled_.header().stamp_ns(h.stamp_ns()); // end-to-end latency
+        labeled_.header().frame_id(h.frame_id());
+        fillGraph(h, r);
         // Counted before: a reader matched while these go out is sent them again by the timer.
         labelReaders_ = labelsOut_->subscribers();
         labelsOut_->publish(labeled_);
@@ -195,7 +238,7 @@ class LccpSegmenterComponent : public Component
         setMetric("last_ms", fmt::format("{:.1f}", ms));
         log().info("cloud #{}: {} segments from {} supervoxels in {:.0f} ms (ground plane {:.0f}, supervoxels {:.0f}, "
                    "LCCP {:.0f})",
-                   m.header().seq(), r.segments.size(), r.supervoxels, ms, 1000 * r.seconds_ground,
+                   h.seq(), r.segments.size(), r.supervoxels, ms, 1000 * r.seconds_ground,
                    1000 * r.seconds_supervoxels, 1000 * r.seconds_lccp);
     }
 
@@ -206,11 +249,11 @@ class LccpSegmenterComponent : public Component
         return v;
     }
 
-    void fillGraph(const msg::PointCloud& m, const LccpResult& r)
+    void fillGraph(const msg::Header& h, const LccpResult& r)
     {
-        graph_.header().stamp_ns(m.header().stamp_ns());
-        graph_.header().frame_id(m.header().frame_id());
-        graph_.cloud_seq(m.header().seq());
+        graph_.header().stamp_ns(h.stamp_ns());
+        graph_.header().frame_id(h.frame_id());
+        graph_.cloud_seq(h.seq());
         graph_.segments().clear();
         for (const Segment& s : r.segments) {
             msg::Segment out;

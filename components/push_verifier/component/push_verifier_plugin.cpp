@@ -9,6 +9,9 @@
 
 #include <chrono>
 #include <deque>
+#include <optional>
+#include <string>
+#include <vector>
 
 namespace smx::push_verifier {
 namespace {
@@ -22,6 +25,33 @@ RgbdCloud toRgbd(const msg::PointCloud& m)
     c.rgb = m.rgb();
     return c;
 }
+
+// The points of a view, copied: the one copy a cloud takes here on the view path.
+RgbdCloud toRgbd(const CloudView& v)
+{
+    RgbdCloud c;
+    c.width = v.width;
+    c.height = v.height;
+    const size_t n = v.points();
+    c.xyz.assign(v.xyz, v.xyz + 3 * n);
+    c.rgb.assign(v.rgb, v.rgb + 3 * n);
+    return c;
+}
+
+// A cloud as the verifier keeps it: its header and its points in the form the analysis takes.
+struct KeptCloud
+{
+    msg::Header header;
+    std::optional<RgbdCloud> cloud;          // empty once handed to the session (it moves it)
+    std::optional<msg::PointCloud> message;  // the copying path only: the message as received, kept as before
+};
+
+// A segmentation as the verifier keeps it: the labels alone.
+struct KeptLabels
+{
+    msg::Header header;
+    std::vector<uint32_t> labels;
+};
 
 msg::Vector3 vec(const Eigen::Vector3f& v)
 {
@@ -106,8 +136,38 @@ class PushVerifier : public Component
         push_.emplace(output<msg::PushCommand>("push"));
         hypotheses_.emplace(output<msg::ObjectHypotheses>("hypotheses"));
         verified_.emplace(output<msg::VerifiedObject>("verified"));
-        input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) { onCloud(m); });
-        input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) { onLabels(m); });
+        cloudTopic_ = input<msg::PointCloud>("cloud").topic();
+        if (cloudViewsOn()) {
+            // Views: of a cloud only its points are copied, once, into what the analysis takes; of a
+            // segmentation only its labels.
+            input<msg::PointCloud>("cloud").onView([this](const CloudView& v) {
+                KeptCloud k;
+                k.header = *v.header;
+                k.cloud = toRgbd(v);
+                countCloudCopy(cloudTopic_, "verifier: view -> RgbdCloud", v.points(), k.header.stamp_ns());
+                if (!v.intact()) return;  // overwritten while copied (the port counts it and logs the first)
+                onCloud(std::move(k));
+            });
+            input<msg::LabeledPointCloud>("labels").onView([this](const CloudView& v) {
+                KeptLabels l{*v.header, std::vector<uint32_t>(v.labels, v.labels + v.points())};
+                if (v.intact()) onLabels(std::move(l));
+            });
+        } else {
+            // The copying path, as it was ($SMX_CLOUD_VIEWS=off): the port's message, a copy of it kept,
+            // and that converted (which was done at the analysis; here on receipt, the same copies).
+            input<msg::PointCloud>("cloud").onMessage([this](const msg::PointCloud& m) {
+                KeptCloud k;
+                k.header = m.header();
+                k.message = m;
+                countCloudCopy(cloudTopic_, "verifier: message -> queue", m.width() * size_t{m.height()}, k.header.stamp_ns());
+                k.cloud = toRgbd(*k.message);
+                countCloudCopy(cloudTopic_, "verifier: message -> RgbdCloud", m.width() * size_t{m.height()}, k.header.stamp_ns());
+                onCloud(std::move(k));
+            });
+            input<msg::LabeledPointCloud>("labels").onMessage([this](const msg::LabeledPointCloud& m) {
+                onLabels(KeptLabels{m.header(), m.labels()});
+            });
+        }
         input<msg::PushResult>("push_result").onMessage([this](const msg::PushResult& m) { onPushResult(m); });
         every(0.1, [this] {
             flushPush();
@@ -117,42 +177,59 @@ class PushVerifier : public Component
     }
 
   private:
-    void onCloud(const msg::PointCloud& m)
+    void onCloud(KeptCloud k)
     {
-        clouds_.push_back(m);
+        // From the simulator's render (the stamp) to the points here, ready for the analysis.
+        ++cloudsReceived_;
+        setMetric("clouds", std::to_string(cloudsReceived_));
+        setMetric("cloud_ms", fmt::format("{:.3f}", (msg::nowNs() - k.header.stamp_ns()) * 1e-6));
+        const int64_t stamp = k.header.stamp_ns();
+        clouds_.push_back(std::move(k));
         if (clouds_.size() > 4) clouds_.pop_front();
         // The push result came first and names this cloud, or one before it that did not come (lost on
         // the way), as its "after" (never paired by arrival).
-        if (pendingResult_ && m.header().stamp_ns() >= pendingResult_->cloud_stamp_ns()) {
+        if (pendingResult_ && stamp >= pendingResult_->cloud_stamp_ns()) {
             const msg::PushResult r = std::move(*pendingResult_);
             pendingResult_.reset();
             afterPush(r, clouds_.back());
         }
         // The labels of this cloud came first (two topics keep no order between them): start now.
-        if (!session_ && pendingLabels_ && pendingLabels_->header().stamp_ns() == m.header().stamp_ns()) {
-            const msg::LabeledPointCloud labels = std::move(*pendingLabels_);
+        if (!session_ && pendingLabels_ && pendingLabels_->header.stamp_ns() == stamp) {
+            KeptLabels labels = std::move(*pendingLabels_);
             pendingLabels_.reset();
-            onLabels(labels);
+            onLabels(std::move(labels));
         }
     }
 
     // The first segmentation starts a session, once its cloud is there too.
-    void onLabels(const msg::LabeledPointCloud& m)
+    void onLabels(KeptLabels m)
     {
         if (session_) return;
-        const msg::PointCloud* cloud = cloudStamped(m.header().stamp_ns());
+        KeptCloud* cloud = cloudStamped(m.header.stamp_ns());
         if (!cloud) {
-            pendingLabels_ = m;
+            pendingLabels_ = std::move(m);
             return;
         }
         pendingLabels_.reset();
         session_.emplace(settings_.session);
-        auto plan = session_->start(toRgbd(*cloud), m.labels());
+        auto plan = session_->start(take(*cloud), m.labels);
         log().info("{} hypotheses from {} segments; table normal ({:.2f}, {:.2f}, {:.2f})",
-                   session_->hypotheses().size(), countLabels(m.labels()), session_->table().up.x(),
+                   session_->hypotheses().size(), countLabels(m.labels), session_->table().up.x(),
                    session_->table().up.y(), session_->table().up.z());
-        publishHypotheses(m.header().seq());
+        publishHypotheses(m.header.seq());
         sendPush(plan);
+    }
+
+    // The points of a kept cloud for the session, which moves them in; a cloud taken before (only a
+    // push result naming no cloud can take one twice) is given as a copy of the session's.
+    RgbdCloud take(KeptCloud& k)
+    {
+        if (k.cloud) {
+            RgbdCloud c = std::move(*k.cloud);
+            k.cloud.reset();
+            return c;
+        }
+        return session_ ? session_->cloud() : RgbdCloud{};
     }
 
     // The cloud after a push is the one its result names (cloud_stamp_ns): it may come before or after
@@ -175,7 +252,7 @@ class PushVerifier : public Component
             if (!clouds_.empty()) afterPush(r, clouds_.back());
             return;
         }
-        if (const msg::PointCloud* c = cloudAtOrAfter(r.cloud_stamp_ns())) {
+        if (KeptCloud* c = cloudAtOrAfter(r.cloud_stamp_ns())) {
             afterPush(r, *c);
             return;
         }
@@ -208,18 +285,19 @@ class PushVerifier : public Component
         lateLogged_ = true;
     }
 
-    void afterPush(const msg::PushResult& r, const msg::PointCloud& after)
+    void afterPush(const msg::PushResult& r, KeptCloud& after)
     {
-        if (r.cloud_stamp_ns() != 0 && after.header().stamp_ns() != r.cloud_stamp_ns())
+        const int64_t afterStamp = after.header.stamp_ns();
+        if (r.cloud_stamp_ns() != 0 && afterStamp != r.cloud_stamp_ns())
             log().info("push #{}: its cloud (stamp {}) did not come; the later cloud of stamp {} is taken as the "
                        "scene after the push",
-                       r.command_seq(), r.cloud_stamp_ns(), after.header().stamp_ns());
+                       r.command_seq(), r.cloud_stamp_ns(), afterStamp);
         else if (lateLogged_)
             log().info("push #{}: its cloud came; going on", r.command_seq());
         lateLogged_ = false;
         std::optional<PushPlan> next;
         const auto t0 = std::chrono::steady_clock::now();
-        const StepReport s = session_->afterPush(toRgbd(after), next);
+        const StepReport s = session_->afterPush(take(after), next);
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         setMetric("analysis_ms", fmt::format("{:.0f}", ms));
         if (!r.success()) log().warn("push #{} reported failure: {}", r.command_seq(), r.message());
@@ -231,8 +309,8 @@ class PushVerifier : public Component
         }
         setMetric("pushes", std::to_string(s.push));
         setMetric("verified_points", std::to_string(s.verifiedPoints));
-        publishVerified(s, after.header().stamp_ns());
-        publishHypotheses(after.header().seq());
+        publishVerified(s, afterStamp);
+        publishHypotheses(after.header.seq());
         sendPush(next);
     }
 
@@ -315,20 +393,23 @@ class PushVerifier : public Component
         verified_->publish(v);
     }
 
-    // The cloud of that stamp, else the earliest stamped after it; nullptr when neither has come.
-    const msg::PointCloud* cloudAtOrAfter(int64_t stamp) const
+    // The cloud of that stamp, else the earliest stamped after it, not yet taken by the session (one
+    // taken is older than any stamp a later push result names); nullptr when neither has come.
+    KeptCloud* cloudAtOrAfter(int64_t stamp)
     {
-        const msg::PointCloud* best = nullptr;
-        for (const auto& c : clouds_) {
-            if (c.header().stamp_ns() >= stamp && (!best || c.header().stamp_ns() < best->header().stamp_ns())) best = &c;
+        KeptCloud* best = nullptr;
+        for (auto& c : clouds_) {
+            if (!c.cloud) continue;
+            const int64_t s = c.header.stamp_ns();
+            if (s >= stamp && (!best || s < best->header.stamp_ns())) best = &c;
         }
         return best;
     }
 
-    const msg::PointCloud* cloudStamped(int64_t stamp) const
+    KeptCloud* cloudStamped(int64_t stamp)
     {
-        for (const auto& c : clouds_) {
-            if (c.header().stamp_ns() == stamp) return &c;
+        for (auto& c : clouds_) {
+            if (c.header.stamp_ns() == stamp) return &c;
         }
         return nullptr;
     }
@@ -342,10 +423,12 @@ class PushVerifier : public Component
 
     Settings settings_;
     std::optional<VerificationSession> session_;
-    std::deque<msg::PointCloud> clouds_;
+    std::string cloudTopic_;
+    std::deque<KeptCloud> clouds_;
+    uint64_t cloudsReceived_ = 0;
     bool waiting_ = false;
     std::optional<msg::PushCommand> pendingPush_;       // built, not yet sent (no reader matched)
-    std::optional<msg::LabeledPointCloud> pendingLabels_;  // the latest labels whose cloud has not come yet
+    std::optional<KeptLabels> pendingLabels_;              // the latest labels whose cloud has not come yet
     std::optional<msg::PushResult> pendingResult_;         // a push result whose "after" cloud has not come yet
     std::chrono::steady_clock::time_point pendingSince_;
     bool lateLogged_ = false, unnamedLogged_ = false, resultLateLogged_ = false;

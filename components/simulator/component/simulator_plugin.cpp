@@ -14,6 +14,7 @@
 #include <chrono>
 #include <memory>
 #include <cmath>
+#include <cstring>
 #include <optional>
 #include <random>
 #include <string>
@@ -276,40 +277,67 @@ class TabletopSimulatorComponent : public Component
     double renderAndPublish()
     {
         const auto t0 = std::chrono::steady_clock::now();
-        frame_ = renderer_->render(*world_);
+        frame_ = renderer_->render(*world_);  // moved, not copied
+        // Stamped when rendered, before any copy: a consumer's now - stamp is the whole way from here.
+        const int64_t stamp = msg::nowNs();
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         setMetric("render_ms", fmt::format("{:.1f}", ms));
         setMetric("valid_points", std::to_string(frame_.valid()));
-        fillMessages();
-        publishFrame();
+        if (!views_) fillMessages(stamp);
+        publishFrame(stamp);
         return ms;
     }
 
-    // The messages are filled once per rendered frame; republishing only stamps and sends them.
-    void fillMessages()
+    // The copying path ($SMX_CLOUD_VIEWS=off): the messages are filled once per rendered frame;
+    // republishing only stamps and sends them (the port copies them into its shared samples).
+    void fillMessages(int64_t stamp)
     {
         cloud_.header().frame_id("camera");
         cloud_.width(frame_.width);
         cloud_.height(frame_.height);
         cloud_.xyz() = frame_.xyz;
         cloud_.rgb() = frame_.rgb;
+        countCloudCopy(cloudOut_->topic(), "simulator: render -> message", frame_.width * size_t{frame_.height}, stamp);
         truth_.header().frame_id("camera");
         truth_.width(frame_.width);
         truth_.height(frame_.height);
         truth_.xyz() = frame_.xyz;
         truth_.rgb() = frame_.rgb;
         truth_.labels() = frame_.labels;
+        countCloudCopy(truthOut_->topic(), "simulator: render -> message", frame_.width * size_t{frame_.height}, stamp);
     }
 
-    void publishFrame()
+    // The frame copied into a loaned sample of `out` (on the zero-copy path the writer's shared memory:
+    // the one copy between the renderer and a reader's view) and published.
+    template <class T> void publishLoan(Output<T>& out, int64_t stamp, bool labels)
+    {
+        CloudLoan loan = out.loan(frame_.width, frame_.height);
+        const size_t n = loan.points();
+        std::memcpy(loan.xyz(), frame_.xyz.data(), 3 * n * sizeof(float));
+        std::memcpy(loan.rgb(), frame_.rgb.data(), 3 * n);
+        if (labels) std::memcpy(loan.labels(), frame_.labels.data(), n * sizeof(uint32_t));
+        countCloudCopy(out.topic(), "simulator: render -> loan", n, stamp);
+        loan.frameId = "camera";
+        loan.stampNs = stamp;
+        if (!out.publish(loan)) log().warn("could not publish the frame on {}", out.topic());
+    }
+
+    // `stamp` 0: now (a republished frame).
+    void publishFrame(int64_t stamp = 0)
     {
         if (frame_.xyz.empty()) return;
         // One stamp for the cloud and its ground truth: consumers pair the two by it.
-        const int64_t stamp = msg::nowNs();
-        cloud_.header().stamp_ns(stamp);
-        truth_.header().stamp_ns(stamp);
+        if (stamp == 0) stamp = msg::nowNs();
+        stamp_ = stamp;
         // Counted before: a reader matched while these go out is sent the frame again by the timer.
         readers_ = cloudOut_->subscribers() + truthOut_->subscribers();
+        if (views_) {
+            publishLoan(*cloudOut_, stamp, false);
+            publishLoan(*truthOut_, stamp, true);
+            return;
+        }
+        cloud_.header().stamp_ns(stamp);
+        truth_.header().stamp_ns(stamp);
         cloudOut_->publish(cloud_);
         truthOut_->publish(truth_);
     }
@@ -369,7 +397,7 @@ class TabletopSimulatorComponent : public Component
                                                   o.settle.settled ? "yes" : "no", o.settle.time));
         publishSceneGraphs(before, o);
         const double renderMs = renderAndPublish();
-        r.cloud_stamp_ns(cloud_.header().stamp_ns());  // stamped by the publish: the cloud after this push
+        r.cloud_stamp_ns(stamp_);  // the cloud after this push
         log().info("push of {:.3f} m: {} (physics {:.0f} ms, render {:.0f} ms)", o.distanceMoved, r.message(),
                    simulatedMs, renderMs);
         resultOut_->publish(r);
@@ -653,6 +681,8 @@ class TabletopSimulatorComponent : public Component
     std::unique_ptr<World> world_;
     std::optional<Renderer> renderer_;
     RenderedCloud frame_;
+    bool views_ = cloudViewsOn();  // frames sent from loans ($SMX_CLOUD_VIEWS), else from the messages below
+    int64_t stamp_ = 0;            // of the frame published last
     msg::PointCloud cloud_;
     msg::LabeledPointCloud truth_;
     static constexpr double maxPushDistance_ = 1.0;  // m

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 namespace smx {
 
@@ -38,6 +39,29 @@ struct CloudView
     const void* token_ = nullptr;
     bool (*check_)(const void*) = nullptr;
 };
+
+// Copies of clouds' points (issue 28 item 5). Every place in the ports and in the components of the
+// main flow that copies the points of a PointCloud or LabeledPointCloud (xyz, rgb or labels of all its
+// points, in one piece) counts it here: the topic the cloud travels on, what copied it (`where`:
+// "<who>: <from> -> <to>") and the cloud's header stamp, so that a test can follow one cloud's copies
+// on its way. Per process, always on (a mutex and a ring entry per copy of megabytes); the newest
+// kCloudCopiesKept are kept.
+struct CloudCopy
+{
+    std::string topic;
+    std::string where;
+    int64_t stamp = 0;
+    size_t points = 0;
+};
+inline constexpr size_t kCloudCopiesKept = 4096;
+void countCloudCopy(const std::string& topic, const std::string& where, size_t points, int64_t stamp);
+std::vector<CloudCopy> cloudCopies();  // oldest first
+void resetCloudCopies();
+
+// Whether the components of the main flow take clouds by view and send them from loans (Input::onView,
+// Output::loan): yes unless $SMX_CLOUD_VIEWS is "off" (the copying path as it was, for comparison:
+// smx_bench_perception runs both). Read each time it is called (components read it in onInit).
+bool cloudViewsOn();
 
 class PortImpl;
 
