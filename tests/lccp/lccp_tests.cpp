@@ -1,4 +1,6 @@
 // smx_lccp on plain data: two boxes on a table rendered in code, degenerate clouds, a real Kinect cloud.
+#include "lccp_support.h"
+
 #include <smx/lccp/lccp_segmenter.h>
 
 #include <pcl/common/point_tests.h>
@@ -18,7 +20,9 @@
 using smx::lccp::LccpParams;
 using smx::lccp::LccpResult;
 using smx::lccp::LccpSegmenter;
-using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+using Cloud = smx::test::LccpCloud;
+using smx::test::bigSegments;
+using smx::test::checkConsistent;
 using V3 = std::array<double, 3>;
 
 namespace {
@@ -110,32 +114,6 @@ std::array<float, 3> toCamera(const V3& w)
     return {float(dot(d, x)), float(dot(d, y)), float(dot(d, z))};
 }
 
-std::size_t bigSegments(const LccpResult& r, uint32_t minPoints)
-{
-    return static_cast<std::size_t>(std::count_if(r.segments.begin(), r.segments.end(),
-                                                  [&](const smx::lccp::Segment& s) { return s.points >= minPoints; }));
-}
-
-void checkConsistent(const Cloud& in, const LccpResult& r)
-{
-    REQUIRE(r.labels.size() == in.size());
-    std::vector<uint32_t> counts(r.segments.size() + 1, 0);
-    for (std::size_t i = 0; i < in.size(); ++i) {
-        REQUIRE(r.labels[i] <= r.segments.size());
-        if (!pcl::isFinite(in[i])) CHECK(r.labels[i] == 0);
-        ++counts[r.labels[i]];
-    }
-    for (std::size_t k = 0; k < r.segments.size(); ++k) {
-        CHECK(r.segments[k].label == k + 1);
-        CHECK(r.segments[k].points == counts[k + 1]);
-    }
-    for (const auto& [a, b] : r.adjacency) {
-        CHECK(a < b);
-        CHECK(a >= 1);
-        CHECK(b <= r.segments.size());
-    }
-}
-
 double secondsOf(const std::function<void()>& f)
 {
     const auto t0 = std::chrono::steady_clock::now();
@@ -202,12 +180,7 @@ TEST_CASE("two boxes on a table without ground removal give the table as a segme
 TEST_CASE("an unorganized cloud is segmented like the organized one with labels in its order")
 {
     Cloud organized = renderScene(320, 240);
-    Cloud cloud;
-    for (const auto& p : organized)
-        if (pcl::isFinite(p)) cloud.push_back(p);
-    std::shuffle(cloud.begin(), cloud.end(), std::mt19937(3));
-    cloud.width = static_cast<uint32_t>(cloud.size());
-    cloud.height = 1;
+    const Cloud cloud = smx::test::unorganized(organized);
     LccpParams p;
     p.remove_ground_plane = true;
     const LccpResult r = LccpSegmenter(p).segment(cloud);
@@ -293,12 +266,7 @@ TEST_CASE("time per VGA frame of two synthetic boxes with P1 and P2 (printed not
 
 TEST_CASE("milk_cartoon_all_small_clorox.pcd with ground removal has at least 3 segments of 2000 points or more")
 {
-    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
-    if (!std::filesystem::exists(path)) {
-        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
-    }
-    Cloud cloud;
-    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
+    const Cloud cloud = smx::test::loadDataCloud("/pcl/milk_cartoon_all_small_clorox.pcd");
     REQUIRE(cloud.width == 640);
     REQUIRE(cloud.height == 480);
     for (bool camera : {false, true}) {
@@ -321,12 +289,7 @@ TEST_CASE("milk_cartoon_all_small_clorox.pcd with ground removal has at least 3 
 
 TEST_CASE("one cloud segmented again, after other allocations, gets the same labels (numbered by first pixel)")
 {
-    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
-    if (!std::filesystem::exists(path)) {
-        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
-    }
-    Cloud cloud;
-    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
+    const Cloud cloud = smx::test::loadDataCloud("/pcl/milk_cartoon_all_small_clorox.pcd");
     const LccpSegmenter segmenter(LccpParams::preset(smx::lccp::Preset::P1));
     const LccpResult first = segmenter.segment(cloud);
     REQUIRE(first.segments.size() > 10);
@@ -361,19 +324,8 @@ TEST_CASE("the sampled ground fit gives the plane of PCL's RANSAC on every point
 {
     std::vector<std::pair<std::string, Cloud>> clouds{{"boxes 320x240", renderScene(320, 240)},
                                                       {"boxes VGA", renderScene(640, 480)}};
-    Cloud shuffled;
-    for (const auto& p : clouds[0].second)
-        if (pcl::isFinite(p)) shuffled.push_back(p);
-    std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
-    shuffled.width = static_cast<uint32_t>(shuffled.size()), shuffled.height = 1;
-    clouds.emplace_back("boxes unorganized", shuffled);
-    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
-    if (!std::filesystem::exists(path)) {
-        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
-    }
-    Cloud milk;
-    REQUIRE(pcl::io::loadPCDFile(path, milk) == 0);
-    clouds.emplace_back("milk_cartoon", milk);
+    clouds.emplace_back("boxes unorganized", smx::test::unorganized(clouds[0].second));
+    clouds.emplace_back("milk_cartoon", smx::test::loadDataCloud("/pcl/milk_cartoon_all_small_clorox.pcd"));
     LccpParams full;
     full.ground_sample_points = 0;
     const LccpParams sampled;

@@ -2,6 +2,8 @@
 // rule as PCL's mergeSmallSegments visited in supervoxel label order (the filter as it was in af01055, before
 // it moved to arrays): on the same supervoxels and LCCP grouping, both implementations, P1 and P2, the same
 // partition of the points, the same segment sizes in supervoxels and the same segment adjacency.
+#include "lccp_support.h"
+
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/lccp/organized_supervoxels.h>
 
@@ -20,7 +22,7 @@
 using smx::lccp::Implementation;
 using smx::lccp::LccpParams;
 using smx::lccp::LccpResult;
-using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+using Cloud = smx::test::LccpCloud;
 using Clusters = std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr>;
 using SegmentMap = std::map<uint32_t, std::set<uint32_t>>;
 
@@ -185,12 +187,7 @@ void checkSame(const Reference& ref, const LccpResult& r)
 TEST_CASE("noise filter (A.4): the same segments as the std::map reference on milk_cartoon, P1 and P2, both "
           "implementations")
 {
-    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
-    if (!std::filesystem::exists(path)) {
-        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
-    }
-    Cloud cloud;
-    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
+    const Cloud cloud = smx::test::loadDataCloud("/pcl/milk_cartoon_all_small_clorox.pcd");
     for (const auto preset : {smx::lccp::Preset::P1, smx::lccp::Preset::P2})
         for (const auto impl : {Implementation::Pcl, Implementation::Organized}) {
             LccpParams p = LccpParams::preset(preset);

@@ -1,6 +1,8 @@
 // The organized supervoxel implementation (Implementation::Organized) against PCL's (the reference): the
 // same segment counts on the synthetic scenes, degenerate clouds, the real Kinect cloud, and a weighted
 // overlap (appendix B, eq. 6) of at least 0.95 with PCL's labels.
+#include "lccp_support.h"
+
 #include <smx/evaluator/measures.h>
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/lccp/organized_supervoxels.h>
@@ -26,7 +28,8 @@ using smx::lccp::Implementation;
 using smx::lccp::LccpParams;
 using smx::lccp::LccpResult;
 using smx::lccp::LccpSegmenter;
-using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+using Cloud = smx::test::LccpCloud;
+using smx::test::checkConsistent;
 
 namespace {
 
@@ -67,19 +70,6 @@ double overlapWithPcl(const LccpResult& pcl, const LccpResult& organized)
     return smx::evaluator::evaluateSegmentation(pcl.labels, organized.labels).wov;
 }
 
-void checkConsistent(const Cloud& in, const LccpResult& r)
-{
-    REQUIRE(r.labels.size() == in.size());
-    std::vector<uint32_t> counts(r.segments.size() + 1, 0);
-    for (std::size_t i = 0; i < in.size(); ++i) {
-        REQUIRE(r.labels[i] <= r.segments.size());
-        if (!pcl::isFinite(in[i])) CHECK(r.labels[i] == 0);
-        ++counts[r.labels[i]];
-    }
-    for (std::size_t k = 0; k < r.segments.size(); ++k)
-        CHECK(r.segments[k].points == counts[k + 1]);
-}
-
 } // namespace
 
 TEST_CASE("organized: implementation names parse and a bad name is an error naming the choices")
@@ -116,12 +106,7 @@ TEST_CASE("organized: an unorganized cloud is segmented like the organized one")
 {
     const sim::RenderedCloud frame = render("step.yaml", 1);
     const Cloud organized = sim::toPcl(frame);
-    Cloud cloud;
-    for (const auto& p : organized)
-        if (pcl::isFinite(p)) cloud.push_back(p);
-    std::shuffle(cloud.begin(), cloud.end(), std::mt19937(3));
-    cloud.width = static_cast<uint32_t>(cloud.size());
-    cloud.height = 1;
+    const Cloud cloud = smx::test::unorganized(organized);
     const LccpResult a = LccpSegmenter(params(Implementation::Organized)).segment(organized);
     const LccpResult b = LccpSegmenter(params(Implementation::Organized)).segment(cloud);
     checkConsistent(cloud, b);
@@ -161,16 +146,8 @@ TEST_CASE("organized: a plane alone without ground removal is segmented as PCL's
 
 TEST_CASE("organized: milk_cartoon_all_small_clorox.pcd matches PCL's segmentation")
 {
-    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
-    if (!std::filesystem::exists(path)) {
-        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
-    }
-    Cloud cloud;
-    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
-    auto big = [](const LccpResult& r) {
-        return std::count_if(r.segments.begin(), r.segments.end(),
-                             [](const smx::lccp::Segment& s) { return s.points >= 2000; });
-    };
+    const Cloud cloud = smx::test::loadDataCloud("/pcl/milk_cartoon_all_small_clorox.pcd");
+    const auto big = [](const LccpResult& r) { return smx::test::bigSegments(r, 2000); };
     for (bool camera : {false, true}) {
         LccpParams pp = params(Implementation::Pcl), po = params(Implementation::Organized);
         pp.use_single_camera_transform = po.use_single_camera_transform = camera;
@@ -202,12 +179,8 @@ TEST_CASE("organized: preset P2 (seed support check on) matches PCL's segmentati
 {
     std::vector<std::pair<std::string, Cloud>> clouds;
     clouds.emplace_back("clutter", sim::toPcl(render("clutter.yaml", 1)));
-    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/milk_cartoon_all_small_clorox.pcd";
-    if (std::filesystem::exists(path)) {
-        Cloud c;
-        REQUIRE(pcl::io::loadPCDFile(path, c) == 0);
-        clouds.emplace_back("milk_cartoon", c);
-    }
+    const std::string path = smx::test::dataFile("/pcl/milk_cartoon_all_small_clorox.pcd");
+    if (std::filesystem::exists(path)) clouds.emplace_back("milk_cartoon", smx::test::loadCloud(path));
     for (const auto& [name, cloud] : clouds) {
         LccpParams pp = LccpParams::preset(smx::lccp::Preset::P2);
         pp.remove_ground_plane = true;

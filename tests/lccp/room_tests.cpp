@@ -1,5 +1,7 @@
 // A room-scale Kinect frame (data/pcl/five_people.pcd: five people walking down a corridor, 1.5-10 m): the
 // room settings of components/lccp/README.md give a few large segments; P1's 0.5 cm voxels warn.
+#include "lccp_support.h"
+
 #include <smx/evaluator/measures.h>
 #include <smx/lccp/lccp_segmenter.h>
 
@@ -18,18 +20,13 @@ using smx::lccp::Implementation;
 using smx::lccp::LccpParams;
 using smx::lccp::LccpResult;
 using smx::lccp::LccpSegmenter;
-using Cloud = pcl::PointCloud<pcl::PointXYZRGBA>;
+using Cloud = smx::test::LccpCloud;
 
 namespace {
 
 Cloud loadFivePeople()
 {
-    const std::string path = std::string(SMX_DATA_DIR) + "/pcl/five_people.pcd";
-    if (!std::filesystem::exists(path)) {
-        FAIL("missing test data: " << path << " not found (data/pcl/ of the repository)");
-    }
-    Cloud cloud;
-    REQUIRE(pcl::io::loadPCDFile(path, cloud) == 0);
+    const Cloud cloud = smx::test::loadDataCloud("/pcl/five_people.pcd");
     REQUIRE(cloud.width == 640);
     REQUIRE(cloud.height == 480);
     return cloud;
@@ -188,11 +185,9 @@ TEST_CASE("room scale: the median depth tells the room frame from the table tops
     CHECK(smx::lccp::medianDepth(loadFivePeople()) > 2.0f);
     for (const char* f : {"/pcl/milk_cartoon_all_small_clorox.pcd", "/osd/learn0.pcd", "/osd/learn20.pcd",
                           "/osd/learn40.pcd"}) {
-        const std::string path = std::string(SMX_DATA_DIR) + f;
+        const std::string path = smx::test::dataFile(f);
         INFO(path);
         REQUIRE(std::filesystem::exists(path));
-        Cloud t;
-        REQUIRE(pcl::io::loadPCDFile(path, t) == 0);
-        CHECK(smx::lccp::medianDepth(t) < 1.5f);
+        CHECK(smx::lccp::medianDepth(smx::test::loadCloud(path)) < 1.5f);
     }
 }
