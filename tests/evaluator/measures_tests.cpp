@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 using namespace smx::evaluator;
@@ -18,6 +19,25 @@ Labels repeat(std::initializer_list<std::pair<Label, size_t>> runs)
     return out;
 }
 
+// The scores the hand computation above a test gives: WOv, tp, fn, fp, F_os, F_us; one left out ({})
+// is not checked.
+struct Expected
+{
+    std::optional<double> wov, tp, fn, fp, f_os, f_us;
+};
+
+void checkScores(const SegmentationScores& s, const Expected& e)
+{
+    const std::pair<const std::optional<double>&, double> scores[] = {{e.wov, s.wov}, {e.tp, s.tp},     {e.fn, s.fn},
+                                                                      {e.fp, s.fp},   {e.f_os, s.f_os}, {e.f_us, s.f_us}};
+    const char* names[] = {"wov", "tp", "fn", "fp", "f_os", "f_us"};
+    for (size_t i = 0; i < 6; ++i)
+        if (scores[i].first) {
+            INFO(names[i]);
+            CHECK(scores[i].second == Approx(*scores[i].first));
+        }
+}
+
 } // namespace
 
 TEST_CASE("perfect segmentation scores WOv 1 whatever the segment labels are")
@@ -30,12 +50,7 @@ TEST_CASE("perfect segmentation scores WOv 1 whatever the segment labels are")
     CHECK(s.point_count == 7);
     CHECK(s.gt_region_count == 2);
     CHECK(s.segment_count == 3);
-    CHECK(s.wov == Approx(1.0));
-    CHECK(s.tp == Approx(1.0));
-    CHECK(s.fp == Approx(0.0));
-    CHECK(s.fn == Approx(0.0));
-    CHECK(s.f_os == Approx(0.0));
-    CHECK(s.f_us == Approx(0.0));
+    checkScores(s, {1.0, 1.0, 0.0, 0.0, 0.0, 0.0});
     REQUIRE(s.regions.size() == 2);
     CHECK(s.regions[0].gt_label == 1);
     CHECK(s.regions[0].segment_label == 3);
@@ -49,12 +64,7 @@ TEST_CASE("one object split in two halves")
     const Labels gt = repeat({{1, 10}, {0, 2}});
     const Labels seg = repeat({{1, 5}, {2, 5}, {3, 2}});
     const SegmentationScores s = evaluateSegmentation(gt, seg);
-    CHECK(s.wov == Approx(0.5));
-    CHECK(s.tp == Approx(0.5));
-    CHECK(s.fn == Approx(0.5));
-    CHECK(s.fp == Approx(0.0));
-    CHECK(s.f_os == Approx(0.5));
-    CHECK(s.f_us == Approx(0.0));
+    checkScores(s, {0.5, 0.5, 0.5, 0.0, 0.5, 0.0});
     // equal IoU and overlap: the smaller segment label wins
     CHECK(s.regions[0].segment_label == 1);
 }
@@ -68,12 +78,7 @@ TEST_CASE("WOv weights each object by its size")
     const Labels gt = repeat({{1, 8}, {2, 4}});
     const Labels seg = repeat({{7, 6}, {8, 2}, {9, 4}});
     const SegmentationScores s = evaluateSegmentation(gt, seg);
-    CHECK(s.wov == Approx(10.0 / 12.0));
-    CHECK(s.tp == Approx(0.875));
-    CHECK(s.fn == Approx(0.125));
-    CHECK(s.fp == Approx(0.0));
-    CHECK(s.f_os == Approx(1.0 / 6.0));
-    CHECK(s.f_us == Approx(0.0));
+    checkScores(s, {10.0 / 12.0, 0.875, 0.125, 0.0, 1.0 / 6.0, 0.0});
 }
 
 TEST_CASE("two objects merged into one segment")
@@ -84,12 +89,7 @@ TEST_CASE("two objects merged into one segment")
     const Labels gt = repeat({{1, 6}, {2, 4}});
     const Labels seg = repeat({{7, 10}});
     const SegmentationScores s = evaluateSegmentation(gt, seg);
-    CHECK(s.wov == Approx(0.52));
-    CHECK(s.tp == Approx(1.0));
-    CHECK(s.fn == Approx(0.0));
-    CHECK(s.fp == Approx(0.5));
-    CHECK(s.f_os == Approx(0.0));
-    CHECK(s.f_us == Approx(1.0));
+    checkScores(s, {0.52, 1.0, 0.0, 0.5, 0.0, 1.0});
     CHECK(s.regions[0].segment_label == 7);
     CHECK(s.regions[1].segment_label == 7);
 }
@@ -100,10 +100,7 @@ TEST_CASE("a segment spilling onto the background counts its background points")
     const Labels gt = repeat({{1, 8}, {0, 2}, {0, 5}});
     const Labels seg = repeat({{4, 10}, {5, 5}});
     const SegmentationScores s = evaluateSegmentation(gt, seg);
-    CHECK(s.wov == Approx(0.8));
-    CHECK(s.fp == Approx(0.2));
-    CHECK(s.f_us == Approx(0.25));
-    CHECK(s.f_os == Approx(0.0));
+    checkScores(s, {0.8, {}, {}, 0.2, 0.0, 0.25});
 }
 
 TEST_CASE("segment label 0 is unlabeled, not a segment")
@@ -113,10 +110,7 @@ TEST_CASE("segment label 0 is unlabeled, not a segment")
     const Labels seg = {3, 3, 0, 0};
     const SegmentationScores s = evaluateSegmentation(gt, seg);
     CHECK(s.segment_count == 1);
-    CHECK(s.wov == Approx(0.5));
-    CHECK(s.fn == Approx(0.5));
-    CHECK(s.f_os == Approx(0.5));
-    CHECK(s.fp == Approx(0.0));
+    checkScores(s, {0.5, {}, 0.5, 0.0, 0.5, {}});
 }
 
 TEST_CASE("an object no segment touches scores OV 0 and |FP|/|S| = 0")
@@ -126,11 +120,7 @@ TEST_CASE("an object no segment touches scores OV 0 and |FP|/|S| = 0")
     const Labels gt = {1, 1, 2, 2};
     const Labels seg = {3, 3, 0, 0};
     const SegmentationScores s = evaluateSegmentation(gt, seg);
-    CHECK(s.wov == Approx(0.5));
-    CHECK(s.tp == Approx(0.5));
-    CHECK(s.fn == Approx(0.5));
-    CHECK(s.fp == Approx(0.0));
-    CHECK(s.f_os == Approx(0.5));
+    checkScores(s, {0.5, 0.5, 0.5, 0.0, 0.5, {}});
     REQUIRE(s.regions.size() == 2);
     CHECK(s.regions[1].segment_label == 0);
     CHECK(s.regions[1].ov == 0.0);
