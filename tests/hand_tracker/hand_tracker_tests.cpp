@@ -72,6 +72,20 @@ struct Sim
     }
 };
 
+// The can scene with the hand 6 cm before its grasp: the image and the palm in the camera frame.
+struct CanAtGrasp
+{
+    Sim s{"can"};
+    cv::Mat image;
+    Eigen::Isometry3d truth;
+    CanAtGrasp()
+    {
+        s.placeHand(0.06);
+        image = s.image();
+        truth = s.palmInCamera();
+    }
+};
+
 // A forward kinematics with a systematic error (`offset` in the camera frame, a rotation of `angleDeg` about
 // the palm origin) and a little noise per call.
 struct BiasedFk
@@ -249,10 +263,9 @@ TEST_CASE("particles never leave the interval around forward kinematics", "[hand
 
 TEST_CASE("a hand out of view gives tracked = false and FK's pose, then tracking starts again", "[hand_tracker]")
 {
-    Sim s("can");
-    s.placeHand(0.06);
-    const cv::Mat image = s.image();
-    const Eigen::Isometry3d truth = s.palmInCamera();
+    const CanAtGrasp can;
+    const cv::Mat& image = can.image;
+    const Eigen::Isometry3d& truth = can.truth;
     HandTracker tracker;
     REQUIRE(tracker.track(image, truth).tracked);
 
@@ -282,10 +295,9 @@ TEST_CASE("a hand out of view gives tracked = false and FK's pose, then tracking
 
 TEST_CASE("the cues rate the true configuration above displaced ones", "[hand_tracker]")
 {
-    Sim s("can");
-    s.placeHand(0.06);
-    const cv::Mat image = s.image();
-    const Eigen::Isometry3d truth = s.palmInCamera();
+    const CanAtGrasp can;
+    const cv::Mat& image = can.image;
+    const Eigen::Isometry3d& truth = can.truth;
     HandTracker tracker;
     const CueValues t = tracker.rate(image, particleOf(truth), truth);
     INFO("true: q = " << t.q[0] << " " << t.q[1] << " " << t.q[2] << " " << t.q[3] << " " << t.q[4]);

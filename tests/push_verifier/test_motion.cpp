@@ -17,6 +17,28 @@ std::vector<Box> box(int x, int y)
     return {{x, y, x + 6, y + 12, 0.06f, 200, 40, 40}, {x + 6, y, x + 12, y + 12, 0.06f, 40, 40, 200}};
 }
 
+// px pixels of the 100-px-wide table scenes along x, in metres (the table at z = 0.94 m).
+float metresOf(int px)
+{
+    return float(px) * 0.94f / 100.0f;
+}
+
+// A push guess: `metres` along x.
+Eigen::Isometry3f alongX(float metres)
+{
+    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
+    guess.translate(Eigen::Vector3f(metres, 0, 0));
+    return guess;
+}
+
+// The change between two scenes without a camera shift to compensate.
+ChangeResult changeWithoutShift(const RgbdCloud& before, const RgbdCloud& after)
+{
+    ChangeParams cp;
+    cp.maxShiftPx = 0;
+    return detectChange(before, after, cp);
+}
+
 }  // namespace
 
 TEST_CASE("ICP from the push direction finds a box moved beyond the correspondence radius")
@@ -25,10 +47,9 @@ TEST_CASE("ICP from the push direction finds a box moved beyond the corresponden
     const RgbdCloud after = tableScene(100, 60, box(35, 20));  // 15 px = 0.141 m at z = 0.94 m
     const Hypothesis h = pixels(before, 1, 20, 20, 32, 32);
     MotionParams p;
-    const float dx = 15 * 0.94f / 100.0f;
+    const float dx = metresOf(15);
     // From the original pose alone ICP cannot reach it (5 cm radius); from the push direction it does.
-    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
-    guess.translate(Eigen::Vector3f(0.12f, 0, 0));
+    const Eigen::Isometry3f guess = alongX(0.12f);
     const MotionEstimate m = estimateMotion(before, h, after, {guess}, p);
     // Within one pixel (9.4 mm): point-to-point ICP on a regular pixel grid may stop a pixel short.
     CHECK(m.transform.translation().x() == Approx(dx).margin(0.0095));
@@ -46,8 +67,7 @@ TEST_CASE("a moved hypothesis is accepted, verified in the new cloud and extende
     Hypothesis h = pixels(before, 1, 20, 20, 28, 32);
     const Hypothesis table = pixels(before, 2, 20, 33, 28, 36);
     h.points.insert(h.points.end(), table.points.begin(), table.points.end());
-    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
-    guess.translate(Eigen::Vector3f(0.12f, 0, 0));
+    const Eigen::Isometry3f guess = alongX(0.12f);
     const Verification v = verify(before, h, after, change, {guess}, MotionParams{});
     INFO(v.reason);
     REQUIRE(v.accepted);
@@ -78,8 +98,7 @@ TEST_CASE("a good match outside the changed regions is rejected")
     const RgbdCloud before = tableScene(100, 60, box(20, 20));
     const RgbdCloud after = tableScene(100, 60, box(35, 20));
     const Hypothesis tablePatch = pixels(before, 3, 60, 40, 80, 55);
-    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
-    guess.translate(Eigen::Vector3f(0.05f, 0, 0));
+    const Eigen::Isometry3f guess = alongX(0.05f);
     MotionParams p;
     p.minMotion = 0.01f;
     const Verification v = verify(before, tablePatch, after, detectChange(before, after), {guess}, p);
@@ -97,8 +116,7 @@ TEST_CASE("points confirmed by an earlier push stay verified where the old and n
     const RgbdCloud after = tableScene(100, 60, at26);
     const ChangeResult change = detectChange(before, after);
     Hypothesis h = pixels(before, 1, 20, 20, 32, 32);
-    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
-    guess.translate(Eigen::Vector3f(8 * 0.94f / 100.0f, 0, 0));
+    const Eigen::Isometry3f guess = alongX(metresOf(8));
     MotionParams p;
     p.minMotion = 0.03f;
     const Verification fresh = verify(before, h, after, change, {guess}, p);
@@ -119,12 +137,9 @@ TEST_CASE("the extension covers a unicoloured box by colour, but neither the tab
     const Box blue{52, 20, 62, 32, 0.06f, 40, 40, 200}, still{64, 40, 95, 58, 0.05f, 40, 200, 40};
     const RgbdCloud before = tableScene(100, 60, {blue, still, {20, 20, 40, 32, 0.06f, 200, 40, 40}});
     const RgbdCloud after = tableScene(100, 60, {blue, still, {32, 20, 52, 32, 0.06f, 200, 40, 40}});
-    ChangeParams cp;
-    cp.maxShiftPx = 0;
-    const ChangeResult change = detectChange(before, after, cp);
+    const ChangeResult change = changeWithoutShift(before, after);
     const Hypothesis h = pixels(before, 1, 20, 20, 40, 32);
-    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
-    guess.translate(Eigen::Vector3f(12 * 0.94f / 100.0f, 0, 0));
+    const Eigen::Isometry3f guess = alongX(metresOf(12));
     MotionParams p;
     p.tableUp = Eigen::Vector3f(0, 0, -1);  // the table at z = 1 m, seen from above
     p.tablePoint = Eigen::Vector3f(0, 0, 1);
@@ -162,7 +177,7 @@ TEST_CASE("regions of similar colour histogram give the initial pose where the o
     const Hypothesis h = pixels(before, 1, 10, 10, 22, 22);
     const std::vector<Eigen::Isometry3f> guesses = colourHistogramGuesses(before, h, after, change);
     REQUIRE_FALSE(guesses.empty());
-    const float dx = 60 * 0.94f / 100.0f;
+    const float dx = metresOf(60);
     CHECK(guesses.front().translation().x() == Approx(dx).margin(0.03f));  // the best region first
     CHECK(std::abs(guesses.front().translation().y()) < 0.03f);
     // The green box, the table and the old place (table now) are not similar to the red and blue box.
@@ -189,12 +204,9 @@ TEST_CASE("candidates must have moved with the object: a touching neighbour that
     const Box still{64, 42, 95, 58, 0.05f, 40, 200, 40};
     const RgbdCloud before = tableScene(100, 60, {still, {20, 20, 32, 32, 0.06f, 200, 40, 40}, {32, 26, 44, 38, 0.06f, 40, 40, 200}});
     const RgbdCloud after = tableScene(100, 60, {still, {28, 20, 40, 32, 0.06f, 200, 40, 40}, {40, 20, 52, 32, 0.06f, 40, 40, 200}});
-    ChangeParams cp;
-    cp.maxShiftPx = 0;
-    const ChangeResult change = detectChange(before, after, cp);
+    const ChangeResult change = changeWithoutShift(before, after);
     const Hypothesis h = pixels(before, 1, 20, 20, 32, 32);
-    Eigen::Isometry3f guess = Eigen::Isometry3f::Identity();
-    guess.translate(Eigen::Vector3f(8 * 0.94f / 100.0f, 0, 0));
+    const Eigen::Isometry3f guess = alongX(metresOf(8));
     // Candidates on the blue box's upper rows (20..23; 24 and 25 are within a pixel of the window).
     auto upperBlue = [&](bool backCheck) {
         MotionParams p;
