@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
+#include <memory>
 #include <set>
 #include <sstream>
 
@@ -62,6 +63,16 @@ Run runGrasp(const Scene& scene, const GraspSpec& g)
     CHECK(r.report.seq == 7);
     CHECK((w.handPose().position - p.grasp.position).norm() < 1e-6);
     return r;
+}
+
+// Scene `name` with the hand at its first grasp's pregrasp, or at the grasp itself.
+std::unique_ptr<World> handAtFirstGrasp(const std::string& name, bool atGrasp)
+{
+    const Scene scene = loadScene(scenePath(name));
+    auto w = std::make_unique<World>(scene);
+    const GraspPoses p = graspPoses(scene, scene.grasps.front());
+    w->placeHand(atGrasp ? p.grasp : p.pregrasp);
+    return w;
 }
 
 } // namespace
@@ -167,24 +178,22 @@ TEST_CASE("colour image: ego-motion moves the head camera a little and changes t
 
 TEST_CASE("colour image: VGA rendering time of a grasp scene with hand and arm", "[image][timing]")
 {
-    const Scene scene = loadScene(scenePath("grasp_can"));
-    World w(scene);
-    w.placeHand(graspPoses(scene, scene.grasps.front()).pregrasp);
+    const std::unique_ptr<World> w = handAtFirstGrasp("grasp_can", false);
     Renderer r;
     r.setThreads(2);
-    const auto shapes = w.shapes();
+    const auto shapes = w->shapes();
     r.renderImage(shapes); // warm up
-    const int frames = 5;
-    const auto t0 = std::chrono::steady_clock::now();
-    for (int i = 0; i < frames; ++i)
-        r.renderImage(shapes);
-    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
+    // Milliseconds per image, over five.
+    const auto msPerImage = [&] {
+        const int frames = 5;
+        const auto t0 = std::chrono::steady_clock::now();
+        for (int i = 0; i < frames; ++i)
+            r.renderImage(shapes);
+        return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count() / frames;
+    };
+    const double ms = msPerImage();
     r.setThreads(1);
-    const auto t1 = std::chrono::steady_clock::now();
-    for (int i = 0; i < frames; ++i)
-        r.renderImage(shapes);
-    const double ms1 =
-        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t1).count() / frames;
+    const double ms1 = msPerImage();
     WARN("image: " << ms << " ms per 640x480 frame on 2 threads, " << ms1 << " ms on 1 (grasp_can, " << shapes.size()
                    << " shapes)");
     CHECK(ms < 200); // the target is well under 100 ms; generous here because other builds share the machine
@@ -192,14 +201,12 @@ TEST_CASE("colour image: VGA rendering time of a grasp scene with hand and arm",
 
 TEST_CASE("the same image for any number of render threads", "[image]")
 {
-    const Scene scene = loadScene(scenePath("grasp_juice"));
-    World w(scene);
-    w.placeHand(graspPoses(scene, scene.grasps.front()).grasp);
+    const std::unique_ptr<World> w = handAtFirstGrasp("grasp_juice", true);
     Renderer r;
     r.setThreads(1);
-    const RenderedImage a = r.renderImage(w.shapes());
+    const RenderedImage a = r.renderImage(w->shapes());
     r.setThreads(3);
-    const RenderedImage b = r.renderImage(w.shapes());
+    const RenderedImage b = r.renderImage(w->shapes());
     CHECK(a.rgb == b.rgb);
     CHECK(a.labels == b.labels);
 }

@@ -38,6 +38,24 @@ Camera topDown(double height = 1.0)
     return c;
 }
 
+// The top-down camera without noise and shading: colours exactly as the shapes give them.
+Renderer flatTopDown()
+{
+    NoiseOptions n;
+    n.enabled = false;
+    n.shading = false;
+    return Renderer(topDown(), n);
+}
+
+// A yellow checker on the `i`-th shape of the cube scene.
+std::vector<WorldShape> cubeOnTableWithChecker(size_t i)
+{
+    std::vector<WorldShape> shapes = cubeOnTable();
+    shapes[i].shape.texture.type = Texture::Type::Checker;
+    shapes[i].shape.texture.color = {250, 250, 0};
+    return shapes;
+}
+
 size_t at(const RenderedCloud& c, int u, int v)
 {
     return static_cast<size_t>(v) * c.width + u;
@@ -192,13 +210,8 @@ TEST_CASE("the same seed gives the identical cloud, another seed another", "[ren
 
 TEST_CASE("a checker texture shows both colours and moves with the object", "[renderer]")
 {
-    NoiseOptions n;
-    n.enabled = false;
-    n.shading = false;
-    Renderer r(topDown(), n);
-    std::vector<WorldShape> shapes = cubeOnTable();
-    shapes[1].shape.texture.type = Texture::Type::Checker;
-    shapes[1].shape.texture.color = {250, 250, 0};
+    Renderer r = flatTopDown();
+    std::vector<WorldShape> shapes = cubeOnTableWithChecker(1);
     shapes[1].shape.texture.period = 0.02;
     auto coloursOnCube = [&](const RenderedCloud& c) {
         std::set<std::array<uint8_t, 3>> seen;
@@ -227,13 +240,8 @@ TEST_CASE("a checker texture shows both colours and moves with the object", "[re
 // hit before a nearer untextured one, so the untextured shape showed the texture's colour there.
 TEST_CASE("an untextured shape in front of a textured one shows its own colour", "[renderer]")
 {
-    NoiseOptions n;
-    n.enabled = false;
-    n.shading = false;
-    Renderer r(topDown(), n);
-    std::vector<WorldShape> shapes = cubeOnTable();
-    shapes[0].shape.texture.type = Texture::Type::Checker; // the table, cast first, textured
-    shapes[0].shape.texture.color = {250, 250, 0};
+    Renderer r = flatTopDown();
+    const std::vector<WorldShape> shapes = cubeOnTableWithChecker(0); // the table, cast first, textured
     const RenderedCloud c = r.render(shapes);
     const RenderedImage img = r.renderImage(shapes);
     size_t onCube = 0, wrong = 0;

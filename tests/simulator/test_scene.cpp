@@ -22,6 +22,13 @@ std::string errorOf(const std::string& yaml)
     }
     return "";
 }
+
+// The error of `yaml` names the file and `line`, the key and what is wrong with it.
+void checkErrorNames(const std::string& yaml, int line, const std::string& key, const std::string& what)
+{
+    CHECK_THAT(errorOf(yaml), Catch::StartsWith("bad.yaml:" + std::to_string(line) + ":") && Catch::Contains(key) &&
+                                  Catch::Contains(what));
+}
 } // namespace
 
 TEST_CASE("every scene in config/scenes loads", "[scene]")
@@ -74,53 +81,46 @@ TEST_CASE("bad scene files name file, line and key", "[scene]")
     }
     SECTION("an unknown shape type")
     {
-        const std::string e = errorOf("objects:\n  - id: 1\n    shapes:\n      - {type: cone, radius: 0.1}\n");
-        CHECK_THAT(e, Catch::StartsWith("bad.yaml:4:") && Catch::Contains("objects[0].shapes[0].type") &&
-                          Catch::Contains("cone"));
+        checkErrorNames("objects:\n  - id: 1\n    shapes:\n      - {type: cone, radius: 0.1}\n", 4,
+                        "objects[0].shapes[0].type", "cone");
     }
     SECTION("a size of the wrong length")
     {
-        const std::string e = errorOf("objects:\n  - shapes:\n      - type: box\n        size: [0.1, 0.1]\n");
-        CHECK_THAT(e, Catch::StartsWith("bad.yaml:4:") && Catch::Contains("objects[0].shapes[0].size") &&
-                          Catch::Contains("3 numbers"));
+        checkErrorNames("objects:\n  - shapes:\n      - type: box\n        size: [0.1, 0.1]\n", 4,
+                        "objects[0].shapes[0].size", "3 numbers");
     }
     SECTION("a negative mass")
     {
-        const std::string e = errorOf("objects:\n  - mass: -1\n    shapes: [{type: sphere, radius: 0.1}]\n");
-        CHECK_THAT(e,
-                   Catch::StartsWith("bad.yaml:2:") && Catch::Contains("objects[0].mass") && Catch::Contains("range"));
+        checkErrorNames("objects:\n  - mass: -1\n    shapes: [{type: sphere, radius: 0.1}]\n", 2, "objects[0].mass",
+                        "range");
     }
     SECTION("a misspelt key")
     {
-        const std::string e = errorOf("objects:\n  - frction: 0.5\n    shapes: [{type: sphere, radius: 0.1}]\n");
-        CHECK_THAT(e, Catch::StartsWith("bad.yaml:2:") && Catch::Contains("objects[0].frction") &&
-                          Catch::Contains("unknown key"));
+        checkErrorNames("objects:\n  - frction: 0.5\n    shapes: [{type: sphere, radius: 0.1}]\n", 2,
+                        "objects[0].frction", "unknown key");
     }
     SECTION("a number that is not one")
     {
-        const std::string e = errorOf("table: {friction: lots}\nobjects: []\n");
-        CHECK_THAT(e, Catch::StartsWith("bad.yaml:1:") && Catch::Contains("table.friction") && Catch::Contains("lots"));
+        checkErrorNames("table: {friction: lots}\nobjects: []\n", 1, "table.friction", "lots");
     }
     SECTION("missing shapes and duplicate ids")
     {
         CHECK_THAT(errorOf("objects:\n  - id: 3\n"),
                    Catch::Contains("objects[0].shapes") && Catch::Contains("missing"));
-        CHECK_THAT(errorOf("objects:\n  - {id: 2, shapes: [{type: sphere, radius: 0.1}]}\n"
-                           "  - {id: 2, shapes: [{type: sphere, radius: 0.1}]}\n"),
-                   Catch::StartsWith("bad.yaml:3:") && Catch::Contains("objects[1].id") &&
-                       Catch::Contains("duplicate"));
+        checkErrorNames("objects:\n  - {id: 2, shapes: [{type: sphere, radius: 0.1}]}\n"
+                        "  - {id: 2, shapes: [{type: sphere, radius: 0.1}]}\n",
+                        3, "objects[1].id", "duplicate");
     }
     SECTION("a texture of an unknown type or without a map")
     {
-        const std::string e = errorOf("objects:\n  - shapes:\n      - type: box\n        size: [0.1, 0.1, 0.1]\n"
-                                      "        texture: {type: plaid}\n");
-        CHECK_THAT(e, Catch::StartsWith("bad.yaml:5:") && Catch::Contains("objects[0].shapes[0].texture.type") &&
-                          Catch::Contains("plaid"));
-        CHECK_THAT(errorOf("objects:\n  - texture: checker\n    shapes: [{type: sphere, radius: 0.1}]\n"),
-                   Catch::StartsWith("bad.yaml:2:") && Catch::Contains("objects[0].texture") &&
-                       Catch::Contains("expected a map"));
-        CHECK_THAT(errorOf("objects:\n  - texture: {type: stripes, period: 0}\n    shapes: [{type: sphere, radius: 0.1}]\n"),
-                   Catch::Contains("objects[0].texture.period") && Catch::Contains("range"));
+        checkErrorNames("objects:\n  - shapes:\n      - type: box\n        size: [0.1, 0.1, 0.1]\n"
+                        "        texture: {type: plaid}\n",
+                        5, "objects[0].shapes[0].texture.type", "plaid");
+        checkErrorNames("objects:\n  - texture: checker\n    shapes: [{type: sphere, radius: 0.1}]\n", 2,
+                        "objects[0].texture", "expected a map");
+        CHECK_THAT(
+            errorOf("objects:\n  - texture: {type: stripes, period: 0}\n    shapes: [{type: sphere, radius: 0.1}]\n"),
+            Catch::Contains("objects[0].texture.period") && Catch::Contains("range"));
     }
     SECTION("no objects key")
     {
