@@ -1,4 +1,6 @@
 // The SegmentationEvaluator plugin in an in-process host, fed over DDS from another participant.
+#include "../support/eventually.h"
+
 #include <smx/dds.h>
 #include <smx/host.h>
 #include <smx/plugin.h>
@@ -22,15 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <class Pred> bool eventually(Pred p, std::chrono::milliseconds timeout = 10s)
-{
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-        if (p()) return true;
-        std::this_thread::sleep_for(10ms);
-    }
-    return p();
-}
+using smx::test::eventually;
 
 std::string writeScenario(const fs::path& outDir, const std::string& tag)
 {

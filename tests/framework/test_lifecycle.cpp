@@ -1,4 +1,6 @@
 // Lifecycle transitions of components in an in-process host, driven by real DDS matching.
+#include "../support/eventually.h"
+
 #include <smx/component.h>
 #include <smx/dds.h>
 #include <smx/host.h>
@@ -70,16 +72,7 @@ std::thread::id Recorder::mainThread;
 
 const bool registered = smx::registerComponent<Recorder>("UnitRecorder");
 
-template <class Pred>
-bool eventually(Pred p, std::chrono::milliseconds timeout = 10s)
-{
-    auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-        if (p()) return true;
-        std::this_thread::sleep_for(5ms);
-    }
-    return p();
-}
+using smx::test::eventually;
 
 std::string writeScenario()
 {

@@ -1,5 +1,7 @@
 // The TabletopSimulator plugin in an in-process host over real DDS: first frame on connect, a push
 // from a PushCommand, a new frame and a PushResult after it; a bad scene file fails the component.
+#include "../support/eventually.h"
+
 #include <algorithm>
 #include <smx/component.h>
 #include <smx/host.h>
@@ -175,15 +177,7 @@ class GraspDriver : public smx::Component
 
 const bool graspRegistered = smx::registerComponent<GraspDriver>("SimulatorTestGraspDriver");
 
-template <class Pred> bool eventually(Pred p, std::chrono::milliseconds timeout = 20s)
-{
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-        if (p()) return true;
-        std::this_thread::sleep_for(10ms);
-    }
-    return p();
-}
+using smx::test::eventually;
 
 std::string writeScenario(const std::string& scene, bool withDriver)
 {

@@ -4,6 +4,8 @@
 // so), and outputs are awaited by count, never by time.
 #pragma once
 
+#include "eventually.h"
+
 #include <smx/dds.h>
 #include <smx/host.h>
 #include <smx/plugin.h>
@@ -27,16 +29,6 @@
 #include <vector>
 
 namespace smx::test {
-
-template <class Pred> bool eventually(Pred p, std::chrono::milliseconds timeout = std::chrono::seconds(30))
-{
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (std::chrono::steady_clock::now() < deadline) {
-        if (p()) return true;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    return p();
-}
 
 // One component's entry in a PluginRun's scenario, in process "p": properties, inputs and outputs are
 // the insides of YAML flow maps ("a: 1, b: 2").
