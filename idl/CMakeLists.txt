@@ -9,3 +9,6 @@ set_source_files_properties(support/validate.cpp PROPERTIES COMPILE_OPTIONS "-Wa
 
 # ROS 2's messages as ROS 2 puts them on DDS (idl/ros2/), for the Ros2Bridge component.
 smx_idl_plain_library(smx_ros2_msg IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/ros2 GEN_DIR ros2)
+
+# The generated sources in batches (cmake/SmxTargets.cmake): they share the Fast DDS headers.
+smx_unity_build(smx_msg smx_ros2_msg)
