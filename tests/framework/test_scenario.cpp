@@ -1,3 +1,5 @@
+#include "../support/type_table.h"
+
 #include <smx/manifest.h>
 #include <smx/scenario.h>
 
@@ -20,7 +22,7 @@ const std::string kData = SMX_TEST_DATA;
 
 // The example plugin's types (Ticker, Relay, Sink) as declared there, plus CloudSink, which only the
 // tests have: a PointCloud input and a required property.
-class TestCatalog : public TypeCatalog
+class TestCatalog : public test::TypeTable
 {
   public:
     TestCatalog()
@@ -45,31 +47,6 @@ class TestCatalog : public TypeCatalog
             b.required<std::string>("frame");
         });
     }
-
-    const Manifest* find(const std::string& type) const override
-    {
-        auto it = manifests_.find(type);
-        return it == manifests_.end() ? nullptr : &it->second;
-    }
-
-    std::vector<std::string> types() const override
-    {
-        std::vector<std::string> out;
-        for (const auto& [name, m] : manifests_) out.push_back(name);
-        return out;
-    }
-
-  private:
-    void add(const std::string& type, void (*describe)(ManifestBuilder&))
-    {
-        Manifest m;
-        m.type = type;
-        ManifestBuilder b(m);
-        describe(b);
-        manifests_[type] = m;
-    }
-
-    std::map<std::string, Manifest> manifests_;
 };
 
 const TestCatalog& catalog()
@@ -259,36 +236,33 @@ TEST_CASE("a file that does not exist", "[scenario]")
 
 TEST_CASE("bad scenario files name file, line and key", "[scenario]")
 {
-    auto bad = [](const std::string& name) { return errorOf(data(name)); };
-    checkError(bad("bad_yaml_syntax.yaml"), data("bad_yaml_syntax.yaml"), 6, "", "YAML syntax error");
-    checkError(bad("bad_unknown_type.yaml"), data("bad_unknown_type.yaml"), 6, "components[1].type",
-               "unknown component type 'Teleporter' (known types: CloudSink, Relay, Sink, Ticker)");
-    checkError(bad("bad_unknown_property.yaml"), data("bad_unknown_property.yaml"), 7, "components[0].properties.rate",
-               "unknown property 'rate' of Ticker (declared: rate_hz, payload_bytes, count)");
-    checkError(bad("bad_wrong_type.yaml"), data("bad_wrong_type.yaml"), 6, "components[0].properties.rate_hz",
-               "expected double, got 'fast'");
-    checkError(bad("bad_out_of_range.yaml"), data("bad_out_of_range.yaml"), 5, "components[0].properties.rate_hz",
-               "value -5 is out of range [0.001, 100000] Hz");
-    checkError(bad("bad_missing_required.yaml"), data("bad_missing_required.yaml"), 6,
-               "components[1].properties.frame", "missing required property 'frame' (string) of CloudSink");
-    checkError(bad("bad_unknown_port.yaml"), data("bad_unknown_port.yaml"), 6, "components[0].inputs.input",
-               "unknown input port 'input' of Relay (inputs: in)");
-    checkError(bad("bad_unknown_key.yaml"), data("bad_unknown_key.yaml"), 5, "components[0].propertes",
-               "unknown key 'propertes'");
-    checkError(bad("bad_unknown_top_key.yaml"), data("bad_unknown_top_key.yaml"), 2, "domian",
-               "unknown key 'domian' (expected one of: scenario, domain, include, components, hosts, security, end_when_done)");
-    checkError(bad("bad_topic_name.yaml"), data("bad_topic_name.yaml"), 6, "components[0].outputs.out",
-               "topic 'examples/ticks' must start with '/'");
-    checkError(bad("bad_topic_reserved.yaml"), data("bad_topic_reserved.yaml"), 5, "components[0].inputs.in",
-               "is reserved");
-    checkError(bad("bad_qos_profile.yaml"), data("bad_qos_profile.yaml"), 5, "components[0].qos.in",
-               "no data_reader profile 'smx_writer' in");
-    checkError(bad("bad_qos_port.yaml"), data("bad_qos_port.yaml"), 6, "components[0].qos.input",
-               "unknown port 'input' of Relay (ports: in, out)");
-    checkError(bad("bad_security.yaml"), data("bad_security.yaml"), 3, "security",
-               "expected the directory config/security/smx-security.sh made for this scenario");
-    checkError(bad("bad_deadline.yaml"), data("bad_deadline.yaml"), 5, "components[0].deadline",
-               "seconds a callback may run; 0: no watchdog");
+    // The error of the data file `name` names it, the line and the key.
+    const auto checkBad = [](const std::string& name, int line, const std::string& key, const std::string& message) {
+        checkError(errorOf(data(name)), data(name), line, key, message);
+    };
+    checkBad("bad_yaml_syntax.yaml", 6, "", "YAML syntax error");
+    checkBad("bad_unknown_type.yaml", 6, "components[1].type",
+             "unknown component type 'Teleporter' (known types: CloudSink, Relay, Sink, Ticker)");
+    checkBad("bad_unknown_property.yaml", 7, "components[0].properties.rate",
+             "unknown property 'rate' of Ticker (declared: rate_hz, payload_bytes, count)");
+    checkBad("bad_wrong_type.yaml", 6, "components[0].properties.rate_hz", "expected double, got 'fast'");
+    checkBad("bad_out_of_range.yaml", 5, "components[0].properties.rate_hz",
+             "value -5 is out of range [0.001, 100000] Hz");
+    checkBad("bad_missing_required.yaml", 6, "components[1].properties.frame",
+             "missing required property 'frame' (string) of CloudSink");
+    checkBad("bad_unknown_port.yaml", 6, "components[0].inputs.input",
+             "unknown input port 'input' of Relay (inputs: in)");
+    checkBad("bad_unknown_key.yaml", 5, "components[0].propertes", "unknown key 'propertes'");
+    checkBad("bad_unknown_top_key.yaml", 2, "domian",
+             "unknown key 'domian' (expected one of: scenario, domain, include, components, hosts, security, "
+             "end_when_done)");
+    checkBad("bad_topic_name.yaml", 6, "components[0].outputs.out", "topic 'examples/ticks' must start with '/'");
+    checkBad("bad_topic_reserved.yaml", 5, "components[0].inputs.in", "is reserved");
+    checkBad("bad_qos_profile.yaml", 5, "components[0].qos.in", "no data_reader profile 'smx_writer' in");
+    checkBad("bad_qos_port.yaml", 6, "components[0].qos.input", "unknown port 'input' of Relay (ports: in, out)");
+    checkBad("bad_security.yaml", 3, "security",
+             "expected the directory config/security/smx-security.sh made for this scenario");
+    checkBad("bad_deadline.yaml", 5, "components[0].deadline", "seconds a callback may run; 0: no watchdog");
 }
 
 TEST_CASE("deadline and qos: the watchdog's limit and a port's QoS profile", "[scenario]")

@@ -1,5 +1,7 @@
 // Fuzz target: the scenario loader (framework/src/scenario.cpp) on any file. A bad file must give a
 // ConfigError; anything else that escapes (another exception, a crash, a sanitizer report) is a bug.
+#include "../support/type_table.h"
+
 #include <smx/manifest.h>
 #include <smx/scenario.h>
 
@@ -16,7 +18,7 @@
 namespace {
 
 // Types with every kind of property and port the loader checks.
-class FuzzCatalog : public smx::TypeCatalog
+class FuzzCatalog : public smx::test::TypeTable
 {
   public:
     FuzzCatalog()
@@ -40,27 +42,6 @@ class FuzzCatalog : public smx::TypeCatalog
             b.property("threshold", 0.5).range(0, 1).dynamic();
         });
     }
-    const smx::Manifest* find(const std::string& type) const override
-    {
-        auto it = manifests_.find(type);
-        return it == manifests_.end() ? nullptr : &it->second;
-    }
-    std::vector<std::string> types() const override
-    {
-        std::vector<std::string> out;
-        for (const auto& [name, m] : manifests_) out.push_back(name);
-        return out;
-    }
-
-  private:
-    void add(const std::string& type, void (*describe)(smx::ManifestBuilder&))
-    {
-        smx::Manifest& m = manifests_[type];
-        m.type = type;
-        smx::ManifestBuilder b(m);
-        describe(b);
-    }
-    std::map<std::string, smx::Manifest> manifests_;
 };
 
 }  // namespace
