@@ -25,6 +25,24 @@ float lineCos(const Eigen::Vector3f& a, const Eigen::Vector3f& b)
     return n > 0 ? std::abs(a.dot(b)) / n : 1.0f;
 }
 
+// fn(i, neighbours) for every point i of `queries` with its k nearest points in `tree`, in parallel.
+template <class Fn>
+void forEachNearest(const PointSearch& tree, const pcl::PointCloud<pcl::PointXYZ>& queries, int k, Fn fn)
+{
+    const long n = static_cast<long>(queries.size());
+#pragma omp parallel
+    {
+        std::vector<int> idx;
+        std::vector<float> d2;
+#pragma omp for schedule(static)
+        for (long m = 0; m < n; ++m) {
+            const size_t i = static_cast<size_t>(m);
+            tree.nearest(queries[i].getVector3fMap(), k, idx, d2);
+            fn(i, idx);
+        }
+    }
+}
+
 } // namespace
 
 std::vector<float> smoothConfidences(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<float>& confidence,
@@ -36,23 +54,14 @@ std::vector<float> smoothConfidences(const pcl::PointCloud<pcl::PointXYZ>& point
     if (neighbours < 1) throw std::invalid_argument("edge smoothing over " + std::to_string(neighbours) + " points");
     std::vector<float> out(points.size(), 0.0f);
     if (points.empty()) return out;
-    const PointSearch tree(points);
     const int k = std::min<int>(neighbours, static_cast<int>(points.size()));
-    const long n = static_cast<long>(points.size());
-#pragma omp parallel
-    {
-        std::vector<int> idx;
-        std::vector<float> d2;
-#pragma omp for schedule(static)
-        for (long m = 0; m < n; ++m) {
-            const size_t i = static_cast<size_t>(m);
-            tree.nearest(points[i].getVector3fMap(), k, idx, d2); // section 4: "the ten closest points"
-            double s = 0;
-            for (int j : idx)
-                s += confidence[static_cast<size_t>(j)];
-            out[i] = idx.empty() ? confidence[i] : static_cast<float>(s / static_cast<double>(idx.size()));
-        }
-    }
+    // Section 4: "the ten closest points".
+    forEachNearest(PointSearch(points), points, k, [&](size_t i, const std::vector<int>& idx) {
+        double s = 0;
+        for (int j : idx)
+            s += confidence[static_cast<size_t>(j)];
+        out[i] = idx.empty() ? confidence[i] : static_cast<float>(s / static_cast<double>(idx.size()));
+    });
     return out;
 }
 
@@ -109,23 +118,15 @@ std::vector<bool> suppressNonMaxima(const pcl::PointCloud<pcl::PointXYZ>& points
     };
     const int k = std::min<int>(params.neighbours + 1, static_cast<int>(candidates.size()));
     std::vector<char> kept(candidates.size(), 0);
-    const long n_candidates = static_cast<long>(candidates.size());
-#pragma omp parallel
-    {
-        std::vector<int> idx;
-        std::vector<float> d2;
-#pragma omp for schedule(static)
-        for (long m = 0; m < n_candidates; ++m) {
-            const size_t ci = static_cast<size_t>(m), c = original[ci];
-            tree.nearest(candidates[ci].getVector3fMap(), k, idx, d2);
-            bool suppressed = false;
-            for (size_t t = 0; t < idx.size() && !suppressed; ++t) {
-                const size_t n = original[static_cast<size_t>(idx[t])];
-                if (n != c) suppressed = suppresses(n, c); // "if a neighbor point suppresses the center point"
-            }
-            kept[ci] = suppressed ? 0 : 1;
+    forEachNearest(tree, candidates, k, [&](size_t ci, const std::vector<int>& idx) {
+        const size_t c = original[ci];
+        bool suppressed = false;
+        for (size_t t = 0; t < idx.size() && !suppressed; ++t) {
+            const size_t n = original[static_cast<size_t>(idx[t])];
+            if (n != c) suppressed = suppresses(n, c); // "if a neighbor point suppresses the center point"
         }
-    }
+        kept[ci] = suppressed ? 0 : 1;
+    });
     for (size_t ci = 0; ci < candidates.size(); ++ci)
         keep[original[ci]] = kept[ci] != 0;
     return keep;
