@@ -34,3 +34,9 @@ target_link_libraries(smx_perception_hand INTERFACE Eigen3::Eigen)
 add_library(smx_perception_search INTERFACE)
 target_include_directories(smx_perception_search INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_perception_search INTERFACE pcl_common)
+
+# smx_perception_rgbd: the plain organized RGB-D cloud and pinhole intrinsics (smx/perception/rgbd_cloud.h,
+# header only, Eigen only), which the push verification analyses and the TUM RGB-D reader loads.
+add_library(smx_perception_rgbd INTERFACE)
+target_include_directories(smx_perception_rgbd INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(smx_perception_rgbd INTERFACE Eigen3::Eigen)

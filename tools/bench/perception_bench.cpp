@@ -114,9 +114,9 @@ sim::Renderer renderer(uint64_t seed)
 }
 
 
-push_verifier::RgbdCloud toRgbd(const sim::RenderedCloud& c)
+perception::RgbdCloud toRgbd(const sim::RenderedCloud& c)
 {
-    push_verifier::RgbdCloud r;
+    perception::RgbdCloud r;
     r.width = c.width;
     r.height = c.height;
     r.xyz = c.xyz;

@@ -1,5 +1,6 @@
 // TUM-RGB-D-style folders for the PcdProvider (issue 27): colour/depth PNG pairs listed and associated
-// in time, and one pair back-projected into an organized cloud. Plain data: no DDS, PCL or OpenCV types.
+// in time, and one pair back-projected into an organized cloud. Plain data: no DDS, PCL or OpenCV types
+// (the cloud and the intrinsics are the perception layer's, smx/perception/rgbd_cloud.h).
 //
 // A folder is read in one of two layouts (TUM RGB-D benchmark, Sturm et al. 2012, "File Formats"):
 //   - rgb.txt and depth.txt: lines `timestamp filename` (filename relative to the folder), `#` comments;
@@ -10,6 +11,8 @@
 // An optional camera.txt in the folder overrides the intrinsics (see readRgbdIntrinsics).
 #pragma once
 
+#include <smx/perception/rgbd_cloud.h>
+
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,10 +22,9 @@ namespace smx::pcd_provider {
 // Pinhole intrinsics of the depth camera and the depth PNG's scale. Defaults: TUM RGB-D's "ROS default"
 // calibration (File Formats page, "Intrinsic Camera Calibration of the Kinect") and its factor 5000
 // (a 16-bit value of 5000 is 1 m).
-struct RgbdIntrinsics
+// fx, fy, cx, cy: the perception layer's Intrinsics (px), whose defaults these are.
+struct RgbdIntrinsics : perception::Intrinsics
 {
-    double fx = 525.0, fy = 525.0; // px
-    double cx = 319.5, cy = 239.5; // px
     double depth_scale = 5000.0;   // depth PNG units per metre
 };
 
@@ -35,14 +37,9 @@ struct RgbdFrame
     std::string rgb_path, depth_path;
 };
 
-// Organized: point i is pixel (i % width, i / width), as smx::push_verifier::RgbdCloud. NaN xyz: no depth.
-struct RgbdCloud
-{
-    uint32_t width = 0;
-    uint32_t height = 0;
-    std::vector<float> xyz;   // 3 per point, metres, camera frame (x right, y down, z forward)
-    std::vector<uint8_t> rgb; // 3 per point, r g b
-};
+// The perception layer's cloud: organized, point i is pixel (i % width, i / width); metres, camera frame
+// (x right, y down, z forward); NaN xyz: no depth.
+using RgbdCloud = perception::RgbdCloud;
 
 // Whether `path` is a folder with rgb.txt or depth.txt, or with rgb/ and depth/ subfolders.
 bool isRgbdFolder(const std::string& path);
