@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <random>
 #include <set>
 #include <stdexcept>
@@ -303,16 +304,24 @@ void pushing(Context& c)
     c.finish();
 }
 
-void putting(Context& c)
+// Putting's and taking's objects: the primary one to carry, and the object it is put on or taken from
+// (returned), which half the time stands on another.
+uint32_t carriedAndSupport(Context& c)
 {
     c.primary =
         c.object(SegmentRole::Primary, pick(c.tm.rng, std::vector<std::string>{"cup", "apple", "small box", "can"}));
-    const uint32_t target =
+    const uint32_t support =
         c.object(SegmentRole::Secondary, pick(c.tm.rng, std::vector<std::string>{"box", "plate", "book"}));
-    if (chance(c.st, 0.5)) { // the target stands on another object
+    if (chance(c.st, 0.5)) { // the support stands on another object
         const uint32_t under = c.object(SegmentRole::Secondary, "large box");
-        c.s.initial_touching.push_back({target, under});
+        c.s.initial_touching.push_back({support, under});
     }
+    return support;
+}
+
+void putting(Context& c)
+{
+    const uint32_t target = carriedAndSupport(c);
     c.approach();
     c.s.wait(c.d(0.8, 1.5)); // lift and carry
     c.s.touch(c.primary, target);
@@ -322,15 +331,8 @@ void putting(Context& c)
 
 void taking(Context& c)
 {
-    c.primary =
-        c.object(SegmentRole::Primary, pick(c.tm.rng, std::vector<std::string>{"cup", "apple", "small box", "can"}));
-    const uint32_t base =
-        c.object(SegmentRole::Secondary, pick(c.tm.rng, std::vector<std::string>{"box", "plate", "book"}));
+    const uint32_t base = carriedAndSupport(c);
     c.s.initial_touching.push_back({c.primary, base});
-    if (chance(c.st, 0.5)) {
-        const uint32_t under = c.object(SegmentRole::Secondary, "large box");
-        c.s.initial_touching.push_back({base, under});
-    }
     c.approach();
     c.s.wait(c.d(0.3, 0.6));
     c.s.release(c.primary, base); // lifted off
@@ -338,14 +340,21 @@ void taking(Context& c)
     c.finish();
 }
 
-void hiding(Context& c)
+// The objects under the cover of hiding and uncovering, in view at the start or not.
+std::vector<uint32_t> coveredObjects(Context& c, bool inView)
 {
-    c.primary = c.object(SegmentRole::Primary, pick(c.tm.rng, std::vector<std::string>{"bowl", "box", "cup", "bread"}));
     const int hidden = 1; // DEMONSTRATIONS.md, "One covered object"
     std::vector<uint32_t> covered;
     for (int i = 0; i < hidden; ++i)
         covered.push_back(c.object(SegmentRole::Secondary,
-                                   pick(c.tm.rng, std::vector<std::string>{"ball", "apple", "toy", "cheese"})));
+                                   pick(c.tm.rng, std::vector<std::string>{"ball", "apple", "toy", "cheese"}), inView));
+    return covered;
+}
+
+void hiding(Context& c)
+{
+    c.primary = c.object(SegmentRole::Primary, pick(c.tm.rng, std::vector<std::string>{"bowl", "box", "cup", "bread"}));
+    const std::vector<uint32_t> covered = coveredObjects(c, true);
     c.approach();
     c.s.wait(c.d(0.8, 1.5)); // lift and carry over the objects
     for (uint32_t o : covered)
@@ -362,11 +371,7 @@ void hiding(Context& c)
 void uncovering(Context& c)
 {
     c.primary = c.object(SegmentRole::Primary, pick(c.tm.rng, std::vector<std::string>{"bowl", "box", "cup", "lid"}));
-    const int hidden = 1; // DEMONSTRATIONS.md, "One covered object"
-    std::vector<uint32_t> covered;
-    for (int i = 0; i < hidden; ++i)
-        covered.push_back(c.object(SegmentRole::Secondary,
-                                   pick(c.tm.rng, std::vector<std::string>{"ball", "apple", "toy", "cheese"}), false));
+    const std::vector<uint32_t> covered = coveredObjects(c, false);
     c.approach();
     c.s.wait(c.d(0.3, 0.6)); // lifted: the objects appear, still touching the cover's rim
     for (uint32_t o : covered) {
@@ -615,57 +620,37 @@ const std::vector<Manipulation>& trainingManipulations()
     return kinds;
 }
 
+namespace {
+
+// The names, in the order of the enums.
+constexpr const char* kManipulationNames[] = {"pushing",  "hiding", "putting",    "stirring", "cutting",
+                                              "chopping", "taking", "uncovering", "pouring"};
+constexpr const char* kRoleNames[] = {"manipulator", "supporter", "primary", "secondary", "bystander", "spurious"};
+
+} // namespace
+
 std::string manipulationName(Manipulation m)
 {
-    switch (m) {
-    case Manipulation::Pushing:
-        return "pushing";
-    case Manipulation::Hiding:
-        return "hiding";
-    case Manipulation::Putting:
-        return "putting";
-    case Manipulation::Stirring:
-        return "stirring";
-    case Manipulation::Cutting:
-        return "cutting";
-    case Manipulation::Chopping:
-        return "chopping";
-    case Manipulation::Taking:
-        return "taking";
-    case Manipulation::Uncovering:
-        return "uncovering";
-    case Manipulation::Pouring:
-        return "pouring";
-    }
-    return "?";
+    const size_t i = size_t(m);
+    return i < std::size(kManipulationNames) ? kManipulationNames[i] : "?";
 }
 
 Manipulation manipulationFromName(const std::string& name)
 {
-    for (int i = 0; i <= int(Manipulation::Pouring); ++i)
-        if (manipulationName(Manipulation(i)) == name) return Manipulation(i);
-    throw std::invalid_argument("manipulation '" + name +
-                                "': expected pushing, hiding, putting, stirring, cutting, chopping, taking, "
-                                "uncovering or pouring");
+    const size_t n = std::size(kManipulationNames);
+    std::string expected;
+    for (size_t i = 0; i < n; ++i) {
+        if (kManipulationNames[i] == name) return Manipulation(i);
+        if (i > 0) expected += i + 1 == n ? " or " : ", ";
+        expected += kManipulationNames[i];
+    }
+    throw std::invalid_argument("manipulation '" + name + "': expected " + expected);
 }
 
 std::string segmentRoleName(SegmentRole r)
 {
-    switch (r) {
-    case SegmentRole::Manipulator:
-        return "manipulator";
-    case SegmentRole::Supporter:
-        return "supporter";
-    case SegmentRole::Primary:
-        return "primary";
-    case SegmentRole::Secondary:
-        return "secondary";
-    case SegmentRole::Bystander:
-        return "bystander";
-    case SegmentRole::Spurious:
-        return "spurious";
-    }
-    return "?";
+    const size_t i = size_t(r);
+    return i < std::size(kRoleNames) ? kRoleNames[i] : "?";
 }
 
 Demonstration generate(Manipulation kind, int actor, int version, const GeneratorParams& params)
