@@ -26,6 +26,20 @@ pcl::PointCloud<pcl::PointXYZ> cloudOf(const std::vector<Eigen::Vector3f>& pts)
     return c;
 }
 
+// n rows of `dims` features uniform in [0, 1) from rng, each labelled 1 where edge(row), else 0.
+template <class Edge>
+void uniformRows(std::mt19937& rng, int n, int dims, Edge edge, std::vector<std::vector<float>>& x, std::vector<int>& y)
+{
+    std::uniform_real_distribution<float> u(0, 1);
+    for (int i = 0; i < n; ++i) {
+        std::vector<float> row;
+        for (int d = 0; d < dims; ++d)
+            row.push_back(u(rng));
+        y.push_back(edge(row) ? 1 : 0);
+        x.push_back(row);
+    }
+}
+
 } // namespace
 
 TEST_CASE("edges: confidences averaged over the ten closest points")
@@ -123,14 +137,10 @@ TEST_CASE("edges: the forest's confidence is the number of trees voting edge, sa
 {
     // Two features; edge when the first is above 0.5, the second is noise.
     std::mt19937 rng(2);
-    std::uniform_real_distribution<float> u(0, 1);
     std::vector<std::vector<float>> x;
     std::vector<int> y;
-    for (int i = 0; i < 2000; ++i) {
-        const float a = u(rng), b = u(rng);
-        x.push_back({a, b});
-        y.push_back(a > 0.5f ? 1 : 0);
-    }
+    uniformRows(
+        rng, 2000, 2, [](const std::vector<float>& r) { return r[0] > 0.5f; }, x, y);
     EdgeForest f;
     CHECK_FALSE(f.trained());
     CHECK_THROWS_WITH(f.edgeVotes(x), Catch::Contains("not trained"));
@@ -170,14 +180,12 @@ TEST_CASE("edges: the forest's confidence is the number of trees voting edge, sa
 TEST_CASE("edges: the forest's own tree walk votes as OpenCV's getVotes")
 {
     std::mt19937 rng(3);
-    std::uniform_real_distribution<float> u(0, 1);
     std::vector<std::vector<float>> x;
     std::vector<int> y;
-    for (int i = 0; i < 3000; ++i) {
-        const float a = u(rng), b = u(rng), c = u(rng);
-        x.push_back({a, b, c});
-        y.push_back(a + 0.5f * b > 0.8f ? 1 : 0); // a boundary across two features: splits on both
-    }
+    // A boundary across two features: splits on both.
+    uniformRows(
+        rng, 3000, 3, [](const std::vector<float>& r) { return r[0] + 0.5f * r[1] > 0.8f; }, x, y);
+    std::uniform_real_distribution<float> u(0, 1);
     EdgeForest f;
     f.train(x, y);
     std::vector<std::vector<float>> probe(x.begin(), x.begin() + 500);

@@ -284,29 +284,29 @@ TEST_CASE("Malformed LabeledPointCloud messages throw naming the field and sizes
     pcl::PointCloud<pcl::PointXYZRGBL> labeledCloud;
     pcl::PointCloud<pcl::PointXYZRGBA> colourCloud;
     auto m = makeCloud<msg::LabeledPointCloud>(2, 2, false);
+    // Both conversions refuse m, naming the field; the labeled one also its size and the expected size.
+    const auto checkRefused = [&](const std::string& field, size_t has, size_t expected) {
+        const std::string name = "LabeledPointCloud." + field;
+        REQUIRE_THROWS_AS(perception::toPcl(m, labeledCloud), std::invalid_argument);
+        REQUIRE_THROWS_WITH(perception::toPcl(m, labeledCloud),
+                            Contains(name) && Contains("has " + std::to_string(has) + " elements") &&
+                                Contains("expected " + std::to_string(expected)));
+        REQUIRE_THROWS_WITH(perception::toPcl(m, colourCloud), Contains(name));
+    };
     SECTION("xyz wrong")
     {
         m.xyz().resize(3);
-        REQUIRE_THROWS_AS(perception::toPcl(m, labeledCloud), std::invalid_argument);
-        REQUIRE_THROWS_WITH(perception::toPcl(m, labeledCloud),
-                            Contains("LabeledPointCloud.xyz") && Contains("has 3 elements") && Contains("expected 12"));
-        REQUIRE_THROWS_WITH(perception::toPcl(m, colourCloud), Contains("LabeledPointCloud.xyz"));
+        checkRefused("xyz", 3, 12);
     }
     SECTION("rgb wrong")
     {
         m.rgb().resize(13);
-        REQUIRE_THROWS_AS(perception::toPcl(m, labeledCloud), std::invalid_argument);
-        REQUIRE_THROWS_WITH(perception::toPcl(m, labeledCloud),
-                            Contains("LabeledPointCloud.rgb") && Contains("has 13 elements") && Contains("expected 12"));
-        REQUIRE_THROWS_WITH(perception::toPcl(m, colourCloud), Contains("LabeledPointCloud.rgb"));
+        checkRefused("rgb", 13, 12);
     }
     SECTION("labels wrong")
     {
         m.labels().resize(3);
-        REQUIRE_THROWS_AS(perception::toPcl(m, labeledCloud), std::invalid_argument);
-        REQUIRE_THROWS_WITH(perception::toPcl(m, labeledCloud),
-                            Contains("LabeledPointCloud.labels") && Contains("has 3 elements") && Contains("expected 4"));
-        REQUIRE_THROWS_WITH(perception::toPcl(m, colourCloud), Contains("LabeledPointCloud.labels"));
+        checkRefused("labels", 3, 4);
     }
 }
 
