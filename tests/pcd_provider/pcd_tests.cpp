@@ -1,6 +1,8 @@
 // smx_pcd_provider (the PcdProvider's loading): file / folder / glob listing, XYZ / XYZRGB / XYZRGBA, errors.
 #include <smx/pcd_provider/pcd_files.h>
 
+#include "../support/temp_dir.h"
+
 #include <pcl/io/pcd_io.h>
 
 #include <catch2/catch.hpp>
@@ -15,12 +17,9 @@ using smx::pcd_provider::loadPcd;
 
 namespace {
 
-struct TempDir
+struct TempDir : smx::test::TempDir
 {
-    fs::path path = fs::temp_directory_path() / ("smx_pcd_tests_" + std::to_string(::getpid()));
-    TempDir() { fs::create_directories(path); }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
+    TempDir() : smx::test::TempDir("smx_pcd_tests") {}
 };
 
 template <class P> pcl::PointCloud<P> grid(unsigned w, unsigned h)

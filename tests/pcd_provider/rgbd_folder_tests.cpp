@@ -2,6 +2,8 @@
 // fallback, camera.txt, and every error. Folders are written at test time (small PNGs from OpenCV).
 #include <smx/pcd_provider/rgbd_folder.h>
 
+#include "../support/temp_dir.h"
+
 #include <opencv2/core.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -18,25 +20,10 @@ using Catch::Contains;
 
 namespace {
 
-struct TempDir
+// The folders' files: text from the shared TempDir, images written with OpenCV.
+struct RgbdDir : smx::test::TempDir
 {
-    fs::path path;
-    TempDir()
-    {
-        static int n = 0;
-        path = fs::temp_directory_path() / ("smx_rgbd_tests_" + std::to_string(::getpid()) + "_" + std::to_string(n++));
-        fs::remove_all(path);
-        fs::create_directories(path);
-    }
-    ~TempDir() { fs::remove_all(path); }
-    std::string file(const std::string& name) const { return (path / name).string(); }
-    // Writes `text` to `name`, creating its folder.
-    std::string text(const std::string& name, const std::string& text) const
-    {
-        fs::create_directories((path / name).parent_path());
-        std::ofstream(file(name)) << text;
-        return file(name);
-    }
+    RgbdDir() : smx::test::TempDir("smx_rgbd_tests") {}
     std::string image(const std::string& name, const cv::Mat& m) const
     {
         fs::create_directories((path / name).parent_path());
@@ -66,7 +53,7 @@ cv::Mat depth(int w = 4, int h = 3)
     return m;
 }
 
-RgbdFrame pair(const TempDir& d, const cv::Mat& c, const cv::Mat& z)
+RgbdFrame pair(const RgbdDir& d, const cv::Mat& c, const cv::Mat& z)
 {
     return {"p", 0, d.image("rgb/p.png", c), d.image("depth/p.png", z)};
 }
@@ -83,7 +70,7 @@ std::string stamps(const std::vector<RgbdFrame>& frames)
 
 TEST_CASE("rgbd folder: a colour/depth pair back-projects exactly through the pinhole model")
 {
-    TempDir d;
+    RgbdDir d;
     RgbdIntrinsics k;
     k.fx = 2, k.fy = 4, k.cx = 1.5, k.cy = 1, k.depth_scale = 1000;
     RgbdCloud out;
@@ -127,7 +114,7 @@ TEST_CASE("rgbd folder: the default intrinsics are TUM's and grey and BGRA colou
     CHECK(k.cx == 319.5);
     CHECK(k.cy == 239.5);
     CHECK(k.depth_scale == 5000.0);
-    TempDir d;
+    RgbdDir d;
     cv::Mat z(3, 4, CV_16UC1, cv::Scalar(5000)); // 1 m at TUM's scale
     RgbdCloud out;
     loadRgbdFrame(pair(d, cv::Mat(3, 4, CV_8UC1, cv::Scalar(77)), z), k, out);
@@ -145,7 +132,7 @@ TEST_CASE("rgbd folder: the default intrinsics are TUM's and grey and BGRA colou
 
 TEST_CASE("rgbd folder: rgb.txt and depth.txt associate as TUM's associate.py, in depth time order")
 {
-    TempDir d;
+    RgbdDir d;
     for (const char* n : {"1.000", "1.033", "1.066", "1.100", "2.000", "3.004", "3.015"})
         d.text(std::string("rgb/") + n + ".png", "");
     for (const char* n : {"1.010", "1.040", "1.500", "1.090", "3.000", "3.005"})
@@ -172,7 +159,7 @@ TEST_CASE("rgbd folder: rgb.txt and depth.txt associate as TUM's associate.py, i
 
 TEST_CASE("rgbd folder: without rgb.txt and depth.txt, rgb/ and depth/ PNGs pair by equal file name")
 {
-    TempDir d;
+    RgbdDir d;
     d.image("rgb/b.png", colour());
     d.image("rgb/a.png", colour());
     d.image("rgb/d.png", colour());
@@ -197,7 +184,7 @@ TEST_CASE("rgbd folder: without rgb.txt and depth.txt, rgb/ and depth/ PNGs pair
 
 TEST_CASE("rgbd folder: isRgbdFolder tells RGB-D folders from files, PCD folders and missing paths")
 {
-    TempDir d;
+    RgbdDir d;
     CHECK_FALSE(isRgbdFolder(d.path.string()));
     CHECK_FALSE(isRgbdFolder(d.file("missing")));
     d.text("a.pcd", "");
@@ -206,14 +193,14 @@ TEST_CASE("rgbd folder: isRgbdFolder tells RGB-D folders from files, PCD folders
     CHECK_FALSE(isRgbdFolder(d.path.string()));
     fs::create_directories(d.path / "depth");
     CHECK(isRgbdFolder(d.path.string()));
-    TempDir t;
+    RgbdDir t;
     t.text("depth.txt", "");
     CHECK(isRgbdFolder(t.path.string()));
 }
 
 TEST_CASE("rgbd folder: camera.txt overrides the intrinsics it names")
 {
-    TempDir d;
+    RgbdDir d;
     CHECK(readRgbdIntrinsics(d.path.string()).fx == 525.0);
     d.text("camera.txt", "# TUM freiburg1\nfx 517.3\nfy 516.5\ncx 318.6\ncy 255.3\n");
     auto k = readRgbdIntrinsics(d.path.string());
@@ -230,7 +217,7 @@ TEST_CASE("rgbd folder: camera.txt overrides the intrinsics it names")
 
 TEST_CASE("rgbd folder: a malformed camera.txt throws naming file and line")
 {
-    TempDir d;
+    RgbdDir d;
     const std::string cam = d.file("camera.txt");
     d.text("camera.txt", "fx 500\n# c\nf 500\n");
     CHECK_THROWS_WITH(readRgbdIntrinsics(d.path.string()), Contains(cam + ":3: unknown key 'f'"));
@@ -246,7 +233,7 @@ TEST_CASE("rgbd folder: a malformed camera.txt throws naming file and line")
 
 TEST_CASE("rgbd folder: a missing or non-RGB-D folder and a bad max_difference throw naming the folder")
 {
-    TempDir d;
+    RgbdDir d;
     const std::string f = d.path.string();
     CHECK_THROWS_WITH(listRgbdFolder(d.file("missing")), Contains("'" + d.file("missing") + "' does not exist"));
     CHECK_THROWS_WITH(listRgbdFolder(f), Contains("'" + f + "' is not an RGB-D folder"));
@@ -261,7 +248,7 @@ TEST_CASE("rgbd folder: a missing or non-RGB-D folder and a bad max_difference t
 
 TEST_CASE("rgbd folder: malformed lines and missing listed files throw naming file and line")
 {
-    TempDir d;
+    RgbdDir d;
     const std::string f = d.path.string(), rgbTxt = d.file("rgb.txt"), depthTxt = d.file("depth.txt");
     d.text("rgb/1.png", "");
     d.text("depth/1.png", "");
@@ -282,7 +269,7 @@ TEST_CASE("rgbd folder: malformed lines and missing listed files throw naming fi
 
 TEST_CASE("rgbd folder: a folder without any pair throws naming it")
 {
-    TempDir d;
+    RgbdDir d;
     const std::string f = d.path.string();
     d.text("rgb/1.png", "");
     d.text("depth/2.png", "");
@@ -294,7 +281,7 @@ TEST_CASE("rgbd folder: a folder without any pair throws naming it")
     d.text("rgb.txt", "# only comments\n");
     d.text("depth.txt", "\n");
     CHECK_THROWS_WITH(listRgbdFolder(f), Contains("no depth frame of depth.txt (0) has a colour frame of rgb.txt (0)"));
-    TempDir s;
+    RgbdDir s;
     s.text("rgb/1.png", "");
     s.text("depth/2.png", "");
     CHECK_THROWS_WITH(listRgbdFolder(s.path.string()),
@@ -307,7 +294,7 @@ TEST_CASE("rgbd folder: a folder without any pair throws naming it")
 
 TEST_CASE("rgbd folder: missing, unreadable, wrongly typed and mismatched images throw naming the file")
 {
-    TempDir d;
+    RgbdDir d;
     const RgbdIntrinsics k;
     RgbdCloud out;
     const RgbdFrame ok = pair(d, colour(), depth());
