@@ -42,6 +42,15 @@ Sec chain(const std::vector<std::string>& rows)
     return Sec::fromStrings(rows);
 }
 
+// A model learned from the chains of `samples` in turn (label 1, samples numbered from 0).
+SecModel learnedFrom(const std::vector<std::vector<std::string>>& samples)
+{
+    SecModel m = SecModel::fromSample(chain(samples[0]), 1, 0);
+    for (size_t k = 1; k < samples.size(); ++k)
+        m.absorb(SecModel::fromSample(chain(samples[k]), 1, k));
+    return m;
+}
+
 std::vector<std::string> stateStrings(const SecModel& m)
 {
     std::vector<std::string> out;
@@ -165,9 +174,7 @@ TEST_CASE("appendix C: a model keeps as many rows as its samples have on average
     // Weights: ANTNA 3, TN 1, TNTN 1, TNAN 1 -- only ANTNA is above 3/2 (TN lost its status at the third
     // sample, 1 < 3/2). The samples have 6 / 3 = 2 rows on average: one more, the first of weight 1, TN.
     // Common rows alone would leave the hand row, a pushing.
-    SecModel m = SecModel::fromSample(chain({"ANTNA", "TTTNN"}), 1, 0);
-    m.absorb(SecModel::fromSample(chain({"ANTNA", "TNTNN"}), 1, 1));
-    m.absorb(SecModel::fromSample(chain({"ANTNA", "TNANN"}), 1, 2));
+    SecModel m = learnedFrom({{"ANTNA", "TTTNN"}, {"ANTNA", "TNTNN"}, {"ANTNA", "TNANN"}});
     REQUIRE(m.rows().size() == 4);
     CHECK(m.rows()[0].common);
     CHECK_FALSE(m.rows()[1].common);
@@ -187,9 +194,7 @@ TEST_CASE("appendix C: a row at exactly half of the samples keeps its status")
     //   2: ANTNA 2, NTA 2           > 1
     //   3: NANTA 1 (novel)          1 < 1.5: not common
     //   4: NTA 2, NANTA 2 = 4/2     ties: NTA stays common, NANTA stays not common
-    SecModel m = SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 0);
-    m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 1));
-    m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 2));
+    SecModel m = learnedFrom({{"ANTNA", "NNTTA"}, {"ANTNA", "NNTTA"}, {"ANTNA", "NANTA"}});
     CHECK(m.commonRows() == std::vector<size_t>{0, 1});
     m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 3));
     REQUIRE(m.rows().size() == 3);
@@ -208,9 +213,7 @@ TEST_CASE("appendix C: the walk ends where more samples ended than go on")
     // occluded before it was covered: NANTA, a novel row (weight 1 < 3/2, not common). On the common rows
     // (ANTNA, NTA) the first two run AN NN TT NT AA; the third lacks NTA (A): AA NA TA NA AA -- it starts
     // in the others' final state AA, so AA -> NA counts 1, and 3 samples ended in AA.
-    SecModel m = SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 0);
-    m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 1));
-    m.absorb(SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 2));
+    SecModel m = learnedFrom({{"ANTNA", "NNTTA"}, {"ANTNA", "NNTTA"}, {"ANTNA", "NANTA"}});
     CHECK(m.commonRows() == std::vector<size_t>{0, 1});
     CHECK(m.ends() == StateCounts{{4, 3}}); // states AN NN TT NT AA ...: AA is state 4
     // The model takes the path two of the three samples took.
@@ -230,9 +233,7 @@ TEST_CASE("appendix C: the walk starts where most samples started")
 {
     // The first sample's object was occluded before it was covered (NANTA, soon not common); the next two
     // are clean (NTA). On the common rows (ANTNA, NTA) the first sample starts in AA, the others in AN.
-    SecModel m = SecModel::fromSample(chain({"ANTNA", "NANTA"}), 1, 0);
-    m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 1));
-    m.absorb(SecModel::fromSample(chain({"ANTNA", "NNTTA"}), 1, 2));
+    SecModel m = learnedFrom({{"ANTNA", "NANTA"}, {"ANTNA", "NNTTA"}, {"ANTNA", "NNTTA"}});
     CHECK(m.commonRows() == std::vector<size_t>{0, 2});
     CHECK(m.starts().size() == 2);
     CHECK(m.sec().toStrings() == std::vector<std::string>{"ANTNA", "NNTTA"}); // the path of samples 1 and 2
