@@ -6,6 +6,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "scene_path.h"
+
 #include <chrono>
 #include <cstdlib>
 #include <fstream>
@@ -14,14 +16,9 @@
 #include <sstream>
 
 using namespace smx::simulator;
+using smx::test::graspScenePath;
 
 namespace {
-
-// "grasp_can" -> config/scenes/grasping/can.yaml (outside the default glob of the push evaluation).
-std::string scenePath(const std::string& name)
-{
-    return std::string(SMX_SCENES_DIR) + "/grasping/" + name.substr(std::string("grasp_").size()) + ".yaml";
-}
 
 const std::vector<std::string> kGraspScenes{"grasp_can", "grasp_box", "grasp_tall_box", "grasp_cup", "grasp_juice"};
 
@@ -68,7 +65,7 @@ Run runGrasp(const Scene& scene, const GraspSpec& g)
 // Scene `name` with the hand at its first grasp's pregrasp, or at the grasp itself.
 std::unique_ptr<World> handAtFirstGrasp(const std::string& name, bool atGrasp)
 {
-    const Scene scene = loadScene(scenePath(name));
+    const Scene scene = loadScene(graspScenePath(name));
     auto w = std::make_unique<World>(scene);
     const GraspPoses p = graspPoses(scene, scene.grasps.front());
     w->placeHand(atGrasp ? p.grasp : p.pregrasp);
@@ -102,7 +99,7 @@ TEST_CASE("hand geometry: thumb opposes the fingers, fingertips and marker follo
 
 TEST_CASE("colour image: size, backdrop, red wrist marker and blue fingertips where they project", "[image]")
 {
-    const Scene scene = loadScene(scenePath("grasp_can"));
+    const Scene scene = loadScene(graspScenePath("grasp_can"));
     World w(scene);
     const GraspPoses p = graspPoses(scene, scene.grasps.front());
     w.placeHand(p.grasp);
@@ -154,7 +151,7 @@ TEST_CASE("colour image: size, backdrop, red wrist marker and blue fingertips wh
 
 TEST_CASE("colour image: ego-motion moves the head camera a little and changes the image", "[image]")
 {
-    const Scene scene = loadScene(scenePath("grasp_box"));
+    const Scene scene = loadScene(graspScenePath("grasp_box"));
     World w(scene);
     const EgoMotion ego;
     const Eigen::Isometry3d base = Camera().pose;
@@ -216,7 +213,7 @@ TEST_CASE("grasp scenes: every grasp does what the scene says (5 objects x 6 gra
     std::ostringstream summary;
     int successes = 0, collisions = 0;
     for (const std::string& name : kGraspScenes) {
-        const Scene scene = loadScene(scenePath(name));
+        const Scene scene = loadScene(graspScenePath(name));
         REQUIRE(scene.grasps.size() >= 5);
         REQUIRE(scene.backdrop.size() >= 1);
         for (const GraspSpec& g : scene.grasps) {
@@ -247,7 +244,7 @@ TEST_CASE("grasp scenes: every grasp does what the scene says (5 objects x 6 gra
 
 TEST_CASE("grasp: a fingertip that touches an object pushes it (physics)", "[grasp]")
 {
-    const Scene scene = loadScene(scenePath("grasp_can"));
+    const Scene scene = loadScene(graspScenePath("grasp_can"));
     const GraspSpec* g = nullptr;
     for (const GraspSpec& s : scene.grasps)
         if (s.name == "finger_hits") g = &s;
@@ -262,7 +259,7 @@ TEST_CASE("grasp: a fingertip that touches an object pushes it (physics)", "[gra
 
 TEST_CASE("grasp: speed 0 stops the hand midway, a new command retreats and approaches again", "[grasp]")
 {
-    const Scene scene = loadScene(scenePath("grasp_can"));
+    const Scene scene = loadScene(graspScenePath("grasp_can"));
     World w(scene);
     w.settle(2.0);
     GraspRunner runner(w);
@@ -292,7 +289,7 @@ TEST_CASE("grasp: speed 0 stops the hand midway, a new command retreats and appr
 
 TEST_CASE("object motion: moves the object by the displacement, on the table and at angles to it", "[motion]")
 {
-    const Scene scene = loadScene(scenePath("grasp_can"));
+    const Scene scene = loadScene(graspScenePath("grasp_can"));
     for (const Eigen::Vector3d& d :
          {Eigen::Vector3d(0.002, 0, 0), Eigen::Vector3d(0.005, 0, 0), Eigen::Vector3d(0.010, 0, 0),
           Eigen::Vector3d(0, 0.005, 0), Eigen::Vector3d(0.0035, 0.0035, 0), Eigen::Vector3d(0, 0, 0.005)}) {
@@ -321,7 +318,7 @@ TEST_CASE("object motion: moves the object by the displacement, on the table and
 
 TEST_CASE("object motion: a distractor moves elsewhere in view", "[motion]")
 {
-    const Scene scene = loadScene(scenePath("grasp_box"));
+    const Scene scene = loadScene(graspScenePath("grasp_box"));
     World w(scene);
     w.settle(2.0);
     GraspRunner runner(w);

@@ -2,19 +2,17 @@
 
 #include <catch2/catch.hpp>
 
+#include "scene_path.h"
+
 #include <array>
 #include <cmath>
 #include <cstring>
 #include <set>
 
 using namespace smx::simulator;
+using smx::test::scenePath;
 
 namespace {
-std::string scenePath(const std::string& name)
-{
-    return std::string(SMX_SCENES_DIR) + "/" + name + ".yaml";
-}
-
 // A 10 cm cube, id 5, centred at the origin on the table (top at z = 0.1).
 std::vector<WorldShape> cubeOnTable()
 {

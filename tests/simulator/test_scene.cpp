@@ -3,16 +3,14 @@
 
 #include <catch2/catch.hpp>
 
+#include "scene_path.h"
+
 #include <filesystem>
 
 using namespace smx::simulator;
+using smx::test::scenePath;
 
 namespace {
-std::string scenePath(const std::string& name)
-{
-    return std::string(SMX_SCENES_DIR) + "/" + name + ".yaml";
-}
-
 std::string errorOf(const std::string& yaml)
 {
     try {

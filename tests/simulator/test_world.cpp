@@ -2,16 +2,14 @@
 
 #include <catch2/catch.hpp>
 
+#include "scene_path.h"
+
 #include <algorithm>
 
 using namespace smx::simulator;
+using smx::test::scenePath;
 
 namespace {
-std::string scenePath(const std::string& name)
-{
-    return std::string(SMX_SCENES_DIR) + "/" + name + ".yaml";
-}
-
 // A cube of edge `edge` standing at (x, y) on the table, axis-aligned.
 Object cube(uint32_t id, double x, double y, double edge = 0.08)
 {
