@@ -468,30 +468,30 @@ TEST_CASE("learner: a bad model file is refused naming the file and the line")
     const std::string path = tempPath("bad");
     SecLearner learner(lookupSimilarity);
     const std::string head = "smx-sec-models 1\nnext_label 3\nnext_sample 2\n";
-    writeFile(path, head + "model 1\nsamples 0 1\nrow 2 1 2 NTN\nstate X\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":7: relation 'X'"));
-    writeFile(path, head + "model 1\nsamples 0 1\nrow 3 1 2 NTN\nstate N\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":8: model 1 row 0: weight 3 is not in 1..2"));
-    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate NT\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":8: model 1 state 0 has 2 relations for 1 rows"));
-    writeFile(path, head + "# comment\n\nmodel 1\nsamples 0\nrow 1 1 two NTN\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":8: 'two' is not a non-negative integer"));
-    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate N\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":7: model 1 has no 'end'"));
-    writeFile(path, head + "models 1\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":4: unknown keyword 'models'"));
-    writeFile(path, "smx-sec-models 2\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":1: expected 'smx-sec-models 1'"));
-    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN often\nstate N\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ":6: row status 'often' is neither 'common' nor 'rare'"));
-    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN common\nstate N\nstop 3 1\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":9: model 1 end in state 3 names no state or counts 0"));
-    writeFile(path, head + "model 1\nsamples 0 1\nrow 2 1 2 NTN\nstate N\nstate T\npath 0 1 0\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":10: model 1 has 1 paths for 2 samples"));
-    writeFile(path, head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate N\npath 0 4\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":9: model 1 path names state 4 of 1"));
-    writeFile(path, head + "model 1\nsamples 5\nrow 1 1 2 NTN\nstate N\nend\n");
-    CHECK_THROWS_WITH(learner.load(path), Catch::Contains(":8: sample 5 is not below next_sample"));
+    // A file of `text` is refused with `error` in the message.
+    const auto checkRefused = [&](const std::string& text, const std::string& error) {
+        writeFile(path, text);
+        CHECK_THROWS_WITH(learner.load(path), Catch::Contains(error));
+    };
+    checkRefused(head + "model 1\nsamples 0 1\nrow 2 1 2 NTN\nstate X\nend\n", path + ":7: relation 'X'");
+    checkRefused(head + "model 1\nsamples 0 1\nrow 3 1 2 NTN\nstate N\nend\n",
+                 path + ":8: model 1 row 0: weight 3 is not in 1..2");
+    checkRefused(head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate NT\nend\n",
+                 ":8: model 1 state 0 has 2 relations for 1 rows");
+    checkRefused(head + "# comment\n\nmodel 1\nsamples 0\nrow 1 1 two NTN\n",
+                 path + ":8: 'two' is not a non-negative integer");
+    checkRefused(head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate N\n", ":7: model 1 has no 'end'");
+    checkRefused(head + "models 1\n", path + ":4: unknown keyword 'models'");
+    checkRefused("smx-sec-models 2\n", path + ":1: expected 'smx-sec-models 1'");
+    checkRefused(head + "model 1\nsamples 0\nrow 1 1 2 NTN often\nstate N\nend\n",
+                 path + ":6: row status 'often' is neither 'common' nor 'rare'");
+    checkRefused(head + "model 1\nsamples 0\nrow 1 1 2 NTN common\nstate N\nstop 3 1\nend\n",
+                 ":9: model 1 end in state 3 names no state or counts 0");
+    checkRefused(head + "model 1\nsamples 0 1\nrow 2 1 2 NTN\nstate N\nstate T\npath 0 1 0\nend\n",
+                 ":10: model 1 has 1 paths for 2 samples");
+    checkRefused(head + "model 1\nsamples 0\nrow 1 1 2 NTN\nstate N\npath 0 4\nend\n",
+                 ":9: model 1 path names state 4 of 1");
+    checkRefused(head + "model 1\nsamples 5\nrow 1 1 2 NTN\nstate N\nend\n", ":8: sample 5 is not below next_sample");
     std::remove(path.c_str());
     CHECK_THROWS_WITH(learner.load(path), Catch::Contains(path + ": cannot be opened"));
     CHECK(learner.models().empty()); // nothing half-loaded
