@@ -3,6 +3,8 @@
 
 #include <catch2/catch.hpp>
 
+#include <utility>
+
 using namespace smx::evaluator;
 
 TEST_CASE("osd: objects are label / 10, parts every label from 10, the table and no depth background")
@@ -22,23 +24,28 @@ TEST_CASE("osd: objects are label / 10, parts every label from 10, the table and
 
 TEST_CASE("osd: scene categories from the scene names, as OSD's README numbers them")
 {
-    CHECK(osdCategory("learn0") == "boxes");
-    CHECK(osdCategory("learn16.pcd") == "boxes");
-    CHECK(osdCategory("/data/osd/learn17.pcd") == "stacked boxes");
-    CHECK(osdCategory("learn24") == "stacked boxes");
-    CHECK(osdCategory("learn25") == "occluded");
-    CHECK(osdCategory("learn32") == "occluded");
-    CHECK(osdCategory("learn33") == "cylindric");
-    CHECK(osdCategory("learn44") == "cylindric");
-    CHECK(osdCategory("learn45").empty());
-    CHECK(osdCategory("test15") == "boxes");
-    CHECK(osdCategory("test16") == "stacked boxes");
-    CHECK(osdCategory("test30") == "occluded");
-    CHECK(osdCategory("test31") == "cylindric");
-    CHECK(osdCategory("test43.pcd") == "mixed");
-    CHECK(osdCategory("test55") == "complex");
-    CHECK(osdCategory("test65") == "complex");
-    CHECK(osdCategory("test66").empty());
-    CHECK(osdCategory("milk_cartoon_all_small_clorox.pcd").empty());
+    // Scene (name, file or path) and its category; "" is none.
+    const std::pair<const char*, const char*> scenes[] = {{"learn0", "boxes"},
+                                                          {"learn16.pcd", "boxes"},
+                                                          {"/data/osd/learn17.pcd", "stacked boxes"},
+                                                          {"learn24", "stacked boxes"},
+                                                          {"learn25", "occluded"},
+                                                          {"learn32", "occluded"},
+                                                          {"learn33", "cylindric"},
+                                                          {"learn44", "cylindric"},
+                                                          {"learn45", ""},
+                                                          {"test15", "boxes"},
+                                                          {"test16", "stacked boxes"},
+                                                          {"test30", "occluded"},
+                                                          {"test31", "cylindric"},
+                                                          {"test43.pcd", "mixed"},
+                                                          {"test55", "complex"},
+                                                          {"test65", "complex"},
+                                                          {"test66", ""},
+                                                          {"milk_cartoon_all_small_clorox.pcd", ""}};
+    for (const auto& [scene, category] : scenes) {
+        INFO(scene);
+        CHECK(osdCategory(scene) == category);
+    }
     CHECK(osdCategories().size() == 6);
 }
