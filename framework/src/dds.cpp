@@ -1,6 +1,7 @@
 #include <smx/dds.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/Subscriber.hpp>
@@ -88,6 +89,14 @@ void useDiscoveryServers(fdds::DomainParticipantQos& qos, const std::string& lis
     d.m_DiscoveryServers = servers;
 }
 
+void checkDiscoveryServers(const std::string& list)
+{
+    fdds::DomainParticipantQos qos;
+    useDiscoveryServers(qos, list, false);
+}
+
+void flushDdsLog() { fdds::Log::Flush(); }
+
 bool zeroCopyFromEnvironment()
 {
     const char* v = std::getenv("SMX_ZERO_COPY");
@@ -161,6 +170,9 @@ Participant::Participant(int domain, const std::string& profile, fdds::DomainPar
     if (profile.empty()) {
         msg::registerTypeObjects();
         participant_ = factory->create_participant(domain, fdds::PARTICIPANT_QOS_DEFAULT, listener, mask);
+    } else if (profile == kFastDdsOwnParticipantQos) {
+        msg::registerTypeObjects();
+        participant_ = factory->create_participant(domain, fdds::DomainParticipantQos(), listener, mask);
     } else {
         loadQosProfiles();
         fdds::DomainParticipantQos qos;
@@ -188,6 +200,23 @@ Participant::Participant(int domain, const std::string& profile, fdds::DomainPar
                                                  "document that does not verify?)"
                                            : std::string()));
     }
+    createPublisherAndSubscriber();
+}
+
+Participant::Participant(int domain, const fdds::DomainParticipantQos& qos, fdds::DomainParticipantListener* listener)
+    : domain_(domain)
+{
+    msg::registerTypeObjects();
+    participant_ = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, qos, listener,
+                                                                                     fdds::StatusMask::none());
+    if (!participant_)
+        throw std::runtime_error("cannot create a DDS participant on domain " + std::to_string(domain) +
+                                 " with the QoS given in code");
+    createPublisherAndSubscriber();
+}
+
+void Participant::createPublisherAndSubscriber()
+{
     publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
     subscriber_ = participant_->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
     if (!publisher_ || !subscriber_) throw std::runtime_error("cannot create a DDS publisher or subscriber");

@@ -2,6 +2,7 @@
 
 #include "runner.h"
 
+#include <smx/control.h>
 #include <smx/process_stats.h>
 
 #include <smx/msg/types.h>
@@ -80,36 +81,6 @@ class DdsLogSink : public spdlog::sinks::base_sink<std::mutex>
 
 }  // namespace
 
-// Requests on smx/control for the components of this host; answers on smx/control/reply.
-class ControlHandler : public dds::fdds::DataReaderListener
-{
-  public:
-    explicit ControlHandler(Host::Impl& host) : host_(host) {}
-    void on_data_available(dds::fdds::DataReader* reader) override;
-    // After this no request is handled and nothing is written: the host is stopping.
-    void detach()
-    {
-        {
-            std::lock_guard<std::mutex> lock(mutex_);
-            detached_ = true;
-        }
-        if (drainThread_.joinable()) drainThread_.join();
-    }
-
-  private:
-    // Writes the answer to request `id` (and keeps it for repeats); with mutex_ held.
-    void answer(const std::pair<std::string, uint64_t>& id, msg::ControlReply reply);
-
-    Host::Impl& host_;
-    std::mutex mutex_;
-    bool detached_ = false;
-    std::map<std::pair<std::string, uint64_t>, msg::ControlReply> handled_; // answers by request (source, seq)
-    // A drain waits for acknowledgements, which arrive on the DDS thread that delivers requests: it
-    // runs on a thread of its own and answers from there (repeats meanwhile are not answered).
-    std::thread drainThread_;
-    std::set<std::pair<std::string, uint64_t>> draining_;
-};
-
 struct Host::Impl
 {
     Impl(const Scenario& s, std::string p, int domain)
@@ -140,10 +111,7 @@ struct Host::Impl
     dds::Participant participant;
     dds::fdds::DataWriter* statusWriter = nullptr;
     dds::fdds::DataWriter* logWriter = nullptr;
-    dds::fdds::DataWriter* replyWriter = nullptr;
-    dds::fdds::DataReader* controlReader = nullptr;
-    std::unique_ptr<ControlHandler> controlHandler;
-    uint64_t replySeq = 0;
+    std::unique_ptr<ControlServer> control;
     std::shared_ptr<DdsLogSink> logSink;
     std::vector<std::unique_ptr<detail::ComponentRunner>> runners;
     std::mutex statusMutex;
@@ -210,11 +178,10 @@ void Host::start()
         raw->setChangedHook([this, raw] { impl_->publishStatus(*raw, false); });
     }
     for (auto& r : d.runners) r->start();
-    d.replyWriter = d.participant.createWriter(dds::kControlReplyTopic, msg::typeOf<msg::ControlReply>(),
-                                               dds::kWriterProfile);
-    d.controlHandler = std::make_unique<ControlHandler>(d);
-    d.controlReader = d.participant.createReader(dds::kControlTopic, msg::typeOf<msg::Control>(), dds::kReaderProfile,
-                                                 d.controlHandler.get());
+    // Requests for this host's components and for "host/<process>"; a drain on a thread of its own.
+    d.control = std::make_unique<ControlServer>(
+        d.participant, d.process, [this](const msg::Control& c, msg::ControlReply& r) { return impl_->handle(c, r); },
+        [this](const msg::Control& c) { return c.target() == "host/" + impl_->process && c.command() == "drain"; });
     d.statusThread = std::thread([this] { impl_->statusLoop(); });
 }
 
@@ -228,14 +195,8 @@ bool Host::stop()
         d.stopping = true;
     }
     d.stopCv.notify_all();
-    if (d.controlHandler) d.controlHandler->detach(); // waits for a request being handled
-    if (d.controlReader) {
-        d.controlReader->set_listener(nullptr);
-        d.participant.deleteReader(d.controlReader);
-        d.controlReader = nullptr;
-    }
-    if (d.replyWriter) d.participant.deleteWriter(d.replyWriter);
-    d.replyWriter = nullptr;
+    if (d.control) d.control->stop(); // waits for a request being handled
+    d.control.reset();
     if (d.statusThread.joinable()) d.statusThread.join();
     for (auto it = d.runners.rbegin(); it != d.runners.rend(); ++it) {
         detail::ComponentRunner& r = **it;
@@ -271,53 +232,6 @@ Component* Host::instance(const std::string& component) const
         if (r->componentName() == component) return r->instance();
     }
     return nullptr;
-}
-
-void ControlHandler::on_data_available(dds::fdds::DataReader* reader)
-{
-    msg::Control c;
-    dds::fdds::SampleInfo info;
-    while (reader->take_next_sample(&c, &info) == dds::ReturnCode_t::RETCODE_OK) {
-        if (!info.valid_data) continue;
-        std::lock_guard<std::mutex> lock(mutex_);
-        if (detached_) return;
-        // Clients repeat a request until answered; each is carried out once and answered alike.
-        const std::pair<std::string, uint64_t> id{c.header().source(), c.header().seq()};
-        msg::ControlReply reply;
-        if (auto it = handled_.find(id); it != handled_.end()) {
-            reply = it->second;
-        } else if (draining_.count(id)) {
-            continue;  // answered when the drain is over
-        } else if (c.target() == "host/" + host_.process && c.command() == "drain") {
-            if (drainThread_.joinable()) drainThread_.join();  // an earlier drain, answered
-            draining_.insert(id);
-            drainThread_ = std::thread([this, c, id] {
-                msg::ControlReply r;
-                host_.handle(c, r);
-                std::lock_guard<std::mutex> lock(mutex_);
-                draining_.erase(id);
-                if (!detached_) answer(id, std::move(r));
-            });
-            continue;
-        } else if (!host_.handle(c, reply)) {
-            continue; // another host's component
-        }
-        answer(id, std::move(reply));
-    }
-}
-
-void ControlHandler::answer(const std::pair<std::string, uint64_t>& id, msg::ControlReply reply)
-{
-    if (!handled_.count(id)) {
-        if (handled_.size() > 1000) handled_.clear();
-        handled_[id] = reply;
-    }
-    reply.request_source(id.first);
-    reply.request_seq(id.second);
-    reply.header().source(host_.process);
-    reply.header().seq(++host_.replySeq);
-    reply.header().stamp_ns(msg::nowNs());
-    if (host_.replyWriter) host_.replyWriter->write(&reply);
 }
 
 bool Host::Impl::handle(const msg::Control& c, msg::ControlReply& reply)

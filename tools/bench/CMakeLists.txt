@@ -41,7 +41,7 @@ smx_warnings(smx_bench_perception)
 
 # Monitoring benchmark: three `smx host` processes (examples plugin) with status publishing on and off.
 add_executable(smx_bench_monitor monitor_bench.cpp)
-target_include_directories(smx_bench_monitor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tools/smx)
+target_include_directories(smx_bench_monitor PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smx_bench_monitor PRIVATE smx_framework CLI11::CLI11)
 target_compile_definitions(smx_bench_monitor PRIVATE
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>"

@@ -4,9 +4,9 @@
 // `smx monitor` would) and with SMX_MONITORING=off (the baseline, same run otherwise). The modes
 // alternate, rounds times. Reports; does not assert.
 #include "bench_process.h"
-#include "topic_reader.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 #include <smx/process_stats.h>
 #include <smx/status_watcher.h>
 
@@ -65,12 +65,12 @@ Round runRound(const Options& o, const std::string& file, bool monitoring, const
         unsetenv("SMX_MONITORING");
     else
         setenv("SMX_MONITORING", "off", 1);
-    smx::dds::Participant participant(o.domain);
+    smx::Client participant(o.domain);
     smx::StatusWatcher watcher(participant);
     std::atomic<size_t> statuses{0};
     watcher.onStatus([&](const smx::msg::ComponentStatus&) { ++statuses; });
     std::atomic<size_t> relayed{0};
-    smx::cli::AnyReader flow(participant, "/bench/relayed", smx::msg::typeOf<smx::msg::Payload>(),
+    smx::AnyReader flow(participant, "/bench/relayed", smx::msg::typeOf<smx::msg::Payload>(),
                              [&](const void*) { ++relayed; });
     std::vector<std::unique_ptr<Child>> hosts;
     for (const char* p : kProcesses) {

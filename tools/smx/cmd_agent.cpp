@@ -8,10 +8,10 @@
 #include "common.h"
 #include "host_processes.h"
 
-#include <smx/dds.h>
+#include <smx/client.h>
+#include <smx/control.h>
 #include <smx/msg/types.h>
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fmt/format.h>
 
 
@@ -35,21 +35,25 @@ std::string hostName()
     return s;
 }
 
-class Agent : public dds::fdds::DataReaderListener
+ClientOptions agentOptions(const std::string& name)
+{
+    ClientOptions o;
+    o.name = "smx agent " + name;
+    return o;
+}
+
+class Agent
 {
   public:
     Agent(std::string name, int domain)
-        : name_(std::move(name)), domain_(domain),
-          participant_(domain, dds::kParticipantProfile, nullptr, dds::fdds::StatusMask::none(), "smx agent " + name_)
+        : name_(std::move(name)), domain_(domain), client_(domain, agentOptions(name_)),
+          log_(client_, dds::kLogTopic, dds::kWriterProfile),
+          control_(client_, "agent/" + name_, [this](const msg::Control& c, msg::ControlReply& reply) {
+              if (c.target() != "agent/" + name_) return false;
+              reply = handle(c);
+              return true;
+          })
     {
-        log_ = participant_.createWriter(dds::kLogTopic, msg::typeOf<msg::LogRecord>(), dds::kWriterProfile);
-        replies_ = participant_.createWriter(dds::kControlReplyTopic, msg::typeOf<msg::ControlReply>(), dds::kWriterProfile);
-        requests_ = participant_.createReader(dds::kControlTopic, msg::typeOf<msg::Control>(), dds::kReaderProfile, this);
-    }
-    ~Agent() override
-    {
-        requests_->set_listener(nullptr);
-        participant_.deleteReader(requests_);
     }
 
     void say(const std::string& line, int level = 2)
@@ -64,7 +68,7 @@ class Agent : public dds::fdds::DataReaderListener
         r.process("agent/" + name_);
         r.level(level);
         r.message(line);
-        log_->write(&r);
+        log_.write(r);
     }
 
     int run()
@@ -80,44 +84,14 @@ class Agent : public dds::fdds::DataReaderListener
             if (sig == SIGINT || sig == SIGTERM) break;
             hosts_.poll();
         }
-        {
-            std::lock_guard<std::mutex> lock(requestMutex_);
-            stopping_ = true;
-        }
+        control_.stop();
         say("stopping its hosts");
         hosts_.stopAll();
         return kOk;
     }
 
-    void on_data_available(dds::fdds::DataReader* reader) override
-    {
-        msg::Control c;
-        dds::fdds::SampleInfo info;
-        while (reader->take_next_sample(&c, &info) == dds::ReturnCode_t::RETCODE_OK) {
-            if (!info.valid_data || c.target() != "agent/" + name_) continue;
-            std::lock_guard<std::mutex> lock(requestMutex_);
-            if (stopping_) return;
-            // Clients repeat a request until answered; each is carried out once and answered alike.
-            const std::pair<std::string, uint64_t> id{c.header().source(), c.header().seq()};
-            msg::ControlReply reply;
-            if (auto it = handled_.find(id); it != handled_.end()) {
-                reply = it->second;
-            } else {
-                reply = handle(c);
-                if (handled_.size() > 1000) handled_.clear();
-                handled_[id] = reply;
-            }
-            reply.request_source(c.header().source());
-            reply.request_seq(c.header().seq());
-            reply.target(c.target());
-            reply.header().source("agent/" + name_);
-            reply.header().seq(++replySeq_);
-            reply.header().stamp_ns(msg::nowNs());
-            replies_->write(&reply);
-        }
-    }
-
   private:
+    // On a DDS thread, once per request (ControlServer).
     msg::ControlReply handle(const msg::Control& c)
     {
         msg::ControlReply reply;
@@ -186,15 +160,12 @@ class Agent : public dds::fdds::DataReaderListener
 
     std::string name_;
     int domain_;
-    dds::Participant participant_;
-    dds::fdds::DataWriter* log_ = nullptr;
-    dds::fdds::DataWriter* replies_ = nullptr;
-    dds::fdds::DataReader* requests_ = nullptr;
-    std::mutex sayMutex_, requestMutex_;
-    uint64_t logSeq_ = 0, replySeq_ = 0;
-    bool stopping_ = false;
-    std::map<std::pair<std::string, uint64_t>, msg::ControlReply> handled_;
+    Client client_;
+    Writer<msg::LogRecord> log_;
+    std::mutex sayMutex_;
+    uint64_t logSeq_ = 0;
     HostProcesses hosts_{[this](const std::string& line) { say(line); }};
+    ControlServer control_;  // last: its requests use the above
 };
 
 }  // namespace

@@ -24,9 +24,9 @@
 #include "control_client.h"
 #include "dashboard_http.h"
 #include "status_json.h"
-#include "topic_reader.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 #include <smx/status_watcher.h>
 
 #include <fmt/format.h>
@@ -234,7 +234,7 @@ class SecStore
     static constexpr size_t kMaxSamples = 2000; // per label topic
 
     // Subscribes to the SEC topics `discovery` knows that are not followed yet.
-    void follow(dds::Participant& p, const Discovery& discovery)
+    void follow(Client& p, const Discovery& discovery)
     {
         for (const auto& [topic, info] : discovery.topics()) {
             if (info.writers.empty() || readers_.count(topic)) continue;
@@ -335,18 +335,15 @@ class Dashboard : public dashboard::Backend
   public:
     Dashboard(const DashboardOptions& o, int domain)
         : o_(o), domain_(domain),
-          participant_(domain, dds::kParticipantProfile, &discovery_, dds::fdds::StatusMask::none()),
-          watcher_(participant_), logs_(participant_, dds::kLogTopic, msg::typeOf<msg::LogRecord>(),
+          client_(domain, ClientOptions::withDiscovery()),
+          watcher_(client_), logs_(client_, dds::kLogTopic, msg::typeOf<msg::LogRecord>(),
                                         [this](const void* p) { addLog(*static_cast<const msg::LogRecord*>(p)); }),
-          token_(o.allowControl ? newToken() : ""),
+          token_(o.allowControl ? newToken() : ""), logWriter_(client_, dds::kLogTopic, dds::kWriterProfile),
           pictures_(domain,
                     (std::filesystem::temp_directory_path() / fmt::format("smx_dashboard_{}", getpid())).string()),
           api_(*this, {o.allowControl, token_, o.report, o.controlTimeout})
     {
-        logWriter_ = participant_.createWriter(dds::kLogTopic, msg::typeOf<msg::LogRecord>(), dds::kWriterProfile);
     }
-
-    ~Dashboard() { participant_.deleteWriter(logWriter_); }
 
     const std::string& token() const { return token_; }
 
@@ -416,7 +413,7 @@ class Dashboard : public dashboard::Backend
         auto next = std::chrono::steady_clock::now();
         while (!stopping_) {
             pictures_.reap();
-            sec_.follow(participant_, discovery_);
+            sec_.follow(client_, client_.discovery());
             std::string doc = dashboard::dumpJson(statusDocument());
             {
                 std::lock_guard<std::mutex> lock(mutex_);
@@ -502,7 +499,7 @@ class Dashboard : public dashboard::Backend
         r.process("smx dashboard");
         r.level(level);
         r.message(message);
-        logWriter_->write(&r);
+        logWriter_.write(r);
     }
 
     // ---- dashboard::Backend: called by the API with checked requests ----
@@ -539,7 +536,7 @@ class Dashboard : public dashboard::Backend
         std::optional<msg::ControlReply> r;
         {
             std::lock_guard<std::mutex> lock(controlMutex_); // one request at a time
-            r = controlRequest(participant_, c, o_.controlTimeout);
+            r = controlRequest(client_, c, o_.controlTimeout);
         }
         dashboard::ControlAnswer a;
         if (!r) return a;
@@ -564,12 +561,11 @@ class Dashboard : public dashboard::Backend
     std::atomic<int> viewers_{0};
     std::mutex controlMutex_;
 
-    Discovery discovery_; // topics, for the SEC ones
-    dds::Participant participant_;
+    Client client_; // with discovery: topics, for the SEC ones
     StatusWatcher watcher_;
     AnyReader logs_;
     std::string token_;
-    dds::fdds::DataWriter* logWriter_ = nullptr;
+    Writer<msg::LogRecord> logWriter_;
     uint64_t logWriterSeq_ = 0;
     Pictures pictures_;
     SecStore sec_;       // after the participant: its readers go first

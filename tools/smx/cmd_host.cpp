@@ -1,7 +1,7 @@
 // smx host: runs one process group of a scenario until SIGINT or SIGTERM.
 #include "common.h"
 
-#include <smx/dds.h>
+#include <smx/domain.h>
 #include <smx/host.h>
 
 #include <cstdio>

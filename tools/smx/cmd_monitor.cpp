@@ -3,9 +3,8 @@
 // on every change).
 #include "common.h"
 #include "status_json.h"
-#include "topic_reader.h"
 
-#include <smx/dds.h>
+#include <smx/client.h>
 #include <smx/host.h>
 #include <smx/status_watcher.h>
 
@@ -124,9 +123,9 @@ std::string lines(const StatusWatcher::Statuses& all, const MonitorOptions& o)
 int monitor(const MonitorOptions& o)
 {
     const int domain = dds::resolveDomain(o.domain, std::nullopt);
-    Discovery discovery; // the host participants, to know whose status is still to come
-    dds::Participant participant(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
-    StatusWatcher watcher(participant);
+    Client client(domain, ClientOptions::withDiscovery()); // the host participants, to know whose status is still to come
+    Discovery& discovery = client.discovery();
+    StatusWatcher watcher(client);
     if (o.once) {
         // Statuses are TRANSIENT_LOCAL: each host's latest arrives once its writer is matched.
         // Discovery takes from a few hundred ms to seconds on a busy machine, so collect until every

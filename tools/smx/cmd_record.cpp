@@ -4,13 +4,14 @@
 // cloud, image and pose topic, unless --no-foxglove: its Foxglove view (smx_foxglove), on
 // "<topic>/foxglove", which Foxglove's 3D and image panels draw.
 #include "common.h"
-#include "topic_reader.h"
+
+#include <smx/any_topic.h>
+#include <smx/client.h>
+#include <smx/msg/types.h>
 
 #include <smx/foxglove.h>
 #include <smx/idl_text.h>
 #include <smx/mcap.h>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <fmt/format.h>
 
@@ -53,7 +54,7 @@ struct Recorder
 
 struct TopicRecording
 {
-    std::unique_ptr<dds::fdds::TopicDataType> serializer;
+    std::unique_ptr<Serializer> serializer;
     std::unique_ptr<AnyReader> reader;
 };
 
@@ -73,8 +74,8 @@ int record(const RecordOptions& o)
         std::cerr << "smx record: " << e.what() << "\n";
         return kFailure;
     }
-    Discovery discovery;
-    dds::Participant participant(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none());
+    Client client(domain, ClientOptions::withDiscovery());
+    Discovery& discovery = client.discovery();
     std::map<std::string, TopicRecording> recording;
     const std::set<std::string> wanted(o.topics.begin(), o.topics.end());
     std::set<std::string> warned;
@@ -112,49 +113,48 @@ int record(const RecordOptions& o)
                 }
             }
             TopicRecording& tr = recording[topic];
-            tr.serializer.reset(type->makeTopicType());
-            dds::fdds::TopicDataType* ser = tr.serializer.get();
+            tr.serializer = std::make_unique<Serializer>(*type);
+            const Serializer* ser = tr.serializer.get();
             Recorder* r = rec.get();
             const std::string name = topic;
-            tr.reader = std::make_unique<AnyReader>(participant, topic, *type, [r, ser, type, channel, view, name](const void* sample) {
-                void* data = const_cast<void*>(sample);
-                eprosima::fastrtps::rtps::SerializedPayload_t payload(ser->getSerializedSizeProvider(data)());
-                if (!ser->serialize(data, &payload)) return;
-                const msg::Header& h = type->header(sample);
-                const uint64_t logTime = uint64_t(msg::nowNs());
-                // The view from the same CDR bytes, outside the lock (`smx convert --foxglove` does the same).
-                std::vector<uint8_t> viewCdr;
-                std::string viewError;
-                if (view) {
-                    try {
-                        viewCdr = foxglove::convert(type->name, payload.data, payload.length);
-                    } catch (const foxglove::ConvertError& e) {
-                        viewError = e.what();
+            tr.reader = std::make_unique<AnyReader>(client, topic, *type, [r, ser, type, channel, view, name](const void* sample) {
+                ser->serialize(sample, [&](const uint8_t* data, size_t length) {
+                    const msg::Header& h = type->header(sample);
+                    const uint64_t logTime = uint64_t(msg::nowNs());
+                    // The view from the same CDR bytes, outside the lock (`smx convert --foxglove` does the same).
+                    std::vector<uint8_t> viewCdr;
+                    std::string viewError;
+                    if (view) {
+                        try {
+                            viewCdr = foxglove::convert(type->name, data, length);
+                        } catch (const foxglove::ConvertError& e) {
+                            viewError = e.what();
+                        }
                     }
-                }
-                std::lock_guard<std::mutex> lock(r->mutex);
-                if (!r->failure.empty()) return;
-                try {
-                    r->writer.write(channel, uint32_t(h.seq()), logTime, uint64_t(h.stamp_ns()), payload.data,
-                                    payload.length);
-                    if (view && viewError.empty())
-                        r->writer.write(*view, uint32_t(h.seq()), logTime, uint64_t(h.stamp_ns()), viewCdr.data(),
-                                        viewCdr.size());
-                } catch (const mcap::McapError& e) {
-                    r->failure = e.what();
-                    return;
-                }
-                r->bytes += payload.length;
-                ++r->counts[name];
-                if (!view) return;
-                if (!viewError.empty()) {
-                    if (r->viewFailures[name]++ == 0)
-                        std::cerr << fmt::format("smx record: {} message {}: no Foxglove view: {}\n", name, h.seq(),
-                                                 viewError);
-                    return;
-                }
-                r->viewBytes += viewCdr.size();
-                ++r->viewCounts[foxglove::viewTopic(name)];
+                    std::lock_guard<std::mutex> lock(r->mutex);
+                    if (!r->failure.empty()) return;
+                    try {
+                        r->writer.write(channel, uint32_t(h.seq()), logTime, uint64_t(h.stamp_ns()), data,
+                                        length);
+                        if (view && viewError.empty())
+                            r->writer.write(*view, uint32_t(h.seq()), logTime, uint64_t(h.stamp_ns()), viewCdr.data(),
+                                            viewCdr.size());
+                    } catch (const mcap::McapError& e) {
+                        r->failure = e.what();
+                        return;
+                    }
+                    r->bytes += length;
+                    ++r->counts[name];
+                    if (!view) return;
+                    if (!viewError.empty()) {
+                        if (r->viewFailures[name]++ == 0)
+                            std::cerr << fmt::format("smx record: {} message {}: no Foxglove view: {}\n", name, h.seq(),
+                                                     viewError);
+                        return;
+                    }
+                    r->viewBytes += viewCdr.size();
+                    ++r->viewCounts[foxglove::viewTopic(name)];
+                });
             }, "smx_reader_deep"); // 1000 samples of history: a recorder that falls behind catches up, loses nothing
             std::cout << fmt::format("smx record: recording {} ({}){}\n", topic, type->name,
                                      view ? fmt::format(", its Foxglove view on {} ({})", foxglove::viewTopic(topic),

@@ -3,13 +3,12 @@
 // The Foxglove view channels (smx_foxglove: "<topic>/foxglove", foxglove:: schemas) are not published.
 #include "common.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 #include <smx/foxglove.h>
 #include <smx/mcap.h>
 
 #include <smx/msg/types.h>
-
-#include <fastdds/rtps/common/SerializedPayload.h>
 
 #include <fmt/format.h>
 
@@ -37,8 +36,8 @@ struct ReplayOptions
 struct Output
 {
     const msg::MessageType* type = nullptr;
-    std::unique_ptr<dds::fdds::TopicDataType> serializer;
-    dds::fdds::DataWriter* writer = nullptr;
+    std::unique_ptr<Serializer> serializer;
+    std::unique_ptr<AnyWriter> writer;
     void* sample = nullptr;
     uint64_t published = 0;
 };
@@ -55,7 +54,7 @@ int replay(const ReplayOptions& o)
     }
     const std::set<std::string> only(o.topics.begin(), o.topics.end());
     const int domain = dds::resolveDomain(o.domain, std::nullopt);
-    dds::Participant participant(domain);
+    Client client(domain);
     std::map<uint16_t, Output> outputs; // by channel id
     size_t views = 0;
     for (const auto& [id, c] : summary.channels) {
@@ -82,8 +81,8 @@ int replay(const ReplayOptions& o)
         }
         Output& out = outputs[id];
         out.type = type;
-        out.serializer.reset(type->makeTopicType());
-        out.writer = participant.createWriter(c.topic, *type, dds::kWriterProfile);
+        out.serializer = std::make_unique<Serializer>(*type);
+        out.writer = std::make_unique<AnyWriter>(client, c.topic, *type, dds::kWriterProfile);
         out.sample = type->create();
     }
     for (const std::string& t : only) {
@@ -120,10 +119,7 @@ int replay(const ReplayOptions& o)
                     return;
                 }
                 Output& out = it->second;
-                eprosima::fastrtps::rtps::SerializedPayload_t payload(uint32_t(m.data.size()));
-                std::memcpy(payload.data, m.data.data(), m.data.size());
-                payload.length = uint32_t(m.data.size());
-                if (!out.serializer->deserialize(&payload, out.sample)) {
+                if (!out.serializer->deserialize(m.data.data(), m.data.size(), out.sample)) {
                     std::cerr << fmt::format("smx replay: {}: message {} on {} does not deserialize as {}; skipped\n",
                                              o.file, m.sequence, c.topic, out.type->name);
                     return;
@@ -139,7 +135,7 @@ int replay(const ReplayOptions& o)
     uint64_t total = 0;
     for (auto& [id, out] : outputs) {
         total += out.published;
-        participant.deleteWriter(out.writer);
+        out.writer.reset();
         out.type->destroy(out.sample);
     }
     std::cout << fmt::format("smx replay: published {} messages in {} pass(es)\n", total, passes);

@@ -4,7 +4,7 @@
 #include "control_client.h"
 #include "host_processes.h"
 
-#include <smx/dds.h>
+#include <smx/client.h>
 #include <smx/status_watcher.h>
 
 #include <fmt/format.h>
@@ -57,9 +57,9 @@ class Supervisor
 
   private:
     // Process groups on another host (`hosts:`): started and stopped by that host's `smx agent`.
-    bool startRemote(dds::Participant& participant, const StatusWatcher& watcher);
-    void stopRemote(dds::Participant& participant);
-    void stopAll(dds::Participant& participant);
+    bool startRemote(Client& participant, const StatusWatcher& watcher);
+    void stopRemote(Client& participant);
+    void stopAll(Client& participant);
     void printStatus(const msg::ComponentStatus& st);
     // Starts the local process group `g`; under DDS Security only once every host already started
     // has matched it (joinSecure).
@@ -78,7 +78,7 @@ class Supervisor
     // topic it reads), ties and cycles in file order: the order in which the flow is drained.
     std::vector<std::string> flowOrder() const;
     // Asks every host, in flowOrder, to finish what it was sent and have its writes acknowledged.
-    void drainAll(dds::Participant& participant);
+    void drainAll(Client& participant);
     std::vector<std::string> endWhen_;  // end_when_done's components among those run here
     // The groups in file order; under DDS Security, where they start one at a time, the sinks first
     // (groups whose outputs no other group reads, as the evaluator), so that they are there before
@@ -118,7 +118,7 @@ class Supervisor
     std::map<std::string, std::pair<std::string, int32_t>> shown_;  // component -> (state, pid)
     std::set<std::string> joined_;      // components of the groups started so far (local and remote)
     // Requests to the agents, on endpoints that stay (made at the first request).
-    ControlClient& control(dds::Participant& participant)
+    ControlClient& control(Client& participant)
     {
         if (!control_) control_ = std::make_unique<ControlClient>(participant);
         return *control_;
@@ -128,7 +128,7 @@ class Supervisor
     bool allConnectedSaid_ = false;
 };
 
-bool Supervisor::startRemote(dds::Participant& participant, const StatusWatcher& watcher)
+bool Supervisor::startRemote(Client& participant, const StatusWatcher& watcher)
 {
     std::error_code ec;
     const std::string file = std::filesystem::absolute(options_.file, ec).string();
@@ -189,7 +189,7 @@ bool Supervisor::startRemote(dds::Participant& participant, const StatusWatcher&
     return true;
 }
 
-void Supervisor::stopRemote(dds::Participant& participant)
+void Supervisor::stopRemote(Client& participant)
 {
     for (auto it = remote_.rbegin(); it != remote_.rend(); ++it) {
         const std::string& host = scenario_.hostOf.at(*it);
@@ -210,7 +210,7 @@ void Supervisor::stopRemote(dds::Participant& participant)
     remote_.clear();
 }
 
-void Supervisor::stopAll(dds::Participant& participant)
+void Supervisor::stopAll(Client& participant)
 {
     const auto t0 = Clock::now();
     stopRemote(participant);
@@ -257,7 +257,7 @@ std::vector<std::string> Supervisor::flowOrder() const
     return order;
 }
 
-void Supervisor::drainAll(dds::Participant& participant)
+void Supervisor::drainAll(Client& participant)
 {
     const auto t0 = Clock::now();
     constexpr double kDrainS = 10.0;
@@ -398,7 +398,7 @@ bool Supervisor::joinSecure(const std::string& g, const StatusWatcher& watcher)
 
 int Supervisor::run()
 {
-    dds::Participant participant(domain_);
+    Client participant(domain_);
     // The agents' control endpoints go before the participant they live on; made now, so that they
     // are matched by the time of the first request.
     struct DropControl
@@ -412,9 +412,9 @@ int Supervisor::run()
     // A host that dies cannot say so: smx run says "failed" for its components (their last status,
     // with what happened as the error), which monitors and dashboards show until the restart reports.
     // Not under DDS Security, where smx run's identity only reads the monitoring topics.
-    dds::fdds::DataWriter* failures = nullptr;
+    std::unique_ptr<Writer<msg::ComponentStatus>> failures;
     if (!participant.secure())
-        failures = participant.createWriter(dds::kStatusTopic, msg::typeOf<msg::ComponentStatus>(), dds::kStatusWriterProfile);
+        failures = std::make_unique<Writer<msg::ComponentStatus>>(participant, dds::kStatusTopic, dds::kStatusWriterProfile);
     uint64_t failureSeq = 0;
     local_.onFailure([&](const std::string& group, pid_t pid, const std::string& what) {
         if (!failures) return;
@@ -425,20 +425,19 @@ int Supervisor::run()
             st.header().stamp_ns(msg::nowNs());
             st.state("failed");
             st.last_error(what);
-            failures->write(&st);
+            failures->write(st);
         }
     });
     struct Forget
     {
         HostProcesses& hosts;
-        dds::Participant& participant;
-        dds::fdds::DataWriter* writer;
+        std::unique_ptr<Writer<msg::ComponentStatus>>& writer;
         ~Forget()
         {
             hosts.onFailure(nullptr);
-            if (writer) participant.deleteWriter(writer);
+            writer.reset();
         }
-    } forget{local_, participant, failures};
+    } forget{local_, failures};
     say(fmt::format("scenario '{}' ({}): {} components in {} processes, domain {}", scenario_.name, options_.file,
                     components_.size(), groups_.size(), domain_));
     if (!endWhen_.empty()) {

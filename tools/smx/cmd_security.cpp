@@ -7,7 +7,7 @@
 // Extra identities (--identity) may join the domain but read and write nothing.
 #include "common.h"
 
-#include <smx/dds.h>
+#include <smx/domain.h>
 
 #include <fmt/format.h>
 

@@ -3,7 +3,7 @@
 #include "common.h"
 #include "control_client.h"
 
-#include <smx/dds.h>
+#include <smx/domain.h>
 
 #include <smx/msg/types.h>
 

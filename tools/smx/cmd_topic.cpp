@@ -1,14 +1,10 @@
 // smx topic list | echo | hz: any participant on the domain, no scenario file needed.
 #include "common.h"
-#include "topic_reader.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 
 #include <smx/msg/types.h>
-
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastrtps/rtps/reader/ReaderDiscoveryInfo.h>
-#include <fastrtps/rtps/writer/WriterDiscoveryInfo.h>
 
 #include <fmt/format.h>
 
@@ -55,13 +51,13 @@ const msg::MessageType* resolveType(Discovery& d, const TopicOptions& o, int dom
 struct Session
 {
     explicit Session(const TopicOptions& o)
-        : domain(dds::resolveDomain(o.domain, std::nullopt)),
-          participant(domain, dds::kParticipantProfile, &discovery, dds::fdds::StatusMask::none())
+        : domain(dds::resolveDomain(o.domain, std::nullopt)), client(domain, ClientOptions::withDiscovery()),
+          discovery(client.discovery())
     {
     }
-    Discovery discovery;
     int domain;
-    dds::Participant participant;
+    Client client;
+    Discovery& discovery;
 };
 
 int list(const TopicOptions& o)
@@ -85,7 +81,7 @@ int echo(const TopicOptions& o)
     if (!type) return kFailure;
     std::mutex m;
     int received = 0;
-    AnyReader reader(session.participant, o.topic, *type, [&](const void* sample) {
+    AnyReader reader(session.client, o.topic, *type, [&](const void* sample) {
         std::lock_guard<std::mutex> lock(m);
         if (o.count > 0 && received >= o.count) return;
         std::cout << type->summary(sample, o.full) << std::endl;
@@ -123,14 +119,14 @@ int rates(const TopicOptions& o, bool bandwidth)
     Session session(o);
     const msg::MessageType* type = resolveType(session.discovery, o, session.domain);
     if (!type) return kFailure;
-    std::unique_ptr<dds::fdds::TopicDataType> sizes(type->makeTopicType());
+    const Serializer sizes(*type);
     std::mutex m;
     Window w;
     uint64_t totalDrops = 0;
     std::map<std::string, uint64_t> lastSeq;
-    AnyReader reader(session.participant, o.topic, *type, [&](const void* sample) {
+    AnyReader reader(session.client, o.topic, *type, [&](const void* sample) {
         const msg::Header& h = type->header(sample);
-        const double size = bandwidth ? double(sizes->getSerializedSizeProvider(const_cast<void*>(sample))()) : 0.0;
+        const double size = bandwidth ? double(sizes.size(sample)) : 0.0;
         std::lock_guard<std::mutex> lock(m);
         ++w.received;
         w.latencyMs += (msg::nowNs() - h.stamp_ns()) * 1e-6;

@@ -1,8 +1,6 @@
 #include "common.h"
 
-#include <smx/dds.h>
-
-#include <fastdds/dds/log/Log.hpp>
+#include <smx/domain.h>
 
 #include <csignal>
 #include <cstdlib>
@@ -46,11 +44,10 @@ bool applyDiscoveryServer(const std::string& command, const std::string& list)
     const std::string servers = dds::discoveryServerFromEnvironment();
     if (servers.empty()) return true;
     try {
-        dds::fdds::DomainParticipantQos qos;
-        dds::useDiscoveryServers(qos, servers, false);
+        dds::checkDiscoveryServers(servers);
     } catch (const std::exception& e) {
         // Fast DDS logs its own line from its log thread: let it out first, then ours in one write.
-        eprosima::fastdds::dds::Log::Flush();
+        dds::flushDdsLog();
         std::cerr << (command + ": --discovery-server: " + e.what() + "\n") << std::flush;
         return false;
     }

@@ -2,8 +2,7 @@
 # stay out of `smx`).
 if(TARGET smx_msg_yaml AND TARGET smx_idl_text)
   add_executable(smx_test main.cpp script.cpp context.cpp watch.cpp report.cpp steps_process.cpp steps_flow.cpp
-    steps_control.cpp steps_compare.cpp ${PROJECT_SOURCE_DIR}/tools/smx/control_client.cpp)
-  target_include_directories(smx_test PRIVATE ${PROJECT_SOURCE_DIR}/tools/smx)
+    steps_control.cpp steps_compare.cpp)
   find_package(PCL REQUIRED COMPONENTS common io)
   target_link_libraries(smx_test PRIVATE smx_framework smx_msg_yaml smx_idl_text smx_perception smx_mcap pcl_io
     CLI11::CLI11 yaml-cpp)

@@ -20,8 +20,8 @@
 namespace smx::test {
 
 Context::Context(const Script& s, Vars& v, int d)
-    : script(s), vars(v), domain(d), participant(d, dds::kParticipantProfile, &graph, dds::fdds::StatusMask::none()),
-      status(participant), schema(msgyaml::Schema::parse(msg::kIdlText))
+    : script(s), vars(v), domain(d), client(d, ClientOptions::withDiscovery()),
+      graph(client.discovery()), status(client), schema(msgyaml::Schema::parse(msg::kIdlText))
 {
 }
 
@@ -91,8 +91,8 @@ const msg::MessageType* Context::topicType(const std::string& topic, const std::
 {
     std::string name = type;
     if (name.empty()) {
-        cli::TopicInfo t;
-        graph.waitFor(topic, [&](const cli::TopicInfo& g) { return !g.writers.empty() && !g.types.empty(); }, deadline);
+        TopicInfo t;
+        graph.waitFor(topic, [&](const TopicInfo& g) { return !g.writers.empty() && !g.types.empty(); }, deadline);
         t = graph.topic(topic);
         if (t.writers.empty() || t.types.empty()) {
             *why = fmt::format("no publisher of '{}' on domain {} (give `type:` to wait for one later)", topic, domain);

@@ -3,9 +3,8 @@
 #pragma once
 
 #include "script.h"
-#include "topic_reader.h"
 
-#include <smx/dds.h>
+#include <smx/client.h>
 #include <smx/msg_yaml.h>
 #include <smx/status_watcher.h>
 
@@ -50,8 +49,8 @@ struct Context
     const Script& script;
     Vars& vars;
     int domain;
-    cli::Discovery graph; // topics, types and endpoints from DDS discovery
-    dds::Participant participant;
+    Client client;  // with discovery
+    Discovery& graph; // topics, types and endpoints from DDS discovery
     StatusWatcher status;
     msgyaml::Schema schema;
     std::vector<Background> background;

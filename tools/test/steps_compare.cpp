@@ -6,8 +6,7 @@
 #include <smx/mcap.h>
 #include <smx/msg/types.h>
 
-#include <fastdds/dds/topic/TopicDataType.hpp>
-#include <fastdds/rtps/common/SerializedPayload.h>
+#include <smx/any_topic.h>
 
 #include <fmt/format.h>
 
@@ -137,12 +136,8 @@ std::map<std::string, std::string> readBytes(Context& ctx, const std::string& fi
         std::string k;
         const msg::MessageType* type = msg::findType(typeName);
         if (type && key.rfind("header.", 0) == 0) {
-            std::unique_ptr<eprosima::fastdds::dds::TopicDataType> ser(type->makeTopicType());
-            eprosima::fastrtps::rtps::SerializedPayload_t payload(uint32_t(m.data.size()));
-            std::copy(m.data.begin(), m.data.end(), payload.data);
-            payload.length = uint32_t(m.data.size());
             void* sample = type->create();
-            const bool ok = ser->deserialize(&payload, sample);
+            const bool ok = Serializer(*type).deserialize(m.data.data(), m.data.size(), sample);
             const msg::Header& h = type->header(sample);
             if (key == "header.seq") k = std::to_string(h.seq());
             else if (key == "header.stamp_ns") k = std::to_string(h.stamp_ns());

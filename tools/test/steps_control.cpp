@@ -2,12 +2,12 @@
 // (dynamic properties) and swap (hot swap of a component), the last two as Control requests.
 #include "steps.h"
 
-#include "control_client.h"
+#include <smx/any_topic.h>
+#include <smx/control.h>
 
 #include <smx/perception/pcl.h>
 #include <smx/mcap.h>
 
-#include <fastdds/rtps/common/SerializedPayload.h>
 #include <pcl/io/pcd_io.h>
 
 #include <fmt/format.h>
@@ -22,14 +22,14 @@ namespace smx::test {
 namespace {
 
 // Counts the readers a writer has matched, and wakes who waits for more.
-class Matched : public dds::fdds::DataWriterListener
+class Matched
 {
   public:
-    void on_publication_matched(dds::fdds::DataWriter*, const dds::fdds::PublicationMatchedStatus& s) override
+    void set(int current)
     {
         {
             std::lock_guard<std::mutex> lock(mutex_);
-            count_ = s.current_count;
+            count_ = current;
         }
         cv_.notify_all();
     }
@@ -55,13 +55,10 @@ struct Publisher
 {
     Publisher(Context& c, const std::string& t, const msg::MessageType& ty) : ctx(c), topic(t), type(ty)
     {
-        writer = ctx.participant.createWriter(topic, type, dds::kWriterProfile, &matched);
+        writer = std::make_unique<AnyWriter>(ctx.client, topic, type, dds::kWriterProfile,
+                                             [this](int current) { matched.set(current); });
     }
-    ~Publisher()
-    {
-        writer->set_listener(nullptr);
-        ctx.participant.deleteWriter(writer);
-    }
+    ~Publisher() { writer.reset(); }
     // `subscribers` < 0: every reader of the topic discovered so far (this process's own included,
     // as discovery reports them), at least one.
     bool waitSubscribers(int subscribers, Clock::time_point deadline, std::string* why)
@@ -76,7 +73,7 @@ struct Publisher
     std::string topic;
     const msg::MessageType& type;
     Matched matched;
-    dds::fdds::DataWriter* writer = nullptr;
+    std::unique_ptr<AnyWriter> writer;
 };
 
 struct Sample
@@ -157,7 +154,7 @@ Outcome publishMcap(Context& ctx, const Opts& o, Clock::time_point deadline)
     struct Channel
     {
         std::unique_ptr<Publisher> pub;
-        std::unique_ptr<dds::fdds::TopicDataType> serializer;
+        std::unique_ptr<Serializer> serializer;
         std::unique_ptr<Sample> sample;
         uint64_t published = 0;
     };
@@ -170,7 +167,7 @@ Outcome publishMcap(Context& ctx, const Opts& o, Clock::time_point deadline)
         if (!type) return {false, "", fmt::format("{}: channel {} is not an smx message", file, c.topic)};
         Channel& ch = channels[id];
         ch.pub = std::make_unique<Publisher>(ctx, c.topic, *type);
-        ch.serializer.reset(type->makeTopicType());
+        ch.serializer = std::make_unique<Serializer>(*type);
         ch.sample = std::make_unique<Sample>(*type);
     }
     for (const std::string& t : only) {
@@ -194,10 +191,7 @@ Outcome publishMcap(Context& ctx, const Opts& o, Clock::time_point deadline)
         // The recorded timing, scaled by `rate`.
         std::this_thread::sleep_until(start + std::chrono::nanoseconds(int64_t(double(m.logTime - firstLog) / rate)));
         Channel& ch = it->second;
-        eprosima::fastrtps::rtps::SerializedPayload_t payload(uint32_t(m.data.size()));
-        std::memcpy(payload.data, m.data.data(), m.data.size());
-        payload.length = uint32_t(m.data.size());
-        if (!ch.serializer->deserialize(&payload, ch.sample->p)) {
+        if (!ch.serializer->deserialize(m.data.data(), m.data.size(), ch.sample->p)) {
             error = fmt::format("message {} on {} does not deserialize", m.sequence, c.topic);
             return;
         }
@@ -210,7 +204,7 @@ Outcome publishMcap(Context& ctx, const Opts& o, Clock::time_point deadline)
         total += ch.published;
         detail += fmt::format("{}{} {}", detail.empty() ? "" : ", ", ch.pub->topic, ch.published);
         // Reliable delivery of what was written before the writer goes away.
-        ch.pub->writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+        ch.pub->writer->waitAcknowledged(std::chrono::seconds(5));
     }
     detail = fmt::format("{} messages ({}) in {:.2f} s", total, detail, secondsSince(start));
     return {error.empty(), detail, error};
@@ -253,7 +247,7 @@ Outcome runPublish(Context& ctx, const Opts& o, Clock::time_point deadline)
         if (i > 0) type.mutableHeader(sample.p).stamp_ns(msg::nowNs());
         pub.writer->write(sample.p);
     }
-    pub.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+    pub.writer->waitAcknowledged(std::chrono::seconds(5));
     return {true, fmt::format("{} message(s) to {} subscriber(s)", count, pub.matched.count()), ""};
 }
 
@@ -303,7 +297,7 @@ Outcome control(Context& ctx, const Opts& o, Clock::time_point deadline, msg::Co
 {
     c.target(o.str("component"));
     const double timeout = std::max(0.1, std::chrono::duration<double>(deadline - Clock::now()).count());
-    const std::optional<msg::ControlReply> reply = cli::controlRequest(ctx.participant, c, timeout);
+    const std::optional<msg::ControlReply> reply = controlRequest(ctx.client, c, timeout);
     if (!reply) return {false, "", fmt::format("no host running '{}' answered", o.str("component"))};
     std::map<std::string, std::string> results = {{"ok", reply->ok() ? "true" : "false"}, {"message", reply->message()}};
     std::string values;

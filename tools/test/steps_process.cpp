@@ -307,7 +307,7 @@ Outcome runRecord(Context& ctx, const Opts& o, Clock::time_point deadline)
         if (ctx.graph.topic(t).writers.empty()) continue;
         const bool ready = ctx.graph.waitFor(
             t,
-            [&](const cli::TopicInfo& g) {
+            [&](const TopicInfo& g) {
                 for (const std::string& r : g.readers) {
                     if (!before[t].count(r)) return true;
                 }

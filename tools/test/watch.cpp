@@ -1,7 +1,5 @@
 #include "watch.h"
 
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -12,40 +10,22 @@ namespace smx::test {
 Watch::Watch(Context& ctx, WatchSpec spec, const msg::MessageType& type) : ctx_(ctx), spec_(std::move(spec)), type_(type)
 {
     needCdr_ = spec_.where.IsMap() || spec_.every.IsMap() || spec_.sequence.rfind("header.", 0) != 0;
-    sample_ = type_.create();
-    reader_ = ctx_.participant.createReader(spec_.topic, type_, dds::kReaderProfile, this);
+    reader_ = std::make_unique<AnyReader>(
+        ctx_.client, spec_.topic, type_, [this](const void* sample) { onSample(sample); }, dds::kReaderProfile,
+        [this](int current) {
+            {
+                std::lock_guard<std::mutex> lock(mutex_);
+                matched_ = current;
+            }
+            cv_.notify_all();
+        });
     ++ctx_.ownReaders[spec_.topic];
 }
 
 Watch::~Watch()
 {
-    {
-        std::lock_guard<std::mutex> lock(callbackMutex_);
-        detached_ = true;
-    }
-    reader_->set_listener(nullptr);
-    ctx_.participant.deleteReader(reader_);
-    type_.destroy(sample_);
+    reader_.reset(); // a callback under way finishes first
     --ctx_.ownReaders[spec_.topic];
-}
-
-void Watch::on_data_available(dds::fdds::DataReader* r)
-{
-    std::lock_guard<std::mutex> lock(callbackMutex_);
-    if (detached_) return;
-    dds::fdds::SampleInfo info;
-    while (r->take_next_sample(sample_, &info) == dds::ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) onSample(sample_);
-    }
-}
-
-void Watch::on_subscription_matched(dds::fdds::DataReader*, const dds::fdds::SubscriptionMatchedStatus& s)
-{
-    {
-        std::lock_guard<std::mutex> lock(mutex_);
-        matched_ = s.current_count;
-    }
-    cv_.notify_all();
 }
 
 int Watch::matched() const

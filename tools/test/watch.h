@@ -4,6 +4,8 @@
 
 #include "context.h"
 
+#include <smx/any_topic.h>
+
 #include <yaml-cpp/yaml.h>
 
 #include <condition_variable>
@@ -36,11 +38,11 @@ struct WatchStats
     std::string sequences;                  // "source seq a..b" per source
 };
 
-class Watch : public dds::fdds::DataReaderListener
+class Watch
 {
   public:
     Watch(Context& ctx, WatchSpec spec, const msg::MessageType& type);
-    ~Watch() override;
+    ~Watch();
     const WatchSpec& spec() const { return spec_; }
 
     WatchStats stats() const;
@@ -49,9 +51,6 @@ class Watch : public dds::fdds::DataReaderListener
     // Waits until the reader has matched `n` writers.
     bool waitMatched(int n, Clock::time_point deadline, std::string* why);
     int matched() const;
-
-    void on_data_available(dds::fdds::DataReader* r) override;
-    void on_subscription_matched(dds::fdds::DataReader*, const dds::fdds::SubscriptionMatchedStatus& s) override;
 
   private:
     struct Arrival
@@ -75,10 +74,7 @@ class Watch : public dds::fdds::DataReaderListener
     size_t received_ = 0;
     std::string firstMismatch_;
     int matched_ = 0;
-    bool detached_ = false;
-    std::mutex callbackMutex_; // a callback under way finishes before the reader goes
-    void* sample_ = nullptr;
-    dds::fdds::DataReader* reader_ = nullptr;
+    std::unique_ptr<AnyReader> reader_; // last: its callbacks use the above
 };
 
 }  // namespace smx::test

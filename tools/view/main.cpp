@@ -2,9 +2,8 @@
 // PNG, so that users can look at what flows. Organized clouds are drawn pixel for pixel; unorganized
 // ones are projected through a pinhole camera (Kinect-like intrinsics scaled to --width x --height,
 // the cloud's own frame as the camera frame), nearest point first.
-#include "topic_reader.h"
-
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 #include <smx/evaluator/report.h>
 
 #include <smx/msg/types.h>
@@ -130,9 +129,8 @@ int view(const ViewOptions& o)
 {
     using namespace smx;
     const int domain = smx::dds::resolveDomain(o.domain, std::nullopt);
-    cli::Discovery discovery;
-    smx::dds::Participant participant(domain, smx::dds::kParticipantProfile, &discovery,
-                                      smx::dds::fdds::StatusMask::none());
+    Client client(domain, ClientOptions::withDiscovery());
+    Discovery& discovery = client.discovery();
     const auto typeName = discovery.writerType(o.topic, std::chrono::milliseconds(int(o.wait * 1000)));
     if (!typeName) {
         std::cerr << fmt::format("smx view: no publisher of '{}' on domain {} within {:.1f} s\n", o.topic, domain, o.wait);
@@ -152,7 +150,7 @@ int view(const ViewOptions& o)
     std::string error, summary;
     bool done = false;
     auto lastPicture = std::chrono::steady_clock::time_point{};
-    cli::AnyReader reader(participant, o.topic, *type, [&](const void* sample) {
+    AnyReader reader(client, o.topic, *type, [&](const void* sample) {
         std::lock_guard<std::mutex> lock(m);
         if (done) return;
         if (o.follow > 0) {
