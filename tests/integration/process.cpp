@@ -45,6 +45,9 @@ std::optional<int> waitFor(pid_t pid, std::chrono::milliseconds timeout)
     return std::nullopt;
 }
 
+
+}  // namespace
+
 std::string readFile(const std::string& file)
 {
     std::ifstream in(file);
@@ -52,8 +55,6 @@ std::string readFile(const std::string& file)
     ss << in.rdbuf();
     return ss.str();
 }
-
-}  // namespace
 
 Child::Child(const std::vector<std::string>& args, const std::string& logFile)
     : pid_(spawn(args, logFile)), logFile_(logFile)
@@ -81,14 +82,41 @@ std::optional<int> Child::wait(std::chrono::milliseconds timeout)
     return s;
 }
 
+std::optional<int> Child::exitCode(std::chrono::milliseconds timeout)
+{
+    const auto s = wait(timeout);
+    if (!s) return std::nullopt;
+    return WIFEXITED(*s) ? WEXITSTATUS(*s) : 128 + WTERMSIG(*s);
+}
+
+std::optional<int> Child::interrupt(std::chrono::milliseconds timeout)
+{
+    signal(SIGINT);
+    return exitCode(timeout);
+}
+
 std::string Child::log() const { return readFile(logFile_); }
+
+ExampleRun::ExampleRun(const std::string& tag)
+    : domain(testDomain(tag)),
+      run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
+          "/tmp/smx_it_" + tag + ".log")
+{
+}
+
+Result ExampleRun::topic(const std::string& command) const
+{
+    return runCommand(
+        {SMX_BIN, "topic", command, "/examples/relayed", "--domain", std::to_string(domain), "--count", "4"},
+        std::chrono::seconds(60));
+}
 
 Result runCommand(const std::vector<std::string>& args, std::chrono::milliseconds timeout)
 {
     std::string log = "/tmp/smx_cmd_" + std::to_string(getpid()) + ".log";
     Child c(args, log);
     Result r;
-    if (auto s = c.wait(timeout)) r.exitCode = WIFEXITED(*s) ? WEXITSTATUS(*s) : 128 + WTERMSIG(*s);
+    if (auto code = c.exitCode(timeout)) r.exitCode = *code;
     r.out = readFile(log);
     unlink(log.c_str());
     return r;

@@ -19,6 +19,10 @@ class Child
     void signal(int sig) const;
     // The raw wait status, or nullopt on timeout.
     std::optional<int> wait(std::chrono::milliseconds timeout);
+    // The exit code as a shell gives it (128 + the signal when killed by one), or nullopt on timeout.
+    std::optional<int> exitCode(std::chrono::milliseconds timeout);
+    // Stops it like Ctrl-C does: SIGINT, then exitCode(timeout).
+    std::optional<int> interrupt(std::chrono::milliseconds timeout = std::chrono::seconds(10));
     std::string log() const;
 
   private:
@@ -35,8 +39,22 @@ struct Result
 // Runs to completion (killed after `timeout`).
 Result runCommand(const std::vector<std::string>& args, std::chrono::milliseconds timeout = std::chrono::seconds(30));
 
+// The repository's examples/ticker_relay.yaml under `smx run` on a domain of its own (log
+// /tmp/smx_it_<tag>.log), and `smx topic <command> /examples/relayed --count 4` against it.
+struct ExampleRun
+{
+    explicit ExampleRun(const std::string& tag);
+    Result topic(const std::string& command) const;
+
+    const int domain;
+    Child run;
+};
+
 // Until `what` shows in the child's log (polled every 200 ms); false after `timeout`.
 bool logShows(const Child& c, const std::string& what, std::chrono::milliseconds timeout);
+
+// The whole of a file ("" when it cannot be read).
+std::string readFile(const std::string& file);
 
 // A domain id for one test, distinct per test name so tests do not hear each other.
 int testDomain(const std::string& name);

@@ -87,11 +87,7 @@ TEST_CASE("discovery server: the run, the monitor and a restarted server, no mul
         CHECK(flowing(j));
         CHECK(run.log().find("restart") == std::string::npos);
     }
-    run.signal(SIGINT);
-    auto status = run.wait(20s);
-    REQUIRE(status);
-    CHECK(WIFEXITED(*status));
-    CHECK(WEXITSTATUS(*status) == 0);
+    CHECK(run.interrupt(20s) == 0);
 }
 
 TEST_CASE("discovery server: an address list that cannot be read is named, exit 2")

@@ -16,9 +16,9 @@ using smx::testing::Child;
 
 TEST_CASE("smx monitor --once --json lists every component of a running scenario with state, rates and build id")
 {
-    const int domain = smx::testing::testDomain("monitor");
-    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
-              "/tmp/smx_it_monitor.log");
+    smx::testing::ExampleRun example("monitor");
+    const int domain = example.domain;
+    Child& run = example.run;
     // Wait until the sink reports input, then take one look (no scenario file, only the domain).
     nlohmann::json j;
     bool flowing = false;
@@ -66,11 +66,9 @@ TEST_CASE("smx monitor --once --json lists every component of a running scenario
 
 TEST_CASE("smx topic bw reports the serialized size received and what the publisher sent")
 {
-    const int domain = smx::testing::testDomain("bw");
-    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
-              "/tmp/smx_it_bw.log");
-    auto r = smx::testing::runCommand(
-        {SMX_BIN, "topic", "bw", "/examples/relayed", "--domain", std::to_string(domain), "--count", "4"}, 60s);
+    smx::testing::ExampleRun example("bw");
+    Child& run = example.run;
+    const auto r = example.topic("bw");
     INFO(r.out << "\n" << run.log());
     REQUIRE(r.exitCode == 0);
     // The last report, a full window: "<topic>: received X kB/s (R msgs/s, S B each), sent Y (Z msgs/s), D dropped".
@@ -87,9 +85,10 @@ TEST_CASE("smx topic bw reports the serialized size received and what the publis
 
 TEST_CASE("smx component set changes a dynamic property from the next message on, bad requests change nothing")
 {
-    const int domain = smx::testing::testDomain("set");
+    smx::testing::ExampleRun example("set");
+    const int domain = example.domain;
     const std::string d = std::to_string(domain);
-    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", d}, "/tmp/smx_it_set.log");
+    Child& run = example.run;
     auto echo = [&](int n) {
         return smx::testing::runCommand({SMX_BIN, "topic", "echo", "/examples/ticks", "--count", std::to_string(n),
                                          "--domain", d}, 30s);

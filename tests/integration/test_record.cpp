@@ -18,9 +18,10 @@ using smx::testing::Child;
 
 TEST_CASE("smx record writes every message of the named topics, in sequence, into a valid MCAP file")
 {
-    const int domain = smx::testing::testDomain("record");
+    smx::testing::ExampleRun example("record");
+    const int domain = example.domain;
     const std::string d = std::to_string(domain);
-    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", d}, "/tmp/smx_it_record.log");
+    Child& run = example.run;
     const std::string file = "/tmp/smx_it_record_" + std::to_string(::getpid()) + ".mcap";
     auto r = smx::testing::runCommand(
         {SMX_BIN, "record", "/examples/ticks", "/examples/relayed", "-o", file, "--duration", "4", "--domain", d}, 60s);

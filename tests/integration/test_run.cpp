@@ -57,13 +57,7 @@ struct Run
     {
     }
     // Stops it like Ctrl-C does; returns the exit code (-1 if it did not exit).
-    int interrupt()
-    {
-        child.signal(SIGINT);
-        auto s = child.wait(10s);
-        if (!s) return -1;
-        return WIFEXITED(*s) ? WEXITSTATUS(*s) : 128 + WTERMSIG(*s);
-    }
+    int interrupt() { return child.interrupt(10s).value_or(-1); }
 
     int domain;
     smx::dds::Participant participant;
@@ -112,11 +106,10 @@ TEST_CASE("end_when_done: the run ends by itself, exit 0, once the slow relay ha
     const int domain = smx::testing::testDomain("chain_ends");
     Child child({SMX_BIN, "run", kData + "chain_ends.yaml", "--domain", std::to_string(domain)},
                 "/tmp/smx_it_chain_ends.log");
-    const auto status = child.wait(60s);
+    const auto code = child.exitCode(60s);
     INFO(child.log());
-    REQUIRE(status);
-    CHECK(WIFEXITED(*status));
-    CHECK(WEXITSTATUS(*status) == 0);
+    REQUIRE(code);
+    CHECK(*code == 0);
     const std::string log = child.log();
     CHECK(log.find("ends by itself once ticker is done") != std::string::npos);
     CHECK(log.find("ticker done after") != std::string::npos);
@@ -138,10 +131,7 @@ TEST_CASE("end_when_done with --keep-running: the run goes on after the ticker i
     INFO(child.log());
     CHECK(child.log().find("the flow drained") == std::string::npos);
     CHECK(child.log().find("stopped in") == std::string::npos);
-    child.signal(SIGINT);
-    const auto status = child.wait(15s);
-    REQUIRE(status);
-    CHECK(WEXITSTATUS(*status) == 0);
+    CHECK(child.interrupt(15s) == 0);
 }
 
 TEST_CASE("scenarios/lccp_osd.yaml: three real mOSD scenes segmented and scored, then it ends by itself, exit 0")
@@ -158,11 +148,10 @@ TEST_CASE("scenarios/lccp_osd.yaml: three real mOSD scenes segmented and scored,
     Child child({"/usr/bin/env", "--chdir=" SMX_SOURCE_DIR, SMX_BIN, "run", "scenarios/lccp_osd.yaml", "--domain",
                  std::to_string(domain), "--set", "evaluator.output_dir=" + out},
                 "/tmp/smx_it_lccp_osd.log");
-    const auto status = child.wait(120s);
+    const auto code = child.exitCode(120s);
     INFO(child.log());
-    REQUIRE(status);
-    CHECK(WIFEXITED(*status));
-    CHECK(WEXITSTATUS(*status) == 0);
+    REQUIRE(code);
+    CHECK(*code == 0);
     CHECK(child.log().find("dataset done after") != std::string::npos);
     CHECK(child.log().find("the flow drained in") != std::string::npos);
     std::ifstream in(out + "/report.json");
@@ -231,11 +220,9 @@ TEST_CASE("a component that throws in onConnect goes to failed while the others 
 
 TEST_CASE("the example scenario: smx topic hz from another process shows the configured rate and no drops")
 {
-    const int domain = smx::testing::testDomain("example");
-    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", std::to_string(domain)},
-              "/tmp/smx_it_example.log");
-    auto hz = smx::testing::runCommand(
-        {SMX_BIN, "topic", "hz", "/examples/relayed", "--domain", std::to_string(domain), "--count", "4"}, 60s);
+    smx::testing::ExampleRun example("example");
+    Child& run = example.run;
+    const auto hz = example.topic("hz");
     INFO(hz.out << "\n" << run.log());
     REQUIRE(hz.exitCode == 0);
     // The last report: a full window at the ticker's 100 Hz.
@@ -243,9 +230,5 @@ TEST_CASE("the example scenario: smx topic hz from another process shows the con
     double rate = std::stod(last.substr(last.find("rate ") + 5));
     CHECK(rate == Approx(100.0).margin(10.0));
     CHECK(last.find(" 0 dropped (0 total)") != std::string::npos);
-    run.signal(SIGINT);
-    auto status = run.wait(10s);
-    REQUIRE(status);
-    CHECK(WIFEXITED(*status));
-    CHECK(WEXITSTATUS(*status) == 0);
+    CHECK(run.interrupt(10s) == 0);
 }

@@ -24,14 +24,6 @@ std::string writeScript(const std::string& name, const std::string& text)
     return dir.string();
 }
 
-std::string read(const std::string& file)
-{
-    std::ifstream in(file);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-}
-
 }  // namespace
 
 TEST_CASE("smx test: a bad script names file, line, column and key, exits 2 and launches nothing")
@@ -70,7 +62,7 @@ TEST_CASE("smx test: a failing expectation exits 1, says why, and the JUnit XML 
     CHECK(r.out.find("\u2717 2 expect /nobody/publishes count ge 1") != std::string::npos);
     CHECK(r.out.find("count = 0, expected ge 1") != std::string::npos);
     CHECK(r.out.find("3 steps, 1 passed, 1 failed, 1 not run") != std::string::npos);
-    const std::string xml = read(dir + "/out.xml");
+    const std::string xml = smx::testing::readFile(dir + "/out.xml");
     INFO(xml);
     CHECK(xml.find("<testsuite name=\"failing\" tests=\"3\" failures=\"1\"") != std::string::npos);
     CHECK(xml.find("<failure message=\"count = 0, expected ge 1") != std::string::npos);

@@ -107,26 +107,26 @@ std::set<std::string> spyTopics(int domain, std::chrono::seconds seconds)
     return spy.topics();
 }
 
-bool canCreateReader(int domain, const std::string& topic, const smx::msg::MessageType& type)
+// Whether `create` on a participant of its own succeeds (security refuses with a runtime_error).
+template <class Create> bool canCreate(int domain, Create create)
 {
     smx::dds::Participant p(domain);
     try {
-        p.createReader(topic, type);
+        create(p);
         return true;
     } catch (const std::runtime_error&) {
         return false;
     }
 }
 
+bool canCreateReader(int domain, const std::string& topic, const smx::msg::MessageType& type)
+{
+    return canCreate(domain, [&](smx::dds::Participant& p) { p.createReader(topic, type); });
+}
+
 bool canCreateWriter(int domain, const std::string& topic, const smx::msg::MessageType& type)
 {
-    smx::dds::Participant p(domain);
-    try {
-        p.createWriter(topic, type);
-        return true;
-    } catch (const std::runtime_error&) {
-        return false;
-    }
+    return canCreate(domain, [&](smx::dds::Participant& p) { p.createWriter(topic, type); });
 }
 
 }  // namespace

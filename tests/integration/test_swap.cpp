@@ -47,9 +47,10 @@ nlohmann::json waitStatus(int domain, const std::string& name, const std::functi
 
 TEST_CASE("smx swap replaces the Relay between two messages: nothing lost, state carried, new build id shown")
 {
-    const int domain = smx::testing::testDomain("swap");
+    smx::testing::ExampleRun example("swap");
+    const int domain = example.domain;
     const std::string d = std::to_string(domain);
-    Child run({SMX_BIN, "run", SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml", "--domain", d}, "/tmp/smx_it_swap.log");
+    Child& run = example.run;
     auto flowing = [](const nlohmann::json& s) { return s["state"] == "connected" && port(s, "in")["count"] > 50; };
     nlohmann::json sink = waitStatus(domain, "sink", flowing);
     INFO(run.log());
