@@ -17,7 +17,8 @@
 #include "bench_process.h"
 #include "crosshost_ping.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 #include <smx/host.h>
 #include <smx/plugin.h>
 #include <smx/scenario.h>
@@ -26,19 +27,6 @@
 #include <smx/msg/types.h>
 
 #include <CLI/CLI.hpp>
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
-#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/flowcontrol/FlowControllerDescriptor.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fmt/format.h>
 
 #include <atomic>
@@ -58,9 +46,6 @@ namespace smx::bench {
 namespace {
 
 namespace fs = std::filesystem;
-namespace fdds = eprosima::fastdds::dds;
-namespace frtps = eprosima::fastdds::rtps;
-using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 
 constexpr const char* kPingTopic = "bench/xhost/ping";
 constexpr const char* kPongTopic = "bench/xhost/pong";
@@ -184,127 +169,77 @@ struct Options
     std::string scenario;
 };
 
-eprosima::fastrtps::Duration_t durationMs(double ms)
-{
-    const int64_t ns = static_cast<int64_t>(ms * 1e6);
-    return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / 1000000000),
-                                          static_cast<uint32_t>(ns % 1000000000));
-}
-
 // ---------------------------------------------------------------------------------------------
 // Raw Fast DDS, configured in code (no XML file is loaded in these roles).
 
 struct RawEntities
 {
-    fdds::DomainParticipant* participant = nullptr;
-    fdds::DataWriter* writer = nullptr;
-    fdds::DataReader* reader = nullptr;
+    std::unique_ptr<Client> client;
+    std::unique_ptr<AnyWriter> writer;
+    std::unique_ptr<AnyReader> reader;  // first to go: its callback uses the writer
     std::string qos;
-
-    ~RawEntities()
-    {
-        if (!participant) return;
-        participant->delete_contained_entities();
-        fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
-    }
 };
 
 // `writeTopic` / `readTopic`: the ping writes kPingTopic and reads kPongTopic, the echo the other way.
+// `onSample` gets every cloud read.
 void makeRaw(RawEntities& e, Variant v, const Tuning& t, int domain, const std::string& writeTopic,
-             const std::string& readTopic, fdds::DataReaderListener* listener)
+             const std::string& readTopic, std::function<void(const msg::LabeledPointCloud&)> onSample)
 {
     const bool tuned = v == Variant::Tuned;
-    fdds::DomainParticipantQos pq; // Fast DDS's defaults
-    pq.name("smx_bench_crosshost raw");
-    pq.transport().use_builtin_transports = false; // UDP only: the namespaces share /dev/shm
-    auto udp = std::make_shared<frtps::UDPv4TransportDescriptor>();
-    if (tuned) {
-        udp->sendBufferSize = t.socketBuffer;
-        udp->receiveBufferSize = t.socketBuffer;
-        udp->maxMessageSize = t.maxMessage;
-    }
-    pq.transport().user_transports.push_back(udp);
-    if (tuned && t.async && t.flowBytes > 0) {
-        auto fc = std::make_shared<frtps::FlowControllerDescriptor>();
-        fc->name = kFlowName;
-        fc->max_bytes_per_period = t.flowBytes;
-        fc->period_ms = t.flowPeriodMs;
-        pq.flow_controllers().push_back(fc);
-    }
-    e.participant = fdds::DomainParticipantFactory::get_instance()->create_participant(domain, pq);
-    if (!e.participant) throw std::runtime_error("cannot create the raw participant");
-    const auto& type = msg::typeOf<msg::LabeledPointCloud>();
-    fdds::TypeSupport support(type.makeTopicType());
-    if (support.register_type(e.participant) != ReturnCode_t::RETCODE_OK)
-        throw std::runtime_error("cannot register " + type.name);
-    fdds::Topic* wt = e.participant->create_topic(writeTopic, type.name, fdds::TOPIC_QOS_DEFAULT);
-    fdds::Topic* rt = e.participant->create_topic(readTopic, type.name, fdds::TOPIC_QOS_DEFAULT);
-    fdds::Publisher* pub = e.participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-    fdds::Subscriber* sub = e.participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (!wt || !rt || !pub || !sub) throw std::runtime_error("cannot create topics, publisher or subscriber");
+    ClientOptions pq; // Fast DDS's defaults
+    pq.name = "smx_bench_crosshost raw";
+    pq.udpOnly = ClientOptions::Udp{}; // UDP only: the namespaces share /dev/shm
+    if (tuned) pq.udpOnly = ClientOptions::Udp{t.socketBuffer, t.socketBuffer, t.maxMessage};
+    if (tuned && t.async && t.flowBytes > 0)
+        pq.flowController = ClientOptions::FlowController{kFlowName, t.flowBytes, t.flowPeriodMs};
+    e.client = std::make_unique<Client>(domain, pq);
 
-    fdds::DataWriterQos wq; // defaults: reliable, keep last 1, synchronous, heartbeat 3 s
-    fdds::DataReaderQos rq; // defaults: best effort, keep last 1
-    if (v == Variant::DefaultReliable) rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+    EndpointQos wq(""); // defaults: reliable, keep last 1, synchronous, heartbeat 3 s
+    EndpointQos rq(""); // defaults: best effort, keep last 1
+    if (v == Variant::DefaultReliable) rq.reliable = true;
     if (tuned) {
-        wq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-        wq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-        wq.history().depth = t.depth;
-        wq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-        wq.reliable_writer_qos().times.heartbeatPeriod = durationMs(t.heartbeatMs);
-        wq.reliable_writer_qos().times.nackResponseDelay = durationMs(t.nackResponseMs);
+        wq.reliable = true;
+        wq.keepLast = t.depth;
+        wq.memory = EndpointQos::Memory::PreallocatedWithRealloc;
+        wq.heartbeatMs = t.heartbeatMs;
+        wq.nackResponseMs = t.nackResponseMs;
         if (t.async) {
-            wq.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;
-            if (t.flowBytes > 0) wq.publish_mode().flow_controller_name = kFlowName;
+            wq.asynchronous = true;
+            if (t.flowBytes > 0) wq.flowController = kFlowName;
         }
-        rq.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-        rq.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
-        rq.history().depth = t.depth;
-        rq.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-        rq.reliable_reader_qos().times.heartbeatResponseDelay = durationMs(t.hbResponseMs);
+        rq.reliable = true;
+        rq.keepLast = t.depth;
+        rq.memory = EndpointQos::Memory::PreallocatedWithRealloc;
+        rq.heartbeatResponseMs = t.hbResponseMs;
     }
-    e.writer = pub->create_datawriter(wt, wq, nullptr);
-    e.reader = sub->create_datareader(rt, rq, listener,
-                                      fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
-    if (!e.writer || !e.reader) throw std::runtime_error("cannot create the raw writer or reader");
-    auto rel = [](fdds::ReliabilityQosPolicyKind k) {
-        return k == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort";
-    };
-    e.qos =
-        tuned
-            ? t.describe()
-            : fmt::format(
-                  "UDPv4 only, Fast DDS's default QoS; writer {}, keep last {}, heartbeat 3 s; reader {}, keep last {}",
-                  rel(wq.reliability().kind), wq.history().depth, rel(rq.reliability().kind), rq.history().depth);
+    const auto& type = msg::typeOf<msg::LabeledPointCloud>();
+    e.writer = std::make_unique<AnyWriter>(*e.client, writeTopic, type, wq);
+    e.reader = std::make_unique<AnyReader>(
+        *e.client, readTopic, type,
+        [fn = std::move(onSample)](const void* s) { fn(*static_cast<const msg::LabeledPointCloud*>(s)); }, rq);
+    // The default QoS: e.g. "reliable, keep last 1".
+    e.qos = tuned ? t.describe()
+                  : fmt::format("UDPv4 only, Fast DDS's default QoS; writer {}, heartbeat 3 s; reader {}",
+                                e.writer->qosSummary(), e.reader->qosSummary());
 }
 
-bool matched(const RawEntities& e)
-{
-    fdds::PublicationMatchedStatus ws;
-    fdds::SubscriptionMatchedStatus rs;
-    e.writer->get_publication_matched_status(ws);
-    e.reader->get_subscription_matched_status(rs);
-    return ws.current_count > 0 && rs.current_count > 0;
-}
+bool matched(const RawEntities& e) { return e.writer->matched() > 0 && e.reader->matched() > 0; }
 
 // --role raw-echo: takes every cloud and writes it back; records each cloud's one-way time.
-class RawEchoListener : public fdds::DataReaderListener
+class RawEchoListener
 {
   public:
-    fdds::DataWriter* writer = nullptr;
-    void on_data_available(fdds::DataReader* reader) override
+    AnyWriter* writer = nullptr;
+    void onSample(const msg::LabeledPointCloud& sample)
     {
-        fdds::SampleInfo info;
-        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-            const int64_t now = msg::nowNs();
-            if (!info.valid_data) continue;
-            {
-                std::lock_guard<std::mutex> lock(mutex_);
-                oneWay_.push_back({sample_.header().seq(), (now - sample_.header().stamp_ns()) * 1e-6});
-            }
-            if (writer) writer->write(&sample_);
+        const int64_t now = msg::nowNs();
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            oneWay_.push_back({sample.header().seq(), (now - sample.header().stamp_ns()) * 1e-6});
         }
+        if (AnyWriter* w = writerAt_.load()) w->write(&sample);
     }
+    void setWriter(AnyWriter* w) { writerAt_ = w; }
     std::vector<std::pair<uint64_t, double>> oneWay()
     {
         std::lock_guard<std::mutex> lock(mutex_);
@@ -313,7 +248,7 @@ class RawEchoListener : public fdds::DataReaderListener
 
   private:
     std::mutex mutex_;
-    msg::LabeledPointCloud sample_;
+    std::atomic<AnyWriter*> writerAt_{nullptr};
     std::vector<std::pair<uint64_t, double>> oneWay_;
 };
 
@@ -323,11 +258,13 @@ int runRawEcho(const Options& o)
     RawEchoListener listener;
     {
         RawEntities e;
-        makeRaw(e, variantFromName(o.variant), o.tuning, o.domain, kPongTopic, kPingTopic, &listener);
-        listener.writer = e.writer;
+        makeRaw(e, variantFromName(o.variant), o.tuning, o.domain, kPongTopic, kPingTopic,
+                [&listener](const msg::LabeledPointCloud& m) { listener.onSample(m); });
+        listener.setWriter(e.writer.get());
         std::cout << "raw echo ready: " << e.qos << std::endl;
         waitForStopSignal();
-        e.reader->set_listener(nullptr);
+        e.reader.reset();
+        listener.setWriter(nullptr);
     }
     std::ostringstream out;
     for (const auto& [seq, ms] : listener.oneWay())
@@ -337,22 +274,18 @@ int runRawEcho(const Options& o)
 }
 
 // The raw ping's reader: when the echo of each cloud (header.seq) arrived.
-class RawPongListener : public fdds::DataReaderListener
+class RawPongListener
 {
   public:
     explicit RawPongListener(size_t n) : arrived_(n) {}
-    void on_data_available(fdds::DataReader* reader) override
+    void onSample(const msg::LabeledPointCloud& sample)
     {
-        fdds::SampleInfo info;
-        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-            const auto now = Clock::now();
-            if (!info.valid_data) continue;
-            const uint64_t seq = sample_.header().seq();
-            std::lock_guard<std::mutex> lock(mutex_);
-            if (seq >= 1 && seq <= arrived_.size() && arrived_[seq - 1] == Clock::time_point{}) {
-                arrived_[seq - 1] = now;
-                ++count_;
-            }
+        const auto now = Clock::now();
+        const uint64_t seq = sample.header().seq();
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (seq >= 1 && seq <= arrived_.size() && arrived_[seq - 1] == Clock::time_point{}) {
+            arrived_[seq - 1] = now;
+            ++count_;
         }
     }
     size_t count()
@@ -368,7 +301,6 @@ class RawPongListener : public fdds::DataReaderListener
 
   private:
     std::mutex mutex_;
-    msg::LabeledPointCloud sample_;
     std::vector<Clock::time_point> arrived_;
     size_t count_ = 0;
 };
@@ -405,7 +337,8 @@ int runRawPing(const Options& o)
     RawPongListener listener(n);
     try {
         RawEntities e;
-        makeRaw(e, variantFromName(o.variant), o.tuning, o.domain, kPingTopic, kPongTopic, &listener);
+        makeRaw(e, variantFromName(o.variant), o.tuning, o.domain, kPingTopic, kPongTopic,
+                [&listener](const msg::LabeledPointCloud& m) { listener.onSample(m); });
         res.qos = e.qos;
         const auto deadline = Clock::now() + std::chrono::seconds(20);
         while (!matched(e)) {
@@ -438,7 +371,7 @@ int runRawPing(const Options& o)
             Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeoutS));
         while (listener.count() < static_cast<size_t>(res.sent) && Clock::now() < until)
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        e.reader->set_listener(nullptr);
+        e.reader.reset();
         const auto arrived = listener.arrived();
         res.rttMs.assign(static_cast<size_t>(res.sent), -1.0);
         for (size_t i = 0; i < static_cast<size_t>(res.sent); ++i)
@@ -473,34 +406,17 @@ StreamPingResults* streamPingResults()
     return fn();
 }
 
-std::string kB(uint32_t bytes)
-{
-    return bytes ? fmt::format("{} kB", bytes / 1024) : std::string("OS default");
-}
-
 // What the ports get from the QoS file: transports of smx_participant, smx_writer and smx_reader.
-std::string describeSmxQos(dds::Participant& p)
+std::string describeSmxQos(const Client& p)
 {
-    std::string transports;
-    for (const auto& d : p.get()->get_qos().transport().user_transports) {
-        if (!transports.empty()) transports += " + ";
-        if (auto* udp = dynamic_cast<frtps::UDPv4TransportDescriptor*>(d.get()))
-            transports += fmt::format("UDPv4 (socket buffers {} / {}, max message {} B)", kB(udp->sendBufferSize),
-                                      kB(udp->receiveBufferSize), udp->maxMessageSize);
-        else
-            transports += "other";
-    }
-    const auto w = p.writerQos(dds::kWriterProfile);
-    const auto r = p.readerQos(dds::kReaderProfile);
-    const auto hb = w.reliable_writer_qos().times.heartbeatPeriod;
+    const Client::ProfileQos w = p.writerProfile(dds::kWriterProfile);
+    const Client::ProfileQos r = p.readerProfile(dds::kReaderProfile);
     return fmt::format("{} (smx_qos.xml made UDP only, data sharing off), SMX_ZERO_COPY=off; smx_writer: {}, keep last "
                        "{}, heartbeat {} ms, "
                        "{} publishing; smx_reader: {}, keep last {}",
-                       transports, w.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort",
-                       w.history().depth, hb.seconds * 1000 + hb.nanosec / 1000000,
-                       w.publish_mode().kind == fdds::ASYNCHRONOUS_PUBLISH_MODE ? "asynchronous" : "synchronous",
-                       r.reliability().kind == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort",
-                       r.history().depth);
+                       p.userTransportDetails(), w.reliable ? "reliable" : "best effort", w.depth,
+                       int64_t(w.heartbeatMs), w.asynchronous ? "asynchronous" : "synchronous",
+                       r.reliable ? "reliable" : "best effort", r.depth);
 }
 
 int runSmxPing(const Options& o)
@@ -511,7 +427,7 @@ int runSmxPing(const Options& o)
             throw std::runtime_error("cannot load plugin " + e);
         StreamPingResults* ping = streamPingResults();
         Scenario scenario = loadScenario(o.scenario, Registry::instance());
-        dds::Participant watcherParticipant(o.domain);
+        Client watcherParticipant(o.domain);
         StatusWatcher watcher(watcherParticipant);
         Host host(scenario, "ping", o.domain);
         host.start();

@@ -11,7 +11,8 @@
 // each <= 5 ms (median). Exit status 0 unless the benchmark itself could not run.
 #include "bench_process.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 
 #include <smx/msg/type_support.h>
 #include <smx/msg/types.h>
@@ -19,7 +20,6 @@
 #include <sensor_msgsPubSubTypes.h>
 
 #include <CLI/CLI.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fmt/format.h>
 
 #include <atomic>
@@ -32,8 +32,6 @@
 namespace smx::bench {
 namespace {
 
-namespace fdds = eprosima::fastdds::dds;
-
 int64_t wallNs()
 {
     return std::chrono::duration_cast<std::chrono::nanoseconds>(std::chrono::system_clock::now().time_since_epoch())
@@ -41,20 +39,16 @@ int64_t wallNs()
 }
 
 // Arrival times (wall clock, ns) by stamp, from the listener thread of one reader.
-class Arrivals : public fdds::DataReaderListener
+class Arrivals
 {
   public:
     // `stampOf` reads the stamp of a taken sample.
-    Arrivals(void* sample, int64_t (*stampOf)(const void*)) : sample_(sample), stampOf_(stampOf) {}
-    void on_data_available(fdds::DataReader* r) override
+    explicit Arrivals(int64_t (*stampOf)(const void*)) : stampOf_(stampOf) {}
+    void operator()(const void* sample)
     {
-        fdds::SampleInfo info;
-        while (r->take_next_sample(sample_, &info) == dds::ReturnCode_t::RETCODE_OK) {
-            if (!info.valid_data) continue;
-            const int64_t now = wallNs();
-            std::lock_guard<std::mutex> lock(mutex_);
-            at_.emplace(stampOf_(sample_), now);
-        }
+        const int64_t now = wallNs();
+        std::lock_guard<std::mutex> lock(mutex_);
+        at_.emplace(stampOf_(sample), now);
     }
     std::map<int64_t, int64_t> arrivals() const
     {
@@ -63,7 +57,6 @@ class Arrivals : public fdds::DataReaderListener
     }
 
   private:
-    void* sample_;
     int64_t (*stampOf_)(const void*);
     mutable std::mutex mutex_;
     std::map<int64_t, int64_t> at_;
@@ -116,19 +109,23 @@ int run(const Options& o)
     writeScenario(scenario, o.rate);
     setenv("SMX_PLUGIN_PATH", SMX_BENCH_PLUGINS_DIR, 1);
 
-    dds::Participant p(o.domain);
-    msg::PointCloud plainSample, cameraSample;
-    sensor_msgs::msg::dds_::PointCloud2_ rosSample;
+    Client p(o.domain);
     auto smxStamp = [](const void* s) { return static_cast<const msg::PointCloud*>(s)->header().stamp_ns(); };
-    Arrivals plain(&plainSample, smxStamp), camera(&cameraSample, smxStamp);
-    Arrivals mirror(&rosSample, [](const void* s) {
+    Arrivals plain(smxStamp), camera(smxStamp);
+    Arrivals mirror([](const void* s) {
         const auto& h = static_cast<const sensor_msgs::msg::dds_::PointCloud2_*>(s)->header();
         return int64_t(h.stamp().sec()) * 1000000000 + h.stamp().nanosec();
     });
-    static const msg::MessageType rosType = msg::foreignType<sensor_msgs::msg::dds_::PointCloud2_PubSubType>();
-    p.createReader("/bench/points", msg::typeOf<msg::PointCloud>(), dds::kReaderProfile, &plain);
-    p.createReader("rt/bench/points", rosType, "smx_ros2_reader", &mirror);
-    p.createReader("/bench/camera", msg::typeOf<msg::PointCloud>(), dds::kReaderProfile, &camera);
+    using Ros = sensor_msgs::msg::dds_::PointCloud2_;
+    static const msg::MessageType rosType = [] {
+        msg::MessageType t = msg::foreignType<sensor_msgs::msg::dds_::PointCloud2_PubSubType>();
+        t.create = []() -> void* { return new Ros(); };
+        t.destroy = [](void* s) { delete static_cast<Ros*>(s); };
+        return t;
+    }();
+    AnyReader plainReader(p, "/bench/points", msg::typeOf<msg::PointCloud>(), std::ref(plain), dds::kReaderProfile);
+    AnyReader mirrorReader(p, "rt/bench/points", rosType, std::ref(mirror), "smx_ros2_reader");
+    AnyReader cameraReader(p, "/bench/camera", msg::typeOf<msg::PointCloud>(), std::ref(camera), dds::kReaderProfile);
 
     std::vector<std::unique_ptr<Child>> hosts;
     for (const char* process : {"out", "in", "simulator"}) {

@@ -12,7 +12,8 @@
 #include "bench_common.h"
 #include "bench_process.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 #include <smx/host.h>
 #include <smx/plugin.h>
 #include <smx/process_stats.h>
@@ -22,17 +23,6 @@
 #include <smx/msg/types.h>
 
 #include <CLI/CLI.hpp>
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
-#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/Topic.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastdds/rtps/transport/shared_mem/SharedMemTransportDescriptor.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -59,8 +49,6 @@ namespace smx::bench {
 namespace {
 
 namespace fs = std::filesystem;
-namespace fdds = dds::fdds;
-using dds::ReturnCode_t;
 
 constexpr const char* kRawPingTopic = "bench/raw/ping";
 constexpr const char* kRawPongTopic = "bench/raw/pong";
@@ -110,79 +98,35 @@ RawMode modeFromName(const std::string& s)
 {
     return s == "default" ? RawMode::Default : s == "default-reliable" ? RawMode::DefaultReliable : RawMode::Tuned;
 }
-std::string participantProfile(RawMode m) { return m == RawMode::Tuned ? dds::kParticipantProfile : ""; }
-std::string writerProfile(RawMode m) { return m == RawMode::Tuned ? dds::kWriterProfile : ""; }
-std::string readerProfile(RawMode m) { return m == RawMode::Tuned ? dds::kReaderProfile : ""; }
-
-// The raw modes' reader. For DefaultReliable it is made here from the subscriber's default QoS with
-// reliability RELIABLE (smx::dds::Participant takes XML profile names only, and loading an XML file
-// would change the default participant QoS of this process).
-fdds::DataReader* createRawReader(dds::Participant& p, RawMode mode, const std::string& topic, fdds::DataReaderListener* l)
+ClientOptions participantOptions(RawMode m)
 {
-    const auto& type = msg::typeOf<msg::LabeledPointCloud>();
-    if (mode != RawMode::DefaultReliable) return p.createReader(topic, type, readerProfile(mode), l);
-    fdds::DomainParticipant* dp = p.get();
-    if (!dp->find_type(type.name).get()) {
-        fdds::TypeSupport support(type.makeTopicType());
-        if (support.register_type(dp) != ReturnCode_t::RETCODE_OK) throw std::runtime_error("cannot register " + type.name);
-    }
-    fdds::Topic* t = dp->create_topic(topic, type.name, fdds::TOPIC_QOS_DEFAULT);
-    fdds::Subscriber* sub = dp->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    if (!t || !sub) throw std::runtime_error("cannot create topic or subscriber for " + topic);
-    fdds::DataReaderQos qos = sub->get_default_datareader_qos();
-    qos.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    fdds::DataReader* r =
-        sub->create_datareader(t, qos, l, fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched());
-    if (!r) throw std::runtime_error("cannot create a reliable reader on " + topic);
-    return r;  // deleted with the participant (delete_contained_entities)
+    ClientOptions c;
+    c.profile = m == RawMode::Tuned ? dds::kParticipantProfile : "";
+    return c;
 }
-
-// Which transports and QoS a participant, writer and reader actually have.
-std::string describeQos(fdds::DomainParticipant* p, fdds::DataWriter* w, fdds::DataReader* r)
+std::string writerProfile(RawMode m) { return m == RawMode::Tuned ? dds::kWriterProfile : ""; }
+// DefaultReliable: Fast DDS's default reader QoS with reliability RELIABLE.
+EndpointQos readerQos(RawMode m)
 {
-    namespace rtps = eprosima::fastdds::rtps;
-    const auto& t = p->get_qos().transport();
-    std::string transports;
-    if (t.use_builtin_transports) transports = "builtin transports";
-    for (const auto& d : t.user_transports) {
-        if (!transports.empty()) transports += " + ";
-        if (auto* shm = dynamic_cast<rtps::SharedMemTransportDescriptor*>(d.get())) {
-            transports += fmt::format("SHM ({} MB segments)", shm->segment_size() / (1 << 20));
-        } else if (dynamic_cast<rtps::UDPv4TransportDescriptor*>(d.get())) {
-            transports += "UDPv4";
-        } else {
-            transports += "other";
-        }
-    }
-    auto rel = [](fdds::ReliabilityQosPolicyKind k) { return k == fdds::RELIABLE_RELIABILITY_QOS ? "reliable" : "best effort"; };
-    auto hist = [](const fdds::HistoryQosPolicy& h) {
-        return h.kind == fdds::KEEP_ALL_HISTORY_QOS ? std::string("keep all") : fmt::format("keep last {}", h.depth);
-    };
-    const auto wq = w->get_qos();
-    const auto rq = r->get_qos();
-    return fmt::format("{}; writer {}, {}; reader {}, {}", transports, rel(wq.reliability().kind), hist(wq.history()),
-                       rel(rq.reliability().kind), hist(rq.history()));
+    EndpointQos q(m == RawMode::Tuned ? dds::kReaderProfile : "");
+    if (m == RawMode::DefaultReliable) q.reliable = true;
+    return q;
 }
 
 // --role echo: takes every cloud on bench/raw/ping and writes it back on bench/raw/pong.
-class RawEchoListener : public fdds::DataReaderListener
+class RawEcho
 {
   public:
-    fdds::DataWriter* writer = nullptr;
-    void on_data_available(fdds::DataReader* reader) override
+    explicit RawEcho(AnyWriter& writer) : writer_(writer) {}
+    // On the reader's thread; `takeMs` the take of this sample.
+    void onSample(const void* sample, double takeMs)
     {
-        fdds::SampleInfo info;
-        while (true) {
-            const auto t0 = Clock::now();
-            if (reader->take_next_sample(&sample_, &info) != ReturnCode_t::RETCODE_OK) break;
-            const auto t1 = Clock::now();
-            if (!info.valid_data || !writer) continue;
-            writer->write(&sample_);
-            std::lock_guard<std::mutex> lock(mutex_);
-            takeMs_ += std::chrono::duration<double, std::milli>(t1 - t0).count();
-            writeMs_ += std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
-            ++count_;
-        }
+        const auto t1 = Clock::now();
+        writer_.write(sample);
+        std::lock_guard<std::mutex> lock(mutex_);
+        takeMs_ += takeMs;
+        writeMs_ += std::chrono::duration<double, std::milli>(Clock::now() - t1).count();
+        ++count_;
     }
     // One line for the parent, which reads it from the log.
     std::string summary()
@@ -194,8 +138,8 @@ class RawEchoListener : public fdds::DataReaderListener
     static constexpr const char* kEchoStatsTag = "raw echo:";
 
   private:
+    AnyWriter& writer_;
     std::mutex mutex_;
-    msg::LabeledPointCloud sample_;
     double takeMs_ = 0, writeMs_ = 0;
     uint64_t count_ = 0;
 };
@@ -204,38 +148,42 @@ int runEchoRole(const Options& o)
 {
     blockStopSignals();
     RawMode mode = modeFromName(o.mode);
-    RawEchoListener listener;
-    dds::Participant p(o.domain, participantProfile(mode));
+    Client p(o.domain, participantOptions(mode));
     const auto& type = msg::typeOf<msg::LabeledPointCloud>();
-    listener.writer = p.createWriter(kRawPongTopic, type, writerProfile(mode));
-    fdds::DataReader* reader = createRawReader(p, mode, kRawPingTopic, &listener);
+    AnyWriter writer(p, kRawPongTopic, type, writerProfile(mode));
+    RawEcho echo(writer);
+    std::atomic<const AnyReader*> self{nullptr};
+    auto reader = std::make_unique<AnyReader>(
+        p, kRawPingTopic, type,
+        [&](const void* sample) {
+            const AnyReader* r = self.load();
+            echo.onSample(sample, r ? r->lastTakeMs() : 0.0);
+        },
+        readerQos(mode));
+    self = reader.get();
     waitForStopSignal();
-    reader->set_listener(nullptr);
-    std::cout << listener.summary() << std::endl;
+    reader.reset();
+    std::cout << echo.summary() << std::endl;
     return 0;
 }
 
 // The ping side's reader: records when the echo of each tag (header.seq) arrives.
-class RawPongListener : public fdds::DataReaderListener
+class RawPongListener
 {
   public:
-    void on_data_available(fdds::DataReader* reader) override
+    void onSample(const msg::LabeledPointCloud& sample)
     {
-        fdds::SampleInfo info;
-        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-            if (!info.valid_data) continue;
-            const auto now = Clock::now();
-            {
-                std::lock_guard<std::mutex> lock(mutex_);
-                const uint64_t tag = sample_.header().seq();
-                if (tag > latest_) {
-                    latest_ = tag;
-                    latestAt_ = now;
-                }
-                if (tag >= countFrom_) ++counted_;
+        const auto now = Clock::now();
+        {
+            std::lock_guard<std::mutex> lock(mutex_);
+            const uint64_t tag = sample.header().seq();
+            if (tag > latest_) {
+                latest_ = tag;
+                latestAt_ = now;
             }
-            cv_.notify_all();
+            if (tag >= countFrom_) ++counted_;
         }
+        cv_.notify_all();
     }
 
     // Waits for the echo of `tag`; `at` is when it was taken.
@@ -266,7 +214,6 @@ class RawPongListener : public fdds::DataReaderListener
   private:
     std::mutex mutex_;
     std::condition_variable cv_;
-    msg::LabeledPointCloud sample_;
     uint64_t latest_ = 0;
     Clock::time_point latestAt_;
     uint64_t countFrom_ = UINT64_MAX;
@@ -301,23 +248,18 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
         auto echo = spawn("echo", {selfExe(), "--role", "echo", "--mode", modeName(mode), "--domain", std::to_string(domain)},
                           fmt::format("{}/echo_{}.log", tmp, modeName(mode)), SIGTERM);
         RawPongListener listener;  // outlives the participant's reader
-        dds::Participant p(domain, participantProfile(mode));
-        if (mode != RawMode::Tuned && !p.get()->get_qos().transport().use_builtin_transports) {
+        Client p(domain, participantOptions(mode));
+        if (mode != RawMode::Tuned && !p.builtinTransports()) {
             throw std::runtime_error("the default participant QoS is not Fast DDS's own (is FASTRTPS_DEFAULT_PROFILES_FILE "
                                      "set, or a DEFAULT_FASTRTPS_PROFILES.xml in the working directory?)");
         }
         const auto& type = msg::typeOf<msg::LabeledPointCloud>();
-        fdds::DataWriter* writer = p.createWriter(kRawPingTopic, type, writerProfile(mode));
-        fdds::DataReader* reader = createRawReader(p, mode, kRawPongTopic, &listener);
-        res.qos = describeQos(p.get(), writer, reader);
-        waitUntil(
-            [&] {
-                fdds::PublicationMatchedStatus ws;
-                fdds::SubscriptionMatchedStatus rs;
-                writer->get_publication_matched_status(ws);
-                reader->get_subscription_matched_status(rs);
-                return ws.current_count > 0 && rs.current_count > 0;
-            },
+        AnyWriter writer(p, kRawPingTopic, type, writerProfile(mode));
+        auto reader = std::make_unique<Reader<msg::LabeledPointCloud>>(
+            p, kRawPongTopic, [&](const msg::LabeledPointCloud& m) { listener.onSample(m); }, readerQos(mode));
+        // Which transports and QoS the participant, writer and reader actually have.
+        res.qos = fmt::format("{}; writer {}; reader {}", p.transports(), writer.qosSummary(), reader->qosSummary());
+        waitUntil([&] { return writer.matched() > 0 && reader->matched() > 0; },
             *echo, std::chrono::seconds(15), "discovery of the echo process");
 
         msg::LabeledPointCloud cloud;
@@ -330,7 +272,7 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
         while (completed < o.warmup + o.samples) {
             cloud.header().seq(++tag);
             const auto t0 = Clock::now();
-            if (!writer->write(&cloud)) throw std::runtime_error("DataWriter::write failed");
+            if (!writer.write(&cloud)) throw std::runtime_error("DataWriter::write failed");
             writeMsSum += std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
             ++writes;
             Clock::time_point at;
@@ -356,7 +298,7 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
             while (received < o.burst) {
                 while (res.burstSent < o.burst && res.burstSent - received < o.window) {
                     cloud.header().seq(++tag);
-                    if (!writer->write(&cloud)) throw std::runtime_error("DataWriter::write failed");
+                    if (!writer.write(&cloud)) throw std::runtime_error("DataWriter::write failed");
                     ++res.burstSent;
                 }
                 int now = listener.waitCount(received, std::chrono::milliseconds(50), lastAt);
@@ -370,10 +312,10 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
             res.burstReceived = received;
             res.burstSeconds = received ? seconds(lastAt - start) : 0;
         }
-        reader->set_listener(nullptr);
+        reader.reset();
         echo->stop(SIGTERM, std::chrono::seconds(3));
         res.extra = fmt::format("ping write {:.3f} ms per cloud (mean); {}", writes ? writeMsSum / writes : 0.0,
-                                grepLine(echo->log(), RawEchoListener::kEchoStatsTag));
+                                grepLine(echo->log(), RawEcho::kEchoStatsTag));
         res.ok = true;
     } catch (const std::exception& e) {
         res.error = e.what();
@@ -446,7 +388,7 @@ ModeResult runSmx(int domain, const Options& o, const std::string& tmp, bool zer
                            std::to_string(domain)},
                           tmp + "/echo_host" + mode + ".log", SIGTERM);
         // Watches the echo's status (its copy and publish times are metrics).
-        dds::Participant watcherParticipant(domain);
+        Client watcherParticipant(domain);
         StatusWatcher watcher(watcherParticipant);
 
         double pingPublishMs = 0;
@@ -581,7 +523,7 @@ StartupResult runStartup(int domain, const Options&, const std::string& tmp)
               << "  - {name: relay3, type: Relay, inputs: {in: /bench/s2}, outputs: {out: /bench/s3}}\n"
               << "  - {name: sink, type: Sink, inputs: {in: /bench/s3}}\n";
         }
-        dds::Participant participant(domain);
+        Client participant(domain);
         StatusWatcher watcher(participant);
         // The first "connected" of each component, timed when the watcher receives it.
         std::mutex mutex;

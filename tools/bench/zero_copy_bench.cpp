@@ -12,22 +12,15 @@
 // This measures Fast DDS itself; smx's ports choosing the path is the next step of issue 10.
 #include "bench_process.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
+#include <smx/msg/type_support.h>
 #include <smx/msg/types.h>
 
 #include <PlainCloudPubSubTypes.h>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-
-#include <fastdds/dds/core/LoanableSequence.hpp>
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/publisher/Publisher.hpp>
-#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
-#include <fastdds/dds/subscriber/Subscriber.hpp>
-#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-#include <fastdds/dds/topic/TypeSupport.hpp>
 
 #include <atomic>
 #include <cstring>
@@ -36,7 +29,6 @@
 #include <regex>
 
 using namespace smx::bench;
-namespace fdds = eprosima::fastdds::dds;
 
 namespace {
 
@@ -77,65 +69,55 @@ void fillCloud(float* xyz, uint8_t* rgb, uint32_t* labels)
     }
 }
 
-struct Qos
+// Reliable, keep last 4, volatile, data sharing on (ON, not AUTOMATIC: creating the writer or reader
+// fails rather than falling back silently), preallocated history.
+smx::EndpointQos zeroCopyQos()
 {
-    fdds::DataWriterQos writer;
-    fdds::DataReaderQos reader;
-};
-
-Qos zeroCopyQos()
-{
-    Qos q{fdds::DATAWRITER_QOS_DEFAULT, fdds::DATAREADER_QOS_DEFAULT};
-    for (auto* r : {&q.writer.reliability(), &q.reader.reliability()}) r->kind = fdds::RELIABLE_RELIABILITY_QOS;
-    for (auto* h : {&q.writer.history(), &q.reader.history()}) {
-        h->kind = fdds::KEEP_LAST_HISTORY_QOS;
-        h->depth = 4;
-    }
-    q.writer.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    q.reader.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
-    // ON, not AUTOMATIC: creating the writer or reader fails rather than falling back silently.
-    q.writer.data_sharing().on("");
-    q.reader.data_sharing().on("");
-    q.writer.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
-    q.reader.endpoint().history_memory_policy = eprosima::fastrtps::rtps::PREALLOCATED_MEMORY_MODE;
+    smx::EndpointQos q("");
+    q.reliable = true;
+    q.keepLast = 4;
+    q.transientLocal = false;
+    q.dataSharing = true;
+    q.memory = smx::EndpointQos::Memory::Preallocated;
     return q;
 }
 
+// The plain VGA labeled cloud of the zero-copy path as a MessageType (no smx Header).
+const smx::msg::MessageType& plainCloudType()
+{
+    using Plain = smx::msg::PlainLabeledCloudVga;
+    static const smx::msg::MessageType t = [] {
+        smx::msg::MessageType m = smx::msg::foreignType<smx::msg::PlainLabeledCloudVgaPubSubType>();
+        m.create = []() -> void* { return new Plain(); };
+        m.destroy = [](void* p) { delete static_cast<Plain*>(p); };
+        return m;
+    }();
+    return t;
+}
+
 // The reader side of one way: takes samples, prints "result <mode> ..." and exits.
-class Reader : public fdds::DataReaderListener
+class Reader
 {
   public:
     Reader(const Options& o) : o_(o), total_(static_cast<size_t>(o.samples + o.warmup)) {}
 
-    void on_data_available(fdds::DataReader* r) override
+    void onSample(const void* sample)
     {
+        const int64_t now = monotonicNs();
         if (o_.mode == "zero-copy") {
-            fdds::LoanableSequence<smx::msg::PlainLabeledCloudVga> data;
-            fdds::SampleInfoSeq infos;
-            while (r->take(data, infos) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-                for (fdds::LoanableCollection::size_type i = 0; i < infos.length(); ++i) {
-                    if (!infos[i].valid_data) continue;
-                    const auto& s = data[i];
-                    const int64_t now = monotonicNs();
-                    // The data is there, not only the notification: the last label is the fourth quadrant's.
-                    record(now - s.header().stamp_ns(), s.labels()[kPoints - 1] == 4 && s.width() == kWidth);
-                }
-                r->return_loan(data, infos);
-            }
+            const auto& s = *static_cast<const smx::msg::PlainLabeledCloudVga*>(sample);
+            // The data is there, not only the notification: the last label is the fourth quadrant's.
+            record(now - s.header().stamp_ns(), s.labels()[kPoints - 1] == 4 && s.width() == kWidth);
             return;
         }
-        fdds::SampleInfo info;
-        while (r->take_next_sample(&cloud_, &info) == eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
-            if (!info.valid_data) continue;
-            const int64_t now = monotonicNs();
-            record(now - cloud_.header().stamp_ns(),
-                   cloud_.labels().size() == kPoints && cloud_.labels().back() == 4 && cloud_.width() == kWidth);
-        }
+        const auto& cloud = *static_cast<const smx::msg::LabeledPointCloud*>(sample);
+        record(now - cloud.header().stamp_ns(),
+               cloud.labels().size() == kPoints && cloud.labels().back() == 4 && cloud.width() == kWidth);
     }
 
-    void on_subscription_matched(fdds::DataReader*, const fdds::SubscriptionMatchedStatus& s) override
+    void onMatched(int current)
     {
-        if (s.current_count > 0) std::cout << "matched\n" << std::flush;
+        if (current > 0) std::cout << "matched\n" << std::flush;
     }
 
     bool done()
@@ -171,83 +153,64 @@ class Reader : public fdds::DataReaderListener
     std::mutex mutex_;
     std::vector<double> ms_;
     size_t valid_ = 0;
-    smx::msg::LabeledPointCloud cloud_;
 };
 
-// The participant, type and topic of a way.
-struct Endpoints
+// The participant of a way: "defaults" Fast DDS's own defaults (builtin transports), not the factory's
+// default, which smx's QoS file replaces once another way of this process has loaded it.
+std::unique_ptr<smx::Client> makeClient(const std::string& mode, int domain)
 {
-    std::unique_ptr<smx::dds::Participant> smxParticipant;
-    fdds::DomainParticipant* participant = nullptr;
-    fdds::Topic* topic = nullptr;
-    fdds::Publisher* publisher = nullptr;
-    fdds::Subscriber* subscriber = nullptr;
-
-    Endpoints(const std::string& mode, int domain)
-    {
-        if (mode == "defaults") {
-            // A default-constructed QoS: Fast DDS's own defaults (builtin transports), not the factory's
-            // default, which smx's QoS file replaces once another way of this process has loaded it.
-            smx::msg::registerTypeObjects();
-            participant = fdds::DomainParticipantFactory::get_instance()->create_participant(domain,
-                                                                                            fdds::DomainParticipantQos());
-            if (!participant) throw std::runtime_error("cannot create a participant with Fast DDS's defaults");
-        } else {
-            smxParticipant = std::make_unique<smx::dds::Participant>(domain);
-            participant = smxParticipant->get();
-        }
-        if (mode == "zero-copy") {
-            fdds::TypeSupport t(new smx::msg::PlainLabeledCloudVgaPubSubType());
-            t.register_type(participant);
-            topic = participant->create_topic("/bench/zero_copy", t.get_type_name(), fdds::TOPIC_QOS_DEFAULT);
-        } else {
-            const auto& type = smx::msg::typeOf<smx::msg::LabeledPointCloud>();
-            fdds::TypeSupport t(type.makeTopicType());
-            t.register_type(participant);
-            topic = participant->create_topic("/bench/" + mode, type.name, fdds::TOPIC_QOS_DEFAULT);
-        }
-        if (!topic) throw std::runtime_error("cannot create the topic of " + mode);
-        publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
-        subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
-    }
-    ~Endpoints()
-    {
-        participant->delete_contained_entities();
-        if (!smxParticipant) fdds::DomainParticipantFactory::get_instance()->delete_participant(participant);
-    }
-};
-
-fdds::DataReader* makeReader(Endpoints& e, const std::string& mode, Reader& listener)
-{
-    auto mask = fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched();
-    if (mode == "zero-copy") return e.subscriber->create_datareader(e.topic, zeroCopyQos().reader, &listener, mask);
-    if (mode == "serialized")
-        return e.subscriber->create_datareader_with_profile(e.topic, smx::dds::kReaderProfile, &listener, mask);
-    fdds::DataReaderQos q;  // Fast DDS's defaults, but RELIABLE
-    q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
-    return e.subscriber->create_datareader(e.topic, q, &listener, mask);
+    smx::ClientOptions c;
+    if (mode == "defaults") c.profile = smx::dds::kFastDdsOwnParticipantQos;
+    return std::make_unique<smx::Client>(domain, c);
 }
 
-fdds::DataWriter* makeWriter(Endpoints& e, const std::string& mode)
+const smx::msg::MessageType& typeOf(const std::string& mode)
 {
-    if (mode == "zero-copy") return e.publisher->create_datawriter(e.topic, zeroCopyQos().writer);
-    if (mode == "serialized") return e.publisher->create_datawriter_with_profile(e.topic, smx::dds::kWriterProfile);
-    return e.publisher->create_datawriter(e.topic, fdds::DataWriterQos());
+    return mode == "zero-copy" ? plainCloudType() : smx::msg::typeOf<smx::msg::LabeledPointCloud>();
+}
+
+std::string topicOf(const std::string& mode) { return mode == "zero-copy" ? "/bench/zero_copy" : "/bench/" + mode; }
+
+std::unique_ptr<smx::AnyReader> makeReader(smx::Client& c, const std::string& mode, Reader& listener)
+{
+    smx::EndpointQos q;
+    if (mode == "zero-copy") {
+        q = zeroCopyQos();
+        q.loans = true;
+    } else if (mode == "serialized") {
+        q = smx::EndpointQos(smx::dds::kReaderProfile);
+    } else {
+        q = smx::EndpointQos("");  // Fast DDS's defaults, but RELIABLE
+        q.reliable = true;
+    }
+    return std::make_unique<smx::AnyReader>(
+        c, topicOf(mode), typeOf(mode), [&listener](const void* s) { listener.onSample(s); }, q,
+        [&listener](int n) { listener.onMatched(n); });
+}
+
+std::unique_ptr<smx::AnyWriter> makeWriter(smx::Client& c, const std::string& mode)
+{
+    const smx::EndpointQos q = mode == "zero-copy"    ? zeroCopyQos()
+                               : mode == "serialized" ? smx::EndpointQos(smx::dds::kWriterProfile)
+                                                      : smx::EndpointQos("");
+    return std::make_unique<smx::AnyWriter>(c, topicOf(mode), typeOf(mode), q);
 }
 
 int runReader(const Options& o)
 {
-    Endpoints e(o.mode, o.domain);
+    auto client = makeClient(o.mode, o.domain);
     Reader listener(o);
-    fdds::DataReader* r = makeReader(e, o.mode, listener);
-    if (!r) {
+    std::unique_ptr<smx::AnyReader> r;
+    try {
+        r = makeReader(*client, o.mode, listener);
+    } catch (const std::exception&) {
         std::cout << "result " << o.mode << " error: cannot create the reader\n";
         return 1;
     }
     const auto limit = Clock::now() + std::chrono::duration<double>(15 + (o.samples + o.warmup) / o.rate);
     while (!listener.done() && Clock::now() < limit) std::this_thread::sleep_for(std::chrono::milliseconds(20));
     listener.report();
-    e.subscriber->delete_datareader(r);
+    r.reset();
     return 0;
 }
 
@@ -270,9 +233,11 @@ Result runWay(const Options& o, const std::string& mode, const std::string& self
                          "--samples", std::to_string(o.samples), "--warmup", std::to_string(o.warmup), "--rate",
                          fmt::format("{}", mode == "defaults" ? std::min(o.rate, 4.0) : o.rate)},
                         log, SIGTERM);
-    Endpoints e(mode, o.domain);
-    fdds::DataWriter* w = makeWriter(e, mode);
-    if (!w) {
+    auto client = makeClient(mode, o.domain);
+    std::unique_ptr<smx::AnyWriter> w;
+    try {
+        w = makeWriter(*client, mode);
+    } catch (const std::exception&) {
         res.error = "cannot create the writer";
         return res;
     }
@@ -284,8 +249,7 @@ Result runWay(const Options& o, const std::string& mode, const std::string& self
         s << in.rdbuf();
         return s.str().find(what) != std::string::npos;
     };
-    fdds::PublicationMatchedStatus matched;
-    while (!readerSays("matched") || (w->get_publication_matched_status(matched), matched.current_count < 1)) {
+    while (!readerSays("matched") || w->matched() < 1) {
         if (!reader->alive() || Clock::now() - t0 > std::chrono::seconds(20)) {
             res.error = "the reader did not match in 20 s: " + reader->logTail();
             return res;
@@ -310,8 +274,8 @@ Result runWay(const Options& o, const std::string& mode, const std::string& self
         next += std::chrono::duration_cast<Clock::duration>(period);
         std::this_thread::sleep_until(next);
         if (mode == "zero-copy") {
-            void* p = nullptr;
-            if (w->loan_sample(p) != eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+            void* p = w->loan();
+            if (!p) {
                 res.error = "loan_sample failed";
                 return res;
             }
@@ -346,7 +310,7 @@ Result runWay(const Options& o, const std::string& mode, const std::string& self
         }
     }
     if (res.n == 0) res.error = "no sample arrived: " + reader->logTail();
-    e.publisher->delete_datawriter(w);
+    w.reset();
     return res;
 }
 
