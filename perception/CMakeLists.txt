@@ -40,3 +40,11 @@ target_link_libraries(smx_perception_search INTERFACE pcl_common)
 add_library(smx_perception_rgbd INTERFACE)
 target_include_directories(smx_perception_rgbd INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_perception_rgbd INTERFACE Eigen3::Eigen)
+
+# smx_perception_forest: random forests on OpenCV's RTrees (smx/perception/random_forest.h), as the ECSAD
+# edge detector and the multi-view recognizer train and load them.
+find_package(OpenCV REQUIRED COMPONENTS core ml)
+add_library(smx_perception_forest SHARED src/random_forest.cpp)
+target_include_directories(smx_perception_forest PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(smx_perception_forest PUBLIC opencv_core opencv_ml)
+smx_warnings(smx_perception_forest)

@@ -10,7 +10,7 @@ add_library(smx_ecsad SHARED src/descriptor.cpp src/ecsad_estimation.cpp src/edg
 target_include_directories(smx_ecsad PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(smx_ecsad SYSTEM PUBLIC ${PCL_INCLUDE_DIRS})
 target_include_directories(smx_ecsad SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-target_link_libraries(smx_ecsad PUBLIC Eigen3::Eigen pcl_common PRIVATE smx_perception_search pcl_filters pcl_kdtree pcl_search pcl_features pcl_segmentation pcl_sample_consensus
+target_link_libraries(smx_ecsad PUBLIC Eigen3::Eigen pcl_common PRIVATE smx_perception_search smx_perception_forest pcl_filters pcl_kdtree pcl_search pcl_features pcl_segmentation pcl_sample_consensus
   pcl_registration opencv_core opencv_ml opencv_flann OpenMP::OpenMP_CXX)
 # The pose's descriptor matching searches FLANN's exact k-d tree (the library PCL's k-d trees use).
 if(TARGET FLANN::FLANN)

@@ -10,7 +10,7 @@ find_package(PCL REQUIRED COMPONENTS common search kdtree features registration 
 add_library(smx_multiview SHARED src/color.cpp src/checker.cpp src/model.cpp src/textlets.cpp src/relations.cpp src/forest.cpp src/recognizer.cpp src/instance_pose.cpp)
 target_include_directories(smx_multiview PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(smx_multiview SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS} ${PCL_INCLUDE_DIRS})
-target_link_libraries(smx_multiview PUBLIC Eigen3::Eigen PRIVATE opencv_core opencv_ml pcl_common pcl_search pcl_kdtree pcl_features
+target_link_libraries(smx_multiview PUBLIC Eigen3::Eigen PRIVATE smx_perception_forest opencv_core opencv_ml pcl_common pcl_search pcl_kdtree pcl_features
   pcl_registration pcl_segmentation pcl_sample_consensus)
 # GCC 12 reports Eigen's umeyama inside PCL's registration as reading past a Vector3f (a known false
 # positive of -Warray-bounds with Eigen's vectorized 3-vectors), as in smx_ecsad's pose.cpp.

@@ -1,6 +1,7 @@
 #include <smx/ecsad/edges.h>
 
 #include <smx/perception/point_search.h>
+#include <smx/perception/random_forest.h>
 
 #include <Eigen/Eigenvalues>
 #include <opencv2/core.hpp>
@@ -260,15 +261,7 @@ namespace {
 
 cv::Mat featureMatrix(const std::vector<std::vector<float>>& rows, int expected)
 {
-    cv::Mat m(static_cast<int>(rows.size()), expected, CV_32F);
-    for (size_t i = 0; i < rows.size(); ++i) {
-        if (static_cast<int>(rows[i].size()) != expected)
-            throw std::invalid_argument("edge forest: row " + std::to_string(i) + " has " +
-                                        std::to_string(rows[i].size()) + " features, expected " +
-                                        std::to_string(expected));
-        std::copy(rows[i].begin(), rows[i].end(), m.ptr<float>(static_cast<int>(i)));
-    }
-    return m;
+    return perception::rowMatrix(rows, expected, "edge forest");
 }
 
 } // namespace
@@ -276,10 +269,7 @@ cv::Mat featureMatrix(const std::vector<std::vector<float>>& rows, int expected)
 void EdgeForest::train(const std::vector<std::vector<float>>& features, const std::vector<int>& labels,
                        const ForestParams& params)
 {
-    if (features.empty()) throw std::invalid_argument("edge forest: no training rows");
-    if (labels.size() != features.size())
-        throw std::invalid_argument("edge forest: " + std::to_string(labels.size()) + " labels for " +
-                                    std::to_string(features.size()) + " rows");
+    perception::checkTrainingRows(features, labels, "edge forest");
     cv::Mat y(static_cast<int>(labels.size()), 1, CV_32S);
     for (size_t i = 0; i < labels.size(); ++i) {
         if (labels[i] != 0 && labels[i] != 1)
@@ -289,15 +279,10 @@ void EdgeForest::train(const std::vector<std::vector<float>>& features, const st
     }
     const int dims = static_cast<int>(features[0].size());
     const cv::Mat x = featureMatrix(features, dims);
-    cv::theRNG().state = static_cast<uint64_t>(params.seed); // OpenCV's forest draws from its global RNG
-    auto f = cv::ml::RTrees::create();
-    f->setMaxDepth(params.max_depth);
-    f->setMinSampleCount(params.min_sample_count);
-    f->setActiveVarCount(params.active_variables);
-    f->setCalculateVarImportance(false);
-    f->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, params.trees, 0));
-    f->train(cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y));
-    impl_->forest = f;
+    // Section 4: "an RF with 30 trees and a maximum tree depth of 15".
+    impl_->forest = perception::trainForest(x, y,
+                                            {params.trees, params.max_depth, params.min_sample_count,
+                                             params.active_variables, static_cast<uint64_t>(params.seed)});
     impl_->features = dims;
     impl_->flatten();
 }
@@ -338,15 +323,8 @@ void EdgeForest::save(const std::string& path) const
 
 void EdgeForest::load(const std::string& path)
 {
-    cv::Ptr<cv::ml::RTrees> f;
-    try {
-        f = cv::ml::RTrees::load(path);
-    } catch (const cv::Exception& e) {
-        throw std::runtime_error(path + ": not an OpenCV random forest (" + e.msg + ")");
-    }
-    if (!f || !f->isTrained()) throw std::runtime_error(path + ": not an OpenCV random forest, or an empty one");
-    impl_->forest = f;
-    impl_->features = f->getVarCount();
+    impl_->forest = perception::loadForest(path);
+    impl_->features = impl_->forest->getVarCount();
     impl_->flatten();
 }
 

@@ -1,5 +1,7 @@
 #include <smx/multiview/forest.h>
 
+#include <smx/perception/random_forest.h>
+
 #include <opencv2/core.hpp>
 #include <opencv2/ml.hpp>
 
@@ -24,37 +26,23 @@ ObjectForest& ObjectForest::operator=(ObjectForest&&) noexcept = default;
 void ObjectForest::train(const std::vector<std::vector<float>>& features, const std::vector<int>& labels,
                          const ObjectForestParams& p)
 {
-    if (features.empty()) throw std::invalid_argument("object forest: no training rows");
-    if (labels.size() != features.size())
-        throw std::invalid_argument("object forest: " + std::to_string(labels.size()) + " labels for " +
-                                    std::to_string(features.size()) + " rows");
+    perception::checkTrainingRows(features, labels, "object forest");
     const int dims = static_cast<int>(features[0].size());
     if (dims == 0) throw std::invalid_argument("object forest: rows of no features");
-    cv::Mat x(static_cast<int>(features.size()), dims, CV_32F), y(static_cast<int>(labels.size()), 1, CV_32S);
+    const cv::Mat x = perception::rowMatrix(features, dims, "object forest");
+    cv::Mat y(static_cast<int>(labels.size()), 1, CV_32S);
     std::set<int> objects;
-    for (size_t i = 0; i < features.size(); ++i) {
-        if (static_cast<int>(features[i].size()) != dims)
-            throw std::invalid_argument("object forest: row " + std::to_string(i) + " has " +
-                                        std::to_string(features[i].size()) + " features, row 0 " + std::to_string(dims));
+    for (size_t i = 0; i < labels.size(); ++i) {
         if (labels[i] < 0) throw std::invalid_argument("object forest: label " + std::to_string(labels[i]) + " is negative");
-        std::copy(features[i].begin(), features[i].end(), x.ptr<float>(static_cast<int>(i)));
         y.at<int>(static_cast<int>(i)) = labels[i];
         objects.insert(labels[i]);
     }
     if (objects.size() < 2) throw std::invalid_argument("object forest: training needs two objects or more");
-    cv::theRNG().state = static_cast<uint64_t>(p.seed);
-    auto f = cv::ml::RTrees::create();
-    f->setMaxDepth(p.max_depth);
-    f->setMinSampleCount(p.min_sample_count);
-    // Section III-H: "the first integer less than log2|f| + 1".
+    // Section III-H: M = 100 trees; at each split "the first integer less than log2|f| + 1" features.
     const int active = p.active_variables > 0 ? p.active_variables
                                               : static_cast<int>(std::floor(std::log2(static_cast<double>(dims)) + 1));
-    f->setActiveVarCount(std::min(active, dims));
-    f->setCalculateVarImportance(false);
-    // Exactly `trees` trees: with an accuracy in the criteria OpenCV may stop growing early.
-    f->setTermCriteria(cv::TermCriteria(cv::TermCriteria::MAX_ITER, p.trees, 0));
-    f->train(cv::ml::TrainData::create(x, cv::ml::ROW_SAMPLE, y));
-    impl_->forest = f;
+    impl_->forest = perception::trainForest(
+        x, y, {p.trees, p.max_depth, p.min_sample_count, std::min(active, dims), static_cast<uint64_t>(p.seed)});
     impl_->features = dims;
 }
 
@@ -105,15 +93,8 @@ void ObjectForest::save(const std::string& path) const
 
 void ObjectForest::load(const std::string& path)
 {
-    cv::Ptr<cv::ml::RTrees> f;
-    try {
-        f = cv::Algorithm::load<cv::ml::RTrees>(path);
-    } catch (const cv::Exception& e) {
-        throw std::runtime_error(path + ": not an OpenCV random forest (" + e.msg + ")");
-    }
-    if (!f || !f->isTrained() || f->getRoots().empty()) throw std::runtime_error(path + ": not an OpenCV random forest");
-    impl_->forest = f;
-    impl_->features = f->getVarCount();
+    impl_->forest = perception::loadForest(path);
+    impl_->features = impl_->forest->getVarCount();
 }
 
 void ObjectForest::write(cv::FileStorage& fs) const
