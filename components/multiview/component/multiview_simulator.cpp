@@ -1,5 +1,6 @@
-// MultiViewSimulator: the simulated multi-view work cell of smx_multiview_sim (dataset.h) behind ports:
-// each shot one catalogue object on the table, three cameras with their checkers, one lighting.
+// MultiViewSimulator: the simulated multi-view work cell of the data set smx_datasets_multiview
+// (smx/datasets/multiview.h) behind ports: each shot one catalogue object on the table, three cameras with
+// their checkers, one lighting.
 #include <smx/component.h>
 
 #include <smx/perception/eigen.h>
@@ -23,7 +24,7 @@ const std::vector<std::pair<std::string, LightingChoice>> kLightingChoices = {{"
                                                                               {"bright", LightingChoice::Bright},
                                                                               {"cycle", LightingChoice::Cycle}};
 
-// What the component's properties set: the samples' options (dataset.h) and the plugin's own: the
+// What the component's properties set: the samples' options (smx/datasets/multiview.h) and the plugin's own: the
 // objects, the light, the pace, the faults it can show.
 struct Settings
 {

@@ -1,4 +1,4 @@
-// DemonstrationPlayer: the demonstration generator's recordings (demonstrations.h) as SceneGraph
+// DemonstrationPlayer: the demonstration generator's recordings (smx/datasets/demonstrations.h) as SceneGraph
 // streams, one frame per tick, the last frame of each recording marked; stands in for the segmented
 // Kinect recordings of the paper (section 4).
 #include "convert.h"
@@ -22,7 +22,7 @@ enum class RecordingSet { Training, Pouring, Chained };
 const std::vector<std::pair<std::string, RecordingSet>> kRecordingSets = {
     {"training", RecordingSet::Training}, {"pouring", RecordingSet::Pouring}, {"chained", RecordingSet::Chained}};
 
-// What the component's properties set: the generator's parameters (demonstrations.h) and the plugin's
+// What the component's properties set: the generator's parameters (smx/datasets/demonstrations.h) and the plugin's
 // own: which recordings, in which order, how many, how fast, for how many readers.
 struct Settings
 {
