@@ -10,6 +10,8 @@
 #include <chrono>
 #include <cmath>
 #include <optional>
+#include <stdexcept>
+#include <vector>
 
 namespace smx::lccp {
 
@@ -131,12 +133,17 @@ class LccpSegmenterComponent : public Component
                    p.max_depth, p.use_single_camera_transform, p.supervoxel_refinement,
                    implementationName(p.implementation));
         const std::string topic = input<msg::PointCloud>("cloud").topic();
-        if (cloudViewsOn()) {
+        if (views_) {
             // A view: its points are copied once, into the PCL cloud that is segmented (and kept).
             input<msg::PointCloud>("cloud").onView([this, topic](const CloudView& v) {
                 toPcl(v, cloud_);
                 countCloudCopy(topic, "segmenter: view -> PCL", v.points(), v.header->stamp_ns());
-                if (!v.intact()) return;  // overwritten while copied (the port counts it and logs the first)
+                if (!v.intact()) {
+                    // Overwritten while copied (the port counts it and logs the first): cloud_ is torn, so
+                    // the last labels cannot be sent again from it.
+                    labels_.clear();
+                    return;
+                }
                 process(*v.header);
             });
         } else {
@@ -152,7 +159,7 @@ class LccpSegmenterComponent : public Component
         // once it is seen, as the simulator does with its frame.
         every(0.05, [this] {
             const int readers = labelsOut_->subscribers();
-            if (readers > labelReaders_ && !labeled_.labels().empty()) labelsOut_->publish(labeled_);
+            if (readers > labelReaders_ && !labels_.empty()) publishLabels();
             labelReaders_ = readers;
         });
     }
@@ -222,14 +229,12 @@ class LccpSegmenterComponent : public Component
         const LccpResult r = LccpSegmenter(paramsFor(h)).segment(cloud_);
         if (!r.warning.empty()) log().warn("cloud #{}: {}", h.seq(), r.warning);
 
-        perception::fromPcl(cloud_, r.labels, labeled_);
-        countCloudCopy(labelsOut_->topic(), "segmenter: PCL -> message", r.labels.size(), h.stamp_ns());
-        labeled_.header().stamp_ns(h.stamp_ns()); // end-to-end latency
-        labeled_.header().frame_id(h.frame_id());
+        labels_ = r.labels;
+        labelsHeader_ = h;
         fillGraph(h, r);
         // Counted before: a reader matched while these go out is sent them again by the timer.
         labelReaders_ = labelsOut_->subscribers();
-        labelsOut_->publish(labeled_);
+        publishLabels();
         segmentsOut_->publish(graph_);
 
         const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
@@ -240,6 +245,38 @@ class LccpSegmenterComponent : public Component
                    "LCCP {:.0f})",
                    h.seq(), r.segments.size(), r.supervoxels, ms, 1000 * r.seconds_ground,
                    1000 * r.seconds_supervoxels, 1000 * r.seconds_lccp);
+    }
+
+    // The last cloud segmented (cloud_) with its labels (labels_), stamped and framed as its input:
+    // filled into a loan (by view: the one copy of the labeled cloud), else into a message as before.
+    void publishLabels()
+    {
+        const int64_t stamp = labelsHeader_.stamp_ns();  // end-to-end latency
+        if (!views_) {
+            perception::fromPcl(cloud_, labels_, labeled_);
+            countCloudCopy(labelsOut_->topic(), "segmenter: PCL -> message", labels_.size(), stamp);
+            labeled_.header().stamp_ns(stamp);
+            labeled_.header().frame_id(labelsHeader_.frame_id());
+            labelsOut_->publish(labeled_);
+            return;
+        }
+        CloudLoan loan = labelsOut_->loan(cloud_.width, cloud_.height);
+        const size_t n = loan.points();
+        if (n != cloud_.size() || n != labels_.size())
+            throw std::logic_error(fmt::format("labels of {} points for a cloud of {}", labels_.size(), cloud_.size()));
+        float* xyz = loan.xyz();
+        uint8_t* rgb = loan.rgb();
+        uint32_t* labels = loan.labels();
+        for (size_t i = 0; i < n; ++i) {
+            const pcl::PointXYZRGBA& p = cloud_.points[i];
+            xyz[3 * i] = p.x, xyz[3 * i + 1] = p.y, xyz[3 * i + 2] = p.z;
+            rgb[3 * i] = p.r, rgb[3 * i + 1] = p.g, rgb[3 * i + 2] = p.b;
+            labels[i] = labels_[i];
+        }
+        countCloudCopy(labelsOut_->topic(), "segmenter: PCL -> loan", n, stamp);
+        loan.frameId = labelsHeader_.frame_id();
+        loan.stampNs = stamp;
+        if (!labelsOut_->publish(loan)) log().warn("could not publish the labels on {}", labelsOut_->topic());
     }
 
     static msg::Vector3 vec(const std::array<float, 3>& a)
@@ -284,7 +321,10 @@ class LccpSegmenterComponent : public Component
     int labelReaders_ = 0;
     Settings settings_; // settings_.lccp: the parameters segmented with
     pcl::PointCloud<pcl::PointXYZRGBA> cloud_;
-    msg::LabeledPointCloud labeled_;
+    bool views_ = cloudViewsOn();     // clouds by view and labels from loans ($SMX_CLOUD_VIEWS)
+    std::vector<uint32_t> labels_;     // of cloud_, the last cloud segmented (empty: none to send again)
+    msg::Header labelsHeader_;         // that cloud's
+    msg::LabeledPointCloud labeled_;   // the copying path: the labels message, as before
     msg::SegmentGraph graph_;
 };
 
