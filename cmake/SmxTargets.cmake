@@ -25,5 +25,10 @@ option(SMX_UNITY_BUILD "Compile the targets named by smx_unity_build in batches 
 function(smx_unity_build)
   if(SMX_UNITY_BUILD)
     set_target_properties(${ARGN} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
+    # A class of one file with a member from that file's anonymous namespace is fine; g++ warns about
+    # it once the file is included by the batch's source (-Wsubobject-linkage).
+    foreach(t ${ARGN})
+      target_compile_options(${t} PRIVATE -Wno-subobject-linkage)
+    endforeach()
   endif()
 endfunction()

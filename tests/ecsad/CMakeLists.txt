@@ -2,7 +2,7 @@
 file(GLOB SMX_ECSAD_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(smx_ecsad_tests ${SMX_ECSAD_TESTS})
 find_package(PCL REQUIRED COMPONENTS common io)
-target_link_libraries(smx_ecsad_tests PRIVATE smx_ecsad smx_datasets_ecsad pcl_io Catch2::Catch2)
+target_link_libraries(smx_ecsad_tests PRIVATE smx_ecsad smx_datasets_ecsad pcl_io smx_catch_main)
 target_compile_definitions(smx_ecsad_tests PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_ecsad_tests)
 catch_discover_tests(smx_ecsad_tests TEST_PREFIX "ecsad: ")

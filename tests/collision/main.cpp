@@ -1,3 +1,0 @@
-// Catch2 main for the smx_collision tests.
-#define CATCH_CONFIG_MAIN
-#include <catch2/catch.hpp>
