@@ -23,7 +23,7 @@ void loadPluginsOrWarn(const std::vector<std::string>& only = {});
 // dds::zeroCopyFromEnvironment cannot read.
 bool checkZeroCopyEnvironment(const std::string& command);
 // `--discovery-server LIST` of smx run and smx agent: an option that, when given, sets
-// $SMX_DISCOVERY_SERVER for this process and the hosts it starts (dds.h).
+// $SMX_DISCOVERY_SERVER for this process and the hosts it starts (smx/domain.h).
 void addDiscoveryServerOption(CLI::App* cmd, std::string& list);
 // Sets $SMX_DISCOVERY_SERVER from `list` (when not empty) and checks it; false, with the error printed
 // as "<command>: --discovery-server: ...", when it cannot be read.
