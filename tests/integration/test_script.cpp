@@ -24,6 +24,15 @@ std::string writeScript(const std::string& name, const std::string& text)
     return dir.string();
 }
 
+// `smx test` on a script of `text` in a fresh directory, removed afterwards.
+smx::testing::Result runScript(const std::string& name, const std::string& text)
+{
+    const std::string dir = writeScript(name, text);
+    auto r = runCommand({SMX_BIN, "test", dir + "/script.yaml"});
+    fs::remove_all(dir);
+    return r;
+}
+
 }  // namespace
 
 TEST_CASE("smx test: a bad script names file, line, column and key, exits 2 and launches nothing")
@@ -40,12 +49,10 @@ TEST_CASE("smx test: a bad script names file, line, column and key, exits 2 and 
     CHECK(r.out.find("launch") == std::string::npos); // nothing ran: no step lines
     CHECK_FALSE(fs::exists(dir + "/out.xml"));
 
-    const std::string unknownStep = writeScript("bad_step", "steps:\n  - luanch: {scenario: x.yaml}\n");
-    const auto u = runCommand({SMX_BIN, "test", unknownStep + "/script.yaml"});
+    const auto u = runScript("bad_step", "steps:\n  - luanch: {scenario: x.yaml}\n");
     CHECK(u.exitCode == 2);
     CHECK(u.out.find("script.yaml:2:5: steps[0]: unknown step 'luanch'") != std::string::npos);
     fs::remove_all(dir);
-    fs::remove_all(unknownStep);
 }
 
 TEST_CASE("smx test: a failing expectation exits 1, says why, and the JUnit XML has the failure")
@@ -83,17 +90,13 @@ TEST_CASE("smx test: a watch's every holds for the messages that meet its where,
                "  - expect: {watch: firsts, count: {eq: 1}, within: 5}\n";
     };
     // label 2 with models 0 is not one of the watched messages: it does not fail every.
-    const std::string ok = writeScript("where_every_ok", script("3"));
-    const auto r = runCommand({SMX_BIN, "test", ok + "/script.yaml"});
+    const auto r = runScript("where_every_ok", script("3"));
     INFO(r.out);
     CHECK(r.exitCode == 0);
     CHECK(r.out.find("4 steps, 4 passed, 0 failed") != std::string::npos);
-    fs::remove_all(ok);
     // A watched message against every fails the expectation and is named.
-    const std::string bad = writeScript("where_every_bad", script("0"));
-    const auto f = runCommand({SMX_BIN, "test", bad + "/script.yaml"});
+    const auto f = runScript("where_every_bad", script("0"));
     INFO(f.out);
     CHECK(f.exitCode == 1);
     CHECK(f.out.find("models = 0, expected ge 1") != std::string::npos);
-    fs::remove_all(bad);
 }

@@ -129,14 +129,19 @@ bool canCreateWriter(int domain, const std::string& topic, const smx::msg::Messa
     return canCreate(domain, [&](smx::dds::Participant& p) { p.createWriter(topic, type); });
 }
 
+// False, with a warning, where openssl is missing (the identities are made with it).
+bool haveOpenssl()
+{
+    if (std::system("command -v openssl > /dev/null") == 0) return true;
+    WARN("skipped: openssl is not installed (tools/setup.sh installs it)");
+    return false;
+}
+
 }  // namespace
 
 TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and the monitor work")
 {
-    if (std::system("command -v openssl > /dev/null") != 0) {
-        WARN("skipped: openssl is not installed (tools/setup.sh installs it)");
-        return;
-    }
+    if (!haveOpenssl()) return;
     const std::string scenario = SMX_SOURCE_SCENARIOS "/examples/ticker_relay.yaml";
     const std::string dir = securityFor(scenario, "ticker_relay");
     for (const char* id : {"ticker", "relay", "sink", "monitor", "stranger"})
@@ -210,10 +215,7 @@ TEST_CASE("secure ticker_relay: strangers see and touch nothing, the flow and th
 
 TEST_CASE("secure main scenario: the deliverable's flow runs end to end with every host authenticated")
 {
-    if (std::system("command -v openssl > /dev/null") != 0) {
-        WARN("skipped: openssl is not installed (tools/setup.sh installs it)");
-        return;
-    }
+    if (!haveOpenssl()) return;
     const std::string scenario = SMX_SOURCE_SCENARIOS "/lccp_push_verification.yaml";
     const std::string dir = securityFor(scenario, "main");
     const int domain = smx::testing::testDomain("security_main");
