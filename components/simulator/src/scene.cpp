@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <random>
 #include <set>
 #include <sstream>
@@ -28,15 +29,9 @@ Pose Pose::fromIsometry(const Eigen::Isometry3d& T)
 
 const char* toString(ShapeType t)
 {
-    switch (t) {
-    case ShapeType::Box:
-        return "box";
-    case ShapeType::Cylinder:
-        return "cylinder";
-    case ShapeType::Sphere:
-        return "sphere";
-    }
-    return "?";
+    static const char* const names[] = {"box", "cylinder", "sphere"}; // in the order of ShapeType
+    const size_t i = size_t(t);
+    return i < std::size(names) ? names[i] : "?";
 }
 
 bool Texture::second(const Eigen::Vector3d& local) const
