@@ -34,8 +34,7 @@ foreach(child ${children})
 endforeach()
 
 # Every test program compiled in batches (smx_unity_build, cmake/SmxTargets.cmake): a test file's own
-# code is small beside the headers it shares with the others. The framework's tests are not yet
-# (two files each define their own eventually()).
+# code is small beside the headers it shares with the others.
 foreach(child ${children})
   if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${child}/CMakeLists.txt)
     continue()
@@ -43,7 +42,7 @@ foreach(child ${children})
   get_property(programs DIRECTORY ${child} PROPERTY BUILDSYSTEM_TARGETS)
   foreach(t IN LISTS programs)
     get_target_property(kind ${t} TYPE)
-    if(kind STREQUAL "EXECUTABLE" AND NOT t STREQUAL "smx_framework_tests")
+    if(kind STREQUAL "EXECUTABLE")
       smx_unity_build(${t})
     endif()
   endforeach()

@@ -39,7 +39,7 @@ std::string rangeText(const PropertySpec& p)
     return "";
 }
 
-std::string join(const std::vector<std::string>& parts, const std::string& sep)
+std::string joinNonEmpty(const std::vector<std::string>& parts, const std::string& sep)
 {
     std::string out;
     for (const auto& part : parts) {
@@ -58,7 +58,7 @@ void describePorts(std::ostringstream& out, const char* title, const std::vector
         std::vector<std::string> parts{typeNameOf(p)};
         if (p.input) parts.push_back(p.required ? "required" : "optional");
         if (!p.defaultTopic.empty()) parts.push_back("default topic " + p.defaultTopic);
-        out << "  " << p.name << " (" << join(parts, ", ") << ")";
+        out << "  " << p.name << " (" << joinNonEmpty(parts, ", ") << ")";
         if (!p.description.empty()) out << ": " << p.description;
         out << "\n";
     }
@@ -74,9 +74,9 @@ void describeProperties(std::ostringstream& out, const std::vector<PropertySpec>
         parts.push_back(p.required() ? "required" : "default " + formatValue(*p.defaultValue));
         if (!p.unit.empty()) parts.push_back("unit " + p.unit);
         if (p.min || p.max) parts.push_back("range " + rangeText(p));
-        if (!p.choices.empty()) parts.push_back("choices " + join(p.choices, "|"));
+        if (!p.choices.empty()) parts.push_back("choices " + joinNonEmpty(p.choices, "|"));
         if (p.dynamic) parts.push_back("dynamic");
-        out << "  " << p.name << " (" << join(parts, ", ") << ")";
+        out << "  " << p.name << " (" << joinNonEmpty(parts, ", ") << ")";
         if (!p.description.empty()) out << ": " << p.description;
         out << "\n";
     }
@@ -102,7 +102,7 @@ void snippet(std::ostringstream& out, const Manifest& m)
     for (const PropertySpec& p : m.properties) {
         std::string value = p.required() ? "~" : formatValue(*p.defaultValue);
         std::string required = p.required() ? "required " + typeName(p.type) : "";
-        std::string comment = join({required, p.unit, p.description}, ", ");
+        std::string comment = joinNonEmpty({required, p.unit, p.description}, ", ");
         out << "    " << p.name << ": " << value;
         if (!comment.empty()) out << "  # " << comment;
         out << "\n";

@@ -8,6 +8,8 @@
 
 #include <catch2/catch.hpp>
 
+#include "../support/eventually.h"
+
 #include <unistd.h>
 
 #include <atomic>
@@ -17,21 +19,11 @@
 #include <vector>
 
 using namespace std::chrono_literals;
+using smx::test::eventually;
 
 namespace {
 
 int testDomain() { return 60 + static_cast<int>(getpid() % 9); }
-
-template <class Pred>
-bool eventually(Pred pred, std::chrono::milliseconds timeout = std::chrono::milliseconds(10000))
-{
-    const auto until = std::chrono::steady_clock::now() + timeout;
-    while (!pred()) {
-        if (std::chrono::steady_clock::now() > until) return false;
-        std::this_thread::sleep_for(10ms);
-    }
-    return true;
-}
 
 smx::msg::LogRecord record(uint64_t seq, const std::string& text)
 {
