@@ -624,22 +624,26 @@ bool OutputPort::publishLoan(CloudLoan& loan)
     std::lock_guard<std::mutex> lock(writeMutex_);
     if (!lent_.erase(handle)) return false;  // the port was closed meanwhile (and discarded it)
     const Route r = route();
-    bool sent = false;
+    // A reader without companion (or none left with one) gets a copy of the loan, serialized. The
+    // copy is taken before the loan goes to DDS, but written after it, as publish() does: a fresh
+    // companion's reader keeps whichever comes first, and the zero-copy sample should.
+    void* m = nullptr;
     if (r.serialized || !r.plain) {
-        // A reader without companion (or none left with one): it gets a copy of the loan, serialized.
-        void* m = takeSpare();
+        m = takeSpare();
         plain_->toMessage(handle, h, m);
-        sent = writer_->write(m);
-        const size_t n = plain_->viewOf(m).points();
-        countCopy("loan -> message", n, h);
-        countCopy("message -> serialized", n, h);
-        putSpare(m);
+        countCopy("loan -> message", plain_->viewOf(m).points(), h);
     }
     bool plain = false;
     if (r.plain) {
         plain = plain_->writeLoan(plainWriter_, handle, h);
     } else {
         plainWriter_->discard_loan(handle);
+    }
+    bool sent = false;
+    if (m) {
+        sent = writer_->write(m);
+        countCopy("message -> serialized", plain_->viewOf(m).points(), h);
+        putSpare(m);
     }
     if (!sent && !plain) return false;
     stats_.record(h, false);
