@@ -60,7 +60,7 @@ add_subdirectory(datasets)
 add_subdirectory(tools)
 # The tools' many sources in batches (cmake/SmxTargets.cmake): they share CLI11, nlohmann-json and the
 # framework's headers (the smx tool: 16 s of CPU instead of 88 s).
-smx_unity_build(smx)
+smx_unity_build(smx smx_eval)
 
 if(SMX_BUILD_TESTS)
   enable_testing()

@@ -1,8 +1,10 @@
-// Pieces shared by the smx_eval evaluations: scene files by glob, the progress bar.
+// Pieces shared by the smx_eval evaluations: scene files by glob, the progress bar, timing and the
+// median.
 #pragma once
 
 #include <smx/simulator/scene.h>
 
+#include <chrono>
 #include <optional>
 #include <string>
 #include <vector>
@@ -24,5 +26,13 @@ std::optional<LoadedScenes> loadScenes(const std::string& pattern, const std::st
 
 // "[#####.....] 12/40 what" in place on a terminal (stderr), a line per item otherwise.
 void progress(bool tty, size_t done, size_t total, const std::string& what);
+
+using Clock = std::chrono::steady_clock;
+
+// Milliseconds from t0 to now.
+double msSince(Clock::time_point t0);
+
+// The median (the mean of the two middle values of an even count); 0 for none.
+double median(std::vector<double> v);
 
 }  // namespace smx::eval

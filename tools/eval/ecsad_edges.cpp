@@ -35,13 +35,6 @@ namespace {
 using namespace smx::ecsad;
 using namespace smx::datasets;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0)
-{
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
 // One labeled cloud after down-sampling, with every feature the detectors need.
 struct Prepared
 {

@@ -30,13 +30,13 @@ using namespace smx::ecsad;
 using namespace smx::datasets;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-enum class Method { Edges, Surface, Fpfh };
+enum class PoseMethod { Edges, Surface, Fpfh };
 
 struct Variant
 {
     std::string name;
     cv::Scalar colour;
-    Method method = Method::Edges;
+    PoseMethod method = PoseMethod::Edges;
     float remove_plane = 0; // the scene's dominant plane removed first within this distance (m; 0: kept)
     bool early_stop = true; // RANSAC stops above 15 % inliers (section 6.2); else the best of all iterations
     std::vector<bool> correct;
@@ -50,7 +50,8 @@ int binOf(float occlusion)
     return std::clamp(int(occlusion * 10), 0, 9);
 }
 
-double median(std::vector<double> v)
+// The upper of the two middle values of an even count (not their mean, as eval's median); 0 for none.
+double upperMedian(std::vector<double> v)
 {
     if (v.empty()) return 0;
     std::sort(v.begin(), v.end());
@@ -160,7 +161,7 @@ Series makeSeries(const std::string& title, const EcsadPoseOptions& o)
 {
     Series s;
     s.title = title;
-    const auto add = [&](std::string name, cv::Scalar colour, Method method, float remove_plane, bool early_stop) {
+    const auto add = [&](std::string name, cv::Scalar colour, PoseMethod method, float remove_plane, bool early_stop) {
         Variant v;
         v.name = std::move(name);
         v.colour = colour;
@@ -169,13 +170,13 @@ Series makeSeries(const std::string& title, const EcsadPoseOptions& o)
         v.early_stop = early_stop;
         s.variants.push_back(std::move(v));
     };
-    add("edges (section 6.2)", cv::Scalar(200, 60, 20), Method::Edges, 0, true);
-    if (o.surface) add("surface (ECSAD everywhere)", cv::Scalar(20, 140, 230), Method::Surface, 0, true);
+    add("edges (section 6.2)", cv::Scalar(200, 60, 20), PoseMethod::Edges, 0, true);
+    if (o.surface) add("surface (ECSAD everywhere)", cv::Scalar(20, 140, 230), PoseMethod::Surface, 0, true);
     if (o.remove_plane > 0) {
-        add("edges, table removed", cv::Scalar(160, 40, 160), Method::Edges, o.remove_plane, true);
-        add("edges, table rem., no stop", cv::Scalar(40, 40, 40), Method::Edges, o.remove_plane, false);
+        add("edges, table removed", cv::Scalar(160, 40, 160), PoseMethod::Edges, o.remove_plane, true);
+        add("edges, table rem., no stop", cv::Scalar(40, 40, 40), PoseMethod::Edges, o.remove_plane, false);
     }
-    if (o.fpfh) add("PCL FPFH + prerejective", cv::Scalar(60, 160, 60), Method::Fpfh, 0, true);
+    if (o.fpfh) add("PCL FPFH + prerejective", cv::Scalar(60, 160, 60), PoseMethod::Fpfh, 0, true);
     return s;
 }
 
@@ -190,9 +191,9 @@ void runScene(Series& series, const Cloud::Ptr& model, const Cloud::Ptr& scene, 
         Variant& var = series.variants[v];
         PoseResult r;
         double model_seconds = 0;
-        if (var.method != Method::Fpfh) {
+        if (var.method != PoseMethod::Fpfh) {
             PoseParams p;
-            p.edges = var.method == Method::Edges;
+            p.edges = var.method == PoseMethod::Edges;
             p.scene_viewpoint = viewpoint;
             p.remove_plane = var.remove_plane;
             if (!var.early_stop) p.inlier_fraction = 2; // never reached: the best pose of all iterations
@@ -266,16 +267,16 @@ nlohmann::json report(const Series& s, const std::string& png)
             of(v.object_features.begin(), v.object_features.end());
         fmt::print("  {:<28} median {:>7.0f} ms, max {:>7.0f} ms; model once {:.0f} ms; features: model {:.0f}, scene {:.0f} "
                    "(medians)\n",
-                   v.name, 1000 * median(v.seconds), 1000 * worst, 1000 * median(v.model_seconds), median(of), median(sf));
+                   v.name, 1000 * upperMedian(v.seconds), 1000 * worst, 1000 * upperMedian(v.model_seconds), upperMedian(of), upperMedian(sf));
         summary[v.name] = {{"recognized", ok},
                            {"rate", double(ok) / std::max(1, n_all)},
-                           {"median_seconds", median(v.seconds)},
+                           {"median_seconds", upperMedian(v.seconds)},
                            {"max_seconds", worst},
-                           {"median_model_seconds", median(v.model_seconds)}};
+                           {"median_model_seconds", upperMedian(v.model_seconds)}};
     }
     for (const Variant& v : s.variants)
-        if (v.method == Method::Surface && median(s.variants[0].seconds) > 0)
-            fmt::print("  {} / edges: {:.2f}x the time\n", v.name, median(v.seconds) / median(s.variants[0].seconds));
+        if (v.method == PoseMethod::Surface && upperMedian(s.variants[0].seconds) > 0)
+            fmt::print("  {} / edges: {:.2f}x the time\n", v.name, upperMedian(v.seconds) / upperMedian(s.variants[0].seconds));
     // Per object kind (the simulated series), as the rates differ by kind.
     std::map<std::string, std::vector<size_t>> by_kind;
     for (size_t i = 0; i < s.scenes.size(); ++i)

@@ -180,12 +180,11 @@ Stat stat(const std::vector<double>& v)
     return s;
 }
 
-double median(std::vector<double> v)
+// The median of the values that are not NaN; NaN when there are none.
+double medianOfNumbers(std::vector<double> v)
 {
     v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
-    if (v.empty()) return NAN;
-    std::sort(v.begin(), v.end());
-    return v.size() % 2 ? v[v.size() / 2] : 0.5 * (v[v.size() / 2 - 1] + v[v.size() / 2]);
+    return v.empty() ? NAN : median(std::move(v));
 }
 
 const std::vector<std::string> kMeasures = {"wov", "tp", "fp", "fn", "f_os", "f_us"};
@@ -353,7 +352,7 @@ int runLccpOsd(const LccpOsdOptions& o)
             perScene.push_back({{"scene", s.scene}, {"category", s.category}, {"objects", s.objects},
                                 {"parts", s.parts}, {"total_ms", s.total_ms}});
         }
-        j["median_ms"] = median(ms);
+        j["median_ms"] = medianOfNumbers(ms);
         j["per_scene"] = perScene;
         if (!r.problem.empty()) j["problem"] = r.problem;
         report["table"].push_back(j);
@@ -366,7 +365,7 @@ int runLccpOsd(const LccpOsdOptions& o)
             if (r.spec.preset != p) continue;
             std::vector<double> ms;
             for (const SceneResult& s : r.scenes) ms.push_back(s.total_ms);
-            const double med = median(ms);
+            const double med = medianOfNumbers(ms);
             if (!ref) {
                 ref = &r;
                 std::cout << fmt::format("  {} {:<10} {:7.1f} ms\n", p, r.spec.implementation, med);
@@ -382,7 +381,7 @@ int runLccpOsd(const LccpOsdOptions& o)
                         maxDiff = std::max(maxDiff, std::abs(s.objects["wov"].get<double>() - t.objects["wov"].get<double>()));
                         ++paired;
                     }
-            const double speedup = median(refMs) / med;
+            const double speedup = medianOfNumbers(refMs) / med;
             std::cout << fmt::format("  {} {:<10} {:7.1f} ms: {:.2f}x {}; WOv (objects) within {:.4f} of {} on {} "
                                      "scenes\n",
                                      p, r.spec.implementation, med, speedup >= 1 ? speedup : 1 / speedup,
@@ -390,7 +389,7 @@ int runLccpOsd(const LccpOsdOptions& o)
             report["comparison"].push_back({{"preset", p},
                                             {"reference", ref->spec.implementation},
                                             {"implementation", r.spec.implementation},
-                                            {"reference_median_ms", median(refMs)},
+                                            {"reference_median_ms", medianOfNumbers(refMs)},
                                             {"median_ms", med},
                                             {"speedup", speedup},
                                             {"max_wov_difference", maxDiff},

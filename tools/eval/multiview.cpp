@@ -226,7 +226,7 @@ int runMultiview(const MultiviewOptions& o)
         for (int l = 0; l < 3; ++l)
             for (int i = 0; i < o.samples; ++i) {
                 progress(tty, data.size(), total, "samples rendered and described");
-                const Sample s = renderSample(catalogue()[static_cast<size_t>(obj)], kLightings[static_cast<size_t>(l)], i, rig);
+                const datasets::Sample s = renderSample(catalogue()[static_cast<size_t>(obj)], kLightings[static_cast<size_t>(l)], i, rig);
                 Described d;
                 d.object = obj;
                 d.lighting = l;

@@ -35,13 +35,6 @@ namespace {
 
 namespace sim = smx::simulator;
 namespace ev = smx::evaluator;
-using Clock = std::chrono::steady_clock;
-
-double msSince(Clock::time_point t0)
-{
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-}
-
 push_verifier::RgbdCloud toRgbd(const sim::RenderedCloud& c)
 {
     push_verifier::RgbdCloud r;
@@ -234,14 +227,6 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
     run.verifiedPushes = session.verifiedPushes();
     run.totalMs = msSince(tRun);
     return run;
-}
-
-double median(std::vector<double> v)
-{
-    if (v.empty()) return 0;
-    std::sort(v.begin(), v.end());
-    const size_t m = v.size() / 2;
-    return v.size() % 2 ? v[m] : 0.5 * (v[m - 1] + v[m]);
 }
 
 double mean(const std::vector<double>& v)
