@@ -9,13 +9,9 @@
 
 #include <algorithm>
 #include <cstring>
+#include <type_traits>
 
 namespace smx::msgyaml {
-
-using detail::Field;
-using detail::Kind;
-using detail::Struct;
-using detail::Type;
 
 namespace {
 
@@ -50,17 +46,6 @@ class Reader
     void skip(int type);
     YAML::Node select(int type, const std::vector<Step>& steps, size_t k);
 
-    // Appends ".name" / "[i]" to the path of errors for the life of the object.
-    struct Scope
-    {
-        Scope(std::string& p, const std::string& add) : p_(p), n_(p.size())
-        {
-            p_ += (p_.empty() || add[0] == '[') ? add : "." + add;
-        }
-        ~Scope() { p_.resize(n_); }
-        std::string& p_;
-        size_t n_;
-    };
     std::string path;
     std::string where; // "select 'P' on T", for index errors
 
@@ -80,6 +65,18 @@ class Reader
     {
         align(sizeof(T));
         need(sizeof(T), what);
+        return load<T>();
+    }
+    // A number of kind k: "the unsigned long" in the message when the data ends before it.
+    template <class T> T get(Kind k)
+    {
+        align(sizeof(T));
+        if (pos_ > n_ || n_ - pos_ < sizeof(T)) truncated(sizeof(T), fmt::format("the {}", detail::kindName(k)).c_str());
+        return load<T>();
+    }
+    // The T at the (aligned and checked) position.
+    template <class T> T load()
+    {
         uint8_t b[sizeof(T)];
         std::memcpy(b, d_ + pos_, sizeof(T));
         if (swap_) std::reverse(b, b + sizeof(T));
@@ -130,30 +127,19 @@ YAML::Node Reader::primitive(Kind k)
                                          s_.structs[size_t(root_)].name, path, b, pos_ + 3));
         return YAML::Node(b ? "true" : "false");
     }
-    case Kind::Octet:
-        return YAML::Node(std::to_string(get<uint8_t>("the octet")));
     case Kind::Char: {
         const char c = char(get<uint8_t>("the char"));
         return YAML::Node(c ? std::string(1, c) : std::string());
     }
-    case Kind::Short:
-        return YAML::Node(std::to_string(get<int16_t>("the short")));
-    case Kind::UShort:
-        return YAML::Node(std::to_string(get<uint16_t>("the unsigned short")));
-    case Kind::Long:
-        return YAML::Node(std::to_string(get<int32_t>("the long")));
-    case Kind::ULong:
-        return YAML::Node(std::to_string(get<uint32_t>("the unsigned long")));
-    case Kind::LongLong:
-        return YAML::Node(std::to_string(get<int64_t>("the long long")));
-    case Kind::ULongLong:
-        return YAML::Node(std::to_string(get<uint64_t>("the unsigned long long")));
-    case Kind::Float:
-        return YAML::Node(detail::formatReal(get<float>("the float")));
-    case Kind::Double:
-        return YAML::Node(detail::formatReal(get<double>("the double")));
-    default:
-        return YAML::Node();
+    default: // the numbers; an empty node for the other kinds
+        return detail::withNumberType(k, [&](auto zero) {
+            using T = decltype(zero);
+            const T v = get<T>(k);
+            if constexpr (std::is_floating_point_v<T>)
+                return YAML::Node(detail::formatReal(v));
+            else
+                return YAML::Node(std::to_string(v));
+        });
     }
 }
 

@@ -12,11 +12,6 @@
 
 namespace smx::msgyaml {
 
-using detail::Field;
-using detail::Kind;
-using detail::Struct;
-using detail::Type;
-
 namespace {
 
 const char* kindOf(const YAML::Node& n)
@@ -51,16 +46,6 @@ class Writer
         if (line < 0) throw CodecError(fmt::format("{}: {}", p, what));
         throw CodecError(fmt::format("line {}: {}: {}", line + 1, p, what));
     }
-    struct Scope
-    {
-        Scope(std::string& p, const std::string& add) : p_(p), n_(p.size())
-        {
-            p_ += (p_.empty() || add[0] == '[') ? add : "." + add;
-        }
-        ~Scope() { p_.resize(n_); }
-        std::string& p_;
-        size_t n_;
-    };
 
     void align(size_t a)
     {
@@ -218,26 +203,14 @@ void Writer::primitive(Kind k, const YAML::Node& n)
         if (s.size() > 1) fail(n, fmt::format("'{}' is not one character", s));
         return put<uint8_t>(uint8_t(s.empty() ? 0 : s[0]));
     }
-    case Kind::Octet:
-        return integer<uint8_t>(k, n);
-    case Kind::Short:
-        return integer<int16_t>(k, n);
-    case Kind::UShort:
-        return integer<uint16_t>(k, n);
-    case Kind::Long:
-        return integer<int32_t>(k, n);
-    case Kind::ULong:
-        return integer<uint32_t>(k, n);
-    case Kind::LongLong:
-        return integer<int64_t>(k, n);
-    case Kind::ULongLong:
-        return integer<uint64_t>(k, n);
-    case Kind::Float:
-        return real<float>(n);
-    case Kind::Double:
-        return real<double>(n);
-    default:
-        return;
+    default: // the numbers
+        return detail::withNumberType(k, [&](auto zero) {
+            using T = decltype(zero);
+            if constexpr (std::is_floating_point_v<T>)
+                real<T>(n);
+            else
+                integer<T>(k, n);
+        });
     }
 }
 

@@ -5,10 +5,6 @@
 
 namespace smx::msgyaml {
 
-using detail::Field;
-using detail::Kind;
-using detail::Type;
-
 namespace {
 
 struct Example

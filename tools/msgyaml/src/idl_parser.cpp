@@ -9,11 +9,6 @@
 
 namespace smx::msgyaml {
 
-using detail::Field;
-using detail::Kind;
-using detail::Struct;
-using detail::Type;
-
 namespace {
 
 struct Token
@@ -323,25 +318,8 @@ namespace detail {
 
 size_t primitiveSize(Kind k)
 {
-    switch (k) {
-    case Kind::Bool:
-    case Kind::Octet:
-    case Kind::Char:
-        return 1;
-    case Kind::Short:
-    case Kind::UShort:
-        return 2;
-    case Kind::Long:
-    case Kind::ULong:
-    case Kind::Float:
-        return 4;
-    case Kind::LongLong:
-    case Kind::ULongLong:
-    case Kind::Double:
-        return 8;
-    default:
-        return 0;
-    }
+    if (k == Kind::Bool || k == Kind::Char) return 1;
+    return withNumberType(k, [](auto zero) { return sizeof(zero); }); // 0 for string, struct, sequence
 }
 
 const char* kindName(Kind k)
