@@ -1,17 +1,15 @@
 // DDS side of the LCCP benchmark: a generated one-component scenario, the `smx host` that runs it,
-// and a participant here with the smx QoS profiles that publishes the cloud and takes both outputs.
+// and a client here (smx/client.h) with the smx QoS profiles that publishes the cloud and takes both
+// outputs.
 #include "lccp_component_client.h"
 
 #include "bench_process.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 #include <smx/status_watcher.h>
 
 #include <smx/msg/types.h>
-
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
-#include <fastdds/dds/core/status/SubscriptionMatchedStatus.hpp>
-#include <fastdds/dds/subscriber/SampleInfo.hpp>
 
 #include <condition_variable>
 #include <fstream>
@@ -22,9 +20,6 @@
 namespace smx::bench {
 
 namespace {
-
-namespace fdds = dds::fdds;
-using dds::ReturnCode_t;
 
 constexpr const char* kComponent = "segmenter";
 constexpr const char* kCloudTopic = "/bench/perception/cloud";
@@ -49,50 +44,25 @@ struct Arrivals
     size_t segments = 0;
 };
 
-class LabelsListener : public fdds::DataReaderListener
+// Called on a DDS thread for every sample taken, right after its take.
+void onLabels(Arrivals& a, const msg::LabeledPointCloud& sample)
 {
-  public:
-    explicit LabelsListener(Arrivals& a) : a_(a) {}
-    void on_data_available(fdds::DataReader* reader) override
-    {
-        fdds::SampleInfo info;
-        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-            const auto now = Clock::now();
-            if (!info.valid_data) continue;
-            std::lock_guard<std::mutex> lock(a_.mutex);
-            if (sample_.header().stamp_ns() == a_.stamp) a_.labelsAt = now;
-            a_.cv.notify_all();
-        }
-    }
+    const auto now = Clock::now();
+    std::lock_guard<std::mutex> lock(a.mutex);
+    if (sample.header().stamp_ns() == a.stamp) a.labelsAt = now;
+    a.cv.notify_all();
+}
 
-  private:
-    Arrivals& a_;
-    msg::LabeledPointCloud sample_;
-};
-
-class SegmentsListener : public fdds::DataReaderListener
+void onSegments(Arrivals& a, const msg::SegmentGraph& sample)
 {
-  public:
-    explicit SegmentsListener(Arrivals& a) : a_(a) {}
-    void on_data_available(fdds::DataReader* reader) override
-    {
-        fdds::SampleInfo info;
-        while (reader->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
-            const auto now = Clock::now();
-            if (!info.valid_data) continue;
-            std::lock_guard<std::mutex> lock(a_.mutex);
-            if (sample_.cloud_seq() == a_.seq) {
-                a_.segmentsAt = now;
-                a_.segments = sample_.segments().size();
-            }
-            a_.cv.notify_all();
-        }
+    const auto now = Clock::now();
+    std::lock_guard<std::mutex> lock(a.mutex);
+    if (sample.cloud_seq() == a.seq) {
+        a.segmentsAt = now;
+        a.segments = sample.segments().size();
     }
-
-  private:
-    Arrivals& a_;
-    msg::SegmentGraph sample_;
-};
+    a.cv.notify_all();
+}
 
 } // namespace
 
@@ -103,13 +73,11 @@ struct LccpComponentClient::Impl
     std::string file;
     std::unique_ptr<Child> host;
     Arrivals arrivals;
-    LabelsListener labelsListener{arrivals};
-    SegmentsListener segmentsListener{arrivals};
-    std::optional<dds::Participant> participant;
+    std::optional<Client> client;
     std::optional<StatusWatcher> watcher;
-    fdds::DataWriter* writer = nullptr;
-    fdds::DataReader* labelsReader = nullptr;
-    fdds::DataReader* segmentsReader = nullptr;
+    std::optional<Reader<msg::LabeledPointCloud>> labelsReader;  // after `arrivals`: their callbacks use it
+    std::optional<Reader<msg::SegmentGraph>> segmentsReader;
+    std::optional<Writer<msg::PointCloud>> writer;
     msg::PointCloud cloud;
     uint64_t seq = 0;
 
@@ -131,12 +99,7 @@ struct LccpComponentClient::Impl
 
     bool connected() const
     {
-        fdds::PublicationMatchedStatus ws;
-        fdds::SubscriptionMatchedStatus ls, ss;
-        writer->get_publication_matched_status(ws);
-        labelsReader->get_subscription_matched_status(ls);
-        segmentsReader->get_subscription_matched_status(ss);
-        if (ws.current_count < 1 || ls.current_count < 1 || ss.current_count < 1) return false;
+        if (writer->matched() < 1 || labelsReader->matched() < 1 || segmentsReader->matched() < 1) return false;
         const auto all = watcher->latest();
         auto it = all.find(kComponent);
         return it != all.end() && it->second.scenario() == scenario && it->second.state() == "connected";
@@ -154,13 +117,15 @@ LccpComponentClient::LccpComponentClient(const Config& config) : impl_(std::make
                    {config.smxBinary, "host", "--scenario", d.file, "--process", kComponent, "--domain",
                     std::to_string(config.domain)},
                    config.tmpDir + "/lccp_host.log", SIGTERM);
-    d.participant.emplace(config.domain);
-    d.watcher.emplace(*d.participant);
-    d.labelsReader = d.participant->createReader(kLabelsTopic, msg::typeOf<msg::LabeledPointCloud>(),
-                                                 dds::kReaderProfile, &d.labelsListener);
-    d.segmentsReader = d.participant->createReader(kSegmentsTopic, msg::typeOf<msg::SegmentGraph>(),
-                                                   dds::kReaderProfile, &d.segmentsListener);
-    d.writer = d.participant->createWriter(kCloudTopic, msg::typeOf<msg::PointCloud>(), dds::kWriterProfile);
+    d.client.emplace(config.domain);
+    d.watcher.emplace(*d.client);
+    d.labelsReader.emplace(
+        *d.client, kLabelsTopic, [&d](const msg::LabeledPointCloud& s) { onLabels(d.arrivals, s); },
+        dds::kReaderProfile);
+    d.segmentsReader.emplace(
+        *d.client, kSegmentsTopic, [&d](const msg::SegmentGraph& s) { onSegments(d.arrivals, s); },
+        dds::kReaderProfile);
+    d.writer.emplace(*d.client, kCloudTopic, dds::kWriterProfile);
     waitUntil([&] { return d.connected(); }, *d.host, config.timeout,
               "the LccpSegmenter host to connect (component connected, both outputs matched)");
 }
@@ -168,8 +133,9 @@ LccpComponentClient::LccpComponentClient(const Config& config) : impl_(std::make
 LccpComponentClient::~LccpComponentClient()
 {
     Impl& d = *impl_;
-    if (d.labelsReader) d.labelsReader->set_listener(nullptr);
-    if (d.segmentsReader) d.segmentsReader->set_listener(nullptr);
+    // No callback after these (one under way finishes first).
+    d.labelsReader.reset();
+    d.segmentsReader.reset();
     if (d.host) d.host->stop(SIGTERM, std::chrono::seconds(3));
 }
 
@@ -202,7 +168,7 @@ ComponentRun LccpComponentClient::run()
     }
     const long faults0 = processMinorFaults(d.host->pid());
     const auto t0 = Clock::now();
-    if (!d.writer->write(&d.cloud)) throw std::runtime_error("DataWriter::write of the PointCloud failed");
+    if (!d.writer->write(d.cloud)) throw std::runtime_error("DataWriter::write of the PointCloud failed");
     {
         std::unique_lock<std::mutex> lock(d.arrivals.mutex);
         const auto deadline = Clock::now() + d.config.timeout;

@@ -20,7 +20,8 @@
 #include "lccp_direct.h"
 #include "render_baselines.h"
 
-#include <smx/dds.h>
+#include <smx/any_topic.h>
+#include <smx/client.h>
 #include <smx/executor.h>
 #include <smx/status_watcher.h>
 #include <smx/msg/types.h>
@@ -30,8 +31,6 @@
 #include <smx/simulator/renderer.h>
 #include <smx/simulator/scene.h>
 #include <smx/simulator/world.h>
-
-#include <fastdds/dds/core/status/PublicationMatchedStatus.hpp>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -510,12 +509,13 @@ FlowFigures runFlow(const Options& o, const std::string& tmp)
             }
         }
         unsetenv("SMX_CLOUD_VIEWS");
-        dds::Participant participant(o.domain);
-        StatusWatcher watcher(participant);
-        std::map<std::string, dds::fdds::DataWriter*> push, labels;
+        Client client(o.domain);
+        StatusWatcher watcher(client);
+        std::map<std::string, std::unique_ptr<Writer<msg::PushCommand>>> push;
+        std::map<std::string, std::unique_ptr<Writer<msg::LabeledPointCloud>>> labels;
         for (const std::string& m : modes) {
-            push[m] = participant.createWriter("/bench/flow/" + m + "/push", msg::typeOf<msg::PushCommand>());
-            labels[m] = participant.createWriter("/bench/flow/" + m + "/labels", msg::typeOf<msg::LabeledPointCloud>());
+            push[m] = std::make_unique<Writer<msg::PushCommand>>(client, "/bench/flow/" + m + "/push");
+            labels[m] = std::make_unique<Writer<msg::LabeledPointCloud>>(client, "/bench/flow/" + m + "/labels");
         }
         auto status = [&](const StatusWatcher::Statuses& all, const std::string& name) -> const msg::ComponentStatus* {
             auto it = all.find(name);
@@ -526,11 +526,7 @@ FlowFigures runFlow(const Options& o, const std::string& tmp)
             const std::string c = s ? metricOf(*s, "clouds") : "";
             return c.empty() ? 0 : std::stoi(c);
         };
-        auto matched = [](dds::fdds::DataWriter* w) {
-            dds::fdds::PublicationMatchedStatus st;
-            w->get_publication_matched_status(st);
-            return st.current_count >= 1;
-        };
+        auto matched = [](const Writer<msg::PushCommand>& w) { return w.matched() >= 1; };
         waitUntil(
             [&] {
                 const auto all = watcher.latest();
@@ -538,7 +534,7 @@ FlowFigures runFlow(const Options& o, const std::string& tmp)
                     const msg::ComponentStatus* v = status(all, "ver_" + m);
                     const msg::ComponentStatus* sim = status(all, "sim_" + m);
                     if (!v || !sim || v->state() != "connected" || sim->state() != "connected" || clouds(all, m) < 1 ||
-                        !matched(push[m]))
+                        !matched(*push[m]))
                         return false;
                 }
                 return true;
@@ -558,7 +554,7 @@ FlowFigures runFlow(const Options& o, const std::string& tmp)
                 c.direction().x(1.0);
                 c.distance(0.005);
                 c.speed(0.5);
-                if (!push[m]->write(&c)) throw std::runtime_error("could not write a push to sim_" + m);
+                if (!push[m]->write(c)) throw std::runtime_error("could not write a push to sim_" + m);
                 std::string ms;
                 int now = before;
                 const bool got = watcher.waitFor(
@@ -578,10 +574,8 @@ FlowFigures runFlow(const Options& o, const std::string& tmp)
                 (m == "copy" ? f.copying : f.views).push_back(std::stod(ms));
             }
         }
-        for (const std::string& m : modes) {
-            participant.deleteWriter(push[m]);
-            participant.deleteWriter(labels[m]);
-        }
+        push.clear();
+        labels.clear();
         f.ok = !f.copying.empty() && !f.views.empty();
         if (!f.ok) f.error = "no cloud counted";
     } catch (const std::exception& e) {
