@@ -37,22 +37,25 @@ void execSibling(const std::string& name, const std::vector<std::string>& args, 
     status = kFailure;
 }
 
-void addEval(CLI::App& app, int& status)
+void addSiblingCommand(CLI::App& app, const std::string& name, const std::string& description,
+                       const std::string& program, int& status)
 {
-    CLI::App* cmd = app.add_subcommand("eval", "offline evaluations (smx eval push-verification --help)");
+    CLI::App* cmd = app.add_subcommand(name, description);
     cmd->allow_extras();
     cmd->prefix_command();
-    cmd->set_help_flag();  // `smx eval ... --help` is smx_eval's help
-    cmd->callback([cmd, &status] { execSibling("smx_eval", cmd->remaining(), status); });
+    cmd->set_help_flag();  // `smx <name> ... --help` is the program's help
+    cmd->callback([cmd, program, &status] { execSibling(program, cmd->remaining(), status); });
+}
+
+void addEval(CLI::App& app, int& status)
+{
+    addSiblingCommand(app, "eval", "offline evaluations (smx eval push-verification --help)", "smx_eval", status);
 }
 
 void addView(CLI::App& app, int& status)
 {
-    CLI::App* cmd = app.add_subcommand("view", "a point cloud, labeled cloud or image topic to PNG (smx view --help)");
-    cmd->allow_extras();
-    cmd->prefix_command();
-    cmd->set_help_flag();  // `smx view --help` is smx_view's help
-    cmd->callback([cmd, &status] { execSibling("smx_view", cmd->remaining(), status); });
+    addSiblingCommand(app, "view", "a point cloud, labeled cloud or image topic to PNG (smx view --help)", "smx_view",
+                      status);
 }
 
 }  // namespace smx::cli

@@ -25,19 +25,14 @@ struct SetOptions
 
 int set(const SetOptions& o)
 {
-    msg::Control c;
-    c.target(o.component);
-    c.command("set");
+    msg::Control c = makeControl(o.component, "set");
     for (const std::string& a : o.assignments) {
         const auto eq = a.find('=');
         if (eq == std::string::npos || eq == 0) {
             std::cerr << fmt::format("smx component set: '{}': expected <property>=<value>\n", a);
             return kBadInput;
         }
-        msg::KeyValue kv;
-        kv.key(a.substr(0, eq));
-        kv.value(a.substr(eq + 1));
-        c.args().push_back(kv);
+        addArgument(c, a.substr(0, eq), a.substr(eq + 1));
     }
     return runControlCommand("component set", std::move(c), o.domain, o.timeout, "", kBadInput);
 }

@@ -23,23 +23,15 @@ struct SwapOptions
 
 int swap(const SwapOptions& o)
 {
-    msg::Control c;
-    c.target(o.component);
-    c.command("swap");
-    auto arg = [&c](const std::string& key, const std::string& value) {
-        msg::KeyValue kv;
-        kv.key(key);
-        kv.value(value);
-        c.args().push_back(kv);
-    };
-    if (!o.type.empty()) arg("type", o.type);
+    msg::Control c = makeControl(o.component, "swap");
+    if (!o.type.empty()) addArgument(c, "type", o.type);
     if (!o.library.empty()) {
         std::error_code ec;
         if (!std::filesystem::is_regular_file(o.library, ec)) {
             std::cerr << fmt::format("smx swap: --library {}: no such file\n", o.library);
             return kBadInput;
         }
-        arg("library", std::filesystem::absolute(o.library).lexically_normal().string()); // the host's cwd may differ
+        addArgument(c, "library", std::filesystem::absolute(o.library).lexically_normal().string()); // the host's cwd may differ
     }
     return runControlCommand("swap", std::move(c), o.domain, o.timeout, "swapped ", kFailure);
 }

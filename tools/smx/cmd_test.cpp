@@ -6,11 +6,7 @@ namespace smx::cli {
 
 void addTest(CLI::App& app, int& status)
 {
-    CLI::App* cmd = app.add_subcommand("test", "run a YAML test script (smx test --help)");
-    cmd->allow_extras();
-    cmd->prefix_command();
-    cmd->set_help_flag();  // `smx test --help` is smx_test's help
-    cmd->callback([cmd, &status] { execSibling("smx_test", cmd->remaining(), status); });
+    addSiblingCommand(app, "test", "run a YAML test script (smx test --help)", "smx_test", status);
 }
 
 }  // namespace smx::cli

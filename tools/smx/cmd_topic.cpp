@@ -197,21 +197,18 @@ void addTopic(CLI::App& app, int& status)
     e->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
     e->callback([&status] { status = echo(o); });
 
-    auto* h = cmd->add_subcommand("hz", "Rate received and sent, drops from header sequence numbers");
-    h->add_option("topic", o.topic, "topic name")->required();
-    addDomain(h);
-    h->add_option("--window", o.window, "seconds per report")->default_val(1.0)->check(CLI::Range(0.05, 3600.0));
-    h->add_option("--count", o.count, "stop after this many reports (0: never)");
-    h->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
-    h->callback([&status] { status = rates(o, false); });
-
-    auto* b = cmd->add_subcommand("bw", "Bandwidth received (serialized size) and sent (from header sequence numbers)");
-    b->add_option("topic", o.topic, "topic name")->required();
-    addDomain(b);
-    b->add_option("--window", o.window, "seconds per report")->default_val(1.0)->check(CLI::Range(0.05, 3600.0));
-    b->add_option("--count", o.count, "stop after this many reports (0: never)");
-    b->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
-    b->callback([&status] { status = rates(o, true); });
+    // hz and bw: the same report loop (rates), of messages or of bytes.
+    auto addRates = [&](const char* name, const char* description, bool bandwidth) {
+        auto* r = cmd->add_subcommand(name, description);
+        r->add_option("topic", o.topic, "topic name")->required();
+        addDomain(r);
+        r->add_option("--window", o.window, "seconds per report")->default_val(1.0)->check(CLI::Range(0.05, 3600.0));
+        r->add_option("--count", o.count, "stop after this many reports (0: never)");
+        r->add_option("--wait", o.wait, "seconds to wait for a publisher")->default_val(5.0);
+        r->callback([&status, bandwidth] { status = rates(o, bandwidth); });
+    };
+    addRates("hz", "Rate received and sent, drops from header sequence numbers", false);
+    addRates("bw", "Bandwidth received (serialized size) and sent (from header sequence numbers)", true);
 }
 
 }  // namespace smx::cli

@@ -53,6 +53,9 @@ void addTest(CLI::App& app, int& status);  // execs smx_test
 std::string siblingPath(const std::string& name);
 // Replaces this process by the program `name` next to it (or on PATH), with `args`; sets status on failure.
 void execSibling(const std::string& name, const std::vector<std::string>& args, int& status);
+// `smx <name> ...`: execs the sibling `program` with the remaining arguments (its own --help too).
+void addSiblingCommand(CLI::App& app, const std::string& name, const std::string& description,
+                       const std::string& program, int& status);
 void addSet(CLI::App* component, int& status); // smx component set
 void addSwap(CLI::App& app, int& status);
 void addSecurity(CLI::App& app, int& status);

@@ -9,6 +9,22 @@
 
 namespace smx::cli {
 
+msg::Control makeControl(const std::string& target, const std::string& command)
+{
+    msg::Control c;
+    c.target(target);
+    c.command(command);
+    return c;
+}
+
+void addArgument(msg::Control& request, const std::string& key, const std::string& value)
+{
+    msg::KeyValue kv;
+    kv.key(key);
+    kv.value(value);
+    request.args().push_back(kv);
+}
+
 int runControlCommand(const std::string& command, msg::Control request, std::optional<int> domain, double timeoutS,
                       const std::string& okPrefix, int refusedExit)
 {
