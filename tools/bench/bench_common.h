@@ -1,8 +1,11 @@
-// Shared by the transport benchmark (smx_bench_transport) and its plugin (BenchPing, BenchEcho):
-// the test cloud and the structure in which BenchPing leaves its measurements.
+// Shared by the transport benchmarks (smx_bench_transport, smx_bench_crosshost) and their plugins
+// (BenchPing, BenchEcho, BenchStreamPing): the test cloud, the structure in which BenchPing leaves
+// its measurements and the way the benchmark finds it, a metric of a component's status.
 #pragma once
 
 #include <smx/msg/types.h>
+
+#include <dlfcn.h>
 
 #include <cmath>
 #include <condition_variable>
@@ -10,6 +13,7 @@
 #include <cstdint>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -113,5 +117,32 @@ struct PingResults
 
 using PingResultsFn = PingResults* (*)();
 inline constexpr const char* kResultsSymbol = "smx_bench_ping_results";
+
+// The results a bench plugin exports as `symbol` (a function returning Results*), from the plugin
+// file `lib` that loadPlugins has loaded (RTLD_LOCAL, so found with dlsym, not linked).
+template <class Results> Results* pluginResults(const std::string& lib, const char* symbol)
+{
+    void* handle = dlopen(lib.c_str(), RTLD_NOW | RTLD_NOLOAD);
+    if (!handle) throw std::runtime_error(lib + " is not loaded: " + dlerror());
+    auto fn = reinterpret_cast<Results* (*)()>(dlsym(handle, symbol));
+    dlclose(handle);  // still loaded by loadPlugins
+    if (!fn) throw std::runtime_error(lib + ": no symbol " + symbol);
+    return fn();
+}
+
+// The value of the metric `key` in a component's status; "" when it has none.
+inline std::string metricOf(const msg::ComponentStatus& s, const std::string& key)
+{
+    for (const auto& kv : s.metrics()) {
+        if (kv.key() == key) return kv.value();
+    }
+    return "";
+}
+
+// The word after a target's line.
+inline std::string passMiss(bool ok)
+{
+    return ok ? "PASS" : "MISS";
+}
 
 }  // namespace smx::bench

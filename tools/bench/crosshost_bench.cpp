@@ -32,7 +32,6 @@
 #include <atomic>
 #include <csignal>
 #include <cstdlib>
-#include <dlfcn.h>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -54,44 +53,30 @@ constexpr const char* kFlowName = "smx_bench_flow";
 constexpr double kMB = 1e6;
 
 enum class Variant { Default, DefaultReliable, Tuned, Smx, SmxCompare };
+// A variant's name (--variants, --variant, file names) and label (the tables), in the enum's order.
+struct VariantText
+{
+    const char* name;
+    const char* label;
+};
+constexpr VariantText kVariantTexts[] = {{"default", "raw, default QoS"},
+                                         {"default-reliable", "raw, default + rel. reader"},
+                                         {"tuned", "raw, tuned"},
+                                         {"smx", "smx ports"},
+                                         {"smx-compare", "smx ports, --compare-qos"}};
 const char* variantName(Variant v)
 {
-    switch (v) {
-    case Variant::Default:
-        return "default";
-    case Variant::DefaultReliable:
-        return "default-reliable";
-    case Variant::Tuned:
-        return "tuned";
-    case Variant::Smx:
-        return "smx";
-    case Variant::SmxCompare:
-        return "smx-compare";
-    }
-    return "?";
+    return kVariantTexts[static_cast<size_t>(v)].name;
 }
 const char* variantLabel(Variant v)
 {
-    switch (v) {
-    case Variant::Default:
-        return "raw, default QoS";
-    case Variant::DefaultReliable:
-        return "raw, default + rel. reader";
-    case Variant::Tuned:
-        return "raw, tuned";
-    case Variant::Smx:
-        return "smx ports";
-    case Variant::SmxCompare:
-        return "smx ports, --compare-qos";
-    }
-    return "?";
+    return kVariantTexts[static_cast<size_t>(v)].label;
 }
+// The variants --variants can name (smx-compare is --compare-qos).
 Variant variantFromName(const std::string& s)
 {
-    if (s == "default") return Variant::Default;
-    if (s == "default-reliable") return Variant::DefaultReliable;
-    if (s == "tuned") return Variant::Tuned;
-    if (s == "smx") return Variant::Smx;
+    for (Variant v : {Variant::Default, Variant::DefaultReliable, Variant::Tuned, Variant::Smx})
+        if (s == variantName(v)) return v;
     throw std::runtime_error("unknown variant '" + s + "' (default, default-reliable, tuned, smx)");
 }
 
@@ -388,22 +373,10 @@ int runRawPing(const Options& o)
 // ---------------------------------------------------------------------------------------------
 // smx ports: BenchStreamPing in a Host here, BenchEcho in `smx host` in the other namespace.
 
-std::string metricOf(const msg::ComponentStatus& s, const std::string& key)
-{
-    for (const auto& kv : s.metrics())
-        if (kv.key() == key) return kv.value();
-    return "";
-}
-
 StreamPingResults* streamPingResults()
 {
-    const std::string lib = std::string(SMX_BENCH_PLUGIN_DIR) + "/libsmx_bench_crosshost_components.so";
-    void* handle = dlopen(lib.c_str(), RTLD_NOW | RTLD_NOLOAD);
-    if (!handle) throw std::runtime_error(lib + " is not loaded: " + dlerror());
-    auto fn = reinterpret_cast<StreamPingResultsFn>(dlsym(handle, kStreamPingSymbol));
-    dlclose(handle); // still loaded by loadPlugins
-    if (!fn) throw std::runtime_error(lib + ": no symbol " + kStreamPingSymbol);
-    return fn();
+    return pluginResults<StreamPingResults>(std::string(SMX_BENCH_PLUGIN_DIR) + "/libsmx_bench_crosshost_components.so",
+                                            kStreamPingSymbol);
 }
 
 // What the ports get from the QoS file: transports of smx_participant, smx_writer and smx_reader.
@@ -804,11 +777,6 @@ Result runVariant(Variant v, bool hogOn, int domain, const Options& o, const Net
         res.error = e.what();
     }
     return res;
-}
-
-std::string passMiss(bool ok)
-{
-    return ok ? "PASS" : "MISS";
 }
 
 // Median of the last 20 % over the median of the first 20 % (send order).

@@ -32,7 +32,6 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
-#include <dlfcn.h>
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
@@ -328,21 +327,7 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
 
 PingResults* pingResults()
 {
-    const std::string lib = std::string(SMX_BENCH_PLUGIN_DIR) + "/libsmx_bench_components.so";
-    void* handle = dlopen(lib.c_str(), RTLD_NOW | RTLD_NOLOAD);
-    if (!handle) throw std::runtime_error(lib + " is not loaded: " + dlerror());
-    auto fn = reinterpret_cast<PingResultsFn>(dlsym(handle, kResultsSymbol));
-    dlclose(handle);  // still loaded by loadPlugins
-    if (!fn) throw std::runtime_error(lib + ": no symbol " + kResultsSymbol);
-    return fn();
-}
-
-std::string metricOf(const msg::ComponentStatus& s, const std::string& key)
-{
-    for (const auto& kv : s.metrics()) {
-        if (kv.key() == key) return kv.value();
-    }
-    return "";
+    return pluginResults<PingResults>(std::string(SMX_BENCH_PLUGIN_DIR) + "/libsmx_bench_components.so", kResultsSymbol);
 }
 
 // `zeroCopy`: SMX_ZERO_COPY=on here and in the echo host (same machine: the zero-copy path), else
@@ -606,7 +591,6 @@ StartupResult runStartup(int domain, const Options&, const std::string& tmp)
 // ---------------------------------------------------------------------------------------------
 // Report.
 
-std::string passMiss(bool ok) { return ok ? "PASS" : "MISS"; }
 
 int runBenchmark(const Options& o)
 {
