@@ -7,6 +7,7 @@
 
 #include <dlfcn.h>
 
+#include <chrono>
 #include <cmath>
 #include <condition_variable>
 #include <cstddef>
@@ -80,6 +81,13 @@ inline void fillCloud(msg::LabeledPointCloud& c, uint32_t width, uint32_t height
     }
 }
 
+// Seconds as a steady_clock duration: the periods, settling times and deadlines of the benchmarks
+// and their plugins.
+inline std::chrono::steady_clock::duration steadySeconds(double s)
+{
+    return std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(s));
+}
+
 // Bytes of point data (xyz + rgb + labels), without header and CDR overhead.
 inline size_t payloadBytes(const msg::LabeledPointCloud& c)
 {
@@ -115,8 +123,16 @@ struct PingResults
     }
 };
 
-using PingResultsFn = PingResults* (*)();
 inline constexpr const char* kResultsSymbol = "smx_bench_ping_results";
+
+// In a bench plugin: the exported function `symbol` that returns its one `Results` (found by
+// pluginResults below).
+#define SMX_BENCH_EXPORT_RESULTS(Results, symbol)                                                     \
+    extern "C" __attribute__((visibility("default"))) Results* symbol()                                \
+    {                                                                                                  \
+        static Results results;                                                                        \
+        return &results;                                                                               \
+    }
 
 // The results a bench plugin exports as `symbol` (a function returning Results*), from the plugin
 // file `lib` that loadPlugins has loaded (RTLD_LOCAL, so found with dlsym, not linked).

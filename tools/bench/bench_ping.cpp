@@ -10,11 +10,7 @@
 #include <optional>
 #include <set>
 
-extern "C" __attribute__((visibility("default"))) smx::bench::PingResults* smx_bench_ping_results()
-{
-    static smx::bench::PingResults results;
-    return &results;
-}
+SMX_BENCH_EXPORT_RESULTS(smx::bench::PingResults, smx_bench_ping_results)
 
 namespace smx::bench {
 
@@ -47,8 +43,8 @@ class BenchPing : public Component
         warmup_ = property<int64_t>("warmup");
         burst_ = property<int64_t>("burst");
         window_ = static_cast<size_t>(property<int64_t>("window"));
-        timeout_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("timeout_s")));
-        settle_ = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("settle_s")));
+        timeout_ = steadySeconds(property<double>("timeout_s"));
+        settle_ = steadySeconds(property<double>("settle_s"));
         fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")), static_cast<uint32_t>(property<int64_t>("height")));
         out_.emplace(output<msg::LabeledPointCloud>("out"));
         noCopy_ = property<bool>("no_copy");

@@ -352,8 +352,7 @@ int runRawPing(const Options& o)
                 break;
             }
         }
-        const auto until =
-            Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeoutS));
+        const auto until = Clock::now() + steadySeconds(o.timeoutS);
         while (listener.count() < static_cast<size_t>(res.sent) && Clock::now() < until)
             std::this_thread::sleep_for(std::chrono::milliseconds(10));
         e.reader.reset();
@@ -405,9 +404,7 @@ int runSmxPing(const Options& o)
         Host host(scenario, "ping", o.domain);
         host.start();
         if (host.state("ping") == State::Failed) throw std::runtime_error("BenchStreamPing failed in onInit");
-        const auto budget =
-            Clock::now() + std::chrono::seconds(30) +
-            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.count / o.rateHz + o.timeoutS));
+        const auto budget = Clock::now() + std::chrono::seconds(30) + steadySeconds(o.count / o.rateHz + o.timeoutS);
         while (!ping->done) {
             if (Clock::now() > budget)
                 throw std::runtime_error("BenchStreamPing did not finish in time (echo not matched?)");

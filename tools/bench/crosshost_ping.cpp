@@ -9,11 +9,7 @@
 #include <map>
 #include <optional>
 
-extern "C" __attribute__((visibility("default"))) smx::bench::StreamPingResults* smx_bench_stream_ping_results()
-{
-    static smx::bench::StreamPingResults results;
-    return &results;
-}
+SMX_BENCH_EXPORT_RESULTS(smx::bench::StreamPingResults, smx_bench_stream_ping_results)
 
 namespace smx::bench {
 
@@ -44,10 +40,8 @@ class BenchStreamPing : public Component
         results_ = smx_bench_stream_ping_results();
         periodS_ = 1.0 / property<double>("rate_hz");
         count_ = property<int64_t>("count");
-        settle_ =
-            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("settle_s")));
-        timeout_ =
-            std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(property<double>("timeout_s")));
+        settle_ = steadySeconds(property<double>("settle_s"));
+        timeout_ = steadySeconds(property<double>("timeout_s"));
         fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")),
                   static_cast<uint32_t>(property<int64_t>("height")));
         {
@@ -75,8 +69,7 @@ class BenchStreamPing : public Component
             start_ = now;
         }
         if (next_ < count_) {
-            const auto due =
-                start_ + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(periodS_ * next_));
+            const auto due = start_ + steadySeconds(periodS_ * next_);
             if (now < due) return;
             // Stamped here (publish() keeps a stamp that is set), so that the echo, which keeps it
             // too, finds its cloud even when it comes back before publish() returned.

@@ -21,7 +21,6 @@ struct StreamPingResults
     std::atomic<bool> done{false}; // every cloud sent, and each came back or timeout_s passed after the last
 };
 
-using StreamPingResultsFn = StreamPingResults* (*)();
 inline constexpr const char* kStreamPingSymbol = "smx_bench_stream_ping_results";
 
 } // namespace smx::bench

@@ -43,6 +43,19 @@ std::unique_ptr<btCollisionShape> toBullet(const sim::Shape& s)
     return out;
 }
 
+// A cloud of the camera's size in which nothing was hit: NaN points, black, label 0.
+sim::RenderedCloud emptyCloud(const sim::Camera& c)
+{
+    const size_t n = size_t(c.width) * size_t(c.height);
+    sim::RenderedCloud out;
+    out.width = uint32_t(c.width);
+    out.height = uint32_t(c.height);
+    out.xyz.assign(3 * n, std::numeric_limits<float>::quiet_NaN());
+    out.rgb.assign(3 * n, 0);
+    out.labels.assign(n, 0);
+    return out;
+}
+
 } // namespace
 
 struct BulletRayCaster::Impl
@@ -81,13 +94,7 @@ BulletRayCaster::~BulletRayCaster() = default;
 
 sim::RenderedCloud BulletRayCaster::cast(const sim::Camera& c, double maxDepth) const
 {
-    const size_t n = size_t(c.width) * size_t(c.height);
-    sim::RenderedCloud out;
-    out.width = uint32_t(c.width);
-    out.height = uint32_t(c.height);
-    out.xyz.assign(3 * n, std::numeric_limits<float>::quiet_NaN());
-    out.rgb.assign(3 * n, 0);
-    out.labels.assign(n, 0);
+    sim::RenderedCloud out = emptyCloud(c);
     const Eigen::Matrix3d R = c.pose.linear();
     const btVector3 from = toBullet(c.pose).getOrigin();
     for (int v = 0; v < c.height; ++v) {
@@ -116,13 +123,7 @@ sim::RenderedCloud BulletRayCaster::cast(const sim::Camera& c, double maxDepth) 
 
 sim::RenderedCloud onePlaneCloud(const sim::Camera& c, double planeZ)
 {
-    const size_t n = size_t(c.width) * size_t(c.height);
-    sim::RenderedCloud out;
-    out.width = uint32_t(c.width);
-    out.height = uint32_t(c.height);
-    out.xyz.assign(3 * n, std::numeric_limits<float>::quiet_NaN());
-    out.rgb.assign(3 * n, 0);
-    out.labels.assign(n, 0);
+    sim::RenderedCloud out = emptyCloud(c);
     // The plane in the camera frame: n·x = e.
     const Eigen::Isometry3d worldToCam = c.pose.inverse();
     const Eigen::Vector3f normal = (worldToCam.linear() * Eigen::Vector3d::UnitZ()).cast<float>();

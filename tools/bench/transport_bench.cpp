@@ -263,7 +263,7 @@ ModeResult runRaw(RawMode mode, int domain, const Options& o, const std::string&
 
         msg::LabeledPointCloud cloud;
         fillCloud(cloud, o.width, o.height);
-        const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(o.timeoutS));
+        const auto timeout = steadySeconds(o.timeoutS);
         uint64_t tag = 0;
         int completed = 0;
         double writeMsSum = 0;
