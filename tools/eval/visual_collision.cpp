@@ -339,6 +339,20 @@ std::string pct(const Rate& r)
     return fmt::format("{:5.1f} % ({}/{})", r.percent(), r.detected, r.trials);
 }
 
+// Table I or II for the report: a row per setting, named `key`, with its rate and the paper's (%).
+nlohmann::json rateRows(const char* key, const std::vector<double>& settings, const std::vector<Rate>& rates,
+                        const double* paperPercent)
+{
+    nlohmann::json rows;
+    for (size_t i = 0; i < settings.size(); ++i)
+        rows.push_back({{key, settings[i]},
+                        {"detected", rates[i].detected},
+                        {"trials", rates[i].trials},
+                        {"rate", rates[i].percent() / 100},
+                        {"paper", paperPercent[i] / 100}});
+    return rows;
+}
+
 } // namespace
 
 std::vector<std::string> detectorOverrides()
@@ -471,18 +485,8 @@ int runVisualCollision(const VisualCollisionOptions& o)
         for (const sim::Scene& s : scenes)
             j["scenes"].push_back(s.name);
         j["image_rate_hz"] = o.image_rate_hz;
-        for (size_t d = 0; d < distances.size(); ++d)
-            j["table1"].push_back({{"displacement_m", distances[d]},
-                                   {"detected", byDistance[d].detected},
-                                   {"trials", byDistance[d].trials},
-                                   {"rate", byDistance[d].percent() / 100},
-                                   {"paper", paperDistance[d] / 100}});
-        for (size_t a = 0; a < angles.size(); ++a)
-            j["table2"].push_back({{"angle_deg", angles[a]},
-                                   {"detected", byAngle[a].detected},
-                                   {"trials", byAngle[a].trials},
-                                   {"rate", byAngle[a].percent() / 100},
-                                   {"paper", paperAngle[a] / 100}});
+        j["table1"] = rateRows("displacement_m", distances, byDistance, paperDistance);
+        j["table2"] = rateRows("angle_deg", angles, byAngle, paperAngle);
         j["false_alarms"] = {{"alarms", alarms},
                              {"frame_pairs", decisions},
                              {"rate", faRate / 100},
