@@ -506,12 +506,7 @@ Netns* g_netns = nullptr;
 void watchSignals()
 {
     std::thread([] {
-        sigset_t set;
-        sigemptyset(&set);
-        sigaddset(&set, SIGINT);
-        sigaddset(&set, SIGTERM);
-        int sig = 0;
-        sigwait(&set, &sig);
+        const int sig = waitForStopSignal();
         std::cerr << "smx_bench_crosshost: signal " << sig << ", removing the namespaces" << std::endl;
         if (g_netns) g_netns->remove();
         std::_Exit(130);
@@ -1080,11 +1075,7 @@ int main(int argc, char** argv)
         if (o.role == "smx-ping") return runSmxPing(o);
         if (!o.role.empty()) throw std::runtime_error("unknown --role " + o.role);
         // SIGINT/SIGTERM handled by a thread of ours (the namespaces are removed); children unblock them.
-        sigset_t set;
-        sigemptyset(&set);
-        sigaddset(&set, SIGINT);
-        sigaddset(&set, SIGTERM);
-        pthread_sigmask(SIG_BLOCK, &set, nullptr);
+        smx::blockStopSignals();
         watchSignals();
         return runBenchmark(o);
     } catch (const std::exception& e) {
