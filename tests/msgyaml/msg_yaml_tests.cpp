@@ -159,331 +159,321 @@ Expected withHeader(Expected e)
     return e;
 }
 
+// A hand-written sample of T with header(7): `fill` sets its other fields, `expected` (after the
+// header's) is what decode and select find in it (checkViaFastDds).
+template <class T> std::function<void()> headerSample(std::function<void(T&)> fill, Expected expected)
+{
+    return [fill = std::move(fill), expected = withHeader(std::move(expected))] {
+        T sample;
+        sample.header(header(7));
+        fill(sample);
+        checkViaFastDds(sample, expected);
+    };
+}
+
 // One hand-written sample per message type, with values other than the defaults.
 const std::map<std::string, std::function<void()>>& handWritten()
 {
     static const std::map<std::string, std::function<void()>> samples = {
         {"smx::msg::Payload",
-         [] {
-             msg::Payload p;
-             p.header(header(7));
-             p.data({0, 1, 254, 255});
-             checkViaFastDds(p, withHeader({{"data[0]", "0"}, {"data[3]", "255"}, {"data.size", "4"}}));
-         }},
+         headerSample<msg::Payload>(
+             [](msg::Payload& p) {
+                 p.data({0, 1, 254, 255});
+             },
+             {{"data[0]", "0"}, {"data[3]", "255"}, {"data.size", "4"}})},
         {"smx::msg::ComponentStatus",
-         [] {
-             msg::ComponentStatus s;
-             s.header(header(7));
-             s.component_name("segmenter"), s.component_type("LccpSegmenter"), s.scenario("lccp");
-             s.process("perception"), s.hostname("lab-3"), s.pid(4242), s.state("connected");
-             s.last_error("none yet"), s.build_id("liblccp.so@9f86d081");
-             s.properties({kv("voxel_resolution", "0.008"), kv("seed_resolution", "0.02")});
-             s.metrics({kv("clouds", "12")});
-             msg::PortStatus in;
-             in.name("cloud"), in.topic("/sim/cloud"), in.type_name("smx::msg::PointCloud");
-             in.is_input(true), in.required(true), in.matched(-2), in.count(123456789012ULL);
-             in.rate_hz(29.97), in.latency_ms(1.5), in.drops(3);
-             msg::PortStatus out = in;
-             out.name("segments"), out.is_input(false), out.required(false), out.matched(1), out.rate_hz(0.125);
-             s.ports({in, out});
-             s.cpu_percent(87.5), s.rss_bytes(18446744073709551615ULL);
-             checkViaFastDds(s, withHeader({{"component_name", "segmenter"},
-                                            {"pid", "4242"},
-                                            {"properties[1].key", "seed_resolution"},
-                                            {"metrics[0].value", "12"},
-                                            {"ports.size", "2"},
-                                            {"ports[0].is_input", "true"},
-                                            {"ports[0].matched", "-2"},
-                                            {"ports[0].count", "123456789012"},
-                                            {"ports[0].rate_hz", "29.97"},
-                                            {"ports[1].name", "segments"},
-                                            {"ports[1].is_input", "false"},
-                                            {"ports[1].rate_hz", "0.125"},
-                                            {"cpu_percent", "87.5"},
-                                            {"rss_bytes", "18446744073709551615"}}));
-         }},
+         headerSample<msg::ComponentStatus>(
+             [](msg::ComponentStatus& s) {
+                 s.component_name("segmenter"), s.component_type("LccpSegmenter"), s.scenario("lccp");
+                 s.process("perception"), s.hostname("lab-3"), s.pid(4242), s.state("connected");
+                 s.last_error("none yet"), s.build_id("liblccp.so@9f86d081");
+                 s.properties({kv("voxel_resolution", "0.008"), kv("seed_resolution", "0.02")});
+                 s.metrics({kv("clouds", "12")});
+                 msg::PortStatus in;
+                 in.name("cloud"), in.topic("/sim/cloud"), in.type_name("smx::msg::PointCloud");
+                 in.is_input(true), in.required(true), in.matched(-2), in.count(123456789012ULL);
+                 in.rate_hz(29.97), in.latency_ms(1.5), in.drops(3);
+                 msg::PortStatus out = in;
+                 out.name("segments"), out.is_input(false), out.required(false), out.matched(1), out.rate_hz(0.125);
+                 s.ports({in, out});
+                 s.cpu_percent(87.5), s.rss_bytes(18446744073709551615ULL);
+             },
+             {{"component_name", "segmenter"},
+              {"pid", "4242"},
+              {"properties[1].key", "seed_resolution"},
+              {"metrics[0].value", "12"},
+              {"ports.size", "2"},
+              {"ports[0].is_input", "true"},
+              {"ports[0].matched", "-2"},
+              {"ports[0].count", "123456789012"},
+              {"ports[0].rate_hz", "29.97"},
+              {"ports[1].name", "segments"},
+              {"ports[1].is_input", "false"},
+              {"ports[1].rate_hz", "0.125"},
+              {"cpu_percent", "87.5"},
+              {"rss_bytes", "18446744073709551615"}})},
         {"smx::msg::LogRecord",
-         [] {
-             msg::LogRecord r;
-             r.header(header(7));
-             r.component_name("verifier"), r.process("p1"), r.level(5), r.message("push 'failed':\n  contact lost");
-             checkViaFastDds(r, withHeader({{"level", "5"}, {"message", "push 'failed':\n  contact lost"}}));
-         }},
+         headerSample<msg::LogRecord>(
+             [](msg::LogRecord& r) {
+                 r.component_name("verifier"), r.process("p1"), r.level(5), r.message("push 'failed':\n  contact lost");
+             },
+             {{"level", "5"}, {"message", "push 'failed':\n  contact lost"}})},
         {"smx::msg::Control",
-         [] {
-             msg::Control c;
-             c.header(header(7));
-             c.target("segmenter"), c.command("set"), c.args({kv("concavity_tolerance_deg", "12.5"), kv("a", "")});
-             checkViaFastDds(c, withHeader({{"command", "set"}, {"args[0].value", "12.5"}, {"args[1].value", ""}}));
-         }},
+         headerSample<msg::Control>(
+             [](msg::Control& c) {
+                 c.target("segmenter"), c.command("set"), c.args({kv("concavity_tolerance_deg", "12.5"), kv("a", "")});
+             },
+             {{"command", "set"}, {"args[0].value", "12.5"}, {"args[1].value", ""}})},
         {"smx::msg::ControlReply",
-         [] {
-             msg::ControlReply r;
-             r.header(header(7));
-             r.request_source("smx-cli"), r.request_seq(99), r.target("segmenter"), r.ok(true), r.message("set 1");
-             checkViaFastDds(r, withHeader({{"request_seq", "99"}, {"ok", "true"}, {"message", "set 1"}}));
-         }},
+         headerSample<msg::ControlReply>(
+             [](msg::ControlReply& r) {
+                 r.request_source("smx-cli"), r.request_seq(99), r.target("segmenter"), r.ok(true), r.message("set 1");
+             },
+             {{"request_seq", "99"}, {"ok", "true"}, {"message", "set 1"}})},
         {"smx::msg::PointCloud",
-         [] {
-             msg::PointCloud c;
-             c.header(header(7));
-             c.width(2), c.height(1);
-             c.xyz({0.5f, -1.25f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(), 0.1f,
-                    -3.0e38f});
-             c.rgb({1, 2, 3, 250, 251, 252});
-             checkViaFastDds(c, withHeader({{"width", "2"},
-                                            {"height", "1"},
-                                            {"xyz[1]", "-1.25"},
-                                            {"xyz[2]", ".nan"},
-                                            {"xyz[3]", ".inf"},
-                                            {"xyz[4]", "0.1"},
-                                            {"xyz[5]", "-3e+38"},
-                                            {"rgb[5]", "252"},
-                                            {"xyz.size", "6"}}));
-         }},
+         headerSample<msg::PointCloud>(
+             [](msg::PointCloud& c) {
+                 c.width(2), c.height(1);
+                 c.xyz({0.5f, -1.25f, std::numeric_limits<float>::quiet_NaN(), std::numeric_limits<float>::infinity(),
+                        0.1f, -3.0e38f});
+                 c.rgb({1, 2, 3, 250, 251, 252});
+             },
+             {{"width", "2"},
+              {"height", "1"},
+              {"xyz[1]", "-1.25"},
+              {"xyz[2]", ".nan"},
+              {"xyz[3]", ".inf"},
+              {"xyz[4]", "0.1"},
+              {"xyz[5]", "-3e+38"},
+              {"rgb[5]", "252"},
+              {"xyz.size", "6"}})},
         {"smx::msg::LabeledPointCloud",
-         [] {
-             msg::LabeledPointCloud c;
-             c.header(header(7));
-             c.width(1), c.height(2), c.xyz({1, 2, 3, 4, 5, 6}), c.rgb({9, 8, 7, 6, 5, 4}), c.labels({0, 4000000000u});
-             checkViaFastDds(
-                 c, withHeader({{"height", "2"}, {"xyz[5]", "6"}, {"rgb[0]", "9"}, {"labels[1]", "4000000000"}}));
-         }},
+         headerSample<msg::LabeledPointCloud>(
+             [](msg::LabeledPointCloud& c) {
+                 c.width(1), c.height(2), c.xyz({1, 2, 3, 4, 5, 6}), c.rgb({9, 8, 7, 6, 5, 4});
+                 c.labels({0, 4000000000u});
+             },
+             {{"height", "2"}, {"xyz[5]", "6"}, {"rgb[0]", "9"}, {"labels[1]", "4000000000"}})},
         {"smx::msg::PushCommand",
-         [] {
-             msg::PushCommand p;
-             p.header(header(7));
-             p.target_id(3), p.contact_point(vec(0.1, -0.2, 0.9)), p.direction(vec(0, 1, 0));
-             p.distance(0.15), p.speed(0.05);
-             checkViaFastDds(p, withHeader({{"target_id", "3"},
-                                            {"contact_point.y", "-0.2"},
-                                            {"direction.y", "1"},
-                                            {"distance", "0.15"},
-                                            {"speed", "0.05"}}));
-         }},
+         headerSample<msg::PushCommand>(
+             [](msg::PushCommand& p) {
+                 p.target_id(3), p.contact_point(vec(0.1, -0.2, 0.9)), p.direction(vec(0, 1, 0));
+                 p.distance(0.15), p.speed(0.05);
+             },
+             {{"target_id", "3"},
+              {"contact_point.y", "-0.2"},
+              {"direction.y", "1"},
+              {"distance", "0.15"},
+              {"speed", "0.05"}})},
         {"smx::msg::PushResult",
-         [] {
-             msg::PushResult r;
-             r.header(header(7));
-             r.command_seq(41), r.success(true), r.message("pushed"), r.distance_moved(0.149);
-             checkViaFastDds(r, withHeader({{"command_seq", "41"}, {"success", "true"}, {"distance_moved", "0.149"}}));
-         }},
+         headerSample<msg::PushResult>(
+             [](msg::PushResult& r) {
+                 r.command_seq(41), r.success(true), r.message("pushed"), r.distance_moved(0.149);
+             },
+             {{"command_seq", "41"}, {"success", "true"}, {"distance_moved", "0.149"}})},
         {"smx::msg::HandPose",
-         [] {
-             msg::HandPose h;
-             h.header(header(7));
-             h.palm(pose(1));
-             for (int i = 0; i < 5; ++i)
-                 h.fingertips().push_back(vec(i, i * 0.5, -i));
-             checkViaFastDds(h, withHeader({{"palm.position.z", "3"},
-                                            {"palm.orientation.w", "0.625"},
-                                            {"fingertips.size", "5"},
-                                            {"fingertips[3].y", "1.5"},
-                                            {"fingertips[4].z", "-4"}}));
-         }},
+         headerSample<msg::HandPose>(
+             [](msg::HandPose& h) {
+                 h.palm(pose(1));
+                 for (int i = 0; i < 5; ++i)
+                     h.fingertips().push_back(vec(i, i * 0.5, -i));
+             },
+             {{"palm.position.z", "3"},
+              {"palm.orientation.w", "0.625"},
+              {"fingertips.size", "5"},
+              {"fingertips[3].y", "1.5"},
+              {"fingertips[4].z", "-4"}})},
         {"smx::msg::GraspCommand",
-         [] {
-             msg::GraspCommand g;
-             g.header(header(7));
-             g.pregrasp(pose(10)), g.grasp(pose(20)), g.speed(0.3);
-             checkViaFastDds(g, withHeader({{"pregrasp.position.x", "10"},
-                                            {"grasp.position.y", "21"},
-                                            {"grasp.orientation.z", "0.25"},
-                                            {"speed", "0.3"}}));
-         }},
+         headerSample<msg::GraspCommand>(
+             [](msg::GraspCommand& g) {
+                 g.pregrasp(pose(10)), g.grasp(pose(20)), g.speed(0.3);
+             },
+             {{"pregrasp.position.x", "10"},
+              {"grasp.position.y", "21"},
+              {"grasp.orientation.z", "0.25"},
+              {"speed", "0.3"}})},
         {"smx::msg::CollisionEvent",
-         [] {
-             msg::CollisionEvent e;
-             e.header(header(7));
-             e.collision(true), e.region_x(300), e.region_y(-20), e.region_width(64), e.region_height(48);
-             e.clusters(3), e.cluster(2), e.cluster_pixels(900), e.region_pixels(612), e.fingertip(4);
-             e.contact_point(vec(0.1, -0.2, 0.75)), e.step_ms(21.5);
-             checkViaFastDds(e, withHeader({{"collision", "true"},
-                                            {"region_y", "-20"},
-                                            {"region_pixels", "612"},
-                                            {"cluster", "2"},
-                                            {"contact_point.z", "0.75"},
-                                            {"step_ms", "21.5"}}));
-         }},
+         headerSample<msg::CollisionEvent>(
+             [](msg::CollisionEvent& e) {
+                 e.collision(true), e.region_x(300), e.region_y(-20), e.region_width(64), e.region_height(48);
+                 e.clusters(3), e.cluster(2), e.cluster_pixels(900), e.region_pixels(612), e.fingertip(4);
+                 e.contact_point(vec(0.1, -0.2, 0.75)), e.step_ms(21.5);
+             },
+             {{"collision", "true"},
+              {"region_y", "-20"},
+              {"region_pixels", "612"},
+              {"cluster", "2"},
+              {"contact_point.z", "0.75"},
+              {"step_ms", "21.5"}})},
         {"smx::msg::GraspCorrection",
-         [] {
-             msg::GraspCorrection c;
-             c.header(header(7));
-             c.command_seq(12), c.attempt(2), c.strategy("rotation"), c.fingertip(-1);
-             c.translation(vec(0, 0.025, 0)), c.rotation(vec(0, 0, 0.436)), c.grasp(pose(5));
-             checkViaFastDds(c, withHeader({{"command_seq", "12"},
-                                            {"strategy", "rotation"},
-                                            {"fingertip", "-1"},
-                                            {"rotation.z", "0.436"},
-                                            {"grasp.position.x", "5"}}));
-         }},
+         headerSample<msg::GraspCorrection>(
+             [](msg::GraspCorrection& c) {
+                 c.command_seq(12), c.attempt(2), c.strategy("rotation"), c.fingertip(-1);
+                 c.translation(vec(0, 0.025, 0)), c.rotation(vec(0, 0, 0.436)), c.grasp(pose(5));
+             },
+             {{"command_seq", "12"},
+              {"strategy", "rotation"},
+              {"fingertip", "-1"},
+              {"rotation.z", "0.436"},
+              {"grasp.position.x", "5"}})},
         {"smx::msg::GraspOutcome",
-         [] {
-             msg::GraspOutcome o;
-             o.header(header(7));
-             o.command_seq(12), o.success(false), o.collisions(3), o.corrections(2), o.message("gave up");
-             checkViaFastDds(o, withHeader({{"success", "false"}, {"collisions", "3"}, {"message", "gave up"}}));
-         }},
+         headerSample<msg::GraspOutcome>(
+             [](msg::GraspOutcome& o) {
+                 o.command_seq(12), o.success(false), o.collisions(3), o.corrections(2), o.message("gave up");
+             },
+             {{"success", "false"}, {"collisions", "3"}, {"message", "gave up"}})},
         {"smx::msg::ObjectMotionCommand",
-         [] {
-             msg::ObjectMotionCommand m;
-             m.header(header(7));
-             m.object_id(3), m.displacement(vec(0.005, 0, 0)), m.duration(0.5);
-             checkViaFastDds(m, withHeader({{"object_id", "3"}, {"displacement.x", "0.005"}, {"duration", "0.5"}}));
-         }},
+         headerSample<msg::ObjectMotionCommand>(
+             [](msg::ObjectMotionCommand& m) {
+                 m.object_id(3), m.displacement(vec(0.005, 0, 0)), m.duration(0.5);
+             },
+             {{"object_id", "3"}, {"displacement.x", "0.005"}, {"duration", "0.5"}})},
         {"smx::msg::ObjectPose",
-         [] {
-             msg::ObjectPose m;
-             m.header(header(7));
-             m.object_id(1), m.centre(vec(0.02, -0.01, 0.75)), m.extent(vec(0.06, 0.06, 0.1));
-             m.inlier_fraction(0.25), m.seconds(0.125);
-             checkViaFastDds(m, withHeader({{"object_id", "1"},
-                                            {"centre.z", "0.75"},
-                                            {"extent.z", "0.1"},
-                                            {"inlier_fraction", "0.25"},
-                                            {"seconds", "0.125"}}));
-         }},
+         headerSample<msg::ObjectPose>(
+             [](msg::ObjectPose& m) {
+                 m.object_id(1), m.centre(vec(0.02, -0.01, 0.75)), m.extent(vec(0.06, 0.06, 0.1));
+                 m.inlier_fraction(0.25), m.seconds(0.125);
+             },
+             {{"object_id", "1"},
+              {"centre.z", "0.75"},
+              {"extent.z", "0.1"},
+              {"inlier_fraction", "0.25"},
+              {"seconds", "0.125"}})},
         {"smx::msg::EdgeCloud",
-         [] {
-             msg::EdgeCloud m;
-             m.header(header(7));
-             m.cloud_seq(12), m.xyz({0.1f, 0.2f, 0.75f}), m.directions({1, 0, 0}), m.confidences({27});
-             m.sampled_points(900), m.confidence("forest"), m.suppressed(true), m.seconds(0.5);
-             checkViaFastDds(m, withHeader({{"cloud_seq", "12"},
-                                            {"xyz[2]", "0.75"},
-                                            {"confidences[0]", "27"},
-                                            {"confidence", "forest"},
-                                            {"suppressed", "true"}}));
-         }},
+         headerSample<msg::EdgeCloud>(
+             [](msg::EdgeCloud& m) {
+                 m.cloud_seq(12), m.xyz({0.1f, 0.2f, 0.75f}), m.directions({1, 0, 0}), m.confidences({27});
+                 m.sampled_points(900), m.confidence("forest"), m.suppressed(true), m.seconds(0.5);
+             },
+             {{"cloud_seq", "12"},
+              {"xyz[2]", "0.75"},
+              {"confidences[0]", "27"},
+              {"confidence", "forest"},
+              {"suppressed", "true"}})},
         {"smx::msg::CameraView",
-         [] {
-             msg::CameraView m;
-             m.header(header(7));
-             m.camera("camera1"), m.shot(3), m.width(2), m.height(1), m.xyz({0.1f, 0.2f, 0.75f, 0, 0, 1}), m.rgb({1, 2, 3, 4, 5, 6});
-             m.camera_pose().position(vec(0.1, 0.6, 0.55)), m.calibration("calibrated"), m.calibration_residual(4.5f);
-             checkViaFastDds(m, withHeader({{"camera", "camera1"},
-                                            {"shot", "3"},
-                                            {"camera_pose.position.y", "0.6"},
-                                            {"xyz[2]", "0.75"},
-                                            {"rgb[5]", "6"},
-                                            {"calibration", "calibrated"},
-                                            {"calibration_residual", "4.5"}}));
-         }},
+         headerSample<msg::CameraView>(
+             [](msg::CameraView& m) {
+                 m.camera("camera1"), m.shot(3), m.width(2), m.height(1);
+                 m.xyz({0.1f, 0.2f, 0.75f, 0, 0, 1}), m.rgb({1, 2, 3, 4, 5, 6});
+                 m.camera_pose().position(vec(0.1, 0.6, 0.55));
+                 m.calibration("calibrated"), m.calibration_residual(4.5f);
+             },
+             {{"camera", "camera1"},
+              {"shot", "3"},
+              {"camera_pose.position.y", "0.6"},
+              {"xyz[2]", "0.75"},
+              {"rgb[5]", "6"},
+              {"calibration", "calibrated"},
+              {"calibration_residual", "4.5"}})},
         {"smx::msg::ObjectRecognition",
-         [] {
-             msg::ObjectRecognition m;
-             m.header(header(7));
-             m.shot(3), m.state("recognized"), m.object_id(12), m.object_name("can red"), m.confidence(0.5);
-             m.ranked_ids({12, 13}), m.ranked_votes({0.5, 0.25}), m.view_states({"ok", "missing", "no checker"});
-             m.view_messages({"", "no view from camera1 within 1 s", "no checker"}), m.textlets(140), m.posed(true);
-             m.object_pose().position(vec(0.01, -0.02, 0)), m.pose_inliers(0.75), m.recognition_seconds(0.05), m.pose_seconds(0.08);
-             m.truth_id(12), m.correct(true), m.pose_error(0.004);
-             checkViaFastDds(m, withHeader({{"state", "recognized"},
-                                            {"object_id", "12"},
-                                            {"object_name", "can red"},
-                                            {"ranked_ids[1]", "13"},
-                                            {"ranked_votes[1]", "0.25"},
-                                            {"view_states[1]", "missing"},
-                                            {"view_messages[1]", "no view from camera1 within 1 s"},
-                                            {"textlets", "140"},
-                                            {"posed", "true"},
-                                            {"object_pose.position.y", "-0.02"},
-                                            {"pose_seconds", "0.08"},
-                                            {"truth_id", "12"},
-                                            {"correct", "true"},
-                                            {"pose_error", "0.004"}}));
-         }},
+         headerSample<msg::ObjectRecognition>(
+             [](msg::ObjectRecognition& m) {
+                 m.shot(3), m.state("recognized"), m.object_id(12), m.object_name("can red"), m.confidence(0.5);
+                 m.ranked_ids({12, 13}), m.ranked_votes({0.5, 0.25}), m.view_states({"ok", "missing", "no checker"});
+                 m.view_messages({"", "no view from camera1 within 1 s", "no checker"}), m.textlets(140), m.posed(true);
+                 m.object_pose().position(vec(0.01, -0.02, 0)), m.pose_inliers(0.75);
+                 m.recognition_seconds(0.05), m.pose_seconds(0.08);
+                 m.truth_id(12), m.correct(true), m.pose_error(0.004);
+             },
+             {{"state", "recognized"},
+              {"object_id", "12"},
+              {"object_name", "can red"},
+              {"ranked_ids[1]", "13"},
+              {"ranked_votes[1]", "0.25"},
+              {"view_states[1]", "missing"},
+              {"view_messages[1]", "no view from camera1 within 1 s"},
+              {"textlets", "140"},
+              {"posed", "true"},
+              {"object_pose.position.y", "-0.02"},
+              {"pose_seconds", "0.08"},
+              {"truth_id", "12"},
+              {"correct", "true"},
+              {"pose_error", "0.004"}})},
         {"smx::msg::SecMatrix",
-         [] {
-             msg::SecMatrix m;
-             m.header(header(7));
-             m.rows(2), m.cols(3), m.segment_a({1, 2}), m.segment_b({3, 4}), m.key_frames({0, 10, 20});
-             m.relations({'N', 'N', 'T', 'T', 'A', 'N'}), m.denoised(true);
-             checkViaFastDds(m, withHeader({{"cols", "3"},
-                                            {"segment_b[1]", "4"},
-                                            {"key_frames[2]", "20"},
-                                            {"relations[2]", "84"},
-                                            {"denoised", "true"}}));
-         }},
+         headerSample<msg::SecMatrix>(
+             [](msg::SecMatrix& m) {
+                 m.rows(2), m.cols(3), m.segment_a({1, 2}), m.segment_b({3, 4}), m.key_frames({0, 10, 20});
+                 m.relations({'N', 'N', 'T', 'T', 'A', 'N'}), m.denoised(true);
+             },
+             {{"cols", "3"},
+              {"segment_b[1]", "4"},
+              {"key_frames[2]", "20"},
+              {"relations[2]", "84"},
+              {"denoised", "true"}})},
         {"smx::msg::SceneGraph",
-         [] {
-             msg::SceneGraph g;
-             g.header(header(7));
-             g.recording(3), g.frame(41), g.segments({2, 5, 9}), g.touch_a({2}), g.touch_b({9}), g.last(true);
-             checkViaFastDds(g, withHeader({{"frame", "41"}, {"segments[2]", "9"}, {"touch_b[0]", "9"}, {"last", "true"}}));
-         }},
+         headerSample<msg::SceneGraph>(
+             [](msg::SceneGraph& g) {
+                 g.recording(3), g.frame(41), g.segments({2, 5, 9}), g.touch_a({2}), g.touch_b({9}), g.last(true);
+             },
+             {{"frame", "41"}, {"segments[2]", "9"}, {"touch_b[0]", "9"}, {"last", "true"}})},
         {"smx::msg::SecLabel",
-         [] {
-             msg::SecLabel l;
-             l.header(header(7));
-             l.recording(3), l.label(2), l.new_model(false), l.unknown(false), l.similarity(87.5), l.tau(72.1), l.models(5);
-             checkViaFastDds(l, withHeader({{"label", "2"}, {"similarity", "87.5"}, {"tau", "72.1"}, {"models", "5"}}));
-         }},
+         headerSample<msg::SecLabel>(
+             [](msg::SecLabel& l) {
+                 l.recording(3), l.label(2), l.new_model(false), l.unknown(false);
+                 l.similarity(87.5), l.tau(72.1), l.models(5);
+             },
+             {{"label", "2"}, {"similarity", "87.5"}, {"tau", "72.1"}, {"models", "5"}})},
         {"smx::msg::ObjectHypotheses",
-         [] {
-             msg::ObjectHypotheses o;
-             o.header(header(7));
-             o.cloud_seq(77);
-             for (uint32_t i = 1; i <= 2; ++i) {
-                 msg::ObjectHypothesis h;
-                 h.id(i), h.segment_labels({i, i + 10}), h.point_indices({100 * i, 100 * i + 1, 100 * i + 2});
-                 h.centroid(vec(i, 0.25, 1)), h.extent(vec(0.1, 0.2, 0.3)), h.confidence(0.75f);
-                 o.hypotheses().push_back(h);
-             }
-             checkViaFastDds(o, withHeader({{"cloud_seq", "77"},
-                                            {"hypotheses[1].id", "2"},
-                                            {"hypotheses[1].segment_labels[1]", "12"},
-                                            {"hypotheses[1].point_indices[2]", "202"},
-                                            {"hypotheses[0].centroid.y", "0.25"},
-                                            {"hypotheses[1].extent.z", "0.3"},
-                                            {"hypotheses[1].confidence", "0.75"}}));
-         }},
+         headerSample<msg::ObjectHypotheses>(
+             [](msg::ObjectHypotheses& o) {
+                 o.cloud_seq(77);
+                 for (uint32_t i = 1; i <= 2; ++i) {
+                     msg::ObjectHypothesis h;
+                     h.id(i), h.segment_labels({i, i + 10}), h.point_indices({100 * i, 100 * i + 1, 100 * i + 2});
+                     h.centroid(vec(i, 0.25, 1)), h.extent(vec(0.1, 0.2, 0.3)), h.confidence(0.75f);
+                     o.hypotheses().push_back(h);
+                 }
+             },
+             {{"cloud_seq", "77"},
+              {"hypotheses[1].id", "2"},
+              {"hypotheses[1].segment_labels[1]", "12"},
+              {"hypotheses[1].point_indices[2]", "202"},
+              {"hypotheses[0].centroid.y", "0.25"},
+              {"hypotheses[1].extent.z", "0.3"},
+              {"hypotheses[1].confidence", "0.75"}})},
         {"smx::msg::VerifiedObject",
-         [] {
-             msg::VerifiedObject v;
-             v.header(header(7));
-             v.object_id(5), v.hypothesis_id(2), v.verified(true), v.pushes(3), v.point_indices({4, 5, 6});
-             v.centroid(vec(0.5, 0.5, 1.25)), v.motion(pose(-1)), v.confidence(0.5f);
-             checkViaFastDds(v, withHeader({{"object_id", "5"},
-                                            {"verified", "true"},
-                                            {"point_indices[2]", "6"},
-                                            {"centroid.z", "1.25"},
-                                            {"motion.position.x", "-1"},
-                                            {"confidence", "0.5"}}));
-         }},
+         headerSample<msg::VerifiedObject>(
+             [](msg::VerifiedObject& v) {
+                 v.object_id(5), v.hypothesis_id(2), v.verified(true), v.pushes(3), v.point_indices({4, 5, 6});
+                 v.centroid(vec(0.5, 0.5, 1.25)), v.motion(pose(-1)), v.confidence(0.5f);
+             },
+             {{"object_id", "5"},
+              {"verified", "true"},
+              {"point_indices[2]", "6"},
+              {"centroid.z", "1.25"},
+              {"motion.position.x", "-1"},
+              {"confidence", "0.5"}})},
         {"smx::msg::SegmentGraph",
-         [] {
-             msg::SegmentGraph g;
-             g.header(header(7));
-             g.cloud_seq(11);
-             for (uint32_t i = 1; i <= 3; ++i) {
-                 msg::Segment s;
-                 s.label(i), s.points(1000 * i), s.supervoxels(i + 4);
-                 s.centroid(vec(i, 12345.5 * i, -0.5)), s.bbox_min(vec(-1, -2, -3)), s.bbox_max(vec(1, 2, 3 * i));
-                 g.segments().push_back(s);
-             }
-             g.edge_a({1, 1}), g.edge_b({2, 3}), g.ground_points(5000), g.warning("few points");
-             checkViaFastDds(g, withHeader({{"cloud_seq", "11"},
-                                            {"segments.size", "3"},
-                                            {"segments[2].label", "3"},
-                                            {"segments[1].points", "2000"},
-                                            {"segments[0].supervoxels", "5"},
-                                            {"segments[1].centroid.y", "24691"},
-                                            {"segments[2].bbox_max.z", "9"},
-                                            {"edge_b[1]", "3"},
-                                            {"ground_points", "5000"},
-                                            {"warning", "few points"},
-                                            {"warning.size", "10"}}));
-         }},
+         headerSample<msg::SegmentGraph>(
+             [](msg::SegmentGraph& g) {
+                 g.cloud_seq(11);
+                 for (uint32_t i = 1; i <= 3; ++i) {
+                     msg::Segment s;
+                     s.label(i), s.points(1000 * i), s.supervoxels(i + 4);
+                     s.centroid(vec(i, 12345.5 * i, -0.5)), s.bbox_min(vec(-1, -2, -3)), s.bbox_max(vec(1, 2, 3 * i));
+                     g.segments().push_back(s);
+                 }
+                 g.edge_a({1, 1}), g.edge_b({2, 3}), g.ground_points(5000), g.warning("few points");
+             },
+             {{"cloud_seq", "11"},
+              {"segments.size", "3"},
+              {"segments[2].label", "3"},
+              {"segments[1].points", "2000"},
+              {"segments[0].supervoxels", "5"},
+              {"segments[1].centroid.y", "24691"},
+              {"segments[2].bbox_max.z", "9"},
+              {"edge_b[1]", "3"},
+              {"ground_points", "5000"},
+              {"warning", "few points"},
+              {"warning.size", "10"}})},
         {"smx::msg::Image",
-         [] {
-             msg::Image im;
-             im.header(header(7));
-             im.width(2), im.height(2), im.encoding("rgb8"), im.step(6);
-             for (uint8_t i = 0; i < 12; ++i)
-                 im.data().push_back(uint8_t(i * 20));
-             checkViaFastDds(im, withHeader({{"encoding", "rgb8"}, {"step", "6"}, {"data[11]", "220"}}));
-         }},
+         headerSample<msg::Image>(
+             [](msg::Image& im) {
+                 im.width(2), im.height(2), im.encoding("rgb8"), im.step(6);
+                 for (uint8_t i = 0; i < 12; ++i)
+                     im.data().push_back(uint8_t(i * 20));
+             },
+             {{"encoding", "rgb8"}, {"step", "6"}, {"data[11]", "220"}})},
     };
     return samples;
 }
