@@ -26,9 +26,10 @@ function(smx_unity_build)
   if(SMX_UNITY_BUILD)
     set_target_properties(${ARGN} PROPERTIES UNITY_BUILD ON UNITY_BUILD_BATCH_SIZE 8)
     # A class of one file with a member from that file's anonymous namespace is fine; g++ warns about
-    # it once the file is included by the batch's source (-Wsubobject-linkage).
+    # it once the file is included by the batch's source (-Wsubobject-linkage; C++ only: gcc calls the
+    # option an error for C under -Werror, which ccache hides on a cache hit).
     foreach(t ${ARGN})
-      target_compile_options(${t} PRIVATE -Wno-subobject-linkage)
+      target_compile_options(${t} PRIVATE $<$<COMPILE_LANGUAGE:CXX>:-Wno-subobject-linkage>)
     endforeach()
   endif()
 endfunction()

@@ -53,5 +53,7 @@ if [ ! -d build/node/node_modules/playwright-core ]; then
 fi
 
 cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release "$@" > build.log 2>&1 || { cat build.log; exit 1; }
-cmake --build build -j2 >> build.log 2>&1 || { tail -50 build.log; exit 1; }
+# On failure: the failed steps with their compiler messages (a long-running step's progress lines can
+# bury them in the log's tail), then the tail.
+cmake --build build -j2 >> build.log 2>&1 || { grep -A30 "^FAILED: " build.log | head -120; tail -20 build.log; exit 1; }
 echo "setup: built smx in build/ (log: build.log)"
