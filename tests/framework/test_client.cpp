@@ -181,7 +181,9 @@ TEST_CASE("control: a long-running request is carried out once while the client 
     std::atomic<int> handled{0};
     smx::ControlServer server(
         serverSide, "slow-server",
-        [&](const smx::msg::Control&, smx::msg::ControlReply& r) {
+        [&](const smx::msg::Control& req, smx::msg::ControlReply& r) {
+            // Only its own target: the other control test may run on the same domain (testDomain()).
+            if (req.target() != "host/slow") return false;
             ++handled;
             std::this_thread::sleep_for(1000ms);  // the client repeats meanwhile (every 0.3 s)
             r.ok(true);
