@@ -137,3 +137,32 @@ TEST_CASE("params: a name bound twice and a negative value for an unsigned membe
     CHECK_THROWS_WITH(u.apply(p, [&](const std::string&) -> const PropertyValue& { return minus; }),
                       "property 'points': -1 is negative");
 }
+
+TEST_CASE("params: a part's bindings included into a struct that holds the part: declared and applied through it")
+{
+    ParamBindings<Inner> part;
+    part.bind("gain", &Inner::gain).range(0, 1).description("the part's gain").dynamic();
+    ParamBindings<Params> b;
+    b.bind("count", &Params::count).range(1, 20);
+    b.include(part, [](Params& p) -> Inner& { return p.inner; });
+    Params defaults;
+    defaults.inner.gain = 0.75;
+    const Manifest m = declared(b, defaults);
+    REQUIRE(m.properties.size() == 2);
+    const PropertySpec* g = m.findProperty("gain");
+    REQUIRE(g);
+    CHECK(std::get<double>(*g->defaultValue) == 0.75);  // read from the holder's defaults, through the part
+    CHECK(g->description == "the part's gain");
+    CHECK(g->max == 1);
+    CHECK(g->dynamic);
+    const std::map<std::string, PropertyValue> values = {{"count", int64_t(4)}, {"gain", 0.5}};
+    Params p;
+    b.applyDynamic(p, [&](const std::string& n) -> const PropertyValue& { return values.at(n); });
+    CHECK(p.inner.gain == 0.5);
+    CHECK(p.count == 3);  // not dynamic
+    CHECK(b.names() == std::vector<std::string>{"count", "gain"});
+    // A part's name that the holder binds already is refused as any name bound twice.
+    ParamBindings<Params> twice;
+    twice.bind<double>("gain", [](Params& q) -> double& { return q.inner.gain; });
+    CHECK_THROWS_WITH(twice.include(part, [](Params& q) -> Inner& { return q.inner; }), "property 'gain' is bound twice");
+}

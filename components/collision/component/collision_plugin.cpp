@@ -1,5 +1,6 @@
 // CollisionDetector: the smx_collision algorithm behind ports and properties (no algorithm here).
 #include <smx/component.h>
+#include <smx/hand_pairing.h>
 
 #include <smx/collision/collision_detector.h>
 #include <smx/perception/opencv.h>
@@ -30,8 +31,7 @@ struct Settings
 {
     CollisionParams detector;
     ApproachAxis approachAxis = ApproachAxis::X;
-    double handToleranceMs = 5.0; // an image takes the hand pose nearest its stamp within ± this
-    double pairingWaitS = 3.0;    // an image waits this long for its hand pose and its object pose
+    HandPairingSettings pairing;  // an image with its hand pose and its object pose
     std::string debugDir;         // Fig. 4 PNGs go here (empty: none)
     int64_t debugEvery = 30;      // with debugDir: a PNG every Nth image pair besides every collision
 };
@@ -118,15 +118,10 @@ const ParamBindings<Settings>& bindings()
                     {"-y", ApproachAxis::MinusY},
                     {"-z", ApproachAxis::MinusZ}})
             .description("the palm frame's axis that points along the approach");
-        b.bind("hand_tolerance_ms", &Settings::handToleranceMs)
-            .unit("ms")
-            .range(0, 10000)
-            .description("an image takes the hand pose nearest its stamp within ± this");
-        b.bind("pairing_wait_s", &Settings::pairingWaitS)
-            .unit("s")
-            .range(0.01, 600)
-            .description("an image waits this long for its hand pose (then skipped) and, while object poses come, "
-                         "for the object pose of its time (then it goes without), logged");
+        b.include(handPairingBindings("an image",
+                                      "an image waits this long for its hand pose (then skipped) and, while object "
+                                      "poses come, for the object pose of its time (then it goes without), logged"),
+                  [](Settings& s) -> HandPairingSettings& { return s.pairing; });
         b.bind("debug_dir", &Settings::debugDir).description("where to write Fig. 4 PNGs (empty: none)");
         b.bind("debug_every", &Settings::debugEvery)
             .range(0, 1000000)
@@ -177,15 +172,8 @@ class CollisionDetectorComponent : public Component
         input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) { onHand(h); });
         input<msg::ObjectPose>("object").onMessage([this](const msg::ObjectPose& o) { onObject(o); });
         input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
-        Hands::Options h;
-        h.tolerance = int64_t(s.handToleranceMs * 1e6);
-        h.timeout_s = s.pairingWaitS;
-        hands_ = Hands(h);
-        Objects::Options o;
-        o.match = Objects::Match::AtOrBefore;
-        o.timeout_s = h.timeout_s;
-        o.best_on_timeout = true;
-        objects_ = Objects(o);
+        hands_ = Hands(s.pairing.nearest<Hands::Options>());
+        objects_ = Objects(s.pairing.atOrBefore<Objects::Options>());
         every(0.1, [this] { drain(); });
     }
 

@@ -1,6 +1,7 @@
 // GraspExecutor: the Executor (executor.h) behind ports: approaches by GraspCommands to the
 // simulator (or robot), reacts to CollisionEvents with the strategy's correction (section IV-B).
 #include <smx/component.h>
+#include <smx/hand_pairing.h>
 
 #include <smx/perception/eigen.h>
 #include <smx/grasp/executor.h>
@@ -38,26 +39,10 @@ const ParamBindings<ExecutorParams>& executorBindings()
 }
 
 // The plugin's own: the pairing of collisions and motion ends with the hand poses of their stamps.
-struct PairingSettings
+const ParamBindings<HandPairingSettings>& pairingBindings()
 {
-    double handToleranceMs = 5.0; // a collision takes the hand pose nearest its stamp within ± this
-    double pairingWaitS = 3.0;    // a collision or motion end waits this long for the hand pose of its stamp
-};
-
-const ParamBindings<PairingSettings>& pairingBindings()
-{
-    static const ParamBindings<PairingSettings> b = [] {
-        ParamBindings<PairingSettings> b;
-        b.bind("hand_tolerance_ms", &PairingSettings::handToleranceMs)
-            .unit("ms")
-            .range(0, 10000)
-            .description("a collision takes the hand pose nearest its stamp within ± this");
-        b.bind("pairing_wait_s", &PairingSettings::pairingWaitS)
-            .unit("s")
-            .range(0.01, 600)
-            .description("a collision or motion end waits this long for the hand pose of its stamp, logged");
-        return b;
-    }();
+    static const ParamBindings<HandPairingSettings> b = handPairingBindings(
+        "a collision", "a collision or motion end waits this long for the hand pose of its stamp, logged");
     return b;
 }
 
@@ -94,21 +79,14 @@ class GraspExecutorComponent : public Component
     void onInit() override
     {
         applyProperties(executorBindings(), executorParams_);
-        PairingSettings pairing;
+        HandPairingSettings pairing;
         applyProperties(pairingBindings(), pairing);
         motionOut_.emplace(output<msg::GraspCommand>("motion"));
         correctionOut_.emplace(output<msg::GraspCorrection>("correction"));
         outcomeOut_.emplace(output<msg::GraspOutcome>("outcome"));
         input<msg::GraspCommand>("request").onMessage([this](const msg::GraspCommand& c) { onRequest(c); });
-        Collisions::Options c;
-        c.tolerance = int64_t(pairing.handToleranceMs * 1e6);
-        c.timeout_s = pairing.pairingWaitS;
-        collisions_ = Collisions(c);
-        MotionEnds::Options e;
-        e.match = MotionEnds::Match::AtOrBefore;
-        e.timeout_s = c.timeout_s;
-        e.best_on_timeout = true;
-        motionEnds_ = MotionEnds(e);
+        collisions_ = Collisions(pairing.nearest<Collisions::Options>());
+        motionEnds_ = MotionEnds(pairing.atOrBefore<MotionEnds::Options>());
         input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) {
             collisions_.addB(h.header().stamp_ns(), h);
             motionEnds_.addB(h.header().stamp_ns(), h);

@@ -76,6 +76,19 @@ class ParamBindings
         return PropertyBuilder(b.spec);
     }
 
+    // Every property of `part` (the bindings of a member struct Q of P, as `access` returns it), in its
+    // order: a part's properties are declared once, in the part, and shared by the structs that hold it.
+    template <class Q, class F>
+    void include(const ParamBindings<Q>& part, F access)
+    {
+        for (const auto& pb : part.bindings_) {
+            Binding& b = add(pb.spec.name, pb.spec.type);
+            b.spec = pb.spec;
+            b.fill = [fill = pb.fill, access](P& p, PropertySpec& spec) { fill(access(p), spec); };
+            b.apply = [apply = pb.apply, access](P& p, const PropertyValue& v) { apply(access(p), v); };
+        }
+    }
+
     // Declares every bound property in `m`, in the order bound, its default read from `defaults`.
     void declare(ManifestBuilder& m, P defaults = P{}) const
     {
@@ -106,6 +119,8 @@ class ParamBindings
     }
 
   private:
+    template <class>
+    friend class ParamBindings;
     struct Binding
     {
         PropertySpec spec;  // all but the default, which fill() reads from the defaults
