@@ -24,6 +24,15 @@ if(TARGET FLANN::FLANN)
 endif()
 smx_warnings(smx_datasets_ecsad)
 
+# Free-form meshes (OFF, data/meshes/) in cluttered scenes with true poses and Mian et al.'s occlusion
+# (Jorgensen, Buch, Kraft, section 6.2; issue 29), for smx_ecsad's free-form evaluation.
+add_library(smx_datasets_freeform SHARED src/freeform.cpp)
+target_link_libraries(smx_datasets_freeform PUBLIC smx_datasets_ecsad PRIVATE smx_perception_search)
+if(TARGET FLANN::FLANN)
+  target_link_libraries(smx_datasets_freeform PRIVATE FLANN::FLANN)
+endif()
+smx_warnings(smx_datasets_freeform)
+
 # The multi-view work cell on the simulator's renderer (Mustafa et al., section IV-A), for smx_multiview.
 add_library(smx_datasets_multiview SHARED src/multiview.cpp)
 target_include_directories(smx_datasets_multiview PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -38,5 +47,5 @@ target_link_libraries(smx_datasets_collision PUBLIC smx_collision opencv_core PR
 smx_warnings(smx_datasets_collision)
 
 add_library(smx_datasets INTERFACE)
-target_link_libraries(smx_datasets INTERFACE smx_datasets_sec smx_datasets_ecsad smx_datasets_multiview
+target_link_libraries(smx_datasets INTERFACE smx_datasets_sec smx_datasets_ecsad smx_datasets_freeform smx_datasets_multiview
   smx_datasets_collision)

@@ -4,12 +4,14 @@
 #include "push_verification.h"
 
 #include <smx/ecsad/pose.h>
+#include <smx/datasets/freeform.h>
 #include <smx/datasets/shapes.h>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <pcl/console/print.h>
 #include <pcl/io/pcd_io.h>
 
 #include <unistd.h>
@@ -30,7 +32,7 @@ using namespace smx::ecsad;
 using namespace smx::datasets;
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
-enum class PoseMethod { Edges, Surface, Fpfh };
+enum class PoseMethod { Edges, Surface, Fpfh, Ppf };
 
 struct Variant
 {
@@ -42,6 +44,9 @@ struct Variant
     std::vector<bool> correct;
     std::vector<double> seconds, model_seconds;
     std::vector<size_t> scene_features, object_features;
+    // --freeform: a pose counts (correct) only when right and accepted by verifyPose (ours), or right (PCL's).
+    bool verified = false;
+    std::vector<bool> right, accepted;
 };
 
 // Occlusion bins of 10 %, from the lowest seen (self-occlusion alone hides about half of a model).
@@ -331,6 +336,172 @@ std::optional<Series> milkSeries(const EcsadPoseOptions& o, const EdgeForest& fo
     return s;
 }
 
+// The free-form models (issue 29): CGAL's meshes of data/meshes/, at the sizes of Mian et al.'s objects.
+struct FreeformEntry
+{
+    const char* name;
+    float size; // m
+};
+constexpr FreeformEntry kFreeformModels[] = {{"dino", 0.28f}, {"camel", 0.24f}, {"elephant", 0.22f}, {"cow", 0.20f}, {"lion", 0.18f}};
+
+// Every variant on one object instance of a free-form scene; the scene's features computed once per variant.
+struct FreeformRun
+{
+    const std::vector<FreeformModel>& models;
+    std::vector<PoseFeatures> edge_models, surface_models;
+    std::vector<std::unique_ptr<PpfModel>> ppf_models;
+    const EdgeForest& forest;
+};
+
+bool rightPose(const Eigen::Matrix4f& pose, const FreeformInstance& inst, const FreeformModel& m, PoseError& error)
+{
+    bool ok = false;
+    error = {180, 1e9f};
+    for (const Eigen::Matrix4f& sym : m.symmetries) {
+        ok = ok || poseWithin(pose, inst.truth * sym); // section 6.2: "less than 12 deg and 5 mm"
+        const PoseError e = poseError(pose, inst.truth * sym);
+        if (e.degrees + 1000 * e.distance < error.degrees + 1000 * error.distance) error = e;
+    }
+    return ok;
+}
+
+void freeformScene(Series& series, FreeformRun& run, const FreeformScene& fs, int scene)
+{
+    const auto cloud = pcl::make_shared<Cloud>(fs.view.points);
+    std::vector<PoseFeatures> scene_sides(series.variants.size());
+    for (size_t v = 0; v < series.variants.size(); ++v)
+        if (series.variants[v].method == PoseMethod::Edges || series.variants[v].method == PoseMethod::Surface) {
+            PoseParams p;
+            p.edges = series.variants[v].method == PoseMethod::Edges;
+            scene_sides[v] = poseFeatures(cloud, PoseSide::Scene, p, &run.forest);
+        }
+    // The verification looks at the scene as the pose estimation does: 3 mm voxels.
+    const PoseFeatures& voxels = scene_sides[0].points ? scene_sides[0] : scene_sides.back();
+    for (const FreeformInstance& inst : fs.instances) {
+        const FreeformModel& m = run.models[inst.model];
+        series.occlusion.push_back(inst.occlusion);
+        nlohmann::json js = {{"scene", scene}, {"kind", m.name}, {"occlusion", inst.occlusion}, {"scene_points", cloud->size()}};
+        for (size_t v = 0; v < series.variants.size(); ++v) {
+            Variant& var = series.variants[v];
+            PoseResult r;
+            double model_seconds = 0;
+            if (var.method == PoseMethod::Edges || var.method == PoseMethod::Surface) {
+                const PoseFeatures& fo = (var.method == PoseMethod::Edges ? run.edge_models : run.surface_models)[inst.model];
+                r = estimatePose(fo, scene_sides[v], PoseParams{});
+                model_seconds = fo.seconds;
+            } else if (var.method == PoseMethod::Fpfh) {
+                r = estimatePoseFpfh(pcl::make_shared<Cloud>(m.model), cloud);
+            } else {
+                r = run.ppf_models[inst.model]->estimate(cloud);
+                model_seconds = run.ppf_models[inst.model]->seconds_model;
+            }
+            PoseError error;
+            const bool right = rightPose(r.pose, inst, m, error);
+            const PoseVerification check =
+                voxels.points ? verifyPose(*run.edge_models[inst.model].points, r.pose, *voxels.points, Eigen::Vector3f::Zero())
+                              : PoseVerification{};
+            var.right.push_back(right);
+            var.accepted.push_back(check.accepted);
+            var.correct.push_back(right && (!var.verified || check.accepted));
+            var.seconds.push_back(r.seconds);
+            var.model_seconds.push_back(model_seconds);
+            var.scene_features.push_back(r.scene_features);
+            var.object_features.push_back(r.object_features);
+            js[var.name] = {{"right", right},
+                            {"accepted", check.accepted},
+                            {"agreement", check.agreement},
+                            {"violations", check.violation_share},
+                            {"expected", check.expected},
+                            {"inlier_fraction", r.inlier_fraction},
+                            {"seconds", r.seconds},
+                            {"error_degrees", error.degrees},
+                            {"error_mm", 1000 * error.distance}};
+        }
+        series.scenes.push_back(js);
+    }
+}
+
+// Published (accepted) and refused poses, right and wrong, per variant.
+nlohmann::json verificationReport(const Series& s)
+{
+    fmt::print("verification (visible-surface agreement): poses accepted / refused, right / wrong (12 deg, 5 mm)\n");
+    nlohmann::json out = nlohmann::json::object();
+    for (const Variant& v : s.variants) {
+        size_t ar = 0, aw = 0, rr = 0, rw = 0;
+        for (size_t i = 0; i < v.right.size(); ++i)
+            (v.accepted[i] ? (v.right[i] ? ar : aw) : (v.right[i] ? rr : rw))++;
+        fmt::print("  {:<28} accepted {:>3} right, {:>3} wrong; refused {:>3} right, {:>3} wrong{}\n", v.name, ar, aw, rr, rw,
+                   v.verified ? " (published: the accepted)" : " (PCL's poses, not filtered in the rates)");
+        out[v.name] = {{"accepted_right", ar}, {"accepted_wrong", aw}, {"refused_right", rr}, {"refused_wrong", rw}, {"verified", v.verified}};
+    }
+    fmt::print("\n");
+    return out;
+}
+
+int runFreeform(const EcsadPoseOptions& o, const EdgeForest& forest, bool tty)
+{
+    std::string dir = o.meshes;
+    if (!std::filesystem::exists(dir) && std::filesystem::path(dir).is_relative()) dir = std::string(SMX_SOURCE_DIR) + "/" + dir;
+    pcl::console::setVerbosityLevel(pcl::console::L_WARN); // PPFRegistration's progress lines at L_INFO
+    std::vector<FreeformModel> models;
+    std::mt19937 model_rng(o.seed);
+    try {
+        for (const FreeformEntry& e : kFreeformModels)
+            models.push_back(makeFreeformModel(e.name, readOff(dir + "/" + e.name + ".off"), e.size, model_rng));
+    } catch (const std::exception& e) {
+        std::cerr << "smx eval ecsad-pose --freeform: " << e.what() << " (the meshes of data/meshes/, --meshes)\n";
+        return kBadInput;
+    }
+    FreeformRun run{models, {}, {}, {}, forest};
+    for (const FreeformModel& m : models) {
+        const auto cloud = pcl::make_shared<Cloud>(m.model);
+        PoseParams p;
+        run.edge_models.push_back(poseFeatures(cloud, PoseSide::Object, p, &forest));
+        p.edges = false;
+        if (o.surface) run.surface_models.push_back(poseFeatures(cloud, PoseSide::Object, p, &forest));
+        run.ppf_models.push_back(std::make_unique<PpfModel>(cloud));
+        fmt::print("model {}: {:.0f} cm, {} points, {} symmetries besides the identity; {} edge features of {} voxels\n", m.name,
+                   100 * m.size, m.model.size(), m.symmetries.size() - 1, run.edge_models.back().features.size(),
+                   run.edge_models.back().points->size());
+    }
+    fmt::print("\n");
+    nlohmann::json out = {{"seed", o.seed}};
+    for (const std::string& sensor_name : o.sensors) {
+        const Sensor sensor = sensor_name == "kinect" ? Sensor::Kinect : sensor_name == "stereo" ? Sensor::Stereo : Sensor::Laser;
+        Series s;
+        s.title = fmt::format("{} free-form scenes, {}-like (seed {}): 4-5 of {} objects touching each other, one view; every "
+                              "instance; recognized = within 12 deg and 5 mm (or a symmetric pose), ours also accepted by the "
+                              "verification",
+                              o.scenes, sensor_name, o.seed, models.size());
+        const auto add = [&](std::string name, cv::Scalar colour, PoseMethod method, bool verified) {
+            Variant v;
+            v.name = std::move(name);
+            v.colour = colour;
+            v.method = method;
+            v.verified = verified;
+            s.variants.push_back(std::move(v));
+        };
+        add("edges (6.2), verified", cv::Scalar(200, 60, 20), PoseMethod::Edges, true);
+        if (o.surface) add("surface (6.2), verified", cv::Scalar(20, 140, 230), PoseMethod::Surface, true);
+        add("PCL FPFH + prerejective", cv::Scalar(60, 160, 60), PoseMethod::Fpfh, false);
+        add("PCL PPF (Drost)", cv::Scalar(160, 40, 160), PoseMethod::Ppf, false);
+        for (int i = 0; i < o.scenes; ++i) {
+            progress(tty, size_t(i), size_t(o.scenes), sensor_name + " scenes");
+            std::mt19937 rng(o.seed * 1000u + 700u + unsigned(i));
+            freeformScene(s, run, makeFreeformScene(models, 4 + i % 2, sensor, rng), i);
+        }
+        progress(tty, size_t(o.scenes), size_t(o.scenes), sensor_name + " scenes");
+        const std::string png = o.out + "/recognition_freeform_" + sensor_name + ".png";
+        nlohmann::json js = report(s, png);
+        js["verification"] = verificationReport(s);
+        out["freeform_" + sensor_name] = js;
+        fmt::print("{}\n\n", png);
+    }
+    std::ofstream(o.out + "/report.json") << out.dump(2) << "\n";
+    fmt::print("{}/report.json\n", o.out);
+    return kOk;
+}
+
 } // namespace
 
 int runEcsadPose(const EcsadPoseOptions& o)
@@ -349,6 +520,7 @@ int runEcsadPose(const EcsadPoseOptions& o)
         return kBadInput;
     }
     std::filesystem::create_directories(o.out);
+    if (o.freeform) return runFreeform(o, forest, tty);
     nlohmann::json out = {{"seed", o.seed}};
     if (o.milk_scenes > 0)
         if (const auto milk = milkSeries(o, forest, tty)) out["milk"] = report(*milk, o.out + "/recognition_milk.png");

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 namespace smx::eval {
 
@@ -25,9 +26,16 @@ struct EcsadPoseOptions
     // whole surface sampled at 2 mm, centred) and box_scene.pcd (those points moved onto a table beside
     // another box, in a camera frame 0.6 m away).
     std::string write_test_scene;
+    // --freeform (issue 29): Mian-style scenes of 4-5 free-form objects (data/meshes/) touching each other,
+    // `scenes` of them per sensor in `sensors`; ours (edges and surface, verified) against PCL's FPFH +
+    // SampleConsensusPrerejective and PPFRegistration, per object instance.
+    bool freeform = false;
+    std::vector<std::string> sensors = {"laser", "kinect"};
+    std::string meshes = "data/meshes";
+    bool quick = false; // --freeform: 3 scenes (unless --scenes), laser-like only (unless --sensors)
 };
 
-// Prints the table to stdout, progress to stderr, writes <out>/report.json and <out>/recognition.png.
+// Prints the table to stdout (--freeform: its tables, recognition_freeform_<sensor>.png), progress to stderr, writes <out>/report.json and <out>/recognition.png.
 int runEcsadPose(const EcsadPoseOptions& o);
 
 } // namespace smx::eval

@@ -163,7 +163,20 @@ int main(int argc, char** argv)
     pcmd->add_option("--out", ep.out, "output folder (report.json, recognition.png)")->capture_default_str();
     pcmd->add_option("--write-test-scene", ep.write_test_scene,
                      "only write box_model.pcd and box_scene.pcd (the model's points on a table) into this folder");
-    pcmd->callback([&] { status = smx::eval::runEcsadPose(ep); });
+    pcmd->add_flag("--freeform", ep.freeform,
+                   "Mian-style free-form scenes instead (issue 29): 4-5 of CGAL's meshes touching each other, laser- and "
+                   "Kinect-like; ours verified against PCL's FPFH + prerejective and PPF (--scenes default 50)");
+    pcmd->add_option("--sensors", ep.sensors, "--freeform: the sensors, in turn")
+        ->delimiter(',')
+        ->check(CLI::IsMember({"laser", "kinect", "stereo"}))
+        ->capture_default_str();
+    pcmd->add_option("--meshes", ep.meshes, "--freeform: the folder of the OFF meshes")->capture_default_str();
+    pcmd->add_flag("--quick", ep.quick, "--freeform: 3 scenes, laser-like only");
+    pcmd->callback([&] {
+        if (ep.freeform && pcmd->count("--scenes") == 0) ep.scenes = ep.quick ? 3 : 50;
+        if (ep.quick && pcmd->count("--sensors") == 0) ep.sensors = {"laser"};
+        status = smx::eval::runEcsadPose(ep);
+    });
 
     smx::eval::LccpOsdOptions lo;
     CLI::App* lcmd = app.add_subcommand(

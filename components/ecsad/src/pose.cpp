@@ -6,7 +6,9 @@
 #include <flann/flann.hpp>
 #include <pcl/features/fpfh_omp.h>
 #include <pcl/features/normal_3d_omp.h>
+#include <pcl/features/ppf.h>
 #include <pcl/filters/voxel_grid.h>
+#include <pcl/registration/ppf_registration.h>
 #include <pcl/registration/sample_consensus_prerejective.h>
 #include <pcl/segmentation/sac_segmentation.h>
 
@@ -15,7 +17,9 @@
 #include <cmath>
 #include <cstdlib>
 #include <random>
+#include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 namespace smx::ecsad {
 
@@ -67,6 +71,30 @@ size_t dropPlane(Cloud& cloud, float distance, const Eigen::Vector3f& viewpoint)
         if (h.head<3>().dot(q.getVector3fMap()) + h[3] > distance) kept.push_back(q);
     cloud.swap(kept);
     return before - cloud.size();
+}
+
+using PN = pcl::PointNormal;
+
+// Points with normals estimated within `radius`: the object's (no viewpoint) turned away from its centroid,
+// the scene's toward the viewpoint (the baselines' normals, as poseFeatures orients ECSAD's).
+pcl::PointCloud<PN>::Ptr withNormals(const Cloud::Ptr& c, float radius, const Eigen::Vector3f* viewpoint)
+{
+    pcl::NormalEstimationOMP<pcl::PointXYZ, PN> ne;
+    ne.setInputCloud(c);
+    ne.setRadiusSearch(radius);
+    auto out = pcl::make_shared<pcl::PointCloud<PN>>();
+    ne.compute(*out);
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (const auto& q : c->points)
+        centroid += q.getVector3fMap();
+    centroid /= std::max<float>(1, static_cast<float>(c->size()));
+    for (size_t i = 0; i < c->size(); ++i) {
+        PN& o = (*out)[i];
+        o.getVector3fMap() = (*c)[i].getVector3fMap();
+        const Eigen::Vector3f towards = viewpoint ? Eigen::Vector3f(*viewpoint - o.getVector3fMap()) : Eigen::Vector3f(o.getVector3fMap() - centroid);
+        if (o.getNormalVector3fMap().dot(towards) < 0) o.getNormalVector3fMap() *= -1;
+    }
+    return out;
 }
 
 } // namespace
@@ -297,7 +325,8 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
     return r;
 }
 
-PoseResult estimatePoseFpfh(const Cloud::ConstPtr& object, const Cloud::ConstPtr& scene, float voxel, uint32_t seed)
+PoseResult estimatePoseFpfh(const Cloud::ConstPtr& object, const Cloud::ConstPtr& scene, float voxel, uint32_t seed,
+                            const Eigen::Vector3f& scene_viewpoint)
 {
     if (!object || !scene || object->empty() || scene->empty())
         throw std::invalid_argument("pose estimation needs a non-empty object and scene");
@@ -306,21 +335,7 @@ PoseResult estimatePoseFpfh(const Cloud::ConstPtr& object, const Cloud::ConstPtr
     const Cloud::Ptr obj = voxelized(object, voxel), scn = voxelized(scene, voxel);
     r.object_points = obj->size();
     r.scene_points = scn->size();
-    using PN = pcl::PointNormal;
-    const auto withNormals = [&](const Cloud::Ptr& c) {
-        pcl::NormalEstimationOMP<pcl::PointXYZ, PN> ne;
-        ne.setInputCloud(c);
-        ne.setRadiusSearch(0.01);
-        auto out = pcl::make_shared<pcl::PointCloud<PN>>();
-        ne.compute(*out);
-        for (size_t i = 0; i < c->size(); ++i) {
-            (*out)[i].x = (*c)[i].x;
-            (*out)[i].y = (*c)[i].y;
-            (*out)[i].z = (*c)[i].z;
-        }
-        return out;
-    };
-    const auto on = withNormals(obj), sn = withNormals(scn);
+    const auto on = withNormals(obj, 0.01f, nullptr), sn = withNormals(scn, 0.01f, &scene_viewpoint);
     const auto fpfhOf = [&](const pcl::PointCloud<PN>::Ptr& c) {
         pcl::FPFHEstimationOMP<PN, PN, pcl::FPFHSignature33> fe;
         fe.setRadiusSearch(0.025);
@@ -353,6 +368,166 @@ PoseResult estimatePoseFpfh(const Cloud::ConstPtr& object, const Cloud::ConstPtr
     r.inlier_fraction = on->empty() ? 0 : static_cast<float>(align.getInliers().size()) / static_cast<float>(on->size());
     r.seconds = since(t0);
     return r;
+}
+
+struct PpfModel::Impl
+{
+    float sampling = 0; // m: tau_d times the diameter
+    float diameter = 0;
+    pcl::PointCloud<PN>::Ptr model;
+    pcl::PPFHashMapSearch::Ptr hash;
+};
+
+namespace {
+
+// Drost et al., section 3.4: "both model and scene are sampled ... with the distance sampling step tau_d":
+// one point a voxel, its normal the voxel's mean normal renormalized. Normals from the 3 mm cloud within 1 cm.
+pcl::PointCloud<PN>::Ptr ppfSampled(const Cloud::ConstPtr& cloud, float step, const Eigen::Vector3f* viewpoint)
+{
+    const auto dense = withNormals(voxelized(cloud, 0.003f), 0.01f, viewpoint);
+    pcl::VoxelGrid<PN> vg;
+    vg.setInputCloud(dense);
+    vg.setLeafSize(step, step, step);
+    auto out = pcl::make_shared<pcl::PointCloud<PN>>();
+    vg.filter(*out);
+    pcl::PointCloud<PN>::Ptr kept = pcl::make_shared<pcl::PointCloud<PN>>();
+    for (auto p : out->points) {
+        const float n = p.getNormalVector3fMap().norm();
+        if (!(n > 1e-3f) || !std::isfinite(n)) continue;
+        p.getNormalVector3fMap() /= n;
+        kept->push_back(p);
+    }
+    return kept;
+}
+
+} // namespace
+
+PpfModel::PpfModel(const Cloud::ConstPtr& object, float relative_sampling) : impl_(std::make_unique<Impl>())
+{
+    if (!object || object->size() < 3) throw std::invalid_argument("PPF needs a model of at least 3 points");
+    const auto t0 = Clock::now();
+    Eigen::Vector3f lo = Eigen::Vector3f::Constant(1e9f), hi = -lo;
+    for (const auto& p : object->points)
+        lo = lo.cwiseMin(p.getVector3fMap()), hi = hi.cwiseMax(p.getVector3fMap());
+    impl_->diameter = (hi - lo).norm();
+    impl_->sampling = relative_sampling * impl_->diameter; // Drost et al., section 3.4: tau_d = 0.05
+    impl_->model = ppfSampled(object, impl_->sampling, nullptr);
+    auto features = pcl::make_shared<pcl::PointCloud<pcl::PPFSignature>>();
+    pcl::PPFEstimation<PN, PN, pcl::PPFSignature> est; // eq. 1, every pair of model points
+    est.setInputCloud(impl_->model);
+    est.setInputNormals(impl_->model);
+    est.compute(*features);
+    // Section 3.4: "n_angle = 30", the distances in steps of the sampling.
+    impl_->hash = pcl::make_shared<pcl::PPFHashMapSearch>(2 * 3.14159265f / 30, impl_->sampling);
+    impl_->hash->setInputFeatureCloud(features);
+    seconds_model = since(t0);
+}
+
+PpfModel::~PpfModel() = default;
+
+PoseResult PpfModel::estimate(const Cloud::ConstPtr& scene, const Eigen::Vector3f& scene_viewpoint) const
+{
+    if (!scene || scene->empty()) throw std::invalid_argument("pose estimation needs a non-empty scene");
+    const auto t0 = Clock::now();
+    PoseResult r;
+    const auto scn = ppfSampled(scene, impl_->sampling, &scene_viewpoint);
+    r.object_points = impl_->model->size();
+    r.scene_points = scn->size();
+    r.seconds_features = since(t0);
+    if (scn->size() < 3) {
+        r.seconds = since(t0);
+        return r;
+    }
+    pcl::PPFRegistration<PN, PN> reg;
+    reg.setSceneReferencePointSamplingRate(5); // section 4: "1/5th of the scene points as reference points"
+    reg.setPositionClusteringThreshold(0.1f * impl_->diameter); // section 3.3: poses clustered by position ...
+    reg.setRotationClusteringThreshold(2 * 2 * 3.14159265f / 30); // ... and rotation (two angle steps)
+    reg.setSearchMethod(impl_->hash);
+    reg.setInputSource(impl_->model);
+    reg.setInputTarget(scn);
+    pcl::PointCloud<PN> aligned;
+    reg.align(aligned);
+    r.converged = reg.hasConverged();
+    r.pose = reg.getFinalTransformation();
+    r.seconds = since(t0);
+    return r;
+}
+
+PoseVerification verifyPose(const Cloud& model, const Eigen::Matrix4f& pose, const Cloud& scene, const Eigen::Vector3f& viewpoint,
+                            const VerifyParams& p)
+{
+    // Issue 29 item 4: the posed model rendered from the viewpoint into a z-buffer about the ray to its centroid.
+    PoseVerification v;
+    if (model.empty() || scene.empty()) return v;
+    const Eigen::Matrix3f R = pose.topLeftCorner<3, 3>();
+    const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
+    std::vector<Eigen::Vector3f> posed;
+    Eigen::Vector3f centroid = Eigen::Vector3f::Zero();
+    for (const auto& q : model.points) {
+        posed.push_back(R * q.getVector3fMap() + t);
+        centroid += posed.back();
+    }
+    centroid /= static_cast<float>(posed.size());
+    const float range = (centroid - viewpoint).norm();
+    if (!(range > 1e-3f)) return v;
+    const Eigen::Vector3f axis = (centroid - viewpoint) / range;
+    const Eigen::Vector3f u = axis.unitOrthogonal(), w = axis.cross(u);
+    const float step = p.cell / range; // the cell's angle
+    const auto project = [&](const Eigen::Vector3f& q, long& key, float& depth) {
+        const Eigen::Vector3f d = q - viewpoint;
+        depth = d.dot(axis);
+        if (depth <= 1e-3f) return false;
+        const long cu = std::lround(d.dot(u) / depth / step), cw = std::lround(d.dot(w) / depth / step);
+        if (std::abs(cu) > 100000 || std::abs(cw) > 100000) return false;
+        key = cu * 1000003L + cw;
+        return true;
+    };
+    std::unordered_map<long, float> model_front, scene_front;
+    std::vector<long> keys(posed.size());
+    std::vector<float> depths(posed.size());
+    std::vector<bool> ok(posed.size());
+    for (size_t i = 0; i < posed.size(); ++i) {
+        ok[i] = project(posed[i], keys[i], depths[i]);
+        if (!ok[i]) continue;
+        auto [it, fresh] = model_front.emplace(keys[i], depths[i]);
+        if (!fresh) it->second = std::min(it->second, depths[i]);
+    }
+    for (const auto& q : scene.points) {
+        long key = 0;
+        float depth = 0;
+        if (!project(q.getVector3fMap(), key, depth) || !model_front.count(key)) continue;
+        auto [it, fresh] = scene_front.emplace(key, depth);
+        if (!fresh) it->second = std::min(it->second, depth);
+    }
+    // The scene's nearest surface about a cell: the nearest of it and its eight neighbours (none: infinity).
+    const auto sceneNear = [&](long key, bool around) {
+        float best = std::numeric_limits<float>::infinity();
+        for (long du = around ? -1 : 0; du <= (around ? 1 : 0); ++du)
+            for (long dw = around ? -1 : 0; dw <= (around ? 1 : 0); ++dw) {
+                const auto it = scene_front.find(key + du * 1000003L + dw);
+                if (it != scene_front.end()) best = std::min(best, it->second);
+            }
+        return best;
+    };
+    const PointSearch scene_tree(scene);
+    for (size_t i = 0; i < posed.size(); ++i) {
+        if (!ok[i] || depths[i] > model_front[keys[i]] + std::max(p.distance, p.cell)) continue; // self-occluded
+        ++v.front;
+        if (scene_tree.closestWithin(posed[i], p.distance) >= 0) {
+            ++v.found;
+            continue;
+        }
+        if (sceneNear(keys[i], false) < depths[i] - p.distance) {
+            ++v.hidden; // behind a scene surface: not expected to be seen
+            continue;
+        }
+        if (sceneNear(keys[i], true) > depths[i] + p.distance) ++v.violations; // seen through
+    }
+    v.expected = v.front - v.hidden;
+    v.agreement = v.expected > 0 ? static_cast<float>(v.found) / static_cast<float>(v.expected) : 0;
+    v.violation_share = v.expected > 0 ? static_cast<float>(v.violations) / static_cast<float>(v.expected) : 1;
+    v.accepted = v.expected >= p.min_expected && v.agreement >= p.min_agreement && v.violation_share <= p.max_violations;
+    return v;
 }
 
 } // namespace smx::ecsad

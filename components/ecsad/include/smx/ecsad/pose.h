@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 namespace smx::ecsad {
@@ -77,6 +78,38 @@ struct PoseResult
 // Matching, RANSAC and ICP between prepared sides; seconds include the scene's features, not the object's.
 PoseResult estimatePose(const PoseFeatures& object, const PoseFeatures& scene, const PoseParams& params);
 
+// Verification by visible-surface agreement (issue 29 item 4; not in the paper, which counts inliers only):
+// the posed model is rendered from the scene's viewpoint (a z-buffer of cells `cell` wide at the model's
+// distance); each model point on the front surface is expected, unless a scene point hides it (in front by
+// more than `distance`); an expected point is found when a scene point lies within `distance`, and is a
+// free-space violation when the sensor saw through it (the scene's nearest surface in its cell and the cells
+// around lies more than `distance` behind it, or the sensor saw nothing there).
+struct VerifyParams
+{
+    float distance = 0.003f;     // d: section 6.2 step 4's inlier distance, 3 mm
+    float cell = 0.006f;         // m at the model's distance: two 3 mm voxels
+    float min_agreement = 0.5f;  // found / expected to accept
+    float max_violations = 0.2f; // violations / expected to accept
+    size_t min_expected = 30;    // fewer expected points: nothing to judge by, refused
+};
+
+struct PoseVerification
+{
+    size_t front = 0;      // model points on the surface facing the viewpoint
+    size_t hidden = 0;     // of them, behind a scene surface
+    size_t expected = 0;   // front - hidden
+    size_t found = 0;      // expected with a scene point within d
+    size_t violations = 0; // expected that the sensor saw through
+    float agreement = 0;   // found / expected (the score ObjectPose carries)
+    float violation_share = 0; // violations / expected
+    bool accepted = false;
+};
+
+// `model` in the object frame, `scene` in the scene frame, both finite (e.g. the PoseFeatures' voxels).
+PoseVerification verifyPose(const pcl::PointCloud<pcl::PointXYZ>& model, const Eigen::Matrix4f& pose,
+                            const pcl::PointCloud<pcl::PointXYZ>& scene, const Eigen::Vector3f& viewpoint,
+                            const VerifyParams& params = {});
+
 // Both sides computed here (seconds include both). Throws std::invalid_argument for empty clouds, or
 // edges without a forest.
 PoseResult estimatePose(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
@@ -86,9 +119,31 @@ PoseResult estimatePose(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
 // The reference of the issue: PCL's SampleConsensusPrerejective with FPFH, as in PCL's "Robust pose
 // estimation of rigid objects" tutorial (5 mm voxels, FPFH at 2.5 cm, 50,000 iterations, 3 samples, 5
 // correspondences to draw from, similarity 0.9, inliers 2.5 x voxel, 25 % inlier fraction).
+// Object normals away from its centroid, scene normals toward scene_viewpoint (as poseFeatures').
 PoseResult estimatePoseFpfh(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
                             const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& scene, float voxel = 0.005f,
-                            uint32_t seed = 1);
+                            uint32_t seed = 1, const Eigen::Vector3f& scene_viewpoint = Eigen::Vector3f::Zero());
+
+// The paper's fastest anchor: Drost et al.'s point pair features through PCL's PPFRegistration, with Drost's
+// values: both clouds sampled at tau_d = 0.05 of the model's diameter, distances in steps of that, angles in
+// 30 steps (12 deg), every 5th scene point a reference; poses clustered within 0.1 diameter and 24 deg.
+// The model's hash table is built once (seconds_model); estimate() costs the scene's sampling and normals,
+// voting and clustering (PoseResult::seconds). Normals as estimatePoseFpfh's.
+class PpfModel
+{
+public:
+    explicit PpfModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object, float relative_sampling = 0.05f);
+    ~PpfModel();
+    PpfModel(const PpfModel&) = delete;
+    PpfModel& operator=(const PpfModel&) = delete;
+    PoseResult estimate(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& scene,
+                        const Eigen::Vector3f& scene_viewpoint = Eigen::Vector3f::Zero()) const;
+    double seconds_model = 0;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
 
 // How far an estimate is from the truth: the angle of the rotation between them, the distance of the translations.
 struct PoseError
