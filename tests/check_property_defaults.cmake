@@ -1,11 +1,12 @@
 # Issue 28: a property's default lives in its parameter struct (framework/include/smx/params.h binds a
 # property to a member and reads the default from the struct), never as a literal in a plugin's
-# describe(). Counts the literal defaults (`.property("name", <number, bool or string literal>)`,
+# describe() (the components' plugins and the benchmarks' in tools/bench; tests/plugins keep the plain
+# m.property API under test). Counts the literal defaults (`.property("name", <number, bool or string literal>)`,
 # `.enumeration("name", "<literal>", ...)`) per plugin source and fails when a file has more than
 # tests/property_defaults_todo.txt still allows it (the files not moved to ParamBindings yet; an
 # entry may only go down). Prints what is left.
 #   cmake -DSOURCE_DIR=<repo> -P tests/check_property_defaults.cmake
-file(GLOB_RECURSE sources RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/components/*.cpp)
+file(GLOB_RECURSE sources RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/components/*.cpp ${SOURCE_DIR}/tools/bench/*.cpp)
 file(STRINGS ${SOURCE_DIR}/tests/property_defaults_todo.txt todo REGEX "^[^#]")
 set(allowed_files "")
 foreach(line IN LISTS todo)

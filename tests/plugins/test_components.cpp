@@ -86,31 +86,6 @@ class Blocker : public Component
     msg::Payload copy_;
 };
 
-// Takes work_s over each cloud, as a consumer slower than its camera (for the bounded input queue).
-class SlowCloudSink : public Component
-{
-  public:
-    static void describe(ManifestBuilder& m)
-    {
-        m.description("Spends work_s on each PointCloud it receives (for tests of bounded input queues)");
-        m.input<msg::PointCloud>("in").description("clouds");
-        m.property("work_s", 1.0).unit("s").range(0, 3600).description("time spent on each cloud");
-    }
-
-    void onInit() override
-    {
-        workS_ = property<double>("work_s");
-        input<msg::PointCloud>("in").onMessage([this](const msg::PointCloud&) {
-            std::this_thread::sleep_for(std::chrono::duration<double>(workS_));
-            setMetric("received", std::to_string(++received_));
-        });
-    }
-
-  private:
-    double workS_ = 1;
-    int64_t received_ = 0;
-};
-
 // Reads every cloud twice, by onView on input `view` and by onMessage on input `copy` (on the same
 // topic, or `view` behind a LoanRelay), and compares what the two saw for each stamp (Input::onView).
 class CloudViewCheck : public Component
@@ -219,7 +194,6 @@ class LoanRelay : public Component
 
 }  // namespace smx::testing
 
-SMX_REGISTER_COMPONENT(smx::testing::SlowCloudSink, "SlowCloudSink")
 SMX_REGISTER_COMPONENT(smx::testing::Thrower, "Thrower")
 SMX_REGISTER_COMPONENT(smx::testing::Blocker, "Blocker")
 SMX_REGISTER_COMPONENT(smx::testing::CloudViewCheck, "CloudViewCheck")

@@ -6,7 +6,7 @@
 set(SMX_BENCH_PLUGIN_DIR ${CMAKE_BINARY_DIR}/bench_plugins)
 
 smx_plugin(smx_bench_components
-  SOURCES bench_ping.cpp bench_echo.cpp bench_slow.cpp
+  SOURCES bench_ping.cpp bench_echo.cpp
   OUTPUT_DIR ${SMX_BENCH_PLUGIN_DIR})
 target_include_directories(smx_bench_components PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
@@ -102,15 +102,15 @@ add_executable(smx_bench_multiview multiview_bench.cpp)
 target_link_libraries(smx_bench_multiview PRIVATE smx_multiview smx_datasets_multiview CLI11::CLI11 fmt::fmt)
 smx_warnings(smx_bench_multiview)
 
-# Slow-consumer benchmark (issue 9): a 1 Hz BenchSlowConsumer behind a 30 Hz VGA TabletopSimulator,
+# Slow-consumer benchmark (issue 9): a 1 Hz SlowCloudSink (examples) behind a 30 Hz VGA TabletopSimulator,
 # its resident memory over two minutes.
 add_executable(smx_bench_slow_consumer slow_consumer_bench.cpp)
 target_include_directories(smx_bench_slow_consumer PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(smx_bench_slow_consumer PRIVATE CLI11::CLI11 fmt::fmt)
 target_compile_definitions(smx_bench_slow_consumer PRIVATE
-  SMX_BENCH_PLUGIN_DIR="${SMX_BENCH_PLUGIN_DIR}"
+  SMX_BENCH_EXAMPLES_DIR="$<TARGET_FILE_DIR:smx_examples_component>"
   SMX_BENCH_SMX_BINARY="$<TARGET_FILE:smx>")
-add_dependencies(smx_bench_slow_consumer smx smx_bench_components smx_simulator_component)
+add_dependencies(smx_bench_slow_consumer smx smx_examples_component smx_simulator_component)
 smx_warnings(smx_bench_slow_consumer)
 
 # Zero-copy benchmark (issue 10): one-way delivery of a VGA labeled cloud between two processes,

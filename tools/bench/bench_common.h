@@ -4,6 +4,7 @@
 #pragma once
 
 #include <smx/msg/types.h>
+#include <smx/params.h>
 
 #include <dlfcn.h>
 
@@ -19,6 +20,24 @@
 #include <vector>
 
 namespace smx::bench {
+
+// The test cloud's size: properties `width` and `height` of BenchPing and BenchStreamPing.
+struct CloudSize
+{
+    int64_t width = 640;
+    int64_t height = 480;
+};
+
+inline const ParamBindings<CloudSize>& cloudSizeBindings()
+{
+    static const ParamBindings<CloudSize> b = [] {
+        ParamBindings<CloudSize> b;
+        b.bind("width", &CloudSize::width).range(1, 8192).description("cloud width");
+        b.bind("height", &CloudSize::height).range(1, 8192).description("cloud height");
+        return b;
+    }();
+    return b;
+}
 
 // An organized cloud as a 640x480 depth camera would see it: a wall 3 m away, a floor, a ball
 // in front, sensor noise, and invalid (NaN) pixels along the left border and scattered (~3 %).

@@ -11,23 +11,42 @@
 
 namespace smx::bench {
 
+struct EchoParams
+{
+    bool no_copy = false;  // onView and a loan instead of onMessage and publish(msg)
+};
+
 class BenchEcho : public Component
 {
   public:
+    static const ParamBindings<EchoParams>& bindings()
+    {
+        static const ParamBindings<EchoParams> b = [] {
+            ParamBindings<EchoParams> b;
+            b.bind("no_copy", &EchoParams::no_copy)
+                .description("take the input with onView and publish into a loan (Output::loan), not onMessage and "
+                             "publish(msg)");
+            return b;
+        }();
+        return b;
+    }
+
     static void describe(ManifestBuilder& m)
     {
-        m.description("Benchmark: republishes every LabeledPointCloud it receives (header stamp kept); metric delivery_ms: one-way times");
+        m.description("Benchmark: republishes every LabeledPointCloud it receives (header stamp kept); metric "
+                      "delivery_ms: one-way times");
         m.input<msg::LabeledPointCloud>("in").description("clouds to echo");
         m.output<msg::LabeledPointCloud>("out").description("the same clouds");
-        m.property("no_copy", false).description(
-            "take the input with onView and publish into a loan (Output::loan), not onMessage and publish(msg)");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
+        EchoParams p;
+        applyProperties(bindings(), p);
         out_.emplace(output<msg::LabeledPointCloud>("out"));
         auto in = input<msg::LabeledPointCloud>("in");
-        noCopy_ = property<bool>("no_copy");
+        noCopy_ = p.no_copy;
         if (noCopy_)
             in.onView([this](const CloudView& v) { echo(v); });
         else

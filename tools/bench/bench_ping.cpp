@@ -14,40 +14,71 @@ SMX_BENCH_EXPORT_RESULTS(smx::bench::PingResults, smx_bench_ping_results)
 
 namespace smx::bench {
 
+struct PingParams
+{
+    int64_t samples = 100;   // round trips to measure
+    int64_t warmup = 10;     // round trips before measuring
+    CloudSize size;
+    int64_t burst = 0;       // clouds in the pipelined burst after the round trips (0: none)
+    int64_t window = 4;      // clouds in flight during the burst
+    double timeout_s = 2.0;  // a sample without echo after this is lost
+    bool no_copy = false;    // loans and onView instead of publish(msg) and onMessage
+    double settle_s = 0.0;   // wait after the echo's reader matched before the first cloud
+};
+
 class BenchPing : public Component
 {
   public:
+    static const ParamBindings<PingParams>& bindings()
+    {
+        static const ParamBindings<PingParams> b = [] {
+            ParamBindings<PingParams> b;
+            b.bind("samples", &PingParams::samples).range(1, 1e6).description("round trips to measure");
+            b.bind("warmup", &PingParams::warmup).range(0, 1e6).description("round trips before measuring");
+            b.include(cloudSizeBindings(), [](PingParams& p) -> CloudSize& { return p.size; });
+            b.bind("burst", &PingParams::burst)
+                .range(0, 1e6)
+                .description("clouds in the pipelined burst after the round trips (0: none)");
+            b.bind("window", &PingParams::window).range(1, 64).description("clouds in flight during the burst");
+            b.bind("timeout_s", &PingParams::timeout_s)
+                .unit("s")
+                .range(0.01, 600)
+                .description("a sample without echo after this is lost");
+            b.bind("no_copy", &PingParams::no_copy)
+                .description("publish each cloud from a loan (Output::loan) and take the echo with onView, not "
+                             "publish(msg) and onMessage");
+            b.bind("settle_s", &PingParams::settle_s)
+                .unit("s")
+                .range(0, 60)
+                .description("wait this long after the echo's reader matched before the first cloud (past the "
+                             "zero-copy path's first 2 s, in which a new reader also gets serialized samples)");
+            return b;
+        }();
+        return b;
+    }
+
     static void describe(ManifestBuilder& m)
     {
         m.description("Benchmark: sends a LabeledPointCloud, waits for the echo, records the round trip, repeats");
         m.input<msg::LabeledPointCloud>("in").description("the echoed clouds");
         m.output<msg::LabeledPointCloud>("out").description("the clouds to echo");
-        m.property("samples", 100).range(1, 1e6).description("round trips to measure");
-        m.property("warmup", 10).range(0, 1e6).description("round trips before measuring");
-        m.property("width", 640).range(1, 8192).description("cloud width");
-        m.property("height", 480).range(1, 8192).description("cloud height");
-        m.property("burst", 0).range(0, 1e6).description("clouds in the pipelined burst after the round trips (0: none)");
-        m.property("window", 4).range(1, 64).description("clouds in flight during the burst");
-        m.property("timeout_s", 2.0).unit("s").range(0.01, 600).description("a sample without echo after this is lost");
-        m.property("no_copy", false).description(
-            "publish each cloud from a loan (Output::loan) and take the echo with onView, not publish(msg) and onMessage");
-        m.property("settle_s", 0.0).unit("s").range(0, 60).description(
-            "wait this long after the echo's reader matched before the first cloud (past the zero-copy "
-            "path's first 2 s, in which a new reader also gets serialized samples)");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         results_ = smx_bench_ping_results();
-        samples_ = property<int64_t>("samples");
-        warmup_ = property<int64_t>("warmup");
-        burst_ = property<int64_t>("burst");
-        window_ = static_cast<size_t>(property<int64_t>("window"));
-        timeout_ = steadySeconds(property<double>("timeout_s"));
-        settle_ = steadySeconds(property<double>("settle_s"));
-        fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")), static_cast<uint32_t>(property<int64_t>("height")));
+        PingParams p;
+        applyProperties(bindings(), p);
+        samples_ = p.samples;
+        warmup_ = p.warmup;
+        burst_ = p.burst;
+        window_ = static_cast<size_t>(p.window);
+        timeout_ = steadySeconds(p.timeout_s);
+        settle_ = steadySeconds(p.settle_s);
+        fillCloud(cloud_, static_cast<uint32_t>(p.size.width), static_cast<uint32_t>(p.size.height));
         out_.emplace(output<msg::LabeledPointCloud>("out"));
-        noCopy_ = property<bool>("no_copy");
+        noCopy_ = p.no_copy;
         auto in = input<msg::LabeledPointCloud>("in");
         if (noCopy_)
             in.onView([this](const CloudView& v) { onEcho(v.header->stamp_ns()); });

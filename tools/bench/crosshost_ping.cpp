@@ -13,37 +13,56 @@ SMX_BENCH_EXPORT_RESULTS(smx::bench::StreamPingResults, smx_bench_stream_ping_re
 
 namespace smx::bench {
 
+struct StreamPingParams
+{
+    double rate_hz = 5.0;   // clouds per second
+    int64_t count = 100;    // clouds to send
+    CloudSize size;
+    double settle_s = 1.0;  // wait after both directions matched before the first cloud
+    double timeout_s = 3.0; // wait for the last echoes after the last cloud
+};
+
 class BenchStreamPing : public Component
 {
   public:
+    static const ParamBindings<StreamPingParams>& bindings()
+    {
+        static const ParamBindings<StreamPingParams> b = [] {
+            ParamBindings<StreamPingParams> b;
+            b.bind("rate_hz", &StreamPingParams::rate_hz).unit("Hz").range(0.1, 1000).description("clouds per second");
+            b.bind("count", &StreamPingParams::count).range(1, 1e7).description("clouds to send");
+            b.include(cloudSizeBindings(), [](StreamPingParams& p) -> CloudSize& { return p.size; });
+            b.bind("settle_s", &StreamPingParams::settle_s)
+                .unit("s")
+                .range(0, 60)
+                .description("wait after both directions matched before the first cloud");
+            b.bind("timeout_s", &StreamPingParams::timeout_s)
+                .unit("s")
+                .range(0.01, 600)
+                .description("wait for the last echoes after the last cloud");
+            return b;
+        }();
+        return b;
+    }
+
     static void describe(ManifestBuilder& m)
     {
         m.description("Benchmark: publishes a LabeledPointCloud at a fixed rate, records the round trip of each echo");
         m.input<msg::LabeledPointCloud>("in").description("the echoed clouds");
         m.output<msg::LabeledPointCloud>("out").description("the clouds to echo");
-        m.property("rate_hz", 5.0).unit("Hz").range(0.1, 1000).description("clouds per second");
-        m.property("count", 100).range(1, 1e7).description("clouds to send");
-        m.property("width", 640).range(1, 8192).description("cloud width");
-        m.property("height", 480).range(1, 8192).description("cloud height");
-        m.property("settle_s", 1.0)
-            .unit("s")
-            .range(0, 60)
-            .description("wait after both directions matched before the first cloud");
-        m.property("timeout_s", 3.0)
-            .unit("s")
-            .range(0.01, 600)
-            .description("wait for the last echoes after the last cloud");
+        bindings().declare(m);
     }
 
     void onInit() override
     {
         results_ = smx_bench_stream_ping_results();
-        periodS_ = 1.0 / property<double>("rate_hz");
-        count_ = property<int64_t>("count");
-        settle_ = steadySeconds(property<double>("settle_s"));
-        timeout_ = steadySeconds(property<double>("timeout_s"));
-        fillCloud(cloud_, static_cast<uint32_t>(property<int64_t>("width")),
-                  static_cast<uint32_t>(property<int64_t>("height")));
+        StreamPingParams p;
+        applyProperties(bindings(), p);
+        periodS_ = 1.0 / p.rate_hz;
+        count_ = p.count;
+        settle_ = steadySeconds(p.settle_s);
+        timeout_ = steadySeconds(p.timeout_s);
+        fillCloud(cloud_, static_cast<uint32_t>(p.size.width), static_cast<uint32_t>(p.size.height));
         {
             std::lock_guard<std::mutex> lock(results_->mutex);
             results_->rttMs.assign(static_cast<size_t>(count_), -1.0);

@@ -75,7 +75,7 @@ components:
     properties: {{scene: random, seed: 1, rate_hz: {}}}
     outputs: {{cloud: /bench/points, ground_truth: /bench/truth, hand: /bench/hand, push_result: /bench/push_result}}
   - name: consumer
-    type: BenchSlowConsumer
+    type: SlowCloudSink
     properties: {{work_s: {}}}
     inputs: {{in: /bench/points}}
 {}
@@ -135,9 +135,9 @@ int main(int argc, char** argv)
     CLI11_PARSE(app, argc, argv);
     const std::string dir = std::filesystem::temp_directory_path() / fmt::format("smx_bench_slow_consumer_{}", getpid());
     std::filesystem::create_directories(dir);
-    setenv("SMX_PLUGIN_PATH", SMX_BENCH_PLUGIN_DIR, 1);
+    setenv("SMX_PLUGIN_PATH", SMX_BENCH_EXAMPLES_DIR, 1);
     std::cout << fmt::format("smx_bench_slow_consumer: TabletopSimulator 640x480 PointCloud at {:.0f} Hz -> "
-                             "BenchSlowConsumer ({:g} s a cloud) for {:.0f} s; baseline: the same consumer keeping up "
+                             "SlowCloudSink ({:g} s a cloud) for {:.0f} s; baseline: the same consumer keeping up "
                              "(0 s a cloud) for {:.0f} s; domain {}; logs in {}\n",
                              o.rate, o.workS, o.seconds, o.baselineSeconds, o.domain, dir);
     Run base;
