@@ -6,6 +6,7 @@
 
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/lccp/organized_supervoxels.h>
+#include <smx/lccp/pcl_supervoxels.h>
 
 #include <pcl/io/pcd_io.h>
 #include <pcl/segmentation/lccp_segmentation.h>
@@ -131,25 +132,13 @@ Reference pclReference(const Cloud& cloud, const LccpParams& p)
 Reference organizedReference(const Cloud& cloud, const LccpParams& p)
 {
     const smx::lccp::SupervoxelSet sv = smx::lccp::organizedSupervoxels(cloud, p, p.threads);
-    Clusters clusters;
-    for (std::size_t i = 0; i < sv.labels.size(); ++i) {
-        pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr s(new pcl::Supervoxel<pcl::PointXYZRGBA>);
-        s->centroid_.x = sv.centroids[i][0], s->centroid_.y = sv.centroids[i][1], s->centroid_.z = sv.centroids[i][2];
-        s->normal_.normal_x = sv.normals[i][0], s->normal_.normal_y = sv.normals[i][1];
-        s->normal_.normal_z = sv.normals[i][2];
-        clusters[sv.labels[i]] = s;
-    }
-    std::multimap<uint32_t, uint32_t> adjacency;
-    for (const auto& [a, b] : sv.adjacency) {
-        adjacency.emplace(sv.labels[a], sv.labels[b]);
-        adjacency.emplace(sv.labels[b], sv.labels[a]);
-    }
+    const smx::lccp::PclSupervoxels pclSv = smx::lccp::toPclSupervoxels(sv);
     std::vector<uint32_t> pointSv;
-    for (int32_t v : sv.point_voxel) {
-        const int32_t o = v < 0 ? -1 : sv.voxel_owner[std::size_t(v)];
+    for (std::size_t i = 0; i < sv.point_voxel.size(); ++i) {
+        const int32_t o = smx::lccp::supervoxelOfPoint(sv, i);
         pointSv.push_back(o < 0 ? 0 : sv.labels[std::size_t(o)]);
     }
-    return reference(p, clusters, adjacency, pointSv);
+    return reference(p, pclSv.clusters, pclSv.adjacency, pointSv);
 }
 
 // The result's labels are a renumbering of the reference's; segment sizes in supervoxels and the adjacency agree.

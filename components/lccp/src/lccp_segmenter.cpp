@@ -1,6 +1,7 @@
 // LCCP segmentation over PCL's SupervoxelClustering + LCCPSegmentation (see lccp_segmenter.h).
 #include <smx/lccp/lccp_segmenter.h>
 #include <smx/lccp/organized_supervoxels.h>
+#include <smx/lccp/pcl_supervoxels.h>
 
 #include <pcl/ModelCoefficients.h>
 #include <pcl/PointIndices.h>
@@ -415,22 +416,10 @@ void segmentOrganized(const Cloud& work, const LccpParams& p, LccpResult& r)
         return;
     }
     t0 = Clock::now();
-    std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> clusters;
-    for (std::size_t i = 0; i < sv.labels.size(); ++i) {
-        pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr s(new pcl::Supervoxel<pcl::PointXYZRGBA>);
-        s->centroid_.x = sv.centroids[i][0], s->centroid_.y = sv.centroids[i][1], s->centroid_.z = sv.centroids[i][2];
-        s->normal_.normal_x = sv.normals[i][0], s->normal_.normal_y = sv.normals[i][1];
-        s->normal_.normal_z = sv.normals[i][2];
-        clusters[sv.labels[i]] = s;
-    }
-    std::multimap<uint32_t, uint32_t> svAdjacency;
-    for (const auto& [a, b] : sv.adjacency) {
-        svAdjacency.emplace(sv.labels[a], sv.labels[b]);
-        svAdjacency.emplace(sv.labels[b], sv.labels[a]);
-    }
+    PclSupervoxels pclSv = toPclSupervoxels(sv);
     std::map<uint32_t, uint32_t> svToSeg;
     SegmentMap segToSv, segAdjacency;
-    groupSupervoxels(p, clusters, svAdjacency, svToSeg, segToSv, segAdjacency);
+    groupSupervoxels(p, pclSv.clusters, pclSv.adjacency, svToSeg, segToSv, segAdjacency);
     std::vector<uint32_t> segOf(sv.labels.size(), 0);
     for (std::size_t i = 0; i < sv.labels.size(); ++i) {
         auto it = svToSeg.find(sv.labels[i]);
@@ -439,8 +428,7 @@ void segmentOrganized(const Cloud& work, const LccpParams& p, LccpResult& r)
     // Per pixel: its voxel's supervoxel's segment (two halves of the rows in parallel).
     auto label = [&](std::size_t b, std::size_t e) {
         for (std::size_t i = b; i < e; ++i) {
-            const int32_t v = sv.point_voxel[i];
-            const int32_t o = v < 0 ? -1 : sv.voxel_owner[std::size_t(v)];
+            const int32_t o = supervoxelOfPoint(sv, i);
             r.labels[i] = o < 0 ? 0 : segOf[std::size_t(o)];
         }
     };

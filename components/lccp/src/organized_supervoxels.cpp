@@ -599,27 +599,23 @@ class Vccs
     void refineNormals()
     {
         const std::size_t nv = vox_.size();
+        // Per voxel of a supervoxel: its own moments plus those `from` holds for its neighbours in the same
+        // supervoxel, given to `store` (two passes: PCL's refineNormals sums the neighbours' neighbourhoods).
+        auto sameOwnerSums = [&](const std::vector<Moments>& from, auto&& store) {
+            team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
+                for (std::size_t v = b; v < e; ++v) {
+                    const int32_t o = owner_[v];
+                    if (o < 0) continue;
+                    Moments m = vox_.moments[v];
+                    for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
+                        if (owner_[std::size_t(*q)] == o) addMoments(m, from[std::size_t(*q)]);
+                    store(v, m);
+                }
+            });
+        };
         std::vector<Moments> ring(nv);
-        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
-            for (std::size_t v = b; v < e; ++v) {
-                const int32_t o = owner_[v];
-                if (o < 0) continue;
-                Moments m = vox_.moments[v];
-                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
-                    if (owner_[std::size_t(*q)] == o) addMoments(m, vox_.moments[std::size_t(*q)]);
-                ring[v] = m;
-            }
-        });
-        team_.run(nv, [&](std::size_t b, std::size_t e, unsigned) {
-            for (std::size_t v = b; v < e; ++v) {
-                const int32_t o = owner_[v];
-                if (o < 0) continue;
-                Moments m = vox_.moments[v];
-                for (const int32_t* q = vox_.nbrBegin(v); q != vox_.nbrEnd(v); ++q)
-                    if (owner_[std::size_t(*q)] == o) addMoments(m, ring[std::size_t(*q)]);
-                vox_.normal[v] = normalOf(m, vox_.xyz[v]);
-            }
-        });
+        sameOwnerSums(vox_.moments, [&](std::size_t v, const Moments& m) { ring[v] = m; });
+        sameOwnerSums(ring, [&](std::size_t v, const Moments& m) { vox_.normal[v] = normalOf(m, vox_.xyz[v]); });
     }
 
     // The cells the centroid searches below walk: the voxel grid itself (a voxel's centroid lies in its
