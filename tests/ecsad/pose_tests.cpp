@@ -115,4 +115,20 @@ TEST_CASE("pose: the milk carton found in its Kinect scene by the edge variant")
     CHECK(poseWithin(r.pose, truth));
     CHECK(r.object_features < r.object_points / 4); // the sparse edges
     CHECK_THROWS_WITH(estimatePose(moved, scene, p, nullptr), Catch::Contains("needs a trained edge forest"));
+    // Issue 29 item 4: the pose passes the visible-surface verification (the camera at the origin); the same
+    // pose turned 180 deg about the model's z and moved 5 cm is refused.
+    pcl::PointCloud<pcl::PointXYZ> finite;
+    for (const auto& q : scene->points)
+        if (std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z)) finite.push_back(q);
+    const PoseVerification right = verifyPose(*moved, r.pose, finite, Eigen::Vector3f::Zero());
+    INFO("verification: " << right.found << " of " << right.expected << " expected found, " << right.violations << " seen through");
+    CHECK(right.accepted);
+    Eigen::Matrix4f turn = Eigen::Matrix4f::Identity();
+    turn.topLeftCorner<3, 3>() = Eigen::AngleAxisf(3.14159265f, Eigen::Vector3f::UnitZ()).toRotationMatrix();
+    Eigen::Matrix4f wrong = r.pose * turn;
+    wrong(0, 3) += 0.05f;
+    const PoseVerification refused = verifyPose(*moved, wrong, finite, Eigen::Vector3f::Zero());
+    INFO("wrong candidate: " << refused.found << " of " << refused.expected << " expected found, " << refused.violations
+                             << " seen through");
+    CHECK_FALSE(refused.accepted);
 }

@@ -70,6 +70,7 @@ cv::Mat posePicture(const pcl::PointCloud<pcl::PointXYZRGBA>& scene, const pcl::
 struct Settings
 {
     PoseParams pose;
+    VerifyParams verify; // a pose is published only when verifyPose accepts it (issue 29 item 4)
     // "features" (an enum, bound to a member of Settings itself): PoseParams::edges, whose default it reads.
     bool edge_features = PoseParams{}.edges;
     std::string model_file; // required: loadModel refuses it empty
@@ -121,6 +122,16 @@ const ParamBindings<Settings>& bindings()
         b.bind<uint32_t>("seed", [](Settings& s) -> uint32_t& { return s.pose.seed; })
             .range(0, 4294967295.0)
             .description("RANSAC's random stream");
+        b.bind<float>("verify_distance", [](Settings& s) -> float& { return s.verify.distance; })
+            .unit("m")
+            .range(0.0005, 0.05)
+            .description("verification: an expected model point is found with a scene point this close (3 mm)");
+        b.bind<float>("min_agreement", [](Settings& s) -> float& { return s.verify.min_agreement; })
+            .range(0, 1)
+            .description("verification: found / expected model points (seen from the camera) to publish a pose");
+        b.bind<float>("max_violations", [](Settings& s) -> float& { return s.verify.max_violations; })
+            .range(0, 1)
+            .description("verification: expected model points the camera saw through, at most this share");
         b.bind("picture_dir", &Settings::picture_dir).description("where to write pose_<seq>.png (empty: none)");
         return b;
     }();
@@ -140,7 +151,8 @@ class PoseEstimatorComponent : public Component
                       "10 ICP iterations; the model is described once");
         m.input<msg::PointCloud>("cloud").description("the scene (camera frame: its normals turn toward the origin)");
         m.output<msg::ObjectPose>("pose").description(
-            "the model's frame (its centroid, the file's axes) in the scene, with inlier fraction and time");
+            "the model's frame (its centroid, the file's axes) in the scene, only when verified; inlier_fraction: the "
+            "verification's agreement (expected model points found), and time");
         m.output<msg::PointCloud>("overlay").description(
             "the scene in grey, the aligned model in green and the scene's edge features in red (smx view)");
         m.output<msg::EdgeCloud>("edges").description("the scene's edge features that were matched (edge variant)");
@@ -222,9 +234,13 @@ class PoseEstimatorComponent : public Component
         out.placement(perception::toMsg(T));
         out.centre(perception::toMsg(Eigen::Vector3d(T * boxCentre_.cast<double>())));
         out.extent(perception::toMsg(Eigen::Vector3d(boxExtent_.cast<double>())));
-        out.inlier_fraction(r.inlier_fraction);
+        // The verification's score goes in inlier_fraction: the expected (visible) model points found in the scene.
+        const PoseVerification check =
+            verifyPose(*modelFeatures_.points, r.pose, *scene.points, settings_.pose.scene_viewpoint, settings_.verify);
+        out.inlier_fraction(check.agreement);
         out.seconds(r.seconds);
-        poseOut_->publish(out);
+        if (check.accepted) poseOut_->publish(out);
+        refused_ += check.accepted ? 0 : 1;
 
         pcl::PointCloud<pcl::PointXYZ> aligned, edges;
         pcl::transformPointCloud(*modelFeatures_.points, aligned, r.pose);
@@ -251,12 +267,16 @@ class PoseEstimatorComponent : public Component
             }
         }
         setMetric("inliers", fmt::format("{:.3f}", r.inlier_fraction));
+        setMetric("agreement", fmt::format("{:.3f}", check.agreement));
+        setMetric("refused", std::to_string(refused_));
         setMetric("last_ms", fmt::format("{:.0f}", 1000 * r.seconds));
         const Eigen::Vector3d at = T.translation();
-        log().info("cloud #{}: {} at ({:.3f}, {:.3f}, {:.3f}) m, {:.1f} % inliers after {} iterations; {} of {} "
-                   "scene voxels as features{}; {:.0f} ms (features {:.0f}){}",
-                   m.header().seq(), r.converged ? "recognized" : "NOT recognized (best pose)", at.x(), at.y(), at.z(),
-                   100 * r.inlier_fraction, r.iterations, r.scene_features, r.scene_points,
+        log().info("cloud #{}: {} at ({:.3f}, {:.3f}, {:.3f}) m, {:.1f} % inliers after {} iterations; verification: {:.1f} % "
+                   "of {} expected points found, {:.1f} % seen through; {} of {} scene voxels as features{}; {:.0f} ms "
+                   "(features {:.0f}){}",
+                   m.header().seq(), check.accepted ? "recognized, published" : "NOT recognized, refused (not published)",
+                   at.x(), at.y(), at.z(), 100 * r.inlier_fraction, r.iterations, 100 * check.agreement, check.expected,
+                   100 * check.violation_share, r.scene_features, r.scene_points,
                    scene.plane_points > 0 ? fmt::format(" ({} on the plane removed)", scene.plane_points) : "", 1000 * r.seconds,
                    1000 * r.seconds_features, picture.empty() ? "" : "; " + picture);
     }
@@ -293,6 +313,7 @@ class PoseEstimatorComponent : public Component
     std::optional<Output<msg::PointCloud>> overlayOut_;
     std::optional<Output<msg::EdgeCloud>> edgesOut_;
     Settings settings_;
+    size_t refused_ = 0; // poses the verification refused
     EdgeForest forest_;
     pcl::PointCloud<pcl::PointXYZ>::Ptr model_;
     PoseFeatures modelFeatures_;
