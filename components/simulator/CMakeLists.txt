@@ -14,5 +14,7 @@ target_link_libraries(smx_simulator PUBLIC Eigen3::Eigen smx_perception_hand PRI
   ${SMX_BULLET_DYNAMICS} ${SMX_BULLET_COLLISION} ${SMX_BULLET_LINEARMATH})
 smx_warnings(smx_simulator)
 
-# The plugin: ports and properties around the library.
-smx_plugin(smx_simulator_component SOURCES component/simulator_plugin.cpp LIBS smx_simulator)
+# The plugin: ports and properties around the library, in parts that share one World.
+smx_plugin(smx_simulator_component SOURCES component/simulator_plugin.cpp component/table_top.cpp
+  component/head_camera.cpp component/hand_and_object.cpp component/grasping.cpp component/scene_graph_publisher.cpp
+  LIBS smx_simulator)
