@@ -179,7 +179,8 @@ const bool graspRegistered = smx::registerComponent<GraspDriver>("SimulatorTestG
 
 using smx::test::eventually;
 
-std::string writeScenario(const std::string& scene, bool withDriver)
+// `more`: more of the simulator's properties, as "key: value, ...".
+std::string writeScenario(const std::string& scene, bool withDriver, const std::string& more = "")
 {
     const std::string path =
         "/tmp/smx_simulator_test_" + std::to_string(getpid()) + (withDriver ? "_a" : "_b") + ".yaml";
@@ -187,7 +188,7 @@ std::string writeScenario(const std::string& scene, bool withDriver)
     f << "scenario: simulator_test\ncomponents:\n"
          "  - name: sim\n    type: TabletopSimulator\n    process: p\n"
          "    properties: {scene: "
-      << scene
+      << scene << (more.empty() ? "" : ", " + more)
       << ", seed: 1}\n"
          "    inputs: {push: /simtest/push}\n"
          "    outputs: {cloud: /simtest/cloud, ground_truth: /simtest/truth, hand: /simtest/hand, push_result: "
@@ -204,6 +205,19 @@ void loadSimulatorPlugin()
     const auto errors = smx::loadPluginFiles({SMX_PLUGIN_BUILD_DIR "/libsmx_simulator_component.so"});
     for (const auto& e : errors)
         FAIL(e);
+}
+
+// Whether the simulator of scenario `file` (writeScenario's, without the driver) goes to failed; the
+// file is removed.
+bool simulatorFails(const std::string& file)
+{
+    smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
+    smx::Host host(s, "p", 150 + static_cast<int>(getpid() % 50));
+    host.start();
+    const bool failed = eventually([&] { return host.state("sim") == smx::State::Failed; }, 5s);
+    host.stop();
+    std::remove(file.c_str());
+    return failed;
 }
 
 } // namespace
@@ -285,17 +299,69 @@ TEST_CASE("plugin: a grasp over DDS: images, hands in the camera frame, a succes
     std::remove(file.c_str());
 }
 
+// The component is made of parts (table top, head camera, hand and object, grasping, scene graphs):
+// together they declare the ports and properties the scenarios use, each once, with its default and unit.
+TEST_CASE("plugin: the parts declare every port and property of TabletopSimulator once", "[plugin]")
+{
+    loadSimulatorPlugin();
+    const smx::Manifest* m = smx::Registry::instance().find("TabletopSimulator");
+    REQUIRE(m);
+    std::vector<std::string> inputs, outputs, properties;
+    for (const auto& p : m->inputs)
+        inputs.push_back(p.name + (p.required ? "" : " (optional)"));
+    for (const auto& p : m->outputs)
+        outputs.push_back(p.name + " " + p.type->name);
+    for (const auto& p : m->properties)
+        properties.push_back(p.name + " = " + smx::formatValue(*p.defaultValue) + (p.unit.empty() ? "" : " " + p.unit));
+    std::sort(inputs.begin(), inputs.end());
+    std::sort(outputs.begin(), outputs.end());
+    std::sort(properties.begin(), properties.end());
+    CHECK(inputs == std::vector<std::string>{"grasp (optional)", "object_motion (optional)", "push (optional)"});
+    CHECK(outputs == std::vector<std::string>{"cloud smx::msg::PointCloud", "grasp_outcome smx::msg::GraspOutcome",
+                                              "ground_truth smx::msg::LabeledPointCloud", "hand smx::msg::HandPose",
+                                              "hand_camera smx::msg::HandPose", "hand_fk smx::msg::HandPose",
+                                              "image smx::msg::Image", "object smx::msg::ObjectPose",
+                                              "object_camera smx::msg::ObjectPose", "push_result smx::msg::PushResult",
+                                              "scene_graph smx::msg::SceneGraph"});
+    CHECK(properties == std::vector<std::string>{"arm_shoulder = [0.45, -0.55, 0.35] m",
+                                                 "camera_look_at = [0, 0, 0] m",
+                                                 "camera_position = [0, -0.7, 0.7] m",
+                                                 "cx = 319.5 px",
+                                                 "cy = 239.5 px",
+                                                 "ego_motion_deg = 1 deg",
+                                                 "ego_motion_hz = 0.5 Hz",
+                                                 "ego_motion_mm = 5 mm",
+                                                 "fk_error_position = 0.02 m",
+                                                 "fk_error_rotation_deg = 3 deg",
+                                                 "fx = 525 px",
+                                                 "fy = 525 px",
+                                                 "height = 480 px",
+                                                 "image_rate_hz = 15 Hz",
+                                                 "localized_object = 1",
+                                                 "noise = true",
+                                                 "pusher_radius = 0.01 m",
+                                                 "random_objects = 6",
+                                                 "rate_hz = 0 Hz",
+                                                 "real_time_factor = 1",
+                                                 "render_threads = 2",
+                                                 "scene = config/scenes/two_boxes.yaml",
+                                                 "seed = 0",
+                                                 "settle_time_limit = 5 s",
+                                                 "shading = true",
+                                                 "width = 640 px"});
+}
+
+TEST_CASE("plugin: a localized object not in the scene puts the simulator in failed", "[plugin]")
+{
+    loadSimulatorPlugin();
+    CHECK(simulatorFails(writeScenario(SMX_SCENES_DIR "/one_box.yaml", false, "localized_object: 7")));
+}
+
 TEST_CASE("plugin: a bad scene file puts the simulator in failed", "[plugin]")
 {
     loadSimulatorPlugin();
     const std::string bad = "/tmp/smx_simulator_bad_scene_" + std::to_string(getpid()) + ".yaml";
     std::ofstream(bad) << "objects:\n  - mass: heavy\n    shapes: [{type: box, size: [0.1, 0.1, 0.1]}]\n";
-    const std::string file = writeScenario(bad, false);
-    smx::Scenario s = smx::loadScenario(file, smx::Registry::instance());
-    smx::Host host(s, "p", 150 + static_cast<int>(getpid() % 50));
-    host.start();
-    CHECK(eventually([&] { return host.state("sim") == smx::State::Failed; }, 5s));
-    host.stop();
-    std::remove(file.c_str());
+    CHECK(simulatorFails(writeScenario(bad, false)));
     std::remove(bad.c_str());
 }
