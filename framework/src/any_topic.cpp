@@ -163,7 +163,6 @@ AnyReader::~AnyReader()
         std::lock_guard<std::mutex> lock(impl_->mutex);
         impl_->detached = true;
     }
-    impl_->reader->set_listener(nullptr);
     impl_->participant.deleteReader(impl_->reader);
 }
 
@@ -230,7 +229,6 @@ AnyWriter::AnyWriter(dds::Participant& participant, const std::string& topic, co
 
 AnyWriter::~AnyWriter()
 {
-    impl_->writer->set_listener(nullptr);
     impl_->participant.deleteWriter(impl_->writer);
 }
 

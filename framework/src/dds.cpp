@@ -267,32 +267,13 @@ void Participant::release(const fdds::TopicDescription* t)
 fdds::DataWriter* Participant::createWriter(const std::string& topicName, const msg::MessageType& type,
                                             const std::string& profile, fdds::DataWriterListener* listener)
 {
-    fdds::Topic* t = topic(topicName, type);
-    auto mask = listener ? fdds::StatusMask::publication_matched() : fdds::StatusMask::none();
-    fdds::DataWriter* w = profile.empty()
-                              ? publisher_->create_datawriter(t, fdds::DATAWRITER_QOS_DEFAULT, listener, mask)
-                              : publisher_->create_datawriter_with_profile(t, profile, listener, mask);
-    if (!w) {
-        release(t);
-        throw std::runtime_error("cannot create a DDS writer on '" + topicName + "' with profile '" + profile + "'");
-    }
-    return w;
+    return createWriter(topicName, type, writerQos(profile), listener);  // a profile not in the file: said there
 }
 
 fdds::DataReader* Participant::createReader(const std::string& topicName, const msg::MessageType& type,
                                             const std::string& profile, fdds::DataReaderListener* listener)
 {
-    fdds::Topic* t = topic(topicName, type);
-    auto mask = listener ? fdds::StatusMask::data_available() << fdds::StatusMask::subscription_matched()
-                         : fdds::StatusMask::none();
-    fdds::DataReader* r = profile.empty()
-                              ? subscriber_->create_datareader(t, fdds::DATAREADER_QOS_DEFAULT, listener, mask)
-                              : subscriber_->create_datareader_with_profile(t, profile, listener, mask);
-    if (!r) {
-        release(t);
-        throw std::runtime_error("cannot create a DDS reader on '" + topicName + "' with profile '" + profile + "'");
-    }
-    return r;
+    return createReader(topicName, type, readerQos(profile), listener);
 }
 
 fdds::DataWriter* Participant::createWriter(const std::string& topicName, const msg::MessageType& type,
@@ -341,6 +322,7 @@ fdds::DataReaderQos Participant::readerQos(const std::string& profile) const
 void Participant::deleteWriter(fdds::DataWriter* w)
 {
     if (!w) return;
+    w->set_listener(nullptr);  // no callback into its owner while (and after) it goes
     fdds::Topic* t = w->get_topic();
     publisher_->delete_datawriter(w);
     release(t);
@@ -349,6 +331,7 @@ void Participant::deleteWriter(fdds::DataWriter* w)
 void Participant::deleteReader(fdds::DataReader* r)
 {
     if (!r) return;
+    r->set_listener(nullptr);
     const fdds::TopicDescription* t = r->get_topicdescription();
     subscriber_->delete_datareader(r);
     release(t);

@@ -19,6 +19,17 @@ std::string hostName()
     return buf;
 }
 
+// The invalid samples of a port by the rule they broke, as the status's key/value list.
+void addInvalidKinds(msg::PortStatus& ps, const std::map<std::string, uint64_t>& kinds)
+{
+    for (const auto& [kind, n] : kinds) {
+        msg::KeyValue kv;
+        kv.key(kind);
+        kv.value(std::to_string(n));
+        ps.invalid_kinds().push_back(kv);
+    }
+}
+
 }  // namespace
 
 // Every log line of a host also goes out as a LogRecord on smx/monitor/log.
@@ -193,12 +204,7 @@ void HostStatus::publish(ComponentRunner& r, bool periodic)
         ps.invalid(snap.invalid);
         ps.zero_copy_matched(p->zeroCopyMatched());
         ps.zero_copy(p->zeroCopyCount());
-        for (const auto& [kind, n] : snap.invalidKinds) {
-            msg::KeyValue kv;
-            kv.key(kind);
-            kv.value(std::to_string(n));
-            ps.invalid_kinds().push_back(kv);
-        }
+        addInvalidKinds(ps, snap.invalidKinds);
         s.ports().push_back(ps);
     }
     for (const ForeignPort& f : r.foreignPorts()) {
@@ -210,12 +216,7 @@ void HostStatus::publish(ComponentRunner& r, bool periodic)
         ps.matched(f.matched);
         ps.count(f.count);
         ps.invalid(f.invalid);
-        for (const auto& [kind, n] : f.invalid_kinds) {
-            msg::KeyValue kv;
-            kv.key(kind);
-            kv.value(std::to_string(n));
-            ps.invalid_kinds().push_back(kv);
-        }
+        addInvalidKinds(ps, f.invalid_kinds);
         s.ports().push_back(ps);
     }
     s.cpu_percent(cpu_);

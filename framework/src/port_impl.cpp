@@ -12,6 +12,7 @@
 #include <deque>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 namespace smx {
 
@@ -155,15 +156,9 @@ void InputPort::close()
             closing_ = true;
         }
         clearQueue();  // returns the loans while their reader exists
-        reader_->set_listener(nullptr);
-        participant_.deleteReader(reader_);
-        reader_ = nullptr;
     }
-    if (plainReader_) {
-        plainReader_->set_listener(nullptr);
-        participant_.deleteReader(plainReader_);
-        plainReader_ = nullptr;
-    }
+    participant_.deleteReader(std::exchange(reader_, nullptr));
+    participant_.deleteReader(std::exchange(plainReader_, nullptr));
     clearQueue();
 }
 
@@ -492,16 +487,8 @@ void OutputPort::close()
     std::lock_guard<std::mutex> lock(writeMutex_);
     for (void* s : lent_) plainWriter_->discard_loan(s);  // the loans left go with the writer
     lent_.clear();
-    if (writer_) {
-        writer_->set_listener(nullptr);
-        participant_.deleteWriter(writer_);
-        writer_ = nullptr;
-    }
-    if (plainWriter_) {
-        plainWriter_->set_listener(nullptr);
-        participant_.deleteWriter(plainWriter_);
-        plainWriter_ = nullptr;
-    }
+    participant_.deleteWriter(std::exchange(writer_, nullptr));
+    participant_.deleteWriter(std::exchange(plainWriter_, nullptr));
 }
 
 bool OutputPort::waitAcknowledged(std::chrono::milliseconds timeout)

@@ -342,29 +342,23 @@ std::string attempt(const std::function<void()>& fn)
 std::string ComponentRunner::incompatibility(const ComponentType& t) const
 {
     const Manifest& m = t.manifest;
-    for (const PortSpec& spec : m.inputs) {
-        auto it = inputs_.find(spec.name);
-        if (it == inputs_.end()) {
-            return fmt::format("{} declares input '{}', which the running {} has not (the scenario wires no topic to it)",
-                               m.type, spec.name, type().manifest.type);
+    // Every port the new type declares must be one the running instance has, of the same message type.
+    const auto check = [&](const std::vector<PortSpec>& specs, const auto& ports, const char* kind) -> std::string {
+        for (const PortSpec& spec : specs) {
+            auto it = ports.find(spec.name);
+            if (it == ports.end()) {
+                return fmt::format("{} declares {} '{}', which the running {} has not (the scenario wires no topic to it)",
+                                   m.type, kind, spec.name, type().manifest.type);
+            }
+            if (&it->second->type() != spec.type) {
+                return fmt::format("{} {} '{}' carries {}, the running port {}", m.type, kind, spec.name, spec.type->name,
+                                   it->second->type().name);
+            }
         }
-        if (&it->second->type() != spec.type) {
-            return fmt::format("{} input '{}' carries {}, the running port {}", m.type, spec.name, spec.type->name,
-                               it->second->type().name);
-        }
-    }
-    for (const PortSpec& spec : m.outputs) {
-        auto it = outputs_.find(spec.name);
-        if (it == outputs_.end()) {
-            return fmt::format("{} declares output '{}', which the running {} has not (the scenario wires no topic to it)",
-                               m.type, spec.name, type().manifest.type);
-        }
-        if (&it->second->type() != spec.type) {
-            return fmt::format("{} output '{}' carries {}, the running port {}", m.type, spec.name, spec.type->name,
-                               it->second->type().name);
-        }
-    }
-    return {};
+        return {};
+    };
+    std::string why = check(m.inputs, inputs_, "input");
+    return why.empty() ? check(m.outputs, outputs_, "output") : why;
 }
 
 std::map<std::string, PropertyValue> ComponentRunner::carriedProperties(const ComponentType& t, std::string& notes) const

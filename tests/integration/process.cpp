@@ -5,6 +5,8 @@
 #include <fstream>
 #include <functional>
 #include <sstream>
+#include <stdexcept>
+#include <string>
 #include <sys/prctl.h>
 #include <sys/wait.h>
 #include <thread>
@@ -104,11 +106,17 @@ ExampleRun::ExampleRun(const std::string& tag)
 {
 }
 
-Result ExampleRun::topic(const std::string& command) const
+std::string ExampleRun::lastReport(const std::string& command)
 {
-    return runCommand(
+    const Result r = runCommand(
         {SMX_BIN, "topic", command, "/examples/relayed", "--domain", std::to_string(domain), "--count", "4"},
         std::chrono::seconds(60));
+    const std::string start = "/examples/relayed: " + std::string(command == "bw" ? "received" : "rate");
+    const size_t at = r.out.rfind(start);
+    if (r.exitCode != 0 || at == std::string::npos)
+        throw std::runtime_error("smx topic " + command + ": exit " + std::to_string(r.exitCode) + ", no line '" + start +
+                                 "' in its output:\n" + r.out + "\nthe run's log:\n" + run.log());
+    return r.out.substr(at);
 }
 
 Result runCommand(const std::vector<std::string>& args, std::chrono::milliseconds timeout)

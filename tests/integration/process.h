@@ -44,7 +44,9 @@ Result runCommand(const std::vector<std::string>& args, std::chrono::millisecond
 struct ExampleRun
 {
     explicit ExampleRun(const std::string& tag);
-    Result topic(const std::string& command) const;
+    // `smx topic <command> /examples/relayed` (hz or bw) for four reports: the last one, from its topic
+    // name on; throws with that output and the run's log when it failed or printed none.
+    std::string lastReport(const std::string& command);
 
     const int domain;
     Child run;

@@ -68,11 +68,9 @@ TEST_CASE("smx topic bw reports the serialized size received and what the publis
 {
     smx::testing::ExampleRun example("bw");
     Child& run = example.run;
-    const auto r = example.topic("bw");
-    INFO(r.out << "\n" << run.log());
-    REQUIRE(r.exitCode == 0);
     // The last report, a full window: "<topic>: received X kB/s (R msgs/s, S B each), sent Y (Z msgs/s), D dropped".
-    const std::string last = r.out.substr(r.out.rfind("/examples/relayed: received"));
+    const std::string last = example.lastReport("bw");
+    INFO(last);
     const double received = std::stod(last.substr(last.find('(') + 1));
     const double sent = std::stod(last.substr(last.find('(', last.find("sent")) + 1));
     CHECK(received == Approx(100.0).margin(10.0));

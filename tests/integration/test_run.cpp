@@ -222,11 +222,9 @@ TEST_CASE("the example scenario: smx topic hz from another process shows the con
 {
     smx::testing::ExampleRun example("example");
     Child& run = example.run;
-    const auto hz = example.topic("hz");
-    INFO(hz.out << "\n" << run.log());
-    REQUIRE(hz.exitCode == 0);
     // The last report: a full window at the ticker's 100 Hz.
-    std::string last = hz.out.substr(hz.out.rfind("/examples/relayed: rate"));
+    const std::string last = example.lastReport("hz");
+    INFO(last);
     double rate = std::stod(last.substr(last.find("rate ") + 5));
     CHECK(rate == Approx(100.0).margin(10.0));
     CHECK(last.find(" 0 dropped (0 total)") != std::string::npos);

@@ -40,6 +40,7 @@
 #include <set>
 #include <sstream>
 #include <thread>
+#include <tuple>
 
 namespace smx::bench {
 namespace {
@@ -461,22 +462,20 @@ struct Netns
     {
         const std::string id = std::to_string(::getpid() % 100000);
         a = "sxhA" + id, b = "sxhB" + id, va = "sxa" + id, vb = "sxb" + id;
-        const std::vector<std::string> steps = {
+        std::vector<std::string> steps = {
             fmt::format("{} netns add {}", kIp, a),
             fmt::format("{} netns add {}", kIp, b),
             fmt::format("{} link add {} type veth peer name {}", kIp, va, vb),
-            fmt::format("{} link set {} netns {}", kIp, va, a),
-            fmt::format("{} link set {} netns {}", kIp, vb, b),
-            fmt::format("{} -n {} addr add 10.212.0.1/24 dev {}", kIp, a, va),
-            fmt::format("{} -n {} addr add 10.212.0.2/24 dev {}", kIp, b, vb),
-            fmt::format("{} -n {} link set lo up", kIp, a),
-            fmt::format("{} -n {} link set lo up", kIp, b),
-            fmt::format("{} -n {} link set {} up", kIp, a, va),
-            fmt::format("{} -n {} link set {} up", kIp, b, vb),
-            // DDS discovery is multicast (239.255.0.1): route it over the link.
-            fmt::format("{} -n {} route replace 224.0.0.0/4 dev {}", kIp, a, va),
-            fmt::format("{} -n {} route replace 224.0.0.0/4 dev {}", kIp, b, vb),
         };
+        // Each namespace: its end of the link, its address, lo and the link up, and DDS discovery's
+        // multicast (239.255.0.1) routed over the link.
+        for (const auto& [ns, dev, address] : {std::tuple{a, va, "10.212.0.1"}, std::tuple{b, vb, "10.212.0.2"}}) {
+            steps.push_back(fmt::format("{} link set {} netns {}", kIp, dev, ns));
+            steps.push_back(fmt::format("{} -n {} addr add {}/24 dev {}", kIp, ns, address, dev));
+            steps.push_back(fmt::format("{} -n {} link set lo up", kIp, ns));
+            steps.push_back(fmt::format("{} -n {} link set {} up", kIp, ns, dev));
+            steps.push_back(fmt::format("{} -n {} route replace 224.0.0.0/4 dev {}", kIp, ns, dev));
+        }
         made = true;
         for (const auto& s : steps)
             if (sh(s) != 0) return "failed: " + s;

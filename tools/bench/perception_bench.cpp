@@ -113,16 +113,6 @@ sim::Renderer renderer(uint64_t seed)
 }
 
 
-perception::RgbdCloud toRgbd(const sim::RenderedCloud& c)
-{
-    perception::RgbdCloud r;
-    r.width = c.width;
-    r.height = c.height;
-    r.xyz = c.xyz;
-    r.rgb = c.rgb;
-    return r;
-}
-
 // As scenarios/lccp_push_verification.yaml configures the LccpSegmenter: P1, ground plane removed.
 lccp::LccpParams lccpParams()
 {
@@ -338,7 +328,7 @@ void pushRun(const sim::Scene& sc, uint64_t seed, PushFigures& f)
     sp.motion.maxColorDistanceM = 0.10f;
     sp.motion.minMotion = 0.03f;
     push_verifier::VerificationSession session(sp);
-    std::optional<push_verifier::PushPlan> plan = session.start(toRgbd(frame), segmentation.labels);
+    std::optional<push_verifier::PushPlan> plan = session.start(perception::rgbdCopy(frame), segmentation.labels);
     while (plan) {
         // As TabletopSimulator::onPush: contact and direction in the camera frame.
         sim::PushParams pp =
@@ -347,7 +337,7 @@ void pushRun(const sim::Scene& sc, uint64_t seed, PushFigures& f)
         pp.speed = plan->speed;
         world.push(pp);
         frame = r.render(world);
-        push_verifier::RgbdCloud after = toRgbd(frame); // not timed
+        push_verifier::RgbdCloud after = perception::rgbdCopy(frame); // not timed
         std::optional<push_verifier::PushPlan> next;
         const auto t0 = Clock::now();
         const push_verifier::StepReport s = session.afterPush(std::move(after), next);

@@ -35,16 +35,6 @@ namespace {
 
 namespace sim = smx::simulator;
 namespace ev = smx::evaluator;
-push_verifier::RgbdCloud toRgbd(const sim::RenderedCloud& c)
-{
-    push_verifier::RgbdCloud r;
-    r.width = c.width;
-    r.height = c.height;
-    r.xyz = c.xyz;
-    r.rgb = c.rgb;
-    return r;
-}
-
 // LCCP segments that lie mostly on ground-truth object `object` (the paper's Fig. 1 count).
 int segmentsOnObject(const ev::Labels& gt, const std::vector<uint32_t>& seg, uint32_t object)
 {
@@ -146,7 +136,7 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
     sp.motion.maxColorDistanceM = 0.10f;
     sp.motion.minMotion = 0.03f;
     push_verifier::VerificationSession session(sp);
-    std::optional<push_verifier::PushPlan> plan = session.start(toRgbd(frame), lr.labels);
+    std::optional<push_verifier::PushPlan> plan = session.start(perception::rgbdCopy(frame), lr.labels);
     run.hypotheses = session.hypotheses().size();
     if (!plan) run.steps.push_back("no hypothesis eligible for a push");
 
@@ -168,7 +158,7 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
 
         std::optional<push_verifier::PushPlan> next;
         t0 = Clock::now();
-        const push_verifier::StepReport s = session.afterPush(toRgbd(frame), next);
+        const push_verifier::StepReport s = session.afterPush(perception::rgbdCopy(frame), next);
         run.analysisMs.push_back(msSince(t0));
 
         if (pictures) {

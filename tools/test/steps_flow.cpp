@@ -89,14 +89,22 @@ std::string labelWait(const Opts& o)
     return fmt::format("wait {} {}", who, st ? conditionText(st) : "connected");
 }
 
+// A step's `topic:`, with its `where:`, into `spec`; its message type (named by `type:`, else the
+// topic's, discovered by the deadline), null with `why` when none is known.
+const msg::MessageType* watchedTopic(Context& ctx, const Opts& o, Clock::time_point deadline, WatchSpec& spec,
+                                     std::string& why)
+{
+    spec.topic = o.str("topic");
+    spec.where = o.tree("where");
+    return ctx.topicType(spec.topic, o.str("type"), deadline, &why);
+}
+
 Outcome waitTopic(Context& ctx, const Opts& o, Clock::time_point deadline)
 {
     std::string why;
-    const msg::MessageType* type = ctx.topicType(o.str("topic"), o.str("type"), deadline, &why);
-    if (!type) return {false, "", why};
     WatchSpec spec;
-    spec.topic = o.str("topic");
-    spec.where = o.tree("where");
+    const msg::MessageType* type = watchedTopic(ctx, o, deadline, spec, why);
+    if (!type) return {false, "", why};
     Watch w(ctx, spec, *type);
     const YAML::Node count = countCondition(o, "1");
     std::string countWhy;
@@ -226,12 +234,10 @@ std::string labelWatch(const Opts& o) { return fmt::format("watch {} as {}", o.s
 Outcome runWatch(Context& ctx, const Opts& o, Clock::time_point deadline)
 {
     std::string why;
-    const msg::MessageType* type = ctx.topicType(o.str("topic"), o.str("type"), deadline, &why);
-    if (!type) return {false, "", why};
     WatchSpec spec;
-    spec.topic = o.str("topic");
+    const msg::MessageType* type = watchedTopic(ctx, o, deadline, spec, why);
+    if (!type) return {false, "", why};
     spec.sequence = o.str("sequence", "header.seq");
-    spec.where = o.tree("where");
     spec.every = o.tree("every");
     const std::string name = o.str("as");
     Watch& w = *(ctx.watches[name] = std::make_unique<Watch>(ctx, spec, *type));

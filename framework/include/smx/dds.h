@@ -57,6 +57,7 @@ class Participant
     // A profile's QoS; throws std::runtime_error naming a profile that is not in the QoS file.
     fdds::DataWriterQos writerQos(const std::string& profile) const;
     fdds::DataReaderQos readerQos(const std::string& profile) const;
+    // Each clears the endpoint's listener first; a null endpoint is nothing to delete.
     void deleteWriter(fdds::DataWriter* w);
     void deleteReader(fdds::DataReader* r);
 

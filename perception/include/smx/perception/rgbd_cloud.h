@@ -46,4 +46,16 @@ struct RgbdCloud
     }
 };
 
+// A copy as an RgbdCloud of any cloud that has these four members (a simulator::RenderedCloud).
+template <class Cloud>
+RgbdCloud rgbdCopy(const Cloud& c)
+{
+    RgbdCloud r;
+    r.width = c.width;
+    r.height = c.height;
+    r.xyz = c.xyz;
+    r.rgb = c.rgb;
+    return r;
+}
+
 }  // namespace smx::perception
