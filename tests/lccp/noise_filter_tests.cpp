@@ -113,11 +113,7 @@ Reference pclReference(const Cloud& cloud, const LccpParams& p)
     Cloud::Ptr work(new Cloud(cloud));
     work->is_dense = false;
     pcl::SupervoxelClustering<pcl::PointXYZRGBA> super(p.voxel_resolution, p.seed_resolution);
-    super.setUseSingleCameraTransform(p.use_single_camera_transform);
-    super.setInputCloud(work);
-    super.setColorImportance(p.color_importance);
-    super.setSpatialImportance(p.spatial_importance);
-    super.setNormalImportance(p.normal_importance);
+    smx::lccp::configureSupervoxels(super, work, p);
     Clusters clusters;
     super.extract(clusters);
     super.refineSupervoxels(p.supervoxel_refinement, clusters);

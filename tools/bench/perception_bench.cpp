@@ -318,16 +318,8 @@ void pushRun(const sim::Scene& sc, uint64_t seed, PushFigures& f)
     sim::RenderedCloud frame = r.render(world);
     const lccp::LccpResult segmentation = lccp::LccpSegmenter(lccpParams()).segment(sim::toPcl(frame));
 
-    // The PushVerifier plugin's property defaults.
-    push_verifier::SessionParams sp;
-    sp.maxPushes = 3;
-    sp.maxAttempts = 5;
-    sp.push.distance = 0.15f;
-    sp.push.speed = 0.05f;
-    sp.minSegmentPoints = 300;
-    sp.motion.maxColorDistanceM = 0.10f;
-    sp.motion.minMotion = 0.03f;
-    push_verifier::VerificationSession session(sp);
+    // The PushVerifier plugin's property defaults: the session's own (session.h, the paper's values).
+    push_verifier::VerificationSession session{push_verifier::SessionParams{}};
     std::optional<push_verifier::PushPlan> plan = session.start(perception::rgbdCopy(frame), segmentation.labels);
     while (plan) {
         // As TabletopSimulator::onPush: contact and direction in the camera frame.

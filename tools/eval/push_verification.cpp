@@ -126,15 +126,9 @@ Run runOne(const sim::Scene& scene, const std::string& file, uint64_t seed, int 
         pictures->writeImage(picturePrefix + "lccp.png", ev::labelImage(frame.width, frame.height, lr.labels));
     }
 
-    // PushVerifier: the plugin's defaults.
+    // PushVerifier: the plugin's defaults (the session's own, session.h), but the pushes asked for.
     push_verifier::SessionParams sp;
     sp.maxPushes = maxPushes;
-    sp.maxAttempts = 5;
-    sp.push.distance = 0.15f;
-    sp.push.speed = 0.05f;
-    sp.minSegmentPoints = 300;
-    sp.motion.maxColorDistanceM = 0.10f;
-    sp.motion.minMotion = 0.03f;
     push_verifier::VerificationSession session(sp);
     std::optional<push_verifier::PushPlan> plan = session.start(perception::rgbdCopy(frame), lr.labels);
     run.hypotheses = session.hypotheses().size();

@@ -450,11 +450,7 @@ void segmentPcl(const Cloud::Ptr& work, const LccpParams& p, LccpResult& r)
     // Appendix A.1: linear patch graph from supervoxels [15].
     auto t0 = Clock::now();
     pcl::SupervoxelClustering<pcl::PointXYZRGBA> super(p.voxel_resolution, p.seed_resolution);
-    super.setUseSingleCameraTransform(p.use_single_camera_transform);
-    super.setInputCloud(work);
-    super.setColorImportance(p.color_importance);
-    super.setSpatialImportance(p.spatial_importance);
-    super.setNormalImportance(p.normal_importance);
+    configureSupervoxels(super, work, p);
     std::map<uint32_t, pcl::Supervoxel<pcl::PointXYZRGBA>::Ptr> clusters;
     super.extract(clusters);
     if (p.supervoxel_refinement > 0 && !clusters.empty()) super.refineSupervoxels(p.supervoxel_refinement, clusters);

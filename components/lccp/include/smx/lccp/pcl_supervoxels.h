@@ -35,6 +35,18 @@ inline PclSupervoxels toPclSupervoxels(const SupervoxelSet& sv)
     return out;
 }
 
+// PCL's supervoxels (`super`, made with the voxel and seed size) set up as the segmenter runs them
+// (appendix A.1): the camera transform, the colour, spatial and normal importance, the cloud.
+inline void configureSupervoxels(pcl::SupervoxelClustering<pcl::PointXYZRGBA>& super,
+                                 const pcl::PointCloud<pcl::PointXYZRGBA>::Ptr& cloud, const LccpParams& p)
+{
+    super.setUseSingleCameraTransform(p.use_single_camera_transform);  // explicit: else PCL picks it by organized or not
+    super.setInputCloud(cloud);
+    super.setColorImportance(p.color_importance);
+    super.setSpatialImportance(p.spatial_importance);
+    super.setNormalImportance(p.normal_importance);
+}
+
 // Point i's supervoxel: its index into sv.labels, -1 for none (NaN, no voxel, or a voxel of no supervoxel).
 inline int32_t supervoxelOfPoint(const SupervoxelSet& sv, std::size_t i)
 {
