@@ -2,7 +2,7 @@
 # x-means; smx_collision_component: the CollisionDetector component.
 find_package(OpenCV REQUIRED COMPONENTS core imgproc video calib3d imgcodecs)
 
-add_library(smx_collision SHARED src/collision_detector.cpp)
+add_library(smx_collision SHARED src/collision_detector.cpp src/depth_cue.cpp)
 target_include_directories(smx_collision PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(smx_collision PUBLIC smx_perception_xmeans opencv_core PRIVATE opencv_imgproc opencv_video
   opencv_calib3d opencv_imgcodecs)

@@ -34,6 +34,47 @@ cv::Mat shifted(const cv::Mat& texture, const cv::Matx23f& warp)
     return out;
 }
 
+// The hand's discs (palm, fingertips) filled with 255 (a mask) or, with `depth`, their depths.
+void handDiscs(cv::Mat& image, const HandState& hand, const SyntheticSpec& s, bool depth)
+{
+    const auto disc = [&](const Eigen::Vector3f& c, float r) {
+        cv::Point2f q;
+        if (!s.intrinsics.project(c, q)) return;
+        cv::circle(image, cv::Point(cvRound(q.x), cvRound(q.y)), cvRound(s.intrinsics.fx * r / c.z()),
+                   depth ? double(c.z()) : 255.0, cv::FILLED);
+    };
+    disc(hand.palm, s.palm_radius);
+    for (const auto& f : hand.fingertips)
+        disc(f, s.fingertip_radius);
+}
+
+void makeDepth(const SyntheticSpec& s, SyntheticPair& out)
+{
+    cv::Mat plane(s.size, CV_32FC1);
+    for (int y = 0; y < plane.rows; ++y)
+        plane.row(y).setTo(s.background_depth - s.depth_slope * float(y - plane.rows / 2));
+    out.depth_first = plane.clone();
+    cv::warpAffine(plane, out.depth_second, s.ego, s.size, cv::INTER_LINEAR, cv::BORDER_REPLICATE);
+    const cv::Rect all(0, 0, s.size.width, s.size.height);
+    for (const SyntheticPatch& patch : s.patches) {
+        const float z = patch.depth > 0 ? patch.depth : s.background_depth - 0.05f;
+        out.depth_first(patch.rect & all).setTo(z);
+        const cv::Rect r1(patch.rect.x + cvRound(patch.motion.x), patch.rect.y + cvRound(patch.motion.y),
+                          patch.rect.width, patch.rect.height);
+        out.depth_second(r1 & all).setTo(z + patch.depth_change);
+    }
+    if (s.draw_hand) {
+        handDiscs(out.depth_first, s.hand0, s, true);
+        handDiscs(out.depth_second, s.hand1, s, true);
+    }
+    cv::RNG rng(s.seed + 77);
+    for (cv::Mat* d : {&out.depth_first, &out.depth_second}) {
+        cv::Mat noise(s.size, CV_32FC1);
+        rng.fill(noise, cv::RNG::NORMAL, 0.0, double(s.depth_noise));
+        *d += noise;
+    }
+}
+
 void drawHand(cv::Mat& frame, const cv::Mat& texture, const HandState& hand, const HandState& hand0,
               const SyntheticSpec& s)
 {
@@ -41,14 +82,7 @@ void drawHand(cv::Mat& frame, const cv::Mat& texture, const HandState& hand, con
     if (!s.intrinsics.project(hand0.palm, p0) || !s.intrinsics.project(hand.palm, p)) return;
     const cv::Mat moved = shifted(texture, cv::Matx23f(1, 0, p.x - p0.x, 0, 1, p.y - p0.y));
     cv::Mat mask = cv::Mat::zeros(frame.size(), CV_8U);
-    const auto disc = [&](const Eigen::Vector3f& c, float r) {
-        cv::Point2f q;
-        if (!s.intrinsics.project(c, q)) return;
-        cv::circle(mask, cv::Point(cvRound(q.x), cvRound(q.y)), cvRound(s.intrinsics.fx * r / c.z()), 255, cv::FILLED);
-    };
-    disc(hand.palm, s.palm_radius);
-    for (const auto& f : hand.fingertips)
-        disc(f, s.fingertip_radius);
+    handDiscs(mask, hand, s, false);
     moved.copyTo(frame, mask);
 }
 
@@ -76,6 +110,7 @@ SyntheticPair makeSyntheticPair(const SyntheticSpec& s)
         drawHand(out.first, hand, s.hand0, s.hand0, s);
         drawHand(out.second, hand, s.hand1, s.hand0, s);
     }
+    makeDepth(s, out);
     return out;
 }
 
@@ -87,6 +122,14 @@ HandState syntheticHand(const Eigen::Vector3f& palm, const Eigen::Vector3f& appr
     h.fingertips = {palm + 0.08f * h.approach + Eigen::Vector3f(0, -0.04f, 0),
                     palm + 0.08f * h.approach + Eigen::Vector3f(0, 0.04f, 0)};
     return h;
+}
+
+SyntheticSpec syntheticHandScene()
+{
+    SyntheticSpec s;
+    s.hand0 = syntheticHand({0.0f, 0.0f, 0.6f});
+    s.hand1 = syntheticHand({0.005f, 0.0f, 0.6f});
+    return s;
 }
 
 } // namespace smx::datasets

@@ -16,10 +16,7 @@ namespace {
 // The hand 60 cm in front of the camera, moving 5 mm along +x (4.4 px in the image) between the frames.
 SyntheticSpec baseScene()
 {
-    SyntheticSpec s;
-    s.hand0 = syntheticHand({0.0f, 0.0f, 0.6f});
-    s.hand1 = syntheticHand({0.005f, 0.0f, 0.6f});
-    return s;
+    return syntheticHandScene();
 }
 
 // An 80x80 object centred on the region in front of hand1.

@@ -66,6 +66,8 @@ int main(int argc, char** argv)
                      "or perfect (the simulator's)")
         ->check(CLI::IsMember({"tracked", "perfect"}))
         ->capture_default_str();
+    vcmd->add_flag("--depth-cue", vc.depth_cue,
+                   "Fig. 5 with the depth-change cue besides the flow (beyond the paper; Tables I/II report both)");
     vcmd->add_option("--threads", vc.threads, "Fig. 5 trials run side by side")
         ->check(CLI::Range(1, 64))->capture_default_str();
     vcmd->callback([&] {

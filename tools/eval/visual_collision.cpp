@@ -58,20 +58,33 @@ float* detectorField(col::CollisionParams& p, const std::string& name)
                                                      {"min_flow_difference", &p.min_flow_difference},
                                                      {"min_texture", &p.min_texture},
                                                      {"scale", &p.scale},
-                                                     {"mask_margin_px", &p.mask_margin_px}};
+                                                     {"mask_margin_px", &p.mask_margin_px},
+                                                     {"depth_min_change", &p.depth.min_change},
+                                                     {"depth_registration_px", &p.depth.registration_px},
+                                                     {"depth_min_region_fraction", &p.depth.min_region_fraction}};
     for (const auto& [n, f] : fields)
         if (name == n) return f;
     return nullptr;
 }
 
-col::CollisionParams detectorParams(const sim::Scene& scene, uint32_t object, const VisualCollisionOptions& o)
+col::CollisionParams detectorParams(const sim::Scene& scene, uint32_t object, const VisualCollisionOptions& o,
+                                    bool depthCue)
 {
     col::CollisionParams p;
     p.region_size = float(kRegionMargin * objectSize(scene, object));
+    p.depth.enabled = depthCue; // beyond the paper
     for (const auto& [name, value] : o.detector)
         *detectorField(p, name) = float(value);
     return p;
 }
+
+// One image of the head camera: colour (BGR), depth (CV_32FC1, m, NaN where the Kinect-like sensor model
+// has none; rendered only when asked for), the hand in its frame.
+struct Frame
+{
+    cv::Mat image, depth;
+    col::HandState hand;
+};
 
 // One trial's world: the scene settled, the hand near the graspable object, the head camera.
 struct Trial
@@ -123,14 +136,22 @@ struct Trial
 
     Eigen::Isometry3d cameraAt() const { return ego.pose(headBase, world->time() + phase); }
 
-    // The head camera's image now, and the hand in its frame: tracked, or the true pose (a perfect tracker).
-    std::pair<cv::Mat, col::HandState> frame()
+    // The head camera's image now (with depth: the depth of the same camera's noisy cloud, as the
+    // simulator's HeadCamera publishes it), and the hand in its frame: tracked, or the true pose.
+    Frame frame(bool withDepth)
     {
         head.setPose(cameraAt());
         const sim::RenderedImage img = head.renderImage(world->shapes());
         cv::Mat rgb(int(img.height), int(img.width), CV_8UC3, const_cast<uint8_t*>(img.rgb.data()));
         cv::Mat bgr; // as the component gets it from smx_perception
         cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+        cv::Mat depth;
+        if (withDepth) {
+            const sim::RenderedCloud cloud = head.render(world->shapes());
+            depth.create(int(cloud.height), int(cloud.width), CV_32FC1);
+            for (size_t i = 0; i < size_t(cloud.width) * cloud.height; ++i)
+                depth.ptr<float>()[i] = cloud.xyz[3 * i + 2];
+        }
         col::HandState h;
         Eigen::Isometry3d inCam = head.camera().pose.inverse() * palm;
         std::vector<Eigen::Vector3d> tips;
@@ -146,7 +167,7 @@ struct Trial
         h.approach = inCam.linear().col(0).cast<float>();
         for (const Eigen::Vector3d& t : tips)
             h.fingertips.push_back(t.cast<float>());
-        return {bgr, h};
+        return {bgr, depth, h};
     }
 
     // Moves an object by `d` (world) over `seconds` of simulated time, kinematically.
@@ -165,47 +186,72 @@ struct Trial
     void wait(double seconds) { world->step(std::max(1, int(std::round(seconds * 240)))); }
 };
 
+// A decision of the flow alone (the paper's, III-C) and of flow and depth (beyond the paper), counted.
+struct Decisions
+{
+    int flow = 0, both = 0, depth = 0;
+    void add(const col::CollisionResult& r)
+    {
+        flow += r.flow_collision;
+        both += r.collision;
+        depth += r.depth.collision;
+    }
+};
+
 struct Rate
 {
     int detected = 0, trials = 0;
     double percent() const { return trials ? 100.0 * detected / trials : 0; }
 };
 
+// A table row's rates: the flow alone (the paper's method), flow and depth, the depth cue alone.
+struct Rates
+{
+    Rate flow, both, depth;
+    void add(const Decisions& d)
+    {
+        flow.detected += d.flow, both.detected += d.both, depth.detected += d.depth;
+        ++flow.trials, ++both.trials, ++depth.trials;
+    }
+};
+
 // Table I / II trial: prime the detector, one pair without motion, then the pair over which the
 // object moves by `distance` at `angleDeg` between the image plane and the motion. The paper's
 // detector ran at 2-3 Hz, so a manual displacement fell between two of its frames: here the whole
-// displacement happens within one frame interval.
-bool displacementTrial(const sim::Scene& scene, double distance, double angleDeg, std::mt19937& rng,
-                       const VisualCollisionOptions& o, int& falseAlarms, const std::string& picture)
+// displacement happens within one frame interval. One detector with the depth cue on decides with the
+// flow alone (its flow_collision, the same as a detector without the cue) and with both.
+Decisions displacementTrial(const sim::Scene& scene, double distance, double angleDeg, std::mt19937& rng,
+                            const VisualCollisionOptions& o, Decisions& falseAlarms, const std::string& picture)
 {
     std::uniform_real_distribution<double> u(0, 1);
     Trial t(scene, o, rng());
     t.phase = 2.0 * u(rng) / std::max(1e-9, t.ego.frequencyHz);
     t.placeHand(kHandBack + 0.02 * u(rng));
-    col::CollisionDetector det(detectorParams(scene, t.object, o));
+    col::CollisionDetector det(detectorParams(scene, t.object, o, true));
     const double dt = 1.0 / o.image_rate_hz;
-    auto [i0, h0] = t.frame();
-    det.detect(i0, h0);
+    const Frame f0 = t.frame(true);
+    det.detect(f0.image, f0.depth, f0.hand);
     t.wait(dt);
-    auto [i1, h1] = t.frame();
-    if (det.detect(i1, h1).collision) ++falseAlarms; // nothing moved but the head
+    const Frame f1 = t.frame(true);
+    falseAlarms.add(det.detect(f1.image, f1.depth, f1.hand)); // nothing moved but the head
     // The motion: cos(angle) along the image plane (the camera's x axis, either way), sin(angle)
     // along the optical axis, away from the camera.
     const Eigen::Matrix3d R = t.cameraAt().linear();
     const double a = angleDeg * M_PI / 180.0;
     const Eigen::Vector3d dir = std::cos(a) * (u(rng) < 0.5 ? -1.0 : 1.0) * R.col(0) + std::sin(a) * R.col(2);
     t.moveObject(t.object, distance * dir.normalized(), dt);
-    auto [i2, h2] = t.frame();
-    const col::CollisionResult rr = det.detect(i2, h2);
-    const bool hit = rr.collision;
-    if (!hit && !picture.empty()) det.writeDebugPng(picture);
-    return hit;
+    const Frame f2 = t.frame(true);
+    const col::CollisionResult rr = det.detect(f2.image, f2.depth, f2.hand);
+    if (!rr.flow_collision && !picture.empty()) det.writeDebugPng(picture);
+    Decisions d;
+    d.add(rr);
+    return d;
 }
 
 // False alarms: the hand approaches to 4 cm short of the object and waits, the head moves, the
 // distractor is moved back and forth elsewhere; every frame pair is one decision.
-std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, const VisualCollisionOptions& o,
-                                  const std::string& pictureStem)
+std::pair<Decisions, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, const VisualCollisionOptions& o,
+                                        const std::string& pictureStem)
 {
     std::uniform_real_distribution<double> u(0, 1);
     Trial t(scene, o, rng());
@@ -215,9 +261,10 @@ std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, co
         if (obj.name == "distractor") distractor = obj.id;
     double back = 0.12;
     t.placeHand(back);
-    col::CollisionDetector det(detectorParams(scene, t.object, o));
+    col::CollisionDetector det(detectorParams(scene, t.object, o, true));
     const double dt = 1.0 / o.image_rate_hz;
-    int alarms = 0, decisions = 0;
+    Decisions alarms;
+    int decisions = 0;
     Eigen::Vector3d sway(u(rng) - 0.5, u(rng) - 0.5, 0);
     sway = 0.004 * sway.normalized(); // 4 mm per frame: 6 cm/s at 15 Hz
     for (int f = 0; f < o.false_alarm_frames; ++f) {
@@ -231,12 +278,12 @@ std::pair<int, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& rng, co
         } else {
             t.wait(dt);
         }
-        auto [img, hand] = t.frame();
-        const col::CollisionResult r = det.detect(img, hand);
+        const Frame fr = t.frame(true);
+        const col::CollisionResult r = det.detect(fr.image, fr.depth, fr.hand);
         if (f == 0) continue; // priming
         ++decisions;
+        alarms.add(r);
         if (r.collision) {
-            ++alarms;
             if (!pictureStem.empty()) det.writeDebugPng(pictureStem + "_frame" + std::to_string(f) + ".png");
         }
     }
@@ -268,7 +315,7 @@ CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, 
     ep.strategy = strategy;
     ep.seed = seed;
     grasp::Executor ex(ep);
-    col::CollisionDetector det(detectorParams(scene, g.object, o));
+    col::CollisionDetector det(detectorParams(scene, g.object, o, o.depth_cue));
     const sim::GraspPoses poses = sim::graspPoses(scene, g);
     const sim::Bounds bounds = sim::objectBounds(scene, g.object);
     const Eigen::Isometry3d objectStart = t.world->pose(g.object).isometry();
@@ -292,12 +339,12 @@ CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, 
         t.palm = t.world->handPose().isometry();
         const Eigen::Isometry3d objectNow = t.world->pose(g.object).isometry();
         ex.onObject(objectNow);
-        auto [img, hand] = t.frame();
+        const Frame fr = t.frame(o.depth_cue);
         col::ObjectBox box;
         box.pose = (t.head.camera().pose.inverse() * objectNow).cast<float>();
         box.centre = bounds.centre.cast<float>();
         box.extent = bounds.extent.cast<float>();
-        const col::CollisionResult r = det.detect(img, hand, &box);
+        const col::CollisionResult r = det.detect(fr.image, fr.depth, fr.hand, &box);
         for (const sim::GraspReport& e : ended) {
             if (e.seq != seq) continue;
             const bool approaching = ex.phase() == grasp::Executor::Phase::Approaching;
@@ -340,17 +387,32 @@ std::string pct(const Rate& r)
 }
 
 // Table I or II for the report: a row per setting, named `key`, with its rate and the paper's (%).
-nlohmann::json rateRows(const char* key, const std::vector<double>& settings, const std::vector<Rate>& rates,
+// `detected` and `rate` are the flow's (the paper's method); with_depth: flow or depth cue; depth_only.
+nlohmann::json rateRows(const char* key, const std::vector<double>& settings, const std::vector<Rates>& rates,
                         const double* paperPercent)
 {
     nlohmann::json rows;
     for (size_t i = 0; i < settings.size(); ++i)
         rows.push_back({{key, settings[i]},
-                        {"detected", rates[i].detected},
-                        {"trials", rates[i].trials},
-                        {"rate", rates[i].percent() / 100},
+                        {"detected", rates[i].flow.detected},
+                        {"trials", rates[i].flow.trials},
+                        {"rate", rates[i].flow.percent() / 100},
+                        {"with_depth", {{"detected", rates[i].both.detected}, {"rate", rates[i].both.percent() / 100}}},
+                        {"depth_only", {{"detected", rates[i].depth.detected}, {"rate", rates[i].depth.percent() / 100}}},
                         {"paper", paperPercent[i] / 100}});
     return rows;
+}
+
+// A table: one line per setting, the flow alone, flow and depth, the depth cue alone, the paper.
+void printRates(const char* title, const char* unit, double factor, const std::vector<double>& settings,
+                const std::vector<Rates>& rates, const double* paperPercent)
+{
+    std::cout << title << "\n  "
+              << fmt::format("{:<12} {:<20} {:<20} {:<20} {}\n", "", "flow (paper's method)", "flow + depth (beyond)",
+                             "depth cue alone", "paper");
+    for (size_t i = 0; i < settings.size(); ++i)
+        std::cout << fmt::format("  {:4.0f} {:<7} {:<20} {:<20} {:<20} {:.0f} %\n", settings[i] * factor, unit,
+                                 pct(rates[i].flow), pct(rates[i].both), pct(rates[i].depth), paperPercent[i]);
 }
 
 } // namespace
@@ -358,7 +420,7 @@ nlohmann::json rateRows(const char* key, const std::vector<double>& settings, co
 std::vector<std::string> detectorOverrides()
 {
     return {"region_offset", "ratio_threshold", "min_region_fraction", "min_flow_difference", "min_texture", "scale",
-            "mask_margin_px"};
+            "mask_margin_px", "depth_min_change", "depth_registration_px", "depth_min_region_fraction"};
 }
 
 int runVisualCollision(const VisualCollisionOptions& o)
@@ -396,38 +458,36 @@ int runVisualCollision(const VisualCollisionOptions& o)
     const size_t total = (o.detection ? size_t(o.trials) * (distances.size() + angles.size()) + scenes.size() : 0) +
                          (o.corrections ? colliding.size() * strategies.size() : 0);
     size_t done = 0;
-    int pairFalseAlarms = 0, pairs = 0;
+    Decisions pairFalseAlarms;
+    int pairs = 0;
     auto picture = [&](const std::string& what, int k) {
         return o.pictures ? fmt::format("{}/missed_{}_{}.png", o.out, what, k) : std::string();
     };
-    std::vector<Rate> byDistance(distances.size()), byAngle(angles.size());
+    std::vector<Rates> byDistance(distances.size()), byAngle(angles.size());
     for (size_t d = 0; o.detection && d < distances.size(); ++d) {
         for (int k = 0; k < o.trials; ++k, ++done) {
             progress(tty, done, total, fmt::format("Table I, {:.0f} mm, trial {}", distances[d] * 1000, k + 1));
-            const bool hit =
-                displacementTrial(scenes[size_t(k) % scenes.size()], distances[d], 0, rng, o, pairFalseAlarms,
-                                  picture(fmt::format("{}mm", int(distances[d] * 1000)), k));
+            byDistance[d].add(displacementTrial(scenes[size_t(k) % scenes.size()], distances[d], 0, rng, o,
+                                                pairFalseAlarms,
+                                                picture(fmt::format("{}mm", int(distances[d] * 1000)), k)));
             ++pairs;
-            byDistance[d].detected += hit;
-            ++byDistance[d].trials;
         }
     }
     for (size_t a = 0; o.detection && a < angles.size(); ++a) {
         for (int k = 0; k < o.trials; ++k, ++done) {
             progress(tty, done, total, fmt::format("Table II, {:.0f} deg, trial {}", angles[a], k + 1));
-            const bool hit = displacementTrial(scenes[size_t(k) % scenes.size()], 0.005, angles[a], rng, o,
-                                               pairFalseAlarms, picture(fmt::format("{}deg", int(angles[a])), k));
+            byAngle[a].add(displacementTrial(scenes[size_t(k) % scenes.size()], 0.005, angles[a], rng, o,
+                                             pairFalseAlarms, picture(fmt::format("{}deg", int(angles[a])), k)));
             ++pairs;
-            byAngle[a].detected += hit;
-            ++byAngle[a].trials;
         }
     }
-    int alarms = 0, decisions = 0;
+    Decisions alarms;
+    int decisions = 0;
     for (size_t si = 0; o.detection && si < scenes.size(); ++si) {
         const sim::Scene& s = scenes[si];
         progress(tty, done++, total, "false alarms, " + s.name);
         const auto [a, n] = falseAlarmRun(s, rng, o, o.pictures ? o.out + "/false_alarm_" + s.name : std::string());
-        alarms += a;
+        alarms.flow += a.flow, alarms.both += a.both, alarms.depth += a.depth;
         decisions += n;
     }
     // Fig. 5: cumulative success after at most 1..4 corrections, per strategy.
@@ -464,20 +524,19 @@ int runVisualCollision(const VisualCollisionOptions& o)
         std::cout << fmt::format(
             "Visual collision detection ({} trials each, {} scenes, head ego-motion on, {:.0f} Hz)\n\n", o.trials,
             scenes.size(), o.image_rate_hz);
-        std::cout << "Table I: detection rate by displacement (0 deg)\n  displacement   ours                paper\n";
-        for (size_t d = 0; d < distances.size(); ++d)
-            std::cout << fmt::format("  {:4.0f} mm       {:<18}  {:.0f} %\n", distances[d] * 1000, pct(byDistance[d]),
-                                     paperDistance[d]);
-        std::cout << "\nTable II: detection rate by angle to the image plane (5 mm)\n  angle          ours             "
-                     "   paper\n";
-        for (size_t a = 0; a < angles.size(); ++a)
-            std::cout << fmt::format("  {:4.0f} deg      {:<18}  {:.0f} %\n", angles[a], pct(byAngle[a]),
-                                     paperAngle[a]);
-        const double faRate = decisions ? 100.0 * alarms / decisions : 0;
-        std::cout << fmt::format("\nFalse alarms (hand approaching without contact, head moving, distractor moving):\n"
-                                 "  {:.1f} % of {} frame pairs ({} alarms; target at most 2 %)\n"
-                                 "  and {} of {} still pairs before a displacement\n",
-                                 faRate, decisions, alarms, pairFalseAlarms, pairs);
+        printRates("Table I: detection rate by displacement (0 deg)", "mm", 1000, distances, byDistance,
+                   paperDistance);
+        printRates("\nTable II: detection rate by angle to the image plane (5 mm)", "deg", 1, angles, byAngle,
+                   paperAngle);
+        const auto faRate = [&](int a) { return decisions ? 100.0 * a / decisions : 0.0; };
+        std::cout << fmt::format("\nFalse alarms (hand approaching without contact, head moving, distractor moving; "
+                                 "target at most 2 %), of {} frame pairs:\n"
+                                 "  flow:         {:.1f} % ({} alarms); {} of {} still pairs before a displacement\n"
+                                 "  flow + depth: {:.1f} % ({} alarms); {} of {} still pairs\n"
+                                 "  depth alone:  {:.1f} % ({} alarms); {} of {} still pairs\n",
+                                 decisions, faRate(alarms.flow), alarms.flow, pairFalseAlarms.flow, pairs,
+                                 faRate(alarms.both), alarms.both, pairFalseAlarms.both, pairs, faRate(alarms.depth),
+                                 alarms.depth, pairFalseAlarms.depth, pairs);
 
         nlohmann::json j;
         j["trials"] = o.trials;
@@ -487,11 +546,19 @@ int runVisualCollision(const VisualCollisionOptions& o)
         j["image_rate_hz"] = o.image_rate_hz;
         j["table1"] = rateRows("displacement_m", distances, byDistance, paperDistance);
         j["table2"] = rateRows("angle_deg", angles, byAngle, paperAngle);
-        j["false_alarms"] = {{"alarms", alarms},
+        j["false_alarms"] = {{"alarms", alarms.flow},
                              {"frame_pairs", decisions},
-                             {"rate", faRate / 100},
-                             {"still_pair_alarms", pairFalseAlarms},
-                             {"still_pairs", pairs}};
+                             {"rate", faRate(alarms.flow) / 100},
+                             {"still_pair_alarms", pairFalseAlarms.flow},
+                             {"still_pairs", pairs},
+                             {"with_depth",
+                              {{"alarms", alarms.both},
+                               {"rate", faRate(alarms.both) / 100},
+                               {"still_pair_alarms", pairFalseAlarms.both}}},
+                             {"depth_only",
+                              {{"alarms", alarms.depth},
+                               {"rate", faRate(alarms.depth) / 100},
+                               {"still_pair_alarms", pairFalseAlarms.depth}}}};
         report["detection"] = j;
     }
     if (o.corrections) {

@@ -25,6 +25,9 @@ struct VisualCollisionOptions
     std::vector<std::pair<std::string, double>> detector;
     std::string hand = "tracked";                    // the detector's hand: tracked (HandTracker, III-A) or perfect
     unsigned threads = 2;                            // Fig. 5 trials run side by side
+    // Fig. 5 with the depth cue (beyond the paper) besides the flow; Tables I/II and the false alarms always
+    // report the flow alone and flow + depth side by side.
+    bool depth_cue = false;
 };
 
 // Prints the tables to stdout, progress to stderr, writes <out>/report.json. Returns an exit status.

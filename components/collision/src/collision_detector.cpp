@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 namespace smx::collision {
 namespace {
@@ -118,8 +120,8 @@ Region regionInFront(const HandState& hand, const Eigen::Vector3f& motion_direct
     return r;
 }
 
-bool compensateEgoMotion(cv::Mat& flow, const cv::Mat& counted, const cv::Mat& exclude, double threshold_px,
-                         int grid_step)
+cv::Mat fitEgoMotion(const cv::Mat& flow, const cv::Mat& counted, const cv::Mat& exclude, double threshold_px,
+                     int grid_step)
 {
     std::vector<cv::Point2f> src, dst;
     const int step = std::max(1, grid_step);
@@ -133,9 +135,12 @@ bool compensateEgoMotion(cv::Mat& flow, const cv::Mat& counted, const cv::Mat& e
             dst.emplace_back(float(x) + f[x].x, float(y) + f[x].y);
         }
     }
-    if (src.size() < 20) return false;
-    const cv::Mat H = cv::findHomography(src, dst, cv::RANSAC, threshold_px, cv::noArray(), 500, 0.995);
-    if (H.empty()) return false;
+    if (src.size() < 20) return {};
+    return cv::findHomography(src, dst, cv::RANSAC, threshold_px, cv::noArray(), 500, 0.995);
+}
+
+void subtractEgoMotion(cv::Mat& flow, const cv::Mat& H)
+{
     const double* h = H.ptr<double>();
     for (int y = 0; y < flow.rows; ++y) {
         auto* f = flow.ptr<cv::Point2f>(y);
@@ -146,6 +151,14 @@ bool compensateEgoMotion(cv::Mat& flow, const cv::Mat& counted, const cv::Mat& e
             f[x].y -= float((h[3] * x + h[4] * y + h[5]) / w - y);
         }
     }
+}
+
+bool compensateEgoMotion(cv::Mat& flow, const cv::Mat& counted, const cv::Mat& exclude, double threshold_px,
+                         int grid_step)
+{
+    const cv::Mat H = fitEgoMotion(flow, counted, exclude, threshold_px, grid_step);
+    if (H.empty()) return false;
+    subtractEgoMotion(flow, H);
     return true;
 }
 
@@ -309,15 +322,30 @@ void CollisionDetector::reset()
     last_ = {};
     image_.release();
     flow_.release();
+    prevDepth_.release();
+    depthChanged_.release();
 }
 
 CollisionResult CollisionDetector::detect(const cv::Mat& image, const HandState& hand, const ObjectBox* object)
 {
+    return detect(image, cv::Mat(), hand, object);
+}
+
+CollisionResult CollisionDetector::detect(const cv::Mat& image, const cv::Mat& depthImage, const HandState& hand,
+                                          const ObjectBox* object)
+{
     const auto t0 = Clock::now();
     CollisionResult r;
     const float s = p_.scale;
+    if (!depthImage.empty() && depthImage.size() != image.size())
+        throw std::invalid_argument("collision detector: the depth image is " + std::to_string(depthImage.cols) + "x" +
+                                    std::to_string(depthImage.rows) + ", the colour image " +
+                                    std::to_string(image.cols) + "x" + std::to_string(image.rows) +
+                                    " (they must be registered, of one size)");
     cv::Mat grey = toGrey(image, s);
+    cv::Mat depth = p_.depth.enabled && !depthImage.empty() ? depthAtScale(depthImage, s) : cv::Mat();
     if (!havePrev_ || grey.size() != prevGrey_.size()) {
+        prevDepth_ = depth;
         prevGrey_ = grey;
         prevHand_ = hand;
         havePrev_ = true;
@@ -352,11 +380,16 @@ CollisionResult CollisionDetector::detect(const cv::Mat& image, const HandState&
     counted.setTo(0, mask_);
     const Region region = regionInFront(hand, direction_, K, grey.size(), p_);
     cv::Mat residual = flow_;
-    if (p_.compensate_ego_motion) {
-        residual = flow_.clone();
-        cv::Mat exclude = mask_.clone();
+    const bool useDepth = !depth.empty() && !prevDepth_.empty() && prevDepth_.size() == depth.size();
+    cv::Mat exclude, ego;
+    if (p_.compensate_ego_motion || useDepth) {
+        exclude = mask_.clone();
         if (region.in_view) exclude(region.rect).setTo(255);
-        compensateEgoMotion(residual, counted, exclude, p_.ego_ransac_threshold * s, p_.grid_step);
+        ego = fitEgoMotion(flow_, counted, exclude, p_.ego_ransac_threshold * s, p_.grid_step);
+    }
+    if (p_.compensate_ego_motion && !ego.empty()) {
+        residual = flow_.clone();
+        subtractEgoMotion(residual, ego);
     }
     // III-C: x-means of the flow vectors.
     clustering_ = clusterFlow(residual, counted, p_);
@@ -371,12 +404,32 @@ CollisionResult CollisionDetector::detect(const cv::Mat& image, const HandState&
         const cv::Rect full(cvRound(region.rect.x / s), cvRound(region.rect.y / s), cvRound(region.rect.width / s),
                             cvRound(region.rect.height / s));
         r.region = full & cv::Rect(0, 0, image.cols, image.rows);
-        if (r.collision) // IV-A
-            r.fingertip = object ? closestFingertip(hand, *object, &r.contact_point)
-                                 : closestFingertip(hand, clustering_.labels, r.cluster, region.rect, K, &r.contact_point);
+        r.flow_collision = r.collision;
+        if (useDepth) { // beyond the paper: the depth-change cue (depth_cue.h)
+            const auto t3 = Clock::now();
+            const cv::Mat change =
+                depthChange(prevDepth_, depth, ego, exclude, K.fx, K.cx, K.cy, p_.depth, r.depth.static_change);
+            depthChanged_ = changedPixels(change, prevDepth_, p_.depth);
+            decideDepth(depthChanged_, change, mask_, region.rect, p_.depth, p_.ratio_threshold, r.depth);
+            r.depth.evaluated = true;
+            r.collision = r.collision || r.depth.collision;
+            r.depth_ms = msSince(t3);
+        }
+        if (r.collision) { // IV-A
+            if (object)
+                r.fingertip = closestFingertip(hand, *object, &r.contact_point);
+            else if (r.flow_collision)
+                r.fingertip = closestFingertip(hand, clustering_.labels, r.cluster, region.rect, K, &r.contact_point);
+            else { // the depth cue's changed pixels as the moving object's
+                cv::Mat labels(depthChanged_.size(), CV_32S, cv::Scalar(-1));
+                labels.setTo(0, depthChanged_);
+                r.fingertip = closestFingertip(hand, labels, 0, region.rect, K, &r.contact_point);
+            }
+        }
     }
     r.decision_ms = msSince(t2);
 
+    prevDepth_ = depth;
     image_ = image;
     prevGrey_ = grey;
     prevHand_ = hand;

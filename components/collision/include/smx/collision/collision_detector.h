@@ -7,6 +7,7 @@
 // CollisionDetector keeps the previous image and hand pose and runs them in order.
 #pragma once
 
+#include <smx/collision/depth_cue.h>
 #include <smx/perception/xmeans.h>
 
 #include <Eigen/Core>
@@ -120,6 +121,10 @@ struct CollisionParams
     bool direction_from_motion = false;
     float min_hand_motion = 0.001f; // m
 
+    // Beyond the paper: the depth-change cue (depth_cue.h), used when detect() is given depth images and
+    // depth.enabled; a collision is then the flow's (III-C) or the depth cue's.
+    DepthCueParams depth;
+
     Intrinsics intrinsics; // of the full-resolution image
 };
 
@@ -149,7 +154,8 @@ struct FlowClustering
 
 struct CollisionResult
 {
-    bool collision = false;
+    bool collision = false;      // flow_collision, or (with the depth cue) depth.collision
+    bool flow_collision = false; // the paper's decision (III-C) alone
     cv::Rect region; // full-resolution px
     int clusters = 0;
     int cluster = -1;                                        // the colliding cluster
@@ -159,6 +165,8 @@ struct CollisionResult
     Eigen::Vector3f contact_point = Eigen::Vector3f::Zero(); // camera frame, m
     std::vector<ClusterStats> stats;                         // per cluster
     Eigen::Vector3f motion_direction = Eigen::Vector3f::Zero();
+    DepthCueResult depth; // beyond the paper; depth.evaluated false without depth images or with the cue off
+    double depth_ms = 0;  // of the depth cue (within decision_ms)
     double step_ms = 0, flow_ms = 0, cluster_ms = 0, decision_ms = 0;
     std::string warning; // non-empty when no decision could be made (first image, region not in view, ...)
 };
@@ -184,8 +192,13 @@ void drawHandMask(cv::Mat& mask, const HandState& hand, const Intrinsics& K, con
 Region regionInFront(const HandState& hand, const Eigen::Vector3f& motion_direction, const Intrinsics& K,
                      cv::Size image, const CollisionParams& p);
 
-// Subtracts the homography fitted by RANSAC to the flow at the counted pixels outside exclude (the hand
-// mask and the region). Returns false (flow unchanged) when too few points or no fit.
+// The homography (prev pixel -> next pixel, CV_64F 3x3) fitted by RANSAC to the flow at the counted pixels
+// outside exclude (the hand mask and the region); empty when too few points or no fit.
+cv::Mat fitEgoMotion(const cv::Mat& flow, const cv::Mat& counted, const cv::Mat& exclude, double threshold_px,
+                     int grid_step);
+// Subtracts the homography H's flow from `flow`.
+void subtractEgoMotion(cv::Mat& flow, const cv::Mat& H);
+// Both: returns false (flow unchanged) when there is no fit.
 bool compensateEgoMotion(cv::Mat& flow, const cv::Mat& counted, const cv::Mat& exclude, double threshold_px,
                          int grid_step);
 
@@ -223,6 +236,11 @@ class CollisionDetector
     // image only primes the detector (warning "first image", no collision). With the object's pose the
     // fingertip of a collision is the one nearest the object in 3D, without it the nearest in the image.
     CollisionResult detect(const cv::Mat& image, const HandState& hand, const ObjectBox* object = nullptr);
+    // The same with the depth image of this colour image (CV_32FC1, m along the optical axis, NaN or 0 where
+    // missing, registered with it, same size): with params().depth.enabled the depth cue (beyond the paper)
+    // runs on it and the previous one. An empty depth image: as without.
+    CollisionResult detect(const cv::Mat& image, const cv::Mat& depth, const HandState& hand,
+                           const ObjectBox* object = nullptr);
 
     // Fig. 4 of the paper for the last detect(): the image, the flow as colour, the clusters in distinct
     // colours with the hand/arm mask darkened and the region box (white; red on a collision).
@@ -234,10 +252,12 @@ class CollisionDetector
     const cv::Mat& flow() const { return flow_; }
     const FlowClustering& clustering() const { return clustering_; }
     const cv::Mat& handMask() const { return mask_; }
+    const cv::Mat& depthChanged() const { return depthChanged_; } // the depth cue's changed pixels (CV_8U)
 
   private:
     CollisionParams p_;
     cv::Mat prevGrey_, image_, flow_, mask_;
+    cv::Mat prevDepth_, depthChanged_; // at the processing scale
     FlowClustering clustering_;
     HandState prevHand_;
     bool havePrev_ = false;
