@@ -6,7 +6,10 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
+#include <cstring>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -84,4 +87,53 @@ TEST_CASE("plugin: each image takes the hand pose of its stamp, in order, partne
     // Each image's own hand: the regions move along x with it (the distractor would put them all in one place).
     CHECK(inOrder[0] != inOrder[1]);
     CHECK(inOrder[1] != inOrder[2]);
+}
+
+namespace {
+
+// A 64x48 depth image (32FC1, m): 1 m, and `patch` m more over the region in front of the hand of depthEvents.
+smx::msg::Image depthImage(int k, float patch)
+{
+    std::vector<float> z(64 * 48, 1.0f);
+    for (int y = 14; y < 34; ++y)
+        for (int x = 25; x < 45; ++x)
+            z[size_t(y * 64 + x)] += patch;
+    std::vector<uint8_t> bytes(z.size() * sizeof(float));
+    std::memcpy(bytes.data(), z.data(), bytes.size());
+    return smx::test::image(stampOf(k), "32FC1", 64, 48, bytes);
+}
+
+// Three still images with their depth images; the object in front of the hand moves 1 cm away from the
+// camera between the second and the third. The events' collision flags.
+std::vector<std::string> depthEvents(bool depthCue)
+{
+    smx::test::PluginRun run(SMX_COLLISION_PLUGIN, "collision_depth",
+                             smx::test::componentEntry("detector", "CollisionDetector",
+                                                       std::string("fx: 50, fy: 50, cx: 31.5, cy: 23.5, scale: 1, "
+                                                                   "region_size: 0.4, mask_margin_px: 0, depth_cue: ") +
+                                                           (depthCue ? "true" : "false"),
+                                                       "image: /cdd/image, hand: /cdd/hand, depth: /cdd/depth",
+                                                       "collision: /cdd/collision"));
+    auto* images = run.writer<smx::msg::Image>("/cdd/image");
+    auto* depths = run.writer<smx::msg::Image>("/cdd/depth");
+    auto* hands = run.writer<smx::msg::HandPose>("/cdd/hand");
+    auto* out = run.reader<smx::msg::CollisionEvent>("/cdd/collision");
+    run.connect("detector");
+    for (int k = 1; k <= 3; ++k)
+        smx::test::write(depths, depthImage(k, k == 3 ? 0.01f : 0.0f));
+    std::this_thread::sleep_for(std::chrono::milliseconds(500)); // each image's depth is there before it
+    for (int k = 1; k <= 3; ++k) {
+        smx::test::write(hands, hand(stampOf(k), -0.1));
+        smx::test::write(images, image(k));
+    }
+    return smx::test::takeDescribed<smx::msg::CollisionEvent>(
+        out, 2, [](const smx::msg::CollisionEvent& e) { return e.collision() ? "collision" : "none"; });
+}
+
+} // namespace
+
+TEST_CASE("plugin: with depth_cue the depth input's change in front of the hand is a collision (beyond the paper)")
+{
+    CHECK(depthEvents(true) == std::vector<std::string>{"none", "collision"});
+    CHECK(depthEvents(false) == std::vector<std::string>{"none", "none"}); // the images do not change
 }

@@ -11,7 +11,9 @@
 #include <fmt/format.h>
 #include <opencv2/imgproc.hpp>
 
+#include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -110,6 +112,23 @@ const ParamBindings<Settings>& bindings()
             .unit("px")
             .range(0, 200)
             .description("added to every mask radius (full-resolution px)");
+        // Beyond the paper: the depth-change cue (depth_cue.h) on the `depth` input's images.
+        b.bind<bool>("depth_cue", [](Settings& s) -> bool& { return s.detector.depth.enabled; })
+            .description("beyond the paper: a depth change in front of the hand (the depth input) is a collision too; "
+                         "off: flow only, the paper's method");
+        b.bind<float>("depth_min_change", [](Settings& s) -> float& { return s.detector.depth.min_change; })
+            .unit("m")
+            .range(0, 1)
+            .description("depth cue: a pixel's smoothed depth change above this (plus the registration term) counts");
+        b.bind<float>("depth_registration_px", [](Settings& s) -> float& { return s.detector.depth.registration_px; })
+            .unit("px")
+            .range(0, 10)
+            .description("depth cue: this misalignment (processing px) times the local depth gradient is added to "
+                         "the threshold");
+        b.bind<float>("depth_min_region_fraction",
+                      [](Settings& s) -> float& { return s.detector.depth.min_region_fraction; })
+            .range(0, 1)
+            .description("depth cue: the changed pixels in the region are at least this fraction of its pixels");
         b.bindEnum("approach_axis", &Settings::approachAxis,
                    {{"x", ApproachAxis::X},
                     {"y", ApproachAxis::Y},
@@ -148,6 +167,9 @@ class CollisionDetectorComponent : public Component
             "the localized object in the camera frame: the fingertip of a collision is the one nearest its box "
             "(IV-A); each image takes the newest stamped at or before it; without it, the one nearest the moving "
             "pixels in the image");
+        m.input<msg::Image>("depth").optional().description(
+            "beyond the paper, with depth_cue: the depth image registered with each colour image (32FC1 metres or "
+            "mono16 millimetres, 0 or NaN missing), the one of the image's stamp (± hand_tolerance_ms)");
         m.output<msg::CollisionEvent>("collision").description("one per image pair, collision true or false");
         bindings().declare(m);
     }
@@ -172,6 +194,11 @@ class CollisionDetectorComponent : public Component
         input<msg::HandPose>("hand").onMessage([this](const msg::HandPose& h) { onHand(h); });
         input<msg::ObjectPose>("object").onMessage([this](const msg::ObjectPose& o) { onObject(o); });
         input<msg::Image>("image").onMessage([this](const msg::Image& m) { onImage(m); });
+        input<msg::Image>("depth").onMessage([this](const msg::Image& m) { onDepth(m); });
+        toleranceNs_ = int64_t(s.pairing.handToleranceMs * 1e6);
+        if (p.depth.enabled)
+            log().info("depth cue on (beyond the paper): change > {} m + {} px x gradient, >= {} of the region",
+                       p.depth.min_change, p.depth.registration_px, p.depth.min_region_fraction);
         hands_ = Hands(s.pairing.nearest<Hands::Options>());
         objects_ = Objects(s.pairing.atOrBefore<Objects::Options>());
         every(0.1, [this] { drain(); });
@@ -219,6 +246,39 @@ class CollisionDetectorComponent : public Component
         drain();
     }
 
+    // Depth images by stamp (the newest kDepthKept); an image takes the one nearest its stamp within the
+    // tolerance once its hand (and object) pose is there: a depth image later than that is not waited for.
+    void onDepth(const msg::Image& m)
+    {
+        if (!detector_.params().depth.enabled) return;
+        cv::Mat d = perception::toMat(m);
+        if (m.encoding() == "mono16")
+            d.convertTo(d, CV_32F, 0.001);
+        else if (m.encoding() != "32FC1")
+            throw std::invalid_argument("depth image encoding '" + m.encoding() +
+                                        "': 32FC1 (metres) or mono16 (millimetres) expected");
+        depths_[m.header().stamp_ns()] = d;
+        while (depths_.size() > kDepthKept)
+            depths_.erase(depths_.begin());
+    }
+
+    cv::Mat depthOf(int64_t stamp)
+    {
+        if (!detector_.params().depth.enabled || depths_.empty()) return {};
+        auto best = depths_.end();
+        for (auto it = depths_.lower_bound(stamp - toleranceNs_); it != depths_.end() && it->first <= stamp + toleranceNs_;
+             ++it)
+            if (best == depths_.end() || std::llabs(it->first - stamp) < std::llabs(best->first - stamp)) best = it;
+        if (best != depths_.end()) return best->second;
+        setMetric("images_without_depth", std::to_string(++withoutDepth_));
+        if (!depthLogged_)
+            log().warn("image stamp {}: no depth image of its stamp (± {} ms) on {}: the depth cue skips it; further "
+                       "ones counted in the metric images_without_depth",
+                       stamp, toleranceNs_ / 1e6, input<msg::Image>("depth").topic());
+        depthLogged_ = true;
+        return {};
+    }
+
     void onImage(const msg::Image& m)
     {
         hands_.addA(m.header().stamp_ns(), m, steadySeconds());
@@ -264,16 +324,19 @@ class CollisionDetectorComponent : public Component
             cv::cvtColor(image, image, cv::COLOR_RGB2BGR);
         else if (m.encoding() != "bgr8" && m.encoding() != "mono8")
             throw std::invalid_argument("image encoding '" + m.encoding() + "': rgb8, bgr8 or mono8 expected");
-        const CollisionResult r = detector_.detect(image, hand, object);
+        const CollisionResult r = detector_.detect(image, depthOf(m.header().stamp_ns()), hand, object);
         if (r.warning == "first image") return; // one event per image pair
         ++pairs_;
         publish(m, r);
         setMetric("pairs", std::to_string(pairs_));
         setMetric("collisions", std::to_string(collisions_));
         setMetric("last_ms", fmt::format("{:.1f}", r.step_ms));
-        const std::string what = r.collision ? fmt::format("COLLISION cluster {} (a/n = {}/{}), fingertip {}",
-                                                           r.cluster, r.region_pixels, r.cluster_pixels, r.fingertip)
-                                             : "no collision";
+        std::string what = r.collision ? fmt::format("COLLISION cluster {} (a/n = {}/{}), fingertip {}", r.cluster,
+                                                     r.region_pixels, r.cluster_pixels, r.fingertip)
+                                       : "no collision";
+        if (r.depth.evaluated)
+            what += fmt::format(" (depth cue: {}, a/n = {}/{} changed, {:.1f} ms)", r.depth.collision ? "moved" : "still",
+                                r.depth.changed_region, r.depth.changed, r.depth_ms);
         log().info("image #{}: {}, k = {}, region {}x{} at ({}, {}) in {:.1f} ms (flow {:.1f}, clustering {:.1f}, "
                    "decision {:.1f}){}",
                    m.header().seq(), what, r.clusters, r.region.width, r.region.height, r.region.x, r.region.y,
@@ -326,6 +389,11 @@ class CollisionDetectorComponent : public Component
     int64_t debugEvery_ = 30;
     uint64_t pairs_ = 0, collisions_ = 0;
     bool warnedFrame_ = false, warnedObjectFrame_ = false;
+    static constexpr size_t kDepthKept = 32;
+    std::map<int64_t, cv::Mat> depths_; // by stamp
+    int64_t toleranceNs_ = 5'000'000;
+    uint64_t withoutDepth_ = 0;
+    bool depthLogged_ = false;
     msg::CollisionEvent ev_;
 };
 
