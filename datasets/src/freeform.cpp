@@ -272,4 +272,20 @@ FreeformScene makeFreeformScene(const std::vector<FreeformModel>& models, int co
     return fs;
 }
 
+std::vector<FreeformModel> freeformBenchmarkModels(const std::string& dir, unsigned seed)
+{
+    const std::pair<const char*, float> entries[] = {{"dino", 0.28f}, {"camel", 0.24f}, {"elephant", 0.22f}, {"cow", 0.20f}, {"lion", 0.18f}};
+    std::vector<FreeformModel> models;
+    std::mt19937 rng(seed);
+    for (const auto& [name, size] : entries)
+        models.push_back(makeFreeformModel(name, readOff(dir + "/" + name + ".off"), size, rng));
+    return models;
+}
+
+FreeformScene freeformBenchmarkScene(const std::vector<FreeformModel>& models, unsigned seed, int i, Sensor sensor)
+{
+    std::mt19937 rng(seed * 1000u + 700u + static_cast<unsigned>(i));
+    return makeFreeformScene(models, 4 + i % 2, sensor, rng);
+}
+
 } // namespace smx::datasets

@@ -16,20 +16,14 @@ using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 
 namespace {
 
-// The eval's models: the same names, sizes and seed (tools/eval/ecsad_pose.cpp, kFreeformModels).
+// The eval's models: freeformBenchmarkModels of seed 1.
 const std::vector<FreeformModel>& evalModels()
 {
     static const std::vector<FreeformModel> models = [] {
-        const std::pair<const char*, float> entries[] = {{"dino", 0.28f}, {"camel", 0.24f}, {"elephant", 0.22f}, {"cow", 0.20f}, {"lion", 0.18f}};
-        std::vector<FreeformModel> out;
-        std::mt19937 rng(1);
-        for (const auto& [name, size] : entries) {
-            const std::string file = std::string(SMX_SOURCE_DIR) + "/data/meshes/" + name + ".off";
-            INFO("the free-form meshes are in the repository: " << file);
-            REQUIRE(std::filesystem::exists(file));
-            out.push_back(makeFreeformModel(name, readOff(file), size, rng));
-        }
-        return out;
+        const std::string dir = std::string(SMX_SOURCE_DIR) + "/data/meshes";
+        INFO("the free-form meshes are in the repository: " << dir);
+        REQUIRE(std::filesystem::exists(dir + "/dino.off"));
+        return freeformBenchmarkModels(dir, 1);
     }();
     return models;
 }
@@ -117,8 +111,7 @@ TEST_CASE("the free-form benchmark's first two laser scenes: edges find most obj
         sides.push_back(poseFeatures(pcl::make_shared<Cloud>(m.model), PoseSide::Object, p, &forest));
     int instances = 0, recognized = 0, wrong_accepted = 0;
     for (unsigned i = 0; i < 2; ++i) {
-        std::mt19937 rng(1700 + i); // the eval's scene i (seed 1)
-        const FreeformScene fs = makeFreeformScene(models, 4 + int(i % 2), Sensor::Laser, rng);
+        const FreeformScene fs = freeformBenchmarkScene(models, 1, int(i), Sensor::Laser); // the eval's scene i (seed 1)
         const PoseFeatures scene = poseFeatures(pcl::make_shared<Cloud>(fs.view.points), PoseSide::Scene, p, &forest);
         for (const FreeformInstance& inst : fs.instances) {
             const PoseResult r = estimatePose(sides[inst.model], scene, p);
@@ -135,6 +128,7 @@ TEST_CASE("the free-form benchmark's first two laser scenes: edges find most obj
     }
     CHECK(instances == 9);
     CHECK(wrong_accepted == 0);
-    // Measured (commit of this test): 6 of 9, as `smx eval ecsad-pose --freeform --scenes 2 --sensors laser`.
-    CHECK(recognized >= 5);
+    // Measured: 9 of 9 with the closest match within the radius and Hoppe's model normals (issue 29 item 3;
+    // smx_ecsad_match_diagnosis --scenes 2); 6 of 9 with every match and the normals away from the centroid.
+    CHECK(recognized >= 8);
 }

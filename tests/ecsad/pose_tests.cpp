@@ -30,6 +30,44 @@ TEST_CASE("pose: the acceptance criterion of 12 deg and 5 mm")
     CHECK(poseError(b, a).distance == Approx(0.003f).margin(1e-6));
 }
 
+TEST_CASE("pose: Hoppe's propagation orients a torus' normals outward, inside its hole too")
+{
+    // A torus about z (R 10 cm, r 3 cm): its centroid lies in the hole, so "away from the centroid" turns the
+    // inner side's normals inward; the propagation along the neighbour graph turns every one outward.
+    pcl::PointCloud<pcl::PointXYZ> points;
+    std::vector<Eigen::Vector3f> normals, outward;
+    std::mt19937 rng(3);
+    std::bernoulli_distribution sign(0.5);
+    const float R = 0.1f, r = 0.03f, pi = 3.14159265f;
+    for (int u = 0; u < 200; ++u)
+        for (int v = 0; v < 60; ++v) {
+            const float a = 2 * pi * float(u) / 200, b = 2 * pi * float(v) / 60;
+            const Eigen::Vector3f n(std::cos(a) * std::cos(b), std::sin(a) * std::cos(b), std::sin(b));
+            const Eigen::Vector3f q = R * Eigen::Vector3f(std::cos(a), std::sin(a), 0) + r * n;
+            points.push_back({q.x(), q.y(), q.z()});
+            outward.push_back(n);
+            normals.push_back(sign(rng) ? n : Eigen::Vector3f(-n));
+        }
+    std::vector<bool> valid(points.size(), true);
+    valid[5] = false; // a point without a normal is left alone
+    const std::vector<bool> flips = propagatedFlips(points, normals, valid);
+    REQUIRE(flips.size() == points.size());
+    size_t out = 0, inner = 0, inner_out = 0;
+    for (size_t i = 0; i < points.size(); ++i) {
+        if (!valid[i]) continue;
+        const Eigen::Vector3f n = flips[i] ? Eigen::Vector3f(-normals[i]) : normals[i];
+        out += n.dot(outward[i]) > 0 ? 1 : 0;
+        if (Eigen::Vector2f(points[i].x, points[i].y).norm() < R) {
+            ++inner;
+            inner_out += n.dot(outward[i]) > 0 ? 1 : 0;
+        }
+    }
+    CHECK(out == points.size() - 1);
+    CHECK(inner > 4000);
+    CHECK(inner_out == inner);
+    CHECK_FALSE(flips[5]);
+}
+
 TEST_CASE("pose: the table plane removed from a scene before the descriptors")
 {
     std::mt19937 rng(8);

@@ -43,6 +43,8 @@ struct Variant
     bool early_stop = true; // RANSAC stops above 15 % inliers (section 6.2); else the best of all iterations
     std::vector<bool> correct;
     std::vector<double> seconds, model_seconds;
+    // --freeform: the time with the scene's features shared by the scene's objects (computed once per scene)
+    std::vector<double> shared_seconds;
     std::vector<size_t> scene_features, object_features;
     // --freeform: a pose counts (correct) only when right and accepted by verifyPose (ours), or right (PCL's).
     bool verified = false;
@@ -278,6 +280,10 @@ nlohmann::json report(const Series& s, const std::string& png)
                            {"median_seconds", upperMedian(v.seconds)},
                            {"max_seconds", worst},
                            {"median_model_seconds", upperMedian(v.model_seconds)}};
+        if (!v.shared_seconds.empty()) {
+            fmt::print("  {:<28} median {:>7.0f} ms with the scene's features shared by its objects\n", "", 1000 * upperMedian(v.shared_seconds));
+            summary[v.name]["median_shared_seconds"] = upperMedian(v.shared_seconds);
+        }
     }
     for (const Variant& v : s.variants)
         if (v.method == PoseMethod::Surface && upperMedian(s.variants[0].seconds) > 0)
@@ -335,14 +341,6 @@ std::optional<Series> milkSeries(const EcsadPoseOptions& o, const EdgeForest& fo
     progress(tty, size_t(o.milk_scenes), size_t(o.milk_scenes), "milk scenes");
     return s;
 }
-
-// The free-form models (issue 29): CGAL's meshes of data/meshes/, at the sizes of Mian et al.'s objects.
-struct FreeformEntry
-{
-    const char* name;
-    float size; // m
-};
-constexpr FreeformEntry kFreeformModels[] = {{"dino", 0.28f}, {"camel", 0.24f}, {"elephant", 0.22f}, {"cow", 0.20f}, {"lion", 0.18f}};
 
 // Every variant on one object instance of a free-form scene; the scene's features computed once per variant.
 struct FreeformRun
@@ -404,6 +402,9 @@ void freeformScene(Series& series, FreeformRun& run, const FreeformScene& fs, in
             var.accepted.push_back(check.accepted);
             var.correct.push_back(right && (!var.verified || check.accepted));
             var.seconds.push_back(r.seconds);
+            const bool ours = var.method == PoseMethod::Edges || var.method == PoseMethod::Surface;
+            var.shared_seconds.push_back(ours ? r.seconds - r.seconds_features + scene_sides[v].seconds / double(fs.instances.size())
+                                              : r.seconds);
             var.model_seconds.push_back(model_seconds);
             var.scene_features.push_back(r.scene_features);
             var.object_features.push_back(r.object_features);
@@ -444,10 +445,8 @@ int runFreeform(const EcsadPoseOptions& o, const EdgeForest& forest, bool tty)
     if (!std::filesystem::exists(dir) && std::filesystem::path(dir).is_relative()) dir = std::string(SMX_SOURCE_DIR) + "/" + dir;
     pcl::console::setVerbosityLevel(pcl::console::L_WARN); // PPFRegistration's progress lines at L_INFO
     std::vector<FreeformModel> models;
-    std::mt19937 model_rng(o.seed);
     try {
-        for (const FreeformEntry& e : kFreeformModels)
-            models.push_back(makeFreeformModel(e.name, readOff(dir + "/" + e.name + ".off"), e.size, model_rng));
+        models = freeformBenchmarkModels(dir, o.seed); // CGAL's meshes of data/meshes/, at Mian et al.'s objects' sizes
     } catch (const std::exception& e) {
         std::cerr << "smx eval ecsad-pose --freeform: " << e.what() << " (the meshes of data/meshes/, --meshes)\n";
         return kBadInput;
@@ -487,8 +486,7 @@ int runFreeform(const EcsadPoseOptions& o, const EdgeForest& forest, bool tty)
         add("PCL PPF (Drost)", cv::Scalar(160, 40, 160), PoseMethod::Ppf, false);
         for (int i = 0; i < o.scenes; ++i) {
             progress(tty, size_t(i), size_t(o.scenes), sensor_name + " scenes");
-            std::mt19937 rng(o.seed * 1000u + 700u + unsigned(i));
-            freeformScene(s, run, makeFreeformScene(models, 4 + i % 2, sensor, rng), i);
+            freeformScene(s, run, freeformBenchmarkScene(models, o.seed, i, sensor), i);
         }
         progress(tty, size_t(o.scenes), size_t(o.scenes), sensor_name + " scenes");
         const std::string png = o.out + "/recognition_freeform_" + sensor_name + ".png";

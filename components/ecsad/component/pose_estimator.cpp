@@ -110,6 +110,9 @@ const ParamBindings<Settings>& bindings()
         b.bind<int>("max_matches", [](Settings& s) -> int& { return s.pose.max_matches; })
             .range(0, 1000000)
             .description("per model feature the closest this many matches within the radius (0: all, section 6.2)");
+        b.bind<bool>("propagate_model_normals", [](Settings& s) -> bool& { return s.pose.propagate_model_normals; })
+            .description("model normals oriented by Hoppe et al.'s propagation, as section 3 (false: away from the "
+                         "model's centroid)");
         b.bind<int>("max_iterations", [](Settings& s) -> int& { return s.pose.max_iterations; })
             .range(1, 100000000)
             .description("RANSAC iterations at most");

@@ -16,6 +16,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <queue>
 #include <random>
 #include <limits>
 #include <stdexcept>
@@ -99,6 +100,58 @@ pcl::PointCloud<PN>::Ptr withNormals(const Cloud::Ptr& c, float radius, const Ei
 
 } // namespace
 
+std::vector<bool> propagatedFlips(const Cloud& points, const std::vector<Eigen::Vector3f>& normals, const std::vector<bool>& valid,
+                                  int k)
+{
+    const size_t n = points.size();
+    std::vector<bool> flip(n, false), done(n, false);
+    if (n == 0) return flip;
+    const PointSearch tree(points);
+    std::vector<std::vector<int>> near(n);
+    std::vector<int> nn;
+    std::vector<float> d2;
+    for (size_t i = 0; i < n; ++i) {
+        if (!valid[i]) continue;
+        tree.nearest(points[i].getVector3fMap(), k + 1, nn, d2);
+        for (int j : nn)
+            if (j != static_cast<int>(i) && valid[static_cast<size_t>(j)]) near[i].push_back(j);
+    }
+    for (size_t i = 0; i < n; ++i) // the graph symmetric (Hoppe's Riemannian graph)
+        for (int j : near[i])
+            if (std::find(near[static_cast<size_t>(j)].begin(), near[static_cast<size_t>(j)].end(), static_cast<int>(i)) ==
+                near[static_cast<size_t>(j)].end())
+                near[static_cast<size_t>(j)].push_back(static_cast<int>(i));
+    // Parts seeded in order of height: the highest point not yet reached, its normal up (+z).
+    std::vector<size_t> order;
+    for (size_t i = 0; i < n; ++i)
+        if (valid[i]) order.push_back(i);
+    std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return points[a].z > points[b].z; });
+    using Edge = std::pair<float, std::pair<int, int>>; // cost, (from, to)
+    std::priority_queue<Edge, std::vector<Edge>, std::greater<Edge>> queue;
+    const auto reach = [&](size_t i) {
+        done[i] = true;
+        const Eigen::Vector3f ni = flip[i] ? Eigen::Vector3f(-normals[i]) : normals[i];
+        for (int j : near[i])
+            if (!done[static_cast<size_t>(j)])
+                queue.push({1 - std::abs(ni.dot(normals[static_cast<size_t>(j)])), {static_cast<int>(i), j}});
+    };
+    for (size_t seed : order) {
+        if (done[seed]) continue;
+        flip[seed] = normals[seed].z() < 0;
+        reach(seed);
+        while (!queue.empty()) { // Prim's minimum spanning tree, each new point oriented as its parent
+            const auto [from, to] = queue.top().second;
+            queue.pop();
+            if (done[static_cast<size_t>(to)]) continue;
+            const Eigen::Vector3f parent = flip[static_cast<size_t>(from)] ? Eigen::Vector3f(-normals[static_cast<size_t>(from)])
+                                                                           : normals[static_cast<size_t>(from)];
+            flip[static_cast<size_t>(to)] = parent.dot(normals[static_cast<size_t>(to)]) < 0;
+            reach(static_cast<size_t>(to));
+        }
+    }
+    return flip;
+}
+
 PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const PoseParams& p, const EdgeForest* forest)
 {
     if (!cloud || cloud->empty()) throw std::invalid_argument("pose estimation needs a non-empty object and scene");
@@ -124,17 +177,28 @@ PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const Pos
     for (const auto& q : f.points->points)
         centroid += q.getVector3fMap();
     centroid /= std::max<float>(1, static_cast<float>(f.points->size()));
+    std::vector<bool> flips;
+    if (side == PoseSide::Object && p.propagate_model_normals) {
+        std::vector<Eigen::Vector3f> z;
+        std::vector<bool> valid;
+        for (const EcsadPoint& e : d.descriptors) {
+            z.push_back(e.ecsad.frame.z);
+            valid.push_back(e.valid);
+        }
+        flips = propagatedFlips(*f.points, z, valid);
+    }
     for (size_t i = 0; i < d.descriptors.size(); ++i) {
         EcsadPoint& e = d.descriptors[i];
         if (e.valid && side == PoseSide::Object) {
-            // Section 3: model normals "based on a technique proposed by (Hoppe et al., 1992)"; here away
-            // from the centroid, which holds for the convex-ish objects of the tests.
-            e.normal_flipped = e.ecsad.frame.z.dot((*f.points)[i].getVector3fMap() - centroid) < 0;
+            // Section 3: model normals "based on a technique proposed by (Hoppe et al., 1992)": propagated
+            // (propagate_model_normals), or away from the centroid, which holds for convex-ish objects.
+            e.normal_flipped = flips.empty() ? e.ecsad.frame.z.dot((*f.points)[i].getVector3fMap() - centroid) < 0 : flips[i];
             e.normal = e.normal_flipped ? Eigen::Vector3f(-e.ecsad.frame.z) : e.ecsad.frame.z;
         }
         f.valid.push_back(e.valid);
         f.normals.push_back(e.valid ? e.normal : Eigen::Vector3f::Zero());
     }
+    const auto t_detection = Clock::now();
     if (p.edges) {
         // Step 2: "the learned RF detector", smoothed, then "Non-maximum suppression".
         const std::vector<float> conf = smoothConfidences(d, forestConfidences(d, *forest));
@@ -150,6 +214,7 @@ PoseFeatures poseFeatures(const Cloud::ConstPtr& cloud, PoseSide side, const Pos
         for (size_t i = 0; i < f.valid.size(); ++i)
             if (f.valid[i]) f.features.push_back(i);
     }
+    f.seconds_detection = since(t_detection);
     for (size_t i : f.features)
         f.descriptors.push_back(d.descriptors[i].orientedValues());
     f.seconds = since(t0);
@@ -216,6 +281,8 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
                        p.match_radius * p.match_radius, search);
     for (const auto& m : matches)
         r.correspondences += m.size();
+    r.seconds_matching = since(t0);
+    const auto t_ransac = Clock::now();
     std::vector<size_t> matched;
     for (size_t i = 0; i < matches.size(); ++i)
         if (!matches[i].empty()) matched.push_back(i);
@@ -280,25 +347,44 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
             }
         }
     }
+    r.seconds_ransac = since(t_ransac);
+    const auto t_icp = Clock::now();
     // "Refined by ten iterations of the iterative closest point algorithm."
     // Point to point (Besl and McKay): each model point's closest scene point within three inlier distances
     // whose normal agrees as step 4's (the model's unseen side, facing away, pairs with nothing), the rigid
-    // motion of those pairs (Umeyama), ten times; the closest points searched in parallel.
+    // motion of those pairs (Umeyama), ten times; the closest points searched in parallel. Only the model
+    // points with a scene point within twice that reach at the first iteration are searched again (the
+    // others could pair only after the pose moved them by more than the reach); issue 29: ICP was 110-140 of
+    // an object's ~300 ms.
     Eigen::Matrix4f pose = best;
-    const long n_obj = static_cast<long>(obj->size());
-    std::vector<int> partner(obj->size());
+    std::vector<long> candidates;
+    for (size_t i = 0; i < obj->size(); ++i)
+        if (fo.valid[i]) candidates.push_back(static_cast<long>(i));
+    std::vector<int> partner(obj->size(), -1);
+    std::vector<char> near_first(obj->size(), 0);
     const float reach = 3 * p.inlier_distance;
     for (int it = 0; it < p.icp_iterations && best_count > 0; ++it) {
         const Eigen::Matrix3f R = pose.topLeftCorner<3, 3>();
         const Eigen::Vector3f t = pose.topRightCorner<3, 1>();
+        const long n = static_cast<long>(candidates.size());
 #pragma omp parallel for schedule(static)
-        for (long m = 0; m < n_obj; ++m) {
-            const Eigen::Vector3f q = R * (*obj)[static_cast<size_t>(m)].getVector3fMap() + t;
-            const size_t i = static_cast<size_t>(m);
-            const int near = fo.valid[i] ? scene_tree.closestWithin(q, reach) : -1;
+        for (long c = 0; c < n; ++c) {
+            const size_t i = static_cast<size_t>(candidates[static_cast<size_t>(c)]);
+            const Eigen::Vector3f q = R * (*obj)[i].getVector3fMap() + t;
+            int near = scene_tree.closestWithin(q, it == 0 ? 2 * reach : reach);
+            if (it == 0) {
+                near_first[i] = near >= 0;
+                if (near >= 0 && ((*scn)[static_cast<size_t>(near)].getVector3fMap() - q).norm() > reach) near = -1;
+            }
             const bool found = near >= 0 && fs.valid[static_cast<size_t>(near)] &&
                                (R * fo.normals[i]).dot(fs.normals[static_cast<size_t>(near)]) > cos_normal;
             partner[i] = found ? near : -1;
+        }
+        if (it == 0) {
+            std::vector<long> kept;
+            for (long i : candidates)
+                if (near_first[static_cast<size_t>(i)]) kept.push_back(i);
+            candidates.swap(kept);
         }
         size_t pairs = 0;
         for (int j : partner)
@@ -312,6 +398,7 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
                 dst.col(c++) = (*scn)[static_cast<size_t>(partner[m])].getVector3fMap();
             }
         pose = Eigen::umeyama(src, dst, false);
+        ++r.icp_iterations;
     }
     const size_t final_count = inliers(pose, 0);
     if (final_count >= best_count || best_count == 0) {
@@ -321,6 +408,7 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
         r.pose = best;
         r.inlier_fraction = static_cast<float>(best_count) / static_cast<float>(obj->size());
     }
+    r.seconds_icp = since(t_icp);
     r.seconds = fs.seconds + since(t0);
     return r;
 }

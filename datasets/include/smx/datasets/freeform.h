@@ -52,4 +52,12 @@ struct FreeformScene
 // exceeds the models or is below 1.
 FreeformScene makeFreeformScene(const std::vector<FreeformModel>& models, int count, Sensor sensor, std::mt19937& rng);
 
+// The benchmark's models (smx eval ecsad-pose --freeform): dino 28 cm, camel 24, elephant 22, cow 20, lion 18,
+// read from `<dir>/<name>.off` in that order, scanned with one generator seeded `seed`. Throws
+// std::runtime_error naming a file that cannot be read.
+std::vector<FreeformModel> freeformBenchmarkModels(const std::string& dir, unsigned seed);
+
+// The benchmark's scene i of seed `seed`: 4 + i % 2 objects, drawn from seed * 1000 + 700 + i.
+FreeformScene freeformBenchmarkScene(const std::vector<FreeformModel>& models, unsigned seed, int i, Sensor sensor);
+
 } // namespace smx::datasets

@@ -1,7 +1,7 @@
 // Edge-based pose estimation (section 6.2 of Jørgensen, Buch, Kraft): object and scene down-sampled to
 // 3 mm voxels; ECSAD with a 15 mm support; features at the edges of the learned detector after
 // non-maximum suppression (or, the surface variant, at every point); descriptor matches within one unit
-// of descriptor space through a k-d tree; RANSAC over three object points with the pre-rejection of
+// of descriptor space through a k-d tree (the closest one of them: issue 29); RANSAC over three object points with the pre-rejection of
 // edge lengths (Buch et al. 2013), inliers by 3 mm and normals within pi/3, stopping at 15 % inliers
 // or after 100,000 iterations with the best pose; ten ICP iterations. Plain data; the PoseEstimator
 // component wraps it.
@@ -23,7 +23,10 @@ struct PoseParams
     float support_radius = 0.015f; // step 2: "ECSAD descriptors computed with a support radius of 15 mm"
     bool edges = true;             // features at the detected edges (false: every down-sampled point)
     float match_radius = 1.0f;     // step 3: "within a radius of one unit in descriptor space"
-    int max_matches = 0;           // per object feature at most this many, the closest (0: all, as step 3)
+    // Per object feature at most this many, the closest within the radius (0: all, as step 3 reads). 1: issue 29's
+    // measurement on the free-form benchmark (20 laser-like scenes, with the propagated normals: 79/90 against
+    // 15/22 -> 21/22 on the first 5; of all matches within the radius 3 % are right, of the closest 6.7 %).
+    int max_matches = 1;
     int max_iterations = 100000;   // "a maximum of 100000 iterations"
     float edge_tolerance = 0.1f;   // iteration step 2: distances may differ by 10 %
     float inlier_distance = 0.003f; // step 4: "an Euclidean proximity threshold of 3 mm"
@@ -38,10 +41,15 @@ struct PoseParams
     // The scene's dominant plane (a table top; RANSAC) removed with every point within this distance of it
     // or beyond it, seen from scene_viewpoint, before the descriptors (0: kept, as on the paper's laser scans).
     float remove_plane = 0;
+    // Section 3: model normals oriented "based on a technique proposed by (Hoppe et al., 1992)": true, the
+    // orientation propagated along a minimum spanning tree of the ten nearest neighbours (cost 1 - |n_i . n_j|)
+    // from each connected part's highest point, its normal up; false, every normal turned away from the
+    // object's centroid.
+    bool propagate_model_normals = true;
 };
 
-// One cloud's side of the estimation: the down-sampled points, their normals (the object's turned away
-// from its centroid, the scene's toward scene_viewpoint), the features and their oriented descriptors.
+// One cloud's side of the estimation: the down-sampled points, their normals (the object's oriented by
+// Hoppe's propagation or away from its centroid, the scene's toward scene_viewpoint), the features and their oriented descriptors.
 // An object's side is computed once and reused for every scene.
 struct PoseFeatures
 {
@@ -53,7 +61,15 @@ struct PoseFeatures
     size_t plane_points = 0;                     // removed with the dominant plane (remove_plane)
     double seconds = 0;                          // down-sampling, plane, ECSAD, detection, suppression
     double seconds_descriptors = 0;              // of that, ECSAD alone
+    double seconds_detection = 0;                // of that, the forest, smoothing and suppression
 };
+
+// Hoppe et al.'s (1992) consistent orientation: for the points with a normal (`valid`), whether each normal is
+// to be negated so that neighbours agree, propagated along the minimum spanning tree of the graph of the
+// `k` nearest neighbours weighted 1 - |n_i . n_j|, from each connected part's point of largest z whose normal
+// is turned toward +z.
+std::vector<bool> propagatedFlips(const pcl::PointCloud<pcl::PointXYZ>& points, const std::vector<Eigen::Vector3f>& normals,
+                                  const std::vector<bool>& valid, int k = 10);
 
 enum class PoseSide { Object, Scene };
 
@@ -68,11 +84,15 @@ struct PoseResult
     bool converged = false;      // the 15 % were reached during RANSAC
     int iterations = 0;          // RANSAC iterations run
     int hypotheses = 0;          // that passed the pre-rejection
+    int icp_iterations = 0;      // run (PoseParams::icp_iterations, fewer when under three pairs)
     size_t object_points = 0, scene_points = 0;     // after down-sampling
     size_t object_features = 0, scene_features = 0; // edges (or every point)
     size_t correspondences = 0;
     double seconds = 0;          // the scene's features, matching, RANSAC, ICP (and the object's, if computed)
     double seconds_features = 0; // of that, ECSAD, detection and suppression
+    double seconds_matching = 0; // of that, the descriptor matching (k-d tree and search)
+    double seconds_ransac = 0;   // of that, RANSAC
+    double seconds_icp = 0;      // of that, ICP and the final inlier count
 };
 
 // Matching, RANSAC and ICP between prepared sides; seconds include the scene's features, not the object's.
@@ -119,7 +139,7 @@ PoseResult estimatePose(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
 // The reference of the issue: PCL's SampleConsensusPrerejective with FPFH, as in PCL's "Robust pose
 // estimation of rigid objects" tutorial (5 mm voxels, FPFH at 2.5 cm, 50,000 iterations, 3 samples, 5
 // correspondences to draw from, similarity 0.9, inliers 2.5 x voxel, 25 % inlier fraction).
-// Object normals away from its centroid, scene normals toward scene_viewpoint (as poseFeatures').
+// Object normals away from its centroid, scene normals toward scene_viewpoint.
 PoseResult estimatePoseFpfh(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& object,
                             const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& scene, float voxel = 0.005f,
                             uint32_t seed = 1, const Eigen::Vector3f& scene_viewpoint = Eigen::Vector3f::Zero());
