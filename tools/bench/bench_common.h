@@ -30,13 +30,10 @@ struct CloudSize
 
 inline const ParamBindings<CloudSize>& cloudSizeBindings()
 {
-    static const ParamBindings<CloudSize> b = [] {
-        ParamBindings<CloudSize> b;
+    return bindOnce<CloudSize>([](ParamBindings<CloudSize>& b) {
         b.bind("width", &CloudSize::width).range(1, 8192).description("cloud width");
         b.bind("height", &CloudSize::height).range(1, 8192).description("cloud height");
-        return b;
-    }();
-    return b;
+    });
 }
 
 // An organized cloud as a 640x480 depth camera would see it: a wall 3 m away, a floor, a ball

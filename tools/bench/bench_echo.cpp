@@ -21,14 +21,11 @@ class BenchEcho : public Component
   public:
     static const ParamBindings<EchoParams>& bindings()
     {
-        static const ParamBindings<EchoParams> b = [] {
-            ParamBindings<EchoParams> b;
+        return bindOnce<EchoParams>([](ParamBindings<EchoParams>& b) {
             b.bind("no_copy", &EchoParams::no_copy)
                 .description("take the input with onView and publish into a loan (Output::loan), not onMessage and "
                              "publish(msg)");
-            return b;
-        }();
-        return b;
+        });
     }
 
     static void describe(ManifestBuilder& m)

@@ -31,8 +31,7 @@ class BenchPing : public Component
   public:
     static const ParamBindings<PingParams>& bindings()
     {
-        static const ParamBindings<PingParams> b = [] {
-            ParamBindings<PingParams> b;
+        return bindOnce<PingParams>([](ParamBindings<PingParams>& b) {
             b.bind("samples", &PingParams::samples).range(1, 1e6).description("round trips to measure");
             b.bind("warmup", &PingParams::warmup).range(0, 1e6).description("round trips before measuring");
             b.include(cloudSizeBindings(), [](PingParams& p) -> CloudSize& { return p.size; });
@@ -52,9 +51,7 @@ class BenchPing : public Component
                 .range(0, 60)
                 .description("wait this long after the echo's reader matched before the first cloud (past the "
                              "zero-copy path's first 2 s, in which a new reader also gets serialized samples)");
-            return b;
-        }();
-        return b;
+        });
     }
 
     static void describe(ManifestBuilder& m)

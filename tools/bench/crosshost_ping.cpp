@@ -27,8 +27,7 @@ class BenchStreamPing : public Component
   public:
     static const ParamBindings<StreamPingParams>& bindings()
     {
-        static const ParamBindings<StreamPingParams> b = [] {
-            ParamBindings<StreamPingParams> b;
+        return bindOnce<StreamPingParams>([](ParamBindings<StreamPingParams>& b) {
             b.bind("rate_hz", &StreamPingParams::rate_hz).unit("Hz").range(0.1, 1000).description("clouds per second");
             b.bind("count", &StreamPingParams::count).range(1, 1e7).description("clouds to send");
             b.include(cloudSizeBindings(), [](StreamPingParams& p) -> CloudSize& { return p.size; });
@@ -40,9 +39,7 @@ class BenchStreamPing : public Component
                 .unit("s")
                 .range(0.01, 600)
                 .description("wait for the last echoes after the last cloud");
-            return b;
-        }();
-        return b;
+        });
     }
 
     static void describe(ManifestBuilder& m)

@@ -32,8 +32,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("output_dir", &Settings::output_dir).description("folder for report.json and the pictures (created)");
         b.bindEnum("ground_truth_labels", &Settings::ground_truth_labels,
                    {{"plain", GroundTruthLabels::Plain}, {"osd", GroundTruthLabels::Osd}})
@@ -42,9 +41,7 @@ const ParamBindings<Settings>& bindings()
         b.bind("pictures_per_frame", &Settings::pictures_per_frame)
             .description("also segments_<frame>.png and ground_truth_<frame>.png per scored cloud (frame: its "
                          "header.frame_id, else its stamp)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 }  // namespace

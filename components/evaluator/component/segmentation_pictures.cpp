@@ -22,15 +22,12 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("output_dir", &Settings::output_dir).description("folder for the pictures (created)");
         b.bind("min_segment_points", &Settings::min_segment_points)
             .range(0, 1e9)
             .description("segments this large are counted in the log");
-        return b;
-    }();
-    return b;
+    });
 }
 
 }  // namespace

@@ -21,16 +21,13 @@ class Relay : public Component
   public:
     static const ParamBindings<RelayParams>& bindings()
     {
-        static const ParamBindings<RelayParams> b = [] {
-            ParamBindings<RelayParams> b;
+        return bindOnce<RelayParams>([](ParamBindings<RelayParams>& b) {
             b.bind("wait_for_subscribers", &RelayParams::wait_for_subscribers)
                 .range(0, 1000)
                 .description("hold messages until `out` has this many readers");
             b.bind("buffer", &RelayParams::buffer).range(1, 1000000).description("messages held at most while waiting (oldest dropped)");
             b.bind("work_ms", &RelayParams::work_ms).unit("ms").range(0, 10000).description("time each message takes (a slow stage)");
-            return b;
-        }();
-        return b;
+        });
     }
 
     static void describe(ManifestBuilder& m)

@@ -17,14 +17,11 @@ class Sink : public Component
   public:
     static const ParamBindings<SinkParams>& bindings()
     {
-        static const ParamBindings<SinkParams> b = [] {
-            ParamBindings<SinkParams> b;
+        return bindOnce<SinkParams>([](ParamBindings<SinkParams>& b) {
             b.bind("expect_count", &SinkParams::expect_count)
                 .range(0, 1e12)
                 .description("log a summary once this many arrived (0: never)");
-            return b;
-        }();
-        return b;
+        });
     }
 
     static void describe(ManifestBuilder& m)

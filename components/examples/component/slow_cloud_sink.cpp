@@ -20,12 +20,9 @@ class SlowCloudSink : public Component
   public:
     static const ParamBindings<SlowCloudSinkParams>& bindings()
     {
-        static const ParamBindings<SlowCloudSinkParams> b = [] {
-            ParamBindings<SlowCloudSinkParams> b;
+        return bindOnce<SlowCloudSinkParams>([](ParamBindings<SlowCloudSinkParams>& b) {
             b.bind("work_s", &SlowCloudSinkParams::work_s).unit("s").range(0, 3600).description("time spent on each cloud");
-            return b;
-        }();
-        return b;
+        });
     }
 
     static void describe(ManifestBuilder& m)

@@ -19,8 +19,7 @@ class Ticker : public Component
   public:
     static const ParamBindings<TickerParams>& bindings()
     {
-        static const ParamBindings<TickerParams> b = [] {
-            ParamBindings<TickerParams> b;
+        return bindOnce<TickerParams>([](ParamBindings<TickerParams>& b) {
             b.bind("rate_hz", &TickerParams::rate_hz).unit("Hz").range(0.001, 100000).description("publishing rate");
             b.bind("payload_bytes", &TickerParams::payload_bytes)
                 .unit("bytes")
@@ -31,9 +30,7 @@ class Ticker : public Component
             b.bind("wait_for_subscribers", &TickerParams::wait_for_subscribers)
                 .range(0, 1000)
                 .description("publish only once `out` has this many readers");
-            return b;
-        }();
-        return b;
+        });
     }
 
     static void describe(ManifestBuilder& m)

@@ -30,8 +30,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         using P = HandTrackerParams;
         // A member of the tracker's parameters.
         const auto tracker = [&b](const char* name, auto P::*member) {
@@ -106,9 +105,7 @@ const ParamBindings<Settings>& bindings()
             .range(0.01, 600)
             .description("an image whose hand_fk has not come after this long is skipped, logged");
         tracker("seed", &P::seed).range(0, 1e15).description("seed of the particle noise");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

@@ -40,8 +40,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bindEnum("scale", &Settings::scale, {{"auto", Scale::Auto}, {"table", Scale::Table}, {"room", Scale::Room}})
             .description("table: the preset and the properties below; room: the room settings (P2 seeds, 1.5 cm "
                          "depth-dependent voxels, max_depth 5 m, ground removed; README); auto: room for a cloud "
@@ -93,9 +92,7 @@ const ParamBindings<Settings>& bindings()
                     {implementationName(Implementation::Organized), Implementation::Organized}})
             .description("supervoxels by PCL's SupervoxelClustering (the reference) or the organized implementation "
                          "(the same algorithm on a per-pixel voxel hash, two threads); LCCP is PCL's in both");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

@@ -28,8 +28,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind<float>("patch_pitch", [](Settings& s) -> float& { return s.placement.pitch; })
             .unit("m")
             .range(0.001, 1)
@@ -44,9 +43,7 @@ const ParamBindings<Settings>& bindings()
         b.bind<float>("min_contrast", [](Settings& s) -> float& { return s.calibration.min_contrast; })
             .range(0, 255)
             .description("the seen white and black at least this far apart in grey");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

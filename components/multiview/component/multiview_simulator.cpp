@@ -41,8 +41,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("objects", &Settings::objects).description("catalogue ids shown in turn (0..39; empty: all)");
         b.bindEnum("lighting", &Settings::lighting, kLightingChoices)
             .description("the light of every shot, or standard, dark, bright in turn (objects in turn too)");
@@ -65,9 +64,7 @@ const ParamBindings<Settings>& bindings()
         b.bind("wait_for_subscribers", &Settings::wait_for_subscribers)
             .range(0, 1000)
             .description("start shooting once every camera output has this many readers");
-        return b;
-    }();
-    return b;
+    });
 }
 
 const std::string& choiceName(LightingChoice c)

@@ -40,8 +40,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("model_file", &Settings::model_file)
             .description("the trained model: objects, forest, training instances (smx eval multiview --write-model; "
                          "the default is made by the build)");
@@ -66,9 +65,7 @@ const ParamBindings<Settings>& bindings()
             .unit("m")
             .range(0.01, 5)
             .description("the object is the cluster nearest the workspace centre, within this");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

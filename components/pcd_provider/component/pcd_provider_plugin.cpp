@@ -32,8 +32,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("rate_hz", &Settings::rate_hz)
             .unit("Hz")
             .range(0.001, 1000)
@@ -62,9 +61,7 @@ const ParamBindings<Settings>& bindings()
             .unit("s")
             .range(0.1, 3600)
             .description("with `pace` matched: publish the next file anyway after this long (logged)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

@@ -73,8 +73,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind<int>("max_pushes", [](Settings& s) -> int& { return s.session.maxPushes; })
             .range(1, 20)
             .description("pushes of a verified object (section IV-B)");
@@ -108,9 +107,7 @@ const ParamBindings<Settings>& bindings()
             .unit("m")
             .range(0.0, 1.0)
             .description("footnote 3: accepted motions");
-        return b;
-    }();
-    return b;
+    });
 }
 
 }  // namespace

@@ -22,14 +22,11 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("max_frames", &Settings::max_frames)
             .range(1, 1e9)
             .description("a recording longer than this is cut there (bounded memory), with a warning");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

@@ -38,13 +38,10 @@ struct LearnerSettings
 
 const ParamBindings<LearnerSettings>& learnerBindings()
 {
-    static const ParamBindings<LearnerSettings> b = [] {
-        ParamBindings<LearnerSettings> b;
+    return bindOnce<LearnerSettings>([](ParamBindings<LearnerSettings>& b) {
         b.bind("model_file", &LearnerSettings::model_file)
             .description("models loaded at start when the file exists and saved after every sample (empty: none)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 // SecClassifier's settings: the classifier's parameters (classifier.h, section 4.3's 72) and the plugin's
@@ -57,8 +54,7 @@ struct ClassifierSettings
 
 const ParamBindings<ClassifierSettings>& classifierBindings()
 {
-    static const ParamBindings<ClassifierSettings> b = [] {
-        ParamBindings<ClassifierSettings> b;
+    return bindOnce<ClassifierSettings>([](ParamBindings<ClassifierSettings>& b) {
         b.bind<double>("threshold", [](ClassifierSettings& s) -> double& { return s.classifier.static_threshold; })
             .range(0, 100)
             .description("static threshold (section 4.3: 72)");
@@ -70,9 +66,7 @@ const ParamBindings<ClassifierSettings>& classifierBindings()
             .range(0.01, 600)
             .description("with models wired, a chain waits this long for the models learned up to the chain "
                          "before it (then it takes the newest set there is, logged)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

@@ -36,8 +36,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bindEnum("set", &Settings::set, kRecordingSets).description("which recordings");
         b.bind<uint64_t>("seed", [](Settings& s) -> uint64_t& { return s.generator.seed; })
             .range(0, 1e15)
@@ -51,9 +50,7 @@ const ParamBindings<Settings>& bindings()
         b.bind("subscribers", &Settings::subscribers)
             .range(0, 1000)
             .description("start playing once this many readers of graphs are matched (the topic is volatile)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 const std::string& setName(RecordingSet set)

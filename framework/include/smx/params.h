@@ -4,13 +4,10 @@
 //
 //   static const smx::ParamBindings<Params>& bindings()
 //   {
-//       static const auto b = [] {
-//           smx::ParamBindings<Params> b;
+//       return smx::bindOnce<Params>([](smx::ParamBindings<Params>& b) {
 //           b.bind("push_distance", &Params::distance).unit("m").range(0.1, 0.2).description("...");
 //           b.bind<float>("min_motion", [](Params& p) -> float& { return p.motion.minMotion; }).unit("m");
-//           return b;
-//       }();
-//       return b;
+//       });
 //   }
 //   static void describe(ManifestBuilder& m) { bindings().declare(m); }
 //   void onInit() override { applyProperties(bindings(), params_); }
@@ -186,5 +183,18 @@ class ParamBindings
     }
     std::deque<Binding> bindings_;  // stable: the builders returned by bind() point into it
 };
+
+// The bindings `bind` makes (a lambda that binds P's members), made on first use and kept for the
+// program's life: what a component's bindings() returns. One set per lambda (each has its own type).
+template <class P, class F>
+const ParamBindings<P>& bindOnce(F bind)
+{
+    static const ParamBindings<P> made = [&bind] {
+        ParamBindings<P> b;
+        bind(b);
+        return b;
+    }();
+    return made;
+}
 
 }  // namespace smx
