@@ -11,8 +11,7 @@ namespace smx::simulator {
 
 const ParamBindings<Grasping::Settings>& Grasping::bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("image_rate_hz", &Settings::imageRateHz)
             .unit("Hz")
             .range(1, 120)
@@ -21,9 +20,7 @@ const ParamBindings<Grasping::Settings>& Grasping::bindings()
             .range(0.01, 100)
             .description("simulated seconds per wall-clock second while a grasp or object motion runs (at most: "
                          "a frame takes as long as it takes to render)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 void Grasping::describe(ManifestBuilder& m)

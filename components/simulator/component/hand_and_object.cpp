@@ -12,8 +12,7 @@ namespace smx::simulator {
 
 const ParamBindings<HandAndObject::Settings>& HandAndObject::bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("arm_shoulder", &Settings::armShoulder)
             .unit("m")
             .description("where the rendered upper arm ends, world frame (out of view)");
@@ -28,9 +27,7 @@ const ParamBindings<HandAndObject::Settings>& HandAndObject::bindings()
             .unit("deg")
             .range(0, 90)
             .description("hand_fk: standard deviation of its rotation error, per axis");
-        return b;
-    }();
-    return b;
+    });
 }
 
 void HandAndObject::describe(ManifestBuilder& m)

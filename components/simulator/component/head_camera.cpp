@@ -10,8 +10,7 @@ namespace smx::simulator {
 
 const ParamBindings<HeadCamera::Settings>& HeadCamera::bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind<int>("width", [](Settings& s) -> int& { return s.camera.width; })
             .unit("px")
             .range(1, 4096)
@@ -65,9 +64,7 @@ const ParamBindings<HeadCamera::Settings>& HeadCamera::bindings()
         b.bind("render_threads", &Settings::renderThreads)
             .range(0, 64)
             .description("ray casting threads (0: one per core)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 void HeadCamera::describe(ManifestBuilder& m)

@@ -8,8 +8,7 @@ namespace smx::simulator {
 
 const ParamBindings<TableTop::Settings>& TableTop::bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("scene", &Settings::scene).description("scene file, or 'random' for a seeded random scene");
         b.bind("seed", &Settings::seed).range(0, 1e15).description("seed of the noise and of the random scene");
         b.bind("random_objects", &Settings::randomObjects)
@@ -23,9 +22,7 @@ const ParamBindings<TableTop::Settings>& TableTop::bindings()
             .unit("s")
             .range(0.01, 60)
             .description("simulated time to wait for the world to come to rest");
-        return b;
-    }();
-    return b;
+    });
 }
 
 void TableTop::describe(ManifestBuilder& m)
