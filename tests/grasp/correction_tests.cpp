@@ -125,3 +125,26 @@ TEST_CASE("bad input: a fingertip on the approach axis, an unknown strategy name
                       "unknown strategy 'twist' (known: random_rotation, translation, rotation, combined)");
     CHECK(strategyFromString("combined") == Strategy::Combined);
 }
+
+TEST_CASE("rotation about the grasp centre: the pivot stays, the palm swings; the palm pivot keeps the palm")
+{
+    std::mt19937 rng(1);
+    const Offset r = correctiveOffset(Strategy::Rotation, kPalm, kApproach, kFinger, {}, rng);
+    Eigen::Isometry3d grasp = handAt(kPalm);
+    grasp.linear() = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix(); // H not the world
+    const Eigen::Vector3d centre(0.07, 0, 0); // between thumb and fingertips, in H
+    const Eigen::Isometry3d aboutCentre = applyOffset(grasp, r, 1.0, centre);
+    CHECK((aboutCentre * centre).isApprox(grasp * centre, 1e-9));
+    // The palm moves on a circle of 7 cm by 25 degrees: 2 * 0.07 * sin(12.5 deg) = 3.03 cm.
+    CHECK((aboutCentre.translation() - grasp.translation()).norm() == Approx(0.0303).margin(2e-4));
+    CHECK(Eigen::AngleAxisd(aboutCentre.linear() * grasp.linear().transpose()).angle() * 180 / M_PI ==
+          Approx(25.0));
+    // About the palm (the default), the grasp centre is the one that moves, by the same 3.03 cm.
+    const Eigen::Isometry3d aboutPalm = applyOffset(grasp, r);
+    CHECK(aboutPalm.translation().isApprox(grasp.translation()));
+    CHECK(((aboutPalm * centre) - (grasp * centre)).norm() == Approx(0.0303).margin(2e-4));
+    CHECK(aboutPalm.linear().isApprox(aboutCentre.linear()));
+    // A translation is added as it is, whatever the pivot.
+    const Offset t = correctiveOffset(Strategy::Translation, kPalm, kApproach, kFinger, {}, rng);
+    CHECK((applyOffset(grasp, t, 1.0, centre).translation() - grasp.translation()).isApprox(t.translation));
+}

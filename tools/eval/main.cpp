@@ -68,6 +68,11 @@ int main(int argc, char** argv)
         ->capture_default_str();
     vcmd->add_flag("--depth-cue", vc.depth_cue,
                    "Fig. 5 with the depth-change cue besides the flow (beyond the paper; Tables I/II report both)");
+    vcmd->add_option("--pivot", vc.pivot,
+                     "Fig. 5: the rotations' pivot: palm (the hand frame's origin) or grasp_centre (between thumb "
+                     "and fingertips)")
+        ->check(CLI::IsMember({"palm", "grasp_centre"}))
+        ->capture_default_str();
     vcmd->add_option("--threads", vc.threads, "Fig. 5 trials run side by side")
         ->check(CLI::Range(1, 64))->capture_default_str();
     vcmd->callback([&] {

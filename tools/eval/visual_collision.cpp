@@ -290,6 +290,16 @@ std::pair<Decisions, int> falseAlarmRun(const sim::Scene& scene, std::mt19937& r
     return {alarms, decisions};
 }
 
+// The grasp centre in the hand frame: the midpoint of the thumb's tip and the mean of the fingers' tips.
+Eigen::Vector3d graspCentre(const sim::HandGeometry& hg)
+{
+    const std::vector<Eigen::Vector3d> tips = hg.fingertips();
+    Eigen::Vector3d fingers = Eigen::Vector3d::Zero();
+    for (size_t i = 1; i < tips.size(); ++i)
+        fingers += tips[i] / double(tips.size() - 1);
+    return 0.5 * (tips[0] + fingers);
+}
+
 // Fig. 5: one grasp whose finger or thumb hits the object, with the detector watching and the
 // Executor reacting by `strategy`, until success, giving up after max_corrections, or 60 s.
 struct CorrectionRun
@@ -313,6 +323,7 @@ CorrectionRun correctionTrial(const sim::Scene& scene, const sim::GraspSpec& g, 
     sim::GraspRunner runner(*t.world);
     grasp::ExecutorParams ep;
     ep.strategy = strategy;
+    if (o.pivot == "grasp_centre") ep.correction.pivot = graspCentre(t.world->handGeometry());
     ep.seed = seed;
     grasp::Executor ex(ep);
     col::CollisionDetector det(detectorParams(scene, g.object, o, o.depth_cue));
@@ -564,8 +575,11 @@ int runVisualCollision(const VisualCollisionOptions& o)
     if (o.corrections) {
         // The paper (Fig. 5 and section V): random far behind; translation 16/40/72/88 %; the two
         // rotation strategies about 60 % after one and 100 % within three.
-        std::cout << fmt::format("\nFig. 5: grasps that collide ({} of them), success after at most n corrections\n",
-                                 colliding.size());
+        const Eigen::Vector3d pivot = o.pivot == "grasp_centre" ? graspCentre(sim::HandGeometry{}) : Eigen::Vector3d::Zero();
+        std::cout << fmt::format("\nFig. 5: grasps that collide ({} of them), success after at most n corrections; "
+                                 "rotations about the {} ({:.3f}, {:.3f}, {:.3f}) m in the hand frame; detector: {}\n",
+                                 colliding.size(), o.pivot, pivot.x(), pivot.y(), pivot.z(),
+                                 o.depth_cue ? "flow + depth cue" : "flow");
         std::cout << "  strategy           n<=1    n<=2    n<=3    n<=4    undetected  finger right  pushed (median)\n";
         nlohmann::json fig;
         for (size_t k = 0; k < strategies.size(); ++k) {

@@ -28,6 +28,9 @@ struct VisualCollisionOptions
     // Fig. 5 with the depth cue (beyond the paper) besides the flow; Tables I/II and the false alarms always
     // report the flow alone and flow + depth side by side.
     bool depth_cue = false;
+    // The rotations' pivot in Fig. 5 (IV-B is silent): "palm" (the hand frame's origin) or "grasp_centre"
+    // (the midpoint of the thumb's tip and the fingers' tips).
+    std::string pivot = "palm";
 };
 
 // Prints the tables to stdout, progress to stderr, writes <out>/report.json. Returns an exit status.

@@ -71,12 +71,16 @@ Offset correctiveOffset(Strategy s, const Eigen::Vector3d& palm, const Eigen::Ve
     return o;
 }
 
-Eigen::Isometry3d applyOffset(const Eigen::Isometry3d& pose, const Offset& o, double fraction)
+Eigen::Isometry3d applyOffset(const Eigen::Isometry3d& pose, const Offset& o, double fraction,
+                              const Eigen::Vector3d& pivot)
 {
     Eigen::Isometry3d out = pose;
     const double angle = o.rotation.norm() * fraction;
-    if (angle > 0) out.linear() = Eigen::AngleAxisd(angle, o.rotation.normalized()).toRotationMatrix() * pose.linear();
-    out.translation() = pose.translation() + fraction * o.translation;
+    const Eigen::Vector3d c = pose * pivot; // the pivot in the world
+    Eigen::Matrix3d R = Eigen::Matrix3d::Identity();
+    if (angle > 0) R = Eigen::AngleAxisd(angle, o.rotation.normalized()).toRotationMatrix();
+    out.linear() = R * pose.linear();
+    out.translation() = c + R * (pose.translation() - c) + fraction * o.translation;
     return out;
 }
 
@@ -86,7 +90,7 @@ std::vector<Eigen::Isometry3d> retreat(const Eigen::Isometry3d& hand, const Eige
     const Eigen::Vector3d a = approach.normalized();
     Eigen::Isometry3d back = hand;
     back.translation() -= p.retreat_m * a; // straight back, so as not to disturb the object more
-    Eigen::Isometry3d more = applyOffset(back, o, 0.5);
+    Eigen::Isometry3d more = applyOffset(back, o, 0.5, p.pivot);
     more.translation() -= p.retreat_m * a; // the reaction already in effect before approaching again
     return {back, more};
 }

@@ -64,7 +64,7 @@ std::optional<Executor::Reaction> Executor::onCollision(const Eigen::Isometry3d&
     // its place relative to the grasp pose.
     // The offset is computed in the world; the grasp on the object where it is now.
     const Eigen::Isometry3d relative = grasp_.inverse() * pregrasp_;
-    const Eigen::Isometry3d corrected = applyOffset(grasp(), r.correction.offset);
+    const Eigen::Isometry3d corrected = applyOffset(grasp(), r.correction.offset, 1.0, p_.correction.pivot);
     grasp_ = objectNow_.inverse() * corrected;
     pregrasp_ = grasp_ * relative;
     r.correction.grasp = corrected;

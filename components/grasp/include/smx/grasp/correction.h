@@ -31,6 +31,12 @@ struct CorrectionParams
     double rotation_deg = 25;            // V: 25° turning the finger away
     double combined_rotation_deg = 15;   // V: "orientation changed by 15° and the position by 10 mm"
     double combined_translation_m = 0.010;
+    // The point of the hand (in its own frame H, x along the approach) the rotations turn it about. IV-B
+    // says "rotate the hand", not about what: (0, 0, 0) the palm (H's origin, the default); the grasp
+    // centre (the midpoint of the thumb's tip and the fingers' tips; smx eval visual-collision --pivot)
+    // keeps an object that sat between them there, where a turn about the palm carries the fingers' space sideways by
+    // sin(25°) x their length.
+    Eigen::Vector3d pivot = Eigen::Vector3d::Zero(); // m, in H
 };
 
 // A corrective offset about the hand centre: rotation (axis times angle, radians) and translation,
@@ -47,8 +53,10 @@ struct Offset
 Offset correctiveOffset(Strategy s, const Eigen::Vector3d& palm, const Eigen::Vector3d& approach,
                         const Eigen::Vector3d& fingertip, const CorrectionParams& p, std::mt19937& rng);
 
-// `pose` with `fraction` of the offset applied: rotated about its own position, then translated.
-Eigen::Isometry3d applyOffset(const Eigen::Isometry3d& pose, const Offset& o, double fraction = 1.0);
+// `pose` with `fraction` of the offset applied: rotated about pose * pivot (the pivot in the pose's own
+// frame; zero: its position), then translated.
+Eigen::Isometry3d applyOffset(const Eigen::Isometry3d& pose, const Offset& o, double fraction = 1.0,
+                              const Eigen::Vector3d& pivot = Eigen::Vector3d::Zero());
 
 // IV-B, the reaction's two retreat waypoints from the hand pose at the collision: 2 cm straight back
 // along the approach, then 2 cm more with half of the offset applied.
