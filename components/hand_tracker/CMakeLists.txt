@@ -4,7 +4,7 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 
 add_library(smx_hand_tracker SHARED src/hand_tracker.cpp)
 target_include_directories(smx_hand_tracker PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(smx_hand_tracker PUBLIC smx_perception_hand opencv_core PRIVATE opencv_imgproc)
+target_link_libraries(smx_hand_tracker PUBLIC smx_perception_hand smx_perception_rgbd opencv_core PRIVATE opencv_imgproc)
 smx_warnings(smx_hand_tracker)
 
 smx_plugin(smx_hand_tracker_component SOURCES component/hand_tracker_plugin.cpp LIBS smx_hand_tracker smx_perception opencv_imgproc)

@@ -145,7 +145,7 @@ TEST_CASE("the red wrist marker is found and localised within 1 cm", "[hand_trac
         INFO(name);
         REQUIRE(r.marker.found);
         const Eigen::Vector3d m = tracker.hand().markerCentre(truth);
-        Eigen::Vector2d px;
+        Eigen::Vector2d px = Eigen::Vector2d::Zero();
         REQUIRE(tracker.params().intrinsics.project(m, px));
         WARN(name << ": marker " << (r.marker.position - m).norm() * 1000 << " mm from the truth, centroid "
                   << (r.marker.centroid - px).norm() << " px, radius " << r.marker.radius_px << " px, "

@@ -51,18 +51,11 @@ double sphereSinAlpha(double f, double radiusPx, double cosTheta)
 
 } // namespace
 
-double Intrinsics::sphereRadiusPx(const Eigen::Vector3d& centre, double radius) const
+double sphereRadiusPx(const Intrinsics& K, const Eigen::Vector3d& centre, double radius)
 {
     const double D = centre.norm();
     if (D <= radius || centre.z() <= 0) return 0;
-    return sphereImageRadius(0.5 * (fx + fy), radius / D, centre.z() / D);
-}
-
-bool Intrinsics::project(const Eigen::Vector3d& p, Eigen::Vector2d& px) const
-{
-    if (p.z() <= 0.01) return false;
-    px = {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
-    return true;
+    return sphereImageRadius(0.5 * (K.fx + K.fy), radius / D, centre.z() / D);
 }
 
 Eigen::Isometry3d HandParticle::palm() const
@@ -215,7 +208,7 @@ CueValues HandTracker::cues(const Frame& f, const HandParticle& s) const
         const Eigen::Vector3d m = hand_.markerCentre(palm);
         Eigen::Vector2d c;
         if (K.project(m, c)) {
-            const double r = K.sphereRadiusPx(m, hand_.markerRadius);
+            const double r = sphereRadiusPx(K, m, hand_.markerRadius);
             const double dr = params_.marker_radius_weight * (r - f.marker.radius_px);
             const double d = std::sqrt((c - f.marker.centroid).squaredNorm() + dr * dr);
             v.q[0] = params_.marker_min_distance_px / std::max(d, params_.marker_min_distance_px);

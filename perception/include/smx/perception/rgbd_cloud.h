@@ -18,6 +18,14 @@ struct Intrinsics
 {
     double fx = 525.0, fy = 525.0;
     double cx = 319.5, cy = 239.5;
+
+    // The pixel of camera-frame point p; false for points at or behind z = 1 cm.
+    bool project(const Eigen::Vector3d& p, Eigen::Vector2d& px) const
+    {
+        if (p.z() <= 0.01) return false;
+        px = {fx * p.x() / p.z() + cx, fy * p.y() / p.z() + cy};
+        return true;
+    }
 };
 
 // Organized when height > 1: point i is pixel (i % width, i / width). NaN xyz: no measurement.

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <smx/perception/hand.h>
+#include <smx/perception/rgbd_cloud.h>
 
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
@@ -30,16 +31,11 @@
 
 namespace smx::hand_tracker {
 
-// Pinhole intrinsics of the image in pixels (defaults: a VGA Kinect, as smx::collision::Intrinsics).
-struct Intrinsics
-{
-    double fx = 525.0, fy = 525.0, cx = 319.5, cy = 239.5;
+// Pinhole intrinsics of the image in pixels: the perception layer's (defaults: a VGA Kinect).
+using Intrinsics = perception::Intrinsics;
 
-    // False for points at or behind z = 1 cm.
-    bool project(const Eigen::Vector3d& p, Eigen::Vector2d& px) const;
-    // The equivalent radius sqrt(area / π) (px) of the image of a sphere (centre in the camera frame, m).
-    double sphereRadiusPx(const Eigen::Vector3d& centre, double radius) const;
-};
+// The equivalent radius sqrt(area / π) (px) of the image of a sphere (centre in the camera frame, m).
+double sphereRadiusPx(const Intrinsics& K, const Eigen::Vector3d& centre, double radius);
 
 struct HandTrackerParams
 {
