@@ -149,8 +149,8 @@ class PoseEstimatorComponent : public Component
     static void describe(ManifestBuilder& m)
     {
         m.description("Edge-based pose estimation (Jorgensen, Buch, Kraft, section 6.2): 3 mm voxels, ECSAD at "
-                      "15 mm, the learned edges after suppression (or every point), descriptor matches within one "
-                      "unit, RANSAC with the 10 % edge-length pre-rejection, 3 mm / pi/3 inliers, stop at 15 %, "
+                      "15 mm, the learned edges after suppression (or every point), the closest "
+                      "descriptor match within one unit, RANSAC with the 10 % edge-length pre-rejection, 3 mm / pi/3 inliers, stop at 15 %, "
                       "10 ICP iterations; the model is described once");
         m.input<msg::PointCloud>("cloud").description("the scene (camera frame: its normals turn toward the origin)");
         m.output<msg::ObjectPose>("pose").description(

@@ -112,7 +112,7 @@ void diagnose(const PoseFeatures& fo, const PoseFeatures& fs, const Eigen::Matri
         if (p.max_matches > 0) {
             const size_t k = std::min(all.size(), size_t(p.max_matches));
             std::partial_sort(all.begin(), all.begin() + long(k), all.end());
-            for (size_t n = 0; n < k; ++n) {
+            for (size_t n = 0; n < k && all[n].first <= p.match_radius; ++n) { // the closest within the radius
                 ++st.topk_all;
                 st.topk_true += close[all[n].second] ? 1 : 0;
             }
@@ -249,11 +249,12 @@ int main(int argc, char** argv)
                "{:.1f} %\n",
                100 * double(st.in_top[0]) / n, 100 * double(st.in_top[1]) / n, 100 * double(st.in_top[2]) / n, 100 * double(st.in_top[3]) / n,
                p.match_radius, 100 * double(st.true_within_radius) / n);
-    fmt::print("  the radius search's matches of seen features: {} a feature, {:.2f} % of them right\n",
+    fmt::print("  the radius search's matches of seen features: {:.1f} a feature, {:.2f} % of them right\n",
                double(st.within_radius_all) / double(std::max<size_t>(1, st.visible)),
                100.0 * double(st.within_radius_true) / double(std::max<size_t>(1, st.within_radius_all)));
     if (p.max_matches > 0)
-        fmt::print("  the {} nearest of seen features: {:.2f} % of them right\n", p.max_matches,
+        fmt::print("  the closest {} within the radius of seen features: {:.1f} a feature, {:.2f} % of them right\n", p.max_matches,
+                   double(st.topk_all) / double(std::max<size_t>(1, st.visible)),
                    100.0 * double(st.topk_true) / double(std::max<size_t>(1, st.topk_all)));
     return 0;
 }

@@ -20,7 +20,10 @@ namespace smx::ecsad {
 struct PoseParams
 {
     float voxel = 0.003f;          // initialization step 1: "a voxel size of 3 mm"
-    float support_radius = 0.015f; // step 2: "ECSAD descriptors computed with a support radius of 15 mm"
+    // Step 2: "ECSAD descriptors computed with a support radius of 15 mm". (Issue 29: 20 mm recognized 86 of 90
+    // free-form instances in 20 laser-like scenes against 79 at 15 mm, but lost the milk carton in its Kinect
+    // scene and the box scenario's poses: not the default; README.)
+    float support_radius = 0.015f;
     bool edges = true;             // features at the detected edges (false: every down-sampled point)
     float match_radius = 1.0f;     // step 3: "within a radius of one unit in descriptor space"
     // Per object feature at most this many, the closest within the radius (0: all, as step 3 reads). 1: issue 29's
@@ -108,7 +111,10 @@ struct VerifyParams
 {
     float distance = 0.003f;     // d: section 6.2 step 4's inlier distance, 3 mm
     float cell = 0.006f;         // m at the model's distance: two 3 mm voxels
-    float min_agreement = 0.5f;  // found / expected to accept
+    // Found / expected to accept. 0.7 (was 0.5), issue 29: with the closest match and Hoppe's normals, near misses
+    // (9.2 deg / 6.3 mm on the Kinect-like scenes) were accepted at 0.50-0.69; right poses scored >= 0.80 there
+    // and >= 0.83 on 20 laser-like scenes but one (0.64, refused now).
+    float min_agreement = 0.7f;
     float max_violations = 0.2f; // violations / expected to accept
     size_t min_expected = 30;    // fewer expected points: nothing to judge by, refused
 };
