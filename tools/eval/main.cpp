@@ -73,6 +73,11 @@ int main(int argc, char** argv)
                      "and fingertips)")
         ->check(CLI::IsMember({"palm", "grasp_centre"}))
         ->capture_default_str();
+    vcmd->add_option("--geometry", vc.geometry,
+                     "the head camera: current (0.99 m, 45 deg down) or paper (0.99 m, 20 deg down: section V's "
+                     "largest angle of 70 deg between a motion on the table and the image plane)")
+        ->check(CLI::IsMember({"current", "paper"}))
+        ->capture_default_str();
     vcmd->add_option("--threads", vc.threads, "Fig. 5 trials run side by side")
         ->check(CLI::Range(1, 64))->capture_default_str();
     vcmd->callback([&] {

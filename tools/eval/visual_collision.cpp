@@ -86,13 +86,24 @@ struct Frame
     col::HandState hand;
 };
 
+// The head camera's pose for --geometry: the simulator's default, or the paper's depression (section V: a
+// motion on the table makes at most 70 deg with the image plane, so the optical axis is 20 deg below the
+// table plane), at the same 0.99 m from the scene's centre, from the same side.
+Eigen::Isometry3d headPose(const std::string& geometry)
+{
+    if (geometry != "paper") return sim::Camera{}.pose;
+    const double depression = 20.0 * M_PI / 180.0, distance = std::sqrt(0.7 * 0.7 + 0.7 * 0.7);
+    return sim::Camera::lookAt(Eigen::Vector3d(0, -distance * std::cos(depression), distance * std::sin(depression)),
+                               Eigen::Vector3d::Zero());
+}
+
 // One trial's world: the scene settled, the hand near the graspable object, the head camera.
 struct Trial
 {
     sim::Scene scene;
     std::unique_ptr<sim::World> world;
     sim::Renderer head;
-    Eigen::Isometry3d headBase = sim::Camera{}.pose;
+    Eigen::Isometry3d headBase;
     sim::EgoMotion ego;
     double phase = 0; // s, of the ego-motion
     Eigen::Isometry3d palm = Eigen::Isometry3d::Identity();
@@ -104,7 +115,7 @@ struct Trial
     Eigen::Isometry3d fkError = Eigen::Isometry3d::Identity();
 
     Trial(const sim::Scene& s, const VisualCollisionOptions& o, uint64_t seed)
-        : scene(s), world(std::make_unique<sim::World>(s))
+        : scene(s), world(std::make_unique<sim::World>(s)), headBase(headPose(o.geometry))
     {
         world->settle(5.0);
         world->setHandGeometry(sim::HandGeometry{}, kShoulder);
@@ -533,8 +544,8 @@ int runVisualCollision(const VisualCollisionOptions& o)
     if (o.detection) {
         const double paperDistance[] = {76, 92, 96}, paperAngle[] = {92, 96, 84, 72};
         std::cout << fmt::format(
-            "Visual collision detection ({} trials each, {} scenes, head ego-motion on, {:.0f} Hz)\n\n", o.trials,
-            scenes.size(), o.image_rate_hz);
+            "Visual collision detection ({} trials each, {} scenes, head ego-motion on, {:.0f} Hz, {} geometry)\n\n",
+            o.trials, scenes.size(), o.image_rate_hz, o.geometry);
         printRates("Table I: detection rate by displacement (0 deg)", "mm", 1000, distances, byDistance,
                    paperDistance);
         printRates("\nTable II: detection rate by angle to the image plane (5 mm)", "deg", 1, angles, byAngle,

@@ -31,6 +31,10 @@ struct VisualCollisionOptions
     // The rotations' pivot in Fig. 5 (IV-B is silent): "palm" (the hand frame's origin) or "grasp_centre"
     // (the midpoint of the thumb's tip and the fingers' tips).
     std::string pivot = "palm";
+    // The head camera: "current" (the simulator's default, 0.99 m from the scene's centre, 45 deg down) or
+    // "paper" (V: "around 70 deg ... is the biggest angle that may occur in practice on our robot" for a
+    // motion on the table: the optical axis 90 - 70 = 20 deg below the table plane; 1 m as now).
+    std::string geometry = "current";
 };
 
 // Prints the tables to stdout, progress to stderr, writes <out>/report.json. Returns an exit status.
