@@ -33,6 +33,11 @@ const ParamBindings<ExecutorParams>& executorBindings()
             .range(0, 100)
             .description("corrections before giving up (Fig. 5: 4)");
         b.bind("seed", &ExecutorParams::seed).range(0, 1e9).description("seed of the random_rotation strategy");
+        b.bind<double>("rotation_pivot_x", [](ExecutorParams& p) -> double& { return p.correction.pivot.x(); })
+            .unit("m")
+            .range(-0.5, 0.5)
+            .description("the rotations turn the hand about the point this far ahead of the palm along its "
+                         "approach (0: the palm; IV-B is silent)");
         return b;
     }();
     return b;
