@@ -42,12 +42,12 @@ std::string where(const smx::msg::GraspCommand& c)
 using smx::test::Order;
 
 // A grasp, a collision during its approach, the end of the retreat: the retreat and the next approach.
-std::vector<std::string> motions(Order order)
+std::vector<std::string> motions(Order order, const std::string& properties = "strategy: translation, pairing_wait_s: 60")
 {
     smx::test::PluginRun run(
         SMX_GRASP_PLUGIN, "grasp_pairing",
         smx::test::componentEntry(
-            "executor", "GraspExecutor", "strategy: translation, pairing_wait_s: 60",
+            "executor", "GraspExecutor", properties,
             "request: /gep/request, collision: /gep/collision, hand: /gep/hand, motion_result: /gep/motion_result",
             "motion: /gep/motion, correction: /gep/correction, outcome: /gep/outcome"));
     auto* requests = run.writer<smx::msg::GraspCommand>("/gep/request");
@@ -98,9 +98,21 @@ std::vector<std::string> motions(Order order)
 TEST_CASE(
     "plugin: a collision and a motion end take the hand pose of their stamp, in order, hands first or a second late")
 {
-    const std::vector<std::string> inOrder = smx::test::sameInEveryOrder(motions);
+    const std::vector<std::string> inOrder = smx::test::sameInEveryOrder([](Order o) { return motions(o); });
     // The next approach starts where the hand was when the retreat ended (not at the later pose).
     CHECK(inOrder[1].rfind("(0.3000 0.0100 0.1200)", 0) == 0);
     // The retreat goes back from the palm at the collision: 2 cm back along the approach (+x here).
     CHECK(inOrder[0].rfind("(0.2800 0.0000 0.1000)", 0) == 0);
+}
+
+TEST_CASE("plugin: rotation_pivot_x turns the corrections about a point ahead of the palm")
+{
+    const std::vector<std::string> palm = motions(Order::InOrder, "strategy: rotation, pairing_wait_s: 60");
+    const std::vector<std::string> ahead =
+        motions(Order::InOrder, "strategy: rotation, rotation_pivot_x: 0.07, pairing_wait_s: 60");
+    // Straight back first either way; then, with half the rotation, about the palm the palm stays on the line,
+    // about a point 7 cm ahead it swings off it.
+    CHECK(palm[0] == "(0.2800 0.0000 0.1000) -> (0.3000 0.0000 0.1000)");
+    CHECK(ahead[0].rfind("(0.2800 0.0000 0.1000) -> ", 0) == 0);
+    CHECK(ahead[0] != palm[0]);
 }
