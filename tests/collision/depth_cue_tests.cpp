@@ -74,8 +74,8 @@ TEST_CASE("depth cue: 5 mm along the optical axis in front of the hand is a coll
 
 TEST_CASE("depth cue: ego-motion, noise and the moving hand alone are no collision")
 {
-    for (const cv::Matx23f ego : {cv::Matx23f(1, 0, 3, 0, 1, -2), cv::Matx23f(1, 0, -2, 0, 1, 1),
-                                  cv::Matx23f(1, 0, 0, 0, 1, 0)}) {
+    for (const cv::Matx23f ego :
+         {cv::Matx23f(1, 0, 3, 0, 1, -2), cv::Matx23f(1, 0, -2, 0, 1, 1), cv::Matx23f(1, 0, 0, 0, 1, 0)}) {
         SyntheticSpec s = depthScene();
         s.ego = ego;
         s.patches.push_back(axialObject(s, 0.0f)); // the object still, 5 cm in front of the background
@@ -97,7 +97,7 @@ TEST_CASE("depth cue: a distractor moving along the optical axis far from the ha
     const CollisionResult r = runWithDepth(s, true);
     INFO(describe(r.depth));
     REQUIRE(r.depth.evaluated);
-    CHECK(r.depth.changed > 1000); // it is seen ...
+    CHECK(r.depth.changed > 1000);  // it is seen ...
     CHECK_FALSE(r.depth.collision); // ... outside the region
 }
 
@@ -162,7 +162,7 @@ TEST_CASE("depth cue: depth at the processing scale averages the valid pixels")
     REQUIRE(half.size() == cv::Size(2, 1));
     CHECK(half.at<float>(0, 0) == Approx(1.25f));
     CHECK(std::isnan(half.at<float>(0, 1))); // 1 of 4 valid
-    d.at<float>(1, 2) = 0.0f;                  // 0: missing as NaN
+    d.at<float>(1, 2) = 0.0f;                // 0: missing as NaN
     CHECK(std::isnan(depthAtScale(d, 0.5f).at<float>(0, 1)));
 }
 

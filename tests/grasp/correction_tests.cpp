@@ -137,8 +137,7 @@ TEST_CASE("rotation about the grasp centre: the pivot stays, the palm swings; th
     CHECK((aboutCentre * centre).isApprox(grasp * centre, 1e-9));
     // The palm moves on a circle of 7 cm by 25 degrees: 2 * 0.07 * sin(12.5 deg) = 3.03 cm.
     CHECK((aboutCentre.translation() - grasp.translation()).norm() == Approx(0.0303).margin(2e-4));
-    CHECK(Eigen::AngleAxisd(aboutCentre.linear() * grasp.linear().transpose()).angle() * 180 / M_PI ==
-          Approx(25.0));
+    CHECK(Eigen::AngleAxisd(aboutCentre.linear() * grasp.linear().transpose()).angle() * 180 / M_PI == Approx(25.0));
     // About the palm (the default), the grasp centre is the one that moves, by the same 3.03 cm.
     const Eigen::Isometry3d aboutPalm = applyOffset(grasp, r);
     CHECK(aboutPalm.translation().isApprox(grasp.translation()));

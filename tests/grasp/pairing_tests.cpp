@@ -42,7 +42,8 @@ std::string where(const smx::msg::GraspCommand& c)
 using smx::test::Order;
 
 // A grasp, a collision during its approach, the end of the retreat: the retreat and the next approach.
-std::vector<std::string> motions(Order order, const std::string& properties = "strategy: translation, pairing_wait_s: 60")
+std::vector<std::string> motions(Order order,
+                                 const std::string& properties = "strategy: translation, pairing_wait_s: 60")
 {
     smx::test::PluginRun run(
         SMX_GRASP_PLUGIN, "grasp_pairing",

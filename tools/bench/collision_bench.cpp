@@ -37,9 +37,9 @@ struct FramePair
     std::string name;
     cv::Mat first, second;
     HandState hand0, hand1;
-    bool expect_collision = false;    // flow alone (the paper's method)
-    cv::Mat depth0, depth1;           // CV_32FC1, m (empty: none)
-    bool expect_with_depth = false;   // flow or depth cue
+    bool expect_collision = false;  // flow alone (the paper's method)
+    cv::Mat depth0, depth1;         // CV_32FC1, m (empty: none)
+    bool expect_with_depth = false; // flow or depth cue
 };
 
 // A depth TIFF as metres: 16-bit millimetres (0 missing) or 32-bit float (metres, or millimetres when the
@@ -172,10 +172,10 @@ int main(int argc, char** argv)
                                  "{:>5.1f} ms | {:>6.1f} ms {:>5.1f} Hz | {:>5.1f}x | {}; {} (expected {}; {}){}, "
                                  "k = {}; flow {:.1f} ms, rest {:.1f} ms\n",
                                  fp.name, med, quantile(step, 0.9), 1000.0 / med, medDepth, quantile(stepDepth, 0.9),
-                                 1000.0 / medDepth, quantile(depthPart, 0.5), medBase, 1000.0 / medBase,
-                                 medBase / med, said(r.collision), said(rd.collision), said(fp.expect_collision),
-                                 said(fp.expect_with_depth), fp.depth0.empty() ? " (no depth images)" : "",
-                                 r.clusters, quantile(stepFlow, 0.5), quantile(stepCluster, 0.5));
+                                 1000.0 / medDepth, quantile(depthPart, 0.5), medBase, 1000.0 / medBase, medBase / med,
+                                 said(r.collision), said(rd.collision), said(fp.expect_collision),
+                                 said(fp.expect_with_depth), fp.depth0.empty() ? " (no depth images)" : "", r.clusters,
+                                 quantile(stepFlow, 0.5), quantile(stepCluster, 0.5));
         if (!pictures.empty()) {
             std::filesystem::create_directories(pictures);
             std::string file = fp.name;

@@ -415,13 +415,14 @@ nlohmann::json rateRows(const char* key, const std::vector<double>& settings, co
 {
     nlohmann::json rows;
     for (size_t i = 0; i < settings.size(); ++i)
-        rows.push_back({{key, settings[i]},
-                        {"detected", rates[i].flow.detected},
-                        {"trials", rates[i].flow.trials},
-                        {"rate", rates[i].flow.percent() / 100},
-                        {"with_depth", {{"detected", rates[i].both.detected}, {"rate", rates[i].both.percent() / 100}}},
-                        {"depth_only", {{"detected", rates[i].depth.detected}, {"rate", rates[i].depth.percent() / 100}}},
-                        {"paper", paperPercent[i] / 100}});
+        rows.push_back(
+            {{key, settings[i]},
+             {"detected", rates[i].flow.detected},
+             {"trials", rates[i].flow.trials},
+             {"rate", rates[i].flow.percent() / 100},
+             {"with_depth", {{"detected", rates[i].both.detected}, {"rate", rates[i].both.percent() / 100}}},
+             {"depth_only", {{"detected", rates[i].depth.detected}, {"rate", rates[i].depth.percent() / 100}}},
+             {"paper", paperPercent[i] / 100}});
     return rows;
 }
 
@@ -441,8 +442,11 @@ void printRates(const char* title, const char* unit, double factor, const std::v
 
 std::vector<std::string> detectorOverrides()
 {
-    return {"region_offset", "ratio_threshold", "min_region_fraction", "min_flow_difference", "min_texture", "scale",
-            "mask_margin_px", "depth_min_change", "depth_registration_px", "depth_min_region_fraction"};
+    return {"region_offset",         "ratio_threshold",
+            "min_region_fraction",   "min_flow_difference",
+            "min_texture",           "scale",
+            "mask_margin_px",        "depth_min_change",
+            "depth_registration_px", "depth_min_region_fraction"};
 }
 
 int runVisualCollision(const VisualCollisionOptions& o)
@@ -546,8 +550,7 @@ int runVisualCollision(const VisualCollisionOptions& o)
         std::cout << fmt::format(
             "Visual collision detection ({} trials each, {} scenes, head ego-motion on, {:.0f} Hz, {} geometry)\n\n",
             o.trials, scenes.size(), o.image_rate_hz, o.geometry);
-        printRates("Table I: detection rate by displacement (0 deg)", "mm", 1000, distances, byDistance,
-                   paperDistance);
+        printRates("Table I: detection rate by displacement (0 deg)", "mm", 1000, distances, byDistance, paperDistance);
         printRates("\nTable II: detection rate by angle to the image plane (5 mm)", "deg", 1, angles, byAngle,
                    paperAngle);
         const auto faRate = [&](int a) { return decisions ? 100.0 * a / decisions : 0.0; };
@@ -586,7 +589,8 @@ int runVisualCollision(const VisualCollisionOptions& o)
     if (o.corrections) {
         // The paper (Fig. 5 and section V): random far behind; translation 16/40/72/88 %; the two
         // rotation strategies about 60 % after one and 100 % within three.
-        const Eigen::Vector3d pivot = o.pivot == "grasp_centre" ? graspCentre(sim::HandGeometry{}) : Eigen::Vector3d::Zero();
+        const Eigen::Vector3d pivot =
+            o.pivot == "grasp_centre" ? graspCentre(sim::HandGeometry{}) : Eigen::Vector3d::Zero();
         std::cout << fmt::format("\nFig. 5: grasps that collide ({} of them), success after at most n corrections; "
                                  "rotations about the {} ({:.3f}, {:.3f}, {:.3f}) m in the hand frame; detector: {}\n",
                                  colliding.size(), o.pivot, pivot.x(), pivot.y(), pivot.z(),

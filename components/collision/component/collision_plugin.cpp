@@ -266,8 +266,8 @@ class CollisionDetectorComponent : public Component
     {
         if (!detector_.params().depth.enabled || depths_.empty()) return {};
         auto best = depths_.end();
-        for (auto it = depths_.lower_bound(stamp - toleranceNs_); it != depths_.end() && it->first <= stamp + toleranceNs_;
-             ++it)
+        for (auto it = depths_.lower_bound(stamp - toleranceNs_);
+             it != depths_.end() && it->first <= stamp + toleranceNs_; ++it)
             if (best == depths_.end() || std::llabs(it->first - stamp) < std::llabs(best->first - stamp)) best = it;
         if (best != depths_.end()) return best->second;
         setMetric("images_without_depth", std::to_string(++withoutDepth_));
@@ -335,8 +335,9 @@ class CollisionDetectorComponent : public Component
                                                      r.region_pixels, r.cluster_pixels, r.fingertip)
                                        : "no collision";
         if (r.depth.evaluated)
-            what += fmt::format(" (depth cue: {}, a/n = {}/{} changed, {:.1f} ms)", r.depth.collision ? "moved" : "still",
-                                r.depth.changed_region, r.depth.changed, r.depth_ms);
+            what +=
+                fmt::format(" (depth cue: {}, a/n = {}/{} changed, {:.1f} ms)", r.depth.collision ? "moved" : "still",
+                            r.depth.changed_region, r.depth.changed, r.depth_ms);
         log().info("image #{}: {}, k = {}, region {}x{} at ({}, {}) in {:.1f} ms (flow {:.1f}, clustering {:.1f}, "
                    "decision {:.1f}){}",
                    m.header().seq(), what, r.clusters, r.region.width, r.region.height, r.region.x, r.region.y,

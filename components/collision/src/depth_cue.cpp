@@ -65,8 +65,8 @@ cv::Mat depthChange(const cv::Mat& prev, const cv::Mat& next, const cv::Mat& H, 
     if (H.empty())
         warped = next;
     else
-        cv::warpPerspective(next, warped, H, next.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP,
-                            cv::BORDER_CONSTANT, cv::Scalar(kNaN));
+        cv::warpPerspective(next, warped, H, next.size(), cv::INTER_LINEAR | cv::WARP_INVERSE_MAP, cv::BORDER_CONSTANT,
+                            cv::Scalar(kNaN));
     cv::Mat change = warped - prev;
     const cv::Mat rangePrev = localRange(prev), rangeNext = localRange(warped);
     for (int y = 0; y < change.rows; ++y) {

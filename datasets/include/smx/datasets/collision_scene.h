@@ -21,7 +21,7 @@ struct SyntheticPatch
     cv::Rect rect;      // in the first frame, px
     cv::Point2f motion; // its image motion to the second frame, px (absolute, ego-motion included)
     uint32_t seed = 7;  // its texture
-    float depth = 0;        // m in the first frame; 0: 5 cm in front of the background at its centre
+    float depth = 0;    // m in the first frame; 0: 5 cm in front of the background at its centre
     float depth_change = 0; // m, second frame minus first (motion along the optical axis)
 };
 
@@ -38,9 +38,9 @@ struct SyntheticSpec
     uint32_t seed = 1;
     // Depth: the background plane at background_depth (image centre), rising by depth_slope per row
     // (a table seen obliquely), noise of depth_noise (σ, m) per pixel and frame.
-    float background_depth = 0.9f;  // m
-    float depth_slope = 0.0008f;    // m per row
-    float depth_noise = 0.0015f;    // m
+    float background_depth = 0.9f; // m
+    float depth_slope = 0.0008f;   // m per row
+    float depth_noise = 0.0015f;   // m
 };
 
 struct SyntheticPair

@@ -27,9 +27,9 @@ struct DepthCueParams
     // σ 1.9 mm and 3.2 mm disparity steps at 1 m, 0.3 mm after the 2x2 and 5x5 averages.
     // registration_px 0.2: Table II at 70 deg 70 % with 0.5, 100 % with 0.2, no false alarm either way
     // (smx eval visual-collision --trials 10, README).
-    float min_change = 0.002f;      // m
-    float registration_px = 0.2f;   // processing px
-    int window = 5;                 // processing px
+    float min_change = 0.002f;    // m
+    float registration_px = 0.2f; // processing px
+    int window = 5;               // processing px
     // Pixels at depth discontinuities (the depth range over 3x3 above this, in either image) and pixels
     // whose depth changed by more than max_change (occlusion, not motion) are not counted.
     float max_step = 0.02f;   // m
@@ -42,12 +42,12 @@ struct DepthCueParams
 // What the cue saw in one pair (pixel counts at the processing scale).
 struct DepthCueResult
 {
-    bool evaluated = false;  // both depth images given and of the image's size
+    bool evaluated = false; // both depth images given and of the image's size
     bool collision = false;
-    uint32_t changed = 0;        // n: changed pixels in the image, hand and arm left out
-    uint32_t changed_region = 0; // a: of them in the region
-    uint32_t region_pixels = 0;  // counted (valid) pixels in the region
-    float mean_change = 0;       // m: the mean residual change of the changed pixels in the region (signed)
+    uint32_t changed = 0;               // n: changed pixels in the image, hand and arm left out
+    uint32_t changed_region = 0;        // a: of them in the region
+    uint32_t region_pixels = 0;         // counted (valid) pixels in the region
+    float mean_change = 0;              // m: the mean residual change of the changed pixels in the region (signed)
     float static_change[3] = {0, 0, 0}; // the fitted static change: dz / z = a + b x_n + c y_n
 };
 
