@@ -132,3 +132,27 @@ TEST_CASE("the free-form benchmark's first two laser scenes: edges find most obj
     // smx_ecsad_match_diagnosis --scenes 2); 6 of 9 with every match and the normals away from the centroid.
     CHECK(recognized >= 8);
 }
+
+TEST_CASE("verified stop: RANSAC stops at a pose the verification accepts, a refused one leaves the competition")
+{
+    const auto& models = evalModels();
+    EdgeForest forest;
+    forest.load(std::string(SMX_SOURCE_DIR) + "/config/models/ecsad_edges.yml.gz");
+    PoseParams p;
+    p.verified_stop = true;
+    const FreeformScene fs = freeformBenchmarkScene(models, 1, 0, Sensor::Laser); // the eval's scene 0 (seed 1)
+    const PoseFeatures scene = poseFeatures(pcl::make_shared<Cloud>(fs.view.points), PoseSide::Scene, p, &forest);
+    const FreeformInstance& inst = fs.instances.back(); // the cow (occlusion 0.52)
+    const PoseFeatures object = poseFeatures(pcl::make_shared<Cloud>(models[inst.model].model), PoseSide::Object, p, &forest);
+    const PoseResult right = estimatePose(object, scene, p);
+    INFO(right.iterations << " iterations, " << right.refused_stops << " stops refused"); // measured: 1 refused
+    CHECK(right.converged);
+    CHECK(poseWithin(right.pose, inst.truth));
+    // Seen from behind the scene every posed model point is a free-space violation: no stop is accepted.
+    p.scene_viewpoint = Eigen::Vector3f(0, 0, 3);
+    p.max_iterations = 20000;
+    const PoseResult refused = estimatePose(object, scene, p);
+    CHECK_FALSE(refused.converged);
+    CHECK(refused.refused_stops >= 1);
+    CHECK(refused.iterations == 20000);
+}

@@ -306,8 +306,8 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
         return count;
     };
     std::mt19937 rng(p.seed);
-    size_t best_count = 0;
-    Eigen::Matrix4f best = Eigen::Matrix4f::Identity();
+    size_t best_count = 0, fallback_count = 0;
+    Eigen::Matrix4f best = Eigen::Matrix4f::Identity(), fallback = best;
     if (matched.size() >= 3) {
         std::uniform_int_distribution<size_t> pick(0, matched.size() - 1);
         for (r.iterations = 0; r.iterations < p.max_iterations;) {
@@ -342,11 +342,18 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
                 best = T;
             }
             if (best_count > needed) { // "we break out and consider the object as recognized"
-                r.converged = true;
-                break;
+                // (verified_stop: only when the pose also passes verifyPose; a refused one leaves the competition)
+                if (!p.verified_stop || verifyPose(*obj, best, *scn, p.scene_viewpoint).accepted) {
+                    r.converged = true;
+                    break;
+                }
+                ++r.refused_stops;
+                if (best_count > fallback_count) fallback_count = best_count, fallback = best;
+                best_count = 0;
             }
         }
     }
+    if (best_count == 0 && fallback_count > 0) best_count = fallback_count, best = fallback; // only refused ones
     r.seconds_ransac = since(t_ransac);
     const auto t_icp = Clock::now();
     // "Refined by ten iterations of the iterative closest point algorithm."

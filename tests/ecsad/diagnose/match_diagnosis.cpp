@@ -159,7 +159,8 @@ int main(int argc, char** argv)
     app.add_option("--inlier-fraction", p.inlier_fraction, "RANSAC's early stop (above 1: none)")->capture_default_str();
     app.add_option("--min-confidence", p.min_confidence, "edge votes (negative: half the trees)")->capture_default_str();
     app.add_option("--threads", p.threads, "ECSAD threads (0: one per core)")->capture_default_str();
-    app.add_flag("--propagate-normals", p.propagate_model_normals, "model normals by Hoppe's propagation");
+    app.add_flag("--propagate-normals,!--no-propagate-normals", p.propagate_model_normals, "model normals by Hoppe's propagation");
+    app.add_flag("--verified-stop", p.verified_stop, "RANSAC stops only at a pose verifyPose accepts");
     app.add_flag("--surface", surface, "features at every point (the surface variant)");
     app.add_flag("!--no-stats", stats, "only the poses and times");
     CLI11_PARSE(app, argc, argv);

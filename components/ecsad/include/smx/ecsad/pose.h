@@ -49,6 +49,9 @@ struct PoseParams
     // from each connected part's highest point, its normal up; false, every normal turned away from the
     // object's centroid.
     bool propagate_model_normals = true;
+    // Not in the paper (issue 29): RANSAC stops above inlier_fraction only when the pose also passes verifyPose
+    // (VerifyParams' defaults, seen from scene_viewpoint); a refused pose leaves the competition.
+    bool verified_stop = false;
 };
 
 // One cloud's side of the estimation: the down-sampled points, their normals (the object's oriented by
@@ -87,6 +90,7 @@ struct PoseResult
     bool converged = false;      // the 15 % were reached during RANSAC
     int iterations = 0;          // RANSAC iterations run
     int hypotheses = 0;          // that passed the pre-rejection
+    int refused_stops = 0;       // poses above inlier_fraction refused by the verification (verified_stop)
     int icp_iterations = 0;      // run (PoseParams::icp_iterations, fewer when under three pairs)
     size_t object_points = 0, scene_points = 0;     // after down-sampling
     size_t object_features = 0, scene_features = 0; // edges (or every point)
