@@ -28,7 +28,7 @@ struct PoseParams
     float match_radius = 1.0f;     // step 3: "within a radius of one unit in descriptor space"
     // Per object feature at most this many, the closest within the radius (0: all, as step 3 reads). 1: issue 29's
     // measurement on the free-form benchmark (20 laser-like scenes, with the propagated normals: 79/90 against
-    // 15/22 -> 21/22 on the first 5; of all matches within the radius 3 % are right, of the closest 6.7 %).
+    // 64/90; of all matches within the radius 3 % are right, of the closest 12 %).
     int max_matches = 1;
     int max_iterations = 100000;   // "a maximum of 100000 iterations"
     float edge_tolerance = 0.1f;   // iteration step 2: distances may differ by 10 %
