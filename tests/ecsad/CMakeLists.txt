@@ -7,13 +7,3 @@ target_link_libraries(smx_ecsad_tests PRIVATE smx_ecsad smx_datasets_ecsad smx_d
 target_compile_definitions(smx_ecsad_tests PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 smx_warnings(smx_ecsad_tests)
 catch_discover_tests(smx_ecsad_tests TEST_PREFIX "ecsad: ")
-
-# smx_ecsad_match_diagnosis (issue 29 item 3): descriptor distances of true and wrong counterparts, what the
-# matching returns and where a pose's time goes, on the free-form benchmark's scenes (components/ecsad/README.md).
-add_executable(smx_ecsad_match_diagnosis diagnose/match_diagnosis.cpp)
-target_link_libraries(smx_ecsad_match_diagnosis PRIVATE smx_ecsad smx_datasets_freeform smx_perception_search CLI11::CLI11 fmt::fmt)
-target_compile_definitions(smx_ecsad_match_diagnosis PRIVATE SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-if(TARGET FLANN::FLANN)
-  target_link_libraries(smx_ecsad_match_diagnosis PRIVATE FLANN::FLANN)
-endif()
-smx_warnings(smx_ecsad_match_diagnosis)

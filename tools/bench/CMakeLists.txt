@@ -87,6 +87,16 @@ smx_bench(smx_bench_ecsad_pose SOURCES ecsad_pose_bench.cpp LIBS smx_ecsad smx_d
   DEFINITIONS SMX_DATA_DIR="${PROJECT_SOURCE_DIR}/data" SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(smx_bench_ecsad_pose SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 
+# ECSAD match diagnosis (issue 29 item 3): descriptor distances of true and wrong counterparts, what the
+# matching returns and where a pose's time goes, on the free-form benchmark's scenes
+# (components/ecsad/README.md). Run build/bin/smx_bench_ecsad_matches.
+smx_bench(smx_bench_ecsad_matches SOURCES ecsad_match_diagnosis.cpp
+  LIBS smx_ecsad smx_datasets_freeform smx_perception_search
+  DEFINITIONS SMX_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+if(TARGET FLANN::FLANN)
+  target_link_libraries(smx_bench_ecsad_matches PRIVATE FLANN::FLANN)
+endif()
+
 # Multi-view recognition benchmark (issue 8): the time from three views to an object id. Run
 # build/bin/smx_bench_multiview (see components/multiview/README.md).
 smx_bench(smx_bench_multiview SOURCES multiview_bench.cpp LIBS smx_multiview smx_datasets_multiview)

@@ -28,8 +28,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind<float>("resolution", [](Settings& s) -> float& { return s.detector.estimation.resolution; })
             .unit("m")
             .range(0.0005, 0.1)
@@ -52,9 +51,7 @@ const ParamBindings<Settings>& bindings()
         b.bind<int>("smoothing_neighbours", [](Settings& s) -> int& { return s.detector.smoothing_neighbours; })
             .range(0, 100)
             .description("confidences averaged over this many closest points");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

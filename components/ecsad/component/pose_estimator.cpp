@@ -81,8 +81,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         b.bind("model_file", &Settings::model_file).description("the object model, a PCD file (required)");
         b.bind("object_id", &Settings::object_id)
             .range(0, 1000000)
@@ -136,9 +135,7 @@ const ParamBindings<Settings>& bindings()
             .range(0, 1)
             .description("verification: expected model points the camera saw through, at most this share");
         b.bind("picture_dir", &Settings::picture_dir).description("where to write pose_<seq>.png (empty: none)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

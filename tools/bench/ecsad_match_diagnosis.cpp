@@ -1,4 +1,4 @@
-// smx_ecsad_match_diagnosis (issue 29 item 3): why the edge variant's matches fail on the free-form
+// smx_bench_ecsad_matches (issue 29 item 3): why the edge variant's matches fail on the free-form
 // benchmark's scenes (freeformBenchmarkScene, as smx eval ecsad-pose --freeform). Per object instance, the
 // model's edge features moved by the true pose: are they seen, has the scene an edge feature at them (within
 // 1.5 voxels), how far in descriptor space is that true counterpart against the nearest wrong one (a scene
