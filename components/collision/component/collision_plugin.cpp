@@ -40,8 +40,7 @@ struct Settings
 
 const ParamBindings<Settings>& bindings()
 {
-    static const ParamBindings<Settings> b = [] {
-        ParamBindings<Settings> b;
+    return bindOnce<Settings>([](ParamBindings<Settings>& b) {
         using P = CollisionParams;
         // A member of the detector's parameters.
         const auto detector = [&b](const char* name, auto P::*member) {
@@ -145,9 +144,7 @@ const ParamBindings<Settings>& bindings()
         b.bind("debug_every", &Settings::debugEvery)
             .range(0, 1000000)
             .description("with debug_dir: a PNG every Nth image pair besides every collision (0: collisions only)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 } // namespace

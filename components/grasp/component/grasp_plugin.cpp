@@ -21,8 +21,7 @@ namespace {
 // The executor's parameters (their defaults, with the paper's section, in executor.h).
 const ParamBindings<ExecutorParams>& executorBindings()
 {
-    static const ParamBindings<ExecutorParams> b = [] {
-        ParamBindings<ExecutorParams> b;
+    return bindOnce<ExecutorParams>([](ParamBindings<ExecutorParams>& b) {
         std::vector<std::pair<std::string, Strategy>> strategies;
         for (Strategy s : {Strategy::RandomRotation, Strategy::Translation, Strategy::Rotation, Strategy::Combined})
             strategies.emplace_back(toString(s), s);
@@ -38,9 +37,7 @@ const ParamBindings<ExecutorParams>& executorBindings()
             .range(-0.5, 0.5)
             .description("the rotations turn the hand about the point this far ahead of the palm along its "
                          "approach (0: the palm; IV-B is silent)");
-        return b;
-    }();
-    return b;
+    });
 }
 
 // The plugin's own: the pairing of collisions and motion ends with the hand poses of their stamps.
