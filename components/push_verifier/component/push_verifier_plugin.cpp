@@ -168,6 +168,7 @@ class PushVerifier : public Component
         input<msg::PushResult>("push_result").onMessage([this](const msg::PushResult& m) { onPushResult(m); });
         every(0.1, [this] {
             flushPush();
+            resendToNewReaders();
             warnLateCloud();
             warnLateResult();
         });
@@ -341,10 +342,35 @@ class PushVerifier : public Component
             return;
         }
         waitingLogged_ = false;
+        // Stamped once: sent again (below), the command keeps it, and the robot knows it for the same push.
+        if (pendingPush_->header().stamp_ns() == 0) pendingPush_->header().stamp_ns(msg::nowNs());
         waiting_ = push_->publish(*pendingPush_);
         pushSentAt_ = std::chrono::steady_clock::now();
+        sentPush_ = pendingPush_;
+        sentToReaders_ = push_->subscribers();
         pendingPush_.reset();
         if (!waiting_) log().error("could not publish the push command");
+    }
+
+    // A reader of the push that matched after the command went out (with a reader matched already: a
+    // tool watching the topic) never got it, volatile as it is: when that is the robot, no result ever
+    // comes (seen under load, the simulator starting while a watcher was there). So while the result has
+    // not come, the command goes again, same stamp, to each newly matched reader; a robot that executed
+    // it already ignores it by that stamp (TabletopSimulator's TableTop).
+    void resendToNewReaders()
+    {
+        const int readers = push_->subscribers();
+        if (!waiting_ || !sentPush_) {
+            sentToReaders_ = readers;
+            return;
+        }
+        if (readers > sentToReaders_) {
+            log().info("push: {} reader(s) of {} matched since the command went out and its result has not come: "
+                       "sent again (stamp {})",
+                       readers - sentToReaders_, push_->topic(), sentPush_->header().stamp_ns());
+            push_->publish(*sentPush_);
+        }
+        sentToReaders_ = readers;
     }
 
     void publishHypotheses(uint64_t cloudSeq)
@@ -425,6 +451,8 @@ class PushVerifier : public Component
     uint64_t cloudsReceived_ = 0;
     bool waiting_ = false;
     std::optional<msg::PushCommand> pendingPush_;       // built, not yet sent (no reader matched)
+    std::optional<msg::PushCommand> sentPush_;          // the last one sent (its stamp names it)
+    int sentToReaders_ = 0;                             // the push's readers when it was (last) sent
     std::optional<KeptLabels> pendingLabels_;              // the latest labels whose cloud has not come yet
     std::optional<msg::PushResult> pendingResult_;         // a push result whose "after" cloud has not come yet
     std::chrono::steady_clock::time_point pendingSince_;

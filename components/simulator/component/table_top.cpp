@@ -50,6 +50,15 @@ TableTop::TableTop(PartHost& host, World& world, const Settings& s, HeadCamera& 
 
 void TableTop::onPush(const msg::PushCommand& c)
 {
+    // A verifier sends a push again, same stamp, to a reader that matched before its result came (it
+    // may have been this one, late): one already executed is not executed twice.
+    if (c.header().stamp_ns() != 0 && c.header().stamp_ns() == lastPushStamp_ && c.header().source() == lastPushSource_) {
+        host_.log().info("push of stamp {} from {} again (sent to a newly matched reader): executed already, ignored",
+                         c.header().stamp_ns(), c.header().source());
+        return;
+    }
+    lastPushStamp_ = c.header().stamp_ns();
+    lastPushSource_ = c.header().source();
     const bool world = c.header().frame_id() == "world" || c.header().frame_id() == "table";
     const Eigen::Isometry3d T = world ? Eigen::Isometry3d::Identity() : camera_.cloudPose();
     const auto& cp = c.contact_point();

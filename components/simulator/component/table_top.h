@@ -51,6 +51,8 @@ class TableTop
     int64_t pushes_ = 0;
     static constexpr double maxPushDistance_ = 1.0;  // m
     static constexpr double maxPushDuration_ = 60.0; // s
+    int64_t lastPushStamp_ = 0;      // the last push executed: its stamp and source (a resend of it is ignored)
+    std::string lastPushSource_;
 };
 
 } // namespace smx::simulator
