@@ -31,6 +31,10 @@ namespace {
 using Cloud = pcl::PointCloud<pcl::PointXYZ>;
 using Clock = std::chrono::steady_clock;
 
+// verifyPose with the scene's search tree made already (the RANSAC's verified stops share its one).
+PoseVerification verifyPoseIn(const Cloud& model, const Eigen::Matrix4f& pose, const Cloud& scene,
+                              const PointSearch& scene_tree, const Eigen::Vector3f& viewpoint, const VerifyParams& p);
+
 double since(Clock::time_point t0)
 {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -343,7 +347,7 @@ PoseResult estimatePose(const PoseFeatures& fo, const PoseFeatures& fs, const Po
             }
             if (best_count > needed) { // "we break out and consider the object as recognized"
                 // (verified_stop: only when the pose also passes verifyPose; a refused one leaves the competition)
-                if (!p.verified_stop || verifyPose(*obj, best, *scn, p.scene_viewpoint).accepted) {
+                if (!p.verified_stop || verifyPoseIn(*obj, best, *scn, scene_tree, p.scene_viewpoint, {}).accepted) {
                     r.converged = true;
                     break;
                 }
@@ -551,6 +555,14 @@ PoseResult PpfModel::estimate(const Cloud::ConstPtr& scene, const Eigen::Vector3
 PoseVerification verifyPose(const Cloud& model, const Eigen::Matrix4f& pose, const Cloud& scene, const Eigen::Vector3f& viewpoint,
                             const VerifyParams& p)
 {
+    return verifyPoseIn(model, pose, scene, PointSearch(scene), viewpoint, p);
+}
+
+namespace {
+
+PoseVerification verifyPoseIn(const Cloud& model, const Eigen::Matrix4f& pose, const Cloud& scene,
+                              const PointSearch& scene_tree, const Eigen::Vector3f& viewpoint, const VerifyParams& p)
+{
     // Issue 29 item 4: the posed model rendered from the viewpoint into a z-buffer about the ray to its centroid.
     PoseVerification v;
     if (model.empty() || scene.empty()) return v;
@@ -604,7 +616,6 @@ PoseVerification verifyPose(const Cloud& model, const Eigen::Matrix4f& pose, con
             }
         return best;
     };
-    const PointSearch scene_tree(scene);
     for (size_t i = 0; i < posed.size(); ++i) {
         if (!ok[i] || depths[i] > model_front[keys[i]] + std::max(p.distance, p.cell)) continue; // self-occluded
         ++v.front;
@@ -624,5 +635,7 @@ PoseVerification verifyPose(const Cloud& model, const Eigen::Matrix4f& pose, con
     v.accepted = v.expected >= p.min_expected && v.agreement >= p.min_agreement && v.violation_share <= p.max_violations;
     return v;
 }
+
+} // namespace
 
 } // namespace smx::ecsad
